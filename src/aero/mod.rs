@@ -1,0 +1,1 @@
+//! Aerodynamics: steady momentum theory and Smith's unsteady subsonic cascade theory.

@@ -1,0 +1,440 @@
+//! The case file: blade geometry, material or section properties, operating line, analysis settings.
+//!
+//! A case is plain JSON (every key is documented in the README, "Case files"). Parsing reports the
+//! dotted path of a malformed key (`blade.stations[3].chord`), and `Case::validate` checks physical
+//! ranges with the same naming. Presets are shipped as such files under `presets/`.
+
+use crate::error::{require_finite, require_positive, Error, Result};
+use crate::material::Orthotropic;
+use serde::{Deserialize, Serialize};
+
+/// A complete analysis case.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Case {
+    /// Short name (shown in the page).
+    #[serde(default)]
+    pub name: String,
+    /// Free text: where the data come from, what is a stand-in.
+    #[serde(default)]
+    pub description: String,
+    pub blade: Blade,
+    pub operating: Operating,
+    #[serde(default)]
+    pub analysis: Analysis,
+}
+
+/// Blade (or wing) geometry and construction.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Blade {
+    /// Number of blades B (1 for a wing).
+    #[serde(default = "one")]
+    pub blades: usize,
+    /// Tip radius R [m] (the blade ends here; for a wing, the semispan measured from the axis).
+    pub tip_radius: f64,
+    /// Root cut-off radius [m]: the clamped root of the beam (paper Eq. 8).
+    pub root_radius: f64,
+    /// Airfoil family of the thickness form. Only `"naca16"` is implemented.
+    #[serde(default = "naca16")]
+    pub airfoil: String,
+    /// Spanwise stations, radii increasing; blade properties are interpolated linearly between them.
+    pub stations: Vec<Station>,
+    /// Lamina constants, for blades built of one unidirectional material (homogeneous anisotropy).
+    /// Either `material` or every station's `section` must be given.
+    #[serde(default)]
+    pub material: Option<Orthotropic>,
+    /// Fibre sweep Λ_F [deg] measured from the pitch-change axis in the blade plane, positive swept back.
+    #[serde(default)]
+    pub fiber_deg: f64,
+    /// Out-of-plane fibre angle [deg] (rotation about the chord), positive tip-fibre towards +ζ.
+    #[serde(default)]
+    pub fiber_out_of_plane_deg: f64,
+}
+
+/// One spanwise station.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Station {
+    /// Radius r [m] from the rotation axis, along the pitch-change axis.
+    pub radius: f64,
+    /// Chord c [m] of the section normal to the pitch-change axis.
+    pub chord: f64,
+    /// Thickness ratio t/c of that section.
+    #[serde(default)]
+    pub thickness_ratio: f64,
+    /// Pretwist Δβ [deg] measured from the blade angle at 0.75R (the paper's β(r)).
+    #[serde(default)]
+    pub twist_deg: f64,
+    /// Local sweep Λ [deg] of the mid-chord line in the blade plane, positive swept back.
+    #[serde(default)]
+    pub sweep_deg: f64,
+    /// Section properties given directly (overrides the material and NACA 16 computation).
+    #[serde(default)]
+    pub section: Option<DirectSection>,
+}
+
+/// Section properties given directly, as from another section tool or a published wing (Goland).
+/// Stiffnesses refer to the elastic axis (shear centre); chordwise positions are fractions of the
+/// chord from the leading edge.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DirectSection {
+    /// Mass per unit length m [kg/m].
+    pub mass_per_length: f64,
+    /// Polar mass moment of inertia per unit length about the elastic axis I_θ [kg·m].
+    pub polar_inertia: f64,
+    /// Flapwise mass moment ∫ρζ² dA [kg·m] (part of I_θ; the propeller moment needs it). Default 0.
+    #[serde(default)]
+    pub flap_inertia: f64,
+    /// Elastic axis (shear centre) position, fraction of chord from the leading edge.
+    pub elastic_axis: f64,
+    /// Centre of mass position, fraction of chord from the leading edge.
+    pub center_of_mass: f64,
+    /// Axial stiffness EA [N]. Default: effectively inextensible (10⁶ · EI_flap / c²).
+    #[serde(default)]
+    pub ea: Option<f64>,
+    /// Flapwise bending stiffness EI_flap [N·m²].
+    pub ei_flap: f64,
+    /// Chordwise (lag) bending stiffness EI_lag [N·m²]. Default: 100 · EI_flap.
+    #[serde(default)]
+    pub ei_lag: Option<f64>,
+    /// Torsional stiffness GJ [N·m²].
+    pub gj: f64,
+    /// Flap-bending–twist coupling K_ft [N·m²] (beam-model.md §3.4 sign). Default 0.
+    #[serde(default)]
+    pub k_flap_twist: f64,
+    /// Extension–twist coupling K_eφ [N·m]. Default 0.
+    #[serde(default)]
+    pub k_ext_twist: f64,
+    /// Squared radius of gyration k_A² of the tension-carrying area [m²] (trapeze effect). Default 0.
+    #[serde(default)]
+    pub tension_radius_sq: f64,
+}
+
+/// The operating condition swept by the flutter analysis.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum Operating {
+    /// A propeller line: advance ratio J = πV/(ΩR) fixed, flight Mach proportional to Ω.
+    Propeller {
+        advance_ratio: f64,
+        /// Blade angle β_0.75 at 0.75R [deg], measured from the plane of rotation.
+        pitch_075_deg: f64,
+        /// Flight Mach range of the operating line.
+        mach_min: f64,
+        mach_max: f64,
+        /// Number of points along the line.
+        #[serde(default = "default_speeds")]
+        speeds: usize,
+        /// Air density ρ [kg/m³].
+        air_density: f64,
+        /// Speed of sound a [m/s].
+        speed_of_sound: f64,
+    },
+    /// A fixed wing in uniform flow (validation: Goland). No rotation.
+    Wing {
+        /// Flight speed range [m/s].
+        speed_min: f64,
+        speed_max: f64,
+        #[serde(default = "default_speeds")]
+        speeds: usize,
+        air_density: f64,
+        /// Speed of sound a [m/s] (Mach of the strips). Default 340.3.
+        #[serde(default = "default_sound")]
+        speed_of_sound: f64,
+    },
+}
+
+/// Discretisation and solver settings.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Analysis {
+    /// Number of beam finite elements n (8n DOF).
+    #[serde(default = "default_elements")]
+    pub elements: usize,
+    /// Number of modes m kept in the modal reduction and reported.
+    #[serde(default = "default_modes")]
+    pub modes: usize,
+    /// Include the Coriolis (gyroscopic) matrix in the dynamic analyses.
+    #[serde(default = "yes")]
+    pub coriolis: bool,
+    /// Structural damping ratio applied to every mode in the flutter analysis.
+    #[serde(default)]
+    pub structural_damping: f64,
+}
+
+impl Default for Analysis {
+    fn default() -> Self {
+        Analysis { elements: default_elements(), modes: default_modes(), coriolis: true, structural_damping: 0.0 }
+    }
+}
+
+fn one() -> usize {
+    1
+}
+fn yes() -> bool {
+    true
+}
+fn naca16() -> String {
+    "naca16".into()
+}
+fn default_speeds() -> usize {
+    25
+}
+fn default_sound() -> f64 {
+    340.3
+}
+fn default_elements() -> usize {
+    12
+}
+fn default_modes() -> usize {
+    6
+}
+
+/// Names of the shipped presets; the first is the default.
+pub const PRESET_NAMES: [&str; 3] = ["sr3", "uniform-beam", "goland"];
+
+/// The shipped preset `name` (`sr3`, `uniform-beam`, `goland`).
+pub fn preset(name: &str) -> Result<Case> {
+    let text = match name {
+        "sr3" => include_str!("../presets/sr3.json"),
+        "uniform-beam" => include_str!("../presets/uniform-beam.json"),
+        "goland" => include_str!("../presets/goland.json"),
+        _ => {
+            return Err(Error::input(
+                "preset",
+                format!("unknown preset `{name}`; choose one of {}", PRESET_NAMES.join(", ")),
+            ))
+        }
+    };
+    Case::from_json(text)
+}
+
+impl Case {
+    /// Parse and validate a case from JSON text. Errors name the offending key.
+    pub fn from_json(text: &str) -> Result<Case> {
+        let de = &mut serde_json::Deserializer::from_str(text);
+        let case: Case = serde_path_to_error::deserialize(de).map_err(|e| {
+            let path = e.path().to_string();
+            let field = if path == "." { "case".to_string() } else { path };
+            Error::input(field, e.into_inner().to_string())
+        })?;
+        case.validate()?;
+        Ok(case)
+    }
+
+    /// Serialise back to pretty JSON (the page's "download case").
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).unwrap_or_default()
+    }
+
+    /// Physical-range checks. Each error names the key in the case file.
+    pub fn validate(&self) -> Result<()> {
+        let b = &self.blade;
+        if b.blades == 0 {
+            return Err(Error::input("blade.blades", "must be at least 1"));
+        }
+        require_positive("blade.tip_radius", b.tip_radius)?;
+        require_finite("blade.root_radius", b.root_radius)?;
+        if b.root_radius < 0.0 || b.root_radius >= b.tip_radius {
+            return Err(Error::input("blade.root_radius", "must lie in [0, tip_radius)"));
+        }
+        if b.airfoil != "naca16" {
+            return Err(Error::input("blade.airfoil", format!("unknown airfoil `{}`; only `naca16` is implemented", b.airfoil)));
+        }
+        require_finite("blade.fiber_deg", b.fiber_deg)?;
+        require_finite("blade.fiber_out_of_plane_deg", b.fiber_out_of_plane_deg)?;
+        if b.stations.len() < 2 {
+            return Err(Error::input("blade.stations", format!("needs at least 2 stations, got {}", b.stations.len())));
+        }
+        let mut previous = f64::NEG_INFINITY;
+        for (i, s) in b.stations.iter().enumerate() {
+            let p = format!("blade.stations[{i}]");
+            require_finite(&format!("{p}.radius"), s.radius)?;
+            if s.radius <= previous {
+                return Err(Error::input(format!("{p}.radius"), "radii must increase strictly from station to station"));
+            }
+            previous = s.radius;
+            require_positive(&format!("{p}.chord"), s.chord)?;
+            require_finite(&format!("{p}.twist_deg"), s.twist_deg)?;
+            require_finite(&format!("{p}.sweep_deg"), s.sweep_deg)?;
+            if s.sweep_deg.abs() >= 80.0 {
+                return Err(Error::input(format!("{p}.sweep_deg"), "must lie within ±80°"));
+            }
+            match &s.section {
+                Some(d) => d.validate(&format!("{p}.section"))?,
+                None => {
+                    if b.material.is_none() {
+                        return Err(Error::input(
+                            format!("{p}.section"),
+                            "no section properties and no blade.material to compute them from",
+                        ));
+                    }
+                    require_positive(&format!("{p}.thickness_ratio"), s.thickness_ratio)?;
+                    if s.thickness_ratio > 0.5 {
+                        return Err(Error::input(format!("{p}.thickness_ratio"), "must not exceed 0.5 for a thin-section model"));
+                    }
+                }
+            }
+        }
+        let first = b.stations[0].radius;
+        let last = b.stations[b.stations.len() - 1].radius;
+        if b.root_radius < first - 1e-12 {
+            return Err(Error::input("blade.root_radius", format!("lies inboard of the first station (r = {first})")));
+        }
+        if b.tip_radius > last * 1.05 + 1e-12 {
+            return Err(Error::input(
+                "blade.tip_radius",
+                format!("lies more than 5 % outboard of the last station (r = {last}); add a tip station"),
+            ));
+        }
+        if let Some(m) = &b.material {
+            m.validate("blade.material")?;
+        }
+        match &self.operating {
+            Operating::Propeller { advance_ratio, pitch_075_deg, mach_min, mach_max, speeds, air_density, speed_of_sound } => {
+                require_positive("operating.advance_ratio", *advance_ratio)?;
+                require_finite("operating.pitch_075_deg", *pitch_075_deg)?;
+                if pitch_075_deg.abs() >= 90.0 {
+                    return Err(Error::input("operating.pitch_075_deg", "must lie within ±90°"));
+                }
+                require_positive("operating.mach_min", *mach_min)?;
+                require_positive("operating.mach_max", *mach_max)?;
+                if mach_max < mach_min {
+                    return Err(Error::input("operating.mach_max", "must not be below mach_min"));
+                }
+                if *mach_max >= 1.0 {
+                    return Err(Error::input("operating.mach_max", "flight Mach must be subsonic (< 1)"));
+                }
+                check_speeds(*speeds)?;
+                require_positive("operating.air_density", *air_density)?;
+                require_positive("operating.speed_of_sound", *speed_of_sound)?;
+            }
+            Operating::Wing { speed_min, speed_max, speeds, air_density, speed_of_sound } => {
+                require_positive("operating.speed_min", *speed_min)?;
+                require_positive("operating.speed_max", *speed_max)?;
+                if speed_max < speed_min {
+                    return Err(Error::input("operating.speed_max", "must not be below speed_min"));
+                }
+                check_speeds(*speeds)?;
+                require_positive("operating.air_density", *air_density)?;
+                require_positive("operating.speed_of_sound", *speed_of_sound)?;
+                if speed_max / speed_of_sound >= 1.0 {
+                    return Err(Error::input("operating.speed_max", "must be subsonic (below speed_of_sound)"));
+                }
+            }
+        }
+        let a = &self.analysis;
+        if a.elements == 0 || a.elements > 200 {
+            return Err(Error::input("analysis.elements", format!("must lie in 1 … 200, got {}", a.elements)));
+        }
+        if a.modes == 0 || a.modes > 8 * a.elements {
+            return Err(Error::input("analysis.modes", format!("must lie in 1 … 8·elements = {}, got {}", 8 * a.elements, a.modes)));
+        }
+        require_finite("analysis.structural_damping", a.structural_damping)?;
+        if !(0.0..1.0).contains(&a.structural_damping) {
+            return Err(Error::input("analysis.structural_damping", "must lie in [0, 1)"));
+        }
+        Ok(())
+    }
+
+    /// Blade angle at 0.75R [rad] (zero for a wing).
+    pub fn pitch_075(&self) -> f64 {
+        match self.operating {
+            Operating::Propeller { pitch_075_deg, .. } => pitch_075_deg.to_radians(),
+            Operating::Wing { .. } => 0.0,
+        }
+    }
+
+    /// Whether the case rotates (a propeller line) or not (a wing).
+    pub fn is_rotating(&self) -> bool {
+        matches!(self.operating, Operating::Propeller { .. })
+    }
+
+    /// Whether the blade is built of a material whose fibre angle can be changed.
+    pub fn has_material(&self) -> bool {
+        self.blade.material.is_some() && self.blade.stations.iter().any(|s| s.section.is_none())
+    }
+
+    /// The same case with another fibre sweep [deg].
+    pub fn with_fiber_deg(&self, fiber_deg: f64) -> Result<Case> {
+        require_finite("fiber_deg", fiber_deg)?;
+        let mut c = self.clone();
+        c.blade.fiber_deg = fiber_deg;
+        Ok(c)
+    }
+}
+
+fn check_speeds(n: usize) -> Result<()> {
+    if !(2..=400).contains(&n) {
+        return Err(Error::input("operating.speeds", format!("must lie in 2 … 400, got {n}")));
+    }
+    Ok(())
+}
+
+impl DirectSection {
+    fn validate(&self, p: &str) -> Result<()> {
+        require_positive(&format!("{p}.mass_per_length"), self.mass_per_length)?;
+        require_positive(&format!("{p}.polar_inertia"), self.polar_inertia)?;
+        require_finite(&format!("{p}.flap_inertia"), self.flap_inertia)?;
+        if self.flap_inertia < 0.0 || self.flap_inertia > self.polar_inertia {
+            return Err(Error::input(format!("{p}.flap_inertia"), "must lie in [0, polar_inertia]"));
+        }
+        for (k, v) in [("elastic_axis", self.elastic_axis), ("center_of_mass", self.center_of_mass)] {
+            require_finite(&format!("{p}.{k}"), v)?;
+            if !(-0.5..=1.5).contains(&v) {
+                return Err(Error::input(format!("{p}.{k}"), "is a fraction of the chord from the leading edge; expected 0 … 1"));
+            }
+        }
+        if let Some(ea) = self.ea {
+            require_positive(&format!("{p}.ea"), ea)?;
+        }
+        require_positive(&format!("{p}.ei_flap"), self.ei_flap)?;
+        if let Some(v) = self.ei_lag {
+            require_positive(&format!("{p}.ei_lag"), v)?;
+        }
+        require_positive(&format!("{p}.gj"), self.gj)?;
+        require_finite(&format!("{p}.k_flap_twist"), self.k_flap_twist)?;
+        require_finite(&format!("{p}.k_ext_twist"), self.k_ext_twist)?;
+        require_finite(&format!("{p}.tension_radius_sq"), self.tension_radius_sq)?;
+        if self.k_flap_twist * self.k_flap_twist >= self.ei_flap * self.gj {
+            return Err(Error::input(
+                format!("{p}.k_flap_twist"),
+                "K_ft² must be below EI_flap·GJ (otherwise the section stiffness is not positive definite)",
+            ));
+        }
+        if self.tension_radius_sq < 0.0 {
+            return Err(Error::input(format!("{p}.tension_radius_sq"), "must not be negative"));
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn presets_parse() {
+        for name in PRESET_NAMES {
+            preset(name).unwrap_or_else(|e| panic!("{name}: {e}"));
+        }
+    }
+
+    #[test]
+    fn bad_key_is_named() {
+        let mut v: serde_json::Value = serde_json::from_str(include_str!("../presets/sr3.json")).unwrap();
+        v["blade"]["stations"][3]["chord"] = serde_json::json!("wide");
+        let err = Case::from_json(&v.to_string()).unwrap_err();
+        match err {
+            Error::Input { field, .. } => assert_eq!(field, "blade.stations[3].chord"),
+            e => panic!("{e}"),
+        }
+        v["blade"]["stations"][3]["chord"] = serde_json::json!(-1.0);
+        match Case::from_json(&v.to_string()).unwrap_err() {
+            Error::Input { field, .. } => assert_eq!(field, "blade.stations[3].chord"),
+            e => panic!("{e}"),
+        }
+    }
+}

@@ -1,0 +1,20 @@
+//! propflutter — aeroelastic tailoring calculator for composite propfan blades.
+//!
+//! Yamane & Friedmann's preliminary-design analysis (AIAA 90-1160): the physics core
+//! (`material`, `section`, `structure`, `aero`, `flutter`) works on plain data and knows nothing of
+//! the web; `studies` are the analyses the front ends call; `web` (wasm only) and the CLI
+//! (`src/bin/propflutter.rs`) only translate.
+
+pub mod aero;
+pub mod case;
+pub mod error;
+pub mod material;
+pub mod section;
+pub mod structure;
+pub mod studies;
+
+#[cfg(target_arch = "wasm32")]
+pub mod web;
+
+pub use case::Case;
+pub use error::{Error, Result};

@@ -1,0 +1,175 @@
+//! Orthotropic lamina → rotated 3-D stiffness → the beam's condensed 3×3 [Q].
+//!
+//! Paper Eq. (3)–(4); beam-model.md §3.3. Voigt order (11, 22, 33, 23, 13, 12) with engineering
+//! shear strains. In beam axes the indices are 1 = x (span), 2 = η (chord, towards the leading
+//! edge), 3 = ζ (normal), so Voigt 5 = xζ and 6 = xη, as in the paper's Eq. (3).
+
+use crate::error::{require_positive, Error, Result};
+use nalgebra::{Matrix3, Matrix6};
+use serde::{Deserialize, Serialize};
+
+/// Engineering constants of a transversely isotropic (unidirectional) lamina, SI units.
+/// 1 is the fibre direction; 2–3 is the plane of isotropy.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Orthotropic {
+    /// Density ρ [kg/m³].
+    pub density: f64,
+    /// Longitudinal modulus E_L [Pa].
+    pub e_l: f64,
+    /// Transverse modulus E_T [Pa].
+    pub e_t: f64,
+    /// In-plane shear modulus G_LT [Pa].
+    pub g_lt: f64,
+    /// Major Poisson ratio ν_LT.
+    pub nu_lt: f64,
+    /// Transverse Poisson ratio ν_TT (G_TT = E_T / 2(1 + ν_TT)).
+    pub nu_tt: f64,
+}
+
+impl Orthotropic {
+    /// The paper's high-strength graphite/epoxy (Results section):
+    /// ρ = 1600 kg/m³, E_L = 140 GPa, E_T = 14 GPa, G_LT = 6.6 GPa, ν_LT = ν_TT = 0.21.
+    pub fn graphite_epoxy() -> Self {
+        Orthotropic { density: 1600.0, e_l: 140e9, e_t: 14e9, g_lt: 6.6e9, nu_lt: 0.21, nu_tt: 0.21 }
+    }
+
+    /// An isotropic material as a degenerate lamina.
+    pub fn isotropic(density: f64, e: f64, nu: f64) -> Self {
+        Orthotropic { density, e_l: e, e_t: e, g_lt: e / (2.0 * (1.0 + nu)), nu_lt: nu, nu_tt: nu }
+    }
+
+    /// Reject constants that give no positive-definite compliance (field names as in the case file).
+    pub fn validate(&self, prefix: &str) -> Result<()> {
+        require_positive(&format!("{prefix}.density"), self.density)?;
+        require_positive(&format!("{prefix}.e_l"), self.e_l)?;
+        require_positive(&format!("{prefix}.e_t"), self.e_t)?;
+        require_positive(&format!("{prefix}.g_lt"), self.g_lt)?;
+        for (name, nu) in [("nu_lt", self.nu_lt), ("nu_tt", self.nu_tt)] {
+            if !nu.is_finite() {
+                return Err(Error::input(format!("{prefix}.{name}"), format!("must be finite, got {nu}")));
+            }
+        }
+        if !(self.nu_tt > -1.0 && self.nu_tt < 1.0) {
+            return Err(Error::input(format!("{prefix}.nu_tt"), "must lie in (-1, 1)"));
+        }
+        // Positive definiteness of the compliance: 1 - ν_TT² - 2ν_LT²(E_T/E_L)(1+ν_TT) > 0 etc.
+        if compliance(self).cholesky().is_none() {
+            return Err(Error::input(
+                format!("{prefix}.nu_lt"),
+                "the Poisson ratios and moduli give a compliance that is not positive definite",
+            ));
+        }
+        Ok(())
+    }
+
+    /// G_TT = E_T / 2(1 + ν_TT).
+    pub fn g_tt(&self) -> f64 {
+        self.e_t / (2.0 * (1.0 + self.nu_tt))
+    }
+}
+
+/// Compliance S in material axes (beam-model.md §3.3):
+/// S₁₁ = 1/E_L, S₂₂ = S₃₃ = 1/E_T, S₁₂ = S₁₃ = −ν_LT/E_L, S₂₃ = −ν_TT/E_T, S₄₄ = 1/G_TT, S₅₅ = S₆₆ = 1/G_LT.
+pub fn compliance(m: &Orthotropic) -> Matrix6<f64> {
+    let mut s = Matrix6::zeros();
+    s[(0, 0)] = 1.0 / m.e_l;
+    s[(1, 1)] = 1.0 / m.e_t;
+    s[(2, 2)] = 1.0 / m.e_t;
+    let s12 = -m.nu_lt / m.e_l;
+    let s23 = -m.nu_tt / m.e_t;
+    s[(0, 1)] = s12;
+    s[(1, 0)] = s12;
+    s[(0, 2)] = s12;
+    s[(2, 0)] = s12;
+    s[(1, 2)] = s23;
+    s[(2, 1)] = s23;
+    s[(3, 3)] = 1.0 / m.g_tt();
+    s[(4, 4)] = 1.0 / m.g_lt;
+    s[(5, 5)] = 1.0 / m.g_lt;
+    s
+}
+
+/// Stiffness C = S⁻¹ in material axes. `None` only for a singular compliance (rejected by `validate`).
+pub fn stiffness(m: &Orthotropic) -> Option<Matrix6<f64>> {
+    compliance(m).try_inverse()
+}
+
+/// Direction cosines a (rows: beam axes x, η, ζ expressed in material axes 1, 2, 3) for a fibre
+/// rotated in the blade plane by `in_plane` towards +η (about ζ), then out of plane by
+/// `out_of_plane` (about η): a = R_η(δ) · R_ζ(Λ) (beam-model.md §3.3).
+pub fn fibre_direction_cosines(in_plane: f64, out_of_plane: f64) -> Matrix3<f64> {
+    let (s, c) = in_plane.sin_cos();
+    let r_zeta = Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0);
+    let (sd, cd) = out_of_plane.sin_cos();
+    let r_eta = Matrix3::new(cd, 0.0, -sd, 0.0, 1.0, 0.0, sd, 0.0, cd);
+    r_eta * r_zeta
+}
+
+/// Bond stress-transformation matrix M (6×6) for direction cosines `a`, so that C′ = M C Mᵀ
+/// (beam-model.md §3.3, the 6×6 matrix printed there).
+pub fn bond_rotation(a: &Matrix3<f64>) -> Matrix6<f64> {
+    let a = |i: usize, j: usize| a[(i - 1, j - 1)];
+    let mut m = Matrix6::zeros();
+    // Rows for normal stresses 11, 22, 33.
+    for (r, i) in [(0usize, 1usize), (1, 2), (2, 3)] {
+        m[(r, 0)] = a(i, 1) * a(i, 1);
+        m[(r, 1)] = a(i, 2) * a(i, 2);
+        m[(r, 2)] = a(i, 3) * a(i, 3);
+        m[(r, 3)] = 2.0 * a(i, 2) * a(i, 3);
+        m[(r, 4)] = 2.0 * a(i, 3) * a(i, 1);
+        m[(r, 5)] = 2.0 * a(i, 1) * a(i, 2);
+    }
+    // Rows for shear stresses 23, 13, 12 (pairs (i, j)).
+    for (r, i, j) in [(3usize, 2usize, 3usize), (4, 3, 1), (5, 1, 2)] {
+        m[(r, 0)] = a(i, 1) * a(j, 1);
+        m[(r, 1)] = a(i, 2) * a(j, 2);
+        m[(r, 2)] = a(i, 3) * a(j, 3);
+        m[(r, 3)] = a(i, 2) * a(j, 3) + a(i, 3) * a(j, 2);
+        m[(r, 4)] = a(i, 1) * a(j, 3) + a(i, 3) * a(j, 1);
+        m[(r, 5)] = a(i, 1) * a(j, 2) + a(i, 2) * a(j, 1);
+    }
+    m
+}
+
+/// Stiffness in beam axes, C′ = M C Mᵀ.
+pub fn rotated_stiffness(m: &Orthotropic, a: &Matrix3<f64>) -> Option<Matrix6<f64>> {
+    let bond = bond_rotation(a);
+    stiffness(m).map(|c| bond * c * bond.transpose())
+}
+
+/// The condensed beam stiffness [Q] of paper Eq. (3) under σ_ηη = σ_ζζ = τ_ηζ = 0 (Eq. 4):
+/// [Q] = (S′_AA)⁻¹ with A = Voigt {1, 5, 6} = {xx, xζ, xη}, S′ = C′⁻¹ (beam-model.md §3.3).
+/// Returned in the paper's order: rows/columns (xx, xζ, xη), i.e. entries Q11 Q15 Q16 / Q55 Q56 / Q66.
+pub fn condensed_q(c_rotated: &Matrix6<f64>) -> Option<Matrix3<f64>> {
+    let s = c_rotated.try_inverse()?;
+    let idx = [0usize, 4, 5];
+    let s_aa = Matrix3::from_fn(|i, j| s[(idx[i], idx[j])]);
+    s_aa.try_inverse()
+}
+
+/// The beam's [Q] for a lamina whose fibre is rotated `in_plane` towards +η and `out_of_plane`
+/// about η, relative to the beam axis.
+pub fn beam_q(m: &Orthotropic, in_plane: f64, out_of_plane: f64) -> Option<Matrix3<f64>> {
+    let a = fibre_direction_cosines(in_plane, out_of_plane);
+    rotated_stiffness(m, &a).and_then(|c| condensed_q(&c))
+}
+
+/// The rotated compliance S′ = C′⁻¹ (needed by the shear-centre formula, paper Eq. 6).
+pub fn rotated_compliance(m: &Orthotropic, in_plane: f64, out_of_plane: f64) -> Option<Matrix6<f64>> {
+    let a = fibre_direction_cosines(in_plane, out_of_plane);
+    rotated_stiffness(m, &a).and_then(|c| c.try_inverse())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn zero_angle_is_diagonal() {
+        let q = beam_q(&Orthotropic::graphite_epoxy(), 0.0, 0.0).unwrap();
+        assert!((q[(0, 0)] / 140e9 - 1.0).abs() < 1e-12);
+        assert!((q[(1, 1)] / 6.6e9 - 1.0).abs() < 1e-12);
+        assert!((q[(2, 2)] / 6.6e9 - 1.0).abs() < 1e-12);
+        assert!(q[(0, 2)].abs() < 1e-3 && q[(0, 1)].abs() < 1e-3);
+    }
+}
