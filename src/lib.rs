@@ -9,6 +9,7 @@ pub mod aero;
 pub mod case;
 pub mod error;
 pub mod material;
+pub mod quadrature;
 pub mod section;
 pub mod structure;
 pub mod studies;

@@ -1,1 +1,14 @@
-//! Structure.
+//! The rotating, pretwisted, swept anisotropic beam: the finite-element *model* (`model`, `shape`,
+//! `element`, `assembly`) kept apart from the *analyses* over it (`equilibrium`, `modes`).
+//! Paper Eq. (1)–(10), (20)–(23); beam-model.md §3.
+
+pub mod assembly;
+pub mod element;
+pub mod equilibrium;
+pub mod model;
+pub mod modes;
+pub mod shape;
+
+pub use equilibrium::{solve_equilibrium, Equilibrium, NewtonSettings};
+pub use model::BladeModel;
+pub use modes::{linearise, natural_modes, LinearSystem, Mode};
