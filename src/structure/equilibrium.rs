@@ -22,7 +22,7 @@ pub struct NewtonSettings {
 
 impl Default for NewtonSettings {
     fn default() -> Self {
-        NewtonSettings { tolerance: 1e-10, max_iterations: 40, line_search_points: 4, speed_steps: 4 }
+        NewtonSettings { tolerance: 1e-9, max_iterations: 30, line_search_points: 4, speed_steps: 4 }
     }
 }
 
@@ -35,6 +35,8 @@ pub struct Equilibrium {
     pub iterations: usize,
     /// Final relative residual.
     pub residual: f64,
+    /// The dead loads it carries (None: centrifugal only).
+    pub loads: Option<DVector<f64>>,
 }
 
 /// Residual R(q) = ∂Π/∂q − F of Eq. (20) at rotor speed `omega` with dead loads `loads`.
@@ -47,28 +49,80 @@ fn residual(model: &BladeModel, q: &DVector<f64>, omega: f64, loads: Option<&DVe
 }
 
 /// Steady equilibrium at rotor speed `omega` [rad/s] under centrifugal load plus the dead load
-/// vector `loads` (global DOFs, e.g. steady aerodynamic section loads), starting from rest.
+/// vector `loads` (global DOFs, e.g. steady aerodynamic section loads), stepping up from rest.
 pub fn solve_equilibrium(model: &BladeModel, omega: f64, loads: Option<&DVector<f64>>, settings: &NewtonSettings) -> Result<Equilibrium> {
+    continue_equilibrium(model, None, omega, loads, settings)
+}
+
+/// Continue from the converged state `start` (or from rest) to rotor speed `omega` and loads
+/// `loads`, along a straight path in (Ω, F). The step along the path starts at 1/`speed_steps`,
+/// is halved when Newton fails (the paper's "small steps", made adaptive) and doubled after an
+/// easy step; each step starts from the previous converged state.
+pub fn continue_equilibrium(
+    model: &BladeModel,
+    start: Option<&Equilibrium>,
+    omega: f64,
+    loads: Option<&DVector<f64>>,
+    settings: &NewtonSettings,
+) -> Result<Equilibrium> {
     if !omega.is_finite() {
         return Err(Error::input("rpm", format!("rotor speed must be finite, got {omega}")));
     }
     let n = model.ndof();
-    let mut q = DVector::zeros(n);
-    let steps = if omega == 0.0 && loads.is_none() { 0 } else { settings.speed_steps.max(1) };
+    if loads.is_some_and(|f| f.len() != n || f.iter().any(|v| !v.is_finite())) {
+        return Err(Error::input("loads", "the steady load vector must be finite and of the model's size"));
+    }
+    let zero = DVector::zeros(n);
+    let (omega0, mut q, f0) = match start {
+        Some(e) if e.q.len() == n => (e.omega, e.q.clone(), e.loads.clone().unwrap_or_else(|| zero.clone())),
+        _ => (0.0, zero.clone(), zero.clone()),
+    };
+    let f1 = loads.cloned().unwrap_or_else(|| zero.clone());
+    let at = |lambda: f64| (omega0 + lambda * (omega - omega0), &f0 + (&f1 - &f0) * lambda);
+    let mut lambda = 0.0;
+    let mut step = 1.0 / settings.speed_steps.max(1) as f64;
+    let min_step = 1.0 / 4096.0;
     let mut iterations = 0;
     let mut rel = 0.0;
-    for step in 1..=steps {
-        let frac = step as f64 / steps as f64;
-        let w = omega * frac;
-        let scaled = loads.map(|f| f * frac);
-        let (r0, _) = potential_gradient(model, &DVector::zeros(n), w, false);
-        let reference = (r0.norm() + scaled.as_ref().map_or(0.0, |f| f.norm())).max(1e-300);
-        let (q_new, it, res) = newton(model, q, w, scaled.as_ref(), reference, settings)?;
+    if omega == omega0 && f1 == f0 {
+        // Already there, but verify (the start may be from another model).
+        lambda = 1.0;
+        let (r0, _) = potential_gradient(model, &zero, omega, false);
+        let reference = (r0.norm() + f1.norm()).max(1e-300);
+        let (q_new, it, res) = newton(model, q, omega, Some(&f1), reference, settings)?;
         q = q_new;
         iterations += it;
         rel = res;
     }
-    Ok(Equilibrium { omega, q, iterations, residual: rel })
+    while lambda < 1.0 {
+        let target = (lambda + step).min(1.0);
+        let (w, f) = at(target);
+        let (r0, _) = potential_gradient(model, &zero, w, false);
+        let reference = (r0.norm() + f.norm()).max(1e-300);
+        match newton(model, q.clone(), w, Some(&f), reference, settings) {
+            Ok((q_new, it, res)) => {
+                q = q_new;
+                iterations += it;
+                rel = res;
+                lambda = target;
+                if it <= 4 {
+                    step = (step * 2.0).min(0.5);
+                }
+            }
+            Err(e) => {
+                step *= 0.5;
+                if step < min_step {
+                    return Err(match e {
+                        Error::NotConverged { solver, message } => {
+                            Error::not_converged(solver, format!("{message}; rotor-speed stepping reached its smallest step"))
+                        }
+                        other => other,
+                    });
+                }
+            }
+        }
+    }
+    Ok(Equilibrium { omega, q, iterations, residual: rel, loads: loads.cloned() })
 }
 
 fn newton(
@@ -99,6 +153,18 @@ fn newton(
             let nt = rt.norm();
             if nt.is_finite() && best.as_ref().is_none_or(|b| nt < b.0) {
                 best = Some((nt, trial, rt));
+            }
+        }
+        // Beyond the paper: when none of its J points helps, backtrack along the same line.
+        if best.as_ref().is_none_or(|b| b.0 >= norm) {
+            for k in 1..=8 {
+                let trial = &q + &step * (0.5f64.powi(k) / jmax as f64);
+                let rt = residual(model, &trial, omega, loads);
+                let nt = rt.norm();
+                if nt.is_finite() && nt < norm {
+                    best = Some((nt, trial, rt));
+                    break;
+                }
             }
         }
         match best {

@@ -9,6 +9,6 @@ pub mod model;
 pub mod modes;
 pub mod shape;
 
-pub use equilibrium::{solve_equilibrium, Equilibrium, NewtonSettings};
+pub use equilibrium::{continue_equilibrium, solve_equilibrium, Equilibrium, NewtonSettings};
 pub use model::BladeModel;
 pub use modes::{linearise, natural_modes, LinearSystem, Mode};
