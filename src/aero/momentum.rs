@@ -50,7 +50,10 @@
 //!
 //! implemented as `(4/π) asin(sqrt(−expm1(−f)/2))`, which is the same function without the loss
 //! of precision of `acos` near 1. F = 0 at and beyond the tip radius; `tip_loss = false` sets F = 1.
-//! Note the paper's form has r/R − 1 (not (R−r)/r as in the Glauert/de Vries variant).
+//! Note that the paper's exponent is −B(R−r)/(2R sin φ), with the local φ; the form common in
+//! blade-element codes is −B(R−r)/(2r sin φ), and Prandtl's original uses the tip helix angle.
+//! They agree at the tip; inboard the paper's form gives a slightly smaller F. Eq. (12) is used as
+//! printed.
 //!
 //! # Solution method: one unknown on a circle
 //!
