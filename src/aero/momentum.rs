@@ -52,8 +52,8 @@
 //! of precision of `acos` near 1. F = 0 at and beyond the tip radius; `tip_loss = false` sets F = 1.
 //! Note that the paper's exponent is −B(R−r)/(2R sin φ), with the local φ; the form common in
 //! blade-element codes is −B(R−r)/(2r sin φ), and Prandtl's original uses the tip helix angle.
-//! They agree at the tip; inboard the paper's form gives a slightly smaller F. Eq. (12) is used as
-//! printed.
+//! They agree at the tip; inboard the paper's form gives a smaller F (e.g. 0.91 against 0.99 at
+//! r = R/2, B = 8, φ = 90°). Eq. (12) is used as printed.
 //!
 //! # Solution method: one unknown on a circle
 //!
