@@ -1,0 +1,87 @@
+#!/usr/bin/env bash
+# Run every test: native unit and validation tests (cargo test --release: src/**, tests/*.rs),
+# the wasm build, and the browser test (headless Chromium + playwright-core, node --test).
+# Installs what is missing: wasm32 target, wasm-bindgen-cli (Cargo.lock version), Debian chromium and
+# chromium-driver (apt), playwright-core (npm ci in tests/browser). Exits non-zero on any failure.
+set -euo pipefail
+source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
+
+need cargo "install Rust with rustup"
+need python3 "install python3 (it serves the page for the browser test)"
+
+TMP="$(mktemp -d)"
+SERVER_PID=""
+cleanup() {
+  if [[ -n "$SERVER_PID" ]] && kill -0 "$SERVER_PID" 2>/dev/null; then
+    kill "$SERVER_PID" 2>/dev/null || true
+    wait "$SERVER_PID" 2>/dev/null || true
+  fi
+  rm -rf "$TMP"
+}
+trap cleanup EXIT
+trap 'exit 130' INT
+trap 'exit 143' TERM
+
+declare -A RESULT=()
+STAGES=()
+record() { STAGES+=("$1"); RESULT["$1"]="$2"; }
+
+# 1. Native tests.
+say "Native tests: cargo test --release"
+if cargo test --release 2>&1 | tee "$TMP/cargo-test.log"; then
+  record "native tests (cargo test --release)" ok
+else
+  record "native tests (cargo test --release)" FAILED
+fi
+
+# 2. wasm build.
+say "wasm build"
+if ensure_wasm_target && ensure_wasm_bindgen && (build_wasm); then
+  record "wasm build" ok
+else
+  record "wasm build" FAILED
+fi
+
+# 3. Browser test (needs the wasm build).
+if [[ "${RESULT["wasm build"]}" == ok ]]; then
+  say "Browser test"
+  if ! { ensure_chromium && ensure_browser_test_deps; }; then
+    die "could not install chromium / playwright-core for the browser test"
+  fi
+  SERVE_QUIET=1 python3 "$ROOT/scripts/serve.py" --port 0 --bind 127.0.0.1 --port-file "$TMP/port" \
+    >"$TMP/server.log" 2>&1 &
+  SERVER_PID=$!
+  for _ in $(seq 1 100); do
+    [[ -s "$TMP/port" ]] && break
+    kill -0 "$SERVER_PID" 2>/dev/null || { cat "$TMP/server.log" >&2; die "the HTTP server did not start"; }
+    sleep 0.1
+  done
+  [[ -s "$TMP/port" ]] || die "the HTTP server did not report its port"
+  URL="http://127.0.0.1:$(cat "$TMP/port")/"
+  echo "page served at $URL (server pid $SERVER_PID)"
+  if (cd "$ROOT/tests/browser" && PROPFLUTTER_URL="$URL" CHROMIUM="$CHROMIUM" \
+        node --test --test-reporter=spec page.test.mjs) 2>&1 | tee "$TMP/browser.log"; then
+    record "browser test (node --test)" ok
+  else
+    record "browser test (node --test)" FAILED
+  fi
+else
+  record "browser test (node --test)" "SKIPPED (wasm build failed)"
+fi
+
+# Summary: the runners' own summary lines, then one line per stage.
+say "Summary"
+grep -E '^test result:' "$TMP/cargo-test.log" || true
+if [[ -f "$TMP/browser.log" ]]; then
+  grep -E '^ℹ (tests|pass|fail|cancelled|skipped|todo|duration_ms) ' "$TMP/browser.log" || true
+fi
+failed=0
+for s in "${STAGES[@]}"; do
+  printf '  %-40s %s\n' "$s" "${RESULT[$s]}"
+  [[ "${RESULT[$s]}" == ok ]] || failed=1
+done
+if [[ $failed -ne 0 ]]; then
+  echo "SOME TESTS FAILED"
+  exit 1
+fi
+echo "ALL TESTS PASSED"
