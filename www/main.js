@@ -3,7 +3,8 @@
 import init, * as pf from "./pkg/propflutter.js";
 
 const FIBER_FROM = -90, FIBER_TO = 90, FIBER_STEP = 2; // fibre-sweep curve [deg]
-const CAMPBELL_STEPS = 24;                            // rotor-speed intervals of the Campbell diagram
+const CAMPBELL_STEPS = 24;       // rotor-speed intervals of the Campbell diagram (slider released)
+const CAMPBELL_STEPS_DRAG = 8;   // coarser preview while the slider is being dragged
 
 const $ = (id) => document.getElementById(id);
 const ui = {
@@ -21,7 +22,7 @@ const WING_CAPTION = "A fixed wing does not rotate: its natural frequencies [Hz]
 const probe = (window.__propflutter = {
   ready: false, preset: null, fiberDeg: null,
   lastComputeMs: null, sweepComputeMs: null, campbellComputeMs: null, drawMs: null,
-  drawCount: 0, fiberDrawCount: 0, campbellDrawCount: 0, computeCount: 0,
+  drawCount: 0, fiberDrawCount: 0, campbellDrawCount: 0, computeCount: 0, campbellSpeeds: null,
   lastError: null, errorCount: 0,
 });
 
@@ -30,7 +31,7 @@ const state = {
   info: null,    // CaseInfo
   sweep: null,   // FiberSweep (per case and fibre-plot rpm)
   campbell: null, modes: null,
-  fiber: 0, rpm: 0, campbellRpmMax: 0,
+  fiber: 0, rpm: 0, campbellRpmMax: 0, campbellSteps: CAMPBELL_STEPS,
   timing: { sweep: null, campbell: null, draw: null },
 };
 
@@ -88,7 +89,10 @@ function updateStatus() {
   const t = state.timing, parts = [`Case ${caseLabel()}`];
   const ms = (x) => (x == null ? "–" : `${x.toFixed(1)} ms`);
   if (state.info?.has_material) parts.push(`fibre sweep (${state.sweep?.points.length ?? 0} points): ${ms(t.sweep)}`);
-  if (state.info?.rotating) parts.push(`Campbell (${state.campbell?.rpm.length ?? 0} speeds): ${ms(t.campbell)}`);
+  if (state.info?.rotating) {
+    const preview = state.campbellSteps < CAMPBELL_STEPS ? ", preview" : "";
+    parts.push(`Campbell (${state.campbell?.rpm.length ?? 0} speeds${preview}): ${ms(t.campbell)}`);
+  }
   else parts.push(`modes at rest: ${ms(t.campbell)}`);
   parts.push(`draw: ${ms(t.draw)}`);
   ui.status.textContent = parts.join(" · ");
@@ -115,11 +119,13 @@ function computeSweep() {
   probe.computeCount += 1;
 }
 
-function computeCampbell() {
+function computeCampbell(steps = CAMPBELL_STEPS) {
+  state.campbellSteps = steps;
   const [r, ms] = state.info.rotating
-    ? timed(() => pf.campbell(state.source, state.fiber, state.campbellRpmMax, CAMPBELL_STEPS))
+    ? timed(() => pf.campbell(state.source, state.fiber, state.campbellRpmMax, steps))
     : timed(() => pf.modes_at(state.source, state.fiber, 0));
   if (state.info.rotating) { state.campbell = r; state.modes = null; } else { state.modes = r; state.campbell = null; }
+  probe.campbellSpeeds = state.campbell ? state.campbell.rpm.length : null;
   state.timing.campbell = ms;
   probe.campbellComputeMs = ms;
   probe.lastComputeMs = ms;
@@ -230,20 +236,28 @@ function guardedJson(source) {
 
 // ---- events -------------------------------------------------------------------------------------
 
+// While dragging (`input`), at most one coarse update per animation frame; on release or a key press
+// (`change`, which follows its `input` synchronously) one full-resolution update.
 let frame = 0;
 function onFiberInput() {
   setFiberLabel(Number(ui.fiber.value));
-  if (!frame) frame = requestAnimationFrame(fiberFrame); // coalesce input events to one update per frame
+  if (!frame) frame = requestAnimationFrame(() => { frame = 0; updateFiber(CAMPBELL_STEPS_DRAG); });
 }
 
-function fiberFrame() {
-  frame = 0;
+function onFiberChange() {
+  if (frame) { cancelAnimationFrame(frame); frame = 0; }
+  setFiberLabel(Number(ui.fiber.value));
+  updateFiber(CAMPBELL_STEPS);
+}
+
+function updateFiber(steps) {
   const v = Number(ui.fiber.value);
-  if (v === state.fiber || !state.info?.has_material) return;
+  if (!state.info?.has_material) return;
+  if (v === state.fiber && steps <= state.campbellSteps) return;
   state.fiber = v;
   probe.fiberDeg = v;
   const ok = guarded("Computation failed", () => {
-    computeCampbell();                        // the Campbell diagram depends on the fibre sweep
+    computeCampbell(steps);                   // the Campbell diagram depends on the fibre sweep
     draw({ fiber: true, campbell: true });    // the fibre curve does not: only its marker moves
   });
   if (ok) clearError();
@@ -256,6 +270,7 @@ function onRpmChange() {
   state.rpm = v;
   const ok = guarded("Computation failed", () => {
     computeSweep();
+    if (state.campbellSteps < CAMPBELL_STEPS) computeCampbell();
     draw({ fiber: true, campbell: true });
   });
   if (ok) clearError();
@@ -309,6 +324,7 @@ async function main() {
 
   ui.preset.addEventListener("change", () => { if (ui.preset.value) loadCase(ui.preset.value); });
   ui.fiber.addEventListener("input", onFiberInput);
+  ui.fiber.addEventListener("change", onFiberChange);
   ui.rpm.addEventListener("change", onRpmChange);
   window.addEventListener("resize", onResize);
   ui.applyCase.addEventListener("click", () => {

@@ -116,6 +116,8 @@ test("keyboard ArrowRight on the fibre slider redraws both plots", async () => {
   assert.notEqual(c1.fiber, c0.fiber, "fibre-sweep plot did not change");
   assert.notEqual(c1.campbell, c0.campbell, "Campbell diagram did not change");
   assert.equal(await page.locator("#fiber-value").textContent(), `${v0 + 3}°`);
+  assert.equal(after.campbellSpeeds, 25, "a key press gives the full-resolution Campbell diagram");
+  console.log(`sr3 page timing: Campbell after a key press (25 speeds) ${after.campbellComputeMs.toFixed(1)} ms`);
   assert.match(await page.locator("#status").textContent(), /Campbell \(\d+ speeds\): \d+\.\d ms/);
 });
 
@@ -136,6 +138,16 @@ test("setting the slider value and dispatching input redraws both plots", async 
   assert.ok(Number.isFinite(after.lastComputeMs) && after.lastComputeMs >= 0);
   assert.match(await page.locator("#status").textContent(), /\d+\.\d ms/);
   assert.match(page.url(), /fiber=-45/);
+  console.log(`sr3 page timing: Campbell preview while dragging (${after.campbellSpeeds} speeds) ${after.campbellComputeMs.toFixed(1)} ms`);
+});
+
+test("releasing the slider (change) recomputes the Campbell diagram at full resolution", async () => {
+  const coarse = (await probe()).campbellSpeeds;
+  const c0 = await canvases();
+  await page.evaluate(() => document.getElementById("fiber").dispatchEvent(new Event("change", { bubbles: true })));
+  await page.waitForFunction((n) => window.__propflutter.campbellSpeeds > n, coarse, { timeout: 10_000 });
+  assert.notEqual((await canvases()).campbell, c0.campbell);
+  assert.doesNotMatch(await page.locator("#status").textContent(), /preview/);
 });
 
 test("a burst of input events is coalesced into at most one update per frame", async () => {
@@ -154,8 +166,9 @@ test("screenshot at 1280x720 (tests/browser/page.png)", async () => {
     const s = document.getElementById("fiber");
     s.value = "23";
     s.dispatchEvent(new Event("input", { bubbles: true }));
+    s.dispatchEvent(new Event("change", { bubbles: true }));
   });
-  await page.waitForFunction(() => window.__propflutter.fiberDeg === 23);
+  await page.waitForFunction(() => window.__propflutter.fiberDeg === 23 && window.__propflutter.campbellSpeeds === 25);
   await page.screenshot({ path: SCREENSHOT });
 });
 
