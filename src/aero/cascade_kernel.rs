@@ -1,0 +1,341 @@
+//! Smith's kernel function for a cascade (paper Eq. 14; cascade-theory.md §3.2):
+//!
+//! K(Δ) = (1/(s/c)) Σ_r A_r e^{iκ_r Δ} + H(Δ) V e^{−iλΔ},  Δ = (z − z₀)/c,
+//!
+//! with the wave data of `cascade_waves` (upstream waves for Δ < 0, downstream for Δ > 0).
+//!
+//! Acceleration (Kummer, §3.3/§4): for |r| = n → ∞ on either side (β → ±∞) each term is
+//! e^{iβ_n q}·G(1/n), with q = Δ(sin ξ ± i B cos ξ)/B_C² the linear part of κΔ and G analytic
+//! in x = 1/n near 0. The Taylor coefficients g_p of G (p ≤ P) are obtained by a Cauchy
+//! integral (trapezoidal rule on a circle inside G's disc of analyticity, whose radius is set by
+//! the branch points E(β) = 0, the poles λ + κ = 0 at β = λ(−sin ξ ± i cos ξ) and β = 0), and
+//! Σ_{n≥1} e^{iβ_n q} Σ_p g_p n^{−p} = e^{iσq/s} Σ_p g_p Li_p(e^{±2πiq/s}) is summed in closed
+//! form. Only the first R (≈ 12/radius, typically 10–20) exact-minus-model terms are summed.
+
+use super::cascade_polylog::polylogs;
+use super::cascade_waves::{Flow, Waves};
+use crate::error::{Error, Result};
+use num_complex::Complex64;
+use std::f64::consts::PI;
+
+/// Order P of the Kummer model (terms g_p n^{−p}, p = 0..=P).
+const ORDER: usize = 8;
+const NP: usize = ORDER + 1;
+/// Samples of the Cauchy integral for the Taylor coefficients.
+const CAUCHY_POINTS: usize = 32;
+/// Largest number of explicitly summed modes per side.
+const R_MAX: usize = 20_000;
+/// Product form e^{iκz_i}·e^{−iκz_j} is used while |Im κ| stays below this.
+const PRODUCT_LIMIT: f64 = 250.0;
+
+type C = Complex64;
+const ZERO: C = C { re: 0.0, im: 0.0 };
+
+struct Mode {
+    beta: f64,
+    w: Waves,
+    skip: bool,
+}
+
+/// Precomputed cascade kernel for one (M, k, ξ, s/c, σ).
+pub struct CascadeKernel {
+    flow: Flow,
+    v: f64,
+    /// index 0: r = 0; 2n−1: r = −n (β > 0); 2n: r = +n (β < 0), n = 1..=R
+    modes: Vec<Mode>,
+    r: usize,
+    /// Taylor coefficients of A(x) and δκ(x) = κ − β q/Δ, [sign: 0 ↔ β>0, 1 ↔ β<0][side: 0 u, 1 d]
+    a: [[[C; NP]; 2]; 2],
+    dk: [[[C; NP]; 2]; 2],
+    /// q/Δ for [sign][side]
+    q_over: [[C; 2]; 2],
+}
+
+impl CascadeKernel {
+    pub fn new(flow: Flow) -> Result<CascadeKernel> {
+        let f = flow;
+        let (m2, lam, sn, cs, b, bc2, s, sig) = (f.mach * f.mach, f.lambda, f.sin_xi, f.cos_xi, f.b, f.bc2, f.spacing, f.sigma);
+        let i = C::i();
+        // radius of analyticity of G(x) in x = 1/n
+        let mut x_sing = f64::INFINITY;
+        let mut cand = |beta: C| {
+            let d = (beta * s - sig).norm();
+            if d > 0.0 {
+                x_sing = x_sing.min(2.0 * PI / d);
+            }
+        };
+        cand(C::new(0.0, 0.0));
+        if f.mach > 0.0 {
+            let bc = bc2.sqrt();
+            cand(C::new(f.mach * lam * (f.mach * sn - bc) / (b * b), 0.0));
+            cand(C::new(f.mach * lam * (f.mach * sn + bc) / (b * b), 0.0));
+        }
+        cand(C::new(-lam * sn, lam * cs));
+        cand(C::new(-lam * sn, -lam * cs));
+        let r_f = (12.0 / x_sing).ceil().max(8.0);
+        if !(r_f <= R_MAX as f64) {
+            return Err(Error::not_converged(
+                "cascade mode sum",
+                format!("would need more than {R_MAX} modes per side (s/c = {s}, k = {}, M = {})", lam / 2.0, f.mach),
+            ));
+        }
+        let r = r_f as usize;
+        let mut modes = Vec::with_capacity(2 * r + 1);
+        let mut push = |beta: f64| {
+            let skip = f.mach == 0.0 && beta.abs() < 1e-13;
+            let w = if skip {
+                Waves { a_u: ZERO, kappa_u: ZERO, a_d: ZERO, kappa_d: ZERO }
+            } else {
+                f.waves_real(beta)
+            };
+            modes.push(Mode { beta, w, skip });
+        };
+        push(f.beta_r(0));
+        for n in 1..=r as i64 {
+            push(f.beta_r(-n));
+            push(f.beta_r(n));
+        }
+        for m in &modes {
+            for z in [m.w.a_u, m.w.a_d, m.w.kappa_u, m.w.kappa_d] {
+                if !(z.re.is_finite() && z.im.is_finite()) {
+                    return Err(Error::Resonance {
+                        message: format!("cascade wave with β = {} is exactly at cut-off (E = 0)", m.beta),
+                    });
+                }
+            }
+        }
+        // Cauchy integrals for the Taylor coefficients
+        let mut rho = (0.25 * x_sing).min(0.5);
+        let q_over = [
+            [C::new(sn, -cs * b) / bc2, C::new(sn, cs * b) / bc2],
+            [C::new(sn, cs * b) / bc2, C::new(sn, -cs * b) / bc2],
+        ];
+        let c_u = 2.0 * m2 * lam * sn / (b * b);
+        let c_uu = m2 * lam * lam / (b * b);
+        let dk0 = m2 * lam * cs * cs / bc2;
+        let mut a = [[[ZERO; NP]; 2]; 2];
+        let mut dk = [[[ZERO; NP]; 2]; 2];
+        'retry: for _attempt in 0..40 {
+            a = [[[ZERO; NP]; 2]; 2];
+            dk = [[[ZERO; NP]; 2]; 2];
+            for (si, sgn) in [1.0f64, -1.0].iter().enumerate() {
+                for m in 0..CAUCHY_POINTS {
+                    let th = 2.0 * PI * m as f64 / CAUCHY_POINTS as f64;
+                    let x = C::from_polar(rho, th);
+                    let inv_beta = s * x / (sig * x + sgn * 2.0 * PI);
+                    let beta = 1.0 / inv_beta;
+                    let u = -c_u * inv_beta - c_uu * inv_beta * inv_beta;
+                    if u.norm() > 0.5 {
+                        rho *= 0.5;
+                        continue 'retry;
+                    }
+                    let sq = (1.0 + u).sqrt();
+                    let phi = sgn * b * beta * sq;
+                    let w = f.waves(beta, phi);
+                    let beta_u = -c_u - c_uu * inv_beta;
+                    let corr = i * cs * sgn * b * beta_u / ((sq + 1.0) * bc2);
+                    let vals = [(w.a_u, dk0 - corr), (w.a_d, dk0 + corr)];
+                    for (side, (av, dv)) in vals.iter().enumerate() {
+                        let mut ph = C::new(1.0, 0.0);
+                        let step = C::from_polar(1.0 / rho, -th);
+                        for p in 0..NP {
+                            a[si][side][p] += av * ph;
+                            dk[si][side][p] += dv * ph;
+                            ph *= step;
+                        }
+                    }
+                }
+            }
+            for arr in [&mut a, &mut dk] {
+                for si in 0..2 {
+                    for side in 0..2 {
+                        for p in 0..NP {
+                            arr[si][side][p] /= CAUCHY_POINTS as f64;
+                        }
+                    }
+                }
+            }
+            break;
+        }
+        Ok(CascadeKernel { flow: f, v: f.wake_v(), modes, r, a, dk, q_over })
+    }
+
+    /// Number of explicitly summed modes per side.
+    pub fn modes_per_side(&self) -> usize {
+        self.r
+    }
+
+    /// Kummer model for one side of the r-sum at offset Δ: returns
+    /// (Σ_{n≥1} S_n − Σ_{n=1}^{R} S_n) or zero when the model is negligible beyond R.
+    fn model_tail(&self, delta: f64, si: usize, side: usize) -> C {
+        let f = &self.flow;
+        let q = self.q_over[si][side] * delta;
+        let i = C::i();
+        let sgn = if si == 0 { 1.0 } else { -1.0 };
+        let mu = sgn * 2.0 * PI * i * q / f.spacing;
+        let pre = i * f.sigma * q / f.spacing;
+        // magnitude of the first neglected term
+        if (pre.re + mu.re * (self.r as f64 + 1.0)) < -41.0 {
+            return ZERO;
+        }
+        // g_p = Taylor coefficients of A(x)·exp(iΔ δκ(x))
+        let d = &self.dk[si][side];
+        let fcoef: [C; NP] = std::array::from_fn(|p| i * delta * d[p]);
+        let mut e = [ZERO; NP];
+        e[0] = fcoef[0].exp();
+        for p in 1..NP {
+            let mut acc = ZERO;
+            for j in 1..=p {
+                acc += (j as f64) * fcoef[j] * e[p - j];
+            }
+            e[p] = acc / p as f64;
+        }
+        let a = &self.a[si][side];
+        let mut g = [ZERO; NP];
+        for p in 0..NP {
+            let mut acc = ZERO;
+            for j in 0..=p {
+                acc += a[j] * e[p - j];
+            }
+            g[p] = acc;
+        }
+        let mut li = [ZERO; NP];
+        polylogs(mu, &mut li);
+        let mut total = ZERO;
+        for p in 0..NP {
+            total += g[p] * li[p];
+        }
+        // subtract the explicitly handled first R model terms
+        let z = mu.exp();
+        let mut zn = C::new(1.0, 0.0);
+        let mut head = ZERO;
+        for n in 1..=self.r {
+            zn *= z;
+            let x = 1.0 / n as f64;
+            let mut poly = g[ORDER];
+            for p in (0..ORDER).rev() {
+                poly = poly * x + g[p];
+            }
+            head += zn * poly;
+        }
+        pre.exp() * (total - head)
+    }
+
+    /// Kernel value K(Δ) (no log correction), Δ ≠ 0.
+    pub fn value(&self, delta: f64) -> C {
+        let side = if delta > 0.0 { 1 } else { 0 };
+        let i = C::i();
+        let mut sum = ZERO;
+        for m in &self.modes {
+            if m.skip {
+                continue;
+            }
+            let (amp, kap) = if side == 1 { (m.w.a_d, m.w.kappa_d) } else { (m.w.a_u, m.w.kappa_u) };
+            sum += amp * (i * kap * delta).exp();
+        }
+        sum += self.model_tail(delta, 0, side) + self.model_tail(delta, 1, side);
+        let mut k = sum / self.flow.spacing;
+        if delta > 0.0 {
+            k += self.v * (-i * self.flow.lambda * delta).exp();
+        }
+        k
+    }
+
+    /// Kernel matrix K(z_c[i] − z_v[j]) (row-major, rows = collocation points), no log correction.
+    pub fn matrix(&self, zc: &[f64], zv: &[f64]) -> Vec<C> {
+        let (nc, nv) = (zc.len(), zv.len());
+        let i = C::i();
+        let mut out = vec![ZERO; nc * nv];
+        // explicit modes, product form
+        let mut ec = vec![ZERO; nc];
+        let mut ev = vec![ZERO; nv];
+        for m in &self.modes {
+            if m.skip {
+                continue;
+            }
+            for side in 0..2 {
+                let (amp, kap) = if side == 1 { (m.w.a_d, m.w.kappa_d) } else { (m.w.a_u, m.w.kappa_u) };
+                if kap.im.abs() < PRODUCT_LIMIT {
+                    for (e, &z) in ec.iter_mut().zip(zc) {
+                        *e = (i * kap * z).exp();
+                    }
+                    for (e, &z) in ev.iter_mut().zip(zv) {
+                        *e = amp * (-i * kap * z).exp();
+                    }
+                    for (ii, &z1) in zc.iter().enumerate() {
+                        for (jj, &z0) in zv.iter().enumerate() {
+                            if (z1 > z0) == (side == 1) {
+                                out[ii * nv + jj] += ec[ii] * ev[jj];
+                            }
+                        }
+                    }
+                } else {
+                    for (ii, &z1) in zc.iter().enumerate() {
+                        for (jj, &z0) in zv.iter().enumerate() {
+                            if (z1 > z0) == (side == 1) {
+                                out[ii * nv + jj] += amp * (i * kap * (z1 - z0)).exp();
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        let inv_s = 1.0 / self.flow.spacing;
+        for (ii, &z1) in zc.iter().enumerate() {
+            for (jj, &z0) in zv.iter().enumerate() {
+                let delta = z1 - z0;
+                let side = if delta > 0.0 { 1 } else { 0 };
+                let idx = ii * nv + jj;
+                let mut k = (out[idx] + self.model_tail(delta, 0, side) + self.model_tail(delta, 1, side)) * inv_s;
+                if delta > 0.0 {
+                    k += self.v * (-i * self.flow.lambda * delta).exp();
+                }
+                out[idx] = k;
+            }
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    /// brute-force sum for moderate |Δ| (converges geometrically there)
+    fn brute(f: &Flow, delta: f64, nmax: i64) -> C {
+        let i = C::i();
+        let mut s = ZERO;
+        for r in -nmax..=nmax {
+            let beta = f.beta_r(r);
+            if f.mach == 0.0 && beta.abs() < 1e-13 {
+                continue;
+            }
+            let w = f.waves_real(beta);
+            let (a, k) = if delta > 0.0 { (w.a_d, w.kappa_d) } else { (w.a_u, w.kappa_u) };
+            s += a * (i * k * delta).exp();
+        }
+        let mut k = s / f.spacing;
+        if delta > 0.0 {
+            k += f.wake_v() * (-i * f.lambda * delta).exp();
+        }
+        k
+    }
+    #[test]
+    fn kummer_equals_brute_force() {
+        for &(m, k, xi, s, sig) in &[
+            (0.5, 0.5, 30.0f64, 1.0, 60.0f64),
+            (0.0, 0.5, 0.0, 1.0, 90.0),
+            (0.7, 0.5, 45.0, 1.0, -90.0),
+            (0.8, 1.5, -20.0, 0.7, 170.0),
+            (0.3, 0.1, 10.0, 2.0, 0.0),
+        ] {
+            let f = Flow::new(m, k, xi.to_radians(), s, sig.to_radians());
+            let ker = CascadeKernel::new(f).unwrap();
+            for &d in &[-0.9f64, -0.3, -0.05, -0.01, 0.01, 0.05, 0.3, 0.9] {
+                let nmax = (60.0 / d.abs()) as i64;
+                let bf = brute(&f, d, nmax);
+                let kv = ker.value(d);
+                assert!((kv - bf).norm() < 1e-9 * (1.0 + bf.norm()), "case {m} {k} {xi} {s} {sig} Δ={d}: {kv} vs {bf}");
+            }
+        }
+    }
+}

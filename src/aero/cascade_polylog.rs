@@ -1,0 +1,159 @@
+//! Polylogarithms Li_p(z), p = 0…P, at z = e^μ with Re μ < 0, used to sum the asymptotic
+//! (Kummer) part of the cascade mode series in closed form (cascade-theory.md §3.3, §4
+//! "cost of the r-sum"): Σ_{n≥1} zⁿ/nᵖ = Li_p(z).
+//!
+//! * |μ| < 3.8 (after reducing Im μ to (−π, π]): the expansion about z = 1
+//!   Li_p(e^μ) = Σ_{k=0, k≠p−1} ζ(p−k) μᵏ/k! + μ^{p−1}/(p−1)! [H_{p−1} − ln(−μ)],
+//!   with ζ(0) = −½, ζ(−2m) = 0 and ζ(1−2j) = (−1)ʲ 2(2j−1)! ζ(2j)/(2π)^{2j};
+//!   Li_0(z) = z/(1 − z) = −e^μ/expm1(μ).
+//! * otherwise (|z| < 0.12) the defining series.
+
+use num_complex::Complex64;
+use std::f64::consts::PI;
+
+/// Largest order supported.
+pub const MAX_ORDER: usize = 10;
+
+// ζ(2)…ζ(10)
+const ZETA_POS: [f64; 9] = [
+    1.644_934_066_848_226_4,
+    1.202_056_903_159_594_3,
+    1.082_323_233_711_138_2,
+    1.036_927_755_143_369_9,
+    1.017_343_061_984_449_1,
+    1.008_349_277_381_922_8,
+    1.004_077_356_197_944_3,
+    1.002_008_392_826_082_2,
+    1.000_994_575_127_818_1,
+];
+
+fn zeta_even(j: usize) -> f64 {
+    // ζ(2j), j ≥ 1
+    if 2 * j <= 10 {
+        return ZETA_POS[2 * j - 2];
+    }
+    let mut s = 1.0;
+    for m in 2..12 {
+        s += (m as f64).powi(-(2 * j as i32));
+    }
+    s
+}
+
+/// Fill `out[p]` with Li_p(e^μ) for p = 0..out.len()−1 (≤ MAX_ORDER + 1 entries). Requires Re μ < 0.
+pub fn polylogs(mu: Complex64, out: &mut [Complex64]) {
+    let np = out.len();
+    debug_assert!(np <= MAX_ORDER + 1);
+    let two_pi = 2.0 * PI;
+    let m = (mu.im / two_pi).round();
+    let mu = Complex64::new(mu.re, mu.im - two_pi * m);
+    if mu.norm() < 3.8 {
+        // Li_0
+        let em = mu.exp();
+        let expm1 = Complex64::new(mu.re.exp_m1() * mu.im.cos() - 2.0 * (0.5 * mu.im).sin().powi(2), em.im);
+        out[0] = -em / expm1;
+        if np == 1 {
+            return;
+        }
+        let ln_neg = (-mu).ln();
+        // powers μ^k/k!, k = 0..np
+        let mut pw = [Complex64::new(0.0, 0.0); MAX_ORDER + 2];
+        pw[0] = Complex64::new(1.0, 0.0);
+        for k in 1..=np {
+            pw[k] = pw[k - 1] * mu / k as f64;
+        }
+        // Tail series S_p = Σ_{j≥1} (−1)^j 2ζ(2j) (2j−1)!/(2j+p−1)! (μ/2π)^{2j}, times μ^{p−1}
+        let w = (mu / two_pi) * (mu / two_pi);
+        let mut wj = Complex64::new(1.0, 0.0);
+        let mut tails = [Complex64::new(0.0, 0.0); MAX_ORDER + 1];
+        for j in 1..80usize {
+            wj *= w;
+            let mag = wj.norm();
+            let c = if j % 2 == 0 { 2.0 } else { -2.0 } * zeta_even(j);
+            // ratio (2j−1)!/(2j+p−1)! = 1/[(2j)(2j+1)…(2j+p−1)]
+            let mut ratio = 1.0;
+            for p in 1..np {
+                ratio /= (2 * j + p - 1) as f64;
+                tails[p] += c * ratio * wj;
+            }
+            if mag < 1e-18 {
+                break;
+            }
+        }
+        let mut harmonic = 0.0;
+        let mut mu_pm1 = Complex64::new(1.0, 0.0); // μ^{p−1}
+        for p in 1..np {
+            if p >= 2 {
+                harmonic += 1.0 / (p - 1) as f64;
+                mu_pm1 *= mu;
+            }
+            let mut s = Complex64::new(0.0, 0.0);
+            for k in 0..p.saturating_sub(1) {
+                s += ZETA_POS[p - k - 2] * pw[k];
+            }
+            s += pw[p - 1] * (harmonic - ln_neg);
+            s -= 0.5 * pw[p];
+            s += mu_pm1 * tails[p];
+            out[p] = s;
+        }
+    } else {
+        let z = mu.exp();
+        for o in out.iter_mut() {
+            *o = Complex64::new(0.0, 0.0);
+        }
+        let mut zn = Complex64::new(1.0, 0.0);
+        for n in 1..400 {
+            zn *= z;
+            let nf = n as f64;
+            let mut inv = 1.0;
+            for p in 0..np {
+                out[p] += zn * inv;
+                inv /= nf;
+            }
+            if zn.norm() < 1e-18 {
+                break;
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    fn direct(mu: Complex64, p: usize) -> Complex64 {
+        let z = mu.exp();
+        let mut s = Complex64::new(0.0, 0.0);
+        let mut zn = Complex64::new(1.0, 0.0);
+        for n in 1..2_000_000 {
+            zn *= z;
+            s += zn / (n as f64).powi(p as i32);
+            if zn.norm() < 1e-20 {
+                break;
+            }
+        }
+        s
+    }
+    #[test]
+    fn series_matches_direct() {
+        let mut out = [Complex64::new(0.0, 0.0); 10];
+        for &mu in &[
+            Complex64::new(-0.05, 0.3),
+            Complex64::new(-1.0, 2.5),
+            Complex64::new(-2.0, -3.0),
+            Complex64::new(-0.2, 7.0),
+            Complex64::new(-3.5, 1.0),
+        ] {
+            polylogs(mu, &mut out);
+            for p in 0..10 {
+                let d = direct(mu, p);
+                assert!((out[p] - d).norm() < 1e-11 * (1.0 + d.norm()), "mu={mu} p={p} {} vs {}", out[p], d);
+            }
+        }
+        // Li_1 = −ln(1 − z), Li_2(−1) = −π²/12
+        let mu = Complex64::new(-1e-3, 0.01);
+        polylogs(mu, &mut out);
+        assert!((out[1] + (1.0 - mu.exp()).ln()).norm() < 1e-13);
+        let mu = Complex64::new(-1e-15, PI);
+        polylogs(mu, &mut out);
+        assert!((out[2].re + PI * PI / 12.0).abs() < 1e-12);
+    }
+}
