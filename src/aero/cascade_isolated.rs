@@ -4,8 +4,9 @@
 //!   K(Δ) = (1/π) ∫₀^∞ A(β) e^{iκ(β)Δ} dβ + H(Δ)(λ/2) e^{−iλΔ}  (V → λ/2 as s → ∞).
 //!   With β* = Mλ/B the branch point, the cut-on part uses β = β* sin θ and the cut-off part
 //!   β = β* cosh t (§9.3), which remove the 1/√ singularities:
-//!   A dβ = β²/(2B(λ + κ)) dθ, κ = M²λ ∓ Mλ cos θ (cut-on, d/u);
-//!   A dβ = −β²/(2iB(λ + κ)) dt, κ = M²λ ± iMλ sinh t (cut-off, d/u).
+//!   With ξ = 0, B_C² = B², D = M²λ/B², Φ² = E = B²β² − M²λ²:
+//!   A dβ = β²/(2B(λ + κ)) dθ, κ = D ∓ Mλ cos θ/B² (cut-on, d/u);
+//!   A dβ = −β²/(2iB(λ + κ)) dt, κ = D ± iMλ sinh t/B² (cut-off, d/u).
 //!   Both are integrated with composite Gauss–Legendre rules (geometric panels near t = 0).
 //! * M = 0: the exact kernel of §9.2,
 //!   K(Δ) = (1/2π)[1/Δ − iλ ∫₀^∞ e^{−iλζ}/(Δ − ζ) dζ] = (1/2π)[1/Δ + iλ e^{−iλΔ} J],
@@ -51,7 +52,7 @@ pub fn gauss_legendre01(n: usize) -> (Vec<f64>, Vec<f64>) {
 /// Possio kernel by β-quadrature (M > 0).
 pub struct PossioKernel {
     lambda: f64,
-    /// e^{iDΔ} factor D = M²λ
+    /// e^{iDΔ} factor, D = M²λ/B²
     d: f64,
     ml: f64,
     /// cut-on nodes: (Mλ cos θ, weight·A_u, weight·A_d)
@@ -67,7 +68,9 @@ impl PossioKernel {
         let b = (1.0 - mach * mach).sqrt();
         let ml = mach * lambda;
         let bstar = ml / b;
-        let d = mach * mach * lambda;
+        // ξ = 0: B_C² = B², D = M²λ/B², κ = D ± iΦ/B²
+        let b2 = b * b;
+        let d = mach * mach * lambda / b2;
         let i = C::i();
         let (gx, gw) = gauss_legendre01(12);
         // cut-on: θ ∈ [0, π/2]
@@ -79,7 +82,7 @@ impl PossioKernel {
                 let th = t0 + (t1 - t0) * x;
                 let wt = (t1 - t0) * w;
                 let beta = bstar * th.sin();
-                let mc = ml * th.cos();
+                let mc = ml * th.cos() / b2;
                 let kd = d - mc;
                 let ku = d + mc;
                 let num = beta * beta / (2.0 * b);
@@ -87,7 +90,7 @@ impl PossioKernel {
             }
         }
         // cut-off: t ∈ [0, T], exp(−Mλ sinh t |Δ|) < e^{−45} beyond T
-        let t_max = (45.0 / (ml * delta_min.max(1e-12))).asinh() + 0.5;
+        let t_max = (45.0 * b * b / (ml * delta_min.max(1e-12))).asinh() + 0.5;
         let mut edges = vec![0.0];
         let mut h = 0.01;
         while *edges.last().unwrap() < t_max {
@@ -102,7 +105,7 @@ impl PossioKernel {
                 let t = t0 + (t1 - t0) * x;
                 let wt = (t1 - t0) * w;
                 let beta = bstar * t.cosh();
-                let ms = ml * t.sinh();
+                let ms = ml * t.sinh() / b2;
                 let num = -beta * beta / (2.0 * i * b);
                 let ad = wt * num / (lambda + d + i * ms);
                 let au = wt * num / (lambda + d - i * ms);
