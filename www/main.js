@@ -20,7 +20,7 @@ const WING_CAPTION = "A fixed wing does not rotate: its natural frequencies [Hz]
 
 // State read by the browser test (tests/browser/page.test.mjs).
 const probe = (window.__propflutter = {
-  ready: false, preset: null, fiberDeg: null,
+  ready: false, busy: false, preset: null, fiberDeg: null,
   lastComputeMs: null, sweepComputeMs: null, campbellComputeMs: null, drawMs: null,
   drawCount: 0, fiberDrawCount: 0, campbellDrawCount: 0, computeCount: 0, campbellSpeeds: null,
   lastError: null, errorCount: 0,
@@ -179,7 +179,12 @@ function guarded(context, fn) {
 
 // ---- case loading -------------------------------------------------------------------------------
 
-function loadCase(source) {
+/** Resolve after the browser has painted (so "computing…" shows before a long wasm call). */
+const nextPaint = () => new Promise((resolve) => requestAnimationFrame(() => setTimeout(resolve, 0)));
+let loadToken = 0;
+
+async function loadCase(source) {
+  const token = ++loadToken;
   let info;
   try {
     info = pf.case_info(source);
@@ -190,7 +195,8 @@ function loadCase(source) {
   clearError();
   state.source = source;
   state.info = info;
-  probe.preset = PRESETS.includes(source) ? source : "custom";
+  state.sweep = state.campbell = state.modes = null;
+  probe.busy = true;
 
   ui.description.innerHTML = "";
   if (info.name === "sr3" || /stand-in/i.test(info.description)) {
@@ -221,11 +227,18 @@ function loadCase(source) {
   state.campbellRpmMax = niceCeil(info.rpm_max * 1.05);
 
   ui.caseJson.value = guardedJson(source);
+  ui.status.textContent = `Case ${caseLabel()} · computing…`;
+  await nextPaint();
+  if (token !== loadToken) return false; // another case was chosen meanwhile
+  if (info.has_material) state.fiber = Number(ui.fiber.value);
   guarded("Computation failed", () => {
     computeSweep();
     computeCampbell();
     draw({ fiber: true, campbell: true });
   });
+  probe.preset = PRESETS.includes(source) ? source : "custom";
+  probe.fiberDeg = state.fiber;
+  probe.busy = false;
   updateHash();
   return true;
 }
@@ -252,7 +265,7 @@ function onFiberChange() {
 
 function updateFiber(steps) {
   const v = Number(ui.fiber.value);
-  if (!state.info?.has_material) return;
+  if (!state.info?.has_material || probe.busy) return; // a case load in progress uses the slider value
   if (v === state.fiber && steps <= state.campbellSteps) return;
   state.fiber = v;
   probe.fiberDeg = v;
@@ -264,15 +277,20 @@ function updateFiber(steps) {
   updateHash();
 }
 
-function onRpmChange() {
+async function onRpmChange() {
   const v = Number(ui.rpm.value);
   if (!Number.isFinite(v) || v < 0) { showError(`rotor speed must be a non-negative number, got “${ui.rpm.value}”`, "Input"); return; }
+  if (probe.busy) return;
   state.rpm = v;
+  probe.busy = true;
+  ui.status.textContent = `Case ${caseLabel()} · computing the fibre sweep at ${v} rpm…`;
+  await nextPaint();
   const ok = guarded("Computation failed", () => {
     computeSweep();
     if (state.campbellSteps < CAMPBELL_STEPS) computeCampbell();
     draw({ fiber: true, campbell: true });
   });
+  probe.busy = false;
   if (ok) clearError();
 }
 
@@ -320,21 +338,21 @@ async function main() {
   const h = readHash();
   ui.preset.value = h.preset;
   state.pendingFiber = h.fiber;
-  loadCase(h.preset);
+  await loadCase(h.preset);
 
   ui.preset.addEventListener("change", () => { if (ui.preset.value) loadCase(ui.preset.value); });
   ui.fiber.addEventListener("input", onFiberInput);
   ui.fiber.addEventListener("change", onFiberChange);
   ui.rpm.addEventListener("change", onRpmChange);
   window.addEventListener("resize", onResize);
-  ui.applyCase.addEventListener("click", () => {
-    if (loadCase(ui.caseJson.value)) ui.preset.value = "";
+  ui.applyCase.addEventListener("click", async () => {
+    if (await loadCase(ui.caseJson.value)) ui.preset.value = "";
   });
   ui.caseFile.addEventListener("change", async () => {
     const file = ui.caseFile.files?.[0];
     if (!file) return;
     ui.caseJson.value = await file.text();
-    if (loadCase(ui.caseJson.value)) ui.preset.value = "";
+    if (await loadCase(ui.caseJson.value)) ui.preset.value = "";
   });
   ui.download.addEventListener("click", () => {
     const blob = new Blob([ui.caseJson.value], { type: "application/json" });

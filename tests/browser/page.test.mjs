@@ -172,10 +172,36 @@ test("screenshot at 1280x720 (tests/browser/page.png)", async () => {
   await page.screenshot({ path: SCREENSHOT });
 });
 
+test("changing the rotor speed of the fibre plot recomputes the fibre sweep", async () => {
+  const before = await probe();
+  const c0 = await canvases();
+  await page.locator("#rpm").fill("0");
+  await page.locator("#rpm").dispatchEvent("change");
+  await page.waitForFunction((n) => window.__propflutter.computeCount > n && !window.__propflutter.busy, before.computeCount);
+  assert.notEqual((await canvases()).fiber, c0.fiber);
+  assert.equal((await probe()).lastError, null);
+  console.log(`sr3 page timing: fibre sweep at 0 rpm ${(await probe()).sweepComputeMs.toFixed(1)} ms`);
+});
+
+test("resizing to a laptop and a narrow window redraws crisp canvases", async () => {
+  for (const [w, h, name] of [[1440, 900, "laptop"], [820, 1100, "narrow"]]) {
+    const before = (await probe()).drawCount;
+    await page.setViewportSize({ width: w, height: h });
+    await page.waitForFunction((n) => window.__propflutter.drawCount > n, before);
+    const size = await page.evaluate(() => {
+      const c = document.getElementById("campbell-plot");
+      return { w: c.width, cw: c.clientWidth, dpr: devicePixelRatio };
+    });
+    assert.equal(size.w, Math.round(size.cw * size.dpr), "canvas backing store not matched to its CSS size");
+    await page.screenshot({ path: path.join(here, `page-${name}.png`), fullPage: true });
+  }
+  await page.setViewportSize({ width: 1280, height: 720 });
+});
+
 test("goland: fibre slider disabled with a note, plots redrawn", async () => {
   const before = await probe();
   await page.selectOption("#preset", "goland");
-  await page.waitForFunction(() => window.__propflutter.preset === "goland");
+  await page.waitForFunction(() => window.__propflutter.preset === "goland" && !window.__propflutter.busy);
   const after = await probe();
   assert.ok(after.drawCount > before.drawCount);
   assert.ok(await page.locator("#fiber").isDisabled());
@@ -188,15 +214,15 @@ test("goland: fibre slider disabled with a note, plots redrawn", async () => {
 
 test("uniform-beam: slider disabled, Campbell diagram drawn", async () => {
   await page.selectOption("#preset", "uniform-beam");
-  await page.waitForFunction(() => window.__propflutter.preset === "uniform-beam");
+  await page.waitForFunction(() => window.__propflutter.preset === "uniform-beam" && !window.__propflutter.busy);
   assert.ok(await page.locator("#fiber").isDisabled());
   assert.match(await page.locator("#status").textContent(), /Campbell \(\d+ speeds\): \d+\.\d ms/);
-  assert.equal((await probe()).lastError, null);
+  assert.equal((await probe()).lastError, null);  await page.screenshot({ path: path.join(here, "page-uniform-beam.png") });
 });
 
 test("an invalid case shows the core's message in the error box, not an exception", async () => {
   await page.selectOption("#preset", "sr3");
-  await page.waitForFunction(() => window.__propflutter.preset === "sr3");
+  await page.waitForFunction(() => window.__propflutter.preset === "sr3" && !window.__propflutter.busy);
   await page.locator("#case-editor summary").click();
   const text = await page.locator("#case-json").inputValue();
   const bad = JSON.parse(text);
@@ -212,7 +238,8 @@ test("an invalid case shows the core's message in the error box, not an exceptio
   await page.locator("#case-json").fill(JSON.stringify(bad));
   await page.locator("#apply-case").click();
   await page.locator("#error").waitFor({ state: "hidden" });
-  assert.equal((await probe()).preset, "custom");
+  await page.waitForFunction(() => window.__propflutter.preset === "custom" && !window.__propflutter.busy);
+  assert.equal(await page.locator("#preset").inputValue(), "");
 });
 
 test("no uncaught page errors and no console errors", () => {
