@@ -8,6 +8,7 @@
 pub mod aero;
 pub mod case;
 pub mod error;
+pub mod flutter;
 pub mod material;
 pub mod quadrature;
 pub mod section;

@@ -8,3 +8,5 @@ pub mod cascade_kernel;
 pub mod cascade_polylog;
 pub mod cascade_waves;
 pub mod theodorsen;
+pub mod steady;
+pub mod strip;

@@ -63,6 +63,8 @@ pub struct BladeModel {
     pub rotation_axis: Vector3<f64>,
     pub pitch_075: f64,
     pub fiber_deg: f64,
+    /// The station table the model was built from (for the aerodynamic strips).
+    pub stations: Vec<Station>,
 }
 
 impl BladeModel {
@@ -135,12 +137,19 @@ impl BladeModel {
             elements.push(Element { length, sweep, frame, start: p1, gauss, transfer });
         }
         let rotation_axis = Vector3::new(0.0, pitch.sin(), pitch.cos());
-        Ok(BladeModel { elements, node_radius, node_position, rotation_axis, pitch_075: pitch, fiber_deg })
+        Ok(BladeModel { elements, node_radius, node_position, rotation_axis, pitch_075: pitch, fiber_deg, stations: blade.stations.clone() })
     }
 
     /// Angular velocity vector Ω e_Z in the element's axes.
     pub fn omega_in(&self, element: &Element, omega: f64) -> Vector3<f64> {
         element.frame * (self.rotation_axis * omega)
+    }
+
+    /// Aerodynamic section at radius r: (chord normal to the pitch axis [m], local sweep Λ [rad],
+    /// pretwist Δβ [rad], elastic axis as a chord fraction from the leading edge).
+    pub fn aero_section(&self, r: f64) -> (f64, f64, f64, f64) {
+        let s = Stations { list: &self.stations };
+        (s.chord(r), s.interp(r, |x| x.sweep_deg).to_radians(), s.twist(r), s.elastic_axis(r))
     }
 
     /// Total mass of the blade [kg] (a check on the geometry).

@@ -1,0 +1,162 @@
+//! The fibre-independent aerodynamic data of an operating line: at every speed the strips (from
+//! the steady momentum solution) and, per interblade phase and strip, the 2-D coefficients
+//! tabulated over the local reduced frequency, so that the p-k loop interpolates instead of
+//! re-solving Smith's integral equation (issue: compute once, reuse on every slider move).
+
+use super::operating::{operating_line, OperatingPoint};
+use crate::aero::cascade::Coefficients;
+use crate::aero::momentum::{self, MomentumSolution};
+use crate::aero::strip::{propeller_strips, wing_strips, AeroSettings, Strip};
+use crate::case::{Case, Operating};
+use crate::error::{Error, Result};
+use crate::structure::BladeModel;
+use nalgebra::SMatrix;
+use num_complex::Complex64;
+
+/// Local reduced frequencies of the table: log-spaced from 0.005 to 6 (cubic interpolation in ln k).
+pub fn k_grid() -> Vec<f64> {
+    let (lo, hi, n) = (0.005f64, 6.0f64, 20usize);
+    (0..n).map(|i| lo * (hi / lo).powf(i as f64 / (n - 1) as f64)).collect()
+}
+
+/// Coefficients of one strip at one σ over the k grid.
+#[derive(Debug, Clone)]
+pub struct StripTable {
+    pub coefficients: Vec<Coefficients>,
+    /// Any grid point at (or next to) an acoustic resonance.
+    pub resonance: bool,
+}
+
+/// Aerodynamic data at one operating point.
+#[derive(Debug, Clone)]
+pub struct PointAero {
+    pub point: OperatingPoint,
+    pub strips: Vec<Strip>,
+    pub momentum: Option<MomentumSolution>,
+    /// tables[σ index][strip index]
+    pub tables: Vec<Vec<StripTable>>,
+}
+
+/// Everything aerodynamic the flutter solution needs, for all speeds and phases.
+#[derive(Debug, Clone)]
+pub struct AeroDatabase {
+    pub settings: AeroSettings,
+    /// Interblade phases σ [rad].
+    pub sigmas: Vec<f64>,
+    pub k_grid: Vec<f64>,
+    pub points: Vec<PointAero>,
+}
+
+/// The interblade phases σ = 2πn/B, n = 0 … B−1 (one phase, 0, for a single blade or wing).
+pub fn interblade_phases(blades: usize) -> Vec<f64> {
+    (0..blades.max(1)).map(|n| 2.0 * std::f64::consts::PI * n as f64 / blades.max(1) as f64).collect()
+}
+
+/// Aerodynamic model of the case: a propeller line uses the cascade (or isolated) theory with
+/// tip loss; a wing uses the isolated incompressible airfoil without tip loss.
+pub fn default_settings(case: &Case) -> AeroSettings {
+    match case.operating {
+        Operating::Propeller { .. } => AeroSettings::default(),
+        Operating::Wing { .. } => AeroSettings { isolated: true, tip_loss: false, incompressible: true, points: 12 },
+    }
+}
+
+/// Build the database for `case` (its geometry at any fibre angle: the strips do not depend on it).
+pub fn aero_database(case: &Case, settings: AeroSettings, sigmas: &[f64]) -> Result<AeroDatabase> {
+    let model = BladeModel::from_case(case, case.blade.fiber_deg)?;
+    let kg = k_grid();
+    let mut points = Vec::new();
+    for p in operating_line(case) {
+        let (strips, momentum) = strips_at(case, &model, &p)?;
+        let mut tables = Vec::with_capacity(sigmas.len());
+        for &sigma in sigmas {
+            let mut per_strip = Vec::with_capacity(strips.len());
+            for s in &strips {
+                per_strip.push(tabulate(s, sigma, &kg, &settings)?);
+            }
+            tables.push(per_strip);
+        }
+        points.push(PointAero { point: p, strips, momentum, tables });
+    }
+    Ok(AeroDatabase { settings, sigmas: sigmas.to_vec(), k_grid: kg, points })
+}
+
+/// Strips (and the momentum solution) at one operating point.
+pub fn strips_at(case: &Case, model: &BladeModel, p: &OperatingPoint) -> Result<(Vec<Strip>, Option<MomentumSolution>)> {
+    let section = |r: f64| model.aero_section(r);
+    match case.operating {
+        Operating::Propeller { air_density, speed_of_sound, .. } => {
+            let input = momentum::from_case(case, p.mach)?;
+            let sol = momentum::solve(&input)?;
+            let strips = propeller_strips(model, case.blade.blades, &sol, speed_of_sound, air_density, section);
+            for s in &strips {
+                if s.effective_mach() >= 1.0 {
+                    return Err(Error::input(
+                        "operating.mach_max",
+                        format!(
+                            "at flight Mach {:.3} the strip at r = {:.4} m has effective Mach M₀cos Λ = {:.3} ≥ 1: outside the subsonic cascade theory",
+                            p.mach,
+                            s.radius,
+                            s.effective_mach()
+                        ),
+                    ));
+                }
+            }
+            Ok((strips, Some(sol)))
+        }
+        Operating::Wing { air_density, speed_of_sound, .. } => Ok((wing_strips(model, p.speed_m_s, speed_of_sound, air_density, section), None)),
+    }
+}
+
+fn tabulate(s: &Strip, sigma: f64, kg: &[f64], settings: &AeroSettings) -> Result<StripTable> {
+    let zero = Coefficients { l_h: Complex64::new(0.0, 0.0), l_delta: Complex64::new(0.0, 0.0), m_h: Complex64::new(0.0, 0.0), m_delta: Complex64::new(0.0, 0.0) };
+    if settings.tip_loss && s.tip_loss <= 0.0 {
+        return Ok(StripTable { coefficients: vec![zero; kg.len()], resonance: false });
+    }
+    let mut coefficients = Vec::with_capacity(kg.len());
+    let mut resonance = false;
+    for &k in kg {
+        let (c, near) = s.coefficients(k, sigma, settings)?;
+        resonance |= near;
+        coefficients.push(c);
+    }
+    Ok(StripTable { coefficients, resonance })
+}
+
+/// Cubic Lagrange interpolation in ln k on the grid (clamped to its ends).
+pub fn interpolate(kg: &[f64], table: &[Coefficients], k: f64) -> Coefficients {
+    let n = kg.len();
+    let x = k.clamp(kg[0], kg[n - 1]).ln();
+    let mut i = 0;
+    while i + 2 < n && kg[i + 1].ln() < x {
+        i += 1;
+    }
+    let start = i.saturating_sub(1).min(n - 4);
+    let xs: Vec<f64> = (start..start + 4).map(|j| kg[j].ln()).collect();
+    let mut w = [0.0; 4];
+    for a in 0..4 {
+        let mut l = 1.0;
+        for b in 0..4 {
+            if a != b {
+                l *= (x - xs[b]) / (xs[a] - xs[b]);
+            }
+        }
+        w[a] = l;
+    }
+    let mix = |f: &dyn Fn(&Coefficients) -> Complex64| (0..4).fold(Complex64::new(0.0, 0.0), |acc, a| acc + f(&table[start + a]) * w[a]);
+    Coefficients { l_h: mix(&|c| c.l_h), l_delta: mix(&|c| c.l_delta), m_h: mix(&|c| c.m_h), m_delta: mix(&|c| c.m_delta) }
+}
+
+impl PointAero {
+    /// Node section matrices Q (ρW²F cos Λ included) at circular frequency `omega` and phase index.
+    pub fn section_matrices(&self, db: &AeroDatabase, sigma_index: usize, omega: f64) -> Vec<SMatrix<Complex64, 2, 2>> {
+        self.strips
+            .iter()
+            .zip(&self.tables[sigma_index])
+            .map(|(s, t)| {
+                let k = s.reduced_frequency(omega.abs().max(1e-9));
+                s.section_matrix(&interpolate(&db.k_grid, &t.coefficients, k), &db.settings)
+            })
+            .collect()
+    }
+}

@@ -1,0 +1,41 @@
+//! The operating line (paper, Results): advance ratio J = πV/(ΩR) fixed and flight Mach
+//! proportional to the rotor speed, so V = M a and Ω = πV/(J R); or, for a fixed wing, a range
+//! of flight speeds without rotation.
+
+use crate::case::{Case, Operating};
+use serde::Serialize;
+
+/// One point of the operating line.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct OperatingPoint {
+    /// Flight speed V [m/s].
+    pub speed_m_s: f64,
+    /// Flight Mach number V/a.
+    pub mach: f64,
+    /// Rotor speed [rpm] (0 for a wing).
+    pub rpm: f64,
+    /// Rotor speed Ω [rad/s].
+    #[serde(skip)]
+    pub omega: f64,
+}
+
+/// The `operating.speeds` points of the case's line, equally spaced in Mach (propeller) or speed (wing).
+pub fn operating_line(case: &Case) -> Vec<OperatingPoint> {
+    let lin = |a: f64, b: f64, n: usize, i: usize| if n < 2 { a } else { a + (b - a) * i as f64 / (n - 1) as f64 };
+    match case.operating {
+        Operating::Propeller { advance_ratio, mach_min, mach_max, speeds, speed_of_sound, .. } => (0..speeds)
+            .map(|i| {
+                let mach = lin(mach_min, mach_max, speeds, i);
+                let v = mach * speed_of_sound;
+                let omega = std::f64::consts::PI * v / (advance_ratio * case.blade.tip_radius);
+                OperatingPoint { speed_m_s: v, mach, rpm: omega * 30.0 / std::f64::consts::PI, omega }
+            })
+            .collect(),
+        Operating::Wing { speed_min, speed_max, speeds, speed_of_sound, .. } => (0..speeds)
+            .map(|i| {
+                let v = lin(speed_min, speed_max, speeds, i);
+                OperatingPoint { speed_m_s: v, mach: v / speed_of_sound, rpm: 0.0, omega: 0.0 }
+            })
+            .collect(),
+    }
+}

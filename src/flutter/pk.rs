@@ -1,0 +1,138 @@
+//! The p-k method (paper Eq. 25) on the modal system of Eq. (24):
+//! ( [k′ d′; 0 I] − p [0 −m; I 0] ) {y; ẏ} = 0, d′ = d + (c/2kW) a_I = d + a_I/ω, k′ = k_NL + a_R,
+//! iterated for each mode until its reduced frequency converges, k ≈ Im(p) c/2W (here: until
+//! ω = Im p converges, the same condition at every strip). With m = I (M-orthonormal modes) the
+//! state matrix is [[0, I], [−k′, −d′]].
+
+use nalgebra::{DMatrix, DVector};
+use num_complex::Complex64;
+
+/// Settings of the p-k iteration.
+#[derive(Debug, Clone, Copy)]
+pub struct PkSettings {
+    /// Relative tolerance on ω between iterations.
+    pub tolerance: f64,
+    pub max_iterations: usize,
+}
+
+impl Default for PkSettings {
+    fn default() -> Self {
+        PkSettings { tolerance: 1e-6, max_iterations: 60 }
+    }
+}
+
+/// A converged (or not) p-k root.
+#[derive(Debug, Clone)]
+pub struct PkRoot {
+    /// p = λ + iω [1/s].
+    pub p: Complex64,
+    /// Modal eigenvector (displacement part, unit norm).
+    pub vector: DVector<Complex64>,
+    pub converged: bool,
+    pub iterations: usize,
+}
+
+/// Eigenvalues and eigenvectors of a real matrix: real Schur (iteration-capped), then inverse
+/// iteration on the complexified matrix for each eigenvalue with Im p ≥ 0 (toolchain.md §3).
+pub fn eigen_pairs(a: &DMatrix<f64>) -> Option<Vec<(Complex64, DVector<Complex64>)>> {
+    let n = a.nrows();
+    let schur = a.clone().try_schur(1e-13, 20_000)?;
+    let values = schur.complex_eigenvalues();
+    let ac = a.map(|v| Complex64::new(v, 0.0));
+    let scale = a.norm().max(1e-300);
+    let mut out = Vec::new();
+    for &p in values.iter() {
+        if p.im < -1e-9 * scale {
+            continue;
+        }
+        let shift = p + Complex64::new(scale * 1e-10, scale * 1e-10);
+        let mut m = ac.clone();
+        for i in 0..n {
+            m[(i, i)] -= shift;
+        }
+        let lu = m.lu();
+        let mut v = DVector::from_fn(n, |i, _| Complex64::new(1.0 + 0.1 * i as f64, 0.3));
+        for _ in 0..3 {
+            v = lu.solve(&v)?;
+            let norm = v.norm();
+            if !norm.is_finite() || norm == 0.0 {
+                return None;
+            }
+            v /= Complex64::new(norm, 0.0);
+        }
+        out.push((p, v));
+    }
+    Some(out)
+}
+
+/// State matrix [[0, I], [−k′, −d′]] of Eq. (25) for modal stiffness `k`, damping `d` and the
+/// modal aerodynamic matrix `a` at frequency ω.
+pub fn state_matrix(k: &DMatrix<f64>, d: &DMatrix<f64>, a: &DMatrix<Complex64>, omega: f64) -> DMatrix<f64> {
+    let m = k.nrows();
+    let mut s = DMatrix::zeros(2 * m, 2 * m);
+    let w = omega.abs().max(1e-9);
+    for i in 0..m {
+        s[(i, m + i)] = 1.0;
+        for j in 0..m {
+            s[(m + i, j)] = -(k[(i, j)] + a[(i, j)].re);
+            s[(m + i, m + j)] = -(d[(i, j)] + a[(i, j)].im / w);
+        }
+    }
+    s
+}
+
+/// |⟨a, b⟩| / (|a||b|) on the displacement part.
+fn correlation(a: &DVector<Complex64>, b: &DVector<Complex64>) -> f64 {
+    let m = a.len().min(b.len());
+    let mut dot = Complex64::new(0.0, 0.0);
+    let (mut na, mut nb) = (0.0, 0.0);
+    for i in 0..m {
+        dot += a[i].conj() * b[i];
+        na += a[i].norm_sqr();
+        nb += b[i].norm_sqr();
+    }
+    if na == 0.0 || nb == 0.0 {
+        return 0.0;
+    }
+    dot.norm() / (na * nb).sqrt()
+}
+
+/// p-k iteration for one mode: start at `omega0`, follow the root whose eigenvector correlates
+/// best with `reference` (displacement part, modal coordinates), until ω converges.
+pub fn pk_root(
+    k: &DMatrix<f64>,
+    d: &DMatrix<f64>,
+    aero: &dyn Fn(f64) -> DMatrix<Complex64>,
+    omega0: f64,
+    reference: &DVector<Complex64>,
+    s: &PkSettings,
+) -> Option<PkRoot> {
+    let m = k.nrows();
+    let mut omega = omega0.abs().max(1e-6);
+    let mut last: Option<PkRoot> = None;
+    for it in 1..=s.max_iterations {
+        let a = aero(omega);
+        let st = state_matrix(k, d, &a, omega);
+        let pairs = eigen_pairs(&st)?;
+        let best = pairs
+            .into_iter()
+            .filter(|(p, _)| p.im > 0.0)
+            .map(|(p, v)| {
+                let disp = DVector::from_fn(m, |i, _| v[i]);
+                let norm = disp.norm().max(1e-300);
+                let disp = disp / Complex64::new(norm, 0.0);
+                (correlation(reference, &disp), p, disp)
+            })
+            .max_by(|x, y| x.0.total_cmp(&y.0))?;
+        let (_, p, v) = best;
+        let new = p.im;
+        let done = (new - omega).abs() <= s.tolerance * omega.max(1e-6);
+        // Damped update when the iteration oscillates.
+        omega = if it > 20 { 0.5 * (omega + new) } else { new };
+        last = Some(PkRoot { p, vector: v, converged: done, iterations: it });
+        if done {
+            break;
+        }
+    }
+    last
+}
