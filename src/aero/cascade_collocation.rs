@@ -30,30 +30,88 @@ pub fn points(n: usize) -> (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>) {
 }
 
 /// Exact log multiplier F₁(x) of §3.3 (Fromme–Golberg form of Possio's kernel).
+///
+/// With a = x/B² every term is an entire function of a:
+/// F₁ = 1 + M²(J₀(Ma)e^{ia} − 1) − iM J₁(Ma)e^{ia} − MB² a ∫₀¹ e^{iau} J₁(Mau) du,
+/// evaluated from its Taylor series Σ φ_n aⁿ while (1 + M)|a| ≤ 6 (≤ 3 digits of cancellation),
+/// otherwise with Gauss–Legendre quadrature of the integral.
 pub struct LogMultiplier {
     mach: f64,
     b2: f64,
+    phi: Vec<C>,
     gx: Vec<f64>,
     gw: Vec<f64>,
 }
 
+const F1_TERMS: usize = 48;
+
 impl LogMultiplier {
     pub fn new(mach: f64, lambda: f64) -> Self {
         let b2 = 1.0 - mach * mach;
-        let n = if mach == 0.0 { 0 } else { (16.0f64).max((lambda / b2 * 1.5).ceil() + 8.0) as usize };
-        let (gx, gw) = if n > 0 { gauss_legendre01(n.min(200)) } else { (vec![], vec![]) };
-        LogMultiplier { mach, b2, gx, gw }
+        if mach == 0.0 {
+            return LogMultiplier { mach, b2, phi: vec![], gx: vec![], gw: vec![] };
+        }
+        // Taylor coefficients of J0(Ma), J1(Ma) and e^{ia}
+        let n = F1_TERMS;
+        let h = 0.5 * mach;
+        let mut j0c = vec![0.0; n + 2];
+        let mut j1c = vec![0.0; n + 2];
+        let mut t0 = 1.0; // (−1)^m h^{2m}/(m!)²
+        let mut t1 = h; // (−1)^m h^{2m+1}/(m!(m+1)!)
+        let mut m = 0;
+        while 2 * m + 1 <= n + 1 {
+            if 2 * m <= n + 1 {
+                j0c[2 * m] = t0;
+            }
+            j1c[2 * m + 1] = t1;
+            let mf = (m + 1) as f64;
+            t0 *= -h * h / (mf * mf);
+            t1 *= -h * h / (mf * (mf + 1.0));
+            m += 1;
+        }
+        let mut ec = vec![C::new(0.0, 0.0); n + 2];
+        let mut t = C::new(1.0, 0.0);
+        for l in 0..n + 2 {
+            ec[l] = t;
+            t *= C::i() / (l + 1) as f64;
+        }
+        let conv = |a: &[f64]| -> Vec<C> {
+            (0..n + 1).map(|k| (0..=k).map(|j| a[j] * ec[k - j]).sum()).collect()
+        };
+        let p0 = conv(&j0c);
+        let p1 = conv(&j1c);
+        let mut phi = vec![C::new(0.0, 0.0); n + 1];
+        phi[0] = C::new(1.0, 0.0);
+        for k in 1..=n {
+            phi[k] = mach * mach * p0[k] - C::i() * mach * p1[k] - mach * b2 * p1[k - 1] / k as f64;
+        }
+        let amax = lambda / b2;
+        let (gx, gw) = if (1.0 + mach) * amax > 6.0 {
+            gauss_legendre01(((amax * 1.5).ceil() as usize + 16).min(400))
+        } else {
+            (vec![], vec![])
+        };
+        LogMultiplier { mach, b2, phi, gx, gw }
     }
+
     pub fn f1(&self, x: f64) -> C {
         let m = self.mach;
         if m == 0.0 {
             return C::new(1.0, 0.0);
         }
-        let y = m * x / self.b2;
-        let ph = C::from_polar(1.0, x / self.b2);
+        let a = x / self.b2;
+        if (1.0 + m) * a.abs() <= 6.0 || self.gx.is_empty() {
+            let mut s = C::new(0.0, 0.0);
+            for c in self.phi.iter().rev() {
+                s = s * a + c;
+            }
+            return s;
+        }
+        let y = m * a;
+        let ph = C::from_polar(1.0, a);
         let mut integral = C::new(0.0, 0.0);
         for (u, w) in self.gx.iter().zip(&self.gw) {
-            integral += w * C::from_polar(1.0, x * u / self.b2) * j1(y * u);
+            integral += w * C::from_polar(1.0, a * u) * j1(y * u);
         }
         1.0 + m * m * (j0(y) * ph - 1.0) - C::i() * m * j1(y) * ph - m * x * integral
     }
@@ -67,14 +125,15 @@ pub fn solve(kraw: Vec<C>, mach: f64, lambda: f64, n: usize) -> Result<Coefficie
     let lm = LogMultiplier::new(mach, lambda);
     let i = C::i();
     let mut a = kraw;
+    // cos(mε_i)/m and cos(mψ_j), m = 1..N−1
+    let (eps, psi) = (&eps, &psi);
+    let ce: Vec<f64> = (0..n).flat_map(|ii| (1..n).map(move |m| (m as f64 * eps[ii]).cos() / m as f64)).collect();
+    let cp: Vec<f64> = (0..n).flat_map(|jj| (1..n).map(move |m| (m as f64 * psi[jj]).cos())).collect();
+    let nm = n - 1;
     for ii in 0..n {
         for jj in 0..n {
             let delta = zc[ii] - zv[jj];
-            let mut series = 0.0;
-            for m in 1..n {
-                let mf = m as f64;
-                series += (mf * eps[ii]).cos() * (mf * psi[jj]).cos() / mf;
-            }
+            let series: f64 = ce[ii * nm..(ii + 1) * nm].iter().zip(&cp[jj * nm..(jj + 1) * nm]).map(|(x, y)| x * y).sum();
             let bracket = (4.0 * delta.abs()).ln() + 2.0 * series;
             let mult = i * lambda / (2.0 * PI * b) * C::from_polar(1.0, -lambda * delta) * lm.f1(lambda * delta);
             a[ii * n + jj] += mult * bracket;
@@ -156,4 +215,27 @@ fn lu_solve(a: &mut [C], b: &mut [C], n: usize, nrhs: usize) -> Result<()> {
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    #[test]
+    fn f1_series_matches_quadrature() {
+        for &m in &[0.3, 0.7, 0.9] {
+            let lm = LogMultiplier::new(m, 2.0);
+            let (gx, gw) = gauss_legendre01(60);
+            let b2 = 1.0 - m * m;
+            for &x in &[-1.9, -0.4, 0.05, 0.7, 1.9] {
+                let y = m * x / b2;
+                let ph = C::from_polar(1.0, x / b2);
+                let mut integral = C::new(0.0, 0.0);
+                for (u, w) in gx.iter().zip(&gw) {
+                    integral += w * C::from_polar(1.0, x * u / b2) * j1(y * u);
+                }
+                let q = 1.0 + m * m * (j0(y) * ph - 1.0) - C::i() * m * j1(y) * ph - m * x * integral;
+                assert!((lm.f1(x) - q).norm() < 1e-12, "M={m} x={x}: {} vs {q}", lm.f1(x));
+            }
+        }
+    }
 }

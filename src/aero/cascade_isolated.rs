@@ -130,8 +130,8 @@ impl PossioKernel {
         let ad_abs = delta.abs();
         for &(ms, au, ad) in &self.off {
             let e = (-ms * ad_abs).exp();
-            if e < 1e-300 {
-                continue;
+            if e < 1e-20 {
+                break; // nodes are ordered in t and ms = Mλ sinh t/B² increases
             }
             s += if down { ad } else { au } * e;
         }

@@ -12,7 +12,7 @@
 //! Σ_{n≥1} e^{iβ_n q} Σ_p g_p n^{−p} = e^{iσq/s} Σ_p g_p Li_p(e^{±2πiq/s}) is summed in closed
 //! form. Only the first R (≈ 12/radius, typically 10–20) exact-minus-model terms are summed.
 
-use super::cascade_polylog::polylogs;
+use super::cascade_polylog::{polylogs, PolylogTable};
 use super::cascade_waves::{Flow, Waves};
 use crate::error::{Error, Result};
 use num_complex::Complex64;
@@ -49,6 +49,7 @@ pub struct CascadeKernel {
     dk: [[[C; NP]; 2]; 2],
     /// q/Δ for [sign][side]
     q_over: [[C; 2]; 2],
+    table: PolylogTable,
 }
 
 impl CascadeKernel {
@@ -157,7 +158,7 @@ impl CascadeKernel {
             }
             break;
         }
-        Ok(CascadeKernel { flow: f, v: f.wake_v(), modes, r, a, dk, q_over })
+        Ok(CascadeKernel { flow: f, v: f.wake_v(), modes, r, a, dk, q_over, table: PolylogTable::new() })
     }
 
     /// Number of explicitly summed modes per side.
@@ -200,7 +201,7 @@ impl CascadeKernel {
             g[p] = acc;
         }
         let mut li = [ZERO; NP];
-        polylogs(mu, &mut li);
+        polylogs(&self.table, mu, &mut li);
         let mut total = ZERO;
         for p in 0..NP {
             total += g[p] * li[p];

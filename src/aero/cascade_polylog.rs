@@ -39,14 +39,46 @@ fn zeta_even(j: usize) -> f64 {
     s
 }
 
+/// Coefficients (−1)ʲ 2ζ(2j)(2j−1)!/(2j+p−1)! of the tail series, j = 1..J, p = 1..=MAX_ORDER
+/// (built once per kernel; nothing is cached globally).
+pub struct PolylogTable {
+    c: Vec<[f64; MAX_ORDER + 1]>,
+}
+
+impl PolylogTable {
+    pub fn new() -> Self {
+        let c = (1..=TAIL_TERMS)
+            .map(|j| {
+                let mut row = [0.0; MAX_ORDER + 1];
+                let base = if j % 2 == 0 { 2.0 } else { -2.0 } * zeta_even(j);
+                let mut ratio = 1.0;
+                for p in 1..=MAX_ORDER {
+                    ratio /= (2 * j + p - 1) as f64;
+                    row[p] = base * ratio;
+                }
+                row
+            })
+            .collect();
+        PolylogTable { c }
+    }
+}
+
+impl Default for PolylogTable {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+const TAIL_TERMS: usize = 80;
+
 /// Fill `out[p]` with Li_p(e^μ) for p = 0..out.len()−1 (≤ MAX_ORDER + 1 entries). Requires Re μ < 0.
-pub fn polylogs(mu: Complex64, out: &mut [Complex64]) {
+pub fn polylogs(table: &PolylogTable, mu: Complex64, out: &mut [Complex64]) {
     let np = out.len();
     debug_assert!(np <= MAX_ORDER + 1);
     let two_pi = 2.0 * PI;
     let m = (mu.im / two_pi).round();
     let mu = Complex64::new(mu.re, mu.im - two_pi * m);
-    if mu.norm() < 3.8 {
+    if mu.norm_sqr() < 3.8 * 3.8 {
         // Li_0
         let em = mu.exp();
         let expm1 = Complex64::new(mu.re.exp_m1() * mu.im.cos() - 2.0 * (0.5 * mu.im).sin().powi(2), em.im);
@@ -63,19 +95,17 @@ pub fn polylogs(mu: Complex64, out: &mut [Complex64]) {
         }
         // Tail series S_p = Σ_{j≥1} (−1)^j 2ζ(2j) (2j−1)!/(2j+p−1)! (μ/2π)^{2j}, times μ^{p−1}
         let w = (mu / two_pi) * (mu / two_pi);
+        let wn = w.norm();
         let mut wj = Complex64::new(1.0, 0.0);
+        let mut mag = 1.0;
         let mut tails = [Complex64::new(0.0, 0.0); MAX_ORDER + 1];
-        for j in 1..80usize {
+        for row in &table.c {
             wj *= w;
-            let mag = wj.norm();
-            let c = if j % 2 == 0 { 2.0 } else { -2.0 } * zeta_even(j);
-            // ratio (2j−1)!/(2j+p−1)! = 1/[(2j)(2j+1)…(2j+p−1)]
-            let mut ratio = 1.0;
+            mag *= wn;
             for p in 1..np {
-                ratio /= (2 * j + p - 1) as f64;
-                tails[p] += c * ratio * wj;
+                tails[p] += row[p] * wj;
             }
-            if mag < 1e-18 {
+            if mag < 1e-17 {
                 break;
             }
         }
@@ -109,7 +139,7 @@ pub fn polylogs(mu: Complex64, out: &mut [Complex64]) {
                 out[p] += zn * inv;
                 inv /= nf;
             }
-            if zn.norm() < 1e-18 {
+            if zn.norm_sqr() < 1e-34 {
                 break;
             }
         }
@@ -135,6 +165,7 @@ mod tests {
     #[test]
     fn series_matches_direct() {
         let mut out = [Complex64::new(0.0, 0.0); 10];
+        let t = PolylogTable::new();
         for &mu in &[
             Complex64::new(-0.05, 0.3),
             Complex64::new(-1.0, 2.5),
@@ -142,7 +173,7 @@ mod tests {
             Complex64::new(-0.2, 7.0),
             Complex64::new(-3.5, 1.0),
         ] {
-            polylogs(mu, &mut out);
+            polylogs(&t, mu, &mut out);
             for p in 0..10 {
                 let d = direct(mu, p);
                 assert!((out[p] - d).norm() < 1e-11 * (1.0 + d.norm()), "mu={mu} p={p} {} vs {}", out[p], d);
@@ -150,10 +181,10 @@ mod tests {
         }
         // Li_1 = −ln(1 − z), Li_2(−1) = −π²/12
         let mu = Complex64::new(-1e-3, 0.01);
-        polylogs(mu, &mut out);
+        polylogs(&t, mu, &mut out);
         assert!((out[1] + (1.0 - mu.exp()).ln()).norm() < 1e-13);
         let mu = Complex64::new(-1e-15, PI);
-        polylogs(mu, &mut out);
+        polylogs(&t, mu, &mut out);
         assert!((out[2].re + PI * PI / 12.0).abs() < 1e-12);
     }
 }
