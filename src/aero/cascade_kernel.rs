@@ -175,15 +175,15 @@ impl CascadeKernel {
         let sgn = if si == 0 { 1.0 } else { -1.0 };
         let mu = sgn * 2.0 * PI * i * q / f.spacing;
         let pre = i * f.sigma * q / f.spacing;
-        // magnitude of the first neglected term
-        if (pre.re + mu.re * (self.r as f64 + 1.0)) < -41.0 {
+        // magnitude of the first neglected term (relative 2e-15)
+        if (pre.re + mu.re * (self.r as f64 + 1.0)) < -34.0 {
             return ZERO;
         }
-        // g_p = Taylor coefficients of A(x)·exp(iΔ δκ(x))
+        // g_p = Taylor coefficients of A(x)·exp(iΔ δκ(x)); the factor e^{iΔδκ₀} is applied at the end
         let d = &self.dk[si][side];
         let fcoef: [C; NP] = std::array::from_fn(|p| i * delta * d[p]);
         let mut e = [ZERO; NP];
-        e[0] = fcoef[0].exp();
+        e[0] = C::new(1.0, 0.0);
         for p in 1..NP {
             let mut acc = ZERO;
             for j in 1..=p {
@@ -201,13 +201,13 @@ impl CascadeKernel {
             g[p] = acc;
         }
         let mut li = [ZERO; NP];
-        polylogs(&self.table, mu, &mut li);
+        let z = mu.exp();
+        polylogs(&self.table, mu, z, &mut li);
         let mut total = ZERO;
         for p in 0..NP {
             total += g[p] * li[p];
         }
         // subtract the explicitly handled first R model terms
-        let z = mu.exp();
         let mut zn = C::new(1.0, 0.0);
         let mut head = ZERO;
         for n in 1..=self.r {
@@ -219,7 +219,7 @@ impl CascadeKernel {
             }
             head += zn * poly;
         }
-        pre.exp() * (total - head)
+        (pre + fcoef[0]).exp() * (total - head)
     }
 
     /// Kernel value K(Δ) (no log correction), Δ ≠ 0.

@@ -34,7 +34,18 @@ fn zeta_even(j: usize) -> f64 {
     }
     let mut s = 1.0;
     for m in 2..12 {
-        s += (m as f64).powi(-(2 * j as i32));
+        let r = 1.0 / (m * m) as f64;
+        let mut t = 1.0;
+        let mut e = j;
+        let mut b = r;
+        while e > 0 {
+            if e & 1 == 1 {
+                t *= b;
+            }
+            b *= b;
+            e >>= 1;
+        }
+        s += t;
     }
     s
 }
@@ -71,8 +82,9 @@ impl Default for PolylogTable {
 
 const TAIL_TERMS: usize = 80;
 
-/// Fill `out[p]` with Li_p(e^μ) for p = 0..out.len()−1 (≤ MAX_ORDER + 1 entries). Requires Re μ < 0.
-pub fn polylogs(table: &PolylogTable, mu: Complex64, out: &mut [Complex64]) {
+/// Fill `out[p]` with Li_p(z) for p = 0..out.len()−1 (≤ MAX_ORDER + 1 entries), z = e^μ (both
+/// passed: the caller has them). Requires Re μ < 0.
+pub fn polylogs(table: &PolylogTable, mu: Complex64, z: Complex64, out: &mut [Complex64]) {
     let np = out.len();
     debug_assert!(np <= MAX_ORDER + 1);
     let two_pi = 2.0 * PI;
@@ -80,7 +92,7 @@ pub fn polylogs(table: &PolylogTable, mu: Complex64, out: &mut [Complex64]) {
     let mu = Complex64::new(mu.re, mu.im - two_pi * m);
     if mu.norm_sqr() < 3.8 * 3.8 {
         // Li_0
-        let em = mu.exp();
+        let em = z;
         let expm1 = Complex64::new(mu.re.exp_m1() * mu.im.cos() - 2.0 * (0.5 * mu.im).sin().powi(2), em.im);
         out[0] = -em / expm1;
         if np == 1 {
@@ -105,7 +117,7 @@ pub fn polylogs(table: &PolylogTable, mu: Complex64, out: &mut [Complex64]) {
             for p in 1..np {
                 tails[p] += row[p] * wj;
             }
-            if mag < 1e-17 {
+            if mag < 1e-16 {
                 break;
             }
         }
@@ -126,7 +138,6 @@ pub fn polylogs(table: &PolylogTable, mu: Complex64, out: &mut [Complex64]) {
             out[p] = s;
         }
     } else {
-        let z = mu.exp();
         for o in out.iter_mut() {
             *o = Complex64::new(0.0, 0.0);
         }
@@ -173,7 +184,7 @@ mod tests {
             Complex64::new(-0.2, 7.0),
             Complex64::new(-3.5, 1.0),
         ] {
-            polylogs(&t, mu, &mut out);
+            polylogs(&t, mu, mu.exp(), &mut out);
             for p in 0..10 {
                 let d = direct(mu, p);
                 assert!((out[p] - d).norm() < 1e-11 * (1.0 + d.norm()), "mu={mu} p={p} {} vs {}", out[p], d);
@@ -181,10 +192,10 @@ mod tests {
         }
         // Li_1 = −ln(1 − z), Li_2(−1) = −π²/12
         let mu = Complex64::new(-1e-3, 0.01);
-        polylogs(&t, mu, &mut out);
+        polylogs(&t, mu, mu.exp(), &mut out);
         assert!((out[1] + (1.0 - mu.exp()).ln()).norm() < 1e-13);
         let mu = Complex64::new(-1e-15, PI);
-        polylogs(&t, mu, &mut out);
+        polylogs(&t, mu, mu.exp(), &mut out);
         assert!((out[2].re + PI * PI / 12.0).abs() < 1e-12);
     }
 }
