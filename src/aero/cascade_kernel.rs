@@ -50,6 +50,8 @@ pub struct CascadeKernel {
     /// q/Δ for [sign][side]
     q_over: [[C; 2]; 2],
     table: PolylogTable,
+    /// ln((R+1)·radius): decay rate of the model error per order
+    ln_rx: f64,
 }
 
 impl CascadeKernel {
@@ -158,7 +160,8 @@ impl CascadeKernel {
             }
             break;
         }
-        Ok(CascadeKernel { flow: f, v: f.wake_v(), modes, r, a, dk, q_over, table: PolylogTable::new() })
+        let ln_rx = ((r as f64 + 1.0) * x_sing).ln().max(2.0);
+        Ok(CascadeKernel { flow: f, v: f.wake_v(), modes, r, a, dk, q_over, table: PolylogTable::new(), ln_rx })
     }
 
     /// Number of explicitly summed modes per side.
@@ -175,16 +178,19 @@ impl CascadeKernel {
         let sgn = if si == 0 { 1.0 } else { -1.0 };
         let mu = sgn * 2.0 * PI * i * q / f.spacing;
         let pre = i * f.sigma * q / f.spacing;
-        // magnitude of the first neglected term (relative 2e-15)
-        if (pre.re + mu.re * (self.r as f64 + 1.0)) < -34.0 {
+        // decay e^{−L} of the first neglected term; the model error beyond R is
+        // ≈ e^{−L}((R+1)·radius)^{−(P+1)}, so the order is chosen per pair for ≈ e^{−36}
+        let l = -(pre.re + mu.re * (self.r as f64 + 1.0));
+        if l > 34.0 {
             return ZERO;
         }
+        let np = (((36.0 - l) / self.ln_rx).ceil() as usize).clamp(2, NP);
         // g_p = Taylor coefficients of A(x)·exp(iΔ δκ(x)); the factor e^{iΔδκ₀} is applied at the end
         let d = &self.dk[si][side];
         let fcoef: [C; NP] = std::array::from_fn(|p| i * delta * d[p]);
         let mut e = [ZERO; NP];
         e[0] = C::new(1.0, 0.0);
-        for p in 1..NP {
+        for p in 1..np {
             let mut acc = ZERO;
             for j in 1..=p {
                 acc += (j as f64) * fcoef[j] * e[p - j];
@@ -193,7 +199,7 @@ impl CascadeKernel {
         }
         let a = &self.a[si][side];
         let mut g = [ZERO; NP];
-        for p in 0..NP {
+        for p in 0..np {
             let mut acc = ZERO;
             for j in 0..=p {
                 acc += a[j] * e[p - j];
@@ -202,9 +208,9 @@ impl CascadeKernel {
         }
         let mut li = [ZERO; NP];
         let z = mu.exp();
-        polylogs(&self.table, mu, z, &mut li);
+        polylogs(&self.table, mu, z, &mut li[..np]);
         let mut total = ZERO;
-        for p in 0..NP {
+        for p in 0..np {
             total += g[p] * li[p];
         }
         // subtract the explicitly handled first R model terms
@@ -213,8 +219,8 @@ impl CascadeKernel {
         for n in 1..=self.r {
             zn *= z;
             let x = 1.0 / n as f64;
-            let mut poly = g[ORDER];
-            for p in (0..ORDER).rev() {
+            let mut poly = g[np - 1];
+            for p in (0..np - 1).rev() {
                 poly = poly * x + g[p];
             }
             head += zn * poly;
@@ -322,6 +328,7 @@ mod tests {
     }
     #[test]
     fn kummer_equals_brute_force() {
+        let mut worst = 0.0f64;
         for &(m, k, xi, s, sig) in &[
             (0.5, 0.5, 30.0f64, 1.0, 60.0f64),
             (0.0, 0.5, 0.0, 1.0, 90.0),
@@ -331,12 +338,14 @@ mod tests {
         ] {
             let f = Flow::new(m, k, xi.to_radians(), s, sig.to_radians());
             let ker = CascadeKernel::new(f).unwrap();
-            for &d in &[-0.9f64, -0.3, -0.05, -0.01, 0.01, 0.05, 0.3, 0.9] {
+            for &d in &[-0.9f64, -0.3, -0.05, -0.01, -0.0025, 0.0025, 0.01, 0.05, 0.3, 0.9] {
                 let nmax = (60.0 / d.abs()) as i64;
                 let bf = brute(&f, d, nmax);
                 let kv = ker.value(d);
-                assert!((kv - bf).norm() < 1e-9 * (1.0 + bf.norm()), "case {m} {k} {xi} {s} {sig} Δ={d}: {kv} vs {bf}");
+                worst = worst.max((kv - bf).norm() / (1.0 + bf.norm()));
+                assert!((kv - bf).norm() < 1e-11 * (1.0 + bf.norm()), "case {m} {k} {xi} {s} {sig} Δ={d}: {kv} vs {bf}");
             }
         }
+        eprintln!("Kummer vs brute force: max relative deviation {worst:.2e}");
     }
 }
