@@ -346,6 +346,24 @@ fn t8_at_resonance_finite_and_flagged() {
             assert!(e < 0.05, "side {side}: {e}");
         }
     }
+    // the returned value is the limit: on each side f(σ_res ± ε) − f₀ ∝ √ε (square-root cusp),
+    // so quadrupling ε doubles the distance; a wrong f₀ would break the ratio
+    for (m, k, xi, s) in [(0.7, 0.5, 45f64.to_radians(), 1.0), (0.5, 0.5, 30f64.to_radians(), 1.0), (0.8, 0.2, 60f64.to_radians(), 1.0)] {
+        for ph in resonance_phases(m, k, xi, s) {
+            let base = CascadeParams { mach: m, reduced_frequency: k, interblade_phase: ph, stagger: xi, spacing: s, isolated: false, points: 12 };
+            let f0 = cascade_coefficients(&base).unwrap();
+            assert!(f0.resonance.near_resonance);
+            for side in [-1.0, 1.0] {
+                let at = |eps: f64| {
+                    let q = CascadeParams { interblade_phase: ph + side * eps, ..base.clone() };
+                    (cascade_coefficients(&q).unwrap().coefficients.l_delta - f0.coefficients.l_delta).norm()
+                };
+                let (d1, d4) = (at(1e-6), at(4e-6));
+                let ratio = d4 / d1;
+                assert!((ratio - 2.0).abs() < 0.1, "M={m} σ_res={} side {side}: ratio {ratio} ({d1}, {d4})", ph.to_degrees());
+            }
+        }
+    }
     // the note's example: L_δ just below/above σ₋ = −29.407°
     let lo = resonance_phases(m, k, xi, s)[0].to_degrees();
     let below = cascade(m, k, 45.0, s, lo - 0.001, 16).coefficients.l_delta;
@@ -415,7 +433,24 @@ fn t11_n_convergence() {
         worst = worst.max(e);
         assert!(e < 1e-5, "isolated M={m} k={k}: {e}");
     }
-    eprintln!("T11 max N8-vs-N16 {worst:.2e}");
+    // N = 12 vs 16 (the note's tables: ≤ 3e-10 cascade, ≤ 3e-15 isolated)
+    let mut worst12 = 0.0f64;
+    for (m, k, xi, s, sig) in cases {
+        let a = cascade(m, k, xi, s, sig, 12).coefficients;
+        let b = cascade(m, k, xi, s, sig, 16).coefficients;
+        let e12 = max_err(&arr(&a), &arr(&b));
+        eprintln!("N12 vs N16: {e12:.2e}");
+        worst12 = worst12.max(e12);
+    }
+    for (m, k, _) in &POSSIO {
+        let a = isolated_collocation(*m, *k, 12).unwrap();
+        let b = isolated_collocation(*m, *k, 16).unwrap();
+        let e12 = max_err(&arr(&a), &arr(&b));
+        eprintln!("N12 vs N16: {e12:.2e}");
+        worst12 = worst12.max(e12);
+    }
+    assert!(worst12 < 1e-8, "N12 vs N16 {worst12}");
+    eprintln!("T11 max N8-vs-N16 {worst:.2e}; N12-vs-N16 {worst12:.2e}");
 }
 
 #[test]
