@@ -15,7 +15,7 @@ use num_complex::Complex64;
 
 /// Local reduced frequencies of the table: log-spaced from 0.005 to 6 (cubic interpolation in ln k).
 pub fn k_grid() -> Vec<f64> {
-    let (lo, hi, n) = (0.005f64, 6.0f64, 20usize);
+    let (lo, hi, n) = (0.01f64, 5.0f64, 12usize);
     (0..n).map(|i| lo * (hi / lo).powf(i as f64 / (n - 1) as f64)).collect()
 }
 
@@ -44,6 +44,8 @@ pub struct AeroDatabase {
     /// Interblade phases σ [rad].
     pub sigmas: Vec<f64>,
     pub k_grid: Vec<f64>,
+    /// ln of `k_grid`.
+    pub ln_k_grid: Vec<f64>,
     pub points: Vec<PointAero>,
 }
 
@@ -78,7 +80,8 @@ pub fn aero_database(case: &Case, settings: AeroSettings, sigmas: &[f64]) -> Res
         }
         points.push(PointAero { point: p, strips, momentum, tables });
     }
-    Ok(AeroDatabase { settings, sigmas: sigmas.to_vec(), k_grid: kg, points })
+    let ln_k_grid = kg.iter().map(|k| k.ln()).collect();
+    Ok(AeroDatabase { settings, sigmas: sigmas.to_vec(), k_grid: kg, ln_k_grid, points })
 }
 
 /// Strips (and the momentum solution) at one operating point.
@@ -123,16 +126,14 @@ fn tabulate(s: &Strip, sigma: f64, kg: &[f64], settings: &AeroSettings) -> Resul
     Ok(StripTable { coefficients, resonance })
 }
 
-/// Cubic Lagrange interpolation in ln k on the grid (clamped to its ends).
-pub fn interpolate(kg: &[f64], table: &[Coefficients], k: f64) -> Coefficients {
-    let n = kg.len();
-    let x = k.clamp(kg[0], kg[n - 1]).ln();
-    let mut i = 0;
-    while i + 2 < n && kg[i + 1].ln() < x {
-        i += 1;
-    }
+/// Cubic Lagrange interpolation in ln k on the grid `ln_k` (natural logarithms of the grid,
+/// ascending), clamped to its ends.
+pub fn interpolate(ln_k: &[f64], table: &[Coefficients], k: f64) -> Coefficients {
+    let n = ln_k.len();
+    let x = k.max(1e-300).ln().clamp(ln_k[0], ln_k[n - 1]);
+    let i = ln_k.partition_point(|&v| v < x).clamp(1, n - 1) - 1;
     let start = i.saturating_sub(1).min(n - 4);
-    let xs: Vec<f64> = (start..start + 4).map(|j| kg[j].ln()).collect();
+    let xs = &ln_k[start..start + 4];
     let mut w = [0.0; 4];
     for a in 0..4 {
         let mut l = 1.0;
@@ -155,7 +156,7 @@ impl PointAero {
             .zip(&self.tables[sigma_index])
             .map(|(s, t)| {
                 let k = s.reduced_frequency(omega.abs().max(1e-9));
-                s.section_matrix(&interpolate(&db.k_grid, &t.coefficients, k), &db.settings)
+                s.section_matrix(&interpolate(&db.ln_k_grid, &t.coefficients, k), &db.settings)
             })
             .collect()
     }

@@ -108,6 +108,8 @@ pub struct Root {
     /// Damping ratio −Re p / |p|.
     pub damping_ratio: f64,
     pub converged: bool,
+    /// p-k iterations used.
+    pub iterations: usize,
 }
 
 /// All modes at one speed for one σ.
@@ -209,6 +211,7 @@ pub fn pk_line(labels: &[String], modal: &[ModalPoint], db: &AeroDatabase, sigma
                     frequency_hz: root.p.im / (2.0 * std::f64::consts::PI),
                     damping_ratio: -root.p.re / pabs,
                     converged: root.converged,
+                    iterations: root.iterations,
                 });
             }
             if pa.tables[si].iter().any(|t| t.resonance) {

@@ -32,37 +32,36 @@ pub struct PkRoot {
     pub iterations: usize,
 }
 
-/// Eigenvalues and eigenvectors of a real matrix: real Schur (iteration-capped), then inverse
-/// iteration on the complexified matrix for each eigenvalue with Im p ≥ 0 (toolchain.md §3).
-pub fn eigen_pairs(a: &DMatrix<f64>) -> Option<Vec<(Complex64, DVector<Complex64>)>> {
-    let n = a.nrows();
+/// Eigenvalues of a real matrix with Im p ≥ 0, by the real Schur form (iteration-capped, so a
+/// hard matrix reports failure instead of hanging; toolchain.md §3).
+pub fn eigenvalues_upper(a: &DMatrix<f64>) -> Option<Vec<Complex64>> {
     let schur = a.clone().try_schur(1e-13, 20_000)?;
-    let values = schur.complex_eigenvalues();
-    let ac = a.map(|v| Complex64::new(v, 0.0));
     let scale = a.norm().max(1e-300);
-    let mut out = Vec::new();
-    for &p in values.iter() {
-        if p.im < -1e-9 * scale {
-            continue;
+    Some(schur.complex_eigenvalues().iter().copied().filter(|p| p.im >= -1e-9 * scale).collect())
+}
+
+/// Displacement eigenvector of (p²I + p d′ + k′) y = 0 for an eigenvalue p of Eq. (25), by inverse
+/// iteration on the m×m quadratic pencil (cheaper than on the 2m×2m state matrix).
+pub fn quadratic_eigenvector(k: &DMatrix<f64>, d: &DMatrix<Complex64>, p: Complex64) -> Option<DVector<Complex64>> {
+    let m = k.nrows();
+    let scale = (k.norm() + p.norm_sqr()).max(1e-300);
+    let shift = p + Complex64::new(1e-10, 1e-10) * p.norm().max(1e-6);
+    let q = DMatrix::from_fn(m, m, |i, j| {
+        let diag = if i == j { shift * shift } else { Complex64::new(0.0, 0.0) };
+        diag + shift * d[(i, j)] + Complex64::new(k[(i, j)], 0.0)
+    });
+    let _ = scale;
+    let lu = q.lu();
+    let mut v = DVector::from_fn(m, |i, _| Complex64::new(1.0 + 0.1 * i as f64, 0.3));
+    for _ in 0..3 {
+        v = lu.solve(&v)?;
+        let norm = v.norm();
+        if !norm.is_finite() || norm == 0.0 {
+            return None;
         }
-        let shift = p + Complex64::new(scale * 1e-10, scale * 1e-10);
-        let mut m = ac.clone();
-        for i in 0..n {
-            m[(i, i)] -= shift;
-        }
-        let lu = m.lu();
-        let mut v = DVector::from_fn(n, |i, _| Complex64::new(1.0 + 0.1 * i as f64, 0.3));
-        for _ in 0..3 {
-            v = lu.solve(&v)?;
-            let norm = v.norm();
-            if !norm.is_finite() || norm == 0.0 {
-                return None;
-            }
-            v /= Complex64::new(norm, 0.0);
-        }
-        out.push((p, v));
+        v /= Complex64::new(norm, 0.0);
     }
-    Some(out)
+    Some(v)
 }
 
 /// State matrix [[0, I], [−k′, −d′]] of Eq. (25) for modal stiffness `k`, damping `d` and the
@@ -112,17 +111,17 @@ pub fn pk_root(
     let mut last: Option<PkRoot> = None;
     for it in 1..=s.max_iterations {
         let a = aero(omega);
+        let w = omega.abs().max(1e-9);
         let st = state_matrix(k, d, &a, omega);
-        let pairs = eigen_pairs(&st)?;
-        let best = pairs
+        let kp = DMatrix::from_fn(m, m, |i, j| k[(i, j)] + a[(i, j)].re);
+        let dp = DMatrix::from_fn(m, m, |i, j| Complex64::new(d[(i, j)] + a[(i, j)].im / w, 0.0));
+        // Eigenvectors only for the roots nearest in frequency (the followed root is among them).
+        let mut candidates: Vec<Complex64> = eigenvalues_upper(&st)?.into_iter().filter(|p| p.im > 0.0).collect();
+        candidates.sort_by(|a, b| (a.im - omega).abs().total_cmp(&(b.im - omega).abs()));
+        candidates.truncate(3);
+        let best = candidates
             .into_iter()
-            .filter(|(p, _)| p.im > 0.0)
-            .map(|(p, v)| {
-                let disp = DVector::from_fn(m, |i, _| v[i]);
-                let norm = disp.norm().max(1e-300);
-                let disp = disp / Complex64::new(norm, 0.0);
-                (correlation(reference, &disp), p, disp)
-            })
+            .filter_map(|p| quadratic_eigenvector(&kp, &dp, p).map(|v| (correlation(reference, &v), p, v)))
             .max_by(|x, y| x.0.total_cmp(&y.0))?;
         let (_, p, v) = best;
         let new = p.im;

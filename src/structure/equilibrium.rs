@@ -80,7 +80,9 @@ pub fn continue_equilibrium(
     let f1 = loads.cloned().unwrap_or_else(|| zero.clone());
     let at = |lambda: f64| (omega0 + lambda * (omega - omega0), &f0 + (&f1 - &f0) * lambda);
     let mut lambda = 0.0;
-    let mut step = 1.0 / settings.speed_steps.max(1) as f64;
+    // From rest, start with the paper's small steps; from a neighbouring converged state, try the
+    // whole way at once (the step shrinks if Newton fails).
+    let mut step = if start.is_some() { 1.0 } else { 1.0 / settings.speed_steps.max(1) as f64 };
     let min_step = 1.0 / 4096.0;
     let mut iterations = 0;
     let mut rel = 0.0;
@@ -141,7 +143,12 @@ fn newton(
         }
         let (_, kt) = potential_gradient(model, &q, omega, true);
         let kt = kt.expect("tangent requested");
-        let step = kt.lu().solve(&(-&r)).ok_or_else(|| {
+        // The tangent of a stable state is positive definite: Cholesky, else LU.
+        let step = match kt.clone().cholesky() {
+            Some(ch) => Some(ch.solve(&(-&r))),
+            None => kt.lu().solve(&(-&r)),
+        };
+        let step = step.ok_or_else(|| {
             Error::not_converged("steady equilibrium (Newton–Raphson)", "singular tangent stiffness: the blade has lost its stiffness (divergence or buckling)")
         })?;
         // Line search (paper Fig. 3): keep the least residual among the J points.

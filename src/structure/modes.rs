@@ -106,15 +106,22 @@ pub fn natural_modes(sys: &LinearSystem, count: usize) -> Result<Vec<Mode>> {
 
 /// Kinetic-energy shares of a shape in the DOF groups (diagonal blocks of M).
 pub fn mode_content(m: &DMatrix<f64>, shape: &DVector<f64>) -> ModeContent {
-    let mut e = [0.0f64; 4];
     let n = shape.len();
-    for i in 0..n {
-        let gi = group(dof_kind(i));
-        for j in 0..n {
-            if group(dof_kind(j)) == gi {
-                e[gi] += shape[i] * m[(i, j)] * shape[j];
+    let groups: Vec<usize> = (0..n).map(|i| group(dof_kind(i))).collect();
+    let mut e = [0.0f64; 4];
+    for j in 0..n {
+        let (gj, sj) = (groups[j], shape[j]);
+        if sj == 0.0 {
+            continue;
+        }
+        let col = m.column(j);
+        let mut acc = 0.0;
+        for i in 0..n {
+            if groups[i] == gj {
+                acc += shape[i] * col[i];
             }
         }
+        e[gj] += acc * sj;
     }
     let total: f64 = e.iter().map(|v| v.max(0.0)).sum::<f64>().max(1e-300);
     ModeContent { lead: e[0].max(0.0) / total, flap: e[1].max(0.0) / total, torsion: e[2].max(0.0) / total, extension: e[3].max(0.0) / total }
@@ -156,10 +163,15 @@ pub fn mac(m: &DMatrix<f64>, a: &DVector<f64>, b: &DVector<f64>) -> f64 {
 /// Order `current` so that entry k continues `previous[k]`: greedy assignment by largest MAC.
 /// Returns, for each previous mode, the index into `current`.
 pub fn track(m: &DMatrix<f64>, previous: &[DVector<f64>], current: &[Mode]) -> Vec<usize> {
+    let m_current: Vec<DVector<f64>> = current.iter().map(|c| m * &c.shape).collect();
+    let norms_current: Vec<f64> = current.iter().zip(&m_current).map(|(c, mc)| c.shape.dot(mc)).collect();
     let mut pairs = Vec::new();
     for (i, p) in previous.iter().enumerate() {
-        for (j, c) in current.iter().enumerate() {
-            pairs.push((mac(m, p, &c.shape), i, j));
+        let pp = p.dot(&(m * p));
+        for (j, mc) in m_current.iter().enumerate() {
+            let ab = p.dot(mc);
+            let value = if pp > 0.0 && norms_current[j] > 0.0 { ab * ab / (pp * norms_current[j]) } else { 0.0 };
+            pairs.push((value, i, j));
         }
     }
     pairs.sort_by(|a, b| b.0.total_cmp(&a.0));
