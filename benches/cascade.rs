@@ -1,22 +1,70 @@
-//! `cargo bench --bench cascade`: µs per full coefficient set (N = 12) for a compressible
-//! cascade, an incompressible cascade and the isolated compressible (Possio) airfoil.
+//! `cargo bench --bench cascade`: µs per full coefficient set (N = 12 unless stated) for
+//! compressible and incompressible cascades and the isolated compressible (Possio) airfoil.
+//! Plain `std::time::Instant` loop; each case is timed in 7 batches and the minimum and median
+//! batch are printed (the minimum is the figure least disturbed by other load on the machine).
 use propflutter::aero::cascade::{cascade_coefficients, CascadeParams};
+use propflutter::aero::cascade_collocation::{points, solve};
+use propflutter::aero::cascade_kernel::CascadeKernel;
+use propflutter::aero::cascade_waves::Flow;
 use std::hint::black_box;
 use std::time::Instant;
 
+const BATCHES: usize = 7;
+
+fn min_median(mut v: Vec<f64>) -> (f64, f64) {
+    v.sort_by(|a, b| a.total_cmp(b));
+    (v[0], v[v.len() / 2])
+}
+
 fn time(label: &str, p: &CascadeParams, reps: usize) {
-    // warm-up
-    let _ = cascade_coefficients(p).unwrap();
-    let t = Instant::now();
+    let _ = cascade_coefficients(p).unwrap(); // warm-up
     let mut acc = 0.0;
-    for j in 0..reps {
-        let mut q = p.clone();
-        q.interblade_phase += 1e-6 * j as f64; // defeat any constant folding
-        acc += cascade_coefficients(black_box(&q)).unwrap().coefficients.l_h.re;
-    }
-    let us = t.elapsed().as_secs_f64() * 1e6 / reps as f64;
+    let batches: Vec<f64> = (0..BATCHES)
+        .map(|_| {
+            let t = Instant::now();
+            for j in 0..reps {
+                let mut q = p.clone();
+                q.interblade_phase += 1e-9 * j as f64; // defeat any constant folding
+                acc += cascade_coefficients(black_box(&q)).unwrap().coefficients.l_h.re;
+            }
+            t.elapsed().as_secs_f64() * 1e6 / reps as f64
+        })
+        .collect();
     black_box(acc);
-    println!("{label:<58} {us:>9.1} µs per set");
+    let (lo, med) = min_median(batches);
+    println!("{label:<52} min {lo:>8.1} µs  median {med:>8.1} µs per set");
+}
+
+/// Split of one cascade set into kernel set-up, kernel matrix and log correction + solve (minimum of batches).
+fn breakdown(m: f64, k: f64, xi_deg: f64, s: f64, sig_deg: f64, n: usize, reps: usize) {
+    let flow = Flow::new(m, k, xi_deg.to_radians(), s, sig_deg.to_radians());
+    let (_, _, zv, zc) = points(n);
+    let ker = CascadeKernel::new(flow).unwrap();
+    let kraw = ker.matrix(&zc, &zv);
+    let best = |f: &dyn Fn()| {
+        (0..BATCHES)
+            .map(|_| {
+                let t = Instant::now();
+                for _ in 0..reps {
+                    f();
+                }
+                t.elapsed().as_secs_f64() * 1e6 / reps as f64
+            })
+            .fold(f64::INFINITY, f64::min)
+    };
+    let t_new = best(&|| {
+        black_box(CascadeKernel::new(black_box(flow)).unwrap());
+    });
+    let t_mat = best(&|| {
+        black_box(ker.matrix(black_box(&zc), &zv));
+    });
+    let t_solve = best(&|| {
+        black_box(solve(black_box(kraw.clone()), m, 2.0 * k, n).unwrap());
+    });
+    println!(
+        "  breakdown M={m} k={k} xi={xi_deg} s/c={s} N={n}: set-up {t_new:.1} µs, matrix {t_mat:.1} µs ({} modes/side), log correction + solve {t_solve:.1} µs",
+        ker.modes_per_side()
+    );
 }
 
 fn main() {
@@ -30,14 +78,16 @@ fn main() {
         isolated: false,
         points: n,
     };
-    time("cascade M=0.7 k=0.5 xi=45 s/c=1 sigma=60 N=12", &cascade(0.7, 0.5, 45.0, 1.0, 60.0, 12), 2000);
-    time("cascade M=0.5 k=0.5 xi=30 s/c=1 sigma=60 N=12", &cascade(0.5, 0.5, 30.0, 1.0, 60.0, 12), 2000);
-    time("cascade M=0   k=0.5 xi=0  s/c=1 sigma=90 N=12", &cascade(0.0, 0.5, 0.0, 1.0, 90.0, 12), 2000);
-    time("cascade M=0.8 k=1.0 xi=60 s/c=0.8 sigma=-90 N=12", &cascade(0.8, 1.0, 60.0, 0.8, -90.0, 12), 2000);
-    time("cascade M=0.7 k=0.5 xi=45 s/c=1 sigma=60 N=16", &cascade(0.7, 0.5, 45.0, 1.0, 60.0, 16), 1000);
-    time("cascade M=0.7 k=0.5 xi=45 s/c=200 sigma=0 N=12", &cascade(0.7, 0.5, 45.0, 200.0, 0.0, 12), 50);
+    time("cascade M=0.7 k=0.5 xi=45 s/c=1 sigma=60", &cascade(0.7, 0.5, 45.0, 1.0, 60.0, 12), 500);
+    time("cascade M=0.5 k=0.5 xi=30 s/c=1 sigma=60", &cascade(0.5, 0.5, 30.0, 1.0, 60.0, 12), 500);
+    time("cascade M=0   k=0.5 xi=0  s/c=1 sigma=90", &cascade(0.0, 0.5, 0.0, 1.0, 90.0, 12), 500);
+    time("cascade M=0.8 k=1.0 xi=60 s/c=0.8 sigma=-90", &cascade(0.8, 1.0, 60.0, 0.8, -90.0, 12), 500);
+    time("cascade M=0.7 k=0.5 xi=45 s/c=1 sigma=60 N=16", &cascade(0.7, 0.5, 45.0, 1.0, 60.0, 16), 300);
+    time("cascade M=0.7 k=0.5 xi=45 s/c=200 sigma=0", &cascade(0.7, 0.5, 45.0, 200.0, 0.0, 12), 10);
+    breakdown(0.7, 0.5, 45.0, 1.0, 60.0, 12, 500);
+    breakdown(0.0, 0.5, 0.0, 1.0, 90.0, 12, 500);
     let iso = |m: f64, k: f64| CascadeParams { mach: m, reduced_frequency: k, isolated: true, ..Default::default() };
-    time("isolated (Possio) M=0.5 k=0.5 N=12", &iso(0.5, 0.5), 500);
-    time("isolated (Possio) M=0.8 k=1.0 N=12", &iso(0.8, 1.0), 500);
+    time("isolated (Possio) M=0.5 k=0.5", &iso(0.5, 0.5), 200);
+    time("isolated (Possio) M=0.8 k=1.0", &iso(0.8, 1.0), 200);
     time("isolated (Theodorsen closed form) M=0 k=0.5", &iso(0.0, 0.5), 20000);
 }
