@@ -52,9 +52,9 @@ ensure_wasm_bindgen() {
 
 build_wasm() {
   say "Building the wasm module"
-  cargo build --release --lib --target wasm32-unknown-unknown || return 1
+  cargo build --profile wasm --lib --target wasm32-unknown-unknown || return 1
   wasm-bindgen --target web --no-typescript --out-dir "$WASM_OUT" \
-    "$TARGET_DIR/wasm32-unknown-unknown/release/propflutter.wasm" || return 1
+    "$TARGET_DIR/wasm32-unknown-unknown/wasm/propflutter.wasm" || return 1
   # No wasm-opt on purpose: Debian's binaryen 108 corrupts wasm-bindgen output
   # (docs: toolchain.md §1.3); npm binaryen@132 works but saves only about a quarter.
   echo "www/pkg/propflutter_bg.wasm: $(stat -c %s "$WASM_OUT/propflutter_bg.wasm") bytes" \

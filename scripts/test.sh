@@ -27,13 +27,8 @@ STAGES=()
 record() { STAGES+=("$1"); RESULT["$1"]="$2"; }
 
 # 1. Native tests.
-# [profile.release] has panic = "abort" (for the wasm size). cargo builds test harnesses with unwind,
-# so it builds the lib twice (abort for the CLI, unwind for the tests). Because the lib is also a
-# cdylib, both copies get the same unhashed file name (cargo#6313, "output filename collision").
-# On a fresh target dir the tests then link against the abort copy and fail with "requires panic
-# strategy `abort`". Building everything with unwind for the native tests avoids the collision.
-say "Native tests: cargo test --release (panic=unwind)"
-if CARGO_PROFILE_RELEASE_PANIC=unwind cargo test --release 2>&1 | tee "$TMP/cargo-test.log"; then
+say "Native tests: cargo test --release"
+if cargo test --release 2>&1 | tee "$TMP/cargo-test.log"; then
   record "native tests (cargo test --release)" ok
 else
   record "native tests (cargo test --release)" FAILED

@@ -92,9 +92,19 @@ pub fn polylogs(table: &PolylogTable, mu: Complex64, z: Complex64, out: &mut [Co
     let mu = Complex64::new(mu.re, mu.im - two_pi * m);
     if mu.norm_sqr() < 3.8 * 3.8 {
         // Li_0
-        let em = z;
-        let expm1 = Complex64::new(mu.re.exp_m1() * mu.im.cos() - 2.0 * (0.5 * mu.im).sin().powi(2), em.im);
-        out[0] = -em / expm1;
+        // e^μ − 1 without cancellation: Taylor series for small |μ|, z − 1 otherwise
+        let expm1 = if mu.norm_sqr() < 0.25 {
+            let mut t = mu;
+            let mut s = mu;
+            for k in 2..16 {
+                t = t * mu / k as f64;
+                s += t;
+            }
+            s
+        } else {
+            z - 1.0
+        };
+        out[0] = -z / expm1;
         if np == 1 {
             return;
         }

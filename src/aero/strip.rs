@@ -27,13 +27,13 @@ pub struct AeroSettings {
     pub tip_loss: bool,
     /// Incompressible (M = 0) aerodynamics.
     pub incompressible: bool,
-    /// Collocation points N of Smith's theory.
+    /// Collocation points N of Smith's theory (8 gives 6–7 digits, cascade-theory.md §4).
     pub points: usize,
 }
 
 impl Default for AeroSettings {
     fn default() -> Self {
-        AeroSettings { isolated: false, tip_loss: true, incompressible: false, points: 12 }
+        AeroSettings { isolated: false, tip_loss: true, incompressible: false, points: 8 }
     }
 }
 

@@ -17,6 +17,9 @@ COMMANDS
   campbell     --fiber-deg X --rpm-max R --steps N      frequencies against rotor speed (Fig. 6)
   cascade      --mach M --k K --sigma-deg S --stagger-deg T --spacing P [--isolated] [--points N]
   momentum     --mach M                                 steady momentum theory per station
+  flutter      [--fiber-deg X] [--sigma-deg S | --all-phases] [--isolated] [--no-tip-loss]
+                                                        p-k flutter along the operating line
+  bench        [--repeat N]                             time the aerodynamic tables and the full flutter solve
   presets                                               list the shipped presets
   case                                                  print the case as JSON
 
@@ -43,7 +46,7 @@ struct Options {
     flags: Vec<String>,
 }
 
-const FLAGS: [&str; 3] = ["--csv", "--isolated", "--help"];
+const FLAGS: [&str; 5] = ["--csv", "--isolated", "--help", "--all-phases", "--no-tip-loss"];
 
 impl Options {
     fn parse(args: &[String]) -> Result<Options, Error> {
@@ -174,6 +177,137 @@ fn run(args: &[String]) -> Result<String, Error> {
             } else {
                 Ok(json(&r))
             }
+        }
+        "cascade" => {
+            o.check_known(&["mach", "k", "sigma-deg", "stagger-deg", "spacing", "points"])?;
+            let isolated = o.flag("--isolated");
+            let p = propflutter::aero::cascade::CascadeParams {
+                mach: o.required("mach")?,
+                reduced_frequency: o.required("k")?,
+                interblade_phase: o.number("sigma-deg")?.unwrap_or(0.0).to_radians(),
+                stagger: o.number("stagger-deg")?.unwrap_or(0.0).to_radians(),
+                spacing: if isolated { o.number("spacing")?.unwrap_or(1.0) } else { o.required("spacing")? },
+                isolated,
+                points: o.count("points")?.unwrap_or(12),
+            };
+            if !isolated {
+                o.required("sigma-deg")?;
+                o.required("stagger-deg")?;
+            }
+            let report = propflutter::aero::cascade::cascade_report(&p)?;
+            if csv {
+                let pair = |k: &str| format!("{},{}", report[k][0], report[k][1]);
+                Ok(format!(
+                    "coefficient,re,im\nl_h,{}\nl_delta,{}\nm_h,{}\nm_delta,{}\nc_prime,{}",
+                    pair("l_h"),
+                    pair("l_delta"),
+                    pair("m_h"),
+                    pair("m_delta"),
+                    pair("c_prime")
+                ))
+            } else {
+                Ok(serde_json::to_string_pretty(&report).unwrap_or_default())
+            }
+        }
+        "momentum" => {
+            o.check_known(&["mach"])?;
+            let case = o.case()?;
+            let input = propflutter::aero::momentum::from_case(&case, o.required("mach")?)?;
+            let sol = propflutter::aero::momentum::solve(&input)?;
+            if csv {
+                let mut s = String::from("radius_m,a,b,f,c_l,inflow_deg,alpha_deg,w_m_s,helical_mach,lift_n_m,thrust_n_m,tangential_n_m\n");
+                for st in &sol.stations {
+                    s += &format!(
+                        "{},{},{},{},{},{},{},{},{},{},{},{}\n",
+                        st.radius,
+                        st.a,
+                        st.b,
+                        st.f,
+                        st.c_l,
+                        st.inflow_angle.to_degrees(),
+                        st.angle_of_attack.to_degrees(),
+                        st.relative_speed,
+                        st.helical_mach,
+                        st.lift_per_length,
+                        st.thrust_per_length,
+                        st.tangential_force_per_length
+                    );
+                }
+                Ok(s.trim_end().to_string())
+            } else {
+                Ok(json(&sol))
+            }
+        }
+        "flutter" => {
+            o.check_known(&["fiber-deg", "sigma-deg"])?;
+            let case = o.case()?;
+            let fiber = o.number("fiber-deg")?.unwrap_or(case.blade.fiber_deg);
+            let mut settings = propflutter::flutter::aero_table::default_settings(&case);
+            if o.flag("--isolated") {
+                settings.isolated = true;
+            }
+            if o.flag("--no-tip-loss") {
+                settings.tip_loss = false;
+            }
+            let sigma = o.number("sigma-deg")?;
+            if sigma.is_some() && o.flag("--all-phases") {
+                return Err(Error::input("--sigma-deg", "give either --sigma-deg or --all-phases, not both"));
+            }
+            let sigmas = match sigma {
+                Some(deg) => {
+                    propflutter::error::require_finite("--sigma-deg", deg)?;
+                    vec![deg.to_radians()]
+                }
+                None if settings.isolated => vec![0.0],
+                None => propflutter::flutter::aero_table::interblade_phases(case.blade.blades),
+            };
+            let session = propflutter::flutter::FlutterSession::with_phases(&case, settings, &sigmas)?;
+            let sol = session.solve(fiber)?;
+            if csv {
+                let mut s = String::from("sigma_deg,speed_m_s,mach,rpm,mode,label,re_p,im_p,frequency_hz,damping_ratio,converged\n");
+                for ph in &sol.phases {
+                    for sp in &ph.speeds {
+                        for r in &sp.roots {
+                            s += &format!(
+                                "{},{},{},{},{},{},{},{},{},{},{}\n",
+                                ph.sigma_deg, sp.speed_m_s, sp.mach, sp.rpm, r.mode, r.label, r.p[0], r.p[1], r.frequency_hz, r.damping_ratio, r.converged
+                            );
+                        }
+                    }
+                }
+                Ok(s.trim_end().to_string())
+            } else {
+                Ok(json(&sol))
+            }
+        }
+        "bench" => {
+            o.check_known(&["repeat", "fiber-deg"])?;
+            let case = o.case()?;
+            let repeat = o.count("repeat")?.unwrap_or(5).max(1);
+            let fiber = o.number("fiber-deg")?.unwrap_or(case.blade.fiber_deg);
+            let t = std::time::Instant::now();
+            let session = propflutter::flutter::FlutterSession::new(&case)?;
+            let tables_ms = t.elapsed().as_secs_f64() * 1e3;
+            let mut times = Vec::new();
+            let mut roots = 0;
+            for i in 0..repeat {
+                let t = std::time::Instant::now();
+                let sol = session.solve(fiber + i as f64 * 1e-9)?;
+                times.push(t.elapsed().as_secs_f64() * 1e3);
+                roots = sol.phases.iter().map(|p| p.speeds.iter().map(|s| s.roots.len()).sum::<usize>()).sum();
+            }
+            times.sort_by(f64::total_cmp);
+            Ok(json(&serde_json::json!({
+                "case": case.name,
+                "fiber_deg": fiber,
+                "aero_tables_ms": tables_ms,
+                "speeds": session.db.points.len(),
+                "phases": session.db.sigmas.len(),
+                "roots_per_solve": roots,
+                "solve_ms_min": times[0],
+                "solve_ms_median": times[times.len() / 2],
+                "repeat": repeat,
+            })))
         }
         other => Err(Error::input(
             "command",

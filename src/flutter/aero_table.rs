@@ -13,9 +13,10 @@ use crate::structure::BladeModel;
 use nalgebra::SMatrix;
 use num_complex::Complex64;
 
-/// Local reduced frequencies of the table: log-spaced from 0.005 to 6 (cubic interpolation in ln k).
+/// Local reduced frequencies of the table: 24 points log-spaced from 0.01 to 4 (cubic interpolation
+/// in ln k; accurate to a few 1e-3 up to k ≈ 0.6, coarse across the acoustic resonance peaks above).
 pub fn k_grid() -> Vec<f64> {
-    let (lo, hi, n) = (0.01f64, 5.0f64, 12usize);
+    let (lo, hi, n) = (0.01f64, 4.0f64, 24usize);
     (0..n).map(|i| lo * (hi / lo).powf(i as f64 / (n - 1) as f64)).collect()
 }
 
@@ -59,7 +60,7 @@ pub fn interblade_phases(blades: usize) -> Vec<f64> {
 pub fn default_settings(case: &Case) -> AeroSettings {
     match case.operating {
         Operating::Propeller { .. } => AeroSettings::default(),
-        Operating::Wing { .. } => AeroSettings { isolated: true, tip_loss: false, incompressible: true, points: 12 },
+        Operating::Wing { .. } => AeroSettings { isolated: true, tip_loss: false, incompressible: true, points: 8 },
     }
 }
 

@@ -312,10 +312,18 @@ impl FlutterSession {
         Ok(FlutterSession { case: case.clone(), db })
     }
 
-    /// As `new` with explicit aerodynamic switches.
+    /// As `new` with explicit aerodynamic switches (an isolated airfoil needs only σ = 0).
     pub fn with_settings(case: &Case, settings: crate::aero::strip::AeroSettings) -> Result<FlutterSession> {
         let sigmas = if settings.isolated { vec![0.0] } else { interblade_phases(case.blade.blades) };
-        let db = aero_database(case, settings, &sigmas)?;
+        Self::with_phases(case, settings, &sigmas)
+    }
+
+    /// As `new` with explicit switches and interblade phases σ [rad].
+    pub fn with_phases(case: &Case, settings: crate::aero::strip::AeroSettings, sigmas: &[f64]) -> Result<FlutterSession> {
+        if sigmas.is_empty() {
+            return Err(Error::input("sigma", "at least one interblade phase is needed"));
+        }
+        let db = aero_database(case, settings, sigmas)?;
         Ok(FlutterSession { case: case.clone(), db })
     }
 
