@@ -172,6 +172,12 @@ impl CascadeKernel {
     /// Kummer model for one side of the r-sum at offset Δ: returns
     /// (Σ_{n≥1} S_n − Σ_{n=1}^{R} S_n) or zero when the model is negligible beyond R.
     fn model_tail(&self, delta: f64, si: usize, side: usize) -> C {
+        self.model_tail_shared(delta, si, side, None, None)
+    }
+
+    /// As `model_tail`; the polylogarithms are taken as conj(`reuse`) when given (the mirror pair
+    /// −Δ on the other side has μ' = conj μ, hence Li_p(z') = conj Li_p(z)), and stored in `store`.
+    fn model_tail_shared(&self, delta: f64, si: usize, side: usize, reuse: Option<&LiSlot>, store: Option<&mut LiSlot>) -> C {
         let f = &self.flow;
         let q = self.q_over[si][side] * delta;
         let i = C::i();
@@ -208,7 +214,18 @@ impl CascadeKernel {
         }
         let mut li = [ZERO; NP];
         let z = mu.exp();
-        polylogs(&self.table, mu, z, &mut li[..np]);
+        match reuse {
+            Some(slot) if slot.np >= np => {
+                for p in 0..np {
+                    li[p] = slot.li[p].conj();
+                }
+            }
+            _ => polylogs(&self.table, mu, z, &mut li[..np]),
+        }
+        if let Some(st) = store {
+            st.np = np;
+            st.li = li;
+        }
         let mut total = ZERO;
         for p in 0..np {
             total += g[p] * li[p];
@@ -288,20 +305,53 @@ impl CascadeKernel {
             }
         }
         let inv_s = 1.0 / self.flow.spacing;
-        for (ii, &z1) in zc.iter().enumerate() {
-            for (jj, &z0) in zv.iter().enumerate() {
-                let delta = z1 - z0;
-                let side = if delta > 0.0 { 1 } else { 0 };
-                let idx = ii * nv + jj;
-                let mut k = (out[idx] + self.model_tail(delta, 0, side) + self.model_tail(delta, 1, side)) * inv_s;
-                if delta > 0.0 {
-                    k += self.v * (-i * self.flow.lambda * delta).exp();
+        // Δ > 0 pairs first, storing their polylogs; a Δ < 0 pair whose mirror (1 − z_c, 1 − z_v)
+        // is in the point sets (the cos-spaced sets of §4 are symmetric) reuses them conjugated.
+        let mut slots = vec![[LiSlot { np: 0, li: [ZERO; NP] }; 2]; nc * nv];
+        let mirror = |v: &[f64], x: f64| v.iter().position(|&y| (y - (1.0 - x)).abs() < 1e-13);
+        for pass in 0..2 {
+            for (ii, &z1) in zc.iter().enumerate() {
+                for (jj, &z0) in zv.iter().enumerate() {
+                    let delta = z1 - z0;
+                    let side = if delta > 0.0 { 1 } else { 0 };
+                    if (pass == 0) != (side == 1) {
+                        continue;
+                    }
+                    let idx = ii * nv + jj;
+                    let mut tail = ZERO;
+                    if side == 1 {
+                        let mut st = slots[idx];
+                        for (si, slot) in st.iter_mut().enumerate() {
+                            tail += self.model_tail_shared(delta, si, side, None, Some(slot));
+                        }
+                        slots[idx] = st;
+                    } else {
+                        let partner = match (mirror(zc, z1), mirror(zv, z0)) {
+                            (Some(a), Some(b)) => Some(a * nv + b),
+                            _ => None,
+                        };
+                        for si in 0..2 {
+                            let reuse = partner.map(|q| &slots[q][si]);
+                            tail += self.model_tail_shared(delta, si, side, reuse, None);
+                        }
+                    }
+                    let mut k = (out[idx] + tail) * inv_s;
+                    if delta > 0.0 {
+                        k += self.v * (-i * self.flow.lambda * delta).exp();
+                    }
+                    out[idx] = k;
                 }
-                out[idx] = k;
             }
         }
         out
     }
+}
+
+/// Stored polylogarithms of one (pair, sign) for reuse by the mirror pair.
+#[derive(Clone, Copy)]
+struct LiSlot {
+    np: usize,
+    li: [C; NP],
 }
 
 #[cfg(test)]
@@ -347,5 +397,25 @@ mod tests {
             }
         }
         eprintln!("Kummer vs brute force: max relative deviation {worst:.2e}");
+    }
+}
+#[cfg(test)]
+mod matrix_tests {
+    use super::*;
+    /// the matrix (with mirror-pair polylog reuse) equals pointwise kernel values
+    #[test]
+    fn matrix_equals_pointwise_values() {
+        let f = Flow::new(0.7, 0.5, 45f64.to_radians(), 1.0, 60f64.to_radians());
+        let ker = CascadeKernel::new(f).unwrap();
+        let n = 12;
+        let zv: Vec<f64> = (0..n).map(|j| 0.5 * (1.0 - (j as f64 * PI / n as f64).cos())).collect();
+        let zc: Vec<f64> = (0..n).map(|i| 0.5 * (1.0 - ((2 * i + 1) as f64 * PI / (2 * n) as f64).cos())).collect();
+        let m = ker.matrix(&zc, &zv);
+        for i in 0..n {
+            for j in 0..n {
+                let v = ker.value(zc[i] - zv[j]);
+                assert!((m[i * n + j] - v).norm() < 1e-12 * (1.0 + v.norm()), "({i},{j}) {} vs {v}", m[i * n + j]);
+            }
+        }
     }
 }
