@@ -44,9 +44,12 @@ pub struct CascadeKernel {
     /// index 0: r = 0; 2n−1: r = −n (β > 0); 2n: r = +n (β < 0), n = 1..=R
     modes: Vec<Mode>,
     r: usize,
-    /// Taylor coefficients of A(x) and δκ(x) = κ − β q/Δ, [sign: 0 ↔ β>0, 1 ↔ β<0][side: 0 u, 1 d]
-    a: [[[C; NP]; 2]; 2],
+    /// Taylor coefficients of δκ(x) = κ − β q/Δ, [sign: 0 ↔ β>0, 1 ↔ β<0][side: 0 u, 1 d]
+    /// (those of A(x) enter through `h`)
     dk: [[[C; NP]; 2]; 2],
+    /// g_p(Δ) = Σ_m h[si][side][p][m] Δ^m: Taylor coefficients of A(x)·exp(iΔ(δκ(x) − δκ₀)) as
+    /// polynomials in Δ (Δ-independent, built once)
+    h: [[[[C; NP]; NP]; 2]; 2],
     /// q/Δ for [sign][side]
     q_over: [[C; 2]; 2],
     table: PolylogTable,
@@ -161,7 +164,34 @@ impl CascadeKernel {
             break;
         }
         let ln_rx = ((r as f64 + 1.0) * x_sing).ln().max(2.0);
-        Ok(CascadeKernel { flow: f, v: f.wake_v(), modes, r, a, dk, q_over, table: PolylogTable::new(), ln_rx })
+        // exp(iΔ Σ_{p≥1} d_p x^p) = Σ_p E_p(Δ) x^p with E_p a polynomial of degree p in Δ:
+        // p E_p = Σ_{j=1}^{p} j (i d_j) Δ E_{p−j}; then g_p = Σ_j a_j E_{p−j}
+        let mut h = [[[[ZERO; NP]; NP]; 2]; 2];
+        for si in 0..2 {
+            for side in 0..2 {
+                let d = &dk[si][side];
+                let mut e = [[ZERO; NP]; NP]; // e[p][m]
+                e[0][0] = C::new(1.0, 0.0);
+                for p in 1..NP {
+                    for j in 1..=p {
+                        let fj = (j as f64) * i * d[j] / p as f64;
+                        for m in 1..=p {
+                            let prev = e[p - j][m - 1];
+                            e[p][m] += fj * prev;
+                        }
+                    }
+                }
+                let av = &a[si][side];
+                for p in 0..NP {
+                    for j in 0..=p {
+                        for m in 0..=(p - j) {
+                            h[si][side][p][m] += av[j] * e[p - j][m];
+                        }
+                    }
+                }
+            }
+        }
+        Ok(CascadeKernel { flow: f, v: f.wake_v(), modes, r, dk, h, q_over, table: PolylogTable::new(), ln_rx })
     }
 
     /// Number of explicitly summed modes per side.
@@ -192,23 +222,13 @@ impl CascadeKernel {
         }
         let np = (((36.0 - l) / self.ln_rx).ceil() as usize).clamp(2, NP);
         // g_p = Taylor coefficients of A(x)·exp(iΔ δκ(x)); the factor e^{iΔδκ₀} is applied at the end
-        let d = &self.dk[si][side];
-        let fcoef: [C; NP] = std::array::from_fn(|p| i * delta * d[p]);
-        let mut e = [ZERO; NP];
-        e[0] = C::new(1.0, 0.0);
-        for p in 1..np {
-            let mut acc = ZERO;
-            for j in 1..=p {
-                acc += (j as f64) * fcoef[j] * e[p - j];
-            }
-            e[p] = acc / p as f64;
-        }
-        let a = &self.a[si][side];
+        let f0 = i * delta * self.dk[si][side][0];
+        let hh = &self.h[si][side];
         let mut g = [ZERO; NP];
         for p in 0..np {
-            let mut acc = ZERO;
-            for j in 0..=p {
-                acc += a[j] * e[p - j];
+            let mut acc = hh[p][p];
+            for m in (0..p).rev() {
+                acc = acc * delta + hh[p][m];
             }
             g[p] = acc;
         }
@@ -242,7 +262,7 @@ impl CascadeKernel {
             }
             head += zn * poly;
         }
-        (pre + fcoef[0]).exp() * (total - head)
+        (pre + f0).exp() * (total - head)
     }
 
     /// Kernel value K(Δ) (no log correction), Δ ≠ 0.

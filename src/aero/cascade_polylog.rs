@@ -27,50 +27,55 @@ const ZETA_POS: [f64; 9] = [
     1.000_994_575_127_818_1,
 ];
 
-fn zeta_even(j: usize) -> f64 {
+const fn zeta_even(j: usize) -> f64 {
     // ζ(2j), j ≥ 1
     if 2 * j <= 10 {
         return ZETA_POS[2 * j - 2];
     }
     let mut s = 1.0;
-    for m in 2..12 {
+    let mut m = 2;
+    while m < 12 {
         let r = 1.0 / (m * m) as f64;
         let mut t = 1.0;
-        let mut e = j;
-        let mut b = r;
-        while e > 0 {
-            if e & 1 == 1 {
-                t *= b;
-            }
-            b *= b;
-            e >>= 1;
+        let mut k = 0;
+        while k < j {
+            t *= r;
+            k += 1;
         }
         s += t;
+        m += 1;
     }
     s
 }
 
 /// Coefficients (−1)ʲ 2ζ(2j)(2j−1)!/(2j+p−1)! of the tail series, j = 1..J, p = 1..=MAX_ORDER
-/// (built once per kernel; nothing is cached globally).
+/// (a compile-time constant table).
 pub struct PolylogTable {
-    c: Vec<[f64; MAX_ORDER + 1]>,
+    c: &'static [[f64; MAX_ORDER + 1]; TAIL_TERMS],
 }
+
+const fn build_table() -> [[f64; MAX_ORDER + 1]; TAIL_TERMS] {
+    let mut c = [[0.0; MAX_ORDER + 1]; TAIL_TERMS];
+    let mut j = 1;
+    while j <= TAIL_TERMS {
+        let base = if j % 2 == 0 { 2.0 } else { -2.0 } * zeta_even(j);
+        let mut ratio = 1.0;
+        let mut p = 1;
+        while p <= MAX_ORDER {
+            ratio /= (2 * j + p - 1) as f64;
+            c[j - 1][p] = base * ratio;
+            p += 1;
+        }
+        j += 1;
+    }
+    c
+}
+
+static TABLE: [[f64; MAX_ORDER + 1]; TAIL_TERMS] = build_table();
 
 impl PolylogTable {
     pub fn new() -> Self {
-        let c = (1..=TAIL_TERMS)
-            .map(|j| {
-                let mut row = [0.0; MAX_ORDER + 1];
-                let base = if j % 2 == 0 { 2.0 } else { -2.0 } * zeta_even(j);
-                let mut ratio = 1.0;
-                for p in 1..=MAX_ORDER {
-                    ratio /= (2 * j + p - 1) as f64;
-                    row[p] = base * ratio;
-                }
-                row
-            })
-            .collect();
-        PolylogTable { c }
+        PolylogTable { c: &TABLE }
     }
 }
 
@@ -121,7 +126,7 @@ pub fn polylogs(table: &PolylogTable, mu: Complex64, z: Complex64, out: &mut [Co
         let mut wj = Complex64::new(1.0, 0.0);
         let mut mag = 1.0;
         let mut tails = [Complex64::new(0.0, 0.0); MAX_ORDER + 1];
-        for row in &table.c {
+        for row in table.c.iter() {
             wj *= w;
             mag *= wn;
             for p in 1..np {
