@@ -66,23 +66,65 @@ pub fn default_settings(case: &Case) -> AeroSettings {
 
 /// Build the database for `case` (its geometry at any fibre angle: the strips do not depend on it).
 pub fn aero_database(case: &Case, settings: AeroSettings, sigmas: &[f64]) -> Result<AeroDatabase> {
-    let model = BladeModel::from_case(case, case.blade.fiber_deg)?;
-    let kg = k_grid();
-    let mut points = Vec::new();
-    for p in operating_line(case) {
-        let (strips, momentum) = strips_at(case, &model, &p)?;
-        let mut tables = Vec::with_capacity(sigmas.len());
-        for &sigma in sigmas {
+    let mut b = AeroDatabaseBuilder::new(case, settings, sigmas)?;
+    while !b.step()? {}
+    Ok(b.finish())
+}
+
+/// The database built one operating point at a time, so that a front end can show progress and
+/// stay responsive (each `step` tabulates one speed for all phases and strips).
+#[derive(Debug, Clone)]
+pub struct AeroDatabaseBuilder {
+    case: Case,
+    model: BladeModel,
+    line: Vec<OperatingPoint>,
+    db: AeroDatabase,
+}
+
+impl AeroDatabaseBuilder {
+    pub fn new(case: &Case, settings: AeroSettings, sigmas: &[f64]) -> Result<Self> {
+        if sigmas.is_empty() || sigmas.iter().any(|s| !s.is_finite()) {
+            return Err(Error::input("sigma", "interblade phases must be finite and at least one"));
+        }
+        let model = BladeModel::from_case(case, case.blade.fiber_deg)?;
+        let kg = k_grid();
+        let ln_k_grid = kg.iter().map(|k| k.ln()).collect();
+        Ok(AeroDatabaseBuilder {
+            case: case.clone(),
+            model,
+            line: operating_line(case),
+            db: AeroDatabase { settings, sigmas: sigmas.to_vec(), k_grid: kg, ln_k_grid, points: Vec::new() },
+        })
+    }
+
+    /// Tabulate the next operating point; `Ok(true)` when all are done.
+    pub fn step(&mut self) -> Result<bool> {
+        let i = self.db.points.len();
+        if i >= self.line.len() {
+            return Ok(true);
+        }
+        let p = self.line[i];
+        let (strips, momentum) = strips_at(&self.case, &self.model, &p)?;
+        let mut tables = Vec::with_capacity(self.db.sigmas.len());
+        for &sigma in &self.db.sigmas {
             let mut per_strip = Vec::with_capacity(strips.len());
             for s in &strips {
-                per_strip.push(tabulate(s, sigma, &kg, &settings)?);
+                per_strip.push(tabulate(s, sigma, &self.db.k_grid, &self.db.settings)?);
             }
             tables.push(per_strip);
         }
-        points.push(PointAero { point: p, strips, momentum, tables });
+        self.db.points.push(PointAero { point: p, strips, momentum, tables });
+        Ok(self.db.points.len() >= self.line.len())
     }
-    let ln_k_grid = kg.iter().map(|k| k.ln()).collect();
-    Ok(AeroDatabase { settings, sigmas: sigmas.to_vec(), k_grid: kg, ln_k_grid, points })
+
+    /// Fraction of the operating points done.
+    pub fn progress(&self) -> f64 {
+        self.db.points.len() as f64 / self.line.len().max(1) as f64
+    }
+
+    pub fn finish(self) -> AeroDatabase {
+        self.db
+    }
 }
 
 /// Strips (and the momentum solution) at one operating point.

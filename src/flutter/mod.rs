@@ -327,6 +327,11 @@ impl FlutterSession {
         Ok(FlutterSession { case: case.clone(), db })
     }
 
+    /// A session from a finished database (see [`aero_table::AeroDatabaseBuilder`]).
+    pub fn from_database(case: &Case, db: AeroDatabase) -> FlutterSession {
+        FlutterSession { case: case.clone(), db }
+    }
+
     /// Flutter solution at `fiber_deg` for all phases.
     pub fn solve(&self, fiber_deg: f64) -> Result<FlutterSolution> {
         let (labels, modal) = modal_line(&self.case, fiber_deg, &self.db)?;

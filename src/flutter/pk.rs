@@ -80,6 +80,38 @@ pub fn state_matrix(k: &DMatrix<f64>, d: &DMatrix<f64>, a: &DMatrix<Complex64>, 
     s
 }
 
+/// Rayleigh-quotient (inverse) iteration on the state matrix from a nearby eigenpair: the root
+/// followed between two p-k iterations moves little, so 1–3 complex 2m×2m solves replace a
+/// full Schur decomposition.
+pub fn refine_eigenpair(st: &DMatrix<f64>, p0: Complex64, x0: &DVector<Complex64>) -> Option<(Complex64, DVector<Complex64>)> {
+    let n = st.nrows();
+    let a = st.map(|v| Complex64::new(v, 0.0));
+    let mut p = p0;
+    let mut x = x0.clone();
+    for _ in 0..6 {
+        let mut m = a.clone();
+        let shift = p + Complex64::new(1e-13, 1e-13) * p.norm().max(1.0);
+        for i in 0..n {
+            m[(i, i)] -= shift;
+        }
+        let z = m.lu().solve(&x)?;
+        let norm = z.norm();
+        if !norm.is_finite() || norm == 0.0 {
+            return None;
+        }
+        x = z / Complex64::new(norm, 0.0);
+        let ax = &a * &x;
+        let p_new = x.dotc(&ax);
+        let done = (p_new - p).norm() <= 1e-12 * p_new.norm().max(1.0);
+        p = p_new;
+        if done {
+            break;
+        }
+    }
+    let residual = (&a * &x - &x * p).norm();
+    (residual <= 1e-8 * (a.norm() + p.norm())).then_some((p, x))
+}
+
 /// |⟨a, b⟩| / (|a||b|) on the displacement part.
 fn correlation(a: &DVector<Complex64>, b: &DVector<Complex64>) -> f64 {
     let m = a.len().min(b.len());
@@ -109,10 +141,28 @@ pub fn pk_root(
     let m = k.nrows();
     let mut omega = omega0.abs().max(1e-6);
     let mut last: Option<PkRoot> = None;
+    // State-space eigenvector of the root followed, for the refinement between iterations.
+    let mut state: Option<(Complex64, DVector<Complex64>)> = None;
     for it in 1..=s.max_iterations {
         let a = aero(omega);
         let w = omega.abs().max(1e-9);
         let st = state_matrix(k, d, &a, omega);
+        if let Some((p0, x0)) = state.take() {
+            if let Some((p, x)) = refine_eigenpair(&st, p0, &x0).filter(|(p, _)| p.im > 0.0) {
+                let disp = DVector::from_fn(m, |i, _| x[i]);
+                let norm = disp.norm().max(1e-300);
+                let v = disp / Complex64::new(norm, 0.0);
+                let new = p.im;
+                let done = (new - omega).abs() <= s.tolerance * omega.max(1e-6);
+                omega = if it > 20 { 0.5 * (omega + new) } else { new };
+                last = Some(PkRoot { p, vector: v, converged: done, iterations: it });
+                state = Some((p, x));
+                if done {
+                    break;
+                }
+                continue;
+            }
+        }
         let kp = DMatrix::from_fn(m, m, |i, j| k[(i, j)] + a[(i, j)].re);
         let dp = DMatrix::from_fn(m, m, |i, j| Complex64::new(d[(i, j)] + a[(i, j)].im / w, 0.0));
         // Eigenvectors only for the roots nearest in frequency (the followed root is among them).
@@ -124,6 +174,7 @@ pub fn pk_root(
             .filter_map(|p| quadratic_eigenvector(&kp, &dp, p).map(|v| (correlation(reference, &v), p, v)))
             .max_by(|x, y| x.0.total_cmp(&y.0))?;
         let (_, p, v) = best;
+        state = Some((p, DVector::from_fn(2 * m, |i, _| if i < m { v[i] } else { v[i - m] * p })));
         let new = p.im;
         let done = (new - omega).abs() <= s.tolerance * omega.max(1e-6);
         // Damped update when the iteration oscillates.

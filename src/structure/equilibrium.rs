@@ -151,16 +151,30 @@ fn newton(
         let step = step.ok_or_else(|| {
             Error::not_converged("steady equilibrium (Newton–Raphson)", "singular tangent stiffness: the blade has lost its stiffness (divergence or buckling)")
         })?;
-        // Line search (paper Fig. 3): keep the least residual among the J points.
+        // Line search (paper Fig. 3): keep the least residual among the J points. In the quadratic
+        // convergence region the full step wins anyway: accept it at once when it cuts the
+        // residual tenfold (saves J − 1 residual evaluations per iteration).
         let jmax = s.line_search_points.max(1);
         let mut best: Option<(f64, DVector<f64>, DVector<f64>)> = None;
-        for j in 1..=jmax {
+        let full = &q + &step;
+        let r_full = residual(model, &full, omega, loads);
+        let n_full = r_full.norm();
+        if n_full.is_finite() && n_full < 0.1 * norm {
+            q = full;
+            r = r_full;
+            norm = n_full;
+            continue;
+        }
+        for j in 1..jmax {
             let trial = &q + &step * (j as f64 / jmax as f64);
             let rt = residual(model, &trial, omega, loads);
             let nt = rt.norm();
             if nt.is_finite() && best.as_ref().is_none_or(|b| nt < b.0) {
                 best = Some((nt, trial, rt));
             }
+        }
+        if n_full.is_finite() && best.as_ref().is_none_or(|b| n_full < b.0) {
+            best = Some((n_full, full, r_full));
         }
         // Beyond the paper: when none of its J points helps, backtrack along the same line.
         if best.as_ref().is_none_or(|b| b.0 >= norm) {
