@@ -191,3 +191,105 @@ pub fn campbell(case: &Case, fiber_deg: f64, rpm_max: f64, steps: usize) -> Resu
     }
     Ok(Campbell { fiber_deg, labels: tracker.labels, rpm, frequencies_hz: tracker.curves })
 }
+
+/// Cascade coefficients of one blade section against interblade phase (teaching panel):
+/// the strip at radius `radius` of the case's operating line at flight Mach `mach` (stagger, s/c,
+/// effective Mach M₀cos Λ from the steady momentum solution), reduced frequency `k`.
+#[derive(Debug, Clone, Serialize)]
+pub struct SectionVsPhase {
+    pub radius: f64,
+    pub effective_mach: f64,
+    pub stagger_deg: f64,
+    pub spacing: f64,
+    pub reduced_frequency: f64,
+    pub sigma_deg: Vec<f64>,
+    /// [re, im] per σ.
+    pub l_h: Vec<[f64; 2]>,
+    pub l_delta: Vec<[f64; 2]>,
+    pub m_h: Vec<[f64; 2]>,
+    pub m_delta: Vec<[f64; 2]>,
+    /// σ [deg] of the acoustic resonances (cut-on boundaries) in (−180, 180].
+    pub resonance_deg: Vec<f64>,
+}
+
+/// See [`SectionVsPhase`]; `points` σ values from −180° to 180°.
+pub fn section_vs_phase(case: &Case, mach: f64, radius: f64, k: f64, points: usize) -> Result<SectionVsPhase> {
+    use crate::aero::cascade::{cascade_coefficients, resonance_phases, CascadeParams};
+    if !(2..=2000).contains(&points) {
+        return Err(Error::input("points", format!("must lie in 2 … 2000, got {points}")));
+    }
+    crate::error::require_positive("k", k)?;
+    let model = BladeModel::from_case(case, case.blade.fiber_deg)?;
+    let line = crate::flutter::operating::operating_line(case);
+    let mut p = *line.first().ok_or_else(|| Error::input("operating.speeds", "empty operating line"))?;
+    if let crate::case::Operating::Propeller { advance_ratio, speed_of_sound, .. } = case.operating {
+        crate::error::require_positive("mach", mach)?;
+        p.mach = mach;
+        p.speed_m_s = mach * speed_of_sound;
+        p.omega = std::f64::consts::PI * p.speed_m_s / (advance_ratio * case.blade.tip_radius);
+        p.rpm = p.omega * 30.0 / std::f64::consts::PI;
+    } else {
+        return Err(Error::input("operating.kind", "the cascade panel needs a propeller case"));
+    }
+    let (strips, _) = crate::flutter::aero_table::strips_at(case, &model, &p)?;
+    let strip = strips
+        .iter()
+        .min_by(|a, b| (a.radius - radius).abs().total_cmp(&(b.radius - radius).abs()))
+        .ok_or_else(|| Error::input("radius", "no strips"))?;
+    let mut out = SectionVsPhase {
+        radius: strip.radius,
+        effective_mach: strip.effective_mach(),
+        stagger_deg: strip.stagger.to_degrees(),
+        spacing: strip.spacing,
+        reduced_frequency: k,
+        sigma_deg: Vec::new(),
+        l_h: Vec::new(),
+        l_delta: Vec::new(),
+        m_h: Vec::new(),
+        m_delta: Vec::new(),
+        resonance_deg: resonance_phases(strip.effective_mach(), k, strip.stagger, strip.spacing).iter().map(|s| s.to_degrees()).collect(),
+    };
+    for i in 0..points {
+        let sigma_deg = -180.0 + 360.0 * i as f64 / (points - 1) as f64;
+        let r = cascade_coefficients(&CascadeParams {
+            mach: strip.effective_mach(),
+            reduced_frequency: k,
+            interblade_phase: sigma_deg.to_radians(),
+            stagger: strip.stagger,
+            spacing: strip.spacing,
+            isolated: false,
+            points: 12,
+        })?;
+        let c = r.coefficients;
+        out.sigma_deg.push(sigma_deg);
+        out.l_h.push([c.l_h.re, c.l_h.im]);
+        out.l_delta.push([c.l_delta.re, c.l_delta.im]);
+        out.m_h.push([c.m_h.re, c.m_h.im]);
+        out.m_delta.push([c.m_delta.re, c.m_delta.im]);
+    }
+    Ok(out)
+}
+
+/// C′(k) = −L_h/(2πik) − ik/2 of the isolated airfoil for each Mach number (paper Fig. 2).
+#[derive(Debug, Clone, Serialize)]
+pub struct LiftDeficiency {
+    pub k: Vec<f64>,
+    pub mach: Vec<f64>,
+    /// `c_prime[mach][k]` = [re, im].
+    pub c_prime: Vec<Vec<[f64; 2]>>,
+}
+
+pub fn lift_deficiency(machs: &[f64], k_min: f64, k_max: f64, points: usize) -> Result<LiftDeficiency> {
+    crate::error::require_positive("k_min", k_min)?;
+    crate::error::require_positive("k_max", k_max)?;
+    if k_max <= k_min || !(2..=500).contains(&points) || machs.is_empty() || machs.len() > 10 {
+        return Err(Error::input("k", "need k_min < k_max, 2 … 500 points and 1 … 10 Mach numbers"));
+    }
+    let k: Vec<f64> = (0..points).map(|i| k_min * (k_max / k_min).powf(i as f64 / (points - 1) as f64)).collect();
+    let mut c_prime = Vec::new();
+    for &m in machs {
+        let curve = crate::aero::cascade::c_prime_curve(m, &k)?;
+        c_prime.push(curve.iter().map(|c| [c.re, c.im]).collect());
+    }
+    Ok(LiftDeficiency { k, mach: machs.to_vec(), c_prime })
+}
