@@ -51,8 +51,19 @@ impl LogMultiplier {
         if mach == 0.0 {
             return LogMultiplier { mach, b2, phi: vec![], gx: vec![], gw: vec![] };
         }
-        // Taylor coefficients of J0(Ma), J1(Ma) and e^{ia}
-        let n = F1_TERMS;
+        // Taylor coefficients of J0(Ma), J1(Ma) and e^{ia}; |φ_n| ≲ (1+M)ⁿ/n!, so the series is
+        // truncated where ((1+M)|a|_max)ⁿ/n! < 1e−17 (|a| ≤ λ/B² since |Δ| ≤ 1; series used up to (1+M)|a| = 6)
+        let amax = lambda / b2;
+        let xe = ((1.0 + mach) * amax).min(6.0);
+        let mut n = 8;
+        let mut term = 1.0;
+        for j in 1..=F1_TERMS {
+            term *= xe / j as f64;
+            n = j;
+            if term < 1e-17 && j >= 8 {
+                break;
+            }
+        }
         let h = 0.5 * mach;
         let mut j0c = vec![0.0; n + 2];
         let mut j1c = vec![0.0; n + 2];
@@ -85,7 +96,6 @@ impl LogMultiplier {
         for k in 1..=n {
             phi[k] = mach * mach * p0[k] - C::i() * mach * p1[k] - mach * b2 * p1[k - 1] / k as f64;
         }
-        let amax = lambda / b2;
         let (gx, gw) = if (1.0 + mach) * amax > 6.0 {
             gauss_legendre01(((amax * 1.5).ceil() as usize + 16).min(400))
         } else {

@@ -49,6 +49,9 @@ pub fn gauss_legendre01(n: usize) -> (Vec<f64>, Vec<f64>) {
     (x, w)
 }
 
+const GL_POINTS: usize = 10;
+const PANEL_MAX: f64 = 0.5;
+
 /// Possio kernel by β-quadrature (M > 0).
 pub struct PossioKernel {
     lambda: f64,
@@ -64,6 +67,11 @@ pub struct PossioKernel {
 impl PossioKernel {
     /// `delta_min` = smallest |Δ| that will be evaluated (sets the quadrature range).
     pub fn new(mach: f64, k: f64, delta_min: f64) -> PossioKernel {
+        Self::with_rule(mach, k, delta_min, GL_POINTS, PANEL_MAX)
+    }
+
+    /// As `new` with `n_gl` Gauss points per panel and cut-off panels of at most `h_max` in t.
+    pub fn with_rule(mach: f64, k: f64, delta_min: f64, n_gl: usize, h_max: f64) -> PossioKernel {
         let lambda = 2.0 * k;
         let b = (1.0 - mach * mach).sqrt();
         let ml = mach * lambda;
@@ -72,7 +80,7 @@ impl PossioKernel {
         let b2 = b * b;
         let d = mach * mach * lambda / b2;
         let i = C::i();
-        let (gx, gw) = gauss_legendre01(12);
+        let (gx, gw) = gauss_legendre01(n_gl);
         // cut-on: θ ∈ [0, π/2]
         let mut on = Vec::new();
         let n_on = 1 + (ml / 3.0).ceil() as usize;
@@ -96,7 +104,7 @@ impl PossioKernel {
         while *edges.last().unwrap() < t_max {
             let next = (edges.last().unwrap() + h).min(t_max);
             edges.push(next);
-            h = (2.0 * h).min(0.4);
+            h = (2.0 * h).min(h_max);
         }
         let mut off = Vec::new();
         for win in edges.windows(2) {
@@ -220,6 +228,17 @@ mod tests {
         let (s, c) = sici(10.0);
         assert!((s - 1.658_347_594_218_874).abs() < 1e-13);
         assert!((c + 0.045_456_433_004_455_37).abs() < 1e-13);
+    }
+    #[test]
+    fn possio_quadrature_converged() {
+        for &(m, k) in &[(0.5, 0.05), (0.5, 1.0), (0.8, 2.0), (0.05, 0.5)] {
+            let a = PossioKernel::new(m, k, 0.002);
+            let b = PossioKernel::with_rule(m, k, 0.002, 24, 0.1);
+            for &d in &[-0.9, -0.2, -0.01, -0.002, 0.002, 0.01, 0.2, 0.9] {
+                let (x, y) = (a.value(d), b.value(d));
+                assert!((x - y).norm() < 1e-12 * (1.0 + y.norm()), "M={m} k={k} Δ={d}: {x} vs {y}");
+            }
+        }
     }
     #[test]
     fn gauss_legendre_integrates_polynomials() {

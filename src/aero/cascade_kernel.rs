@@ -22,7 +22,7 @@ use std::f64::consts::PI;
 const ORDER: usize = 8;
 const NP: usize = ORDER + 1;
 /// Samples of the Cauchy integral for the Taylor coefficients.
-const CAUCHY_POINTS: usize = 32;
+const CAUCHY_POINTS: usize = 24;
 /// Largest number of explicitly summed modes per side.
 const R_MAX: usize = 20_000;
 /// Product form e^{iκz_i}·e^{−iκz_j} is used while |Im κ| stays below this.
