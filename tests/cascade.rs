@@ -392,6 +392,16 @@ fn t9_possio_table() {
     let p = CascadeParams { mach: 0.5, reduced_frequency: 1e-4, isolated: true, ..Default::default() };
     let ld = cascade_coefficients(&p).unwrap().coefficients.l_delta;
     assert!((ld.re - (-3.6268)).abs() < 1e-3, "{ld}");
+    // §9.3 qualitative: single-DOF pitch about the LE is aerodynamically unstable (Im M_δ > 0) at
+    // M = 0.7, k = 0.05 and M = 0.8, k = 0.1, stable at M = 0 for k ≥ 0.05
+    for &(m, k) in &[(0.7, 0.05), (0.8, 0.1)] {
+        let p = CascadeParams { mach: m, reduced_frequency: k, isolated: true, points: 16, ..Default::default() };
+        let md = cascade_coefficients(&p).unwrap().coefficients.m_delta;
+        assert!(md.im > 0.0, "M={m} k={k}: M_δ = {md}");
+    }
+    for &k in &[0.05, 0.1, 0.5, 1.0] {
+        assert!(isolated_incompressible(k).m_delta.im < 0.0);
+    }
     eprintln!("T9 max Possio error {worst:.2e}");
 }
 
