@@ -16,6 +16,12 @@ fn arr(x: &Coefficients) -> [C; 4] {
     [x.l_h, x.l_delta, x.m_h, x.m_delta]
 }
 
+/// Every real and imaginary part agrees with a table printed to 6 decimals, i.e. to within the
+/// rounding half-unit 5e-7 (plus 2e-9 for the reference's own accuracy).
+fn rounds_to_table(a: &[C; 4], b: &[C; 4]) -> bool {
+    a.iter().zip(b).all(|(x, y)| (x.re - y.re).abs() <= 5.02e-7 && (x.im - y.im).abs() <= 5.02e-7)
+}
+
 fn max_err(a: &[C; 4], b: &[C; 4]) -> f64 {
     a.iter().zip(b).map(|(x, y)| (x - y).norm()).fold(0.0, f64::max)
 }
@@ -110,6 +116,8 @@ fn t1_theodorsen_table() {
         let e = (theodorsen(k) - c(f, g)).norm();
         worst = worst.max(e);
         assert!(e < 1e-6, "k={k}: {} vs {f} {g}", theodorsen(k));
+        let t = theodorsen(k);
+        assert!((t.re - f).abs() <= 5.02e-7 && (t.im - g).abs() <= 5.02e-7, "k={k}: not the table's rounding {t}");
     }
     // limits
     assert!((theodorsen(1e-8) - c(1.0, 0.0)).norm() < 1e-6);
@@ -123,6 +131,7 @@ fn t2_isolated_incompressible_closed_form_and_collocation() {
     let mut worst_tab = 0.0f64;
     for (k, row) in &ISO_INC {
         let e = max_err(&arr(&isolated_incompressible(*k)), row);
+        assert!(rounds_to_table(&arr(&isolated_incompressible(*k)), row), "k={k}");
         worst_tab = worst_tab.max(e);
         assert!(e < 1e-6, "k={k}: closed form vs table {e}");
     }
@@ -178,6 +187,8 @@ fn t3_kernel_values() {
         let e = (v - kv).norm();
         worst = worst.max(e);
         assert!(e < 1e-7, "Δ={d}: {v} vs {kv}");
+        // printed to 8 decimals
+        assert!((v.re - kv.re).abs() <= 5.1e-9 && (v.im - kv.im).abs() <= 5.1e-9, "Δ={d}: not the table's rounding {v}");
     }
     eprintln!("T3 max kernel error {worst:.2e}");
 }
@@ -211,6 +222,7 @@ fn t4_incompressible_cascade() {
         let e = max_err(&arr(&r.coefficients), row);
         worst = worst.max(e);
         assert!(e < 1e-6, "σ={sig}: err {e} {:?}", r.coefficients);
+        assert!(rounds_to_table(&arr(&r.coefficients), row), "σ={sig}: not the table's rounding {:?}", r.coefficients);
     }
     eprintln!("T4 max error {worst:.2e}");
 }
@@ -223,6 +235,7 @@ fn t5_compressible_cascade() {
         let e = max_err(&arr(&r.coefficients), row);
         worst = worst.max(e);
         assert!(e < 1e-6, "σ={sig}: err {e} {:?}", r.coefficients);
+        assert!(rounds_to_table(&arr(&r.coefficients), row), "σ={sig}: not the table's rounding {:?}", r.coefficients);
     }
     eprintln!("T5 max error {worst:.2e}");
 }
@@ -382,6 +395,7 @@ fn t9_possio_table() {
             let e = max_err(&arr(&r.coefficients), row);
             worst = worst.max(e);
             assert!(e < 1e-6, "M={m} k={k} N={n}: {e} {:?}", r.coefficients);
+            assert!(rounds_to_table(&arr(&r.coefficients), row), "M={m} k={k}: not the table's rounding {:?}", r.coefficients);
         }
     }
     // small M approaches Theodorsen (O(M²))
