@@ -16,6 +16,9 @@ pub struct ModeSummary {
     /// Dominant content: `1F`, `2F`, `1L`, `1T`, `1E` (flap, lag, torsion, extension).
     pub label: String,
     pub frequency_hz: f64,
+    /// Kinetic-energy shares of lead, flap, torsion and extension; the torsion share of a flap
+    /// mode (and the flap share of a torsion mode) is its bending–torsion coupling.
+    pub content: crate::structure::modes::ModeContent,
 }
 
 /// `propflutter modes`.
@@ -88,7 +91,11 @@ pub fn modal_state_of(model: BladeModel, omega: f64, count: usize, start: Option
 }
 
 fn summaries(modes: &[Mode]) -> Vec<ModeSummary> {
-    modes.iter().enumerate().map(|(i, m)| ModeSummary { index: i + 1, label: m.label.clone(), frequency_hz: m.frequency_hz() }).collect()
+    modes
+        .iter()
+        .enumerate()
+        .map(|(i, m)| ModeSummary { index: i + 1, label: m.label.clone(), frequency_hz: m.frequency_hz(), content: m.content })
+        .collect()
 }
 
 /// Natural frequencies and labels at one fibre sweep and rotor speed.

@@ -32,7 +32,7 @@ pub fn linearise(model: &BladeModel, eq: &Equilibrium) -> LinearSystem {
 
 /// Content of a mode: shares of its kinetic energy in lead (v), flap (w), torsion (φ) and
 /// extension (u) DOFs, from the diagonal blocks of M; they sum to one.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ModeContent {
     pub lead: f64,
     pub flap: f64,
