@@ -194,6 +194,7 @@ fn t3_kernel_values() {
 }
 
 #[test]
+#[allow(clippy::approx_constant)] // β₀ = π/3 as printed in the table
 fn t3_mode_data() {
     // §9.5 mode table (s/c = 1, ξ = 30°, M = 0.5, k = 0.5, σ = 60°)
     let f = Flow::new(0.5, 0.5, 30f64.to_radians(), 1.0, 60f64.to_radians());
@@ -241,6 +242,7 @@ fn t5_compressible_cascade() {
 }
 
 #[test]
+#[allow(clippy::type_complexity)]
 fn t5b_nastran_comparison_cases_smith_column() {
     // §9.7 "Smith (N = 16)" column, printed to 4 decimals
     let cases: [((f64, f64, f64, f64, f64), [C; 4]); 4] = [
@@ -260,9 +262,9 @@ fn t5b_nastran_comparison_cases_smith_column() {
 fn t6_steady_prandtl_glauert() {
     let k = 1e-10; // steady limit; the residual is O(k) (9.5e-9 at k = 1e-9)
     let mut worst = 0.0f64;
-    for &(m, xi_deg, s, sig_deg) in &[(0.5, 30.0f64, 1.0, 60.0), (0.8, 60.0, 1.0, 120.0), (0.7, -20.0, 0.8, -90.0), (0.3, 0.0, 1.5, 180.0)] {
+    for &(m, xi_deg, s, sig_deg) in &[(0.5f64, 30.0f64, 1.0, 60.0), (0.8, 60.0, 1.0, 120.0), (0.7, -20.0, 0.8, -90.0), (0.3, 0.0, 1.5, 180.0)] {
         let xi = xi_deg.to_radians();
-        let b = (1.0 - m * m as f64).sqrt();
+        let b = (1.0 - m * m).sqrt();
         let bc = (1.0 - m * m * xi.cos().powi(2)).sqrt();
         let comp = cascade(m, k, xi_deg, s, sig_deg, 16).coefficients;
         let xi_pg = (xi.tan() / b).atan();
@@ -535,7 +537,7 @@ fn report_json_shape() {
     assert_eq!(v["m_delta"][1].as_f64().unwrap(), r.coefficients.m_delta.im);
     assert_eq!(v["c_prime"][0].as_f64().unwrap(), r.c_prime.re);
     assert_eq!(v["resonance"]["cut_on_modes"][0].as_i64().unwrap(), 0);
-    assert_eq!(v["resonance"]["near_resonance"].as_bool().unwrap(), false);
+    assert!(!v["resonance"]["near_resonance"].as_bool().unwrap());
     assert_eq!(v["resonance"]["phases_deg"].as_array().unwrap().len(), 2);
     let s = serde_json::to_value(r.coefficients).unwrap();
     assert_eq!(s["l_delta"][0].as_f64().unwrap(), r.coefficients.l_delta.re);

@@ -10,6 +10,8 @@
 //!   velocity/W, multiplied by iλ afterwards), pitch about the LE w/W = 1 + iλz_i.
 //! * L/(ρW²c) = −Σ_j γ_j, M_LE/(ρW²c²) = −Σ_j z_j γ_j.
 
+#![allow(clippy::needless_range_loop)] // index loops mirror the formulas' subscripts
+
 use super::cascade::Coefficients;
 use super::cascade_bessel::{j0, j1};
 use super::cascade_isolated::gauss_legendre01;
@@ -70,7 +72,7 @@ impl LogMultiplier {
         let mut t0 = 1.0; // (−1)^m h^{2m}/(m!)²
         let mut t1 = h; // (−1)^m h^{2m+1}/(m!(m+1)!)
         let mut m = 0;
-        while 2 * m + 1 <= n + 1 {
+        while 2 * m <= n {
             if 2 * m <= n + 1 {
                 j0c[2 * m] = t0;
             }
@@ -188,7 +190,7 @@ fn lu_solve(a: &mut [C], b: &mut [C], n: usize, nrhs: usize) -> Result<()> {
                 piv = r;
             }
         }
-        if !(best > 1e-300) || !best.is_finite() {
+        if best.is_nan() || best <= 1e-300 || !best.is_finite() {
             return Err(Error::not_converged("cascade collocation", "singular kernel matrix"));
         }
         if piv != col {

@@ -220,7 +220,7 @@ mod tests {
     #[test]
     fn sici_values() {
         let (s, c) = sici(1.0);
-        assert!((s - 0.946_083_070_367_183_0).abs() < 1e-14);
+        assert!((s - 0.946_083_070_367_183).abs() < 1e-14);
         assert!((c - 0.337_403_922_900_968_1).abs() < 1e-14);
         let (s4, c4) = sici(4.0);
         let (s4b, c4b) = sici(4.0 + 1e-13);

@@ -12,6 +12,8 @@
 //! Σ_{n≥1} e^{iβ_n q} Σ_p g_p n^{−p} = e^{iσq/s} Σ_p g_p Li_p(e^{±2πiq/s}) is summed in closed
 //! form. Only the first R (≈ 12/radius, typically 10–20) exact-minus-model terms are summed.
 
+#![allow(clippy::needless_range_loop)] // index loops mirror the formulas' subscripts
+
 use super::cascade_polylog::{polylogs, PolylogTable};
 use super::cascade_waves::{Flow, Waves};
 use crate::error::{Error, Result};
@@ -79,7 +81,7 @@ impl CascadeKernel {
         cand(C::new(-lam * sn, lam * cs));
         cand(C::new(-lam * sn, -lam * cs));
         let r_f = (12.0 / x_sing).ceil().max(8.0);
-        if !(r_f <= R_MAX as f64) {
+        if r_f.is_nan() || r_f > R_MAX as f64 {
             return Err(Error::not_converged(
                 "cascade mode sum",
                 format!("would need more than {R_MAX} modes per side (s/c = {s}, k = {}, M = {})", lam / 2.0, f.mach),

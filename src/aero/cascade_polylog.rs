@@ -8,6 +8,8 @@
 //!   Li_0(z) = z/(1 − z) = −e^μ/expm1(μ).
 //! * otherwise (|z| < 0.12) the defining series.
 
+#![allow(clippy::needless_range_loop)] // index loops mirror the formulas' subscripts
+
 use num_complex::Complex64;
 use std::f64::consts::PI;
 
@@ -19,8 +21,8 @@ const ZETA_POS: [f64; 9] = [
     1.644_934_066_848_226_4,
     1.202_056_903_159_594_3,
     1.082_323_233_711_138_2,
-    1.036_927_755_143_369_9,
-    1.017_343_061_984_449_1,
+    1.036_927_755_143_37,
+    1.017_343_061_984_449,
     1.008_349_277_381_922_8,
     1.004_077_356_197_944_3,
     1.002_008_392_826_082_2,

@@ -122,7 +122,7 @@ pub fn wrap_pi(a: f64) -> f64 {
 /// σ_res = λ (s/c) M (M sin ξ ∓ B_C)/B²; mode r cuts on for σ − 2πr strictly between them.
 /// Returns (σ₋, σ₊) unwrapped; None at M = 0 (no acoustic resonance: the β = 0 term vanishes).
 pub fn resonance_pair(mach: f64, lambda: f64, stagger: f64, spacing: f64) -> Option<(f64, f64)> {
-    if !(mach > 0.0) {
+    if mach.is_nan() || mach <= 0.0 {
         return None;
     }
     let (sn, cs) = stagger.sin_cos();

@@ -11,7 +11,7 @@ use std::f64::consts::PI;
 /// Limits: C → 1 as k → 0 and C → ½ as k → ∞; for k ≤ 0 or non-finite k this returns
 /// the k → 0⁺ limit 1 (callers validate k; nothing here panics or returns NaN).
 pub fn theodorsen(k: f64) -> Complex64 {
-    if !(k > 0.0) || !k.is_finite() {
+    if k.is_nan() || k <= 0.0 || !k.is_finite() {
         return if k == f64::INFINITY { Complex64::new(0.5, 0.0) } else { Complex64::new(1.0, 0.0) };
     }
     if k < 1e-300 {
