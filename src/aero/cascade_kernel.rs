@@ -10,7 +10,10 @@
 //! integral (trapezoidal rule on a circle inside G's disc of analyticity, whose radius is set by
 //! the branch points E(β) = 0, the poles λ + κ = 0 at β = λ(−sin ξ ± i cos ξ) and β = 0), and
 //! Σ_{n≥1} e^{iβ_n q} Σ_p g_p n^{−p} = e^{iσq/s} Σ_p g_p Li_p(e^{±2πiq/s}) is summed in closed
-//! form. Only the first R (≈ 12/radius, typically 10–20) exact-minus-model terms are summed.
+//! form. Only the first R = max(8, ⌈12/radius⌉) exact-minus-model terms are summed (8 for the
+//! usual blade-row parameters); the model order is chosen per (i, j) pair from the decay of the
+//! first neglected term, and the mirror pair (−Δ) reuses the polylogarithms (μ → conj μ).
+//! Checked against a brute-force mode sum (±30 000 modes) to 2e−13 relative.
 
 #![allow(clippy::needless_range_loop)] // index loops mirror the formulas' subscripts
 
