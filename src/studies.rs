@@ -300,3 +300,68 @@ pub fn lift_deficiency(machs: &[f64], k_min: f64, k_max: f64, points: usize) -> 
     }
     Ok(LiftDeficiency { k, mach: machs.to_vec(), c_prime })
 }
+
+/// One mode's shape along the span (paper Fig. 14).
+#[derive(Debug, Clone, Serialize)]
+pub struct ModeShape {
+    pub label: String,
+    pub frequency_hz: f64,
+    /// Lead v, flap w, elongation u at the nodes, divided by the largest translation of the mode.
+    pub lead: Vec<f64>,
+    pub flap: Vec<f64>,
+    pub elongation: Vec<f64>,
+    /// Torsion φ at the nodes as the leading-edge displacement φ·c/2 (semichord at that radius),
+    /// divided by the same largest translation.
+    pub torsion: Vec<f64>,
+    /// Bending–torsion coupling: the smaller of the flap and torsion kinetic-energy shares over
+    /// their sum (0: pure bending or pure torsion, 0.5: equal parts).
+    pub coupling: f64,
+    pub content: crate::structure::modes::ModeContent,
+}
+
+/// Mode shapes of the first `count` modes at a fibre sweep and rotor speed.
+#[derive(Debug, Clone, Serialize)]
+pub struct ModeShapes {
+    pub fiber_deg: f64,
+    pub rpm: f64,
+    /// Node radii [m], root to tip.
+    pub radius: Vec<f64>,
+    pub modes: Vec<ModeShape>,
+}
+
+pub fn mode_shapes(case: &Case, fiber_deg: f64, rpm: f64, count: usize) -> Result<ModeShapes> {
+    use crate::structure::assembly::{NODE_PHI, NODE_U, NODE_V, NODE_W};
+    if count == 0 || count > 8 * case.analysis.elements {
+        return Err(Error::input("count", format!("must lie in 1 … {}", 8 * case.analysis.elements)));
+    }
+    let omega = omega_from_rpm(rpm)?;
+    let st = modal_state(case, fiber_deg, omega, count, None)?;
+    let radius = st.model.node_radius.clone();
+    let semichord: Vec<f64> = radius.iter().map(|&r| 0.5 * st.model.aero_section(r).0).collect();
+    let modes = st
+        .modes
+        .iter()
+        .map(|m| {
+            let at = |node: usize, off: usize| if node == 0 { 0.0 } else { m.shape[8 * (node - 1) + off] };
+            let n = radius.len();
+            let lead: Vec<f64> = (0..n).map(|k| at(k, NODE_V)).collect();
+            let flap: Vec<f64> = (0..n).map(|k| at(k, NODE_W)).collect();
+            let elongation: Vec<f64> = (0..n).map(|k| at(k, NODE_U)).collect();
+            let torsion: Vec<f64> = (0..n).map(|k| at(k, NODE_PHI) * semichord[k]).collect();
+            let scale = lead.iter().chain(&flap).chain(&elongation).chain(&torsion).fold(0.0f64, |a, v| a.max(v.abs())).max(1e-300);
+            let norm = |v: Vec<f64>| v.into_iter().map(|x| x / scale).collect::<Vec<_>>();
+            let c = m.content;
+            ModeShape {
+                label: m.label.clone(),
+                frequency_hz: m.frequency_hz(),
+                lead: norm(lead),
+                flap: norm(flap),
+                elongation: norm(elongation),
+                torsion: norm(torsion),
+                coupling: c.flap.min(c.torsion) / (c.flap + c.torsion).max(1e-300),
+                content: c,
+            }
+        })
+        .collect();
+    Ok(ModeShapes { fiber_deg, rpm, radius, modes })
+}

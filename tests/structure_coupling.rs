@@ -147,3 +147,23 @@ fn element_count_convergence_on_sr3() {
     assert!(d[1] < d[0] && d[2] < d[1], "differences {d:?} do not shrink");
     assert!((f[1] - f[3]).abs() / f[3] < 0.02, "12 elements within 2 % of 48");
 }
+
+#[test]
+fn mode_shapes_and_coupling_follow_the_fibre() {
+    // Paper Fig. 14 / Results: the first flap mode has the least bending–torsion coupling with
+    // fibres along the elastic axis; shapes are normalised and vanish at the clamped root.
+    let case = preset("sr3").unwrap();
+    let coupling = |fiber: f64| studies::mode_shapes(&case, fiber, 7500.0, 4).unwrap();
+    let (c0, c23, c60) = (coupling(0.0), coupling(23.0), coupling(60.0));
+    for s in [&c0, &c23, &c60] {
+        assert_eq!(s.modes.len(), 4);
+        for m in &s.modes {
+            let max = m.lead.iter().chain(&m.flap).chain(&m.torsion).chain(&m.elongation).fold(0.0f64, |a, v| a.max(v.abs()));
+            assert!((max - 1.0).abs() < 1e-12);
+            assert!(m.flap[0] == 0.0 && m.torsion[0] == 0.0);
+        }
+    }
+    let (a, b, c) = (c0.modes[0].coupling, c23.modes[0].coupling, c60.modes[0].coupling);
+    eprintln!("1F bending–torsion coupling at 0°, 23°, 60°: {a:.2e}, {b:.2e}, {c:.2e}");
+    assert!(b < a && b < c);
+}

@@ -20,6 +20,8 @@ COMMANDS
   flutter      [--fiber-deg X] [--sigma-deg S | --all-phases] [--isolated] [--no-tip-loss]
                                                         p-k flutter along the operating line
   bench        [--repeat N]                             time the aerodynamic tables and the full flutter solve
+  mode-shapes  [--fiber-deg X] [--rpm R] [--count N]    lead, flap, torsion, elongation along the span (Fig. 14)
+  tailoring    --from A --to B --step S                 flutter-onset Mach over fibre sweep and σ
   presets                                               list the shipped presets
   case                                                  print the case as JSON
 
@@ -280,6 +282,47 @@ fn run(args: &[String]) -> Result<String, Error> {
                 Ok(json(&sol))
             }
         }
+        "mode-shapes" => {
+            o.check_known(&["fiber-deg", "rpm", "count"])?;
+            let case = o.case()?;
+            let fiber = o.number("fiber-deg")?.unwrap_or(case.blade.fiber_deg);
+            let r = studies::mode_shapes(&case, fiber, o.number("rpm")?.unwrap_or(0.0), o.count("count")?.unwrap_or(4))?;
+            if csv {
+                let mut s = String::from("mode,label,radius_m,lead,flap,torsion,elongation\n");
+                for (i, m) in r.modes.iter().enumerate() {
+                    for (k, rad) in r.radius.iter().enumerate() {
+                        s += &format!("{},{},{},{},{},{},{}\n", i + 1, m.label, rad, m.lead[k], m.flap[k], m.torsion[k], m.elongation[k]);
+                    }
+                }
+                Ok(s.trim_end().to_string())
+            } else {
+                Ok(json(&r))
+            }
+        }
+        "tailoring" => {
+            o.check_known(&["from", "to", "step"])?;
+            let case = o.case()?;
+            let (from, to, step) = (o.required("from")?, o.required("to")?, o.required("step")?);
+            if !(step > 0.0) || !(to >= from) || ((to - from) / step) > 360.0 {
+                return Err(Error::input("--step", "need step > 0, to ≥ from and at most 361 fibre angles"));
+            }
+            let session = propflutter::flutter::FlutterSession::new(&case)?;
+            let n = ((to - from) / step + 1e-9).floor() as usize + 1;
+            let mut rows = Vec::with_capacity(n);
+            for i in 0..n {
+                rows.push(session.tailoring_row(from + step * i as f64)?);
+            }
+            if csv {
+                let sig = rows.first().map(|r| r.sigma_deg.clone()).unwrap_or_default();
+                let mut s = format!("fiber_deg,{}\n", sig.iter().map(|x| format!("onset_mach_sigma_{x}")).collect::<Vec<_>>().join(","));
+                for r in &rows {
+                    s += &format!("{},{}\n", r.fiber_deg, r.onset_mach.iter().map(|m| m.map(|v| v.to_string()).unwrap_or_default()).collect::<Vec<_>>().join(","));
+                }
+                Ok(s.trim_end().to_string())
+            } else {
+                Ok(json(&rows))
+            }
+        }
         "bench" => {
             o.check_known(&["repeat", "fiber-deg"])?;
             let case = o.case()?;
@@ -311,7 +354,7 @@ fn run(args: &[String]) -> Result<String, Error> {
         }
         other => Err(Error::input(
             "command",
-            format!("unknown command `{other}`; one of modes, fiber-sweep, campbell, cascade, momentum, presets, case"),
+            format!("unknown command `{other}`; one of modes, fiber-sweep, campbell, cascade, momentum, flutter, mode-shapes, tailoring, bench, presets, case"),
         )),
     }
 }

@@ -344,3 +344,28 @@ impl FlutterSession {
         self.db.points.iter().map(|p| p.point).collect()
     }
 }
+
+/// One row of the tailoring map: the flutter-onset flight Mach number per interblade phase at one
+/// fibre sweep (`None`: no flutter in the range for that σ).
+#[derive(Debug, Clone, Serialize)]
+pub struct TailoringRow {
+    pub fiber_deg: f64,
+    pub sigma_deg: Vec<f64>,
+    pub onset_mach: Vec<Option<f64>>,
+    /// Mode number of each onset.
+    pub onset_mode: Vec<Option<usize>>,
+}
+
+impl FlutterSession {
+    /// Tailoring-map row at `fiber_deg` (one full solve); a front end calls it per fibre angle to
+    /// build the map progressively.
+    pub fn tailoring_row(&self, fiber_deg: f64) -> Result<TailoringRow> {
+        let sol = self.solve(fiber_deg)?;
+        Ok(TailoringRow {
+            fiber_deg,
+            sigma_deg: sol.phases.iter().map(|p| p.sigma_deg).collect(),
+            onset_mach: sol.phases.iter().map(|p| p.onset.map(|o| o.mach)).collect(),
+            onset_mode: sol.phases.iter().map(|p| p.onset.map(|o| o.mode)).collect(),
+        })
+    }
+}
