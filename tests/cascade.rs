@@ -577,3 +577,46 @@ fn never_nan_on_a_sweep() {
         assert!(r.c_prime.re.is_finite() && r.c_prime.im.is_finite());
     }
 }
+
+#[test]
+fn random_inputs_never_nan_or_panic() {
+    // deterministic LCG over the whole accepted input box (and a little outside it)
+    let mut state: u64 = 0x9E37_79B9_7F4A_7C15;
+    let mut u = || {
+        state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    for _ in 0..120 {
+        let p = CascadeParams {
+            mach: u() * 1.02,
+            reduced_frequency: 10f64.powf(-4.0 + 5.4 * u()),
+            interblade_phase: (u() - 0.5) * 20.0,
+            stagger: (u() - 0.5) * 3.2,
+            spacing: 10f64.powf(-1.5 + 3.5 * u()),
+            isolated: u() < 0.2,
+            points: 2 + (u() * 20.0) as usize,
+        };
+        match cascade_coefficients(&p) {
+            Ok(r) => {
+                for z in arr(&r.coefficients).iter().chain([r.c_prime].iter()) {
+                    assert!(z.re.is_finite() && z.im.is_finite(), "{p:?}");
+                }
+                for ph in &r.resonance.phases_deg {
+                    assert!(ph.is_finite() && *ph > -180.0 && *ph <= 180.0);
+                }
+            }
+            Err(Error::Input { field, .. }) => {
+                // only genuinely out-of-range fields may be rejected
+                let ok_field = match field.as_str() {
+                    "mach" => p.mach > 0.99,
+                    "k" => p.reduced_frequency > 20.0,
+                    "stagger_deg" => !p.isolated && p.stagger.abs() > 85f64.to_radians(),
+                    "spacing" => !p.isolated && !(0.05..=1000.0).contains(&p.spacing),
+                    _ => false,
+                };
+                assert!(ok_field, "rejected {field} for {p:?}");
+            }
+            Err(_) => {}
+        }
+    }
+}
