@@ -254,7 +254,10 @@ fn cut_on_modes(p: &CascadeParams) -> Vec<i64> {
 
 /// Smith's cascade coefficients (paper Eq. 16) for heave and pitch about the LE, with the
 /// resonance report of §5. Isolated: Possio (M > 0) or Theodorsen's closed form (M = 0).
-/// Never returns NaN/∞: bad input → `Error::Input` naming the field.
+/// Never returns NaN/∞: bad input → `Error::Input` naming the field; an accepted but extreme
+/// combination whose mode sum would need more than 20 000 explicit modes per side (very large
+/// s/c·k·M/(1 − M)) → `Error::NotConverged` (use `isolated` there).
+/// Cost (N = 12, s/c ≈ 1): about 60–160 µs per set natively; isolated Possio about 150–180 µs.
 pub fn cascade_coefficients(p: &CascadeParams) -> Result<CascadeResult> {
     validate(p)?;
     let k = p.reduced_frequency;
