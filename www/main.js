@@ -13,7 +13,18 @@ const ui = {
   fiberPlot: $("fiber-plot"), campbellPlot: $("campbell-plot"),
   caseJson: $("case-json"), applyCase: $("apply-case"), caseFile: $("case-file"), download: $("download-case"),
   version: $("version"), campbellCaption: $("campbell-caption"),
+  // flutter
+  phase: $("phase"), phaseValue: $("phase-value"), speed: $("speed"), speedValue: $("speed-value"),
+  flutterProgressBox: $("flutter-progress-box"), flutterProgress: $("flutter-progress"), flutterProgressText: $("flutter-progress-text"),
+  flutterOnset: $("flutter-onset"), flutterError: $("flutter-error"),
+  flutterWarnings: $("flutter-warnings"), flutterWarningsSummary: $("flutter-warnings-summary"), flutterWarningsList: $("flutter-warnings-list"),
+  freqPlot: $("flutter-frequency-plot"), dampPlot: $("flutter-damping-plot"), phasePlot: $("flutter-phase-plot"),
+  // teaching panel
+  ldMach: $("ld-mach"), ldMachValue: $("ld-mach-value"), ldLog: $("ld-log"),
+  secRadius: $("sec-radius"), secMach: $("sec-mach"), secK: $("sec-k"), secParts: $("sec-parts"),
+  liftPlot: $("lift-deficiency-plot"), sectionPlot: $("section-plot"), teachingError: $("teaching-error"), teachingStatus: $("teaching-status"),
 };
+const ALL_CANVASES = () => [ui.fiberPlot, ui.campbellPlot, ui.freqPlot, ui.dampPlot, ui.phasePlot, ui.liftPlot, ui.sectionPlot];
 const CAMPBELL_CAPTION = "Campbell diagram at the slider's fibre sweep: frequencies [Hz] against rotor speed [rpm], " +
   "with engine-order lines f = n·rpm/60 (1P, 2P, …).";
 const WING_CAPTION = "A fixed wing does not rotate: its natural frequencies [Hz] at rest, by mode number.";
@@ -24,6 +35,14 @@ const probe = (window.__propflutter = {
   lastComputeMs: null, sweepComputeMs: null, campbellComputeMs: null, drawMs: null,
   drawCount: 0, fiberDrawCount: 0, campbellDrawCount: 0, computeCount: 0, campbellSpeeds: null,
   lastError: null, errorCount: 0,
+  // Flutter (worker): table build and solve times [ms] as measured in the worker, the round trip
+  // slider move → solution drawn, and the redraw after a phase-slider move (no recompute).
+  flutter: {
+    ready: false, progress: 0, tableMs: null, lastSolveMs: null, lastRoundTripMs: null, lastDrawMs: null,
+    phaseRedrawMs: null, speedRedrawMs: null, solveCount: 0, droppedCount: 0, drawCount: 0,
+    fiberDeg: null, phase: null, onset: null, warnings: 0, error: null,
+  },
+  teaching: { liftMs: null, sectionMs: null, liftDrawCount: 0, sectionDrawCount: 0, error: null },
 });
 
 const state = {
@@ -227,6 +246,8 @@ async function loadCase(source) {
   state.campbellRpmMax = niceCeil(info.rpm_max * 1.05);
 
   ui.caseJson.value = guardedJson(source);
+  flutterLoad(source, info);     // the worker builds the aerodynamic table meanwhile
+  teachingCase(info);
   ui.status.textContent = `Case ${caseLabel()} · computing…`;
   await nextPaint();
   if (token !== loadToken) return false; // another case was chosen meanwhile
@@ -236,6 +257,7 @@ async function loadCase(source) {
     computeCampbell();
     draw({ fiber: true, campbell: true });
   });
+  computeTeaching();
   probe.preset = PRESETS.includes(source) ? source : "custom";
   probe.fiberDeg = state.fiber;
   probe.busy = false;
@@ -269,6 +291,7 @@ function updateFiber(steps) {
   if (v === state.fiber && steps <= state.campbellSteps) return;
   state.fiber = v;
   probe.fiberDeg = v;
+  requestSolve(v);                            // the flutter solution, in the worker
   const ok = guarded("Computation failed", () => {
     computeCampbell(steps);                   // the Campbell diagram depends on the fibre sweep
     draw({ fiber: true, campbell: true });    // the fibre curve does not: only its marker moves
@@ -299,9 +322,9 @@ function onResize() {
   if (resizeFrame) return;
   resizeFrame = requestAnimationFrame(() => {
     resizeFrame = 0;
-    sizeCanvas(ui.fiberPlot);
-    sizeCanvas(ui.campbellPlot);
+    ALL_CANVASES().forEach(sizeCanvas);
     if (state.info) guarded("Drawing failed", () => draw({ fiber: true, campbell: true }));
+    if (state.info) { drawFlutter(); drawLift(); drawSection(); }
   });
 }
 
@@ -313,6 +336,329 @@ function readHash() {
     preset: PRESETS.includes(preset) ? preset : PRESETS[0],
     fiber: fiber != null && Number.isFinite(Number(fiber)) ? Math.max(-90, Math.min(90, Math.round(Number(fiber)))) : null,
   };
+}
+
+
+// ---- flutter: the worker computes, the page draws ---------------------------------------------
+
+const flutter = {
+  worker: null, token: 0, info: null, ready: false, solution: null, sigmas: [],
+  inFlight: null,   // {seq, fiber, sent} of the solve the worker is running
+  pending: null,    // the newest fibre sweep asked for meanwhile (older ones are dropped)
+  seq: 0, requested: null, phaseFrame: 0, speedFrame: 0, tableStart: 0,
+};
+
+function startWorker() {
+  flutter.worker = new Worker(new URL("./worker.js", import.meta.url), { type: "module" });
+  flutter.worker.onmessage = (e) => onWorkerMessage(e.data);
+  flutter.worker.onerror = (e) => flutterError(`the flutter worker failed: ${e.message || "script error"}`);
+}
+
+function flutterError(text) {
+  ui.flutterError.textContent = text;
+  ui.flutterError.hidden = false;
+  probe.flutter.error = text;
+  console.warn("flutter:", text); // shown in the page, so a warning and not console.error
+}
+
+/** The case changed: a new table in the worker; plots wait for it. */
+function flutterLoad(source, info) {
+  const token = ++flutter.token;
+  Object.assign(flutter, { info, ready: false, solution: null, inFlight: null, pending: null, requested: null, sigmas: [] });
+  Object.assign(probe.flutter, { ready: false, progress: 0, tableMs: null, fiberDeg: null, onset: null, warnings: 0, error: null });
+  ui.flutterError.hidden = true;
+  const b = Math.max(1, info.blades);
+  ui.phase.max = String(b);          // n = 0 … B−1, and B = "least stable"
+  ui.phase.value = String(b);
+  ui.phase.disabled = true;
+  ui.speed.max = String(Math.max(0, info.line.length - 1));
+  ui.speed.value = ui.speed.max;
+  ui.speed.disabled = true;
+  setPhaseLabel();
+  setSpeedLabel();
+  // A wing does not rotate: the rpm abscissa does not apply.
+  const rpmRadio = document.querySelector("input[name=x-axis][value=rpm]");
+  rpmRadio.disabled = !info.rotating;
+  if (!info.rotating && rpmRadio.checked) document.querySelector("input[name=x-axis][value=mach]").checked = true;
+  ui.flutterProgressBox.hidden = false;
+  ui.flutterProgress.value = 0;
+  ui.flutterProgressText.textContent = `Aerodynamic table: 0 of ${info.line.length} operating points…`;
+  ui.flutterOnset.textContent = "Flutter onset: waiting for the aerodynamic table…";
+  ui.flutterWarnings.hidden = true;
+  flutter.tableStart = performance.now();
+  for (const c of [ui.freqPlot, ui.dampPlot, ui.phasePlot]) {
+    pf.draw_message(c.id, "Building the aerodynamic table…",
+      "The cascade coefficients of every operating point and interblade phase are tabulated once per case, in a Web Worker; then each fibre sweep takes one p-k solve.");
+  }
+  flutter.worker.postMessage({ type: "load", token, source });
+}
+
+function onWorkerMessage(m) {
+  if (m.token !== flutter.token) return; // an older case
+  switch (m.type) {
+    case "progress": {
+      ui.flutterProgress.value = m.progress;
+      probe.flutter.progress = m.progress;
+      const n = flutter.info.line.length, done = Math.round(m.progress * n);
+      ui.flutterProgressText.textContent = `Aerodynamic table: ${done} of ${n} operating points (${(m.ms / 1000).toFixed(1)} s)…`;
+      break;
+    }
+    case "ready":
+      flutter.ready = true;
+      flutter.sigmas = m.sigmas;
+      probe.flutter.tableMs = m.tableMs;
+      probe.flutter.ready = true;
+      ui.flutterProgress.value = 1;
+      ui.flutterProgressText.textContent = `Aerodynamic table: ${flutter.info.line.length} operating points × ${m.sigmas.length} phases in ${(m.tableMs / 1000).toFixed(1)} s.`;
+      ui.phase.disabled = false;
+      ui.speed.disabled = false;
+      setPhaseLabel();
+      requestSolve(state.fiber, true);
+      break;
+    case "solution": {
+      const sent = flutter.inFlight;
+      flutter.inFlight = null;
+      probe.flutter.lastSolveMs = m.ms;
+      if (flutter.pending != null) {          // the slider moved on: this result is stale
+        probe.flutter.droppedCount += 1;
+        const f = flutter.pending;
+        flutter.pending = null;
+        postSolve(f);
+        break;
+      }
+      flutter.solution = m.solution;
+      probe.flutter.solveCount += 1;
+      probe.flutter.fiberDeg = m.fiber;
+      probe.flutter.onset = m.solution.onset;
+      probe.flutter.warnings = m.solution.warnings.length;
+      ui.flutterError.hidden = true;
+      showOnset();
+      showWarnings();
+      const t = drawFlutter();
+      probe.flutter.lastDrawMs = t;
+      if (sent) probe.flutter.lastRoundTripMs = performance.now() - sent.sent;
+      ui.flutterProgressText.textContent = ui.flutterProgressText.textContent.replace(/ · solve.*$/, "") +
+        ` · solve at Λ_F = ${m.fiber}°: ${m.ms.toFixed(0)} ms, draw ${t.toFixed(0)} ms`;
+      break;
+    }
+    case "error":
+      if (m.stage === "solve") flutter.inFlight = null;
+      flutterError(`Flutter ${m.stage === "table" ? "table" : m.stage} failed: ${m.message}`);
+      ui.flutterOnset.textContent = "Flutter onset: not available (see the message above).";
+      if (m.stage !== "solve") ui.flutterProgressBox.hidden = true;
+      if (m.stage === "solve" && flutter.pending != null) { const f = flutter.pending; flutter.pending = null; postSolve(f); }
+      break;
+  }
+}
+
+function postSolve(fiber) {
+  const seq = ++flutter.seq;
+  flutter.inFlight = { seq, fiber, sent: performance.now() };
+  flutter.requested = fiber;
+  flutter.worker.postMessage({ type: "solve", token: flutter.token, seq, fiber });
+}
+
+/** Ask for the solution at `fiber`: at most one solve runs; only the newest waiting one is kept. */
+function requestSolve(fiber, force = false) {
+  if (!flutter.ready) return;
+  if (flutter.inFlight) {
+    flutter.pending = fiber === flutter.inFlight.fiber ? null : fiber;
+    return;
+  }
+  if (!force && fiber === flutter.requested && flutter.solution) return;
+  postSolve(fiber);
+}
+
+/** Phase index for the plots: n, or −1 for "least stable". */
+function phaseIndex() {
+  const v = Number(ui.phase.value), b = Number(ui.phase.max);
+  return v >= b ? -1 : v;
+}
+
+function setPhaseLabel() {
+  const n = phaseIndex(), b = Math.max(1, flutter.info?.blades ?? 1);
+  const text = n < 0 ? "least stable" : `${(360 * n / b).toFixed(1).replace(/\.0$/, "")}° (n = ${n})`;
+  ui.phaseValue.textContent = text;
+  ui.phase.setAttribute("aria-valuetext", n < 0 ? "least stable phase" : `${text}`);
+  probe.flutter.phase = n;
+}
+
+function setSpeedLabel() {
+  const p = flutter.info?.line[Number(ui.speed.value)];
+  if (!p) { ui.speedValue.textContent = "–"; return; }
+  const parts = [`M ${p.mach.toFixed(3)}`];
+  if (flutter.info.rotating) parts.push(`${p.rpm.toFixed(0)} rpm`);
+  parts.push(`${p.speed_m_s.toFixed(1)} m/s`);
+  ui.speedValue.textContent = parts.join(" · ");
+  ui.speed.setAttribute("aria-valuetext", ui.speedValue.textContent);
+}
+
+function xAxis() {
+  return document.querySelector("input[name=x-axis]:checked")?.value || "mach";
+}
+
+/** Draw the three flutter plots from the last solution; returns the time [ms]. */
+function drawFlutter() {
+  const sol = flutter.solution;
+  if (!sol) return 0;
+  const t0 = performance.now();
+  const phase = phaseIndex(), speed = Number(ui.speed.value), x = xAxis();
+  try {
+    pf.draw_flutter_frequency(ui.freqPlot.id, sol, phase, x, speed);
+    pf.draw_flutter_damping(ui.dampPlot.id, sol, phase, x, speed);
+    pf.draw_damping_vs_phase(ui.phasePlot.id, sol, speed, phase);
+  } catch (e) {
+    flutterError(`Drawing the flutter plots failed: ${message(e)}`);
+  }
+  probe.flutter.drawCount += 1;
+  return performance.now() - t0;
+}
+
+/** Phase slider, speed slider, abscissa: redraw from the last solution (no recompute). */
+function redrawFlutter(what) {
+  const t = drawFlutter();
+  if (what === "phase") probe.flutter.phaseRedrawMs = t;
+  if (what === "speed") probe.flutter.speedRedrawMs = t;
+}
+
+function onPhaseInput() {
+  setPhaseLabel();
+  if (!flutter.phaseFrame) flutter.phaseFrame = requestAnimationFrame(() => { flutter.phaseFrame = 0; redrawFlutter("phase"); });
+}
+
+function onSpeedInput() {
+  setSpeedLabel();
+  if (!flutter.speedFrame) flutter.speedFrame = requestAnimationFrame(() => { flutter.speedFrame = 0; redrawFlutter("speed"); });
+}
+
+function showOnset() {
+  const sol = flutter.solution, o = sol.onset;
+  const line = flutter.info.line, first = line[0], last = line[line.length - 1];
+  if (!o) {
+    const range = flutter.info.rotating
+      ? `M ${first.mach.toFixed(2)} … ${last.mach.toFixed(2)}, ${first.rpm.toFixed(0)} … ${last.rpm.toFixed(0)} rpm`
+      : `${first.speed_m_s.toFixed(0)} … ${last.speed_m_s.toFixed(0)} m/s`;
+    ui.flutterOnset.textContent = `No flutter in the range (${range}) at Λ_F = ${sol.fiber_deg}°.`;
+    ui.flutterOnset.classList.remove("unstable");
+    return;
+  }
+  const b = Math.max(1, flutter.info.blades);
+  const n = Math.round(o.sigma_deg * b / 360) % b;
+  const label = sol.labels[o.mode - 1] ?? "?";
+  const parts = [`M ${o.mach.toFixed(3)}`];
+  if (flutter.info.rotating) parts.push(`${o.rpm.toFixed(0)} rpm`);
+  parts.push(`V ${o.speed_m_s.toFixed(1)} m/s`, `${o.frequency_hz.toFixed(1)} Hz`, `mode ${o.mode} (${label})`,
+    `σ = ${o.sigma_deg.toFixed(1).replace(/\.0$/, "")}° (n = ${n})`);
+  ui.flutterOnset.textContent = `Flutter onset at Λ_F = ${sol.fiber_deg}°: ` + parts.join(" · ") +
+    (o.at_range_start ? " — already unstable at the start of the line" : "");
+  ui.flutterOnset.classList.add("unstable");
+}
+
+function showWarnings() {
+  const w = flutter.solution.warnings;
+  ui.flutterWarnings.hidden = w.length === 0;
+  ui.flutterWarningsSummary.textContent = `${w.length} p-k warning${w.length === 1 ? "" : "s"} (non-converged roots, resonances)`;
+  ui.flutterWarningsList.replaceChildren(...w.slice(0, 200).map((t) => { const li = document.createElement("li"); li.textContent = t; return li; }));
+  if (w.length > 200) { const li = document.createElement("li"); li.textContent = `… and ${w.length - 200} more`; ui.flutterWarningsList.append(li); }
+}
+
+// ---- teaching panel: cascade aerodynamics ----------------------------------------------------------
+
+const LD_K_MIN = 0.01, LD_K_MAX = 2, LD_POINTS = 60, SECTION_POINTS = 145; // σ every 2.5°
+const teaching = { lift: null, liftMach: null, section: null, liftMs: null, sectionMs: null, frame: 0 };
+
+function teachingError(text) {
+  ui.teachingError.textContent = text;
+  ui.teachingError.hidden = false;
+  probe.teaching.error = text;
+  console.warn("teaching panel:", text);
+}
+
+function teachingStatus() {
+  const ms = (x) => (x == null ? "–" : `${x.toFixed(0)} ms`);
+  ui.teachingStatus.textContent = `C′(k) (${LD_POINTS} k values): ${ms(teaching.liftMs)} · section against σ (${SECTION_POINTS} phases): ${ms(teaching.sectionMs)}`;
+}
+
+/** New case: the section selector lists the blade's stations (default: the one nearest 0.75 R). */
+function teachingCase(info) {
+  ui.secRadius.replaceChildren();
+  const radii = info.station_radii_m;
+  const tip = radii.length ? radii[radii.length - 1] : 1;
+  let best = 0;
+  radii.forEach((r, i) => {
+    ui.secRadius.add(new Option(`${r.toFixed(3)} m (r/R ${(r / tip).toFixed(2)})`, String(r)));
+    if (Math.abs(r - 0.75 * tip) < Math.abs(radii[best] - 0.75 * tip)) best = i;
+  });
+  ui.secRadius.selectedIndex = best;
+  const last = info.line[info.line.length - 1];
+  if (last) ui.secMach.value = last.mach.toFixed(2);
+  for (const el of [ui.secRadius, ui.secMach, ui.secK, ui.secParts]) el.disabled = !info.rotating;
+}
+
+function computeTeaching() {
+  ui.teachingError.hidden = true;
+  probe.teaching.error = null;
+  computeLift();
+  computeSection();
+  drawLift();
+  drawSection();
+}
+
+function computeLift() {
+  const m = Number(ui.ldMach.value);
+  const machs = m > 0 ? [0, m] : [0];
+  try {
+    const [r, ms] = timed(() => pf.lift_deficiency(new Float64Array(machs), LD_K_MIN, LD_K_MAX, LD_POINTS));
+    teaching.lift = r;
+    teaching.liftMach = m;
+    teaching.liftMs = probe.teaching.liftMs = ms;
+  } catch (e) {
+    teaching.lift = null;
+    teachingError(`C′(k): ${message(e)}`);
+  }
+  teachingStatus();
+}
+
+function computeSection() {
+  teaching.section = null;
+  if (!state.info?.rotating) return;
+  const mach = Number(ui.secMach.value), k = Number(ui.secK.value), radius = Number(ui.secRadius.value);
+  try {
+    const [r, ms] = timed(() => pf.section_vs_phase(state.source, mach, radius, k, SECTION_POINTS));
+    teaching.section = r;
+    teaching.sectionMs = probe.teaching.sectionMs = ms;
+    ui.teachingError.hidden = true;
+  } catch (e) {
+    teachingError(`Section coefficients: ${message(e)}`);
+  }
+  teachingStatus();
+}
+
+function drawLift() {
+  if (!teaching.lift) return;
+  try {
+    pf.draw_lift_deficiency(ui.liftPlot.id, teaching.lift, ui.ldLog.checked, teaching.liftMach);
+    probe.teaching.liftDrawCount += 1;
+  } catch (e) { teachingError(`Drawing C′(k): ${message(e)}`); }
+}
+
+function drawSection() {
+  try {
+    if (teaching.section) {
+      pf.draw_section_vs_phase(ui.sectionPlot.id, teaching.section, ui.secParts.value);
+    } else if (state.info && !state.info.rotating) {
+      pf.draw_message(ui.sectionPlot.id, "Cascade coefficients do not apply",
+        `The case “${state.info.name}” is a fixed wing: there is no cascade of blades, so no interblade phase.`);
+    } else {
+      pf.draw_message(ui.sectionPlot.id, "Cascade coefficients", "Not available (see the message above).");
+    }
+    probe.teaching.sectionDrawCount += 1;
+  } catch (e) { teachingError(`Drawing the section coefficients: ${message(e)}`); }
+}
+
+function onLdMachInput() {
+  ui.ldMachValue.textContent = Number(ui.ldMach.value).toFixed(2);
+  if (!teaching.frame) teaching.frame = requestAnimationFrame(() => { teaching.frame = 0; computeLift(); drawLift(); });
 }
 
 let PRESETS = [];
@@ -332,8 +678,8 @@ async function main() {
   ui.preset.options[ui.preset.options.length - 1].disabled = true;
   ui.preset.disabled = false;
 
-  sizeCanvas(ui.fiberPlot);
-  sizeCanvas(ui.campbellPlot);
+  ALL_CANVASES().forEach(sizeCanvas);
+  startWorker();
 
   const h = readHash();
   ui.preset.value = h.preset;
@@ -344,6 +690,13 @@ async function main() {
   ui.fiber.addEventListener("input", onFiberInput);
   ui.fiber.addEventListener("change", onFiberChange);
   ui.rpm.addEventListener("change", onRpmChange);
+  ui.phase.addEventListener("input", onPhaseInput);
+  ui.speed.addEventListener("input", onSpeedInput);
+  for (const r of document.querySelectorAll("input[name=x-axis]")) r.addEventListener("change", () => redrawFlutter("x"));
+  ui.ldMach.addEventListener("input", onLdMachInput);
+  ui.ldLog.addEventListener("change", () => drawLift());
+  for (const el of [ui.secRadius, ui.secMach, ui.secK]) el.addEventListener("change", () => { computeSection(); drawSection(); });
+  ui.secParts.addEventListener("change", () => drawSection());
   window.addEventListener("resize", onResize);
   ui.applyCase.addEventListener("click", async () => {
     if (await loadCase(ui.caseJson.value)) ui.preset.value = "";

@@ -9,7 +9,9 @@
 
 mod plot;
 
-use crate::case::{self, Case, Operating};
+use crate::case::{self, Case};
+use crate::flutter::aero_table::{default_settings, interblade_phases, AeroDatabaseBuilder};
+use crate::flutter::operating::operating_line;
 use crate::studies::{self, Campbell, FiberSweep, ModesReport};
 use serde::{Deserialize, Serialize};
 use wasm_bindgen::prelude::*;
@@ -47,19 +49,20 @@ pub struct CaseInfo {
     pub rpm_max: f64,
     /// Number of modes reported.
     pub modes: usize,
+    /// Number of blades B (interblade phases σ = 360°·n/B, n = 0 … B−1).
+    pub blades: usize,
+    /// Radii of the blade's stations [m] (the teaching panel's section selector).
+    pub station_radii_m: Vec<f64>,
+    /// The operating line: the points of the flutter solution.
+    pub line: Vec<LinePoint>,
 }
 
-/// Rotor speed [rpm] at flight Mach `mach` on a propeller line of advance ratio J = πV/(ΩR):
-/// Ω = πV/(J R), rpm = 60 Ω / (2π). Unit conversion of the operating line only.
-fn line_rpm(c: &Case, mach: f64) -> f64 {
-    match c.operating {
-        Operating::Propeller { advance_ratio, speed_of_sound, .. } => {
-            let v = mach * speed_of_sound;
-            let omega = std::f64::consts::PI * v / (advance_ratio * c.blade.tip_radius);
-            omega * 60.0 / (2.0 * std::f64::consts::PI)
-        }
-        Operating::Wing { .. } => 0.0,
-    }
+/// One point of the operating line, as shown in the page.
+#[derive(Debug, Serialize, Deserialize)]
+pub struct LinePoint {
+    pub speed_m_s: f64,
+    pub mach: f64,
+    pub rpm: f64,
 }
 
 /// Parse `source`: JSON text if it starts with `{`, a preset name otherwise.
@@ -85,10 +88,10 @@ fn from_js<T: for<'de> Deserialize<'de>>(value: JsValue, what: &str) -> Result<T
 #[wasm_bindgen]
 pub fn case_info(source: &str) -> Result<JsValue, JsError> {
     let c = load(source)?;
-    let (rpm_min, rpm_max) = match c.operating {
-        Operating::Propeller { mach_min, mach_max, .. } => (line_rpm(&c, mach_min), line_rpm(&c, mach_max)),
-        Operating::Wing { .. } => (0.0, 0.0),
-    };
+    let line = operating_line(&c);
+    // Rotor speed at the first and last point of the line (0 for a wing).
+    let rpm_min = line.first().map_or(0.0, |p| p.rpm);
+    let rpm_max = line.last().map_or(0.0, |p| p.rpm);
     to_js(&CaseInfo {
         name: c.name.clone(),
         description: c.description.clone(),
@@ -98,6 +101,9 @@ pub fn case_info(source: &str) -> Result<JsValue, JsError> {
         rpm_min,
         rpm_max,
         modes: c.analysis.modes,
+        blades: c.blade.blades,
+        station_radii_m: c.blade.stations.iter().map(|st| st.radius).collect(),
+        line: line.iter().map(|p| LinePoint { speed_m_s: p.speed_m_s, mach: p.mach, rpm: p.rpm }).collect(),
     })
 }
 
@@ -156,4 +162,220 @@ pub fn draw_modes(canvas_id: &str, report: JsValue, title: &str) -> Result<(), J
 #[wasm_bindgen]
 pub fn draw_message(canvas_id: &str, title: &str, message: &str) -> Result<(), JsError> {
     plot::message(canvas_id, title, message).map_err(err)
+}
+
+// ---- flutter (run in the page's Web Worker, www/worker.js) ---------------------------------------
+
+/// The flutter problem of one case, held by the worker: first the aerodynamic table is built one
+/// operating point per `build_step` (so the worker can post progress and take new messages in
+/// between), then `solve(fiber_deg)` gives the p-k solution along the line for every σ.
+#[wasm_bindgen(js_name = FlutterSession)]
+pub struct WebFlutterSession {
+    case: Case,
+    builder: Option<AeroDatabaseBuilder>,
+    session: Option<crate::flutter::FlutterSession>,
+}
+
+#[wasm_bindgen(js_class = FlutterSession)]
+impl WebFlutterSession {
+    /// Set up the table of `source` (preset name or case JSON); nothing is tabulated yet.
+    #[wasm_bindgen(constructor)]
+    pub fn new(source: &str) -> Result<WebFlutterSession, JsError> {
+        let c = load(source)?;
+        let sigmas = interblade_phases(c.blade.blades);
+        let builder = AeroDatabaseBuilder::new(&c, default_settings(&c), &sigmas).map_err(err)?;
+        Ok(WebFlutterSession { case: c, builder: Some(builder), session: None })
+    }
+
+    /// Tabulate the next operating point; returns the fraction done (1 when the table is complete
+    /// and the session can solve).
+    pub fn build_step(&mut self) -> Result<f64, JsError> {
+        let Some(b) = self.builder.as_mut() else { return Ok(1.0) };
+        if b.step().map_err(err)? {
+            let db = self.builder.take().expect("builder present").finish();
+            self.session = Some(crate::flutter::FlutterSession::from_database(&self.case, db));
+            return Ok(1.0);
+        }
+        Ok(b.progress())
+    }
+
+    /// Fraction of the table done.
+    pub fn progress(&self) -> f64 {
+        match &self.builder {
+            Some(b) => b.progress(),
+            None => 1.0,
+        }
+    }
+
+    /// True once the table is complete.
+    pub fn ready(&self) -> bool {
+        self.session.is_some()
+    }
+
+    /// Interblade phases σ [deg] of the solution (σ = 360°·n/B).
+    pub fn sigmas_deg(&self) -> Vec<f64> {
+        interblade_phases(self.case.blade.blades).iter().map(|s| s.to_degrees()).collect()
+    }
+
+    /// The flutter solution (`FlutterSolution`) at fibre sweep `fiber_deg` [deg] as a plain object.
+    pub fn solve(&self, fiber_deg: f64) -> Result<JsValue, JsError> {
+        let s = self.session.as_ref().ok_or_else(|| JsError::new("the aerodynamic table is not complete yet"))?;
+        to_js(&s.solve(fiber_deg).map_err(err)?)
+    }
+}
+
+// What the drawing functions read back from a posted `FlutterSolution` (the core's types are
+// serialise-only; unknown fields are ignored).
+
+#[derive(Debug, Deserialize)]
+pub(crate) struct SolutionRoot {
+    /// p = [Re, Im] [1/s].
+    pub p: [f64; 2],
+    pub frequency_hz: f64,
+    pub converged: bool,
+}
+
+#[derive(Debug, Deserialize)]
+pub(crate) struct SolutionSpeed {
+    pub speed_m_s: f64,
+    pub mach: f64,
+    pub rpm: f64,
+    pub roots: Vec<SolutionRoot>,
+}
+
+#[derive(Debug, Clone, Copy, Deserialize)]
+pub(crate) struct SolutionOnset {
+    pub speed_m_s: f64,
+    pub mach: f64,
+    pub rpm: f64,
+    pub frequency_hz: f64,
+    pub mode: usize,
+    pub sigma_deg: f64,
+}
+
+#[derive(Debug, Deserialize)]
+pub(crate) struct SolutionPhase {
+    pub sigma_deg: f64,
+    pub speeds: Vec<SolutionSpeed>,
+    pub onset: Option<SolutionOnset>,
+}
+
+#[derive(Debug, Deserialize)]
+pub(crate) struct Solution {
+    pub fiber_deg: f64,
+    pub labels: Vec<String>,
+    pub phases: Vec<SolutionPhase>,
+    pub onset: Option<SolutionOnset>,
+}
+
+/// The abscissa of the flutter plots.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum XAxis {
+    Mach,
+    Rpm,
+    Speed,
+}
+
+fn x_axis(name: &str) -> Result<XAxis, JsError> {
+    match name {
+        "mach" => Ok(XAxis::Mach),
+        "rpm" => Ok(XAxis::Rpm),
+        "speed" => Ok(XAxis::Speed),
+        other => Err(JsError::new(&format!("x axis must be mach, rpm or speed, got “{other}”"))),
+    }
+}
+
+/// Interblade phase of the plots: index n into `phases`, or negative for the least stable σ
+/// (per mode and speed, the σ of largest Re p).
+fn phase_choice(sol: &Solution, phase: i32) -> Result<Option<usize>, JsError> {
+    if phase < 0 {
+        return Ok(None);
+    }
+    let n = phase as usize;
+    if n >= sol.phases.len() {
+        return Err(JsError::new(&format!("phase index {n} out of range (0 … {})", sol.phases.len().saturating_sub(1))));
+    }
+    Ok(Some(n))
+}
+
+/// Draw the frequencies [Hz] of the flutter solution against Mach/rpm/speed (`x_axis`), for the
+/// phase index `phase` (negative: least stable σ), with the operating point `speed_index` marked.
+#[wasm_bindgen]
+pub fn draw_flutter_frequency(canvas_id: &str, solution: JsValue, phase: i32, x_axis_name: &str, speed_index: i32) -> Result<(), JsError> {
+    let sol: Solution = from_js(solution, "flutter solution")?;
+    let choice = phase_choice(&sol, phase)?;
+    plot::flutter_vs_speed(canvas_id, &sol, choice, x_axis(x_axis_name)?, speed_index, plot::Quantity::Frequency).map_err(err)
+}
+
+/// Draw the damping Re p [1/s] against Mach/rpm/speed with the zero line and the flutter point.
+#[wasm_bindgen]
+pub fn draw_flutter_damping(canvas_id: &str, solution: JsValue, phase: i32, x_axis_name: &str, speed_index: i32) -> Result<(), JsError> {
+    let sol: Solution = from_js(solution, "flutter solution")?;
+    let choice = phase_choice(&sol, phase)?;
+    plot::flutter_vs_speed(canvas_id, &sol, choice, x_axis(x_axis_name)?, speed_index, plot::Quantity::Damping).map_err(err)
+}
+
+/// Draw the damping Re p [1/s] against σ [deg] at operating point `speed_index`; `phase` (index,
+/// negative: least stable) is marked.
+#[wasm_bindgen]
+pub fn draw_damping_vs_phase(canvas_id: &str, solution: JsValue, speed_index: u32, phase: i32) -> Result<(), JsError> {
+    let sol: Solution = from_js(solution, "flutter solution")?;
+    let choice = phase_choice(&sol, phase)?;
+    plot::damping_vs_phase(canvas_id, &sol, speed_index as usize, choice).map_err(err)
+}
+
+// ---- teaching panel (cascade aerodynamics) --------------------------------------------------------
+
+/// `studies::lift_deficiency`: C′(k) of the isolated airfoil at flight Mach numbers `machs`, `points`
+/// reduced frequencies log-spaced from `k_min` to `k_max`.
+#[wasm_bindgen]
+pub fn lift_deficiency(machs: Vec<f64>, k_min: f64, k_max: f64, points: usize) -> Result<JsValue, JsError> {
+    to_js(&studies::lift_deficiency(&machs, k_min, k_max, points).map_err(err)?)
+}
+
+/// `studies::section_vs_phase`: the cascade coefficients of the section nearest `radius_m` [m] at
+/// flight Mach `mach` and reduced frequency `k`, at `points` σ from −180° to 180°.
+#[wasm_bindgen]
+pub fn section_vs_phase(source: &str, mach: f64, radius_m: f64, k: f64, points: usize) -> Result<JsValue, JsError> {
+    let c = load(source)?;
+    to_js(&studies::section_vs_phase(&c, mach, radius_m, k, points).map_err(err)?)
+}
+
+#[derive(Debug, Deserialize)]
+pub(crate) struct LiftDeficiencyData {
+    pub k: Vec<f64>,
+    pub mach: Vec<f64>,
+    pub c_prime: Vec<Vec<[f64; 2]>>,
+}
+
+#[derive(Debug, Deserialize)]
+pub(crate) struct SectionData {
+    pub radius: f64,
+    pub effective_mach: f64,
+    pub stagger_deg: f64,
+    pub spacing: f64,
+    pub reduced_frequency: f64,
+    pub sigma_deg: Vec<f64>,
+    pub l_h: Vec<[f64; 2]>,
+    pub l_delta: Vec<[f64; 2]>,
+    pub m_h: Vec<[f64; 2]>,
+    pub m_delta: Vec<[f64; 2]>,
+    pub resonance_deg: Vec<f64>,
+}
+
+/// Draw a `lift_deficiency` result: Re C′ (solid) and Im C′ (dashed) against k, `log_k` for a
+/// logarithmic k axis; the curve of Mach `highlight_mach` is drawn bold (NaN: none).
+#[wasm_bindgen]
+pub fn draw_lift_deficiency(canvas_id: &str, data: JsValue, log_k: bool, highlight_mach: f64) -> Result<(), JsError> {
+    let d: LiftDeficiencyData = from_js(data, "lift-deficiency data")?;
+    plot::lift_deficiency(canvas_id, &d, log_k, highlight_mach).map_err(err)
+}
+
+/// Draw a `section_vs_phase` result: |L_h|, |L_δ|, |M_h|, |M_δ| (`parts` = "abs") or the real and
+/// imaginary parts of one coefficient (`parts` = "l_h", "l_delta", "m_h", "m_delta") against σ,
+/// with the acoustic resonances marked.
+#[wasm_bindgen]
+pub fn draw_section_vs_phase(canvas_id: &str, data: JsValue, parts: &str) -> Result<(), JsError> {
+    let d: SectionData = from_js(data, "section data")?;
+    plot::section_vs_phase(canvas_id, &d, parts).map_err(err)
 }

@@ -3,6 +3,7 @@
 //! The page sizes each canvas's backing store to CSS size × devicePixelRatio; plotters thinks in
 //! backing pixels, so every font size, margin and line width here is scaled by that ratio.
 
+use super::{LiftDeficiencyData, SectionData, Solution, SolutionOnset, XAxis};
 use crate::studies::{Campbell, FiberSweep, ModesReport};
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -395,5 +396,565 @@ pub fn message(id: &str, title: &str, text: &str) -> R<()> {
         let style = font(14.0, s, &MUTED).pos(Pos::new(HPos::Center, VPos::Top));
         root.draw(&Text::new(l, (w as i32 / 2, y0 + lh * i as i32), style)).map_err(de)?;
     }
+    root.present().map_err(de)
+}
+
+// ---- flutter ---------------------------------------------------------------------------------------
+
+/// What a flutter plot against speed shows.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Quantity {
+    Frequency,
+    Damping,
+}
+
+const ZERO: RGBColor = RGBColor(0x40, 0x40, 0x40);
+const SELECTED: RGBColor = RGBColor(0x70, 0x70, 0x70);
+
+fn x_of(x: XAxis, speed_m_s: f64, mach: f64, rpm: f64) -> f64 {
+    match x {
+        XAxis::Mach => mach,
+        XAxis::Rpm => rpm,
+        XAxis::Speed => speed_m_s,
+    }
+}
+
+fn x_desc(x: XAxis) -> &'static str {
+    match x {
+        XAxis::Mach => "Flight Mach number M [–]",
+        XAxis::Rpm => "Rotor speed [rpm]",
+        XAxis::Speed => "Flight speed V [m/s]",
+    }
+}
+
+fn x_decimals(x: XAxis, span: f64) -> usize {
+    match x {
+        XAxis::Mach => {
+            if span < 0.2 {
+                3
+            } else {
+                2
+            }
+        }
+        _ => decimals(span).min(1),
+    }
+}
+
+/// Curves of one mode against the chosen abscissa: (x, y, converged) per speed. `choice` is a phase
+/// index, or None for the least stable σ (the σ of largest Re p, per mode and speed).
+fn mode_curve(sol: &Solution, choice: Option<usize>, r: usize, x: XAxis, q: Quantity) -> Vec<(f64, f64, bool)> {
+    let Some(first) = sol.phases.first() else { return Vec::new() };
+    (0..first.speeds.len())
+        .filter_map(|i| {
+            let root = match choice {
+                Some(n) => sol.phases.get(n)?.speeds.get(i)?.roots.get(r)?,
+                None => sol
+                    .phases
+                    .iter()
+                    .filter_map(|ph| ph.speeds.get(i)?.roots.get(r))
+                    .max_by(|a, b| a.p[0].total_cmp(&b.p[0]))?,
+            };
+            let sp = &first.speeds[i];
+            let y = match q {
+                Quantity::Frequency => root.frequency_hz,
+                Quantity::Damping => root.p[0],
+            };
+            Some((x_of(x, sp.speed_m_s, sp.mach, sp.rpm), y, root.converged))
+        })
+        .collect()
+}
+
+fn phase_text(sol: &Solution, choice: Option<usize>) -> String {
+    match choice {
+        Some(n) => format!("σ = {:.1}° (n = {n})", sol.phases[n].sigma_deg),
+        None => "least stable σ".to_string(),
+    }
+}
+
+fn onset_text(o: &SolutionOnset, labels: &[String]) -> String {
+    let label = labels.get(o.mode.wrapping_sub(1)).map(String::as_str).unwrap_or("?");
+    format!("flutter M {:.3}, {:.1} Hz, {label}, σ {:.0}°", o.mach, o.frequency_hz, o.sigma_deg)
+}
+
+/// Frequency [Hz] or damping Re p [1/s] of every mode against Mach/rpm/speed (paper Figs. 7–13),
+/// operating point `speed_index` marked by a vertical line, flutter point marked.
+pub fn flutter_vs_speed(id: &str, sol: &Solution, choice: Option<usize>, x: XAxis, speed_index: i32, q: Quantity) -> R<()> {
+    let (root, s) = open(id)?;
+    let curves: Vec<Vec<(f64, f64, bool)>> = (0..sol.labels.len()).map(|r| mode_curve(sol, choice, r, x, q)).collect();
+    let xs: Vec<f64> = curves.iter().flatten().map(|p| p.0).filter(|v| v.is_finite()).collect();
+    let (mut x0, mut x1) = (xs.iter().copied().fold(f64::INFINITY, f64::min), xs.iter().copied().fold(f64::NEG_INFINITY, f64::max));
+    if !(x0.is_finite() && x1.is_finite()) {
+        (x0, x1) = (0.0, 1.0);
+    }
+    if x1 <= x0 {
+        x1 = x0 + 1.0;
+    }
+    let ys: Vec<f64> = curves.iter().flatten().map(|p| p.1).filter(|v| v.is_finite()).collect();
+    let (y0, y1) = match q {
+        Quantity::Frequency => (0.0, y_limit(ys.iter())),
+        Quantity::Damping => {
+            let lo = ys.iter().copied().fold(0.0_f64, f64::min);
+            let hi = ys.iter().copied().fold(0.0_f64, f64::max);
+            let span = (hi - lo).max(1e-6);
+            (lo - 0.06 * span, hi + 0.08 * span.max(0.0) + 0.04 * span)
+        }
+    };
+    let onset = match choice {
+        Some(n) => sol.phases[n].onset,
+        None => sol.onset,
+    };
+    let dxd = x_decimals(x, x1 - x0);
+    let dy = decimals((y1 - y0).abs().max(y1.abs()).max(y0.abs()));
+    let fx = move |v: &f64| format!("{v:.dxd$}");
+    let fy = move |v: &f64| format!("{v:.dy$}");
+    let what = match q {
+        Quantity::Frequency => "Frequencies",
+        Quantity::Damping => "Damping",
+    };
+    let title = format!("{what} at {}, Λ_F = {:.0}°", phase_text(sol, choice), sol.fiber_deg);
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, font(15.0, s, &INK))
+        .margin_top(px(6.0, s))
+        .margin_left(px(8.0, s))
+        .margin_bottom(px(6.0, s))
+        .margin_right(px(44.0, s))
+        .x_label_area_size(px(42.0, s))
+        .y_label_area_size(px(58.0, s))
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(de)?;
+    chart
+        .configure_mesh()
+        .x_desc(x_desc(x))
+        .y_desc(match q {
+            Quantity::Frequency => "Frequency [Hz]",
+            Quantity::Damping => "Damping Re p [1/s]",
+        })
+        .label_style(font(12.0, s, &INK))
+        .axis_desc_style(font(13.0, s, &INK))
+        .light_line_style(GRID_LIGHT)
+        .bold_line_style(GRID_BOLD)
+        .axis_style(INK)
+        .x_labels(7)
+        .y_labels(7)
+        .x_label_formatter(&fx)
+        .y_label_formatter(&fy)
+        .draw()
+        .map_err(de)?;
+    let thin = s.round().max(1.0) as u32;
+    let width = (2.0 * s).round().max(1.0) as u32;
+    if q == Quantity::Damping {
+        chart.draw_series(LineSeries::new([(x0, 0.0), (x1, 0.0)], ZERO.stroke_width(width))).map_err(de)?;
+        // Where the flutter label is not: bottom left of the plot.
+        let style = font(11.0, s, &ZERO).pos(Pos::new(HPos::Left, VPos::Bottom));
+        let (zx, zy) = chart.backend_coord(&(x0, y0));
+        root.draw(&Text::new("Re p > 0: unstable; < 0: stable", (zx + px(4.0, s), zy - px(4.0, s)), style)).map_err(de)?;
+    }
+    // The selected operating point.
+    if let Some(sp) = sol.phases.first().and_then(|ph| usize::try_from(speed_index).ok().and_then(|i| ph.speeds.get(i))) {
+        let xv = x_of(x, sp.speed_m_s, sp.mach, sp.rpm);
+        chart
+            .draw_series(DashedLineSeries::new([(xv, y0), (xv, y1)], px(5.0, s), px(4.0, s), SELECTED.stroke_width(thin)))
+            .map_err(de)?;
+    }
+    let mut ends = Vec::new();
+    for (r, curve) in curves.iter().enumerate() {
+        let color = PALETTE[r % PALETTE.len()];
+        let segs = segments(curve.iter().map(|p| (p.0, p.1)));
+        for seg in &segs {
+            chart.draw_series(LineSeries::new(seg.iter().copied(), color.stroke_width(width))).map_err(de)?;
+        }
+        chart
+            .draw_series(curve.iter().filter(|p| p.0.is_finite() && p.1.is_finite()).map(|&(xv, yv, ok)| {
+                if ok {
+                    Circle::new((xv, yv), px(2.2, s), color.filled())
+                } else {
+                    Circle::new((xv, yv), px(4.5, s), MARKER.stroke_width(width))
+                }
+            }))
+            .map_err(de)?;
+        if let Some(&(xe, ye)) = segs.last().and_then(|seg| seg.last()) {
+            let (px_, py_) = chart.backend_coord(&(xe, ye));
+            ends.push((px_, py_, sol.labels[r].clone(), color));
+        }
+    }
+    if let Some(o) = onset {
+        let xv = x_of(x, o.speed_m_s, o.mach, o.rpm);
+        let yv = match q {
+            Quantity::Frequency => o.frequency_hz,
+            Quantity::Damping => 0.0,
+        };
+        chart
+            .draw_series([
+                Circle::new((xv, yv), px(6.0, s), MARKER.filled()),
+                Circle::new((xv, yv), px(9.0, s), MARKER.stroke_width(width)),
+            ])
+            .map_err(de)?;
+        let (mx, my) = chart.backend_coord(&(xv, yv));
+        let right = xv > x0 + 0.55 * (x1 - x0);
+        let pos = Pos::new(if right { HPos::Right } else { HPos::Left }, VPos::Bottom);
+        let dx = if right { -px(10.0, s) } else { px(10.0, s) };
+        root.draw(&Text::new(onset_text(&o, &sol.labels), (mx + dx, my - px(8.0, s)), font(12.0, s, &MARKER).pos(pos)))
+            .map_err(de)?;
+    }
+    end_labels_sized(&root, ends, s, 12.0)?;
+    root.present().map_err(de)
+}
+
+/// Damping Re p [1/s] of every mode against interblade phase σ [deg] at one operating point
+/// (paper Figs. 9, 11, 13); σ = 360° repeats σ = 0 (the phase is periodic).
+pub fn damping_vs_phase(id: &str, sol: &Solution, speed_index: usize, choice: Option<usize>) -> R<()> {
+    let (root, s) = open(id)?;
+    let nph = sol.phases.len();
+    let sp = sol.phases.first().and_then(|ph| ph.speeds.get(speed_index)).ok_or_else(|| format!("speed index {speed_index} out of range"))?;
+    let at = |j: usize, r: usize| sol.phases[j].speeds.get(speed_index).and_then(|v| v.roots.get(r)).map(|root| (root.p[0], root.converged));
+    let mut curves: Vec<Vec<(f64, f64, bool)>> = Vec::new();
+    for r in 0..sol.labels.len() {
+        let mut c: Vec<(f64, f64, bool)> = (0..nph).filter_map(|j| at(j, r).map(|(y, ok)| (sol.phases[j].sigma_deg, y, ok))).collect();
+        if nph > 1 {
+            if let Some(&(_, y, ok)) = c.first() {
+                c.push((360.0, y, ok));
+            }
+        }
+        curves.push(c);
+    }
+    let ys: Vec<f64> = curves.iter().flatten().map(|p| p.1).filter(|v| v.is_finite()).collect();
+    let lo = ys.iter().copied().fold(0.0_f64, f64::min);
+    let hi = ys.iter().copied().fold(0.0_f64, f64::max);
+    let span = (hi - lo).max(1e-6);
+    let (y0, y1) = (lo - 0.06 * span, hi + 0.12 * span);
+    let dy = decimals(span.max(hi.abs()).max(lo.abs()));
+    let fy = move |v: &f64| format!("{v:.dy$}");
+    let fx = |v: &f64| format!("{v:.0}");
+    let keys: Vec<f64> = if (2..=16).contains(&nph) {
+        (0..=nph).map(|j| 360.0 * j as f64 / nph as f64).collect()
+    } else {
+        (0..=8).map(|j| 45.0 * j as f64).collect()
+    };
+    let title = format!("Damping against σ at M {:.3}, {:.0} rpm, {:.0} m/s", sp.mach, sp.rpm, sp.speed_m_s);
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, font(15.0, s, &INK))
+        .margin_top(px(6.0, s))
+        .margin_left(px(8.0, s))
+        .margin_bottom(px(6.0, s))
+        .margin_right(px(44.0, s))
+        .x_label_area_size(px(42.0, s))
+        .y_label_area_size(px(58.0, s))
+        .build_cartesian_2d(0.0..360.0, y0..y1)
+        .map_err(de)?;
+    chart
+        .configure_mesh()
+        .x_desc("Interblade phase σ [deg]")
+        .y_desc("Damping Re p [1/s]")
+        .label_style(font(12.0, s, &INK))
+        .axis_desc_style(font(13.0, s, &INK))
+        .light_line_style(GRID_LIGHT)
+        .bold_line_style(GRID_BOLD)
+        .axis_style(INK)
+        .disable_x_mesh()
+        .x_labels(0)
+        .y_labels(7)
+        .x_label_formatter(&fx)
+        .y_label_formatter(&fy)
+        .draw()
+        .map_err(de)?;
+    phase_ticks(&root, &chart, &keys, y0, y1, s)?;
+    let thin = s.round().max(1.0) as u32;
+    let width = (2.0 * s).round().max(1.0) as u32;
+    chart.draw_series(LineSeries::new([(0.0, 0.0), (360.0, 0.0)], ZERO.stroke_width(width))).map_err(de)?;
+    // Marked phase: the slider's, or the least stable one at this speed.
+    let marked = match choice {
+        Some(n) => Some((sol.phases[n].sigma_deg, format!("σ = {:.1}°", sol.phases[n].sigma_deg))),
+        None => (0..nph)
+            .flat_map(|j| (0..sol.labels.len()).filter_map(move |r| at(j, r).map(|(y, _)| (j, y))))
+            .filter(|p| p.1.is_finite())
+            .max_by(|a, b| a.1.total_cmp(&b.1))
+            .map(|(j, _)| (sol.phases[j].sigma_deg, format!("least stable σ = {:.1}°", sol.phases[j].sigma_deg))),
+    };
+    if let Some((m, text)) = marked {
+        chart
+            .draw_series(DashedLineSeries::new([(m, y0), (m, y1)], px(5.0, s), px(4.0, s), SELECTED.stroke_width(thin)))
+            .map_err(de)?;
+        let (mx, my) = chart.backend_coord(&(m, y1));
+        let right = m > 250.0;
+        let pos = Pos::new(if right { HPos::Right } else { HPos::Left }, VPos::Top);
+        let dx = if right { -px(4.0, s) } else { px(4.0, s) };
+        root.draw(&Text::new(text, (mx + dx, my + px(3.0, s)), font(12.0, s, &SELECTED).pos(pos))).map_err(de)?;
+    }
+    let mut ends = Vec::new();
+    for (r, curve) in curves.iter().enumerate() {
+        let color = PALETTE[r % PALETTE.len()];
+        let segs = segments(curve.iter().map(|p| (p.0, p.1)));
+        for seg in &segs {
+            chart.draw_series(LineSeries::new(seg.iter().copied(), color.stroke_width(width))).map_err(de)?;
+        }
+        chart
+            .draw_series(curve.iter().filter(|p| p.1.is_finite()).map(|&(xv, yv, ok)| {
+                if ok {
+                    Circle::new((xv, yv), px(3.0, s), color.filled())
+                } else {
+                    Circle::new((xv, yv), px(4.5, s), MARKER.stroke_width(width))
+                }
+            }))
+            .map_err(de)?;
+        if let Some(&(xe, ye)) = segs.last().and_then(|seg| seg.last()) {
+            let (px_, py_) = chart.backend_coord(&(xe, ye));
+            ends.push((px_, py_, sol.labels[r].clone(), color));
+        }
+    }
+    // Unstable roots at this speed: ring them.
+    for curve in &curves {
+        chart
+            .draw_series(curve.iter().filter(|p| p.1 > 0.0 && p.0 < 360.0).map(|&(xv, yv, _)| Circle::new((xv, yv), px(6.5, s), MARKER.stroke_width(width))))
+            .map_err(de)?;
+    }
+    end_labels_sized(&root, ends, s, 12.0)?;
+    root.present().map_err(de)
+}
+
+/// As `end_labels` with a font size.
+fn end_labels_sized(root: &Area, mut ends: Vec<(i32, i32, String, RGBColor)>, s: f64, size: f64) -> R<()> {
+    let gap = ((size + 2.0) * s).round() as i32;
+    ends.sort_by_key(|e| e.1);
+    for i in 1..ends.len() {
+        if ends[i].1 - ends[i - 1].1 < gap {
+            ends[i].1 = ends[i - 1].1 + gap;
+        }
+    }
+    let bottom = root.dim_in_pixel().1 as i32 - gap;
+    if let Some(last) = ends.last() {
+        let over = last.1 - bottom;
+        if over > 0 {
+            for e in ends.iter_mut() {
+                e.1 -= over;
+            }
+        }
+    }
+    for (x, y, label, color) in ends {
+        let style = font(size, s, &color).pos(Pos::new(HPos::Left, VPos::Center));
+        root.draw(&Text::new(label, (x + (5.0 * s) as i32, y), style)).map_err(de)?;
+    }
+    Ok(())
+}
+
+// ---- teaching panel --------------------------------------------------------------------------------
+
+/// C′(k) of the isolated airfoil: Re (solid) and Im (dashed) against reduced frequency k (Fig. 2).
+pub fn lift_deficiency(id: &str, d: &LiftDeficiencyData, log_k: bool, highlight_mach: f64) -> R<()> {
+    let (root, s) = open(id)?;
+    let (k0, k1) = match (d.k.first(), d.k.last()) {
+        (Some(a), Some(b)) if b > a && *a > 0.0 => (*a, *b),
+        _ => (0.01, 2.0),
+    };
+    let vals: Vec<f64> = d.c_prime.iter().flatten().flat_map(|c| [c[0], c[1]]).filter(|v| v.is_finite()).collect();
+    let lo = vals.iter().copied().fold(0.0_f64, f64::min);
+    let hi = vals.iter().copied().fold(1.0_f64, f64::max);
+    let span = hi - lo;
+    let (y0, y1) = (lo - 0.05 * span, hi + 0.08 * span);
+    let fy = |v: &f64| format!("{v:.1}");
+    let title = "Lift deficiency C′(k) of the isolated airfoil";
+    let thin = s.round().max(1.0) as u32;
+    let width = (2.0 * s).round().max(1.0) as u32;
+    let bold = (3.0 * s).round().max(1.0) as u32;
+    // The two axis kinds have different coordinate types; draw through one closure-like macro.
+    macro_rules! body {
+        ($chart:expr, $fx:expr) => {{
+            let mut chart = $chart;
+            chart
+                .configure_mesh()
+                .x_desc("Reduced frequency k = ωb/V [–]")
+                .y_desc("C′(k) [–]")
+                .label_style(font(12.0, s, &INK))
+                .axis_desc_style(font(13.0, s, &INK))
+                .light_line_style(GRID_LIGHT)
+                .bold_line_style(GRID_BOLD)
+                .axis_style(INK)
+                .y_labels(8)
+                .x_label_formatter($fx)
+                .y_label_formatter(&fy)
+                .draw()
+                .map_err(de)?;
+            chart.draw_series(LineSeries::new([(k0, 0.0), (k1, 0.0)], ZERO.stroke_width(thin))).map_err(de)?;
+            let mut ends = Vec::new();
+            for (j, m) in d.mach.iter().enumerate() {
+                let Some(curve) = d.c_prime.get(j) else { continue };
+                let hl = highlight_mach.is_finite() && (m - highlight_mach).abs() < 1e-9;
+                // The highlighted curve in colour, the references in grey.
+                let color = if hl || !highlight_mach.is_finite() { PALETTE[j % PALETTE.len()] } else { ORDER_TEXT };
+                let w = if hl { bold } else { width };
+                let re = segments(d.k.iter().copied().zip(curve.iter().map(|c| c[0])));
+                let im = segments(d.k.iter().copied().zip(curve.iter().map(|c| c[1])));
+                for seg in &re {
+                    chart.draw_series(LineSeries::new(seg.iter().copied(), color.stroke_width(w))).map_err(de)?;
+                }
+                for seg in &im {
+                    chart
+                        .draw_series(DashedLineSeries::new(seg.iter().copied(), px(6.0, s), px(4.0, s), color.stroke_width(w)))
+                        .map_err(de)?;
+                }
+                if let Some(&(xe, ye)) = re.last().and_then(|seg| seg.last()) {
+                    let (px_, py_) = chart.backend_coord(&(xe, ye));
+                    ends.push((px_, py_, format!("M {m:.2}"), color));
+                }
+            }
+            end_labels_sized(&root, ends, s, 12.0)?;
+        }};
+    }
+    if log_k {
+        let fx = |v: &f64| {
+            let l = v.log10();
+            if (l - l.round()).abs() < 1e-6 || [0.02, 0.05, 0.2, 0.5, 2.0].iter().any(|t| (v - t).abs() < 1e-9) {
+                format!("{v}")
+            } else {
+                String::new()
+            }
+        };
+        let chart = teaching_builder(&root, title, s).build_cartesian_2d((k0..k1).log_scale(), y0..y1).map_err(de)?;
+        body!(chart, &fx);
+    } else {
+        let fx = |v: &f64| format!("{v:.1}");
+        let chart = teaching_builder(&root, title, s).build_cartesian_2d(0.0..k1, y0..y1).map_err(de)?;
+        body!(chart, &fx);
+    }
+    let legend = font(12.0, s, &MUTED).pos(Pos::new(HPos::Right, VPos::Top));
+    let (w, _) = root.dim_in_pixel();
+    root.draw(&Text::new("solid: Re C′   dashed: Im C′", (w as i32 - px(60.0, s), px(30.0, s)), legend)).map_err(de)?;
+    root.present().map_err(de)
+}
+
+fn teaching_builder<'a, 'b>(root: &'a Area, title: &'b str, s: f64) -> ChartBuilder<'a, 'b, CanvasBackend> {
+    let mut b = ChartBuilder::on(root);
+    b.caption(title, font(15.0, s, &INK))
+        .margin_top(px(6.0, s))
+        .margin_left(px(8.0, s))
+        .margin_bottom(px(6.0, s))
+        .margin_right(px(56.0, s))
+        .x_label_area_size(px(42.0, s))
+        .y_label_area_size(px(52.0, s));
+    b
+}
+
+/// Vertical grid lines and tick labels at the phases `keys` [deg] (plotters' own ticks would be at
+/// round numbers, not at the multiples of 360°/B).
+fn phase_ticks<X, Y>(root: &Area, chart: &ChartContext<'_, CanvasBackend, Cartesian2d<X, Y>>, keys: &[f64], y0: f64, y1: f64, s: f64) -> R<()>
+where
+    X: Ranged<ValueType = f64>,
+    Y: Ranged<ValueType = f64>,
+{
+    let area = chart.plotting_area();
+    for &k in keys {
+        area.draw(&PathElement::new(vec![(k, y0), (k, y1)], GRID_BOLD.stroke_width(s.round().max(1.0) as u32))).map_err(de)?;
+        let (x, y) = chart.backend_coord(&(k, y0));
+        let style = font(12.0, s, &INK).pos(Pos::new(HPos::Center, VPos::Top));
+        let label = if (k - k.round()).abs() < 0.05 { format!("{k:.0}") } else { format!("{k:.1}") };
+        root.draw(&Text::new(label, (x, y + px(6.0, s)), style)).map_err(de)?;
+    }
+    Ok(())
+}
+
+/// Cascade coefficients of one section against σ, acoustic resonances as vertical lines.
+pub fn section_vs_phase(id: &str, d: &SectionData, parts: &str) -> R<()> {
+    let (root, s) = open(id)?;
+    let named: [(&str, &str, &Vec<[f64; 2]>); 4] =
+        [("l_h", "L_h", &d.l_h), ("l_delta", "L_δ", &d.l_delta), ("m_h", "M_h", &d.m_h), ("m_delta", "M_δ", &d.m_delta)];
+    // (label, values, dashed)
+    let mut curves: Vec<(String, Vec<f64>, bool)> = Vec::new();
+    if parts == "abs" {
+        for (_, label, v) in &named {
+            curves.push((format!("|{label}|"), v.iter().map(|c| c[0].hypot(c[1])).collect(), false));
+        }
+    } else {
+        let (_, label, v) = named.iter().find(|n| n.0 == parts).ok_or_else(|| format!("unknown coefficient “{parts}”"))?;
+        curves.push((format!("Re {label}"), v.iter().map(|c| c[0]).collect(), false));
+        curves.push((format!("Im {label}"), v.iter().map(|c| c[1]).collect(), true));
+    }
+    // Axis from the finite values; the peaks at the resonances are cut at 4× the 90th percentile.
+    let mut vals: Vec<f64> = curves.iter().flat_map(|c| c.1.iter().copied()).filter(|v| v.is_finite()).collect();
+    vals.sort_by(|a, b| a.total_cmp(b));
+    let pick = |q: f64| if vals.is_empty() { 0.0 } else { vals[((vals.len() - 1) as f64 * q).round() as usize] };
+    let (mut lo, mut hi) = (pick(0.0).min(0.0), pick(1.0).max(0.0));
+    let p90 = pick(0.9).abs().max(pick(0.1).abs());
+    if p90 > 0.0 {
+        hi = hi.min(4.0 * p90);
+        lo = lo.max(-4.0 * p90);
+    }
+    if hi <= lo {
+        hi = lo + 1.0;
+    }
+    let span = hi - lo;
+    let (y0, y1) = (lo - 0.04 * span, hi + 0.08 * span);
+    let dy = decimals(span);
+    let fy = move |v: &f64| format!("{v:.dy$}");
+    let fx = |v: &f64| format!("{v:.0}");
+    let title = format!(
+        "Section r = {:.3} m: M_eff {:.2}, k {:.2}, stagger {:.0}°, s/c {:.2}",
+        d.radius, d.effective_mach, d.reduced_frequency, d.stagger_deg, d.spacing
+    );
+    let keys: Vec<f64> = (0..=8).map(|j| -180.0 + 45.0 * j as f64).collect();
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, font(14.0, s, &INK))
+        .margin_top(px(6.0, s))
+        .margin_left(px(8.0, s))
+        .margin_bottom(px(6.0, s))
+        .margin_right(px(56.0, s))
+        .x_label_area_size(px(42.0, s))
+        .y_label_area_size(px(58.0, s))
+        .build_cartesian_2d(-180.0..180.0, y0..y1)
+        .map_err(de)?;
+    chart
+        .configure_mesh()
+        .x_desc("Interblade phase σ [deg]")
+        .y_desc(if parts == "abs" { "|coefficient| [–]" } else { "coefficient [–]" })
+        .label_style(font(12.0, s, &INK))
+        .axis_desc_style(font(13.0, s, &INK))
+        .light_line_style(GRID_LIGHT)
+        .bold_line_style(GRID_BOLD)
+        .axis_style(INK)
+        .disable_x_mesh()
+        .x_labels(0)
+        .y_labels(8)
+        .x_label_formatter(&fx)
+        .y_label_formatter(&fy)
+        .draw()
+        .map_err(de)?;
+    phase_ticks(&root, &chart, &keys, y0, y1, s)?;
+    let thin = s.round().max(1.0) as u32;
+    let width = (2.0 * s).round().max(1.0) as u32;
+    if lo < 0.0 {
+        chart.draw_series(LineSeries::new([(-180.0, 0.0), (180.0, 0.0)], ZERO.stroke_width(thin))).map_err(de)?;
+    }
+    for (i, &r) in d.resonance_deg.iter().enumerate() {
+        if !(r.is_finite() && (-180.0..=180.0).contains(&r)) {
+            continue;
+        }
+        chart
+            .draw_series(DashedLineSeries::new([(r, y0), (r, y1)], px(4.0, s), px(3.0, s), MARKER.stroke_width(thin)))
+            .map_err(de)?;
+        if i == 0 {
+            let (mx, my) = chart.backend_coord(&(r, y1));
+            let style = font(11.0, s, &MARKER).pos(Pos::new(HPos::Left, VPos::Top));
+            root.draw(&Text::new("resonance", (mx + px(3.0, s), my + px(2.0, s)), style)).map_err(de)?;
+        }
+    }
+    let mut ends = Vec::new();
+    for (j, (label, v, dashed)) in curves.iter().enumerate() {
+        let color = PALETTE[j % PALETTE.len()];
+        // Clip to the axis so that resonance peaks do not run off the chart.
+        let pts = d.sigma_deg.iter().copied().zip(v.iter().map(|y| if y.is_finite() { y.clamp(y0, y1) } else { f64::NAN }));
+        let segs = segments(pts);
+        for seg in &segs {
+            if *dashed {
+                chart
+                    .draw_series(DashedLineSeries::new(seg.iter().copied(), px(6.0, s), px(4.0, s), color.stroke_width(width)))
+                    .map_err(de)?;
+            } else {
+                chart.draw_series(LineSeries::new(seg.iter().copied(), color.stroke_width(width))).map_err(de)?;
+            }
+        }
+        if let Some(&(xe, ye)) = segs.last().and_then(|seg| seg.last()) {
+            let (px_, py_) = chart.backend_coord(&(xe, ye));
+            ends.push((px_, py_, label.clone(), color));
+        }
+    }
+    end_labels_sized(&root, ends, s, 12.0)?;
     root.present().map_err(de)
 }
