@@ -190,9 +190,16 @@ pub fn pk_line(labels: &[String], modal: &[ModalPoint], db: &AeroDatabase, sigma
                     Some(w) if i > 0 => w * mp.omega[r] / modal[i - 1].omega[r],
                     _ => mp.omega[r],
                 };
-                let root = pk_root(&mp.stiffness, &mp.damping, &aero, start, &refs[r], &settings).ok_or_else(|| {
-                    Error::not_converged("p-k eigen-solver", format!("Schur iteration failed at σ = {sigma_deg:.1}°, {:.1} m/s", pa.point.speed_m_s))
-                })?;
+                // A failed eigen-solution is reported and the root kept at its starting guess
+                // (flagged, never NaN), so one bad point does not take the whole line down.
+                let root = pk_root(&mp.stiffness, &mp.damping, &aero, start, &refs[r], &settings).unwrap_or_else(|| {
+                    warnings.push(format!(
+                        "p-k eigen-solution failed (Schur iteration cap) for mode {} at σ = {sigma_deg:.1}°, {:.1} m/s",
+                        r + 1,
+                        pa.point.speed_m_s
+                    ));
+                    pk::PkRoot { p: Complex64::new(0.0, start), vector: refs[r].clone(), converged: false, iterations: 0 }
+                });
                 if !root.converged {
                     warnings.push(format!(
                         "p-k root of mode {} did not converge in {} iterations at σ = {sigma_deg:.1}°, {:.1} m/s",
