@@ -45,6 +45,27 @@ const canvases = () =>
     fiber: document.getElementById("fiber-plot").toDataURL(),
     campbell: document.getElementById("campbell-plot").toDataURL(),
   }));
+const FLUTTER_PLOTS = ["flutter-frequency-plot", "flutter-damping-plot", "flutter-phase-plot"];
+const TEACHING_PLOTS = ["lift-deficiency-plot", "section-plot"];
+const images = (ids) => page.evaluate((ids) => Object.fromEntries(ids.map((id) => [id, document.getElementById(id).toDataURL()])), ids);
+const blankOf = (id) =>
+  page.evaluate((id) => {
+    const c = document.getElementById(id);
+    const b = document.createElement("canvas");
+    b.width = c.width;
+    b.height = c.height;
+    return b.toDataURL();
+  }, id);
+const flutterProbe = () => page.evaluate(() => ({ ...window.__propflutter.flutter }));
+/** Set a range/number input and fire input (and change) as a user's drag and release would. */
+const setInput = (id, value, events = ["input", "change"]) =>
+  page.evaluate(([id, value, events]) => {
+    const el = document.getElementById(id);
+    el.value = String(value);
+    for (const e of events) el.dispatchEvent(new Event(e, { bubbles: true }));
+  }, [id, value, events]);
+const ms = (x) => (x == null ? "–" : `${x.toFixed(1)} ms`);
+
 const blank = () =>
   page.evaluate(() => {
     const c = document.getElementById("fiber-plot");
@@ -99,6 +120,135 @@ test("opens on the sr3 preset with both plots drawn", async () => {
   assert.ok(await page.locator("#fiber").isEnabled());
   assert.equal(await page.locator("label[for=fiber]").count(), 1);
   console.log(`sr3 page timing: fibre sweep ${p.sweepComputeMs.toFixed(1)} ms, Campbell ${p.campbellComputeMs.toFixed(1)} ms, draw ${p.drawMs.toFixed(1)} ms`);
+});
+
+test("flutter: the worker builds the aerodynamic table with progress, then the first solution is drawn", { timeout: 200_000 }, async () => {
+  // The progress bar is there while the table builds (or already full if it was quick).
+  assert.ok(await page.locator("#flutter-progress").isVisible());
+  await page.waitForFunction(() => {
+    const f = window.__propflutter.flutter;
+    return (f.ready && f.solveCount >= 1) || f.error;
+  }, null, { timeout: 180_000, polling: 250 });
+  const f = await flutterProbe();
+  assert.equal(f.error, null, `flutter error: ${f.error}`);
+  assert.ok(f.ready && f.progress === 1);
+  assert.equal(Number(await page.locator("#flutter-progress").evaluate((e) => e.value)), 1);
+  assert.match(await page.locator("#flutter-progress-text").textContent(), /25 operating points × 8 phases in \d+\.\d s/);
+  assert.ok(Number.isFinite(f.tableMs) && Number.isFinite(f.lastSolveMs));
+  const img = await images(FLUTTER_PLOTS);
+  for (const id of FLUTTER_PLOTS) assert.notEqual(img[id], await blankOf(id), `${id} is blank`);
+  // Onset readout: Mach, rpm, speed, frequency, mode and σ — or no flutter in the range.
+  const onset = await page.locator("#flutter-onset").textContent();
+  if (f.onset) {
+    assert.match(onset, /Flutter onset at Λ_F = -?\d+°: M \d\.\d{3} · \d+ rpm · V \d+\.\d m\/s · \d+\.\d Hz · mode \d \(.+\) · σ = [\d.]+° \(n = \d\)/);
+  } else {
+    assert.match(onset, /No flutter in the range \(M [\d.]+ … [\d.]+, \d+ … \d+ rpm\)/);
+  }
+  // Warnings of the p-k solution are listed in the page (the list is hidden when there are none).
+  const warningsShown = await page.locator("#flutter-warnings").isVisible();
+  assert.equal(warningsShown, f.warnings > 0);
+  if (f.warnings > 0) assert.equal(await page.locator("#flutter-warnings-list li").count(), Math.min(f.warnings, 201));
+  console.log(`flutter timing (headless Chromium, worker): aerodynamic table ${ms(f.tableMs)}, first solve ${ms(f.lastSolveMs)}, ` +
+    `draw of the three plots ${ms(f.lastDrawMs)}; onset: ${onset}; ${f.warnings} p-k warnings`);
+});
+
+test("flutter: a fibre-slider move re-solves in the worker and redraws the frequency and damping plots", async () => {
+  const before = await flutterProbe();
+  const img0 = await images(FLUTTER_PLOTS);
+  const v = Number(await page.locator("#fiber").inputValue()) === 10 ? 12 : 10;
+  await setInput("fiber", v);
+  await page.waitForFunction((n) => window.__propflutter.flutter.solveCount > n, before.solveCount, { timeout: 30_000 });
+  const after = await flutterProbe();
+  assert.equal(after.fiberDeg, v);
+  const img1 = await images(FLUTTER_PLOTS);
+  assert.notEqual(img1["flutter-frequency-plot"], img0["flutter-frequency-plot"], "frequency plot did not redraw");
+  assert.notEqual(img1["flutter-damping-plot"], img0["flutter-damping-plot"], "damping plot did not redraw");
+  assert.match(await page.locator("#flutter-onset").textContent(), new RegExp(`Λ_F = ${v}°`));
+  console.log(`flutter timing: full SR-3 solve after a fibre-slider move ${ms(after.lastSolveMs)} (in the worker), ` +
+    `slider move → plots drawn ${ms(after.lastRoundTripMs)}, draw ${ms(after.lastDrawMs)}`);
+});
+
+test("flutter: while a solve runs only the newest fibre value is kept", async () => {
+  const before = await flutterProbe();
+  // Three releases in one go: the first is solved, the second is superseded by the third before it is sent.
+  await page.evaluate(() => {
+    const s = document.getElementById("fiber");
+    for (const v of [14, 15, 16]) { s.value = String(v); s.dispatchEvent(new Event("input", { bubbles: true })); s.dispatchEvent(new Event("change", { bubbles: true })); }
+  });
+  await page.waitForFunction(() => window.__propflutter.flutter.fiberDeg === 16, null, { timeout: 30_000 });
+  await page.waitForTimeout(300);
+  const after = await flutterProbe();
+  assert.equal(after.solveCount - before.solveCount, 1, "stale solutions were drawn");
+  assert.ok(after.droppedCount > before.droppedCount, "the superseded result was not dropped");
+  assert.equal(after.fiberDeg, 16);
+});
+
+test("flutter: the phase slider, the speed selector and the abscissa redraw without a new solve", async () => {
+  const before = await flutterProbe();
+  const img0 = await images(FLUTTER_PLOTS);
+  assert.match(await page.locator("#phase-value").textContent(), /least stable/);
+  await setInput("phase", 1, ["input"]);
+  await page.waitForFunction((n) => window.__propflutter.flutter.drawCount > n, before.drawCount);
+  let p = await flutterProbe();
+  assert.equal(p.solveCount, before.solveCount, "the phase slider must not recompute");
+  assert.equal(p.phase, 1);
+  assert.match(await page.locator("#phase-value").textContent(), /^45° \(n = 1\)$/);
+  const img1 = await images(FLUTTER_PLOTS);
+  assert.notEqual(img1["flutter-frequency-plot"], img0["flutter-frequency-plot"], "frequency plot did not redraw for σ");
+  assert.notEqual(img1["flutter-damping-plot"], img0["flutter-damping-plot"], "damping plot did not redraw for σ");
+  assert.notEqual(img1["flutter-phase-plot"], img0["flutter-phase-plot"], "the σ marker did not move");
+  const phaseMs = p.phaseRedrawMs;
+  // Back to "least stable" (the last position), then another phase.
+  await setInput("phase", 8, ["input"]);
+  await page.waitForFunction((n) => window.__propflutter.flutter.drawCount > n, p.drawCount);
+  assert.match(await page.locator("#phase-value").textContent(), /least stable/);
+  await setInput("phase", 4, ["input"]);
+  await page.waitForFunction((n) => window.__propflutter.flutter.drawCount > n, p.drawCount + 1);
+  assert.match(await page.locator("#phase-value").textContent(), /^180° \(n = 4\)$/);
+  // Speed selector: the σ plot changes to another operating point.
+  p = await flutterProbe();
+  const img2 = await images(FLUTTER_PLOTS);
+  await setInput("speed", 10, ["input"]);
+  await page.waitForFunction((n) => window.__propflutter.flutter.drawCount > n, p.drawCount);
+  const img3 = await images(FLUTTER_PLOTS);
+  assert.notEqual(img3["flutter-phase-plot"], img2["flutter-phase-plot"], "damping against σ did not change with the speed");
+  assert.match(await page.locator("#speed-value").textContent(), /^M \d\.\d{3} · \d+ rpm · \d+\.\d m\/s$/);
+  // Abscissa rpm.
+  p = await flutterProbe();
+  await page.locator("input[name=x-axis][value=rpm]").check();
+  await page.waitForFunction((n) => window.__propflutter.flutter.drawCount > n, p.drawCount);
+  const img4 = await images(FLUTTER_PLOTS);
+  assert.notEqual(img4["flutter-damping-plot"], img3["flutter-damping-plot"], "the abscissa did not change");
+  const end = await flutterProbe();
+  assert.equal(end.solveCount, before.solveCount, "redraws must not recompute");
+  console.log(`flutter timing: phase-slider redraw (three plots, no recompute) ${ms(phaseMs)}, speed-selector redraw ${ms(end.speedRedrawMs)}`);
+  await page.locator("input[name=x-axis][value=mach]").check();
+  await setInput("phase", 8, ["input"]);
+});
+
+test("teaching panel: C′(k) and the section coefficients against σ are drawn and follow their inputs", async () => {
+  const t0 = await page.evaluate(() => ({ ...window.__propflutter.teaching }));
+  assert.equal(t0.error, null, `teaching panel error: ${t0.error}`);
+  assert.ok(t0.liftDrawCount >= 1 && t0.sectionDrawCount >= 1);
+  const img0 = await images(TEACHING_PLOTS);
+  for (const id of TEACHING_PLOTS) assert.notEqual(img0[id], await blankOf(id), `${id} is blank`);
+  assert.ok((await page.locator("#sec-radius option").count()) >= 2, "no stations in the radius selector");
+  await setInput("ld-mach", 0.7, ["input"]);
+  await page.waitForFunction((n) => window.__propflutter.teaching.liftDrawCount > n, t0.liftDrawCount);
+  assert.equal(await page.locator("#ld-mach-value").textContent(), "0.70");
+  await setInput("sec-k", 0.5, ["change"]);
+  await page.waitForFunction((n) => window.__propflutter.teaching.sectionDrawCount > n, t0.sectionDrawCount);
+  await page.locator("#sec-parts").selectOption("m_delta");
+  await page.waitForFunction((n) => window.__propflutter.teaching.sectionDrawCount > n + 1, t0.sectionDrawCount);
+  const img1 = await images(TEACHING_PLOTS);
+  assert.notEqual(img1["lift-deficiency-plot"], img0["lift-deficiency-plot"], "C′(k) did not redraw for the Mach slider");
+  assert.notEqual(img1["section-plot"], img0["section-plot"], "the section plot did not redraw");
+  const t1 = await page.evaluate(() => ({ ...window.__propflutter.teaching }));
+  assert.equal(t1.error, null, `teaching panel error: ${t1.error}`);
+  console.log(`teaching panel timing: C′(k) ${ms(t1.liftMs)}, section against σ ${ms(t1.sectionMs)}`);
+  await page.locator("#sec-parts").selectOption("abs");
+  await setInput("sec-k", 0.2, ["change"]);
+  await setInput("ld-mach", 0.5, ["input"]);
 });
 
 test("keyboard ArrowRight on the fibre slider redraws both plots", async () => {
