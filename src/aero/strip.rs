@@ -242,29 +242,51 @@ pub fn interpolate_directions(a: &Strip, b: &Strip, w: f64) -> Strip {
     s
 }
 
-/// The aerodynamic matrix A_R + iA_I (k, σ) of Eq. (23) in structural DOFs for section matrices
-/// `q_node[k]` at the node strips (already including ρW²F cos Λ).
-pub fn aero_matrix(model: &BladeModel, strips: &[Strip], q_node: &[SMatrix<Complex64, 2, 2>]) -> DMatrix<Complex64> {
+/// One Gauss point of the aerodynamic integration: element k, interpolation weight towards node
+/// strip k+1, quadrature weight per unit radius (weight · cos Λ_e) [m], the rows ∂(h, δ)/∂q_e in
+/// the element's nodal DOFs, and their global DOF numbers.
+struct StripPoint {
+    element: usize,
+    weight_to_next: f64,
+    span: f64,
+    rows: SMatrix<f64, 2, 14>,
+    dofs: [Option<usize>; 14],
+}
+
+fn strip_points(model: &BladeModel, strips: &[Strip]) -> Vec<StripPoint> {
     use crate::structure::assembly::{element_dofs, element_transform};
-    let n = model.ndof();
-    let mut a = DMatrix::<Complex64>::zeros(n, n);
+    let mut out = Vec::new();
     for (k, el) in model.elements.iter().enumerate() {
         let t_el = element_transform(el);
-        let dr = el.sweep.cos();
-        let map = element_dofs(k);
+        let dofs = element_dofs(k);
         for g in &el.gauss {
             let w = strip_weight(model, k, g);
             let s = interpolate_directions(&strips[k], &strips[k + 1], w);
-            let q = q_node[k] * Complex64::new(1.0 - w, 0.0) + q_node[k + 1] * Complex64::new(w, 0.0);
-            let rows = heave_pitch_rows(el, g, &s) * t_el;
-            let rc = rows.map(|v| Complex64::new(v, 0.0));
-            let local = -(rc.transpose() * q * rc) * Complex64::new(g.weight * dr, 0.0);
-            for (i, gi) in map.iter().enumerate() {
-                let Some(gi) = gi else { continue };
-                for (j, gj) in map.iter().enumerate() {
-                    if let Some(gj) = gj {
-                        a[(*gi, *gj)] += local[(i, j)];
-                    }
+            out.push(StripPoint { element: k, weight_to_next: w, span: g.weight * el.sweep.cos(), rows: heave_pitch_rows(el, g, &s) * t_el, dofs });
+        }
+    }
+    out
+}
+
+/// Section matrix of a Gauss point, interpolated between its two node strips.
+fn point_matrix(q_node: &[SMatrix<Complex64, 2, 2>], k: usize, w: f64) -> SMatrix<Complex64, 2, 2> {
+    q_node[k] * Complex64::new(1.0 - w, 0.0) + q_node[k + 1] * Complex64::new(w, 0.0)
+}
+
+/// The aerodynamic matrix A_R + iA_I (k, σ) of Eq. (23) in structural DOFs for section matrices
+/// `q_node[k]` at the node strips (already including ρW²F cos Λ).
+pub fn aero_matrix(model: &BladeModel, strips: &[Strip], q_node: &[SMatrix<Complex64, 2, 2>]) -> DMatrix<Complex64> {
+    let n = model.ndof();
+    let mut a = DMatrix::<Complex64>::zeros(n, n);
+    for p in strip_points(model, strips) {
+        let q = point_matrix(q_node, p.element, p.weight_to_next);
+        let rc = p.rows.map(|v| Complex64::new(v, 0.0));
+        let local = -(rc.transpose() * q * rc) * Complex64::new(p.span, 0.0);
+        for (i, gi) in p.dofs.iter().enumerate() {
+            let Some(gi) = gi else { continue };
+            for (j, gj) in p.dofs.iter().enumerate() {
+                if let Some(gj) = gj {
+                    a[(*gi, *gj)] += local[(i, j)];
                 }
             }
         }
@@ -281,29 +303,23 @@ pub struct ModalStripRows {
 }
 
 pub fn modal_strip_rows(model: &BladeModel, strips: &[Strip], modes: &DMatrix<f64>) -> ModalStripRows {
-    use crate::structure::assembly::{element_dofs, element_transform};
     let m = modes.ncols();
-    let mut points = Vec::new();
-    for (k, el) in model.elements.iter().enumerate() {
-        let t_el = element_transform(el);
-        let map = element_dofs(k);
-        for g in &el.gauss {
-            let w = strip_weight(model, k, g);
-            let s = interpolate_directions(&strips[k], &strips[k + 1], w);
-            let rows = heave_pitch_rows(el, g, &s) * t_el;
+    let points = strip_points(model, strips)
+        .into_iter()
+        .map(|p| {
             let mut phi = DMatrix::zeros(2, m);
-            for (i, gi) in map.iter().enumerate() {
+            for (i, gi) in p.dofs.iter().enumerate() {
                 if let Some(gi) = gi {
                     for r in 0..2 {
                         for c in 0..m {
-                            phi[(r, c)] += rows[(r, i)] * modes[(*gi, c)];
+                            phi[(r, c)] += p.rows[(r, i)] * modes[(*gi, c)];
                         }
                     }
                 }
             }
-            points.push((k, w, g.weight * el.sweep.cos(), phi));
-        }
-    }
+            (p.element, p.weight_to_next, p.span, phi)
+        })
+        .collect();
     ModalStripRows { points }
 }
 
@@ -313,7 +329,7 @@ impl ModalStripRows {
         let m = self.points.first().map_or(0, |p| p.3.ncols());
         let mut a = DMatrix::<Complex64>::zeros(m, m);
         for (k, w, dr, phi) in &self.points {
-            let q = q_node[*k] * Complex64::new(1.0 - w, 0.0) + q_node[*k + 1] * Complex64::new(*w, 0.0);
+            let q = point_matrix(q_node, *k, *w);
             // a_ij −= dr Σ_rs Φ_ri Q_rs Φ_sj
             for i in 0..m {
                 let (p0, p1) = (phi[(0, i)], phi[(1, i)]);
