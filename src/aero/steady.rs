@@ -3,7 +3,7 @@
 //! consistent nodal loads on the elastic axis.
 
 use super::momentum::MomentumSolution;
-use super::strip::{interpolate_directions, strip_weight, Strip};
+use super::strip::{interpolate_directions, station_value, strip_weight, Strip, TipBehaviour};
 use crate::structure::assembly::distributed_load;
 use crate::structure::model::BladeModel;
 use nalgebra::{DVector, Vector3};
@@ -12,25 +12,10 @@ use nalgebra::{DVector, Vector3};
 /// directed along the strip normal, with its moment L′(x_ea − ¼)c about the radius (nose up
 /// positive) carried by the elastic axis. Per unit axis length the loads are scaled by cos Λ_e.
 pub fn steady_load_vector(model: &BladeModel, strips: &[Strip], solution: &MomentumSolution) -> DVector<f64> {
-    let st = &solution.stations;
     let tip = model.node_radius.last().copied().unwrap_or(0.0);
-    let lift_at = |r: f64| -> f64 {
-        if st.is_empty() || r < st[0].radius {
-            return 0.0;
-        }
-        for i in 0..st.len() - 1 {
-            if r <= st[i + 1].radius {
-                let a = (r - st[i].radius) / (st[i + 1].radius - st[i].radius);
-                return (1.0 - a) * st[i].lift_per_length + a * st[i + 1].lift_per_length;
-            }
-        }
-        let last = &st[st.len() - 1];
-        if tip > last.radius && r < tip {
-            last.lift_per_length * (tip - r) / (tip - last.radius)
-        } else {
-            0.0
-        }
-    };
+    let first = solution.stations.first().map_or(f64::INFINITY, |s| s.radius);
+    // No lift inboard of the first station (the momentum solution starts there).
+    let lift_at = |r: f64| if r < first { 0.0 } else { station_value(solution, r, |s| s.lift_per_length, TipBehaviour::ToZeroAt(tip)) };
     distributed_load(model, |k, gi| {
         let el = &model.elements[k];
         let g = &el.gauss[gi];

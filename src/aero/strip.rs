@@ -110,6 +110,35 @@ impl Strip {
     }
 }
 
+/// What a station quantity does outside the station table.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum TipBehaviour {
+    /// Held at the end values on both sides.
+    Hold,
+    /// Held inboard; falls linearly from the last station to zero at this radius (the tip), zero beyond.
+    ToZeroAt(f64),
+}
+
+/// A quantity of the momentum solution at radius r, interpolated linearly between stations.
+pub fn station_value(solution: &MomentumSolution, r: f64, f: impl Fn(&super::momentum::StationSolution) -> f64, outside: TipBehaviour) -> f64 {
+    let st = &solution.stations;
+    let Some(last) = st.last() else { return 0.0 };
+    if r <= st[0].radius {
+        return f(&st[0]);
+    }
+    for i in 0..st.len() - 1 {
+        if r <= st[i + 1].radius {
+            let a = (r - st[i].radius) / (st[i + 1].radius - st[i].radius);
+            return (1.0 - a) * f(&st[i]) + a * f(&st[i + 1]);
+        }
+    }
+    match outside {
+        TipBehaviour::Hold => f(last),
+        TipBehaviour::ToZeroAt(tip) if tip > last.radius && r < tip => f(last) * (tip - r) / (tip - last.radius),
+        TipBehaviour::ToZeroAt(_) => 0.0,
+    }
+}
+
 /// Unit vectors e_Y (direction of rotation) and e_Z (rotation axis) in the blade frame.
 fn hub_axes(model: &BladeModel) -> (Vector3<f64>, Vector3<f64>) {
     let (s, c) = model.pitch_075.sin_cos();
@@ -133,30 +162,16 @@ pub fn propeller_strips(
     section_at: impl Fn(f64) -> (f64, f64, f64, f64),
 ) -> Vec<Strip> {
     let (e_y, e_z) = hub_axes(model);
-    let st = &solution.stations;
-    let interp = |r: f64, f: &dyn Fn(&super::momentum::StationSolution) -> f64| -> f64 {
-        if r <= st[0].radius {
-            return f(&st[0]);
-        }
-        for i in 0..st.len() - 1 {
-            if r <= st[i + 1].radius {
-                let a = (r - st[i].radius) / (st[i + 1].radius - st[i].radius);
-                return (1.0 - a) * f(&st[i]) + a * f(&st[i + 1]);
-            }
-        }
-        f(&st[st.len() - 1])
-    };
     model
         .node_radius
         .iter()
         .map(|&r| {
             let (chord, sweep, pretwist, elastic_axis) = section_at(r);
-            let w = interp(r, &|s| s.relative_speed);
-            let phi = interp(r, &|s| s.inflow_angle);
-            // F falls to zero at the tip; beyond the last station extrapolate linearly to F(R) = 0.
-            let last = &st[st.len() - 1];
+            let w = station_value(solution, r, |s| s.relative_speed, TipBehaviour::Hold);
+            let phi = station_value(solution, r, |s| s.inflow_angle, TipBehaviour::Hold);
+            // F falls to zero at the tip: beyond the last station extrapolate linearly to F(R) = 0.
             let tip = *model.node_radius.last().unwrap_or(&r);
-            let f = if r > last.radius && tip > last.radius { last.f * (tip - r) / (tip - last.radius) } else { interp(r, &|s| s.f) };
+            let f = station_value(solution, r, |s| s.f, TipBehaviour::ToZeroAt(tip));
             let flow = e_y * phi.cos() + e_z * phi.sin();
             let normal = -e_y * phi.sin() + e_z * phi.cos();
             Strip {
