@@ -369,7 +369,7 @@ function flutterLoad(source, info) {
   ui.flutterError.hidden = true;
   const b = Math.max(1, info.blades);
   ui.phase.max = String(b);          // n = 0 … B−1, and B = "least stable"
-  ui.phase.value = String(b);
+  ui.phase.value = String(b > 1 ? b : 0); // one blade or a wing: σ = 0 only
   ui.phase.disabled = true;
   ui.speed.max = String(Math.max(0, info.line.length - 1));
   ui.speed.value = ui.speed.max;
@@ -379,11 +379,12 @@ function flutterLoad(source, info) {
   // A wing does not rotate: the rpm abscissa does not apply.
   const rpmRadio = document.querySelector("input[name=x-axis][value=rpm]");
   rpmRadio.disabled = !info.rotating;
-  if (!info.rotating && rpmRadio.checked) document.querySelector("input[name=x-axis][value=mach]").checked = true;
+  if (!info.rotating) document.querySelector("input[name=x-axis][value=speed]").checked = true; // a wing: flight speed
   ui.flutterProgressBox.hidden = false;
   ui.flutterProgress.value = 0;
   ui.flutterProgressText.textContent = `Aerodynamic table: 0 of ${info.line.length} operating points…`;
   ui.flutterOnset.textContent = "Flutter onset: waiting for the aerodynamic table…";
+  ui.flutterOnset.className = "onset na";
   ui.flutterWarnings.hidden = true;
   flutter.tableStart = performance.now();
   for (const c of [ui.freqPlot, ui.dampPlot, ui.phasePlot]) {
@@ -410,7 +411,7 @@ function onWorkerMessage(m) {
       probe.flutter.ready = true;
       ui.flutterProgress.value = 1;
       ui.flutterProgressText.textContent = `Aerodynamic table: ${flutter.info.line.length} operating points × ${m.sigmas.length} phases in ${(m.tableMs / 1000).toFixed(1)} s.`;
-      ui.phase.disabled = false;
+      ui.phase.disabled = flutter.info.blades <= 1;
       ui.speed.disabled = false;
       setPhaseLabel();
       requestSolve(state.fiber, true);
@@ -444,8 +445,12 @@ function onWorkerMessage(m) {
     case "error":
       if (m.stage === "solve") flutter.inFlight = null;
       flutterError(`Flutter ${m.stage === "table" ? "table" : m.stage} failed: ${m.message}`);
-      ui.flutterOnset.textContent = "Flutter onset: not available (see the message above).";
-      if (m.stage !== "solve") ui.flutterProgressBox.hidden = true;
+      ui.flutterOnset.textContent = "Flutter onset: not available (see the message below).";
+      ui.flutterOnset.className = "onset na";
+      if (m.stage !== "solve") {
+        ui.flutterProgressBox.hidden = true;
+        for (const c of [ui.freqPlot, ui.dampPlot, ui.phasePlot]) pf.draw_message(c.id, "No flutter solution for this case", m.message);
+      }
       if (m.stage === "solve" && flutter.pending != null) { const f = flutter.pending; flutter.pending = null; postSolve(f); }
       break;
   }
@@ -539,7 +544,7 @@ function showOnset() {
       ? `M ${first.mach.toFixed(2)} … ${last.mach.toFixed(2)}, ${first.rpm.toFixed(0)} … ${last.rpm.toFixed(0)} rpm`
       : `${first.speed_m_s.toFixed(0)} … ${last.speed_m_s.toFixed(0)} m/s`;
     ui.flutterOnset.textContent = `No flutter in the range (${range}) at Λ_F = ${sol.fiber_deg}°.`;
-    ui.flutterOnset.classList.remove("unstable");
+    ui.flutterOnset.className = "onset";
     return;
   }
   const b = Math.max(1, flutter.info.blades);
@@ -551,7 +556,7 @@ function showOnset() {
     `σ = ${o.sigma_deg.toFixed(1).replace(/\.0$/, "")}° (n = ${n})`);
   ui.flutterOnset.textContent = `Flutter onset at Λ_F = ${sol.fiber_deg}°: ` + parts.join(" · ") +
     (o.at_range_start ? " — already unstable at the start of the line" : "");
-  ui.flutterOnset.classList.add("unstable");
+  ui.flutterOnset.className = "onset unstable";
 }
 
 function showWarnings() {

@@ -465,6 +465,9 @@ fn mode_curve(sol: &Solution, choice: Option<usize>, r: usize, x: XAxis, q: Quan
 }
 
 fn phase_text(sol: &Solution, choice: Option<usize>) -> String {
+    if sol.phases.len() == 1 {
+        return "σ = 0°".to_string();
+    }
     match choice {
         Some(n) => format!("σ = {:.1}° (n = {n})", sol.phases[n].sigma_deg),
         None => "least stable σ".to_string(),
@@ -603,8 +606,15 @@ pub fn flutter_vs_speed(id: &str, sol: &Solution, choice: Option<usize>, x: XAxi
 /// Damping Re p [1/s] of every mode against interblade phase σ [deg] at one operating point
 /// (paper Figs. 9, 11, 13); σ = 360° repeats σ = 0 (the phase is periodic).
 pub fn damping_vs_phase(id: &str, sol: &Solution, speed_index: usize, choice: Option<usize>) -> R<()> {
-    let (root, s) = open(id)?;
     let nph = sol.phases.len();
+    if nph < 2 {
+        return message(
+            id,
+            "Damping against interblade phase",
+            "One blade (or a fixed wing) has a single phase σ = 0: there is no cascade, so the damping does not depend on σ.",
+        );
+    }
+    let (root, s) = open(id)?;
     let sp = sol.phases.first().and_then(|ph| ph.speeds.get(speed_index)).ok_or_else(|| format!("speed index {speed_index} out of range"))?;
     let at = |j: usize, r: usize| sol.phases[j].speeds.get(speed_index).and_then(|v| v.roots.get(r)).map(|root| (root.p[0], root.converged));
     let mut curves: Vec<Vec<(f64, f64, bool)>> = Vec::new();
