@@ -345,7 +345,7 @@ const flutter = {
   worker: null, token: 0, info: null, ready: false, solution: null, sigmas: [],
   inFlight: null,   // {seq, fiber, sent} of the solve the worker is running
   pending: null,    // the newest fibre sweep asked for meanwhile (older ones are dropped)
-  seq: 0, requested: null, phaseFrame: 0, speedFrame: 0, tableStart: 0,
+  seq: 0, requested: null, phaseFrame: 0, speedFrame: 0, tableStart: 0, autoAxis: false,
 };
 
 function startWorker() {
@@ -379,7 +379,9 @@ function flutterLoad(source, info) {
   // A wing does not rotate: the rpm abscissa does not apply.
   const rpmRadio = document.querySelector("input[name=x-axis][value=rpm]");
   rpmRadio.disabled = !info.rotating;
-  if (!info.rotating) document.querySelector("input[name=x-axis][value=speed]").checked = true; // a wing: flight speed
+  // A wing: flight speed as abscissa; back on a propeller, Mach again unless the user chose otherwise.
+  if (!info.rotating) { document.querySelector("input[name=x-axis][value=speed]").checked = true; flutter.autoAxis = true; }
+  else if (flutter.autoAxis) { document.querySelector("input[name=x-axis][value=mach]").checked = true; flutter.autoAxis = false; }
   ui.flutterProgressBox.hidden = false;
   ui.flutterProgress.value = 0;
   ui.flutterProgressText.textContent = `Aerodynamic table: 0 of ${info.line.length} operating points…`;
@@ -438,7 +440,7 @@ function onWorkerMessage(m) {
       const t = drawFlutter();
       probe.flutter.lastDrawMs = t;
       if (sent) probe.flutter.lastRoundTripMs = performance.now() - sent.sent;
-      ui.flutterProgressText.textContent = ui.flutterProgressText.textContent.replace(/ · solve.*$/, "") +
+      ui.flutterProgressText.textContent = ui.flutterProgressText.textContent.replace(/ · solv.*$/, "") +
         ` · solve at Λ_F = ${m.fiber}°: ${m.ms.toFixed(0)} ms, draw ${t.toFixed(0)} ms`;
       break;
     }
@@ -461,6 +463,7 @@ function postSolve(fiber) {
   flutter.inFlight = { seq, fiber, sent: performance.now() };
   flutter.requested = fiber;
   flutter.worker.postMessage({ type: "solve", token: flutter.token, seq, fiber });
+  ui.flutterProgressText.textContent = ui.flutterProgressText.textContent.replace(/ · solv.*$/, "") + ` · solving at Λ_F = ${fiber}°…`;
 }
 
 /** Ask for the solution at `fiber`: at most one solve runs; only the newest waiting one is kept. */
@@ -697,7 +700,7 @@ async function main() {
   ui.rpm.addEventListener("change", onRpmChange);
   ui.phase.addEventListener("input", onPhaseInput);
   ui.speed.addEventListener("input", onSpeedInput);
-  for (const r of document.querySelectorAll("input[name=x-axis]")) r.addEventListener("change", () => redrawFlutter("x"));
+  for (const r of document.querySelectorAll("input[name=x-axis]")) r.addEventListener("change", () => { flutter.autoAxis = false; redrawFlutter("x"); });
   ui.ldMach.addEventListener("input", onLdMachInput);
   ui.ldLog.addEventListener("change", () => drawLift());
   for (const el of [ui.secRadius, ui.secMach, ui.secK]) el.addEventListener("change", () => { computeSection(); drawSection(); });
