@@ -345,7 +345,7 @@ const flutter = {
   worker: null, token: 0, info: null, ready: false, solution: null, sigmas: [],
   inFlight: null,   // {seq, fiber, sent} of the solve the worker is running
   pending: null,    // the newest fibre sweep asked for meanwhile (older ones are dropped)
-  seq: 0, requested: null, phaseFrame: 0, speedFrame: 0, tableStart: 0, autoAxis: false,
+  seq: 0, requested: null, phaseFrame: 0, speedFrame: 0, tableStart: 0, autoAxis: false, message: null,
 };
 
 function startWorker() {
@@ -359,6 +359,13 @@ function flutterError(text) {
   ui.flutterError.hidden = false;
   probe.flutter.error = text;
   console.warn("flutter:", text); // shown in the page, so a warning and not console.error
+}
+
+/** No solution to show: a note on the three flutter canvases (kept for redraws after a resize). */
+function flutterMessage(title, text) {
+  flutter.solution = null;
+  flutter.message = [title, text];
+  for (const c of [ui.freqPlot, ui.dampPlot, ui.phasePlot]) pf.draw_message(c.id, title, text);
 }
 
 /** The case changed: a new table in the worker; plots wait for it. */
@@ -389,10 +396,8 @@ function flutterLoad(source, info) {
   ui.flutterOnset.className = "onset na";
   ui.flutterWarnings.hidden = true;
   flutter.tableStart = performance.now();
-  for (const c of [ui.freqPlot, ui.dampPlot, ui.phasePlot]) {
-    pf.draw_message(c.id, "Building the aerodynamic table…",
-      "The cascade coefficients of every operating point and interblade phase are tabulated once per case, in a Web Worker; then each fibre sweep takes one p-k solve.");
-  }
+  flutterMessage("Building the aerodynamic table…",
+    "The cascade coefficients of every operating point and interblade phase are tabulated once per case, in a Web Worker; then each fibre sweep takes one p-k solve.");
   flutter.worker.postMessage({ type: "load", token, source });
 }
 
@@ -430,6 +435,7 @@ function onWorkerMessage(m) {
         break;
       }
       flutter.solution = m.solution;
+      flutter.message = null;
       probe.flutter.solveCount += 1;
       probe.flutter.fiberDeg = m.fiber;
       probe.flutter.onset = m.solution.onset;
@@ -449,10 +455,8 @@ function onWorkerMessage(m) {
       flutterError(`Flutter ${m.stage === "table" ? "table" : m.stage} failed: ${m.message}`);
       ui.flutterOnset.textContent = "Flutter onset: not available (see the message below).";
       ui.flutterOnset.className = "onset na";
-      if (m.stage !== "solve") {
-        ui.flutterProgressBox.hidden = true;
-        for (const c of [ui.freqPlot, ui.dampPlot, ui.phasePlot]) pf.draw_message(c.id, "No flutter solution for this case", m.message);
-      }
+      if (m.stage !== "solve") ui.flutterProgressBox.hidden = true;
+      flutterMessage(m.stage === "solve" ? "No flutter solution at this fibre sweep" : "No flutter solution for this case", m.message);
       if (m.stage === "solve" && flutter.pending != null) { const f = flutter.pending; flutter.pending = null; postSolve(f); }
       break;
   }
@@ -508,7 +512,10 @@ function xAxis() {
 /** Draw the three flutter plots from the last solution; returns the time [ms]. */
 function drawFlutter() {
   const sol = flutter.solution;
-  if (!sol) return 0;
+  if (!sol) {
+    if (flutter.message) for (const c of [ui.freqPlot, ui.dampPlot, ui.phasePlot]) pf.draw_message(c.id, ...flutter.message);
+    return 0;
+  }
   const t0 = performance.now();
   const phase = phaseIndex(), speed = Number(ui.speed.value), x = xAxis();
   try {
