@@ -475,6 +475,9 @@ function requestSolve(fiber, force = false) {
   if (!flutter.ready) return;
   if (flutter.inFlight) {
     flutter.pending = fiber === flutter.inFlight.fiber ? null : fiber;
+    const then = flutter.pending == null ? "" : `, then ${fiber}°`;
+    ui.flutterProgressText.textContent = ui.flutterProgressText.textContent.replace(/ · solv.*$/, "") +
+      ` · solving at Λ_F = ${flutter.inFlight.fiber}°${then}…`;
     return;
   }
   if (!force && fiber === flutter.requested && flutter.solution) return;
@@ -562,8 +565,8 @@ function showOnset() {
   const label = sol.labels[o.mode - 1] ?? "?";
   const parts = [`M ${o.mach.toFixed(3)}`];
   if (flutter.info.rotating) parts.push(`${o.rpm.toFixed(0)} rpm`);
-  parts.push(`V ${o.speed_m_s.toFixed(1)} m/s`, `${o.frequency_hz.toFixed(1)} Hz`, `mode ${o.mode} (${label})`,
-    `σ = ${o.sigma_deg.toFixed(1).replace(/\.0$/, "")}° (n = ${n})`);
+  parts.push(`V ${o.speed_m_s.toFixed(1)} m/s`, `${o.frequency_hz.toFixed(1)} Hz`, `mode ${o.mode} (${label})`);
+  if (b > 1) parts.push(`σ = ${o.sigma_deg.toFixed(1).replace(/\.0$/, "")}° (n = ${n})`);
   ui.flutterOnset.textContent = `Flutter onset at Λ_F = ${sol.fiber_deg}°: ` + parts.join(" · ") +
     (o.at_range_start ? " — already unstable at the start of the line" : "");
   ui.flutterOnset.className = "onset unstable";

@@ -319,6 +319,7 @@ test("screenshot at 1280x720 (tests/browser/page.png)", async () => {
     s.dispatchEvent(new Event("change", { bubbles: true }));
   });
   await page.waitForFunction(() => window.__propflutter.fiberDeg === 23 && window.__propflutter.campbellSpeeds === 25);
+  await page.waitForFunction(() => window.__propflutter.flutter.fiberDeg === 23, null, { timeout: 30_000 });
   await page.screenshot({ path: SCREENSHOT });
 });
 
@@ -359,6 +360,15 @@ test("goland: fibre slider disabled with a note, plots redrawn", async () => {
   assert.match(await page.locator("#fiber-note").textContent(), /section properties/);
   assert.equal(after.lastError, null);
   assert.match(await page.locator("#status").textContent(), /goland/);
+  // Flutter of the wing: one phase (σ slider disabled), flight speed as abscissa.
+  await page.waitForFunction(() => window.__propflutter.flutter.fiberDeg !== null || window.__propflutter.flutter.error, null, { timeout: 60_000 });
+  const f = await flutterProbe();
+  assert.equal(f.error, null, `flutter error: ${f.error}`);
+  assert.ok(await page.locator("#phase").isDisabled());
+  assert.ok(await page.locator("input[name=x-axis][value=rpm]").isDisabled());
+  assert.ok(await page.locator("input[name=x-axis][value=speed]").isChecked());
+  assert.match(await page.locator("#flutter-onset").textContent(), /^(Flutter onset at Λ_F = 0°: M \d\.\d{3} · V \d+\.\d m\/s · \d+\.\d Hz · mode \d|No flutter in the range)/);
+  console.log(`goland flutter: table ${ms(f.tableMs)}, solve ${ms(f.lastSolveMs)}; ${await page.locator("#flutter-onset").textContent()}`);
   await page.screenshot({ path: path.join(here, "page-goland.png") });
 });
 
@@ -367,7 +377,17 @@ test("uniform-beam: slider disabled, Campbell diagram drawn", async () => {
   await page.waitForFunction(() => window.__propflutter.preset === "uniform-beam" && !window.__propflutter.busy);
   assert.ok(await page.locator("#fiber").isDisabled());
   assert.match(await page.locator("#status").textContent(), /Campbell \(\d+ speeds\): \d+\.\d ms/);
-  assert.equal((await probe()).lastError, null);  await page.screenshot({ path: path.join(here, "page-uniform-beam.png") });
+  assert.equal((await probe()).lastError, null);
+  // The nondimensional beam has no aerodynamic model: the flutter section shows the core's message
+  // in its own box (not the page's error box), or a solution if the core can give one.
+  await page.waitForFunction(() => window.__propflutter.flutter.fiberDeg !== null || window.__propflutter.flutter.error, null, { timeout: 60_000 });
+  const f = await flutterProbe();
+  if (f.error) {
+    assert.ok(await page.locator("#flutter-error").isVisible());
+    assert.match(await page.locator("#flutter-onset").textContent(), /not available/);
+  }
+  assert.equal((await probe()).lastError, null, "a flutter failure must not use the page's error box");
+  await page.screenshot({ path: path.join(here, "page-uniform-beam.png") });
 });
 
 test("an invalid case shows the core's message in the error box, not an exception", async () => {
