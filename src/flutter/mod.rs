@@ -36,6 +36,10 @@ pub struct ModalPoint {
     pub shapes: DMatrix<f64>,
     /// Kinetic-energy content of each mode.
     pub content: Vec<crate::structure::modes::ModeContent>,
+    /// Largest steady translation of a node over the blade length (moderate-deflection check).
+    pub deflection_ratio: f64,
+    /// Largest steady elastic twist [deg].
+    pub steady_twist_deg: f64,
 }
 
 /// Extra modes computed for tracking (a tracked mode may move up past the m-th).
@@ -83,10 +87,64 @@ pub fn modal_line(case: &Case, fiber_deg: f64, db: &AeroDatabase) -> Result<(Vec
         let rows = modal_strip_rows(&model, &pa.strips, &shapes);
         previous_shapes = order.iter().map(|&j| modes[j].shape.clone()).collect();
         let content = order.iter().map(|&j| modes[j].content).collect();
-        out.push(ModalPoint { omega, stiffness, damping, rows, shapes, content });
+        let (deflection_ratio, steady_twist_deg) = steady_extremes(&model, &eq.q);
+        out.push(ModalPoint { omega, stiffness, damping, rows, shapes, content, deflection_ratio, steady_twist_deg });
         previous_eq = Some(eq);
     }
     Ok((labels, out))
+}
+
+/// Largest nodal translation over the blade length, and largest elastic twist [deg], of a steady state.
+fn steady_extremes(model: &BladeModel, q: &DVector<f64>) -> (f64, f64) {
+    use crate::structure::assembly::{dof_kind, DofKind};
+    let length: f64 = model.elements.iter().map(|e| e.length).sum::<f64>().max(1e-300);
+    let (mut d, mut t) = (0.0f64, 0.0f64);
+    for (i, v) in q.iter().enumerate() {
+        match dof_kind(i) {
+            DofKind::Lead | DofKind::Flap | DofKind::Extension => d = d.max(v.abs()),
+            DofKind::Twist => t = t.max(v.abs()),
+            _ => {}
+        }
+    }
+    (d / length, t.to_degrees())
+}
+
+/// Where the solution stands against the model's validity range: subsonic effective Mach of the
+/// strips, moderate deflections, small elastic twist.
+#[derive(Debug, Clone, Serialize)]
+pub struct Validity {
+    /// Largest M₀cos Λ of the loaded strips along the line (the cascade theory needs < 1).
+    pub max_effective_mach: f64,
+    /// Largest steady nodal translation over the blade length.
+    pub max_tip_deflection_ratio: f64,
+    /// Largest steady elastic twist [deg].
+    pub max_steady_twist_deg: f64,
+    pub warnings: Vec<String>,
+}
+
+/// Thresholds of [`validity`]: effective Mach, deflection ratio, twist [deg].
+const VALIDITY_LIMITS: (f64, f64, f64) = (0.9, 0.1, 10.0);
+
+fn validity(modal: &[ModalPoint], db: &AeroDatabase) -> Validity {
+    let max_effective_mach = db
+        .points
+        .iter()
+        .flat_map(|p| p.strips.iter().filter(|s| s.tip_loss > 0.0).map(|s| s.effective_mach()))
+        .fold(0.0f64, f64::max);
+    let max_tip_deflection_ratio = modal.iter().map(|m| m.deflection_ratio).fold(0.0f64, f64::max);
+    let max_steady_twist_deg = modal.iter().map(|m| m.steady_twist_deg).fold(0.0f64, f64::max);
+    let (lm, ld, lt) = VALIDITY_LIMITS;
+    let mut warnings = Vec::new();
+    if max_effective_mach > lm {
+        warnings.push(format!("effective Mach M₀cos Λ reaches {max_effective_mach:.2}: close to the subsonic limit of the cascade theory"));
+    }
+    if max_tip_deflection_ratio > ld {
+        warnings.push(format!("steady deflection reaches {:.0} % of the blade length: beyond moderate deflections", 100.0 * max_tip_deflection_ratio));
+    }
+    if max_steady_twist_deg > lt {
+        warnings.push(format!("steady elastic twist reaches {max_steady_twist_deg:.1}°: beyond small twist"));
+    }
+    Validity { max_effective_mach, max_tip_deflection_ratio, max_steady_twist_deg, warnings }
 }
 
 fn at_point(e: Error, p: &OperatingPoint) -> Error {
@@ -167,6 +225,8 @@ pub struct FlutterSolution {
     pub onset: Option<Onset>,
     /// p-k roots that did not converge (reported, not hidden), and resonance notes.
     pub warnings: Vec<String>,
+    /// The model's validity range along this line.
+    pub validity: Validity,
 }
 
 /// p-k over all speeds and the phases `sigma_indices` of the database.
@@ -243,7 +303,7 @@ pub fn pk_line(labels: &[String], modal: &[ModalPoint], db: &AeroDatabase, sigma
         })
         .collect();
     let onset = phases.iter().filter_map(|p| p.onset).min_by(|a, b| a.speed_m_s.total_cmp(&b.speed_m_s));
-    Ok(FlutterSolution { fiber_deg, labels: labels.to_vec(), phases, least_stable, onset, warnings })
+    Ok(FlutterSolution { fiber_deg, labels: labels.to_vec(), phases, least_stable, onset, warnings, validity: validity(modal, db) })
 }
 
 /// A root counts as unstable when Re p exceeds this fraction of |p|: modes without aerodynamic
