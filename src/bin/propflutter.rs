@@ -17,7 +17,7 @@ COMMANDS
   campbell     --fiber-deg X --rpm-max R --steps N      frequencies against rotor speed (Fig. 6)
   cascade      --mach M --k K --sigma-deg S --stagger-deg T --spacing P [--isolated] [--points N]
   momentum     --mach M                                 steady momentum theory per station
-  flutter      [--fiber-deg X] [--sigma-deg S | --all-phases] [--isolated] [--no-tip-loss]
+  flutter      [--fiber-deg X] [--sigma-deg S | --all-phases] [--isolated] [--no-tip-loss] [--exact-aero]
                                                         p-k flutter along the operating line
   bench        [--repeat N]                             time the aerodynamic tables and the full flutter solve
   mode-shapes  [--fiber-deg X] [--rpm R] [--count N]    lead, flap, torsion, elongation along the span (Fig. 14)
@@ -48,7 +48,7 @@ struct Options {
     flags: Vec<String>,
 }
 
-const FLAGS: [&str; 5] = ["--csv", "--isolated", "--help", "--all-phases", "--no-tip-loss"];
+const FLAGS: [&str; 6] = ["--csv", "--isolated", "--help", "--all-phases", "--no-tip-loss", "--exact-aero"];
 
 impl Options {
     fn parse(args: &[String]) -> Result<Options, Error> {
@@ -264,7 +264,7 @@ fn run(args: &[String]) -> Result<String, Error> {
                 None => propflutter::flutter::aero_table::interblade_phases(case.blade.blades),
             };
             let session = propflutter::flutter::FlutterSession::with_phases(&case, settings, &sigmas)?;
-            let sol = session.solve(fiber)?;
+            let sol = if o.flag("--exact-aero") { session.solve_exact(fiber)? } else { session.solve(fiber)? };
             if csv {
                 let mut s = String::from("sigma_deg,speed_m_s,mach,rpm,mode,label,re_p,im_p,frequency_hz,damping_ratio,converged\n");
                 for ph in &sol.phases {

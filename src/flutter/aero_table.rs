@@ -192,6 +192,20 @@ pub fn interpolate(ln_k: &[f64], table: &[Coefficients], k: f64) -> Coefficients
 }
 
 impl PointAero {
+    /// Node section matrices with the 2-D coefficients solved afresh at `omega` (no table).
+    pub fn exact_section_matrices(&self, db: &AeroDatabase, sigma: f64, omega: f64) -> Result<Vec<SMatrix<Complex64, 2, 2>>> {
+        self.strips
+            .iter()
+            .map(|s| {
+                if db.settings.tip_loss && s.tip_loss <= 0.0 {
+                    return Ok(SMatrix::<Complex64, 2, 2>::zeros());
+                }
+                let k = s.reduced_frequency(omega.abs().max(1e-9)).clamp(1e-4, 20.0);
+                s.coefficients(k, sigma, &db.settings).map(|(c, _)| s.section_matrix(&c, &db.settings))
+            })
+            .collect()
+    }
+
     /// Node section matrices Q (ρW²F cos Λ included) at circular frequency `omega` and phase index.
     pub fn section_matrices(&self, db: &AeroDatabase, sigma_index: usize, omega: f64) -> Vec<SMatrix<Complex64, 2, 2>> {
         self.strips

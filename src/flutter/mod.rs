@@ -231,6 +231,27 @@ pub struct FlutterSolution {
 
 /// p-k over all speeds and the phases `sigma_indices` of the database.
 pub fn pk_line(labels: &[String], modal: &[ModalPoint], db: &AeroDatabase, sigma_indices: &[usize], fiber_deg: f64) -> Result<FlutterSolution> {
+    pk_line_with(labels, modal, db, sigma_indices, fiber_deg, AeroEvaluation::Table)
+}
+
+/// How the p-k loop obtains the strip coefficients at a trial frequency.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum AeroEvaluation {
+    /// Interpolated in the tabulated reduced frequencies (fast; the page and the default).
+    Table,
+    /// Smith's theory solved afresh at every trial frequency (slow; a check on the table).
+    Exact,
+}
+
+/// As [`pk_line`] with a choice of aerodynamic evaluation.
+pub fn pk_line_with(
+    labels: &[String],
+    modal: &[ModalPoint],
+    db: &AeroDatabase,
+    sigma_indices: &[usize],
+    fiber_deg: f64,
+    evaluation: AeroEvaluation,
+) -> Result<FlutterSolution> {
     let settings = PkSettings::default();
     let m = labels.len();
     let blades = db.sigmas.len();
@@ -243,7 +264,14 @@ pub fn pk_line(labels: &[String], modal: &[ModalPoint], db: &AeroDatabase, sigma
         let mut refs: Vec<DVector<Complex64>> = (0..m).map(|r| DVector::from_fn(m, |i, _| Complex64::new(if i == r { 1.0 } else { 0.0 }, 0.0))).collect();
         let mut prev_omega: Vec<Option<f64>> = vec![None; m];
         for (i, (mp, pa)) in modal.iter().zip(&db.points).enumerate() {
-            let aero = |w: f64| mp.rows.modal_matrix(&pa.section_matrices(db, si, w));
+            let exact_failures = std::cell::Cell::new(0usize);
+            let aero = |w: f64| match evaluation {
+                AeroEvaluation::Table => mp.rows.modal_matrix(&pa.section_matrices(db, si, w)),
+                AeroEvaluation::Exact => mp.rows.modal_matrix(&pa.exact_section_matrices(db, sigma, w).unwrap_or_else(|_| {
+                    exact_failures.set(exact_failures.get() + 1);
+                    pa.section_matrices(db, si, w)
+                })),
+            };
             let mut roots = Vec::with_capacity(m);
             for r in 0..m {
                 let start = match prev_omega[r] {
@@ -281,6 +309,9 @@ pub fn pk_line(labels: &[String], modal: &[ModalPoint], db: &AeroDatabase, sigma
                     iterations: root.iterations,
                 });
             }
+            if exact_failures.get() > 0 {
+                warnings.push(format!("σ = {sigma_deg:.1}° at {:.1} m/s: exact aerodynamics failed {} times, table used", pa.point.speed_m_s, exact_failures.get()));
+            }
             if pa.tables[si].iter().any(|t| t.resonance) {
                 warnings.push(format!("σ = {sigma_deg:.1}° at {:.1} m/s: an aerodynamic strip is next to an acoustic resonance", pa.point.speed_m_s));
             }
@@ -314,13 +345,18 @@ fn unstable(r: &Root) -> bool {
     r.p[0] > UNSTABLE * (r.p[0].hypot(r.p[1]))
 }
 
-/// First zero crossing (− to +) of Re p over the speeds, any mode; linear interpolation.
+/// First zero crossing (− to +) of Re p over the speeds, any mode; linear interpolation. Only
+/// converged roots bracket a crossing: a root the p-k iteration could not settle (typically on an
+/// acoustic resonance, where the coefficients jump with k) is reported in the warnings instead.
 fn first_crossing(speeds: &[SpeedRoots], sigma_deg: f64) -> Option<Onset> {
     let mut best: Option<Onset> = None;
     let m = speeds.first()?.roots.len();
     for r in 0..m {
         for i in 0..speeds.len() {
             let g1 = speeds[i].roots[r].p[0];
+            if !speeds[i].roots[r].converged {
+                continue;
+            }
             if i == 0 {
                 if unstable(&speeds[0].roots[r]) {
                     let s = &speeds[0];
@@ -330,10 +366,12 @@ fn first_crossing(speeds: &[SpeedRoots], sigma_deg: f64) -> Option<Onset> {
                 }
                 continue;
             }
-            let g0 = speeds[i - 1].roots[r].p[0];
+            // The last converged point before this one.
+            let Some(j) = (0..i).rev().find(|&j| speeds[j].roots[r].converged) else { continue };
+            let g0 = speeds[j].roots[r].p[0];
             if g0 <= 0.0 && unstable(&speeds[i].roots[r]) {
                 let t = -g0 / (g1 - g0);
-                let (a, b) = (&speeds[i - 1], &speeds[i]);
+                let (a, b) = (&speeds[j], &speeds[i]);
                 let lerp = |x: f64, y: f64| x + t * (y - x);
                 let w = lerp(a.roots[r].p[1], b.roots[r].p[1]);
                 best = earlier(
@@ -404,6 +442,14 @@ impl FlutterSession {
         let (labels, modal) = modal_line(&self.case, fiber_deg, &self.db)?;
         let all: Vec<usize> = (0..self.db.sigmas.len()).collect();
         pk_line(&labels, &modal, &self.db, &all, fiber_deg)
+    }
+
+    /// As `solve`, with Smith's theory solved at every trial frequency instead of interpolated
+    /// (about 30× slower): the check on the tabulated aerodynamics.
+    pub fn solve_exact(&self, fiber_deg: f64) -> Result<FlutterSolution> {
+        let (labels, modal) = modal_line(&self.case, fiber_deg, &self.db)?;
+        let all: Vec<usize> = (0..self.db.sigmas.len()).collect();
+        pk_line_with(&labels, &modal, &self.db, &all, fiber_deg, AeroEvaluation::Exact)
     }
 
     /// The operating points of the line.
