@@ -1,10 +1,16 @@
 // propflutter page: wires the controls to the wasm API (src/web). No physics here: every number
-// shown comes from the Rust core; this file only sizes canvases, schedules redraws and times calls.
+// shown comes from the Rust core. Every computation runs in a module Web Worker (www/worker.js):
+// a "studies" worker (fibre sweep, Campbell, teaching panel, mode shapes) and a "flutter" worker
+// (aerodynamic table, p-k solutions, tailoring map). This file only sizes canvases, schedules the
+// plotters drawing on the main thread (one plot per task), converts units for read-outs, keeps the
+// state in the URL, and exports what is on screen.
 import init, * as pf from "./pkg/propflutter.js";
 
 const FIBER_FROM = -90, FIBER_TO = 90, FIBER_STEP = 2; // fibre-sweep curve [deg]
 const CAMPBELL_STEPS = 24;       // rotor-speed intervals of the Campbell diagram (slider released)
 const CAMPBELL_STEPS_DRAG = 8;   // coarser preview while the slider is being dragged
+const MAP_FIBERS = Array.from({ length: 19 }, (_, i) => 5 * i); // tailoring map columns 0 … 90° [deg]
+const MODE_COUNT = 4;
 
 const $ = (id) => document.getElementById(id);
 const ui = {
@@ -12,19 +18,26 @@ const ui = {
   rpm: $("rpm"), description: $("description"), error: $("error"), status: $("status"),
   fiberPlot: $("fiber-plot"), campbellPlot: $("campbell-plot"),
   caseJson: $("case-json"), applyCase: $("apply-case"), caseFile: $("case-file"), download: $("download-case"),
+  caseError: $("case-error"), caseEditor: $("case-editor"),
   version: $("version"), campbellCaption: $("campbell-caption"),
+  busy: $("busy"), busyText: $("busy-text"),
   // flutter
   phase: $("phase"), phaseValue: $("phase-value"), speed: $("speed"), speedValue: $("speed-value"),
   flutterProgressBox: $("flutter-progress-box"), flutterProgress: $("flutter-progress"), flutterProgressText: $("flutter-progress-text"),
   flutterOnset: $("flutter-onset"), flutterError: $("flutter-error"),
   flutterWarnings: $("flutter-warnings"), flutterWarningsSummary: $("flutter-warnings-summary"), flutterWarningsList: $("flutter-warnings-list"),
+  validity: $("validity"),
   freqPlot: $("flutter-frequency-plot"), dampPlot: $("flutter-damping-plot"), phasePlot: $("flutter-phase-plot"),
+  // tailoring map, mode shapes
+  mapPlot: $("tailoring-plot"), mapProgress: $("map-progress"), mapProgressText: $("map-progress-text"),
+  shapesPlot: $("shapes-plot"), animate: $("animate"), shapesNote: $("shapes-note"),
   // teaching panel
   ldMach: $("ld-mach"), ldMachValue: $("ld-mach-value"), ldLog: $("ld-log"),
   secRadius: $("sec-radius"), secMach: $("sec-mach"), secK: $("sec-k"), secParts: $("sec-parts"),
   liftPlot: $("lift-deficiency-plot"), sectionPlot: $("section-plot"), teachingError: $("teaching-error"), teachingStatus: $("teaching-status"),
+  exportJson: $("export-json"), exportCsv: $("export-csv"), tooltip: $("tooltip"),
 };
-const ALL_CANVASES = () => [ui.fiberPlot, ui.campbellPlot, ui.freqPlot, ui.dampPlot, ui.phasePlot, ui.liftPlot, ui.sectionPlot];
+const ALL_CANVASES = () => [ui.fiberPlot, ui.campbellPlot, ui.freqPlot, ui.dampPlot, ui.phasePlot, ui.mapPlot, ui.shapesPlot, ui.liftPlot, ui.sectionPlot];
 const CAMPBELL_CAPTION = "Campbell diagram at the slider's fibre sweep: frequencies [Hz] against rotor speed [rpm], " +
   "with engine-order lines f = n·rpm/60 (1P, 2P, …).";
 const WING_CAPTION = "A fixed wing does not rotate: its natural frequencies [Hz] at rest, by mode number.";
@@ -34,30 +47,34 @@ const probe = (window.__propflutter = {
   ready: false, busy: false, preset: null, fiberDeg: null,
   lastComputeMs: null, sweepComputeMs: null, campbellComputeMs: null, drawMs: null,
   drawCount: 0, fiberDrawCount: 0, campbellDrawCount: 0, computeCount: 0, campbellSpeeds: null,
-  lastError: null, errorCount: 0,
+  lastError: null, errorCount: 0, longestDrawMs: 0, drawTimes: {},
   // Flutter (worker): table build and solve times [ms] as measured in the worker, the round trip
   // slider move → solution drawn, and the redraw after a phase-slider move (no recompute).
   flutter: {
     ready: false, progress: 0, tableMs: null, lastSolveMs: null, lastRoundTripMs: null, lastDrawMs: null,
     phaseRedrawMs: null, speedRedrawMs: null, solveCount: 0, droppedCount: 0, drawCount: 0,
-    fiberDeg: null, phase: null, onset: null, warnings: 0, error: null,
+    fiberDeg: null, phase: null, onset: null, warnings: 0, error: null, validityWarnings: 0,
   },
+  map: { rows: 0, of: MAP_FIBERS.length, done: false, rowMs: null, totalMs: null, drawCount: 0 },
+  shapes: { fiberDeg: null, drawCount: 0, ms: null, couplings: null, frames: 0 },
   teaching: { liftMs: null, sectionMs: null, liftDrawCount: 0, sectionDrawCount: 0, error: null },
+  supersededCount: 0,
+  /** The numbers of the last data drawn on each canvas (for the NaN check of the browser test). */
+  plotted: {},
+  cascadeBench: null,
 });
 
 const state = {
   source: "sr3", // preset name or case JSON text
   info: null,    // CaseInfo
   sweep: null,   // FiberSweep (per case and fibre-plot rpm)
-  campbell: null, modes: null,
+  campbell: null, modes: null, shapes: null,
   fiber: 0, rpm: 0, campbellRpmMax: 0, campbellSteps: CAMPBELL_STEPS,
   timing: { sweep: null, campbell: null, draw: null },
+  restore: null, // settings from the URL, applied when the case is loaded
 };
 
-function message(e) {
-  if (e instanceof Error) return e.message;
-  return String(e);
-}
+const message = (e) => (e instanceof Error ? e.message : String(e));
 
 function showError(e, context) {
   const text = (context ? context + ": " : "") + message(e);
@@ -70,13 +87,7 @@ function showError(e, context) {
 function clearError() {
   ui.error.hidden = true;
   ui.error.textContent = "";
-}
-
-/** Run `fn`, returning [result, milliseconds]. */
-function timed(fn) {
-  const t0 = performance.now();
-  const r = fn();
-  return [r, performance.now() - t0];
+  ui.caseError.hidden = true;
 }
 
 /** A round axis limit at or above x (display only). */
@@ -96,7 +107,7 @@ function sizeCanvas(c) {
 
 function setFiberLabel(v) {
   ui.fiberValue.textContent = `${v}°`;
-  ui.fiber.setAttribute("aria-valuetext", `${v} degrees`);
+  ui.fiber.setAttribute("aria-valuetext", `fibre sweep ${v} degrees`);
 }
 
 function caseLabel() {
@@ -111,110 +122,196 @@ function updateStatus() {
   if (state.info?.rotating) {
     const preview = state.campbellSteps < CAMPBELL_STEPS ? ", preview" : "";
     parts.push(`Campbell (${state.campbell?.rpm.length ?? 0} speeds${preview}): ${ms(t.campbell)}`);
-  }
-  else parts.push(`modes at rest: ${ms(t.campbell)}`);
-  parts.push(`draw: ${ms(t.draw)}`);
+  } else parts.push(`modes at rest: ${ms(t.campbell)}`);
+  parts.push(`draw: ${ms(t.draw)} (computed in a Web Worker)`);
   ui.status.textContent = parts.join(" · ");
 }
 
-function updateHash() {
-  const p = new URLSearchParams();
-  if (PRESETS.includes(state.source)) p.set("preset", state.source);
-  if (state.info?.has_material) p.set("fiber", String(state.fiber));
-  history.replaceState(null, "", "#" + p.toString());
+// ---- busy indicator ------------------------------------------------------------------------------
+
+const busyJobs = new Map();
+function busy(key, text) {
+  if (text) busyJobs.set(key, text); else busyJobs.delete(key);
+  const list = [...busyJobs.values()];
+  ui.busy.hidden = list.length === 0;
+  ui.busyText.textContent = list.join(" · ");
 }
 
-// ---- compute (wasm calls, timed) --------------------------------------------------------------
+// ---- the workers ------------------------------------------------------------------------------------
 
-function computeSweep() {
+const WORKER_URL = new URL("./worker.js", import.meta.url);
+const calls = new Map(); // id → resolve
+let callId = 0;
+let studiesWorker = null;
+
+function startStudiesWorker() {
+  studiesWorker = new Worker(WORKER_URL, { type: "module" });
+  studiesWorker.onmessage = (e) => {
+    const m = e.data, done = calls.get(m.id);
+    if (!done) return;
+    calls.delete(m.id);
+    done(m.type === "result" ? { result: m.result, ms: m.ms } : { error: m.message });
+  };
+  studiesWorker.onerror = (e) => {
+    const text = `the compute worker failed: ${e.message || "script error"}`;
+    for (const done of calls.values()) done({ error: text });
+    calls.clear();
+    showError(text);
+    e.preventDefault();
+  };
+}
+
+/** Call the wasm function `fn` in the studies worker: resolves to {result, ms} or {error}. */
+function call(fn, args) {
+  return new Promise((resolve) => {
+    const id = ++callId;
+    calls.set(id, resolve);
+    studiesWorker.postMessage({ type: "call", id, fn, args });
+  });
+}
+
+/**
+ * A coalescing channel: at most one call in flight; while it runs only the newest request waits.
+ * A superseded request (or the reply to one) resolves to null and is dropped by the caller.
+ */
+function channel() {
+  const ch = { busy: false, next: null, gen: 0 };
+  const pump = () => {
+    if (ch.busy || !ch.next) return;
+    const job = ch.next;
+    ch.next = null;
+    ch.busy = true;
+    call(job.fn, job.args).then((r) => {
+      ch.busy = false;
+      if (job.gen === ch.gen) job.resolve(r); else { probe.supersededCount += 1; job.resolve(null); }
+      pump();
+    });
+  };
+  return (fn, args) => new Promise((resolve) => {
+    const gen = ++ch.gen;
+    if (ch.next) { probe.supersededCount += 1; ch.next.resolve(null); }
+    ch.next = { fn, args, resolve, gen };
+    pump();
+  });
+}
+const chan = { info: channel(), sweep: channel(), campbell: channel(), shapes: channel(), lift: channel(), section: channel() };
+
+// ---- drawing: one plot per task -----------------------------------------------------------------------
+
+const drawQueue = new Map(); // key → fn (the newest drawing of that plot)
+let drawTimer = 0;
+function scheduleDraw(key, fn) {
+  drawQueue.delete(key);
+  drawQueue.set(key, fn);
+  if (!drawTimer) drawTimer = setTimeout(runDraw, 0);
+}
+function runDraw() {
+  drawTimer = 0;
+  const [key, fn] = drawQueue.entries().next().value ?? [];
+  if (!key) return;
+  drawQueue.delete(key);
+  const t0 = performance.now();
+  try { fn(); } catch (e) { showError(e, `Drawing ${key} failed`); }
+  const t = performance.now() - t0;
+  probe.longestDrawMs = Math.max(probe.longestDrawMs, t);
+  probe.drawTimes[key] = Math.max(probe.drawTimes[key] ?? 0, t);
+  if (drawQueue.size) drawTimer = setTimeout(runDraw, 0);
+}
+/** Resolve once every queued drawing has run. */
+const drawsSettled = () => new Promise((resolve) => {
+  const check = () => (drawQueue.size || drawTimer ? setTimeout(check, 5) : resolve());
+  check();
+});
+
+/** Keep the numbers drawn on canvas `id` (for the finite check and the CSV export). */
+function plotted(id, data) { probe.plotted[id] = data; }
+
+// ---- compute ----------------------------------------------------------------------------------------
+
+async function computeSweep() {
   state.sweep = null;
   state.timing.sweep = null;
-  if (!state.info.has_material) return;
-  const [r, ms] = timed(() => pf.fiber_sweep(state.source, FIBER_FROM, FIBER_TO, FIBER_STEP, state.rpm));
-  state.sweep = r;
-  state.timing.sweep = ms;
-  probe.sweepComputeMs = ms;
-  probe.lastComputeMs = ms;
+  if (!state.info.has_material) return true;
+  busy("sweep", "fibre sweep…");
+  const r = await chan.sweep("fiber_sweep", [state.source, FIBER_FROM, FIBER_TO, FIBER_STEP, state.rpm]);
+  busy("sweep", null);
+  if (!r) return false;
+  if (r.error) { showError(r.error, "Computation failed"); return false; }
+  state.sweep = r.result;
+  state.timing.sweep = probe.sweepComputeMs = probe.lastComputeMs = r.ms;
   probe.computeCount += 1;
+  return true;
 }
 
-function computeCampbell(steps = CAMPBELL_STEPS) {
+async function computeCampbell(steps = CAMPBELL_STEPS) {
+  const fiber = state.fiber;
+  const r = state.info.rotating
+    ? await chan.campbell("campbell", [state.source, fiber, state.campbellRpmMax, steps])
+    : await chan.campbell("modes_at", [state.source, fiber, 0]);
+  if (!r) return false;
+  if (r.error) { showError(r.error, "Computation failed"); return false; }
   state.campbellSteps = steps;
-  const [r, ms] = state.info.rotating
-    ? timed(() => pf.campbell(state.source, state.fiber, state.campbellRpmMax, steps))
-    : timed(() => pf.modes_at(state.source, state.fiber, 0));
-  if (state.info.rotating) { state.campbell = r; state.modes = null; } else { state.modes = r; state.campbell = null; }
+  if (state.info.rotating) { state.campbell = r.result; state.modes = null; } else { state.modes = r.result; state.campbell = null; }
   probe.campbellSpeeds = state.campbell ? state.campbell.rpm.length : null;
-  state.timing.campbell = ms;
-  probe.campbellComputeMs = ms;
-  probe.lastComputeMs = ms;
+  state.timing.campbell = probe.campbellComputeMs = probe.lastComputeMs = r.ms;
   probe.computeCount += 1;
+  return true;
 }
 
 // ---- draw (wasm draw calls) ---------------------------------------------------------------------
 
+function timedDraw(fn) {
+  const t0 = performance.now();
+  fn();
+  state.timing.draw = probe.drawMs = performance.now() - t0;
+  probe.drawCount += 1;
+  updateStatus();
+}
+
 function drawFiber() {
-  if (state.sweep) {
-    pf.draw_fiber_sweep(ui.fiberPlot.id, state.sweep, state.fiber);
-  } else {
-    pf.draw_message(ui.fiberPlot.id, "Fibre sweep does not apply",
-      `The case “${state.info.name}” gives its section properties directly (no blade.material), ` +
-      "so its stiffness does not depend on a fibre angle. Choose the sr3 preset for fibre tailoring.");
-  }
-  probe.fiberDrawCount += 1;
+  timedDraw(() => {
+    if (state.sweep) {
+      pf.draw_fiber_sweep(ui.fiberPlot.id, state.sweep, state.fiber);
+      plotted(ui.fiberPlot.id, state.sweep.points.flatMap((p) => [p.fiber_deg, ...p.frequencies_hz]));
+    } else if (state.info) {
+      pf.draw_message(ui.fiberPlot.id, "Fibre sweep does not apply",
+        `The case “${state.info.name}” gives its section properties directly (no blade.material), ` +
+        "so its stiffness does not depend on a fibre angle. Choose the sr3 preset for fibre tailoring.");
+    }
+    probe.fiberDrawCount += 1;
+  });
 }
 
 function drawCampbell() {
-  if (state.campbell) {
-    pf.draw_campbell(ui.campbellPlot.id, state.campbell, state.info.has_material ? state.rpm : NaN);
-  } else if (state.modes) {
-    pf.draw_modes(ui.campbellPlot.id, state.modes, "Natural frequencies at rest (fixed wing: no Campbell diagram)");
-  }
-  probe.campbellDrawCount += 1;
-}
-
-function draw(which) {
-  const t0 = performance.now();
-  if (which.fiber) drawFiber();
-  if (which.campbell) drawCampbell();
-  state.timing.draw = performance.now() - t0;
-  probe.drawMs = state.timing.draw;
-  probe.drawCount += 1;
-}
-
-/** Guard: core errors (thrown as JS Errors with the core's message) go to the error box. */
-function guarded(context, fn) {
-  try {
-    fn();
-    return true;
-  } catch (e) {
-    showError(e, context);
-    console.warn(`${context}:`, e); // a warning, not console.error: the error is shown in the page
-    return false;
-  } finally {
-    updateStatus();
-  }
+  timedDraw(() => {
+    if (state.campbell) {
+      pf.draw_campbell(ui.campbellPlot.id, state.campbell, state.info.has_material ? state.rpm : NaN);
+      plotted(ui.campbellPlot.id, [...state.campbell.rpm, ...state.campbell.frequencies_hz.flat()]);
+    } else if (state.modes) {
+      pf.draw_modes(ui.campbellPlot.id, state.modes, "Natural frequencies at rest (fixed wing: no Campbell diagram)");
+      plotted(ui.campbellPlot.id, state.modes.modes.map((m) => m.frequency_hz));
+    }
+    probe.campbellDrawCount += 1;
+  });
 }
 
 // ---- case loading -------------------------------------------------------------------------------
 
-/** Resolve after the browser has painted (so "computing…" shows before a long wasm call). */
-const nextPaint = () => new Promise((resolve) => requestAnimationFrame(() => setTimeout(resolve, 0)));
 let loadToken = 0;
 
 async function loadCase(source) {
   const token = ++loadToken;
-  let info;
-  try {
-    info = pf.case_info(source);
-  } catch (e) {
-    showError(e, "Case rejected");
-    return false;
-  }
+  busy("case", "reading the case…");
+  const r = await chan.info("case_info", [source]);
+  busy("case", null);
+  if (!r) return false;
+  if (r.error) { showCaseError(r.error); return false; }
+  const info = r.result;
+  if (token !== loadToken) return false;
   clearError();
   state.source = source;
   state.info = info;
-  state.sweep = state.campbell = state.modes = null;
+  state.sweep = state.campbell = state.modes = state.shapes = null;
   probe.busy = true;
 
   ui.description.innerHTML = "";
@@ -228,11 +325,10 @@ async function loadCase(source) {
   // Fibre slider.
   ui.fiber.disabled = !info.has_material;
   ui.fiberNote.hidden = info.has_material;
-  ui.fiberNote.textContent = info.has_material ? "" :
-    "Disabled: this case gives section properties directly (no material).";
+  ui.fiberNote.textContent = info.has_material ? "" : "Disabled: this case gives section properties directly (no material).";
   const f0 = Math.max(-90, Math.min(90, Math.round(info.fiber_deg)));
-  if (state.pendingFiber != null && info.has_material) { state.fiber = state.pendingFiber; } else { state.fiber = f0; }
-  state.pendingFiber = null;
+  const want = state.restore?.fiber;
+  state.fiber = want != null && info.has_material ? want : f0;
   ui.fiber.value = String(state.fiber);
   setFiberLabel(state.fiber);
 
@@ -245,60 +341,151 @@ async function loadCase(source) {
   ui.rpm.step = String(niceCeil(info.rpm_max / 50) || 1);
   state.campbellRpmMax = niceCeil(info.rpm_max * 1.05);
 
-  ui.caseJson.value = guardedJson(source);
-  flutterLoad(source, info);     // the worker builds the aerodynamic table meanwhile
+  call("case_json", [source]).then((j) => { if (token === loadToken) ui.caseJson.value = j.error ? source : j.result; });
+  flutterLoad(source, info);     // the flutter worker builds the aerodynamic table meanwhile
   teachingCase(info);
   ui.status.textContent = `Case ${caseLabel()} · computing…`;
-  await nextPaint();
+  busy("load", "natural frequencies…");
+  const [okSweep, okCampbell] = await Promise.all([computeSweep(), computeCampbell()]);
+  busy("load", null);
   if (token !== loadToken) return false; // another case was chosen meanwhile
-  if (info.has_material) state.fiber = Number(ui.fiber.value);
-  guarded("Computation failed", () => {
-    computeSweep();
-    computeCampbell();
-    draw({ fiber: true, campbell: true });
-  });
+  if (okSweep) scheduleDraw("fiber", drawFiber);
+  if (okCampbell) scheduleDraw("campbell", drawCampbell);
+  computeShapes();
   computeTeaching();
+  await drawsSettled();
   probe.preset = PRESETS.includes(source) ? source : "custom";
   probe.fiberDeg = state.fiber;
   probe.busy = false;
+  state.restore = null;
   updateHash();
   return true;
 }
 
-function guardedJson(source) {
-  try { return pf.case_json(source); } catch (e) { return source; }
+// ---- case errors next to the field --------------------------------------------------------------------
+
+/** Tokens of a dotted path `blade.stations[3].chord` → ["blade", "stations", 3, "chord"]. */
+function pathTokens(field) {
+  const out = [];
+  for (const part of field.split(".")) {
+    const m = part.match(/^([^[\]]*)((?:\[\d+\])*)$/);
+    if (!m) { out.push(part); continue; }
+    if (m[1]) out.push(m[1]);
+    for (const ix of m[2].matchAll(/\[(\d+)\]/g)) out.push(Number(ix[1]));
+  }
+  return out;
+}
+
+/**
+ * Where the path `tokens` is in the JSON `text`: [start, end] of the deepest key or element found
+ * (a tiny JSON scanner; the text need not be valid JSON after the target).
+ */
+function locateJsonPath(text, tokens) {
+  let i = 0, best = null;
+  const ws = () => { while (i < text.length && /\s/.test(text[i])) i++; };
+  const str = () => { const s = i; i++; while (i < text.length && text[i] !== '"') { if (text[i] === "\\") i++; i++; } i++; return [s, i]; };
+  function value(depth) {
+    ws();
+    const c = text[i];
+    if (c === "{") {
+      i++;
+      for (;;) {
+        ws();
+        if (text[i] === "}") { i++; return; }
+        if (text[i] !== '"') throw 0;
+        const [ks, ke] = str();
+        const key = text.slice(ks + 1, ke - 1);
+        ws(); if (text[i] !== ":") throw 0; i++;
+        if (depth < tokens.length && key === tokens[depth]) { best = [ks, ke]; if (depth === tokens.length - 1) { ws(); const vs = i; value(depth + 1); best = [ks, i]; void vs; throw 1; } value(depth + 1); }
+        else value(tokens.length + 1);
+        ws();
+        if (text[i] === ",") { i++; continue; }
+        if (text[i] === "}") { i++; return; }
+        throw 0;
+      }
+    } else if (c === "[") {
+      i++;
+      let n = 0;
+      for (;;) {
+        ws();
+        if (text[i] === "]") { i++; return; }
+        const s = i;
+        if (depth < tokens.length && n === tokens[depth]) {
+          best = [s, s + 1];
+          if (depth === tokens.length - 1) { value(depth + 1); best = [s, i]; throw 1; }
+          value(depth + 1);
+        } else value(tokens.length + 1);
+        n++;
+        ws();
+        if (text[i] === ",") { i++; continue; }
+        if (text[i] === "]") { i++; return; }
+        throw 0;
+      }
+    } else if (c === '"') str();
+    else { while (i < text.length && !/[,}\]\s]/.test(text[i])) i++; }
+  }
+  try { value(0); } catch (e) { /* found (1) or malformed (0): keep the deepest match */ }
+  return best;
+}
+
+function showCaseError(e) {
+  const text = message(e);
+  showError(text, "Case rejected");
+  const m = text.match(/invalid input `([^`]+)`: ([\s\S]*)/);
+  ui.caseEditor.open = true;
+  ui.caseError.hidden = false;
+  ui.caseError.replaceChildren();
+  if (!m) { ui.caseError.textContent = text; return; }
+  const [, field, msg] = m;
+  const b = document.createElement("code");
+  b.className = "field";
+  b.textContent = field;
+  const where = locateJsonPath(ui.caseJson.value, pathTokens(field));
+  let lineText = "";
+  if (where) {
+    const line = ui.caseJson.value.slice(0, where[0]).split("\n").length;
+    lineText = ` (line ${line})`;
+    ui.caseJson.focus();
+    ui.caseJson.setSelectionRange(where[0], where[1]);
+    const lh = parseFloat(getComputedStyle(ui.caseJson).lineHeight) || 16;
+    ui.caseJson.scrollTop = Math.max(0, (line - 3) * lh);
+  }
+  ui.caseError.append("Error in ", b, `${lineText}: ${msg}`);
+  ui.caseError.dataset.field = field;
 }
 
 // ---- events -------------------------------------------------------------------------------------
 
-// While dragging (`input`), at most one coarse update per animation frame; on release or a key press
-// (`change`, which follows its `input` synchronously) one full-resolution update.
-let frame = 0;
+// While dragging (`input`) a coarse Campbell preview; on release or a key press (`change`, which
+// follows its `input` synchronously) the full resolution. The worker calls are coalesced.
 function onFiberInput() {
-  setFiberLabel(Number(ui.fiber.value));
-  if (!frame) frame = requestAnimationFrame(() => { frame = 0; updateFiber(CAMPBELL_STEPS_DRAG); });
+  const v = Number(ui.fiber.value);
+  setFiberLabel(v);
+  updateFiber(CAMPBELL_STEPS_DRAG);
 }
 
 function onFiberChange() {
-  if (frame) { cancelAnimationFrame(frame); frame = 0; }
   setFiberLabel(Number(ui.fiber.value));
   updateFiber(CAMPBELL_STEPS);
 }
 
-function updateFiber(steps) {
+async function updateFiber(steps) {
   const v = Number(ui.fiber.value);
   if (!state.info?.has_material || probe.busy) return; // a case load in progress uses the slider value
   if (v === state.fiber && steps <= state.campbellSteps) return;
   state.fiber = v;
-  probe.fiberDeg = v;
-  requestSolve(v);                            // the flutter solution, in the worker
-  const ok = guarded("Computation failed", () => {
-    computeCampbell(steps);                   // the Campbell diagram depends on the fibre sweep
-    draw({ fiber: true, campbell: true });    // the fibre curve does not: only its marker moves
-  });
-  if (ok) clearError();
+  requestSolve(v);                         // the flutter solution, in the flutter worker
+  scheduleDraw("fiber", drawFiber);        // the fibre curve does not change: only its marker moves
+  scheduleDraw("map", drawMap);
+  computeShapes();
   updateHash();
+  const ok = await computeCampbell(steps); // the Campbell diagram depends on the fibre sweep
+  if (!ok) return;
+  scheduleDraw("campbell", drawCampbell);
+  await drawsSettled();
+  if (state.fiber === v) { probe.fiberDeg = v; clearErrorIfFiber(); }
 }
+function clearErrorIfFiber() { if (probe.lastError && /Computation failed/.test(ui.error.textContent)) clearError(); }
 
 async function onRpmChange() {
   const v = Number(ui.rpm.value);
@@ -307,12 +494,10 @@ async function onRpmChange() {
   state.rpm = v;
   probe.busy = true;
   ui.status.textContent = `Case ${caseLabel()} · computing the fibre sweep at ${v} rpm…`;
-  await nextPaint();
-  const ok = guarded("Computation failed", () => {
-    computeSweep();
-    if (state.campbellSteps < CAMPBELL_STEPS) computeCampbell();
-    draw({ fiber: true, campbell: true });
-  });
+  const ok = await computeSweep();
+  if (ok) { scheduleDraw("fiber", drawFiber); scheduleDraw("campbell", drawCampbell); }
+  computeShapes();
+  await drawsSettled();
   probe.busy = false;
   if (ok) clearError();
 }
@@ -323,35 +508,107 @@ function onResize() {
   resizeFrame = requestAnimationFrame(() => {
     resizeFrame = 0;
     ALL_CANVASES().forEach(sizeCanvas);
-    if (state.info) guarded("Drawing failed", () => draw({ fiber: true, campbell: true }));
-    if (state.info) { drawFlutter(); drawLift(); drawSection(); }
+    if (!state.info) return;
+    scheduleDraw("fiber", drawFiber);
+    scheduleDraw("campbell", drawCampbell);
+    scheduleFlutterDraw();
+    scheduleDraw("map", drawMap);
+    scheduleDraw("shapes", () => drawShapes(1));
+    scheduleDraw("lift", drawLift);
+    scheduleDraw("section", drawSection);
   });
+}
+
+// ---- URL state ---------------------------------------------------------------------------------------
+
+const radio = (name) => document.querySelector(`input[name=${name}]:checked`)?.value;
+const setRadio = (name, v) => { const r = document.querySelector(`input[name=${name}][value="${CSS.escape(v)}"]`); if (r && !r.disabled) r.checked = true; };
+
+function updateHash() {
+  if (!state.info || state.restore) return;
+  const p = new URLSearchParams();
+  if (PRESETS.includes(state.source)) p.set("preset", state.source);
+  if (state.info?.has_material) p.set("fiber", String(state.fiber));
+  p.set("phase", phaseIndex() < 0 ? "least" : String(phaseIndex()));
+  p.set("speed", ui.speed.value);
+  p.set("x", xAxis());
+  p.set("rotor", radio("u-rotor")); p.set("freq", radio("u-freq")); p.set("damp", radio("u-damp"));
+  p.set("ldm", ui.ldMach.value); p.set("ldlog", ui.ldLog.checked ? "1" : "0");
+  if (ui.secRadius.selectedIndex >= 0) p.set("sec", String(ui.secRadius.selectedIndex));
+  p.set("secm", ui.secMach.value); p.set("seck", ui.secK.value); p.set("parts", ui.secParts.value);
+  if (ui.animate.checked) p.set("anim", "1");
+  history.replaceState(null, "", "#" + p.toString());
 }
 
 function readHash() {
   const p = new URLSearchParams(location.hash.slice(1));
+  const num = (k) => (p.get(k) != null && p.get(k) !== "" && Number.isFinite(Number(p.get(k))) ? Number(p.get(k)) : null);
   const preset = p.get("preset");
-  const fiber = p.get("fiber");
+  const fiber = num("fiber");
   return {
     preset: PRESETS.includes(preset) ? preset : PRESETS[0],
-    fiber: fiber != null && Number.isFinite(Number(fiber)) ? Math.max(-90, Math.min(90, Math.round(Number(fiber)))) : null,
+    fiber: fiber != null ? Math.max(-90, Math.min(90, Math.round(fiber))) : null,
+    phase: p.get("phase") === "least" ? "least" : num("phase"),
+    speed: num("speed"),
+    x: ["mach", "rpm", "speed"].includes(p.get("x")) ? p.get("x") : null,
+    rotor: p.get("rotor"), freq: p.get("freq"), damp: p.get("damp"),
+    ldm: num("ldm"), ldlog: p.get("ldlog"), sec: num("sec"), secm: num("secm"), seck: num("seck"), parts: p.get("parts"),
+    anim: p.get("anim") === "1",
   };
 }
 
+/** Settings of the URL that do not depend on the case (units, abscissa, teaching panel). */
+function applyGlobalRestore(h) {
+  if (h.rotor) setRadio("u-rotor", h.rotor);
+  if (h.freq) setRadio("u-freq", h.freq);
+  if (h.damp) setRadio("u-damp", h.damp);
+  if (h.x) setRadio("x-axis", h.x);
+  if (h.ldm != null) { ui.ldMach.value = String(Math.max(0, Math.min(0.9, h.ldm))); ui.ldMachValue.textContent = Number(ui.ldMach.value).toFixed(2); }
+  if (h.ldlog != null) ui.ldLog.checked = h.ldlog !== "0";
+  if (h.secm != null) ui.secMach.value = String(h.secm);
+  if (h.seck != null) ui.secK.value = String(h.seck);
+  if (h.parts && [...ui.secParts.options].some((o) => o.value === h.parts)) ui.secParts.value = h.parts;
+  ui.animate.checked = h.anim;
+  applyUnits();
+}
+
+// ---- units ----------------------------------------------------------------------------------------------
+
+const units = { rotor: "rpm", freq: "hz", damp: "re_p" };
+function applyUnits() {
+  units.rotor = radio("u-rotor") || "rpm";
+  units.freq = radio("u-freq") || "hz";
+  units.damp = radio("u-damp") || "re_p";
+  try { pf.set_display_units(units.rotor, units.freq, units.damp); } catch (e) { showError(e, "Units"); }
+  const rl = document.querySelector("input[name=x-axis][value=rpm]")?.parentElement;
+  if (rl) rl.lastChild.textContent = units.rotor === "rpm" ? " rpm" : " Ω [rad/s]";
+}
+const fmtRotor = (rpm) => (units.rotor === "rpm" ? `${rpm.toFixed(0)} rpm` : `${(rpm * Math.PI / 30).toFixed(1)} rad/s`);
+const fmtFreq = (hz) => (units.freq === "hz" ? `${hz.toFixed(1)} Hz` : `${(hz * 2 * Math.PI).toFixed(0)} rad/s`);
+
+function onUnitsChange() {
+  applyUnits();
+  if (flutter.solution) { showOnset(); }
+  setSpeedLabel();
+  scheduleFlutterDraw();
+  scheduleDraw("shapes", () => drawShapes(1));
+  updateHash();
+}
 
 // ---- flutter: the worker computes, the page draws ---------------------------------------------
 
 const flutter = {
   worker: null, token: 0, info: null, ready: false, solution: null, sigmas: [],
-  inFlight: null,   // {seq, fiber, sent} of the solve the worker is running
-  pending: null,    // the newest fibre sweep asked for meanwhile (older ones are dropped)
-  seq: 0, requested: null, phaseFrame: 0, speedFrame: 0, tableStart: 0, autoAxis: false, message: null,
+  inFlight: null,    // {kind: "solve"|"row", seq, fiber, sent} of the job the worker is running
+  pending: null,     // the newest fibre sweep asked for meanwhile (older ones are dropped)
+  seq: 0, requested: null, tableStart: 0, autoAxis: false, message: null,
+  map: { rows: [], next: 0, start: 0 },
 };
 
-function startWorker() {
-  flutter.worker = new Worker(new URL("./worker.js", import.meta.url), { type: "module" });
+function startFlutterWorker() {
+  flutter.worker = new Worker(WORKER_URL, { type: "module" });
   flutter.worker.onmessage = (e) => onWorkerMessage(e.data);
-  flutter.worker.onerror = (e) => flutterError(`the flutter worker failed: ${e.message || "script error"}`);
+  flutter.worker.onerror = (e) => { flutterError(`the flutter worker failed: ${e.message || "script error"}`); e.preventDefault(); };
 }
 
 function flutterError(text) {
@@ -365,28 +622,32 @@ function flutterError(text) {
 function flutterMessage(title, text) {
   flutter.solution = null;
   flutter.message = [title, text];
-  for (const c of [ui.freqPlot, ui.dampPlot, ui.phasePlot]) pf.draw_message(c.id, title, text);
+  scheduleFlutterDraw();
 }
 
 /** The case changed: a new table in the worker; plots wait for it. */
 function flutterLoad(source, info) {
   const token = ++flutter.token;
   Object.assign(flutter, { info, ready: false, solution: null, inFlight: null, pending: null, requested: null, sigmas: [] });
+  flutter.map = { rows: [], next: 0, start: 0 };
   Object.assign(probe.flutter, { ready: false, progress: 0, tableMs: null, fiberDeg: null, onset: null, warnings: 0, error: null });
+  Object.assign(probe.map, { rows: 0, done: false, rowMs: null, totalMs: null });
   ui.flutterError.hidden = true;
   const b = Math.max(1, info.blades);
   ui.phase.max = String(b);          // n = 0 … B−1, and B = "least stable"
-  ui.phase.value = String(b > 1 ? b : 0); // one blade or a wing: σ = 0 only
+  const r = state.restore;
+  let ph = b > 1 ? b : 0;
+  if (r?.phase === "least") ph = b; else if (r?.phase != null && r.phase >= 0 && r.phase < b) ph = r.phase;
+  ui.phase.value = String(b > 1 ? ph : 0); // one blade or a wing: σ = 0 only
   ui.phase.disabled = true;
   ui.speed.max = String(Math.max(0, info.line.length - 1));
-  ui.speed.value = ui.speed.max;
+  ui.speed.value = r?.speed != null && r.speed >= 0 && r.speed < info.line.length ? String(Math.round(r.speed)) : ui.speed.max;
   ui.speed.disabled = true;
   setPhaseLabel();
   setSpeedLabel();
   // A wing does not rotate: the rpm abscissa does not apply.
   const rpmRadio = document.querySelector("input[name=x-axis][value=rpm]");
   rpmRadio.disabled = !info.rotating;
-  // A wing: flight speed as abscissa; back on a propeller, Mach again unless the user chose otherwise.
   if (!info.rotating) { document.querySelector("input[name=x-axis][value=speed]").checked = true; flutter.autoAxis = true; }
   else if (flutter.autoAxis) { document.querySelector("input[name=x-axis][value=mach]").checked = true; flutter.autoAxis = false; }
   ui.flutterProgressBox.hidden = false;
@@ -395,9 +656,15 @@ function flutterLoad(source, info) {
   ui.flutterOnset.textContent = "Flutter onset: waiting for the aerodynamic table…";
   ui.flutterOnset.className = "onset na";
   ui.flutterWarnings.hidden = true;
+  ui.validity.hidden = true;
+  ui.mapProgress.value = 0;
+  ui.mapProgressText.textContent = info.rotating && info.has_material ? "Waiting for the aerodynamic table…" :
+    "The tailoring map needs a propeller case with a material (fibre sweep).";
   flutter.tableStart = performance.now();
+  busy("table", "aerodynamic table 0 %");
   flutterMessage("Building the aerodynamic table…",
     "The cascade coefficients of every operating point and interblade phase are tabulated once per case, in a Web Worker; then each fibre sweep takes one p-k solve.");
+  scheduleDraw("map", drawMap);
   flutter.worker.postMessage({ type: "load", token, source });
 }
 
@@ -409,9 +676,11 @@ function onWorkerMessage(m) {
       probe.flutter.progress = m.progress;
       const n = flutter.info.line.length, done = Math.round(m.progress * n);
       ui.flutterProgressText.textContent = `Aerodynamic table: ${done} of ${n} operating points (${(m.ms / 1000).toFixed(1)} s)…`;
+      busy("table", `aerodynamic table ${Math.round(100 * m.progress)} %`);
       break;
     }
     case "ready":
+      busy("table", null);
       flutter.ready = true;
       flutter.sigmas = m.sigmas;
       probe.flutter.tableMs = m.tableMs;
@@ -421,6 +690,7 @@ function onWorkerMessage(m) {
       ui.phase.disabled = flutter.info.blades <= 1;
       ui.speed.disabled = false;
       setPhaseLabel();
+      flutter.map.start = performance.now();
       requestSolve(state.fiber, true);
       break;
     case "solution": {
@@ -429,59 +699,99 @@ function onWorkerMessage(m) {
       probe.flutter.lastSolveMs = m.ms;
       if (flutter.pending != null) {          // the slider moved on: this result is stale
         probe.flutter.droppedCount += 1;
-        const f = flutter.pending;
-        flutter.pending = null;
-        postSolve(f);
+        pumpFlutter();
         break;
       }
       flutter.solution = m.solution;
       flutter.message = null;
       probe.flutter.solveCount += 1;
-      probe.flutter.fiberDeg = m.fiber;
       probe.flutter.onset = m.solution.onset;
       probe.flutter.warnings = m.solution.warnings.length;
       ui.flutterError.hidden = true;
       showOnset();
       showWarnings();
-      const t = drawFlutter();
-      probe.flutter.lastDrawMs = t;
-      if (sent) probe.flutter.lastRoundTripMs = performance.now() - sent.sent;
+      showValidity();
+      scheduleFlutterDraw(() => {
+        probe.flutter.fiberDeg = m.fiber;
+        if (sent) probe.flutter.lastRoundTripMs = performance.now() - sent.sent;
+      });
       ui.flutterProgressText.textContent = ui.flutterProgressText.textContent.replace(/ · solv.*$/, "") +
-        ` · solve at Λ_F = ${m.fiber}°: ${m.ms.toFixed(0)} ms, draw ${t.toFixed(0)} ms`;
+        ` · solve at Λ_F = ${m.fiber}°: ${m.ms.toFixed(0)} ms`;
+      pumpFlutter();
+      break;
+    }
+    case "rowResult": {
+      flutter.inFlight = null;
+      flutter.map.rows.push(m.row);
+      probe.map.rows = flutter.map.rows.length;
+      probe.map.rowMs = m.ms;
+      const n = MAP_FIBERS.length, done = flutter.map.rows.length;
+      ui.mapProgress.value = done / n;
+      ui.mapProgressText.textContent = `Tailoring map: ${done} of ${n} fibre angles (one p-k solve each, ${m.ms.toFixed(0)} ms)` + (done === n ? "." : "…");
+      if (done === n) {
+        probe.map.done = true;
+        probe.map.totalMs = performance.now() - flutter.map.start;
+        busy("map", null);
+        ui.mapProgressText.textContent += ` Done in ${(probe.map.totalMs / 1000).toFixed(1)} s.`;
+      } else busy("map", `tailoring map ${done}/${n}`);
+      scheduleDraw("map", drawMap);
+      pumpFlutter();
       break;
     }
     case "error":
+      if (m.stage === "row") {
+        flutter.inFlight = null;
+        flutter.map.next = MAP_FIBERS.length; // stop the map
+        busy("map", null);
+        ui.mapProgressText.textContent = `Tailoring map stopped: ${m.message}`;
+        pumpFlutter();
+        break;
+      }
       if (m.stage === "solve") flutter.inFlight = null;
+      busy("table", null);
       flutterError(`Flutter ${m.stage === "table" ? "table" : m.stage} failed: ${m.message}`);
       ui.flutterOnset.textContent = "Flutter onset: not available (see the message below).";
       ui.flutterOnset.className = "onset na";
-      if (m.stage !== "solve") ui.flutterProgressBox.hidden = true;
+      if (m.stage !== "solve") { ui.flutterProgressBox.hidden = true; ui.mapProgressText.textContent = "No tailoring map: " + m.message; }
       flutterMessage(m.stage === "solve" ? "No flutter solution at this fibre sweep" : "No flutter solution for this case", m.message);
-      if (m.stage === "solve" && flutter.pending != null) { const f = flutter.pending; flutter.pending = null; postSolve(f); }
+      if (m.stage === "solve") pumpFlutter();
       break;
   }
 }
 
-function postSolve(fiber) {
-  const seq = ++flutter.seq;
-  flutter.inFlight = { seq, fiber, sent: performance.now() };
-  flutter.requested = fiber;
-  flutter.worker.postMessage({ type: "solve", token: flutter.token, seq, fiber });
-  ui.flutterProgressText.textContent = ui.flutterProgressText.textContent.replace(/ · solv.*$/, "") + ` · solving at Λ_F = ${fiber}°…`;
-}
-
-/** Ask for the solution at `fiber`: at most one solve runs; only the newest waiting one is kept. */
-function requestSolve(fiber, force = false) {
-  if (!flutter.ready) return;
-  if (flutter.inFlight) {
-    flutter.pending = fiber === flutter.inFlight.fiber ? null : fiber;
-    const then = flutter.pending == null ? "" : `, then ${fiber}°`;
-    ui.flutterProgressText.textContent = ui.flutterProgressText.textContent.replace(/ · solv.*$/, "") +
-      ` · solving at Λ_F = ${flutter.inFlight.fiber}°${then}…`;
+/** Send the next job: a waiting solve first, else the next tailoring-map row. */
+function pumpFlutter() {
+  if (!flutter.ready || flutter.inFlight) return;
+  if (flutter.pending != null) {
+    const fiber = flutter.pending;
+    flutter.pending = null;
+    const seq = ++flutter.seq;
+    flutter.inFlight = { kind: "solve", seq, fiber, sent: performance.now() };
+    flutter.requested = fiber;
+    flutter.worker.postMessage({ type: "solve", token: flutter.token, seq, fiber });
+    ui.flutterProgressText.textContent = ui.flutterProgressText.textContent.replace(/ · solv.*$/, "") + ` · solving at Λ_F = ${fiber}°…`;
     return;
   }
-  if (!force && fiber === flutter.requested && flutter.solution) return;
-  postSolve(fiber);
+  const map = flutter.map;
+  if (flutter.solution && flutter.info.rotating && state.info?.has_material && map.next < MAP_FIBERS.length) {
+    const fiber = MAP_FIBERS[map.next++];
+    const seq = ++flutter.seq;
+    flutter.inFlight = { kind: "row", seq, fiber, sent: performance.now() };
+    flutter.worker.postMessage({ type: "row", token: flutter.token, seq, fiber });
+  }
+}
+
+/** Ask for the solution at `fiber`: at most one job runs; only the newest waiting fibre is kept. */
+function requestSolve(fiber, force = false) {
+  if (!flutter.ready) return;
+  if (flutter.inFlight?.kind === "solve" && flutter.inFlight.fiber === fiber && !force) { flutter.pending = null; return; }
+  if (!force && !flutter.inFlight && fiber === flutter.requested && flutter.solution) return;
+  flutter.pending = fiber;
+  if (flutter.inFlight) {
+    ui.flutterProgressText.textContent = ui.flutterProgressText.textContent.replace(/ · solv.*$/, "") +
+      ` · solving at Λ_F = ${flutter.inFlight.fiber}°, then ${fiber}°…`;
+  }
+  pumpFlutter();
 }
 
 /** Phase index for the plots: n, or −1 for "least stable". */
@@ -494,7 +804,7 @@ function setPhaseLabel() {
   const n = phaseIndex(), b = Math.max(1, flutter.info?.blades ?? 1);
   const text = n < 0 ? "least stable" : `${(360 * n / b).toFixed(1).replace(/\.0$/, "")}° (n = ${n})`;
   ui.phaseValue.textContent = text;
-  ui.phase.setAttribute("aria-valuetext", n < 0 ? "least stable phase" : `${text}`);
+  ui.phase.setAttribute("aria-valuetext", n < 0 ? "interblade phase: least stable" : `interblade phase ${text.replace("°", " degrees")}`);
   probe.flutter.phase = n;
 }
 
@@ -502,59 +812,69 @@ function setSpeedLabel() {
   const p = flutter.info?.line[Number(ui.speed.value)];
   if (!p) { ui.speedValue.textContent = "–"; return; }
   const parts = [`M ${p.mach.toFixed(3)}`];
-  if (flutter.info.rotating) parts.push(`${p.rpm.toFixed(0)} rpm`);
+  if (flutter.info.rotating) parts.push(fmtRotor(p.rpm));
   parts.push(`${p.speed_m_s.toFixed(1)} m/s`);
   ui.speedValue.textContent = parts.join(" · ");
-  ui.speed.setAttribute("aria-valuetext", ui.speedValue.textContent);
+  ui.speed.setAttribute("aria-valuetext", `operating point: flight Mach ${p.mach.toFixed(3)}, ${flutter.info.rotating ? fmtRotor(p.rpm) + ", " : ""}${p.speed_m_s.toFixed(1)} metres per second`);
 }
 
 function xAxis() {
-  return document.querySelector("input[name=x-axis]:checked")?.value || "mach";
+  return radio("x-axis") || "mach";
 }
 
-/** Draw the three flutter plots from the last solution; returns the time [ms]. */
-function drawFlutter() {
-  const sol = flutter.solution;
-  if (!sol) {
-    if (flutter.message) for (const c of [ui.freqPlot, ui.dampPlot, ui.phasePlot]) pf.draw_message(c.id, ...flutter.message);
-    return 0;
-  }
-  const t0 = performance.now();
-  const phase = phaseIndex(), speed = Number(ui.speed.value), x = xAxis();
-  try {
-    pf.draw_flutter_frequency(ui.freqPlot.id, sol, phase, x, speed);
-    pf.draw_flutter_damping(ui.dampPlot.id, sol, phase, x, speed);
-    pf.draw_damping_vs_phase(ui.phasePlot.id, sol, speed, phase);
-  } catch (e) {
-    flutterError(`Drawing the flutter plots failed: ${message(e)}`);
-  }
-  probe.flutter.drawCount += 1;
-  return performance.now() - t0;
+/** Draw the three flutter plots from the last solution, one per task; `then` after the last. */
+function scheduleFlutterDraw(then) {
+  const ids = [ui.freqPlot.id, ui.dampPlot.id, ui.phasePlot.id];
+  let t = 0;
+  const one = (k) => () => {
+    const sol = flutter.solution;
+    const t0 = performance.now();
+    if (!sol) {
+      if (flutter.message) pf.draw_message(ids[k], ...flutter.message);
+    } else {
+      const phase = phaseIndex(), speed = Number(ui.speed.value), x = xAxis();
+      try {
+        if (k === 0) pf.draw_flutter_frequency(ids[0], sol, phase, x, speed);
+        if (k === 1) pf.draw_flutter_damping(ids[1], sol, phase, x, speed);
+        if (k === 2) pf.draw_damping_vs_phase(ids[2], sol, speed, phase);
+      } catch (e) {
+        flutterError(`Drawing the flutter plots failed: ${message(e)}`);
+      }
+      if (k === 0) {
+        const nums = [];
+        for (const ph of sol.phases) for (const sp of ph.speeds) for (const r of sp.roots) if (r.converged) nums.push(r.p[0], r.p[1], r.frequency_hz);
+        for (const id of ids) plotted(id, nums);
+      }
+    }
+    t += performance.now() - t0;
+    if (k === 2) {
+      probe.flutter.drawCount += 1;
+      probe.flutter.lastDrawMs = t;
+      then?.(t);
+    }
+  };
+  for (let k = 0; k < 3; k++) scheduleDraw(`flutter${k}`, one(k));
 }
 
 /** Phase slider, speed slider, abscissa: redraw from the last solution (no recompute). */
 function redrawFlutter(what) {
-  const t = drawFlutter();
-  if (what === "phase") probe.flutter.phaseRedrawMs = t;
-  if (what === "speed") probe.flutter.speedRedrawMs = t;
+  scheduleFlutterDraw((t) => {
+    if (what === "phase") probe.flutter.phaseRedrawMs = t;
+    if (what === "speed") probe.flutter.speedRedrawMs = t;
+  });
+  if (what === "phase") scheduleDraw("map", drawMap);
+  updateHash();
 }
 
-function onPhaseInput() {
-  setPhaseLabel();
-  if (!flutter.phaseFrame) flutter.phaseFrame = requestAnimationFrame(() => { flutter.phaseFrame = 0; redrawFlutter("phase"); });
-}
-
-function onSpeedInput() {
-  setSpeedLabel();
-  if (!flutter.speedFrame) flutter.speedFrame = requestAnimationFrame(() => { flutter.speedFrame = 0; redrawFlutter("speed"); });
-}
+function onPhaseInput() { setPhaseLabel(); redrawFlutter("phase"); }
+function onSpeedInput() { setSpeedLabel(); redrawFlutter("speed"); }
 
 function showOnset() {
   const sol = flutter.solution, o = sol.onset;
   const line = flutter.info.line, first = line[0], last = line[line.length - 1];
   if (!o) {
     const range = flutter.info.rotating
-      ? `M ${first.mach.toFixed(2)} … ${last.mach.toFixed(2)}, ${first.rpm.toFixed(0)} … ${last.rpm.toFixed(0)} rpm`
+      ? `M ${first.mach.toFixed(2)} … ${last.mach.toFixed(2)}, ${fmtRotor(first.rpm).replace(/ (rpm|rad\/s)$/, "")} … ${fmtRotor(last.rpm)}`
       : `${first.speed_m_s.toFixed(0)} … ${last.speed_m_s.toFixed(0)} m/s`;
     ui.flutterOnset.textContent = `No flutter in the range (${range}) at Λ_F = ${sol.fiber_deg}°.`;
     ui.flutterOnset.className = "onset";
@@ -564,8 +884,8 @@ function showOnset() {
   const n = Math.round(o.sigma_deg * b / 360) % b;
   const label = sol.labels[o.mode - 1] ?? "?";
   const parts = [`M ${o.mach.toFixed(3)}`];
-  if (flutter.info.rotating) parts.push(`${o.rpm.toFixed(0)} rpm`);
-  parts.push(`V ${o.speed_m_s.toFixed(1)} m/s`, `${o.frequency_hz.toFixed(1)} Hz`, `mode ${o.mode} (${label})`);
+  if (flutter.info.rotating) parts.push(fmtRotor(o.rpm));
+  parts.push(`V ${o.speed_m_s.toFixed(1)} m/s`, fmtFreq(o.frequency_hz), `mode ${o.mode} (${label})`);
   if (b > 1) parts.push(`σ = ${o.sigma_deg.toFixed(1).replace(/\.0$/, "")}° (n = ${n})`);
   ui.flutterOnset.textContent = `Flutter onset at Λ_F = ${sol.fiber_deg}°: ` + parts.join(" · ") +
     (o.at_range_start ? " — already unstable at the start of the line" : "");
@@ -580,10 +900,91 @@ function showWarnings() {
   if (w.length > 200) { const li = document.createElement("li"); li.textContent = `… and ${w.length - 200} more`; ui.flutterWarningsList.append(li); }
 }
 
+/** The core's validity check of the solution (subsonic effective Mach, moderate deflections, small twist). */
+function showValidity() {
+  const v = flutter.solution.validity;
+  if (!v) { ui.validity.hidden = true; probe.flutter.validityWarnings = 0; return; }
+  const summary = `Validity along the line: largest effective Mach M₀cos Λ ${v.max_effective_mach.toFixed(3)}, ` +
+    `largest steady deflection ${(100 * v.max_tip_deflection_ratio).toFixed(2)} % of the blade length, ` +
+    `largest steady elastic twist ${v.max_steady_twist_deg.toFixed(2)}°.`;
+  ui.validity.replaceChildren();
+  const p = document.createElement("p");
+  p.textContent = summary;
+  ui.validity.append(p);
+  if (v.warnings.length) {
+    const ul = document.createElement("ul");
+    for (const w of v.warnings) { const li = document.createElement("li"); li.textContent = "Outside the model's range: " + w; ul.append(li); }
+    ui.validity.append(ul);
+  }
+  ui.validity.className = v.warnings.length ? "validity out" : "validity";
+  ui.validity.setAttribute("role", v.warnings.length ? "alert" : "status");
+  ui.validity.hidden = false;
+  probe.flutter.validityWarnings = v.warnings.length;
+}
+
+// ---- tailoring map ---------------------------------------------------------------------------------------
+
+function drawMap() {
+  const info = flutter.info;
+  if (!info) return;
+  if (!(info.rotating && state.info?.has_material)) {
+    pf.draw_message(ui.mapPlot.id, "Tailoring map", "Needs a propeller case built of one material (the fibre sweep is the map's abscissa).");
+    return;
+  }
+  const line = info.line, sig = flutter.sigmas.length ? flutter.sigmas : Array.from({ length: info.blades }, (_, n) => 360 * n / info.blades);
+  pf.draw_tailoring_map(ui.mapPlot.id, flutter.map.rows, new Float64Array(MAP_FIBERS), new Float64Array(sig),
+    line[0].mach, line[line.length - 1].mach, state.fiber, phaseIndex());
+  plotted(ui.mapPlot.id, flutter.map.rows.flatMap((r) => r.onset_mach.filter((m) => m != null)));
+  probe.map.drawCount += 1;
+}
+
+// ---- mode shapes ----------------------------------------------------------------------------------------
+
+async function computeShapes() {
+  if (!state.info) return;
+  const fiber = state.fiber, rpm = state.rpm;
+  const r = await chan.shapes("mode_shapes", [state.source, fiber, rpm, MODE_COUNT]);
+  if (!r) return;
+  if (r.error) { ui.shapesNote.textContent = `Mode shapes: ${r.error}`; return; }
+  state.shapes = r.result;
+  probe.shapes.ms = r.ms;
+  ui.shapesNote.textContent = `Mode shapes at Λ_F = ${r.result.fiber_deg}°, ${fmtRotor(r.result.rpm)}: computed in ${r.ms.toFixed(0)} ms. Coupling: ` +
+    r.result.modes.map((m, i) => `mode ${i + 1} (${m.label}) ${m.coupling.toExponential(2)}`).join(", ") + ".";
+  scheduleDraw("shapes", () => { drawShapes(anim.on ? anim.scale : 1); probe.shapes.fiberDeg = fiber; });
+}
+
+function drawShapes(scale) {
+  if (!state.shapes) return;
+  pf.draw_mode_shapes(ui.shapesPlot.id, state.shapes, scale);
+  plotted(ui.shapesPlot.id, [...state.shapes.radius, ...state.shapes.modes.flatMap((m) => [...m.lead, ...m.flap, ...m.torsion, ...m.elongation, m.coupling])]);
+  probe.shapes.couplings = state.shapes.modes.map((m) => m.coupling);
+  probe.shapes.drawCount += 1;
+}
+
+// Animation: the shapes scaled by sin ωt (ω slowed down to one cycle per 1.6 s for the eye), drawn
+// on the main thread at most every 40 ms.
+const anim = { on: false, frame: 0, last: 0, scale: 1 };
+function animate(t) {
+  anim.frame = 0;
+  if (!anim.on) return;
+  if (t - anim.last >= 40 && state.shapes && !drawQueue.size) {
+    anim.last = t;
+    anim.scale = Math.sin(2 * Math.PI * t / 1600);
+    drawShapes(anim.scale);
+    probe.shapes.frames += 1;
+  }
+  anim.frame = requestAnimationFrame(animate);
+}
+function setAnimation(on) {
+  anim.on = on;
+  if (on && !anim.frame) anim.frame = requestAnimationFrame(animate);
+  if (!on) { if (anim.frame) cancelAnimationFrame(anim.frame); anim.frame = 0; anim.scale = 1; scheduleDraw("shapes", () => drawShapes(1)); }
+}
+
 // ---- teaching panel: cascade aerodynamics ----------------------------------------------------------
 
 const LD_K_MIN = 0.01, LD_K_MAX = 2, LD_POINTS = 60, SECTION_POINTS = 145; // σ every 2.5°
-const teaching = { lift: null, liftMach: null, section: null, liftMs: null, sectionMs: null, frame: 0 };
+const teaching = { lift: null, liftMach: null, section: null, liftMs: null, sectionMs: null };
 
 function teachingError(text) {
   ui.teachingError.textContent = text;
@@ -594,7 +995,7 @@ function teachingError(text) {
 
 function teachingStatus() {
   const ms = (x) => (x == null ? "–" : `${x.toFixed(0)} ms`);
-  ui.teachingStatus.textContent = `C′(k) (${LD_POINTS} k values): ${ms(teaching.liftMs)} · section against σ (${SECTION_POINTS} phases): ${ms(teaching.sectionMs)}`;
+  ui.teachingStatus.textContent = `C′(k) (${LD_POINTS} k values): ${ms(teaching.liftMs)} · section against σ (${SECTION_POINTS} phases): ${ms(teaching.sectionMs)} (in the worker)`;
 }
 
 /** New case: the section selector lists the blade's stations (default: the one nearest 0.75 R). */
@@ -607,9 +1008,10 @@ function teachingCase(info) {
     ui.secRadius.add(new Option(`${r.toFixed(3)} m (r/R ${(r / tip).toFixed(2)})`, String(r)));
     if (Math.abs(r - 0.75 * tip) < Math.abs(radii[best] - 0.75 * tip)) best = i;
   });
-  ui.secRadius.selectedIndex = best;
+  const want = state.restore?.sec;
+  ui.secRadius.selectedIndex = want != null && want >= 0 && want < radii.length ? want : best;
   const last = info.line[info.line.length - 1];
-  if (last) ui.secMach.value = last.mach.toFixed(2);
+  if (last && state.restore?.secm == null) ui.secMach.value = last.mach.toFixed(2);
   for (const el of [ui.secRadius, ui.secMach, ui.secK, ui.secParts]) el.disabled = !info.rotating;
 }
 
@@ -618,44 +1020,41 @@ function computeTeaching() {
   probe.teaching.error = null;
   computeLift();
   computeSection();
-  drawLift();
-  drawSection();
 }
 
-function computeLift() {
+async function computeLift() {
   const m = Number(ui.ldMach.value);
   const machs = m > 0 ? [0, m] : [0];
-  try {
-    const [r, ms] = timed(() => pf.lift_deficiency(new Float64Array(machs), LD_K_MIN, LD_K_MAX, LD_POINTS));
-    teaching.lift = r;
-    teaching.liftMach = m;
-    teaching.liftMs = probe.teaching.liftMs = ms;
-  } catch (e) {
-    teaching.lift = null;
-    teachingError(`C′(k): ${message(e)}`);
-  }
+  const r = await chan.lift("lift_deficiency", [new Float64Array(machs), LD_K_MIN, LD_K_MAX, LD_POINTS]);
+  if (!r) return;
+  if (r.error) { teaching.lift = null; teachingError(`C′(k): ${r.error}`); return; }
+  teaching.lift = r.result;
+  teaching.liftMach = m;
+  teaching.liftMs = probe.teaching.liftMs = r.ms;
   teachingStatus();
+  scheduleDraw("lift", drawLift);
 }
 
-function computeSection() {
-  teaching.section = null;
-  if (!state.info?.rotating) return;
+async function computeSection() {
+  if (!state.info?.rotating) { teaching.section = null; scheduleDraw("section", drawSection); return; }
   const mach = Number(ui.secMach.value), k = Number(ui.secK.value), radius = Number(ui.secRadius.value);
-  try {
-    const [r, ms] = timed(() => pf.section_vs_phase(state.source, mach, radius, k, SECTION_POINTS));
-    teaching.section = r;
-    teaching.sectionMs = probe.teaching.sectionMs = ms;
+  const r = await chan.section("section_vs_phase", [state.source, mach, radius, k, SECTION_POINTS]);
+  if (!r) return;
+  if (r.error) { teaching.section = null; teachingError(`Section coefficients: ${r.error}`); }
+  else {
+    teaching.section = r.result;
+    teaching.sectionMs = probe.teaching.sectionMs = r.ms;
     ui.teachingError.hidden = true;
-  } catch (e) {
-    teachingError(`Section coefficients: ${message(e)}`);
   }
   teachingStatus();
+  scheduleDraw("section", drawSection);
 }
 
 function drawLift() {
   if (!teaching.lift) return;
   try {
     pf.draw_lift_deficiency(ui.liftPlot.id, teaching.lift, ui.ldLog.checked, teaching.liftMach);
+    plotted(ui.liftPlot.id, [...teaching.lift.k, ...teaching.lift.c_prime.flat(2)]);
     probe.teaching.liftDrawCount += 1;
   } catch (e) { teachingError(`Drawing C′(k): ${message(e)}`); }
 }
@@ -664,6 +1063,8 @@ function drawSection() {
   try {
     if (teaching.section) {
       pf.draw_section_vs_phase(ui.sectionPlot.id, teaching.section, ui.secParts.value);
+      const d = teaching.section;
+      plotted(ui.sectionPlot.id, [...d.sigma_deg, ...d.l_h.flat(), ...d.l_delta.flat(), ...d.m_h.flat(), ...d.m_delta.flat()].filter(Number.isFinite));
     } else if (state.info && !state.info.rotating) {
       pf.draw_message(ui.sectionPlot.id, "Cascade coefficients do not apply",
         `The case “${state.info.name}” is a fixed wing: there is no cascade of blades, so no interblade phase.`);
@@ -676,8 +1077,152 @@ function drawSection() {
 
 function onLdMachInput() {
   ui.ldMachValue.textContent = Number(ui.ldMach.value).toFixed(2);
-  if (!teaching.frame) teaching.frame = requestAnimationFrame(() => { teaching.frame = 0; computeLift(); drawLift(); });
+  ui.ldMach.setAttribute("aria-valuetext", `Mach ${Number(ui.ldMach.value).toFixed(2)}`);
+  computeLift();
+  updateHash();
 }
+
+// ---- exports ----------------------------------------------------------------------------------------------
+
+function download(name, blob) {
+  const a = document.createElement("a");
+  a.href = URL.createObjectURL(blob);
+  a.download = name;
+  document.body.append(a);
+  a.click();
+  a.remove();
+  setTimeout(() => URL.revokeObjectURL(a.href), 1000);
+}
+const csvCell = (v) => (v == null || (typeof v === "number" && !Number.isFinite(v)) ? "" : typeof v === "string" && /[",\n]/.test(v) ? `"${v.replace(/"/g, '""')}"` : String(v));
+const csv = (header, rows) => [header, ...rows].map((r) => r.map(csvCell).join(",")).join("\n") + "\n";
+const caseName = () => (state.info?.name || "case").replace(/[^\w.-]+/g, "_");
+
+/** CSV of what canvas `id` shows (null if it shows nothing). */
+function csvOf(id) {
+  const sol = flutter.solution;
+  switch (id) {
+    case "fiber-plot": {
+      const s = state.sweep; if (!s) return null;
+      return csv(["fiber_deg", ...s.labels.map((l, i) => `mode${i + 1}_${l}_hz`)], s.points.map((p) => [p.fiber_deg, ...p.frequencies_hz]));
+    }
+    case "campbell-plot": {
+      const c = state.campbell;
+      if (c) return csv(["rpm", ...c.labels.map((l, i) => `mode${i + 1}_${l}_hz`)], c.rpm.map((r, i) => [r, ...c.frequencies_hz[i]]));
+      const m = state.modes; if (!m) return null;
+      return csv(["mode", "label", "frequency_hz"], m.modes.map((x) => [x.index, x.label, x.frequency_hz]));
+    }
+    case "flutter-frequency-plot": case "flutter-damping-plot": case "flutter-phase-plot": {
+      if (!sol) return null;
+      const rows = [];
+      for (const ph of sol.phases) for (const sp of ph.speeds) sp.roots.forEach((r, k) =>
+        rows.push([sol.fiber_deg, ph.sigma_deg, sp.mach, sp.rpm, sp.speed_m_s, k + 1, sol.labels[k], r.p[0], r.p[1], r.frequency_hz, -r.p[0] / Math.hypot(r.p[0], r.p[1]), r.converged]));
+      return csv(["fiber_deg", "sigma_deg", "mach", "rpm", "speed_m_s", "mode", "label", "re_p_per_s", "im_p_per_s", "frequency_hz", "damping_ratio", "converged"], rows);
+    }
+    case "tailoring-plot": {
+      const rows = [];
+      for (const r of flutter.map.rows) r.sigma_deg.forEach((s, j) => rows.push([r.fiber_deg, s, r.onset_mach[j], r.onset_mode?.[j]]));
+      return rows.length ? csv(["fiber_deg", "sigma_deg", "onset_mach (empty: no flutter)", "onset_mode"], rows) : null;
+    }
+    case "shapes-plot": {
+      const d = state.shapes; if (!d) return null;
+      const head = ["radius_m"], cols = [];
+      d.modes.forEach((m, i) => { for (const c of ["lead", "flap", "torsion", "elongation"]) { head.push(`mode${i + 1}_${m.label}_${c}`); cols.push(m[c]); } });
+      const rows = d.radius.map((r, j) => [r, ...cols.map((c) => c[j])]);
+      rows.push(["# coupling", ...d.modes.flatMap((m) => [m.coupling, "", "", ""])]);
+      rows.push(["# frequency_hz", ...d.modes.flatMap((m) => [m.frequency_hz, "", "", ""])]);
+      return csv(head, rows);
+    }
+    case "lift-deficiency-plot": {
+      const d = teaching.lift; if (!d) return null;
+      return csv(["k", ...d.mach.flatMap((m) => [`re_c_prime_M${m}`, `im_c_prime_M${m}`])], d.k.map((k, i) => [k, ...d.c_prime.flatMap((c) => c[i])]));
+    }
+    case "section-plot": {
+      const d = teaching.section; if (!d) return null;
+      return csv(["sigma_deg", "re_l_h", "im_l_h", "re_l_delta", "im_l_delta", "re_m_h", "im_m_h", "re_m_delta", "im_m_delta"],
+        d.sigma_deg.map((s, i) => [s, ...d.l_h[i], ...d.l_delta[i], ...d.m_h[i], ...d.m_delta[i]]));
+    }
+  }
+  return null;
+}
+
+/** Everything on screen as one object (the JSON bundle). */
+function bundle() {
+  return {
+    propflutter: pf.version(), url: location.href, case: state.info?.name, case_source: PRESETS.includes(state.source) ? state.source : "custom",
+    settings: { fiber_deg: state.fiber, rpm_fibre_plot: state.rpm, phase_index: phaseIndex(), speed_index: Number(ui.speed.value), abscissa: xAxis(), units: { ...units } },
+    case_info: state.info, fiber_sweep: state.sweep, campbell: state.campbell, modes_at_rest: state.modes,
+    flutter: flutter.solution, tailoring_map: { fibers_deg: MAP_FIBERS, rows: flutter.map.rows }, mode_shapes: state.shapes,
+    teaching: { lift_deficiency: teaching.lift, section_vs_phase: teaching.section },
+  };
+}
+
+function addPlotTools() {
+  for (const c of ALL_CANVASES()) {
+    const bar = document.createElement("div");
+    bar.className = "plot-tools";
+    const name = c.getAttribute("aria-label") || c.id;
+    const png = document.createElement("button");
+    png.type = "button"; png.textContent = "PNG"; png.dataset.export = "png"; png.setAttribute("aria-label", `Download ${name} as PNG`);
+    png.addEventListener("click", () => c.toBlob((b) => b && download(`${caseName()}-${c.id}.png`, b), "image/png"));
+    const cs = document.createElement("button");
+    cs.type = "button"; cs.textContent = "CSV"; cs.dataset.export = "csv"; cs.setAttribute("aria-label", `Download the data of ${name} as CSV`);
+    cs.addEventListener("click", () => {
+      const t = csvOf(c.id);
+      if (t == null) { showError("nothing to export yet", `CSV of ${name}`); return; }
+      download(`${caseName()}-${c.id}.csv`, new Blob([t], { type: "text/csv" }));
+    });
+    bar.append(png, cs);
+    c.parentElement.insertBefore(bar, c);
+    c.addEventListener("mousemove", (e) => hover(c, e));
+    c.addEventListener("mouseleave", () => { ui.tooltip.hidden = true; });
+  }
+}
+
+// ---- hover read-outs -----------------------------------------------------------------------------------
+
+function hover(c, e) {
+  let k;
+  try { k = pf.plot_coords(c.id); } catch { k = []; }
+  if (k.length !== 8) { ui.tooltip.hidden = true; return; }
+  const rect = c.getBoundingClientRect();
+  const px = (e.clientX - rect.left) * c.width / rect.width, py = (e.clientY - rect.top) * c.height / rect.height;
+  const [l, r, t, b, x0, x1, y0, y1] = k;
+  if (px < l || px > r || py < t || py > b) { ui.tooltip.hidden = true; return; }
+  const x = x0 + (px - l) / (r - l) * (x1 - x0), y = y1 - (py - t) / (b - t) * (y1 - y0);
+  const f = (v) => (Math.abs(v) >= 100 ? v.toFixed(0) : Math.abs(v) >= 1 ? v.toFixed(2) : v.toPrecision(3));
+  let text;
+  if (c.id === "tailoring-plot") {
+    const i = Math.round(x), j = Math.round(y), fib = MAP_FIBERS[i], row = flutter.map.rows.find((q) => q.fiber_deg === fib);
+    if (fib == null || !row || row.sigma_deg[j] == null) { text = fib == null ? "" : `Λ_F = ${fib}°: pending`; }
+    else { const m = row.onset_mach[j]; text = `Λ_F = ${fib}°, σ = ${row.sigma_deg[j]}°: ${m == null ? "no flutter in the range" : `onset M ${m.toFixed(3)} (mode ${row.onset_mode?.[j]})`}`; }
+  } else {
+    const xl = { "fiber-plot": "Λ_F [deg]", "campbell-plot": "rpm", "flutter-phase-plot": "σ [deg]" }[c.id] ??
+      (xAxis() === "mach" ? "M" : xAxis() === "speed" ? "V [m/s]" : units.rotor === "rpm" ? "rpm" : "Ω [rad/s]");
+    const yl = c.id === "flutter-damping-plot" || c.id === "flutter-phase-plot" ? (units.damp === "re_p" ? "Re p [1/s]" : "ζ") :
+      c.id.startsWith("flutter") ? (units.freq === "hz" ? "f [Hz]" : "ω [rad/s]") : "f [Hz]";
+    text = `${xl} ${f(x)} · ${yl} ${f(y)}`;
+  }
+  if (!text) { ui.tooltip.hidden = true; return; }
+  ui.tooltip.textContent = text;
+  ui.tooltip.hidden = false;
+  ui.tooltip.style.left = `${e.pageX + 12}px`;
+  ui.tooltip.style.top = `${e.pageY + 12}px`;
+  probe.lastHover = text;
+}
+
+// ---- cascade benchmark (the aerodynamics issue) ---------------------------------------------------------
+
+/** Time `n` cascade coefficient sets in the studies worker after a warm-up: µs per set. */
+async function cascadeBench(n = 200) {
+  const args = [0.7, 0.5, 60, 45, 1, 12];
+  for (let i = 0; i < 20; i++) await call("cascade_set", args);
+  let total = 0;
+  for (let i = 0; i < n; i++) { const r = await call("cascade_set", args); if (r.error) throw new Error(r.error); total += r.ms; }
+  probe.cascadeBench = { n, usPerSet: 1000 * total / n };
+  return probe.cascadeBench;
+}
+
+// ---- start ---------------------------------------------------------------------------------------------
 
 let PRESETS = [];
 
@@ -697,12 +1242,16 @@ async function main() {
   ui.preset.disabled = false;
 
   ALL_CANVASES().forEach(sizeCanvas);
-  startWorker();
+  addPlotTools();
+  startStudiesWorker();
+  startFlutterWorker();
 
   const h = readHash();
   ui.preset.value = h.preset;
-  state.pendingFiber = h.fiber;
+  applyGlobalRestore(h);
+  state.restore = h;
   await loadCase(h.preset);
+  if (ui.animate.checked) setAnimation(true);
 
   ui.preset.addEventListener("change", () => { if (ui.preset.value) loadCase(ui.preset.value); });
   ui.fiber.addEventListener("input", onFiberInput);
@@ -711,11 +1260,20 @@ async function main() {
   ui.phase.addEventListener("input", onPhaseInput);
   ui.speed.addEventListener("input", onSpeedInput);
   for (const r of document.querySelectorAll("input[name=x-axis]")) r.addEventListener("change", () => { flutter.autoAxis = false; redrawFlutter("x"); });
+  for (const r of document.querySelectorAll("input[name=u-rotor], input[name=u-freq], input[name=u-damp]")) r.addEventListener("change", onUnitsChange);
+  ui.animate.addEventListener("change", () => { setAnimation(ui.animate.checked); updateHash(); });
   ui.ldMach.addEventListener("input", onLdMachInput);
-  ui.ldLog.addEventListener("change", () => drawLift());
-  for (const el of [ui.secRadius, ui.secMach, ui.secK]) el.addEventListener("change", () => { computeSection(); drawSection(); });
-  ui.secParts.addEventListener("change", () => drawSection());
+  ui.ldLog.addEventListener("change", () => { scheduleDraw("lift", drawLift); updateHash(); });
+  for (const el of [ui.secRadius, ui.secMach, ui.secK]) el.addEventListener("change", () => { computeSection(); updateHash(); });
+  ui.secParts.addEventListener("change", () => { scheduleDraw("section", drawSection); updateHash(); });
   window.addEventListener("resize", onResize);
+  window.addEventListener("hashchange", async () => {
+    const h2 = readHash();
+    applyGlobalRestore(h2);
+    state.restore = h2;
+    ui.preset.value = h2.preset;
+    await loadCase(h2.preset);
+  });
   ui.applyCase.addEventListener("click", async () => {
     if (await loadCase(ui.caseJson.value)) ui.preset.value = "";
   });
@@ -725,15 +1283,16 @@ async function main() {
     ui.caseJson.value = await file.text();
     if (await loadCase(ui.caseJson.value)) ui.preset.value = "";
   });
-  ui.download.addEventListener("click", () => {
-    const blob = new Blob([ui.caseJson.value], { type: "application/json" });
-    const a = document.createElement("a");
-    a.href = URL.createObjectURL(blob);
-    a.download = `${state.info?.name || "case"}.json`;
-    a.click();
-    setTimeout(() => URL.revokeObjectURL(a.href), 1000);
+  ui.download.addEventListener("click", () => download(`${caseName()}.json`, new Blob([ui.caseJson.value], { type: "application/json" })));
+  ui.exportJson.addEventListener("click", () => download(`${caseName()}-view.json`, new Blob([JSON.stringify(bundle(), null, 1)], { type: "application/json" })));
+  ui.exportCsv.addEventListener("click", () => {
+    const parts = ALL_CANVASES().map((c) => [c.id, csvOf(c.id)]).filter(([, t]) => t != null).map(([id, t]) => `# ${id}\n${t}`);
+    download(`${caseName()}-view.csv`, new Blob([parts.join("\n")], { type: "text/csv" }));
   });
 
+  window.__propflutter.cascadeBenchRun = cascadeBench;
+  window.__propflutter.csvOf = csvOf;
+  window.__propflutter.bundle = bundle;
   probe.ready = true;
   document.body.dataset.ready = "true";
 }

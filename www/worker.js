@@ -1,17 +1,24 @@
-// propflutter flutter worker: holds the wasm FlutterSession of the current case (src/web/mod.rs),
-// builds its aerodynamic table one operating point at a time (posting progress), then solves the
-// p-k problem for each fibre sweep the page asks for. No physics here, and no drawing (plotters
-// needs the DOM): the page draws the posted solution on the main thread.
+// propflutter compute worker. The page starts two of these (www/main.js): a "studies" worker for the
+// quick studies (fibre sweep, Campbell, teaching panel, mode shapes, cascade benchmark) and a
+// "flutter" worker that holds the wasm FlutterSession of the current case, builds its aerodynamic
+// table one operating point at a time (posting progress), solves the p-k problem for each fibre
+// sweep asked for and computes the tailoring map one row per message. No physics here and no
+// drawing (plotters needs the DOM): the page draws the posted results on the main thread.
 //
-// Messages in:  {type: "load", token, source}      start a new table (drops the old session)
-//               {type: "solve", token, seq, fiber} solve at fibre sweep `fiber` [deg]
-// Messages out: {type: "progress", token, progress, ms}
+// Messages in:  {type: "call", id, fn, args}         call pf[fn](...args) (an exported wasm function)
+//               {type: "load", token, source}        start a new flutter table (drops the old session)
+//               {type: "solve", token, seq, fiber}   flutter solution at fibre sweep `fiber` [deg]
+//               {type: "row", token, seq, fiber}     one row of the tailoring map at `fiber` [deg]
+// Messages out: {type: "result", id, fn, result, ms} / {type: "callError", id, fn, message}
+//               {type: "progress", token, progress, ms}
 //               {type: "ready", token, tableMs, sigmas}
 //               {type: "solution", token, seq, fiber, solution, ms}
+//               {type: "rowResult", token, seq, fiber, row, ms}
 //               {type: "error", token, seq, stage, message}
-import init, { FlutterSession } from "./pkg/propflutter.js";
+import init, * as pf from "./pkg/propflutter.js";
 
 const loaded = init();
+const FlutterSession = pf.FlutterSession;
 let token = 0;        // the current case
 let session = null;   // FlutterSession of `token`, once its table is complete
 
@@ -46,17 +53,28 @@ async function build(tok, source) {
   self.postMessage({ type: "ready", token: tok, tableMs: performance.now() - t0, sigmas: Array.from(s.sigmas_deg()) });
 }
 
-function solve(m) {
+function withSession(m, stage, fn) {
   if (m.token !== token || !session) {
-    self.postMessage({ type: "error", token: m.token, seq: m.seq, stage: "solve", message: "no flutter table for this case (yet)" });
+    self.postMessage({ type: "error", token: m.token, seq: m.seq, stage, message: "no flutter table for this case (yet)" });
     return;
   }
   const t0 = performance.now();
   try {
-    const solution = session.solve(m.fiber);
-    self.postMessage({ type: "solution", token: m.token, seq: m.seq, fiber: m.fiber, solution, ms: performance.now() - t0 });
+    fn(t0);
   } catch (e) {
-    self.postMessage({ type: "error", token: m.token, seq: m.seq, stage: "solve", message: text(e) });
+    self.postMessage({ type: "error", token: m.token, seq: m.seq, stage, message: text(e) });
+  }
+}
+
+function call(m) {
+  const f = pf[m.fn];
+  const t0 = performance.now();
+  try {
+    if (typeof f !== "function" || m.fn === "default" || m.fn.startsWith("draw_")) throw new Error(`no wasm function ${m.fn}`);
+    const result = f(...m.args);
+    self.postMessage({ type: "result", id: m.id, fn: m.fn, result, ms: performance.now() - t0 });
+  } catch (e) {
+    self.postMessage({ type: "callError", id: m.id, fn: m.fn, message: text(e) });
   }
 }
 
@@ -65,14 +83,26 @@ self.onmessage = async (e) => {
   try {
     await loaded;
   } catch (err) {
-    self.postMessage({ type: "error", token: m.token, stage: "init", message: "the WebAssembly module did not load in the worker: " + text(err) });
+    const message = "the WebAssembly module did not load in the worker: " + text(err);
+    if (m.type === "call") self.postMessage({ type: "callError", id: m.id, fn: m.fn, message });
+    else self.postMessage({ type: "error", token: m.token, stage: "init", message });
     return;
   }
-  if (m.type === "load") {
+  if (m.type === "call") {
+    call(m);
+  } else if (m.type === "load") {
     token = m.token;
     if (session) { session.free(); session = null; }
     build(m.token, m.source);
   } else if (m.type === "solve") {
-    solve(m);
+    withSession(m, "solve", (t0) => {
+      const solution = session.solve(m.fiber);
+      self.postMessage({ type: "solution", token: m.token, seq: m.seq, fiber: m.fiber, solution, ms: performance.now() - t0 });
+    });
+  } else if (m.type === "row") {
+    withSession(m, "row", (t0) => {
+      const row = session.tailoring_row(m.fiber);
+      self.postMessage({ type: "rowResult", token: m.token, seq: m.seq, fiber: m.fiber, row, ms: performance.now() - t0 });
+    });
   }
 };

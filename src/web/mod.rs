@@ -379,3 +379,127 @@ pub fn draw_section_vs_phase(canvas_id: &str, data: JsValue, parts: &str) -> Res
     let d: SectionData = from_js(data, "section data")?;
     plot::section_vs_phase(canvas_id, &d, parts).map_err(err)
 }
+
+// ---- mode shapes, tailoring map, display units, hover mapping, cascade benchmark ---------------------
+
+#[wasm_bindgen(js_class = FlutterSession)]
+impl WebFlutterSession {
+    /// One row of the tailoring map (`FlutterSession::tailoring_row`): the onset flight Mach per σ
+    /// at fibre sweep `fiber_deg` [deg] (`null`: no flutter in the range).
+    pub fn tailoring_row(&self, fiber_deg: f64) -> Result<JsValue, JsError> {
+        let s = self.session.as_ref().ok_or_else(|| JsError::new("the aerodynamic table is not complete yet"))?;
+        to_js(&s.tailoring_row(fiber_deg).map_err(err)?)
+    }
+}
+
+/// `studies::mode_shapes`: the first `count` mode shapes at fibre sweep `fiber_deg` and `rpm`.
+#[wasm_bindgen]
+pub fn mode_shapes(source: &str, fiber_deg: f64, rpm: f64, count: usize) -> Result<JsValue, JsError> {
+    let c = load(source)?;
+    to_js(&studies::mode_shapes(&c, fiber_deg, rpm, count).map_err(err)?)
+}
+
+#[derive(Debug, Deserialize)]
+pub(crate) struct ModeShapeData {
+    pub label: String,
+    pub frequency_hz: f64,
+    pub lead: Vec<f64>,
+    pub flap: Vec<f64>,
+    pub elongation: Vec<f64>,
+    pub torsion: Vec<f64>,
+    pub coupling: f64,
+}
+
+#[derive(Debug, Deserialize)]
+pub(crate) struct ModeShapesData {
+    pub fiber_deg: f64,
+    pub rpm: f64,
+    pub radius: Vec<f64>,
+    pub modes: Vec<ModeShapeData>,
+}
+
+/// Draw a `mode_shapes` result (paper Fig. 14): per mode v, w, φ·c/2 and u along the span, each
+/// scaled by `scale` (the animation's sin ωt; 1 for the still picture).
+#[wasm_bindgen]
+pub fn draw_mode_shapes(canvas_id: &str, data: JsValue, scale: f64) -> Result<(), JsError> {
+    let d: ModeShapesData = from_js(data, "mode-shape data")?;
+    plot::mode_shapes(canvas_id, &d, scale).map_err(err)
+}
+
+#[derive(Debug, Deserialize)]
+#[allow(dead_code)] // read by the page (CSV export), not by the drawing
+pub(crate) struct TailoringRowData {
+    pub fiber_deg: f64,
+    pub sigma_deg: Vec<f64>,
+    pub onset_mach: Vec<Option<f64>>,
+    #[serde(default)]
+    pub onset_mode: Vec<Option<usize>>,
+}
+
+/// Draw the tailoring map: onset flight Mach over fibre sweep (the columns `fibers` [deg]) and σ
+/// (the rows of `rows` computed so far; missing columns are drawn as pending), Mach colour scale
+/// from `mach_min` to `mach_max`; "no flutter" in grey; the setting (`marker_fiber`, phase index
+/// `marker_phase`, negative: least stable, i.e. the whole column) outlined.
+#[wasm_bindgen]
+pub fn draw_tailoring_map(
+    canvas_id: &str,
+    rows: JsValue,
+    fibers: Vec<f64>,
+    sigmas_deg: Vec<f64>,
+    mach_min: f64,
+    mach_max: f64,
+    marker_fiber: f64,
+    marker_phase: i32,
+) -> Result<(), JsError> {
+    let r: Vec<TailoringRowData> = from_js(rows, "tailoring rows")?;
+    plot::tailoring_map(canvas_id, &r, &fibers, &sigmas_deg, mach_min, mach_max, marker_fiber, marker_phase).map_err(err)
+}
+
+/// Display units of the flutter plots and mode shapes (conversion only): rotor speed `rpm` or
+/// `rad/s`, frequency `hz` or `rad/s`, damping `re_p` (Re p [1/s]) or `ratio` (−Re p/|p|).
+#[wasm_bindgen]
+pub fn set_display_units(rotor: &str, frequency: &str, damping: &str) -> Result<(), JsError> {
+    let u = plot::Units {
+        rotor_rad_s: match rotor {
+            "rpm" => false,
+            "rad/s" => true,
+            o => return Err(JsError::new(&format!("rotor speed unit must be rpm or rad/s, got “{o}”"))),
+        },
+        frequency_rad_s: match frequency {
+            "hz" => false,
+            "rad/s" => true,
+            o => return Err(JsError::new(&format!("frequency unit must be hz or rad/s, got “{o}”"))),
+        },
+        damping_ratio: match damping {
+            "re_p" => false,
+            "ratio" => true,
+            o => return Err(JsError::new(&format!("damping must be re_p or ratio, got “{o}”"))),
+        },
+    };
+    plot::set_units(u);
+    Ok(())
+}
+
+/// The last plot area of canvas `canvas_id` for hover read-outs: [left, right, top, bottom] in
+/// backing pixels and [x at left, x at right, y at bottom, y at top] in the plot's display units
+/// (empty if the canvas holds no chart). A linear map; the page inverts it.
+#[wasm_bindgen]
+pub fn plot_coords(canvas_id: &str) -> Vec<f64> {
+    plot::coords(canvas_id).map(|c| c.to_vec()).unwrap_or_default()
+}
+
+/// One cascade coefficient set (`cascade_coefficients`) for the browser benchmark: M, k, σ [deg],
+/// stagger ξ [deg], s/c and N collocation points; returns Re L_h (so the call cannot be elided).
+#[wasm_bindgen]
+pub fn cascade_set(mach: f64, k: f64, sigma_deg: f64, stagger_deg: f64, spacing: f64, points: usize) -> Result<f64, JsError> {
+    let p = crate::aero::cascade::CascadeParams {
+        mach,
+        reduced_frequency: k,
+        interblade_phase: sigma_deg.to_radians(),
+        stagger: stagger_deg.to_radians(),
+        spacing,
+        isolated: false,
+        points,
+    };
+    Ok(crate::aero::cascade::cascade_coefficients(&p).map_err(err)?.coefficients.l_h.re)
+}

@@ -3,7 +3,9 @@
 //! The page sizes each canvas's backing store to CSS size × devicePixelRatio; plotters thinks in
 //! backing pixels, so every font size, margin and line width here is scaled by that ratio.
 
-use super::{LiftDeficiencyData, SectionData, Solution, SolutionOnset, XAxis};
+use super::{LiftDeficiencyData, ModeShapesData, SectionData, Solution, SolutionOnset, SolutionRoot, TailoringRowData, XAxis};
+use std::cell::{Cell, RefCell};
+use std::collections::HashMap;
 use crate::studies::{Campbell, FiberSweep, ModesReport};
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -177,6 +179,7 @@ pub fn fiber_sweep(id: &str, sw: &FiberSweep, marker_deg: f64) -> R<()> {
         .y_label_formatter(&fy)
         .draw()
         .map_err(de)?;
+    remember(id, &chart);
     let width = (2.0 * s).round().max(1.0) as u32;
     let mut ends = Vec::new();
     for (k, label) in sw.labels.iter().enumerate() {
@@ -252,6 +255,7 @@ pub fn campbell(id: &str, c: &Campbell, marker_rpm: f64) -> R<()> {
         .y_label_formatter(&fy)
         .draw()
         .map_err(de)?;
+    remember(id, &chart);
     // Engine-order lines nP: f = n · rpm / 60 (rev/min → Hz).
     let thin = s.round().max(1.0) as u32;
     let mut last_top_label: Option<i32> = None;
@@ -316,6 +320,7 @@ pub fn campbell(id: &str, c: &Campbell, marker_rpm: f64) -> R<()> {
 
 /// Frequencies of the modes at one setting, as a stem plot against mode number.
 pub fn modes(id: &str, r: &ModesReport, title: &str) -> R<()> {
+    forget(id);
     let (root, s) = open(id)?;
     let n = r.modes.len().max(1);
     let ymax = y_limit(r.modes.iter().map(|m| &m.frequency_hz)) * 1.1;
@@ -371,6 +376,7 @@ pub fn modes(id: &str, r: &ModesReport, title: &str) -> R<()> {
 
 /// A plot that does not apply: title and an explanation, wrapped to the canvas width.
 pub fn message(id: &str, title: &str, text: &str) -> R<()> {
+    forget(id);
     let (root, s) = open(id)?;
     let (w, h) = root.dim_in_pixel();
     root.draw(&Text::new(title.to_string(), (w as i32 / 2, px(14.0, s)), caption_style(s).pos(Pos::new(HPos::Center, VPos::Top))))
@@ -414,7 +420,7 @@ const SELECTED: RGBColor = RGBColor(0x70, 0x70, 0x70);
 fn x_of(x: XAxis, speed_m_s: f64, mach: f64, rpm: f64) -> f64 {
     match x {
         XAxis::Mach => mach,
-        XAxis::Rpm => rpm,
+        XAxis::Rpm => units().rotor(rpm),
         XAxis::Speed => speed_m_s,
     }
 }
@@ -422,6 +428,7 @@ fn x_of(x: XAxis, speed_m_s: f64, mach: f64, rpm: f64) -> f64 {
 fn x_desc(x: XAxis) -> &'static str {
     match x {
         XAxis::Mach => "Flight Mach number M [–]",
+        XAxis::Rpm if units().rotor_rad_s => "Rotor speed Ω [rad/s]",
         XAxis::Rpm => "Rotor speed [rpm]",
         XAxis::Speed => "Flight speed V [m/s]",
     }
@@ -456,8 +463,8 @@ fn mode_curve(sol: &Solution, choice: Option<usize>, r: usize, x: XAxis, q: Quan
             };
             let sp = &first.speeds[i];
             let y = match q {
-                Quantity::Frequency => root.frequency_hz,
-                Quantity::Damping => root.p[0],
+                Quantity::Frequency => units().frequency(root.frequency_hz),
+                Quantity::Damping => units().damping(root),
             };
             Some((x_of(x, sp.speed_m_s, sp.mach, sp.rpm), y, root.converged))
         })
@@ -529,8 +536,8 @@ pub fn flutter_vs_speed(id: &str, sol: &Solution, choice: Option<usize>, x: XAxi
         .configure_mesh()
         .x_desc(x_desc(x))
         .y_desc(match q {
-            Quantity::Frequency => "Frequency [Hz]",
-            Quantity::Damping => "Damping Re p [1/s]",
+            Quantity::Frequency => units().frequency_desc(),
+            Quantity::Damping => units().damping_desc(),
         })
         .label_style(font(12.0, s, &INK))
         .axis_desc_style(font(13.0, s, &INK))
@@ -543,6 +550,7 @@ pub fn flutter_vs_speed(id: &str, sol: &Solution, choice: Option<usize>, x: XAxi
         .y_label_formatter(&fy)
         .draw()
         .map_err(de)?;
+    remember(id, &chart);
     let thin = s.round().max(1.0) as u32;
     let width = (2.0 * s).round().max(1.0) as u32;
     if q == Quantity::Damping {
@@ -550,7 +558,8 @@ pub fn flutter_vs_speed(id: &str, sol: &Solution, choice: Option<usize>, x: XAxi
         // Where the flutter label is not: bottom left of the plot.
         let style = font(11.0, s, &ZERO).pos(Pos::new(HPos::Left, VPos::Bottom));
         let (zx, zy) = chart.backend_coord(&(x0, y0));
-        root.draw(&Text::new("Re p > 0: unstable; < 0: stable", (zx + px(4.0, s), zy - px(4.0, s)), style)).map_err(de)?;
+        let note = if units().damping_ratio { "ratio < 0: unstable; > 0: stable" } else { "Re p > 0: unstable; < 0: stable" };
+        root.draw(&Text::new(note, (zx + px(4.0, s), zy - px(4.0, s)), style)).map_err(de)?;
     }
     // The selected operating point.
     if let Some(sp) = sol.phases.first().and_then(|ph| usize::try_from(speed_index).ok().and_then(|i| ph.speeds.get(i))) {
@@ -583,7 +592,7 @@ pub fn flutter_vs_speed(id: &str, sol: &Solution, choice: Option<usize>, x: XAxi
     if let Some(o) = onset {
         let xv = x_of(x, o.speed_m_s, o.mach, o.rpm);
         let yv = match q {
-            Quantity::Frequency => o.frequency_hz,
+            Quantity::Frequency => units().frequency(o.frequency_hz),
             Quantity::Damping => 0.0,
         };
         chart
@@ -616,7 +625,7 @@ pub fn damping_vs_phase(id: &str, sol: &Solution, speed_index: usize, choice: Op
     }
     let (root, s) = open(id)?;
     let sp = sol.phases.first().and_then(|ph| ph.speeds.get(speed_index)).ok_or_else(|| format!("speed index {speed_index} out of range"))?;
-    let at = |j: usize, r: usize| sol.phases[j].speeds.get(speed_index).and_then(|v| v.roots.get(r)).map(|root| (root.p[0], root.converged));
+    let at = |j: usize, r: usize| sol.phases[j].speeds.get(speed_index).and_then(|v| v.roots.get(r)).map(|root| (units().damping(root), root.converged));
     let mut curves: Vec<Vec<(f64, f64, bool)>> = Vec::new();
     for r in 0..sol.labels.len() {
         let mut c: Vec<(f64, f64, bool)> = (0..nph).filter_map(|j| at(j, r).map(|(y, ok)| (sol.phases[j].sigma_deg, y, ok))).collect();
@@ -654,7 +663,7 @@ pub fn damping_vs_phase(id: &str, sol: &Solution, speed_index: usize, choice: Op
     chart
         .configure_mesh()
         .x_desc("Interblade phase σ [deg]")
-        .y_desc("Damping Re p [1/s]")
+        .y_desc(units().damping_desc())
         .label_style(font(12.0, s, &INK))
         .axis_desc_style(font(13.0, s, &INK))
         .light_line_style(GRID_LIGHT)
@@ -667,6 +676,7 @@ pub fn damping_vs_phase(id: &str, sol: &Solution, speed_index: usize, choice: Op
         .y_label_formatter(&fy)
         .draw()
         .map_err(de)?;
+    remember(id, &chart);
     phase_ticks(&root, &chart, &keys, y0, y1, s)?;
     let thin = s.round().max(1.0) as u32;
     let width = (2.0 * s).round().max(1.0) as u32;
@@ -714,7 +724,7 @@ pub fn damping_vs_phase(id: &str, sol: &Solution, speed_index: usize, choice: Op
     // Unstable roots at this speed: ring them.
     for curve in &curves {
         chart
-            .draw_series(curve.iter().filter(|p| p.1 > 0.0 && p.0 < 360.0).map(|&(xv, yv, _)| Circle::new((xv, yv), px(6.5, s), MARKER.stroke_width(width))))
+            .draw_series(curve.iter().filter(|p| units().is_unstable(p.1) && p.0 < 360.0).map(|&(xv, yv, _)| Circle::new((xv, yv), px(6.5, s), MARKER.stroke_width(width))))
             .map_err(de)?;
     }
     end_labels_sized(&root, ends, s, 12.0)?;
@@ -966,5 +976,284 @@ pub fn section_vs_phase(id: &str, d: &SectionData, parts: &str) -> R<()> {
         }
     }
     end_labels_sized(&root, ends, s, 12.0)?;
+    root.present().map_err(de)
+}
+
+// ---- display units (conversion only) and hover mapping --------------------------------------------
+
+/// Display units of the flutter plots and mode shapes.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Units {
+    pub rotor_rad_s: bool,
+    pub frequency_rad_s: bool,
+    pub damping_ratio: bool,
+}
+
+impl Units {
+    fn rotor(&self, rpm: f64) -> f64 {
+        if self.rotor_rad_s {
+            rpm * std::f64::consts::PI / 30.0
+        } else {
+            rpm
+        }
+    }
+    fn frequency(&self, hz: f64) -> f64 {
+        if self.frequency_rad_s {
+            hz * 2.0 * std::f64::consts::PI
+        } else {
+            hz
+        }
+    }
+    fn frequency_desc(&self) -> &'static str {
+        if self.frequency_rad_s {
+            "Frequency ω [rad/s]"
+        } else {
+            "Frequency [Hz]"
+        }
+    }
+    /// Re p [1/s], or the damping ratio −Re p/|p|.
+    fn damping(&self, r: &SolutionRoot) -> f64 {
+        if self.damping_ratio {
+            let m = r.p[0].hypot(r.p[1]);
+            if m > 0.0 {
+                -r.p[0] / m
+            } else {
+                f64::NAN
+            }
+        } else {
+            r.p[0]
+        }
+    }
+    fn damping_desc(&self) -> &'static str {
+        if self.damping_ratio {
+            "Damping ratio −Re p/|p| [–]"
+        } else {
+            "Damping Re p [1/s]"
+        }
+    }
+    fn is_unstable(&self, d: f64) -> bool {
+        if self.damping_ratio {
+            d < 0.0
+        } else {
+            d > 0.0
+        }
+    }
+}
+
+thread_local! {
+    static UNITS: Cell<Units> = Cell::new(Units::default());
+    static COORDS: RefCell<HashMap<String, [f64; 8]>> = RefCell::new(HashMap::new());
+}
+
+pub fn set_units(u: Units) {
+    UNITS.with(|c| c.set(u));
+}
+
+fn units() -> Units {
+    UNITS.with(|c| c.get())
+}
+
+/// Keep the plot area of `id` for hover read-outs (`coords`).
+fn remember<DB: DrawingBackend>(id: &str, chart: &ChartContext<'_, DB, Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>>) {
+    let (px_, py_) = chart.plotting_area().get_pixel_range();
+    let (xr, yr) = (chart.x_range(), chart.y_range());
+    let c = [px_.start as f64, px_.end as f64, py_.start as f64, py_.end as f64, xr.start, xr.end, yr.start, yr.end];
+    COORDS.with(|m| m.borrow_mut().insert(id.to_string(), c));
+}
+
+fn forget(id: &str) {
+    COORDS.with(|m| m.borrow_mut().remove(id));
+}
+
+pub fn coords(id: &str) -> Option<[f64; 8]> {
+    COORDS.with(|m| m.borrow().get(id).copied())
+}
+
+// ---- mode shapes (paper Fig. 14) ----------------------------------------------------------------------
+
+const SHAPE_COLORS: [RGBColor; 4] = [PALETTE[0], PALETTE[1], PALETTE[2], PALETTE[6]];
+
+/// Lead v, flap w, torsion φ·c/2 and elongation u of the first four modes along the span, one panel
+/// per mode, each shape multiplied by `scale`.
+pub fn mode_shapes(id: &str, d: &ModeShapesData, scale: f64) -> R<()> {
+    forget(id);
+    let (root, s) = open(id)?;
+    let scale = if scale.is_finite() { scale.clamp(-1.0, 1.0) } else { 1.0 };
+    let (legend, grid) = root.split_vertically(px(26.0, s));
+    let names = ["lead v", "flap w", "torsion φ·c/2", "elongation u"];
+    let mut x = px(12.0, s);
+    for (k, n) in names.iter().enumerate() {
+        let c = SHAPE_COLORS[k];
+        legend.draw(&PathElement::new(vec![(x, px(14.0, s)), (x + px(22.0, s), px(14.0, s))], c.stroke_width(px(3.0, s) as u32))).map_err(de)?;
+        legend.draw(&Text::new(*n, (x + px(26.0, s), px(6.0, s)), font(13.0, s, &INK))).map_err(de)?;
+        x += px(40.0, s) + legend.estimate_text_size(n, &font(13.0, s, &INK)).map_err(de)?.0 as i32;
+    }
+    let (r0, r1) = match (d.radius.first(), d.radius.last()) {
+        (Some(a), Some(b)) if b > a => (*a, *b),
+        _ => (0.0, 1.0),
+    };
+    let panels = grid.split_evenly((2, 2));
+    let width = (2.0 * s).round().max(1.0) as u32;
+    for (m, area) in panels.iter().enumerate() {
+        let Some(mode) = d.modes.get(m) else {
+            area.draw(&Text::new("(no mode)", (px(20.0, s), px(30.0, s)), font(13.0, s, &MUTED))).map_err(de)?;
+            continue;
+        };
+        let f = units().frequency(mode.frequency_hz);
+        let fu = if units().frequency_rad_s { "rad/s" } else { "Hz" };
+        let title = format!("{} ({}) {:.1} {fu} · coupling {:.1e}", m + 1, mode.label, f, mode.coupling);
+        let mut chart = ChartBuilder::on(area)
+            .caption(title, font(13.0, s, &INK))
+            .margin(px(4.0, s))
+            .margin_right(px(12.0, s))
+            .x_label_area_size(px(30.0, s))
+            .y_label_area_size(px(40.0, s))
+            .build_cartesian_2d(r0..r1, -1.1..1.1)
+            .map_err(de)?;
+        chart
+            .configure_mesh()
+            .x_desc(if m >= 2 { "Radius r [m]" } else { "" })
+            .label_style(font(11.0, s, &INK))
+            .axis_desc_style(font(12.0, s, &INK))
+            .light_line_style(GRID_LIGHT)
+            .bold_line_style(GRID_BOLD)
+            .axis_style(INK)
+            .x_labels(6)
+            .y_labels(5)
+            .x_label_formatter(&|v| format!("{v:.2}"))
+            .y_label_formatter(&|v| format!("{v:.1}"))
+            .draw()
+            .map_err(de)?;
+        chart.draw_series(LineSeries::new([(r0, 0.0), (r1, 0.0)], ZERO.stroke_width(1))).map_err(de)?;
+        for (k, comp) in [&mode.lead, &mode.flap, &mode.torsion, &mode.elongation].iter().enumerate() {
+            let pts = d.radius.iter().zip(comp.iter()).map(|(&r, &v)| (r, v * scale));
+            for seg in segments(pts) {
+                chart.draw_series(LineSeries::new(seg, SHAPE_COLORS[k].stroke_width(width))).map_err(de)?;
+            }
+        }
+    }
+    root.present().map_err(de)
+}
+
+// ---- tailoring map -------------------------------------------------------------------------------------
+
+/// Colour of onset Mach fraction t ∈ [0, 1] (0: early flutter, dark red; 1: late, pale yellow).
+fn heat(t: f64) -> RGBColor {
+    const STOPS: [(f64, (u8, u8, u8)); 5] =
+        [(0.0, (0x67, 0x00, 0x1f)), (0.25, (0xb2, 0x18, 0x2b)), (0.5, (0xe0, 0x6c, 0x3c)), (0.75, (0xf4, 0xb6, 0x5a)), (1.0, (0xfc, 0xf0, 0xb0))];
+    let t = if t.is_finite() { t.clamp(0.0, 1.0) } else { 0.0 };
+    for w in STOPS.windows(2) {
+        let ((a, ca), (b, cb)) = (w[0], w[1]);
+        if t <= b {
+            let u = (t - a) / (b - a);
+            let mix = |x: u8, y: u8| (x as f64 + u * (y as f64 - x as f64)).round() as u8;
+            return RGBColor(mix(ca.0, cb.0), mix(ca.1, cb.1), mix(ca.2, cb.2));
+        }
+    }
+    RGBColor(0xfc, 0xf0, 0xb0)
+}
+
+const NO_FLUTTER: RGBColor = RGBColor(0x2b, 0x6c, 0xb0);
+
+#[allow(clippy::too_many_arguments)]
+pub fn tailoring_map(id: &str, rows: &[TailoringRowData], fibers: &[f64], sigmas: &[f64], mach_min: f64, mach_max: f64, marker_fiber: f64, marker_phase: i32) -> R<()> {
+    forget(id);
+    let (root, s) = open(id)?;
+    let nf = fibers.len().max(1);
+    let ns = sigmas.len().max(1);
+    let (main, bar) = root.split_horizontally(root.dim_in_pixel().0 as i32 - px(150.0, s));
+    let mut chart = ChartBuilder::on(&main)
+        .caption(format!("Flutter-onset flight Mach over fibre sweep and σ ({} of {} fibre angles)", rows.len(), fibers.len()), font(15.0, s, &INK))
+        .margin(px(6.0, s))
+        .x_label_area_size(px(42.0, s))
+        .y_label_area_size(px(58.0, s))
+        .build_cartesian_2d(-0.5..(nf as f64 - 0.5), -0.5..(ns as f64 - 0.5))
+        .map_err(de)?;
+    let fx = |v: &f64| {
+        let i = v.round();
+        if (v - i).abs() < 1e-6 && i >= 0.0 && (i as usize) < fibers.len() { format!("{:.0}", fibers[i as usize]) } else { String::new() }
+    };
+    let fy = |v: &f64| {
+        let i = v.round();
+        if (v - i).abs() < 1e-6 && i >= 0.0 && (i as usize) < sigmas.len() { format!("{:.0}", sigmas[i as usize]) } else { String::new() }
+    };
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_desc("Fibre sweep Λ_F [deg]")
+        .y_desc("Interblade phase σ [deg]")
+        .label_style(font(12.0, s, &INK))
+        .axis_desc_style(font(13.0, s, &INK))
+        .axis_style(INK)
+        .x_labels(nf.min(19))
+        .y_labels(ns)
+        .x_label_formatter(&fx)
+        .y_label_formatter(&fy)
+        .draw()
+        .map_err(de)?;
+    let span = (mach_max - mach_min).max(1e-9);
+    for (i, &f) in fibers.iter().enumerate() {
+        let row = rows.iter().find(|r| (r.fiber_deg - f).abs() < 1e-9);
+        for j in 0..ns {
+            let (x0, x1, y0, y1) = (i as f64 - 0.5, i as f64 + 0.5, j as f64 - 0.5, j as f64 + 0.5);
+            match row.map(|r| r.onset_mach.get(j).copied().flatten()) {
+                None => {
+                    chart.draw_series(std::iter::once(Rectangle::new([(x0, y0), (x1, y1)], RGBColor(0xf4, 0xf4, 0xf4).filled()))).map_err(de)?;
+                }
+                Some(Some(m)) => {
+                    chart.draw_series(std::iter::once(Rectangle::new([(x0, y0), (x1, y1)], heat((m - mach_min) / span).filled()))).map_err(de)?;
+                }
+                Some(None) => {
+                    chart.draw_series(std::iter::once(Rectangle::new([(x0, y0), (x1, y1)], WHITE.filled()))).map_err(de)?;
+                    let (cx, cy) = chart.backend_coord(&(i as f64, j as f64));
+                    let r = px(3.0, s);
+                    main.draw(&Circle::new((cx, cy), r, NO_FLUTTER.filled())).map_err(de)?;
+                }
+            }
+        }
+    }
+    // Cell borders.
+    for i in 0..=nf {
+        let x = i as f64 - 0.5;
+        chart.draw_series(LineSeries::new([(x, -0.5), (x, ns as f64 - 0.5)], RGBColor(0xdd, 0xdd, 0xdd).stroke_width(1))).map_err(de)?;
+    }
+    // The current setting.
+    if marker_fiber.is_finite() {
+        if let Some((i, _)) = fibers.iter().enumerate().min_by(|a, b| (a.1 - marker_fiber).abs().total_cmp(&(b.1 - marker_fiber).abs())) {
+            let (ya, yb) = if marker_phase >= 0 && (marker_phase as usize) < ns {
+                (marker_phase as f64 - 0.5, marker_phase as f64 + 0.5)
+            } else {
+                (-0.5, ns as f64 - 0.5)
+            };
+            let w = (3.0 * s).round().max(1.0) as u32;
+            chart.draw_series(std::iter::once(Rectangle::new([(i as f64 - 0.5, ya), (i as f64 + 0.5, yb)], INK.stroke_width(w)))).map_err(de)?;
+        }
+    }
+    // Colour bar and legend.
+    let (bw, bh) = bar.dim_in_pixel();
+    let (top, bottom) = (px(40.0, s), bh as i32 - px(110.0, s));
+    let x0 = px(14.0, s);
+    let x1 = x0 + px(22.0, s);
+    let n = 60;
+    for k in 0..n {
+        let t = 1.0 - k as f64 / n as f64;
+        let ya = top + (bottom - top) * k / n;
+        let yb = top + (bottom - top) * (k + 1) / n + 1;
+        bar.draw(&Rectangle::new([(x0, ya), (x1, yb)], heat(t).filled())).map_err(de)?;
+    }
+    bar.draw(&Text::new("onset M", (x0, top - px(22.0, s)), font(12.0, s, &INK))).map_err(de)?;
+    for k in 0..=4 {
+        let t = k as f64 / 4.0;
+        let y = bottom - ((bottom - top) as f64 * t) as i32;
+        bar.draw(&Text::new(format!("{:.2}", mach_min + t * span), (x1 + px(6.0, s), y - px(6.0, s)), font(11.0, s, &INK))).map_err(de)?;
+    }
+    let ly = bottom + px(18.0, s);
+    bar.draw(&Circle::new((x0 + px(6.0, s), ly + px(6.0, s)), px(3.0, s), NO_FLUTTER.filled())).map_err(de)?;
+    bar.draw(&Text::new("no flutter", (x0 + px(16.0, s), ly), font(11.0, s, &INK))).map_err(de)?;
+    bar.draw(&Rectangle::new([(x0, ly + px(20.0, s)), (x0 + px(12.0, s), ly + px(32.0, s))], RGBColor(0xf4, 0xf4, 0xf4).filled())).map_err(de)?;
+    bar.draw(&Text::new("pending", (x0 + px(16.0, s), ly + px(20.0, s)), font(11.0, s, &INK))).map_err(de)?;
+    bar.draw(&Rectangle::new([(x0, ly + px(40.0, s)), (x0 + px(12.0, s), ly + px(52.0, s))], INK.stroke_width(2))).map_err(de)?;
+    bar.draw(&Text::new("setting", (x0 + px(16.0, s), ly + px(40.0, s)), font(11.0, s, &INK))).map_err(de)?;
+    let _ = bw;
     root.present().map_err(de)
 }
