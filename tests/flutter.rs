@@ -146,3 +146,30 @@ fn k_table_interpolation_is_accurate() {
         assert!(worst < 5e-3, "{name}: {worst}");
     }
 }
+
+#[test]
+fn tabulated_aerodynamics_agree_with_exact_evaluation() {
+    // The p-k loop interpolates tabulated coefficients; solving Smith's theory at every trial
+    // frequency instead must give the same roots for the first two modes (local k ≲ 0.6, where
+    // the table is accurate). Higher modes sit at larger k, where the table is coarse: their
+    // frequencies differ by up to a few per cent (README, Limitations).
+    let case = small_sr3();
+    let sig = interblade_phases(8);
+    let session = FlutterSession::with_phases(&case, default_settings(&case), &[sig[2], sig[4], sig[6]]).unwrap();
+    let (table, exact) = (session.solve(15.0).unwrap(), session.solve_exact(15.0).unwrap());
+    let mut d = Vec::new();
+    for (pt, pe) in table.phases.iter().zip(&exact.phases) {
+        for (st, se) in pt.speeds.iter().zip(&pe.speeds) {
+            for (rt, re) in st.roots.iter().zip(&se.roots).take(2) {
+                if rt.converged && re.converged {
+                    d.push((rt.p[0] - re.p[0]).abs() / re.p[1].abs());
+                    assert!((rt.p[1] / re.p[1] - 1.0).abs() < 0.02, "frequency {} vs {}", rt.p[1], re.p[1]);
+                }
+            }
+        }
+    }
+    d.sort_by(f64::total_cmp);
+    let (median, p90) = (d[d.len() / 2], d[d.len() * 9 / 10]);
+    eprintln!("table vs exact: {} roots, median |ΔRe p|/ω {median:.1e}, 90th percentile {p90:.1e}, max {:.1e}", d.len(), d[d.len() - 1]);
+    assert!(median < 2e-3 && p90 < 2e-2);
+}
