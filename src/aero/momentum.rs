@@ -209,7 +209,13 @@ impl MomentumInput {
         let mut previous = 0.0;
         for (i, s) in self.stations.iter().enumerate() {
             let p = format!("stations[{i}]");
-            require_positive(&format!("{p}.radius"), s.radius)?;
+            require_finite(&format!("{p}.radius"), s.radius)?;
+            if s.radius <= 0.0 {
+                return Err(Error::input(
+                    format!("{p}.radius"),
+                    format!("momentum theory needs every station at a positive radius (λ = rΩ/V), got {}; a beam from the axis (uniform-beam) has no aerodynamic model", s.radius),
+                ));
+            }
             if s.radius <= previous {
                 return Err(Error::input(format!("{p}.radius"), "radii must increase strictly from station to station"));
             }
