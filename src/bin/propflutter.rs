@@ -17,6 +17,8 @@ COMMANDS
   campbell     --fiber-deg X --rpm-max R --steps N      frequencies against rotor speed (Fig. 6)
   cascade      --mach M --k K --sigma-deg S --stagger-deg T --spacing P [--isolated] [--points N]
   momentum     --mach M                                 steady momentum theory per station
+  lift-deficiency [--machs 0,0.5,0.7,0.8] [--k-min A] [--k-max B] [--points N]
+                                                        C′(k) of the isolated airfoil (Fig. 2)
   flutter      [--fiber-deg X] [--sigma-deg S | --all-phases] [--isolated] [--no-tip-loss] [--exact-aero]
                                                         p-k flutter along the operating line
   bench        [--repeat N]                             time the aerodynamic tables and the full flutter solve
@@ -240,6 +242,26 @@ fn run(args: &[String]) -> Result<String, Error> {
                 Ok(json(&sol))
             }
         }
+        "lift-deficiency" => {
+            o.check_known(&["machs", "k-min", "k-max", "points"])?;
+            let machs: Vec<f64> = match o.values.get("machs") {
+                None => vec![0.0, 0.5, 0.7, 0.8],
+                Some(list) => list
+                    .split(',')
+                    .map(|m| m.trim().parse::<f64>().map_err(|_| Error::input("--machs", format!("`{m}` is not a number"))))
+                    .collect::<Result<_, _>>()?,
+            };
+            let r = studies::lift_deficiency(&machs, o.number("k-min")?.unwrap_or(0.01), o.number("k-max")?.unwrap_or(2.0), o.count("points")?.unwrap_or(40))?;
+            if csv {
+                let mut s = format!("k,{}\n", r.mach.iter().map(|m| format!("re_c_prime_m{m},im_c_prime_m{m}")).collect::<Vec<_>>().join(","));
+                for (i, k) in r.k.iter().enumerate() {
+                    s += &format!("{k},{}\n", r.c_prime.iter().map(|c| format!("{},{}", c[i][0], c[i][1])).collect::<Vec<_>>().join(","));
+                }
+                Ok(s.trim_end().to_string())
+            } else {
+                Ok(json(&r))
+            }
+        }
         "flutter" => {
             o.check_known(&["fiber-deg", "sigma-deg"])?;
             let case = o.case()?;
@@ -354,7 +376,7 @@ fn run(args: &[String]) -> Result<String, Error> {
         }
         other => Err(Error::input(
             "command",
-            format!("unknown command `{other}`; one of modes, fiber-sweep, campbell, cascade, momentum, flutter, mode-shapes, tailoring, bench, presets, case"),
+            format!("unknown command `{other}`; one of modes, fiber-sweep, campbell, cascade, momentum, lift-deficiency, flutter, mode-shapes, tailoring, bench, presets, case"),
         )),
     }
 }
