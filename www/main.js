@@ -69,7 +69,7 @@ const state = {
   info: null,    // CaseInfo
   sweep: null,   // FiberSweep (per case and fibre-plot rpm)
   campbell: null, modes: null, shapes: null,
-  fiber: 0, rpm: 0, campbellRpmMax: 0, campbellSteps: CAMPBELL_STEPS,
+  fiber: 0, rpm: 0, campbellRpmMax: 0, campbellSteps: CAMPBELL_STEPS, campbellWant: CAMPBELL_STEPS,
   timing: { sweep: null, campbell: null, draw: null },
   restore: null, // settings from the URL, applied when the case is loaded
 };
@@ -245,6 +245,7 @@ async function computeSweep() {
 
 async function computeCampbell(steps = CAMPBELL_STEPS) {
   const fiber = state.fiber;
+  state.campbellWant = steps;
   const r = state.info.rotating
     ? await chan.campbell("campbell", [state.source, fiber, state.campbellRpmMax, steps])
     : await chan.campbell("modes_at", [state.source, fiber, 0]);
@@ -252,7 +253,6 @@ async function computeCampbell(steps = CAMPBELL_STEPS) {
   if (r.error) { showError(r.error, "Computation failed"); return false; }
   state.campbellSteps = steps;
   if (state.info.rotating) { state.campbell = r.result; state.modes = null; } else { state.modes = r.result; state.campbell = null; }
-  probe.campbellSpeeds = state.campbell ? state.campbell.rpm.length : null;
   state.timing.campbell = probe.campbellComputeMs = probe.lastComputeMs = r.ms;
   probe.computeCount += 1;
   return true;
@@ -291,6 +291,7 @@ function drawCampbell() {
       pf.draw_modes(ui.campbellPlot.id, state.modes, "Natural frequencies at rest (fixed wing: no Campbell diagram)");
       plotted(ui.campbellPlot.id, state.modes.modes.map((m) => m.frequency_hz));
     }
+    probe.campbellSpeeds = state.campbell ? state.campbell.rpm.length : null;
     probe.campbellDrawCount += 1;
   });
 }
@@ -472,8 +473,9 @@ function onFiberChange() {
 async function updateFiber(steps) {
   const v = Number(ui.fiber.value);
   if (!state.info?.has_material || probe.busy) return; // a case load in progress uses the slider value
-  if (v === state.fiber && steps <= state.campbellSteps) return;
+  if (v === state.fiber && steps <= state.campbellWant) return;
   state.fiber = v;
+  state.campbellWant = steps;
   requestSolve(v);                         // the flutter solution, in the flutter worker
   scheduleDraw("fiber", drawFiber);        // the fibre curve does not change: only its marker moves
   scheduleDraw("map", drawMap);
@@ -552,7 +554,8 @@ function readHash() {
     speed: num("speed"),
     x: ["mach", "rpm", "speed"].includes(p.get("x")) ? p.get("x") : null,
     rotor: p.get("rotor"), freq: p.get("freq"), damp: p.get("damp"),
-    ldm: num("ldm"), ldlog: p.get("ldlog"), sec: num("sec"), secm: num("secm"), seck: num("seck"), parts: p.get("parts"),
+    ldm: num("ldm"), ldlog: p.get("ldlog"), sec: num("sec"), secm: num("secm") != null ? p.get("secm") : null,
+    seck: num("seck") != null ? p.get("seck") : null, parts: p.get("parts"),
     anim: p.get("anim") === "1",
   };
 }
@@ -565,8 +568,8 @@ function applyGlobalRestore(h) {
   if (h.x) setRadio("x-axis", h.x);
   if (h.ldm != null) { ui.ldMach.value = String(Math.max(0, Math.min(0.9, h.ldm))); ui.ldMachValue.textContent = Number(ui.ldMach.value).toFixed(2); }
   if (h.ldlog != null) ui.ldLog.checked = h.ldlog !== "0";
-  if (h.secm != null) ui.secMach.value = String(h.secm);
-  if (h.seck != null) ui.secK.value = String(h.seck);
+  if (h.secm != null) ui.secMach.value = h.secm;
+  if (h.seck != null) ui.secK.value = h.seck;
   if (h.parts && [...ui.secParts.options].some((o) => o.value === h.parts)) ui.secParts.value = h.parts;
   ui.animate.checked = h.anim;
   applyUnits();
@@ -704,7 +707,6 @@ function onWorkerMessage(m) {
       }
       flutter.solution = m.solution;
       flutter.message = null;
-      probe.flutter.solveCount += 1;
       probe.flutter.onset = m.solution.onset;
       probe.flutter.warnings = m.solution.warnings.length;
       ui.flutterError.hidden = true;
@@ -713,6 +715,7 @@ function onWorkerMessage(m) {
       showValidity();
       scheduleFlutterDraw(() => {
         probe.flutter.fiberDeg = m.fiber;
+        probe.flutter.solveCount += 1;
         if (sent) probe.flutter.lastRoundTripMs = performance.now() - sent.sent;
       });
       ui.flutterProgressText.textContent = ui.flutterProgressText.textContent.replace(/ · solv.*$/, "") +
@@ -1107,7 +1110,7 @@ function csvOf(id) {
     }
     case "campbell-plot": {
       const c = state.campbell;
-      if (c) return csv(["rpm", ...c.labels.map((l, i) => `mode${i + 1}_${l}_hz`)], c.rpm.map((r, i) => [r, ...c.frequencies_hz[i]]));
+      if (c) return csv(["rpm", ...c.labels.map((l, i) => `mode${i + 1}_${l}_hz`)], c.rpm.map((r, i) => [r, ...c.frequencies_hz.map((f) => f[i])]));
       const m = state.modes; if (!m) return null;
       return csv(["mode", "label", "frequency_hz"], m.modes.map((x) => [x.index, x.label, x.frequency_hz]));
     }

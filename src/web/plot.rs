@@ -1191,6 +1191,7 @@ pub fn tailoring_map(id: &str, rows: &[TailoringRowData], fibers: &[f64], sigmas
         .y_label_formatter(&fy)
         .draw()
         .map_err(de)?;
+    remember(id, &chart);
     let span = (mach_max - mach_min).max(1e-9);
     for (i, &f) in fibers.iter().enumerate() {
         let row = rows.iter().find(|r| (r.fiber_deg - f).abs() < 1e-9);

@@ -7,7 +7,7 @@
 import { test, before, after } from "node:test";
 import assert from "node:assert/strict";
 import { createServer } from "node:http";
-import { readFile } from "node:fs/promises";
+import { readFile, mkdir, stat } from "node:fs/promises";
 import { fileURLToPath } from "node:url";
 import path from "node:path";
 import { chromium } from "playwright-core";
@@ -15,6 +15,7 @@ import { chromium } from "playwright-core";
 const here = path.dirname(fileURLToPath(import.meta.url));
 const root = path.resolve(here, "..", "..");
 const SCREENSHOT = path.join(here, "page.png");
+const SHOTS = path.join(root, "docs", "screenshots");
 
 let server, url, browser, page;
 const pageErrors = [];
@@ -85,7 +86,7 @@ before(async () => {
     executablePath: process.env.CHROMIUM || "/usr/bin/chromium",
     headless: true,
     args: ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking", "--disable-dev-shm-usage",
-      "--disable-component-update", "--no-first-run"],
+      "--disable-component-update", "--no-first-run", "--js-flags=--expose-gc", "--enable-precise-memory-info"],
   });
   page = await browser.newPage({ viewport: { width: 1280, height: 720 } });
   page.on("pageerror", (e) => pageErrors.push(String(e)));
@@ -150,6 +151,27 @@ test("flutter: the worker builds the aerodynamic table with progress, then the f
   if (f.warnings > 0) assert.equal(await page.locator("#flutter-warnings-list li").count(), Math.min(f.warnings, 201));
   console.log(`flutter timing (headless Chromium, worker): aerodynamic table ${ms(f.tableMs)}, first solve ${ms(f.lastSolveMs)}, ` +
     `draw of the three plots ${ms(f.lastDrawMs)}; onset: ${onset}; ${f.warnings} p-k warnings`);
+});
+
+test("tailoring map: computed row by row in the worker with a moving progress bar, then drawn", { timeout: 200_000 }, async () => {
+  const seen = new Set();
+  for (let i = 0; i < 400; i++) {
+    const m = await page.evaluate(() => ({ ...window.__propflutter.map }));
+    seen.add(m.rows);
+    if (m.done) break;
+    await page.waitForTimeout(250);
+  }
+  const m = await page.evaluate(() => ({ ...window.__propflutter.map }));
+  assert.ok(m.done, "the tailoring map did not finish");
+  assert.equal(m.rows, 19);
+  assert.ok(seen.size >= 3, `the progress did not move row by row (${[...seen]})`);
+  assert.equal(Number(await page.locator("#map-progress").evaluate((e) => e.value)), 1);
+  assert.notEqual((await images(["tailoring-plot"]))["tailoring-plot"], await blankOf("tailoring-plot"));
+  const csv = await page.evaluate(() => window.__propflutter.csvOf("tailoring-plot"));
+  const lines = csv.trim().split("\n");
+  assert.equal(lines.length, 1 + 19 * 8, "one CSV line per fibre angle and σ");
+  assert.ok(lines.slice(1).some((l) => l.split(",")[2] === ""), "no 'no flutter' cell (empty onset) in the SR-3 map");
+  console.log(`tailoring map: ${m.rows} fibre angles × 8 σ in ${ms(m.totalMs)} (last row ${ms(m.rowMs)}), progress seen at ${[...seen].join(", ")} rows`);
 });
 
 test("flutter: a fibre-slider move re-solves in the worker and redraws the frequency and damping plots", async () => {
@@ -308,7 +330,263 @@ test("a burst of input events is coalesced into at most one update per frame", a
   });
   await page.waitForFunction(() => window.__propflutter.fiberDeg === 0, null, { timeout: 10_000 });
   const after = await probe();
-  assert.ok(after.drawCount - before.drawCount <= 2, `41 input events caused ${after.drawCount - before.drawCount} redraws`);
+  // Each plot is drawn from the newest result only; the worker calls are coalesced (one in flight, one waiting).
+  assert.ok(after.campbellDrawCount - before.campbellDrawCount <= 2, `41 input events caused ${after.campbellDrawCount - before.campbellDrawCount} Campbell redraws`);
+  assert.ok(after.computeCount - before.computeCount <= 3, `41 input events caused ${after.computeCount - before.computeCount} Campbell computations`);
+  assert.ok(after.fiberDrawCount - before.fiberDrawCount <= 3, `41 input events caused ${after.fiberDrawCount - before.fiberDrawCount} fibre-plot redraws`);
+});
+
+test("mode shapes: four modes along the span with their coupling, following the fibre slider; animation", async () => {
+  await page.waitForFunction(() => window.__propflutter.shapes.drawCount >= 1, null, { timeout: 30_000 });
+  let sh = await page.evaluate(() => ({ ...window.__propflutter.shapes }));
+  assert.equal(sh.couplings.length, 4);
+  for (const c of sh.couplings) assert.ok(Number.isFinite(c) && c >= 0 && c <= 0.5, `coupling ${c}`);
+  assert.match(await page.locator("#shapes-note").textContent(), /mode 1 \(\w+\) \d\.\d\de[-+]\d+/);
+  const img0 = (await images(["shapes-plot"]))["shapes-plot"];
+  assert.notEqual(img0, await blankOf("shapes-plot"));
+  const v = Number(await page.locator("#fiber").inputValue()) === 45 ? 40 : 45;
+  await setInput("fiber", v);
+  await page.waitForFunction((v) => window.__propflutter.shapes.fiberDeg === v, v, { timeout: 30_000 });
+  assert.notEqual((await images(["shapes-plot"]))["shapes-plot"], img0, "the mode shapes did not follow the fibre sweep");
+  await page.locator("#animate").check();
+  const f0 = (await page.evaluate(() => window.__propflutter.shapes.frames));
+  await page.waitForTimeout(600);
+  const f1 = (await page.evaluate(() => window.__propflutter.shapes.frames));
+  assert.ok(f1 - f0 >= 3, `animation drew ${f1 - f0} frames in 0.6 s`);
+  assert.match(page.url(), /anim=1/);
+  await page.locator("#animate").uncheck();
+  sh = await page.evaluate(() => ({ ...window.__propflutter.shapes }));
+  console.log(`mode shapes: computed in ${ms(sh.ms)} (worker), couplings ${sh.couplings.map((c) => c.toExponential(2)).join(", ")}; ${f1 - f0} animation frames in 0.6 s`);
+});
+
+test("units: rad/s, damping ratio and hover read-outs", async () => {
+  const f0 = await flutterProbe();
+  const img0 = await images(FLUTTER_PLOTS);
+  await page.locator("input[name=u-damp][value=ratio]").check();
+  await page.waitForFunction((n) => window.__propflutter.flutter.drawCount > n, f0.drawCount);
+  const img1 = await images(FLUTTER_PLOTS);
+  assert.notEqual(img1["flutter-damping-plot"], img0["flutter-damping-plot"], "damping ratio not drawn");
+  await page.locator("input[name=u-rotor][value='rad/s']").check();
+  await page.locator("input[name=u-freq][value='rad/s']").check();
+  assert.match(await page.locator("#speed-value").textContent(), /rad\/s/);
+  if ((await flutterProbe()).onset) assert.match(await page.locator("#flutter-onset").textContent(), /\d+\.\d rad\/s · .* \d+ rad\/s · mode/);
+  assert.match(page.url(), /rotor=rad%2Fs|rotor=rad\/s/);
+  assert.match(page.url(), /damp=ratio/);
+  // Hover read-out over the damping plot.
+  await page.waitForFunction(() => !document.querySelector("#busy") || true);
+  const box = await page.locator("#flutter-damping-plot").boundingBox();
+  await page.locator("#flutter-damping-plot").scrollIntoViewIfNeeded();
+  const b2 = await page.locator("#flutter-damping-plot").boundingBox();
+  await page.mouse.move(b2.x + b2.width * 0.5, b2.y + b2.height * 0.5);
+  await page.locator("#tooltip").waitFor({ state: "visible", timeout: 5000 });
+  assert.match(await page.locator("#tooltip").textContent(), /^M \d\.\d+ · ζ -?[\d.e-]+$/);
+  await page.locator("#tailoring-plot").scrollIntoViewIfNeeded();
+  const b3 = await page.locator("#tailoring-plot").boundingBox();
+  await page.mouse.move(b3.x + b3.width * 0.4, b3.y + b3.height * 0.4);
+  await page.waitForFunction(() => /Λ_F = \d+°, σ = \d+°: (onset M|no flutter)/.test(document.getElementById("tooltip").textContent));
+  console.log(`hover read-out over the tailoring map: “${await page.evaluate(() => window.__propflutter.lastHover)}”`);
+  void box;
+  for (const [n, v] of [["u-damp", "re_p"], ["u-rotor", "rpm"], ["u-freq", "hz"]]) await page.locator(`input[name=${n}][value='${v}']`).check();
+  await page.mouse.move(1, 1);
+});
+
+test("the URL keeps the view: a link reproduces it", async () => {
+  await setInput("fiber", 33);
+  await setInput("phase", 3, ["input"]);
+  await setInput("speed", 12, ["input"]);
+  await page.locator("input[name=x-axis][value=speed]").check();
+  await page.locator("input[name=u-damp][value=ratio]").check();
+  await setInput("ld-mach", 0.3, ["input"]);
+  await page.waitForFunction(() => /fiber=33/.test(location.hash) && /ldm=0\.3/.test(location.hash));
+  const link = page.url();
+  assert.match(link, /preset=sr3/);
+  assert.match(link, /phase=3/);
+  assert.match(link, /speed=12/);
+  assert.match(link, /x=speed/);
+  const p2 = await browser.newPage({ viewport: { width: 1280, height: 720 } });
+  const errs = [];
+  p2.on("pageerror", (e) => errs.push(String(e)));
+  await p2.goto(link);
+  await p2.waitForFunction(() => window.__propflutter?.ready === true && !window.__propflutter.busy, null, { timeout: 60_000 });
+  const v = await p2.evaluate(() => ({
+    fiber: document.getElementById("fiber").value, phase: document.getElementById("phase").value, speed: document.getElementById("speed").value,
+    x: document.querySelector("input[name=x-axis]:checked").value, damp: document.querySelector("input[name=u-damp]:checked").value,
+    ldm: document.getElementById("ld-mach").value, fiberLabel: document.getElementById("fiber-value").textContent, hash: location.hash,
+  }));
+  assert.deepEqual([v.fiber, v.phase, v.speed, v.x, v.damp, v.ldm, v.fiberLabel], ["33", "3", "12", "speed", "ratio", "0.3", "33°"]);
+  assert.equal("#" + link.split("#")[1], v.hash, "the restored page writes the same URL");
+  await p2.close();
+  assert.deepEqual(errs, []);
+  // Back to the defaults for the later tests.
+  await page.locator("input[name=x-axis][value=mach]").check();
+  await page.locator("input[name=u-damp][value=re_p]").check();
+  await setInput("phase", 8, ["input"]);
+  await setInput("speed", 24, ["input"]);
+  await setInput("ld-mach", 0.5, ["input"]);
+});
+
+test("exports: PNG and CSV of a plot, JSON and CSV bundles, the case file", async () => {
+  const got = async (click) => {
+    const [d] = await Promise.all([page.waitForEvent("download"), click()]);
+    const file = await d.path();
+    return { name: d.suggestedFilename(), text: await readFile(file, "utf8").catch(() => ""), size: (await stat(file)).size, file };
+  };
+  const png = await got(() => page.locator("#flutter-damping-plot").locator("xpath=..").locator("button[data-export=png]").click());
+  assert.match(png.name, /^sr3-flutter-damping-plot\.png$/);
+  const head = await readFile(png.file);
+  assert.equal(head.subarray(1, 4).toString(), "PNG");
+  const c = await got(() => page.locator("#campbell-plot").locator("xpath=..").locator("button[data-export=csv]").click());
+  assert.match(c.text.split("\n")[0], /^rpm,mode1_/);
+  const f = await got(() => page.locator("#flutter-frequency-plot").locator("xpath=..").locator("button[data-export=csv]").click());
+  assert.match(f.text.split("\n")[0], /^fiber_deg,sigma_deg,mach,rpm,speed_m_s,mode,label,re_p_per_s,im_p_per_s,frequency_hz,damping_ratio,converged$/);
+  assert.ok(f.text.split("\n").length > 25 * 8 * 6);
+  const j = await got(() => page.locator("#export-json").click());
+  const b = JSON.parse(j.text);
+  assert.equal(b.case, "sr3");
+  assert.ok(b.flutter && b.fiber_sweep && b.campbell && b.mode_shapes && b.tailoring_map.rows.length === 19);
+  assert.match(b.url, /#preset=sr3/);
+  const all = await got(() => page.locator("#export-csv").click());
+  for (const id of ["fiber-plot", "campbell-plot", "flutter-frequency-plot", "tailoring-plot", "shapes-plot", "lift-deficiency-plot", "section-plot"]) assert.match(all.text, new RegExp(`^# ${id}$`, "m"));
+  await page.locator("#case-editor summary").click();
+  const cs = await got(() => page.locator("#download-case").click());
+  assert.equal(cs.name, "sr3.json");
+  assert.equal(JSON.parse(cs.text).name, "sr3");
+  await page.locator("#case-editor summary").click();
+  console.log(`exports: PNG ${png.size} bytes, flutter CSV ${f.text.length} bytes, JSON bundle ${j.size} bytes, CSV bundle ${all.size} bytes`);
+});
+
+/** Drag a slider with the mouse across its width and back while a PerformanceObserver records long tasks. */
+async function dragLongTasks(id) {
+  const el = page.locator("#" + id);
+  await el.scrollIntoViewIfNeeded();
+  const b = await el.boundingBox();
+  const y = b.y + b.height / 2;
+  await page.evaluate(() => { window.__longtasks = []; });
+  await page.mouse.move(b.x + 4, y);
+  await page.mouse.down();
+  for (let i = 0; i <= 60; i++) {
+    const t = i <= 30 ? i / 30 : (60 - i) / 30;
+    await page.mouse.move(b.x + 4 + (b.width - 8) * t, y);
+    await page.waitForTimeout(16);
+  }
+  await page.mouse.up();
+  await page.waitForTimeout(800); // let the last results arrive and be drawn
+  await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => setTimeout(r, 50))));
+  return page.evaluate(() => window.__longtasks.slice());
+}
+
+test("dragging any slider never blocks the main thread for 50 ms or more (longtask observer)", { timeout: 120_000 }, async () => {
+  await page.evaluate(() => {
+    window.__longtasks = [];
+    new PerformanceObserver((l) => { for (const e of l.getEntries()) window.__longtasks.push(e.duration); }).observe({ type: "longtask" });
+  });
+  // The observer works: a deliberate 80 ms task is reported.
+  await page.evaluate(() => new Promise((r) => setTimeout(() => { const t = performance.now(); while (performance.now() - t < 80); setTimeout(r, 100); }, 0)));
+  const check = await page.evaluate(() => window.__longtasks.slice());
+  assert.ok(check.some((d) => d >= 75), `the longtask observer did not see an 80 ms task (${check})`);
+  const report = [];
+  let worst = 0;
+  for (const id of ["fiber", "phase", "speed", "ld-mach"]) {
+    const before = await probe();
+    const lt = await dragLongTasks(id);
+    const after = await probe();
+    const longest = lt.length ? Math.max(...lt) : 0;
+    worst = Math.max(worst, longest);
+    report.push(`${id}: ${lt.length} long tasks, longest ${longest.toFixed(0)} ms`);
+    assert.ok(after.drawCount + after.flutter.drawCount + after.teaching.liftDrawCount > before.drawCount + before.flutter.drawCount + before.teaching.liftDrawCount, `dragging ${id} redrew nothing`);
+    assert.ok(longest < 50, `dragging #${id}: a main-thread task of ${longest.toFixed(0)} ms`);
+  }
+  const p = await probe();
+  console.log(`main thread while dragging: ${report.join("; ")}; longest drawing task ${p.longestDrawMs.toFixed(0)} ms (${Object.entries(p.drawTimes).map(([k, v]) => `${k} ${v.toFixed(0)}`).join(", ")})`);
+  console.log(`longest main-thread task while dragging: ${worst.toFixed(0)} ms`);
+});
+
+test("1000 slider moves (fibre and phase, mixed): no page error, bounded memory, no NaN on a plot", { timeout: 300_000 }, async () => {
+  const errorsBefore = pageErrors.length;
+  const heap = () => page.evaluate(() => { if (window.gc) window.gc(); return performance.memory.usedJSHeapSize; });
+  const moves = (from, to) => page.evaluate(async ([from, to]) => {
+    const fib = document.getElementById("fiber"), ph = document.getElementById("phase");
+    let seed = 12345 + from;
+    const rnd = () => ((seed = (seed * 1103515245 + 12345) % 2147483648) / 2147483648);
+    for (let i = from; i < to; i++) {
+      const el = i % 3 === 2 ? ph : fib;
+      const v = el === fib ? Math.round(-90 + 180 * rnd()) : Math.floor(9 * rnd());
+      el.value = String(v);
+      el.dispatchEvent(new Event("input", { bubbles: true }));
+      if (i % 10 === 9) el.dispatchEvent(new Event("change", { bubbles: true }));
+      await new Promise((r) => setTimeout(r, i % 5 === 0 ? 8 : 1));
+    }
+  }, [from, to]);
+  const settle = async () => {
+    await page.waitForFunction(() => Number(document.getElementById("fiber").value) === window.__propflutter.fiberDeg && window.__propflutter.flutter.fiberDeg === Number(document.getElementById("fiber").value), null, { timeout: 60_000 });
+    await page.waitForTimeout(300);
+  };
+  const t0 = Date.now();
+  await moves(0, 100);
+  await settle();
+  const h100 = await heap();
+  await moves(100, 1000);
+  await settle();
+  const h1000 = await heap();
+  const secs = (Date.now() - t0) / 1000;
+  assert.equal(pageErrors.length, errorsBefore, `page errors: ${pageErrors.slice(errorsBefore)}`);
+  assert.equal((await probe()).lastError, null);
+  assert.ok(h1000 < 2 * h100, `JS heap grew from ${h100} to ${h1000} bytes`);
+  const bad = await page.evaluate(() => Object.entries(window.__propflutter.plotted).filter(([, a]) => a.some((v) => typeof v !== "number" || !Number.isFinite(v))).map(([k]) => k));
+  assert.deepEqual(bad, [], `non-finite numbers reached the plots ${bad}`);
+  const p = await probe();
+  console.log(`1000 slider moves in ${secs.toFixed(1)} s: JS heap ${(h100 / 1e6).toFixed(1)} MB after 100 moves, ${(h1000 / 1e6).toFixed(1)} MB after 1000 (×${(h1000 / h100).toFixed(2)}); ` +
+    `${p.supersededCount} superseded worker results dropped, ${p.flutter.droppedCount} stale flutter solutions dropped, ${p.flutter.solveCount} solves drawn`);
+});
+
+test("cascade benchmark in the browser: one coefficient set (M 0.7, k 0.5, σ 60°, ξ 45°, s/c 1, N 12)", { timeout: 120_000 }, async () => {
+  const r = await page.evaluate(() => window.__propflutter.cascadeBenchRun(200));
+  assert.ok(Number.isFinite(r.usPerSet) && r.usPerSet > 0);
+  console.log(`cascade set: ${r.usPerSet.toFixed(0)} µs (mean of ${r.n} calls in the studies worker after 20 warm-up calls; performance.now())`);
+});
+
+test("accessible: labelled sliders with units in aria-valuetext, keyboard operation", async () => {
+  for (const id of ["fiber", "phase", "speed", "ld-mach"]) {
+    assert.equal(await page.locator(`label[for=${id}]`).count(), 1, `#${id} has no label`);
+    const vt = await page.locator("#" + id).getAttribute("aria-valuetext");
+    assert.ok(vt && /degrees|Mach|least stable|metres per second/.test(vt), `#${id} aria-valuetext “${vt}”`);
+  }
+  await page.locator("#phase").focus();
+  await page.keyboard.press("Home");
+  assert.equal(await page.locator("#phase").inputValue(), "0");
+  assert.match(await page.locator("#phase").getAttribute("aria-valuetext"), /0 degrees/);
+  await page.keyboard.press("End");
+  assert.match(await page.locator("#phase").getAttribute("aria-valuetext"), /least stable/);
+  const unlabelled = await page.evaluate(() => [...document.querySelectorAll("input, select, textarea, button")].filter((el) => {
+    if (el.type === "hidden") return false;
+    const hasLabel = el.labels?.length || el.getAttribute("aria-label") || el.closest("label") || (el.tagName === "BUTTON" && el.textContent.trim());
+    return !hasLabel;
+  }).map((el) => el.id || el.outerHTML.slice(0, 60)));
+  assert.deepEqual(unlabelled, []);
+});
+
+test("screenshots at 1280×720 and 1920×1080 (docs/screenshots)", async () => {
+  await mkdir(SHOTS, { recursive: true });
+  await setInput("fiber", 23);
+  await page.waitForFunction(() => window.__propflutter.flutter.fiberDeg === 23 && window.__propflutter.shapes.fiberDeg === 23, null, { timeout: 30_000 });
+  for (const [w, h] of [[1280, 720], [1920, 1080]]) {
+    await page.setViewportSize({ width: w, height: h });
+    await page.waitForTimeout(400);
+    await page.evaluate(() => window.scrollTo(0, 0));
+    await page.evaluate(() => new Promise((r) => setTimeout(r, 300)));
+    const file = path.join(SHOTS, `page-${w}x${h}.png`);
+    await page.screenshot({ path: file });
+    const size = (await stat(file)).size;
+    assert.ok(size < 400_000, `${file}: ${size} bytes`);
+    // No horizontal scrolling at either size.
+    assert.ok(await page.evaluate(() => document.documentElement.scrollWidth <= window.innerWidth + 1), `horizontal scroll at ${w}×${h}`);
+  }
+  await page.locator("#tailoring-plot").scrollIntoViewIfNeeded();
+  await page.evaluate(() => document.querySelector(".tailoring").scrollIntoView());
+  await page.waitForTimeout(200);
+  await page.screenshot({ path: path.join(SHOTS, "tailoring-1920x1080.png") });
+  await page.setViewportSize({ width: 1280, height: 720 });
+  await page.evaluate(() => window.scrollTo(0, 0));
 });
 
 test("screenshot at 1280x720 (tests/browser/page.png)", async () => {
@@ -403,6 +681,14 @@ test("an invalid case shows the core's message in the error box, not an exceptio
   const msg = await page.locator("#error").textContent();
   assert.match(msg, /blade\.stations\[3\]\.chord/);
   assert.match((await probe()).lastError, /blade\.stations\[3\]\.chord/);
+  // Next to the editor: the field, its line, and the editor's selection on it.
+  await page.locator("#case-error").waitFor({ state: "visible" });
+  assert.equal(await page.locator("#case-error code.field").textContent(), "blade.stations[3].chord");
+  const line = Number((await page.locator("#case-error").textContent()).match(/line (\d+)/)[1]);
+  const sel = await page.locator("#case-json").evaluate((t) => t.value.slice(t.selectionStart, t.selectionEnd));
+  assert.match(sel, /^"chord": "wide"$/);
+  const expected = JSON.stringify(bad, null, 2).split("\n").findIndex((l) => l.includes('"wide"')) + 1;
+  assert.equal(line, expected);
   // A valid edited case is accepted and clears the error.
   bad.blade.stations[3].chord = 0.11;
   await page.locator("#case-json").fill(JSON.stringify(bad));
@@ -410,6 +696,15 @@ test("an invalid case shows the core's message in the error box, not an exceptio
   await page.locator("#error").waitFor({ state: "hidden" });
   await page.waitForFunction(() => window.__propflutter.preset === "custom" && !window.__propflutter.busy);
   assert.equal(await page.locator("#preset").inputValue(), "");
+  assert.ok(await page.locator("#case-error").isHidden());
+  // A case file through the file input: an error names the field next to the editor.
+  bad.analysis.elements = 0;
+  await page.locator("#case-file").setInputFiles({ name: "bad.json", mimeType: "application/json", buffer: Buffer.from(JSON.stringify(bad, null, 2)) });
+  await page.locator("#case-error").waitFor({ state: "visible" });
+  assert.equal(await page.locator("#case-error code.field").textContent(), "analysis.elements");
+  bad.analysis.elements = 12;
+  await page.locator("#case-file").setInputFiles({ name: "good.json", mimeType: "application/json", buffer: Buffer.from(JSON.stringify(bad)) });
+  await page.locator("#case-error").waitFor({ state: "hidden" });
 });
 
 test("no uncaught page errors and no console errors", () => {
