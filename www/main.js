@@ -47,7 +47,7 @@ const probe = (window.__propflutter = {
   ready: false, busy: false, preset: null, fiberDeg: null,
   lastComputeMs: null, sweepComputeMs: null, campbellComputeMs: null, drawMs: null,
   drawCount: 0, fiberDrawCount: 0, campbellDrawCount: 0, computeCount: 0, campbellSpeeds: null,
-  lastError: null, errorCount: 0, longestDrawMs: 0, drawTimes: {},
+  lastError: null, errorCount: 0, longestDrawMs: 0, drawTimes: {}, lastDrawTimes: {},
   // Flutter (worker): table build and solve times [ms] as measured in the worker, the round trip
   // slider move → solution drawn, and the redraw after a phase-slider move (no recompute).
   flutter: {
@@ -215,6 +215,7 @@ function runDraw() {
   const t = performance.now() - t0;
   probe.longestDrawMs = Math.max(probe.longestDrawMs, t);
   probe.drawTimes[key] = Math.max(probe.drawTimes[key] ?? 0, t);
+  probe.lastDrawTimes[key] = t;
   if (drawQueue.size) drawTimer = setTimeout(runDraw, 0);
 }
 /** Resolve once every queued drawing has run. */

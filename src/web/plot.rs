@@ -1106,7 +1106,7 @@ pub fn mode_shapes(id: &str, d: &ModeShapesData, scale: f64) -> R<()> {
             .caption(title, font(13.0, s, &INK))
             .margin(px(4.0, s))
             .margin_right(px(12.0, s))
-            .x_label_area_size(px(30.0, s))
+            .x_label_area_size(px(if m >= 2 { 38.0 } else { 24.0 }, s))
             .y_label_area_size(px(40.0, s))
             .build_cartesian_2d(r0..r1, -1.1..1.1)
             .map_err(de)?;

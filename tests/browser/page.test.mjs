@@ -567,6 +567,9 @@ test("accessible: labelled sliders with units in aria-valuetext, keyboard operat
 
 test("screenshots at 1280×720 and 1920×1080 (docs/screenshots)", async () => {
   await mkdir(SHOTS, { recursive: true });
+  await setInput("speed", 24, ["input"]);
+  await setInput("phase", 8, ["input"]);
+  await page.evaluate(() => document.activeElement?.blur());
   await setInput("fiber", 23);
   await page.waitForFunction(() => window.__propflutter.flutter.fiberDeg === 23 && window.__propflutter.shapes.fiberDeg === 23, null, { timeout: 30_000 });
   for (const [w, h] of [[1280, 720], [1920, 1080]]) {
