@@ -596,6 +596,8 @@ function onUnitsChange() {
   setSpeedLabel();
   scheduleFlutterDraw();
   scheduleDraw("shapes", () => drawShapes(1));
+  scheduleDraw("fiber", drawFiber);
+  scheduleDraw("campbell", drawCampbell);
   updateHash();
 }
 
@@ -1200,10 +1202,11 @@ function hover(c, e) {
     if (fib == null || !row || row.sigma_deg[j] == null) { text = fib == null ? "" : `Λ_F = ${fib}°: pending`; }
     else { const m = row.onset_mach[j]; text = `Λ_F = ${fib}°, σ = ${row.sigma_deg[j]}°: ${m == null ? "no flutter in the range" : `onset M ${m.toFixed(3)} (mode ${row.onset_mode?.[j]})`}`; }
   } else {
-    const xl = { "fiber-plot": "Λ_F [deg]", "campbell-plot": "rpm", "flutter-phase-plot": "σ [deg]" }[c.id] ??
+    const rotor = units.rotor === "rpm" ? "rpm" : "Ω [rad/s]";
+    const xl = { "fiber-plot": "Λ_F [deg]", "campbell-plot": rotor, "flutter-phase-plot": "σ [deg]" }[c.id] ??
       (xAxis() === "mach" ? "M" : xAxis() === "speed" ? "V [m/s]" : units.rotor === "rpm" ? "rpm" : "Ω [rad/s]");
     const yl = c.id === "flutter-damping-plot" || c.id === "flutter-phase-plot" ? (units.damp === "re_p" ? "Re p [1/s]" : "ζ") :
-      c.id.startsWith("flutter") ? (units.freq === "hz" ? "f [Hz]" : "ω [rad/s]") : "f [Hz]";
+      units.freq === "hz" ? "f [Hz]" : "ω [rad/s]";
     text = `${xl} ${f(x)} · ${yl} ${f(y)}`;
   }
   if (!text) { ui.tooltip.hidden = true; return; }

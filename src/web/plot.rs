@@ -144,6 +144,10 @@ fn interpolate(xs: &[f64], ys: &[f64], x: f64) -> Option<f64> {
 /// Frequencies against fibre sweep (paper Fig. 5), current fibre sweep marked.
 pub fn fiber_sweep(id: &str, sw: &FiberSweep, marker_deg: f64) -> R<()> {
     let (root, s) = open(id)?;
+    let u = units();
+    let mut shown = sw.clone();
+    shown.points.iter_mut().flat_map(|p| p.frequencies_hz.iter_mut()).for_each(|v| *v = u.frequency(*v));
+    let sw = &shown;
     let xs: Vec<f64> = sw.points.iter().map(|p| p.fiber_deg).collect();
     let (x0, x1) = match (xs.first(), xs.last()) {
         (Some(a), Some(b)) if b > a => (*a, *b),
@@ -153,7 +157,11 @@ pub fn fiber_sweep(id: &str, sw: &FiberSweep, marker_deg: f64) -> R<()> {
     let d = decimals(ymax);
     let fy = move |v: &f64| format!("{v:.d$}");
     let fx = |v: &f64| format!("{v:.0}");
-    let title = format!("Natural frequencies against fibre sweep at {:.0} rpm", sw.rpm);
+    let title = if u.rotor_rad_s {
+        format!("Natural frequencies against fibre sweep at {:.1} rad/s", u.rotor(sw.rpm))
+    } else {
+        format!("Natural frequencies against fibre sweep at {:.0} rpm", sw.rpm)
+    };
     let mut chart = ChartBuilder::on(&root)
         .caption(title, caption_style(s))
         .margin_top(px(6.0, s))
@@ -167,7 +175,7 @@ pub fn fiber_sweep(id: &str, sw: &FiberSweep, marker_deg: f64) -> R<()> {
     chart
         .configure_mesh()
         .x_desc("Fibre sweep Λ_F [deg]")
-        .y_desc("Frequency [Hz]")
+        .y_desc(u.frequency_desc())
         .label_style(font(13.0, s, &INK))
         .axis_desc_style(font(14.0, s, &INK))
         .light_line_style(GRID_LIGHT)
@@ -222,6 +230,14 @@ pub fn fiber_sweep(id: &str, sw: &FiberSweep, marker_deg: f64) -> R<()> {
 /// Campbell diagram: frequencies against rotor speed with engine-order lines f = n·rpm/60.
 pub fn campbell(id: &str, c: &Campbell, marker_rpm: f64) -> R<()> {
     let (root, s) = open(id)?;
+    // Display units (conversion only): rotor speed rpm or rad/s, frequency Hz or rad/s.
+    let u = units();
+    let mut shown = c.clone();
+    shown.rpm.iter_mut().for_each(|v| *v = u.rotor(*v));
+    shown.frequencies_hz.iter_mut().flatten().for_each(|v| *v = u.frequency(*v));
+    let c = &shown;
+    let marker_rpm = u.rotor(marker_rpm);
+    let order_slope = u.frequency(1.0 / 60.0) / u.rotor(1.0);
     let xmax = c.rpm.iter().copied().filter(|v| v.is_finite()).fold(0.0_f64, f64::max);
     let xmax = if xmax > 0.0 { xmax } else { 1.0 };
     let ymax = y_limit(c.frequencies_hz.iter().flatten());
@@ -242,8 +258,8 @@ pub fn campbell(id: &str, c: &Campbell, marker_rpm: f64) -> R<()> {
         .map_err(de)?;
     chart
         .configure_mesh()
-        .x_desc("Rotor speed [rpm]")
-        .y_desc("Frequency [Hz]")
+        .x_desc(if u.rotor_rad_s { "Rotor speed Ω [rad/s]" } else { "Rotor speed [rpm]" })
+        .y_desc(u.frequency_desc())
         .label_style(font(13.0, s, &INK))
         .axis_desc_style(font(14.0, s, &INK))
         .light_line_style(GRID_LIGHT)
@@ -261,7 +277,7 @@ pub fn campbell(id: &str, c: &Campbell, marker_rpm: f64) -> R<()> {
     let mut last_top_label: Option<i32> = None;
     // At most 12 orders (beyond that the fan of lines only hides the modes).
     for n in 1..=MAX_ORDER {
-        let f_end = n as f64 * xmax / 60.0;
+        let f_end = n as f64 * xmax * order_slope;
         let label = format!("{n}P");
         if f_end <= ymax {
             chart
@@ -271,7 +287,7 @@ pub fn campbell(id: &str, c: &Campbell, marker_rpm: f64) -> R<()> {
             let style = font(12.0, s, &ORDER_TEXT).pos(Pos::new(HPos::Right, VPos::Bottom));
             root.draw(&Text::new(label, (lx - px(3.0, s), ly - px(3.0, s)), style)).map_err(de)?;
         } else {
-            let x_exit = ymax * 60.0 / n as f64;
+            let x_exit = ymax / (n as f64 * order_slope);
             if x_exit < 0.2 * xmax {
                 break;
             }
@@ -311,7 +327,8 @@ pub fn campbell(id: &str, c: &Campbell, marker_rpm: f64) -> R<()> {
             .map_err(de)?;
         let (mx, my) = chart.backend_coord(&(marker_rpm, 0.0));
         let style = font(12.0, s, &MARKER).pos(Pos::new(HPos::Right, VPos::Bottom));
-        root.draw(&Text::new(format!("{marker_rpm:.0} rpm"), (mx - px(4.0, s), my - px(4.0, s)), style))
+        let text = if u.rotor_rad_s { format!("{marker_rpm:.0} rad/s") } else { format!("{marker_rpm:.0} rpm") };
+        root.draw(&Text::new(text, (mx - px(4.0, s), my - px(4.0, s)), style))
             .map_err(de)?;
     }
     end_labels(&root, ends, s)?;

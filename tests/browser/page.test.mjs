@@ -366,8 +366,12 @@ test("units: rad/s, damping ratio and hover read-outs", async () => {
   await page.waitForFunction((n) => window.__propflutter.flutter.drawCount > n, f0.drawCount);
   const img1 = await images(FLUTTER_PLOTS);
   assert.notEqual(img1["flutter-damping-plot"], img0["flutter-damping-plot"], "damping ratio not drawn");
+  const camp0 = (await canvases()).campbell;
+  const cd = (await probe()).campbellDrawCount;
   await page.locator("input[name=u-rotor][value='rad/s']").check();
   await page.locator("input[name=u-freq][value='rad/s']").check();
+  await page.waitForFunction((n) => window.__propflutter.campbellDrawCount >= n + 2, cd);
+  assert.notEqual((await canvases()).campbell, camp0, "the Campbell diagram did not change units");
   assert.match(await page.locator("#speed-value").textContent(), /rad\/s/);
   if ((await flutterProbe()).onset) assert.match(await page.locator("#flutter-onset").textContent(), /\d+\.\d rad\/s · .* \d+ rad\/s · mode/);
   assert.match(page.url(), /rotor=rad%2Fs|rotor=rad\/s/);
@@ -708,6 +712,29 @@ test("an invalid case shows the core's message in the error box, not an exceptio
   bad.analysis.elements = 12;
   await page.locator("#case-file").setInputFiles({ name: "good.json", mimeType: "application/json", buffer: Buffer.from(JSON.stringify(bad)) });
   await page.locator("#case-error").waitFor({ state: "hidden" });
+});
+
+test("validity: a line beyond the model's range is flagged with the core's warnings", { timeout: 200_000 }, async () => {
+  const c = JSON.parse(await page.evaluate(() => (window.__propflutter.csvOf, document.getElementById("case-json").value)));
+  if (c.operating?.kind !== "propeller") return;
+  c.operating.mach_max = 0.83;
+  await page.locator("#case-editor").evaluate((d) => { d.open = true; });
+  await page.locator("#case-json").fill(JSON.stringify(c, null, 2));
+  const before = (await flutterProbe()).solveCount;
+  await page.locator("#apply-case").click();
+  await page.waitForFunction((n) => { const f = window.__propflutter.flutter; return f.error || (f.ready && f.solveCount > 0 && f.fiberDeg !== null); }, before, { timeout: 180_000, polling: 250 });
+  const f = await flutterProbe();
+  if (f.error) {
+    // The core may reject the line outright (effective Mach ≥ 1): its message is shown, not thrown.
+    assert.ok(await page.locator("#flutter-error").isVisible());
+    console.log(`validity: M = 0.83 rejected by the core: ${f.error}`);
+    return;
+  }
+  assert.ok(f.validityWarnings > 0, "no validity warning at mach_max 0.83");
+  assert.ok(await page.locator("#validity.out").isVisible());
+  assert.match(await page.locator("#validity").textContent(), /Outside the model's range: /);
+  console.log(`validity at mach_max 0.83: ${(await page.locator("#validity").textContent()).slice(0, 240)}`);
+  await page.locator("#case-editor").evaluate((d) => { d.open = false; });
 });
 
 test("no uncaught page errors and no console errors", () => {
