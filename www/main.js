@@ -848,7 +848,7 @@ function scheduleFlutterDraw(then) {
       }
       if (k === 0) {
         const nums = [];
-        for (const ph of sol.phases) for (const sp of ph.speeds) for (const r of sp.roots) if (r.converged) nums.push(r.p[0], r.p[1], r.frequency_hz);
+        for (const ph of sol.phases) for (const sp of ph.speeds) for (const r of sp.roots) nums.push(r.p[0], r.p[1], r.frequency_hz);
         for (const id of ids) plotted(id, nums);
       }
     }
@@ -1203,9 +1203,9 @@ function hover(c, e) {
     else { const m = row.onset_mach[j]; text = `Λ_F = ${fib}°, σ = ${row.sigma_deg[j]}°: ${m == null ? "no flutter in the range" : `onset M ${m.toFixed(3)} (mode ${row.onset_mode?.[j]})`}`; }
   } else {
     const rotor = units.rotor === "rpm" ? "rpm" : "Ω [rad/s]";
-    const xl = { "fiber-plot": "Λ_F [deg]", "campbell-plot": rotor, "flutter-phase-plot": "σ [deg]" }[c.id] ??
+    const xl = { "fiber-plot": "Λ_F [deg]", "campbell-plot": rotor, "flutter-phase-plot": "σ [deg]", "section-plot": "σ [deg]" }[c.id] ??
       (xAxis() === "mach" ? "M" : xAxis() === "speed" ? "V [m/s]" : units.rotor === "rpm" ? "rpm" : "Ω [rad/s]");
-    const yl = c.id === "flutter-damping-plot" || c.id === "flutter-phase-plot" ? (units.damp === "re_p" ? "Re p [1/s]" : "ζ") :
+    const yl = c.id === "section-plot" ? "coefficient" : c.id === "flutter-damping-plot" || c.id === "flutter-phase-plot" ? (units.damp === "re_p" ? "Re p [1/s]" : "ζ") :
       units.freq === "hz" ? "f [Hz]" : "ω [rad/s]";
     text = `${xl} ${f(x)} · ${yl} ${f(y)}`;
   }
@@ -1233,9 +1233,10 @@ async function cascadeBench(n = 200) {
 
 let PRESETS = [];
 
+let wasmExports = null;
 async function main() {
   try {
-    await init();
+    wasmExports = await init();
   } catch (e) {
     ui.status.textContent = "The WebAssembly module did not load.";
     showError(e, "Could not load www/pkg/propflutter_bg.wasm (build it with scripts/serve.sh)");
@@ -1298,6 +1299,8 @@ async function main() {
   });
 
   window.__propflutter.cascadeBenchRun = cascadeBench;
+  /** wasm memory [bytes] of the page and of the studies worker (the browser test's memory check). */
+  window.__propflutter.wasmMemory = async () => ({ page: wasmExports.memory.buffer.byteLength, studies: (await call("memory_bytes", [])).result });
   window.__propflutter.csvOf = csvOf;
   window.__propflutter.bundle = bundle;
   probe.ready = true;

@@ -9,6 +9,7 @@
 //               {type: "load", token, source}        start a new flutter table (drops the old session)
 //               {type: "solve", token, seq, fiber}   flutter solution at fibre sweep `fiber` [deg]
 //               {type: "row", token, seq, fiber}     one row of the tailoring map at `fiber` [deg]
+//               {type: "call", id, fn: "memory_bytes"} the byte size of this worker's wasm memory
 // Messages out: {type: "result", id, fn, result, ms} / {type: "callError", id, fn, message}
 //               {type: "progress", token, progress, ms}
 //               {type: "ready", token, tableMs, sigmas}
@@ -66,9 +67,13 @@ function withSession(m, stage, fn) {
   }
 }
 
-function call(m) {
+async function call(m) {
   const f = pf[m.fn];
   const t0 = performance.now();
+  if (m.fn === "memory_bytes") { // the size of this worker's wasm memory (the browser test's memory check)
+    self.postMessage({ type: "result", id: m.id, fn: m.fn, result: (await loaded).memory.buffer.byteLength, ms: 0 });
+    return;
+  }
   try {
     if (typeof f !== "function" || m.fn === "default" || m.fn.startsWith("draw_")) throw new Error(`no wasm function ${m.fn}`);
     const result = f(...m.args);

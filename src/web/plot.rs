@@ -890,6 +890,7 @@ where
 
 /// Cascade coefficients of one section against σ, acoustic resonances as vertical lines.
 pub fn section_vs_phase(id: &str, d: &SectionData, parts: &str) -> R<()> {
+    forget(id);
     let (root, s) = open(id)?;
     let named: [(&str, &str, &Vec<[f64; 2]>); 4] =
         [("l_h", "L_h", &d.l_h), ("l_delta", "L_δ", &d.l_delta), ("m_h", "M_h", &d.m_h), ("m_delta", "M_δ", &d.m_delta)];
@@ -953,6 +954,7 @@ pub fn section_vs_phase(id: &str, d: &SectionData, parts: &str) -> R<()> {
         .y_label_formatter(&fy)
         .draw()
         .map_err(de)?;
+    remember(id, &chart);
     phase_ticks(&root, &chart, &keys, y0, y1, s)?;
     let thin = s.round().max(1.0) as u32;
     let width = (2.0 * s).round().max(1.0) as u32;

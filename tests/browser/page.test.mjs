@@ -529,9 +529,12 @@ test("1000 slider moves (fibre and phase, mixed): no page error, bounded memory,
   await moves(0, 100);
   await settle();
   const h100 = await heap();
+  const w100 = await page.evaluate(() => window.__propflutter.wasmMemory());
   await moves(100, 1000);
   await settle();
   const h1000 = await heap();
+  const w1000 = await page.evaluate(() => window.__propflutter.wasmMemory());
+  assert.ok(w1000.page < 2 * w100.page && w1000.studies < 2 * w100.studies, `wasm memory grew: ${JSON.stringify(w100)} → ${JSON.stringify(w1000)}`);
   const secs = (Date.now() - t0) / 1000;
   assert.equal(pageErrors.length, errorsBefore, `page errors: ${pageErrors.slice(errorsBefore)}`);
   assert.equal((await probe()).lastError, null);
@@ -539,7 +542,7 @@ test("1000 slider moves (fibre and phase, mixed): no page error, bounded memory,
   const bad = await page.evaluate(() => Object.entries(window.__propflutter.plotted).filter(([, a]) => a.some((v) => typeof v !== "number" || !Number.isFinite(v))).map(([k]) => k));
   assert.deepEqual(bad, [], `non-finite numbers reached the plots ${bad}`);
   const p = await probe();
-  console.log(`1000 slider moves in ${secs.toFixed(1)} s: JS heap ${(h100 / 1e6).toFixed(1)} MB after 100 moves, ${(h1000 / 1e6).toFixed(1)} MB after 1000 (×${(h1000 / h100).toFixed(2)}); ` +
+  console.log(`1000 slider moves in ${secs.toFixed(1)} s: JS heap ${(h100 / 1e6).toFixed(1)} MB after 100 moves, ${(h1000 / 1e6).toFixed(1)} MB after 1000 (×${(h1000 / h100).toFixed(2)}); wasm memory page ${(w100.page / 1e6).toFixed(1)} → ${(w1000.page / 1e6).toFixed(1)} MB, studies worker ${(w100.studies / 1e6).toFixed(1)} → ${(w1000.studies / 1e6).toFixed(1)} MB; ` +
     `${p.supersededCount} superseded worker results dropped, ${p.flutter.droppedCount} stale flutter solutions dropped, ${p.flutter.solveCount} solves drawn`);
 });
 
