@@ -202,7 +202,7 @@ pub fn campbell(case: &Case, fiber_deg: f64, rpm_max: f64, steps: usize) -> Resu
 /// Cascade coefficients of one blade section against interblade phase (teaching panel):
 /// the strip at radius `radius` of the case's operating line at flight Mach `mach` (stagger, s/c,
 /// effective Mach M₀cos Λ from the steady momentum solution), reduced frequency `k`.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct SectionVsPhase {
     pub radius: f64,
     pub effective_mach: f64,
@@ -278,7 +278,7 @@ pub fn section_vs_phase(case: &Case, mach: f64, radius: f64, k: f64, points: usi
 }
 
 /// C′(k) = −L_h/(2πik) − ik/2 of the isolated airfoil for each Mach number (paper Fig. 2).
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct LiftDeficiency {
     pub k: Vec<f64>,
     pub mach: Vec<f64>,
@@ -302,7 +302,7 @@ pub fn lift_deficiency(machs: &[f64], k_min: f64, k_max: f64, points: usize) -> 
 }
 
 /// One mode's shape along the span (paper Fig. 14).
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct ModeShape {
     pub label: String,
     pub frequency_hz: f64,
@@ -320,7 +320,7 @@ pub struct ModeShape {
 }
 
 /// Mode shapes of the first `count` modes at a fibre sweep and rotor speed.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct ModeShapes {
     pub fiber_deg: f64,
     pub rpm: f64,

@@ -19,7 +19,7 @@ use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
 use operating::OperatingPoint;
 use pk::{pk_root, PkSettings};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// The modal system of Eq. (24) at one operating point.
 #[derive(Debug, Clone)]
@@ -111,7 +111,7 @@ fn steady_extremes(model: &BladeModel, q: &DVector<f64>) -> (f64, f64) {
 
 /// Where the solution stands against the model's validity range: subsonic effective Mach of the
 /// strips, moderate deflections, small elastic twist.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Validity {
     /// Largest M₀cos Λ of the loaded strips along the line (the cascade theory needs < 1).
     pub max_effective_mach: f64,
@@ -155,7 +155,7 @@ fn at_point(e: Error, p: &OperatingPoint) -> Error {
 }
 
 /// One p-k root as reported.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Root {
     /// Mode number (1-based, tracked) and its label.
     pub mode: usize,
@@ -171,7 +171,7 @@ pub struct Root {
 }
 
 /// All modes at one speed for one σ.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct SpeedRoots {
     pub speed_m_s: f64,
     pub mach: f64,
@@ -180,7 +180,7 @@ pub struct SpeedRoots {
 }
 
 /// The flutter onset: first zero crossing of Re p along the line, interpolated linearly.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Onset {
     pub speed_m_s: f64,
     pub mach: f64,
@@ -195,7 +195,7 @@ pub struct Onset {
 }
 
 /// Everything for one interblade phase.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct PhaseSolution {
     pub sigma_deg: f64,
     /// Nodal diameter n of σ = 2πn/B.
@@ -205,7 +205,7 @@ pub struct PhaseSolution {
 }
 
 /// The least stable σ at one speed.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct LeastStable {
     pub speed_m_s: f64,
     pub sigma_deg: f64,
@@ -215,7 +215,7 @@ pub struct LeastStable {
 }
 
 /// The full flutter solution at one fibre sweep.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct FlutterSolution {
     pub fiber_deg: f64,
     pub labels: Vec<String>,
@@ -460,7 +460,7 @@ impl FlutterSession {
 
 /// One row of the tailoring map: the flutter-onset flight Mach number per interblade phase at one
 /// fibre sweep (`None`: no flutter in the range for that σ).
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct TailoringRow {
     pub fiber_deg: f64,
     pub sigma_deg: Vec<f64>,

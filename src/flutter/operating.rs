@@ -3,10 +3,10 @@
 //! of flight speeds without rotation.
 
 use crate::case::{Case, Operating};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// One point of the operating line.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct OperatingPoint {
     /// Flight speed V [m/s].
     pub speed_m_s: f64,
