@@ -527,7 +527,13 @@ function onResize() {
 const radio = (name) => document.querySelector(`input[name=${name}]:checked`)?.value;
 const setRadio = (name, v) => { const r = document.querySelector(`input[name=${name}][value="${CSS.escape(v)}"]`); if (r && !r.disabled) r.checked = true; };
 
+// Written at most every 150 ms (browsers throttle history.replaceState when a slider calls it at 60 Hz).
+let hashTimer = 0;
 function updateHash() {
+  if (!hashTimer) hashTimer = setTimeout(() => { hashTimer = 0; writeHash(); }, 150);
+}
+
+function writeHash() {
   if (!state.info || state.restore) return;
   const p = new URLSearchParams();
   if (PRESETS.includes(state.source)) p.set("preset", state.source);
@@ -1302,6 +1308,8 @@ async function main() {
   /** wasm memory [bytes] of the page and of the studies worker (the browser test's memory check). */
   window.__propflutter.wasmMemory = async () => ({ page: wasmExports.memory.buffer.byteLength, studies: (await call("memory_bytes", [])).result });
   window.__propflutter.csvOf = csvOf;
+  /** True when no drawing is queued (the browser test waits for it before screenshots). */
+  window.__propflutter.idle = () => drawQueue.size === 0 && !drawTimer;
   window.__propflutter.bundle = bundle;
   probe.ready = true;
   document.body.dataset.ready = "true";

@@ -66,6 +66,8 @@ const setInput = (id, value, events = ["input", "change"]) =>
     for (const e of events) el.dispatchEvent(new Event(e, { bubbles: true }));
   }, [id, value, events]);
 const ms = (x) => (x == null ? "–" : `${x.toFixed(1)} ms`);
+/** Wait until the URL (written at most every 150 ms) matches `re`. */
+const urlMatches = (re) => page.waitForFunction((src) => new RegExp(src).test(location.href), re.source, { timeout: 5_000 });
 
 const blank = () =>
   page.evaluate(() => {
@@ -309,7 +311,7 @@ test("setting the slider value and dispatching input redraws both plots", async 
   assert.notEqual(c1.campbell, c0.campbell);
   assert.ok(Number.isFinite(after.lastComputeMs) && after.lastComputeMs >= 0);
   assert.match(await page.locator("#status").textContent(), /\d+\.\d ms/);
-  assert.match(page.url(), /fiber=-45/);
+  await urlMatches(/fiber=-45/);
   console.log(`sr3 page timing: Campbell preview while dragging (${after.campbellSpeeds} speeds) ${after.campbellComputeMs.toFixed(1)} ms`);
 });
 
@@ -353,7 +355,7 @@ test("mode shapes: four modes along the span with their coupling, following the 
   await page.waitForTimeout(600);
   const f1 = (await page.evaluate(() => window.__propflutter.shapes.frames));
   assert.ok(f1 - f0 >= 3, `animation drew ${f1 - f0} frames in 0.6 s`);
-  assert.match(page.url(), /anim=1/);
+  await urlMatches(/anim=1/);
   await page.locator("#animate").uncheck();
   sh = await page.evaluate(() => ({ ...window.__propflutter.shapes }));
   console.log(`mode shapes: computed in ${ms(sh.ms)} (worker), couplings ${sh.couplings.map((c) => c.toExponential(2)).join(", ")}; ${f1 - f0} animation frames in 0.6 s`);
@@ -374,8 +376,8 @@ test("units: rad/s, damping ratio and hover read-outs", async () => {
   assert.notEqual((await canvases()).campbell, camp0, "the Campbell diagram did not change units");
   assert.match(await page.locator("#speed-value").textContent(), /rad\/s/);
   if ((await flutterProbe()).onset) assert.match(await page.locator("#flutter-onset").textContent(), /\d+\.\d rad\/s · .* \d+ rad\/s · mode/);
-  assert.match(page.url(), /rotor=rad%2Fs|rotor=rad\/s/);
-  assert.match(page.url(), /damp=ratio/);
+  await urlMatches(/rotor=rad(%2F|\/)s/);
+  await urlMatches(/damp=ratio/);
   // Hover read-out over the damping plot.
   await page.waitForFunction(() => !document.querySelector("#busy") || true);
   const box = await page.locator("#flutter-damping-plot").boundingBox();
@@ -412,6 +414,7 @@ test("the URL keeps the view: a link reproduces it", async () => {
   p2.on("pageerror", (e) => errs.push(String(e)));
   await p2.goto(link);
   await p2.waitForFunction(() => window.__propflutter?.ready === true && !window.__propflutter.busy, null, { timeout: 60_000 });
+  await p2.waitForTimeout(400); // the restored page has rewritten its URL by now
   const v = await p2.evaluate(() => ({
     fiber: document.getElementById("fiber").value, phase: document.getElementById("phase").value, speed: document.getElementById("speed").value,
     x: document.querySelector("input[name=x-axis]:checked").value, damp: document.querySelector("input[name=u-damp]:checked").value,
@@ -576,6 +579,7 @@ test("screenshots at 1280×720 and 1920×1080 (docs/screenshots)", async () => {
   await mkdir(SHOTS, { recursive: true });
   await setInput("speed", 24, ["input"]);
   await setInput("phase", 8, ["input"]);
+  await setInput("ld-mach", 0.5, ["input"]);
   await page.evaluate(() => document.activeElement?.blur());
   await setInput("fiber", 23);
   await page.waitForFunction(() => window.__propflutter.flutter.fiberDeg === 23 && window.__propflutter.shapes.fiberDeg === 23, null, { timeout: 30_000 });
@@ -584,6 +588,7 @@ test("screenshots at 1280×720 and 1920×1080 (docs/screenshots)", async () => {
     await page.waitForTimeout(400);
     await page.evaluate(() => window.scrollTo(0, 0));
     await page.evaluate(() => new Promise((r) => setTimeout(r, 300)));
+    await page.waitForFunction(() => window.__propflutter.idle());
     const file = path.join(SHOTS, `page-${w}x${h}.png`);
     await page.screenshot({ path: file });
     const size = (await stat(file)).size;
@@ -594,6 +599,7 @@ test("screenshots at 1280×720 and 1920×1080 (docs/screenshots)", async () => {
   await page.locator("#tailoring-plot").scrollIntoViewIfNeeded();
   await page.evaluate(() => document.querySelector(".tailoring").scrollIntoView());
   await page.waitForTimeout(200);
+  await page.waitForFunction(() => window.__propflutter.idle());
   await page.screenshot({ path: path.join(SHOTS, "tailoring-1920x1080.png") });
   await page.setViewportSize({ width: 1280, height: 720 });
   await page.evaluate(() => window.scrollTo(0, 0));
@@ -608,6 +614,7 @@ test("screenshot at 1280x720 (tests/browser/page.png)", async () => {
   });
   await page.waitForFunction(() => window.__propflutter.fiberDeg === 23 && window.__propflutter.campbellSpeeds === 25);
   await page.waitForFunction(() => window.__propflutter.flutter.fiberDeg === 23, null, { timeout: 30_000 });
+  await page.waitForFunction(() => window.__propflutter.idle());
   await page.screenshot({ path: SCREENSHOT });
 });
 
@@ -627,6 +634,7 @@ test("resizing to a laptop and a narrow window redraws crisp canvases", async ()
     const before = (await probe()).drawCount;
     await page.setViewportSize({ width: w, height: h });
     await page.waitForFunction((n) => window.__propflutter.drawCount > n, before);
+    await page.waitForFunction(() => window.__propflutter.idle());
     const size = await page.evaluate(() => {
       const c = document.getElementById("campbell-plot");
       return { w: c.width, cw: c.clientWidth, dpr: devicePixelRatio };
