@@ -15,7 +15,9 @@ import { chromium } from "playwright-core";
 const here = path.dirname(fileURLToPath(import.meta.url));
 const root = path.resolve(here, "..", "..");
 const SCREENSHOT = path.join(here, "page.png");
-const SHOTS = path.join(root, "docs", "screenshots");
+// The README's screenshots are rewritten only on request (UPDATE_SCREENSHOTS=1), so that a test run
+// leaves the work tree clean; otherwise they go next to this test (git-ignored).
+const SHOTS = process.env.UPDATE_SCREENSHOTS ? path.join(root, "docs", "screenshots") : path.join(here, "screenshots");
 
 let server, url, browser, page;
 const pageErrors = [];
