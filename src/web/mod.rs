@@ -224,49 +224,10 @@ impl WebFlutterSession {
     }
 }
 
-// What the drawing functions read back from a posted `FlutterSolution` (the core's types are
-// serialise-only; unknown fields are ignored).
-
-#[derive(Debug, Deserialize)]
-pub(crate) struct SolutionRoot {
-    /// p = [Re, Im] [1/s].
-    pub p: [f64; 2],
-    pub frequency_hz: f64,
-    pub converged: bool,
-}
-
-#[derive(Debug, Deserialize)]
-pub(crate) struct SolutionSpeed {
-    pub speed_m_s: f64,
-    pub mach: f64,
-    pub rpm: f64,
-    pub roots: Vec<SolutionRoot>,
-}
-
-#[derive(Debug, Clone, Copy, Deserialize)]
-pub(crate) struct SolutionOnset {
-    pub speed_m_s: f64,
-    pub mach: f64,
-    pub rpm: f64,
-    pub frequency_hz: f64,
-    pub mode: usize,
-    pub sigma_deg: f64,
-}
-
-#[derive(Debug, Deserialize)]
-pub(crate) struct SolutionPhase {
-    pub sigma_deg: f64,
-    pub speeds: Vec<SolutionSpeed>,
-    pub onset: Option<SolutionOnset>,
-}
-
-#[derive(Debug, Deserialize)]
-pub(crate) struct Solution {
-    pub fiber_deg: f64,
-    pub labels: Vec<String>,
-    pub phases: Vec<SolutionPhase>,
-    pub onset: Option<SolutionOnset>,
-}
+// The drawing functions read a posted solution back into the core's own types.
+pub(crate) type Solution = crate::flutter::FlutterSolution;
+pub(crate) type SolutionRoot = crate::flutter::Root;
+pub(crate) type SolutionOnset = crate::flutter::Onset;
 
 /// The abscissa of the flutter plots.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -341,27 +302,8 @@ pub fn section_vs_phase(source: &str, mach: f64, radius_m: f64, k: f64, points: 
     to_js(&studies::section_vs_phase(&c, mach, radius_m, k, points).map_err(err)?)
 }
 
-#[derive(Debug, Deserialize)]
-pub(crate) struct LiftDeficiencyData {
-    pub k: Vec<f64>,
-    pub mach: Vec<f64>,
-    pub c_prime: Vec<Vec<[f64; 2]>>,
-}
-
-#[derive(Debug, Deserialize)]
-pub(crate) struct SectionData {
-    pub radius: f64,
-    pub effective_mach: f64,
-    pub stagger_deg: f64,
-    pub spacing: f64,
-    pub reduced_frequency: f64,
-    pub sigma_deg: Vec<f64>,
-    pub l_h: Vec<[f64; 2]>,
-    pub l_delta: Vec<[f64; 2]>,
-    pub m_h: Vec<[f64; 2]>,
-    pub m_delta: Vec<[f64; 2]>,
-    pub resonance_deg: Vec<f64>,
-}
+pub(crate) type LiftDeficiencyData = studies::LiftDeficiency;
+pub(crate) type SectionData = studies::SectionVsPhase;
 
 /// Draw a `lift_deficiency` result: Re C′ (solid) and Im C′ (dashed) against k, `log_k` for a
 /// logarithmic k axis; the curve of Mach `highlight_mach` is drawn bold (NaN: none).
@@ -399,24 +341,7 @@ pub fn mode_shapes(source: &str, fiber_deg: f64, rpm: f64, count: usize) -> Resu
     to_js(&studies::mode_shapes(&c, fiber_deg, rpm, count).map_err(err)?)
 }
 
-#[derive(Debug, Deserialize)]
-pub(crate) struct ModeShapeData {
-    pub label: String,
-    pub frequency_hz: f64,
-    pub lead: Vec<f64>,
-    pub flap: Vec<f64>,
-    pub elongation: Vec<f64>,
-    pub torsion: Vec<f64>,
-    pub coupling: f64,
-}
-
-#[derive(Debug, Deserialize)]
-pub(crate) struct ModeShapesData {
-    pub fiber_deg: f64,
-    pub rpm: f64,
-    pub radius: Vec<f64>,
-    pub modes: Vec<ModeShapeData>,
-}
+pub(crate) type ModeShapesData = studies::ModeShapes;
 
 /// Draw a `mode_shapes` result (paper Fig. 14): per mode v, w, φ·c/2 and u along the span, each
 /// scaled by `scale` (the animation's sin ωt; 1 for the still picture).
@@ -426,15 +351,7 @@ pub fn draw_mode_shapes(canvas_id: &str, data: JsValue, scale: f64) -> Result<()
     plot::mode_shapes(canvas_id, &d, scale).map_err(err)
 }
 
-#[derive(Debug, Deserialize)]
-#[allow(dead_code)] // read by the page (CSV export), not by the drawing
-pub(crate) struct TailoringRowData {
-    pub fiber_deg: f64,
-    pub sigma_deg: Vec<f64>,
-    pub onset_mach: Vec<Option<f64>>,
-    #[serde(default)]
-    pub onset_mode: Vec<Option<usize>>,
-}
+pub(crate) type TailoringRowData = crate::flutter::TailoringRow;
 
 /// Draw the tailoring map: onset flight Mach over fibre sweep (the columns `fibers` [deg]) and σ
 /// (the rows of `rows` computed so far; missing columns are drawn as pending), Mach colour scale

@@ -95,29 +95,8 @@ fn segments(points: impl Iterator<Item = (f64, f64)>) -> Vec<Vec<(f64, f64)>> {
 
 /// Labels at the right end of the curves, pushed apart vertically so they do not overlap.
 /// `ends`: (pixel x, pixel y, label, colour).
-fn end_labels(root: &Area, mut ends: Vec<(i32, i32, String, RGBColor)>, s: f64) -> R<()> {
-    let gap = (15.0 * s).round() as i32;
-    ends.sort_by_key(|e| e.1);
-    for i in 1..ends.len() {
-        if ends[i].1 - ends[i - 1].1 < gap {
-            ends[i].1 = ends[i - 1].1 + gap;
-        }
-    }
-    // If the stack ran off the bottom, shift it back up.
-    let bottom = root.dim_in_pixel().1 as i32 - gap;
-    if let Some(last) = ends.last() {
-        let over = last.1 - bottom;
-        if over > 0 {
-            for e in ends.iter_mut() {
-                e.1 -= over;
-            }
-        }
-    }
-    for (x, y, label, color) in ends {
-        let style = font(13.0, s, &color).pos(Pos::new(HPos::Left, VPos::Center));
-        root.draw(&Text::new(label, (x + (6.0 * s) as i32, y), style)).map_err(de)?;
-    }
-    Ok(())
+fn end_labels(root: &Area, ends: Vec<(i32, i32, String, RGBColor)>, s: f64) -> R<()> {
+    end_labels_sized(root, ends, s, 13.0)
 }
 
 fn caption_style(s: f64) -> TextStyle<'static> {
