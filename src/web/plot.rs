@@ -103,6 +103,22 @@ fn caption_style(s: f64) -> TextStyle<'static> {
     font(16.0, s, &INK)
 }
 
+/// The page's mesh style: labels at `size` and axis titles one point larger (both scaled by `s`),
+/// light and bold grid lines, ink axes.
+trait HouseStyle {
+    fn house_style(&mut self, size: f64, s: f64) -> &mut Self;
+}
+
+impl<X: plotters::coord::ranged1d::Ranged, Y: plotters::coord::ranged1d::Ranged> HouseStyle for plotters::chart::MeshStyle<'_, '_, X, Y, CanvasBackend> {
+    fn house_style(&mut self, size: f64, s: f64) -> &mut Self {
+        self.label_style(font(size, s, &INK))
+            .axis_desc_style(font(size + 1.0, s, &INK))
+            .light_line_style(GRID_LIGHT)
+            .bold_line_style(GRID_BOLD)
+            .axis_style(INK)
+    }
+}
+
 fn px(v: f64, s: f64) -> i32 {
     (v * s).round() as i32
 }
@@ -155,11 +171,7 @@ pub fn fiber_sweep(id: &str, sw: &FiberSweep, marker_deg: f64) -> R<()> {
         .configure_mesh()
         .x_desc("Fibre sweep Λ_F [deg]")
         .y_desc(u.frequency_desc())
-        .label_style(font(13.0, s, &INK))
-        .axis_desc_style(font(14.0, s, &INK))
-        .light_line_style(GRID_LIGHT)
-        .bold_line_style(GRID_BOLD)
-        .axis_style(INK)
+        .house_style(13.0, s)
         .x_labels(13)
         .y_labels(8)
         .x_label_formatter(&fx)
@@ -239,11 +251,7 @@ pub fn campbell(id: &str, c: &Campbell, marker_rpm: f64) -> R<()> {
         .configure_mesh()
         .x_desc(if u.rotor_rad_s { "Rotor speed Ω [rad/s]" } else { "Rotor speed [rpm]" })
         .y_desc(u.frequency_desc())
-        .label_style(font(13.0, s, &INK))
-        .axis_desc_style(font(14.0, s, &INK))
-        .light_line_style(GRID_LIGHT)
-        .bold_line_style(GRID_BOLD)
-        .axis_style(INK)
+        .house_style(13.0, s)
         .x_labels(8)
         .y_labels(8)
         .x_label_formatter(&fx)
@@ -337,11 +345,7 @@ pub fn modes(id: &str, r: &ModesReport, title: &str) -> R<()> {
         .configure_mesh()
         .x_desc("Mode number")
         .y_desc("Frequency [Hz]")
-        .label_style(font(13.0, s, &INK))
-        .axis_desc_style(font(14.0, s, &INK))
-        .light_line_style(GRID_LIGHT)
-        .bold_line_style(GRID_BOLD)
-        .axis_style(INK)
+        .house_style(13.0, s)
         .disable_x_mesh()
         .x_labels(n + 1)
         .y_labels(8)
@@ -535,11 +539,7 @@ pub fn flutter_vs_speed(id: &str, sol: &Solution, choice: Option<usize>, x: XAxi
             Quantity::Frequency => units().frequency_desc(),
             Quantity::Damping => units().damping_desc(),
         })
-        .label_style(font(12.0, s, &INK))
-        .axis_desc_style(font(13.0, s, &INK))
-        .light_line_style(GRID_LIGHT)
-        .bold_line_style(GRID_BOLD)
-        .axis_style(INK)
+        .house_style(12.0, s)
         .x_labels(7)
         .y_labels(7)
         .x_label_formatter(&fx)
@@ -660,11 +660,7 @@ pub fn damping_vs_phase(id: &str, sol: &Solution, speed_index: usize, choice: Op
         .configure_mesh()
         .x_desc("Interblade phase σ [deg]")
         .y_desc(units().damping_desc())
-        .label_style(font(12.0, s, &INK))
-        .axis_desc_style(font(13.0, s, &INK))
-        .light_line_style(GRID_LIGHT)
-        .bold_line_style(GRID_BOLD)
-        .axis_style(INK)
+        .house_style(12.0, s)
         .disable_x_mesh()
         .x_labels(0)
         .y_labels(7)
@@ -779,11 +775,7 @@ pub fn lift_deficiency(id: &str, d: &LiftDeficiencyData, log_k: bool, highlight_
                 .configure_mesh()
                 .x_desc("Reduced frequency k = ωb/V [–]")
                 .y_desc("C′(k) [–]")
-                .label_style(font(12.0, s, &INK))
-                .axis_desc_style(font(13.0, s, &INK))
-                .light_line_style(GRID_LIGHT)
-                .bold_line_style(GRID_BOLD)
-                .axis_style(INK)
+                .house_style(12.0, s)
                 .y_labels(8)
                 .x_label_formatter($fx)
                 .y_label_formatter(&fy)
@@ -921,11 +913,7 @@ pub fn section_vs_phase(id: &str, d: &SectionData, parts: &str) -> R<()> {
         .configure_mesh()
         .x_desc("Interblade phase σ [deg]")
         .y_desc(if parts == "abs" { "|coefficient| [–]" } else { "coefficient [–]" })
-        .label_style(font(12.0, s, &INK))
-        .axis_desc_style(font(13.0, s, &INK))
-        .light_line_style(GRID_LIGHT)
-        .bold_line_style(GRID_BOLD)
-        .axis_style(INK)
+        .house_style(12.0, s)
         .disable_x_mesh()
         .x_labels(0)
         .y_labels(8)
@@ -1111,11 +1099,7 @@ pub fn mode_shapes(id: &str, d: &ModeShapesData, scale: f64) -> R<()> {
         chart
             .configure_mesh()
             .x_desc(if m >= 2 { "Radius r [m]" } else { "" })
-            .label_style(font(11.0, s, &INK))
-            .axis_desc_style(font(12.0, s, &INK))
-            .light_line_style(GRID_LIGHT)
-            .bold_line_style(GRID_BOLD)
-            .axis_style(INK)
+            .house_style(11.0, s)
             .x_labels(6)
             .y_labels(5)
             .x_label_formatter(&|v| format!("{v:.2}"))
