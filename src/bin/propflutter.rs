@@ -353,15 +353,24 @@ fn run(args: &[String]) -> Result<String, Error> {
             let t = std::time::Instant::now();
             let session = propflutter::flutter::FlutterSession::new(&case)?;
             let tables_ms = t.elapsed().as_secs_f64() * 1e3;
-            let mut times = Vec::new();
+            let (mut times, mut structure, mut pk) = (Vec::new(), Vec::new(), Vec::new());
             let mut roots = 0;
+            let all: Vec<usize> = (0..session.db.sigmas.len()).collect();
             for i in 0..repeat {
+                let f = fiber + i as f64 * 1e-9;
                 let t = std::time::Instant::now();
-                let sol = session.solve(fiber + i as f64 * 1e-9)?;
-                times.push(t.elapsed().as_secs_f64() * 1e3);
+                let (labels, modal) = propflutter::flutter::modal_line(&session.case, f, &session.db)?;
+                let t1 = t.elapsed().as_secs_f64() * 1e3;
+                let sol = propflutter::flutter::pk_line(&labels, &modal, &session.db, &all, f)?;
+                let total = t.elapsed().as_secs_f64() * 1e3;
+                times.push(total);
+                structure.push(t1);
+                pk.push(total - t1);
                 roots = sol.phases.iter().map(|p| p.speeds.iter().map(|s| s.roots.len()).sum::<usize>()).sum();
             }
-            times.sort_by(f64::total_cmp);
+            for v in [&mut times, &mut structure, &mut pk] {
+                v.sort_by(f64::total_cmp);
+            }
             Ok(json(&serde_json::json!({
                 "case": case.name,
                 "fiber_deg": fiber,
@@ -371,6 +380,8 @@ fn run(args: &[String]) -> Result<String, Error> {
                 "roots_per_solve": roots,
                 "solve_ms_min": times[0],
                 "solve_ms_median": times[times.len() / 2],
+                "structure_ms_median": structure[structure.len() / 2],
+                "pk_ms_median": pk[pk.len() / 2],
                 "repeat": repeat,
             })))
         }

@@ -13,7 +13,7 @@ use crate::aero::strip::{modal_strip_rows, ModalStripRows};
 use crate::case::Case;
 use crate::error::{Error, Result};
 use crate::structure::modes::track;
-use crate::structure::{continue_equilibrium, linearise, natural_modes, BladeModel, Equilibrium, NewtonSettings};
+use crate::structure::{continue_equilibrium, linearise, natural_modes, BladeModel, Equilibrium, LinearSystem, NewtonSettings};
 use aero_table::{aero_database, default_settings, interblade_phases, AeroDatabase};
 use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
@@ -51,16 +51,27 @@ pub fn modal_line(case: &Case, fiber_deg: f64, db: &AeroDatabase) -> Result<(Vec
     let model = BladeModel::from_case(case, fiber_deg)?;
     let m = case.analysis.modes;
     let zeta = case.analysis.structural_damping;
-    let mut previous_eq: Option<Equilibrium> = None;
+    // 1. The steady states, each continued from the previous speed (sequential by nature).
+    let mut equilibria: Vec<Equilibrium> = Vec::with_capacity(db.points.len());
+    for pa in &db.points {
+        let loads = pa.momentum.as_ref().map(|sol| steady_load_vector(&model, &pa.strips, sol));
+        let eq = continue_equilibrium(&model, equilibria.last(), pa.point.omega, loads.as_ref(), &NewtonSettings::default())
+            .map_err(|e| at_point(e, &pa.point))?;
+        equilibria.push(eq);
+    }
+    // 2. Linearisation and modes at every point: independent, so natively they share the cores.
+    let analyse = |i: usize| -> Result<(LinearSystem, Vec<crate::structure::Mode>)> {
+        let sys = linearise(&model, &equilibria[i]);
+        let modes = natural_modes(&sys, m + SPARE).map_err(|e| at_point(e, &db.points[i].point))?;
+        Ok((sys, modes))
+    };
+    let analysed: Vec<Result<(LinearSystem, Vec<crate::structure::Mode>)>> = parallel_map(equilibria.len(), &analyse);
+    // 3. Tracking along the line and the modal reduction (Eq. 24).
     let mut previous_shapes: Vec<DVector<f64>> = Vec::new();
     let mut labels = Vec::new();
     let mut out = Vec::with_capacity(db.points.len());
-    for pa in &db.points {
-        let loads = pa.momentum.as_ref().map(|sol| steady_load_vector(&model, &pa.strips, sol));
-        let eq = continue_equilibrium(&model, previous_eq.as_ref(), pa.point.omega, loads.as_ref(), &NewtonSettings::default())
-            .map_err(|e| at_point(e, &pa.point))?;
-        let sys = linearise(&model, &eq);
-        let modes = natural_modes(&sys, m + SPARE).map_err(|e| at_point(e, &pa.point))?;
+    for ((pa, eq), result) in db.points.iter().zip(&equilibria).zip(analysed) {
+        let (sys, modes) = result?;
         if modes.len() < m {
             return Err(Error::input("analysis.modes", "more modes requested than the model has"));
         }
@@ -89,9 +100,25 @@ pub fn modal_line(case: &Case, fiber_deg: f64, db: &AeroDatabase) -> Result<(Vec
         let content = order.iter().map(|&j| modes[j].content).collect();
         let (deflection_ratio, steady_twist_deg) = steady_extremes(&model, &eq.q);
         out.push(ModalPoint { omega, stiffness, damping, rows, shapes, content, deflection_ratio, steady_twist_deg });
-        previous_eq = Some(eq);
     }
     Ok((labels, out))
+}
+
+/// `f(0) … f(n−1)` in order; natively on all cores (scoped threads over contiguous chunks), in
+/// wasm in turn.
+fn parallel_map<T: Send>(n: usize, f: &(dyn Fn(usize) -> T + Sync)) -> Vec<T> {
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        let threads = std::thread::available_parallelism().map_or(1, |t| t.get()).min(n).max(1);
+        if threads > 1 {
+            let chunk = n.div_ceil(threads);
+            return std::thread::scope(|scope| {
+                let handles: Vec<_> = (0..n).step_by(chunk).map(|lo| scope.spawn(move || (lo..(lo + chunk).min(n)).map(f).collect::<Vec<T>>())).collect();
+                handles.into_iter().flat_map(|h| h.join().unwrap_or_else(|e| std::panic::resume_unwind(e))).collect()
+            });
+        }
+    }
+    (0..n).map(f).collect()
 }
 
 /// Largest nodal translation over the blade length, and largest elastic twist [deg], of a steady state.
@@ -252,73 +279,15 @@ pub fn pk_line_with(
     fiber_deg: f64,
     evaluation: AeroEvaluation,
 ) -> Result<FlutterSolution> {
-    let settings = PkSettings::default();
-    let m = labels.len();
-    let blades = db.sigmas.len();
-    let mut phases = Vec::new();
+    let solve = |k: usize| solve_phase(labels, modal, db, sigma_indices[k], evaluation);
+    // The phases are independent: natively they share the cores.
+    let results = parallel_map(sigma_indices.len(), &solve);
+    let mut phases = Vec::with_capacity(results.len());
     let mut warnings = Vec::new();
-    for &si in sigma_indices {
-        let sigma = *db.sigmas.get(si).ok_or_else(|| Error::input("sigma", format!("phase index {si} out of range")))?;
-        let sigma_deg = sigma.to_degrees();
-        let mut speeds = Vec::with_capacity(modal.len());
-        let mut refs: Vec<DVector<Complex64>> = (0..m).map(|r| DVector::from_fn(m, |i, _| Complex64::new(if i == r { 1.0 } else { 0.0 }, 0.0))).collect();
-        let mut prev_omega: Vec<Option<f64>> = vec![None; m];
-        for (i, (mp, pa)) in modal.iter().zip(&db.points).enumerate() {
-            let exact_failures = std::cell::Cell::new(0usize);
-            let aero = |w: f64| match evaluation {
-                AeroEvaluation::Table => mp.rows.modal_matrix(&pa.section_matrices(db, si, w)),
-                AeroEvaluation::Exact => mp.rows.modal_matrix(&pa.exact_section_matrices(db, sigma, w).unwrap_or_else(|_| {
-                    exact_failures.set(exact_failures.get() + 1);
-                    pa.section_matrices(db, si, w)
-                })),
-            };
-            let mut roots = Vec::with_capacity(m);
-            for r in 0..m {
-                let start = match prev_omega[r] {
-                    Some(w) if i > 0 => w * mp.omega[r] / modal[i - 1].omega[r],
-                    _ => mp.omega[r],
-                };
-                // A failed eigen-solution is reported and the root kept at its starting guess
-                // (flagged, never NaN), so one bad point does not take the whole line down.
-                let root = pk_root(&mp.stiffness, &mp.damping, &aero, start, &refs[r], &settings).unwrap_or_else(|| {
-                    warnings.push(format!(
-                        "p-k eigen-solution failed (Schur iteration cap) for mode {} at σ = {sigma_deg:.1}°, {:.1} m/s",
-                        r + 1,
-                        pa.point.speed_m_s
-                    ));
-                    pk::PkRoot { p: Complex64::new(0.0, start), vector: refs[r].clone(), converged: false, iterations: 0 }
-                });
-                if !root.converged {
-                    warnings.push(format!(
-                        "p-k root of mode {} did not converge in {} iterations at σ = {sigma_deg:.1}°, {:.1} m/s",
-                        r + 1,
-                        root.iterations,
-                        pa.point.speed_m_s
-                    ));
-                }
-                refs[r] = root.vector.clone();
-                prev_omega[r] = Some(root.p.im);
-                let pabs = root.p.norm().max(1e-300);
-                roots.push(Root {
-                    mode: r + 1,
-                    label: labels[r].clone(),
-                    p: [root.p.re, root.p.im],
-                    frequency_hz: root.p.im / (2.0 * std::f64::consts::PI),
-                    damping_ratio: -root.p.re / pabs,
-                    converged: root.converged,
-                    iterations: root.iterations,
-                });
-            }
-            if exact_failures.get() > 0 {
-                warnings.push(format!("σ = {sigma_deg:.1}° at {:.1} m/s: exact aerodynamics failed {} times, table used", pa.point.speed_m_s, exact_failures.get()));
-            }
-            if pa.tables[si].iter().any(|t| t.resonance) {
-                warnings.push(format!("σ = {sigma_deg:.1}° at {:.1} m/s: an aerodynamic strip is next to an acoustic resonance", pa.point.speed_m_s));
-            }
-            speeds.push(SpeedRoots { speed_m_s: pa.point.speed_m_s, mach: pa.point.mach, rpm: pa.point.rpm, roots });
-        }
-        let onset = first_crossing(&speeds, sigma_deg);
-        phases.push(PhaseSolution { sigma_deg, nodal_diameter: si % blades.max(1), speeds, onset });
+    for r in results {
+        let (phase, w) = r?;
+        phases.push(phase);
+        warnings.extend(w);
     }
     let least_stable = (0..modal.len())
         .map(|i| {
@@ -335,6 +304,75 @@ pub fn pk_line_with(
         .collect();
     let onset = phases.iter().filter_map(|p| p.onset).min_by(|a, b| a.speed_m_s.total_cmp(&b.speed_m_s));
     Ok(FlutterSolution { fiber_deg, labels: labels.to_vec(), phases, least_stable, onset, warnings, validity: validity(modal, db) })
+}
+
+/// p-k for every speed and mode at the phase `si` of the database, with its warnings.
+fn solve_phase(labels: &[String], modal: &[ModalPoint], db: &AeroDatabase, si: usize, evaluation: AeroEvaluation) -> Result<(PhaseSolution, Vec<String>)> {
+    let settings = PkSettings::default();
+    let m = labels.len();
+    let blades = db.sigmas.len();
+    let mut warnings = Vec::new();
+    let sigma = *db.sigmas.get(si).ok_or_else(|| Error::input("sigma", format!("phase index {si} out of range")))?;
+    let sigma_deg = sigma.to_degrees();
+    let mut speeds = Vec::with_capacity(modal.len());
+    let mut refs: Vec<DVector<Complex64>> = (0..m).map(|r| DVector::from_fn(m, |i, _| Complex64::new(if i == r { 1.0 } else { 0.0 }, 0.0))).collect();
+    let mut prev_omega: Vec<Option<f64>> = vec![None; m];
+    for (i, (mp, pa)) in modal.iter().zip(&db.points).enumerate() {
+        let exact_failures = std::cell::Cell::new(0usize);
+        let aero = |w: f64| match evaluation {
+            AeroEvaluation::Table => mp.rows.modal_matrix(&pa.section_matrices(db, si, w)),
+            AeroEvaluation::Exact => mp.rows.modal_matrix(&pa.exact_section_matrices(db, sigma, w).unwrap_or_else(|_| {
+                exact_failures.set(exact_failures.get() + 1);
+                pa.section_matrices(db, si, w)
+            })),
+        };
+        let mut roots = Vec::with_capacity(m);
+        for r in 0..m {
+            let start = match prev_omega[r] {
+                Some(w) if i > 0 => w * mp.omega[r] / modal[i - 1].omega[r],
+                _ => mp.omega[r],
+            };
+            // A failed eigen-solution is reported and the root kept at its starting guess
+            // (flagged, never NaN), so one bad point does not take the whole line down.
+            let root = pk_root(&mp.stiffness, &mp.damping, &aero, start, &refs[r], &settings).unwrap_or_else(|| {
+                warnings.push(format!(
+                    "p-k eigen-solution failed (Schur iteration cap) for mode {} at σ = {sigma_deg:.1}°, {:.1} m/s",
+                    r + 1,
+                    pa.point.speed_m_s
+                ));
+                pk::PkRoot { p: Complex64::new(0.0, start), vector: refs[r].clone(), converged: false, iterations: 0 }
+            });
+            if !root.converged {
+                warnings.push(format!(
+                    "p-k root of mode {} did not converge in {} iterations at σ = {sigma_deg:.1}°, {:.1} m/s",
+                    r + 1,
+                    root.iterations,
+                    pa.point.speed_m_s
+                ));
+            }
+            refs[r] = root.vector.clone();
+            prev_omega[r] = Some(root.p.im);
+            let pabs = root.p.norm().max(1e-300);
+            roots.push(Root {
+                mode: r + 1,
+                label: labels[r].clone(),
+                p: [root.p.re, root.p.im],
+                frequency_hz: root.p.im / (2.0 * std::f64::consts::PI),
+                damping_ratio: -root.p.re / pabs,
+                converged: root.converged,
+                iterations: root.iterations,
+            });
+        }
+        if exact_failures.get() > 0 {
+            warnings.push(format!("σ = {sigma_deg:.1}° at {:.1} m/s: exact aerodynamics failed {} times, table used", pa.point.speed_m_s, exact_failures.get()));
+        }
+        if pa.tables[si].iter().any(|t| t.resonance) {
+            warnings.push(format!("σ = {sigma_deg:.1}° at {:.1} m/s: an aerodynamic strip is next to an acoustic resonance", pa.point.speed_m_s));
+        }
+        speeds.push(SpeedRoots { speed_m_s: pa.point.speed_m_s, mach: pa.point.mach, rpm: pa.point.rpm, roots });
+    }
+    let onset = first_crossing(&speeds, sigma_deg);
+    Ok((PhaseSolution { sigma_deg, nodal_diameter: si % blades.max(1), speeds, onset }, warnings))
 }
 
 /// A root counts as unstable when Re p exceeds this fraction of |p|: modes without aerodynamic
