@@ -439,6 +439,17 @@ fn earlier(a: Option<Onset>, b: Onset) -> Option<Onset> {
     }
 }
 
+/// One row of the tailoring map: the flutter-onset flight Mach number per interblade phase at one
+/// fibre sweep (`None`: no flutter in the range for that σ).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct TailoringRow {
+    pub fiber_deg: f64,
+    pub sigma_deg: Vec<f64>,
+    pub onset_mach: Vec<Option<f64>>,
+    /// Mode number of each onset.
+    pub onset_mode: Vec<Option<usize>>,
+}
+
 /// A flutter problem set up once per case: the fibre-independent aerodynamics are tabulated at
 /// construction; `solve(fiber_deg)` redoes only the structure and the p-k loop.
 #[derive(Debug, Clone)]
@@ -490,24 +501,6 @@ impl FlutterSession {
         pk_line_with(&labels, &modal, &self.db, &all, fiber_deg, AeroEvaluation::Exact)
     }
 
-    /// The operating points of the line.
-    pub fn points(&self) -> Vec<OperatingPoint> {
-        self.db.points.iter().map(|p| p.point).collect()
-    }
-}
-
-/// One row of the tailoring map: the flutter-onset flight Mach number per interblade phase at one
-/// fibre sweep (`None`: no flutter in the range for that σ).
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct TailoringRow {
-    pub fiber_deg: f64,
-    pub sigma_deg: Vec<f64>,
-    pub onset_mach: Vec<Option<f64>>,
-    /// Mode number of each onset.
-    pub onset_mode: Vec<Option<usize>>,
-}
-
-impl FlutterSession {
     /// Tailoring-map row at `fiber_deg` (one full solve); a front end calls it per fibre angle to
     /// build the map progressively.
     pub fn tailoring_row(&self, fiber_deg: f64) -> Result<TailoringRow> {
@@ -518,5 +511,10 @@ impl FlutterSession {
             onset_mach: sol.phases.iter().map(|p| p.onset.map(|o| o.mach)).collect(),
             onset_mode: sol.phases.iter().map(|p| p.onset.map(|o| o.mode)).collect(),
         })
+    }
+
+    /// The operating points of the line.
+    pub fn points(&self) -> Vec<OperatingPoint> {
+        self.db.points.iter().map(|p| p.point).collect()
     }
 }
