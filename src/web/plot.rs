@@ -645,7 +645,8 @@ pub fn damping_vs_phase(id: &str, sol: &Solution, speed_index: usize, choice: Op
     } else {
         (0..=8).map(|j| 45.0 * j as f64).collect()
     };
-    let title = format!("Damping against σ at M {:.3}, {:.0} rpm, {:.0} m/s", sp.mach, sp.rpm, sp.speed_m_s);
+    // Short enough to clear the PNG/CSV buttons at 1280×720; the speed is in the operating-point label.
+    let title = format!("Damping vs σ at M {:.3}, {:.0} rpm", sp.mach, sp.rpm);
     let mut chart = ChartBuilder::on(&root)
         .caption(title, font(15.0, s, &INK))
         .margin_top(px(6.0, s))
