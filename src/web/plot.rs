@@ -80,6 +80,41 @@ fn y_limit<'a>(values: impl Iterator<Item = &'a f64>) -> f64 {
 }
 
 /// Split a curve at non-finite values so that NaN gaps are not drawn.
+/// Curves of p-k roots (x, y, converged), one per mode: a line through the finite points, a dot
+/// (radius `dot`) at a converged root, a ring at one that did not converge; returns the curves'
+/// end points for their labels.
+fn root_curves(
+    chart: &mut ChartContext<'_, CanvasBackend, Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>>,
+    curves: &[Vec<(f64, f64, bool)>],
+    labels: &[String],
+    width: u32,
+    dot: f64,
+    s: f64,
+) -> R<Vec<(i32, i32, String, RGBColor)>> {
+    let mut ends = Vec::new();
+    for (r, curve) in curves.iter().enumerate() {
+        let color = PALETTE[r % PALETTE.len()];
+        let segs = segments(curve.iter().map(|p| (p.0, p.1)));
+        for seg in &segs {
+            chart.draw_series(LineSeries::new(seg.iter().copied(), color.stroke_width(width))).map_err(de)?;
+        }
+        chart
+            .draw_series(curve.iter().filter(|p| p.0.is_finite() && p.1.is_finite()).map(|&(xv, yv, ok)| {
+                if ok {
+                    Circle::new((xv, yv), px(dot, s), color.filled())
+                } else {
+                    Circle::new((xv, yv), px(4.5, s), MARKER.stroke_width(width))
+                }
+            }))
+            .map_err(de)?;
+        if let Some(&(xe, ye)) = segs.last().and_then(|seg| seg.last()) {
+            let (px_, py_) = chart.backend_coord(&(xe, ye));
+            ends.push((px_, py_, labels.get(r).cloned().unwrap_or_default(), color));
+        }
+    }
+    Ok(ends)
+}
+
 fn segments(points: impl Iterator<Item = (f64, f64)>) -> Vec<Vec<(f64, f64)>> {
     let mut out: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
     for (x, y) in points {
@@ -564,27 +599,7 @@ pub fn flutter_vs_speed(id: &str, sol: &Solution, choice: Option<usize>, x: XAxi
             .draw_series(DashedLineSeries::new([(xv, y0), (xv, y1)], px(5.0, s), px(4.0, s), SELECTED.stroke_width(thin)))
             .map_err(de)?;
     }
-    let mut ends = Vec::new();
-    for (r, curve) in curves.iter().enumerate() {
-        let color = PALETTE[r % PALETTE.len()];
-        let segs = segments(curve.iter().map(|p| (p.0, p.1)));
-        for seg in &segs {
-            chart.draw_series(LineSeries::new(seg.iter().copied(), color.stroke_width(width))).map_err(de)?;
-        }
-        chart
-            .draw_series(curve.iter().filter(|p| p.0.is_finite() && p.1.is_finite()).map(|&(xv, yv, ok)| {
-                if ok {
-                    Circle::new((xv, yv), px(2.2, s), color.filled())
-                } else {
-                    Circle::new((xv, yv), px(4.5, s), MARKER.stroke_width(width))
-                }
-            }))
-            .map_err(de)?;
-        if let Some(&(xe, ye)) = segs.last().and_then(|seg| seg.last()) {
-            let (px_, py_) = chart.backend_coord(&(xe, ye));
-            ends.push((px_, py_, sol.labels[r].clone(), color));
-        }
-    }
+    let ends = root_curves(&mut chart, &curves, &sol.labels, width, 2.2, s)?;
     if let Some(o) = onset {
         let xv = x_of(x, o.speed_m_s, o.mach, o.rpm);
         let yv = match q {
@@ -693,27 +708,7 @@ pub fn damping_vs_phase(id: &str, sol: &Solution, speed_index: usize, choice: Op
         let dx = if right { -px(4.0, s) } else { px(4.0, s) };
         root.draw(&Text::new(text, (mx + dx, my + px(3.0, s)), font(12.0, s, &SELECTED).pos(pos))).map_err(de)?;
     }
-    let mut ends = Vec::new();
-    for (r, curve) in curves.iter().enumerate() {
-        let color = PALETTE[r % PALETTE.len()];
-        let segs = segments(curve.iter().map(|p| (p.0, p.1)));
-        for seg in &segs {
-            chart.draw_series(LineSeries::new(seg.iter().copied(), color.stroke_width(width))).map_err(de)?;
-        }
-        chart
-            .draw_series(curve.iter().filter(|p| p.1.is_finite()).map(|&(xv, yv, ok)| {
-                if ok {
-                    Circle::new((xv, yv), px(3.0, s), color.filled())
-                } else {
-                    Circle::new((xv, yv), px(4.5, s), MARKER.stroke_width(width))
-                }
-            }))
-            .map_err(de)?;
-        if let Some(&(xe, ye)) = segs.last().and_then(|seg| seg.last()) {
-            let (px_, py_) = chart.backend_coord(&(xe, ye));
-            ends.push((px_, py_, sol.labels[r].clone(), color));
-        }
-    }
+    let ends = root_curves(&mut chart, &curves, &sol.labels, width, 3.0, s)?;
     // Unstable roots at this speed: ring them.
     for curve in &curves {
         chart
