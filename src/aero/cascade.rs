@@ -10,7 +10,7 @@
 //! Kummer acceleration), `cascade_polylog` (closed-form model sums), `cascade_isolated`
 //! (s/c → ∞ kernels), `cascade_collocation` (§4 scheme), `theodorsen` (§7, §9.1).
 
-use super::cascade_collocation::{points, solve};
+use super::cascade_collocation::{points, solve, Collocation};
 use super::cascade_isolated::{IncompressibleKernel, PossioKernel};
 use super::cascade_kernel::CascadeKernel;
 use super::cascade_waves::{resonance_pair, wrap_pi, Flow};
@@ -18,6 +18,7 @@ use super::theodorsen::isolated_incompressible;
 use crate::error::{Error, Result};
 use num_complex::Complex64;
 use std::f64::consts::PI;
+use std::sync::Arc;
 
 /// Inputs of one cascade (or isolated-airfoil) evaluation.
 #[derive(Clone, Debug, PartialEq)]
@@ -204,12 +205,10 @@ pub fn isolated_collocation(mach: f64, k: f64, n: usize) -> Result<Coefficients>
     solve(kraw, mach, 2.0 * k, n)
 }
 
-fn cascade_at(p: &CascadeParams, sigma: f64) -> Result<Coefficients> {
+fn cascade_at(p: &CascadeParams, sigma: f64, col: &Collocation) -> Result<Coefficients> {
     let flow = Flow::new(p.mach, p.reduced_frequency, p.stagger, p.spacing, sigma);
     let ker = CascadeKernel::new(flow)?;
-    let (_, _, zv, zc) = points(p.points);
-    let kraw = ker.matrix(&zc, &zv);
-    solve(kraw, p.mach, flow.lambda, p.points)
+    col.solve(ker.matrix_in(col))
 }
 
 /// Resonance interblade phases [rad, wrapped to (−π, π], ascending] of §5: the wrapped images of
@@ -252,6 +251,107 @@ fn cut_on_modes(p: &CascadeParams) -> Vec<i64> {
         .collect()
 }
 
+/// The cascade (non-isolated) coefficients and resonance report of `cascade_coefficients` for
+/// validated `p`, with the σ-independent collocation context `col` of (M, λ = 2k, N).
+fn cascade_with(p: &CascadeParams, col: &Collocation) -> Result<(Coefficients, ResonanceInfo)> {
+    let k = p.reduced_frequency;
+    let phases = resonance_phases(p.mach, k, p.stagger, p.spacing);
+    let sig = wrap_pi(p.interblade_phase);
+    let mut near = None;
+    for &ph in &phases {
+        let d = wrap_pi(sig - ph);
+        if d.abs() < RESONANCE_TOLERANCE {
+            near = Some((ph, if d < 0.0 { -1.0 } else { 1.0 }));
+        }
+    }
+    let c = match near {
+        None => cascade_at(p, sig, col)?,
+        Some((ph, side)) => {
+            let c1 = cascade_at(p, ph + side * RESONANCE_STEP, col)?;
+            let c4 = cascade_at(p, ph + side * 4.0 * RESONANCE_STEP, col)?;
+            let ex = |a: Complex64, b: Complex64| 2.0 * a - b;
+            Coefficients {
+                l_h: ex(c1.l_h, c4.l_h),
+                l_delta: ex(c1.l_delta, c4.l_delta),
+                m_h: ex(c1.m_h, c4.m_h),
+                m_delta: ex(c1.m_delta, c4.m_delta),
+            }
+        }
+    };
+    let info = ResonanceInfo {
+        phases_deg: phases.iter().map(|x| x.to_degrees()).collect(),
+        cut_on_modes: cut_on_modes(p),
+        near_resonance: near.is_some(),
+    };
+    Ok((c, info))
+}
+
+fn with_c_prime(coefficients: Coefficients, resonance: ResonanceInfo, k: f64) -> Result<CascadeResult> {
+    let i = Complex64::i();
+    let c_prime = -coefficients.l_h / (2.0 * PI * i * k) - i * k / 2.0;
+    finite(c_prime, "cascade")?;
+    Ok(CascadeResult { coefficients, c_prime, resonance })
+}
+
+/// Reusable evaluation context for one (M, k, N): the σ-, stagger- and spacing-independent part
+/// of the collocation scheme (points, log-correction matrix of §3.3 with F₁, wake phases of §3.2;
+/// see `Collocation`) is built once, and each `coefficients(ξ, s/c, σ)` then only sets up the
+/// mode sum of §3.2–§3.3 and solves (§4). Results are identical (bit for bit) to
+/// `cascade_coefficients` with `isolated = false`, including the resonance extrapolation of §5.
+/// `Send + Sync`: one context may serve several threads.
+#[derive(Clone)]
+pub struct CascadeContext {
+    mach: f64,
+    reduced_frequency: f64,
+    points: usize,
+    col: Arc<Collocation>,
+}
+
+impl CascadeContext {
+    /// Context for Mach `mach`, reduced frequency `reduced_frequency` = ωc/(2W) and `points`
+    /// collocation points (validated as in `cascade_coefficients`).
+    pub fn new(mach: f64, reduced_frequency: f64, points: usize) -> Result<CascadeContext> {
+        let p = CascadeParams { mach, reduced_frequency, points, isolated: true, ..Default::default() };
+        validate(&p)?;
+        let col = Collocation::cached(mach, 2.0 * reduced_frequency, points);
+        Ok(CascadeContext { mach, reduced_frequency, points, col })
+    }
+
+    /// The parameters of one cascade evaluation in this context.
+    pub fn params(&self, stagger: f64, spacing: f64, interblade_phase: f64) -> CascadeParams {
+        CascadeParams {
+            mach: self.mach,
+            reduced_frequency: self.reduced_frequency,
+            interblade_phase,
+            stagger,
+            spacing,
+            isolated: false,
+            points: self.points,
+        }
+    }
+
+    /// `cascade_coefficients(&self.params(stagger, spacing, interblade_phase))`: stagger ξ [rad],
+    /// gap-to-chord s/c, interblade phase σ [rad].
+    pub fn coefficients(&self, stagger: f64, spacing: f64, interblade_phase: f64) -> Result<CascadeResult> {
+        let p = self.params(stagger, spacing, interblade_phase);
+        validate(&p)?;
+        let (c, info) = cascade_with(&p, &self.col)?;
+        with_c_prime(c, info, self.reduced_frequency)
+    }
+}
+
+/// `cascade_coefficients` for each interblade phase σ in `sigmas` [rad] (replacing
+/// `base.interblade_phase`), sharing the σ-independent work (`CascadeContext`). Same results,
+/// bit for bit, as the one-at-a-time calls; an isolated `base` ignores σ (one evaluation, cloned).
+pub fn cascade_coefficients_phases(base: &CascadeParams, sigmas: &[f64]) -> Result<Vec<CascadeResult>> {
+    if base.isolated {
+        let r = cascade_coefficients(base)?;
+        return Ok(vec![r; sigmas.len()]);
+    }
+    let ctx = CascadeContext::new(base.mach, base.reduced_frequency, base.points)?;
+    sigmas.iter().map(|&s| ctx.coefficients(base.stagger, base.spacing, s)).collect()
+}
+
 /// Smith's cascade coefficients (paper Eq. 16) for heave and pitch about the LE, with the
 /// resonance report of §5. Isolated: Possio (M > 0) or Theodorsen's closed form (M = 0).
 /// Never returns NaN/∞: bad input → `Error::Input` naming the field; an accepted but extreme
@@ -265,40 +365,10 @@ pub fn cascade_coefficients(p: &CascadeParams) -> Result<CascadeResult> {
         let c = if p.mach == 0.0 { isolated_incompressible(k) } else { isolated_collocation(p.mach, k, p.points)? };
         (c, ResonanceInfo { phases_deg: vec![], cut_on_modes: vec![], near_resonance: false })
     } else {
-        let phases = resonance_phases(p.mach, k, p.stagger, p.spacing);
-        let sig = wrap_pi(p.interblade_phase);
-        let mut near = None;
-        for &ph in &phases {
-            let d = wrap_pi(sig - ph);
-            if d.abs() < RESONANCE_TOLERANCE {
-                near = Some((ph, if d < 0.0 { -1.0 } else { 1.0 }));
-            }
-        }
-        let c = match near {
-            None => cascade_at(p, sig)?,
-            Some((ph, side)) => {
-                let c1 = cascade_at(p, ph + side * RESONANCE_STEP)?;
-                let c4 = cascade_at(p, ph + side * 4.0 * RESONANCE_STEP)?;
-                let ex = |a: Complex64, b: Complex64| 2.0 * a - b;
-                Coefficients {
-                    l_h: ex(c1.l_h, c4.l_h),
-                    l_delta: ex(c1.l_delta, c4.l_delta),
-                    m_h: ex(c1.m_h, c4.m_h),
-                    m_delta: ex(c1.m_delta, c4.m_delta),
-                }
-            }
-        };
-        let info = ResonanceInfo {
-            phases_deg: phases.iter().map(|x| x.to_degrees()).collect(),
-            cut_on_modes: cut_on_modes(p),
-            near_resonance: near.is_some(),
-        };
-        (c, info)
+        let col = Collocation::cached(p.mach, 2.0 * k, p.points);
+        cascade_with(p, &col)?
     };
-    let i = Complex64::i();
-    let c_prime = -coefficients.l_h / (2.0 * PI * i * k) - i * k / 2.0;
-    finite(c_prime, "cascade")?;
-    Ok(CascadeResult { coefficients, c_prime, resonance })
+    with_c_prime(coefficients, resonance, k)
 }
 
 fn pair(z: Complex64) -> serde_json::Value {

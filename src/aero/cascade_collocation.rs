@@ -129,53 +129,159 @@ impl LogMultiplier {
     }
 }
 
-/// Assemble the corrected collocation matrix from raw kernel values `kraw` (row i, column j),
-/// solve for heave and pitch, return the coefficients of §1.
-pub fn solve(kraw: Vec<C>, mach: f64, lambda: f64, n: usize) -> Result<Coefficients> {
-    let (psi, eps, zv, zc) = points(n);
-    let b = (1.0 - mach * mach).sqrt();
-    let lm = LogMultiplier::new(mach, lambda);
-    let i = C::i();
-    let mut a = kraw;
-    // cos(mε_i)/m and cos(mψ_j), m = 1..N−1
-    let (eps, psi) = (&eps, &psi);
-    let ce: Vec<f64> = (0..n).flat_map(|ii| (1..n).map(move |m| (m as f64 * eps[ii]).cos() / m as f64)).collect();
-    let cp: Vec<f64> = (0..n).flat_map(|jj| (1..n).map(move |m| (m as f64 * psi[jj]).cos())).collect();
-    let nm = n - 1;
-    for ii in 0..n {
+/// Everything of the collocation scheme (§4) that depends only on (M, λ, N), not on the
+/// interblade phase, stagger or spacing: the points, the pair offsets Δ_ij, the log-correction
+/// term m(Δ_ij)[ln(4|Δ_ij|) + 2Σ cos nε_i cos nψ_j/n] of §3.3 (F₁ and its Gauss nodes included),
+/// the wake phases e^{−iλΔ_ij} of §3.2 and the right-hand sides. Built once per (M, λ, N) and
+/// shared by every σ, ξ and s/c (see `Collocation::cached`).
+pub struct Collocation {
+    pub n: usize,
+    pub mach: f64,
+    pub lambda: f64,
+    /// vortex points z_j (§4)
+    pub zv: Vec<f64>,
+    /// collocation points z_i (§4)
+    pub zc: Vec<f64>,
+    /// row-major Δ_ij = z_i − z_j (rows = collocation points)
+    pub delta: Vec<f64>,
+    /// for a pair with Δ < 0, the index of its mirror pair (1 − z_i, 1 − z_j) (Δ > 0; the
+    /// cos-spaced sets of §4 are symmetric), used to reuse the polylogarithms of §3.3
+    pub partner: Vec<Option<usize>>,
+    /// e^{−iλΔ_ij} for Δ > 0 (zero otherwise): the phase of the wake term H(Δ)V e^{−iλΔ}
+    pub wake: Vec<C>,
+    /// log correction added to the raw kernel matrix
+    corr: Vec<C>,
+}
+
+/// Index of the mirror point 1 − x in `v` (tolerance 1e−13), if any.
+pub(crate) fn mirror_index(v: &[f64], x: f64) -> Option<usize> {
+    v.iter().position(|&y| (y - (1.0 - x)).abs() < 1e-13)
+}
+
+/// Mirror-pair table of a (collocation, vortex) point pair set (see `Collocation::partner`).
+pub(crate) fn mirror_partners(zc: &[f64], zv: &[f64]) -> Vec<Option<usize>> {
+    let nv = zv.len();
+    let mut out = Vec::with_capacity(zc.len() * nv);
+    for &z1 in zc {
+        for &z0 in zv {
+            out.push(if z1 - z0 > 0.0 {
+                None
+            } else {
+                match (mirror_index(zc, z1), mirror_index(zv, z0)) {
+                    (Some(a), Some(b)) => Some(a * nv + b),
+                    _ => None,
+                }
+            });
+        }
+    }
+    out
+}
+
+/// Most recently used (M, λ, N) contexts per thread (`Collocation::cached`).
+const CACHE_SLOTS: usize = 8;
+
+thread_local! {
+    static CACHE: std::cell::RefCell<Vec<std::sync::Arc<Collocation>>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
+impl Collocation {
+    pub fn new(mach: f64, lambda: f64, n: usize) -> Collocation {
+        let (psi, eps, zv, zc) = points(n);
+        let b = (1.0 - mach * mach).sqrt();
+        let lm = LogMultiplier::new(mach, lambda);
+        let i = C::i();
+        // cos(mε_i)/m and cos(mψ_j), m = 1..N−1
+        let (eps, psi) = (&eps, &psi);
+        let ce: Vec<f64> = (0..n).flat_map(|ii| (1..n).map(move |m| (m as f64 * eps[ii]).cos() / m as f64)).collect();
+        let cp: Vec<f64> = (0..n).flat_map(|jj| (1..n).map(move |m| (m as f64 * psi[jj]).cos())).collect();
+        let nm = n - 1;
+        let mut delta = vec![0.0; n * n];
+        let mut corr = vec![C::new(0.0, 0.0); n * n];
+        let mut wake = vec![C::new(0.0, 0.0); n * n];
+        for ii in 0..n {
+            for jj in 0..n {
+                let d = zc[ii] - zv[jj];
+                let series: f64 = ce[ii * nm..(ii + 1) * nm].iter().zip(&cp[jj * nm..(jj + 1) * nm]).map(|(x, y)| x * y).sum();
+                let bracket = (4.0 * d.abs()).ln() + 2.0 * series;
+                let ph = C::from_polar(1.0, -lambda * d);
+                let mult = i * lambda / (2.0 * PI * b) * ph * lm.f1(lambda * d);
+                delta[ii * n + jj] = d;
+                corr[ii * n + jj] = mult * bracket;
+                if d > 0.0 {
+                    wake[ii * n + jj] = ph;
+                }
+            }
+        }
+        let partner = mirror_partners(&zc, &zv);
+        Collocation { n, mach, lambda, zv, zc, delta, partner, wake, corr }
+    }
+
+    /// The context for (M, λ, N) from a small per-thread cache of the most recently used ones
+    /// (built by `new` on a miss; the results are identical either way).
+    pub fn cached(mach: f64, lambda: f64, n: usize) -> std::sync::Arc<Collocation> {
+        CACHE.with(|c| {
+            let mut v = c.borrow_mut();
+            let hit = v.iter().position(|e| e.n == n && e.mach.to_bits() == mach.to_bits() && e.lambda.to_bits() == lambda.to_bits());
+            match hit {
+                Some(pos) => {
+                    let e = v.remove(pos);
+                    v.push(e.clone());
+                    e
+                }
+                None => {
+                    let e = std::sync::Arc::new(Collocation::new(mach, lambda, n));
+                    if v.len() >= CACHE_SLOTS {
+                        v.remove(0);
+                    }
+                    v.push(e.clone());
+                    e
+                }
+            }
+        })
+    }
+
+    /// Add the log correction to the raw kernel values `kraw` (row i, column j), solve for
+    /// heave and pitch, return the coefficients of §1.
+    pub fn solve(&self, kraw: Vec<C>) -> Result<Coefficients> {
+        let (n, lambda) = (self.n, self.lambda);
+        let i = C::i();
+        let mut a = kraw;
+        for (x, c) in a.iter_mut().zip(&self.corr) {
+            *x += c;
+        }
+        // right-hand sides
+        let mut rhs = vec![C::new(0.0, 0.0); 2 * n];
+        for ii in 0..n {
+            rhs[2 * ii] = C::new(1.0, 0.0);
+            rhs[2 * ii + 1] = 1.0 + i * lambda * self.zc[ii];
+        }
+        lu_solve(&mut a, &mut rhs, n, 2)?;
+        let zv = &self.zv;
+        let mut lb = C::new(0.0, 0.0);
+        let mut mb = C::new(0.0, 0.0);
+        let mut lt = C::new(0.0, 0.0);
+        let mut mt = C::new(0.0, 0.0);
         for jj in 0..n {
-            let delta = zc[ii] - zv[jj];
-            let series: f64 = ce[ii * nm..(ii + 1) * nm].iter().zip(&cp[jj * nm..(jj + 1) * nm]).map(|(x, y)| x * y).sum();
-            let bracket = (4.0 * delta.abs()).ln() + 2.0 * series;
-            let mult = i * lambda / (2.0 * PI * b) * C::from_polar(1.0, -lambda * delta) * lm.f1(lambda * delta);
-            a[ii * n + jj] += mult * bracket;
+            lb -= rhs[2 * jj];
+            mb -= zv[jj] * rhs[2 * jj];
+            lt -= rhs[2 * jj + 1];
+            mt -= zv[jj] * rhs[2 * jj + 1];
         }
-    }
-    // right-hand sides
-    let mut rhs = vec![C::new(0.0, 0.0); 2 * n];
-    for ii in 0..n {
-        rhs[2 * ii] = C::new(1.0, 0.0);
-        rhs[2 * ii + 1] = 1.0 + i * lambda * zc[ii];
-    }
-    lu_solve(&mut a, &mut rhs, n, 2)?;
-    let mut lb = C::new(0.0, 0.0);
-    let mut mb = C::new(0.0, 0.0);
-    let mut lt = C::new(0.0, 0.0);
-    let mut mt = C::new(0.0, 0.0);
-    for jj in 0..n {
-        lb -= rhs[2 * jj];
-        mb -= zv[jj] * rhs[2 * jj];
-        lt -= rhs[2 * jj + 1];
-        mt -= zv[jj] * rhs[2 * jj + 1];
-    }
-    let il = i * lambda;
-    let c = Coefficients { l_h: il * lb, l_delta: lt, m_h: il * mb, m_delta: mt };
-    for z in [c.l_h, c.l_delta, c.m_h, c.m_delta] {
-        if !(z.re.is_finite() && z.im.is_finite()) {
-            return Err(Error::not_converged("cascade collocation", "non-finite coefficients"));
+        let il = i * lambda;
+        let c = Coefficients { l_h: il * lb, l_delta: lt, m_h: il * mb, m_delta: mt };
+        for z in [c.l_h, c.l_delta, c.m_h, c.m_delta] {
+            if !(z.re.is_finite() && z.im.is_finite()) {
+                return Err(Error::not_converged("cascade collocation", "non-finite coefficients"));
+            }
         }
+        Ok(c)
     }
-    Ok(c)
+}
+
+/// Assemble the corrected collocation matrix from raw kernel values `kraw` (row i, column j),
+/// solve for heave and pitch, return the coefficients of §1 (uses the cached `Collocation`).
+pub fn solve(kraw: Vec<C>, mach: f64, lambda: f64, n: usize) -> Result<Coefficients> {
+    Collocation::cached(mach, lambda, n).solve(kraw)
 }
 
 /// Dense LU with partial pivoting; `b` holds `nrhs` right-hand sides interleaved (b[i*nrhs + k]).

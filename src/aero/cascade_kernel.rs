@@ -17,6 +17,7 @@
 
 #![allow(clippy::needless_range_loop)] // index loops mirror the formulas' subscripts
 
+use super::cascade_collocation::{mirror_partners, Collocation};
 use super::cascade_polylog::{polylogs, PolylogTable};
 use super::cascade_waves::{Flow, Waves};
 use crate::error::{Error, Result};
@@ -292,40 +293,85 @@ impl CascadeKernel {
 
     /// Kernel matrix K(z_c[i] − z_v[j]) (row-major, rows = collocation points), no log correction.
     pub fn matrix(&self, zc: &[f64], zv: &[f64]) -> Vec<C> {
+        let lam = self.flow.lambda;
+        let mut delta = Vec::with_capacity(zc.len() * zv.len());
+        let mut wake = Vec::with_capacity(zc.len() * zv.len());
+        for &z1 in zc {
+            for &z0 in zv {
+                let d = z1 - z0;
+                delta.push(d);
+                wake.push(if d > 0.0 { C::from_polar(1.0, -lam * d) } else { ZERO });
+            }
+        }
+        let partner = mirror_partners(zc, zv);
+        self.matrix_pairs(zc, zv, &delta, &partner, &wake)
+    }
+
+    /// `matrix` at the points of a σ-independent collocation context (same M and λ).
+    pub fn matrix_in(&self, col: &Collocation) -> Vec<C> {
+        debug_assert!(col.lambda == self.flow.lambda && col.mach == self.flow.mach);
+        self.matrix_pairs(&col.zc, &col.zv, &col.delta, &col.partner, &col.wake)
+    }
+
+    /// The kernel matrix given the pair offsets Δ_ij, the mirror partners of the Δ < 0 pairs and
+    /// the wake phases e^{−iλΔ_ij} (all row-major).
+    fn matrix_pairs(&self, zc: &[f64], zv: &[f64], delta: &[f64], partner: &[Option<usize>], wake: &[C]) -> Vec<C> {
         let (nc, nv) = (zc.len(), zv.len());
         let i = C::i();
         let mut out = vec![ZERO; nc * nv];
-        // explicit modes, product form
-        let mut ec = vec![ZERO; nc];
-        let mut ev = vec![ZERO; nv];
+        // explicit modes, product form e^{iκz_i}·A e^{−iκz_j}
+        let mut ec = vec![[ZERO; 2]; nc];
+        let mut ev = vec![[ZERO; 2]; nv];
         for m in &self.modes {
             if m.skip {
                 continue;
             }
-            for side in 0..2 {
-                let (amp, kap) = if side == 1 { (m.w.a_d, m.w.kappa_d) } else { (m.w.a_u, m.w.kappa_u) };
-                if kap.im.abs() < PRODUCT_LIMIT {
-                    for (e, &z) in ec.iter_mut().zip(zc) {
-                        *e = (i * kap * z).exp();
+            let (ku, kd) = (m.w.kappa_u, m.w.kappa_d);
+            if ku.re == kd.re && ku.im == -kd.im && kd.im.abs() < PRODUCT_LIMIT {
+                // cut-off pair (or κ real): κ_u = conj κ_d, so e^{iκz} = e^{∓Im κ_d z}·e^{i Re κ_d z}
+                // shares the sine and cosine (and the real exponential, by its reciprocal)
+                let (a, b) = (kd.re, kd.im);
+                let real = b == 0.0;
+                for (e, &z) in ec.iter_mut().zip(zc) {
+                    let (sn, cs) = (a * z).sin_cos();
+                    if real {
+                        *e = [C::new(cs, sn); 2];
+                    } else {
+                        let (x, y) = ((-b * z).exp(), (b * z).exp());
+                        *e = [C::new(y * cs, y * sn), C::new(x * cs, x * sn)];
                     }
-                    for (e, &z) in ev.iter_mut().zip(zv) {
-                        *e = amp * (-i * kap * z).exp();
+                }
+                for (e, &z) in ev.iter_mut().zip(zv) {
+                    let (sn, cs) = (a * z).sin_cos();
+                    if real {
+                        *e = [m.w.a_u * C::new(cs, -sn), m.w.a_d * C::new(cs, -sn)];
+                    } else {
+                        let (x, y) = ((b * z).exp(), (-b * z).exp());
+                        *e = [m.w.a_u * C::new(y * cs, -(y * sn)), m.w.a_d * C::new(x * cs, -(x * sn))];
                     }
-                    for (ii, &z1) in zc.iter().enumerate() {
-                        for (jj, &z0) in zv.iter().enumerate() {
-                            if (z1 > z0) == (side == 1) {
-                                out[ii * nv + jj] += ec[ii] * ev[jj];
-                            }
-                        }
+                }
+            } else if ku.im.abs() < PRODUCT_LIMIT && kd.im.abs() < PRODUCT_LIMIT {
+                for (e, &z) in ec.iter_mut().zip(zc) {
+                    *e = [(i * ku * z).exp(), (i * kd * z).exp()];
+                }
+                for (e, &z) in ev.iter_mut().zip(zv) {
+                    *e = [m.w.a_u * (-i * ku * z).exp(), m.w.a_d * (-i * kd * z).exp()];
+                }
+            } else {
+                for (ii, &z1) in zc.iter().enumerate() {
+                    for (jj, &z0) in zv.iter().enumerate() {
+                        let (amp, kap) = if z1 > z0 { (m.w.a_d, kd) } else { (m.w.a_u, ku) };
+                        out[ii * nv + jj] += amp * (i * kap * (z1 - z0)).exp();
                     }
-                } else {
-                    for (ii, &z1) in zc.iter().enumerate() {
-                        for (jj, &z0) in zv.iter().enumerate() {
-                            if (z1 > z0) == (side == 1) {
-                                out[ii * nv + jj] += amp * (i * kap * (z1 - z0)).exp();
-                            }
-                        }
-                    }
+                }
+                continue;
+            }
+            for ii in 0..nc {
+                let row = &mut out[ii * nv..(ii + 1) * nv];
+                let dr = &delta[ii * nv..(ii + 1) * nv];
+                for jj in 0..nv {
+                    let side = (dr[jj] > 0.0) as usize;
+                    row[jj] += ec[ii][side] * ev[jj][side];
                 }
             }
         }
@@ -333,39 +379,31 @@ impl CascadeKernel {
         // Δ > 0 pairs first, storing their polylogs; a Δ < 0 pair whose mirror (1 − z_c, 1 − z_v)
         // is in the point sets (the cos-spaced sets of §4 are symmetric) reuses them conjugated.
         let mut slots = vec![[LiSlot { np: 0, li: [ZERO; NP] }; 2]; nc * nv];
-        let mirror = |v: &[f64], x: f64| v.iter().position(|&y| (y - (1.0 - x)).abs() < 1e-13);
         for pass in 0..2 {
-            for (ii, &z1) in zc.iter().enumerate() {
-                for (jj, &z0) in zv.iter().enumerate() {
-                    let delta = z1 - z0;
-                    let side = if delta > 0.0 { 1 } else { 0 };
-                    if (pass == 0) != (side == 1) {
-                        continue;
-                    }
-                    let idx = ii * nv + jj;
-                    let mut tail = ZERO;
-                    if side == 1 {
-                        let mut st = slots[idx];
-                        for (si, slot) in st.iter_mut().enumerate() {
-                            tail += self.model_tail_shared(delta, si, side, None, Some(slot));
-                        }
-                        slots[idx] = st;
-                    } else {
-                        let partner = match (mirror(zc, z1), mirror(zv, z0)) {
-                            (Some(a), Some(b)) => Some(a * nv + b),
-                            _ => None,
-                        };
-                        for si in 0..2 {
-                            let reuse = partner.map(|q| &slots[q][si]);
-                            tail += self.model_tail_shared(delta, si, side, reuse, None);
-                        }
-                    }
-                    let mut k = (out[idx] + tail) * inv_s;
-                    if delta > 0.0 {
-                        k += self.v * (-i * self.flow.lambda * delta).exp();
-                    }
-                    out[idx] = k;
+            for idx in 0..nc * nv {
+                let d = delta[idx];
+                let side = if d > 0.0 { 1 } else { 0 };
+                if (pass == 0) != (side == 1) {
+                    continue;
                 }
+                let mut tail = ZERO;
+                if side == 1 {
+                    let mut st = slots[idx];
+                    for (si, slot) in st.iter_mut().enumerate() {
+                        tail += self.model_tail_shared(d, si, side, None, Some(slot));
+                    }
+                    slots[idx] = st;
+                } else {
+                    for si in 0..2 {
+                        let reuse = partner[idx].map(|q| &slots[q][si]);
+                        tail += self.model_tail_shared(d, si, side, reuse, None);
+                    }
+                }
+                let mut k = (out[idx] + tail) * inv_s;
+                if d > 0.0 {
+                    k += self.v * wake[idx];
+                }
+                out[idx] = k;
             }
         }
         out
