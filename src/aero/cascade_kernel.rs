@@ -61,6 +61,8 @@ pub struct CascadeKernel {
     table: PolylogTable,
     /// ln((R+1)·radius): decay rate of the model error per order
     ln_rx: f64,
+    /// 1/n, n = 1..=R
+    inv_n: Vec<f64>,
 }
 
 impl CascadeKernel {
@@ -197,7 +199,8 @@ impl CascadeKernel {
                 }
             }
         }
-        Ok(CascadeKernel { flow: f, v: f.wake_v(), modes, r, dk, h, q_over, table: PolylogTable::new(), ln_rx })
+        let inv_n = (1..=r).map(|n| 1.0 / n as f64).collect();
+        Ok(CascadeKernel { flow: f, v: f.wake_v(), modes, r, dk, h, q_over, table: PolylogTable::new(), ln_rx, inv_n })
     }
 
     /// Number of explicitly summed modes per side.
@@ -208,12 +211,19 @@ impl CascadeKernel {
     /// Kummer model for one side of the r-sum at offset Δ: returns
     /// (Σ_{n≥1} S_n − Σ_{n=1}^{R} S_n) or zero when the model is negligible beyond R.
     fn model_tail(&self, delta: f64, si: usize, side: usize) -> C {
-        self.model_tail_shared(delta, si, side, None, None)
+        let Some((np, mu, pre)) = self.tail_setup(delta, si, side) else {
+            return ZERO;
+        };
+        let z = mu.exp();
+        let mut li = [ZERO; NP];
+        polylogs(&self.table, mu, z, &mut li[..np]);
+        self.tail_eval(delta, si, side, np, pre, z, &li)
     }
 
-    /// As `model_tail`; the polylogarithms are taken as conj(`reuse`) when given (the mirror pair
-    /// −Δ on the other side has μ' = conj μ, hence Li_p(z') = conj Li_p(z)), and stored in `store`.
-    fn model_tail_shared(&self, delta: f64, si: usize, side: usize, reuse: Option<&LiSlot>, store: Option<&mut LiSlot>) -> C {
+    /// Model order np, μ (z = e^μ) and the exponent `pre` of e^{iσq/s} of the model tail at Δ,
+    /// or None when the model is negligible beyond R. μ depends on Δ, ξ and s/c only, not on σ
+    /// (so Li_p(e^μ) can be shared by all σ: `TailCache`).
+    fn tail_setup(&self, delta: f64, si: usize, side: usize) -> Option<(usize, C, C)> {
         let f = &self.flow;
         let q = self.q_over[si][side] * delta;
         let i = C::i();
@@ -224,9 +234,16 @@ impl CascadeKernel {
         // ≈ e^{−L}((R+1)·radius)^{−(P+1)}, so the order is chosen per pair for ≈ e^{−36}
         let l = -(pre.re + mu.re * (self.r as f64 + 1.0));
         if l > 34.0 {
-            return ZERO;
+            return None;
         }
         let np = (((36.0 - l) / self.ln_rx).ceil() as usize).clamp(2, NP);
+        Some((np, mu, pre))
+    }
+
+    /// The model tail given z = e^μ and Li_p(z), p < np (`tail_setup`).
+    #[allow(clippy::too_many_arguments)]
+    fn tail_eval(&self, delta: f64, si: usize, side: usize, np: usize, pre: C, z: C, li: &[C; NP]) -> C {
+        let i = C::i();
         // g_p = Taylor coefficients of A(x)·exp(iΔ δκ(x)); the factor e^{iΔδκ₀} is applied at the end
         let f0 = i * delta * self.dk[si][side][0];
         let hh = &self.h[si][side];
@@ -238,36 +255,21 @@ impl CascadeKernel {
             }
             g[p] = acc;
         }
-        let mut li = [ZERO; NP];
-        let z = mu.exp();
-        match reuse {
-            Some(slot) if slot.np >= np => {
-                for p in 0..np {
-                    li[p] = slot.li[p].conj();
-                }
-            }
-            _ => polylogs(&self.table, mu, z, &mut li[..np]),
-        }
-        if let Some(st) = store {
-            st.np = np;
-            st.li = li;
-        }
         let mut total = ZERO;
         for p in 0..np {
             total += g[p] * li[p];
         }
         // subtract the explicitly handled first R model terms
-        let mut zn = C::new(1.0, 0.0);
-        let mut head = ZERO;
-        for n in 1..=self.r {
-            zn *= z;
-            let x = 1.0 / n as f64;
-            let mut poly = g[np - 1];
-            for p in (0..np - 1).rev() {
-                poly = poly * x + g[p];
-            }
-            head += zn * poly;
-        }
+        let head = match np {
+            2 => head_sum::<2>(&g, z, &self.inv_n),
+            3 => head_sum::<3>(&g, z, &self.inv_n),
+            4 => head_sum::<4>(&g, z, &self.inv_n),
+            5 => head_sum::<5>(&g, z, &self.inv_n),
+            6 => head_sum::<6>(&g, z, &self.inv_n),
+            7 => head_sum::<7>(&g, z, &self.inv_n),
+            8 => head_sum::<8>(&g, z, &self.inv_n),
+            _ => head_sum::<NP>(&g, z, &self.inv_n),
+        };
         (pre + f0).exp() * (total - head)
     }
 
@@ -304,18 +306,42 @@ impl CascadeKernel {
             }
         }
         let partner = mirror_partners(zc, zv);
-        self.matrix_pairs(zc, zv, &delta, &partner, &wake)
+        let mut cache = TailCache::default();
+        cache.prepare(&self.flow, zc.len() * zv.len());
+        self.matrix_pairs(zc, zv, &delta, &partner, &wake, &mut cache)
     }
 
-    /// `matrix` at the points of a σ-independent collocation context (same M and λ).
+    /// `matrix` at the points of a σ-independent collocation context (same M and λ). The
+    /// polylogarithms of the model tails are σ-independent and kept in a small per-thread cache
+    /// keyed by (M, λ, ξ, s/c, N), so consecutive σ of one blade row share them (identical results).
     pub fn matrix_in(&self, col: &Collocation) -> Vec<C> {
         debug_assert!(col.lambda == self.flow.lambda && col.mach == self.flow.mach);
-        self.matrix_pairs(&col.zc, &col.zv, &col.delta, &col.partner, &col.wake)
+        let n2 = col.zc.len() * col.zv.len();
+        TAIL_CACHE.with(|c| {
+            let mut slots = c.borrow_mut();
+            let key = TailCache::key_of(&self.flow, n2);
+            let pos = match slots.iter().position(|t| t.key == key) {
+                Some(p) => p,
+                None => {
+                    if slots.len() >= TAIL_CACHE_SLOTS {
+                        slots.remove(0);
+                    }
+                    slots.push(TailCache::default());
+                    let last = slots.len() - 1;
+                    slots[last].prepare(&self.flow, n2);
+                    last
+                }
+            };
+            let mut t = slots.remove(pos);
+            let out = self.matrix_pairs(&col.zc, &col.zv, &col.delta, &col.partner, &col.wake, &mut t);
+            slots.push(t);
+            out
+        })
     }
 
     /// The kernel matrix given the pair offsets Δ_ij, the mirror partners of the Δ < 0 pairs and
     /// the wake phases e^{−iλΔ_ij} (all row-major).
-    fn matrix_pairs(&self, zc: &[f64], zv: &[f64], delta: &[f64], partner: &[Option<usize>], wake: &[C]) -> Vec<C> {
+    fn matrix_pairs(&self, zc: &[f64], zv: &[f64], delta: &[f64], partner: &[Option<usize>], wake: &[C], cache: &mut TailCache) -> Vec<C> {
         let (nc, nv) = (zc.len(), zv.len());
         let i = C::i();
         let mut out = vec![ZERO; nc * nv];
@@ -376,9 +402,10 @@ impl CascadeKernel {
             }
         }
         let inv_s = 1.0 / self.flow.spacing;
-        // Δ > 0 pairs first, storing their polylogs; a Δ < 0 pair whose mirror (1 − z_c, 1 − z_v)
-        // is in the point sets (the cos-spaced sets of §4 are symmetric) reuses them conjugated.
-        let mut slots = vec![[LiSlot { np: 0, li: [ZERO; NP] }; 2]; nc * nv];
+        // Δ > 0 pairs first, noting their model orders; a Δ < 0 pair whose mirror (1 − z_c, 1 − z_v)
+        // is in the point sets (the cos-spaced sets of §4 are symmetric) takes its polylogs
+        // conjugated (μ' = conj μ ⇒ Li_p(z') = conj Li_p(z)) when the mirror's order suffices.
+        let mut np_of = vec![[0usize; 2]; nc * nv];
         for pass in 0..2 {
             for idx in 0..nc * nv {
                 let d = delta[idx];
@@ -387,17 +414,26 @@ impl CascadeKernel {
                     continue;
                 }
                 let mut tail = ZERO;
-                if side == 1 {
-                    let mut st = slots[idx];
-                    for (si, slot) in st.iter_mut().enumerate() {
-                        tail += self.model_tail_shared(d, si, side, None, Some(slot));
-                    }
-                    slots[idx] = st;
-                } else {
-                    for si in 0..2 {
-                        let reuse = partner[idx].map(|q| &slots[q][si]);
-                        tail += self.model_tail_shared(d, si, side, reuse, None);
-                    }
+                for si in 0..2 {
+                    let Some((np, mu, pre)) = self.tail_setup(d, si, side) else {
+                        continue;
+                    };
+                    np_of[idx][si] = np;
+                    let z = cache.z(idx, si, mu);
+                    let t = match partner[idx] {
+                        Some(q) if side == 0 && np_of[q][si] >= np => {
+                            let mut li = cache.li(q, si, mu.conj(), &self.table);
+                            for x in li.iter_mut() {
+                                *x = x.conj();
+                            }
+                            self.tail_eval(d, si, side, np, pre, z, &li)
+                        }
+                        _ => {
+                            let li = cache.li(idx, si, mu, &self.table);
+                            self.tail_eval(d, si, side, np, pre, z, &li)
+                        }
+                    };
+                    tail += t;
                 }
                 let mut k = (out[idx] + tail) * inv_s;
                 if d > 0.0 {
@@ -410,11 +446,82 @@ impl CascadeKernel {
     }
 }
 
-/// Stored polylogarithms of one (pair, sign) for reuse by the mirror pair.
-#[derive(Clone, Copy)]
-struct LiSlot {
-    np: usize,
-    li: [C; NP],
+/// Σ_{n=1}^{R} zⁿ Σ_{p<M} g_p n^{−p} (Horner in x = 1/n, `inv_n[n − 1]` = 1/n): the first R
+/// terms of the Kummer model, subtracted from its closed-form sum (§3.3). Four n at a time
+/// (independent Horner chains), with the same operations and summation order as the plain loop.
+#[inline(always)]
+fn head_sum<const M: usize>(g: &[C; NP], z: C, inv_n: &[f64]) -> C {
+    let mut zn = C::new(1.0, 0.0);
+    let mut head = ZERO;
+    let mut chunks = inv_n.chunks_exact(4);
+    for x in &mut chunks {
+        let mut poly = [g[M - 1]; 4];
+        for p in (0..M - 1).rev() {
+            for q in 0..4 {
+                poly[q] = poly[q] * x[q] + g[p];
+            }
+        }
+        for pq in poly {
+            zn *= z;
+            head += zn * pq;
+        }
+    }
+    for &x in chunks.remainder() {
+        zn *= z;
+        let mut poly = g[M - 1];
+        for p in (0..M - 1).rev() {
+            poly = poly * x + g[p];
+        }
+        head += zn * poly;
+    }
+    head
+}
+
+/// σ-independent part of the model tails of §3.3 for one (M, λ, ξ, s/c) and point set:
+/// z = e^μ and Li_p(z), p ≤ P, per (pair, sign), filled on first use. μ = ±2πiq/(s/c) with
+/// q = Δ(sin ξ ± iB cos ξ)/B_C² does not involve σ, and the polylogarithms of orders below the
+/// per-σ model order np do not depend on np, so every σ reuses them with identical results.
+#[derive(Default)]
+struct TailCache {
+    key: [u64; 6],
+    z: Vec<[Option<C>; 2]>,
+    li: Vec<[Option<[C; NP]>; 2]>,
+}
+
+/// Blade rows (M, λ, ξ, s/c, N) whose model-tail polylogarithms are kept per thread.
+const TAIL_CACHE_SLOTS: usize = 4;
+
+thread_local! {
+    static TAIL_CACHE: std::cell::RefCell<Vec<TailCache>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
+impl TailCache {
+    fn key_of(f: &Flow, pairs: usize) -> [u64; 6] {
+        [f.mach.to_bits(), f.lambda.to_bits(), f.sin_xi.to_bits(), f.cos_xi.to_bits(), f.spacing.to_bits(), pairs as u64]
+    }
+
+    fn prepare(&mut self, f: &Flow, pairs: usize) {
+        self.key = Self::key_of(f, pairs);
+        self.z = vec![[None; 2]; pairs];
+        self.li = vec![[None; 2]; pairs];
+    }
+
+    /// z = e^μ of pair `idx`, sign `si` (μ as given by `tail_setup`, σ-independent).
+    fn z(&mut self, idx: usize, si: usize, mu: C) -> C {
+        *self.z[idx][si].get_or_insert_with(|| mu.exp())
+    }
+
+    /// Li_p(e^μ), p ≤ P, of pair `idx`, sign `si`.
+    fn li(&mut self, idx: usize, si: usize, mu: C, table: &PolylogTable) -> [C; NP] {
+        if let Some(li) = self.li[idx][si] {
+            return li;
+        }
+        let z = self.z(idx, si, mu);
+        let mut li = [ZERO; NP];
+        polylogs(table, mu, z, &mut li);
+        self.li[idx][si] = Some(li);
+        li
+    }
 }
 
 #[cfg(test)]
