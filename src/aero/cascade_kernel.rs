@@ -129,17 +129,20 @@ impl CascadeKernel {
         let dk0 = m2 * lam * cs * cs / bc2;
         let mut a = [[[ZERO; NP]; 2]; 2];
         let mut dk = [[[ZERO; NP]; 2]; 2];
+        let trig = cauchy_trig();
         'retry: for _attempt in 0..40 {
             a = [[[ZERO; NP]; 2]; 2];
             dk = [[[ZERO; NP]; 2]; 2];
             for (si, sgn) in [1.0f64, -1.0].iter().enumerate() {
-                for m in 0..CAUCHY_POINTS {
-                    let th = 2.0 * PI * m as f64 / CAUCHY_POINTS as f64;
-                    let x = C::from_polar(rho, th);
+                for &(cth, sth) in trig.iter() {
+                    // x = ρ e^{iθ}, θ = 2πm/24
+                    let x = C::new(rho * cth, rho * sth);
                     let inv_beta = s * x / (sig * x + sgn * 2.0 * PI);
                     let beta = 1.0 / inv_beta;
                     let u = -c_u * inv_beta - c_uu * inv_beta * inv_beta;
-                    if u.norm() > 0.5 {
+                    // |u| > 0.5 (hypot only in the rounding band of the squared test)
+                    let n2 = u.norm_sqr();
+                    if n2 > 0.250_001 || (n2 > 0.249_999 && u.norm() > 0.5) {
                         rho *= 0.5;
                         continue 'retry;
                     }
@@ -149,9 +152,10 @@ impl CascadeKernel {
                     let beta_u = -c_u - c_uu * inv_beta;
                     let corr = i * cs * sgn * b * beta_u / ((sq + 1.0) * bc2);
                     let vals = [(w.a_u, dk0 - corr), (w.a_d, dk0 + corr)];
+                    // e^{−ipθ}/ρ^p by the step e^{−iθ}/ρ
+                    let step = C::new((1.0 / rho) * cth, (1.0 / rho) * -sth);
                     for (side, (av, dv)) in vals.iter().enumerate() {
                         let mut ph = C::new(1.0, 0.0);
-                        let step = C::from_polar(1.0 / rho, -th);
                         for p in 0..NP {
                             a[si][side][p] += av * ph;
                             dk[si][side][p] += dv * ph;
@@ -183,8 +187,10 @@ impl CascadeKernel {
                 for p in 1..NP {
                     for j in 1..=p {
                         let fj = (j as f64) * i * d[j] / p as f64;
-                        for m in 1..=p {
-                            let prev = e[p - j][m - 1];
+                        // E_q has degree q and no constant term for q ≥ 1 (E_0 = 1)
+                        let q = p - j;
+                        for m in (q.min(1) + 1)..=(q + 1) {
+                            let prev = e[q][m - 1];
                             e[p][m] += fj * prev;
                         }
                     }
@@ -192,8 +198,9 @@ impl CascadeKernel {
                 let av = &a[si][side];
                 for p in 0..NP {
                     for j in 0..=p {
-                        for m in 0..=(p - j) {
-                            h[si][side][p][m] += av[j] * e[p - j][m];
+                        let q = p - j;
+                        for m in q.min(1)..=q {
+                            h[si][side][p][m] += av[j] * e[q][m];
                         }
                     }
                 }
@@ -444,6 +451,19 @@ impl CascadeKernel {
         }
         out
     }
+}
+
+/// (cos θ, sin θ) of the Cauchy-integral samples θ = 2πm/24 (computed once).
+fn cauchy_trig() -> &'static [(f64, f64); CAUCHY_POINTS] {
+    static T: std::sync::OnceLock<[(f64, f64); CAUCHY_POINTS]> = std::sync::OnceLock::new();
+    T.get_or_init(|| {
+        let mut t = [(0.0, 0.0); CAUCHY_POINTS];
+        for (m, e) in t.iter_mut().enumerate() {
+            let th = 2.0 * PI * m as f64 / CAUCHY_POINTS as f64;
+            *e = (th.cos(), th.sin());
+        }
+        t
+    })
 }
 
 /// Σ_{n=1}^{R} zⁿ Σ_{p<M} g_p n^{−p} (Horner in x = 1/n, `inv_n[n − 1]` = 1/n): the first R
