@@ -327,19 +327,15 @@ impl CascadeKernel {
         TAIL_CACHE.with(|c| {
             let mut slots = c.borrow_mut();
             let key = TailCache::key_of(&self.flow, n2);
-            let pos = match slots.iter().position(|t| t.key == key) {
-                Some(p) => p,
+            let mut t = match slots.iter().position(|t| t.key == key) {
+                Some(p) => slots.remove(p),
                 None => {
-                    if slots.len() >= TAIL_CACHE_SLOTS {
-                        slots.remove(0);
-                    }
-                    slots.push(TailCache::default());
-                    let last = slots.len() - 1;
-                    slots[last].prepare(&self.flow, n2);
-                    last
+                    // least recently used slot (buffers reused), or a new one
+                    let mut t = if slots.len() >= TAIL_CACHE_SLOTS { slots.remove(0) } else { TailCache::default() };
+                    t.prepare(&self.flow, n2);
+                    t
                 }
             };
-            let mut t = slots.remove(pos);
             let out = self.matrix_pairs(&col.zc, &col.zv, &col.delta, &col.partner, &col.wake, &mut t);
             slots.push(t);
             out
@@ -429,14 +425,14 @@ impl CascadeKernel {
                     let z = cache.z(idx, si, mu);
                     let t = match partner[idx] {
                         Some(q) if side == 0 && np_of[q][si] >= np => {
-                            let mut li = cache.li(q, si, mu.conj(), &self.table);
+                            let mut li = cache.li(q, si, mu.conj(), np, &self.table);
                             for x in li.iter_mut() {
                                 *x = x.conj();
                             }
                             self.tail_eval(d, si, side, np, pre, z, &li)
                         }
                         _ => {
-                            let li = cache.li(idx, si, mu, &self.table);
+                            let li = cache.li(idx, si, mu, np, &self.table);
                             self.tail_eval(d, si, side, np, pre, z, &li)
                         }
                     };
@@ -498,14 +494,19 @@ fn head_sum<const M: usize>(g: &[C; NP], z: C, inv_n: &[f64]) -> C {
 }
 
 /// σ-independent part of the model tails of §3.3 for one (M, λ, ξ, s/c) and point set:
-/// z = e^μ and Li_p(z), p ≤ P, per (pair, sign), filled on first use. μ = ±2πiq/(s/c) with
-/// q = Δ(sin ξ ± iB cos ξ)/B_C² does not involve σ, and the polylogarithms of orders below the
-/// per-σ model order np do not depend on np, so every σ reuses them with identical results.
+/// z = e^μ and Li_p(z) per (pair, sign), filled on first use. μ = ±2πiq/(s/c) with
+/// q = Δ(sin ξ ± iB cos ξ)/B_C² does not involve σ, and Li_p of the orders p < np that a σ needs
+/// do not depend on np (`polylogs` computes each order independently), so every σ reuses them
+/// with identical results; a σ needing a higher order recomputes that entry.
 #[derive(Default)]
 struct TailCache {
     key: [u64; 6],
-    z: Vec<[Option<C>; 2]>,
-    li: Vec<[Option<[C; NP]>; 2]>,
+    /// index 2·pair + sign
+    z: Vec<C>,
+    has_z: Vec<bool>,
+    li: Vec<[C; NP]>,
+    /// orders held in `li` (0: none)
+    li_np: Vec<u8>,
 }
 
 /// Blade rows (M, λ, ξ, s/c, N) whose model-tail polylogarithms are kept per thread.
@@ -520,27 +521,36 @@ impl TailCache {
         [f.mach.to_bits(), f.lambda.to_bits(), f.sin_xi.to_bits(), f.cos_xi.to_bits(), f.spacing.to_bits(), pairs as u64]
     }
 
+    /// Empty the cache (keeping its buffers) for a new blade row.
     fn prepare(&mut self, f: &Flow, pairs: usize) {
         self.key = Self::key_of(f, pairs);
-        self.z = vec![[None; 2]; pairs];
-        self.li = vec![[None; 2]; pairs];
+        self.z.resize(2 * pairs, ZERO);
+        self.li.resize(2 * pairs, [ZERO; NP]);
+        self.has_z.clear();
+        self.has_z.resize(2 * pairs, false);
+        self.li_np.clear();
+        self.li_np.resize(2 * pairs, 0);
     }
 
     /// z = e^μ of pair `idx`, sign `si` (μ as given by `tail_setup`, σ-independent).
     fn z(&mut self, idx: usize, si: usize, mu: C) -> C {
-        *self.z[idx][si].get_or_insert_with(|| mu.exp())
+        let e = 2 * idx + si;
+        if !self.has_z[e] {
+            self.z[e] = mu.exp();
+            self.has_z[e] = true;
+        }
+        self.z[e]
     }
 
-    /// Li_p(e^μ), p ≤ P, of pair `idx`, sign `si`.
-    fn li(&mut self, idx: usize, si: usize, mu: C, table: &PolylogTable) -> [C; NP] {
-        if let Some(li) = self.li[idx][si] {
-            return li;
+    /// Li_p(e^μ), p < np (at least), of pair `idx`, sign `si`.
+    fn li(&mut self, idx: usize, si: usize, mu: C, np: usize, table: &PolylogTable) -> [C; NP] {
+        let e = 2 * idx + si;
+        if (self.li_np[e] as usize) < np {
+            let z = self.z(idx, si, mu);
+            polylogs(table, mu, z, &mut self.li[e][..np]);
+            self.li_np[e] = np as u8;
         }
-        let z = self.z(idx, si, mu);
-        let mut li = [ZERO; NP];
-        polylogs(table, mu, z, &mut li);
-        self.li[idx][si] = Some(li);
-        li
+        self.li[e]
     }
 }
 
