@@ -620,3 +620,147 @@ fn random_inputs_never_nan_or_panic() {
         }
     }
 }
+
+/// Relative difference of two coefficient sets: max |a − b| over the four coefficients,
+/// divided by the largest |b|.
+fn rel_diff(a: &Coefficients, b: &Coefficients) -> f64 {
+    let scale = arr(b).iter().map(|z| z.norm()).fold(0.0, f64::max);
+    max_err(&arr(a), &arr(b)) / scale
+}
+
+#[test]
+fn batch_and_context_equal_single_evaluations() {
+    // the batch path (shared σ-independent work) against one-at-a-time calls made on a fresh
+    // thread (empty per-thread caches), including σ at and within 1e-9 rad of a resonance phase
+    // (where cascade_coefficients extrapolates) and a σ that is 2π-periodic
+    let cases = [
+        (0.7, 0.5, 45.0, 1.0, 12usize),
+        (0.85, 2.0, 60.0, 2.0, 8),
+        (0.3, 0.1, 40.0, 4.0, 8),
+        (0.6, 4.0, 75.0, 1.5, 8),
+        (0.0, 0.5, 0.0, 1.0, 8),
+        (0.8, 1.0, -20.0, 0.8, 10),
+    ];
+    let mut checked = 0;
+    let mut near = 0;
+    for (m, k, xi, s, n) in cases {
+        let xi = f64::to_radians(xi);
+        let mut sigmas: Vec<f64> = [0.0, 45.0, 90.0, 180.0, 270.0, -135.0, 400.0].iter().map(|d: &f64| d.to_radians()).collect();
+        for ph in resonance_phases(m, k, xi, s) {
+            sigmas.extend([ph, ph + 5e-10, ph - 5e-10, ph + 1e-6]);
+        }
+        let base = CascadeParams { mach: m, reduced_frequency: k, interblade_phase: 0.0, stagger: xi, spacing: s, isolated: false, points: n };
+        let batch = cascade_coefficients_phases(&base, &sigmas).unwrap();
+        let ctx = CascadeContext::new(m, k, n).unwrap();
+        let single: Vec<CascadeResult> = std::thread::scope(|sc| {
+            sc.spawn(|| {
+                sigmas
+                    .iter()
+                    .map(|&sg| cascade_coefficients(&CascadeParams { interblade_phase: sg, ..base.clone() }).unwrap())
+                    .collect()
+            })
+            .join()
+            .unwrap()
+        });
+        assert_eq!(batch.len(), sigmas.len());
+        for ((b, a), &sg) in batch.iter().zip(&single).zip(&sigmas) {
+            let c = ctx.coefficients(xi, s, sg).unwrap();
+            for r in [b, &c] {
+                let e = rel_diff(&r.coefficients, &a.coefficients);
+                assert!(e <= 1e-12, "M={m} k={k} σ={sg}: batch/context vs single {e:.2e}");
+                assert!((r.c_prime - a.c_prime).norm() <= 1e-12 * a.c_prime.norm(), "c′ at σ={sg}");
+                assert_eq!(r.resonance, a.resonance, "resonance report at σ={sg}");
+            }
+            near += a.resonance.near_resonance as usize;
+            checked += 1;
+        }
+    }
+    assert!(near >= 10, "the near-resonance branch was exercised only {near} times");
+    // isolated: σ is ignored, one evaluation for all
+    let iso = CascadeParams { mach: 0.5, reduced_frequency: 0.5, isolated: true, points: 8, ..Default::default() };
+    let r = cascade_coefficients_phases(&iso, &[0.0, 1.0]).unwrap();
+    assert_eq!(r[0], cascade_coefficients(&iso).unwrap());
+    assert_eq!(r[1], r[0]);
+    // invalid inputs are rejected as in the single path
+    assert_eq!(field_of(CascadeContext::new(1.2, 0.5, 8).err().unwrap()), "mach");
+    assert_eq!(field_of(CascadeContext::new(0.5, 0.5, 8).unwrap().coefficients(0.0, 0.01, 0.0).expect_err("s/c = 0.01")), "spacing");
+    assert_eq!(field_of(cascade_coefficients_phases(&CascadeParams { points: 1, ..iso }, &[0.0]).err().unwrap()), "points");
+    eprintln!("batch/context = single on {checked} sets ({near} near resonance)");
+}
+
+#[test]
+fn collocation_count_study_high_reduced_frequency() {
+    // N = 6, 8, 10, 12 (and 16, as a check on the reference) against N = 24 for SR-3-like strips:
+    // M_eff 0.3–0.85, stagger 40–75°, s/c 1–4, σ = 0, 45, 90, 180, 270°, k = 0.1 … 17.8.
+    // Error of a set: max|c_N − c_24| over the four coefficients / max|c_24|. Debug builds run
+    // k ≤ 2 only (the max-bounds below hold on any subset; the median bounds need the full grid).
+    let full = !cfg!(debug_assertions);
+    let machs = [0.3, 0.6, 0.85];
+    let staggers = [40.0, 60.0, 75.0];
+    let spacings = [1.0, 2.0, 4.0];
+    let sigmas = [0.0, 45.0, 90.0, 180.0, 270.0];
+    let ks: &[f64] = if full { &[0.1, 0.5, 1.0, 2.0, 4.0, 8.0, 12.0, 17.8] } else { &[0.1, 0.5, 1.0, 2.0] };
+    let ns = [6usize, 8, 10, 12, 16];
+    eprintln!(
+        "collocation count study: max (median) over {} strips of max|c_N − c_24|/max|c_24|",
+        machs.len() * staggers.len() * spacings.len() * sigmas.len()
+    );
+    eprintln!("{:>5} {:>19} {:>19} {:>19} {:>19} {:>19}", "k", "N=6", "N=8", "N=10", "N=12", "N=16");
+    let mut table = vec![];
+    for &k in ks {
+        let mut errs = vec![vec![]; ns.len()];
+        for &m in &machs {
+            for &xi in &staggers {
+                for &s in &spacings {
+                    let sig_r: Vec<f64> = sigmas.iter().map(|d: &f64| d.to_radians()).collect();
+                    let base = CascadeParams { mach: m, reduced_frequency: k, interblade_phase: 0.0, stagger: f64::to_radians(xi), spacing: s, isolated: false, points: 24 };
+                    let reference = cascade_coefficients_phases(&base, &sig_r).unwrap();
+                    for (e, &n) in errs.iter_mut().zip(&ns) {
+                        let r = cascade_coefficients_phases(&CascadeParams { points: n, ..base.clone() }, &sig_r).unwrap();
+                        for ((a, b), &sg) in r.iter().zip(&reference).zip(&sig_r) {
+                            e.push((rel_diff(&a.coefficients, &b.coefficients), (m, xi, s, sg.to_degrees())));
+                        }
+                    }
+                }
+            }
+        }
+        let row: Vec<(f64, f64)> = errs
+            .iter_mut()
+            .map(|e| {
+                e.sort_by(|a, b| a.0.total_cmp(&b.0));
+                (e[e.len() - 1].0, e[e.len() / 2].0)
+            })
+            .collect();
+        let w = errs[3][errs[3].len() - 1].1;
+        eprintln!(
+            "{k:>5} {}   (N=12 worst: M={} ξ={} s/c={} σ={}°)",
+            row.iter().map(|(mx, md)| format!("{:>19}", format!("{mx:.1e} ({md:.1e})"))).collect::<Vec<_>>().join(" "),
+            w.0,
+            w.1,
+            w.2,
+            w.3
+        );
+        table.push((k, row));
+    }
+    // bounds verified on the full grid (observed values in brackets), columns N = 6, 8, 10, 12, 16
+    for (k, row) in &table {
+        let (mx, md): (Vec<f64>, Vec<f64>) = row.iter().cloned().unzip();
+        if *k <= 1.0 {
+            assert!(mx[3] < 5e-6, "k={k}: N=12 max {:.1e} (≤ 2.2e-6 observed)", mx[3]);
+            assert!(mx[1] < 1e-2, "k={k}: N=8 max {:.1e} (≤ 4.7e-3 observed)", mx[1]);
+            assert!(mx[4] < 1e-6, "k={k}: N=16 max {:.1e}", mx[4]);
+        }
+        if *k <= 2.0 {
+            assert!(mx[3] < 2e-2, "k={k}: N=12 max {:.1e} (9.7e-3 observed at k = 2)", mx[3]);
+            assert!(mx[1] < 1e-1, "k={k}: N=8 max {:.1e} (5.0e-2 observed at k = 2)", mx[1]);
+        }
+        if full && *k <= 2.0 {
+            assert!(md[3] < 1e-8 && md[1] < 3e-4, "k={k}: medians N=12 {:.1e}, N=8 {:.1e}", md[3], md[1]);
+        }
+        if full && *k <= 4.0 {
+            // typical strips still converge with N; the median error falls from N = 6 to 16
+            assert!(md[3] < 2e-3, "k={k}: N=12 median {:.1e} (6.0e-4 observed at k = 4)", md[3]);
+            assert!(md.windows(2).all(|w| w[1] < w[0]), "k={k}: medians not decreasing in N: {md:?}");
+        }
+    }
+}
