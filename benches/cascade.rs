@@ -1,8 +1,9 @@
 //! `cargo bench --bench cascade`: µs per full coefficient set (N = 12 unless stated) for
-//! compressible and incompressible cascades and the isolated compressible (Possio) airfoil.
+//! compressible and incompressible cascades and the isolated compressible (Possio) airfoil, and
+//! per set of an 8-σ `cascade_coefficients_phases` batch.
 //! Plain `std::time::Instant` loop; each case is timed in 7 batches and the minimum and median
 //! batch are printed (the minimum is the figure least disturbed by other load on the machine).
-use propflutter::aero::cascade::{cascade_coefficients, CascadeParams};
+use propflutter::aero::cascade::{cascade_coefficients, cascade_coefficients_phases, CascadeParams};
 use propflutter::aero::cascade_collocation::{points, solve};
 use propflutter::aero::cascade_kernel::CascadeKernel;
 use propflutter::aero::cascade_waves::Flow;
@@ -16,18 +17,50 @@ fn min_median(mut v: Vec<f64>) -> (f64, f64) {
     (v[0], v[v.len() / 2])
 }
 
+/// Times one case twice: consecutive calls differing only in σ (as in a σ loop: the per-thread
+/// caches of the σ-independent work hit) and differing in stagger (a new blade row each call: only
+/// the (M, k, N) collocation context is reused).
 fn time(label: &str, p: &CascadeParams, reps: usize) {
     let _ = cascade_coefficients(p).unwrap(); // warm-up
+    let mut acc = 0.0;
+    let mut run = |vary_row: bool| {
+        let batches: Vec<f64> = (0..BATCHES)
+            .map(|_| {
+                let t = Instant::now();
+                for j in 0..reps {
+                    let mut q = p.clone();
+                    if vary_row {
+                        q.stagger += 1e-9 * j as f64;
+                    } else {
+                        q.interblade_phase += 1e-9 * j as f64; // defeat any constant folding
+                    }
+                    acc += cascade_coefficients(black_box(&q)).unwrap().coefficients.l_h.re;
+                }
+                t.elapsed().as_secs_f64() * 1e6 / reps as f64
+            })
+            .collect();
+        min_median(batches)
+    };
+    let (lo, med) = run(false);
+    let (lo_r, med_r) = run(true);
+    black_box(acc);
+    println!("{label:<52} min {lo:>8.1} µs  median {med:>8.1} µs per set (new row each call: min {lo_r:.1}, median {med_r:.1})");
+}
+
+/// µs per set through `cascade_coefficients_phases` (8 σ per call sharing the σ-independent work).
+fn time_phases(label: &str, p: &CascadeParams, reps: usize) {
+    let sigmas: Vec<f64> = (0..8).map(|j| (-180.0 + 45.0 * j as f64 + 7.0f64).to_radians()).collect();
+    let _ = cascade_coefficients_phases(p, &sigmas).unwrap();
     let mut acc = 0.0;
     let batches: Vec<f64> = (0..BATCHES)
         .map(|_| {
             let t = Instant::now();
             for j in 0..reps {
                 let mut q = p.clone();
-                q.interblade_phase += 1e-9 * j as f64; // defeat any constant folding
-                acc += cascade_coefficients(black_box(&q)).unwrap().coefficients.l_h.re;
+                q.stagger += 1e-9 * j as f64; // a new blade row each call (no cache carry-over)
+                acc += cascade_coefficients_phases(black_box(&q), &sigmas).unwrap()[3].coefficients.l_h.re;
             }
-            t.elapsed().as_secs_f64() * 1e6 / reps as f64
+            t.elapsed().as_secs_f64() * 1e6 / (reps * sigmas.len()) as f64
         })
         .collect();
     black_box(acc);
@@ -83,6 +116,10 @@ fn main() {
     time("cascade M=0   k=0.5 xi=0  s/c=1 sigma=90", &cascade(0.0, 0.5, 0.0, 1.0, 90.0, 12), 500);
     time("cascade M=0.8 k=1.0 xi=60 s/c=0.8 sigma=-90", &cascade(0.8, 1.0, 60.0, 0.8, -90.0, 12), 500);
     time("cascade M=0.7 k=0.5 xi=45 s/c=1 sigma=60 N=16", &cascade(0.7, 0.5, 45.0, 1.0, 60.0, 16), 300);
+    time("cascade M=0.7 k=0.5 xi=45 s/c=1 sigma=60 N=8", &cascade(0.7, 0.5, 45.0, 1.0, 60.0, 8), 500);
+    time("cascade M=0.85 k=2 xi=60 s/c=2 sigma=-90 N=8", &cascade(0.85, 2.0, 60.0, 2.0, -90.0, 8), 200);
+    time_phases("phases x8: M=0.7 k=0.5 xi=45 s/c=1 N=8", &cascade(0.7, 0.5, 45.0, 1.0, 0.0, 8), 60);
+    time_phases("phases x8: M=0.85 k=2 xi=60 s/c=2 N=8", &cascade(0.85, 2.0, 60.0, 2.0, 0.0, 8), 25);
     time("cascade M=0.7 k=0.5 xi=45 s/c=200 sigma=0", &cascade(0.7, 0.5, 45.0, 200.0, 0.0, 12), 10);
     breakdown(0.7, 0.5, 45.0, 1.0, 60.0, 12, 500);
     breakdown(0.0, 0.5, 0.0, 1.0, 90.0, 12, 500);
