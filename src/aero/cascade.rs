@@ -357,7 +357,11 @@ pub fn cascade_coefficients_phases(base: &CascadeParams, sigmas: &[f64]) -> Resu
 /// Never returns NaN/∞: bad input → `Error::Input` naming the field; an accepted but extreme
 /// combination whose mode sum would need more than 20 000 explicit modes per side (very large
 /// s/c·k·M/(1 − M)) → `Error::NotConverged` (use `isolated` there).
-/// Cost (N = 12, s/c ≈ 1): about 60–160 µs per set natively; isolated Possio about 150–180 µs.
+/// Cost (s/c ≈ 1, k ≤ 1): about 30–40 µs per set at N = 8 and 40–85 µs at N = 12 natively when
+/// consecutive calls share the blade row (M, k, ξ, s/c, N) and differ in σ (the per-thread caches
+/// of the σ-independent work hit: `Collocation::cached`, the kernel's model-tail cache), 1.4–2×
+/// that for a new blade row; isolated Possio about 150–180 µs. For several σ of one blade row use
+/// `cascade_coefficients_phases` or a `CascadeContext` (identical results).
 pub fn cascade_coefficients(p: &CascadeParams) -> Result<CascadeResult> {
     validate(p)?;
     let k = p.reduced_frequency;

@@ -9,6 +9,8 @@
 //! * right-hand sides (Eq. 15, w/W = 2ik(h/c + δz/c) + δ): bending w/W = 1 (per unit plate
 //!   velocity/W, multiplied by iλ afterwards), pitch about the LE w/W = 1 + iλz_i.
 //! * L/(ρW²c) = −Σ_j γ_j, M_LE/(ρW²c²) = −Σ_j z_j γ_j.
+//! * everything above except K(Δ_ij) depends on (M, λ, N) only (not on σ, ξ or s/c): it is built
+//!   once per (M, λ, N) as a `Collocation` (kept in a small per-thread cache) and reused.
 
 #![allow(clippy::needless_range_loop)] // index loops mirror the formulas' subscripts
 

@@ -14,6 +14,16 @@
 //! usual blade-row parameters); the model order is chosen per (i, j) pair from the decay of the
 //! first neglected term, and the mirror pair (−Δ) reuses the polylogarithms (μ → conj μ).
 //! Checked against a brute-force mode sum (±30 000 modes) to 2e−13 relative.
+//!
+//! Cost (`matrix`): the explicit modes use the product form e^{iκz_i}·A e^{−iκz_j}, with the sine
+//! and cosine of Re κ z shared by the up- and downstream waves of a cut-off pair (κ_u = conj κ_d);
+//! z = e^μ and Li_p(z) of the model tails do not depend on σ (μ = ±2πiq/(s/c)) and are kept per
+//! blade row (M, λ, ξ, s/c, N) in a per-thread cache, so a σ sweep computes them once. Every
+//! value is computed with the same floating-point operations as the plain formulas (results are
+//! bit-identical to the uncached evaluation).
+//! Accuracy caveat: with many explicit modes (R ≳ 100, i.e. large k·(s/c) at high M) the
+//! subtraction of the first R model terms from the closed-form sum loses digits (the matrix and
+//! pointwise `value` then differ by up to ~1e−8 at R ≈ 300 and ~1e−3 at R ≈ 1500).
 
 #![allow(clippy::needless_range_loop)] // index loops mirror the formulas' subscripts
 
