@@ -685,7 +685,14 @@ fn batch_and_context_equal_single_evaluations() {
     assert_eq!(field_of(CascadeContext::new(1.2, 0.5, 8).err().unwrap()), "mach");
     assert_eq!(field_of(CascadeContext::new(0.5, 0.5, 8).unwrap().coefficients(0.0, 0.01, 0.0).expect_err("s/c = 0.01")), "spacing");
     assert_eq!(field_of(cascade_coefficients_phases(&CascadeParams { points: 1, ..iso }, &[0.0]).err().unwrap()), "points");
+    // one context may be shared by threads
+    fn send_sync<T: Send + Sync>(_: &T) {}
+    send_sync(&ctx_shared());
     eprintln!("batch/context = single on {checked} sets ({near} near resonance)");
+}
+
+fn ctx_shared() -> CascadeContext {
+    CascadeContext::new(0.5, 0.5, 8).unwrap()
 }
 
 #[test]
