@@ -3,6 +3,7 @@
 //! Paper Eq. (1)–(10), (20)–(23); beam-model.md §3.
 
 pub mod assembly;
+pub mod band;
 pub mod element;
 pub mod equilibrium;
 pub mod model;
@@ -11,4 +12,4 @@ pub mod shape;
 
 pub use equilibrium::{continue_equilibrium, solve_equilibrium, Equilibrium, NewtonSettings};
 pub use model::BladeModel;
-pub use modes::{linearise, natural_modes, LinearSystem, Mode};
+pub use modes::{linearise, natural_modes, natural_modes_from, natural_modes_full, LinearSystem, Mode};

@@ -1,0 +1,84 @@
+//! Timing harness of the structural half of the flutter line (ignored by default):
+//! `cargo test --release --test structure_perf -- --ignored --nocapture`.
+//! The strips come from `strips_at` (no aerodynamic tables), so it also runs under callgrind.
+
+use propflutter::aero::momentum::MomentumSolution;
+use propflutter::aero::steady::steady_load_vector;
+use propflutter::aero::strip::Strip;
+use propflutter::case::{preset, Case};
+use propflutter::flutter::aero_table::strips_at;
+use propflutter::flutter::operating::{operating_line, OperatingPoint};
+use propflutter::structure::{continue_equilibrium, linearise, natural_modes, BladeModel, Equilibrium, NewtonSettings};
+use std::time::Instant;
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+type Line = Vec<(OperatingPoint, Vec<Strip>, Option<MomentumSolution>)>;
+
+fn line(case: &Case) -> Line {
+    let model = BladeModel::from_case(case, case.blade.fiber_deg).unwrap();
+    operating_line(case)
+        .into_iter()
+        .map(|p| {
+            let (s, m) = strips_at(case, &model, &p).unwrap();
+            (p, s, m)
+        })
+        .collect()
+}
+
+/// Equilibria along the line: (ms, Newton iterations).
+#[inline(never)]
+fn equilibria(case: &Case, fiber: f64, line: &Line) -> (f64, usize, Vec<Equilibrium>, BladeModel) {
+    let model = BladeModel::from_case(case, fiber).unwrap();
+    let t = Instant::now();
+    let mut eqs: Vec<Equilibrium> = Vec::new();
+    for (p, strips, mom) in line {
+        let loads = mom.as_ref().map(|s| steady_load_vector(&model, strips, s));
+        let eq = continue_equilibrium(&model, eqs.last(), p.omega, loads.as_ref(), &NewtonSettings::default()).unwrap();
+        eqs.push(eq);
+    }
+    let its = eqs.iter().map(|e| e.iterations).sum();
+    (t.elapsed().as_secs_f64() * 1e3, its, eqs, model)
+}
+
+#[inline(never)]
+fn linearise_all(model: &BladeModel, eqs: &[Equilibrium]) -> Vec<propflutter::structure::LinearSystem> {
+    eqs.iter().map(|e| linearise(model, e)).collect()
+}
+
+#[inline(never)]
+fn eigen_all(systems: &[propflutter::structure::LinearSystem], count: usize) -> usize {
+    systems.iter().map(|s| natural_modes(s, count).unwrap().len()).sum()
+}
+
+#[test]
+#[ignore]
+fn structure_line_breakdown() {
+    let case = preset("sr3").unwrap();
+    let l = line(&case);
+    let count = case.analysis.modes + 3;
+    let reps: usize = std::env::var("PERF_REPS").ok().and_then(|s| s.parse().ok()).unwrap_or(7);
+    let (mut t_eq, mut t_lin, mut t_eig, mut its) = (Vec::new(), Vec::new(), Vec::new(), 0);
+    for rep in 0..reps {
+        let (ms, it, eqs, model) = equilibria(&case, 30.0 + rep as f64 * 1e-9, &l);
+        t_eq.push(ms);
+        its = it;
+        let t = Instant::now();
+        let systems = linearise_all(&model, &eqs);
+        t_lin.push(t.elapsed().as_secs_f64() * 1e3);
+        let t = Instant::now();
+        assert!(eigen_all(&systems, count) > 0);
+        t_eig.push(t.elapsed().as_secs_f64() * 1e3);
+    }
+    let n = l.len() as f64;
+    eprintln!(
+        "points {n} | equilibrium {:.2} ms ({its} Newton iterations) | linearise {:.2} ms | eigen {:.2} ms ({:.3} ms/point)",
+        median(t_eq),
+        median(t_lin),
+        median(t_eig.clone()),
+        median(t_eig) / n
+    );
+}
