@@ -8,7 +8,7 @@ use propflutter::aero::strip::Strip;
 use propflutter::case::{preset, Case};
 use propflutter::flutter::aero_table::strips_at;
 use propflutter::flutter::operating::{operating_line, OperatingPoint};
-use propflutter::structure::{continue_equilibrium, linearise, natural_modes, BladeModel, Equilibrium, NewtonSettings};
+use propflutter::structure::{continue_equilibrium, continue_equilibrium_from, line_guess, predict_state, linearise, natural_modes, BladeModel, Equilibrium, NewtonSettings};
 use std::time::Instant;
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -81,4 +81,47 @@ fn structure_line_breakdown() {
         median(t_eig.clone()),
         median(t_eig) / n
     );
+}
+
+/// Warm starts of the steady states: (ms, Newton iterations) along the line for
+/// `guess(i, equilibria so far)`.
+/// A guess for point i from the states solved so far.
+type Guess<'a> = &'a dyn Fn(usize, &[Equilibrium]) -> Option<nalgebra::DVector<f64>>;
+
+fn warm_line(case: &Case, fiber: f64, line: &Line, guess: Guess) -> (f64, usize, Vec<Equilibrium>) {
+    let model = BladeModel::from_case(case, fiber).unwrap();
+    let t = Instant::now();
+    let mut eqs: Vec<Equilibrium> = Vec::new();
+    for (i, (p, strips, mom)) in line.iter().enumerate() {
+        let loads = mom.as_ref().map(|s| steady_load_vector(&model, strips, s));
+        let g = guess(i, &eqs);
+        let eq = continue_equilibrium_from(&model, eqs.last(), g.as_ref(), p.omega, loads.as_ref(), &NewtonSettings::default()).unwrap();
+        eqs.push(eq);
+    }
+    (t.elapsed().as_secs_f64() * 1e3, eqs.iter().map(|e| e.iterations).sum(), eqs)
+}
+
+#[test]
+#[ignore]
+fn equilibrium_warm_starts() {
+    let case = preset("sr3").unwrap();
+    let l = line(&case);
+    let secant = |i: usize, eqs: &[Equilibrium]| predict_state(&eqs[i.saturating_sub(2)..], l[i].0.omega);
+    let quad = |i: usize, eqs: &[Equilibrium]| predict_state(eqs, l[i].0.omega);
+    let (ms, its, base) = warm_line(&case, 30.0, &l, &|_, _| None);
+    eprintln!("cold continuation: {its} iterations, {ms:.2} ms");
+    let (ms, its, sec) = warm_line(&case, 30.0, &l, &secant);
+    let dq = base.iter().zip(&sec).map(|(a, b)| (&a.q - &b.q).norm() / a.q.norm()).fold(0.0, f64::max);
+    eprintln!("secant along the line: {its} iterations, {ms:.2} ms, max |Δq|/|q| vs cold {dq:.1e}");
+    let (ms, its, _) = warm_line(&case, 30.0, &l, &quad);
+    eprintln!("quadratic along the line: {its} iterations, {ms:.2} ms");
+    for step in [0.5, 1.0, 5.0] {
+        let (_, _, prev) = warm_line(&case, 30.0 - step, &l, &quad);
+        let (ms, its, _) = warm_line(&case, 30.0, &l, &|i, _| Some(prev[i].q.clone()));
+        eprintln!("fibre step {step}°: previous fibre, same point: {its} iterations, {ms:.2} ms");
+        let (ms, its, _) = warm_line(&case, 30.0, &l, &|i, eqs| if i == 0 { Some(prev[0].q.clone()) } else { Some(&prev[i].q + (&eqs[i - 1].q - &prev[i - 1].q)) });
+        eprintln!("fibre step {step}°: previous fibre + change at the previous point: {its} iterations, {ms:.2} ms");
+        let (ms, its, _) = warm_line(&case, 30.0, &l, &|i, eqs| line_guess(eqs, Some(&prev), l[i].0.omega));
+        eprintln!("fibre step {step}°: line predictor + its error at the previous fibre: {its} iterations, {ms:.2} ms");
+    }
 }

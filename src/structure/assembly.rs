@@ -72,15 +72,45 @@ pub fn element_transform(el: &Element) -> ElementMatrix {
     t
 }
 
-/// Element DOFs in the element's own axes, gathered from the global vector.
+/// Element DOFs in the element's own axes, gathered from the global vector: q_local = T q_nodal,
+/// T the identity but for the start-node block (its transfer, applied to the first 6 DOFs).
 pub fn gather(el: &Element, k: usize, q: &DVector<f64>) -> ElementVector {
     let map = element_dofs(k);
-    let nodal = ElementVector::from_fn(|i, _| map[i].map_or(0.0, |g| q[g]));
-    element_transform(el) * nodal
+    let mut local = ElementVector::from_fn(|i, _| map[i].map_or(0.0, |g| q[g]));
+    if let Some(tr) = &el.transfer {
+        let start = tr * local.fixed_rows::<6>(0);
+        local.fixed_rows_mut::<6>(0).copy_from(&start);
+    }
+    local
 }
 
-fn scatter_vector(k: usize, t: &ElementMatrix, local: &ElementVector, out: &mut DVector<f64>) {
-    let nodal = t.transpose() * local;
+/// Tᵀ v for the element transformation T of [`element_transform`] (block form, O(36)).
+fn to_nodal_vector(el: &Element, local: &ElementVector) -> ElementVector {
+    let mut nodal = *local;
+    if let Some(tr) = &el.transfer {
+        let start = tr.transpose() * local.fixed_rows::<6>(0);
+        nodal.fixed_rows_mut::<6>(0).copy_from(&start);
+    }
+    nodal
+}
+
+/// Tᵀ A T for the element transformation T = diag(T_s, I₈) of [`element_transform`], by blocks:
+/// [[T_sᵀA₁₁T_s, T_sᵀA₁₂], [A₂₁T_s, A₂₂]] (≈ 1000 products against 5500 for the full products).
+fn to_nodal_matrix(el: &Element, local: &ElementMatrix) -> ElementMatrix {
+    let mut nodal = *local;
+    if let Some(tr) = &el.transfer {
+        let a11 = tr.transpose() * local.fixed_view::<6, 6>(0, 0) * tr;
+        let a12 = tr.transpose() * local.fixed_view::<6, 8>(0, 6);
+        let a21 = local.fixed_view::<8, 6>(6, 0) * tr;
+        nodal.fixed_view_mut::<6, 6>(0, 0).copy_from(&a11);
+        nodal.fixed_view_mut::<6, 8>(0, 6).copy_from(&a12);
+        nodal.fixed_view_mut::<8, 6>(6, 0).copy_from(&a21);
+    }
+    nodal
+}
+
+fn scatter_vector(k: usize, el: &Element, local: &ElementVector, out: &mut DVector<f64>) {
+    let nodal = to_nodal_vector(el, local);
     for (i, g) in element_dofs(k).iter().enumerate() {
         if let Some(g) = g {
             out[*g] += nodal[i];
@@ -88,18 +118,24 @@ fn scatter_vector(k: usize, t: &ElementMatrix, local: &ElementVector, out: &mut 
     }
 }
 
-fn scatter_matrix(k: usize, t: &ElementMatrix, local: &ElementMatrix, out: &mut DMatrix<f64>) {
-    let nodal = t.transpose() * local * t;
+fn scatter_matrix(k: usize, el: &Element, local: &ElementMatrix, out: &mut DMatrix<f64>) {
+    let nodal = to_nodal_matrix(el, local);
     let map = element_dofs(k);
-    for (i, gi) in map.iter().enumerate() {
-        let Some(gi) = gi else { continue };
-        for (j, gj) in map.iter().enumerate() {
-            if let Some(gj) = gj {
-                out[(*gi, *gj)] += nodal[(i, j)];
+    for (j, gj) in map.iter().enumerate() {
+        let Some(gj) = gj else { continue };
+        let mut col = out.column_mut(*gj);
+        for (i, gi) in map.iter().enumerate() {
+            if let Some(gi) = gi {
+                col[*gi] += nodal[(i, j)];
             }
         }
     }
 }
+
+/// Half-bandwidth of the assembled matrices: element k couples the global DOFs
+/// 8(k−1)+2 … 8k+7 (its start node's v, v′, w, w′, φ, u, its mid node, its end node), so
+/// |i − j| ≤ 13 (paper Eq. 10 numbering).
+pub const HALF_BANDWIDTH: usize = 13;
 
 /// Gradient of the total potential ∂Π/∂q (internal forces minus centrifugal forces) and, if asked,
 /// the tangent stiffness K_L + K_NL(q) linearised at q (symmetric: the potential is conservative).
@@ -108,13 +144,12 @@ pub fn potential_gradient(model: &BladeModel, q: &DVector<f64>, omega: f64, tang
     let mut r = DVector::zeros(n);
     let mut kt = if tangent { Some(DMatrix::zeros(n, n)) } else { None };
     for (k, el) in model.elements.iter().enumerate() {
-        let t = element_transform(el);
         let ql = gather(el, k, q);
         let w = model.omega_in(el, omega);
         let (re, ke) = potential_derivatives(el, &ql, &w, tangent);
-        scatter_vector(k, &t, &re, &mut r);
+        scatter_vector(k, el, &re, &mut r);
         if let Some(kt) = kt.as_mut() {
-            scatter_matrix(k, &t, &ke, kt);
+            scatter_matrix(k, el, &ke, kt);
         }
     }
     (r, kt)
@@ -125,8 +160,7 @@ pub fn mass(model: &BladeModel, q: &DVector<f64>) -> DMatrix<f64> {
     let n = model.ndof();
     let mut m = DMatrix::zeros(n, n);
     for (k, el) in model.elements.iter().enumerate() {
-        let t = element_transform(el);
-        scatter_matrix(k, &t, &mass_matrix(el, &gather(el, k, q)), &mut m);
+        scatter_matrix(k, el, &mass_matrix(el, &gather(el, k, q)), &mut m);
     }
     m
 }
@@ -136,9 +170,8 @@ pub fn gyroscopic(model: &BladeModel, q: &DVector<f64>, omega: f64) -> DMatrix<f
     let n = model.ndof();
     let mut g = DMatrix::zeros(n, n);
     for (k, el) in model.elements.iter().enumerate() {
-        let t = element_transform(el);
         let w = model.omega_in(el, omega);
-        scatter_matrix(k, &t, &gyroscopic_matrix(el, &gather(el, k, q), &w), &mut g);
+        scatter_matrix(k, el, &gyroscopic_matrix(el, &gather(el, k, q), &w), &mut g);
     }
     g
 }
@@ -148,7 +181,6 @@ pub fn gyroscopic(model: &BladeModel, q: &DVector<f64>, omega: f64) -> DMatrix<f
 pub fn distributed_load(model: &BladeModel, load: impl Fn(usize, usize) -> [f64; 4]) -> DVector<f64> {
     let mut f = DVector::zeros(model.ndof());
     for (k, el) in model.elements.iter().enumerate() {
-        let t = element_transform(el);
         let mut fl = ElementVector::zeros();
         for (gi, g) in el.gauss.iter().enumerate() {
             let p = load(k, gi);
@@ -158,7 +190,7 @@ pub fn distributed_load(model: &BladeModel, load: impl Fn(usize, usize) -> [f64;
                 }
             }
         }
-        scatter_vector(k, &t, &fl, &mut f);
+        scatter_vector(k, el, &fl, &mut f);
     }
     f
 }

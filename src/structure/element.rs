@@ -27,8 +27,60 @@ const STRAIN_FIELDS: [usize; 7] = [F_UX, F_VX, F_WX, F_VXX, F_WXX, F_PHI, F_PHIX
 /// Fields entering the inertia and centrifugal terms: u, v, w, φ.
 const INERTIA_FIELDS: [usize; 4] = [F_U, F_V, F_W, F_PHI];
 
-fn rows<const R: usize>(g: &GaussPoint, fields: [usize; R]) -> SMatrix<f64, R, ELEMENT_DOFS> {
-    SMatrix::<f64, R, ELEMENT_DOFS>::from_fn(|i, j| g.rows.rows[fields[i]][j])
+/// The element DOFs a field depends on (its row of the interpolation is zero elsewhere, Eq. 7):
+/// u, φ and their slopes on the quadratic Lagrange DOFs (end 1, mid, end 2), v, w and their
+/// derivatives on the cubic Hermite DOFs (deflection and slope at both ends).
+fn support(field: usize) -> &'static [usize] {
+    const U: [usize; 3] = [U1, UM, U2];
+    const PHI: [usize; 3] = [PHI1, PHIM, PHI2];
+    const V: [usize; 4] = [V1, V1X, V2, V2X];
+    const W: [usize; 4] = [W1, W1X, W2, W2X];
+    match field {
+        F_U | F_UX => &U,
+        F_PHI | F_PHIX => &PHI,
+        F_V | F_VX | F_VXX => &V,
+        _ => &W,
+    }
+}
+
+/// The fields `fields` at a Gauss point: f = B q, B the rows of the interpolation (sparse).
+fn fields_at<const R: usize>(g: &GaussPoint, fields: [usize; R], q: &ElementVector) -> SVector<f64, R> {
+    SVector::<f64, R>::from_fn(|a, _| {
+        let row = &g.rows.rows[fields[a]];
+        support(fields[a]).iter().map(|&i| row[i] * q[i]).sum()
+    })
+}
+
+/// out += w · Bᵀ v for the rows B of `fields` (the generalised forces of field values v).
+fn add_bt_vector<const R: usize>(out: &mut ElementVector, g: &GaussPoint, fields: [usize; R], v: &SVector<f64, R>, w: f64) {
+    for a in 0..R {
+        let (row, va) = (&g.rows.rows[fields[a]], w * v[a]);
+        for &i in support(fields[a]) {
+            out[i] += row[i] * va;
+        }
+    }
+}
+
+/// out += w · Bᵀ H B for the rows B of `fields` (an element matrix from a pointwise one),
+/// over the nonzero DOFs of each row only: Σ_{a,c} H_ac (Σ|supp|)² = 625 products for the
+/// strain fields against 2058 dense.
+fn add_bt_h_b<const R: usize>(out: &mut ElementMatrix, g: &GaussPoint, fields: [usize; R], h: &SMatrix<f64, R, R>, w: f64) {
+    for a in 0..R {
+        let ra = &g.rows.rows[fields[a]];
+        for c in 0..R {
+            let hac = w * h[(a, c)];
+            if hac == 0.0 {
+                continue;
+            }
+            let rc = &g.rows.rows[fields[c]];
+            for &i in support(fields[a]) {
+                let x = hac * ra[i];
+                for &j in support(fields[c]) {
+                    out[(i, j)] += x * rc[j];
+                }
+            }
+        }
+    }
 }
 
 /// Residual ∂Π/∂q_e and, if asked, the tangent ∂²Π/∂q_e² of one element at local DOFs `q`,
@@ -41,8 +93,7 @@ pub fn potential_derivatives(el: &Element, q: &ElementVector, omega: &Vector3<f6
     for g in &el.gauss {
         let sec = &g.section;
         // --- strain energy ---
-        let b = rows(g, STRAIN_FIELDS);
-        let f = b * q;
+        let f = fields_at(g, STRAIN_FIELDS, q);
         let (ux, vx, wx, vxx, wxx, phi, phix) = (f[0], f[1], f[2], f[3], f[4], f[5], f[6]);
         let theta = g.pretwist + phi;
         let (s, c) = theta.sin_cos();
@@ -68,7 +119,7 @@ pub fn potential_derivatives(el: &Element, q: &ElementVector, omega: &Vector3<f6
         jac[(LAG, 5)] = kap_eta;
         let k: &Matrix4<f64> = &sec.stiffness;
         let stress = k * eps;
-        res += g.weight * (b.transpose() * (jac.transpose() * stress));
+        add_bt_vector(&mut res, g, STRAIN_FIELDS, &(jac.transpose() * stress), g.weight);
         if tangent {
             let mut h = jac.transpose() * k * jac;
             // Second derivatives of the strains, weighted by the stress resultants.
@@ -83,12 +134,11 @@ pub fn potential_derivatives(el: &Element, q: &ElementVector, omega: &Vector3<f6
             h[(4, 5)] += h45;
             h[(5, 4)] += h45;
             h[(5, 5)] += -kap_eta * nf - kap_zeta * nl;
-            tan += g.weight * (b.transpose() * h * b);
+            add_bt_h_b(&mut tan, g, STRAIN_FIELDS, &h, g.weight);
         }
         // --- centrifugal potential ---
         if omega2 > 0.0 {
-            let n = rows(g, INERTIA_FIELDS);
-            let d = n * q;
+            let d = fields_at(g, INERTIA_FIELDS, q);
             let p = g.position + Vector3::new(d[0], d[1], d[2]);
             let theta = g.pretwist + d[3];
             let (s, c) = theta.sin_cos();
@@ -102,7 +152,7 @@ pub fn potential_derivatives(el: &Element, q: &ElementVector, omega: &Vector3<f6
             let grad_d = -(ap * m + aa * (m * eg));
             let grad_phi = -(m * eg * p.dot(&ab) + di * av.dot(&ab));
             let grad = SVector::<f64, 4>::new(grad_d[0], grad_d[1], grad_d[2], grad_phi);
-            res += g.weight * (n.transpose() * grad);
+            add_bt_vector(&mut res, g, INERTIA_FIELDS, &grad, g.weight);
             if tangent {
                 let mut h = Matrix4::zeros();
                 for i in 0..3 {
@@ -113,7 +163,7 @@ pub fn potential_derivatives(el: &Element, q: &ElementVector, omega: &Vector3<f6
                     h[(3, i)] = h[(i, 3)];
                 }
                 h[(3, 3)] = m * eg * p.dot(&aa) - di * (bv.dot(&ab) - av.dot(&aa));
-                tan += g.weight * (n.transpose() * h * n);
+                add_bt_h_b(&mut tan, g, INERTIA_FIELDS, &h, g.weight);
             }
         }
     }
@@ -125,8 +175,7 @@ pub fn potential_derivatives(el: &Element, q: &ElementVector, omega: &Vector3<f6
 pub fn mass_matrix(el: &Element, q: &ElementVector) -> ElementMatrix {
     let mut m_e = ElementMatrix::zeros();
     for g in &el.gauss {
-        let n = rows(g, INERTIA_FIELDS);
-        let theta = g.pretwist + (n.row(3) * q)[0];
+        let theta = g.pretwist + fields_at(g, [F_PHI], q)[0];
         let sec = &g.section;
         let (m, eg) = (sec.mass_per_length, sec.mass_offset);
         let bv = Vector3::new(0.0, -theta.sin(), theta.cos());
@@ -137,7 +186,7 @@ pub fn mass_matrix(el: &Element, q: &ElementVector) -> ElementMatrix {
             m4[(3, i)] = m4[(i, 3)];
         }
         m4[(3, 3)] = sec.polar_inertia();
-        m_e += g.weight * (n.transpose() * m4 * n);
+        add_bt_h_b(&mut m_e, g, INERTIA_FIELDS, &m4, g.weight);
     }
     m_e
 }
@@ -147,8 +196,7 @@ pub fn gyroscopic_matrix(el: &Element, q: &ElementVector, omega: &Vector3<f64>) 
     let mut g_e = ElementMatrix::zeros();
     let s = omega.cross_matrix();
     for g in &el.gauss {
-        let n = rows(g, INERTIA_FIELDS);
-        let theta = g.pretwist + (n.row(3) * q)[0];
+        let theta = g.pretwist + fields_at(g, [F_PHI], q)[0];
         let sec = &g.section;
         let bv = Vector3::new(0.0, -theta.sin(), theta.cos());
         let mut v = SMatrix::<f64, 3, 4>::zeros();
@@ -157,7 +205,7 @@ pub fn gyroscopic_matrix(el: &Element, q: &ElementVector, omega: &Vector3<f64>) 
             v[(i, 3)] = sec.mass_offset * bv[i];
         }
         let g4 = (v.transpose() * s * v) * (2.0 * sec.mass_per_length);
-        g_e += g.weight * (n.transpose() * g4 * n);
+        add_bt_h_b(&mut g_e, g, INERTIA_FIELDS, &g4, g.weight);
     }
     g_e
 }

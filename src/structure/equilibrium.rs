@@ -3,7 +3,8 @@
 //! q^{(i,j)} = (1 − j/J)q^{(i)} + (j/J)q^{(i+½)}, j = 0…J, J = 4; the least residual is kept),
 //! stepping the rotor speed up from rest so that each step starts next to its solution.
 
-use super::assembly::potential_gradient;
+use super::assembly::{potential_gradient, HALF_BANDWIDTH};
+use super::band::BandLdl;
 use super::model::BladeModel;
 use crate::error::{Error, Result};
 use nalgebra::DVector;
@@ -91,7 +92,7 @@ pub fn continue_equilibrium(
         lambda = 1.0;
         let (r0, _) = potential_gradient(model, &zero, omega, false);
         let reference = (r0.norm() + f1.norm()).max(1e-300);
-        let (q_new, it, res) = newton(model, q, omega, Some(&f1), reference, settings)?;
+        let (q_new, it, res) = newton(model, q, omega, Some(&f1), reference, settings, &mut 0)?;
         q = q_new;
         iterations += it;
         rel = res;
@@ -101,7 +102,7 @@ pub fn continue_equilibrium(
         let (w, f) = at(target);
         let (r0, _) = potential_gradient(model, &zero, w, false);
         let reference = (r0.norm() + f.norm()).max(1e-300);
-        match newton(model, q.clone(), w, Some(&f), reference, settings) {
+        match newton(model, q.clone(), w, Some(&f), reference, settings, &mut 0) {
             Ok((q_new, it, res)) => {
                 q = q_new;
                 iterations += it;
@@ -127,6 +128,102 @@ pub fn continue_equilibrium(
     Ok(Equilibrium { omega, q, iterations, residual: rel, loads: loads.cloned() })
 }
 
+/// As [`continue_equilibrium`], first trying Newton–Raphson at the target (Ω, F) directly from
+/// the initial guess `guess` (e.g. the same operating point at the previous fibre angle, or
+/// [`predict_state`] along the operating line). Same residual and convergence criteria
+/// (‖R‖ ≤ tolerance·‖F_ref‖, paper Eq. 20–22); if Newton fails from the guess, or the guess is not
+/// finite or of the wrong size, the continuation from `start` answers, so a poor guess costs
+/// time. The guess should lie near the wanted branch (a neighbouring solution): Newton from a
+/// far guess could in principle converge to another equilibrium of the nonlinear problem.
+/// `iterations` counts both attempts.
+pub fn continue_equilibrium_from(
+    model: &BladeModel,
+    start: Option<&Equilibrium>,
+    guess: Option<&DVector<f64>>,
+    omega: f64,
+    loads: Option<&DVector<f64>>,
+    settings: &NewtonSettings,
+) -> Result<Equilibrium> {
+    let n = model.ndof();
+    let usable = guess.filter(|g| g.len() == n && g.iter().all(|v| v.is_finite()));
+    let Some(g) = usable else {
+        return continue_equilibrium(model, start, omega, loads, settings);
+    };
+    if !omega.is_finite() {
+        return Err(Error::input("rpm", format!("rotor speed must be finite, got {omega}")));
+    }
+    if loads.is_some_and(|f| f.len() != n || f.iter().any(|v| !v.is_finite())) {
+        return Err(Error::input("loads", "the steady load vector must be finite and of the model's size"));
+    }
+    let zero = DVector::zeros(n);
+    let f1 = loads.cloned().unwrap_or_else(|| zero.clone());
+    let (r0, _) = potential_gradient(model, &zero, omega, false);
+    let reference = (r0.norm() + f1.norm()).max(1e-300);
+    // Newton from the guess gets a smaller budget than the continuation: a good guess converges
+    // quadratically in a few iterations, a poor one should hand over early.
+    let budget = NewtonSettings { max_iterations: settings.max_iterations.min(GUESS_ITERATIONS), ..*settings };
+    let mut spent = 0;
+    match newton(model, g.clone(), omega, Some(&f1), reference, &budget, &mut spent) {
+        Ok((q, it, rel)) => Ok(Equilibrium { omega, q, iterations: it, residual: rel, loads: loads.cloned() }),
+        Err(_) => {
+            let mut eq = continue_equilibrium(model, start, omega, loads, settings)?;
+            eq.iterations += spent;
+            Ok(eq)
+        }
+    }
+}
+
+/// Newton iterations allowed from a guess before the continuation takes over.
+const GUESS_ITERATIONS: usize = 8;
+
+/// Predictor along a path of steady states (the operating line): the Lagrange polynomial in Ω
+/// through the last three states (Ω_k, q_k) of `path` (two: the secant, linear), evaluated at
+/// rotor speed Ω, q = Σ_k q_k Π_{l≠k}(Ω − Ω_l)/(Ω_k − Ω_l). The loads of the operating line vary
+/// smoothly with Ω, so the error is O(ΔΩ³) (O(ΔΩ²) for the secant). `None` with fewer than two
+/// states, coincident speeds or states of different sizes.
+pub fn predict_state(path: &[Equilibrium], omega: f64) -> Option<DVector<f64>> {
+    let pts = &path[path.len().saturating_sub(3)..];
+    if pts.len() < 2 || !omega.is_finite() || pts.iter().any(|e| e.q.len() != pts[0].q.len()) {
+        return None;
+    }
+    let mut q = DVector::zeros(pts[0].q.len());
+    for (k, ek) in pts.iter().enumerate() {
+        let mut c = 1.0;
+        for (l, el) in pts.iter().enumerate() {
+            if l != k {
+                let d = ek.omega - el.omega;
+                if d == 0.0 || !d.is_finite() {
+                    return None;
+                }
+                c *= (omega - el.omega) / d;
+            }
+        }
+        q.axpy(c, &ek.q, 1.0);
+    }
+    Some(q)
+}
+
+/// Initial guess for the steady state at the next point of an operating line, rotor speed Ω:
+/// `path` holds the states already solved on this line (points 0 … i−1), `previous_line` the
+/// states of the same line at the previous fibre angle (or other neighbouring model), if any.
+/// With both, the line predictor corrected by its own error on the previous line,
+/// q = P_i(path) + (q_i^prev − P_i(previous_line[..i])), P_i = [`predict_state`] (a change of
+/// model shifts the whole line smoothly, so the predictor errors nearly cancel); with the
+/// previous line alone (i < 2), q_i^prev; else P_i(path). The previous line's point i is used
+/// only if its Ω matches.
+pub fn line_guess(path: &[Equilibrium], previous_line: Option<&[Equilibrium]>, omega: f64) -> Option<DVector<f64>> {
+    let i = path.len();
+    let n = path.first().map(|e| e.q.len());
+    let prev = previous_line.filter(|p| p.len() > i && (p[i].omega - omega).abs() <= 1e-12 * omega.abs() && n.is_none_or(|n| p[i].q.len() == n));
+    match prev {
+        Some(p) => match (predict_state(path, omega), predict_state(&p[..i], omega)) {
+            (Some(now), Some(then)) => Some(now + (&p[i].q - then)),
+            _ => Some(p[i].q.clone()),
+        },
+        None => predict_state(path, omega),
+    }
+}
+
 fn newton(
     model: &BladeModel,
     mut q: DVector<f64>,
@@ -134,6 +231,7 @@ fn newton(
     loads: Option<&DVector<f64>>,
     reference: f64,
     s: &NewtonSettings,
+    spent: &mut usize,
 ) -> Result<(DVector<f64>, usize, f64)> {
     let mut r = residual(model, &q, omega, loads);
     let mut norm = r.norm();
@@ -143,9 +241,11 @@ fn newton(
         }
         let (_, kt) = potential_gradient(model, &q, omega, true);
         let kt = kt.expect("tangent requested");
-        // The tangent of a stable state is positive definite: Cholesky, else LU.
-        let step = match kt.clone().cholesky() {
-            Some(ch) => Some(ch.solve(&(-&r))),
+        *spent = it + 1;
+        // The tangent of a stable state is positive definite: band LDLᵀ (O(n b²), b = 13),
+        // else dense LU.
+        let step = match BandLdl::factor(&kt, 1.0, None, HALF_BANDWIDTH, true) {
+            Some(ldl) => Some(ldl.solve(&(-&r))),
             None => kt.lu().solve(&(-&r)),
         };
         let step = step.ok_or_else(|| {

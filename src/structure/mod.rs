@@ -10,6 +10,6 @@ pub mod model;
 pub mod modes;
 pub mod shape;
 
-pub use equilibrium::{continue_equilibrium, solve_equilibrium, Equilibrium, NewtonSettings};
+pub use equilibrium::{continue_equilibrium, continue_equilibrium_from, line_guess, predict_state, solve_equilibrium, Equilibrium, NewtonSettings};
 pub use model::BladeModel;
 pub use modes::{linearise, natural_modes, natural_modes_from, natural_modes_full, LinearSystem, Mode};
