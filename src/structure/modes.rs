@@ -269,8 +269,8 @@ fn lanczos_run(sys: &LinearSystem, count: usize, start: Option<&[DVector<f64>]>,
         // Full reorthogonalisation, twice (Gram–Schmidt in the M inner product).
         for _ in 0..2 {
             for (x, mx) in basis.iter().zip(&m_basis) {
-                let c = w.dot(mx);
-                w.axpy(-c, x, 1.0);
+                let c = dot(w.as_slice(), mx.as_slice());
+                axpy(w.as_mut_slice(), -c, x.as_slice());
             }
         }
         alpha.push(a);
@@ -284,8 +284,8 @@ fn lanczos_run(sys: &LinearSystem, count: usize, start: Option<&[DVector<f64>]>,
             seed += 1;
             for _ in 0..2 {
                 for (x, mx) in basis.iter().zip(&m_basis) {
-                    let c = w.dot(mx);
-                    w.axpy(-c, x, 1.0);
+                    let c = dot(w.as_slice(), mx.as_slice());
+                    axpy(w.as_mut_slice(), -c, x.as_slice());
                 }
             }
             mw = band_mul(m, b, &w);
@@ -529,14 +529,14 @@ fn tridiagonal_ql(d: &mut [f64], e: &[f64], z: &mut [f64], rows: usize) -> bool 
                 return false;
             }
             let mut g = (d[l + 1] - d[l]) / (2.0 * e[l]);
-            let mut r = g.hypot(1.0);
+            let mut r = hypot(g, 1.0);
             g = d[m] - d[l] + e[l] / (g + r.copysign(g));
             let (mut s, mut c, mut p) = (1.0, 1.0, 0.0);
             let mut underflow = false;
             for i in (l..m).rev() {
                 let f = s * e[i];
                 let bb = c * e[i];
-                r = f.hypot(g);
+                r = hypot(f, g);
                 e[i + 1] = r;
                 if r == 0.0 {
                     d[i + 1] -= p;
@@ -567,4 +567,27 @@ fn tridiagonal_ql(d: &mut [f64], e: &[f64], z: &mut [f64], rows: usize) -> bool 
         }
     }
     true
+}
+
+/// √(a² + b²) without overflow or underflow (scaled by the larger magnitude).
+fn hypot(a: f64, b: f64) -> f64 {
+    let (a, b) = (a.abs(), b.abs());
+    let (big, small) = if a >= b { (a, b) } else { (b, a) };
+    if big == 0.0 || !big.is_finite() {
+        return big + small;
+    }
+    let t = small / big;
+    big * (1.0 + t * t).sqrt()
+}
+
+/// aᵀb over slices (the Lanczos inner loops).
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+/// y += αx over slices.
+fn axpy(y: &mut [f64], alpha: f64, x: &[f64]) {
+    for (yi, xi) in y.iter_mut().zip(x) {
+        *yi += alpha * xi;
+    }
 }
