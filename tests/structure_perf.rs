@@ -125,3 +125,45 @@ fn equilibrium_warm_starts() {
         eprintln!("fibre step {step}°: line predictor + its error at the previous fibre: {its} iterations, {ms:.2} ms");
     }
 }
+
+/// A whole fibre move as the flutter code would do it with the warm starts, on one thread (as in
+/// wasm): model, steady states by `line_guess` from the previous fibre angle, linearisation,
+/// modes, the previous angle 1° away. Against the current calls (continuation from the previous point, `natural_modes_full`).
+#[test]
+#[ignore]
+fn fibre_move_single_thread() {
+    use propflutter::structure::natural_modes_full;
+    let case = preset("sr3").unwrap();
+    let l = line(&case);
+    let count = case.analysis.modes + 3;
+    let (_, _, previous) = warm_line(&case, 29.0, &l, &|i, eqs| predict_state(eqs, l[i].0.omega));
+    let (mut old, mut new, mut its) = (Vec::new(), Vec::new(), 0);
+    for rep in 0..7 {
+        let fiber = 30.0 + rep as f64 * 1e-9;
+        let t = Instant::now();
+        let model = BladeModel::from_case(&case, fiber).unwrap();
+        let mut eqs: Vec<Equilibrium> = Vec::new();
+        for (p, strips, mom) in &l {
+            let loads = mom.as_ref().map(|s| steady_load_vector(&model, strips, s));
+            eqs.push(continue_equilibrium(&model, eqs.last(), p.omega, loads.as_ref(), &NewtonSettings::default()).unwrap());
+        }
+        for e in &eqs {
+            natural_modes_full(&linearise(&model, e), count).unwrap();
+        }
+        old.push(t.elapsed().as_secs_f64() * 1e3);
+        let t = Instant::now();
+        let model = BladeModel::from_case(&case, fiber).unwrap();
+        let mut eqs: Vec<Equilibrium> = Vec::new();
+        for (p, strips, mom) in &l {
+            let loads = mom.as_ref().map(|s| steady_load_vector(&model, strips, s));
+            let g = line_guess(&eqs, Some(&previous), p.omega);
+            eqs.push(continue_equilibrium_from(&model, eqs.last(), g.as_ref(), p.omega, loads.as_ref(), &NewtonSettings::default()).unwrap());
+        }
+        for e in &eqs {
+            natural_modes(&linearise(&model, e), count).unwrap();
+        }
+        new.push(t.elapsed().as_secs_f64() * 1e3);
+        its = eqs.iter().map(|e| e.iterations).sum();
+    }
+    eprintln!("fibre move, one thread: before {:.2} ms, after {:.2} ms ({its} Newton iterations)", median(old), median(new));
+}
