@@ -10,8 +10,11 @@ use propflutter::flutter::operating::operating_line;
 use propflutter::structure::assembly::potential_gradient;
 use propflutter::structure::{continue_equilibrium, continue_equilibrium_from, line_guess, predict_state, BladeModel, Equilibrium, NewtonSettings};
 
+/// A guess for point i from the states solved so far.
+type Guess<'a> = &'a dyn Fn(usize, &[Equilibrium]) -> Option<DVector<f64>>;
+
 /// The SR-3 operating line at `fiber` with its steady aerodynamic loads; `guess(i, path)`.
-fn line(fiber: f64, guess: &dyn Fn(usize, &[Equilibrium]) -> Option<DVector<f64>>) -> Vec<Equilibrium> {
+fn line(fiber: f64, guess: Guess) -> Vec<Equilibrium> {
     let case = preset("sr3").unwrap();
     let model = BladeModel::from_case(&case, fiber).unwrap();
     let strip_model = BladeModel::from_case(&case, case.blade.fiber_deg).unwrap();
