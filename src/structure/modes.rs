@@ -254,7 +254,7 @@ fn lanczos_run(sys: &LinearSystem, count: usize, start: Option<&[DVector<f64>]>,
     v /= norm;
     mv /= norm;
     let mut seed = 2;
-    let mut next_check = 2 * wanted + 2;
+    let mut next_check = 2 * wanted + 4;
     let mut converged: Option<(Vec<f64>, DMatrix<f64>)> = None;
     while basis.len() < n {
         let j = basis.len();
