@@ -54,6 +54,11 @@ fn eigen_all(systems: &[propflutter::structure::LinearSystem], count: usize) -> 
     systems.iter().map(|s| natural_modes(s, count).unwrap().len()).sum()
 }
 
+#[inline(never)]
+fn eigen_all_full(systems: &[propflutter::structure::LinearSystem], count: usize) -> usize {
+    systems.iter().map(|s| propflutter::structure::natural_modes_full(s, count).unwrap().len()).sum()
+}
+
 #[test]
 #[ignore]
 fn structure_line_breakdown() {
@@ -61,7 +66,7 @@ fn structure_line_breakdown() {
     let l = line(&case);
     let count = case.analysis.modes + 3;
     let reps: usize = std::env::var("PERF_REPS").ok().and_then(|s| s.parse().ok()).unwrap_or(7);
-    let (mut t_eq, mut t_lin, mut t_eig, mut its) = (Vec::new(), Vec::new(), Vec::new(), 0);
+    let (mut t_eq, mut t_lin, mut t_eig, mut t_full, mut its) = (Vec::new(), Vec::new(), Vec::new(), Vec::new(), 0);
     for rep in 0..reps {
         let (ms, it, eqs, model) = equilibria(&case, 30.0 + rep as f64 * 1e-9, &l);
         t_eq.push(ms);
@@ -72,6 +77,11 @@ fn structure_line_breakdown() {
         let t = Instant::now();
         assert!(eigen_all(&systems, count) > 0);
         t_eig.push(t.elapsed().as_secs_f64() * 1e3);
+        if std::env::var("PERF_FULL").is_ok() {
+            let t = Instant::now();
+            assert!(eigen_all_full(&systems, count) > 0);
+            t_full.push(t.elapsed().as_secs_f64() * 1e3);
+        }
     }
     let n = l.len() as f64;
     eprintln!(
@@ -81,6 +91,9 @@ fn structure_line_breakdown() {
         median(t_eig.clone()),
         median(t_eig) / n
     );
+    if !t_full.is_empty() {
+        eprintln!("full reference solver: {:.3} ms/point", median(t_full) / n);
+    }
 }
 
 /// Warm starts of the steady states: (ms, Newton iterations) along the line for
