@@ -1,8 +1,8 @@
 //! Symmetric band matrices of the assembled beam (paper Eq. 10 numbering: an element couples the
 //! 14 DOFs 8k−6 … 8k+7, so the half-bandwidth is 13): the band LDLᵀ factorisation
 //! A = L D Lᵀ (L unit lower triangular, b sub-diagonals), its solve, the inertia of D (Sylvester:
-//! the number of negative pivots of K − μM is the number of eigenvalues below μ, the Sturm count
-//! of Bathe, *Finite Element Procedures*, §11.4.3) and band matrix–vector products.
+//! the number of negative pivots of K − μM is the number of eigenvalues of K φ = λMφ below μ,
+//! the Sturm sequence check of finite-element eigensolvers) and band matrix–vector products.
 //! Cost O(n b²) per factorisation and O(n b) per solve, against O(n³) dense.
 
 use nalgebra::{DMatrix, DVector};

@@ -130,7 +130,7 @@ pub const MODE_RESIDUAL_TOLERANCE: f64 = 1e-9;
 /// The lowest `count` modes of K φ = ω² M φ (same ordering, sign convention, M-normalisation,
 /// contents and labels as [`natural_modes_full`]) by shift-invert Lanczos on the band factors:
 /// the Krylov space of the operator (K − σM)⁻¹M, σ = 0, with the M inner product and full
-/// reorthogonalisation (Ericsson & Ruhe 1980; Bathe, *Finite Element Procedures*, §11.5). Its
+/// reorthogonalisation (the spectral transformation Lanczos method, Ericsson & Ruhe 1980). Its
 /// Ritz values θ give ω² = σ + 1/θ, the lowest first; the Ritz estimate |β_m s_{m,i}| ≤ 10⁻¹²θ₁
 /// for the lowest `count` + 1 stops it. The Ritz vectors x are then refined by one
 /// inverse-iteration step y = K⁻¹Mx and a Rayleigh–Ritz step on the span of the y (the
@@ -152,11 +152,12 @@ pub fn natural_modes_from(sys: &LinearSystem, count: usize, start: Option<&[DVec
     if count == 0 || 3 * (count + 1) > n {
         return natural_modes_full(sys, count);
     }
-    let (pairs, steps) = lanczos_pairs(sys, count, start);
+    // Half-bandwidth of K and M together (the sums over the band are exact: zeros outside).
+    let b = half_bandwidth(&[&sys.stiffness, &sys.mass]);
+    let (pairs, steps) = lanczos_pairs(sys, b, count, start);
     record(steps, pairs.is_some());
     match pairs {
         Some(pairs) => {
-            let b = half_bandwidth(&[&sys.mass]);
             let mut modes: Vec<Mode> = pairs.into_iter().map(|(lam, shape)| make_mode(&sys.mass, b, lam, shape)).collect();
             label_modes(&mut modes);
             Ok(modes)
@@ -215,20 +216,19 @@ fn greater(a: f64, b: f64) -> bool {
 }
 
 /// The verified lowest `count` eigenpairs (ω², M-normalised shape), or `None`; and the
-/// Lanczos steps taken.
-fn lanczos_pairs(sys: &LinearSystem, count: usize, start: Option<&[DVector<f64>]>) -> (Option<Eigenpairs>, usize) {
+/// Lanczos steps taken. `b`: half-bandwidth of K and M.
+fn lanczos_pairs(sys: &LinearSystem, b: usize, count: usize, start: Option<&[DVector<f64>]>) -> (Option<Eigenpairs>, usize) {
     let mut steps = 0;
-    let pairs = lanczos_run(sys, count, start, &mut steps);
+    let pairs = lanczos_run(sys, b, count, start, &mut steps);
     (pairs, steps)
 }
 
-fn lanczos_run(sys: &LinearSystem, count: usize, start: Option<&[DVector<f64>]>, steps_taken: &mut usize) -> Option<Eigenpairs> {
+fn lanczos_run(sys: &LinearSystem, b: usize, count: usize, start: Option<&[DVector<f64>]>, steps_taken: &mut usize) -> Option<Eigenpairs> {
     let (k, m) = (&sys.stiffness, &sys.mass);
     let n = m.nrows();
     if k.iter().chain(m.iter()).any(|v| !v.is_finite()) {
         return None;
     }
-    let b = half_bandwidth(&[k, m]);
     // σ = 0: K positive definite (else divergence: the full solver handles ω² < 0).
     let op = BandLdl::factor(k, 1.0, None, b, true)?;
     let wanted = count + 1;
