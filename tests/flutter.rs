@@ -1,10 +1,10 @@
 //! Flutter validation: the Goland wing (beam-model.md §4.6), p-k at zero airspeed, convergence
-//! with the number of modes, independence of the σ ordering, the k-table interpolation.
+//! with the number of modes, independence of the σ ordering, the panel interpolant against exact
+//! aerodynamics on whole p-k solutions.
 
-use propflutter::aero::strip::AeroSettings;
 use propflutter::case::{preset, Case, Operating};
-use propflutter::flutter::aero_table::{aero_database, default_settings, interblade_phases, interpolate};
-use propflutter::flutter::{modal_line, pk_line, FlutterSession};
+use propflutter::flutter::aero_table::{default_settings, interblade_phases};
+use propflutter::flutter::{modal_line, pk_line, AeroEvaluation, FlutterSession};
 
 #[test]
 fn goland_wing_flutters_at_137_m_s_and_70_rad_s() {
@@ -44,11 +44,11 @@ fn pk_at_zero_airspeed_gives_the_structural_eigenvalues() {
         *air_density = 1e-12;
     }
     let session = FlutterSession::new(&case).unwrap();
-    let (labels, modal) = modal_line(&case, 0.0, &session.db).unwrap();
-    let sol = pk_line(&labels, &modal, &session.db, &[0], 0.0).unwrap();
+    let line = modal_line(&case, 0.0, &session.db).unwrap();
+    let sol = pk_line(&case, &line, &session.db, &[0], 0.0).unwrap();
     for (i, sp) in sol.phases[0].speeds.iter().enumerate() {
         for (r, root) in sp.roots.iter().enumerate() {
-            let w = modal[i].omega[r];
+            let w = line.points[i].omega[r];
             assert!((root.p[1] - w).abs() < 1e-6 * w, "speed {i}, mode {r}: {} vs {w}", root.p[1]);
             assert!(root.p[0].abs() < 1e-6 * w, "speed {i}, mode {r}: Re p = {}", root.p[0]);
         }
@@ -111,65 +111,31 @@ fn sr3_modes_beyond_six_move_the_boundary_by_less_than_one_percent() {
 }
 
 #[test]
-fn k_table_interpolation_is_accurate() {
-    // The p-k loop interpolates tabulated coefficients in ln k: check against direct evaluation
-    // between grid points on SR-3 strips (cascade) and the Goland strip (Theodorsen).
-    for (name, settings) in [("sr3", AeroSettings::default()), ("goland", default_settings(&preset("goland").unwrap()))] {
-        let case = preset(name).unwrap();
-        let sig = [interblade_phases(case.blade.blades)[case.blade.blades / 2]];
-        let db = aero_database(&case, settings, &sig).unwrap();
-        let pa = &db.points[db.points.len() / 2];
-        // Stated range: k ≤ 0.6, where the first flutter modes of SR-3 lie on the outboard strips.
-        let mut worst: f64 = 0.0;
-        let mut worst_above: f64 = 0.0;
-        for (s, t) in pa.strips.iter().zip(&pa.tables[0]).step_by(3) {
-            if s.tip_loss <= 0.0 {
-                continue;
-            }
-            for i in 0..db.k_grid.len() - 1 {
-                let k = (db.k_grid[i] * db.k_grid[i + 1]).sqrt();
-                let (exact, near) = s.coefficients(k, sig[0], &settings).unwrap();
-                if near {
-                    continue;
-                }
-                let got = interpolate(&db.ln_k_grid, &t.coefficients, k);
-                let scale = exact.l_h.norm() + exact.l_delta.norm() + exact.m_h.norm() + exact.m_delta.norm();
-                let err = (got.l_h - exact.l_h).norm() + (got.l_delta - exact.l_delta).norm() + (got.m_h - exact.m_h).norm() + (got.m_delta - exact.m_delta).norm();
-                if k <= 0.6 {
-                    worst = worst.max(err / scale);
-                } else {
-                    worst_above = worst_above.max(err / scale);
-                }
-            }
-        }
-        eprintln!("{name}: worst relative interpolation error {worst:.2e} for k ≤ 0.6, {worst_above:.2e} above");
-        assert!(worst < 5e-3, "{name}: {worst}");
-    }
-}
-
-#[test]
-fn tabulated_aerodynamics_agree_with_exact_evaluation() {
-    // The p-k loop interpolates tabulated coefficients; solving Smith's theory at every trial
-    // frequency instead must give the same roots for the first two modes (local k ≲ 0.6, where
-    // the table is accurate). Higher modes sit at larger k, where the table is coarse: their
-    // frequencies differ by up to a few per cent (README, Limitations).
+fn interpolated_aerodynamics_agree_with_exact_evaluation_for_every_mode() {
+    // The whole p-k solution with the panel interpolant (every panel solved as the loop asks)
+    // against Smith's theory solved at every trial frequency: every converged root of every mode,
+    // k up to ~17 on the inboard strips at low speed.
     let case = small_sr3();
     let sig = interblade_phases(8);
     let session = FlutterSession::with_phases(&case, default_settings(&case), &[sig[2], sig[4], sig[6]]).unwrap();
-    let (table, exact) = (session.solve(15.0).unwrap(), session.solve_exact(15.0).unwrap());
+    let (table, exact) = (session.solve_with(15.0, AeroEvaluation::Table).unwrap(), session.solve_exact(15.0).unwrap());
     let mut d = Vec::new();
     for (pt, pe) in table.phases.iter().zip(&exact.phases) {
         for (st, se) in pt.speeds.iter().zip(&pe.speeds) {
-            for (rt, re) in st.roots.iter().zip(&se.roots).take(2) {
+            for (rt, re) in st.roots.iter().zip(&se.roots) {
                 if rt.converged && re.converged {
-                    d.push((rt.p[0] - re.p[0]).abs() / re.p[1].abs());
-                    assert!((rt.p[1] / re.p[1] - 1.0).abs() < 0.02, "frequency {} vs {}", rt.p[1], re.p[1]);
+                    d.push(((rt.p[0] - re.p[0]).abs() / re.p[1].abs(), (rt.p[1] / re.p[1] - 1.0).abs()));
                 }
             }
         }
     }
-    d.sort_by(f64::total_cmp);
-    let (median, p90) = (d[d.len() / 2], d[d.len() * 9 / 10]);
-    eprintln!("table vs exact: {} roots, median |ΔRe p|/ω {median:.1e}, 90th percentile {p90:.1e}, max {:.1e}", d.len(), d[d.len() - 1]);
-    assert!(median < 2e-3 && p90 < 2e-2);
+    let (re_max, im_max) = d.iter().fold((0.0f64, 0.0f64), |a, b| (a.0.max(b.0), a.1.max(b.1)));
+    eprintln!("interpolant vs exact: {} roots, max |ΔRe p|/ω {re_max:.1e}, max |Δω|/ω {im_max:.1e}", d.len());
+    assert!(d.len() >= 80);
+    assert!(re_max < 1e-4 && im_max < 1e-4, "{re_max:e} {im_max:e}");
+    assert_eq!(table.bands.len(), exact.bands.len());
+    for (a, b) in table.bands.iter().zip(&exact.bands) {
+        assert_eq!((a.mode, a.sigma_deg), (b.mode, b.sigma_deg));
+        assert!((a.from.mach - b.from.mach).abs() < 1e-3 && (a.to.mach - b.to.mach).abs() < 1e-3, "{a:?} vs {b:?}");
+    }
 }

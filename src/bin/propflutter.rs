@@ -350,38 +350,65 @@ fn run(args: &[String]) -> Result<String, Error> {
             let case = o.case()?;
             let repeat = o.count("repeat")?.unwrap_or(5).max(1);
             let fiber = o.number("fiber-deg")?.unwrap_or(case.blade.fiber_deg);
+            let ms = |t: std::time::Instant| t.elapsed().as_secs_f64() * 1e3;
+            let median = |v: &mut Vec<f64>| {
+                v.sort_by(f64::total_cmp);
+                v[v.len() / 2]
+            };
             let t = std::time::Instant::now();
             let session = propflutter::flutter::FlutterSession::new(&case)?;
-            let tables_ms = t.elapsed().as_secs_f64() * 1e3;
+            let setup_ms = ms(t);
+            let t = std::time::Instant::now();
+            let first = session.solve(fiber)?;
+            let first_solve_ms = ms(t);
+            // Fill the panels the first solve wanted (what the page does while the user is idle).
+            let t = std::time::Instant::now();
+            session.fill_wanted_panels(usize::MAX);
+            let fill_ms = ms(t);
+            let (panels_first, leaves_first) = session.db.evaluated();
+            // The same fibre angle again (every panel cached), split into structure and p-k.
             let (mut times, mut structure, mut pk) = (Vec::new(), Vec::new(), Vec::new());
-            let mut roots = 0;
             let all: Vec<usize> = (0..session.db.sigmas.len()).collect();
+            let mut probes = 0;
             for i in 0..repeat {
                 let f = fiber + i as f64 * 1e-9;
                 let t = std::time::Instant::now();
-                let (labels, modal) = propflutter::flutter::modal_line(&session.case, f, &session.db)?;
-                let t1 = t.elapsed().as_secs_f64() * 1e3;
-                let sol = propflutter::flutter::pk_line(&labels, &modal, &session.db, &all, f)?;
-                let total = t.elapsed().as_secs_f64() * 1e3;
+                let line = session.modal_line(f)?;
+                let t1 = ms(t);
+                let sol = propflutter::flutter::pk_line_with(&session.case, &line, &session.db, &all, f, propflutter::flutter::AeroEvaluation::Cached)?;
+                let total = ms(t);
+                probes = sol.stats.probes;
                 times.push(total);
                 structure.push(t1);
                 pk.push(total - t1);
-                roots = sol.phases.iter().map(|p| p.speeds.iter().map(|s| s.roots.len()).sum::<usize>()).sum();
             }
-            for v in [&mut times, &mut structure, &mut pk] {
-                v.sort_by(f64::total_cmp);
+            // Slider moves: 2° steps from the start angle (new panels only where the modes move).
+            let mut moves = Vec::new();
+            for i in 1..=repeat {
+                let t = std::time::Instant::now();
+                session.solve(fiber + 2.0 * i as f64)?;
+                moves.push(ms(t));
             }
+            let roots: usize = first.phases.iter().map(|p| p.speeds.iter().map(|s| s.roots.len()).sum::<usize>()).sum();
             Ok(json(&serde_json::json!({
                 "case": case.name,
                 "fiber_deg": fiber,
-                "aero_tables_ms": tables_ms,
                 "speeds": session.db.points.len(),
                 "phases": session.db.sigmas.len(),
                 "roots_per_solve": roots,
-                "solve_ms_min": times[0],
-                "solve_ms_median": times[times.len() / 2],
-                "structure_ms_median": structure[structure.len() / 2],
-                "pk_ms_median": pk[pk.len() / 2],
+                "setup_ms": setup_ms,
+                "first_solve_ms": first_solve_ms,
+                "fill_panels_ms": fill_ms,
+                "panels_filled": panels_first,
+                "leaves_filled": leaves_first,
+                "cascade_solutions_filled": leaves_first * propflutter::flutter::aero_table::PANEL_NODES,
+                "solve_ms_min": times.iter().copied().fold(f64::INFINITY, f64::min),
+                "solve_ms_median": median(&mut times),
+                "structure_ms_median": median(&mut structure),
+                "pk_ms_median": median(&mut pk),
+                "probes_per_solve": probes,
+                "fibre_move_2deg_ms_median": median(&mut moves),
+                "panels_after_moves": session.db.evaluated().0,
                 "repeat": repeat,
             })))
         }

@@ -1,7 +1,23 @@
 //! The fibre-independent aerodynamic data of an operating line: at every speed the strips (from
-//! the steady momentum solution) and, per interblade phase and strip, the 2-D coefficients
-//! tabulated over the local reduced frequency, so that the p-k loop interpolates instead of
-//! re-solving Smith's integral equation (issue: compute once, reuse on every slider move).
+//! the steady momentum solution) and, per interblade phase and strip, a piecewise interpolant of
+//! the 2-D coefficients in the local reduced frequency k, so that the p-k loop interpolates
+//! instead of re-solving Smith's integral equation on every iteration.
+//!
+//! The interpolant (docs/method/aero-interpolation.md):
+//! * k ∈ [`K_MIN`, `K_MAX`] is cut into panels at a geometric grid of [`PANELS_PER_OCTAVE`] panels
+//!   per octave *and* at every acoustic resonance wavenumber of the strip at this σ
+//!   ([`resonance_wavenumbers`]), so that no panel spans a branch point of the coefficients;
+//! * on a panel [a, b] the coefficients are interpolated in θ ∈ [0, π], k = a + (b − a)(1 − cos θ)/2,
+//!   at [`PANEL_NODES`] Chebyshev nodes (barycentric form). A square-root branch point
+//!   √(k − a) = √(b − a) sin(θ/2) at either end is analytic in θ, so convergence stays spectral;
+//! * a panel whose Chebyshev tail is not small is halved until it is (next to a resonance the
+//!   cusp can be steep: a graded set of leaves resolves it), see [`Panel`];
+//! * a panel is evaluated the first time a query falls in it (lazily, thread-safe) and kept;
+//!   nothing is clamped: k outside [`K_MIN`, `K_MAX`] is evaluated directly, and where the
+//!   theory itself has no answer the error is returned.
+//!
+//! The error bound of the interpolant over the queries of real p-k runs is tested in
+//! `tests/aero_interpolation.rs`.
 
 use super::operating::{operating_line, OperatingPoint};
 use crate::aero::cascade::Coefficients;
@@ -12,20 +28,310 @@ use crate::error::{Error, Result};
 use crate::structure::BladeModel;
 use nalgebra::SMatrix;
 use num_complex::Complex64;
+use std::f64::consts::PI;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::OnceLock;
 
-/// Local reduced frequencies of the table: 24 points log-spaced from 0.01 to 4 (cubic interpolation
-/// in ln k; accurate to a few 1e-3 up to k ≈ 0.6, coarse across the acoustic resonance peaks above).
-pub fn k_grid() -> Vec<f64> {
-    let (lo, hi, n) = (0.01f64, 4.0f64, 24usize);
-    (0..n).map(|i| lo * (hi / lo).powf(i as f64 / (n - 1) as f64)).collect()
+/// Lowest k of the panels; below it the coefficients are evaluated directly.
+pub const K_MIN: f64 = 1e-3;
+/// Highest k of the panels: the supported limit of the cascade solution (`aero::cascade`).
+pub const K_MAX: f64 = 20.0;
+/// Panels per octave of k between resonance breakpoints.
+pub const PANELS_PER_OCTAVE: f64 = 1.0;
+/// Chebyshev nodes per panel.
+pub const PANEL_NODES: usize = 12;
+
+const ZERO_COEFFICIENTS: Coefficients =
+    Coefficients { l_h: Complex64 { re: 0.0, im: 0.0 }, l_delta: Complex64 { re: 0.0, im: 0.0 }, m_h: Complex64 { re: 0.0, im: 0.0 }, m_delta: Complex64 { re: 0.0, im: 0.0 } };
+
+/// The 2-D coefficients of strip `s` at reduced frequency `k` and phase `sigma` [rad], solved
+/// afresh (Smith's theory, or the closed form for the isolated incompressible airfoil); zero on a
+/// strip without lift (Prandtl's F = 0 at the tip). The reference the interpolant is checked against.
+pub fn strip_coefficients(s: &Strip, k: f64, sigma: f64, settings: &AeroSettings) -> Result<Coefficients> {
+    if settings.tip_loss && s.tip_loss <= 0.0 {
+        return Ok(ZERO_COEFFICIENTS);
+    }
+    s.coefficients(k, sigma, settings).map(|(c, _)| c)
 }
 
-/// Coefficients of one strip at one σ over the k grid.
+/// The reduced wavenumbers k > 0 in (`lo`, `hi`) at which an acoustic wave of the cascade cuts on
+/// or off at interblade phase `sigma` (cascade-theory.md §5, docs/method/aero-interpolation.md):
+/// E(β_r) = 0 ⇔ σ − 2πr = λ (s/c) M (M sin ξ ∓ B_C)/B², λ = 2k, for every integer r. Empty at
+/// M = 0 and for the isolated airfoil.
+pub fn resonance_wavenumbers(mach: f64, stagger: f64, spacing: f64, sigma: f64, lo: f64, hi: f64) -> Vec<f64> {
+    if !(mach > 0.0 && mach < 1.0 && spacing > 0.0 && spacing.is_finite() && stagger.is_finite() && sigma.is_finite()) {
+        return vec![];
+    }
+    let (sn, cs) = stagger.sin_cos();
+    let b2 = 1.0 - mach * mach;
+    let bc = (1.0 - mach * mach * cs * cs).sqrt();
+    let sig = crate::aero::cascade_waves::wrap_pi(sigma);
+    let mut out = Vec::new();
+    // σ − 2πr = 2k·d with d = (s/c)M(M sin ξ ∓ B_C)/B²: d₋ < 0 < d₊ since |M sin ξ| < B_C.
+    for d in [spacing * mach * (mach * sn - bc) / b2, spacing * mach * (mach * sn + bc) / b2] {
+        // k = (σ − 2πr)/(2d) ∈ (lo, hi)  ⇔  2πr between σ − 2d·lo and σ − 2d·hi
+        let (x0, x1) = (sig - 2.0 * d * lo, sig - 2.0 * d * hi);
+        let (r_lo, r_hi) = ((x0.min(x1) / (2.0 * PI)).floor() as i64, (x0.max(x1) / (2.0 * PI)).ceil() as i64);
+        for r in r_lo..=r_hi {
+            let k = (sig - 2.0 * PI * r as f64) / (2.0 * d);
+            if k > lo && k < hi {
+                out.push(k);
+            }
+        }
+    }
+    out.sort_by(|a, b| a.total_cmp(b));
+    out
+}
+
+/// Breakpoints of the panels of one strip at one σ: the geometric grid and the resonances.
+fn panel_breaks(s: &Strip, sigma: f64, settings: &AeroSettings) -> Vec<f64> {
+    let octaves = (K_MAX / K_MIN).log2();
+    let n = (octaves * PANELS_PER_OCTAVE).ceil() as usize;
+    let mut breaks: Vec<f64> = (0..=n).map(|i| K_MIN * (K_MAX / K_MIN).powf(i as f64 / n as f64)).collect();
+    if !settings.isolated && !settings.incompressible {
+        let res = resonance_wavenumbers(s.effective_mach(), s.stagger, s.spacing, sigma, K_MIN, K_MAX);
+        // A grid break closer to a resonance than 10 % of its panel is dropped (no sliver panels).
+        breaks.retain(|&b| res.iter().all(|&r| (r - b).abs() > 0.1 * b * (2f64.powf(1.0 / PANELS_PER_OCTAVE) - 1.0)) || b == K_MIN || b == K_MAX);
+        breaks.extend(res);
+        breaks.sort_by(|a, b| a.total_cmp(b));
+        breaks.dedup_by(|a, b| (*a - *b).abs() <= 1e-12 * b.abs());
+    }
+    breaks
+}
+
+/// Chebyshev points t_j = cos((2j+1)π/2n) of the first kind and their barycentric weights.
+fn chebyshev() -> &'static ([f64; PANEL_NODES], [f64; PANEL_NODES]) {
+    static NODES: OnceLock<([f64; PANEL_NODES], [f64; PANEL_NODES])> = OnceLock::new();
+    NODES.get_or_init(|| {
+        let n = PANEL_NODES as f64;
+        let mut t = [0.0; PANEL_NODES];
+        let mut w = [0.0; PANEL_NODES];
+        for j in 0..PANEL_NODES {
+            let a = (2 * j + 1) as f64 * PI / (2.0 * n);
+            t[j] = a.cos();
+            w[j] = if j % 2 == 0 { a.sin() } else { -a.sin() };
+        }
+        (t, w)
+    })
+}
+
+/// θ-variable t ∈ [−1, 1] of k on the panel [a, b]: k = a + (b − a)(1 − cos θ)/2, θ = π(1 + t)/2.
+fn panel_variable(a: f64, b: f64, k: f64) -> f64 {
+    let c = (1.0 - 2.0 * (k - a) / (b - a)).clamp(-1.0, 1.0);
+    2.0 * c.acos() / PI - 1.0
+}
+
+/// k of the panel variable t (inverse of [`panel_variable`]).
+fn panel_wavenumber(a: f64, b: f64, t: f64) -> f64 {
+    let theta = 0.5 * PI * (1.0 + t);
+    a + 0.5 * (b - a) * (1.0 - theta.cos())
+}
+
+/// Largest Chebyshev tail accepted on a leaf, relative to its coefficients (see [`Leaf`]).
+pub const TAIL_TOLERANCE: f64 = 1e-4;
+/// Narrowest leaf, relative to its k; a leaf this narrow that still fails the tail test is
+/// evaluated directly (next to a resonance whose cusp no polynomial resolves).
+const NARROWEST_LEAF: f64 = 1e-2;
+
+/// One leaf of a panel: the interval [a, b] and the coefficients at its Chebyshev nodes, or
+/// `None` where the coefficients are evaluated directly.
 #[derive(Debug, Clone)]
-pub struct StripTable {
-    pub coefficients: Vec<Coefficients>,
-    /// Any grid point at (or next to) an acoustic resonance.
-    pub resonance: bool,
+pub struct Leaf {
+    pub a: f64,
+    pub b: f64,
+    pub values: Option<Box<[Coefficients; PANEL_NODES]>>,
+}
+
+/// A panel, split adaptively into leaves on which the interpolant's Chebyshev tail
+/// |c_{n−2}| + |c_{n−1}| of every coefficient is below [`TAIL_TOLERANCE`] times
+/// max(|c|, 0.1 · max|c′|) over the leaf's nodes: a leaf that fails is halved.
+#[derive(Debug, Clone)]
+pub struct Panel {
+    pub leaves: Vec<Leaf>,
+}
+
+/// A panel, or why it could not be computed.
+pub type PanelValues = std::result::Result<Panel, Error>;
+
+fn parts(c: &Coefficients) -> [Complex64; 4] {
+    [c.l_h, c.l_delta, c.m_h, c.m_delta]
+}
+
+/// Whether the node values pass the tail test of [`Panel`].
+fn tail_small(values: &[Coefficients; PANEL_NODES]) -> bool {
+    let n = PANEL_NODES;
+    let largest: [f64; 4] = std::array::from_fn(|q| values.iter().map(|c| parts(c)[q].norm()).fold(0.0, f64::max));
+    let floor = 0.1 * largest.iter().copied().fold(0.0, f64::max);
+    (0..4).all(|q| {
+        let coefficient = |m: usize| -> f64 {
+            let mut sum = Complex64::new(0.0, 0.0);
+            for (j, c) in values.iter().enumerate() {
+                sum += parts(c)[q] * ((m * (2 * j + 1)) as f64 * PI / (2 * n) as f64).cos();
+            }
+            2.0 * sum.norm() / n as f64
+        };
+        coefficient(n - 2) + coefficient(n - 1) <= TAIL_TOLERANCE * largest[q].max(floor)
+    })
+}
+
+/// The coefficients at the Chebyshev nodes of [a, b].
+fn leaf_values(a: f64, b: f64, s: &Strip, sigma: f64, settings: &AeroSettings) -> Result<Box<[Coefficients; PANEL_NODES]>> {
+    let mut out = Box::new([ZERO_COEFFICIENTS; PANEL_NODES]);
+    for (o, &t) in out.iter_mut().zip(chebyshev().0.iter()) {
+        *o = strip_coefficients(s, panel_wavenumber(a, b, t), sigma, settings)?;
+    }
+    Ok(out)
+}
+
+/// Solve [a, b] into leaves (depth-first, ascending).
+fn solve_leaves(a: f64, b: f64, s: &Strip, sigma: f64, settings: &AeroSettings, out: &mut Vec<Leaf>) -> Result<()> {
+    if b - a <= NARROWEST_LEAF * b {
+        out.push(Leaf { a, b, values: None });
+        return Ok(());
+    }
+    let values = leaf_values(a, b, s, sigma, settings)?;
+    if tail_small(&values) {
+        out.push(Leaf { a, b, values: Some(values) });
+        return Ok(());
+    }
+    let mid = 0.5 * (a + b);
+    solve_leaves(a, mid, s, sigma, settings, out)?;
+    solve_leaves(mid, b, s, sigma, settings, out)
+}
+
+/// Barycentric interpolation on a leaf at `k`.
+fn interpolate_leaf(a: f64, b: f64, values: &[Coefficients; PANEL_NODES], k: f64) -> Coefficients {
+    let t = panel_variable(a, b, k);
+    let (nodes, weights) = chebyshev();
+    let (mut num, mut den) = ([Complex64::new(0.0, 0.0); 4], 0.0);
+    for j in 0..PANEL_NODES {
+        let d = t - nodes[j];
+        if d == 0.0 {
+            return values[j];
+        }
+        let w = weights[j] / d;
+        for (acc, z) in num.iter_mut().zip(parts(&values[j])) {
+            *acc += z * w;
+        }
+        den += w;
+    }
+    Coefficients { l_h: num[0] / den, l_delta: num[1] / den, m_h: num[2] / den, m_delta: num[3] / den }
+}
+
+/// The interpolant of one strip at one σ.
+#[derive(Debug)]
+pub struct StripModel {
+    /// Panel breakpoints, ascending, from `K_MIN` to `K_MAX`.
+    pub breaks: Vec<f64>,
+    panels: Vec<OnceLock<PanelValues>>,
+    /// Panels a `Cached` query wanted but did not find (to be solved when there is time).
+    wanted: Vec<AtomicBool>,
+}
+
+impl Clone for StripModel {
+    fn clone(&self) -> Self {
+        StripModel {
+            breaks: self.breaks.clone(),
+            panels: self.panels.clone(),
+            wanted: self.wanted.iter().map(|w| AtomicBool::new(w.load(Ordering::Relaxed))).collect(),
+        }
+    }
+}
+
+impl StripModel {
+    pub fn new(s: &Strip, sigma: f64, settings: &AeroSettings) -> StripModel {
+        let breaks = panel_breaks(s, sigma, settings);
+        let panels = (0..breaks.len() - 1).map(|_| OnceLock::new()).collect();
+        let wanted = (0..breaks.len() - 1).map(|_| AtomicBool::new(false)).collect();
+        StripModel { breaks, panels, wanted }
+    }
+
+    /// Panels wanted by a `Cached` query and not solved yet.
+    pub fn wanted_panels(&self) -> Vec<usize> {
+        (0..self.panels.len()).filter(|&p| self.wanted[p].load(Ordering::Relaxed) && !self.has_panel(p)).collect()
+    }
+
+    /// Solve panel `p` here and keep it.
+    pub fn fill_panel(&self, p: usize, s: &Strip, sigma: f64, settings: &AeroSettings) {
+        if p < self.panels.len() {
+            self.panels[p].get_or_init(|| self.solve_panel(p, s, sigma, settings));
+        }
+    }
+
+    /// Index of the panel holding `k` (None outside [`K_MIN`, `K_MAX`]).
+    pub fn panel_of(&self, k: f64) -> Option<usize> {
+        if !(k >= self.breaks[0] && k <= *self.breaks.last()?) {
+            return None;
+        }
+        Some(self.breaks.partition_point(|&b| b <= k).clamp(1, self.panels.len()) - 1)
+    }
+
+    /// Solve panel `p` into its leaves (no caching).
+    pub fn solve_panel(&self, p: usize, s: &Strip, sigma: f64, settings: &AeroSettings) -> PanelValues {
+        let mut leaves = Vec::new();
+        solve_leaves(self.breaks[p], self.breaks[p + 1], s, sigma, settings, &mut leaves)?;
+        Ok(Panel { leaves })
+    }
+
+    /// Store panel `p` computed elsewhere (e.g. by another worker); false if it was already there.
+    pub fn insert_panel(&self, p: usize, values: PanelValues) -> bool {
+        self.panels.get(p).is_some_and(|cell| cell.set(values).is_ok())
+    }
+
+    /// Panel `p` if it has been evaluated.
+    pub fn panel(&self, p: usize) -> Option<&PanelValues> {
+        self.panels.get(p).and_then(|c| c.get())
+    }
+
+    /// Whether panel `p` has been evaluated.
+    pub fn has_panel(&self, p: usize) -> bool {
+        self.panel(p).is_some()
+    }
+
+    /// Number of evaluated panels and of their leaves.
+    pub fn evaluated(&self) -> (usize, usize) {
+        self.panels.iter().filter_map(|c| c.get()).fold((0, 0), |(n, l), p| (n + 1, l + p.as_ref().map_or(0, |p| p.leaves.len())))
+    }
+
+    /// Interpolated coefficients at `k` (the panel is solved on first use); direct evaluation
+    /// outside the panels and on leaves too narrow to interpolate.
+    pub fn coefficients(&self, k: f64, s: &Strip, sigma: f64, settings: &AeroSettings) -> Result<Coefficients> {
+        if settings.tip_loss && s.tip_loss <= 0.0 {
+            return Ok(ZERO_COEFFICIENTS);
+        }
+        if settings.isolated && settings.incompressible {
+            // Theodorsen's closed form costs less than interpolating it.
+            return strip_coefficients(s, k, sigma, settings);
+        }
+        let Some(p) = self.panel_of(k) else { return strip_coefficients(s, k, sigma, settings) };
+        let panel = self.panels[p].get_or_init(|| self.solve_panel(p, s, sigma, settings));
+        Self::look_up(panel, k, s, sigma, settings)
+    }
+
+    /// As [`StripModel::coefficients`] where the panel of `k` is already solved; None otherwise.
+    pub fn cached_coefficients(&self, k: f64, s: &Strip, sigma: f64, settings: &AeroSettings) -> Option<Result<Coefficients>> {
+        if (settings.tip_loss && s.tip_loss <= 0.0) || (settings.isolated && settings.incompressible) {
+            return Some(self.coefficients(k, s, sigma, settings));
+        }
+        let p = self.panel_of(k)?;
+        match self.panel(p) {
+            Some(panel) => Some(Self::look_up(panel, k, s, sigma, settings)),
+            None => {
+                self.wanted[p].store(true, Ordering::Relaxed);
+                None
+            }
+        }
+    }
+
+    fn look_up(panel: &PanelValues, k: f64, s: &Strip, sigma: f64, settings: &AeroSettings) -> Result<Coefficients> {
+        let panel = panel.as_ref().map_err(|e| e.clone())?;
+        let i = panel.leaves.partition_point(|l| l.b < k).min(panel.leaves.len() - 1);
+        let leaf = &panel.leaves[i];
+        match &leaf.values {
+            Some(v) => Ok(interpolate_leaf(leaf.a, leaf.b, v, k)),
+            None => strip_coefficients(s, k, sigma, settings),
+        }
+    }
 }
 
 /// Aerodynamic data at one operating point.
@@ -34,8 +340,8 @@ pub struct PointAero {
     pub point: OperatingPoint,
     pub strips: Vec<Strip>,
     pub momentum: Option<MomentumSolution>,
-    /// tables[σ index][strip index]
-    pub tables: Vec<Vec<StripTable>>,
+    /// models[σ index][strip index]
+    pub models: Vec<Vec<StripModel>>,
 }
 
 /// Everything aerodynamic the flutter solution needs, for all speeds and phases.
@@ -44,9 +350,6 @@ pub struct AeroDatabase {
     pub settings: AeroSettings,
     /// Interblade phases σ [rad].
     pub sigmas: Vec<f64>,
-    pub k_grid: Vec<f64>,
-    /// ln of `k_grid`.
-    pub ln_k_grid: Vec<f64>,
     pub points: Vec<PointAero>,
 }
 
@@ -64,67 +367,23 @@ pub fn default_settings(case: &Case) -> AeroSettings {
     }
 }
 
-/// Build the database for `case` (its geometry at any fibre angle: the strips do not depend on it).
+/// Set up the database for `case` (its geometry at any fibre angle: the strips do not depend on
+/// it). Only the steady momentum solutions and the strips are computed here; the coefficient
+/// panels are solved when the p-k loop first asks for them.
 pub fn aero_database(case: &Case, settings: AeroSettings, sigmas: &[f64]) -> Result<AeroDatabase> {
-    let mut b = AeroDatabaseBuilder::new(case, settings, sigmas)?;
-    while !b.step()? {}
-    Ok(b.finish())
+    if sigmas.is_empty() || sigmas.iter().any(|s| !s.is_finite()) {
+        return Err(Error::input("sigma", "interblade phases must be finite and at least one"));
+    }
+    let model = BladeModel::from_case(case, case.blade.fiber_deg)?;
+    let points = operating_line(case).into_iter().map(|p| point_aero(case, &model, p, settings, sigmas)).collect::<Result<_>>()?;
+    Ok(AeroDatabase { settings, sigmas: sigmas.to_vec(), points })
 }
 
-/// The database built one operating point at a time, so that a front end can show progress and
-/// stay responsive (each `step` tabulates one speed for all phases and strips).
-#[derive(Debug, Clone)]
-pub struct AeroDatabaseBuilder {
-    case: Case,
-    model: BladeModel,
-    line: Vec<OperatingPoint>,
-    db: AeroDatabase,
-}
-
-impl AeroDatabaseBuilder {
-    pub fn new(case: &Case, settings: AeroSettings, sigmas: &[f64]) -> Result<Self> {
-        if sigmas.is_empty() || sigmas.iter().any(|s| !s.is_finite()) {
-            return Err(Error::input("sigma", "interblade phases must be finite and at least one"));
-        }
-        let model = BladeModel::from_case(case, case.blade.fiber_deg)?;
-        let kg = k_grid();
-        let ln_k_grid = kg.iter().map(|k| k.ln()).collect();
-        Ok(AeroDatabaseBuilder {
-            case: case.clone(),
-            model,
-            line: operating_line(case),
-            db: AeroDatabase { settings, sigmas: sigmas.to_vec(), k_grid: kg, ln_k_grid, points: Vec::new() },
-        })
-    }
-
-    /// Tabulate the next operating point; `Ok(true)` when all are done.
-    pub fn step(&mut self) -> Result<bool> {
-        let i = self.db.points.len();
-        if i >= self.line.len() {
-            return Ok(true);
-        }
-        let p = self.line[i];
-        let (strips, momentum) = strips_at(&self.case, &self.model, &p)?;
-        let mut tables = Vec::with_capacity(self.db.sigmas.len());
-        for &sigma in &self.db.sigmas {
-            let mut per_strip = Vec::with_capacity(strips.len());
-            for s in &strips {
-                per_strip.push(tabulate(s, sigma, &self.db.k_grid, &self.db.settings)?);
-            }
-            tables.push(per_strip);
-        }
-        self.db.points.push(PointAero { point: p, strips, momentum, tables });
-        Ok(self.db.points.len() >= self.line.len())
-    }
-
-    /// Fraction of the operating points done.
-    pub fn progress(&self) -> f64 {
-        self.db.points.len() as f64 / self.line.len().max(1) as f64
-    }
-
-    pub fn finish(self) -> AeroDatabase {
-        self.db
-    }
+/// The aerodynamic data at one operating point `p` (on the grid of the line or between).
+pub fn point_aero(case: &Case, model: &BladeModel, p: OperatingPoint, settings: AeroSettings, sigmas: &[f64]) -> Result<PointAero> {
+    let (strips, momentum) = strips_at(case, model, &p)?;
+    let models = sigmas.iter().map(|&sg| strips.iter().map(|s| StripModel::new(s, sg, &settings)).collect()).collect();
+    Ok(PointAero { point: p, strips, momentum, models })
 }
 
 /// Strips (and the momentum solution) at one operating point.
@@ -154,67 +413,86 @@ pub fn strips_at(case: &Case, model: &BladeModel, p: &OperatingPoint) -> Result<
     }
 }
 
-fn tabulate(s: &Strip, sigma: f64, kg: &[f64], settings: &AeroSettings) -> Result<StripTable> {
-    let zero = Coefficients { l_h: Complex64::new(0.0, 0.0), l_delta: Complex64::new(0.0, 0.0), m_h: Complex64::new(0.0, 0.0), m_delta: Complex64::new(0.0, 0.0) };
-    if settings.tip_loss && s.tip_loss <= 0.0 {
-        return Ok(StripTable { coefficients: vec![zero; kg.len()], resonance: false });
-    }
-    let mut coefficients = Vec::with_capacity(kg.len());
-    let mut resonance = false;
-    for &k in kg {
-        let (c, near) = s.coefficients(k, sigma, settings)?;
-        resonance |= near;
-        coefficients.push(c);
-    }
-    Ok(StripTable { coefficients, resonance })
-}
-
-/// Cubic Lagrange interpolation in ln k on the grid `ln_k` (natural logarithms of the grid,
-/// ascending), clamped to its ends.
-pub fn interpolate(ln_k: &[f64], table: &[Coefficients], k: f64) -> Coefficients {
-    let n = ln_k.len();
-    let x = k.max(1e-300).ln().clamp(ln_k[0], ln_k[n - 1]);
-    let i = ln_k.partition_point(|&v| v < x).clamp(1, n - 1) - 1;
-    let start = i.saturating_sub(1).min(n - 4);
-    let xs = &ln_k[start..start + 4];
-    let mut w = [0.0; 4];
-    for a in 0..4 {
-        let mut l = 1.0;
-        for b in 0..4 {
-            if a != b {
-                l *= (x - xs[b]) / (xs[a] - xs[b]);
-            }
-        }
-        w[a] = l;
-    }
-    let mix = |f: &dyn Fn(&Coefficients) -> Complex64| (0..4).fold(Complex64::new(0.0, 0.0), |acc, a| acc + f(&table[start + a]) * w[a]);
-    Coefficients { l_h: mix(&|c| c.l_h), l_delta: mix(&|c| c.l_delta), m_h: mix(&|c| c.m_h), m_delta: mix(&|c| c.m_delta) }
+/// How the p-k loop obtains the strip coefficients at a trial frequency. All three agree with
+/// Smith's theory within the interpolant's bound (tests/aero_interpolation.rs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum AeroEvaluation {
+    /// The panel interpolant, each panel solved the first time a query falls in it: an
+    /// investment that pays for itself over many solves of one line (a tailoring map).
+    Table,
+    /// The interpolant where its panel is already solved, Smith's theory solved directly
+    /// elsewhere (never more work than `Exact`; the default).
+    Cached,
+    /// Smith's theory solved afresh at every trial frequency: the reference.
+    Exact,
 }
 
 impl PointAero {
-    /// Node section matrices with the 2-D coefficients solved afresh at `omega` (no table).
-    pub fn exact_section_matrices(&self, db: &AeroDatabase, sigma: f64, omega: f64) -> Result<Vec<SMatrix<Complex64, 2, 2>>> {
+    /// Node section matrices Q (ρW²F cos Λ included) at circular frequency `omega` for phase
+    /// index `sigma_index`, from the interpolant or solved afresh.
+    pub fn section_matrices(&self, db: &AeroDatabase, sigma_index: usize, omega: f64, evaluation: AeroEvaluation) -> Result<Vec<SMatrix<Complex64, 2, 2>>> {
+        let sigma = db.sigmas[sigma_index];
+        let w = omega.abs().max(1e-9);
         self.strips
             .iter()
-            .map(|s| {
-                if db.settings.tip_loss && s.tip_loss <= 0.0 {
-                    return Ok(SMatrix::<Complex64, 2, 2>::zeros());
-                }
-                let k = s.reduced_frequency(omega.abs().max(1e-9)).clamp(1e-4, 20.0);
-                s.coefficients(k, sigma, &db.settings).map(|(c, _)| s.section_matrix(&c, &db.settings))
+            .zip(&self.models[sigma_index])
+            .map(|(s, model)| {
+                let k = s.reduced_frequency(w);
+                let c = match evaluation {
+                    AeroEvaluation::Table => model.coefficients(k, s, sigma, &db.settings)?,
+                    AeroEvaluation::Cached => match model.cached_coefficients(k, s, sigma, &db.settings) {
+                        Some(c) => c?,
+                        None => strip_coefficients(s, k, sigma, &db.settings)?,
+                    },
+                    AeroEvaluation::Exact => strip_coefficients(s, k, sigma, &db.settings)?,
+                };
+                Ok(s.section_matrix(&c, &db.settings))
             })
             .collect()
     }
 
-    /// Node section matrices Q (ρW²F cos Λ included) at circular frequency `omega` and phase index.
-    pub fn section_matrices(&self, db: &AeroDatabase, sigma_index: usize, omega: f64) -> Vec<SMatrix<Complex64, 2, 2>> {
-        self.strips
-            .iter()
-            .zip(&self.tables[sigma_index])
-            .map(|(s, t)| {
-                let k = s.reduced_frequency(omega.abs().max(1e-9));
-                s.section_matrix(&interpolate(&db.ln_k_grid, &t.coefficients, k), &db.settings)
-            })
-            .collect()
+    /// Number of evaluated panels and leaves over all phases and strips.
+    pub fn evaluated(&self) -> (usize, usize) {
+        self.models.iter().flatten().map(|m| m.evaluated()).fold((0, 0), |a, b| (a.0 + b.0, a.1 + b.1))
+    }
+}
+
+/// A panel by its place: operating point, σ index, strip, panel.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct PanelKey {
+    pub point: usize,
+    pub sigma: usize,
+    pub strip: usize,
+    pub panel: usize,
+}
+
+impl AeroDatabase {
+    /// Every panel a `Cached` solve wanted and did not find.
+    pub fn wanted_panels(&self) -> Vec<PanelKey> {
+        let mut out = Vec::new();
+        for (point, pa) in self.points.iter().enumerate() {
+            for (sigma, models) in pa.models.iter().enumerate() {
+                for (strip, m) in models.iter().enumerate() {
+                    out.extend(m.wanted_panels().into_iter().map(|panel| PanelKey { point, sigma, strip, panel }));
+                }
+            }
+        }
+        out
+    }
+
+    /// Solve the panels `keys` (natively on all cores) and keep them.
+    pub fn fill_panels(&self, keys: &[PanelKey]) {
+        let fill = |i: usize| {
+            let key = keys[i];
+            let pa = &self.points[key.point];
+            pa.models[key.sigma][key.strip].fill_panel(key.panel, &pa.strips[key.strip], self.sigmas[key.sigma], &self.settings);
+        };
+        super::modal::parallel_map(keys.len(), &fill);
+    }
+
+    /// Number of evaluated panels and leaves over the line (each leaf cost [`PANEL_NODES`]
+    /// cascade solutions).
+    pub fn evaluated(&self) -> (usize, usize) {
+        self.points.iter().map(|p| p.evaluated()).fold((0, 0), |a, b| (a.0 + b.0, a.1 + b.1))
     }
 }

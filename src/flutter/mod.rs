@@ -1,295 +1,51 @@
-//! Flutter along the operating line (paper Eq. 20–25, Results): at each speed the steady
-//! equilibrium under centrifugal and steady aerodynamic loads, the linearisation, the first m
-//! undamped modes and the modal reduction of Eq. (24); then the p-k method per mode for every
-//! interblade phase σ = 2πn/B, modes tracked along the speed, and the flutter onset as the first
-//! zero crossing of the damping.
+//! Flutter along the operating line (paper Eq. 20–25, Results; docs/method/flutter.md): at each
+//! speed the modal system of Eq. (24) (`modal`), then the p-k method (`pk`) per mode for every
+//! interblade phase σ = 2πn/B with the strip coefficients from the panel interpolant
+//! (`aero_table`), modes tracked along the speed, and the crossings and unstable bands located on
+//! the continuous line between the grid points (`onset`).
 
 pub mod aero_table;
+pub mod modal;
+pub mod onset;
 pub mod operating;
 pub mod pk;
+pub mod solution;
 
-use crate::aero::steady::steady_load_vector;
-use crate::aero::strip::{modal_strip_rows, ModalStripRows};
 use crate::case::Case;
 use crate::error::{Error, Result};
-use crate::structure::modes::track;
-use crate::structure::{continue_equilibrium, linearise, natural_modes, BladeModel, Equilibrium, LinearSystem, NewtonSettings};
+pub use aero_table::AeroEvaluation;
 use aero_table::{aero_database, default_settings, interblade_phases, AeroDatabase};
+pub use modal::{modal_line, ModalLine, ModalPoint};
 use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
+use onset::{LineSample, PhaseLine};
 use operating::OperatingPoint;
 use pk::{pk_root, PkSettings};
-use serde::{Deserialize, Serialize};
+pub use solution::{Band, BandEdge, FlutterSolution, LeastStable, Onset, PhaseSolution, Root, SolveStats, SpeedRoots, TailoringRow, Validity};
 
-/// The modal system of Eq. (24) at one operating point.
-#[derive(Debug, Clone)]
-pub struct ModalPoint {
-    /// Structural (in-vacuo, undamped) frequencies ω_r [rad/s] of the tracked modes.
-    pub omega: Vec<f64>,
-    /// k_NL = ΦᵀKΦ (diagonal ω_r² up to round-off).
-    pub stiffness: DMatrix<f64>,
-    /// d = ΦᵀGΦ (Coriolis) + 2ζω_r (structural damping).
-    pub damping: DMatrix<f64>,
-    /// Modal strip rows for a = ΦᵀAΦ.
-    pub rows: ModalStripRows,
-    /// Mode shapes Φ (global DOFs × m), M-orthonormal.
-    pub shapes: DMatrix<f64>,
-    /// Kinetic-energy content of each mode.
-    pub content: Vec<crate::structure::modes::ModeContent>,
-    /// Largest steady translation of a node over the blade length (moderate-deflection check).
-    pub deflection_ratio: f64,
-    /// Largest steady elastic twist [deg].
-    pub steady_twist_deg: f64,
-}
-
-/// Extra modes computed for tracking (a tracked mode may move up past the m-th).
-const SPARE: usize = 3;
-
-/// The structural half of the flutter solution at fibre sweep `fiber_deg`: one modal system per
-/// operating point, modes tracked along the line by MAC. Labels are those at the first point.
-pub fn modal_line(case: &Case, fiber_deg: f64, db: &AeroDatabase) -> Result<(Vec<String>, Vec<ModalPoint>)> {
-    let model = BladeModel::from_case(case, fiber_deg)?;
-    let m = case.analysis.modes;
-    let zeta = case.analysis.structural_damping;
-    // 1. The steady states, each continued from the previous speed (sequential by nature).
-    let mut equilibria: Vec<Equilibrium> = Vec::with_capacity(db.points.len());
-    for pa in &db.points {
-        let loads = pa.momentum.as_ref().map(|sol| steady_load_vector(&model, &pa.strips, sol));
-        let eq = continue_equilibrium(&model, equilibria.last(), pa.point.omega, loads.as_ref(), &NewtonSettings::default())
-            .map_err(|e| at_point(e, &pa.point))?;
-        equilibria.push(eq);
-    }
-    // 2. Linearisation and modes at every point: independent, so natively they share the cores.
-    let analyse = |i: usize| -> Result<(LinearSystem, Vec<crate::structure::Mode>)> {
-        let sys = linearise(&model, &equilibria[i]);
-        let modes = natural_modes(&sys, m + SPARE).map_err(|e| at_point(e, &db.points[i].point))?;
-        Ok((sys, modes))
-    };
-    let analysed: Vec<Result<(LinearSystem, Vec<crate::structure::Mode>)>> = parallel_map(equilibria.len(), &analyse);
-    // 3. Tracking along the line and the modal reduction (Eq. 24).
-    let mut previous_shapes: Vec<DVector<f64>> = Vec::new();
-    let mut labels = Vec::new();
-    let mut out = Vec::with_capacity(db.points.len());
-    for ((pa, eq), result) in db.points.iter().zip(&equilibria).zip(analysed) {
-        let (sys, modes) = result?;
-        if modes.len() < m {
-            return Err(Error::input("analysis.modes", "more modes requested than the model has"));
-        }
-        let order: Vec<usize> = if previous_shapes.is_empty() {
-            labels = modes.iter().take(m).map(|md| md.label.clone()).collect();
-            (0..m).collect()
-        } else {
-            track(&sys.mass, &previous_shapes, &modes)
-        };
-        if let Some(bad) = order.iter().map(|&j| modes[j].omega).find(|w| *w <= 0.0) {
-            return Err(Error::not_converged(
-                "flutter analysis",
-                format!("the blade is statically unstable at {:.1} rpm (ω² = {:.3e} < 0): divergence before flutter", pa.point.rpm, bad * bad.abs()),
-            ));
-        }
-        let n = model.ndof();
-        let shapes = DMatrix::from_fn(n, m, |i, c| modes[order[c]].shape[i]);
-        let omega: Vec<f64> = order.iter().map(|&j| modes[j].omega).collect();
-        let stiffness = shapes.transpose() * &sys.stiffness * &shapes;
-        let mut damping = if case.analysis.coriolis { shapes.transpose() * &sys.gyroscopic * &shapes } else { DMatrix::zeros(m, m) };
-        for (r, w) in omega.iter().enumerate() {
-            damping[(r, r)] += 2.0 * zeta * w;
-        }
-        let rows = modal_strip_rows(&model, &pa.strips, &shapes);
-        previous_shapes = order.iter().map(|&j| modes[j].shape.clone()).collect();
-        let content = order.iter().map(|&j| modes[j].content).collect();
-        let (deflection_ratio, steady_twist_deg) = steady_extremes(&model, &eq.q);
-        out.push(ModalPoint { omega, stiffness, damping, rows, shapes, content, deflection_ratio, steady_twist_deg });
-    }
-    Ok((labels, out))
-}
-
-/// `f(0) … f(n−1)` in order; natively on all cores (scoped threads over contiguous chunks), in
-/// wasm in turn.
-fn parallel_map<T: Send>(n: usize, f: &(dyn Fn(usize) -> T + Sync)) -> Vec<T> {
-    #[cfg(not(target_arch = "wasm32"))]
-    {
-        let threads = std::thread::available_parallelism().map_or(1, |t| t.get()).min(n).max(1);
-        if threads > 1 {
-            let chunk = n.div_ceil(threads);
-            return std::thread::scope(|scope| {
-                let handles: Vec<_> = (0..n).step_by(chunk).map(|lo| scope.spawn(move || (lo..(lo + chunk).min(n)).map(f).collect::<Vec<T>>())).collect();
-                handles.into_iter().flat_map(|h| h.join().unwrap_or_else(|e| std::panic::resume_unwind(e))).collect()
-            });
-        }
-    }
-    (0..n).map(f).collect()
-}
-
-/// Largest nodal translation over the blade length, and largest elastic twist [deg], of a steady state.
-fn steady_extremes(model: &BladeModel, q: &DVector<f64>) -> (f64, f64) {
-    use crate::structure::assembly::{dof_kind, DofKind};
-    let length: f64 = model.elements.iter().map(|e| e.length).sum::<f64>().max(1e-300);
-    let (mut d, mut t) = (0.0f64, 0.0f64);
-    for (i, v) in q.iter().enumerate() {
-        match dof_kind(i) {
-            DofKind::Lead | DofKind::Flap | DofKind::Extension => d = d.max(v.abs()),
-            DofKind::Twist => t = t.max(v.abs()),
-            _ => {}
-        }
-    }
-    (d / length, t.to_degrees())
-}
-
-/// Where the solution stands against the model's validity range: subsonic effective Mach of the
-/// strips, moderate deflections, small elastic twist.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct Validity {
-    /// Largest M₀cos Λ of the loaded strips along the line (the cascade theory needs < 1).
-    pub max_effective_mach: f64,
-    /// Largest steady nodal translation over the blade length.
-    pub max_tip_deflection_ratio: f64,
-    /// Largest steady elastic twist [deg].
-    pub max_steady_twist_deg: f64,
-    pub warnings: Vec<String>,
-}
-
-/// Thresholds of [`validity`]: effective Mach, deflection ratio, twist [deg].
-const VALIDITY_LIMITS: (f64, f64, f64) = (0.9, 0.1, 10.0);
-
-fn validity(modal: &[ModalPoint], db: &AeroDatabase) -> Validity {
-    let max_effective_mach = db
-        .points
-        .iter()
-        .flat_map(|p| p.strips.iter().filter(|s| s.tip_loss > 0.0).map(|s| s.effective_mach()))
-        .fold(0.0f64, f64::max);
-    let max_tip_deflection_ratio = modal.iter().map(|m| m.deflection_ratio).fold(0.0f64, f64::max);
-    let max_steady_twist_deg = modal.iter().map(|m| m.steady_twist_deg).fold(0.0f64, f64::max);
-    let (lm, ld, lt) = VALIDITY_LIMITS;
-    let mut warnings = Vec::new();
-    if max_effective_mach > lm {
-        warnings.push(format!("effective Mach M₀cos Λ reaches {max_effective_mach:.2}: close to the subsonic limit of the cascade theory"));
-    }
-    if max_tip_deflection_ratio > ld {
-        warnings.push(format!("steady deflection reaches {:.0} % of the blade length: beyond moderate deflections", 100.0 * max_tip_deflection_ratio));
-    }
-    if max_steady_twist_deg > lt {
-        warnings.push(format!("steady elastic twist reaches {max_steady_twist_deg:.1}°: beyond small twist"));
-    }
-    Validity { max_effective_mach, max_tip_deflection_ratio, max_steady_twist_deg, warnings }
-}
-
-fn at_point(e: Error, p: &OperatingPoint) -> Error {
-    match e {
-        Error::NotConverged { solver, message } => Error::not_converged(solver, format!("{message} (at flight Mach {:.3}, {:.0} rpm)", p.mach, p.rpm)),
-        other => other,
-    }
-}
-
-/// One p-k root as reported.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct Root {
-    /// Mode number (1-based, tracked) and its label.
-    pub mode: usize,
-    pub label: String,
-    /// p = [Re, Im] [1/s].
-    pub p: [f64; 2],
-    pub frequency_hz: f64,
-    /// Damping ratio −Re p / |p|.
-    pub damping_ratio: f64,
-    pub converged: bool,
-    /// p-k iterations used.
-    pub iterations: usize,
-}
-
-/// All modes at one speed for one σ.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct SpeedRoots {
-    pub speed_m_s: f64,
-    pub mach: f64,
-    pub rpm: f64,
-    pub roots: Vec<Root>,
-}
-
-/// The flutter onset: first zero crossing of Re p along the line, interpolated linearly.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct Onset {
-    pub speed_m_s: f64,
-    pub mach: f64,
-    pub rpm: f64,
-    pub frequency_rad_s: f64,
-    pub frequency_hz: f64,
-    /// 1-based tracked mode number.
-    pub mode: usize,
-    pub sigma_deg: f64,
-    /// True when the mode is already unstable at the first point of the line.
-    pub at_range_start: bool,
-}
-
-/// Everything for one interblade phase.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct PhaseSolution {
-    pub sigma_deg: f64,
-    /// Nodal diameter n of σ = 2πn/B.
-    pub nodal_diameter: usize,
-    pub speeds: Vec<SpeedRoots>,
-    pub onset: Option<Onset>,
-}
-
-/// The least stable σ at one speed.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct LeastStable {
-    pub speed_m_s: f64,
-    pub sigma_deg: f64,
-    pub mode: usize,
-    /// max Re p [1/s].
-    pub real_part: f64,
-}
-
-/// The full flutter solution at one fibre sweep.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct FlutterSolution {
-    pub fiber_deg: f64,
-    pub labels: Vec<String>,
-    pub phases: Vec<PhaseSolution>,
-    pub least_stable: Vec<LeastStable>,
-    /// Lowest-speed onset over all σ and modes, or `None`: no flutter in the range.
-    pub onset: Option<Onset>,
-    /// p-k roots that did not converge (reported, not hidden), and resonance notes.
-    pub warnings: Vec<String>,
-    /// The model's validity range along this line.
-    pub validity: Validity,
-}
-
-/// p-k over all speeds and the phases `sigma_indices` of the database.
-pub fn pk_line(labels: &[String], modal: &[ModalPoint], db: &AeroDatabase, sigma_indices: &[usize], fiber_deg: f64) -> Result<FlutterSolution> {
-    pk_line_with(labels, modal, db, sigma_indices, fiber_deg, AeroEvaluation::Table)
-}
-
-/// How the p-k loop obtains the strip coefficients at a trial frequency.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum AeroEvaluation {
-    /// Interpolated in the tabulated reduced frequencies (fast; the page and the default).
-    Table,
-    /// Smith's theory solved afresh at every trial frequency (slow; a check on the table).
-    Exact,
+/// p-k over all speeds and the phases `sigma_indices` of the database ([`AeroEvaluation::Cached`]).
+pub fn pk_line(case: &Case, line: &ModalLine, db: &AeroDatabase, sigma_indices: &[usize], fiber_deg: f64) -> Result<FlutterSolution> {
+    pk_line_with(case, line, db, sigma_indices, fiber_deg, AeroEvaluation::Cached)
 }
 
 /// As [`pk_line`] with a choice of aerodynamic evaluation.
-pub fn pk_line_with(
-    labels: &[String],
-    modal: &[ModalPoint],
-    db: &AeroDatabase,
-    sigma_indices: &[usize],
-    fiber_deg: f64,
-    evaluation: AeroEvaluation,
-) -> Result<FlutterSolution> {
-    let solve = |k: usize| solve_phase(labels, modal, db, sigma_indices[k], evaluation);
+pub fn pk_line_with(case: &Case, line: &ModalLine, db: &AeroDatabase, sigma_indices: &[usize], fiber_deg: f64, evaluation: AeroEvaluation) -> Result<FlutterSolution> {
+    let solve = |k: usize| solve_phase(case, line, db, sigma_indices[k], evaluation);
     // The phases are independent: natively they share the cores.
-    let results = parallel_map(sigma_indices.len(), &solve);
+    let results = modal::parallel_map(sigma_indices.len(), &solve);
     let mut phases = Vec::with_capacity(results.len());
+    let mut bands = Vec::new();
     let mut warnings = Vec::new();
+    let mut probes = 0;
     for r in results {
-        let (phase, w) = r?;
-        phases.push(phase);
-        warnings.extend(w);
+        let out = r?;
+        phases.push(out.phase);
+        bands.extend(out.bands);
+        warnings.extend(out.warnings);
+        probes += out.probes;
     }
-    let least_stable = (0..modal.len())
+    bands.sort_by(|a: &Band, b: &Band| a.from.mach.total_cmp(&b.from.mach));
+    let least_stable = (0..line.points.len())
         .map(|i| {
             let mut best = LeastStable { speed_m_s: db.points[i].point.speed_m_s, sigma_deg: 0.0, mode: 1, real_part: f64::NEG_INFINITY };
             for ph in &phases {
@@ -302,39 +58,64 @@ pub fn pk_line_with(
             best
         })
         .collect();
-    let onset = phases.iter().filter_map(|p| p.onset).min_by(|a, b| a.speed_m_s.total_cmp(&b.speed_m_s));
-    Ok(FlutterSolution { fiber_deg, labels: labels.to_vec(), phases, least_stable, onset, warnings, validity: validity(modal, db) })
+    let onset = onset::phase_onset(&bands);
+    let (panels, leaves) = db.evaluated();
+    let stats = SolveStats { probes, panels, leaves };
+    Ok(FlutterSolution {
+        fiber_deg,
+        labels: line.labels.clone(),
+        phases,
+        least_stable,
+        onset,
+        bands,
+        warnings,
+        validity: solution::validity(&line.points, db),
+        stats,
+    })
 }
 
-/// p-k for every speed and mode at the phase `si` of the database, with its warnings.
-fn solve_phase(labels: &[String], modal: &[ModalPoint], db: &AeroDatabase, si: usize, evaluation: AeroEvaluation) -> Result<(PhaseSolution, Vec<String>)> {
+/// The p-k solution of one phase with its bands.
+struct PhaseOutput {
+    phase: PhaseSolution,
+    bands: Vec<Band>,
+    warnings: Vec<String>,
+    probes: usize,
+}
+
+/// p-k for every speed and mode at the phase `si` of the database, then the crossings and bands
+/// of each mode on the continuous line.
+fn solve_phase(case: &Case, line: &ModalLine, db: &AeroDatabase, si: usize, evaluation: AeroEvaluation) -> Result<PhaseOutput> {
     let settings = PkSettings::default();
+    let labels = &line.labels;
     let m = labels.len();
     let blades = db.sigmas.len();
     let mut warnings = Vec::new();
     let sigma = *db.sigmas.get(si).ok_or_else(|| Error::input("sigma", format!("phase index {si} out of range")))?;
     let sigma_deg = sigma.to_degrees();
-    let mut speeds = Vec::with_capacity(modal.len());
+    let mut speeds = Vec::with_capacity(line.points.len());
+    // grid[r][i]: the converged root of mode r at grid point i
+    let mut grid: Vec<Vec<Option<LineSample>>> = vec![Vec::with_capacity(line.points.len()); m];
     let mut refs: Vec<DVector<Complex64>> = (0..m).map(|r| DVector::from_fn(m, |i, _| Complex64::new(if i == r { 1.0 } else { 0.0 }, 0.0))).collect();
     let mut prev_omega: Vec<Option<f64>> = vec![None; m];
-    for (i, (mp, pa)) in modal.iter().zip(&db.points).enumerate() {
-        let exact_failures = std::cell::Cell::new(0usize);
-        let aero = |w: f64| match evaluation {
-            AeroEvaluation::Table => mp.rows.modal_matrix(&pa.section_matrices(db, si, w)),
-            AeroEvaluation::Exact => mp.rows.modal_matrix(&pa.exact_section_matrices(db, sigma, w).unwrap_or_else(|_| {
-                exact_failures.set(exact_failures.get() + 1);
-                pa.section_matrices(db, si, w)
-            })),
+    for (i, (mp, pa)) in line.points.iter().zip(&db.points).enumerate() {
+        let failure = std::cell::RefCell::new(None);
+        let aero = |w: f64| match pa.section_matrices(db, si, w, evaluation) {
+            Ok(q) => mp.rows.modal_matrix(&q),
+            Err(e) => {
+                failure.replace(Some(e));
+                DMatrix::zeros(m, m)
+            }
         };
         let mut roots = Vec::with_capacity(m);
+        let rows = std::sync::Arc::new(mp.rows.clone());
         for r in 0..m {
             let start = match prev_omega[r] {
-                Some(w) if i > 0 => w * mp.omega[r] / modal[i - 1].omega[r],
+                Some(w) if i > 0 => w * mp.omega[r] / line.points[i - 1].omega[r],
                 _ => mp.omega[r],
             };
             // A failed eigen-solution is reported and the root kept at its starting guess
             // (flagged, never NaN), so one bad point does not take the whole line down.
-            let root = pk_root(&mp.stiffness, &mp.damping, &aero, start, &refs[r], &settings).unwrap_or_else(|| {
+            let mut root = pk_root(&mp.stiffness, &mp.damping, &aero, start, &refs[r], &settings).unwrap_or_else(|| {
                 warnings.push(format!(
                     "p-k eigen-solution failed (Schur iteration cap) for mode {} at σ = {sigma_deg:.1}°, {:.1} m/s",
                     r + 1,
@@ -342,7 +123,10 @@ fn solve_phase(labels: &[String], modal: &[ModalPoint], db: &AeroDatabase, si: u
                 ));
                 pk::PkRoot { p: Complex64::new(0.0, start), vector: refs[r].clone(), converged: false, iterations: 0 }
             });
-            if !root.converged {
+            if let Some(e) = failure.take() {
+                warnings.push(format!("mode {} at σ = {sigma_deg:.1}°, {:.1} m/s: aerodynamics failed: {e}", r + 1, pa.point.speed_m_s));
+                root.converged = false;
+            } else if !root.converged {
                 warnings.push(format!(
                     "p-k root of mode {} did not converge in {} iterations at σ = {sigma_deg:.1}°, {:.1} m/s",
                     r + 1,
@@ -353,6 +137,11 @@ fn solve_phase(labels: &[String], modal: &[ModalPoint], db: &AeroDatabase, si: u
             refs[r] = root.vector.clone();
             prev_omega[r] = Some(root.p.im);
             let pabs = root.p.norm().max(1e-300);
+            let sample = match (root.converged, pa.section_matrices(db, si, root.p.im, evaluation)) {
+                (true, Ok(sections)) => Some(LineSample { point: pa.point, p: root.p, vector: root.vector.clone(), strips: pa.strips.clone(), rows: rows.clone(), sections }),
+                _ => None,
+            };
+            grid[r].push(sample);
             roots.push(Root {
                 mode: r + 1,
                 label: labels[r].clone(),
@@ -363,107 +152,45 @@ fn solve_phase(labels: &[String], modal: &[ModalPoint], db: &AeroDatabase, si: u
                 iterations: root.iterations,
             });
         }
-        if exact_failures.get() > 0 {
-            warnings.push(format!("σ = {sigma_deg:.1}° at {:.1} m/s: exact aerodynamics failed {} times, table used", pa.point.speed_m_s, exact_failures.get()));
-        }
-        if pa.tables[si].iter().any(|t| t.resonance) {
-            warnings.push(format!("σ = {sigma_deg:.1}° at {:.1} m/s: an aerodynamic strip is next to an acoustic resonance", pa.point.speed_m_s));
-        }
         speeds.push(SpeedRoots { speed_m_s: pa.point.speed_m_s, mach: pa.point.mach, rpm: pa.point.rpm, roots });
     }
-    let onset = first_crossing(&speeds, sigma_deg);
-    Ok((PhaseSolution { sigma_deg, nodal_diameter: si % blades.max(1), speeds, onset }, warnings))
-}
-
-/// A root counts as unstable when Re p exceeds this fraction of |p|: modes without aerodynamic
-/// damping (in-plane lag, with no drag in the model) sit at Re p = 0 up to round-off.
-const UNSTABLE: f64 = 1e-7;
-
-fn unstable(r: &Root) -> bool {
-    r.p[0] > UNSTABLE * (r.p[0].hypot(r.p[1]))
-}
-
-/// First zero crossing (− to +) of Re p over the speeds, any mode; linear interpolation. Only
-/// converged roots bracket a crossing: a root the p-k iteration could not settle (typically on an
-/// acoustic resonance, where the coefficients jump with k) is reported in the warnings instead.
-fn first_crossing(speeds: &[SpeedRoots], sigma_deg: f64) -> Option<Onset> {
-    let mut best: Option<Onset> = None;
-    let m = speeds.first()?.roots.len();
-    for r in 0..m {
-        for i in 0..speeds.len() {
-            let g1 = speeds[i].roots[r].p[0];
-            if !speeds[i].roots[r].converged {
-                continue;
-            }
-            if i == 0 {
-                if unstable(&speeds[0].roots[r]) {
-                    let s = &speeds[0];
-                    let w = s.roots[r].p[1];
-                    best = earlier(best, Onset { speed_m_s: s.speed_m_s, mach: s.mach, rpm: s.rpm, frequency_rad_s: w, frequency_hz: w / std::f64::consts::TAU, mode: r + 1, sigma_deg, at_range_start: true });
-                    break;
-                }
-                continue;
-            }
-            // The last converged point before this one.
-            let Some(j) = (0..i).rev().find(|&j| speeds[j].roots[r].converged) else { continue };
-            let g0 = speeds[j].roots[r].p[0];
-            if g0 <= 0.0 && unstable(&speeds[i].roots[r]) {
-                let t = -g0 / (g1 - g0);
-                let (a, b) = (&speeds[j], &speeds[i]);
-                let lerp = |x: f64, y: f64| x + t * (y - x);
-                let w = lerp(a.roots[r].p[1], b.roots[r].p[1]);
-                best = earlier(
-                    best,
-                    Onset {
-                        speed_m_s: lerp(a.speed_m_s, b.speed_m_s),
-                        mach: lerp(a.mach, b.mach),
-                        rpm: lerp(a.rpm, b.rpm),
-                        frequency_rad_s: w,
-                        frequency_hz: w / std::f64::consts::TAU,
-                        mode: r + 1,
-                        sigma_deg,
-                        at_range_start: false,
-                    },
-                );
-                break;
-            }
-        }
+    let probe_line = PhaseLine { case, line, db, sigma_index: si };
+    let mut bands = Vec::new();
+    let mut probes = 0;
+    for (r, samples) in grid.iter().enumerate() {
+        let found = probe_line.bands(r, samples);
+        probes += found.probes;
+        warnings.extend(found.warnings);
+        bands.extend(found.bands.into_iter().map(|(from, to)| Band { mode: r + 1, label: labels[r].clone(), sigma_deg, from, to }));
     }
-    best
+    let onset = onset::phase_onset(&bands);
+    Ok(PhaseOutput { phase: PhaseSolution { sigma_deg, nodal_diameter: si % blades.max(1), speeds, onset }, bands, warnings, probes })
 }
 
-fn earlier(a: Option<Onset>, b: Onset) -> Option<Onset> {
-    match a {
-        Some(x) if x.speed_m_s <= b.speed_m_s => Some(x),
-        _ => Some(b),
-    }
-}
-
-/// One row of the tailoring map: the flutter-onset flight Mach number per interblade phase at one
-/// fibre sweep (`None`: no flutter in the range for that σ).
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct TailoringRow {
-    pub fiber_deg: f64,
-    pub sigma_deg: Vec<f64>,
-    pub onset_mach: Vec<Option<f64>>,
-    /// Mode number of each onset.
-    pub onset_mode: Vec<Option<usize>>,
-}
-
-/// A flutter problem set up once per case: the fibre-independent aerodynamics are tabulated at
-/// construction; `solve(fiber_deg)` redoes only the structure and the p-k loop.
-#[derive(Debug, Clone)]
+/// A flutter problem set up once per case: the fibre-independent aerodynamics (strips and the
+/// coefficient panels, solved as they are wanted) are kept; `solve(fiber_deg)` redoes the
+/// structure (warm-started from the previous solve's steady states) and the p-k loop, using
+/// every panel solved so far and Smith's theory directly elsewhere.
+#[derive(Debug)]
 pub struct FlutterSession {
     pub case: Case,
     pub db: AeroDatabase,
+    /// Steady states of the last solve's line (the next solve's Newton starts).
+    last_line: std::sync::Mutex<Option<Vec<crate::structure::Equilibrium>>>,
+}
+
+impl Clone for FlutterSession {
+    fn clone(&self) -> Self {
+        FlutterSession { case: self.case.clone(), db: self.db.clone(), last_line: std::sync::Mutex::new(self.previous_line()) }
+    }
 }
 
 impl FlutterSession {
-    /// Tabulate the aerodynamics of `case` for all σ = 2πn/B.
+    /// Set up the aerodynamics of `case` for all σ = 2πn/B.
     pub fn new(case: &Case) -> Result<FlutterSession> {
         let sigmas = interblade_phases(case.blade.blades);
         let db = aero_database(case, default_settings(case), &sigmas)?;
-        Ok(FlutterSession { case: case.clone(), db })
+        Ok(FlutterSession { case: case.clone(), db, last_line: Default::default() })
     }
 
     /// As `new` with explicit aerodynamic switches (an isolated airfoil needs only σ = 0).
@@ -478,33 +205,56 @@ impl FlutterSession {
             return Err(Error::input("sigma", "at least one interblade phase is needed"));
         }
         let db = aero_database(case, settings, sigmas)?;
-        Ok(FlutterSession { case: case.clone(), db })
+        Ok(FlutterSession { case: case.clone(), db, last_line: Default::default() })
     }
 
-    /// A session from a finished database (see [`aero_table::AeroDatabaseBuilder`]).
-    pub fn from_database(case: &Case, db: AeroDatabase) -> FlutterSession {
-        FlutterSession { case: case.clone(), db }
-    }
-
-    /// Flutter solution at `fiber_deg` for all phases.
+    /// Flutter solution at `fiber_deg` for all phases (solved panels where there are, Smith's
+    /// theory directly elsewhere: see [`AeroEvaluation::Cached`]).
     pub fn solve(&self, fiber_deg: f64) -> Result<FlutterSolution> {
-        let (labels, modal) = modal_line(&self.case, fiber_deg, &self.db)?;
-        let all: Vec<usize> = (0..self.db.sigmas.len()).collect();
-        pk_line(&labels, &modal, &self.db, &all, fiber_deg)
+        self.solve_with(fiber_deg, AeroEvaluation::Cached)
     }
 
-    /// As `solve`, with Smith's theory solved at every trial frequency instead of interpolated
-    /// (about 30× slower): the check on the tabulated aerodynamics.
+    /// As `solve`, with Smith's theory solved at every trial frequency instead of interpolated:
+    /// the independent check on the interpolant.
     pub fn solve_exact(&self, fiber_deg: f64) -> Result<FlutterSolution> {
-        let (labels, modal) = modal_line(&self.case, fiber_deg, &self.db)?;
+        self.solve_with(fiber_deg, AeroEvaluation::Exact)
+    }
+
+    /// Flutter solution at `fiber_deg` with the chosen aerodynamic evaluation.
+    pub fn solve_with(&self, fiber_deg: f64, evaluation: AeroEvaluation) -> Result<FlutterSolution> {
+        let line = self.modal_line(fiber_deg)?;
         let all: Vec<usize> = (0..self.db.sigmas.len()).collect();
-        pk_line_with(&labels, &modal, &self.db, &all, fiber_deg, AeroEvaluation::Exact)
+        pk_line_with(&self.case, &line, &self.db, &all, fiber_deg, evaluation)
+    }
+
+    /// The modal line at `fiber_deg`, warm-started from the previous one.
+    pub fn modal_line(&self, fiber_deg: f64) -> Result<ModalLine> {
+        let previous = self.previous_line();
+        let line = modal::modal_line_from(&self.case, fiber_deg, &self.db, previous.as_deref())?;
+        if let Ok(mut last) = self.last_line.lock() {
+            *last = Some(line.equilibria());
+        }
+        Ok(line)
+    }
+
+    fn previous_line(&self) -> Option<Vec<crate::structure::Equilibrium>> {
+        self.last_line.lock().ok().and_then(|l| l.clone())
+    }
+
+    /// Solve up to `limit` of the panels earlier solves wanted (the work to do when the user
+    /// is idle: later solves near the same fibre angle then interpolate); returns how many are
+    /// left.
+    pub fn fill_wanted_panels(&self, limit: usize) -> usize {
+        let wanted = self.db.wanted_panels();
+        let n = wanted.len().min(limit);
+        self.db.fill_panels(&wanted[..n]);
+        wanted.len() - n
     }
 
     /// Tailoring-map row at `fiber_deg` (one full solve); a front end calls it per fibre angle to
     /// build the map progressively.
     pub fn tailoring_row(&self, fiber_deg: f64) -> Result<TailoringRow> {
-        let sol = self.solve(fiber_deg)?;
+        let sol = self.solve_with(fiber_deg, AeroEvaluation::Table)?;
         Ok(TailoringRow {
             fiber_deg,
             sigma_deg: sol.phases.iter().map(|p| p.sigma_deg).collect(),

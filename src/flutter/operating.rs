@@ -23,19 +23,22 @@ pub struct OperatingPoint {
 pub fn operating_line(case: &Case) -> Vec<OperatingPoint> {
     let lin = |a: f64, b: f64, n: usize, i: usize| if n < 2 { a } else { a + (b - a) * i as f64 / (n - 1) as f64 };
     match case.operating {
-        Operating::Propeller { advance_ratio, mach_min, mach_max, speeds, speed_of_sound, .. } => (0..speeds)
-            .map(|i| {
-                let mach = lin(mach_min, mach_max, speeds, i);
-                let v = mach * speed_of_sound;
-                let omega = std::f64::consts::PI * v / (advance_ratio * case.blade.tip_radius);
-                OperatingPoint { speed_m_s: v, mach, rpm: omega * 30.0 / std::f64::consts::PI, omega }
-            })
-            .collect(),
-        Operating::Wing { speed_min, speed_max, speeds, speed_of_sound, .. } => (0..speeds)
-            .map(|i| {
-                let v = lin(speed_min, speed_max, speeds, i);
-                OperatingPoint { speed_m_s: v, mach: v / speed_of_sound, rpm: 0.0, omega: 0.0 }
-            })
-            .collect(),
+        Operating::Propeller { mach_min, mach_max, speeds, .. } => (0..speeds).map(|i| point_at_mach(case, lin(mach_min, mach_max, speeds, i))).collect(),
+        Operating::Wing { speed_min, speed_max, speeds, speed_of_sound, .. } => {
+            (0..speeds).map(|i| point_at_mach(case, lin(speed_min, speed_max, speeds, i) / speed_of_sound)).collect()
+        }
+    }
+}
+
+/// The point of the continuous operating line at flight Mach `mach`: V = M a and, for a
+/// propeller, Ω = πV/(J R).
+pub fn point_at_mach(case: &Case, mach: f64) -> OperatingPoint {
+    match case.operating {
+        Operating::Propeller { advance_ratio, speed_of_sound, .. } => {
+            let v = mach * speed_of_sound;
+            let omega = std::f64::consts::PI * v / (advance_ratio * case.blade.tip_radius);
+            OperatingPoint { speed_m_s: v, mach, rpm: omega * 30.0 / std::f64::consts::PI, omega }
+        }
+        Operating::Wing { speed_of_sound, .. } => OperatingPoint { speed_m_s: mach * speed_of_sound, mach, rpm: 0.0, omega: 0.0 },
     }
 }

@@ -112,6 +112,35 @@ pub fn refine_eigenpair(st: &DMatrix<f64>, p0: Complex64, x0: &DVector<Complex64
     (residual <= 1e-8 * (a.norm() + p.norm())).then_some((p, x))
 }
 
+/// The next trial frequency of the p-k iteration, which seeks the fixed point ω = Im p(ω): the
+/// secant step on f(ω) = Im p(ω) − ω once two iterates are known (near an acoustic cut-on
+/// dIm p/dω is large and the plain update ω ← Im p converges slowly or not at all), bounded by
+/// a few plain steps and by 10 % of ω; the plain update otherwise.
+#[derive(Debug, Default)]
+struct FrequencyUpdate {
+    previous: Option<(f64, f64)>,
+}
+
+impl FrequencyUpdate {
+    fn next(&mut self, omega: f64, new: f64) -> f64 {
+        let f = new - omega;
+        let step = match self.previous {
+            Some((w0, f0)) if f != f0 && w0 != omega => {
+                let secant = -f * (omega - w0) / (f - f0);
+                let bound = (4.0 * f.abs()).max(1e-3 * omega.abs()).min(0.1 * omega.abs());
+                if secant.is_finite() {
+                    secant.clamp(-bound, bound)
+                } else {
+                    f
+                }
+            }
+            _ => f,
+        };
+        self.previous = Some((omega, f));
+        omega + step
+    }
+}
+
 /// |⟨a, b⟩| / (|a||b|) on the displacement part.
 fn correlation(a: &DVector<Complex64>, b: &DVector<Complex64>) -> f64 {
     let m = a.len().min(b.len());
@@ -143,6 +172,7 @@ pub fn pk_root(
     let mut last: Option<PkRoot> = None;
     // State-space eigenvector of the root followed, for the refinement between iterations.
     let mut state: Option<(Complex64, DVector<Complex64>)> = None;
+    let mut update = FrequencyUpdate::default();
     for it in 1..=s.max_iterations {
         let a = aero(omega);
         let w = omega.abs().max(1e-9);
@@ -154,7 +184,7 @@ pub fn pk_root(
                 let v = disp / Complex64::new(norm, 0.0);
                 let new = p.im;
                 let done = (new - omega).abs() <= s.tolerance * omega.max(1e-6);
-                omega = if it > 20 { 0.5 * (omega + new) } else { new };
+                omega = update.next(omega, new);
                 last = Some(PkRoot { p, vector: v, converged: done, iterations: it });
                 state = Some((p, x));
                 if done {
@@ -177,8 +207,7 @@ pub fn pk_root(
         state = Some((p, DVector::from_fn(2 * m, |i, _| if i < m { v[i] } else { v[i - m] * p })));
         let new = p.im;
         let done = (new - omega).abs() <= s.tolerance * omega.max(1e-6);
-        // Damped update when the iteration oscillates.
-        omega = if it > 20 { 0.5 * (omega + new) } else { new };
+        omega = update.next(omega, new);
         last = Some(PkRoot { p, vector: v, converged: done, iterations: it });
         if done {
             break;

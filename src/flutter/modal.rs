@@ -1,0 +1,185 @@
+//! The structural half of the flutter solution (paper Eq. 20–24): at each operating point the
+//! steady equilibrium under centrifugal and steady aerodynamic loads, the linearisation, the
+//! first m undamped modes, tracked along the line by MAC, and the modal reduction of Eq. (24).
+
+use super::aero_table::{AeroDatabase, PointAero};
+use super::operating::OperatingPoint;
+use crate::aero::steady::steady_load_vector;
+use crate::aero::strip::{modal_strip_rows, ModalStripRows};
+use crate::case::Case;
+use crate::error::{Error, Result};
+use crate::structure::modes::{track, ModeContent};
+use crate::structure::{continue_equilibrium_from, line_guess, linearise, natural_modes, BladeModel, Equilibrium, LinearSystem, Mode, NewtonSettings};
+use nalgebra::{DMatrix, DVector};
+
+/// The modal system of Eq. (24) at one operating point.
+#[derive(Debug, Clone)]
+pub struct ModalPoint {
+    /// Structural (in-vacuo, undamped) frequencies ω_r [rad/s] of the tracked modes.
+    pub omega: Vec<f64>,
+    /// k_NL = ΦᵀKΦ (diagonal ω_r² up to round-off).
+    pub stiffness: DMatrix<f64>,
+    /// d = ΦᵀGΦ (Coriolis) + 2ζω_r (structural damping).
+    pub damping: DMatrix<f64>,
+    /// Modal strip rows for a = ΦᵀAΦ.
+    pub rows: ModalStripRows,
+    /// Mode shapes Φ (global DOFs × m), M-orthonormal.
+    pub shapes: DMatrix<f64>,
+    /// Kinetic-energy content of each mode.
+    pub content: Vec<ModeContent>,
+    /// Largest steady translation of a node over the blade length (moderate-deflection check).
+    pub deflection_ratio: f64,
+    /// Largest steady elastic twist [deg].
+    pub steady_twist_deg: f64,
+    /// The steady state the modes are about (the start of a continuation to a nearby point).
+    pub equilibrium: Equilibrium,
+}
+
+/// The modal line at one fibre sweep: the blade model, the mode labels (at the first point) and
+/// one modal system per operating point of the database.
+#[derive(Debug, Clone)]
+pub struct ModalLine {
+    pub model: BladeModel,
+    pub labels: Vec<String>,
+    pub points: Vec<ModalPoint>,
+}
+
+/// Extra modes computed for tracking (a tracked mode may move up past the m-th).
+const SPARE: usize = 3;
+
+/// The modal line at fibre sweep `fiber_deg` over the operating points of `db`, modes tracked
+/// along the line by MAC.
+pub fn modal_line(case: &Case, fiber_deg: f64, db: &AeroDatabase) -> Result<ModalLine> {
+    modal_line_from(case, fiber_deg, db, None)
+}
+
+/// As [`modal_line`], each Newton solution started from the extrapolation along the line
+/// corrected by the same extrapolation's error on `previous` (the steady states of the line at a
+/// nearby fibre angle), `structure::line_guess`; the same converged states, fewer iterations.
+pub fn modal_line_from(case: &Case, fiber_deg: f64, db: &AeroDatabase, previous: Option<&[Equilibrium]>) -> Result<ModalLine> {
+    let model = BladeModel::from_case(case, fiber_deg)?;
+    let m = case.analysis.modes;
+    // 1. The steady states, each continued from the previous speed (sequential by nature).
+    let mut equilibria: Vec<Equilibrium> = Vec::with_capacity(db.points.len());
+    for pa in &db.points {
+        let guess = line_guess(&equilibria, previous, pa.point.omega);
+        let eq = equilibrium_at(&model, equilibria.last(), guess.as_ref(), pa)?;
+        equilibria.push(eq);
+    }
+    // 2. Linearisation and modes at every point: independent, so natively they share the cores.
+    let analyse = |i: usize| -> Result<(LinearSystem, Vec<Mode>)> {
+        let sys = linearise(&model, &equilibria[i]);
+        let modes = natural_modes(&sys, m + SPARE).map_err(|e| at_point(e, &db.points[i].point))?;
+        Ok((sys, modes))
+    };
+    let analysed = parallel_map(equilibria.len(), &analyse);
+    // 3. Tracking along the line and the modal reduction (Eq. 24).
+    let mut labels = Vec::new();
+    let mut points: Vec<ModalPoint> = Vec::with_capacity(db.points.len());
+    for ((pa, eq), result) in db.points.iter().zip(equilibria).zip(analysed) {
+        let (sys, modes) = result?;
+        if modes.len() < m {
+            return Err(Error::input("analysis.modes", "more modes requested than the model has"));
+        }
+        let order: Vec<usize> = match points.last() {
+            None => {
+                labels = modes.iter().take(m).map(|md| md.label.clone()).collect();
+                (0..m).collect()
+            }
+            Some(prev) => track(&sys.mass, &shape_columns(&prev.shapes), &modes),
+        };
+        points.push(reduce(case, &model, pa, eq, &sys, &modes, &order)?);
+    }
+    Ok(ModalLine { model, labels, points })
+}
+
+/// The modal system at an operating point between the grid points: the equilibrium continued
+/// from `near` (a neighbouring grid point), the modes tracked against `near`'s shapes.
+pub fn modal_point_near(case: &Case, model: &BladeModel, pa: &PointAero, near: &ModalPoint) -> Result<ModalPoint> {
+    let m = near.omega.len();
+    let eq = equilibrium_at(model, Some(&near.equilibrium), None, pa)?;
+    let sys = linearise(model, &eq);
+    let modes = natural_modes(&sys, m + SPARE).map_err(|e| at_point(e, &pa.point))?;
+    let order = track(&sys.mass, &shape_columns(&near.shapes), &modes);
+    reduce(case, model, pa, eq, &sys, &modes, &order)
+}
+
+fn shape_columns(shapes: &DMatrix<f64>) -> Vec<DVector<f64>> {
+    shapes.column_iter().map(|c| c.into_owned()).collect()
+}
+
+/// Steady state at the point `pa` (centrifugal and steady aerodynamic loads), continued from `start`.
+fn equilibrium_at(model: &BladeModel, start: Option<&Equilibrium>, guess: Option<&DVector<f64>>, pa: &PointAero) -> Result<Equilibrium> {
+    let loads = pa.momentum.as_ref().map(|sol| steady_load_vector(model, &pa.strips, sol));
+    continue_equilibrium_from(model, start, guess, pa.point.omega, loads.as_ref(), &NewtonSettings::default()).map_err(|e| at_point(e, &pa.point))
+}
+
+/// The modal reduction of Eq. (24) on the modes `order` of `modes`.
+fn reduce(case: &Case, model: &BladeModel, pa: &PointAero, eq: Equilibrium, sys: &LinearSystem, modes: &[Mode], order: &[usize]) -> Result<ModalPoint> {
+    let m = order.len();
+    if let Some(bad) = order.iter().map(|&j| modes[j].omega).find(|w| *w <= 0.0) {
+        return Err(Error::not_converged(
+            "flutter analysis",
+            format!("the blade is statically unstable at {:.1} rpm (ω² = {:.3e} < 0): divergence before flutter", pa.point.rpm, bad * bad.abs()),
+        ));
+    }
+    let n = model.ndof();
+    let shapes = DMatrix::from_fn(n, m, |i, c| modes[order[c]].shape[i]);
+    let omega: Vec<f64> = order.iter().map(|&j| modes[j].omega).collect();
+    let stiffness = shapes.transpose() * &sys.stiffness * &shapes;
+    let mut damping = if case.analysis.coriolis { shapes.transpose() * &sys.gyroscopic * &shapes } else { DMatrix::zeros(m, m) };
+    for (r, w) in omega.iter().enumerate() {
+        damping[(r, r)] += 2.0 * case.analysis.structural_damping * w;
+    }
+    let rows = modal_strip_rows(model, &pa.strips, &shapes);
+    let content = order.iter().map(|&j| modes[j].content).collect();
+    let (deflection_ratio, steady_twist_deg) = steady_extremes(model, &eq.q);
+    Ok(ModalPoint { omega, stiffness, damping, rows, shapes, content, deflection_ratio, steady_twist_deg, equilibrium: eq })
+}
+
+impl ModalLine {
+    /// The steady states of the line (the warm start of the next fibre angle's line).
+    pub fn equilibria(&self) -> Vec<Equilibrium> {
+        self.points.iter().map(|p| p.equilibrium.clone()).collect()
+    }
+}
+
+/// `f(0) … f(n−1)` in order; natively on all cores (scoped threads over contiguous chunks), in
+/// wasm in turn.
+pub(crate) fn parallel_map<T: Send>(n: usize, f: &(dyn Fn(usize) -> T + Sync)) -> Vec<T> {
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        let threads = std::thread::available_parallelism().map_or(1, |t| t.get()).min(n).max(1);
+        if threads > 1 {
+            let chunk = n.div_ceil(threads);
+            return std::thread::scope(|scope| {
+                let handles: Vec<_> = (0..n).step_by(chunk).map(|lo| scope.spawn(move || (lo..(lo + chunk).min(n)).map(f).collect::<Vec<T>>())).collect();
+                handles.into_iter().flat_map(|h| h.join().unwrap_or_else(|e| std::panic::resume_unwind(e))).collect()
+            });
+        }
+    }
+    (0..n).map(f).collect()
+}
+
+/// Largest nodal translation over the blade length, and largest elastic twist [deg], of a steady state.
+fn steady_extremes(model: &BladeModel, q: &DVector<f64>) -> (f64, f64) {
+    use crate::structure::assembly::{dof_kind, DofKind};
+    let length: f64 = model.elements.iter().map(|e| e.length).sum::<f64>().max(1e-300);
+    let (mut d, mut t) = (0.0f64, 0.0f64);
+    for (i, v) in q.iter().enumerate() {
+        match dof_kind(i) {
+            DofKind::Lead | DofKind::Flap | DofKind::Extension => d = d.max(v.abs()),
+            DofKind::Twist => t = t.max(v.abs()),
+            _ => {}
+        }
+    }
+    (d / length, t.to_degrees())
+}
+
+/// A solver failure located on the line.
+pub(crate) fn at_point(e: Error, p: &OperatingPoint) -> Error {
+    match e {
+        Error::NotConverged { solver, message } => Error::not_converged(solver, format!("{message} (at flight Mach {:.3}, {:.0} rpm)", p.mach, p.rpm)),
+        other => other,
+    }
+}

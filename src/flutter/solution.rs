@@ -1,0 +1,170 @@
+//! The result types of the flutter solution (what the CLI prints and the page plots), and the
+//! validity check of the model along the line.
+
+use super::aero_table::AeroDatabase;
+use super::modal::ModalPoint;
+use serde::{Deserialize, Serialize};
+
+/// One p-k root as reported.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct Root {
+    /// Mode number (1-based, tracked) and its label.
+    pub mode: usize,
+    pub label: String,
+    /// p = [Re, Im] [1/s].
+    pub p: [f64; 2],
+    pub frequency_hz: f64,
+    /// Damping ratio −Re p / |p|.
+    pub damping_ratio: f64,
+    pub converged: bool,
+    /// p-k iterations used.
+    pub iterations: usize,
+}
+
+/// All modes at one speed for one σ.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct SpeedRoots {
+    pub speed_m_s: f64,
+    pub mach: f64,
+    pub rpm: f64,
+    pub roots: Vec<Root>,
+}
+
+/// The flutter onset: the first zero crossing (− to +) of Re p along the continuous operating
+/// line, found by root-finding between the grid points (`onset`, docs/method/flutter.md).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Onset {
+    pub speed_m_s: f64,
+    pub mach: f64,
+    pub rpm: f64,
+    pub frequency_rad_s: f64,
+    pub frequency_hz: f64,
+    /// 1-based tracked mode number.
+    pub mode: usize,
+    pub sigma_deg: f64,
+    /// True when the mode is already unstable at the first point of the line.
+    pub at_range_start: bool,
+}
+
+/// One end of an unstable band.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct BandEdge {
+    pub mach: f64,
+    pub speed_m_s: f64,
+    pub rpm: f64,
+    pub frequency_hz: f64,
+    /// True where the band reaches the end of the line (the edge is the line's first or last point,
+    /// not a crossing).
+    pub at_line_end: bool,
+}
+
+/// A stretch of the operating line on which one mode at one σ is unstable (Re p > 0).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Band {
+    /// 1-based tracked mode number and its label.
+    pub mode: usize,
+    pub label: String,
+    pub sigma_deg: f64,
+    pub from: BandEdge,
+    pub to: BandEdge,
+}
+
+/// Everything for one interblade phase.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct PhaseSolution {
+    pub sigma_deg: f64,
+    /// Nodal diameter n of σ = 2πn/B.
+    pub nodal_diameter: usize,
+    pub speeds: Vec<SpeedRoots>,
+    pub onset: Option<Onset>,
+}
+
+/// The least stable σ at one speed.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct LeastStable {
+    pub speed_m_s: f64,
+    pub sigma_deg: f64,
+    pub mode: usize,
+    /// max Re p [1/s].
+    pub real_part: f64,
+}
+
+/// Work done for one solution (what the benchmarks report).
+#[derive(Debug, Clone, Copy, Default, Serialize, Deserialize)]
+pub struct SolveStats {
+    /// Operating points solved between the grid points to locate crossings and bands.
+    pub probes: usize,
+    /// Coefficient panels evaluated so far on the line (cumulative over the session), and their
+    /// leaves (each leaf is one set of Chebyshev nodes).
+    pub panels: usize,
+    pub leaves: usize,
+}
+
+/// The full flutter solution at one fibre sweep.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct FlutterSolution {
+    pub fiber_deg: f64,
+    pub labels: Vec<String>,
+    pub phases: Vec<PhaseSolution>,
+    pub least_stable: Vec<LeastStable>,
+    /// Lowest-speed onset over all σ and modes, or `None`: no flutter in the range.
+    pub onset: Option<Onset>,
+    /// Every unstable band on the line (all σ and modes), by starting Mach.
+    #[serde(default)]
+    pub bands: Vec<Band>,
+    /// p-k roots that did not converge (reported, not hidden), and refinement notes.
+    pub warnings: Vec<String>,
+    /// The model's validity range along this line.
+    pub validity: Validity,
+    #[serde(default)]
+    pub stats: SolveStats,
+}
+
+/// One row of the tailoring map: the flutter-onset flight Mach number per interblade phase at one
+/// fibre sweep (`None`: no flutter in the range for that σ).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct TailoringRow {
+    pub fiber_deg: f64,
+    pub sigma_deg: Vec<f64>,
+    pub onset_mach: Vec<Option<f64>>,
+    /// Mode number of each onset.
+    pub onset_mode: Vec<Option<usize>>,
+}
+
+/// Where the solution stands against the model's validity range: subsonic effective Mach of the
+/// strips, moderate deflections, small elastic twist.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct Validity {
+    /// Largest M₀cos Λ of the loaded strips along the line (the cascade theory needs < 1).
+    pub max_effective_mach: f64,
+    /// Largest steady nodal translation over the blade length.
+    pub max_tip_deflection_ratio: f64,
+    /// Largest steady elastic twist [deg].
+    pub max_steady_twist_deg: f64,
+    pub warnings: Vec<String>,
+}
+
+/// Thresholds of [`validity`]: effective Mach, deflection ratio, twist [deg].
+const VALIDITY_LIMITS: (f64, f64, f64) = (0.9, 0.1, 10.0);
+
+pub(crate) fn validity(modal: &[ModalPoint], db: &AeroDatabase) -> Validity {
+    let max_effective_mach = db
+        .points
+        .iter()
+        .flat_map(|p| p.strips.iter().filter(|s| s.tip_loss > 0.0).map(|s| s.effective_mach()))
+        .fold(0.0f64, f64::max);
+    let max_tip_deflection_ratio = modal.iter().map(|m| m.deflection_ratio).fold(0.0f64, f64::max);
+    let max_steady_twist_deg = modal.iter().map(|m| m.steady_twist_deg).fold(0.0f64, f64::max);
+    let (lm, ld, lt) = VALIDITY_LIMITS;
+    let mut warnings = Vec::new();
+    if max_effective_mach > lm {
+        warnings.push(format!("effective Mach M₀cos Λ reaches {max_effective_mach:.2}: close to the subsonic limit of the cascade theory"));
+    }
+    if max_tip_deflection_ratio > ld {
+        warnings.push(format!("steady deflection reaches {:.0} % of the blade length: beyond moderate deflections", 100.0 * max_tip_deflection_ratio));
+    }
+    if max_steady_twist_deg > lt {
+        warnings.push(format!("steady elastic twist reaches {max_steady_twist_deg:.1}°: beyond small twist"));
+    }
+    Validity { max_effective_mach, max_tip_deflection_ratio, max_steady_twist_deg, warnings }
+}
