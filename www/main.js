@@ -900,8 +900,18 @@ function showOnset() {
   parts.push(`V ${o.speed_m_s.toFixed(1)} m/s`, fmtFreq(o.frequency_hz), `mode ${o.mode} (${label})`);
   if (b > 1) parts.push(`σ = ${o.sigma_deg.toFixed(1).replace(/\.0$/, "")}° (n = ${n})`);
   ui.flutterOnset.textContent = `Flutter onset at Λ_F = ${sol.fiber_deg}°: ` + parts.join(" · ") +
-    (o.at_range_start ? " — already unstable at the start of the line" : "");
+    (o.at_range_start ? " — already unstable at the start of the line" : "") + bandsText(sol);
   ui.flutterOnset.className = "onset unstable";
+}
+
+/** Every unstable band of the solution (the core's `bands`), in flight Mach along the line. */
+function bandsText(sol) {
+  const bands = sol.bands ?? [];
+  if (bands.length === 0) return "";
+  const b = Math.max(1, flutter.info.blades);
+  const one = (x) => `${x.label}${b > 1 ? ` σ ${x.sigma_deg.toFixed(1).replace(/\.0$/, "")}°` : ""} M ${x.from.mach.toFixed(3)}–` +
+    (x.to.at_line_end ? `${x.to.mach.toFixed(3)} (line end)` : x.to.mach.toFixed(3));
+  return `. Unstable bands (${bands.length}): ` + bands.map(one).join("; ");
 }
 
 function showWarnings() {

@@ -1,8 +1,8 @@
 // propflutter compute worker. The page starts two of these (www/main.js): a "studies" worker for the
 // quick studies (fibre sweep, Campbell, teaching panel, mode shapes, cascade benchmark) and a
-// "flutter" worker that holds the wasm FlutterSession of the current case, builds its aerodynamic
-// table one operating point at a time (posting progress), solves the p-k problem for each fibre
-// sweep asked for and computes the tailoring map one row per message. No physics here and no
+// "flutter" worker that holds the wasm FlutterSession of the current case, solves the p-k problem
+// for each fibre sweep asked for, solves the coefficient panels those solves wanted while idle,
+// and computes the tailoring map one row per message. No physics here and no
 // drawing (plotters needs the DOM): the page draws the posted results on the main thread.
 //
 // Messages in:  {type: "call", id, fn, args}         call pf[fn](...args) (an exported wasm function)
@@ -52,6 +52,23 @@ async function build(tok, source) {
   }
   session = s;
   self.postMessage({ type: "ready", token: tok, tableMs: performance.now() - t0, sigmas: Array.from(s.sigmas_deg()) });
+}
+
+// Idle time: solve the coefficient panels the last solves wanted, a few at a time so that a new
+// message waits at most one chunk; later solves near the same fibre angle then interpolate.
+let filling = false;
+async function fillWhileIdle(tok) {
+  if (filling) return;
+  filling = true;
+  try {
+    for (;;) {
+      await yieldToMessages();
+      if (tok !== token || !session) break;
+      if (session.fill_panels(4) === 0) break;
+    }
+  } finally {
+    filling = false;
+  }
 }
 
 function withSession(m, stage, fn) {
@@ -104,6 +121,7 @@ self.onmessage = async (e) => {
       const solution = session.solve(m.fiber);
       self.postMessage({ type: "solution", token: m.token, seq: m.seq, fiber: m.fiber, solution, ms: performance.now() - t0 });
     });
+    fillWhileIdle(m.token);
   } else if (m.type === "row") {
     withSession(m, "row", (t0) => {
       const row = session.tailoring_row(m.fiber);

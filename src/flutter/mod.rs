@@ -254,7 +254,7 @@ impl FlutterSession {
     /// Tailoring-map row at `fiber_deg` (one full solve); a front end calls it per fibre angle to
     /// build the map progressively.
     pub fn tailoring_row(&self, fiber_deg: f64) -> Result<TailoringRow> {
-        let sol = self.solve_with(fiber_deg, AeroEvaluation::Table)?;
+        let sol = self.solve(fiber_deg)?;
         Ok(TailoringRow {
             fiber_deg,
             sigma_deg: sol.phases.iter().map(|p| p.sigma_deg).collect(),

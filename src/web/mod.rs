@@ -10,7 +10,7 @@
 mod plot;
 
 use crate::case::{self, Case};
-use crate::flutter::aero_table::{default_settings, interblade_phases, AeroDatabaseBuilder};
+use crate::flutter::aero_table::interblade_phases;
 use crate::flutter::operating::operating_line;
 use crate::studies::{self, Campbell, FiberSweep, ModesReport};
 use serde::{Deserialize, Serialize};
@@ -172,39 +172,35 @@ pub fn draw_message(canvas_id: &str, title: &str, message: &str) -> Result<(), J
 #[wasm_bindgen(js_name = FlutterSession)]
 pub struct WebFlutterSession {
     case: Case,
-    builder: Option<AeroDatabaseBuilder>,
     session: Option<crate::flutter::FlutterSession>,
 }
 
 #[wasm_bindgen(js_class = FlutterSession)]
 impl WebFlutterSession {
-    /// Set up the table of `source` (preset name or case JSON); nothing is tabulated yet.
+    /// Set up the flutter problem of `source` (preset name or case JSON): the operating line and
+    /// its strips; the coefficient panels are solved as solves want them (`fill_panels`).
     #[wasm_bindgen(constructor)]
     pub fn new(source: &str) -> Result<WebFlutterSession, JsError> {
         let c = load(source)?;
-        let sigmas = interblade_phases(c.blade.blades);
-        let builder = AeroDatabaseBuilder::new(&c, default_settings(&c), &sigmas).map_err(err)?;
-        Ok(WebFlutterSession { case: c, builder: Some(builder), session: None })
+        let session = crate::flutter::FlutterSession::new(&c).map_err(err)?;
+        Ok(WebFlutterSession { case: c, session: Some(session) })
     }
 
-    /// Tabulate the next operating point; returns the fraction done (1 when the table is complete
-    /// and the session can solve).
+    /// Kept for the worker's progress loop: the set-up is done in the constructor (returns 1).
     pub fn build_step(&mut self) -> Result<f64, JsError> {
-        let Some(b) = self.builder.as_mut() else { return Ok(1.0) };
-        if b.step().map_err(err)? {
-            let db = self.builder.take().expect("builder present").finish();
-            self.session = Some(crate::flutter::FlutterSession::from_database(&self.case, db));
-            return Ok(1.0);
-        }
-        Ok(b.progress())
+        Ok(1.0)
+    }
+
+    /// Solve up to `limit` of the coefficient panels earlier solves wanted (idle-time work: later
+    /// solves near the same fibre angle interpolate instead of solving Smith's theory); returns
+    /// how many are still wanted.
+    pub fn fill_panels(&self, limit: usize) -> usize {
+        self.session.as_ref().map_or(0, |s| s.fill_wanted_panels(limit))
     }
 
     /// Fraction of the table done.
     pub fn progress(&self) -> f64 {
-        match &self.builder {
-            Some(b) => b.progress(),
-            None => 1.0,
-        }
+        1.0
     }
 
     /// True once the table is complete.

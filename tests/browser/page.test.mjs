@@ -157,9 +157,9 @@ test("flutter: the worker builds the aerodynamic table with progress, then the f
     `draw of the three plots ${ms(f.lastDrawMs)}; onset: ${onset}; ${f.warnings} p-k warnings`);
 });
 
-test("tailoring map: computed row by row in the worker with a moving progress bar, then drawn", { timeout: 200_000 }, async () => {
+test("tailoring map: computed row by row in the worker with a moving progress bar, then drawn", { timeout: 400_000 }, async () => {
   const seen = new Set();
-  for (let i = 0; i < 400; i++) {
+  for (let i = 0; i < 1500; i++) {
     const m = await page.evaluate(() => ({ ...window.__propflutter.map }));
     seen.add(m.rows);
     if (m.done) break;
