@@ -139,3 +139,31 @@ fn interpolated_aerodynamics_agree_with_exact_evaluation_for_every_mode() {
         assert!((a.from.mach - b.from.mach).abs() < 1e-3 && (a.to.mach - b.to.mach).abs() < 1e-3, "{a:?} vs {b:?}");
     }
 }
+
+#[test]
+fn phases_solved_in_parts_and_merged_equal_the_whole_solution() {
+    // What the page does with one worker per core: each solves some σ, the parts are joined.
+    let case = small_sr3();
+    let session = FlutterSession::new(&case).unwrap();
+    let whole = session.solve(20.0).unwrap();
+    let parts = vec![
+        session.solve_phases(20.0, &[0, 2, 4, 6], AeroEvaluation::Cached).unwrap(),
+        session.solve_phases(20.0, &[1, 3, 5, 7], AeroEvaluation::Cached).unwrap(),
+    ];
+    let merged = propflutter::flutter::FlutterSolution::merge(parts).unwrap();
+    assert_eq!(merged.phases.len(), whole.phases.len());
+    for (a, b) in merged.phases.iter().zip(&whole.phases) {
+        assert_eq!(a.sigma_deg, b.sigma_deg);
+        for (sa, sb) in a.speeds.iter().zip(&b.speeds) {
+            for (ra, rb) in sa.roots.iter().zip(&sb.roots) {
+                assert!((ra.p[0] - rb.p[0]).abs() <= 1e-9 * rb.p[1].abs() && (ra.p[1] - rb.p[1]).abs() <= 1e-9 * rb.p[1].abs());
+            }
+        }
+    }
+    assert_eq!(merged.bands.len(), whole.bands.len());
+    assert_eq!(merged.onset.map(|o| (o.mode, o.sigma_deg)), whole.onset.map(|o| (o.mode, o.sigma_deg)));
+    assert!(merged.onset.zip(whole.onset).is_none_or(|(a, b)| (a.mach - b.mach).abs() < 1e-9));
+    for (a, b) in merged.least_stable.iter().zip(&whole.least_stable) {
+        assert_eq!((a.sigma_deg, a.mode), (b.sigma_deg, b.mode));
+    }
+}

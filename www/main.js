@@ -10,6 +10,8 @@ const FIBER_FROM = -90, FIBER_TO = 90, FIBER_STEP = 2; // fibre-sweep curve [deg
 const CAMPBELL_STEPS = 24;       // rotor-speed intervals of the Campbell diagram (slider released)
 const CAMPBELL_STEPS_DRAG = 8;   // coarser preview while the slider is being dragged
 const MAP_FIBERS = Array.from({ length: 19 }, (_, i) => 5 * i); // tailoring map columns 0 … 90° [deg]
+// Flutter workers: one per core (at most 4), each solving a share of the interblade phases.
+const FLUTTER_WORKERS = Math.max(1, Math.min(navigator.hardwareConcurrency || 2, 4));
 const MODE_COUNT = 4;
 
 const $ = (id) => document.getElementById(id);
@@ -618,9 +620,64 @@ const flutter = {
 };
 
 function startFlutterWorker() {
-  flutter.worker = new Worker(WORKER_URL, { type: "module" });
-  flutter.worker.onmessage = (e) => onWorkerMessage(e.data);
-  flutter.worker.onerror = (e) => { flutterError(`the flutter worker failed: ${e.message || "script error"}`); e.preventDefault(); };
+  flutter.worker = flutterPool(FLUTTER_WORKERS);
+}
+
+/**
+ * The flutter workers as one: every solve and map row is split by interblade phase over the
+ * workers (each holds its own wasm FlutterSession) and the parts are joined by the core
+ * (`merge_flutter_solutions`, `merge_tailoring_rows`) before `onWorkerMessage` sees them.
+ */
+function flutterPool(n) {
+  const workers = Array.from({ length: n }, () => {
+    const w = new Worker(WORKER_URL, { type: "module" });
+    w.onmessage = (e) => collect(e.data);
+    w.onerror = (e) => { flutterError(`a flutter worker failed: ${e.message || "script error"}`); e.preventDefault(); };
+    return w;
+  });
+  const jobs = new Map(); // key → {parts, waiting, ms}
+  let phases = null;      // phase indices per worker (set when the workers are ready)
+  const key = (m) => `${m.type === "ready" ? "load" : m.type === "rowResult" ? "row" : m.type === "solution" ? "solve" : m.type}:${m.token}:${m.seq ?? ""}`;
+  function collect(m) {
+    if (m.type === "progress") { onWorkerMessage(m); return; }
+    if (m.type === "error") {
+      const k = `${m.stage === "row" ? "row" : m.stage === "solve" ? "solve" : "load"}:${m.token}:${m.seq ?? ""}`;
+      if (jobs.has(k)) { jobs.delete(k); onWorkerMessage(m); }
+      return;
+    }
+    const k = key(m), job = jobs.get(k);
+    if (!job) return;
+    job.parts.push(m);
+    job.ms = Math.max(job.ms, m.ms ?? m.tableMs ?? 0);
+    if (job.parts.length < job.expected) return;
+    jobs.delete(k);
+    const first = job.parts[0];
+    try {
+      if (m.type === "ready") {
+        const b = first.sigmas.length;
+        phases = workers.map((_, w) => Array.from({ length: b }, (_, i) => i).filter((i) => i % workers.length === w));
+        onWorkerMessage({ ...first, tableMs: job.ms });
+      } else if (m.type === "solution") {
+        onWorkerMessage({ ...first, ms: job.ms, solution: pf.merge_flutter_solutions(job.parts.map((p) => p.solution)) });
+      } else if (m.type === "rowResult") {
+        onWorkerMessage({ ...first, ms: job.ms, row: pf.merge_tailoring_rows(job.parts.map((p) => p.row)) });
+      }
+    } catch (e) {
+      onWorkerMessage({ type: "error", token: first.token, seq: first.seq, stage: m.type === "rowResult" ? "row" : "solve", message: String(e?.message ?? e) });
+    }
+  }
+  return {
+    count: n,
+    postMessage(msg) {
+      const split = (msg.type === "solve" || msg.type === "row") && phases;
+      // A worker without a share (more workers than phases) gets no message.
+      const targets = workers.map((w, i) => [w, split ? { ...msg, phases: phases[i] } : msg]).filter(([, m]) => !m.phases || m.phases.length > 0);
+      if (msg.type === "solve" || msg.type === "row" || msg.type === "load") {
+        jobs.set(`${msg.type}:${msg.token}:${msg.seq ?? ""}`, { parts: [], ms: 0, expected: targets.length });
+      }
+      for (const [w, m] of targets) w.postMessage(m);
+    },
+  };
 }
 
 function flutterError(text) {

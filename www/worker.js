@@ -7,8 +7,9 @@
 //
 // Messages in:  {type: "call", id, fn, args}         call pf[fn](...args) (an exported wasm function)
 //               {type: "load", token, source}        start a new flutter table (drops the old session)
-//               {type: "solve", token, seq, fiber}   flutter solution at fibre sweep `fiber` [deg]
-//               {type: "row", token, seq, fiber}     one row of the tailoring map at `fiber` [deg]
+//               {type: "solve", token, seq, fiber, phases?}  flutter solution at fibre sweep `fiber` [deg]
+//                                                    (for the phase indices `phases` only, if given)
+//               {type: "row", token, seq, fiber, phases?}    one row of the tailoring map at `fiber` [deg]
 //               {type: "call", id, fn: "memory_bytes"} the byte size of this worker's wasm memory
 // Messages out: {type: "result", id, fn, result, ms} / {type: "callError", id, fn, message}
 //               {type: "progress", token, progress, ms}
@@ -118,13 +119,13 @@ self.onmessage = async (e) => {
     build(m.token, m.source);
   } else if (m.type === "solve") {
     withSession(m, "solve", (t0) => {
-      const solution = session.solve(m.fiber);
+      const solution = m.phases ? session.solve_phases(m.fiber, Uint32Array.from(m.phases)) : session.solve(m.fiber);
       self.postMessage({ type: "solution", token: m.token, seq: m.seq, fiber: m.fiber, solution, ms: performance.now() - t0 });
     });
     fillWhileIdle(m.token);
   } else if (m.type === "row") {
     withSession(m, "row", (t0) => {
-      const row = session.tailoring_row(m.fiber);
+      const row = m.phases ? session.tailoring_row_phases(m.fiber, Uint32Array.from(m.phases)) : session.tailoring_row(m.fiber);
       self.postMessage({ type: "rowResult", token: m.token, seq: m.seq, fiber: m.fiber, row, ms: performance.now() - t0 });
     });
   }

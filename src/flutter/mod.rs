@@ -20,7 +20,7 @@ use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
 use onset::{LineSample, PhaseLine};
 use operating::OperatingPoint;
-use pk::{pk_root, PkSettings};
+use pk::{pk_root_seeded, PkSettings};
 pub use solution::{Band, BandEdge, FlutterSolution, LeastStable, Onset, PhaseSolution, Root, SolveStats, SpeedRoots, TailoringRow, Validity};
 
 /// p-k over all speeds and the phases `sigma_indices` of the database ([`AeroEvaluation::Cached`]).
@@ -44,34 +44,8 @@ pub fn pk_line_with(case: &Case, line: &ModalLine, db: &AeroDatabase, sigma_indi
         warnings.extend(out.warnings);
         probes += out.probes;
     }
-    bands.sort_by(|a: &Band, b: &Band| a.from.mach.total_cmp(&b.from.mach));
-    let least_stable = (0..line.points.len())
-        .map(|i| {
-            let mut best = LeastStable { speed_m_s: db.points[i].point.speed_m_s, sigma_deg: 0.0, mode: 1, real_part: f64::NEG_INFINITY };
-            for ph in &phases {
-                for r in &ph.speeds[i].roots {
-                    if r.p[0] > best.real_part {
-                        best = LeastStable { speed_m_s: best.speed_m_s, sigma_deg: ph.sigma_deg, mode: r.mode, real_part: r.p[0] };
-                    }
-                }
-            }
-            best
-        })
-        .collect();
-    let onset = onset::phase_onset(&bands);
     let (panels, leaves) = db.evaluated();
-    let stats = SolveStats { probes, panels, leaves };
-    Ok(FlutterSolution {
-        fiber_deg,
-        labels: line.labels.clone(),
-        phases,
-        least_stable,
-        onset,
-        bands,
-        warnings,
-        validity: solution::validity(&line.points, db),
-        stats,
-    })
+    Ok(FlutterSolution::assemble(fiber_deg, line.labels.clone(), phases, bands, warnings, solution::validity(&line.points, db), SolveStats { probes, panels, leaves }))
 }
 
 /// The p-k solution of one phase with its bands.
@@ -96,7 +70,8 @@ fn solve_phase(case: &Case, line: &ModalLine, db: &AeroDatabase, si: usize, eval
     // grid[r][i]: the converged root of mode r at grid point i
     let mut grid: Vec<Vec<Option<LineSample>>> = vec![Vec::with_capacity(line.points.len()); m];
     let mut refs: Vec<DVector<Complex64>> = (0..m).map(|r| DVector::from_fn(m, |i, _| Complex64::new(if i == r { 1.0 } else { 0.0 }, 0.0))).collect();
-    let mut prev_omega: Vec<Option<f64>> = vec![None; m];
+    let mut prev_omega: Vec<Option<[f64; 2]>> = vec![None; m];
+    let mut prev_slope: Vec<Option<f64>> = vec![None; m];
     for (i, (mp, pa)) in line.points.iter().zip(&db.points).enumerate() {
         let failure = std::cell::RefCell::new(None);
         let aero = |w: f64| match pa.section_matrices(db, si, w, evaluation) {
@@ -109,19 +84,24 @@ fn solve_phase(case: &Case, line: &ModalLine, db: &AeroDatabase, si: usize, eval
         let mut roots = Vec::with_capacity(m);
         let rows = std::sync::Arc::new(mp.rows.clone());
         for r in 0..m {
+            // Start from the ratio of aeroelastic to structural frequency, extrapolated along the
+            // line from the two previous speeds, and with the previous speed's slope of the
+            // fixed-point residual.
             let start = match prev_omega[r] {
-                Some(w) if i > 0 => w * mp.omega[r] / line.points[i - 1].omega[r],
+                Some([w1, w2]) if i >= 2 && w2.is_finite() => {
+                    let (a, b) = (w1 / line.points[i - 1].omega[r], w2 / line.points[i - 2].omega[r]);
+                    (2.0 * a - b) * mp.omega[r]
+                }
+                Some([w1, _]) if i >= 1 => w1 / line.points[i - 1].omega[r] * mp.omega[r],
                 _ => mp.omega[r],
             };
-            // A failed eigen-solution is reported and the root kept at its starting guess
-            // (flagged, never NaN), so one bad point does not take the whole line down.
-            let mut root = pk_root(&mp.stiffness, &mp.damping, &aero, start, &refs[r], &settings).unwrap_or_else(|| {
+            let mut root = pk_root_seeded(&mp.stiffness, &mp.damping, &aero, start, prev_slope[r], &refs[r], &settings).unwrap_or_else(|| {
                 warnings.push(format!(
                     "p-k eigen-solution failed (Schur iteration cap) for mode {} at σ = {sigma_deg:.1}°, {:.1} m/s",
                     r + 1,
                     pa.point.speed_m_s
                 ));
-                pk::PkRoot { p: Complex64::new(0.0, start), vector: refs[r].clone(), converged: false, iterations: 0 }
+                pk::PkRoot { p: Complex64::new(0.0, start), vector: refs[r].clone(), converged: false, iterations: 0, slope: None }
             });
             if let Some(e) = failure.take() {
                 warnings.push(format!("mode {} at σ = {sigma_deg:.1}°, {:.1} m/s: aerodynamics failed: {e}", r + 1, pa.point.speed_m_s));
@@ -135,7 +115,13 @@ fn solve_phase(case: &Case, line: &ModalLine, db: &AeroDatabase, si: usize, eval
                 ));
             }
             refs[r] = root.vector.clone();
-            prev_omega[r] = Some(root.p.im);
+            // [this speed, the one before] for the extrapolation; reset after a failed root.
+            prev_omega[r] = match (root.converged, prev_omega[r]) {
+                (true, Some(w)) if i > 0 => Some([root.p.im, w[0]]),
+                (true, _) => Some([root.p.im, f64::NAN]),
+                _ => None,
+            };
+            prev_slope[r] = if root.converged { root.slope } else { None };
             let pabs = root.p.norm().max(1e-300);
             let sample = match (root.converged, pa.section_matrices(db, si, root.p.im, evaluation)) {
                 (true, Ok(sections)) => Some(LineSample { point: pa.point, p: root.p, vector: root.vector.clone(), strips: pa.strips.clone(), rows: rows.clone(), sections }),
@@ -222,9 +208,18 @@ impl FlutterSession {
 
     /// Flutter solution at `fiber_deg` with the chosen aerodynamic evaluation.
     pub fn solve_with(&self, fiber_deg: f64, evaluation: AeroEvaluation) -> Result<FlutterSolution> {
-        let line = self.modal_line(fiber_deg)?;
         let all: Vec<usize> = (0..self.db.sigmas.len()).collect();
-        pk_line_with(&self.case, &line, &self.db, &all, fiber_deg, evaluation)
+        self.solve_phases(fiber_deg, &all, evaluation)
+    }
+
+    /// The solution for the phase indices `phases` only (a front end that spreads the phases over
+    /// several workers joins the parts with [`FlutterSolution::merge`]).
+    pub fn solve_phases(&self, fiber_deg: f64, phases: &[usize], evaluation: AeroEvaluation) -> Result<FlutterSolution> {
+        if let Some(&bad) = phases.iter().find(|&&i| i >= self.db.sigmas.len()) {
+            return Err(Error::input("phases", format!("phase index {bad} out of range (0 … {})", self.db.sigmas.len() - 1)));
+        }
+        let line = self.modal_line(fiber_deg)?;
+        pk_line_with(&self.case, &line, &self.db, phases, fiber_deg, evaluation)
     }
 
     /// The modal line at `fiber_deg`, warm-started from the previous one.
@@ -254,13 +249,7 @@ impl FlutterSession {
     /// Tailoring-map row at `fiber_deg` (one full solve); a front end calls it per fibre angle to
     /// build the map progressively.
     pub fn tailoring_row(&self, fiber_deg: f64) -> Result<TailoringRow> {
-        let sol = self.solve(fiber_deg)?;
-        Ok(TailoringRow {
-            fiber_deg,
-            sigma_deg: sol.phases.iter().map(|p| p.sigma_deg).collect(),
-            onset_mach: sol.phases.iter().map(|p| p.onset.map(|o| o.mach)).collect(),
-            onset_mode: sol.phases.iter().map(|p| p.onset.map(|o| o.mode)).collect(),
-        })
+        Ok(TailoringRow::of(&self.solve(fiber_deg)?))
     }
 
     /// The operating points of the line.

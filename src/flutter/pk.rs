@@ -30,6 +30,8 @@ pub struct PkRoot {
     pub vector: DVector<Complex64>,
     pub converged: bool,
     pub iterations: usize,
+    /// df/dω of f(ω) = Im p(ω) − ω at the end (the seed of the next speed's iteration).
+    pub slope: Option<f64>,
 }
 
 /// Eigenvalues of a real matrix with Im p ≥ 0, by the real Schur form (iteration-capped, so a
@@ -119,17 +121,24 @@ pub fn refine_eigenpair(st: &DMatrix<f64>, p0: Complex64, x0: &DVector<Complex64
 #[derive(Debug, Default)]
 struct FrequencyUpdate {
     previous: Option<(f64, f64)>,
+    /// df/dω from the last two iterates (or handed in from the neighbouring speed).
+    slope: Option<f64>,
 }
 
 impl FrequencyUpdate {
     fn next(&mut self, omega: f64, new: f64) -> f64 {
         let f = new - omega;
-        let step = match self.previous {
-            Some((w0, f0)) if f != f0 && w0 != omega => {
-                let secant = -f * (omega - w0) / (f - f0);
+        if let Some((w0, f0)) = self.previous {
+            if f != f0 && w0 != omega {
+                self.slope = Some((f - f0) / (omega - w0));
+            }
+        }
+        let step = match self.slope {
+            Some(s) if s != 0.0 => {
+                let newton = -f / s;
                 let bound = (4.0 * f.abs()).max(1e-3 * omega.abs()).min(0.1 * omega.abs());
-                if secant.is_finite() {
-                    secant.clamp(-bound, bound)
+                if newton.is_finite() {
+                    newton.clamp(-bound, bound)
                 } else {
                     f
                 }
@@ -167,12 +176,26 @@ pub fn pk_root(
     reference: &DVector<Complex64>,
     s: &PkSettings,
 ) -> Option<PkRoot> {
+    pk_root_seeded(k, d, aero, omega0, None, reference, s)
+}
+
+/// As [`pk_root`], the first update a Newton step with the slope `slope0` of f(ω) = Im p(ω) − ω
+/// (that of the same root at the neighbouring speed) instead of the plain ω ← Im p.
+pub fn pk_root_seeded(
+    k: &DMatrix<f64>,
+    d: &DMatrix<f64>,
+    aero: &dyn Fn(f64) -> DMatrix<Complex64>,
+    omega0: f64,
+    slope0: Option<f64>,
+    reference: &DVector<Complex64>,
+    s: &PkSettings,
+) -> Option<PkRoot> {
     let m = k.nrows();
     let mut omega = omega0.abs().max(1e-6);
     let mut last: Option<PkRoot> = None;
     // State-space eigenvector of the root followed, for the refinement between iterations.
     let mut state: Option<(Complex64, DVector<Complex64>)> = None;
-    let mut update = FrequencyUpdate::default();
+    let mut update = FrequencyUpdate { previous: None, slope: slope0 };
     for it in 1..=s.max_iterations {
         let a = aero(omega);
         let w = omega.abs().max(1e-9);
@@ -185,7 +208,7 @@ pub fn pk_root(
                 let new = p.im;
                 let done = (new - omega).abs() <= s.tolerance * omega.max(1e-6);
                 omega = update.next(omega, new);
-                last = Some(PkRoot { p, vector: v, converged: done, iterations: it });
+                last = Some(PkRoot { p, vector: v, converged: done, iterations: it, slope: update.slope });
                 state = Some((p, x));
                 if done {
                     break;
@@ -208,7 +231,7 @@ pub fn pk_root(
         let new = p.im;
         let done = (new - omega).abs() <= s.tolerance * omega.max(1e-6);
         omega = update.next(omega, new);
-        last = Some(PkRoot { p, vector: v, converged: done, iterations: it });
+        last = Some(PkRoot { p, vector: v, converged: done, iterations: it, slope: update.slope });
         if done {
             break;
         }

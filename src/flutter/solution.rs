@@ -120,6 +120,82 @@ pub struct FlutterSolution {
     pub stats: SolveStats,
 }
 
+impl FlutterSolution {
+    /// The solution from its phases and bands: bands by starting Mach, the least stable σ per
+    /// speed, the onset as the first band start.
+    pub fn assemble(
+        fiber_deg: f64,
+        labels: Vec<String>,
+        phases: Vec<PhaseSolution>,
+        mut bands: Vec<Band>,
+        warnings: Vec<String>,
+        validity: Validity,
+        stats: SolveStats,
+    ) -> FlutterSolution {
+        bands.sort_by(|a, b| a.from.mach.total_cmp(&b.from.mach).then(a.sigma_deg.total_cmp(&b.sigma_deg)));
+        let speeds = phases.first().map_or(0, |p| p.speeds.len());
+        let least_stable = (0..speeds)
+            .map(|i| {
+                let mut best = LeastStable { speed_m_s: phases[0].speeds[i].speed_m_s, sigma_deg: 0.0, mode: 1, real_part: f64::NEG_INFINITY };
+                for ph in &phases {
+                    for r in &ph.speeds[i].roots {
+                        if r.p[0] > best.real_part {
+                            best = LeastStable { speed_m_s: best.speed_m_s, sigma_deg: ph.sigma_deg, mode: r.mode, real_part: r.p[0] };
+                        }
+                    }
+                }
+                best
+            })
+            .collect();
+        let onset = super::onset::phase_onset(&bands);
+        FlutterSolution { fiber_deg, labels, phases, least_stable, onset, bands, warnings, validity, stats }
+    }
+
+    /// Join solutions of the same line and fibre angle computed for disjoint sets of phases
+    /// (phases in ascending σ).
+    pub fn merge(parts: Vec<FlutterSolution>) -> Option<FlutterSolution> {
+        let first = parts.first()?.clone();
+        let (mut phases, mut bands, mut warnings) = (Vec::new(), Vec::new(), Vec::new());
+        let mut stats = SolveStats::default();
+        for p in parts {
+            phases.extend(p.phases);
+            bands.extend(p.bands);
+            warnings.extend(p.warnings);
+            stats.probes += p.stats.probes;
+            stats.panels += p.stats.panels;
+            stats.leaves += p.stats.leaves;
+        }
+        phases.sort_by(|a, b| a.sigma_deg.total_cmp(&b.sigma_deg));
+        Some(FlutterSolution::assemble(first.fiber_deg, first.labels, phases, bands, warnings, first.validity, stats))
+    }
+}
+
+impl TailoringRow {
+    /// The row of a solution.
+    pub fn of(sol: &FlutterSolution) -> TailoringRow {
+        TailoringRow {
+            fiber_deg: sol.fiber_deg,
+            sigma_deg: sol.phases.iter().map(|p| p.sigma_deg).collect(),
+            onset_mach: sol.phases.iter().map(|p| p.onset.map(|o| o.mach)).collect(),
+            onset_mode: sol.phases.iter().map(|p| p.onset.map(|o| o.mode)).collect(),
+        }
+    }
+
+    /// Join rows of one fibre angle computed for disjoint sets of phases (ascending σ).
+    pub fn merge(parts: Vec<TailoringRow>) -> Option<TailoringRow> {
+        let fiber_deg = parts.first()?.fiber_deg;
+        let mut cells: Vec<(f64, Option<f64>, Option<usize>)> =
+            parts.iter().flat_map(|r| r.sigma_deg.iter().zip(&r.onset_mach).zip(&r.onset_mode).map(|((s, m), n)| (*s, *m, *n))).collect();
+        cells.sort_by(|a, b| a.0.total_cmp(&b.0));
+        Some(TailoringRow {
+            fiber_deg,
+            sigma_deg: cells.iter().map(|c| c.0).collect(),
+            onset_mach: cells.iter().map(|c| c.1).collect(),
+            onset_mode: cells.iter().map(|c| c.2).collect(),
+        })
+    }
+}
+
 /// One row of the tailoring map: the flutter-onset flight Mach number per interblade phase at one
 /// fibre sweep (`None`: no flutter in the range for that σ).
 #[derive(Debug, Clone, Serialize, Deserialize)]

@@ -218,6 +218,33 @@ impl WebFlutterSession {
         let s = self.session.as_ref().ok_or_else(|| JsError::new("the aerodynamic table is not complete yet"))?;
         to_js(&s.solve(fiber_deg).map_err(err)?)
     }
+
+    /// As `solve` for the phase indices `phases` only (one worker's share; `merge_flutter_solutions` joins them).
+    pub fn solve_phases(&self, fiber_deg: f64, phases: Vec<usize>) -> Result<JsValue, JsError> {
+        let s = self.session.as_ref().ok_or_else(|| JsError::new("the flutter session is not set up"))?;
+        to_js(&s.solve_phases(fiber_deg, &phases, crate::flutter::AeroEvaluation::Cached).map_err(err)?)
+    }
+
+    /// As `tailoring_row` for the phase indices `phases` only (`merge_tailoring_rows` joins them).
+    pub fn tailoring_row_phases(&self, fiber_deg: f64, phases: Vec<usize>) -> Result<JsValue, JsError> {
+        let s = self.session.as_ref().ok_or_else(|| JsError::new("the flutter session is not set up"))?;
+        let sol = s.solve_phases(fiber_deg, &phases, crate::flutter::AeroEvaluation::Cached).map_err(err)?;
+        to_js(&crate::flutter::TailoringRow::of(&sol))
+    }
+}
+
+/// Join flutter solutions of disjoint phase sets (`FlutterSolution::merge`): an array of parts.
+#[wasm_bindgen]
+pub fn merge_flutter_solutions(parts: JsValue) -> Result<JsValue, JsError> {
+    let p: Vec<Solution> = from_js(parts, "flutter solution parts")?;
+    to_js(&crate::flutter::FlutterSolution::merge(p).ok_or_else(|| JsError::new("no parts to merge"))?)
+}
+
+/// Join tailoring-map rows of disjoint phase sets (`TailoringRow::merge`): an array of parts.
+#[wasm_bindgen]
+pub fn merge_tailoring_rows(parts: JsValue) -> Result<JsValue, JsError> {
+    let p: Vec<TailoringRowData> = from_js(parts, "tailoring row parts")?;
+    to_js(&crate::flutter::TailoringRow::merge(p).ok_or_else(|| JsError::new("no parts to merge"))?)
 }
 
 // The drawing functions read a posted solution back into the core's own types.
