@@ -31,6 +31,20 @@ pub fn gauss_legendre_unit(n: usize) -> Vec<(f64, f64)> {
     out
 }
 
+/// Largest order kept by [`gauss_legendre_cached`].
+const CACHED_ORDERS: usize = 512;
+
+/// The n-point rule of [`gauss_legendre_unit`], computed once per order and kept (the section
+/// integrals ask for the same rule hundreds of times per blade model); orders above 512 are
+/// computed afresh.
+pub fn gauss_legendre_cached(n: usize) -> std::borrow::Cow<'static, [(f64, f64)]> {
+    static RULES: [std::sync::OnceLock<Vec<(f64, f64)>>; CACHED_ORDERS + 1] = [const { std::sync::OnceLock::new() }; CACHED_ORDERS + 1];
+    match RULES.get(n) {
+        Some(cell) => std::borrow::Cow::Borrowed(cell.get_or_init(|| gauss_legendre_unit(n)).as_slice()),
+        None => std::borrow::Cow::Owned(gauss_legendre_unit(n)),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -7,7 +7,7 @@
 
 use crate::case::DirectSection;
 use crate::material::{beam_q, rotated_compliance, Orthotropic};
-use crate::quadrature::gauss_legendre_unit;
+use crate::quadrature::gauss_legendre_cached;
 use nalgebra::Matrix4;
 
 /// Index of the generalised strains in [`SectionProperties::stiffness`]:
@@ -60,12 +60,12 @@ pub struct SectionIntegrals {
 /// Section integrals by Gauss–Legendre quadrature in u = √(x/c), which makes the NACA 16 form a
 /// polynomial on each branch so that 24 points per branch integrate it exactly.
 pub fn naca16_integrals(chord: f64, t: f64, x_ref: f64) -> SectionIntegrals {
-    let rule = gauss_legendre_unit(24);
+    let rule = gauss_legendre_cached(24);
     let u_split = 0.5f64.sqrt();
     // Sample points (x [m], weight dx [m], τ [m]).
     let mut pts = Vec::with_capacity(48);
     for (lo, hi) in [(0.0, u_split), (u_split, 1.0)] {
-        for &(s, w) in &rule {
+        for &(s, w) in rule.iter() {
             let u = lo + (hi - lo) * s;
             let x = u * u;
             let dx = 2.0 * u * (hi - lo) * w * chord;

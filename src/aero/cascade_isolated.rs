@@ -17,36 +17,9 @@ use std::f64::consts::{FRAC_PI_2, PI};
 
 type C = Complex64;
 
-/// Gauss–Legendre nodes and weights on [0, 1].
+/// Gauss–Legendre nodes and weights on [0, 1] (the one rule of `quadrature`, kept per order).
 pub fn gauss_legendre01(n: usize) -> (Vec<f64>, Vec<f64>) {
-    let mut x = vec![0.0; n];
-    let mut w = vec![0.0; n];
-    for i in 0..n {
-        let mut z = (PI * (i as f64 + 0.75) / (n as f64 + 0.5)).cos();
-        let mut dp = 1.0;
-        for _ in 0..100 {
-            let (mut p0, mut p1) = (1.0, z);
-            for j in 2..=n {
-                let jf = j as f64;
-                let p2 = ((2.0 * jf - 1.0) * z * p1 - (jf - 1.0) * p0) / jf;
-                p0 = p1;
-                p1 = p2;
-            }
-            if n == 1 {
-                p0 = 1.0;
-                p1 = z;
-            }
-            dp = n as f64 * (z * p1 - p0) / (z * z - 1.0);
-            let dz = p1 / dp;
-            z -= dz;
-            if dz.abs() < 1e-16 {
-                break;
-            }
-        }
-        x[i] = 0.5 * (1.0 - z);
-        w[i] = 1.0 / ((1.0 - z * z) * dp * dp);
-    }
-    (x, w)
+    crate::quadrature::gauss_legendre_cached(n).iter().copied().unzip()
 }
 
 const GL_POINTS: usize = 10;
