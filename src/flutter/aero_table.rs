@@ -55,25 +55,19 @@ pub fn strip_coefficients(s: &Strip, k: f64, sigma: f64, settings: &AeroSettings
 }
 
 /// The reduced wavenumbers k > 0 in (`lo`, `hi`) at which an acoustic wave of the cascade cuts on
-/// or off at interblade phase `sigma` (cascade-theory.md §5, docs/method/aero-interpolation.md):
+/// or off at interblade phase `sigma` (docs/method/aero-interpolation.md §2):
 /// E(β_r) = 0 ⇔ σ − 2πr = λ (s/c) M (M sin ξ ∓ B_C)/B², λ = 2k, for every integer r. Empty at
 /// M = 0 and for the isolated airfoil.
 pub fn resonance_wavenumbers(mach: f64, stagger: f64, spacing: f64, sigma: f64, lo: f64, hi: f64) -> Vec<f64> {
-    if !(mach > 0.0 && mach < 1.0 && spacing > 0.0 && spacing.is_finite() && stagger.is_finite() && sigma.is_finite()) {
-        return vec![];
-    }
-    let (sn, cs) = stagger.sin_cos();
-    let b2 = 1.0 - mach * mach;
-    let bc = (1.0 - mach * mach * cs * cs).sqrt();
+    let Some(per_k) = resonance_phase_rates(mach, stagger, spacing) else { return vec![] };
     let sig = crate::aero::cascade_waves::wrap_pi(sigma);
     let mut out = Vec::new();
-    // σ − 2πr = 2k·d with d = (s/c)M(M sin ξ ∓ B_C)/B²: d₋ < 0 < d₊ since |M sin ξ| < B_C.
-    for d in [spacing * mach * (mach * sn - bc) / b2, spacing * mach * (mach * sn + bc) / b2] {
-        // k = (σ − 2πr)/(2d) ∈ (lo, hi)  ⇔  2πr between σ − 2d·lo and σ − 2d·hi
-        let (x0, x1) = (sig - 2.0 * d * lo, sig - 2.0 * d * hi);
+    for d in per_k {
+        // k = (σ − 2πr)/d ∈ (lo, hi)  ⇔  2πr between σ − d·lo and σ − d·hi
+        let (x0, x1) = (sig - d * lo, sig - d * hi);
         let (r_lo, r_hi) = ((x0.min(x1) / (2.0 * PI)).floor() as i64, (x0.max(x1) / (2.0 * PI)).ceil() as i64);
         for r in r_lo..=r_hi {
-            let k = (sig - 2.0 * PI * r as f64) / (2.0 * d);
+            let k = (sig - 2.0 * PI * r as f64) / d;
             if k > lo && k < hi {
                 out.push(k);
             }
@@ -81,6 +75,16 @@ pub fn resonance_wavenumbers(mach: f64, stagger: f64, spacing: f64, sigma: f64, 
     }
     out.sort_by(|a, b| a.total_cmp(b));
     out
+}
+
+/// The resonance phases per unit reduced frequency, [2d₋, 2d₊] with d± = (s/c)M(M sin ξ ∓ B_C)/B²
+/// (`cascade_waves::resonance_pair` at λ = 2): a wave cuts on or off where σ − 2πr = 2k·d±.
+/// d₋ < 0 < d₊ since |M sin ξ| < B_C. None at M = 0 or for inputs outside the theory.
+pub fn resonance_phase_rates(mach: f64, stagger: f64, spacing: f64) -> Option<[f64; 2]> {
+    if !(mach > 0.0 && mach < 1.0 && spacing > 0.0 && spacing.is_finite() && stagger.is_finite()) {
+        return None;
+    }
+    crate::aero::cascade_waves::resonance_pair(mach, 2.0, stagger, spacing).map(|(a, b)| [a, b])
 }
 
 /// Breakpoints of the panels of one strip at one σ: the geometric grid and the resonances.

@@ -123,11 +123,7 @@ fn solve_phase(case: &Case, line: &ModalLine, db: &AeroDatabase, si: usize, eval
             };
             prev_slope[r] = if root.converged { root.slope } else { None };
             let pabs = root.p.norm().max(1e-300);
-            let sample = match (root.converged, pa.section_matrices(db, si, root.p.im, evaluation)) {
-                (true, Ok(sections)) => Some(LineSample { point: pa.point, p: root.p, vector: root.vector.clone(), strips: pa.strips.clone(), rows: rows.clone(), sections }),
-                _ => None,
-            };
-            grid[r].push(sample);
+            grid[r].push(root.converged.then(|| LineSample { point: pa.point, p: root.p, vector: root.vector.clone(), strips: pa.strips.clone(), rows: rows.clone() }));
             roots.push(Root {
                 mode: r + 1,
                 label: labels[r].clone(),

@@ -11,13 +11,13 @@
 //!   points (the coefficients have a square-root branch point there), or where g has a local
 //!   maximum on the grid, and both only while the mode is lightly damped (within reach of zero: [`CUT_ON_REACH`], [`NEAR_ZERO_DAMPING`]).
 
-use super::aero_table::{point_aero, AeroDatabase, AeroEvaluation};
+use super::aero_table::{point_aero, strip_coefficients, AeroDatabase, AeroEvaluation};
 use super::modal::{modal_point_near, ModalLine};
 use super::operating::{point_at_mach, OperatingPoint};
 use super::pk::{pk_root, PkRoot, PkSettings};
 use super::solution::{Band, BandEdge, Onset};
 use crate::aero::cascade_waves::wrap_pi;
-use crate::aero::strip::{ModalStripRows, Strip};
+use crate::aero::strip::{AeroSettings, ModalStripRows, Strip};
 use crate::case::Case;
 use nalgebra::{DVector, SMatrix};
 use num_complex::Complex64;
@@ -50,18 +50,19 @@ pub struct LineSample {
     pub vector: DVector<Complex64>,
     /// The strips at this point (for the cut-on test).
     pub strips: Vec<Strip>,
-    /// The modal strip rows and node section matrices at the root's frequency (for the share of
-    /// one strip in the aerodynamic forces, [`LineSample::strip_scale`]).
+    /// The modal strip rows (for the share of one strip in the aerodynamic forces,
+    /// [`LineSample::strip_scale`]).
     pub rows: std::sync::Arc<ModalStripRows>,
-    pub sections: Vec<SMatrix<Complex64, 2, 2>>,
 }
 
 impl LineSample {
     /// |vᴴ a_j v|/(2ω|v|²) with a_j the modal aerodynamic matrix of node strip `j` alone: the
     /// size of the shift of p that strip's air causes. Near an acoustic cut-on the strip's
     /// coefficients change by about their own size, so a hidden band needs g within a few of these.
-    pub fn strip_scale(&self, j: usize) -> f64 {
-        let q: Vec<SMatrix<Complex64, 2, 2>> = (0..self.sections.len()).map(|i| if i == j { self.sections[i] } else { SMatrix::zeros() }).collect();
+    pub fn strip_scale(&self, j: usize, sigma: f64, settings: &AeroSettings) -> f64 {
+        let s = &self.strips[j];
+        let Ok(c) = strip_coefficients(s, s.reduced_frequency(self.p.im), sigma, settings) else { return f64::INFINITY };
+        let q: Vec<SMatrix<Complex64, 2, 2>> = (0..self.strips.len()).map(|i| if i == j { s.section_matrix(&c, settings) } else { SMatrix::zeros() }).collect();
         let a = self.rows.modal_matrix(&q);
         let v = &self.vector;
         v.dotc(&(a * v)).norm() / (2.0 * self.p.im.abs().max(1e-9) * v.norm_squared().max(1e-300))
@@ -134,8 +135,7 @@ impl PhaseLine<'_> {
         }
         match root {
             Some(rt) if rt.converged => {
-                let sections = pa.section_matrices(self.db, self.sigma_index, rt.p.im, AeroEvaluation::Exact).map_err(|e| e.to_string())?;
-                Ok(LineSample { point, p: rt.p, vector: rt.vector, strips: pa.strips, rows: std::sync::Arc::new(mp.rows), sections })
+                Ok(LineSample { point, p: rt.p, vector: rt.vector, strips: pa.strips, rows: std::sync::Arc::new(mp.rows) })
             }
             _ => Err(format!("p-k root of mode {} did not converge at flight Mach {mach:.4}", r + 1)),
         }
@@ -169,7 +169,8 @@ impl PhaseLine<'_> {
             }
             for target in cut_on_crossings(a, b, self.sigma(), &self.db.settings) {
                 let j = target.0;
-                if a.g().max(b.g()) > -CUT_ON_REACH * a.strip_scale(j).max(b.strip_scale(j)) {
+                let (sigma, settings) = (self.sigma(), &self.db.settings);
+                if a.g().max(b.g()) > -CUT_ON_REACH * a.strip_scale(j, sigma, settings).max(b.strip_scale(j, sigma, settings)) {
                     extra.extend(self.locate_cut_on(target, a, b, &mut |m| run(m, &mut probes, &mut warnings)));
                 }
             }
@@ -299,18 +300,11 @@ fn interpolate_sample(a: &LineSample, b: &LineSample, ga: f64, gb: f64) -> LineS
 
 /// The continuous resonance coordinates ρ± = (σ − 2k d±)/(2π) of a strip at reduced frequency
 /// k, d± = (s/c)M(M sin ξ ∓ B_C)/B²: an acoustic wave of the cascade cuts on or off where ρ± is
-/// an integer (cascade-theory.md §5; docs/method/aero-interpolation.md). None at M = 0.
+/// an integer (docs/method/aero-interpolation.md §2). None at M = 0.
 pub fn resonance_coordinates(s: &Strip, sigma: f64, k: f64) -> Option<[f64; 2]> {
-    let mach = s.effective_mach();
-    if !(mach > 0.0 && mach < 1.0) {
-        return None;
-    }
-    let (sn, cs) = s.stagger.sin_cos();
-    let b2 = 1.0 - mach * mach;
-    let bc = (1.0 - mach * mach * cs * cs).sqrt();
+    let per_k = super::aero_table::resonance_phase_rates(s.effective_mach(), s.stagger, s.spacing)?;
     let sig = wrap_pi(sigma);
-    let d = [s.spacing * mach * (mach * sn - bc) / b2, s.spacing * mach * (mach * sn + bc) / b2];
-    Some(d.map(|d| (sig - 2.0 * k * d) / (2.0 * PI)))
+    Some(per_k.map(|d| (sig - k * d) / (2.0 * PI)))
 }
 
 /// The (strip, family, integer) of every cut-on or cut-off of a loaded strip at the mode's
