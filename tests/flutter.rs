@@ -167,3 +167,33 @@ fn phases_solved_in_parts_and_merged_equal_the_whole_solution() {
         assert_eq!((a.sigma_deg, a.mode), (b.sigma_deg, b.mode));
     }
 }
+
+#[test]
+fn a_material_edit_keeps_the_aerodynamics() {
+    let case = small_sr3();
+    let session = FlutterSession::new(&case).unwrap();
+    session.solve_with(0.0, AeroEvaluation::Table).unwrap();
+    let mut edited = case.clone();
+    if let Some(m) = edited.blade.material.as_mut() {
+        m.density *= 1.1;
+    }
+    edited.blade.fiber_deg = 30.0;
+    edited.analysis.modes = 5;
+    let reused = session.reuse_for(&edited).expect("material, fibre and mode edits keep the aerodynamics");
+    assert_eq!(reused.db.evaluated(), session.db.evaluated());
+    // the reused session solves the edited case exactly as a fresh one does
+    let (a, b) = (reused.solve(10.0).unwrap(), FlutterSession::new(&edited).unwrap().solve(10.0).unwrap());
+    assert_eq!(a.labels.len(), 5);
+    for (pa, pb) in a.phases.iter().zip(&b.phases) {
+        for (sa, sb) in pa.speeds.iter().zip(&pb.speeds) {
+            for (ra, rb) in sa.roots.iter().zip(&sb.roots) {
+                assert!((ra.p[1] / rb.p[1] - 1.0).abs() < 1e-6 && (ra.p[0] - rb.p[0]).abs() < 1e-6 * rb.p[1].abs());
+            }
+        }
+    }
+    let mut moved = case.clone();
+    if let Operating::Propeller { advance_ratio, .. } = &mut moved.operating {
+        *advance_ratio *= 1.05;
+    }
+    assert!(session.reuse_for(&moved).is_none(), "a new operating line needs new aerodynamics");
+}

@@ -115,7 +115,19 @@ self.onmessage = async (e) => {
     call(m);
   } else if (m.type === "load") {
     token = m.token;
-    if (session) { session.free(); session = null; }
+    // An edit that leaves the aerodynamics alone (material, fibre angle, mode count) keeps the
+    // strips and every solved panel.
+    if (session) {
+      const t0 = performance.now();
+      try {
+        if (session.replace_case(m.source)) {
+          self.postMessage({ type: "ready", token: m.token, tableMs: performance.now() - t0, sigmas: Array.from(session.sigmas_deg()), reused: true });
+          return;
+        }
+      } catch (e) { /* a case the core rejects: build() reports it */ }
+      session.free();
+      session = null;
+    }
     build(m.token, m.source);
   } else if (m.type === "solve") {
     withSession(m, "solve", (t0) => {

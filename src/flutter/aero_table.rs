@@ -371,6 +371,29 @@ pub fn default_settings(case: &Case) -> AeroSettings {
     }
 }
 
+/// What the aerodynamic data of a case depend on: the case without its material, fibre angles,
+/// mode count, structural damping, Coriolis switch, name and description (the strips come from
+/// the rigid blade's geometry and the operating line). Two cases with the same key share their
+/// strips and every solved panel.
+pub fn aero_key(case: &Case) -> String {
+    let mut v = serde_json::to_value(case).unwrap_or(serde_json::Value::Null);
+    if let Some(o) = v.as_object_mut() {
+        o.remove("name");
+        o.remove("description");
+        if let Some(b) = o.get_mut("blade").and_then(|b| b.as_object_mut()) {
+            for k in ["material", "fiber_deg", "fiber_out_of_plane_deg"] {
+                b.remove(k);
+            }
+        }
+        if let Some(a) = o.get_mut("analysis").and_then(|a| a.as_object_mut()) {
+            for k in ["modes", "coriolis", "structural_damping"] {
+                a.remove(k);
+            }
+        }
+    }
+    v.to_string()
+}
+
 /// Set up the database for `case` (its geometry at any fibre angle: the strips do not depend on
 /// it). Only the steady momentum solutions and the strips are computed here; the coefficient
 /// panels are solved when the p-k loop first asks for them.

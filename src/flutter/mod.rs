@@ -123,7 +123,7 @@ fn solve_phase(case: &Case, line: &ModalLine, db: &AeroDatabase, si: usize, eval
             };
             prev_slope[r] = if root.converged { root.slope } else { None };
             let pabs = root.p.norm().max(1e-300);
-            grid[r].push(root.converged.then(|| LineSample { point: pa.point, p: root.p, vector: root.vector.clone(), strips: pa.strips.clone(), rows: rows.clone() }));
+            grid[r].push(root.converged.then(|| LineSample { point: pa.point, p: root.p, vector: root.vector.clone(), slope: root.slope, strips: pa.strips.clone(), rows: rows.clone() }));
             roots.push(Root {
                 mode: r + 1,
                 label: labels[r].clone(),
@@ -188,6 +188,13 @@ impl FlutterSession {
         }
         let db = aero_database(case, settings, sigmas)?;
         Ok(FlutterSession { case: case.clone(), db, last_line: Default::default() })
+    }
+
+    /// The session of `case` reusing this one's strips and solved panels when the aerodynamics do
+    /// not depend on what changed (a new material, fibre angle or mode count: [`aero_table::aero_key`]);
+    /// `None` when they do.
+    pub fn reuse_for(&self, case: &Case) -> Option<FlutterSession> {
+        (aero_table::aero_key(case) == aero_table::aero_key(&self.case)).then(|| FlutterSession { case: case.clone(), db: self.db.clone(), last_line: Default::default() })
     }
 
     /// Flutter solution at `fiber_deg` for all phases (solved panels where there are, Smith's

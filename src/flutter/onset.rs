@@ -14,7 +14,7 @@
 use super::aero_table::{point_aero, strip_coefficients, AeroDatabase, AeroEvaluation};
 use super::modal::{modal_point_near, ModalLine};
 use super::operating::{point_at_mach, OperatingPoint};
-use super::pk::{pk_root, PkRoot, PkSettings};
+use super::pk::{pk_root_seeded, PkRoot, PkSettings};
 use super::solution::{Band, BandEdge, Onset};
 use crate::aero::cascade_waves::wrap_pi;
 use crate::aero::strip::{AeroSettings, ModalStripRows, Strip};
@@ -50,6 +50,8 @@ pub struct LineSample {
     pub vector: DVector<Complex64>,
     /// The strips at this point (for the cut-on test).
     pub strips: Vec<Strip>,
+    /// df/dω of the p-k residual f = Im p(ω) − ω at the root (the seed of a nearby probe).
+    pub slope: Option<f64>,
     /// The modal strip rows (for the share of one strip in the aerodynamic forces,
     /// [`LineSample::strip_scale`]).
     pub rows: std::sync::Arc<ModalStripRows>,
@@ -129,13 +131,13 @@ impl PhaseLine<'_> {
                 nalgebra::DMatrix::zeros(mp.omega.len(), mp.omega.len())
             }
         };
-        let root: Option<PkRoot> = pk_root(&mp.stiffness, &mp.damping, &aero, omega0, &near.vector, &PkSettings::default());
+        let root: Option<PkRoot> = pk_root_seeded(&mp.stiffness, &mp.damping, &aero, omega0, near.slope, &near.vector, &PkSettings::default());
         if let Some(e) = failure.take() {
             return Err(e);
         }
         match root {
             Some(rt) if rt.converged => {
-                Ok(LineSample { point, p: rt.p, vector: rt.vector, strips: pa.strips, rows: std::sync::Arc::new(mp.rows) })
+                Ok(LineSample { point, p: rt.p, vector: rt.vector, slope: rt.slope, strips: pa.strips, rows: std::sync::Arc::new(mp.rows) })
             }
             _ => Err(format!("p-k root of mode {} did not converge at flight Mach {mach:.4}", r + 1)),
         }

@@ -186,6 +186,22 @@ impl WebFlutterSession {
         Ok(WebFlutterSession { case: c, session: Some(session) })
     }
 
+    /// Switch to the case `source`, keeping the strips and every solved panel when its
+    /// aerodynamics are those of the current case (material, fibre angle or mode count edited);
+    /// returns whether they were kept (otherwise the session is set up afresh).
+    pub fn replace_case(&mut self, source: &str) -> Result<bool, JsError> {
+        let c = load(source)?;
+        if let Some(s) = self.session.as_ref().and_then(|s| s.reuse_for(&c)) {
+            self.case = c;
+            self.session = Some(s);
+            return Ok(true);
+        }
+        let session = crate::flutter::FlutterSession::new(&c).map_err(err)?;
+        self.case = c;
+        self.session = Some(session);
+        Ok(false)
+    }
+
     /// Kept for the worker's progress loop: the set-up is done in the constructor (returns 1).
     pub fn build_step(&mut self) -> Result<f64, JsError> {
         Ok(1.0)
