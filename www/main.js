@@ -1,7 +1,7 @@
 // propflutter page: wires the controls to the wasm API (src/web). No physics here: every number
 // shown comes from the Rust core. Every computation runs in a module Web Worker (www/worker.js):
 // a "studies" worker (fibre sweep, Campbell, teaching panel, mode shapes) and a "flutter" worker
-// (aerodynamic table, p-k solutions, tailoring map). This file only sizes canvases, schedules the
+// pool (p-k solutions split by interblade phase, tailoring map). This file only sizes canvases, schedules the
 // plotters drawing on the main thread (one plot per task), converts units for read-outs, keeps the
 // state in the URL, and exports what is on screen.
 import init, * as pf from "./pkg/propflutter.js";
@@ -346,7 +346,7 @@ async function loadCase(source) {
   state.campbellRpmMax = niceCeil(info.rpm_max * 1.05);
 
   call("case_json", [source]).then((j) => { if (token === loadToken) ui.caseJson.value = j.error ? source : j.result; });
-  flutterLoad(source, info);     // the flutter worker builds the aerodynamic table meanwhile
+  flutterLoad(source, info);     // the flutter workers set up the line meanwhile
   teachingCase(info);
   ui.status.textContent = `Case ${caseLabel()} · computing…`;
   busy("load", "natural frequencies…");
@@ -721,18 +721,18 @@ function flutterLoad(source, info) {
   else if (flutter.autoAxis) { document.querySelector("input[name=x-axis][value=mach]").checked = true; flutter.autoAxis = false; }
   ui.flutterProgressBox.hidden = false;
   ui.flutterProgress.value = 0;
-  ui.flutterProgressText.textContent = `Aerodynamic table: 0 of ${info.line.length} operating points…`;
-  ui.flutterOnset.textContent = "Flutter onset: waiting for the aerodynamic table…";
+  ui.flutterProgressText.textContent = `Setting up ${info.line.length} operating points…`;
+  ui.flutterOnset.textContent = "Flutter onset: waiting for the first solution…";
   ui.flutterOnset.className = "onset na";
   ui.flutterWarnings.hidden = true;
   ui.validity.hidden = true;
   ui.mapProgress.value = 0;
-  ui.mapProgressText.textContent = info.rotating && info.has_material ? "Waiting for the aerodynamic table…" :
+  ui.mapProgressText.textContent = info.rotating && info.has_material ? "Waiting for the first flutter solution…" :
     "The tailoring map needs a propeller case with a material (fibre sweep).";
   flutter.tableStart = performance.now();
-  busy("table", "aerodynamic table 0 %");
-  flutterMessage("Building the aerodynamic table…",
-    "The cascade coefficients of every operating point and interblade phase are tabulated once per case, in a Web Worker; then each fibre sweep takes one p-k solve.");
+  busy("table", "setting up the flutter workers");
+  flutterMessage("Setting up the flutter solution…",
+    "Smith's cascade coefficients are solved in the flutter workers (one per core, each a share of the interblade phases) as the p-k iterations ask for them; the first solve takes a few seconds, and later solves near the same fibre angle reuse what the workers solved meanwhile.");
   scheduleDraw("map", drawMap);
   flutter.worker.postMessage({ type: "load", token, source });
 }
@@ -744,8 +744,8 @@ function onWorkerMessage(m) {
       ui.flutterProgress.value = m.progress;
       probe.flutter.progress = m.progress;
       const n = flutter.info.line.length, done = Math.round(m.progress * n);
-      ui.flutterProgressText.textContent = `Aerodynamic table: ${done} of ${n} operating points (${(m.ms / 1000).toFixed(1)} s)…`;
-      busy("table", `aerodynamic table ${Math.round(100 * m.progress)} %`);
+      ui.flutterProgressText.textContent = `Setting up: ${done} of ${n} operating points (${(m.ms / 1000).toFixed(1)} s)…`;
+      busy("table", `flutter set-up ${Math.round(100 * m.progress)} %`);
       break;
     }
     case "ready":
@@ -755,7 +755,7 @@ function onWorkerMessage(m) {
       probe.flutter.tableMs = m.tableMs;
       probe.flutter.ready = true;
       ui.flutterProgress.value = 1;
-      ui.flutterProgressText.textContent = `Aerodynamic table: ${flutter.info.line.length} operating points × ${m.sigmas.length} phases in ${(m.tableMs / 1000).toFixed(1)} s.`;
+      ui.flutterProgressText.textContent = `${flutter.info.line.length} operating points × ${m.sigmas.length} phases set up in ${(m.tableMs / 1000).toFixed(2)} s${m.reused ? " (aerodynamics kept from the previous case)" : ""}.`;
       ui.phase.disabled = flutter.info.blades <= 1;
       ui.speed.disabled = false;
       setPhaseLabel();

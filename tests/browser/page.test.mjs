@@ -127,7 +127,7 @@ test("opens on the sr3 preset with both plots drawn", async () => {
   console.log(`sr3 page timing: fibre sweep ${p.sweepComputeMs.toFixed(1)} ms, Campbell ${p.campbellComputeMs.toFixed(1)} ms, draw ${p.drawMs.toFixed(1)} ms`);
 });
 
-test("flutter: the worker builds the aerodynamic table with progress, then the first solution is drawn", { timeout: 200_000 }, async () => {
+test("flutter: the workers set up the line, then the first solution is drawn", { timeout: 200_000 }, async () => {
   // The progress bar is there while the table builds (or already full if it was quick).
   assert.ok(await page.locator("#flutter-progress").isVisible());
   await page.waitForFunction(() => {
@@ -153,7 +153,7 @@ test("flutter: the worker builds the aerodynamic table with progress, then the f
   const warningsShown = await page.locator("#flutter-warnings").isVisible();
   assert.equal(warningsShown, f.warnings > 0);
   if (f.warnings > 0) assert.equal(await page.locator("#flutter-warnings-list li").count(), Math.min(f.warnings, 201));
-  console.log(`flutter timing (headless Chromium, worker): aerodynamic table ${ms(f.tableMs)}, first solve ${ms(f.lastSolveMs)}, ` +
+  console.log(`flutter timing (headless Chromium, ${await page.evaluate(() => navigator.hardwareConcurrency)} cores, one flutter worker each): set-up ${ms(f.tableMs)}, first solve ${ms(f.lastSolveMs)}, ` +
     `draw of the three plots ${ms(f.lastDrawMs)}; onset: ${onset}; ${f.warnings} p-k warnings`);
 });
 
