@@ -56,7 +56,7 @@ build_wasm() {
   wasm-bindgen --target web --no-typescript --out-dir "$WASM_OUT" \
     "$TARGET_DIR/wasm32-unknown-unknown/wasm/propflutter.wasm" || return 1
   # No wasm-opt on purpose: Debian's binaryen 108 corrupts wasm-bindgen output
-  # (docs: toolchain.md §1.3); npm binaryen@132 works but saves only about a quarter.
+  # (docs/method/toolchain.md §1.3); npm binaryen@132 works but saves only about a quarter.
   echo "www/pkg/propflutter_bg.wasm: $(stat -c %s "$WASM_OUT/propflutter_bg.wasm") bytes" \
        "($(gzip -c "$WASM_OUT/propflutter_bg.wasm" | wc -c) bytes gzipped)"
 }

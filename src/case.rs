@@ -101,7 +101,7 @@ pub struct DirectSection {
     pub ei_lag: Option<f64>,
     /// Torsional stiffness GJ [N·m²].
     pub gj: f64,
-    /// Flap-bending–twist coupling K_ft [N·m²] (beam-model.md §3.4 sign). Default 0.
+    /// Flap-bending–twist coupling K_ft [N·m²] (docs/method/beam-model.md §3.4 sign). Default 0.
     #[serde(default)]
     pub k_flap_twist: f64,
     /// Extension–twist coupling K_eφ [N·m]. Default 0.

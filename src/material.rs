@@ -1,6 +1,6 @@
 //! Orthotropic lamina → rotated 3-D stiffness → the beam's condensed 3×3 [Q].
 //!
-//! Paper Eq. (3)–(4); beam-model.md §3.3. Voigt order (11, 22, 33, 23, 13, 12) with engineering
+//! Paper Eq. (3)–(4); docs/method/beam-model.md §3.3. Voigt order (11, 22, 33, 23, 13, 12) with engineering
 //! shear strains. In beam axes the indices are 1 = x (span), 2 = η (chord, towards the leading
 //! edge), 3 = ζ (normal), so Voigt 5 = xζ and 6 = xη, as in the paper's Eq. (3).
 
@@ -68,7 +68,7 @@ impl Orthotropic {
     }
 }
 
-/// Compliance S in material axes (beam-model.md §3.3):
+/// Compliance S in material axes (docs/method/beam-model.md §3.3):
 /// S₁₁ = 1/E_L, S₂₂ = S₃₃ = 1/E_T, S₁₂ = S₁₃ = −ν_LT/E_L, S₂₃ = −ν_TT/E_T, S₄₄ = 1/G_TT, S₅₅ = S₆₆ = 1/G_LT.
 pub fn compliance(m: &Orthotropic) -> Matrix6<f64> {
     let mut s = Matrix6::zeros();
@@ -96,7 +96,7 @@ pub fn stiffness(m: &Orthotropic) -> Option<Matrix6<f64>> {
 
 /// Direction cosines a (rows: beam axes x, η, ζ expressed in material axes 1, 2, 3) for a fibre
 /// rotated in the blade plane by `in_plane` towards +η (about ζ), then out of plane by
-/// `out_of_plane` (about η): a = R_η(δ) · R_ζ(Λ) (beam-model.md §3.3).
+/// `out_of_plane` (about η): a = R_η(δ) · R_ζ(Λ) (docs/method/beam-model.md §3.3).
 pub fn fibre_direction_cosines(in_plane: f64, out_of_plane: f64) -> Matrix3<f64> {
     let (s, c) = in_plane.sin_cos();
     let r_zeta = Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0);
@@ -106,7 +106,7 @@ pub fn fibre_direction_cosines(in_plane: f64, out_of_plane: f64) -> Matrix3<f64>
 }
 
 /// Bond stress-transformation matrix M (6×6) for direction cosines `a`, so that C′ = M C Mᵀ
-/// (beam-model.md §3.3, the 6×6 matrix printed there).
+/// (docs/method/beam-model.md §3.3, the 6×6 matrix printed there).
 pub fn bond_rotation(a: &Matrix3<f64>) -> Matrix6<f64> {
     let a = |i: usize, j: usize| a[(i - 1, j - 1)];
     let mut m = Matrix6::zeros();
@@ -138,7 +138,7 @@ pub fn rotated_stiffness(m: &Orthotropic, a: &Matrix3<f64>) -> Option<Matrix6<f6
 }
 
 /// The condensed beam stiffness [Q] of paper Eq. (3) under σ_ηη = σ_ζζ = τ_ηζ = 0 (Eq. 4):
-/// [Q] = (S′_AA)⁻¹ with A = Voigt {1, 5, 6} = {xx, xζ, xη}, S′ = C′⁻¹ (beam-model.md §3.3).
+/// [Q] = (S′_AA)⁻¹ with A = Voigt {1, 5, 6} = {xx, xζ, xη}, S′ = C′⁻¹ (docs/method/beam-model.md §3.3).
 /// Returned in the paper's order: rows/columns (xx, xζ, xη), i.e. entries Q11 Q15 Q16 / Q55 Q56 / Q66.
 pub fn condensed_q(c_rotated: &Matrix6<f64>) -> Option<Matrix3<f64>> {
     let s = c_rotated.try_inverse()?;

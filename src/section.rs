@@ -1,7 +1,7 @@
 //! Cross-sections: the NACA 16 thickness form, thin-section integrals, the shear centre and the
 //! section stiffness of a homogeneous anisotropic section; or properties given directly.
 //!
-//! Paper Eq. (5)–(6); beam-model.md §2 (NACA 16, section integrals), §3.4 (section stiffness).
+//! Paper Eq. (5)–(6); docs/method/beam-model.md §2 (NACA 16, section integrals), §3.4 (section stiffness).
 //! Section axes: η along the chord, positive towards the leading edge; ζ normal to the chord.
 //! All properties refer to the elastic axis (shear centre).
 
@@ -18,7 +18,7 @@ pub const FLAP: usize = 2;
 pub const LAG: usize = 3;
 
 /// NACA 16 half-thickness y_t/c at chordwise station x = x/c for thickness ratio t = t/c
-/// (Lindsey, Stevenson & Daley, NACA TN-1546; beam-model.md §2.1):
+/// (Lindsey, Stevenson & Daley, NACA TN-1546; docs/method/beam-model.md §2.1):
 /// y_t/t = 0.989665√x − 0.239250x − 0.041000x² − 0.559400x³ (x ≤ 0.5),
 /// y_t/t = 0.010000 + 2.325000(1−x) − 3.420000(1−x)² + 1.460000(1−x)³ (x > 0.5).
 pub fn naca16_half_thickness(x: f64, t: f64) -> f64 {
@@ -99,7 +99,7 @@ pub fn naca16_integrals(chord: f64, t: f64, x_ref: f64) -> SectionIntegrals {
 /// Beam section properties at the elastic axis, as the finite elements use them.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SectionProperties {
-    /// Symmetric 4×4 stiffness on (e, φ′, κ_η, κ_ζ): strain energy per length ½ εᵀKε (beam-model.md §3.4).
+    /// Symmetric 4×4 stiffness on (e, φ′, κ_η, κ_ζ): strain energy per length ½ εᵀKε (docs/method/beam-model.md §3.4).
     pub stiffness: Matrix4<f64>,
     /// Mass per unit length m [kg/m].
     pub mass_per_length: f64,
@@ -132,7 +132,7 @@ pub fn shear_centre_offset(integrals: &SectionIntegrals, s: &nalgebra::Matrix6<f
 
 /// Thin-section reduction of [Q]: the free faces of a thin section carry no τ_xζ, so γ_xζ is
 /// eliminated, Q̃ᵢⱼ = Qᵢⱼ − Qᵢ₅Q₅ⱼ/Q₅₅ on (xx, xη). For in-plane fibre angles Q₁₅ = Q₅₆ = 0 and
-/// nothing changes (beam-model.md §3.2: λ = ηζ, γ_xζ = 0). Returns (Q̃₁₁, Q̃₁₆, Q̃₆₆).
+/// nothing changes (docs/method/beam-model.md §3.2: λ = ηζ, γ_xζ = 0). Returns (Q̃₁₁, Q̃₁₆, Q̃₆₆).
 pub fn thin_section_q(q: &nalgebra::Matrix3<f64>) -> (f64, f64, f64) {
     // q is ordered (xx, xζ, xη).
     let q55 = q[(1, 1)];
@@ -142,7 +142,7 @@ pub fn thin_section_q(q: &nalgebra::Matrix3<f64>) -> (f64, f64, f64) {
     (q11, q16, q66)
 }
 
-/// Section of a homogeneous anisotropic solid NACA 16 blade (beam-model.md §3.4, thin-section
+/// Section of a homogeneous anisotropic solid NACA 16 blade (docs/method/beam-model.md §3.4, thin-section
 /// closed forms with λ = ηζ, Γ_η = −2ζ):
 /// EA = Q̃₁₁A, K_eφ = Q̃₁₁θ′I_p, GJ = 4Q̃₆₆I_flap + θ′²Q̃₁₁∫(η²+ζ²)², K_e,lag = −Q̃₁₁∫η,
 /// EI_flap = Q̃₁₁I_flap, EI_lag = Q̃₁₁I_lag, K_ft = 2Q̃₁₆I_flap, K_lag,twist = −Q̃₁₁θ′∫η(η²+ζ²).
@@ -226,7 +226,7 @@ mod tests {
 
     #[test]
     fn half_thickness_table() {
-        // beam-model.md §2.1, NACA 16-006 half-thickness in % chord.
+        // docs/method/beam-model.md §2.1, NACA 16-006 half-thickness in % chord.
         let table = [(0.0125, 0.646), (0.05, 1.255), (0.1, 1.728), (0.3, 2.709), (0.5, 3.000), (0.8, 2.099), (1.0, 0.060)];
         for (x, y) in table {
             let got = 100.0 * naca16_half_thickness(x, 0.06);

@@ -1,5 +1,5 @@
-//! Integration tests for Smith's cascade theory (cascade-theory.md §11, T1–T11, plus API checks).
-//! Oracles: the tables of cascade-theory.md §9 (independent re-implementation by the note's
+//! Integration tests for Smith's cascade theory (docs/method/cascade-theory.md §11, T1–T11, plus API checks).
+//! Oracles: the tables of docs/method/cascade-theory.md §9 (independent re-implementation by the note's
 //! author; printed to 6 decimals, so 1e-6 tolerances include ≤ 5e-7 rounding).
 
 use num_complex::Complex64 as C;

@@ -1,4 +1,4 @@
-//! Flutter validation: the Goland wing (beam-model.md §4.6), p-k at zero airspeed, convergence
+//! Flutter validation: the Goland wing (docs/method/beam-model.md §4.6), p-k at zero airspeed, convergence
 //! with the number of modes, independence of the σ ordering, the panel interpolant against exact
 //! aerodynamics on whole p-k solutions.
 

@@ -1,10 +1,10 @@
-//! Material and section oracles: the beam [Q] table (beam-model.md §3.3), NACA 16 section
+//! Material and section oracles: the beam [Q] table (docs/method/beam-model.md §3.3), NACA 16 section
 //! integrals (§2.2), the thin-section closed forms (§3.4).
 
 use propflutter::material::{beam_q, bond_rotation, fibre_direction_cosines, rotated_stiffness, stiffness, Orthotropic};
 use propflutter::section::{material_section, naca16_integrals, FLAP, LAG, TWIST, EXT};
 
-/// beam-model.md §3.3: Λ [deg], Q11, Q16, Q66, Q55 [GPa].
+/// docs/method/beam-model.md §3.3: Λ [deg], Q11, Q16, Q66, Q55 [GPa].
 const Q_TABLE: [(f64, f64, f64, f64, f64); 10] = [
     (0.0, 140.000, 0.0, 6.600, 6.60),
     (5.0, 137.671, 10.654, 7.518, 6.59),
@@ -39,7 +39,7 @@ fn beam_q_matches_table_to_1e_3() {
 
 #[test]
 fn bond_rotation_equals_tensor_rotation() {
-    // C′_ijkl = a_ip a_jq a_kr a_ls C_pqrs, compared with M C Mᵀ (beam-model.md §3.3).
+    // C′_ijkl = a_ip a_jq a_kr a_ls C_pqrs, compared with M C Mᵀ (docs/method/beam-model.md §3.3).
     let m = Orthotropic::graphite_epoxy();
     let c = stiffness(&m).unwrap();
     let a = fibre_direction_cosines(0.37, -0.21);
@@ -77,7 +77,7 @@ fn bond_rotation_equals_tensor_rotation() {
 
 #[test]
 fn out_of_plane_angle_moves_coupling_to_q15() {
-    // beam-model.md §3.3: 20° about η gives 98.19, 30.33, 17.53 GPa on {11, 15, 55}; Q16 = Q56 = 0.
+    // docs/method/beam-model.md §3.3: 20° about η gives 98.19, 30.33, 17.53 GPa on {11, 15, 55}; Q16 = Q56 = 0.
     let q = beam_q(&Orthotropic::graphite_epoxy(), 0.0, 20f64.to_radians()).unwrap();
     // Sign of Q15 depends on the sense of the rotation; the magnitude is the oracle.
     for (got, want) in [(q[(0, 0)], 98.189), (q[(0, 1)].abs(), 30.335), (q[(1, 1)], 17.527)] {
@@ -88,7 +88,7 @@ fn out_of_plane_angle_moves_coupling_to_q15() {
 
 #[test]
 fn naca16_integrals_match_closed_forms() {
-    // beam-model.md §2.2, coefficients for unit chord and thickness ratio t.
+    // docs/method/beam-model.md §2.2, coefficients for unit chord and thickness ratio t.
     for t in [0.02, 0.06, 0.2] {
         let g = naca16_integrals(1.0, t, 0.0);
         let close = |a: f64, b: f64, what: &str| assert!((a - b).abs() < 2e-5 * b.abs().max(1e-12), "t = {t}, {what}: {a} vs {b}");
@@ -107,7 +107,7 @@ fn naca16_integrals_match_closed_forms() {
 
 #[test]
 fn thin_section_closed_forms() {
-    // beam-model.md §3.4: EA = Q11 A, EI = Q11 I, GJ = 4 Q66 I_flap (no pretwist), K_ft = 2 Q16 I_flap,
+    // docs/method/beam-model.md §3.4: EA = Q11 A, EI = Q11 I, GJ = 4 Q66 I_flap (no pretwist), K_ft = 2 Q16 I_flap,
     // and the twist-free limit EI_flap − K_ft²/GJ = E_x I_flap.
     let m = Orthotropic::graphite_epoxy();
     let (c, t) = (0.1, 0.04);

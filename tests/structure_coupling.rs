@@ -1,4 +1,4 @@
-//! Bending–torsion coupling (static oracle, beam-model.md §4.4), the propeller-moment torsion
+//! Bending–torsion coupling (static oracle, docs/method/beam-model.md §4.4), the propeller-moment torsion
 //! coefficient (§4.7), matrix identities (M, K symmetric, M positive definite, G skew), and the
 //! SR-3 stand-in's response to fibre sweep (paper Fig. 5).
 

@@ -1,4 +1,4 @@
-//! Rotating uniform cantilever: Wright et al. (1982) table (beam-model.md §4.1), the lag identity
+//! Rotating uniform cantilever: Wright et al. (1982) table (docs/method/beam-model.md §4.1), the lag identity
 //! ω_lag² = ω_flap² − Ω², Southwell coefficients, element convergence.
 
 use propflutter::case::{preset, Case};
@@ -51,7 +51,7 @@ fn wright_flap_table_to_0_1_percent() {
 
 #[test]
 fn lag_is_flap_softened_by_omega_squared() {
-    // Uniform beam with EI_lag = EI_flap, no Coriolis: ω_lag² = ω_flap² − Ω² (beam-model.md §4.1).
+    // Uniform beam with EI_lag = EI_flap, no Coriolis: ω_lag² = ω_flap² − Ω² (docs/method/beam-model.md §4.1).
     let case = uniform(16, 0.0);
     for omega in [2.0, 6.0, 10.0] {
         let m = modes(&case, omega, 14);
@@ -72,7 +72,7 @@ fn lag_is_flap_softened_by_omega_squared() {
 
 #[test]
 fn southwell_coefficients() {
-    // ω² ≈ ω₀² + KΩ² at small Ω; K from beam-model.md §4.1 for hub radius e/L = 0 and 0.1.
+    // ω² ≈ ω₀² + KΩ² at small Ω; K from docs/method/beam-model.md §4.1 for hub radius e/L = 0 and 0.1.
     for (hub, k_ref) in [(0.0, [1.1933, 6.4782, 17.8595]), (0.1, [1.3504, 7.3429, 20.3547])] {
         let case = uniform(24, hub);
         let w0 = kind(&modes(&case, 0.0, 14), 'F');

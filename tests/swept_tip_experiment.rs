@@ -1,5 +1,5 @@
 //! Rotating aluminium beam with a swept tip: the experiment of Epps & Chandra (J. AHS 41(1), 1996;
-//! data as in beam-model.md §4.3). An independent, experimental check of the rotating, swept
+//! data as in docs/method/beam-model.md §4.3). An independent, experimental check of the rotating, swept
 //! beam: the first three flap-bending frequencies at 0, 500 and 750 rpm for tip sweeps 0–45°.
 
 use propflutter::case::{preset, Case, DirectSection, Station};

@@ -1,8 +1,8 @@
 //! Smith's unsteady subsonic flat-plate cascade theory (Yamane & Friedmann Eq. 13–17;
-//! cascade-theory.md §1–§8): lift and leading-edge moment for heave h and pitch δ about the LE,
+//! docs/method/cascade-theory.md §1–§8): lift and leading-edge moment for heave h and pitch δ about the LE,
 //! with the isolated-airfoil limits (Possio, and Theodorsen's closed form at M = 0).
 //!
-//! Convention (cascade-theory.md §1): L/(ρW²c) = L_h h/c + L_δ δ, M_LE/(ρW²c²) = M_h h/c + M_δ δ,
+//! Convention (docs/method/cascade-theory.md §1): L/(ρW²c) = L_h h/c + L_δ δ, M_LE/(ρW²c²) = M_h h/c + M_δ δ,
 //! h along +n, δ moves the TE towards +n, time factor e^{iωt}, k = ωc/(2W), blade m+1 leads
 //! blade m by σ.
 //!
@@ -53,7 +53,7 @@ impl Default for CascadeParams {
     }
 }
 
-/// Unsteady aerodynamic coefficients in the convention of cascade-theory.md §1 (Eq. 16).
+/// Unsteady aerodynamic coefficients in the convention of docs/method/cascade-theory.md §1 (Eq. 16).
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct Coefficients {
     #[serde(serialize_with = "ser_complex")]
@@ -75,7 +75,7 @@ fn ser_complex<S: serde::Serializer>(z: &Complex64, s: S) -> std::result::Result
     t.end()
 }
 
-/// Acoustic resonance information (cascade-theory.md §5).
+/// Acoustic resonance information (docs/method/cascade-theory.md §5).
 #[derive(Clone, Debug, PartialEq)]
 pub struct ResonanceInfo {
     /// σ (deg, wrapped to (−180, 180]) at which a cascade acoustic wave cuts on/off:
@@ -141,7 +141,7 @@ fn validate(p: &CascadeParams) -> Result<()> {
 }
 
 /// Smith's kernel K(Δ), Δ = (z − z₀)/c ≠ 0, without the log correction (paper Eq. 14,
-/// cascade-theory.md §3.2; isolated: Possio limit §6/§9.3, or the exact M = 0 kernel of §9.2).
+/// docs/method/cascade-theory.md §3.2; isolated: Possio limit §6/§9.3, or the exact M = 0 kernel of §6, table §9.2).
 pub fn kernel(p: &CascadeParams, delta: f64) -> Result<Complex64> {
     validate(p)?;
     if !delta.is_finite() || delta == 0.0 {
@@ -180,7 +180,7 @@ fn min_gap(n: usize) -> f64 {
 }
 
 /// Isolated flat plate by the collocation scheme (§4) with the isolated kernels (exact kernel
-/// of §9.2 at M = 0, Possio β-quadrature for M > 0). `cascade_coefficients` uses this for
+/// of §6 at M = 0, Possio β-quadrature for M > 0). `cascade_coefficients` uses this for
 /// M > 0; at M = 0 it returns Theodorsen's closed form, which this reproduces (test T2).
 pub fn isolated_collocation(mach: f64, k: f64, n: usize) -> Result<Coefficients> {
     let p = CascadeParams { mach, reduced_frequency: k, isolated: true, points: n, ..Default::default() };

@@ -1,5 +1,5 @@
 //! Bessel functions J0, J1, Y0, Y1 of real argument (no external crates), used by the
-//! Theodorsen function (cascade-theory.md §9.1) and the Possio log multiplier F1 (§3.3).
+//! Theodorsen function (docs/method/cascade-theory.md §9.1) and the Possio log multiplier F1 (§3.3).
 //!
 //! * x ≤ 12: ascending series (Abramowitz & Stegun 9.1.10, 9.1.11):
 //!   J_n(x) = Σ_k (−x²/4)^k (x/2)^n / (k!(n+k)!),

@@ -1,4 +1,4 @@
-//! Smith's collocation scheme (paper Eq. 15, 17; cascade-theory.md §3.3, §4).
+//! Smith's collocation scheme (paper Eq. 15, 17; docs/method/cascade-theory.md §3.3, §4).
 //!
 //! * vortex points ψ_j = (j−1)π/N, z_j = ½(1 − cos ψ_j); collocation points ε_i = (2i−1)π/(2N),
 //!   z_i = ½(1 − cos ε_i); unknowns γ_j = (Γ'_j/W)(sin ψ_j/2)Δψ (Eq. 17).

@@ -1,14 +1,14 @@
-//! Isolated-airfoil kernels: the s/c → ∞ limit of Smith's kernel (cascade-theory.md §6, §9.3).
+//! Isolated-airfoil kernels: the s/c → ∞ limit of Smith's kernel (docs/method/cascade-theory.md §6, §9.3).
 //!
 //! * M > 0 (Possio): (1/(s/c)) Σ_r → (1/2π)∫dβ, stagger irrelevant (ξ = 0), A(β) even, so
 //!   K(Δ) = (1/π) ∫₀^∞ A(β) e^{iκ(β)Δ} dβ + H(Δ)(λ/2) e^{−iλΔ}  (V → λ/2 as s → ∞).
 //!   With β* = Mλ/B the branch point, the cut-on part uses β = β* sin θ and the cut-off part
-//!   β = β* cosh t (§9.3), which remove the 1/√ singularities:
+//!   β = β* cosh t (§6; table §9.3), which remove the 1/√ singularities:
 //!   With ξ = 0, B_C² = B², D = M²λ/B², Φ² = E = B²β² − M²λ²:
 //!   A dβ = β²/(2B(λ + κ)) dθ, κ = D ∓ Mλ cos θ/B² (cut-on, d/u);
 //!   A dβ = −β²/(2iB(λ + κ)) dt, κ = D ± iMλ sinh t/B² (cut-off, d/u).
 //!   Both are integrated with composite Gauss–Legendre rules (geometric panels near t = 0).
-//! * M = 0: the exact kernel of §9.2,
+//! * M = 0: the exact kernel of §6 (table §9.2),
 //!   K(Δ) = (1/2π)[1/Δ − iλ ∫₀^∞ e^{−iλζ}/(Δ − ζ) dζ] = (1/2π)[1/Δ + iλ e^{−iλΔ} J],
 //!   J = E₁(iλ|Δ|) = −Ci(a) + i(Si(a) − π/2) for Δ < 0, J = −Ci(a) − i(Si(a) + π/2) for Δ > 0, a = λ|Δ|.
 
@@ -125,7 +125,7 @@ impl PossioKernel {
     }
 }
 
-/// Exact isolated incompressible kernel (M = 0), §9.2.
+/// Exact isolated incompressible kernel (M = 0), §6 (table §9.2).
 pub struct IncompressibleKernel {
     lambda: f64,
 }

@@ -1,4 +1,4 @@
-//! Smith's kernel function for a cascade (paper Eq. 14; cascade-theory.md §3.2):
+//! Smith's kernel function for a cascade (paper Eq. 14; docs/method/cascade-theory.md §3.2):
 //!
 //! K(Δ) = (1/(s/c)) Σ_r A_r e^{iκ_r Δ} + H(Δ) V e^{−iλΔ},  Δ = (z − z₀)/c,
 //!

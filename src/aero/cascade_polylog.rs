@@ -1,5 +1,5 @@
 //! Polylogarithms Li_p(z), p = 0…P, at z = e^μ with Re μ < 0, used to sum the asymptotic
-//! (Kummer) part of the cascade mode series in closed form (cascade-theory.md §3.3, §4
+//! (Kummer) part of the cascade mode series in closed form (docs/method/cascade-theory.md §3.3, §4
 //! "cost of the r-sum"): Σ_{n≥1} zⁿ/nᵖ = Li_p(z).
 //!
 //! * |μ| < 3.8 (after reducing Im μ to (−π, π]): the expansion about z = 1

@@ -1,4 +1,4 @@
-//! Smith's cascade waves (cascade-theory.md §2, §3.2, §5; paper Eq. 13):
+//! Smith's cascade waves (docs/method/cascade-theory.md §2, §3.2, §5; paper Eq. 13):
 //! disturbances ∝ exp i(λt + αx + βy) with β_r = (σ − 2πr)/(s/c), λ = ωc/W = 2k.
 //!
 //! Acoustic waves: M²(λ + α cos ξ + β sin ξ)² = α² + β², roots

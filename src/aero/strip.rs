@@ -4,7 +4,7 @@
 //! to the helical stream surface and the pitch δ about the radius.
 //!
 //! L₃D = F cos Λ L₂D(M = M₀cos Λ), M₃D = F cos Λ M₂D(M = M₀cos Λ); k_j = ωc_j/(2W_j).
-//! With the coefficients of cascade-theory.md §1 the section loads per unit radius are
+//! With the coefficients of docs/method/cascade-theory.md §1 the section loads per unit radius are
 //! L = ρW²F cos Λ (L_h h + c L_δ δ), M_LE = ρW²F cos Λ (c M_h h + c² M_δ δ),
 //! and the virtual work L δh + M_LE δδ gives the aerodynamic matrix A_R + iA_I of Eq. (23):
 //! A = −∫ Tᵀ Q T dr, Q = ρW²F cos Λ [[L_h, cL_δ], [cM_h, c²M_δ]], T = ∂(h, δ)/∂q.
@@ -27,7 +27,8 @@ pub struct AeroSettings {
     pub tip_loss: bool,
     /// Incompressible (M = 0) aerodynamics.
     pub incompressible: bool,
-    /// Collocation points N of Smith's theory (8 gives 6–7 digits, cascade-theory.md §4).
+    /// Collocation points N of Smith's theory (8 gives 6–7 digits at s/c ≈ 1 and k ≤ 1, far fewer on
+    /// high-k strips: docs/method/cascade-theory.md §4, §9.6).
     pub points: usize,
 }
 

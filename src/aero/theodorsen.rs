@@ -1,12 +1,12 @@
 //! Theodorsen's function and the isolated incompressible flat-plate coefficients
-//! (cascade-theory.md §7, §9.1, §9.2).
+//! (docs/method/cascade-theory.md §7, §9.1, §9.2).
 
 use super::cascade::Coefficients;
 use super::cascade_bessel::{j0, j1, y0, y1};
 use num_complex::Complex64;
 use std::f64::consts::PI;
 
-/// Theodorsen's lift-deficiency function (cascade-theory.md §9.1):
+/// Theodorsen's lift-deficiency function (docs/method/cascade-theory.md §9.1):
 /// C(k) = H₁⁽²⁾(k) / (H₁⁽²⁾(k) + i H₀⁽²⁾(k)),  H_n⁽²⁾ = J_n − i Y_n,  k = ωb/W > 0.
 /// Limits: C → 1 as k → 0 and C → ½ as k → ∞; for k ≤ 0 or non-finite k this returns
 /// the k → 0⁺ limit 1 (callers validate k; nothing here panics or returns NaN).
@@ -28,7 +28,7 @@ pub fn theodorsen(k: f64) -> Complex64 {
 }
 
 /// Isolated incompressible flat plate, heave h and pitch δ about the leading edge, in the
-/// convention of cascade-theory.md §1 (closed forms of §7, from Theodorsen with h_T = −h,
+/// convention of docs/method/cascade-theory.md §1 (closed forms of §7, from Theodorsen with h_T = −h,
 /// α_T = −δ, a = −1), C = C(k):
 ///
 /// L_h = πk² − 2πikC,  L_δ = −πC − (3π/2)ikC − (π/2)ik + (π/2)k²,

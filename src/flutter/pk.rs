@@ -35,7 +35,7 @@ pub struct PkRoot {
 }
 
 /// Eigenvalues of a real matrix with Im p ≥ 0, by the real Schur form (iteration-capped, so a
-/// hard matrix reports failure instead of hanging; toolchain.md §3).
+/// hard matrix reports failure instead of hanging; docs/method/toolchain.md §3).
 pub fn eigenvalues_upper(a: &DMatrix<f64>) -> Option<Vec<Complex64>> {
     let schur = a.clone().try_schur(1e-13, 20_000)?;
     let scale = a.norm().max(1e-300);

@@ -1,4 +1,4 @@
-//! Element energies of the rotating, pretwisted anisotropic beam (paper Eq. 1–2, 9; beam-model.md
+//! Element energies of the rotating, pretwisted anisotropic beam (paper Eq. 1–2, 9; docs/method/beam-model.md
 //! §3.2, §3.5) and their first and second derivatives with respect to the 14 element DOFs.
 //!
 //! Total potential Π = U + V_c, with

@@ -1,6 +1,6 @@
 //! The rotating, pretwisted, swept anisotropic beam: the finite-element *model* (`model`, `shape`,
 //! `element`, `assembly`) kept apart from the *analyses* over it (`equilibrium`, `modes`).
-//! Paper Eq. (1)–(10), (20)–(23); beam-model.md §3.
+//! Paper Eq. (1)–(10), (20)–(23); docs/method/beam-model.md §3.
 
 pub mod assembly;
 pub mod band;

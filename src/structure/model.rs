@@ -1,7 +1,7 @@
 //! The finite-element model of one blade: nodes on the elastic axis, straight swept elements with
 //! their own frames, and the section data at each element's Gauss points.
 //!
-//! Frames (beam-model.md §3.1, paper Fig. 1): hub axes X radial (pitch-change axis), Y in the plane
+//! Frames (docs/method/beam-model.md §3.1, paper Fig. 1): hub axes X radial (pitch-change axis), Y in the plane
 //! of rotation towards the direction of rotation, Z along the rotation axis. The *blade plane*
 //! holds the pitch-change axis and the chord at 0.75R, C = cos β₀.₇₅ e_Y + sin β₀.₇₅ e_Z (towards the
 //! leading edge); N = −sin β₀.₇₅ e_Y + cos β₀.₇₅ e_Z is its normal. Blade-frame coordinates (X, C, N).
@@ -83,7 +83,7 @@ impl BladeModel {
         let pitch = case.pitch_075();
         let stations = Stations { list: &blade.stations };
         // Elastic-axis offset aft of the pitch-change axis: the mid-chord line, tan Λ integrated
-        // (sr3-blade.md §7), plus the elastic axis's chordwise distance aft of mid-chord.
+        // (docs/method/sr3-blade.md §7), plus the elastic axis's chordwise distance aft of mid-chord.
         let axis_offset = |r: f64| -> f64 { stations.midchord_offset(blade.root_radius, r) + (stations.elastic_axis(r) - 0.5) * stations.chord(r) };
         let node_radius: Vec<f64> = (0..=n).map(|k| blade.root_radius + (blade.tip_radius - blade.root_radius) * k as f64 / n as f64).collect();
         let node_position: Vec<Vector3<f64>> = node_radius.iter().map(|&r| Vector3::new(r, -axis_offset(r), 0.0)).collect();
@@ -158,7 +158,7 @@ impl BladeModel {
     }
 }
 
-/// DOF transfer between two element frames at a shared node (beam-model.md §3.7): translations
+/// DOF transfer between two element frames at a shared node (docs/method/beam-model.md §3.7): translations
 /// d = (u, v, w) and the small-rotation vector θ = (φ, −w′, v′) transform with R = F_to · F_fromᵀ.
 /// Returned on the node DOF order (u, v, v′, w, w′, φ).
 pub fn node_transfer(from: &Matrix3<f64>, to: &Matrix3<f64>) -> Matrix6<f64> {

@@ -70,7 +70,7 @@ pub fn natural_modes(sys: &LinearSystem, count: usize) -> Result<Vec<Mode>> {
 }
 
 /// The reference: all eigenpairs of K φ = ω² M φ by Cholesky reduction A = L⁻¹KL⁻ᵀ and the
-/// symmetric QR algorithm (toolchain.md §3), the lowest `count` kept. O(n³).
+/// symmetric QR algorithm (docs/method/toolchain.md §3), the lowest `count` kept. O(n³).
 pub fn natural_modes_full(sys: &LinearSystem, count: usize) -> Result<Vec<Mode>> {
     let n = sys.mass.nrows();
     let chol = sys

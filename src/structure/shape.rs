@@ -1,7 +1,7 @@
-//! Element interpolation (paper Eq. 7; beam-model.md §3.6): cubic Hermite for v, w and quadratic
+//! Element interpolation (paper Eq. 7; docs/method/beam-model.md §3.6): cubic Hermite for v, w and quadratic
 //! Lagrange with a mid node for u, φ, on ξ = s/l.
 
-/// Local DOF order of one element (14): end 1, mid node, end 2 (beam-model.md §3.6).
+/// Local DOF order of one element (14): end 1, mid node, end 2 (docs/method/beam-model.md §3.6).
 pub const U1: usize = 0;
 pub const V1: usize = 1;
 pub const V1X: usize = 2;
@@ -90,7 +90,7 @@ mod tests {
 
     #[test]
     fn quadratic_matrices_match_closed_form() {
-        // beam-model.md §3.6: ∫L′ᵀL′ = (1/3l)[[7,−8,1],[−8,16,−8],[1,−8,7]], ∫LᵀL = (l/30)[[4,2,−1],[2,16,2],[−1,2,4]].
+        // docs/method/beam-model.md §3.6: ∫L′ᵀL′ = (1/3l)[[7,−8,1],[−8,16,−8],[1,−8,7]], ∫LᵀL = (l/30)[[4,2,−1],[2,16,2],[−1,2,4]].
         let l = 0.7;
         let mut k = [[0.0; 3]; 3];
         let mut m = [[0.0; 3]; 3];
