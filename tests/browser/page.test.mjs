@@ -128,7 +128,7 @@ test("opens on the sr3 preset with both plots drawn", async () => {
 });
 
 test("flutter: the workers set up the line, then the first solution is drawn", { timeout: 200_000 }, async () => {
-  // The progress bar is there while the table builds (or already full if it was quick).
+  // The progress bar is there while the workers set up (or already full if it was quick).
   assert.ok(await page.locator("#flutter-progress").isVisible());
   await page.waitForFunction(() => {
     const f = window.__propflutter.flutter;
@@ -138,7 +138,7 @@ test("flutter: the workers set up the line, then the first solution is drawn", {
   assert.equal(f.error, null, `flutter error: ${f.error}`);
   assert.ok(f.ready && f.progress === 1);
   assert.equal(Number(await page.locator("#flutter-progress").evaluate((e) => e.value)), 1);
-  assert.match(await page.locator("#flutter-progress-text").textContent(), /25 operating points × 8 phases in \d+\.\d s/);
+  assert.match(await page.locator("#flutter-progress-text").textContent(), /25 operating points × 8 phases set up in \d+\.\d+ s/);
   assert.ok(Number.isFinite(f.tableMs) && Number.isFinite(f.lastSolveMs));
   const img = await images(FLUTTER_PLOTS);
   for (const id of FLUTTER_PLOTS) assert.notEqual(img[id], await blankOf(id), `${id} is blank`);
