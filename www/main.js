@@ -818,7 +818,7 @@ function onWorkerMessage(m) {
       }
       if (m.stage === "solve") flutter.inFlight = null;
       busy("table", null);
-      flutterError(`Flutter ${m.stage === "table" ? "table" : m.stage} failed: ${m.message}`);
+      flutterError(`Flutter ${m.stage === "table" ? "set-up" : m.stage} failed: ${m.message}`);
       ui.flutterOnset.textContent = "Flutter onset: not available (see the message below).";
       ui.flutterOnset.className = "onset na";
       if (m.stage !== "solve") { ui.flutterProgressBox.hidden = true; ui.mapProgressText.textContent = "No tailoring map: " + m.message; }

@@ -22,37 +22,21 @@ import init, * as pf from "./pkg/propflutter.js";
 const loaded = init();
 const FlutterSession = pf.FlutterSession;
 let token = 0;        // the current case
-let session = null;   // FlutterSession of `token`, once its table is complete
+let session = null;   // FlutterSession of `token`
 
 const yieldToMessages = () => new Promise((resolve) => setTimeout(resolve, 0));
 const text = (e) => (e instanceof Error ? e.message : String(e));
 
-async function build(tok, source) {
+function build(tok, source) {
   const t0 = performance.now();
-  let s;
   try {
-    s = new FlutterSession(source);
+    session = new FlutterSession(source);
   } catch (e) {
     self.postMessage({ type: "error", token: tok, stage: "table", message: text(e) });
     return;
   }
-  self.postMessage({ type: "progress", token: tok, progress: 0, ms: 0 });
-  for (;;) {
-    await yieldToMessages();           // let a new "load" in between the steps
-    if (tok !== token) { s.free(); return; }
-    let p;
-    try {
-      p = s.build_step();
-    } catch (e) {
-      s.free();
-      self.postMessage({ type: "error", token: tok, stage: "table", message: text(e) });
-      return;
-    }
-    self.postMessage({ type: "progress", token: tok, progress: p, ms: performance.now() - t0 });
-    if (p >= 1) break;
-  }
-  session = s;
-  self.postMessage({ type: "ready", token: tok, tableMs: performance.now() - t0, sigmas: Array.from(s.sigmas_deg()) });
+  self.postMessage({ type: "progress", token: tok, progress: 1, ms: performance.now() - t0 });
+  self.postMessage({ type: "ready", token: tok, tableMs: performance.now() - t0, sigmas: Array.from(session.sigmas_deg()) });
 }
 
 // Idle time: solve the coefficient panels the last solves wanted, a few at a time so that a new

@@ -166,13 +166,13 @@ pub fn draw_message(canvas_id: &str, title: &str, message: &str) -> Result<(), J
 
 // ---- flutter (run in the page's Web Worker, www/worker.js) ---------------------------------------
 
-/// The flutter problem of one case, held by the worker: first the aerodynamic table is built one
-/// operating point per `build_step` (so the worker can post progress and take new messages in
-/// between), then `solve(fiber_deg)` gives the p-k solution along the line for every σ.
+/// The flutter problem of one case, held by a worker: set up in the constructor (the operating
+/// line and its strips), then `solve(fiber_deg)` gives the p-k solution along the line for every
+/// σ (`solve_phases` for a share of them), and `fill_panels` uses idle time.
 #[wasm_bindgen(js_name = FlutterSession)]
 pub struct WebFlutterSession {
     case: Case,
-    session: Option<crate::flutter::FlutterSession>,
+    session: crate::flutter::FlutterSession,
 }
 
 #[wasm_bindgen(js_class = FlutterSession)]
@@ -183,7 +183,7 @@ impl WebFlutterSession {
     pub fn new(source: &str) -> Result<WebFlutterSession, JsError> {
         let c = load(source)?;
         let session = crate::flutter::FlutterSession::new(&c).map_err(err)?;
-        Ok(WebFlutterSession { case: c, session: Some(session) })
+        Ok(WebFlutterSession { case: c, session })
     }
 
     /// Switch to the case `source`, keeping the strips and every solved panel when its
@@ -191,37 +191,20 @@ impl WebFlutterSession {
     /// returns whether they were kept (otherwise the session is set up afresh).
     pub fn replace_case(&mut self, source: &str) -> Result<bool, JsError> {
         let c = load(source)?;
-        if let Some(s) = self.session.as_ref().and_then(|s| s.reuse_for(&c)) {
-            self.case = c;
-            self.session = Some(s);
-            return Ok(true);
-        }
-        let session = crate::flutter::FlutterSession::new(&c).map_err(err)?;
+        let (session, kept) = match self.session.reuse_for(&c) {
+            Some(s) => (s, true),
+            None => (crate::flutter::FlutterSession::new(&c).map_err(err)?, false),
+        };
         self.case = c;
-        self.session = Some(session);
-        Ok(false)
-    }
-
-    /// Kept for the worker's progress loop: the set-up is done in the constructor (returns 1).
-    pub fn build_step(&mut self) -> Result<f64, JsError> {
-        Ok(1.0)
+        self.session = session;
+        Ok(kept)
     }
 
     /// Solve up to `limit` of the coefficient panels earlier solves wanted (idle-time work: later
     /// solves near the same fibre angle interpolate instead of solving Smith's theory); returns
     /// how many are still wanted.
     pub fn fill_panels(&self, limit: usize) -> usize {
-        self.session.as_ref().map_or(0, |s| s.fill_wanted_panels(limit))
-    }
-
-    /// Fraction of the table done.
-    pub fn progress(&self) -> f64 {
-        1.0
-    }
-
-    /// True once the table is complete.
-    pub fn ready(&self) -> bool {
-        self.session.is_some()
+        self.session.fill_wanted_panels(limit)
     }
 
     /// Interblade phases σ [deg] of the solution (σ = 360°·n/B).
@@ -231,19 +214,19 @@ impl WebFlutterSession {
 
     /// The flutter solution (`FlutterSolution`) at fibre sweep `fiber_deg` [deg] as a plain object.
     pub fn solve(&self, fiber_deg: f64) -> Result<JsValue, JsError> {
-        let s = self.session.as_ref().ok_or_else(|| JsError::new("the aerodynamic table is not complete yet"))?;
+        let s = &self.session;
         to_js(&s.solve(fiber_deg).map_err(err)?)
     }
 
     /// As `solve` for the phase indices `phases` only (one worker's share; `merge_flutter_solutions` joins them).
     pub fn solve_phases(&self, fiber_deg: f64, phases: Vec<usize>) -> Result<JsValue, JsError> {
-        let s = self.session.as_ref().ok_or_else(|| JsError::new("the flutter session is not set up"))?;
+        let s = &self.session;
         to_js(&s.solve_phases(fiber_deg, &phases, crate::flutter::AeroEvaluation::Cached).map_err(err)?)
     }
 
     /// As `tailoring_row` for the phase indices `phases` only (`merge_tailoring_rows` joins them).
     pub fn tailoring_row_phases(&self, fiber_deg: f64, phases: Vec<usize>) -> Result<JsValue, JsError> {
-        let s = self.session.as_ref().ok_or_else(|| JsError::new("the flutter session is not set up"))?;
+        let s = &self.session;
         let sol = s.solve_phases(fiber_deg, &phases, crate::flutter::AeroEvaluation::Cached).map_err(err)?;
         to_js(&crate::flutter::TailoringRow::of(&sol))
     }
@@ -368,7 +351,7 @@ impl WebFlutterSession {
     /// One row of the tailoring map (`FlutterSession::tailoring_row`): the onset flight Mach per σ
     /// at fibre sweep `fiber_deg` [deg] (`null`: no flutter in the range).
     pub fn tailoring_row(&self, fiber_deg: f64) -> Result<JsValue, JsError> {
-        let s = self.session.as_ref().ok_or_else(|| JsError::new("the aerodynamic table is not complete yet"))?;
+        let s = &self.session;
         to_js(&s.tailoring_row(fiber_deg).map_err(err)?)
     }
 }
