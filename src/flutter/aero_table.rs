@@ -277,11 +277,6 @@ impl StripModel {
         Ok(Panel { leaves })
     }
 
-    /// Store panel `p` computed elsewhere (e.g. by another worker); false if it was already there.
-    pub fn insert_panel(&self, p: usize, values: PanelValues) -> bool {
-        self.panels.get(p).is_some_and(|cell| cell.set(values).is_ok())
-    }
-
     /// Panel `p` if it has been evaluated.
     pub fn panel(&self, p: usize) -> Option<&PanelValues> {
         self.panels.get(p).and_then(|c| c.get())

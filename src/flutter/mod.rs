@@ -82,7 +82,7 @@ fn solve_phase(case: &Case, line: &ModalLine, db: &AeroDatabase, si: usize, eval
             }
         };
         let mut roots = Vec::with_capacity(m);
-        let rows = std::sync::Arc::new(mp.rows.clone());
+        let strips: std::sync::Arc<[crate::aero::strip::Strip]> = pa.strips.clone().into();
         for r in 0..m {
             // Start from the ratio of aeroelastic to structural frequency, extrapolated along the
             // line from the two previous speeds, and with the previous speed's slope of the
@@ -122,14 +122,13 @@ fn solve_phase(case: &Case, line: &ModalLine, db: &AeroDatabase, si: usize, eval
                 _ => None,
             };
             prev_slope[r] = if root.converged { root.slope } else { None };
-            let pabs = root.p.norm().max(1e-300);
-            grid[r].push(root.converged.then(|| LineSample { point: pa.point, p: root.p, vector: root.vector.clone(), slope: root.slope, strips: pa.strips.clone(), rows: rows.clone() }));
+            grid[r].push(root.converged.then(|| LineSample { point: pa.point, p: root.p, vector: root.vector.clone(), slope: root.slope, strips: strips.clone(), rows: mp.rows.clone() }));
             roots.push(Root {
                 mode: r + 1,
                 label: labels[r].clone(),
                 p: [root.p.re, root.p.im],
                 frequency_hz: root.p.im / (2.0 * std::f64::consts::PI),
-                damping_ratio: -root.p.re / pabs,
+                damping_ratio: solution::damping_ratio(root.p),
                 converged: root.converged,
                 iterations: root.iterations,
             });

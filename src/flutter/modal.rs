@@ -21,8 +21,8 @@ pub struct ModalPoint {
     pub stiffness: DMatrix<f64>,
     /// d = ΦᵀGΦ (Coriolis) + 2ζω_r (structural damping).
     pub damping: DMatrix<f64>,
-    /// Modal strip rows for a = ΦᵀAΦ.
-    pub rows: ModalStripRows,
+    /// Modal strip rows for a = ΦᵀAΦ (shared with the line's samples).
+    pub rows: std::sync::Arc<ModalStripRows>,
     /// Mode shapes Φ (global DOFs × m), M-orthonormal.
     pub shapes: DMatrix<f64>,
     /// Kinetic-energy content of each mode.
@@ -131,7 +131,7 @@ fn reduce(case: &Case, model: &BladeModel, pa: &PointAero, eq: Equilibrium, sys:
     for (r, w) in omega.iter().enumerate() {
         damping[(r, r)] += 2.0 * case.analysis.structural_damping * w;
     }
-    let rows = modal_strip_rows(model, &pa.strips, &shapes);
+    let rows = std::sync::Arc::new(modal_strip_rows(model, &pa.strips, &shapes));
     let content = order.iter().map(|&j| modes[j].content).collect();
     let (deflection_ratio, steady_twist_deg) = steady_extremes(model, &eq.q);
     Ok(ModalPoint { omega, stiffness, damping, rows, shapes, content, deflection_ratio, steady_twist_deg, equilibrium: eq })

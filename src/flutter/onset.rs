@@ -49,7 +49,7 @@ pub struct LineSample {
     /// Modal eigenvector (the reference that identifies the root at a nearby point).
     pub vector: DVector<Complex64>,
     /// The strips at this point (for the cut-on test).
-    pub strips: Vec<Strip>,
+    pub strips: std::sync::Arc<[Strip]>,
     /// df/dω of the p-k residual f = Im p(ω) − ω at the root (the seed of a nearby probe).
     pub slope: Option<f64>,
     /// The modal strip rows (for the share of one strip in the aerodynamic forces,
@@ -78,9 +78,8 @@ impl LineSample {
     fn mach(&self) -> f64 {
         self.point.mach
     }
-    /// Damping ratio −Re p/|p|.
     fn damping_ratio(&self) -> f64 {
-        -self.p.re / self.p.norm().max(1e-300)
+        super::solution::damping_ratio(self.p)
     }
 }
 
@@ -137,7 +136,7 @@ impl PhaseLine<'_> {
         }
         match root {
             Some(rt) if rt.converged => {
-                Ok(LineSample { point, p: rt.p, vector: rt.vector, slope: rt.slope, strips: pa.strips, rows: std::sync::Arc::new(mp.rows) })
+                Ok(LineSample { point, p: rt.p, vector: rt.vector, slope: rt.slope, strips: pa.strips.into(), rows: mp.rows })
             }
             _ => Err(format!("p-k root of mode {} did not converge at flight Mach {mach:.4}", r + 1)),
         }
@@ -316,7 +315,7 @@ fn cut_on_crossings(a: &LineSample, b: &LineSample, sigma: f64, settings: &crate
         return vec![];
     }
     let mut out = Vec::new();
-    for (j, (sa, sb)) in a.strips.iter().zip(&b.strips).enumerate() {
+    for (j, (sa, sb)) in a.strips.iter().zip(b.strips.iter()).enumerate() {
         if settings.tip_loss && (sa.tip_loss <= 0.0 || sb.tip_loss <= 0.0) {
             continue;
         }
