@@ -4,6 +4,8 @@
 //! dotted path of a malformed key (`blade.stations[3].chord`), and `Case::validate` checks physical
 //! ranges with the same naming. Presets are shipped as such files under `presets/`.
 
+use crate::aero::strip::PitchModel;
+use crate::atmosphere::{isa, validate_tunnel, AirModel, Atmosphere};
 use crate::error::{require_finite, require_positive, Error, Result};
 use crate::material::Orthotropic;
 use serde::{Deserialize, Serialize};
@@ -127,10 +129,20 @@ pub enum Operating {
         /// Number of points along the line.
         #[serde(default = "default_speeds")]
         speeds: usize,
-        /// Air density ρ [kg/m³].
-        air_density: f64,
-        /// Speed of sound a [m/s].
-        speed_of_sound: f64,
+        /// Air density ρ [kg/m³], with `speed_of_sound` (fixed air at every point).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        air_density: Option<f64>,
+        /// Speed of sound a [m/s], with `air_density`.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        speed_of_sound: Option<f64>,
+        /// Geopotential altitude [m] of the ISA standard atmosphere (instead of `air_density`
+        /// and `speed_of_sound`).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        altitude_m: Option<f64>,
+        /// A wind tunnel at constant total conditions (instead of the two above): the static air
+        /// follows the isentropic relations at each point's flight Mach.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        wind_tunnel: Option<WindTunnel>,
     },
     /// A fixed wing in uniform flow (validation: Goland). No rotation.
     Wing {
@@ -144,6 +156,16 @@ pub enum Operating {
         #[serde(default = "default_sound")]
         speed_of_sound: f64,
     },
+}
+
+/// Total (stagnation) conditions of a wind tunnel.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WindTunnel {
+    /// Total pressure p₀ [Pa].
+    pub total_pressure_pa: f64,
+    /// Total temperature T₀ [K].
+    pub total_temperature_k: f64,
 }
 
 /// Discretisation and solver settings.
@@ -162,11 +184,21 @@ pub struct Analysis {
     /// Structural damping ratio applied to every mode in the flutter analysis.
     #[serde(default)]
     pub structural_damping: f64,
+    /// What the aerodynamic pitch δ of a strip is: the whole section rotation about the radius
+    /// (`section_rotation`, the default) or the elastic twist alone (`elastic_twist`).
+    #[serde(default)]
+    pub aero_pitch: PitchModel,
 }
 
 impl Default for Analysis {
     fn default() -> Self {
-        Analysis { elements: default_elements(), modes: default_modes(), coriolis: true, structural_damping: 0.0 }
+        Analysis {
+            elements: default_elements(),
+            modes: default_modes(),
+            coriolis: true,
+            structural_damping: 0.0,
+            aero_pitch: PitchModel::default(),
+        }
     }
 }
 
@@ -217,8 +249,10 @@ impl Case {
         let de = &mut serde_json::Deserializer::from_str(text);
         let case: Case = serde_path_to_error::deserialize(de).map_err(|e| {
             let path = e.path().to_string();
+            let message = e.into_inner().to_string();
             let field = if path == "." { "case".to_string() } else { path };
-            Error::input(field, e.into_inner().to_string())
+            let field = if field == "operating" { locate_in_operating(text, &message).unwrap_or(field) } else { field };
+            Error::input(field, message)
         })?;
         case.validate()?;
         Ok(case)
@@ -293,7 +327,7 @@ impl Case {
             m.validate("blade.material")?;
         }
         match &self.operating {
-            Operating::Propeller { advance_ratio, pitch_075_deg, mach_min, mach_max, speeds, air_density, speed_of_sound } => {
+            Operating::Propeller { advance_ratio, pitch_075_deg, mach_min, mach_max, speeds, .. } => {
                 require_positive("operating.advance_ratio", *advance_ratio)?;
                 require_finite("operating.pitch_075_deg", *pitch_075_deg)?;
                 if pitch_075_deg.abs() >= 90.0 {
@@ -308,8 +342,8 @@ impl Case {
                     return Err(Error::input("operating.mach_max", "flight Mach must be subsonic (< 1)"));
                 }
                 check_speeds(*speeds)?;
-                require_positive("operating.air_density", *air_density)?;
-                require_positive("operating.speed_of_sound", *speed_of_sound)?;
+                self.check_air()?;
+                self.check_effective_mach()?;
             }
             Operating::Wing { speed_min, speed_max, speeds, air_density, speed_of_sound } => {
                 require_positive("operating.speed_min", *speed_min)?;
@@ -339,6 +373,86 @@ impl Case {
         Ok(())
     }
 
+    /// Exactly one description of the air: `air_density` with `speed_of_sound`, `altitude_m`, or
+    /// `wind_tunnel`. Errors name the key.
+    fn check_air(&self) -> Result<()> {
+        let Operating::Propeller { air_density, speed_of_sound, altitude_m, wind_tunnel, .. } = &self.operating else {
+            return Ok(());
+        };
+        let fixed = air_density.is_some() || speed_of_sound.is_some();
+        let given: Vec<&str> = [(fixed, "air_density/speed_of_sound"), (altitude_m.is_some(), "altitude_m"), (wind_tunnel.is_some(), "wind_tunnel")]
+            .iter()
+            .filter(|g| g.0)
+            .map(|g| g.1)
+            .collect();
+        if given.len() > 1 {
+            let key = if altitude_m.is_some() { "operating.altitude_m" } else { "operating.wind_tunnel" };
+            return Err(Error::input(key, format!("contradicts {}: give only one description of the air", given.join(" and "))));
+        }
+        if let Some(h) = altitude_m {
+            isa(*h)?;
+        } else if let Some(t) = wind_tunnel {
+            validate_tunnel(t.total_pressure_pa, t.total_temperature_k)?;
+        } else {
+            let missing = "the air is not given: set air_density and speed_of_sound, or altitude_m, or wind_tunnel";
+            match (air_density, speed_of_sound) {
+                (None, None) => return Err(Error::input("operating.air_density", missing)),
+                (Some(_), None) => return Err(Error::input("operating.speed_of_sound", "is missing: give it with air_density")),
+                (None, Some(_)) => return Err(Error::input("operating.air_density", "is missing: give it with speed_of_sound")),
+                (Some(rho), Some(a)) => {
+                    require_positive("operating.air_density", *rho)?;
+                    require_positive("operating.speed_of_sound", *a)?;
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The cascade theory is subsonic: at `mach_max` every station's effective Mach
+    /// M₀cos Λ = √(V² + (Ωr)²) cos Λ / a (without the small induced velocity) must be below 1.
+    fn check_effective_mach(&self) -> Result<()> {
+        let Operating::Propeller { advance_ratio, mach_max, .. } = self.operating else {
+            return Ok(());
+        };
+        let air = self.air_model().at_mach(mach_max);
+        let v = mach_max * air.speed_of_sound_m_s;
+        let omega = std::f64::consts::PI * v / (advance_ratio * self.blade.tip_radius);
+        for (i, s) in self.blade.stations.iter().enumerate() {
+            let m_eff = (v * v + (omega * s.radius).powi(2)).sqrt() * s.sweep_deg.to_radians().cos() / air.speed_of_sound_m_s;
+            if m_eff >= 1.0 {
+                return Err(Error::input(
+                    "operating.mach_max",
+                    format!(
+                        "at flight Mach {mach_max} station {i} (r = {} m) has effective Mach M₀cos Λ = {m_eff:.3} ≥ 1, outside the subsonic cascade theory; lower mach_max",
+                        s.radius
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// How the air follows the operating line (the case is validated, so exactly one
+    /// description is given; missing values are NaN and rejected where they are used).
+    pub fn air_model(&self) -> AirModel {
+        match &self.operating {
+            Operating::Propeller { wind_tunnel: Some(t), .. } => {
+                AirModel::WindTunnel { total_pressure_pa: t.total_pressure_pa, total_temperature_k: t.total_temperature_k }
+            }
+            Operating::Propeller { altitude_m: Some(h), .. } => AirModel::Standard {
+                altitude_m: *h,
+                state: isa(*h).map(|s| s.atmosphere()).unwrap_or(Atmosphere { density_kg_m3: f64::NAN, speed_of_sound_m_s: f64::NAN }),
+            },
+            Operating::Propeller { air_density, speed_of_sound, .. } => AirModel::Fixed(Atmosphere {
+                density_kg_m3: air_density.unwrap_or(f64::NAN),
+                speed_of_sound_m_s: speed_of_sound.unwrap_or(f64::NAN),
+            }),
+            Operating::Wing { air_density, speed_of_sound, .. } => {
+                AirModel::Fixed(Atmosphere { density_kg_m3: *air_density, speed_of_sound_m_s: *speed_of_sound })
+            }
+        }
+    }
+
     /// Blade angle at 0.75R [rad] (zero for a wing).
     pub fn pitch_075(&self) -> f64 {
         match self.operating {
@@ -364,6 +478,41 @@ impl Case {
         c.blade.fiber_deg = fiber_deg;
         Ok(c)
     }
+}
+
+/// The key inside `operating` that a serde error names only by its message: `operating` is an
+/// internally tagged enum, which serde parses from a buffer that loses the path below it.
+fn locate_in_operating(text: &str, message: &str) -> Option<String> {
+    let root: serde_json::Value = serde_json::from_str(text).ok()?;
+    let operating = root.get("operating")?.as_object()?;
+    let quoted = |prefix: &str| message.strip_prefix(prefix).and_then(|rest| rest.split('`').next()).map(str::to_string);
+    let mut keys: Vec<(String, &serde_json::Value)> = Vec::new();
+    for (k, v) in operating {
+        keys.push((format!("operating.{k}"), v));
+        if let Some(inner) = v.as_object() {
+            keys.extend(inner.iter().map(|(ik, iv)| (format!("operating.{k}.{ik}"), iv)));
+        }
+    }
+    if let Some(name) = quoted("unknown field `") {
+        return keys.iter().find(|(path, _)| path.rsplit('.').next() == Some(name.as_str())).map(|(p, _)| p.clone());
+    }
+    if let Some(name) = quoted("missing field `") {
+        let nested = ["total_pressure_pa", "total_temperature_k"].contains(&name.as_str()) && operating.contains_key("wind_tunnel");
+        return Some(if nested { format!("operating.wind_tunnel.{name}") } else { format!("operating.{name}") });
+    }
+    // "invalid type: string \"fast\", expected f64": the one key whose value has that JSON type.
+    let kind = message.strip_prefix("invalid type: ")?.split([' ', ',']).next()?;
+    let of_kind = |v: &serde_json::Value| match kind {
+        "string" => v.is_string(),
+        "boolean" => v.is_boolean(),
+        "null" => v.is_null(),
+        "map" => v.is_object(),
+        "sequence" => v.is_array(),
+        "integer" | "floating" => v.is_number(),
+        _ => false,
+    };
+    let candidates: Vec<&String> = keys.iter().filter(|(p, v)| p != "operating.kind" && of_kind(v)).map(|(p, _)| p).collect();
+    (candidates.len() == 1).then(|| candidates[0].clone())
 }
 
 fn check_speeds(n: usize) -> Result<()> {
@@ -429,6 +578,18 @@ mod tests {
         let err = Case::from_json(&v.to_string()).unwrap_err();
         match err {
             Error::Input { field, .. } => assert_eq!(field, "blade.stations[3].chord"),
+            e => panic!("{e}"),
+        }
+        let mut w: serde_json::Value = serde_json::from_str(include_str!("../presets/sr3.json")).unwrap();
+        w["operating"]["mach_max"] = serde_json::json!("fast");
+        match Case::from_json(&w.to_string()).unwrap_err() {
+            Error::Input { field, .. } => assert_eq!(field, "operating.mach_max"),
+            e => panic!("{e}"),
+        }
+        w["operating"]["mach_max"] = serde_json::json!(0.8);
+        w["operating"]["machmax"] = serde_json::json!(0.8);
+        match Case::from_json(&w.to_string()).unwrap_err() {
+            Error::Input { field, .. } => assert_eq!(field, "operating.machmax"),
             e => panic!("{e}"),
         }
         v["blade"]["stations"][3]["chord"] = serde_json::json!(-1.0);

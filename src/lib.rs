@@ -6,6 +6,7 @@
 //! (`src/bin/propflutter.rs`) only translate.
 
 pub mod aero;
+pub mod atmosphere;
 pub mod case;
 pub mod error;
 pub mod flutter;

@@ -227,17 +227,11 @@ pub fn section_vs_phase(case: &Case, mach: f64, radius: f64, k: f64, points: usi
     }
     crate::error::require_positive("k", k)?;
     let model = BladeModel::from_case(case, case.blade.fiber_deg)?;
-    let line = crate::flutter::operating::operating_line(case);
-    let mut p = *line.first().ok_or_else(|| Error::input("operating.speeds", "empty operating line"))?;
-    if let crate::case::Operating::Propeller { advance_ratio, speed_of_sound, .. } = case.operating {
-        crate::error::require_positive("mach", mach)?;
-        p.mach = mach;
-        p.speed_m_s = mach * speed_of_sound;
-        p.omega = std::f64::consts::PI * p.speed_m_s / (advance_ratio * case.blade.tip_radius);
-        p.rpm = p.omega * 30.0 / std::f64::consts::PI;
-    } else {
+    if !case.is_rotating() {
         return Err(Error::input("operating.kind", "the cascade panel needs a propeller case"));
     }
+    crate::error::require_positive("mach", mach)?;
+    let p = crate::flutter::operating::point_at_mach(case, mach);
     let (strips, _) = crate::flutter::aero_table::strips_at(case, &model, &p)?;
     let strip = strips
         .iter()

@@ -27,7 +27,7 @@ fn rigid_heave_and_twist_map_to_h_and_delta() {
     // Element 0 starts at the clamped root, where the pattern is not rigid.
     for (k, el) in model.elements.iter().enumerate().skip(1) {
         for g in &el.gauss {
-            let rows = heave_pitch_rows(el, g, &strips[k]);
+            let rows = heave_pitch_rows(el, g, &strips[k], Default::default());
             let (qh, qt) = (gather(el, k, &heave), gather(el, k, &twist));
             let (h1, d1) = ((rows.row(0) * qh)[0], (rows.row(1) * qh)[0]);
             let (h2, d2) = ((rows.row(0) * qt)[0], (rows.row(1) * qt)[0]);
@@ -53,7 +53,7 @@ fn wing_aero_matrix_gives_the_strip_lift() {
     let coeff = isolated_incompressible(k);
     let settings = propflutter::flutter::aero_table::default_settings(&case);
     let q: Vec<_> = strips.iter().map(|s| s.section_matrix(&coeff, &settings)).collect();
-    let a = aero_matrix(&model, &strips, &q);
+    let a = aero_matrix(&model, &strips, &q, Default::default());
     let twist = uniform(&model, |k| if k == DofKind::Twist { 1.0 } else { 0.0 }).map(|x| Complex64::new(x, 0.0));
     let f: DVector<Complex64> = -(&a * &twist);
     let lift: Complex64 = (0..model.ndof()).filter(|&i| dof_kind(i) == DofKind::Flap).map(|i| f[i]).sum();

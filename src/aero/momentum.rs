@@ -477,13 +477,11 @@ pub fn solve(input: &MomentumInput) -> Result<MomentumSolution> {
 }
 
 /// Build the input from a case at flight Mach `mach` on its operating line: V = M·a_sound,
-/// Ω = πV/(J R). Stations are the case's `blade.stations`, blade angle = twist_deg + pitch_075_deg,
+/// Ω = πV/(J R), with ρ and a of the case's air model at that Mach. Stations are the case's `blade.stations`, blade angle = twist_deg + pitch_075_deg,
 /// sweep = sweep_deg (both converted to radians); C_Lα = 2π, tip loss on. Propeller cases only.
 pub fn from_case(case: &Case, mach: f64) -> Result<MomentumInput> {
-    let (advance_ratio, pitch_075_deg, air_density, speed_of_sound) = match &case.operating {
-        Operating::Propeller { advance_ratio, pitch_075_deg, air_density, speed_of_sound, .. } => {
-            (*advance_ratio, *pitch_075_deg, *air_density, *speed_of_sound)
-        }
+    let (advance_ratio, pitch_075_deg) = match &case.operating {
+        Operating::Propeller { advance_ratio, pitch_075_deg, .. } => (*advance_ratio, *pitch_075_deg),
         Operating::Wing { .. } => {
             return Err(Error::input(
                 "operating.kind",
@@ -495,6 +493,8 @@ pub fn from_case(case: &Case, mach: f64) -> Result<MomentumInput> {
     if mach >= 1.0 {
         return Err(Error::input("mach", format!("flight Mach must be subsonic (< 1), got {mach}")));
     }
+    let air = case.air_model().at_mach(mach);
+    let (air_density, speed_of_sound) = (air.density_kg_m3, air.speed_of_sound_m_s);
     require_positive("operating.advance_ratio", advance_ratio)?;
     require_finite("operating.pitch_075_deg", pitch_075_deg)?;
     require_positive("operating.air_density", air_density)?;

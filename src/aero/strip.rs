@@ -38,6 +38,19 @@ impl Default for AeroSettings {
     }
 }
 
+/// What the aerodynamic pitch δ of a strip is made of (docs/method/strip-theory.md, "Pitch").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PitchModel {
+    /// The whole small rotation of the section about the radius, δ = −e_X·θ
+    /// = −(φ cos Λ − w′ sin Λ) on a swept element: bending of a swept blade pitches the strip.
+    #[default]
+    SectionRotation,
+    /// The elastic twist about the radius alone, δ = −φ cos Λ (the paper's wording: "δ is
+    /// defined as the elastic twist angle about the radius").
+    ElasticTwist,
+}
+
 /// One aerodynamic strip at constant radius (the blade-frame directions are unit vectors).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Strip {
@@ -223,8 +236,9 @@ pub fn wing_strips(model: &BladeModel, speed: f64, speed_of_sound: f64, air_dens
 /// Rows ∂h/∂q_e and ∂δ/∂q_e (element DOFs, element axes) at a Gauss point, for the strip
 /// directions `strip` (interpolated to that radius): with the axis displacement d and the small
 /// rotation θ = (φ, −w′, v′) of the element turned into the blade frame,
-/// h = n·d + (o_LE × n)·θ with o_LE = x_ea c ĉ, and δ = −e_X·θ (TE towards +n positive).
-pub fn heave_pitch_rows(el: &Element, g: &GaussPoint, strip: &Strip) -> SMatrix<f64, 2, 14> {
+/// h = n·d + (o_LE × n)·θ with o_LE = x_ea c ĉ, and δ = −e_X·θ (TE towards +n positive), or
+/// with [`PitchModel::ElasticTwist`] δ = −e_X·(φ e_x) = −φ cos Λ (the heave is the same).
+pub fn heave_pitch_rows(el: &Element, g: &GaussPoint, strip: &Strip, pitch: PitchModel) -> SMatrix<f64, 2, 14> {
     let o_le = strip.chord_direction * (strip.elastic_axis * g.chord);
     let lever = o_le.cross(&strip.normal);
     let n_el = el.frame * strip.normal;
@@ -236,7 +250,10 @@ pub fn heave_pitch_rows(el: &Element, g: &GaussPoint, strip: &Strip) -> SMatrix<
         let d = Vector3::new(r[F_U][j], r[F_V][j], r[F_W][j]);
         let th = Vector3::new(r[F_PHI][j], -r[F_WX][j], r[F_VX][j]);
         t[(0, j)] = n_el.dot(&d) + lever_el.dot(&th);
-        t[(1, j)] = -ex_el.dot(&th);
+        t[(1, j)] = match pitch {
+            PitchModel::SectionRotation => -ex_el.dot(&th),
+            PitchModel::ElasticTwist => -ex_el[0] * th[0],
+        };
     }
     t
 }
@@ -269,7 +286,7 @@ struct StripPoint {
     dofs: [Option<usize>; 14],
 }
 
-fn strip_points(model: &BladeModel, strips: &[Strip]) -> Vec<StripPoint> {
+fn strip_points(model: &BladeModel, strips: &[Strip], pitch: PitchModel) -> Vec<StripPoint> {
     use crate::structure::assembly::{element_dofs, element_transform};
     let mut out = Vec::new();
     for (k, el) in model.elements.iter().enumerate() {
@@ -278,7 +295,7 @@ fn strip_points(model: &BladeModel, strips: &[Strip]) -> Vec<StripPoint> {
         for g in &el.gauss {
             let w = strip_weight(model, k, g);
             let s = interpolate_directions(&strips[k], &strips[k + 1], w);
-            out.push(StripPoint { element: k, weight_to_next: w, span: g.weight * el.sweep.cos(), rows: heave_pitch_rows(el, g, &s) * t_el, dofs });
+            out.push(StripPoint { element: k, weight_to_next: w, span: g.weight * el.sweep.cos(), rows: heave_pitch_rows(el, g, &s, pitch) * t_el, dofs });
         }
     }
     out
@@ -290,11 +307,11 @@ fn point_matrix(q_node: &[SMatrix<Complex64, 2, 2>], k: usize, w: f64) -> SMatri
 }
 
 /// The aerodynamic matrix A_R + iA_I (k, σ) of Eq. (23) in structural DOFs for section matrices
-/// `q_node[k]` at the node strips (already including ρW²F cos Λ).
-pub fn aero_matrix(model: &BladeModel, strips: &[Strip], q_node: &[SMatrix<Complex64, 2, 2>]) -> DMatrix<Complex64> {
+/// `q_node[k]` at the node strips (already including ρW²F cos Λ), with the pitch model `pitch`.
+pub fn aero_matrix(model: &BladeModel, strips: &[Strip], q_node: &[SMatrix<Complex64, 2, 2>], pitch: PitchModel) -> DMatrix<Complex64> {
     let n = model.ndof();
     let mut a = DMatrix::<Complex64>::zeros(n, n);
-    for p in strip_points(model, strips) {
+    for p in strip_points(model, strips, pitch) {
         let q = point_matrix(q_node, p.element, p.weight_to_next);
         let rc = p.rows.map(|v| Complex64::new(v, 0.0));
         let local = -(rc.transpose() * q * rc) * Complex64::new(p.span, 0.0);
@@ -318,9 +335,9 @@ pub struct ModalStripRows {
     pub points: Vec<(usize, f64, f64, DMatrix<f64>)>,
 }
 
-pub fn modal_strip_rows(model: &BladeModel, strips: &[Strip], modes: &DMatrix<f64>) -> ModalStripRows {
+pub fn modal_strip_rows(model: &BladeModel, strips: &[Strip], modes: &DMatrix<f64>, pitch: PitchModel) -> ModalStripRows {
     let m = modes.ncols();
-    let points = strip_points(model, strips)
+    let points = strip_points(model, strips, pitch)
         .into_iter()
         .map(|p| {
             let mut phi = DMatrix::zeros(2, m);

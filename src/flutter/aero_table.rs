@@ -381,7 +381,7 @@ pub fn aero_key(case: &Case) -> String {
             }
         }
         if let Some(a) = o.get_mut("analysis").and_then(|a| a.as_object_mut()) {
-            for k in ["modes", "coriolis", "structural_damping"] {
+            for k in ["modes", "coriolis", "structural_damping", "aero_pitch"] {
                 a.remove(k);
             }
         }
@@ -412,10 +412,10 @@ pub fn point_aero(case: &Case, model: &BladeModel, p: OperatingPoint, settings: 
 pub fn strips_at(case: &Case, model: &BladeModel, p: &OperatingPoint) -> Result<(Vec<Strip>, Option<MomentumSolution>)> {
     let section = |r: f64| model.aero_section(r);
     match case.operating {
-        Operating::Propeller { air_density, speed_of_sound, .. } => {
+        Operating::Propeller { .. } => {
             let input = momentum::from_case(case, p.mach)?;
             let sol = momentum::solve(&input)?;
-            let strips = propeller_strips(model, case.blade.blades, &sol, speed_of_sound, air_density, section);
+            let strips = propeller_strips(model, case.blade.blades, &sol, input.speed_of_sound, input.air_density, section);
             for s in &strips {
                 if s.effective_mach() >= 1.0 {
                     return Err(Error::input(
@@ -431,7 +431,7 @@ pub fn strips_at(case: &Case, model: &BladeModel, p: &OperatingPoint) -> Result<
             }
             Ok((strips, Some(sol)))
         }
-        Operating::Wing { air_density, speed_of_sound, .. } => Ok((wing_strips(model, p.speed_m_s, speed_of_sound, air_density, section), None)),
+        Operating::Wing { .. } => Ok((wing_strips(model, p.speed_m_s, p.atmosphere.speed_of_sound_m_s, p.atmosphere.density_kg_m3, section), None)),
     }
 }
 

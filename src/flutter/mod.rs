@@ -45,7 +45,9 @@ pub fn pk_line_with(case: &Case, line: &ModalLine, db: &AeroDatabase, sigma_indi
         probes += out.probes;
     }
     let (panels, leaves) = db.evaluated();
-    Ok(FlutterSolution::assemble(fiber_deg, line.labels.clone(), phases, bands, warnings, solution::validity(&line.points, db), SolveStats { probes, panels, leaves }))
+    let mut sol = FlutterSolution::assemble(fiber_deg, line.labels.clone(), phases, bands, warnings, solution::validity(&line.points, db), SolveStats { probes, panels, leaves });
+    sol.model = solution::ModelChoices::of(case);
+    Ok(sol)
 }
 
 /// The p-k solution of one phase with its bands.
@@ -133,7 +135,7 @@ fn solve_phase(case: &Case, line: &ModalLine, db: &AeroDatabase, si: usize, eval
                 iterations: root.iterations,
             });
         }
-        speeds.push(SpeedRoots { speed_m_s: pa.point.speed_m_s, mach: pa.point.mach, rpm: pa.point.rpm, roots });
+        speeds.push(SpeedRoots { speed_m_s: pa.point.speed_m_s, mach: pa.point.mach, rpm: pa.point.rpm, atmosphere: pa.point.atmosphere, roots });
     }
     let probe_line = PhaseLine { case, line, db, sigma_index: si };
     let mut bands = Vec::new();

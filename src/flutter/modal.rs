@@ -131,7 +131,7 @@ fn reduce(case: &Case, model: &BladeModel, pa: &PointAero, eq: Equilibrium, sys:
     for (r, w) in omega.iter().enumerate() {
         damping[(r, r)] += 2.0 * case.analysis.structural_damping * w;
     }
-    let rows = std::sync::Arc::new(modal_strip_rows(model, &pa.strips, &shapes));
+    let rows = std::sync::Arc::new(modal_strip_rows(model, &pa.strips, &shapes, case.analysis.aero_pitch));
     let content = order.iter().map(|&j| modes[j].content).collect();
     let (deflection_ratio, steady_twist_deg) = steady_extremes(model, &eq.q);
     Ok(ModalPoint { omega, stiffness, damping, rows, shapes, content, deflection_ratio, steady_twist_deg, equilibrium: eq })

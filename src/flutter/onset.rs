@@ -294,6 +294,10 @@ fn interpolate_sample(a: &LineSample, b: &LineSample, ga: f64, gb: f64) -> LineS
         mach: lerp(a.point.mach, b.point.mach),
         rpm: lerp(a.point.rpm, b.point.rpm),
         omega: lerp(a.point.omega, b.point.omega),
+        atmosphere: crate::atmosphere::Atmosphere {
+            density_kg_m3: lerp(a.point.atmosphere.density_kg_m3, b.point.atmosphere.density_kg_m3),
+            speed_of_sound_m_s: lerp(a.point.atmosphere.speed_of_sound_m_s, b.point.atmosphere.speed_of_sound_m_s),
+        },
     };
     s.p = Complex64::new(0.0, lerp(a.p.im, b.p.im));
     s

@@ -1,7 +1,9 @@
 //! The operating line (paper, Results): advance ratio J = πV/(ΩR) fixed and flight Mach
 //! proportional to the rotor speed, so V = M a and Ω = πV/(J R); or, for a fixed wing, a range
-//! of flight speeds without rotation.
+//! of flight speeds without rotation. The air at each point follows the case's air model
+//! (fixed, ISA altitude or wind tunnel: docs/method/atmosphere.md).
 
+use crate::atmosphere::Atmosphere;
 use crate::case::{Case, Operating};
 use serde::{Deserialize, Serialize};
 
@@ -17,6 +19,9 @@ pub struct OperatingPoint {
     /// Rotor speed Ω [rad/s].
     #[serde(skip)]
     pub omega: f64,
+    /// Static air at this point.
+    #[serde(default)]
+    pub atmosphere: Atmosphere,
 }
 
 /// The `operating.speeds` points of the case's line, equally spaced in Mach (propeller) or speed (wing).
@@ -30,15 +35,16 @@ pub fn operating_line(case: &Case) -> Vec<OperatingPoint> {
     }
 }
 
-/// The point of the continuous operating line at flight Mach `mach`: V = M a and, for a
+/// The point of the continuous operating line at flight Mach `mach`: V = M a(M) and, for a
 /// propeller, Ω = πV/(J R).
 pub fn point_at_mach(case: &Case, mach: f64) -> OperatingPoint {
+    let atmosphere = case.air_model().at_mach(mach);
+    let v = mach * atmosphere.speed_of_sound_m_s;
     match case.operating {
-        Operating::Propeller { advance_ratio, speed_of_sound, .. } => {
-            let v = mach * speed_of_sound;
+        Operating::Propeller { advance_ratio, .. } => {
             let omega = std::f64::consts::PI * v / (advance_ratio * case.blade.tip_radius);
-            OperatingPoint { speed_m_s: v, mach, rpm: omega * 30.0 / std::f64::consts::PI, omega }
+            OperatingPoint { speed_m_s: v, mach, rpm: omega * 30.0 / std::f64::consts::PI, omega, atmosphere }
         }
-        Operating::Wing { speed_of_sound, .. } => OperatingPoint { speed_m_s: mach * speed_of_sound, mach, rpm: 0.0, omega: 0.0 },
+        Operating::Wing { .. } => OperatingPoint { speed_m_s: v, mach, rpm: 0.0, omega: 0.0, atmosphere },
     }
 }

@@ -3,6 +3,8 @@
 
 use super::aero_table::AeroDatabase;
 use super::modal::ModalPoint;
+use crate::aero::strip::PitchModel;
+use crate::atmosphere::Atmosphere;
 use serde::{Deserialize, Serialize};
 
 /// Damping ratio ζ = −Re p/|p| of a root p (positive: stable).
@@ -32,6 +34,9 @@ pub struct SpeedRoots {
     pub speed_m_s: f64,
     pub mach: f64,
     pub rpm: f64,
+    /// Static air at this point.
+    #[serde(default)]
+    pub atmosphere: Atmosphere,
     pub roots: Vec<Root>,
 }
 
@@ -123,6 +128,27 @@ pub struct FlutterSolution {
     pub validity: Validity,
     #[serde(default)]
     pub stats: SolveStats,
+    /// Static air at the line's top (last) point.
+    #[serde(default)]
+    pub atmosphere: Atmosphere,
+    /// The modelling choices in force.
+    #[serde(default)]
+    pub model: ModelChoices,
+}
+
+/// The modelling choices a solution was computed with (named in every read-out).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct ModelChoices {
+    /// `analysis.aero_pitch`.
+    pub aero_pitch: PitchModel,
+    /// The air model in words ("ISA at 10668 m, ρ = …").
+    pub air: String,
+}
+
+impl ModelChoices {
+    pub fn of(case: &crate::case::Case) -> ModelChoices {
+        ModelChoices { aero_pitch: case.analysis.aero_pitch, air: case.air_model().describe() }
+    }
 }
 
 impl FlutterSolution {
@@ -153,7 +179,8 @@ impl FlutterSolution {
             })
             .collect();
         let onset = super::onset::phase_onset(&bands);
-        FlutterSolution { fiber_deg, labels, phases, least_stable, onset, bands, warnings, validity, stats }
+        let atmosphere = phases.first().and_then(|p| p.speeds.last()).map(|s| s.atmosphere).unwrap_or_default();
+        FlutterSolution { fiber_deg, labels, phases, least_stable, onset, bands, warnings, validity, stats, atmosphere, model: ModelChoices::default() }
     }
 
     /// Join solutions of the same line and fibre angle computed for disjoint sets of phases
@@ -171,7 +198,9 @@ impl FlutterSolution {
             stats.leaves += p.stats.leaves;
         }
         phases.sort_by(|a, b| a.sigma_deg.total_cmp(&b.sigma_deg));
-        Some(FlutterSolution::assemble(first.fiber_deg, first.labels, phases, bands, warnings, first.validity, stats))
+        let mut sol = FlutterSolution::assemble(first.fiber_deg, first.labels, phases, bands, warnings, first.validity, stats);
+        sol.model = first.model;
+        Some(sol)
     }
 }
 
