@@ -1,6 +1,8 @@
 //! The analyses the front ends call: modes at one setting, frequencies against fibre sweep
 //! (paper Fig. 5), the Campbell diagram (Fig. 6). Functions over a `Case`; plain serialisable results.
 
+pub mod reproduction;
+
 use crate::case::Case;
 use crate::error::{Error, Result};
 use crate::structure::modes::track;

@@ -24,6 +24,7 @@ COMMANDS
   bench        [--repeat N]                             time the aerodynamic tables and the full flutter solve
   mode-shapes  [--fiber-deg X] [--rpm R] [--count N]    lead, flap, torsion, elongation along the span (Fig. 14)
   tailoring    --from A --to B --step S                 flutter-onset Mach over fibre sweep and σ
+  paper        [--markdown]                             onset at Λ_F = 0…60° for each pitch model × air (README table)
   presets                                               list the shipped presets
   case                                                  print the case as JSON
 
@@ -50,7 +51,7 @@ struct Options {
     flags: Vec<String>,
 }
 
-const FLAGS: [&str; 6] = ["--csv", "--isolated", "--help", "--all-phases", "--no-tip-loss", "--exact-aero"];
+const FLAGS: [&str; 7] = ["--csv", "--isolated", "--help", "--all-phases", "--no-tip-loss", "--exact-aero", "--markdown"];
 
 impl Options {
     fn parse(args: &[String]) -> Result<Options, Error> {
@@ -321,6 +322,29 @@ fn run(args: &[String]) -> Result<String, Error> {
                 Ok(json(&r))
             }
         }
+        "paper" => {
+            o.check_known(&[])?;
+            let rows = studies::reproduction::paper_study(&o.case()?)?;
+            if o.flag("--markdown") {
+                Ok(studies::reproduction::markdown(&rows).trim_end().to_string())
+            } else if csv {
+                let mut s = String::from("aero_pitch,air,fiber_deg,mode,label,onset_mach,sigma_deg,paper_mode\n");
+                for r in &rows {
+                    for (c, p) in r.cells.iter().zip(studies::reproduction::PAPER_MODES) {
+                        let (mode, label, mach, sigma) = match &c.onset {
+                            Some(o) => (o.mode.to_string(), o.label.clone(), format!("{:.6}", o.mach), format!("{}", o.sigma_deg)),
+                            None => Default::default(),
+                        };
+                        let air = serde_json::to_value(r.air).ok().and_then(|v| v.as_str().map(String::from)).unwrap_or_default();
+                        let pitch = serde_json::to_value(r.aero_pitch).ok().and_then(|v| v.as_str().map(String::from)).unwrap_or_default();
+                        s += &format!("{pitch},{air},{},{mode},{label},{mach},{sigma},{}\n", c.fiber_deg, p.map(|m| m.to_string()).unwrap_or_default());
+                    }
+                }
+                Ok(s.trim_end().to_string())
+            } else {
+                Ok(json(&rows))
+            }
+        }
         "tailoring" => {
             o.check_known(&["from", "to", "step"])?;
             let case = o.case()?;
@@ -414,7 +438,7 @@ fn run(args: &[String]) -> Result<String, Error> {
         }
         other => Err(Error::input(
             "command",
-            format!("unknown command `{other}`; one of modes, fiber-sweep, campbell, cascade, momentum, lift-deficiency, flutter, mode-shapes, tailoring, bench, presets, case"),
+            format!("unknown command `{other}`; one of modes, fiber-sweep, campbell, cascade, momentum, lift-deficiency, flutter, mode-shapes, tailoring, paper, bench, presets, case"),
         )),
     }
 }
