@@ -1,0 +1,30 @@
+//! The README's paper-reproduction table is the output of `propflutter paper --markdown`
+//! (README "Reproducing the paper"): regenerate it and compare, so the table cannot go stale.
+
+use propflutter::case::preset;
+use propflutter::studies::reproduction::{markdown, paper_study, PAPER_MODES};
+
+#[test]
+fn readme_table_is_the_study_output() {
+    let rows = paper_study(&preset("sr3").unwrap()).unwrap();
+    assert_eq!(rows.len(), 6);
+    for r in &rows {
+        assert_eq!(r.cells.len(), PAPER_MODES.len());
+        for c in &r.cells {
+            if let Some(o) = &c.onset {
+                assert!(o.mach > 0.1 - 1e-9 && o.mach < 0.8 + 1e-9, "onset outside the line: {o:?}");
+            }
+        }
+    }
+    let generated = markdown(&rows);
+    let readme = include_str!("../README.md");
+    let begin = readme.find("<!-- paper-study:begin").expect("README has the paper-study markers");
+    let start = begin + readme[begin..].find('\n').unwrap() + 1;
+    let end = readme.find("<!-- paper-study:end -->").unwrap();
+    let in_readme = &readme[start..end];
+    assert_eq!(
+        in_readme.trim(),
+        generated.trim(),
+        "the README table differs from `propflutter paper --markdown`: regenerate it"
+    );
+}
