@@ -168,6 +168,26 @@ pub struct WindTunnel {
     pub total_temperature_k: f64,
 }
 
+/// The air of a propeller line, as one value (the page's Model panel, the reproduction study).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum AirSetting {
+    /// `air_density` [kg/m³] and `speed_of_sound` [m/s].
+    Fixed { air_density: f64, speed_of_sound: f64 },
+    /// `altitude_m` of the ISA [m].
+    Altitude { altitude_m: f64 },
+    /// `wind_tunnel` total conditions [Pa], [K].
+    WindTunnel { total_pressure_pa: f64, total_temperature_k: f64 },
+}
+
+/// The modelling choices a user switches without editing the case file.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ModelSetting {
+    pub aero_pitch: PitchModel,
+    pub air: AirSetting,
+}
+
 /// Discretisation and solver settings.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -248,6 +268,10 @@ impl Case {
     pub fn from_json(text: &str) -> Result<Case> {
         let de = &mut serde_json::Deserializer::from_str(text);
         let case: Case = serde_path_to_error::deserialize(de).map_err(|e| {
+            use serde_json::error::Category;
+            if matches!(e.inner().classify(), Category::Syntax | Category::Eof) {
+                return syntax_error(text, e.inner());
+            }
             let path = e.path().to_string();
             let message = e.into_inner().to_string();
             let field = if path == "." { "case".to_string() } else { path };
@@ -453,6 +477,49 @@ impl Case {
         }
     }
 
+    /// The case's modelling choices (pitch model and air).
+    pub fn model_setting(&self) -> ModelSetting {
+        let air = match &self.operating {
+            Operating::Propeller { wind_tunnel: Some(t), .. } => {
+                AirSetting::WindTunnel { total_pressure_pa: t.total_pressure_pa, total_temperature_k: t.total_temperature_k }
+            }
+            Operating::Propeller { altitude_m: Some(h), .. } => AirSetting::Altitude { altitude_m: *h },
+            _ => {
+                let a = match self.air_model() {
+                    AirModel::Fixed(a) => a,
+                    other => other.at_mach(0.0),
+                };
+                AirSetting::Fixed { air_density: a.density_kg_m3, speed_of_sound: a.speed_of_sound_m_s }
+            }
+        };
+        ModelSetting { aero_pitch: self.analysis.aero_pitch, air }
+    }
+
+    /// The same case with the modelling choices `m` (validated; a wing takes only fixed air).
+    pub fn with_model(&self, m: &ModelSetting) -> Result<Case> {
+        let mut c = self.clone();
+        c.analysis.aero_pitch = m.aero_pitch;
+        match (&mut c.operating, m.air) {
+            (Operating::Propeller { air_density, speed_of_sound, altitude_m, wind_tunnel, .. }, air) => {
+                (*air_density, *speed_of_sound, *altitude_m, *wind_tunnel) = match air {
+                    AirSetting::Fixed { air_density, speed_of_sound } => (Some(air_density), Some(speed_of_sound), None, None),
+                    AirSetting::Altitude { altitude_m } => (None, None, Some(altitude_m), None),
+                    AirSetting::WindTunnel { total_pressure_pa, total_temperature_k } => {
+                        (None, None, None, Some(WindTunnel { total_pressure_pa, total_temperature_k }))
+                    }
+                };
+            }
+            (Operating::Wing { air_density, speed_of_sound, .. }, AirSetting::Fixed { air_density: rho, speed_of_sound: a }) => {
+                (*air_density, *speed_of_sound) = (rho, a);
+            }
+            (Operating::Wing { .. }, _) => {
+                return Err(Error::input("operating.kind", "a fixed wing flies in fixed air; altitude and wind tunnel apply to propeller lines"))
+            }
+        }
+        c.validate()?;
+        Ok(c)
+    }
+
     /// Blade angle at 0.75R [rad] (zero for a wing).
     pub fn pitch_075(&self) -> f64 {
         match self.operating {
@@ -478,6 +545,21 @@ impl Case {
         c.blade.fiber_deg = fiber_deg;
         Ok(c)
     }
+}
+
+/// A JSON syntax error, at the place a reader would fix it: the parser notices a missing comma at
+/// the next token, so "expected `,`" points just after the previous value instead.
+fn syntax_error(text: &str, e: &serde_json::Error) -> Error {
+    let (mut line, mut column) = (e.line(), e.column());
+    let message = e.to_string();
+    let what = message.split(" at line ").next().unwrap_or(&message).to_string();
+    if what.starts_with("expected `,`") {
+        let offset: usize = text.split_inclusive('\n').take(line.saturating_sub(1)).map(str::len).sum::<usize>() + column.saturating_sub(1);
+        let before = text[..offset.min(text.len())].trim_end();
+        line = before.matches('\n').count() + 1;
+        column = before.len() - before.rfind('\n').map_or(0, |i| i + 1) + 1;
+    }
+    Error::input("case", format!("JSON syntax: {what} at line {line} column {column}"))
 }
 
 /// The key inside `operating` that a serde error names only by its message: `operating` is an
@@ -590,6 +672,17 @@ mod tests {
         w["operating"]["machmax"] = serde_json::json!(0.8);
         match Case::from_json(&w.to_string()).unwrap_err() {
             Error::Input { field, .. } => assert_eq!(field, "operating.machmax"),
+            e => panic!("{e}"),
+        }
+        // A missing comma is reported where it is missing, not at the next key.
+        let text = include_str!("../presets/sr3.json").replacen("\"blades\": 8,", "\"blades\": 8", 1);
+        match Case::from_json(&text).unwrap_err() {
+            Error::Input { field, message } => {
+                assert_eq!(field, "case");
+                let line = text.lines().position(|l| l.contains("\"blades\": 8")).unwrap() + 1;
+                let column = text.lines().nth(line - 1).unwrap().len() + 1;
+                assert!(message.contains(&format!("at line {line} column {column}")), "{message}");
+            }
             e => panic!("{e}"),
         }
         v["blade"]["stations"][3]["chord"] = serde_json::json!(-1.0);
