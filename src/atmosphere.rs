@@ -115,7 +115,7 @@ impl AirModel {
                 format!("ISA at {altitude_m:.0} m, ρ = {:.4} kg/m³, a = {:.1} m/s", state.density_kg_m3, state.speed_of_sound_m_s)
             }
             AirModel::WindTunnel { total_pressure_pa, total_temperature_k } => {
-                format!("wind tunnel, p₀ = {total_pressure_pa:.0} Pa, T₀ = {total_temperature_k:.1} K")
+                format!("wind tunnel, p₀ = {total_pressure_pa:.0} Pa, T₀ = {total_temperature_k:.2} K")
             }
         }
     }

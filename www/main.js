@@ -29,6 +29,8 @@ const ui = {
   flutterOnset: $("flutter-onset"), flutterError: $("flutter-error"),
   flutterWarnings: $("flutter-warnings"), flutterWarningsSummary: $("flutter-warnings-summary"), flutterWarningsList: $("flutter-warnings-list"),
   validity: $("validity"),
+  modelPanel: $("model-panel"), mPitch: $("m-pitch"), mAir: $("m-air"), mRho: $("m-rho"), mA: $("m-a"), mAltitude: $("m-altitude"),
+  mP0: $("m-p0"), mT0: $("m-t0"), mFixed: $("m-fixed"), mAlt: $("m-alt"), mTunnel: $("m-tunnel"),
   freqPlot: $("flutter-frequency-plot"), dampPlot: $("flutter-damping-plot"), phasePlot: $("flutter-phase-plot"),
   // tailoring map, mode shapes
   mapPlot: $("tailoring-plot"), mapProgress: $("map-progress"), mapProgressText: $("map-progress-text"),
@@ -67,7 +69,9 @@ const probe = (window.__propflutter = {
 });
 
 const state = {
-  source: "sr3", // preset name or case JSON text
+  source: "sr3", // what the workers compute: the preset name or case JSON text, with the Model panel's choices applied
+  base: "sr3",   // what the user chose: preset name or case JSON text
+  model: null,   // the Model panel's ModelSetting when it overrides the case's own choices
   info: null,    // CaseInfo
   sweep: null,   // FiberSweep (per case and fibre-plot rpm)
   campbell: null, modes: null, shapes: null,
@@ -114,7 +118,7 @@ function setFiberLabel(v) {
 
 function caseLabel() {
   const name = state.info?.name || "custom";
-  return PRESETS.includes(state.source) ? name : `${name} (custom case)`;
+  return PRESETS.includes(state.base) ? name : `${name} (custom case)`;
 }
 
 function updateStatus() {
@@ -303,9 +307,16 @@ function drawCampbell() {
 
 let loadToken = 0;
 
-async function loadCase(source) {
+async function loadCase(base) {
   const token = ++loadToken;
   busy("case", "reading the case…");
+  // The Model panel's choices are applied by the core (Case::with_model), never here.
+  let source = base;
+  if (state.model) {
+    const m = await call("apply_model", [base, state.model]);
+    if (m.error) { busy("case", null); showCaseError(m.error); return false; }
+    source = m.result;
+  }
   const r = await chan.info("case_info", [source]);
   busy("case", null);
   if (!r) return false;
@@ -313,8 +324,10 @@ async function loadCase(source) {
   const info = r.result;
   if (token !== loadToken) return false;
   clearError();
+  state.base = base;
   state.source = source;
   state.info = info;
+  setModelPanel(info);
   state.sweep = state.campbell = state.modes = state.shapes = null;
   probe.busy = true;
 
@@ -358,7 +371,7 @@ async function loadCase(source) {
   computeShapes();
   computeTeaching();
   await drawsSettled();
-  probe.preset = PRESETS.includes(source) ? source : "custom";
+  probe.preset = PRESETS.includes(base) ? base : "custom";
   probe.fiberDeg = state.fiber;
   probe.busy = false;
   state.restore = null;
@@ -538,7 +551,15 @@ function updateHash() {
 function writeHash() {
   if (!state.info || state.restore) return;
   const p = new URLSearchParams();
-  if (PRESETS.includes(state.source)) p.set("preset", state.source);
+  if (PRESETS.includes(state.base)) p.set("preset", state.base);
+  if (state.model) {
+    const a = state.model.air;
+    p.set("pitch", state.model.aero_pitch);
+    p.set("air", a.kind);
+    if (a.kind === "fixed") { p.set("rho", String(a.air_density)); p.set("a", String(a.speed_of_sound)); }
+    if (a.kind === "altitude") p.set("alt", String(a.altitude_m));
+    if (a.kind === "wind_tunnel") { p.set("p0", String(a.total_pressure_pa)); p.set("t0", String(a.total_temperature_k)); }
+  }
   if (state.info?.has_material) p.set("fiber", String(state.fiber));
   p.set("phase", phaseIndex() < 0 ? "least" : String(phaseIndex()));
   p.set("speed", ui.speed.value);
@@ -566,7 +587,61 @@ function readHash() {
     ldm: num("ldm"), ldlog: p.get("ldlog"), sec: num("sec"), secm: num("secm") != null ? p.get("secm") : null,
     seck: num("seck") != null ? p.get("seck") : null, parts: p.get("parts"),
     anim: p.get("anim") === "1",
+    model: modelFromHash(p, num),
   };
+}
+
+/** The Model panel's choices in the URL (`pitch`, `air` and its values), or null. */
+function modelFromHash(p, num) {
+  const pitch = p.get("pitch"), kind = p.get("air");
+  if (!pitch && !kind) return null;
+  const air = kind === "altitude" ? { kind, altitude_m: num("alt") ?? 10668 }
+    : kind === "wind_tunnel" ? { kind, total_pressure_pa: num("p0") ?? 101325, total_temperature_k: num("t0") ?? 288.15 }
+    : kind === "fixed" ? { kind, air_density: num("rho") ?? 1.225, speed_of_sound: num("a") ?? 340.3 } : null;
+  return { aero_pitch: pitch === "elastic_twist" ? "elastic_twist" : "section_rotation", air };
+}
+
+// ---- Model panel: the aerodynamic pitch and the air (docs/method/strip-theory.md, atmosphere.md) --------
+
+/** The panel's choices as the core's ModelSetting. */
+function panelModel() {
+  const kind = ui.mAir.value;
+  const air = kind === "altitude" ? { kind, altitude_m: Number(ui.mAltitude.value) }
+    : kind === "wind_tunnel" ? { kind, total_pressure_pa: Number(ui.mP0.value), total_temperature_k: Number(ui.mT0.value) }
+    : { kind: "fixed", air_density: Number(ui.mRho.value), speed_of_sound: Number(ui.mA.value) };
+  return { aero_pitch: ui.mPitch.value, air };
+}
+
+function showModelFields() {
+  ui.mFixed.hidden = ui.mAir.value !== "fixed";
+  ui.mAlt.hidden = ui.mAir.value !== "altitude";
+  ui.mTunnel.hidden = ui.mAir.value !== "wind_tunnel";
+}
+
+/** Show the loaded case's choices (its own, or the panel's applied to it). */
+function setModelPanel(info) {
+  const m = info.model, a = m.air;
+  ui.mPitch.value = m.aero_pitch;
+  ui.mAir.value = a.kind;
+  if (a.kind === "fixed") { ui.mRho.value = String(a.air_density); ui.mA.value = String(a.speed_of_sound); }
+  if (a.kind === "altitude") ui.mAltitude.value = String(a.altitude_m);
+  if (a.kind === "wind_tunnel") { ui.mP0.value = String(a.total_pressure_pa); ui.mT0.value = String(a.total_temperature_k); }
+  // A fixed wing flies in fixed air: only ρ and a apply.
+  for (const o of ui.mAir.options) o.disabled = !info.rotating && o.value !== "fixed";
+  showModelFields();
+}
+
+function onModelChange() {
+  showModelFields();
+  state.model = panelModel();
+  loadCase(state.base);
+}
+
+/** The choices in force, for the read-out (from the solution: the core names them). */
+function modelText(sol) {
+  if (!sol.model) return "";
+  const pitch = sol.model.aero_pitch === "elastic_twist" ? "δ = elastic twist" : "δ = section rotation";
+  return ` Model: ${pitch}; ${sol.model.air}.`;
 }
 
 /** Settings of the URL that do not depend on the case (units, abscissa, teaching panel). */
@@ -945,7 +1020,7 @@ function showOnset() {
     const range = flutter.info.rotating
       ? `M ${first.mach.toFixed(2)} … ${last.mach.toFixed(2)}, ${fmtRotor(first.rpm).replace(/ (rpm|rad\/s)$/, "")} … ${fmtRotor(last.rpm)}`
       : `${first.speed_m_s.toFixed(0)} … ${last.speed_m_s.toFixed(0)} m/s`;
-    ui.flutterOnset.textContent = `No flutter in the range (${range}) at Λ_F = ${sol.fiber_deg}°.`;
+    ui.flutterOnset.textContent = `No flutter in the range (${range}) at Λ_F = ${sol.fiber_deg}°.` + modelText(sol);
     ui.flutterOnset.className = "onset";
     return;
   }
@@ -957,7 +1032,7 @@ function showOnset() {
   parts.push(`V ${o.speed_m_s.toFixed(1)} m/s`, fmtFreq(o.frequency_hz), `mode ${o.mode} (${label})`);
   if (b > 1) parts.push(`σ = ${o.sigma_deg.toFixed(1).replace(/\.0$/, "")}° (n = ${n})`);
   ui.flutterOnset.textContent = `Flutter onset at Λ_F = ${sol.fiber_deg}°: ` + parts.join(" · ") +
-    (o.at_range_start ? " — already unstable at the start of the line" : "") + bandsText(sol);
+    (o.at_range_start ? " — already unstable at the start of the line" : "") + bandsText(sol) + modelText(sol);
   ui.flutterOnset.className = "onset unstable";
 }
 
@@ -1227,7 +1302,7 @@ function csvOf(id) {
 /** Everything on screen as one object (the JSON bundle). */
 function bundle() {
   return {
-    propflutter: pf.version(), url: location.href, case: state.info?.name, case_source: PRESETS.includes(state.source) ? state.source : "custom",
+    propflutter: pf.version(), url: location.href, case: state.info?.name, case_source: PRESETS.includes(state.base) ? state.base : "custom",
     settings: { fiber_deg: state.fiber, rpm_fibre_plot: state.rpm, phase_index: phaseIndex(), speed_index: Number(ui.speed.value), abscissa: xAxis(), units: { ...units } },
     case_info: state.info, fiber_sweep: state.sweep, campbell: state.campbell, modes_at_rest: state.modes,
     flutter: flutter.solution, tailoring_map: { fibers_deg: MAP_FIBERS, rows: flutter.map.rows }, mode_shapes: state.shapes,
@@ -1331,10 +1406,12 @@ async function main() {
   ui.preset.value = h.preset;
   applyGlobalRestore(h);
   state.restore = h;
+  state.model = h.model;
   await loadCase(h.preset);
   if (ui.animate.checked) setAnimation(true);
 
-  ui.preset.addEventListener("change", () => { if (ui.preset.value) loadCase(ui.preset.value); });
+  ui.preset.addEventListener("change", () => { if (ui.preset.value) { state.model = null; loadCase(ui.preset.value); } });
+  for (const el of [ui.mPitch, ui.mAir, ui.mRho, ui.mA, ui.mAltitude, ui.mP0, ui.mT0]) el.addEventListener("change", onModelChange);
   ui.fiber.addEventListener("input", onFiberInput);
   ui.fiber.addEventListener("change", onFiberChange);
   ui.rpm.addEventListener("change", onRpmChange);
@@ -1352,16 +1429,20 @@ async function main() {
     const h2 = readHash();
     applyGlobalRestore(h2);
     state.restore = h2;
+    state.model = h2.model;
     ui.preset.value = h2.preset;
     await loadCase(h2.preset);
   });
+  // An edited or loaded case file carries its own model choices.
   ui.applyCase.addEventListener("click", async () => {
+    state.model = null;
     if (await loadCase(ui.caseJson.value)) ui.preset.value = "";
   });
   ui.caseFile.addEventListener("change", async () => {
     const file = ui.caseFile.files?.[0];
     if (!file) return;
     ui.caseJson.value = await file.text();
+    state.model = null;
     if (await loadCase(ui.caseJson.value)) ui.preset.value = "";
   });
   ui.download.addEventListener("click", () => download(`${caseName()}.json`, new Blob([ui.caseJson.value], { type: "application/json" })));

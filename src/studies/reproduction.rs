@@ -5,7 +5,7 @@
 //! each row is the case with only those two keys changed.
 
 use crate::aero::strip::PitchModel;
-use crate::case::{Case, Operating, WindTunnel};
+use crate::case::{AirSetting, Case, ModelSetting};
 use crate::error::{Error, Result};
 use crate::flutter::FlutterSession;
 use serde::{Deserialize, Serialize};
@@ -46,18 +46,15 @@ impl AirChoice {
 
 /// `case` with the air of `air` and the pitch model `pitch` (everything else unchanged).
 pub fn variant(case: &Case, pitch: PitchModel, air: AirChoice) -> Result<Case> {
-    let mut c = case.clone();
-    c.analysis.aero_pitch = pitch;
-    let Operating::Propeller { air_density, speed_of_sound, altitude_m, wind_tunnel, .. } = &mut c.operating else {
+    if !case.is_rotating() {
         return Err(Error::input("operating.kind", "the paper-reproduction study needs a propeller case"));
+    }
+    let air = match air {
+        AirChoice::SeaLevel => AirSetting::Fixed { air_density: 1.225, speed_of_sound: 340.3 },
+        AirChoice::DesignAltitude => AirSetting::Altitude { altitude_m: DESIGN_ALTITUDE_M },
+        AirChoice::Tunnel => AirSetting::WindTunnel { total_pressure_pa: 101_325.0, total_temperature_k: 288.15 },
     };
-    (*air_density, *speed_of_sound, *altitude_m, *wind_tunnel) = match air {
-        AirChoice::SeaLevel => (Some(1.225), Some(340.3), None, None),
-        AirChoice::DesignAltitude => (None, None, Some(DESIGN_ALTITUDE_M), None),
-        AirChoice::Tunnel => (None, None, None, Some(WindTunnel { total_pressure_pa: 101_325.0, total_temperature_k: 288.15 })),
-    };
-    c.validate()?;
-    Ok(c)
+    case.with_model(&ModelSetting { aero_pitch: pitch, air })
 }
 
 /// The onset of one cell (`None` in `onset`: no flutter in the case's range).

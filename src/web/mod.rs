@@ -55,6 +55,15 @@ pub struct CaseInfo {
     pub station_radii_m: Vec<f64>,
     /// The operating line: the points of the flutter solution.
     pub line: Vec<LinePoint>,
+    /// The modelling choices of the case (the Model panel).
+    pub model: crate::case::ModelSetting,
+}
+
+/// `source` with the Model panel's choices `model` (`ModelSetting`), as pretty JSON.
+#[wasm_bindgen]
+pub fn apply_model(source: &str, model: JsValue) -> Result<String, JsError> {
+    let m: crate::case::ModelSetting = from_js(model, "model")?;
+    Ok(load(source)?.with_model(&m).map_err(err)?.to_json())
 }
 
 /// One point of the operating line, as shown in the page.
@@ -101,6 +110,7 @@ pub fn case_info(source: &str) -> Result<JsValue, JsError> {
         rpm_min,
         rpm_max,
         modes: c.analysis.modes,
+        model: c.model_setting(),
         blades: c.blade.blades,
         station_radii_m: c.blade.stations.iter().map(|st| st.radius).collect(),
         line: line.iter().map(|p| LinePoint { speed_m_s: p.speed_m_s, mach: p.mach, rpm: p.rpm }).collect(),

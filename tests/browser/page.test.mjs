@@ -750,6 +750,47 @@ test("validity: a line beyond the model's range is flagged with the core's warni
   await page.locator("#case-editor").evaluate((d) => { d.open = false; });
 });
 
+test("model panel: the pitch model and the air re-solve live, the read-out names them, the URL keeps them", { timeout: 400_000 }, async () => {
+  const solvedWith = (re) => page.waitForFunction((src) => {
+    const f = window.__propflutter.flutter;
+    return f.error || (f.ready && f.solveCount > 0 && new RegExp(src).test(document.getElementById("flutter-onset").textContent));
+  }, re.source, { timeout: 180_000, polling: 250 });
+  await page.selectOption("#preset", "sr3");
+  await solvedWith(/Model: δ = section rotation; fixed air, ρ = 1\.2250 kg\/m³/);
+  await page.selectOption("#m-pitch", "elastic_twist");
+  await solvedWith(/Model: δ = elastic twist; fixed air/);
+  assert.equal((await flutterProbe()).error, null);
+  await urlMatches(/pitch=elastic_twist/);
+  assert.match(await page.locator("#case-json").inputValue(), /"aero_pitch": "elastic_twist"/);
+  await page.selectOption("#m-air", "altitude");
+  assert.ok(await page.locator("#m-altitude").isVisible());
+  assert.ok(!(await page.locator("#m-rho").isVisible()));
+  await solvedWith(/Model: δ = elastic twist; ISA at 10668 m, ρ = 0\.3796 kg\/m³/);
+  await urlMatches(/air=altitude&alt=10668/);
+  const onsetAltitude = (await flutterProbe()).onset;
+  // A reload of the link restores the choices and the same answer.
+  await page.reload();
+  await page.waitForFunction(() => window.__propflutter?.ready, null, { timeout: 60_000 });
+  await solvedWith(/Model: δ = elastic twist; ISA at 10668 m/);
+  assert.equal(await page.locator("#m-pitch").inputValue(), "elastic_twist");
+  assert.equal(await page.locator("#m-air").inputValue(), "altitude");
+  assert.deepEqual((await flutterProbe()).onset, onsetAltitude);
+  // The wind tunnel: static air falls with Mach along the line.
+  await page.selectOption("#m-air", "wind_tunnel");
+  await solvedWith(/Model: δ = elastic twist; wind tunnel, p₀ = 101325 Pa, T₀ = 288\.15 K/);
+  await urlMatches(/air=wind_tunnel&p0=101325&t0=288.15/);
+  // A bad value is the core's error naming the key, not an exception.
+  await page.selectOption("#m-air", "altitude");
+  await page.locator("#m-altitude").fill("30000");
+  await page.locator("#m-altitude").dispatchEvent("change");
+  await page.waitForFunction(() => /operating\.altitude_m/.test(document.getElementById("case-error").textContent + document.getElementById("error").textContent), null, { timeout: 30_000 });
+  // Choosing a preset drops the panel's overrides.
+  await page.selectOption("#preset", "sr3");
+  await solvedWith(/Model: δ = section rotation; fixed air/);
+  await page.waitForFunction(() => !/pitch=/.test(location.href), null, { timeout: 5_000 });
+  console.log(`model panel: elastic twist at 10 668 m: onset ${onsetAltitude ? `M ${onsetAltitude.mach?.toFixed?.(3)}` : "none"}`);
+});
+
 test("no uncaught page errors and no console errors", () => {
   assert.deepEqual(pageErrors, []);
   assert.deepEqual(consoleErrors, []);
