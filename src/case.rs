@@ -188,6 +188,26 @@ pub struct ModelSetting {
     pub air: AirSetting,
 }
 
+/// The design what-ifs of the page's form (README "Case files"): factors on the geometry of
+/// every station and new operating values; `None` leaves a value as it is.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct DesignEdit {
+    /// Factor on every station's chord (t/c kept, so the thickness scales with it).
+    pub chord_scale: Option<f64>,
+    /// Factor on every station's thickness ratio t/c.
+    pub thickness_scale: Option<f64>,
+    /// Factor on tan Λ of every station, so the mid-chord line's offset ∫tan Λ dr scales with it.
+    pub sweep_scale: Option<f64>,
+    pub blades: Option<usize>,
+    pub advance_ratio: Option<f64>,
+    pub pitch_075_deg: Option<f64>,
+    pub mach_min: Option<f64>,
+    pub mach_max: Option<f64>,
+    /// New lamina constants (the material list or custom).
+    pub material: Option<Orthotropic>,
+}
+
 /// Discretisation and solver settings.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -475,6 +495,51 @@ impl Case {
                 AirModel::Fixed(Atmosphere { density_kg_m3: *air_density, speed_of_sound_m_s: *speed_of_sound })
             }
         }
+    }
+
+    /// The same case with the design edit `d` applied and validated (errors name the case key, or
+    /// the edit's own field for a bad factor).
+    pub fn with_design(&self, d: &DesignEdit) -> Result<Case> {
+        let mut c = self.clone();
+        for (name, factor) in [("chord_scale", d.chord_scale), ("thickness_scale", d.thickness_scale), ("sweep_scale", d.sweep_scale)] {
+            if let Some(f) = factor {
+                if !f.is_finite() || f < 0.0 || (f == 0.0 && name != "sweep_scale") {
+                    return Err(Error::input(name, format!("must be a {} factor, got {f}", if name == "sweep_scale" { "non-negative" } else { "positive" })));
+                }
+            }
+        }
+        for s in &mut c.blade.stations {
+            if let Some(f) = d.chord_scale {
+                s.chord *= f;
+            }
+            if let Some(f) = d.thickness_scale {
+                s.thickness_ratio *= f;
+            }
+            if let Some(f) = d.sweep_scale {
+                s.sweep_deg = (s.sweep_deg.to_radians().tan() * f).atan().to_degrees();
+            }
+        }
+        if let Some(b) = d.blades {
+            c.blade.blades = b;
+        }
+        if let Some(m) = d.material {
+            c.blade.material = Some(m);
+        }
+        if let Operating::Propeller { advance_ratio, pitch_075_deg, mach_min, mach_max, .. } = &mut c.operating {
+            let set = |target: &mut f64, v: Option<f64>| {
+                if let Some(v) = v {
+                    *target = v;
+                }
+            };
+            set(advance_ratio, d.advance_ratio);
+            set(pitch_075_deg, d.pitch_075_deg);
+            set(mach_min, d.mach_min);
+            set(mach_max, d.mach_max);
+        } else if d.advance_ratio.or(d.pitch_075_deg).or(d.mach_min).or(d.mach_max).is_some() {
+            return Err(Error::input("operating.kind", "J, β₀.₇₅ and the Mach range apply to propeller lines; this case is a fixed wing"));
+        }
+        c.validate()?;
+        Ok(c)
     }
 
     /// The case's modelling choices (pitch model and air).

@@ -8,6 +8,27 @@ use crate::error::{require_positive, Error, Result};
 use nalgebra::{Matrix3, Matrix6};
 use serde::{Deserialize, Serialize};
 
+/// One entry of the material list the page offers (README "Materials").
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct NamedMaterial {
+    pub key: &'static str,
+    pub name: &'static str,
+    pub constants: Orthotropic,
+    pub source: &'static str,
+}
+
+/// The materials of the page's list: the paper's graphite/epoxy, two other composites and two
+/// metals, each with its source.
+pub fn material_library() -> [NamedMaterial; 5] {
+    [
+        NamedMaterial { key: "graphite_epoxy", name: "graphite/epoxy (the paper)", constants: Orthotropic::graphite_epoxy(), source: "Yamane & Friedmann, AIAA 90-1160, Results" },
+        NamedMaterial { key: "glass_epoxy", name: "E-glass/epoxy", constants: Orthotropic::glass_epoxy(), source: "Tsai & Hahn 1980, Table 1.7 (Scotchply 1002)" },
+        NamedMaterial { key: "aramid_epoxy", name: "aramid/epoxy (Kevlar 49)", constants: Orthotropic::aramid_epoxy(), source: "Tsai & Hahn 1980, Table 1.7" },
+        NamedMaterial { key: "aluminium", name: "aluminium 7075-T6", constants: Orthotropic::aluminium(), source: "MIL-HDBK-5J" },
+        NamedMaterial { key: "titanium", name: "titanium Ti-6Al-4V", constants: Orthotropic::titanium(), source: "MIL-HDBK-5J" },
+    ]
+}
+
 /// Engineering constants of a transversely isotropic (unidirectional) lamina, SI units.
 /// 1 is the fibre direction; 2–3 is the plane of isotropy.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -31,6 +52,29 @@ impl Orthotropic {
     /// ρ = 1600 kg/m³, E_L = 140 GPa, E_T = 14 GPa, G_LT = 6.6 GPa, ν_LT = ν_TT = 0.21.
     pub fn graphite_epoxy() -> Self {
         Orthotropic { density: 1600.0, e_l: 140e9, e_t: 14e9, g_lt: 6.6e9, nu_lt: 0.21, nu_tt: 0.21 }
+    }
+
+    /// E-glass/epoxy (Scotchply 1002; Tsai & Hahn 1980, Table 1.7): ρ = 1800 kg/m³,
+    /// E_L = 38.6 GPa, E_T = 8.27 GPa, G_LT = 4.14 GPa, ν_LT = 0.26; ν_TT is not tabulated and is
+    /// taken equal to ν_LT, as the paper does for its graphite/epoxy.
+    pub fn glass_epoxy() -> Self {
+        Orthotropic { density: 1800.0, e_l: 38.6e9, e_t: 8.27e9, g_lt: 4.14e9, nu_lt: 0.26, nu_tt: 0.26 }
+    }
+
+    /// Aramid/epoxy (Kevlar 49/epoxy; Tsai & Hahn 1980, Table 1.7): ρ = 1460 kg/m³,
+    /// E_L = 76 GPa, E_T = 5.5 GPa, G_LT = 2.3 GPa, ν_LT = 0.34 (ν_TT = ν_LT as above).
+    pub fn aramid_epoxy() -> Self {
+        Orthotropic { density: 1460.0, e_l: 76e9, e_t: 5.5e9, g_lt: 2.3e9, nu_lt: 0.34, nu_tt: 0.34 }
+    }
+
+    /// Aluminium alloy 7075-T6 (MIL-HDBK-5J): ρ = 2810 kg/m³, E = 71.7 GPa, ν = 0.33.
+    pub fn aluminium() -> Self {
+        Orthotropic::isotropic(2810.0, 71.7e9, 0.33)
+    }
+
+    /// Titanium alloy Ti-6Al-4V, annealed (MIL-HDBK-5J): ρ = 4430 kg/m³, E = 113.8 GPa, ν = 0.342.
+    pub fn titanium() -> Self {
+        Orthotropic::isotropic(4430.0, 113.8e9, 0.342)
     }
 
     /// An isotropic material as a degenerate lamina.

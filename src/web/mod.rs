@@ -59,6 +59,19 @@ pub struct CaseInfo {
     pub model: crate::case::ModelSetting,
 }
 
+/// The page's material list (`material::material_library`), each with its constants and source.
+#[wasm_bindgen]
+pub fn material_list() -> Result<JsValue, JsError> {
+    to_js(&crate::material::material_library())
+}
+
+/// `source` with the design form's edit `edit` (`DesignEdit`), as pretty JSON.
+#[wasm_bindgen]
+pub fn apply_design(source: &str, edit: JsValue) -> Result<String, JsError> {
+    let d: crate::case::DesignEdit = from_js(edit, "design")?;
+    Ok(load(source)?.with_design(&d).map_err(err)?.to_json())
+}
+
 /// `source` with the Model panel's choices `model` (`ModelSetting`), as pretty JSON.
 #[wasm_bindgen]
 pub fn apply_model(source: &str, model: JsValue) -> Result<String, JsError> {

@@ -1,0 +1,88 @@
+//! The page's design what-ifs (`Case::with_design`) and its material list: each edit changes what
+//! it says and nothing else, bad factors and out-of-range results are named, the section
+//! stiffness follows the thin-section scaling laws, and every listed material is a valid lamina
+//! whose isotropic entries have G = E/2(1 + ν).
+
+use propflutter::case::{preset, DesignEdit};
+use propflutter::material::{material_library, Orthotropic};
+use propflutter::section::naca16_integrals;
+use propflutter::Error;
+
+#[test]
+fn edits_change_what_they_say() {
+    let base = preset("sr3").unwrap();
+    let d = DesignEdit { chord_scale: Some(1.2), thickness_scale: Some(0.8), sweep_scale: Some(0.5), blades: Some(6), advance_ratio: Some(3.2), mach_max: Some(0.75), ..Default::default() };
+    let c = base.with_design(&d).unwrap();
+    for (a, b) in base.blade.stations.iter().zip(&c.blade.stations) {
+        assert!((b.chord - 1.2 * a.chord).abs() < 1e-15);
+        assert!((b.thickness_ratio - 0.8 * a.thickness_ratio).abs() < 1e-15);
+        let (ta, tb) = (a.sweep_deg.to_radians().tan(), b.sweep_deg.to_radians().tan());
+        assert!((tb - 0.5 * ta).abs() < 1e-12, "tan Λ {ta} → {tb}");
+        assert_eq!((a.radius, a.twist_deg), (b.radius, b.twist_deg));
+    }
+    assert_eq!(c.blade.blades, 6);
+    assert_eq!(c.blade.material, base.blade.material);
+    let json: serde_json::Value = serde_json::from_str(&c.to_json()).unwrap();
+    assert_eq!(json["operating"]["advance_ratio"], 3.2);
+    assert_eq!(json["operating"]["mach_max"], 0.75);
+    assert_eq!(json["operating"]["mach_min"], serde_json::from_str::<serde_json::Value>(&base.to_json()).unwrap()["operating"]["mach_min"]);
+    // An empty edit is the identity; a zero sweep factor straightens the blade.
+    assert_eq!(base.with_design(&DesignEdit::default()).unwrap(), base);
+    // Unswept, the outboard strips are supersonic at M 0.8 (sweep is what keeps them subsonic).
+    let straight = DesignEdit { sweep_scale: Some(0.0), ..Default::default() };
+    assert!(matches!(base.with_design(&straight), Err(Error::Input { ref field, .. }) if field == "operating.mach_max"));
+    let straight = base.with_design(&DesignEdit { mach_max: Some(0.6), ..straight }).unwrap();
+    assert!(straight.blade.stations.iter().all(|s| s.sweep_deg == 0.0));
+}
+
+#[test]
+fn bad_edits_are_named() {
+    let base = preset("sr3").unwrap();
+    let named = |d: DesignEdit, key: &str| match base.with_design(&d) {
+        Err(Error::Input { field, .. }) => assert_eq!(field, key),
+        other => panic!("expected an error naming {key}, got {other:?}"),
+    };
+    named(DesignEdit { chord_scale: Some(0.0), ..Default::default() }, "chord_scale");
+    named(DesignEdit { thickness_scale: Some(f64::NAN), ..Default::default() }, "thickness_scale");
+    named(DesignEdit { sweep_scale: Some(-1.0), ..Default::default() }, "sweep_scale");
+    // Results outside the model's range name the case key.
+    named(DesignEdit { thickness_scale: Some(20.0), ..Default::default() }, "blade.stations[0].thickness_ratio");
+    named(DesignEdit { mach_max: Some(0.97), ..Default::default() }, "operating.mach_max");
+    named(DesignEdit { blades: Some(0), ..Default::default() }, "blade.blades");
+    let wing = preset("goland").unwrap();
+    assert!(matches!(wing.with_design(&DesignEdit { advance_ratio: Some(3.0), ..Default::default() }), Err(Error::Input { ref field, .. }) if field == "operating.kind"));
+}
+
+#[test]
+fn section_stiffness_follows_the_thin_section_scaling_laws() {
+    // Flap ∫ζ² dA ∝ c t³ = (t/c)³ c⁴ and the area ∝ c t: a chord factor s (t/c kept) scales them
+    // by s⁴ and s², a thickness factor f by f³ and f.
+    let (c, tc, s, f) = (0.05, 0.04, 1.3, 0.7);
+    let base = naca16_integrals(c, tc, 0.5 * c);
+    let chord = naca16_integrals(s * c, tc, 0.5 * s * c);
+    let thick = naca16_integrals(c, f * tc, 0.5 * c);
+    let rel = |a: f64, b: f64| (a / b - 1.0).abs();
+    assert!(rel(chord.i_flap, base.i_flap * s.powi(4)) < 1e-12, "{} {}", chord.i_flap, base.i_flap * s.powi(4));
+    assert!(rel(chord.area, base.area * s * s) < 1e-12);
+    assert!(rel(thick.i_flap, base.i_flap * f.powi(3)) < 1e-12);
+    assert!(rel(thick.area, base.area * f) < 1e-12);
+}
+
+#[test]
+fn listed_materials_are_valid_laminae() {
+    let list = material_library();
+    assert_eq!(list[0].constants, Orthotropic::graphite_epoxy());
+    for m in &list {
+        m.constants.validate(m.key).unwrap_or_else(|e| panic!("{}: {e}", m.key));
+        assert!(!m.source.is_empty());
+        let c = m.constants;
+        if c.e_l == c.e_t {
+            assert!((c.g_lt - c.e_l / (2.0 * (1.0 + c.nu_lt))).abs() < 1e-6 * c.g_lt, "{}", m.key);
+        }
+    }
+    // Each one turns the SR-3 stand-in into a valid case.
+    let base = preset("sr3").unwrap();
+    for m in &list {
+        base.with_design(&DesignEdit { material: Some(m.constants), ..Default::default() }).unwrap();
+    }
+}
