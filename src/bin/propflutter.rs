@@ -5,6 +5,7 @@ use propflutter::case::{preset, Case, PRESET_NAMES};
 use propflutter::error::Error;
 use propflutter::studies;
 use std::collections::HashMap;
+use std::io::Write;
 use std::process::ExitCode;
 
 const USAGE: &str = "propflutter — aeroelastic tailoring calculator for composite propfan blades
@@ -33,12 +34,24 @@ Output: JSON on stdout; --csv for tables. Errors on stderr, exit status 1.";
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     match run(&args) {
-        Ok(out) => {
-            println!("{out}");
-            ExitCode::SUCCESS
-        }
+        Ok(out) => write_output(&mut std::io::stdout().lock(), &out),
         Err(e) => {
-            eprintln!("error: {e}");
+            // Nothing more can be reported if stderr is closed too; the exit status still says it.
+            let _ = writeln!(std::io::stderr().lock(), "error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+/// Writes the command's output and a final newline. A reader that closed the pipe early
+/// (`propflutter modes | head`) wanted no more: that is a clean exit, not a panic (`println!`
+/// panics on a closed pipe). Any other write error is reported with exit status 1.
+fn write_output(w: &mut impl Write, out: &str) -> ExitCode {
+    match w.write_all(out.as_bytes()).and_then(|_| w.write_all(b"\n")).and_then(|_| w.flush()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
+        Err(e) => {
+            let _ = writeln!(std::io::stderr().lock(), "error: cannot write the output: {e}");
             ExitCode::FAILURE
         }
     }
