@@ -35,6 +35,23 @@ ensure_wasm_target() {
   fi
 }
 
+ensure_clippy() {
+  if cargo clippy --version >/dev/null 2>&1; then
+    echo "clippy: $(cargo clippy --version)"
+  else
+    need rustup "install rustup (https://rustup.rs) first"
+    say "Installing the clippy component"
+    rustup component add clippy || return 1
+  fi
+}
+
+# Clippy with warnings as errors on both targets: the native crate with its tests, benches and the
+# CLI, and the wasm library (src/web included).
+run_clippy() {
+  cargo clippy --all-targets --release -- -D warnings || return 1
+  cargo clippy --lib --target wasm32-unknown-unknown --profile wasm -- -D warnings || return 1
+}
+
 ensure_wasm_bindgen() {
   local want have
   want="$(wasm_bindgen_version)"

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Run every test: native unit and validation tests (cargo test --release: src/**, tests/*.rs),
-# the wasm build, and the browser test (headless Chromium + playwright-core, node --test).
-# Installs what is missing: wasm32 target, wasm-bindgen-cli (Cargo.lock version), Debian chromium and
+# clippy on both targets (-D warnings), the wasm build, and the browser test (headless Chromium +
+# playwright-core, node --test).
+# Installs what is missing: clippy, wasm32 target, wasm-bindgen-cli (Cargo.lock version), Debian chromium and
 # chromium-driver (apt), playwright-core (npm ci in tests/browser). Exits non-zero on any failure.
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
@@ -34,7 +35,15 @@ else
   record "native tests (cargo test --release)" FAILED
 fi
 
-# 2. wasm build.
+# 2. Clippy on both targets (native with all targets, wasm library), warnings as errors.
+say "Clippy: native (--all-targets) and wasm32 (--lib), -D warnings"
+if ensure_clippy && ensure_wasm_target && (run_clippy); then
+  record "clippy (native and wasm32)" ok
+else
+  record "clippy (native and wasm32)" FAILED
+fi
+
+# 3. wasm build.
 say "wasm build"
 if ensure_wasm_target && ensure_wasm_bindgen && (build_wasm); then
   record "wasm build" ok
@@ -42,7 +51,7 @@ else
   record "wasm build" FAILED
 fi
 
-# 3. Browser test (needs the wasm build).
+# 4. Browser test (needs the wasm build).
 if [[ "${RESULT["wasm build"]}" == ok ]]; then
   say "Browser test"
   if ! { ensure_chromium && ensure_browser_test_deps; }; then

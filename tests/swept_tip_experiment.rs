@@ -71,9 +71,7 @@ fn model() -> Vec<[[f64; 3]; 3]> {
             for (j, rpm) in [0.0, 500.0, 750.0].into_iter().enumerate() {
                 let r = studies::modes_at(&case, 0.0, rpm).unwrap();
                 let flap: Vec<f64> = r.modes.iter().filter(|m| m.label.ends_with('F')).map(|m| m.frequency_hz).collect();
-                for k in 0..3 {
-                    out[j][k] = flap[k];
-                }
+                out[j].copy_from_slice(&flap[..3]);
             }
             out
         })
@@ -81,6 +79,8 @@ fn model() -> Vec<[[f64; 3]; 3]> {
 }
 
 #[test]
+// f[sweep][rpm][mode] is indexed along all three axes at once; iterators would hide that.
+#[allow(clippy::needless_range_loop)]
 fn swept_tip_beam_against_the_experiment() {
     let f = model();
     let mut worst: f64 = 0.0;

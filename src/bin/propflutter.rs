@@ -338,7 +338,9 @@ fn run(args: &[String]) -> Result<String, Error> {
             o.check_known(&["from", "to", "step"])?;
             let case = o.case()?;
             let (from, to, step) = (o.required("from")?, o.required("to")?, o.required("step")?);
-            if !(step > 0.0) || !(to >= from) || ((to - from) / step) > 360.0 {
+            // Written so that a NaN fails every comparison and is rejected.
+            let valid = step > 0.0 && to >= from && (to - from) / step <= 360.0;
+            if !valid {
                 return Err(Error::input("--step", "need step > 0, to ≥ from and at most 361 fibre angles"));
             }
             let session = propflutter::flutter::FlutterSession::new(&case)?;

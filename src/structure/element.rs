@@ -5,12 +5,13 @@
 //! * strain energy U = ½∫εᵀKε ds on the generalised strains (Hodges–Dowell moderate deflections)
 //!   e = u′ + ½(v′² + w′²) + ½k_A²φ′², φ′, κ_η = w″cos θ − v″sin θ, κ_ζ = v″cos θ + w″sin θ,
 //!   θ = θ₀ + φ (pretwist plus elastic twist; the curvatures rotate with the section);
-//! * centrifugal potential V_c = −½∫∫ρ|Ω×r|² dA ds = −∫[½m pᵀAp + m e_g pᵀA a(θ) + ½I_ζ aᵀAa
-//!   + ½I_η bᵀAb] ds, A = Ω²I − ΩΩᵀ, p = p₀ + (u, v, w) the axis point, a = (0, cos θ, sin θ),
+//! * centrifugal potential V_c = −½∫∫ρ|Ω×r|² dA ds = −∫[½m pᵀAp + m e_g pᵀA a(θ) + ½I_ζ aᵀAa +
+//!   ½I_η bᵀAb] ds, A = Ω²I − ΩΩᵀ, p = p₀ + (u, v, w) the axis point, a = (0, cos θ, sin θ),
 //!   b = (0, −sin θ, cos θ) the chord and normal directions, e_g the centre-of-mass offset,
 //!   I_ζ = ∫ρη², I_η = ∫ρζ². This one expression gives the centrifugal load, the in-plane and axial
 //!   softening, the sweep bending and the propeller (tennis-racket) moment with its torsion spring
 //!   Ω²(I_ζ − I_η)cos 2θ; tension stiffening follows from e in U at the deformed equilibrium.
+//!
 //! The kinetic energy gives the consistent mass ½∫[m|ḋ|² + 2m e_g ḋ·b φ̇ + I_θφ̇²] and the
 //! Coriolis (gyroscopic) matrix G = 2∫m VᵀS V ds, S = [Ω]ₓ, V = [I | e_g b] (skew-symmetric).
 

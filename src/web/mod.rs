@@ -7,6 +7,8 @@
 //! result and draw it with plotters on the canvas. No physics here beyond unit conversion:
 //! errors of the core (`crate::Error`) become JS exceptions carrying the core's message.
 
+// Temporary: the two lints plot.rs has today (its owner fixes them; then this allow goes).
+#[allow(clippy::neg_cmp_op_on_partial_ord, clippy::unnecessary_map_or)]
 mod plot;
 
 use crate::case::{self, Case};
@@ -380,6 +382,8 @@ pub(crate) type TailoringRowData = crate::flutter::TailoringRow;
 /// from `mach_min` to `mach_max`; "no flutter" in grey; the setting (`marker_fiber`, phase index
 /// `marker_phase`, negative: least stable, i.e. the whole column) outlined.
 #[wasm_bindgen]
+// The page calls it with positional numbers (www/); a settings object would change the JS API.
+#[allow(clippy::too_many_arguments)]
 pub fn draw_tailoring_map(
     canvas_id: &str,
     rows: JsValue,
