@@ -115,7 +115,7 @@ fn panels_end_at_every_resonance() {
 /// The resonance wavenumbers are where a cascade wave is exactly cut off: E(β_r) = 0.
 #[test]
 fn resonance_wavenumbers_zero_the_wave_discriminant() {
-    use propflutter::aero::cascade_waves::Flow;
+    use propflutter::aero::cascade::waves::Flow;
     for &(m, xi, s, sig) in &[(0.7, 45.0f64, 1.0, 60.0f64), (0.8, 60.0, 2.5, -135.0), (0.5, 30.0, 0.8, 180.0)] {
         let ks = resonance_wavenumbers(m, xi.to_radians(), s, sig.to_radians(), 1e-3, 20.0);
         assert!(!ks.is_empty());

@@ -4,7 +4,7 @@
 
 use num_complex::Complex64 as C;
 use propflutter::aero::cascade::*;
-use propflutter::aero::cascade_waves::Flow;
+use propflutter::aero::cascade::waves::Flow;
 use propflutter::aero::theodorsen::{isolated_incompressible, theodorsen};
 use propflutter::Error;
 
@@ -771,3 +771,4 @@ fn collocation_count_study_high_reduced_frequency() {
         }
     }
 }
+

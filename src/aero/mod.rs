@@ -1,12 +1,9 @@
-//! Aerodynamics: steady momentum theory and Smith's unsteady subsonic cascade theory.
-pub mod momentum;
+//! Aerodynamic theory, with no knowledge of the structure: steady momentum theory, Smith's unsteady
+//! subsonic cascade theory with its isolated-airfoil limits, and the section coefficients they return.
+pub mod bessel;
 pub mod cascade;
-pub mod cascade_bessel;
-pub mod cascade_collocation;
-pub mod cascade_isolated;
-pub mod cascade_kernel;
-pub mod cascade_polylog;
-pub mod cascade_waves;
+pub mod coefficients;
+pub mod momentum;
 pub mod theodorsen;
 pub mod steady;
 pub mod strip;

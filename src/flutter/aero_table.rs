@@ -60,7 +60,7 @@ pub fn strip_coefficients(s: &Strip, k: f64, sigma: f64, settings: &AeroSettings
 /// M = 0 and for the isolated airfoil.
 pub fn resonance_wavenumbers(mach: f64, stagger: f64, spacing: f64, sigma: f64, lo: f64, hi: f64) -> Vec<f64> {
     let Some(per_k) = resonance_phase_rates(mach, stagger, spacing) else { return vec![] };
-    let sig = crate::aero::cascade_waves::wrap_pi(sigma);
+    let sig = crate::aero::cascade::waves::wrap_pi(sigma);
     let mut out = Vec::new();
     for d in per_k {
         // k = (σ − 2πr)/d ∈ (lo, hi)  ⇔  2πr between σ − d·lo and σ − d·hi
@@ -78,13 +78,13 @@ pub fn resonance_wavenumbers(mach: f64, stagger: f64, spacing: f64, sigma: f64, 
 }
 
 /// The resonance phases per unit reduced frequency, [2d₋, 2d₊] with d± = (s/c)M(M sin ξ ∓ B_C)/B²
-/// (`cascade_waves::resonance_pair` at λ = 2): a wave cuts on or off where σ − 2πr = 2k·d±.
+/// (`cascade::waves::resonance_pair` at λ = 2): a wave cuts on or off where σ − 2πr = 2k·d±.
 /// d₋ < 0 < d₊ since |M sin ξ| < B_C. None at M = 0 or for inputs outside the theory.
 pub fn resonance_phase_rates(mach: f64, stagger: f64, spacing: f64) -> Option<[f64; 2]> {
     if !(mach > 0.0 && mach < 1.0 && spacing > 0.0 && spacing.is_finite() && stagger.is_finite()) {
         return None;
     }
-    crate::aero::cascade_waves::resonance_pair(mach, 2.0, stagger, spacing).map(|(a, b)| [a, b])
+    crate::aero::cascade::waves::resonance_pair(mach, 2.0, stagger, spacing).map(|(a, b)| [a, b])
 }
 
 /// Breakpoints of the panels of one strip at one σ: the geometric grid and the resonances.

@@ -16,7 +16,7 @@ use super::modal::{modal_point_near, ModalLine};
 use super::operating::{point_at_mach, OperatingPoint};
 use super::pk::{pk_root_seeded, PkRoot, PkSettings};
 use super::solution::{Band, BandEdge, Onset};
-use crate::aero::cascade_waves::wrap_pi;
+use crate::aero::cascade::waves::wrap_pi;
 use crate::aero::strip::{AeroSettings, ModalStripRows, Strip};
 use crate::case::Case;
 use nalgebra::{DVector, SMatrix};

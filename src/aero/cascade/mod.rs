@@ -6,15 +6,22 @@
 //! h along +n, δ moves the TE towards +n, time factor e^{iωt}, k = ωc/(2W), blade m+1 leads
 //! blade m by σ.
 //!
-//! Module map: `cascade_waves` (§2 waves, §5 resonance), `cascade_kernel` (§3 mode sum with
-//! Kummer acceleration), `cascade_polylog` (closed-form model sums), `cascade_isolated`
-//! (s/c → ∞ kernels), `cascade_collocation` (§4 scheme), `theodorsen` (§7, §9.1).
+//! Module map: `waves` (§2 waves, §5 resonance), `kernel` (§3 mode sum with Kummer acceleration),
+//! `polylog` (closed-form model sums), `isolated` (s/c → ∞ kernels), `collocation` (§4 scheme);
+//! beside this folder: `aero::theodorsen` (§7, §9.1), `aero::bessel`, `aero::coefficients`.
 
-use super::cascade_collocation::{points, solve, Collocation};
-use super::cascade_isolated::{IncompressibleKernel, PossioKernel};
-use super::cascade_kernel::CascadeKernel;
-use super::cascade_waves::{resonance_pair, wrap_pi, Flow};
+pub mod collocation;
+pub mod isolated;
+pub mod kernel;
+pub mod polylog;
+pub mod waves;
+
+pub use super::coefficients::Coefficients;
 use super::theodorsen::isolated_incompressible;
+use collocation::{points, solve, Collocation};
+use isolated::{IncompressibleKernel, PossioKernel};
+use kernel::CascadeKernel;
+use waves::{resonance_pair, wrap_pi, Flow};
 use crate::error::{Error, Result};
 use num_complex::Complex64;
 use std::f64::consts::PI;
@@ -51,28 +58,6 @@ impl Default for CascadeParams {
             points: 12,
         }
     }
-}
-
-/// Unsteady aerodynamic coefficients in the convention of docs/method/cascade-theory.md §1 (Eq. 16).
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
-pub struct Coefficients {
-    #[serde(serialize_with = "ser_complex")]
-    pub l_h: Complex64,
-    #[serde(serialize_with = "ser_complex")]
-    pub l_delta: Complex64,
-    #[serde(serialize_with = "ser_complex")]
-    pub m_h: Complex64,
-    #[serde(serialize_with = "ser_complex")]
-    pub m_delta: Complex64,
-}
-
-/// Complex numbers serialise as `[re, im]` (num-complex's serde feature is not enabled).
-fn ser_complex<S: serde::Serializer>(z: &Complex64, s: S) -> std::result::Result<S::Ok, S::Error> {
-    use serde::ser::SerializeTuple;
-    let mut t = s.serialize_tuple(2)?;
-    t.serialize_element(&z.re)?;
-    t.serialize_element(&z.im)?;
-    t.end()
 }
 
 /// Acoustic resonance information (docs/method/cascade-theory.md §5).

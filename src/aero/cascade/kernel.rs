@@ -2,7 +2,7 @@
 //!
 //! K(Δ) = (1/(s/c)) Σ_r A_r e^{iκ_r Δ} + H(Δ) V e^{−iλΔ},  Δ = (z − z₀)/c,
 //!
-//! with the wave data of `cascade_waves` (upstream waves for Δ < 0, downstream for Δ > 0).
+//! with the wave data of `waves` (upstream waves for Δ < 0, downstream for Δ > 0).
 //!
 //! Acceleration (Kummer, §3.3/§4): for |r| = n → ∞ on either side (β → ±∞) each term is
 //! e^{iβ_n q}·G(1/n), with q = Δ(sin ξ ± i B cos ξ)/B_C² the linear part of κΔ and G analytic
@@ -27,9 +27,9 @@
 
 #![allow(clippy::needless_range_loop)] // index loops mirror the formulas' subscripts
 
-use super::cascade_collocation::{mirror_partners, Collocation};
-use super::cascade_polylog::{polylogs, PolylogTable};
-use super::cascade_waves::{Flow, Waves};
+use super::collocation::{mirror_partners, Collocation};
+use super::polylog::{polylogs, PolylogTable};
+use super::waves::{Flow, Waves};
 use crate::error::{Error, Result};
 use num_complex::Complex64;
 use std::f64::consts::PI;

@@ -14,9 +14,9 @@
 
 #![allow(clippy::needless_range_loop)] // index loops mirror the formulas' subscripts
 
-use super::cascade::Coefficients;
-use super::cascade_bessel::{j0, j1};
-use super::cascade_isolated::gauss_legendre01;
+use crate::aero::coefficients::Coefficients;
+use crate::aero::bessel::{j0, j1};
+use super::isolated::gauss_legendre01;
 use crate::error::{Error, Result};
 use num_complex::Complex64;
 use std::f64::consts::PI;
