@@ -265,7 +265,7 @@ pub fn section_vs_phase(case: &Case, mach: f64, radius: f64, k: f64, points: usi
             stagger: strip.stagger,
             spacing: strip.spacing,
             isolated: false,
-            points: 12,
+            points: crate::aero::cascade::COLLOCATION_POINTS,
         })?;
         let c = r.coefficients;
         out.sigma_deg.push(sigma_deg);

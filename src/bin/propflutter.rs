@@ -205,7 +205,7 @@ fn run(args: &[String]) -> Result<String, Error> {
                 stagger: o.number("stagger-deg")?.unwrap_or(0.0).to_radians(),
                 spacing: if isolated { o.number("spacing")?.unwrap_or(1.0) } else { o.required("spacing")? },
                 isolated,
-                points: o.count("points")?.unwrap_or(12),
+                points: o.count("points")?.unwrap_or(propflutter::aero::cascade::COLLOCATION_POINTS),
             };
             if !isolated {
                 o.required("sigma-deg")?;

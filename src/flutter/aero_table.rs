@@ -362,7 +362,7 @@ pub fn interblade_phases(blades: usize) -> Vec<f64> {
 pub fn default_settings(case: &Case) -> AeroSettings {
     match case.operating {
         Operating::Propeller { .. } => AeroSettings::default(),
-        Operating::Wing { .. } => AeroSettings { isolated: true, tip_loss: false, incompressible: true, points: 8 },
+        Operating::Wing { .. } => AeroSettings { isolated: true, tip_loss: false, incompressible: true, points: crate::aero::cascade::COLLOCATION_POINTS },
     }
 }
 

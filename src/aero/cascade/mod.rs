@@ -27,6 +27,17 @@ use num_complex::Complex64;
 use std::f64::consts::PI;
 use std::sync::Arc;
 
+/// The collocation count N of Smith's theory used wherever none is asked for: the flutter solution
+/// (`AeroSettings::default`, the wing's settings), the teaching panel (`studies::section_vs_phase`,
+/// `studies::lift_deficiency`), the CLI's `cascade` and [`CascadeParams::default`].
+///
+/// Measured against N = 24 over SR-3-like strips (`tests/cascade.rs`, collocation-count study):
+/// N = 8 deviates by at most 4.7e-3 at k ≤ 1 and 5e-2 at k = 2, N = 12 by 2.2e-6 and 9.7e-3.
+/// N = 12 is the more accurate; 8 is kept because every validated flutter figure (README
+/// "Validation", the interpolation bound of docs/method/aero-interpolation.md) was computed with
+/// it, and the flutter modes sit at k ≈ 0.2–0.5, where N = 8 is good to 2e-5.
+pub const COLLOCATION_POINTS: usize = 8;
+
 /// Inputs of one cascade (or isolated-airfoil) evaluation.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CascadeParams {
@@ -42,7 +53,7 @@ pub struct CascadeParams {
     pub spacing: f64,
     /// Isolated airfoil (ignore spacing, stagger and σ): Possio for M > 0, Theodorsen's closed form at M = 0.
     pub isolated: bool,
-    /// Collocation points N, 2 ≤ N ≤ 64 (default 12).
+    /// Collocation points N, 2 ≤ N ≤ 64 (default [`COLLOCATION_POINTS`]).
     pub points: usize,
 }
 
@@ -55,7 +66,7 @@ impl Default for CascadeParams {
             stagger: 0.0,
             spacing: 1.0,
             isolated: false,
-            points: 12,
+            points: COLLOCATION_POINTS,
         }
     }
 }
