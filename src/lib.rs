@@ -7,6 +7,7 @@
 
 pub mod aero;
 pub mod case;
+pub mod coupling;
 pub mod error;
 pub mod flutter;
 pub mod material;

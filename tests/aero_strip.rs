@@ -4,8 +4,8 @@
 use nalgebra::DVector;
 use num_complex::Complex64;
 use propflutter::aero::momentum;
-use propflutter::aero::steady::steady_load_vector;
-use propflutter::aero::strip::{aero_matrix, heave_pitch_rows, propeller_strips, wing_strips};
+use propflutter::coupling::steady::steady_load_vector;
+use propflutter::coupling::strip::{aero_matrix, heave_pitch_rows, propeller_strips, wing_strips};
 use propflutter::aero::theodorsen::isolated_incompressible;
 use propflutter::case::preset;
 use propflutter::structure::assembly::{dof_kind, gather, DofKind};

@@ -775,7 +775,7 @@ fn collocation_count_study_high_reduced_frequency() {
 #[test]
 fn one_collocation_default_for_flutter_and_teaching_panel() {
     // The flutter solution, the wing's settings and the cascade's own default use one N.
-    use propflutter::aero::strip::AeroSettings;
+    use propflutter::coupling::strip::AeroSettings;
     assert_eq!(CascadeParams::default().points, COLLOCATION_POINTS);
     assert_eq!(AeroSettings::default().points, COLLOCATION_POINTS);
     let wing = propflutter::case::preset("goland").unwrap();

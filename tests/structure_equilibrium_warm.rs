@@ -3,7 +3,7 @@
 //! iterations; a poor or unusable guess falls back to the continuation.
 
 use nalgebra::DVector;
-use propflutter::aero::steady::steady_load_vector;
+use propflutter::coupling::steady::steady_load_vector;
 use propflutter::case::preset;
 use propflutter::flutter::aero_table::strips_at;
 use propflutter::flutter::operating::operating_line;

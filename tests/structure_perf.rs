@@ -3,8 +3,8 @@
 //! The strips come from `strips_at` (no aerodynamic tables), so it also runs under callgrind.
 
 use propflutter::aero::momentum::MomentumSolution;
-use propflutter::aero::steady::steady_load_vector;
-use propflutter::aero::strip::Strip;
+use propflutter::coupling::steady::steady_load_vector;
+use propflutter::coupling::strip::Strip;
 use propflutter::case::{preset, Case};
 use propflutter::flutter::aero_table::strips_at;
 use propflutter::flutter::operating::{operating_line, OperatingPoint};

@@ -5,5 +5,3 @@ pub mod cascade;
 pub mod coefficients;
 pub mod momentum;
 pub mod theodorsen;
-pub mod steady;
-pub mod strip;

@@ -82,7 +82,7 @@ fn solve_phase(case: &Case, line: &ModalLine, db: &AeroDatabase, si: usize, eval
             }
         };
         let mut roots = Vec::with_capacity(m);
-        let strips: std::sync::Arc<[crate::aero::strip::Strip]> = pa.strips.clone().into();
+        let strips: std::sync::Arc<[crate::coupling::strip::Strip]> = pa.strips.clone().into();
         for r in 0..m {
             // Start from the ratio of aeroelastic to structural frequency, extrapolated along the
             // line from the two previous speeds, and with the previous speed's slope of the
@@ -175,13 +175,13 @@ impl FlutterSession {
     }
 
     /// As `new` with explicit aerodynamic switches (an isolated airfoil needs only σ = 0).
-    pub fn with_settings(case: &Case, settings: crate::aero::strip::AeroSettings) -> Result<FlutterSession> {
+    pub fn with_settings(case: &Case, settings: crate::coupling::strip::AeroSettings) -> Result<FlutterSession> {
         let sigmas = if settings.isolated { vec![0.0] } else { interblade_phases(case.blade.blades) };
         Self::with_phases(case, settings, &sigmas)
     }
 
     /// As `new` with explicit switches and interblade phases σ [rad].
-    pub fn with_phases(case: &Case, settings: crate::aero::strip::AeroSettings, sigmas: &[f64]) -> Result<FlutterSession> {
+    pub fn with_phases(case: &Case, settings: crate::coupling::strip::AeroSettings, sigmas: &[f64]) -> Result<FlutterSession> {
         if sigmas.is_empty() {
             return Err(Error::input("sigma", "at least one interblade phase is needed"));
         }

@@ -4,8 +4,8 @@
 
 use super::aero_table::{AeroDatabase, PointAero};
 use super::operating::OperatingPoint;
-use crate::aero::steady::steady_load_vector;
-use crate::aero::strip::{modal_strip_rows, ModalStripRows};
+use crate::coupling::steady::steady_load_vector;
+use crate::coupling::strip::{modal_strip_rows, ModalStripRows};
 use crate::case::Case;
 use crate::error::{Error, Result};
 use crate::structure::modes::{track, ModeContent};

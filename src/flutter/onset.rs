@@ -17,7 +17,7 @@ use super::operating::{point_at_mach, OperatingPoint};
 use super::pk::{pk_root_seeded, PkRoot, PkSettings};
 use super::solution::{Band, BandEdge, Onset};
 use crate::aero::cascade::waves::wrap_pi;
-use crate::aero::strip::{AeroSettings, ModalStripRows, Strip};
+use crate::coupling::strip::{AeroSettings, ModalStripRows, Strip};
 use crate::case::Case;
 use nalgebra::{DVector, SMatrix};
 use num_complex::Complex64;
@@ -310,7 +310,7 @@ pub fn resonance_coordinates(s: &Strip, sigma: f64, k: f64) -> Option<[f64; 2]> 
 
 /// The (strip, family, integer) of every cut-on or cut-off of a loaded strip at the mode's
 /// frequency between samples `a` and `b`.
-fn cut_on_crossings(a: &LineSample, b: &LineSample, sigma: f64, settings: &crate::aero::strip::AeroSettings) -> Vec<(usize, usize, f64)> {
+fn cut_on_crossings(a: &LineSample, b: &LineSample, sigma: f64, settings: &crate::coupling::strip::AeroSettings) -> Vec<(usize, usize, f64)> {
     if settings.isolated || settings.incompressible {
         return vec![];
     }

@@ -2,7 +2,7 @@
 //! momentum theory (Eq. 11) acting normal to the resultant velocity at the quarter chord, as
 //! consistent nodal loads on the elastic axis.
 
-use super::momentum::MomentumSolution;
+use crate::aero::momentum::MomentumSolution;
 use super::strip::{interpolate_directions, station_value, strip_weight, Strip, TipBehaviour};
 use crate::structure::assembly::distributed_load;
 use crate::structure::model::BladeModel;

@@ -9,9 +9,9 @@
 //! and the virtual work L δh + M_LE δδ gives the aerodynamic matrix A_R + iA_I of Eq. (23):
 //! A = −∫ Tᵀ Q T dr, Q = ρW²F cos Λ [[L_h, cL_δ], [cM_h, c²M_δ]], T = ∂(h, δ)/∂q.
 
-use super::cascade::{cascade_coefficients, CascadeParams, Coefficients};
-use super::momentum::MomentumSolution;
-use super::theodorsen::isolated_incompressible;
+use crate::aero::cascade::{cascade_coefficients, CascadeParams, Coefficients};
+use crate::aero::momentum::MomentumSolution;
+use crate::aero::theodorsen::isolated_incompressible;
 use crate::error::{Error, Result};
 use crate::structure::model::{BladeModel, Element, GaussPoint};
 use crate::structure::shape::{F_PHI, F_U, F_V, F_VX, F_W, F_WX};
