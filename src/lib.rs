@@ -15,6 +15,7 @@ pub mod quadrature;
 pub mod section;
 pub mod structure;
 pub mod studies;
+pub mod units;
 
 #[cfg(target_arch = "wasm32")]
 pub mod web;

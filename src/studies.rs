@@ -64,7 +64,7 @@ pub fn omega_from_rpm(rpm: f64) -> Result<f64> {
     if rpm > 1.0e6 {
         return Err(Error::input("rpm", format!("{rpm} rpm is beyond any rotor; expected below 10⁶")));
     }
-    Ok(rpm * std::f64::consts::PI / 30.0)
+    Ok(crate::units::rpm_to_rad_s(rpm))
 }
 
 /// The blade linearised about its steady state at one fibre sweep and rotor speed, with its modes.
@@ -233,8 +233,8 @@ pub fn section_vs_phase(case: &Case, mach: f64, radius: f64, k: f64, points: usi
         crate::error::require_positive("mach", mach)?;
         p.mach = mach;
         p.speed_m_s = mach * speed_of_sound;
-        p.omega = std::f64::consts::PI * p.speed_m_s / (advance_ratio * case.blade.tip_radius);
-        p.rpm = p.omega * 30.0 / std::f64::consts::PI;
+        p.omega = crate::units::propeller_rotor_speed(p.speed_m_s, advance_ratio, case.blade.tip_radius);
+        p.rpm = crate::units::rad_s_to_rpm(p.omega);
     } else {
         return Err(Error::input("operating.kind", "the cascade panel needs a propeller case"));
     }

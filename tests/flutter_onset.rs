@@ -5,7 +5,7 @@
 
 use propflutter::case::{preset, Case, Operating};
 use propflutter::flutter::aero_table::default_settings;
-use propflutter::flutter::onset::growth;
+use propflutter::units::growth;
 use propflutter::flutter::{AeroEvaluation, FlutterSession, FlutterSolution};
 
 fn sr3_with_speeds(n: usize) -> Case {

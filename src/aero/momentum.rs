@@ -501,7 +501,7 @@ pub fn from_case(case: &Case, mach: f64) -> Result<MomentumInput> {
     require_positive("operating.speed_of_sound", speed_of_sound)?;
     require_positive("blade.tip_radius", case.blade.tip_radius)?;
     let v = mach * speed_of_sound;
-    let omega = PI * v / (advance_ratio * case.blade.tip_radius);
+    let omega = crate::units::propeller_rotor_speed(v, advance_ratio, case.blade.tip_radius);
     let input = MomentumInput {
         blades: case.blade.blades,
         tip_radius: case.blade.tip_radius,

@@ -127,8 +127,8 @@ fn solve_phase(case: &Case, line: &ModalLine, db: &AeroDatabase, si: usize, eval
                 mode: r + 1,
                 label: labels[r].clone(),
                 p: [root.p.re, root.p.im],
-                frequency_hz: root.p.im / (2.0 * std::f64::consts::PI),
-                damping_ratio: solution::damping_ratio(root.p),
+                frequency_hz: crate::units::rad_s_to_hz(root.p.im),
+                damping_ratio: crate::units::damping_ratio(root.p),
                 converged: root.converged,
                 iterations: root.iterations,
             });

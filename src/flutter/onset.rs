@@ -1,7 +1,7 @@
 //! Crossings and unstable bands along the continuous operating line (docs/method/flutter.md §3).
 //!
 //! The p-k roots on the grid of the line bracket the sign changes of the growth rate
-//! g = Re p − ε|p| (ε = [`UNSTABLE`]) of each mode at each σ. Between two grid points the line is
+//! g = Re p − ε|p| (ε = [`crate::units::UNSTABLE`], [`crate::units::growth`]) of each mode at each σ. Between two grid points the line is
 //! continuous: flight Mach M, with V = M a and Ω = πV/(JR). A *probe* solves the whole chain at
 //! any M (momentum solution, strips, equilibrium continued from the grid point, modes tracked
 //! against it, p-k with Smith's theory solved afresh), so that
@@ -19,13 +19,11 @@ use super::solution::{Band, BandEdge, Onset};
 use crate::aero::cascade::waves::wrap_pi;
 use crate::coupling::strip::{AeroSettings, ModalStripRows, Strip};
 use crate::case::Case;
+use crate::units::{growth, is_unstable};
 use nalgebra::{DVector, SMatrix};
 use num_complex::Complex64;
 use std::f64::consts::PI;
 
-/// A root counts as unstable when Re p exceeds this fraction of |p|: modes without aerodynamic
-/// damping (in-plane lag, with no drag in the model) sit at Re p = 0 up to round-off.
-pub const UNSTABLE: f64 = 1e-7;
 /// Crossings are located to this flight-Mach tolerance.
 pub const MACH_TOLERANCE: f64 = 2e-5;
 /// A cut-on of strip j between two grid points is searched for a hidden band while g is within
@@ -35,11 +33,6 @@ pub const CUT_ON_REACH: f64 = 1.0;
 pub const NEAR_ZERO_DAMPING: f64 = 0.01;
 /// Most probes spent on one (mode, σ).
 const MAX_PROBES: usize = 24;
-
-/// Growth rate g = Re p − ε|p| whose sign change is a crossing.
-pub fn growth(p: Complex64) -> f64 {
-    p.re - UNSTABLE * p.norm()
-}
 
 /// A converged p-k root of one mode at a point of the line.
 #[derive(Debug, Clone)]
@@ -79,7 +72,7 @@ impl LineSample {
         self.point.mach
     }
     fn damping_ratio(&self) -> f64 {
-        super::solution::damping_ratio(self.p)
+        crate::units::damping_ratio(self.p)
     }
 }
 
@@ -192,17 +185,17 @@ impl PhaseLine<'_> {
             mach: s.mach(),
             speed_m_s: s.point.speed_m_s,
             rpm: s.point.rpm,
-            frequency_hz: s.p.im / (2.0 * PI),
+            frequency_hz: crate::units::rad_s_to_hz(s.p.im),
             at_line_end,
         };
         let mut bands = Vec::new();
         let mut open: Option<BandEdge> = match samples.first() {
-            Some(s) if s.g() > 0.0 => Some(edge(s, true)),
+            Some(s) if is_unstable(s.p) => Some(edge(s, true)),
             _ => None,
         };
         for w in samples.windows(2) {
             let (a, b) = (&w[0], &w[1]);
-            if (a.g() > 0.0) == (b.g() > 0.0) {
+            if is_unstable(a.p) == is_unstable(b.p) {
                 continue;
             }
             let x = self.crossing(a, b, &mut |m| run(m, &mut probes, &mut warnings));
@@ -339,7 +332,7 @@ pub fn phase_onset(bands: &[Band]) -> Option<Onset> {
         speed_m_s: b.from.speed_m_s,
         mach: b.from.mach,
         rpm: b.from.rpm,
-        frequency_rad_s: b.from.frequency_hz * 2.0 * PI,
+        frequency_rad_s: crate::units::hz_to_rad_s(b.from.frequency_hz),
         frequency_hz: b.from.frequency_hz,
         mode: b.mode,
         sigma_deg: b.sigma_deg,

@@ -5,11 +5,6 @@ use super::aero_table::AeroDatabase;
 use super::modal::ModalPoint;
 use serde::{Deserialize, Serialize};
 
-/// Damping ratio ζ = −Re p/|p| of a root p (positive: stable).
-pub fn damping_ratio(p: num_complex::Complex64) -> f64 {
-    -p.re / p.norm().max(1e-300)
-}
-
 /// One p-k root as reported.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Root {

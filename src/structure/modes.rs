@@ -55,7 +55,7 @@ pub struct Mode {
 
 impl Mode {
     pub fn frequency_hz(&self) -> f64 {
-        self.omega / (2.0 * std::f64::consts::PI)
+        crate::units::rad_s_to_hz(self.omega)
     }
 }
 
