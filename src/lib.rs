@@ -1,9 +1,10 @@
 //! propflutter — aeroelastic tailoring calculator for composite propfan blades.
 //!
 //! Yamane & Friedmann's preliminary-design analysis (AIAA 90-1160): the physics core
-//! (`material`, `section`, `structure`, `aero`, `flutter`) works on plain data and knows nothing of
-//! the web; `studies` are the analyses the front ends call; `web` (wasm only) and the CLI
-//! (`src/bin/propflutter.rs`) only translate.
+//! (`material`, `section`, `structure`, `aero`, `coupling`, `flutter`, with the derived quantities in
+//! `units`) works on plain data and knows nothing of the web; `aero` is theory only and `coupling`
+//! joins it to the finite-element blade; `studies` are the analyses the front ends call; `web` (wasm
+//! only) and the CLI (`src/bin/propflutter.rs`) only translate. The layering: README "Architecture".
 
 pub mod aero;
 pub mod case;
