@@ -4,7 +4,7 @@
 //! dotted path of a malformed key (`blade.stations[3].chord`), and `Case::validate` checks physical
 //! ranges with the same naming. Presets are shipped as such files under `presets/`.
 
-use crate::aero::strip::PitchModel;
+use crate::coupling::strip::PitchModel;
 use crate::atmosphere::{isa, validate_tunnel, AirModel, Atmosphere};
 use crate::error::{require_finite, require_positive, Error, Result};
 use crate::material::Orthotropic;
@@ -460,7 +460,7 @@ impl Case {
         };
         let air = self.air_model().at_mach(mach_max);
         let v = mach_max * air.speed_of_sound_m_s;
-        let omega = std::f64::consts::PI * v / (advance_ratio * self.blade.tip_radius);
+        let omega = crate::units::propeller_rotor_speed(v, advance_ratio, self.blade.tip_radius);
         for (i, s) in self.blade.stations.iter().enumerate() {
             let m_eff = (v * v + (omega * s.radius).powi(2)).sqrt() * s.sweep_deg.to_radians().cos() / air.speed_of_sound_m_s;
             if m_eff >= 1.0 {

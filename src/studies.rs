@@ -66,7 +66,7 @@ pub fn omega_from_rpm(rpm: f64) -> Result<f64> {
     if rpm > 1.0e6 {
         return Err(Error::input("rpm", format!("{rpm} rpm is beyond any rotor; expected below 10⁶")));
     }
-    Ok(rpm * std::f64::consts::PI / 30.0)
+    Ok(crate::units::rpm_to_rad_s(rpm))
 }
 
 /// The blade linearised about its steady state at one fibre sweep and rotor speed, with its modes.
@@ -261,7 +261,7 @@ pub fn section_vs_phase(case: &Case, mach: f64, radius: f64, k: f64, points: usi
             stagger: strip.stagger,
             spacing: strip.spacing,
             isolated: false,
-            points: 12,
+            points: crate::aero::cascade::COLLOCATION_POINTS,
         })?;
         let c = r.coefficients;
         out.sigma_deg.push(sigma_deg);

@@ -4,7 +4,7 @@
 
 use num_complex::Complex64 as C;
 use propflutter::aero::cascade::*;
-use propflutter::aero::cascade_waves::Flow;
+use propflutter::aero::cascade::waves::Flow;
 use propflutter::aero::theodorsen::{isolated_incompressible, theodorsen};
 use propflutter::Error;
 
@@ -770,4 +770,14 @@ fn collocation_count_study_high_reduced_frequency() {
             assert!(md.windows(2).all(|w| w[1] < w[0]), "k={k}: medians not decreasing in N: {md:?}");
         }
     }
+}
+
+#[test]
+fn one_collocation_default_for_flutter_and_teaching_panel() {
+    // The flutter solution, the wing's settings and the cascade's own default use one N.
+    use propflutter::coupling::strip::AeroSettings;
+    assert_eq!(CascadeParams::default().points, COLLOCATION_POINTS);
+    assert_eq!(AeroSettings::default().points, COLLOCATION_POINTS);
+    let wing = propflutter::case::preset("goland").unwrap();
+    assert_eq!(propflutter::flutter::aero_table::default_settings(&wing).points, COLLOCATION_POINTS);
 }

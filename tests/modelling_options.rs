@@ -3,7 +3,7 @@
 //! against the isentropic closed forms and table, the `elastic_twist` pitch against hand-computed
 //! strip pitch, and bad or contradictory keys rejected with the key named.
 
-use propflutter::aero::strip::{heave_pitch_rows, wing_strips, PitchModel};
+use propflutter::coupling::strip::{heave_pitch_rows, wing_strips, PitchModel};
 use propflutter::atmosphere::{isa, isentropic_static, HEAT_RATIO};
 use propflutter::case::{preset, Case, Operating};
 use propflutter::structure::shape::{PHI1, PHI2, PHIM, W1X, W2, W2X};

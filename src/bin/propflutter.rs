@@ -5,6 +5,7 @@ use propflutter::case::{preset, Case, PRESET_NAMES};
 use propflutter::error::Error;
 use propflutter::studies;
 use std::collections::HashMap;
+use std::io::Write;
 use std::process::ExitCode;
 
 const USAGE: &str = "propflutter — aeroelastic tailoring calculator for composite propfan blades
@@ -34,12 +35,24 @@ Output: JSON on stdout; --csv for tables. Errors on stderr, exit status 1.";
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     match run(&args) {
-        Ok(out) => {
-            println!("{out}");
-            ExitCode::SUCCESS
-        }
+        Ok(out) => write_output(&mut std::io::stdout().lock(), &out),
         Err(e) => {
-            eprintln!("error: {e}");
+            // Nothing more can be reported if stderr is closed too; the exit status still says it.
+            let _ = writeln!(std::io::stderr().lock(), "error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+/// Writes the command's output and a final newline. A reader that closed the pipe early
+/// (`propflutter modes | head`) wanted no more: that is a clean exit, not a panic (`println!`
+/// panics on a closed pipe). Any other write error is reported with exit status 1.
+fn write_output(w: &mut impl Write, out: &str) -> ExitCode {
+    match w.write_all(out.as_bytes()).and_then(|_| w.write_all(b"\n")).and_then(|_| w.flush()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
+        Err(e) => {
+            let _ = writeln!(std::io::stderr().lock(), "error: cannot write the output: {e}");
             ExitCode::FAILURE
         }
     }
@@ -193,7 +206,7 @@ fn run(args: &[String]) -> Result<String, Error> {
                 stagger: o.number("stagger-deg")?.unwrap_or(0.0).to_radians(),
                 spacing: if isolated { o.number("spacing")?.unwrap_or(1.0) } else { o.required("spacing")? },
                 isolated,
-                points: o.count("points")?.unwrap_or(12),
+                points: o.count("points")?.unwrap_or(propflutter::aero::cascade::COLLOCATION_POINTS),
             };
             if !isolated {
                 o.required("sigma-deg")?;
@@ -349,7 +362,9 @@ fn run(args: &[String]) -> Result<String, Error> {
             o.check_known(&["from", "to", "step"])?;
             let case = o.case()?;
             let (from, to, step) = (o.required("from")?, o.required("to")?, o.required("step")?);
-            if !(step > 0.0) || !(to >= from) || ((to - from) / step) > 360.0 {
+            // Written so that a NaN fails every comparison and is rejected.
+            let valid = step > 0.0 && to >= from && (to - from) / step <= 360.0;
+            if !valid {
                 return Err(Error::input("--step", "need step > 0, to ≥ from and at most 361 fibre angles"));
             }
             let session = propflutter::flutter::FlutterSession::new(&case)?;

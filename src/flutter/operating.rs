@@ -42,8 +42,8 @@ pub fn point_at_mach(case: &Case, mach: f64) -> OperatingPoint {
     let v = mach * atmosphere.speed_of_sound_m_s;
     match case.operating {
         Operating::Propeller { advance_ratio, .. } => {
-            let omega = std::f64::consts::PI * v / (advance_ratio * case.blade.tip_radius);
-            OperatingPoint { speed_m_s: v, mach, rpm: omega * 30.0 / std::f64::consts::PI, omega, atmosphere }
+            let omega = crate::units::propeller_rotor_speed(v, advance_ratio, case.blade.tip_radius);
+            OperatingPoint { speed_m_s: v, mach, rpm: crate::units::rad_s_to_rpm(omega), omega, atmosphere }
         }
         Operating::Wing { .. } => OperatingPoint { speed_m_s: v, mach, rpm: 0.0, omega: 0.0, atmosphere },
     }

@@ -6,19 +6,37 @@
 //! h along +n, δ moves the TE towards +n, time factor e^{iωt}, k = ωc/(2W), blade m+1 leads
 //! blade m by σ.
 //!
-//! Module map: `cascade_waves` (§2 waves, §5 resonance), `cascade_kernel` (§3 mode sum with
-//! Kummer acceleration), `cascade_polylog` (closed-form model sums), `cascade_isolated`
-//! (s/c → ∞ kernels), `cascade_collocation` (§4 scheme), `theodorsen` (§7, §9.1).
+//! Module map: `waves` (§2 waves, §5 resonance), `kernel` (§3 mode sum with Kummer acceleration),
+//! `polylog` (closed-form model sums), `isolated` (s/c → ∞ kernels), `collocation` (§4 scheme);
+//! beside this folder: `aero::theodorsen` (§7, §9.1), `aero::bessel`, `aero::coefficients`.
 
-use super::cascade_collocation::{points, solve, Collocation};
-use super::cascade_isolated::{IncompressibleKernel, PossioKernel};
-use super::cascade_kernel::CascadeKernel;
-use super::cascade_waves::{resonance_pair, wrap_pi, Flow};
+pub mod collocation;
+pub mod isolated;
+pub mod kernel;
+pub mod polylog;
+pub mod waves;
+
+pub use super::coefficients::Coefficients;
 use super::theodorsen::isolated_incompressible;
+use collocation::{points, solve, Collocation};
+use isolated::{IncompressibleKernel, PossioKernel};
+use kernel::CascadeKernel;
+use waves::{resonance_pair, wrap_pi, Flow};
 use crate::error::{Error, Result};
 use num_complex::Complex64;
 use std::f64::consts::PI;
 use std::sync::Arc;
+
+/// The collocation count N of Smith's theory used wherever none is asked for: the flutter solution
+/// (`AeroSettings::default`, the wing's settings), the teaching panel (`studies::section_vs_phase`,
+/// `studies::lift_deficiency`), the CLI's `cascade` and [`CascadeParams::default`].
+///
+/// Measured against N = 24 over SR-3-like strips (`tests/cascade.rs`, collocation-count study):
+/// N = 8 deviates by at most 4.7e-3 at k ≤ 1 and 5e-2 at k = 2, N = 12 by 2.2e-6 and 9.7e-3.
+/// N = 12 is the more accurate; 8 is kept because every validated flutter figure (README
+/// "Validation", the interpolation bound of docs/method/aero-interpolation.md) was computed with
+/// it, and the flutter modes sit at k ≈ 0.2–0.5, where N = 8 is good to 2e-5.
+pub const COLLOCATION_POINTS: usize = 8;
 
 /// Inputs of one cascade (or isolated-airfoil) evaluation.
 #[derive(Clone, Debug, PartialEq)]
@@ -35,7 +53,7 @@ pub struct CascadeParams {
     pub spacing: f64,
     /// Isolated airfoil (ignore spacing, stagger and σ): Possio for M > 0, Theodorsen's closed form at M = 0.
     pub isolated: bool,
-    /// Collocation points N, 2 ≤ N ≤ 64 (default 12).
+    /// Collocation points N, 2 ≤ N ≤ 64 (default [`COLLOCATION_POINTS`]).
     pub points: usize,
 }
 
@@ -48,31 +66,9 @@ impl Default for CascadeParams {
             stagger: 0.0,
             spacing: 1.0,
             isolated: false,
-            points: 12,
+            points: COLLOCATION_POINTS,
         }
     }
-}
-
-/// Unsteady aerodynamic coefficients in the convention of docs/method/cascade-theory.md §1 (Eq. 16).
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
-pub struct Coefficients {
-    #[serde(serialize_with = "ser_complex")]
-    pub l_h: Complex64,
-    #[serde(serialize_with = "ser_complex")]
-    pub l_delta: Complex64,
-    #[serde(serialize_with = "ser_complex")]
-    pub m_h: Complex64,
-    #[serde(serialize_with = "ser_complex")]
-    pub m_delta: Complex64,
-}
-
-/// Complex numbers serialise as `[re, im]` (num-complex's serde feature is not enabled).
-fn ser_complex<S: serde::Serializer>(z: &Complex64, s: S) -> std::result::Result<S::Ok, S::Error> {
-    use serde::ser::SerializeTuple;
-    let mut t = s.serialize_tuple(2)?;
-    t.serialize_element(&z.re)?;
-    t.serialize_element(&z.im)?;
-    t.end()
 }
 
 /// Acoustic resonance information (docs/method/cascade-theory.md §5).
