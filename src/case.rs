@@ -4,7 +4,7 @@
 //! dotted path of a malformed key (`blade.stations[3].chord`), and `Case::validate` checks physical
 //! ranges with the same naming. Presets are shipped as such files under `presets/`.
 
-use crate::coupling::strip::PitchModel;
+use crate::coupling::pitch::PitchModel;
 use crate::atmosphere::{isa, validate_tunnel, AirModel, Atmosphere};
 use crate::error::{require_finite, require_positive, Error, Result};
 use crate::material::Orthotropic;

@@ -7,5 +7,6 @@
 // `strip` names the momentum module as `super::momentum` (it lived in `aero/`).
 use crate::aero::momentum;
 
+pub mod pitch;
 pub mod steady;
 pub mod strip;

@@ -38,18 +38,7 @@ impl Default for AeroSettings {
     }
 }
 
-/// What the aerodynamic pitch δ of a strip is made of (docs/method/strip-theory.md, "Pitch").
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum PitchModel {
-    /// The whole small rotation of the section about the radius, δ = −e_X·θ
-    /// = −(φ cos Λ − w′ sin Λ) on a swept element: bending of a swept blade pitches the strip.
-    #[default]
-    SectionRotation,
-    /// The elastic twist about the radius alone, δ = −φ cos Λ (the paper's wording: "δ is
-    /// defined as the elastic twist angle about the radius").
-    ElasticTwist,
-}
+pub use super::pitch::PitchModel;
 
 /// One aerodynamic strip at constant radius (the blade-frame directions are unit vectors).
 #[derive(Debug, Clone, PartialEq)]

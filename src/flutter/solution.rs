@@ -3,7 +3,7 @@
 
 use super::aero_table::AeroDatabase;
 use super::modal::ModalPoint;
-use crate::coupling::strip::PitchModel;
+use crate::coupling::pitch::PitchModel;
 use crate::atmosphere::Atmosphere;
 use serde::{Deserialize, Serialize};
 

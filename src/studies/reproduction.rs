@@ -4,7 +4,7 @@
 //! flies in (docs/method/strip-theory.md "Pitch", docs/method/atmosphere.md). Nothing is tuned:
 //! each row is the case with only those two keys changed.
 
-use crate::coupling::strip::PitchModel;
+use crate::coupling::pitch::PitchModel;
 use crate::case::{AirSetting, Case, ModelSetting};
 use crate::error::{Error, Result};
 use crate::flutter::FlutterSession;
