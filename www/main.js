@@ -4,7 +4,10 @@
 // pool (p-k solutions split by interblade phase, tailoring map). This file only sizes canvases, schedules the
 // plotters drawing on the main thread (one plot per task), converts units for read-outs, keeps the
 // state in the URL, and exports what is on screen.
-import init, * as pf from "./pkg/propflutter.js";
+//
+// The wasm module is imported dynamically in main(), so that a missing www/pkg (it is built, not
+// checked in) shows what to do (index.html's `__propflutterLoadFailed`) instead of a page that waits.
+let pf = null; // the module www/pkg/propflutter.js once loaded
 
 const FIBER_FROM = -90, FIBER_TO = 90, FIBER_STEP = 2; // fibre-sweep curve [deg]
 const CAMPBELL_STEPS = 24;       // rotor-speed intervals of the Campbell diagram (slider released)
@@ -40,9 +43,17 @@ const ui = {
   exportJson: $("export-json"), exportCsv: $("export-csv"), tooltip: $("tooltip"),
 };
 const ALL_CANVASES = () => [ui.fiberPlot, ui.campbellPlot, ui.freqPlot, ui.dampPlot, ui.phasePlot, ui.mapPlot, ui.shapesPlot, ui.liftPlot, ui.sectionPlot];
-const CAMPBELL_CAPTION = "Campbell diagram at the slider's fibre sweep: frequencies [Hz] against rotor speed [rpm], " +
-  "with engine-order lines f = n·rpm/60 (1P, 2P, …).";
-const WING_CAPTION = "A fixed wing does not rotate: its natural frequencies [Hz] at rest, by mode number.";
+/** Captions that name units: rebuilt from the core's unit texts (`unit_labels`) whenever the units change. */
+const CAPTIONS = {
+  "fiber-caption": (L) => `Natural frequencies [${L.frequency}] of the modes against fibre sweep [deg] (paper Fig. 5); the vertical line marks the slider value.`,
+  "campbell-caption": (L) => state.info && !state.info.rotating
+    ? `A fixed wing does not rotate: its natural frequencies [${L.frequency}] at rest, by mode number.`
+    : `Campbell diagram at the slider's fibre sweep: frequencies [${L.frequency}] against rotor speed [${L.rotor}], with engine-order lines ${L.engine_order} (1P, 2P, …).`,
+  "flutter-frequency-caption": (L) => `Frequencies ${L.frequency_of_root} of the modes along the operating line (paper Figs. 7, 10, 12).`,
+  "flutter-damping-caption": (L) => `${L.damping_caption}; the red dot marks the flutter onset (Figs. 8, 11, 13).`,
+  "flutter-phase-caption": (L) => `${L.damping_caption} against interblade phase σ [deg] at the chosen operating point (Fig. 9); rings mark unstable roots.`,
+  "rpm-label": (L) => `Rotor speed of fibre plot and mode shapes [${L.rotor}]`,
+};
 
 // State read by the browser test (tests/browser/page.test.mjs).
 const probe = (window.__propflutter = {
@@ -56,6 +67,7 @@ const probe = (window.__propflutter = {
     ready: false, progress: 0, tableMs: null, lastSolveMs: null, lastRoundTripMs: null, lastDrawMs: null,
     phaseRedrawMs: null, speedRedrawMs: null, solveCount: 0, droppedCount: 0, drawCount: 0,
     fiberDeg: null, phase: null, onset: null, warnings: 0, error: null, validityWarnings: 0,
+    note: null, // the neutral note of a case without aerodynamics (no flutter set-up)
   },
   map: { rows: 0, of: MAP_FIBERS.length, done: false, rowMs: null, totalMs: null, drawCount: 0 },
   shapes: { fiberDeg: null, drawCount: 0, ms: null, couplings: null, frames: 0 },
@@ -274,7 +286,7 @@ function timedDraw(fn) {
 function drawFiber() {
   timedDraw(() => {
     if (state.sweep) {
-      pf.draw_fiber_sweep(ui.fiberPlot.id, state.sweep, state.fiber);
+      pf.draw_fiber_sweep(ui.fiberPlot.id, state.sweep, state.fiber, units);
       plotted(ui.fiberPlot.id, state.sweep.points.flatMap((p) => [p.fiber_deg, ...p.frequencies_hz]));
     } else if (state.info) {
       pf.draw_message(ui.fiberPlot.id, "Fibre sweep does not apply",
@@ -288,10 +300,10 @@ function drawFiber() {
 function drawCampbell() {
   timedDraw(() => {
     if (state.campbell) {
-      pf.draw_campbell(ui.campbellPlot.id, state.campbell, state.info.has_material ? state.rpm : NaN);
+      pf.draw_campbell(ui.campbellPlot.id, state.campbell, state.info.has_material ? state.rpm : NaN, units);
       plotted(ui.campbellPlot.id, [...state.campbell.rpm, ...state.campbell.frequencies_hz.flat()]);
     } else if (state.modes) {
-      pf.draw_modes(ui.campbellPlot.id, state.modes, "Natural frequencies at rest (fixed wing: no Campbell diagram)");
+      pf.draw_modes(ui.campbellPlot.id, state.modes, "Natural frequencies at rest (fixed wing: no Campbell diagram)", units);
       plotted(ui.campbellPlot.id, state.modes.modes.map((m) => m.frequency_hz));
     }
     probe.campbellSpeeds = state.campbell ? state.campbell.rpm.length : null;
@@ -336,13 +348,13 @@ async function loadCase(source) {
   ui.fiber.value = String(state.fiber);
   setFiberLabel(state.fiber);
 
-  ui.campbellCaption.textContent = info.rotating ? CAMPBELL_CAPTION : WING_CAPTION;
+  updateCaptions();
 
   // Rotor speeds: the fibre-sweep plot at the top of the operating line; the Campbell diagram a bit beyond.
   ui.rpm.disabled = !(info.rotating && info.has_material);
   state.rpm = info.rotating ? Math.round(info.rpm_max) : 0;
-  ui.rpm.value = String(state.rpm);
-  ui.rpm.step = String(niceCeil(info.rpm_max / 50) || 1);
+  if (state.restore?.rpm != null && info.rotating && info.has_material) state.rpm = state.restore.rpm;
+  showRpmBox();
   state.campbellRpmMax = niceCeil(info.rpm_max * 1.05);
 
   call("case_json", [source]).then((j) => { if (token === loadToken) ui.caseJson.value = j.error ? source : j.result; });
@@ -493,12 +505,14 @@ async function updateFiber(steps) {
 function clearErrorIfFiber() { if (probe.lastError && /Computation failed/.test(ui.error.textContent)) clearError(); }
 
 async function onRpmChange() {
-  const v = Number(ui.rpm.value);
-  if (!Number.isFinite(v) || v < 0) { showError(`rotor speed must be a non-negative number, got “${ui.rpm.value}”`, "Input"); return; }
+  const shown = Number(ui.rpm.value);
+  if (!Number.isFinite(shown) || shown < 0) { showError(`rotor speed must be a non-negative number, got “${ui.rpm.value}”`, "Input"); return; }
   if (probe.busy) return;
+  const v = pf.rotor_to_rpm(shown, units);
   state.rpm = v;
   probe.busy = true;
-  ui.status.textContent = `Case ${caseLabel()} · computing the fibre sweep at ${v} rpm…`;
+  updateHash();
+  ui.status.textContent = `Case ${caseLabel()} · computing the fibre sweep at ${fmtRotor(v)}…`;
   const ok = await computeSweep();
   if (ok) { scheduleDraw("fiber", drawFiber); scheduleDraw("campbell", drawCampbell); }
   computeShapes();
@@ -540,6 +554,7 @@ function writeHash() {
   const p = new URLSearchParams();
   if (PRESETS.includes(state.source)) p.set("preset", state.source);
   if (state.info?.has_material) p.set("fiber", String(state.fiber));
+  if (state.info?.has_material && state.info.rotating) p.set("rpm", String(Number(state.rpm.toFixed(1))));
   p.set("phase", phaseIndex() < 0 ? "least" : String(phaseIndex()));
   p.set("speed", ui.speed.value);
   p.set("x", xAxis());
@@ -566,6 +581,7 @@ function readHash() {
     ldm: num("ldm"), ldlog: p.get("ldlog"), sec: num("sec"), secm: num("secm") != null ? p.get("secm") : null,
     seck: num("seck") != null ? p.get("seck") : null, parts: p.get("parts"),
     anim: p.get("anim") === "1",
+    rpm: num("rpm") != null && num("rpm") >= 0 ? num("rpm") : null,
   };
 }
 
@@ -591,12 +607,28 @@ function applyUnits() {
   units.rotor = radio("u-rotor") || "rpm";
   units.freq = radio("u-freq") || "hz";
   units.damp = radio("u-damp") || "re_p";
-  try { pf.set_display_units(units.rotor, units.freq, units.damp); } catch (e) { showError(e, "Units"); }
+  try { unitLabels = pf.unit_labels(units); } catch (e) { showError(e, "Units"); }
   const rl = document.querySelector("input[name=x-axis][value=rpm]")?.parentElement;
-  if (rl) rl.lastChild.textContent = units.rotor === "rpm" ? " rpm" : " Ω [rad/s]";
+  if (rl) rl.lastChild.textContent = " " + unitLabels.rotor_symbol;
+  updateCaptions();
+  showRpmBox();
 }
-const fmtRotor = (rpm) => (units.rotor === "rpm" ? `${rpm.toFixed(0)} rpm` : `${(rpm * Math.PI / 30).toFixed(1)} rad/s`);
-const fmtFreq = (hz) => (units.freq === "hz" ? `${hz.toFixed(1)} Hz` : `${(hz * 2 * Math.PI).toFixed(0)} rad/s`);
+/** The core's unit texts of the units in force (`unit_labels`). */
+let unitLabels = null;
+function updateCaptions() {
+  if (!unitLabels) return;
+  for (const [id, text] of Object.entries(CAPTIONS)) { const el = $(id); if (el) el.textContent = text(unitLabels); }
+}
+/** The rotor-speed box in the display unit (the state keeps rpm; the core converts). */
+function showRpmBox() {
+  if (!unitLabels || !state.info) return;
+  const shown = pf.rotor_display(state.rpm, units), top = pf.rotor_display(state.info.rpm_max, units);
+  ui.rpm.value = String(units.rotor === "rpm" ? Math.round(shown) : Number(shown.toFixed(1)));
+  ui.rpm.step = String(niceCeil(top / 50) || 1);
+  ui.rpm.setAttribute("aria-valuetext", fmtRotor(state.rpm));
+}
+const fmtRotor = (rpm) => pf.rotor_text(rpm, units);
+const fmtFreq = (hz) => pf.frequency_text(hz, units);
 
 function onUnitsChange() {
   applyUnits();
@@ -729,12 +761,29 @@ function flutterLoad(source, info) {
   ui.mapProgress.value = 0;
   ui.mapProgressText.textContent = info.rotating && info.has_material ? "Waiting for the first flutter solution…" :
     "The tailoring map needs a propeller case with a material (fibre sweep).";
+  probe.flutter.note = null;
+  if (!info.aerodynamics) { noAerodynamics(); return; }
   flutter.tableStart = performance.now();
   busy("table", "setting up the flutter workers");
   flutterMessage("Setting up the flutter solution…",
     "Smith's cascade coefficients are solved in the flutter workers (one per core, each a share of the interblade phases) as the p-k iterations ask for them; the first solve takes a few seconds, and later solves near the same fibre angle reuse what the workers solved meanwhile.");
   scheduleDraw("map", drawMap);
   flutter.worker.postMessage({ type: "load", token, source });
+}
+
+/** A structural benchmark (the blade starts at the axis, `uniform-beam`): a neutral note, no set-up. */
+function noAerodynamics() {
+  const text = "This case is a structural benchmark with no aerodynamic model (its blade starts at the rotation axis, " +
+    "where the momentum theory and the strips do not apply), so there is no flutter solution: see its natural frequencies and Campbell diagram below.";
+  ui.flutterProgressBox.hidden = true;
+  ui.flutterOnset.textContent = "Flutter: does not apply — a structural benchmark without aerodynamics.";
+  ui.flutterOnset.className = "onset na";
+  ui.speedValue.textContent = "–";
+  ui.speed.setAttribute("aria-valuetext", "operating point: does not apply");
+  ui.mapProgressText.textContent = "No tailoring map: the case has no aerodynamic model.";
+  probe.flutter.note = text;
+  flutterMessage("No aerodynamics in this case", text);
+  scheduleDraw("map", drawMap);
 }
 
 function onWorkerMessage(m) {
@@ -903,9 +952,9 @@ function scheduleFlutterDraw(then) {
     } else {
       const phase = phaseIndex(), speed = Number(ui.speed.value), x = xAxis();
       try {
-        if (k === 0) pf.draw_flutter_frequency(ids[0], sol, phase, x, speed);
-        if (k === 1) pf.draw_flutter_damping(ids[1], sol, phase, x, speed);
-        if (k === 2) pf.draw_damping_vs_phase(ids[2], sol, speed, phase);
+        if (k === 0) pf.draw_flutter_frequency(ids[0], sol, phase, x, speed, units);
+        if (k === 1) pf.draw_flutter_damping(ids[1], sol, phase, x, speed, units);
+        if (k === 2) pf.draw_damping_vs_phase(ids[2], sol, speed, phase, units);
       } catch (e) {
         flutterError(`Drawing the flutter plots failed: ${message(e)}`);
       }
@@ -1034,7 +1083,7 @@ async function computeShapes() {
 
 function drawShapes(scale) {
   if (!state.shapes) return;
-  pf.draw_mode_shapes(ui.shapesPlot.id, state.shapes, scale);
+  pf.draw_mode_shapes(ui.shapesPlot.id, state.shapes, scale, units);
   plotted(ui.shapesPlot.id, [...state.shapes.radius, ...state.shapes.modes.flatMap((m) => [...m.lead, ...m.flap, ...m.torsion, ...m.elongation, m.coupling])]);
   probe.shapes.couplings = state.shapes.modes.map((m) => m.coupling);
   probe.shapes.drawCount += 1;
@@ -1275,11 +1324,10 @@ function hover(c, e) {
     if (fib == null || !row || row.sigma_deg[j] == null) { text = fib == null ? "" : `Λ_F = ${fib}°: pending`; }
     else { const m = row.onset_mach[j]; text = `Λ_F = ${fib}°, σ = ${row.sigma_deg[j]}°: ${m == null ? "no flutter in the range" : `onset M ${m.toFixed(3)} (mode ${row.onset_mode?.[j]})`}`; }
   } else {
-    const rotor = units.rotor === "rpm" ? "rpm" : "Ω [rad/s]";
+    const L = unitLabels, rotor = L.rotor_symbol;
     const xl = { "fiber-plot": "Λ_F [deg]", "campbell-plot": rotor, "flutter-phase-plot": "σ [deg]", "section-plot": "σ [deg]" }[c.id] ??
-      (xAxis() === "mach" ? "M" : xAxis() === "speed" ? "V [m/s]" : units.rotor === "rpm" ? "rpm" : "Ω [rad/s]");
-    const yl = c.id === "section-plot" ? "coefficient" : c.id === "flutter-damping-plot" || c.id === "flutter-phase-plot" ? (units.damp === "re_p" ? "Re p [1/s]" : "ζ") :
-      units.freq === "hz" ? "f [Hz]" : "ω [rad/s]";
+      (xAxis() === "mach" ? "M" : xAxis() === "speed" ? "V [m/s]" : rotor);
+    const yl = c.id === "section-plot" ? "coefficient" : c.id === "flutter-damping-plot" || c.id === "flutter-phase-plot" ? L.damping_symbol : L.frequency_symbol;
     text = `${xl} ${f(x)} · ${yl} ${f(y)}`;
   }
   if (!text) { ui.tooltip.hidden = true; return; }
@@ -1309,10 +1357,11 @@ let PRESETS = [];
 let wasmExports = null;
 async function main() {
   try {
-    wasmExports = await init();
+    pf = await import("./pkg/propflutter.js");
+    wasmExports = await pf.default();
   } catch (e) {
-    ui.status.textContent = "The WebAssembly module did not load.";
-    showError(e, "Could not load www/pkg/propflutter_bg.wasm (build it with scripts/serve.sh)");
+    probe.loadError = message(e);
+    window.__propflutterLoadFailed?.("module", message(e));
     return;
   }
   PRESETS = pf.preset_names();
@@ -1375,6 +1424,8 @@ async function main() {
   /** wasm memory [bytes] of the page and of the studies worker (the browser test's memory check). */
   window.__propflutter.wasmMemory = async () => ({ page: wasmExports.memory.buffer.byteLength, studies: (await call("memory_bytes", [])).result });
   window.__propflutter.csvOf = csvOf;
+  /** The texts (titles, axis titles, notes) of the last drawing on a canvas (`plot_texts`). */
+  window.__propflutter.plotTexts = (id) => pf.plot_texts(id);
   /** True when no drawing is queued (the browser test waits for it before screenshots). */
   window.__propflutter.idle = () => drawQueue.size === 0 && !drawTimer;
   window.__propflutter.bundle = bundle;

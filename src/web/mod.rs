@@ -55,6 +55,10 @@ pub struct CaseInfo {
     pub station_radii_m: Vec<f64>,
     /// The operating line: the points of the flutter solution.
     pub line: Vec<LinePoint>,
+    /// False for a blade that starts at the rotation axis (a station at r ≤ 0, `uniform-beam`):
+    /// the momentum theory and the strips need r > 0, so the case is a structural benchmark without
+    /// an aerodynamic model and the page does not set up a flutter solution.
+    pub aerodynamics: bool,
 }
 
 /// One point of the operating line, as shown in the page.
@@ -104,6 +108,7 @@ pub fn case_info(source: &str) -> Result<JsValue, JsError> {
         blades: c.blade.blades,
         station_radii_m: c.blade.stations.iter().map(|st| st.radius).collect(),
         line: line.iter().map(|p| LinePoint { speed_m_s: p.speed_m_s, mach: p.mach, rpm: p.rpm }).collect(),
+        aerodynamics: !(c.is_rotating() && c.blade.stations.iter().any(|st| st.radius <= 0.0)),
     })
 }
 
@@ -137,25 +142,25 @@ pub fn campbell(source: &str, fiber_deg: f64, rpm_max: f64, steps: usize) -> Res
 /// Draw a `fiber_sweep` result on canvas `canvas_id`, with the current fibre sweep `marker_deg`
 /// marked by a vertical line (NaN: no marker).
 #[wasm_bindgen]
-pub fn draw_fiber_sweep(canvas_id: &str, sweep: JsValue, marker_deg: f64) -> Result<(), JsError> {
+pub fn draw_fiber_sweep(canvas_id: &str, sweep: JsValue, marker_deg: f64, units: JsValue) -> Result<(), JsError> {
     let s: FiberSweep = from_js(sweep, "fiber sweep data")?;
-    plot::fiber_sweep(canvas_id, &s, marker_deg).map_err(err)
+    plot::fiber_sweep(canvas_id, &s, marker_deg, units_of(units)?).map_err(err)
 }
 
 /// Draw a `campbell` result on canvas `canvas_id` with the engine-order lines 1P, 2P, …;
 /// `marker_rpm` (NaN: none) marks a rotor speed, e.g. the one of the fibre-sweep plot.
 #[wasm_bindgen]
-pub fn draw_campbell(canvas_id: &str, campbell: JsValue, marker_rpm: f64) -> Result<(), JsError> {
+pub fn draw_campbell(canvas_id: &str, campbell: JsValue, marker_rpm: f64, units: JsValue) -> Result<(), JsError> {
     let c: Campbell = from_js(campbell, "Campbell data")?;
-    plot::campbell(canvas_id, &c, marker_rpm).map_err(err)
+    plot::campbell(canvas_id, &c, marker_rpm, units_of(units)?).map_err(err)
 }
 
 /// Draw a `modes_at` result (frequencies of the modes at one setting) on canvas `canvas_id`;
 /// `title` is the chart caption (used for a fixed wing, where a Campbell diagram does not apply).
 #[wasm_bindgen]
-pub fn draw_modes(canvas_id: &str, report: JsValue, title: &str) -> Result<(), JsError> {
+pub fn draw_modes(canvas_id: &str, report: JsValue, title: &str, units: JsValue) -> Result<(), JsError> {
     let r: ModesReport = from_js(report, "modes data")?;
-    plot::modes(canvas_id, &r, title).map_err(err)
+    plot::modes(canvas_id, &r, title, units_of(units)?).map_err(err)
 }
 
 /// Clear canvas `canvas_id` and write `title` and `message` on it (a plot that does not apply).
@@ -284,27 +289,28 @@ fn phase_choice(sol: &Solution, phase: i32) -> Result<Option<usize>, JsError> {
 /// Draw the frequencies [Hz] of the flutter solution against Mach/rpm/speed (`x_axis`), for the
 /// phase index `phase` (negative: least stable σ), with the operating point `speed_index` marked.
 #[wasm_bindgen]
-pub fn draw_flutter_frequency(canvas_id: &str, solution: JsValue, phase: i32, x_axis_name: &str, speed_index: i32) -> Result<(), JsError> {
+pub fn draw_flutter_frequency(canvas_id: &str, solution: JsValue, phase: i32, x_axis_name: &str, speed_index: i32, units: JsValue) -> Result<(), JsError> {
     let sol: Solution = from_js(solution, "flutter solution")?;
     let choice = phase_choice(&sol, phase)?;
-    plot::flutter_vs_speed(canvas_id, &sol, choice, x_axis(x_axis_name)?, speed_index, plot::Quantity::Frequency).map_err(err)
+    plot::flutter_vs_speed(canvas_id, &sol, choice, x_axis(x_axis_name)?, speed_index, plot::Quantity::Frequency, units_of(units)?).map_err(err)
 }
 
-/// Draw the damping Re p [1/s] against Mach/rpm/speed with the zero line and the flutter point.
+/// Draw the damping (in the display convention of `units`) against Mach/rpm/speed with the zero
+/// line and the flutter point.
 #[wasm_bindgen]
-pub fn draw_flutter_damping(canvas_id: &str, solution: JsValue, phase: i32, x_axis_name: &str, speed_index: i32) -> Result<(), JsError> {
+pub fn draw_flutter_damping(canvas_id: &str, solution: JsValue, phase: i32, x_axis_name: &str, speed_index: i32, units: JsValue) -> Result<(), JsError> {
     let sol: Solution = from_js(solution, "flutter solution")?;
     let choice = phase_choice(&sol, phase)?;
-    plot::flutter_vs_speed(canvas_id, &sol, choice, x_axis(x_axis_name)?, speed_index, plot::Quantity::Damping).map_err(err)
+    plot::flutter_vs_speed(canvas_id, &sol, choice, x_axis(x_axis_name)?, speed_index, plot::Quantity::Damping, units_of(units)?).map_err(err)
 }
 
-/// Draw the damping Re p [1/s] against σ [deg] at operating point `speed_index`; `phase` (index,
+/// Draw the damping against σ [deg] at operating point `speed_index`; `phase` (index,
 /// negative: least stable) is marked.
 #[wasm_bindgen]
-pub fn draw_damping_vs_phase(canvas_id: &str, solution: JsValue, speed_index: u32, phase: i32) -> Result<(), JsError> {
+pub fn draw_damping_vs_phase(canvas_id: &str, solution: JsValue, speed_index: u32, phase: i32, units: JsValue) -> Result<(), JsError> {
     let sol: Solution = from_js(solution, "flutter solution")?;
     let choice = phase_choice(&sol, phase)?;
-    plot::damping_vs_phase(canvas_id, &sol, speed_index as usize, choice).map_err(err)
+    plot::damping_vs_phase(canvas_id, &sol, speed_index as usize, choice, units_of(units)?).map_err(err)
 }
 
 // ---- teaching panel (cascade aerodynamics) --------------------------------------------------------
@@ -368,9 +374,9 @@ pub(crate) type ModeShapesData = studies::ModeShapes;
 /// Draw a `mode_shapes` result (paper Fig. 14): per mode v, w, φ·c/2 and u along the span, each
 /// scaled by `scale` (the animation's sin ωt; 1 for the still picture).
 #[wasm_bindgen]
-pub fn draw_mode_shapes(canvas_id: &str, data: JsValue, scale: f64) -> Result<(), JsError> {
+pub fn draw_mode_shapes(canvas_id: &str, data: JsValue, scale: f64, units: JsValue) -> Result<(), JsError> {
     let d: ModeShapesData = from_js(data, "mode-shape data")?;
-    plot::mode_shapes(canvas_id, &d, scale).map_err(err)
+    plot::mode_shapes(canvas_id, &d, scale, units_of(units)?).map_err(err)
 }
 
 pub(crate) type TailoringRowData = crate::flutter::TailoringRow;
@@ -394,29 +400,74 @@ pub fn draw_tailoring_map(
     plot::tailoring_map(canvas_id, &r, &fibers, &sigmas_deg, mach_min, mach_max, marker_fiber, marker_phase).map_err(err)
 }
 
-/// Display units of the flutter plots and mode shapes (conversion only): rotor speed `rpm` or
-/// `rad/s`, frequency `hz` or `rad/s`, damping `re_p` (Re p [1/s]) or `ratio` (−Re p/|p|).
-#[wasm_bindgen]
-pub fn set_display_units(rotor: &str, frequency: &str, damping: &str) -> Result<(), JsError> {
-    let u = plot::Units {
-        rotor_rad_s: match rotor {
+/// The page's display units, `{rotor, freq, damp}`: rotor speed `rpm` or `rad/s`, frequency `hz`
+/// or `rad/s`, damping `re_p` (Re p [1/s]), `ratio` (ζ = −Re p/|p|) or `g` (g = 2 Re p/|p|,
+/// NASTRAN's V-g convention). Every drawing call and read-out takes them (conversion only).
+#[derive(Debug, Deserialize)]
+struct UnitsSpec {
+    rotor: String,
+    freq: String,
+    damp: String,
+}
+
+fn units_of(value: JsValue) -> Result<plot::Units, JsError> {
+    let u: UnitsSpec = from_js(value, "display units")?;
+    Ok(plot::Units {
+        rotor_rad_s: match u.rotor.as_str() {
             "rpm" => false,
             "rad/s" => true,
             o => return Err(JsError::new(&format!("rotor speed unit must be rpm or rad/s, got “{o}”"))),
         },
-        frequency_rad_s: match frequency {
+        frequency_rad_s: match u.freq.as_str() {
             "hz" => false,
             "rad/s" => true,
             o => return Err(JsError::new(&format!("frequency unit must be hz or rad/s, got “{o}”"))),
         },
-        damping_ratio: match damping {
-            "re_p" => false,
-            "ratio" => true,
-            o => return Err(JsError::new(&format!("damping must be re_p or ratio, got “{o}”"))),
+        damping: match u.damp.as_str() {
+            "re_p" => plot::Damping::ReP,
+            "ratio" => plot::Damping::Ratio,
+            "g" => plot::Damping::G,
+            o => return Err(JsError::new(&format!("damping must be re_p, ratio or g, got “{o}”"))),
         },
-    };
-    plot::set_units(u);
-    Ok(())
+    })
+}
+
+/// The unit texts of `units` (axis titles, symbols, the damping formula and its unstable sign, the
+/// engine-order formula) for the page's captions, labels and read-outs.
+#[wasm_bindgen]
+pub fn unit_labels(units: JsValue) -> Result<JsValue, JsError> {
+    to_js(&units_of(units)?.labels())
+}
+
+/// Rotor speed `rpm` in the display unit of `units`.
+#[wasm_bindgen]
+pub fn rotor_display(rpm: f64, units: JsValue) -> Result<f64, JsError> {
+    Ok(units_of(units)?.rotor(rpm))
+}
+
+/// A rotor speed `value` given in the display unit of `units`, in rpm.
+#[wasm_bindgen]
+pub fn rotor_to_rpm(value: f64, units: JsValue) -> Result<f64, JsError> {
+    Ok(units_of(units)?.rotor_to_rpm(value))
+}
+
+/// Rotor speed `rpm` as text with its display unit ("8754 rpm", "916.7 rad/s").
+#[wasm_bindgen]
+pub fn rotor_text(rpm: f64, units: JsValue) -> Result<String, JsError> {
+    Ok(units_of(units)?.rotor_text(rpm))
+}
+
+/// Frequency `hz` as text with its display unit ("123.4 Hz", "775 rad/s").
+#[wasm_bindgen]
+pub fn frequency_text(hz: f64, units: JsValue) -> Result<String, JsError> {
+    Ok(units_of(units)?.frequency_text(hz))
+}
+
+/// The texts (title, axis titles, notes, onset label) of the last drawing on canvas `canvas_id`
+/// (the browser test reads them to check the units).
+#[wasm_bindgen]
+pub fn plot_texts(canvas_id: &str) -> Vec<String> {
+    plot::texts(canvas_id)
 }
 
 /// The last plot area of canvas `canvas_id` for hover read-outs: [left, right, top, bottom] in

@@ -4,7 +4,7 @@
 //! backing pixels, so every font size, margin and line width here is scaled by that ratio.
 
 use super::{LiftDeficiencyData, ModeShapesData, SectionData, Solution, SolutionOnset, SolutionRoot, TailoringRowData, XAxis};
-use std::cell::{Cell, RefCell};
+use std::cell::RefCell;
 use std::collections::HashMap;
 use crate::studies::{Campbell, FiberSweep, ModesReport};
 use plotters::coord::Shift;
@@ -54,6 +54,7 @@ fn open(id: &str) -> R<(Area, f64)> {
     let backend = CanvasBackend::with_canvas_object(canvas).ok_or_else(|| format!("#{id}: no 2d context"))?;
     let root = backend.into_drawing_area();
     root.fill(&WHITE).map_err(de)?;
+    TEXTS.with(|m| m.borrow_mut().remove(id));
     Ok((root, s.clamp(0.5, 4.0)))
 }
 
@@ -172,9 +173,8 @@ fn interpolate(xs: &[f64], ys: &[f64], x: f64) -> Option<f64> {
 }
 
 /// Frequencies against fibre sweep (paper Fig. 5), current fibre sweep marked.
-pub fn fiber_sweep(id: &str, sw: &FiberSweep, marker_deg: f64) -> R<()> {
+pub fn fiber_sweep(id: &str, sw: &FiberSweep, marker_deg: f64, u: Units) -> R<()> {
     let (root, s) = open(id)?;
-    let u = units();
     let mut shown = sw.clone();
     shown.points.iter_mut().flat_map(|p| p.frequencies_hz.iter_mut()).for_each(|v| *v = u.frequency(*v));
     let sw = &shown;
@@ -187,11 +187,9 @@ pub fn fiber_sweep(id: &str, sw: &FiberSweep, marker_deg: f64) -> R<()> {
     let d = decimals(ymax);
     let fy = move |v: &f64| format!("{v:.d$}");
     let fx = |v: &f64| format!("{v:.0}");
-    let title = if u.rotor_rad_s {
-        format!("Natural frequencies against fibre sweep at {:.1} rad/s", u.rotor(sw.rpm))
-    } else {
-        format!("Natural frequencies against fibre sweep at {:.0} rpm", sw.rpm)
-    };
+    let title = format!("Natural frequencies against fibre sweep at {}", u.rotor_text(sw.rpm));
+    note(id, &title);
+    note(id, u.frequency_desc());
     let mut chart = ChartBuilder::on(&root)
         .caption(title, caption_style(s))
         .margin_top(px(6.0, s))
@@ -254,14 +252,14 @@ pub fn fiber_sweep(id: &str, sw: &FiberSweep, marker_deg: f64) -> R<()> {
 }
 
 /// Campbell diagram: frequencies against rotor speed with engine-order lines f = n·rpm/60.
-pub fn campbell(id: &str, c: &Campbell, marker_rpm: f64) -> R<()> {
+pub fn campbell(id: &str, c: &Campbell, marker_rpm: f64, u: Units) -> R<()> {
     let (root, s) = open(id)?;
     // Display units (conversion only): rotor speed rpm or rad/s, frequency Hz or rad/s.
-    let u = units();
     let mut shown = c.clone();
     shown.rpm.iter_mut().for_each(|v| *v = u.rotor(*v));
     shown.frequencies_hz.iter_mut().flatten().for_each(|v| *v = u.frequency(*v));
     let c = &shown;
+    let marker_text = u.rotor_text(marker_rpm);
     let marker_rpm = u.rotor(marker_rpm);
     let order_slope = u.frequency(1.0 / 60.0) / u.rotor(1.0);
     let xmax = c.rpm.iter().copied().filter(|v| v.is_finite()).fold(0.0_f64, f64::max);
@@ -272,6 +270,9 @@ pub fn campbell(id: &str, c: &Campbell, marker_rpm: f64) -> R<()> {
     let fy = move |v: &f64| format!("{v:.d$}");
     let fx = move |v: &f64| format!("{v:.dx_$}");
     let title = format!("Campbell diagram at fibre sweep Λ_F = {:.0}°", c.fiber_deg);
+    note(id, &title);
+    note(id, u.labels().rotor_axis);
+    note(id, u.frequency_desc());
     let mut chart = ChartBuilder::on(&root)
         .caption(title, caption_style(s))
         .margin_top(px(6.0, s))
@@ -284,7 +285,7 @@ pub fn campbell(id: &str, c: &Campbell, marker_rpm: f64) -> R<()> {
         .map_err(de)?;
     chart
         .configure_mesh()
-        .x_desc(if u.rotor_rad_s { "Rotor speed Ω [rad/s]" } else { "Rotor speed [rpm]" })
+        .x_desc(u.labels().rotor_axis)
         .y_desc(u.frequency_desc())
         .house_style(13.0, s)
         .x_labels(8)
@@ -349,7 +350,8 @@ pub fn campbell(id: &str, c: &Campbell, marker_rpm: f64) -> R<()> {
             .map_err(de)?;
         let (mx, my) = chart.backend_coord(&(marker_rpm, 0.0));
         let style = font(12.0, s, &MARKER).pos(Pos::new(HPos::Right, VPos::Bottom));
-        let text = if u.rotor_rad_s { format!("{marker_rpm:.0} rad/s") } else { format!("{marker_rpm:.0} rpm") };
+        let text = marker_text;
+        note(id, &text);
         root.draw(&Text::new(text, (mx - px(4.0, s), my - px(4.0, s)), style))
             .map_err(de)?;
     }
@@ -358,11 +360,14 @@ pub fn campbell(id: &str, c: &Campbell, marker_rpm: f64) -> R<()> {
 }
 
 /// Frequencies of the modes at one setting, as a stem plot against mode number.
-pub fn modes(id: &str, r: &ModesReport, title: &str) -> R<()> {
+pub fn modes(id: &str, r: &ModesReport, title: &str, u: Units) -> R<()> {
     forget(id);
     let (root, s) = open(id)?;
+    note(id, title);
+    note(id, u.frequency_desc());
     let n = r.modes.len().max(1);
-    let ymax = y_limit(r.modes.iter().map(|m| &m.frequency_hz)) * 1.1;
+    let shown: Vec<f64> = r.modes.iter().map(|m| u.frequency(m.frequency_hz)).collect();
+    let ymax = y_limit(shown.iter()) * 1.1;
     let d = decimals(ymax);
     let fy = move |v: &f64| format!("{v:.d$}");
     let fx = |v: &f64| if (v - v.round()).abs() < 1e-9 && *v >= 1.0 { format!("{v:.0}") } else { String::new() };
@@ -379,7 +384,7 @@ pub fn modes(id: &str, r: &ModesReport, title: &str) -> R<()> {
     chart
         .configure_mesh()
         .x_desc("Mode number")
-        .y_desc("Frequency [Hz]")
+        .y_desc(u.frequency_desc())
         .house_style(13.0, s)
         .disable_x_mesh()
         .x_labels(n + 1)
@@ -390,20 +395,21 @@ pub fn modes(id: &str, r: &ModesReport, title: &str) -> R<()> {
         .map_err(de)?;
     let width = (3.0 * s).round().max(1.0) as u32;
     for (k, m) in r.modes.iter().enumerate() {
-        if !m.frequency_hz.is_finite() {
+        let f = shown[k];
+        if !f.is_finite() {
             continue;
         }
         let color = PALETTE[k % PALETTE.len()];
         let x = (k + 1) as f64;
         chart
-            .draw_series(LineSeries::new([(x, 0.0), (x, m.frequency_hz)], color.stroke_width(width)))
+            .draw_series(LineSeries::new([(x, 0.0), (x, f)], color.stroke_width(width)))
             .map_err(de)?;
         chart
-            .draw_series(std::iter::once(Circle::new((x, m.frequency_hz), px(5.0, s), color.filled())))
+            .draw_series(std::iter::once(Circle::new((x, f), px(5.0, s), color.filled())))
             .map_err(de)?;
-        let (lx, ly) = chart.backend_coord(&(x, m.frequency_hz));
+        let (lx, ly) = chart.backend_coord(&(x, f));
         let style = font(13.0, s, &color).pos(Pos::new(HPos::Center, VPos::Bottom));
-        let text = format!("{} {:.*} Hz", m.label, decimals(m.frequency_hz.abs()).min(3), m.frequency_hz);
+        let text = format!("{} {:.*} {}", m.label, decimals(f.abs()).min(3), f, u.labels().frequency);
         root.draw(&Text::new(text, (lx, ly - px(8.0, s)), style)).map_err(de)?;
     }
     root.present().map_err(de)
@@ -413,6 +419,8 @@ pub fn modes(id: &str, r: &ModesReport, title: &str) -> R<()> {
 pub fn message(id: &str, title: &str, text: &str) -> R<()> {
     forget(id);
     let (root, s) = open(id)?;
+    note(id, title);
+    note(id, text);
     let (w, h) = root.dim_in_pixel();
     root.draw(&Text::new(title.to_string(), (w as i32 / 2, px(14.0, s)), caption_style(s).pos(Pos::new(HPos::Center, VPos::Top))))
         .map_err(de)?;
@@ -452,19 +460,18 @@ pub enum Quantity {
 const ZERO: RGBColor = RGBColor(0x40, 0x40, 0x40);
 const SELECTED: RGBColor = RGBColor(0x70, 0x70, 0x70);
 
-fn x_of(x: XAxis, speed_m_s: f64, mach: f64, rpm: f64) -> f64 {
+fn x_of(x: XAxis, speed_m_s: f64, mach: f64, rpm: f64, u: Units) -> f64 {
     match x {
         XAxis::Mach => mach,
-        XAxis::Rpm => units().rotor(rpm),
+        XAxis::Rpm => u.rotor(rpm),
         XAxis::Speed => speed_m_s,
     }
 }
 
-fn x_desc(x: XAxis) -> &'static str {
+pub(crate) fn x_desc(x: XAxis, u: Units) -> &'static str {
     match x {
         XAxis::Mach => "Flight Mach number M [–]",
-        XAxis::Rpm if units().rotor_rad_s => "Rotor speed Ω [rad/s]",
-        XAxis::Rpm => "Rotor speed [rpm]",
+        XAxis::Rpm => u.labels().rotor_axis,
         XAxis::Speed => "Flight speed V [m/s]",
     }
 }
@@ -482,26 +489,35 @@ fn x_decimals(x: XAxis, span: f64) -> usize {
     }
 }
 
+/// The root of mode `r` at speed index `i` and its σ [deg]: of phase index `choice`, or for None
+/// the least stable σ (the σ of largest Re p, per mode and speed).
+fn pick(sol: &Solution, choice: Option<usize>, i: usize, r: usize) -> Option<(&SolutionRoot, f64)> {
+    match choice {
+        Some(n) => {
+            let ph = sol.phases.get(n)?;
+            Some((ph.speeds.get(i)?.roots.get(r)?, ph.sigma_deg))
+        }
+        None => sol
+            .phases
+            .iter()
+            .filter_map(|ph| Some((ph.speeds.get(i)?.roots.get(r)?, ph.sigma_deg)))
+            .max_by(|a, b| a.0.p[0].total_cmp(&b.0.p[0])),
+    }
+}
+
 /// Curves of one mode against the chosen abscissa: (x, y, converged) per speed. `choice` is a phase
 /// index, or None for the least stable σ (the σ of largest Re p, per mode and speed).
-fn mode_curve(sol: &Solution, choice: Option<usize>, r: usize, x: XAxis, q: Quantity) -> Vec<(f64, f64, bool)> {
+pub(crate) fn mode_curve(sol: &Solution, choice: Option<usize>, r: usize, x: XAxis, q: Quantity, u: Units) -> Vec<(f64, f64, bool)> {
     let Some(first) = sol.phases.first() else { return Vec::new() };
     (0..first.speeds.len())
         .filter_map(|i| {
-            let root = match choice {
-                Some(n) => sol.phases.get(n)?.speeds.get(i)?.roots.get(r)?,
-                None => sol
-                    .phases
-                    .iter()
-                    .filter_map(|ph| ph.speeds.get(i)?.roots.get(r))
-                    .max_by(|a, b| a.p[0].total_cmp(&b.p[0]))?,
-            };
+            let (root, _) = pick(sol, choice, i, r)?;
             let sp = &first.speeds[i];
             let y = match q {
-                Quantity::Frequency => units().frequency(root.frequency_hz),
-                Quantity::Damping => units().damping(root),
+                Quantity::Frequency => u.frequency(root.frequency_hz),
+                Quantity::Damping => u.damping(root),
             };
-            Some((x_of(x, sp.speed_m_s, sp.mach, sp.rpm), y, root.converged))
+            Some((x_of(x, sp.speed_m_s, sp.mach, sp.rpm, u), y, root.converged))
         })
         .collect()
 }
@@ -516,16 +532,16 @@ fn phase_text(sol: &Solution, choice: Option<usize>) -> String {
     }
 }
 
-fn onset_text(o: &SolutionOnset, labels: &[String]) -> String {
+fn onset_text(o: &SolutionOnset, labels: &[String], u: Units) -> String {
     let label = labels.get(o.mode.wrapping_sub(1)).map(String::as_str).unwrap_or("?");
-    format!("flutter M {:.3}, {:.1} Hz, {label}, σ {:.0}°", o.mach, o.frequency_hz, o.sigma_deg)
+    format!("flutter M {:.3}, {}, {label}, σ {:.0}°", o.mach, u.frequency_text(o.frequency_hz), o.sigma_deg)
 }
 
 /// Frequency [Hz] or damping Re p [1/s] of every mode against Mach/rpm/speed (paper Figs. 7–13),
 /// operating point `speed_index` marked by a vertical line, flutter point marked.
-pub fn flutter_vs_speed(id: &str, sol: &Solution, choice: Option<usize>, x: XAxis, speed_index: i32, q: Quantity) -> R<()> {
+pub fn flutter_vs_speed(id: &str, sol: &Solution, choice: Option<usize>, x: XAxis, speed_index: i32, q: Quantity, u: Units) -> R<()> {
     let (root, s) = open(id)?;
-    let curves: Vec<Vec<(f64, f64, bool)>> = (0..sol.labels.len()).map(|r| mode_curve(sol, choice, r, x, q)).collect();
+    let curves: Vec<Vec<(f64, f64, bool)>> = (0..sol.labels.len()).map(|r| mode_curve(sol, choice, r, x, q, u)).collect();
     let xs: Vec<f64> = curves.iter().flatten().map(|p| p.0).filter(|v| v.is_finite()).collect();
     let (mut x0, mut x1) = (xs.iter().copied().fold(f64::INFINITY, f64::min), xs.iter().copied().fold(f64::NEG_INFINITY, f64::max));
     if !(x0.is_finite() && x1.is_finite()) {
@@ -557,6 +573,13 @@ pub fn flutter_vs_speed(id: &str, sol: &Solution, choice: Option<usize>, x: XAxi
         Quantity::Damping => "Damping",
     };
     let title = format!("{what} at {}, Λ_F = {:.0}°", phase_text(sol, choice), sol.fiber_deg);
+    let y_title = match q {
+        Quantity::Frequency => u.frequency_desc(),
+        Quantity::Damping => u.damping_desc(),
+    };
+    note(id, &title);
+    note(id, x_desc(x, u));
+    note(id, y_title);
     let mut chart = ChartBuilder::on(&root)
         .caption(title, font(15.0, s, &INK))
         .margin_top(px(6.0, s))
@@ -569,11 +592,8 @@ pub fn flutter_vs_speed(id: &str, sol: &Solution, choice: Option<usize>, x: XAxi
         .map_err(de)?;
     chart
         .configure_mesh()
-        .x_desc(x_desc(x))
-        .y_desc(match q {
-            Quantity::Frequency => units().frequency_desc(),
-            Quantity::Damping => units().damping_desc(),
-        })
+        .x_desc(x_desc(x, u))
+        .y_desc(y_title)
         .house_style(12.0, s)
         .x_labels(7)
         .y_labels(7)
@@ -589,21 +609,22 @@ pub fn flutter_vs_speed(id: &str, sol: &Solution, choice: Option<usize>, x: XAxi
         // Where the flutter label is not: bottom left of the plot.
         let style = font(11.0, s, &ZERO).pos(Pos::new(HPos::Left, VPos::Bottom));
         let (zx, zy) = chart.backend_coord(&(x0, y0));
-        let note = if units().damping_ratio { "ratio < 0: unstable; > 0: stable" } else { "Re p > 0: unstable; < 0: stable" };
-        root.draw(&Text::new(note, (zx + px(4.0, s), zy - px(4.0, s)), style)).map_err(de)?;
+        let text = u.labels().damping_unstable;
+        note(id, text);
+        root.draw(&Text::new(text, (zx + px(4.0, s), zy - px(4.0, s)), style)).map_err(de)?;
     }
     // The selected operating point.
     if let Some(sp) = sol.phases.first().and_then(|ph| usize::try_from(speed_index).ok().and_then(|i| ph.speeds.get(i))) {
-        let xv = x_of(x, sp.speed_m_s, sp.mach, sp.rpm);
+        let xv = x_of(x, sp.speed_m_s, sp.mach, sp.rpm, u);
         chart
             .draw_series(DashedLineSeries::new([(xv, y0), (xv, y1)], px(5.0, s), px(4.0, s), SELECTED.stroke_width(thin)))
             .map_err(de)?;
     }
     let ends = root_curves(&mut chart, &curves, &sol.labels, width, 2.2, s)?;
     if let Some(o) = onset {
-        let xv = x_of(x, o.speed_m_s, o.mach, o.rpm);
+        let xv = x_of(x, o.speed_m_s, o.mach, o.rpm, u);
         let yv = match q {
-            Quantity::Frequency => units().frequency(o.frequency_hz),
+            Quantity::Frequency => u.frequency(o.frequency_hz),
             Quantity::Damping => 0.0,
         };
         chart
@@ -616,7 +637,9 @@ pub fn flutter_vs_speed(id: &str, sol: &Solution, choice: Option<usize>, x: XAxi
         let right = xv > x0 + 0.55 * (x1 - x0);
         let pos = Pos::new(if right { HPos::Right } else { HPos::Left }, VPos::Bottom);
         let dx = if right { -px(10.0, s) } else { px(10.0, s) };
-        root.draw(&Text::new(onset_text(&o, &sol.labels), (mx + dx, my - px(8.0, s)), font(12.0, s, &MARKER).pos(pos)))
+        let text = onset_text(&o, &sol.labels, u);
+        note(id, &text);
+        root.draw(&Text::new(text, (mx + dx, my - px(8.0, s)), font(12.0, s, &MARKER).pos(pos)))
             .map_err(de)?;
     }
     end_labels_sized(&root, ends, s, 12.0)?;
@@ -625,7 +648,7 @@ pub fn flutter_vs_speed(id: &str, sol: &Solution, choice: Option<usize>, x: XAxi
 
 /// Damping Re p [1/s] of every mode against interblade phase σ [deg] at one operating point
 /// (paper Figs. 9, 11, 13); σ = 360° repeats σ = 0 (the phase is periodic).
-pub fn damping_vs_phase(id: &str, sol: &Solution, speed_index: usize, choice: Option<usize>) -> R<()> {
+pub fn damping_vs_phase(id: &str, sol: &Solution, speed_index: usize, choice: Option<usize>, u: Units) -> R<()> {
     let nph = sol.phases.len();
     if nph < 2 {
         return message(
@@ -636,7 +659,7 @@ pub fn damping_vs_phase(id: &str, sol: &Solution, speed_index: usize, choice: Op
     }
     let (root, s) = open(id)?;
     let sp = sol.phases.first().and_then(|ph| ph.speeds.get(speed_index)).ok_or_else(|| format!("speed index {speed_index} out of range"))?;
-    let at = |j: usize, r: usize| sol.phases[j].speeds.get(speed_index).and_then(|v| v.roots.get(r)).map(|root| (units().damping(root), root.converged));
+    let at = |j: usize, r: usize| sol.phases[j].speeds.get(speed_index).and_then(|v| v.roots.get(r)).map(|root| (u.damping(root), root.converged));
     let mut curves: Vec<Vec<(f64, f64, bool)>> = Vec::new();
     for r in 0..sol.labels.len() {
         let mut c: Vec<(f64, f64, bool)> = (0..nph).filter_map(|j| at(j, r).map(|(y, ok)| (sol.phases[j].sigma_deg, y, ok))).collect();
@@ -661,7 +684,13 @@ pub fn damping_vs_phase(id: &str, sol: &Solution, speed_index: usize, choice: Op
         (0..=8).map(|j| 45.0 * j as f64).collect()
     };
     // Short enough to clear the PNG/CSV buttons at 1280×720; the speed is in the operating-point label.
-    let title = format!("Damping vs σ at M {:.3}, {:.0} rpm", sp.mach, sp.rpm);
+    let title = if sp.rpm > 0.0 {
+        format!("Damping vs σ at M {:.3}, {}", sp.mach, u.rotor_text(sp.rpm))
+    } else {
+        format!("Damping vs σ at M {:.3}", sp.mach)
+    };
+    note(id, &title);
+    note(id, u.damping_desc());
     let mut chart = ChartBuilder::on(&root)
         .caption(title, font(15.0, s, &INK))
         .margin_top(px(6.0, s))
@@ -675,7 +704,7 @@ pub fn damping_vs_phase(id: &str, sol: &Solution, speed_index: usize, choice: Op
     chart
         .configure_mesh()
         .x_desc("Interblade phase σ [deg]")
-        .y_desc(units().damping_desc())
+        .y_desc(u.damping_desc())
         .house_style(12.0, s)
         .disable_x_mesh()
         .x_labels(0)
@@ -712,7 +741,7 @@ pub fn damping_vs_phase(id: &str, sol: &Solution, speed_index: usize, choice: Op
     // Unstable roots at this speed: ring them.
     for curve in &curves {
         chart
-            .draw_series(curve.iter().filter(|p| units().is_unstable(p.1) && p.0 < 360.0).map(|&(xv, yv, _)| Circle::new((xv, yv), px(6.5, s), MARKER.stroke_width(width))))
+            .draw_series(curve.iter().filter(|p| u.is_unstable(p.1) && p.0 < 360.0).map(|&(xv, yv, _)| Circle::new((xv, yv), px(6.5, s), MARKER.stroke_width(width))))
             .map_err(de)?;
     }
     end_labels_sized(&root, ends, s, 12.0)?;
@@ -963,76 +992,177 @@ pub fn section_vs_phase(id: &str, d: &SectionData, parts: &str) -> R<()> {
 
 // ---- display units (conversion only) and hover mapping --------------------------------------------
 
-/// Display units of the flutter plots and mode shapes.
-#[derive(Debug, Clone, Copy, Default)]
+/// How damping is shown (conversion of the p-k root p = λ + iω only).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub enum Damping {
+    /// Re p [1/s]; positive: unstable.
+    #[default]
+    ReP,
+    /// The damping ratio ζ = −Re p/|p| [–]; negative: unstable.
+    Ratio,
+    /// The structural-damping style g = 2 Re p/|p| [–] of NASTRAN's V-g plots: positive, unstable,
+    /// so flutter is an upward crossing of zero.
+    G,
+}
+
+/// Display units of every plot and read-out (rotor speed, frequency, damping), passed by the page
+/// with each drawing call.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Units {
     pub rotor_rad_s: bool,
     pub frequency_rad_s: bool,
-    pub damping_ratio: bool,
+    pub damping: Damping,
+}
+
+/// The unit texts of one `Units` setting, for the plots and for the page's captions and inputs.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct UnitLabels {
+    /// "rpm" or "rad/s".
+    pub rotor: &'static str,
+    /// Rotor-speed axis title.
+    pub rotor_axis: &'static str,
+    /// Short symbol with unit for read-outs: "rpm" or "Ω [rad/s]".
+    pub rotor_symbol: &'static str,
+    /// "Hz" or "rad/s".
+    pub frequency: &'static str,
+    /// Frequency axis title.
+    pub frequency_axis: &'static str,
+    /// Short symbol with unit for read-outs: "f [Hz]" or "ω [rad/s]".
+    pub frequency_symbol: &'static str,
+    /// The frequency of a p-k root in these units: "Im p/2π [Hz]" or "Im p [rad/s]".
+    pub frequency_of_root: &'static str,
+    /// Engine-order lines in these units: "f = n·rpm/60", …
+    pub engine_order: &'static str,
+    /// Damping axis title.
+    pub damping_axis: &'static str,
+    /// Short symbol with unit for read-outs.
+    pub damping_symbol: &'static str,
+    /// The damping quantity with its formula, unit and unstable sign, for captions.
+    pub damping_caption: &'static str,
+    /// Which sign is unstable, for captions and the plots' note.
+    pub damping_unstable: &'static str,
 }
 
 impl Units {
-    fn rotor(&self, rpm: f64) -> f64 {
+    /// Rotor speed `rpm` in the display unit.
+    pub fn rotor(&self, rpm: f64) -> f64 {
         if self.rotor_rad_s {
             rpm * std::f64::consts::PI / 30.0
         } else {
             rpm
         }
     }
-    fn frequency(&self, hz: f64) -> f64 {
+    /// A rotor speed in the display unit back to rpm.
+    pub fn rotor_to_rpm(&self, v: f64) -> f64 {
+        if self.rotor_rad_s {
+            v * 30.0 / std::f64::consts::PI
+        } else {
+            v
+        }
+    }
+    /// Frequency `hz` in the display unit.
+    pub fn frequency(&self, hz: f64) -> f64 {
         if self.frequency_rad_s {
             hz * 2.0 * std::f64::consts::PI
         } else {
             hz
         }
     }
-    fn frequency_desc(&self) -> &'static str {
-        if self.frequency_rad_s {
-            "Frequency ω [rad/s]"
+    /// A rotor speed with its unit, for titles and read-outs ("8754 rpm", "916.7 rad/s").
+    pub fn rotor_text(&self, rpm: f64) -> String {
+        if self.rotor_rad_s {
+            format!("{:.1} rad/s", self.rotor(rpm))
         } else {
-            "Frequency [Hz]"
+            format!("{rpm:.0} rpm")
         }
     }
-    /// Re p [1/s], or the damping ratio −Re p/|p|.
-    fn damping(&self, r: &SolutionRoot) -> f64 {
-        if self.damping_ratio {
-            let m = r.p[0].hypot(r.p[1]);
-            if m > 0.0 {
-                -r.p[0] / m
-            } else {
-                f64::NAN
-            }
+    /// A frequency with its unit ("123.4 Hz", "775 rad/s").
+    pub fn frequency_text(&self, hz: f64) -> String {
+        if self.frequency_rad_s {
+            format!("{:.0} rad/s", self.frequency(hz))
         } else {
-            r.p[0]
+            format!("{hz:.1} Hz")
         }
+    }
+    fn frequency_desc(&self) -> &'static str {
+        self.labels().frequency_axis
+    }
+    /// The damping of root p = [Re, Im] in the display convention.
+    pub fn damping_of(&self, p: [f64; 2]) -> f64 {
+        let m = p[0].hypot(p[1]);
+        match self.damping {
+            Damping::ReP => p[0],
+            Damping::Ratio if m > 0.0 => -p[0] / m,
+            Damping::G if m > 0.0 => 2.0 * p[0] / m,
+            _ => f64::NAN,
+        }
+    }
+    fn damping(&self, r: &SolutionRoot) -> f64 {
+        self.damping_of(r.p)
     }
     fn damping_desc(&self) -> &'static str {
-        if self.damping_ratio {
-            "Damping ratio −Re p/|p| [–]"
-        } else {
-            "Damping Re p [1/s]"
-        }
+        self.labels().damping_axis
     }
     fn is_unstable(&self, d: f64) -> bool {
-        if self.damping_ratio {
-            d < 0.0
+        match self.damping {
+            Damping::Ratio => d < 0.0,
+            Damping::ReP | Damping::G => d > 0.0,
+        }
+    }
+    pub fn labels(&self) -> UnitLabels {
+        let (rotor, rotor_axis, rotor_symbol) =
+            if self.rotor_rad_s { ("rad/s", "Rotor speed Ω [rad/s]", "Ω [rad/s]") } else { ("rpm", "Rotor speed [rpm]", "rpm") };
+        let (frequency, frequency_axis, frequency_symbol, frequency_of_root) = if self.frequency_rad_s {
+            ("rad/s", "Frequency ω [rad/s]", "ω [rad/s]", "Im p [rad/s]")
         } else {
-            d > 0.0
+            ("Hz", "Frequency [Hz]", "f [Hz]", "Im p/2π [Hz]")
+        };
+        let engine_order = match (self.frequency_rad_s, self.rotor_rad_s) {
+            (false, false) => "f = n·rpm/60",
+            (false, true) => "f = n·Ω/2π",
+            (true, false) => "ω = n·rpm·π/30",
+            (true, true) => "ω = n·Ω",
+        };
+        let (damping_axis, damping_symbol, damping_caption, damping_unstable) = match self.damping {
+            Damping::ReP => ("Damping Re p [1/s]", "Re p [1/s]", "Damping Re p [1/s] (Re p > 0: unstable)", "Re p > 0: unstable"),
+            Damping::Ratio => ("Damping ratio ζ = −Re p/|p| [–]", "ζ", "Damping ratio ζ = −Re p/|p| [–] (ζ < 0: unstable)", "ζ < 0: unstable"),
+            Damping::G => (
+                "Damping g = 2 Re p/|p| [–]",
+                "g",
+                "Damping g = 2 Re p/|p| [–] (NASTRAN V-g convention: g > 0: unstable, flutter is an upward crossing of zero)",
+                "g > 0: unstable",
+            ),
+        };
+        UnitLabels {
+            rotor,
+            rotor_axis,
+            rotor_symbol,
+            frequency,
+            frequency_axis,
+            frequency_symbol,
+            frequency_of_root,
+            engine_order,
+            damping_axis,
+            damping_symbol,
+            damping_caption,
+            damping_unstable,
         }
     }
 }
 
 thread_local! {
-    static UNITS: Cell<Units> = Cell::new(Units::default());
     static COORDS: RefCell<HashMap<String, [f64; 8]>> = RefCell::new(HashMap::new());
+    static TEXTS: RefCell<HashMap<String, Vec<String>>> = RefCell::new(HashMap::new());
 }
 
-pub fn set_units(u: Units) {
-    UNITS.with(|c| c.set(u));
+/// Remember a text drawn on canvas `id` (titles, axis titles, notes) for `texts`.
+fn note(id: &str, text: impl Into<String>) {
+    TEXTS.with(|m| m.borrow_mut().entry(id.to_string()).or_default().push(text.into()));
 }
 
-fn units() -> Units {
-    UNITS.with(|c| c.get())
+/// The texts (titles, axis titles, notes, onset labels) of the last drawing on canvas `id`.
+pub fn texts(id: &str) -> Vec<String> {
+    TEXTS.with(|m| m.borrow().get(id).cloned().unwrap_or_default())
 }
 
 /// Keep the plot area of `id` for hover read-outs (`coords`).
@@ -1057,7 +1187,7 @@ const SHAPE_COLORS: [RGBColor; 4] = [PALETTE[0], PALETTE[1], PALETTE[2], PALETTE
 
 /// Lead v, flap w, torsion φ·c/2 and elongation u of the first four modes along the span, one panel
 /// per mode, each shape multiplied by `scale`.
-pub fn mode_shapes(id: &str, d: &ModeShapesData, scale: f64) -> R<()> {
+pub fn mode_shapes(id: &str, d: &ModeShapesData, scale: f64, u: Units) -> R<()> {
     forget(id);
     let (root, s) = open(id)?;
     let scale = if scale.is_finite() { scale.clamp(-1.0, 1.0) } else { 1.0 };
@@ -1081,9 +1211,9 @@ pub fn mode_shapes(id: &str, d: &ModeShapesData, scale: f64) -> R<()> {
             area.draw(&Text::new("(no mode)", (px(20.0, s), px(30.0, s)), font(13.0, s, &MUTED))).map_err(de)?;
             continue;
         };
-        let f = units().frequency(mode.frequency_hz);
-        let fu = if units().frequency_rad_s { "rad/s" } else { "Hz" };
-        let title = format!("{} ({}) {:.1} {fu} · coupling {:.1e}", m + 1, mode.label, f, mode.coupling);
+        let f = u.frequency(mode.frequency_hz);
+        let title = format!("{} ({}) {:.1} {} · coupling {:.1e}", m + 1, mode.label, f, u.labels().frequency, mode.coupling);
+        note(id, &title);
         let mut chart = ChartBuilder::on(area)
             .caption(title, font(13.0, s, &INK))
             .margin(px(4.0, s))

@@ -7,8 +7,10 @@
 import { test, before, after } from "node:test";
 import assert from "node:assert/strict";
 import { createServer } from "node:http";
-import { readFile, mkdir, stat } from "node:fs/promises";
-import { fileURLToPath } from "node:url";
+import { readFile, mkdir, stat, mkdtemp, rm } from "node:fs/promises";
+import { execFileSync } from "node:child_process";
+import { fileURLToPath, pathToFileURL } from "node:url";
+import os from "node:os";
 import path from "node:path";
 import { chromium } from "playwright-core";
 
@@ -23,13 +25,18 @@ let server, url, browser, page;
 const pageErrors = [];
 const consoleErrors = [];
 
-/** Minimal static server for the repository root (used only when PROPFLUTTER_URL is unset). */
-async function serveRoot() {
+/**
+ * Minimal static server of folder `dir` under the URL path `prefix` (the repository root when
+ * PROPFLUTTER_URL is unset; the folder of scripts/build-site.sh under a sub-path).
+ */
+async function serveRoot(dir = root, prefix = "/") {
   const types = { ".html": "text/html", ".js": "text/javascript", ".css": "text/css", ".wasm": "application/wasm", ".json": "application/json" };
   const s = createServer(async (req, res) => {
-    const rel = decodeURIComponent(new URL(req.url, "http://x").pathname);
-    const file = path.join(root, rel.endsWith("/") ? rel + "index.html" : rel);
-    if (!file.startsWith(root)) { res.writeHead(403).end(); return; }
+    const pathname = decodeURIComponent(new URL(req.url, "http://x").pathname);
+    if (!pathname.startsWith(prefix)) { res.writeHead(404).end("not found"); return; }
+    const rel = "/" + pathname.slice(prefix.length);
+    const file = path.join(dir, rel.endsWith("/") ? rel + "index.html" : rel);
+    if (!file.startsWith(dir)) { res.writeHead(403).end(); return; }
     try {
       const body = await readFile(file);
       res.writeHead(200, { "content-type": types[path.extname(file)] ?? "application/octet-stream", "cache-control": "no-store" });
@@ -370,6 +377,18 @@ test("units: rad/s, damping ratio and hover read-outs", async () => {
   await page.waitForFunction((n) => window.__propflutter.flutter.drawCount > n, f0.drawCount);
   const img1 = await images(FLUTTER_PLOTS);
   assert.notEqual(img1["flutter-damping-plot"], img0["flutter-damping-plot"], "damping ratio not drawn");
+  // Captions and the texts drawn in the plots follow the units (the core's unit texts).
+  const caps = () => page.evaluate(() => Object.fromEntries(["fiber-caption", "campbell-caption", "flutter-frequency-caption", "flutter-damping-caption",
+    "flutter-phase-caption", "rpm-label"].map((id) => [id, document.getElementById(id).textContent])));
+  const texts = (id) => page.evaluate((id) => window.__propflutter.plotTexts(id).join(" | "), id);
+  let cap = await caps();
+  assert.match(cap["flutter-damping-caption"], /Damping ratio ζ = −Re p\/\|p\| \[–\].*ζ < 0: unstable/);
+  assert.match(cap["flutter-phase-caption"], /^Damping ratio ζ = −Re p\/\|p\|/);
+  assert.doesNotMatch(cap["flutter-damping-caption"] + cap["flutter-phase-caption"], /Re p \[1\/s\]/);
+  assert.match(await texts("flutter-damping-plot"), /Damping ratio ζ = −Re p\/\|p\| \[–\].*ζ < 0: unstable/);
+  assert.match(await texts("flutter-phase-plot"), /Damping ratio ζ/);
+  const rpm0 = Number(await page.locator("#rpm").inputValue());
+  assert.match(cap["rpm-label"], /\[rpm\]$/);
   const camp0 = (await canvases()).campbell;
   const cd = (await probe()).campbellDrawCount;
   await page.locator("input[name=u-rotor][value='rad/s']").check();
@@ -377,6 +396,30 @@ test("units: rad/s, damping ratio and hover read-outs", async () => {
   await page.waitForFunction((n) => window.__propflutter.campbellDrawCount >= n + 2, cd);
   assert.notEqual((await canvases()).campbell, camp0, "the Campbell diagram did not change units");
   assert.match(await page.locator("#speed-value").textContent(), /rad\/s/);
+  await page.waitForFunction((n) => window.__propflutter.flutter.drawCount > n, (await flutterProbe()).drawCount - 1);
+  await page.waitForFunction(() => window.__propflutter.idle());
+  cap = await caps();
+  assert.match(cap["rpm-label"], /\[rad\/s\]$/);
+  assert.ok(Math.abs(Number(await page.locator("#rpm").inputValue()) - rpm0 * Math.PI / 30) < 0.06, "the rotor-speed box is not in rad/s");
+  assert.match(cap["fiber-caption"], /^Natural frequencies \[rad\/s\]/);
+  assert.match(cap["campbell-caption"], /frequencies \[rad\/s\] against rotor speed \[rad\/s\], with engine-order lines ω = n·Ω/);
+  assert.match(cap["flutter-frequency-caption"], /Im p \[rad\/s\]/);
+  for (const id of FLUTTER_PLOTS) assert.doesNotMatch(await texts(id), /Hz|rpm/, `${id} still shows Hz or rpm`);
+  assert.match(await texts("flutter-phase-plot"), /^Damping vs σ at M \d\.\d{3}, \d+\.\d rad\/s/);
+  assert.match(await texts("flutter-frequency-plot"), /Frequency ω \[rad\/s\]/);
+  if ((await flutterProbe()).onset) assert.match(await texts("flutter-damping-plot"), /flutter M \d\.\d{3}, \d+ rad\/s/);
+  assert.match(await texts("campbell-plot"), /Rotor speed Ω \[rad\/s\].*Frequency ω \[rad\/s\]/);
+  // The V-g convention: g = 2 Re p/|p|, positive unstable.
+  let fd = (await flutterProbe()).drawCount;
+  await page.locator("input[name=u-damp][value=g]").check();
+  await page.waitForFunction((n) => window.__propflutter.flutter.drawCount > n, fd);
+  cap = await caps();
+  assert.match(cap["flutter-damping-caption"], /^Damping g = 2 Re p\/\|p\| \[–\] \(NASTRAN V-g convention: g > 0: unstable, flutter is an upward crossing of zero\)/);
+  assert.match(await texts("flutter-damping-plot"), /Damping g = 2 Re p\/\|p\| \[–\].*g > 0: unstable/);
+  await urlMatches(/damp=g/);
+  fd = (await flutterProbe()).drawCount;
+  await page.locator("input[name=u-damp][value=ratio]").check();
+  await page.waitForFunction((n) => window.__propflutter.flutter.drawCount > n, fd);
   if ((await flutterProbe()).onset) assert.match(await page.locator("#flutter-onset").textContent(), /\d+\.\d rad\/s · .* \d+ rad\/s · mode/);
   await urlMatches(/rotor=rad(%2F|\/)s/);
   await urlMatches(/damp=ratio/);
@@ -396,6 +439,10 @@ test("units: rad/s, damping ratio and hover read-outs", async () => {
   void box;
   for (const [n, v] of [["u-damp", "re_p"], ["u-rotor", "rpm"], ["u-freq", "hz"]]) await page.locator(`input[name=${n}][value='${v}']`).check();
   await page.mouse.move(1, 1);
+  cap = await caps();
+  assert.match(cap["fiber-caption"], /^Natural frequencies \[Hz\]/);
+  assert.match(cap["flutter-damping-caption"], /^Damping Re p \[1\/s\] \(Re p > 0: unstable\)/);
+  assert.equal(Number(await page.locator("#rpm").inputValue()), rpm0);
 });
 
 test("the URL keeps the view: a link reproduces it", async () => {
@@ -676,14 +723,20 @@ test("uniform-beam: slider disabled, Campbell diagram drawn", async () => {
   assert.ok(await page.locator("#fiber").isDisabled());
   assert.match(await page.locator("#status").textContent(), /Campbell \(\d+ speeds\): \d+\.\d ms/);
   assert.equal((await probe()).lastError, null);
-  // The nondimensional beam has no aerodynamic model: the flutter section shows the core's message
-  // in its own box (not the page's error box), or a solution if the core can give one.
-  await page.waitForFunction(() => window.__propflutter.flutter.fiberDeg !== null || window.__propflutter.flutter.error, null, { timeout: 60_000 });
+  // The nondimensional beam has no aerodynamic model: a neutral note (no red box, no flutter set-up)
+  // and no operating-point read-out.
+  await page.waitForFunction(() => window.__propflutter.flutter.note !== null && window.__propflutter.idle(), null, { timeout: 30_000 });
   const f = await flutterProbe();
-  if (f.error) {
-    assert.ok(await page.locator("#flutter-error").isVisible());
-    assert.match(await page.locator("#flutter-onset").textContent(), /not available/);
-  }
+  assert.equal(f.error, null);
+  assert.match(f.note, /structural benchmark with no aerodynamic model/);
+  assert.ok(await page.locator("#flutter-error").isHidden(), "a red flutter error box for uniform-beam");
+  assert.ok(await page.locator("#error").isHidden());
+  assert.match(await page.locator("#flutter-onset").textContent(), /does not apply — a structural benchmark without aerodynamics/);
+  assert.equal(await page.locator("#flutter-onset").getAttribute("class"), "onset na");
+  assert.equal(await page.locator("#speed-value").textContent(), "–");
+  assert.ok(await page.locator("#validity").isHidden());
+  assert.ok(await page.locator("#flutter-progress-box").isHidden());
+  assert.match(await page.evaluate(() => window.__propflutter.plotTexts("flutter-damping-plot").join(" ")), /^No aerodynamics in this case/);
   assert.equal((await probe()).lastError, null, "a flutter failure must not use the page's error box");
   await page.screenshot({ path: path.join(here, "page-uniform-beam.png") });
 });
@@ -748,6 +801,45 @@ test("validity: a line beyond the model's range is flagged with the core's warni
   assert.match(await page.locator("#validity").textContent(), /Outside the model's range: /);
   console.log(`validity at mach_max 0.83: ${(await page.locator("#validity").textContent()).slice(0, 240)}`);
   await page.locator("#case-editor").evaluate((d) => { d.open = false; });
+});
+
+test("deployment: the build-site.sh folder works from a sub-path; a missing module or file:// says what to do", { timeout: 120_000 }, async () => {
+  const dir = await mkdtemp(path.join(os.tmpdir(), "propflutter-site-"));
+  execFileSync("bash", [path.join(root, "scripts", "build-site.sh"), "--no-build", dir], { stdio: "pipe" });
+  for (const f of ["index.html", "README.md", "www/main.js", "www/worker.js", "www/style.css", "www/pkg/propflutter.js", "www/pkg/propflutter_bg.wasm",
+    "presets/sr3.json", "presets/goland.json", "presets/uniform-beam.json"]) assert.ok((await stat(path.join(dir, f))).size > 0, `${f} missing in the site folder`);
+  const site = await serveRoot(dir, "/deep/sub/path/");
+  const base = `http://127.0.0.1:${site.address().port}/deep/sub/path/`;
+  try {
+    const p = await browser.newPage({ viewport: { width: 1280, height: 720 } });
+    const errs = [];
+    p.on("pageerror", (e) => errs.push(String(e)));
+    await p.goto(base);
+    await p.waitForFunction(() => window.__propflutter?.ready === true && window.__propflutter.preset === "sr3" && !window.__propflutter.busy, null, { timeout: 60_000 });
+    assert.ok(await p.locator("#load-error").isHidden());
+    assert.equal((await p.evaluate(() => window.__propflutter.lastError)), null);
+    await p.close();
+    assert.deepEqual(errs, []);
+    // The module missing (www/pkg is built, not checked in): a visible message with what to do.
+    const q = await browser.newPage({ viewport: { width: 1280, height: 720 } });
+    await q.route("**/www/pkg/**", (r) => r.fulfill({ status: 404, body: "not found" }));
+    await q.goto(base);
+    await q.locator("#load-error").waitFor({ state: "visible", timeout: 20_000 });
+    const text = await q.locator("#load-error").textContent();
+    assert.match(text, /The WebAssembly module could not load \(www\/pkg\/propflutter\.js/);
+    assert.match(text, /bash scripts\/serve\.sh/);
+    assert.match(text, /bash scripts\/build-site\.sh/);
+    assert.match(await q.locator("#status").textContent(), /could not start/);
+    // Opened from a file: the same box, saying so.
+    await q.unroute("**/www/pkg/**");
+    await q.goto(pathToFileURL(path.join(dir, "index.html")).href);
+    await q.locator("#load-error").waitFor({ state: "visible", timeout: 20_000 });
+    assert.match(await q.locator("#load-error").textContent(), /opened from a file \(file:\/\/\).*serve the folder over http/);
+    await q.close();
+  } finally {
+    await new Promise((ok) => site.close(ok));
+    await rm(dir, { recursive: true, force: true });
+  }
 });
 
 test("no uncaught page errors and no console errors", () => {
