@@ -23,7 +23,7 @@ const ui = {
   rpm: $("rpm"), description: $("description"), error: $("error"), status: $("status"),
   fiberPlot: $("fiber-plot"), campbellPlot: $("campbell-plot"),
   caseJson: $("case-json"), applyCase: $("apply-case"), caseFile: $("case-file"), download: $("download-case"),
-  caseError: $("case-error"), caseEditor: $("case-editor"),
+  caseError: $("case-error"), caseEditor: $("case-editor"), linkNote: $("link-note"),
   version: $("version"), campbellCaption: $("campbell-caption"),
   busy: $("busy"), busyText: $("busy-text"),
   // flutter
@@ -86,6 +86,7 @@ const state = {
   fiber: 0, rpm: 0, campbellRpmMax: 0, campbellSteps: CAMPBELL_STEPS, campbellWant: CAMPBELL_STEPS,
   timing: { sweep: null, campbell: null, draw: null },
   restore: null, // settings from the URL, applied when the case is loaded
+  caseLink: null, // an edited case, compressed for the link (null for a preset)
 };
 
 const message = (e) => (e instanceof Error ? e.message : String(e));
@@ -327,6 +328,13 @@ async function loadCase(source) {
   clearError();
   state.source = source;
   state.info = info;
+  // An edited case goes into the link, compressed (the URL is written once it is ready).
+  state.caseLink = null;
+  showLinkNote();
+  if (!PRESETS.includes(source)) {
+    encodeCase(source).then((l) => { if (token === loadToken) { state.caseLink = l; updateHash(); } },
+      (e) => { if (token === loadToken) showLinkNote(`The link cannot hold this case (${message(e)}): download the case file to share it.`); });
+  }
   state.sweep = state.campbell = state.modes = state.shapes = null;
   probe.busy = true;
 
@@ -553,6 +561,7 @@ function writeHash() {
   if (!state.info || state.restore) return;
   const p = new URLSearchParams();
   if (PRESETS.includes(state.source)) p.set("preset", state.source);
+  else if (!state.caseLink) return; // an edited case: wait for its compressed text
   if (state.info?.has_material) p.set("fiber", String(state.fiber));
   if (state.info?.has_material && state.info.rotating) p.set("rpm", String(Number(state.rpm.toFixed(1))));
   p.set("phase", phaseIndex() < 0 ? "least" : String(phaseIndex()));
@@ -563,7 +572,50 @@ function writeHash() {
   if (ui.secRadius.selectedIndex >= 0) p.set("sec", String(ui.secRadius.selectedIndex));
   p.set("secm", ui.secMach.value); p.set("seck", ui.secK.value); p.set("parts", ui.secParts.value);
   if (ui.animate.checked) p.set("anim", "1");
+  if (!PRESETS.includes(state.source)) p.set("case", state.caseLink); // last: the long one
   history.replaceState(null, "", "#" + p.toString());
+  if (state.caseLink) {
+    const n = location.href.length;
+    showLinkNote(n > LINK_WARN ? `The link holds the edited case, compressed, and is ${n} characters long: ` +
+      `some mail and chat tools cut links beyond about ${LINK_WARN} characters, so download the case file to share it safely.` : null);
+  }
+}
+
+/** Links longer than this are flagged (some mail and chat tools cut them). */
+const LINK_WARN = 8000;
+
+function showLinkNote(text) {
+  ui.linkNote.hidden = !text;
+  ui.linkNote.textContent = text || "";
+}
+
+const b64url = (bytes) => { let bin = ""; for (const b of bytes) bin += String.fromCharCode(b); return btoa(bin).replace(/\+/g, "-").replace(/\//g, "_").replace(/=+$/, ""); };
+const unb64url = (text) => { const b = text.replace(/-/g, "+").replace(/_/g, "/"); return Uint8Array.from(atob(b + "=".repeat((4 - b.length % 4) % 4)), (c) => c.charCodeAt(0)); };
+
+/** Case JSON text → deflate-raw (CompressionStream) → base64url, for the link's `case=`. */
+async function encodeCase(text) {
+  const json = JSON.stringify(JSON.parse(text));
+  const stream = new Blob([json]).stream().pipeThrough(new CompressionStream("deflate-raw"));
+  return b64url(new Uint8Array(await new Response(stream).arrayBuffer()));
+}
+
+/** The inverse of `encodeCase`. */
+async function decodeCase(link) {
+  const stream = new Blob([unb64url(link)]).stream().pipeThrough(new DecompressionStream("deflate-raw"));
+  return new Response(stream).text();
+}
+
+/** The case a link asks for: its edited case (`case=`) if any, else its preset. */
+async function sourceOfHash(h) {
+  if (!h.caseLink) return h.preset;
+  try {
+    const text = await decodeCase(h.caseLink);
+    ui.caseJson.value = text;
+    return text;
+  } catch (e) {
+    showError(`the link's case could not be read (${message(e)}); showing the preset ${h.preset}`, "Link");
+    return h.preset;
+  }
 }
 
 function readHash() {
@@ -582,6 +634,7 @@ function readHash() {
     seck: num("seck") != null ? p.get("seck") : null, parts: p.get("parts"),
     anim: p.get("anim") === "1",
     rpm: num("rpm") != null && num("rpm") >= 0 ? num("rpm") : null,
+    caseLink: p.get("case") || null,
   };
 }
 
@@ -941,29 +994,36 @@ function xAxis() {
 }
 
 /** Draw the three flutter plots from the last solution, one per task; `then` after the last. */
+const FLUTTER_IDS = ["flutter-frequency-plot", "flutter-damping-plot", "flutter-phase-plot"];
+
+/** Draw flutter plot `k` (0 frequency, 1 damping, 2 damping against σ) from the last solution. */
+function drawFlutterPlot(k) {
+  const sol = flutter.solution, ids = FLUTTER_IDS;
+  if (!sol) {
+    if (flutter.message) pf.draw_message(ids[k], ...flutter.message);
+    return;
+  }
+  const phase = phaseIndex(), speed = Number(ui.speed.value), x = xAxis();
+  try {
+    if (k === 0) pf.draw_flutter_frequency(ids[0], sol, phase, x, speed, units);
+    if (k === 1) pf.draw_flutter_damping(ids[1], sol, phase, x, speed, units);
+    if (k === 2) pf.draw_damping_vs_phase(ids[2], sol, speed, phase, units);
+  } catch (e) {
+    flutterError(`Drawing the flutter plots failed: ${message(e)}`);
+  }
+  if (k === 0) {
+    const nums = [];
+    for (const ph of sol.phases) for (const sp of ph.speeds) for (const r of sp.roots) nums.push(r.p[0], r.p[1], r.frequency_hz);
+    for (const id of ids) plotted(id, nums);
+  }
+}
+
+/** Draw the three flutter plots from the last solution, one per task; `then` after the last. */
 function scheduleFlutterDraw(then) {
-  const ids = [ui.freqPlot.id, ui.dampPlot.id, ui.phasePlot.id];
   let t = 0;
   const one = (k) => () => {
-    const sol = flutter.solution;
     const t0 = performance.now();
-    if (!sol) {
-      if (flutter.message) pf.draw_message(ids[k], ...flutter.message);
-    } else {
-      const phase = phaseIndex(), speed = Number(ui.speed.value), x = xAxis();
-      try {
-        if (k === 0) pf.draw_flutter_frequency(ids[0], sol, phase, x, speed, units);
-        if (k === 1) pf.draw_flutter_damping(ids[1], sol, phase, x, speed, units);
-        if (k === 2) pf.draw_damping_vs_phase(ids[2], sol, speed, phase, units);
-      } catch (e) {
-        flutterError(`Drawing the flutter plots failed: ${message(e)}`);
-      }
-      if (k === 0) {
-        const nums = [];
-        for (const ph of sol.phases) for (const sp of ph.speeds) for (const r of sp.roots) nums.push(r.p[0], r.p[1], r.frequency_hz);
-        for (const id of ids) plotted(id, nums);
-      }
-    }
+    drawFlutterPlot(k);
     t += performance.now() - t0;
     if (k === 2) {
       probe.flutter.drawCount += 1;
@@ -1221,67 +1281,142 @@ function download(name, blob) {
   a.remove();
   setTimeout(() => URL.revokeObjectURL(a.href), 1000);
 }
-const csvCell = (v) => (v == null || (typeof v === "number" && !Number.isFinite(v)) ? "" : typeof v === "string" && /[",\n]/.test(v) ? `"${v.replace(/"/g, '""')}"` : String(v));
-const csv = (header, rows) => [header, ...rows].map((r) => r.map(csvCell).join(",")).join("\n") + "\n";
+/** A CSV cell: numbers to 6 significant digits, texts quoted when needed, empty for null or non-finite. */
+const csvCell = (v) => (v == null || (typeof v === "number" && !Number.isFinite(v)) ? "" :
+  typeof v === "number" ? String(Number(v.toPrecision(6))) :
+  typeof v === "string" && /[",\n]/.test(v) ? `"${v.replace(/"/g, '""')}"` : String(v));
+/** CSV text: '#' comment lines `meta` (settings, units), then the header row and the rows. */
+const csv = (meta, header, rows) => meta.map((l) => `# ${l}\n`).join("") + [header, ...rows].map((r) => r.map(csvCell).join(",")).join("\n") + "\n";
 const caseName = () => (state.info?.name || "case").replace(/[^\w.-]+/g, "_");
+/** A number for a file name (no signs or dots that a file system or a mail tool would mangle). */
+const tag = (v, digits = 0) => (v < 0 ? "m" : "") + Math.abs(v).toFixed(digits);
+const sigmaTag = () => (phaseIndex() < 0 || (flutter.info?.blades ?? 1) <= 1 ? "least-stable" : `sigma${tag(flutter.sigmas[phaseIndex()] ?? 0)}`);
+const FLUTTER_TABLE = { "flutter-frequency-plot": "frequency", "flutter-damping-plot": "damping", "flutter-phase-plot": "phase" };
 
-/** CSV of what canvas `id` shows (null if it shows nothing). */
-function csvOf(id) {
-  const sol = flutter.solution;
+/** The CSV of what canvas `id` draws, with its file name: {name, text}, or null if it shows nothing. */
+function exportOf(id) {
+  const sol = flutter.solution, L = unitLabels;
+  const canvas = $(id), what = canvas?.getAttribute("aria-label") || id;
+  const head = [`propflutter ${pf.version()}: ${what}`, `case: ${caseLabel()}`];
+  const file = (...parts) => [caseName(), id, ...parts].join("-") + ".csv";
   switch (id) {
     case "fiber-plot": {
       const s = state.sweep; if (!s) return null;
-      return csv(["fiber_deg", ...s.labels.map((l, i) => `mode${i + 1}_${l}_hz`)], s.points.map((p) => [p.fiber_deg, ...p.frequencies_hz]));
+      return {
+        name: file(`${tag(s.rpm)}rpm`),
+        text: csv([...head, `rotor speed: ${s.rpm} rpm`, `fibre sweep Λ_F: ${FIBER_FROM} … ${FIBER_TO} deg in ${FIBER_STEP} deg steps (slider at ${state.fiber} deg)`,
+          "units: fibre sweep deg, frequencies Hz"],
+        ["fiber_deg", ...s.labels.map((l, i) => `mode${i + 1}_${l}_hz`)], s.points.map((p) => [p.fiber_deg, ...p.frequencies_hz])),
+      };
     }
     case "campbell-plot": {
       const c = state.campbell;
-      if (c) return csv(["rpm", ...c.labels.map((l, i) => `mode${i + 1}_${l}_hz`)], c.rpm.map((r, i) => [r, ...c.frequencies_hz.map((f) => f[i])]));
+      if (c) return {
+        name: file(`LF${tag(c.fiber_deg)}`),
+        text: csv([...head, `fibre sweep Λ_F: ${c.fiber_deg} deg`, "units: rotor speed rpm, frequencies Hz (engine order nP: f = n·rpm/60)"],
+          ["rpm", ...c.labels.map((l, i) => `mode${i + 1}_${l}_hz`)], c.rpm.map((r, i) => [r, ...c.frequencies_hz.map((f) => f[i])])),
+      };
       const m = state.modes; if (!m) return null;
-      return csv(["mode", "label", "frequency_hz"], m.modes.map((x) => [x.index, x.label, x.frequency_hz]));
+      return { name: file("at-rest"), text: csv([...head, "natural frequencies at rest", "units: frequency Hz"], ["mode", "label", "frequency_hz"], m.modes.map((x) => [x.index, x.label, x.frequency_hz])) };
     }
     case "flutter-frequency-plot": case "flutter-damping-plot": case "flutter-phase-plot": {
       if (!sol) return null;
-      const rows = [];
-      for (const ph of sol.phases) for (const sp of ph.speeds) sp.roots.forEach((r, k) =>
-        rows.push([sol.fiber_deg, ph.sigma_deg, sp.mach, sp.rpm, sp.speed_m_s, k + 1, sol.labels[k], r.p[0], r.p[1], r.frequency_hz, -r.p[0] / Math.hypot(r.p[0], r.p[1]), r.converged]));
-      return csv(["fiber_deg", "sigma_deg", "mach", "rpm", "speed_m_s", "mode", "label", "re_p_per_s", "im_p_per_s", "frequency_hz", "damping_ratio", "converged"], rows);
+      const kind = FLUTTER_TABLE[id], speed = Number(ui.speed.value);
+      const t = pf.flutter_table(sol, kind, phaseIndex(), speed, units);
+      const meta = [...head, `fibre sweep Λ_F: ${sol.fiber_deg} deg`];
+      const p = flutter.info.line[speed];
+      const unitsLine = `units: Mach –, rotor speed ${L.rotor}, flight speed m/s, σ deg, ` +
+        (kind === "frequency" ? `frequency ${L.frequency_of_root}` : L.damping_caption);
+      if (kind === "phase") {
+        meta.push(`operating point: M ${p.mach.toFixed(4)}, ${flutter.info.rotating ? fmtRotor(p.rpm) + ", " : ""}${p.speed_m_s.toFixed(2)} m/s`, unitsLine);
+        return { name: file(`LF${tag(sol.fiber_deg)}`, `M${tag(p.mach, 3)}`, ...(flutter.info.rotating ? [`${tag(p.rpm)}rpm`] : [])), text: csv(meta, t.columns, t.rows) };
+      }
+      meta.push(`interblade phase σ: ${phaseIndex() < 0 ? "least stable (per mode and speed the σ of largest Re p, column sigma_deg)" : `${flutter.sigmas[phaseIndex()]} deg (n = ${phaseIndex()})`}`, unitsLine);
+      return { name: file(`LF${tag(sol.fiber_deg)}`, sigmaTag()), text: csv(meta, t.columns, t.rows) };
     }
     case "tailoring-plot": {
       const rows = [];
       for (const r of flutter.map.rows) r.sigma_deg.forEach((s, j) => rows.push([r.fiber_deg, s, r.onset_mach[j], r.onset_mode?.[j]]));
-      return rows.length ? csv(["fiber_deg", "sigma_deg", "onset_mach (empty: no flutter)", "onset_mode"], rows) : null;
+      if (!rows.length) return null;
+      return {
+        name: file(),
+        text: csv([...head, `fibre sweep Λ_F: ${MAP_FIBERS[0]} … ${MAP_FIBERS[MAP_FIBERS.length - 1]} deg in ${MAP_FIBERS[1] - MAP_FIBERS[0]} deg steps (${flutter.map.rows.length} of ${MAP_FIBERS.length} computed)`,
+          "units: fibre sweep deg, σ deg, onset flight Mach – (empty: no flutter up to the top of the line)"],
+        ["fiber_deg", "sigma_deg", "onset_mach", "onset_mode"], rows),
+      };
     }
     case "shapes-plot": {
       const d = state.shapes; if (!d) return null;
-      const head = ["radius_m"], cols = [];
-      d.modes.forEach((m, i) => { for (const c of ["lead", "flap", "torsion", "elongation"]) { head.push(`mode${i + 1}_${m.label}_${c}`); cols.push(m[c]); } });
-      const rows = d.radius.map((r, j) => [r, ...cols.map((c) => c[j])]);
-      rows.push(["# coupling", ...d.modes.flatMap((m) => [m.coupling, "", "", ""])]);
-      rows.push(["# frequency_hz", ...d.modes.flatMap((m) => [m.frequency_hz, "", "", ""])]);
-      return csv(head, rows);
+      const header = ["radius_m"], cols = [];
+      d.modes.forEach((m, i) => { for (const c of ["lead", "flap", "torsion", "elongation"]) { header.push(`mode${i + 1}_${m.label}_${c}`); cols.push(m[c]); } });
+      return {
+        name: file(`LF${tag(d.fiber_deg)}`, `${tag(d.rpm)}rpm`),
+        text: csv([...head, `fibre sweep Λ_F: ${d.fiber_deg} deg`, `rotor speed: ${d.rpm} rpm`,
+          `frequency_hz: ${d.modes.map((m, i) => `mode${i + 1} ${csvCell(m.frequency_hz)}`).join(", ")}`,
+          `coupling: ${d.modes.map((m, i) => `mode${i + 1} ${csvCell(m.coupling)}`).join(", ")}`,
+          "units: radius m; lead v, flap w, torsion φ·c/2 and elongation u normalised by the largest of them"],
+        header, d.radius.map((r, j) => [r, ...cols.map((c) => c[j])])),
+      };
     }
     case "lift-deficiency-plot": {
       const d = teaching.lift; if (!d) return null;
-      return csv(["k", ...d.mach.flatMap((m) => [`re_c_prime_M${m}`, `im_c_prime_M${m}`])], d.k.map((k, i) => [k, ...d.c_prime.flatMap((c) => c[i])]));
+      return {
+        name: file(`M${tag(teaching.liftMach, 2)}`),
+        text: csv([...head, `isolated airfoil at Mach ${d.mach.join(", ")}`, "units: reduced frequency k –, C′(k) –"],
+          ["k", ...d.mach.flatMap((m) => [`re_c_prime_M${m}`, `im_c_prime_M${m}`])], d.k.map((k, i) => [k, ...d.c_prime.flatMap((c) => c[i])])),
+      };
     }
     case "section-plot": {
       const d = teaching.section; if (!d) return null;
-      return csv(["sigma_deg", "re_l_h", "im_l_h", "re_l_delta", "im_l_delta", "re_m_h", "im_m_h", "re_m_delta", "im_m_delta"],
-        d.sigma_deg.map((s, i) => [s, ...d.l_h[i], ...d.l_delta[i], ...d.m_h[i], ...d.m_delta[i]]));
+      return {
+        name: file(`r${tag(d.radius, 3)}`, `M${tag(Number(ui.secMach.value), 2)}`, `k${tag(d.reduced_frequency, 2)}`),
+        text: csv([...head, `section r = ${csvCell(d.radius)} m, flight Mach ${ui.secMach.value}, effective Mach ${csvCell(d.effective_mach)}, k = ${d.reduced_frequency}, stagger ${csvCell(d.stagger_deg)} deg, s/c ${csvCell(d.spacing)}`,
+          "units: σ deg, coefficients – (L/(ρW²c) = L_h h/c + L_δ δ, M_LE/(ρW²c²) = M_h h/c + M_δ δ)"],
+        ["sigma_deg", "re_l_h", "im_l_h", "re_l_delta", "im_l_delta", "re_m_h", "im_m_h", "re_m_delta", "im_m_delta"],
+        d.sigma_deg.map((s, i) => [s, ...d.l_h[i], ...d.l_delta[i], ...d.m_h[i], ...d.m_delta[i]])),
+      };
     }
   }
   return null;
 }
+/** CSV text of what canvas `id` draws (null if it shows nothing). */
+const csvOf = (id) => exportOf(id)?.text ?? null;
+
+/** The loaded case as JSON with the slider's fibre sweep (the core writes it). */
+const caseAtSlider = () => pf.case_json_at_fiber(state.source, state.fiber);
+const caseFileName = () => `${caseName()}${state.info?.has_material ? `-LF${tag(state.fiber)}` : ""}.json`;
 
 /** Everything on screen as one object (the JSON bundle). */
 function bundle() {
   return {
     propflutter: pf.version(), url: location.href, case: state.info?.name, case_source: PRESETS.includes(state.source) ? state.source : "custom",
     settings: { fiber_deg: state.fiber, rpm_fibre_plot: state.rpm, phase_index: phaseIndex(), speed_index: Number(ui.speed.value), abscissa: xAxis(), units: { ...units } },
+    case_file: state.info ? JSON.parse(caseAtSlider()) : null,
     case_info: state.info, fiber_sweep: state.sweep, campbell: state.campbell, modes_at_rest: state.modes,
     flutter: flutter.solution, tailoring_map: { fibers_deg: MAP_FIBERS, rows: flutter.map.rows }, mode_shapes: state.shapes,
     teaching: { lift_deficiency: teaching.lift, section_vs_phase: teaching.section },
   };
+}
+
+/** Redraw canvas `id` from its data (the PNG export draws it at a higher resolution). */
+const REDRAW = {
+  "fiber-plot": () => drawFiber(), "campbell-plot": () => drawCampbell(),
+  "flutter-frequency-plot": () => drawFlutterPlot(0), "flutter-damping-plot": () => drawFlutterPlot(1), "flutter-phase-plot": () => drawFlutterPlot(2),
+  "tailoring-plot": () => drawMap(), "shapes-plot": () => drawShapes(anim.on ? anim.scale : 1), "lift-deficiency-plot": () => drawLift(), "section-plot": () => drawSection(),
+};
+/** PNG exports are drawn at (at least) twice the on-screen CSS size, for slides. */
+const PNG_SCALE = 2;
+/** The PNG of canvas `c` at PNG_SCALE: drawn once at that size, snapshot, then drawn back. */
+function pngOf(c) {
+  return new Promise((resolve) => {
+    const scale = Math.max(PNG_SCALE, window.devicePixelRatio || 1);
+    c.width = Math.round(c.clientWidth * scale);
+    c.height = Math.round(c.clientHeight * scale);
+    try { REDRAW[c.id](); } catch (e) { showError(e, "PNG export"); }
+    c.toBlob((b) => resolve(b), "image/png"); // the bitmap is copied now (the encoding follows)
+    sizeCanvas(c);
+    try { REDRAW[c.id](); } catch (e) { showError(e, "Redraw"); }
+  });
 }
 
 function addPlotTools() {
@@ -1290,14 +1425,18 @@ function addPlotTools() {
     bar.className = "plot-tools";
     const name = c.getAttribute("aria-label") || c.id;
     const png = document.createElement("button");
-    png.type = "button"; png.textContent = "PNG"; png.dataset.export = "png"; png.setAttribute("aria-label", `Download ${name} as PNG`);
-    png.addEventListener("click", () => c.toBlob((b) => b && download(`${caseName()}-${c.id}.png`, b), "image/png"));
+    png.type = "button"; png.textContent = "PNG"; png.dataset.export = "png"; png.setAttribute("aria-label", `Download ${name} as PNG (${PNG_SCALE}× size)`);
+    png.addEventListener("click", async () => {
+      const name = exportOf(c.id)?.name.replace(/\.csv$/, ".png") ?? `${caseName()}-${c.id}.png`;
+      const b = await pngOf(c);
+      if (b) download(name, b);
+    });
     const cs = document.createElement("button");
     cs.type = "button"; cs.textContent = "CSV"; cs.dataset.export = "csv"; cs.setAttribute("aria-label", `Download the data of ${name} as CSV`);
     cs.addEventListener("click", () => {
-      const t = csvOf(c.id);
+      const t = exportOf(c.id);
       if (t == null) { showError("nothing to export yet", `CSV of ${name}`); return; }
-      download(`${caseName()}-${c.id}.csv`, new Blob([t], { type: "text/csv" }));
+      download(t.name, new Blob([t.text], { type: "text/csv" }));
     });
     bar.append(png, cs);
     c.parentElement.insertBefore(bar, c);
@@ -1377,10 +1516,11 @@ async function main() {
   startFlutterWorker();
 
   const h = readHash();
-  ui.preset.value = h.preset;
   applyGlobalRestore(h);
   state.restore = h;
-  await loadCase(h.preset);
+  const source = await sourceOfHash(h);
+  ui.preset.value = PRESETS.includes(source) ? source : "";
+  await loadCase(source);
   if (ui.animate.checked) setAnimation(true);
 
   ui.preset.addEventListener("change", () => { if (ui.preset.value) loadCase(ui.preset.value); });
@@ -1401,8 +1541,9 @@ async function main() {
     const h2 = readHash();
     applyGlobalRestore(h2);
     state.restore = h2;
-    ui.preset.value = h2.preset;
-    await loadCase(h2.preset);
+    const source = await sourceOfHash(h2);
+    ui.preset.value = PRESETS.includes(source) ? source : "";
+    await loadCase(source);
   });
   ui.applyCase.addEventListener("click", async () => {
     if (await loadCase(ui.caseJson.value)) ui.preset.value = "";
@@ -1413,7 +1554,7 @@ async function main() {
     ui.caseJson.value = await file.text();
     if (await loadCase(ui.caseJson.value)) ui.preset.value = "";
   });
-  ui.download.addEventListener("click", () => download(`${caseName()}.json`, new Blob([ui.caseJson.value], { type: "application/json" })));
+  ui.download.addEventListener("click", () => { if (state.info) download(caseFileName(), new Blob([caseAtSlider()], { type: "application/json" })); });
   ui.exportJson.addEventListener("click", () => download(`${caseName()}-view.json`, new Blob([JSON.stringify(bundle(), null, 1)], { type: "application/json" })));
   ui.exportCsv.addEventListener("click", () => {
     const parts = ALL_CANVASES().map((c) => [c.id, csvOf(c.id)]).filter(([, t]) => t != null).map(([id, t]) => `# ${id}\n${t}`);

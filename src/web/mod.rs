@@ -313,6 +313,34 @@ pub fn draw_damping_vs_phase(canvas_id: &str, solution: JsValue, speed_index: u3
     plot::damping_vs_phase(canvas_id, &sol, speed_index as usize, choice, units_of(units)?).map_err(err)
 }
 
+/// What a flutter plot draws, as a table `{columns, rows}` in the display `units`: `plot` is
+/// "frequency" or "damping" (against the operating line, for phase index `phase`, negative: the
+/// least stable σ) or "phase" (damping against σ at operating point `speed_index`).
+#[wasm_bindgen]
+pub fn flutter_table(solution: JsValue, plot: &str, phase: i32, speed_index: u32, units: JsValue) -> Result<JsValue, JsError> {
+    let sol: Solution = from_js(solution, "flutter solution")?;
+    let choice = phase_choice(&sol, phase)?;
+    let u = units_of(units)?;
+    let t = match plot {
+        "frequency" => plot::flutter_vs_speed_table(&sol, choice, plot::Quantity::Frequency, u),
+        "damping" => plot::flutter_vs_speed_table(&sol, choice, plot::Quantity::Damping, u),
+        "phase" => plot::damping_vs_phase_table(&sol, speed_index as usize, u),
+        o => return Err(JsError::new(&format!("flutter plot must be frequency, damping or phase, got “{o}”"))),
+    };
+    to_js(&t)
+}
+
+/// The case `source` as pretty JSON with its fibre sweep set to `fiber_deg` [deg] (a case built of
+/// one material; others unchanged): "download case" and the JSON bundle give what the page shows.
+#[wasm_bindgen]
+pub fn case_json_at_fiber(source: &str, fiber_deg: f64) -> Result<String, JsError> {
+    let mut c = load(source)?;
+    if c.has_material() && fiber_deg.is_finite() {
+        c.blade.fiber_deg = fiber_deg;
+    }
+    Ok(c.to_json())
+}
+
 // ---- teaching panel (cascade aerodynamics) --------------------------------------------------------
 
 /// `studies::lift_deficiency`: C′(k) of the isolated airfoil at flight Mach numbers `machs`, `points`

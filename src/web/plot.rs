@@ -522,6 +522,68 @@ pub(crate) fn mode_curve(sol: &Solution, choice: Option<usize>, r: usize, x: XAx
         .collect()
 }
 
+/// What a plot draws, as a table: column names and rows (numbers, texts, flags).
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct Table {
+    pub columns: Vec<String>,
+    pub rows: Vec<Vec<serde_json::Value>>,
+}
+
+fn num(v: f64) -> serde_json::Value {
+    serde_json::Number::from_f64(v).map_or(serde_json::Value::Null, serde_json::Value::Number)
+}
+
+/// The numbers of `flutter_vs_speed` (same σ choice, display units): one row per speed and mode
+/// with the operating point (Mach, rotor speed, flight speed), the mode, the σ it is drawn at and
+/// the frequency or damping.
+pub fn flutter_vs_speed_table(sol: &Solution, choice: Option<usize>, q: Quantity, u: Units) -> Table {
+    let rotating = sol.phases.first().is_some_and(|ph| ph.speeds.iter().any(|sp| sp.rpm > 0.0));
+    let mut columns = vec!["mach".to_string()];
+    if rotating {
+        columns.push(u.rotor_column().to_string());
+    }
+    columns.extend(["speed_m_s", "mode", "label", "sigma_deg"].map(String::from));
+    columns.push(match q {
+        Quantity::Frequency => u.frequency_column(),
+        Quantity::Damping => u.damping_column(),
+    }
+    .to_string());
+    columns.push("converged".to_string());
+    let mut rows = Vec::new();
+    if let Some(first) = sol.phases.first() {
+        for (i, sp) in first.speeds.iter().enumerate() {
+            for r in 0..sol.labels.len() {
+                let Some((root, sigma)) = pick(sol, choice, i, r) else { continue };
+                let mut row = vec![num(sp.mach)];
+                if rotating {
+                    row.push(num(u.rotor(sp.rpm)));
+                }
+                let y = match q {
+                    Quantity::Frequency => u.frequency(root.frequency_hz),
+                    Quantity::Damping => u.damping(root),
+                };
+                row.extend([num(sp.speed_m_s), (r + 1).into(), sol.labels[r].clone().into(), num(sigma), num(y), root.converged.into()]);
+                rows.push(row);
+            }
+        }
+    }
+    Table { columns, rows }
+}
+
+/// The numbers of `damping_vs_phase`: one row per σ and mode at operating point `speed_index`.
+pub fn damping_vs_phase_table(sol: &Solution, speed_index: usize, u: Units) -> Table {
+    let columns = ["sigma_deg", "mode", "label", u.damping_column(), "unstable", "converged"].map(String::from).to_vec();
+    let mut rows = Vec::new();
+    for ph in &sol.phases {
+        let Some(sp) = ph.speeds.get(speed_index) else { continue };
+        for (r, root) in sp.roots.iter().enumerate() {
+            let d = u.damping(root);
+            rows.push(vec![num(ph.sigma_deg), (r + 1).into(), sol.labels.get(r).cloned().unwrap_or_default().into(), num(d), u.is_unstable(d).into(), root.converged.into()]);
+        }
+    }
+    Table { columns, rows }
+}
+
 fn phase_text(sol: &Solution, choice: Option<usize>) -> String {
     if sol.phases.len() == 1 {
         return "σ = 0°".to_string();
@@ -1086,6 +1148,28 @@ impl Units {
     }
     fn frequency_desc(&self) -> &'static str {
         self.labels().frequency_axis
+    }
+    /// CSV column names of the quantities in these units.
+    pub fn rotor_column(&self) -> &'static str {
+        if self.rotor_rad_s {
+            "rotor_speed_rad_s"
+        } else {
+            "rotor_speed_rpm"
+        }
+    }
+    pub fn frequency_column(&self) -> &'static str {
+        if self.frequency_rad_s {
+            "frequency_rad_s"
+        } else {
+            "frequency_hz"
+        }
+    }
+    pub fn damping_column(&self) -> &'static str {
+        match self.damping {
+            Damping::ReP => "re_p_per_s",
+            Damping::Ratio => "damping_ratio_zeta",
+            Damping::G => "damping_g",
+        }
     }
     /// The damping of root p = [Re, Im] in the display convention.
     pub fn damping_of(&self, p: [f64; 2]) -> f64 {

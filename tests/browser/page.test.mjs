@@ -179,7 +179,8 @@ test("tailoring map: computed row by row in the worker with a moving progress ba
   assert.equal(Number(await page.locator("#map-progress").evaluate((e) => e.value)), 1);
   assert.notEqual((await images(["tailoring-plot"]))["tailoring-plot"], await blankOf("tailoring-plot"));
   const csv = await page.evaluate(() => window.__propflutter.csvOf("tailoring-plot"));
-  const lines = csv.trim().split("\n");
+  assert.match(csv, /^# propflutter .*\n# case: sr3\n# fibre sweep Λ_F: /);
+  const lines = csv.trim().split("\n").filter((l) => !l.startsWith("#"));
   assert.equal(lines.length, 1 + 19 * 8, "one CSV line per fibre angle and σ");
   assert.ok(lines.slice(1).some((l) => l.split(",")[2] === ""), "no 'no flutter' cell (empty onset) in the SR-3 map");
   console.log(`tailoring map: ${m.rows} fibre angles × 8 σ in ${ms(m.totalMs)} (last row ${ms(m.rowMs)}), progress seen at ${[...seen].join(", ")} rows`);
@@ -452,7 +453,12 @@ test("the URL keeps the view: a link reproduces it", async () => {
   await page.locator("input[name=x-axis][value=speed]").check();
   await page.locator("input[name=u-damp][value=ratio]").check();
   await setInput("ld-mach", 0.3, ["input"]);
-  await page.waitForFunction(() => /fiber=33/.test(location.hash) && /ldm=0\.3/.test(location.hash));
+  const rpm0 = await page.locator("#rpm").inputValue();
+  const cc = (await probe()).computeCount;
+  await page.locator("#rpm").fill("7000");
+  await page.locator("#rpm").dispatchEvent("change");
+  await page.waitForFunction((n) => window.__propflutter.computeCount > n && !window.__propflutter.busy, cc);
+  await page.waitForFunction(() => /fiber=33/.test(location.hash) && /ldm=0\.3/.test(location.hash) && /rpm=7000/.test(location.hash));
   const link = page.url();
   assert.match(link, /preset=sr3/);
   assert.match(link, /phase=3/);
@@ -468,8 +474,9 @@ test("the URL keeps the view: a link reproduces it", async () => {
     fiber: document.getElementById("fiber").value, phase: document.getElementById("phase").value, speed: document.getElementById("speed").value,
     x: document.querySelector("input[name=x-axis]:checked").value, damp: document.querySelector("input[name=u-damp]:checked").value,
     ldm: document.getElementById("ld-mach").value, fiberLabel: document.getElementById("fiber-value").textContent, hash: location.hash,
+    rpm: document.getElementById("rpm").value,
   }));
-  assert.deepEqual([v.fiber, v.phase, v.speed, v.x, v.damp, v.ldm, v.fiberLabel], ["33", "3", "12", "speed", "ratio", "0.3", "33°"]);
+  assert.deepEqual([v.fiber, v.phase, v.speed, v.x, v.damp, v.ldm, v.fiberLabel, v.rpm], ["33", "3", "12", "speed", "ratio", "0.3", "33°", "7000"]);
   assert.equal("#" + link.split("#")[1], v.hash, "the restored page writes the same URL");
   await p2.close();
   assert.deepEqual(errs, []);
@@ -479,6 +486,10 @@ test("the URL keeps the view: a link reproduces it", async () => {
   await setInput("phase", 8, ["input"]);
   await setInput("speed", 24, ["input"]);
   await setInput("ld-mach", 0.5, ["input"]);
+  const cc2 = (await probe()).computeCount;
+  await page.locator("#rpm").fill(rpm0);
+  await page.locator("#rpm").dispatchEvent("change");
+  await page.waitForFunction((n) => window.__propflutter.computeCount > n && !window.__propflutter.busy, cc2);
 });
 
 test("exports: PNG and CSV of a plot, JSON and CSV bundles, the case file", async () => {
@@ -487,27 +498,65 @@ test("exports: PNG and CSV of a plot, JSON and CSV bundles, the case file", asyn
     const file = await d.path();
     return { name: d.suggestedFilename(), text: await readFile(file, "utf8").catch(() => ""), size: (await stat(file)).size, file };
   };
+  const fiber = Number(await page.locator("#fiber").inputValue());
+  await page.waitForFunction((v) => window.__propflutter.flutter.fiberDeg === v && window.__propflutter.fiberDeg === v && window.__propflutter.idle(), fiber, { timeout: 30_000 });
   const png = await got(() => page.locator("#flutter-damping-plot").locator("xpath=..").locator("button[data-export=png]").click());
-  assert.match(png.name, /^sr3-flutter-damping-plot\.png$/);
+  assert.equal(png.name, `sr3-flutter-damping-plot-LF${fiber}-least-stable.png`);
   const head = await readFile(png.file);
   assert.equal(head.subarray(1, 4).toString(), "PNG");
+  // Twice the on-screen size, for slides (IHDR width and height).
+  const css = await page.evaluate(() => { const c = document.getElementById("flutter-damping-plot"); return [c.clientWidth, c.clientHeight, c.width]; });
+  assert.deepEqual([head.readUInt32BE(16), head.readUInt32BE(20)], [2 * css[0], 2 * css[1]]);
+  assert.equal(css[2], Math.round(css[0] * await page.evaluate(() => devicePixelRatio)), "the canvas was not drawn back at screen size");
+  /** '#' comment lines and the table of a CSV. */
+  const parse = (text) => { const lines = text.trimEnd().split("\n"); return { meta: lines.filter((l) => l.startsWith("#")), table: lines.filter((l) => !l.startsWith("#")) }; };
+  /** At most 6 significant digits in every number of a table. */
+  const sixDigits = (table) => table.slice(1).every((l) => l.split(",").every((cell) => !/^-?[\d.]+(e[-+]?\d+)?$/.test(cell) ||
+    cell.replace(/^-/, "").replace(/e.*$/, "").replace(".", "").replace(/^0+/, "").length <= 6));
   const c = await got(() => page.locator("#campbell-plot").locator("xpath=..").locator("button[data-export=csv]").click());
-  assert.match(c.text.split("\n")[0], /^rpm,mode1_/);
-  const f = await got(() => page.locator("#flutter-frequency-plot").locator("xpath=..").locator("button[data-export=csv]").click());
-  assert.match(f.text.split("\n")[0], /^fiber_deg,sigma_deg,mach,rpm,speed_m_s,mode,label,re_p_per_s,im_p_per_s,frequency_hz,damping_ratio,converged$/);
-  assert.ok(f.text.split("\n").length > 25 * 8 * 6);
+  assert.equal(c.name, `sr3-campbell-plot-LF${fiber}.csv`);
+  let t = parse(c.text);
+  assert.ok(c.text.startsWith("# propflutter "), "the CSV does not start with its '#' header");
+  assert.ok(t.meta.includes("# case: sr3") && t.meta.includes(`# fibre sweep Λ_F: ${fiber} deg`), t.meta.join("\n"));
+  assert.ok(t.meta.some((l) => /^# units: rotor speed rpm, frequencies Hz/.test(l)));
+  assert.match(t.table[0], /^rpm,mode1_/);
+  assert.ok(sixDigits(t.table), "more than 6 significant digits in the Campbell CSV");
+  // The three flutter CSVs: each what its plot draws.
+  const rpmTop = Number(await page.locator("#rpm").inputValue());
+  const fq = await got(() => page.locator("#flutter-frequency-plot").locator("xpath=..").locator("button[data-export=csv]").click());
+  const dm = await got(() => page.locator("#flutter-damping-plot").locator("xpath=..").locator("button[data-export=csv]").click());
+  const ph = await got(() => page.locator("#flutter-phase-plot").locator("xpath=..").locator("button[data-export=csv]").click());
+  assert.equal(fq.name, `sr3-flutter-frequency-plot-LF${fiber}-least-stable.csv`);
+  assert.equal(dm.name, `sr3-flutter-damping-plot-LF${fiber}-least-stable.csv`);
+  assert.equal(ph.name, `sr3-flutter-phase-plot-LF${fiber}-M0.800-${rpmTop}rpm.csv`);
+  t = parse(fq.text);
+  assert.equal(t.table[0], "mach,rotor_speed_rpm,speed_m_s,mode,label,sigma_deg,frequency_hz,converged");
+  assert.equal(t.table.length, 1 + 25 * 6);
+  assert.ok(t.meta.includes(`# fibre sweep Λ_F: ${fiber} deg`) && t.meta.some((l) => /^# interblade phase σ: least stable/.test(l)) && t.meta.some((l) => /^# units: .*Im p\/2π \[Hz\]/.test(l)));
+  assert.ok(sixDigits(t.table), "more than 6 significant digits in the flutter CSV");
+  t = parse(dm.text);
+  assert.equal(t.table[0], "mach,rotor_speed_rpm,speed_m_s,mode,label,sigma_deg,re_p_per_s,converged");
+  assert.equal(t.table.length, 1 + 25 * 6);
+  t = parse(ph.text);
+  assert.equal(t.table[0], "sigma_deg,mode,label,re_p_per_s,unstable,converged");
+  assert.equal(t.table.length, 1 + 8 * 6);
+  assert.ok(t.meta.some((l) => new RegExp(`^# operating point: M 0\\.8000, ${rpmTop} rpm, \\d+\\.\\d\\d m/s$`).test(l)), t.meta.join("\n"));
   const j = await got(() => page.locator("#export-json").click());
   const b = JSON.parse(j.text);
   assert.equal(b.case, "sr3");
   assert.ok(b.flutter && b.fiber_sweep && b.campbell && b.mode_shapes && b.tailoring_map.rows.length === 19);
   assert.match(b.url, /#preset=sr3/);
+  assert.equal(b.case_file.name, "sr3", "the JSON bundle lacks the case");
+  assert.equal(b.case_file.blade.fiber_deg, fiber, "the bundle's case is not at the slider's fibre sweep");
   const all = await got(() => page.locator("#export-csv").click());
-  for (const id of ["fiber-plot", "campbell-plot", "flutter-frequency-plot", "tailoring-plot", "shapes-plot", "lift-deficiency-plot", "section-plot"]) assert.match(all.text, new RegExp(`^# ${id}$`, "m"));
+  for (const id of ["fiber-plot", "campbell-plot", "flutter-frequency-plot", "flutter-damping-plot", "flutter-phase-plot", "tailoring-plot", "shapes-plot", "lift-deficiency-plot", "section-plot"]) assert.match(all.text, new RegExp(`^# ${id}$`, "m"));
   await page.locator("#case-editor summary").click();
   const cs = await got(() => page.locator("#download-case").click());
-  assert.equal(cs.name, "sr3.json");
+  assert.equal(cs.name, `sr3-LF${fiber}.json`);
   assert.equal(JSON.parse(cs.text).name, "sr3");
+  assert.equal(JSON.parse(cs.text).blade.fiber_deg, fiber, "the downloaded case is not at the slider's fibre sweep");
   await page.locator("#case-editor summary").click();
+  const f = fq;
   console.log(`exports: PNG ${png.size} bytes, flutter CSV ${f.text.length} bytes, JSON bundle ${j.size} bytes, CSV bundle ${all.size} bytes`);
 });
 
@@ -770,6 +819,33 @@ test("an invalid case shows the core's message in the error box, not an exceptio
   await page.waitForFunction(() => window.__propflutter.preset === "custom" && !window.__propflutter.busy);
   assert.equal(await page.locator("#preset").inputValue(), "");
   assert.ok(await page.locator("#case-error").isHidden());
+  // The edited case is in the link (compressed); the link and a reload restore it.
+  await urlMatches(/#.*&case=[\w-]+$/);
+  assert.doesNotMatch(page.url(), /preset=/);
+  assert.ok(await page.locator("#link-note").isHidden(), "a short link flagged as long");
+  const link = page.url();
+  const p2 = await browser.newPage({ viewport: { width: 1280, height: 720 } });
+  const errs = [];
+  p2.on("pageerror", (e) => errs.push(String(e)));
+  for (const go of [() => p2.goto(link), () => p2.reload()]) {
+    await go();
+    await p2.waitForFunction(() => window.__propflutter?.ready === true && window.__propflutter.preset === "custom" && !window.__propflutter.busy, null, { timeout: 60_000 });
+    const c2 = JSON.parse(await p2.locator("#case-json").inputValue());
+    assert.equal(c2.blade.stations[3].chord, 0.11, "the link did not restore the edited case");
+    assert.equal(await p2.locator("#preset").inputValue(), "");
+    assert.match(await p2.locator("#status").textContent(), /custom case/);
+    await p2.waitForFunction(() => /&case=/.test(location.hash));
+  }
+  assert.equal(p2.url(), link, "the restored page writes the same link");
+  await p2.close();
+  assert.deepEqual(errs, []);
+  // A case whose link is long: said so, visibly.
+  const long = { ...bad, description: Array.from({ length: 1400 }, (_, i) => ((i * 2654435761) >>> 0).toString(36)).join(" ") };
+  await page.locator("#case-json").fill(JSON.stringify(long));
+  await page.locator("#apply-case").click();
+  await page.locator("#link-note").waitFor({ state: "visible", timeout: 20_000 });
+  assert.match(await page.locator("#link-note").textContent(), /The link holds the edited case, compressed, and is \d+ characters long/);
+  assert.ok(page.url().length > 8000);
   // A case file through the file input: an error names the field next to the editor.
   bad.analysis.elements = 0;
   await page.locator("#case-file").setInputFiles({ name: "bad.json", mimeType: "application/json", buffer: Buffer.from(JSON.stringify(bad, null, 2)) });
