@@ -12,7 +12,9 @@ let pf = null; // the module www/pkg/propflutter.js once loaded
 const FIBER_FROM = -90, FIBER_TO = 90, FIBER_STEP = 2; // fibre-sweep curve [deg]
 const CAMPBELL_STEPS = 24;       // rotor-speed intervals of the Campbell diagram (slider released)
 const CAMPBELL_STEPS_DRAG = 8;   // coarser preview while the slider is being dragged
-const MAP_FIBERS = Array.from({ length: 19 }, (_, i) => 5 * i); // tailoring map columns 0 … 90° [deg]
+// Tailoring map columns −90 … 90° [deg] like the slider, in 10° steps: 19 fibre angles, the cost of
+// the former 0 … 90° in 5° steps (one p-k solve each).
+const MAP_FIBERS = Array.from({ length: 19 }, (_, i) => -90 + 10 * i);
 // Flutter workers: one per core (at most 4), each solving a share of the interblade phases.
 const FLUTTER_WORKERS = Math.max(1, Math.min(navigator.hardwareConcurrency || 2, 4));
 const MODE_COUNT = 4;
@@ -1447,21 +1449,46 @@ function addPlotTools() {
 
 // ---- hover read-outs -----------------------------------------------------------------------------------
 
-function hover(c, e) {
+/** The tailoring-map cell at plot coordinates (x, y): its fibre angle, phase index and row (if computed). */
+function mapCell(x, y) {
+  const i = Math.round(x), j = Math.round(y), fib = MAP_FIBERS[i];
+  const ns = flutter.sigmas.length || flutter.info?.blades || 0;
+  return { fib, j: j >= 0 && j < ns ? j : null, row: flutter.map.rows.find((q) => q.fiber_deg === fib) };
+}
+
+/** Plot coordinates of a mouse event on canvas `c` (null outside its plot area). */
+function plotPoint(c, e) {
   let k;
   try { k = pf.plot_coords(c.id); } catch { k = []; }
-  if (k.length !== 8) { ui.tooltip.hidden = true; return; }
+  if (k.length !== 8) return null;
   const rect = c.getBoundingClientRect();
   const px = (e.clientX - rect.left) * c.width / rect.width, py = (e.clientY - rect.top) * c.height / rect.height;
   const [l, r, t, b, x0, x1, y0, y1] = k;
-  if (px < l || px > r || py < t || py > b) { ui.tooltip.hidden = true; return; }
-  const x = x0 + (px - l) / (r - l) * (x1 - x0), y = y1 - (py - t) / (b - t) * (y1 - y0);
+  if (px < l || px > r || py < t || py > b) return null;
+  return { x: x0 + (px - l) / (r - l) * (x1 - x0), y: y1 - (py - t) / (b - t) * (y1 - y0) };
+}
+
+/** A click on the tailoring map sets the fibre slider and the phase slider to that cell. */
+function mapClick(e) {
+  const p = plotPoint(ui.mapPlot, e);
+  if (!p || !state.info?.has_material) return;
+  const { fib, j } = mapCell(p.x, p.y);
+  if (fib == null || j == null) return;
+  if (!ui.phase.disabled) { ui.phase.value = String(j); onPhaseInput(); }
+  ui.fiber.value = String(fib);
+  onFiberChange();
+}
+
+function hover(c, e) {
+  const pt = plotPoint(c, e);
+  if (!pt) { ui.tooltip.hidden = true; return; }
+  const { x, y } = pt;
   const f = (v) => (Math.abs(v) >= 100 ? v.toFixed(0) : Math.abs(v) >= 1 ? v.toFixed(2) : v.toPrecision(3));
   let text;
   if (c.id === "tailoring-plot") {
-    const i = Math.round(x), j = Math.round(y), fib = MAP_FIBERS[i], row = flutter.map.rows.find((q) => q.fiber_deg === fib);
+    const { fib, j, row } = mapCell(x, y);
     if (fib == null || !row || row.sigma_deg[j] == null) { text = fib == null ? "" : `Λ_F = ${fib}°: pending`; }
-    else { const m = row.onset_mach[j]; text = `Λ_F = ${fib}°, σ = ${row.sigma_deg[j]}°: ${m == null ? "no flutter in the range" : `onset M ${m.toFixed(3)} (mode ${row.onset_mode?.[j]})`}`; }
+    else { const m = row.onset_mach[j]; text = `Λ_F = ${fib}°, σ = ${row.sigma_deg[j]}°: ${m == null ? "no flutter in the range" : `onset M ${m.toFixed(3)} (mode ${row.onset_mode?.[j]})`} · click: set Λ_F and σ`; }
   } else {
     const L = unitLabels, rotor = L.rotor_symbol;
     const xl = { "fiber-plot": "Λ_F [deg]", "campbell-plot": rotor, "flutter-phase-plot": "σ [deg]", "section-plot": "σ [deg]" }[c.id] ??
@@ -1529,6 +1556,7 @@ async function main() {
   ui.rpm.addEventListener("change", onRpmChange);
   ui.phase.addEventListener("input", onPhaseInput);
   ui.speed.addEventListener("input", onSpeedInput);
+  ui.mapPlot.addEventListener("click", mapClick);
   for (const r of document.querySelectorAll("input[name=x-axis]")) r.addEventListener("change", () => { flutter.autoAxis = false; redrawFlutter("x"); });
   for (const r of document.querySelectorAll("input[name=u-rotor], input[name=u-freq], input[name=u-damp]")) r.addEventListener("change", onUnitsChange);
   ui.animate.addEventListener("change", () => { setAnimation(ui.animate.checked); updateHash(); });
@@ -1567,6 +1595,8 @@ async function main() {
   window.__propflutter.csvOf = csvOf;
   /** The texts (titles, axis titles, notes) of the last drawing on a canvas (`plot_texts`). */
   window.__propflutter.plotTexts = (id) => pf.plot_texts(id);
+  /** The plot area of a canvas for hover and clicks (`plot_coords`). */
+  window.__propflutter.plotCoords = (id) => Array.from(pf.plot_coords(id));
   /** True when no drawing is queued (the browser test waits for it before screenshots). */
   window.__propflutter.idle = () => drawQueue.size === 0 && !drawTimer;
   window.__propflutter.bundle = bundle;

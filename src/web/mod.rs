@@ -98,7 +98,7 @@ pub fn case_info(source: &str) -> Result<JsValue, JsError> {
     let rpm_max = line.last().map_or(0.0, |p| p.rpm);
     to_js(&CaseInfo {
         name: c.name.clone(),
-        description: c.description.clone(),
+        description: page_description(&c.description),
         has_material: c.has_material(),
         rotating: c.is_rotating(),
         fiber_deg: c.blade.fiber_deg,
@@ -110,6 +110,32 @@ pub fn case_info(source: &str) -> Result<JsValue, JsError> {
         line: line.iter().map(|p| LinePoint { speed_m_s: p.speed_m_s, mach: p.mach, rpm: p.rpm }).collect(),
         aerodynamics: !(c.is_rotating() && c.blade.stations.iter().any(|st| st.radius <= 0.0)),
     })
+}
+
+/// A case description as the page shows it: references to the repository's method notes
+/// (`docs/method/<note>.md §n`) are left out, since a visitor of the page cannot open them (the
+/// case file keeps them).
+fn page_description(d: &str) -> String {
+    const NOTE: &str = "docs/method/";
+    let mut out = String::new();
+    let mut rest = d;
+    while let Some(i) = rest.find(NOTE) {
+        out.push_str(&rest[..i]);
+        let tail = &rest[i..];
+        let Some(k) = tail.find(".md") else {
+            out.push_str(tail);
+            rest = "";
+            break;
+        };
+        let mut end = k + ".md".len();
+        if let Some(sec) = tail[end..].strip_prefix(" §") {
+            let n = sec.find(|ch: char| !(ch.is_ascii_digit() || ch == '.')).unwrap_or(sec.len());
+            end += " §".len() + sec[..n].trim_end_matches('.').len();
+        }
+        rest = &tail[end..];
+    }
+    out.push_str(rest);
+    out.replace("; )", ")").replace(" ()", "").replace("()", "").replace("(; ", "(")
 }
 
 /// The case as pretty JSON (for the page's case editor and "download case").

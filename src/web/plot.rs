@@ -1347,6 +1347,40 @@ fn heat(t: f64) -> RGBColor {
 
 const NO_FLUTTER: RGBColor = RGBColor(0x2b, 0x6c, 0xb0);
 
+/// A caption style for `text` on `area` at `size` (scaled by `s`), shrunk down to 10 pt until the
+/// text fits the area's width less `margin` pixels each side; notes on canvas `id` whether it fits.
+fn fitted_caption(id: &str, area: &Area, text: &str, size: f64, margin: i32, s: f64) -> R<TextStyle<'static>> {
+    let avail = area.dim_in_pixel().0 as i32 - 2 * margin;
+    let mut sz = size;
+    loop {
+        let w = area.estimate_text_size(text, &font(sz, s, &INK)).map_err(de)?.0 as i32;
+        if w <= avail {
+            note(id, format!("title fits: {text}"));
+            return Ok(font(sz, s, &INK));
+        }
+        if sz <= 10.0 {
+            note(id, format!("title clipped: {text}"));
+            return Ok(font(sz, s, &INK));
+        }
+        sz -= 0.5;
+    }
+}
+
+/// The colour scale of the tailoring map: the range of the onsets computed so far (at least 0.01
+/// wide, centred on a single value), or `mach_min … mach_max` before any onset is known.
+fn map_scale(rows: &[TailoringRowData], mach_min: f64, mach_max: f64) -> (f64, f64) {
+    let onsets = rows.iter().flat_map(|r| r.onset_mach.iter().flatten().copied()).filter(|m| m.is_finite());
+    let (lo, hi) = onsets.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), m| (a.min(m), b.max(m)));
+    if !(lo.is_finite() && hi.is_finite()) {
+        return (mach_min, mach_max);
+    }
+    if hi - lo < 0.01 {
+        let c = 0.5 * (lo + hi);
+        return (c - 0.005, c + 0.005);
+    }
+    (lo, hi)
+}
+
 #[allow(clippy::too_many_arguments)]
 pub fn tailoring_map(id: &str, rows: &[TailoringRowData], fibers: &[f64], sigmas: &[f64], mach_min: f64, mach_max: f64, marker_fiber: f64, marker_phase: i32) -> R<()> {
     forget(id);
@@ -1354,8 +1388,12 @@ pub fn tailoring_map(id: &str, rows: &[TailoringRowData], fibers: &[f64], sigmas
     let nf = fibers.len().max(1);
     let ns = sigmas.len().max(1);
     let (main, bar) = root.split_horizontally(root.dim_in_pixel().0 as i32 - px(150.0, s));
+    let title = format!("Flutter-onset Mach over Λ_F and σ ({} of {} fibre angles)", rows.len(), fibers.len());
+    let title_style = fitted_caption(id, &main, &title, 15.0, px(6.0, s), s)?;
+    // Every fibre angle labelled if there is room (about 30 px each), else every other one.
+    let every = if (main.dim_in_pixel().0 as f64 / s - 70.0) / nf as f64 >= 30.0 { 1 } else { 2 };
     let mut chart = ChartBuilder::on(&main)
-        .caption(format!("Flutter-onset flight Mach over fibre sweep and σ ({} of {} fibre angles)", rows.len(), fibers.len()), font(15.0, s, &INK))
+        .caption(title, title_style)
         .margin(px(6.0, s))
         .x_label_area_size(px(42.0, s))
         .y_label_area_size(px(58.0, s))
@@ -1363,7 +1401,7 @@ pub fn tailoring_map(id: &str, rows: &[TailoringRowData], fibers: &[f64], sigmas
         .map_err(de)?;
     let fx = |v: &f64| {
         let i = v.round();
-        if (v - i).abs() < 1e-6 && i >= 0.0 && (i as usize) < fibers.len() { format!("{:.0}", fibers[i as usize]) } else { String::new() }
+        if (v - i).abs() < 1e-6 && i >= 0.0 && (i as usize) < fibers.len() && (i as usize) % every == 0 { format!("{:.0}", fibers[i as usize]) } else { String::new() }
     };
     let fy = |v: &f64| {
         let i = v.round();
@@ -1384,6 +1422,7 @@ pub fn tailoring_map(id: &str, rows: &[TailoringRowData], fibers: &[f64], sigmas
         .draw()
         .map_err(de)?;
     remember(id, &chart);
+    let (mach_min, mach_max) = map_scale(rows, mach_min, mach_max);
     let span = (mach_max - mach_min).max(1e-9);
     for (i, &f) in fibers.iter().enumerate() {
         let row = rows.iter().find(|r| (r.fiber_deg - f).abs() < 1e-9);
@@ -1435,10 +1474,12 @@ pub fn tailoring_map(id: &str, rows: &[TailoringRowData], fibers: &[f64], sigmas
         bar.draw(&Rectangle::new([(x0, ya), (x1, yb)], heat(t).filled())).map_err(de)?;
     }
     bar.draw(&Text::new("onset M", (x0, top - px(22.0, s)), font(12.0, s, &INK))).map_err(de)?;
+    let dm = if span < 0.2 { 3 } else { 2 };
+    note(id, format!("colour scale: onset M {mach_min:.dm$} … {mach_max:.dm$}"));
     for k in 0..=4 {
         let t = k as f64 / 4.0;
         let y = bottom - ((bottom - top) as f64 * t) as i32;
-        bar.draw(&Text::new(format!("{:.2}", mach_min + t * span), (x1 + px(6.0, s), y - px(6.0, s)), font(11.0, s, &INK))).map_err(de)?;
+        bar.draw(&Text::new(format!("{:.dm$}", mach_min + t * span), (x1 + px(6.0, s), y - px(6.0, s)), font(11.0, s, &INK))).map_err(de)?;
     }
     let ly = bottom + px(18.0, s);
     bar.draw(&Circle::new((x0 + px(6.0, s), ly + px(6.0, s)), px(3.0, s), NO_FLUTTER.filled())).map_err(de)?;

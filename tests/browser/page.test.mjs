@@ -129,6 +129,15 @@ test("opens on the sr3 preset with both plots drawn", async () => {
   assert.match(status, /fibre sweep \(\d+ points\): \d+\.\d ms/);
   assert.match(status, /Campbell \(\d+ speeds\): \d+\.\d ms/);
   assert.match(await page.locator("#description").textContent(), /stand-in/i);
+  // First load: a "start here" line, the paper and the README, no references to notes the visitor cannot open.
+  assert.match(await page.locator("#start-here").textContent(), /^Start here: drag the fibre sweep/);
+  assert.ok(await page.locator("#start-here").isVisible());
+  assert.match(await page.locator("header").textContent(), /Yamane & Friedmann, AIAA paper 90-1160 \(1990\)/);
+  assert.match(await page.locator("footer").textContent(), /T\. Yamane and P\. P\. Friedmann, Aeroelastic tailoring analysis/);
+  assert.equal(await page.locator("#readme-link").getAttribute("href"), "README.md");
+  assert.equal(await page.evaluate(async () => (await fetch(new URL("README.md", location.href))).status), 200);
+  assert.doesNotMatch(await page.evaluate(() => document.body.innerText), /\.md §|docs\/method/);
+  assert.equal(await page.locator("#busy").evaluate((e) => e.closest("header") !== null), true, "the spinner is not in the header line");
   assert.ok(await page.locator("#fiber").isEnabled());
   assert.equal(await page.locator("label[for=fiber]").count(), 1);
   console.log(`sr3 page timing: fibre sweep ${p.sweepComputeMs.toFixed(1)} ms, Campbell ${p.campbellComputeMs.toFixed(1)} ms, draw ${p.drawMs.toFixed(1)} ms`);
@@ -166,9 +175,28 @@ test("flutter: the workers set up the line, then the first solution is drawn", {
 
 test("tailoring map: computed row by row in the worker with a moving progress bar, then drawn", { timeout: 400_000 }, async () => {
   const seen = new Set();
+  /** Rectangles of the spinner and of every caption and text block it must not cover. */
+  const overlaps = () => page.evaluate(() => {
+    const busy = document.getElementById("busy");
+    if (busy.hidden) return null;
+    const b = busy.getBoundingClientRect();
+    return [...document.querySelectorAll("figcaption, #description, #start-here, .onset, .section-head")].filter((el) => {
+      const r = el.getBoundingClientRect();
+      return r.width > 0 && r.left < b.right && b.left < r.right && r.top < b.bottom && b.top < r.bottom;
+    }).map((el) => el.id || el.className || el.tagName);
+  });
+  let spinnerSeen = false;
   for (let i = 0; i < 1500; i++) {
     const m = await page.evaluate(() => ({ ...window.__propflutter.map }));
     seen.add(m.rows);
+    if (i % 4 === 0) {
+      for (const y of [0, 700, 1400]) {
+        await page.evaluate((y) => window.scrollTo(0, y), y);
+        const o = await overlaps();
+        if (o) { spinnerSeen = true; assert.deepEqual(o, [], "the spinner covers text"); }
+      }
+      await page.evaluate(() => window.scrollTo(0, 0));
+    }
     if (m.done) break;
     await page.waitForTimeout(250);
   }
@@ -183,6 +211,27 @@ test("tailoring map: computed row by row in the worker with a moving progress ba
   const lines = csv.trim().split("\n").filter((l) => !l.startsWith("#"));
   assert.equal(lines.length, 1 + 19 * 8, "one CSV line per fibre angle and σ");
   assert.ok(lines.slice(1).some((l) => l.split(",")[2] === ""), "no 'no flutter' cell (empty onset) in the SR-3 map");
+  assert.ok(spinnerSeen, "the spinner was never seen while the map was computed");
+  // −90 … 90° like the slider; the colour scale spans the onsets found; the title fits.
+  assert.deepEqual([...new Set(lines.slice(1).map((l) => Number(l.split(",")[0])))], Array.from({ length: 19 }, (_, i) => -90 + 10 * i));
+  const onsets = await page.evaluate(() => window.__propflutter.bundle().tailoring_map.rows.flatMap((r) => r.onset_mach.filter((m) => m != null)));
+  const lo = Math.min(...onsets), hi = Math.max(...onsets), dm = hi - lo < 0.2 ? 3 : 2;
+  const mapTexts = await page.evaluate(() => window.__propflutter.plotTexts("tailoring-plot"));
+  assert.ok(mapTexts.includes(`colour scale: onset M ${lo.toFixed(dm)} … ${hi.toFixed(dm)}`), mapTexts.join(" | "));
+  assert.ok(mapTexts.includes("title fits: Flutter-onset Mach over Λ_F and σ (19 of 19 fibre angles)"), mapTexts.join(" | "));
+  // A click on a cell sets Λ_F and σ.
+  await page.locator("#tailoring-plot").scrollIntoViewIfNeeded();
+  const [cx, cy] = await page.evaluate(([i, j]) => {
+    const c = document.getElementById("tailoring-plot"), [l, r, t, b, x0, x1, y0, y1] = window.__propflutter.plotCoords("tailoring-plot");
+    const rect = c.getBoundingClientRect(), k = rect.width / c.width;
+    return [rect.left + k * (l + (i - x0) / (x1 - x0) * (r - l)), rect.top + k * (t + (y1 - j) / (y1 - y0) * (b - t))];
+  }, [13, 2]);
+  const solves = (await flutterProbe()).solveCount;
+  await page.mouse.click(cx, cy);
+  assert.equal(await page.locator("#fiber").inputValue(), "40");
+  assert.equal(await page.locator("#phase").inputValue(), "2");
+  await page.waitForFunction((n) => window.__propflutter.flutter.solveCount > n && window.__propflutter.flutter.fiberDeg === 40, solves, { timeout: 60_000 });
+  await setInput("phase", 8, ["input"]);
   console.log(`tailoring map: ${m.rows} fibre angles × 8 σ in ${ms(m.totalMs)} (last row ${ms(m.rowMs)}), progress seen at ${[...seen].join(", ")} rows`);
 });
 
@@ -435,7 +484,7 @@ test("units: rad/s, damping ratio and hover read-outs", async () => {
   await page.locator("#tailoring-plot").scrollIntoViewIfNeeded();
   const b3 = await page.locator("#tailoring-plot").boundingBox();
   await page.mouse.move(b3.x + b3.width * 0.4, b3.y + b3.height * 0.4);
-  await page.waitForFunction(() => /Λ_F = \d+°, σ = \d+°: (onset M|no flutter)/.test(document.getElementById("tooltip").textContent));
+  await page.waitForFunction(() => /Λ_F = -?\d+°, σ = \d+°: (onset M|no flutter)/.test(document.getElementById("tooltip").textContent));
   console.log(`hover read-out over the tailoring map: “${await page.evaluate(() => window.__propflutter.lastHover)}”`);
   void box;
   for (const [n, v] of [["u-damp", "re_p"], ["u-rotor", "rpm"], ["u-freq", "hz"]]) await page.locator(`input[name=${n}][value='${v}']`).check();
@@ -752,6 +801,7 @@ test("goland: fibre slider disabled with a note, plots redrawn", async () => {
   assert.ok(await page.locator("#fiber").isDisabled());
   assert.ok(await page.locator("#fiber-note").isVisible());
   assert.match(await page.locator("#fiber-note").textContent(), /section properties/);
+  assert.match(await page.locator("#description").textContent(), /^Goland wing \(Goland 1945\): semispan/);
   assert.equal(after.lastError, null);
   assert.match(await page.locator("#status").textContent(), /goland/);
   // Flutter of the wing: one phase (σ slider disabled), flight speed as abscissa.
@@ -771,6 +821,7 @@ test("uniform-beam: slider disabled, Campbell diagram drawn", async () => {
   await page.waitForFunction(() => window.__propflutter.preset === "uniform-beam" && !window.__propflutter.busy);
   assert.ok(await page.locator("#fiber").isDisabled());
   assert.match(await page.locator("#status").textContent(), /Campbell \(\d+ speeds\): \d+\.\d ms/);
+  assert.doesNotMatch(await page.locator("#description").textContent(), /\.md|docs\/method|\(\)/);
   assert.equal((await probe()).lastError, null);
   // The nondimensional beam has no aerodynamic model: a neutral note (no red box, no flutter set-up)
   // and no operating-point read-out.
@@ -893,6 +944,7 @@ test("deployment: the build-site.sh folder works from a sub-path; a missing modu
     await p.goto(base);
     await p.waitForFunction(() => window.__propflutter?.ready === true && window.__propflutter.preset === "sr3" && !window.__propflutter.busy, null, { timeout: 60_000 });
     assert.ok(await p.locator("#load-error").isHidden());
+    assert.equal(await p.evaluate(async () => (await fetch(new URL("README.md", location.href))).status), 200, "the README link of the site");
     assert.equal((await p.evaluate(() => window.__propflutter.lastError)), null);
     await p.close();
     assert.deepEqual(errs, []);
