@@ -2,8 +2,9 @@
 // shown comes from the Rust core. Every computation runs in a module Web Worker (www/worker.js):
 // a "studies" worker (fibre sweep, Campbell, teaching panel, mode shapes) and a "flutter" worker
 // pool (p-k solutions split by interblade phase, tailoring map). This file only sizes canvases, schedules the
-// plotters drawing on the main thread (one plot per task), converts units for read-outs, keeps the
-// state in the URL, and exports what is on screen.
+// plotters drawing on the main thread (one plot per task), writes read-outs with the core's unit
+// conversions and texts (unit_labels, rotor_text, …), keeps the state (and an edited case) in the
+// URL, and exports what is on screen.
 //
 // The wasm module is imported dynamically in main(), so that a missing www/pkg (it is built, not
 // checked in) shows what to do (index.html's `__propflutterLoadFailed`) instead of a page that waits.
@@ -995,7 +996,6 @@ function xAxis() {
   return radio("x-axis") || "mach";
 }
 
-/** Draw the three flutter plots from the last solution, one per task; `then` after the last. */
 const FLUTTER_IDS = ["flutter-frequency-plot", "flutter-damping-plot", "flutter-phase-plot"];
 
 /** Draw flutter plot `k` (0 frequency, 1 damping, 2 damping against σ) from the last solution. */
