@@ -598,6 +598,13 @@ impl Case {
         matches!(self.operating, Operating::Propeller { .. })
     }
 
+    /// Whether the case has an aerodynamic model: a propeller line needs every station at r > 0
+    /// (momentum theory and the strips divide by r); a blade from the axis (`uniform-beam`) is a
+    /// structural benchmark only.
+    pub fn has_aerodynamics(&self) -> bool {
+        !(self.is_rotating() && self.blade.stations.iter().any(|s| s.radius <= 0.0))
+    }
+
     /// Whether the blade is built of a material whose fibre angle can be changed.
     pub fn has_material(&self) -> bool {
         self.blade.material.is_some() && self.blade.stations.iter().any(|s| s.section.is_none())

@@ -2,14 +2,20 @@
 // shown comes from the Rust core. Every computation runs in a module Web Worker (www/worker.js):
 // a "studies" worker (fibre sweep, Campbell, teaching panel, mode shapes) and a "flutter" worker
 // pool (p-k solutions split by interblade phase, tailoring map). This file only sizes canvases, schedules the
-// plotters drawing on the main thread (one plot per task), converts units for read-outs, keeps the
-// state in the URL, and exports what is on screen.
-import init, * as pf from "./pkg/propflutter.js";
+// plotters drawing on the main thread (one plot per task), writes read-outs with the core's unit
+// conversions and texts (unit_labels, rotor_text, …), keeps the state (and an edited case) in the
+// URL, and exports what is on screen.
+//
+// The wasm module is imported dynamically in main(), so that a missing www/pkg (it is built, not
+// checked in) shows what to do (index.html's `__propflutterLoadFailed`) instead of a page that waits.
+let pf = null; // the module www/pkg/propflutter.js once loaded
 
 const FIBER_FROM = -90, FIBER_TO = 90, FIBER_STEP = 2; // fibre-sweep curve [deg]
 const CAMPBELL_STEPS = 24;       // rotor-speed intervals of the Campbell diagram (slider released)
 const CAMPBELL_STEPS_DRAG = 8;   // coarser preview while the slider is being dragged
-const MAP_FIBERS = Array.from({ length: 19 }, (_, i) => 5 * i); // tailoring map columns 0 … 90° [deg]
+// Tailoring map columns −90 … 90° [deg] like the slider, in 10° steps: 19 fibre angles, the cost of
+// the former 0 … 90° in 5° steps (one p-k solve each).
+const MAP_FIBERS = Array.from({ length: 19 }, (_, i) => -90 + 10 * i);
 // Flutter workers: one per core (at most 4), each solving a share of the interblade phases.
 const FLUTTER_WORKERS = Math.max(1, Math.min(navigator.hardwareConcurrency || 2, 4));
 const MODE_COUNT = 4;
@@ -20,7 +26,7 @@ const ui = {
   rpm: $("rpm"), description: $("description"), error: $("error"), status: $("status"),
   fiberPlot: $("fiber-plot"), campbellPlot: $("campbell-plot"),
   caseJson: $("case-json"), applyCase: $("apply-case"), caseFile: $("case-file"), download: $("download-case"),
-  caseError: $("case-error"), caseEditor: $("case-editor"),
+  caseError: $("case-error"), caseEditor: $("case-editor"), linkNote: $("link-note"),
   version: $("version"), campbellCaption: $("campbell-caption"),
   busy: $("busy"), busyText: $("busy-text"),
   // flutter
@@ -42,9 +48,17 @@ const ui = {
   exportJson: $("export-json"), exportCsv: $("export-csv"), tooltip: $("tooltip"),
 };
 const ALL_CANVASES = () => [ui.fiberPlot, ui.campbellPlot, ui.freqPlot, ui.dampPlot, ui.phasePlot, ui.mapPlot, ui.shapesPlot, ui.liftPlot, ui.sectionPlot];
-const CAMPBELL_CAPTION = "Campbell diagram at the slider's fibre sweep: frequencies [Hz] against rotor speed [rpm], " +
-  "with engine-order lines f = n·rpm/60 (1P, 2P, …).";
-const WING_CAPTION = "A fixed wing does not rotate: its natural frequencies [Hz] at rest, by mode number.";
+/** Captions that name units: rebuilt from the core's unit texts (`unit_labels`) whenever the units change. */
+const CAPTIONS = {
+  "fiber-caption": (L) => `Natural frequencies [${L.frequency}] of the modes against fibre sweep [deg] (paper Fig. 5); the vertical line marks the slider value.`,
+  "campbell-caption": (L) => state.info && !state.info.rotating
+    ? `A fixed wing does not rotate: its natural frequencies [${L.frequency}] at rest, by mode number.`
+    : `Campbell diagram at the slider's fibre sweep: frequencies [${L.frequency}] against rotor speed [${L.rotor}], with engine-order lines ${L.engine_order} (1P, 2P, …).`,
+  "flutter-frequency-caption": (L) => `Frequencies ${L.frequency_of_root} of the modes along the operating line (paper Figs. 7, 10, 12).`,
+  "flutter-damping-caption": (L) => `${L.damping_caption}; the red dot marks the flutter onset (Figs. 8, 11, 13).`,
+  "flutter-phase-caption": (L) => `${L.damping_caption} against interblade phase σ [deg] at the chosen operating point (Fig. 9); rings mark unstable roots.`,
+  "rpm-label": (L) => `Rotor speed of fibre plot and mode shapes [${L.rotor}]`,
+};
 
 // State read by the browser test (tests/browser/page.test.mjs).
 const probe = (window.__propflutter = {
@@ -58,6 +72,7 @@ const probe = (window.__propflutter = {
     ready: false, progress: 0, tableMs: null, lastSolveMs: null, lastRoundTripMs: null, lastDrawMs: null,
     phaseRedrawMs: null, speedRedrawMs: null, solveCount: 0, droppedCount: 0, drawCount: 0,
     fiberDeg: null, phase: null, onset: null, warnings: 0, error: null, validityWarnings: 0,
+    note: null, // the neutral note of a case without aerodynamics (no flutter set-up)
   },
   map: { rows: 0, of: MAP_FIBERS.length, done: false, rowMs: null, totalMs: null, drawCount: 0 },
   shapes: { fiberDeg: null, drawCount: 0, ms: null, couplings: null, frames: 0 },
@@ -78,6 +93,7 @@ const state = {
   fiber: 0, rpm: 0, campbellRpmMax: 0, campbellSteps: CAMPBELL_STEPS, campbellWant: CAMPBELL_STEPS,
   timing: { sweep: null, campbell: null, draw: null },
   restore: null, // settings from the URL, applied when the case is loaded
+  caseLink: null, // an edited case, compressed for the link (null for a preset)
 };
 
 const message = (e) => (e instanceof Error ? e.message : String(e));
@@ -278,7 +294,7 @@ function timedDraw(fn) {
 function drawFiber() {
   timedDraw(() => {
     if (state.sweep) {
-      pf.draw_fiber_sweep(ui.fiberPlot.id, state.sweep, state.fiber);
+      pf.draw_fiber_sweep(ui.fiberPlot.id, state.sweep, state.fiber, units);
       plotted(ui.fiberPlot.id, state.sweep.points.flatMap((p) => [p.fiber_deg, ...p.frequencies_hz]));
     } else if (state.info) {
       pf.draw_message(ui.fiberPlot.id, "Fibre sweep does not apply",
@@ -292,10 +308,10 @@ function drawFiber() {
 function drawCampbell() {
   timedDraw(() => {
     if (state.campbell) {
-      pf.draw_campbell(ui.campbellPlot.id, state.campbell, state.info.has_material ? state.rpm : NaN);
+      pf.draw_campbell(ui.campbellPlot.id, state.campbell, state.info.has_material ? state.rpm : NaN, units);
       plotted(ui.campbellPlot.id, [...state.campbell.rpm, ...state.campbell.frequencies_hz.flat()]);
     } else if (state.modes) {
-      pf.draw_modes(ui.campbellPlot.id, state.modes, "Natural frequencies at rest (fixed wing: no Campbell diagram)");
+      pf.draw_modes(ui.campbellPlot.id, state.modes, "Natural frequencies at rest (fixed wing: no Campbell diagram)", units);
       plotted(ui.campbellPlot.id, state.modes.modes.map((m) => m.frequency_hz));
     }
     probe.campbellSpeeds = state.campbell ? state.campbell.rpm.length : null;
@@ -328,6 +344,13 @@ async function loadCase(base) {
   state.source = source;
   state.info = info;
   setModelPanel(info);
+  // An edited case goes into the link, compressed (the URL is written once it is ready).
+  state.caseLink = null;
+  showLinkNote();
+  if (!PRESETS.includes(base)) {
+    encodeCase(base).then((l) => { if (token === loadToken) { state.caseLink = l; updateHash(); } },
+      (e) => { if (token === loadToken) showLinkNote(`The link cannot hold this case (${message(e)}): download the case file to share it.`); });
+  }
   state.sweep = state.campbell = state.modes = state.shapes = null;
   probe.busy = true;
 
@@ -349,13 +372,13 @@ async function loadCase(base) {
   ui.fiber.value = String(state.fiber);
   setFiberLabel(state.fiber);
 
-  ui.campbellCaption.textContent = info.rotating ? CAMPBELL_CAPTION : WING_CAPTION;
+  updateCaptions();
 
   // Rotor speeds: the fibre-sweep plot at the top of the operating line; the Campbell diagram a bit beyond.
   ui.rpm.disabled = !(info.rotating && info.has_material);
   state.rpm = info.rotating ? Math.round(info.rpm_max) : 0;
-  ui.rpm.value = String(state.rpm);
-  ui.rpm.step = String(niceCeil(info.rpm_max / 50) || 1);
+  if (state.restore?.rpm != null && info.rotating && info.has_material) state.rpm = state.restore.rpm;
+  showRpmBox();
   state.campbellRpmMax = niceCeil(info.rpm_max * 1.05);
 
   call("case_json", [source]).then((j) => { if (token === loadToken) ui.caseJson.value = j.error ? source : j.result; });
@@ -506,12 +529,14 @@ async function updateFiber(steps) {
 function clearErrorIfFiber() { if (probe.lastError && /Computation failed/.test(ui.error.textContent)) clearError(); }
 
 async function onRpmChange() {
-  const v = Number(ui.rpm.value);
-  if (!Number.isFinite(v) || v < 0) { showError(`rotor speed must be a non-negative number, got “${ui.rpm.value}”`, "Input"); return; }
+  const shown = Number(ui.rpm.value);
+  if (!Number.isFinite(shown) || shown < 0) { showError(`rotor speed must be a non-negative number, got “${ui.rpm.value}”`, "Input"); return; }
   if (probe.busy) return;
+  const v = pf.rotor_to_rpm(shown, units);
   state.rpm = v;
   probe.busy = true;
-  ui.status.textContent = `Case ${caseLabel()} · computing the fibre sweep at ${v} rpm…`;
+  updateHash();
+  ui.status.textContent = `Case ${caseLabel()} · computing the fibre sweep at ${fmtRotor(v)}…`;
   const ok = await computeSweep();
   if (ok) { scheduleDraw("fiber", drawFiber); scheduleDraw("campbell", drawCampbell); }
   computeShapes();
@@ -552,6 +577,7 @@ function writeHash() {
   if (!state.info || state.restore) return;
   const p = new URLSearchParams();
   if (PRESETS.includes(state.base)) p.set("preset", state.base);
+  else if (!state.caseLink) return; // an edited case: wait for its compressed text
   if (state.model) {
     const a = state.model.air;
     p.set("pitch", state.model.aero_pitch);
@@ -561,6 +587,7 @@ function writeHash() {
     if (a.kind === "wind_tunnel") { p.set("p0", String(a.total_pressure_pa)); p.set("t0", String(a.total_temperature_k)); }
   }
   if (state.info?.has_material) p.set("fiber", String(state.fiber));
+  if (state.info?.has_material && state.info.rotating) p.set("rpm", String(Number(state.rpm.toFixed(1))));
   p.set("phase", phaseIndex() < 0 ? "least" : String(phaseIndex()));
   p.set("speed", ui.speed.value);
   p.set("x", xAxis());
@@ -569,7 +596,50 @@ function writeHash() {
   if (ui.secRadius.selectedIndex >= 0) p.set("sec", String(ui.secRadius.selectedIndex));
   p.set("secm", ui.secMach.value); p.set("seck", ui.secK.value); p.set("parts", ui.secParts.value);
   if (ui.animate.checked) p.set("anim", "1");
+  if (!PRESETS.includes(state.base)) p.set("case", state.caseLink); // last: the long one
   history.replaceState(null, "", "#" + p.toString());
+  if (state.caseLink) {
+    const n = location.href.length;
+    showLinkNote(n > LINK_WARN ? `The link holds the edited case, compressed, and is ${n} characters long: ` +
+      `some mail and chat tools cut links beyond about ${LINK_WARN} characters, so download the case file to share it safely.` : null);
+  }
+}
+
+/** Links longer than this are flagged (some mail and chat tools cut them). */
+const LINK_WARN = 8000;
+
+function showLinkNote(text) {
+  ui.linkNote.hidden = !text;
+  ui.linkNote.textContent = text || "";
+}
+
+const b64url = (bytes) => { let bin = ""; for (const b of bytes) bin += String.fromCharCode(b); return btoa(bin).replace(/\+/g, "-").replace(/\//g, "_").replace(/=+$/, ""); };
+const unb64url = (text) => { const b = text.replace(/-/g, "+").replace(/_/g, "/"); return Uint8Array.from(atob(b + "=".repeat((4 - b.length % 4) % 4)), (c) => c.charCodeAt(0)); };
+
+/** Case JSON text → deflate-raw (CompressionStream) → base64url, for the link's `case=`. */
+async function encodeCase(text) {
+  const json = JSON.stringify(JSON.parse(text));
+  const stream = new Blob([json]).stream().pipeThrough(new CompressionStream("deflate-raw"));
+  return b64url(new Uint8Array(await new Response(stream).arrayBuffer()));
+}
+
+/** The inverse of `encodeCase`. */
+async function decodeCase(link) {
+  const stream = new Blob([unb64url(link)]).stream().pipeThrough(new DecompressionStream("deflate-raw"));
+  return new Response(stream).text();
+}
+
+/** The case a link asks for: its edited case (`case=`) if any, else its preset. */
+async function sourceOfHash(h) {
+  if (!h.caseLink) return h.preset;
+  try {
+    const text = await decodeCase(h.caseLink);
+    ui.caseJson.value = text;
+    return text;
+  } catch (e) {
+    showError(`the link's case could not be read (${message(e)}); showing the preset ${h.preset}`, "Link");
+    return h.preset;
+  }
 }
 
 function readHash() {
@@ -588,6 +658,8 @@ function readHash() {
     seck: num("seck") != null ? p.get("seck") : null, parts: p.get("parts"),
     anim: p.get("anim") === "1",
     model: modelFromHash(p, num),
+    rpm: num("rpm") != null && num("rpm") >= 0 ? num("rpm") : null,
+    caseLink: p.get("case") || null,
   };
 }
 
@@ -666,12 +738,28 @@ function applyUnits() {
   units.rotor = radio("u-rotor") || "rpm";
   units.freq = radio("u-freq") || "hz";
   units.damp = radio("u-damp") || "re_p";
-  try { pf.set_display_units(units.rotor, units.freq, units.damp); } catch (e) { showError(e, "Units"); }
+  try { unitLabels = pf.unit_labels(units); } catch (e) { showError(e, "Units"); }
   const rl = document.querySelector("input[name=x-axis][value=rpm]")?.parentElement;
-  if (rl) rl.lastChild.textContent = units.rotor === "rpm" ? " rpm" : " Ω [rad/s]";
+  if (rl) rl.lastChild.textContent = " " + unitLabels.rotor_symbol;
+  updateCaptions();
+  showRpmBox();
 }
-const fmtRotor = (rpm) => (units.rotor === "rpm" ? `${rpm.toFixed(0)} rpm` : `${(rpm * Math.PI / 30).toFixed(1)} rad/s`);
-const fmtFreq = (hz) => (units.freq === "hz" ? `${hz.toFixed(1)} Hz` : `${(hz * 2 * Math.PI).toFixed(0)} rad/s`);
+/** The core's unit texts of the units in force (`unit_labels`). */
+let unitLabels = null;
+function updateCaptions() {
+  if (!unitLabels) return;
+  for (const [id, text] of Object.entries(CAPTIONS)) { const el = $(id); if (el) el.textContent = text(unitLabels); }
+}
+/** The rotor-speed box in the display unit (the state keeps rpm; the core converts). */
+function showRpmBox() {
+  if (!unitLabels || !state.info) return;
+  const shown = pf.rotor_display(state.rpm, units), top = pf.rotor_display(state.info.rpm_max, units);
+  ui.rpm.value = String(units.rotor === "rpm" ? Math.round(shown) : Number(shown.toFixed(1)));
+  ui.rpm.step = String(niceCeil(top / 50) || 1);
+  ui.rpm.setAttribute("aria-valuetext", fmtRotor(state.rpm));
+}
+const fmtRotor = (rpm) => pf.rotor_text(rpm, units);
+const fmtFreq = (hz) => pf.frequency_text(hz, units);
 
 function onUnitsChange() {
   applyUnits();
@@ -804,12 +892,29 @@ function flutterLoad(source, info) {
   ui.mapProgress.value = 0;
   ui.mapProgressText.textContent = info.rotating && info.has_material ? "Waiting for the first flutter solution…" :
     "The tailoring map needs a propeller case with a material (fibre sweep).";
+  probe.flutter.note = null;
+  if (!info.aerodynamics) { noAerodynamics(); return; }
   flutter.tableStart = performance.now();
   busy("table", "setting up the flutter workers");
   flutterMessage("Setting up the flutter solution…",
     "Smith's cascade coefficients are solved in the flutter workers (one per core, each a share of the interblade phases) as the p-k iterations ask for them; the first solve takes a few seconds, and later solves near the same fibre angle reuse what the workers solved meanwhile.");
   scheduleDraw("map", drawMap);
   flutter.worker.postMessage({ type: "load", token, source });
+}
+
+/** A structural benchmark (the blade starts at the axis, `uniform-beam`): a neutral note, no set-up. */
+function noAerodynamics() {
+  const text = "This case is a structural benchmark with no aerodynamic model (its blade starts at the rotation axis, " +
+    "where the momentum theory and the strips do not apply), so there is no flutter solution: see its natural frequencies and Campbell diagram below.";
+  ui.flutterProgressBox.hidden = true;
+  ui.flutterOnset.textContent = "Flutter: does not apply — a structural benchmark without aerodynamics.";
+  ui.flutterOnset.className = "onset na";
+  ui.speedValue.textContent = "–";
+  ui.speed.setAttribute("aria-valuetext", "operating point: does not apply");
+  ui.mapProgressText.textContent = "No tailoring map: the case has no aerodynamic model.";
+  probe.flutter.note = text;
+  flutterMessage("No aerodynamics in this case", text);
+  scheduleDraw("map", drawMap);
 }
 
 function onWorkerMessage(m) {
@@ -966,30 +1071,36 @@ function xAxis() {
   return radio("x-axis") || "mach";
 }
 
+const FLUTTER_IDS = ["flutter-frequency-plot", "flutter-damping-plot", "flutter-phase-plot"];
+
+/** Draw flutter plot `k` (0 frequency, 1 damping, 2 damping against σ) from the last solution. */
+function drawFlutterPlot(k) {
+  const sol = flutter.solution, ids = FLUTTER_IDS;
+  if (!sol) {
+    if (flutter.message) pf.draw_message(ids[k], ...flutter.message);
+    return;
+  }
+  const phase = phaseIndex(), speed = Number(ui.speed.value), x = xAxis();
+  try {
+    if (k === 0) pf.draw_flutter_frequency(ids[0], sol, phase, x, speed, units);
+    if (k === 1) pf.draw_flutter_damping(ids[1], sol, phase, x, speed, units);
+    if (k === 2) pf.draw_damping_vs_phase(ids[2], sol, speed, phase, units);
+  } catch (e) {
+    flutterError(`Drawing the flutter plots failed: ${message(e)}`);
+  }
+  if (k === 0) {
+    const nums = [];
+    for (const ph of sol.phases) for (const sp of ph.speeds) for (const r of sp.roots) nums.push(r.p[0], r.p[1], r.frequency_hz);
+    for (const id of ids) plotted(id, nums);
+  }
+}
+
 /** Draw the three flutter plots from the last solution, one per task; `then` after the last. */
 function scheduleFlutterDraw(then) {
-  const ids = [ui.freqPlot.id, ui.dampPlot.id, ui.phasePlot.id];
   let t = 0;
   const one = (k) => () => {
-    const sol = flutter.solution;
     const t0 = performance.now();
-    if (!sol) {
-      if (flutter.message) pf.draw_message(ids[k], ...flutter.message);
-    } else {
-      const phase = phaseIndex(), speed = Number(ui.speed.value), x = xAxis();
-      try {
-        if (k === 0) pf.draw_flutter_frequency(ids[0], sol, phase, x, speed);
-        if (k === 1) pf.draw_flutter_damping(ids[1], sol, phase, x, speed);
-        if (k === 2) pf.draw_damping_vs_phase(ids[2], sol, speed, phase);
-      } catch (e) {
-        flutterError(`Drawing the flutter plots failed: ${message(e)}`);
-      }
-      if (k === 0) {
-        const nums = [];
-        for (const ph of sol.phases) for (const sp of ph.speeds) for (const r of sp.roots) nums.push(r.p[0], r.p[1], r.frequency_hz);
-        for (const id of ids) plotted(id, nums);
-      }
-    }
+    drawFlutterPlot(k);
     t += performance.now() - t0;
     if (k === 2) {
       probe.flutter.drawCount += 1;
@@ -1109,7 +1220,7 @@ async function computeShapes() {
 
 function drawShapes(scale) {
   if (!state.shapes) return;
-  pf.draw_mode_shapes(ui.shapesPlot.id, state.shapes, scale);
+  pf.draw_mode_shapes(ui.shapesPlot.id, state.shapes, scale, units);
   plotted(ui.shapesPlot.id, [...state.shapes.radius, ...state.shapes.modes.flatMap((m) => [...m.lead, ...m.flap, ...m.torsion, ...m.elongation, m.coupling])]);
   probe.shapes.couplings = state.shapes.modes.map((m) => m.coupling);
   probe.shapes.drawCount += 1;
@@ -1247,67 +1358,142 @@ function download(name, blob) {
   a.remove();
   setTimeout(() => URL.revokeObjectURL(a.href), 1000);
 }
-const csvCell = (v) => (v == null || (typeof v === "number" && !Number.isFinite(v)) ? "" : typeof v === "string" && /[",\n]/.test(v) ? `"${v.replace(/"/g, '""')}"` : String(v));
-const csv = (header, rows) => [header, ...rows].map((r) => r.map(csvCell).join(",")).join("\n") + "\n";
+/** A CSV cell: numbers to 6 significant digits, texts quoted when needed, empty for null or non-finite. */
+const csvCell = (v) => (v == null || (typeof v === "number" && !Number.isFinite(v)) ? "" :
+  typeof v === "number" ? String(Number(v.toPrecision(6))) :
+  typeof v === "string" && /[",\n]/.test(v) ? `"${v.replace(/"/g, '""')}"` : String(v));
+/** CSV text: '#' comment lines `meta` (settings, units), then the header row and the rows. */
+const csv = (meta, header, rows) => meta.map((l) => `# ${l}\n`).join("") + [header, ...rows].map((r) => r.map(csvCell).join(",")).join("\n") + "\n";
 const caseName = () => (state.info?.name || "case").replace(/[^\w.-]+/g, "_");
+/** A number for a file name (no signs or dots that a file system or a mail tool would mangle). */
+const tag = (v, digits = 0) => (v < 0 ? "m" : "") + Math.abs(v).toFixed(digits);
+const sigmaTag = () => (phaseIndex() < 0 || (flutter.info?.blades ?? 1) <= 1 ? "least-stable" : `sigma${tag(flutter.sigmas[phaseIndex()] ?? 0)}`);
+const FLUTTER_TABLE = { "flutter-frequency-plot": "frequency", "flutter-damping-plot": "damping", "flutter-phase-plot": "phase" };
 
-/** CSV of what canvas `id` shows (null if it shows nothing). */
-function csvOf(id) {
-  const sol = flutter.solution;
+/** The CSV of what canvas `id` draws, with its file name: {name, text}, or null if it shows nothing. */
+function exportOf(id) {
+  const sol = flutter.solution, L = unitLabels;
+  const canvas = $(id), what = canvas?.getAttribute("aria-label") || id;
+  const head = [`propflutter ${pf.version()}: ${what}`, `case: ${caseLabel()}`];
+  const file = (...parts) => [caseName(), id, ...parts].join("-") + ".csv";
   switch (id) {
     case "fiber-plot": {
       const s = state.sweep; if (!s) return null;
-      return csv(["fiber_deg", ...s.labels.map((l, i) => `mode${i + 1}_${l}_hz`)], s.points.map((p) => [p.fiber_deg, ...p.frequencies_hz]));
+      return {
+        name: file(`${tag(s.rpm)}rpm`),
+        text: csv([...head, `rotor speed: ${s.rpm} rpm`, `fibre sweep Λ_F: ${FIBER_FROM} … ${FIBER_TO} deg in ${FIBER_STEP} deg steps (slider at ${state.fiber} deg)`,
+          "units: fibre sweep deg, frequencies Hz"],
+        ["fiber_deg", ...s.labels.map((l, i) => `mode${i + 1}_${l}_hz`)], s.points.map((p) => [p.fiber_deg, ...p.frequencies_hz])),
+      };
     }
     case "campbell-plot": {
       const c = state.campbell;
-      if (c) return csv(["rpm", ...c.labels.map((l, i) => `mode${i + 1}_${l}_hz`)], c.rpm.map((r, i) => [r, ...c.frequencies_hz.map((f) => f[i])]));
+      if (c) return {
+        name: file(`LF${tag(c.fiber_deg)}`),
+        text: csv([...head, `fibre sweep Λ_F: ${c.fiber_deg} deg`, "units: rotor speed rpm, frequencies Hz (engine order nP: f = n·rpm/60)"],
+          ["rpm", ...c.labels.map((l, i) => `mode${i + 1}_${l}_hz`)], c.rpm.map((r, i) => [r, ...c.frequencies_hz.map((f) => f[i])])),
+      };
       const m = state.modes; if (!m) return null;
-      return csv(["mode", "label", "frequency_hz"], m.modes.map((x) => [x.index, x.label, x.frequency_hz]));
+      return { name: file("at-rest"), text: csv([...head, "natural frequencies at rest", "units: frequency Hz"], ["mode", "label", "frequency_hz"], m.modes.map((x) => [x.index, x.label, x.frequency_hz])) };
     }
     case "flutter-frequency-plot": case "flutter-damping-plot": case "flutter-phase-plot": {
       if (!sol) return null;
-      const rows = [];
-      for (const ph of sol.phases) for (const sp of ph.speeds) sp.roots.forEach((r, k) =>
-        rows.push([sol.fiber_deg, ph.sigma_deg, sp.mach, sp.rpm, sp.speed_m_s, k + 1, sol.labels[k], r.p[0], r.p[1], r.frequency_hz, -r.p[0] / Math.hypot(r.p[0], r.p[1]), r.converged]));
-      return csv(["fiber_deg", "sigma_deg", "mach", "rpm", "speed_m_s", "mode", "label", "re_p_per_s", "im_p_per_s", "frequency_hz", "damping_ratio", "converged"], rows);
+      const kind = FLUTTER_TABLE[id], speed = Number(ui.speed.value);
+      const t = pf.flutter_table(sol, kind, phaseIndex(), speed, units);
+      const meta = [...head, `fibre sweep Λ_F: ${sol.fiber_deg} deg`];
+      const p = flutter.info.line[speed];
+      const unitsLine = `units: Mach –, rotor speed ${L.rotor}, flight speed m/s, σ deg, ` +
+        (kind === "frequency" ? `frequency ${L.frequency_of_root}` : L.damping_caption);
+      if (kind === "phase") {
+        meta.push(`operating point: M ${p.mach.toFixed(4)}, ${flutter.info.rotating ? fmtRotor(p.rpm) + ", " : ""}${p.speed_m_s.toFixed(2)} m/s`, unitsLine);
+        return { name: file(`LF${tag(sol.fiber_deg)}`, `M${tag(p.mach, 3)}`, ...(flutter.info.rotating ? [`${tag(p.rpm)}rpm`] : [])), text: csv(meta, t.columns, t.rows) };
+      }
+      meta.push(`interblade phase σ: ${phaseIndex() < 0 ? "least stable (per mode and speed the σ of largest Re p, column sigma_deg)" : `${flutter.sigmas[phaseIndex()]} deg (n = ${phaseIndex()})`}`, unitsLine);
+      return { name: file(`LF${tag(sol.fiber_deg)}`, sigmaTag()), text: csv(meta, t.columns, t.rows) };
     }
     case "tailoring-plot": {
       const rows = [];
       for (const r of flutter.map.rows) r.sigma_deg.forEach((s, j) => rows.push([r.fiber_deg, s, r.onset_mach[j], r.onset_mode?.[j]]));
-      return rows.length ? csv(["fiber_deg", "sigma_deg", "onset_mach (empty: no flutter)", "onset_mode"], rows) : null;
+      if (!rows.length) return null;
+      return {
+        name: file(),
+        text: csv([...head, `fibre sweep Λ_F: ${MAP_FIBERS[0]} … ${MAP_FIBERS[MAP_FIBERS.length - 1]} deg in ${MAP_FIBERS[1] - MAP_FIBERS[0]} deg steps (${flutter.map.rows.length} of ${MAP_FIBERS.length} computed)`,
+          "units: fibre sweep deg, σ deg, onset flight Mach – (empty: no flutter up to the top of the line)"],
+        ["fiber_deg", "sigma_deg", "onset_mach", "onset_mode"], rows),
+      };
     }
     case "shapes-plot": {
       const d = state.shapes; if (!d) return null;
-      const head = ["radius_m"], cols = [];
-      d.modes.forEach((m, i) => { for (const c of ["lead", "flap", "torsion", "elongation"]) { head.push(`mode${i + 1}_${m.label}_${c}`); cols.push(m[c]); } });
-      const rows = d.radius.map((r, j) => [r, ...cols.map((c) => c[j])]);
-      rows.push(["# coupling", ...d.modes.flatMap((m) => [m.coupling, "", "", ""])]);
-      rows.push(["# frequency_hz", ...d.modes.flatMap((m) => [m.frequency_hz, "", "", ""])]);
-      return csv(head, rows);
+      const header = ["radius_m"], cols = [];
+      d.modes.forEach((m, i) => { for (const c of ["lead", "flap", "torsion", "elongation"]) { header.push(`mode${i + 1}_${m.label}_${c}`); cols.push(m[c]); } });
+      return {
+        name: file(`LF${tag(d.fiber_deg)}`, `${tag(d.rpm)}rpm`),
+        text: csv([...head, `fibre sweep Λ_F: ${d.fiber_deg} deg`, `rotor speed: ${d.rpm} rpm`,
+          `frequency_hz: ${d.modes.map((m, i) => `mode${i + 1} ${csvCell(m.frequency_hz)}`).join(", ")}`,
+          `coupling: ${d.modes.map((m, i) => `mode${i + 1} ${csvCell(m.coupling)}`).join(", ")}`,
+          "units: radius m; lead v, flap w, torsion φ·c/2 and elongation u normalised by the largest of them"],
+        header, d.radius.map((r, j) => [r, ...cols.map((c) => c[j])])),
+      };
     }
     case "lift-deficiency-plot": {
       const d = teaching.lift; if (!d) return null;
-      return csv(["k", ...d.mach.flatMap((m) => [`re_c_prime_M${m}`, `im_c_prime_M${m}`])], d.k.map((k, i) => [k, ...d.c_prime.flatMap((c) => c[i])]));
+      return {
+        name: file(`M${tag(teaching.liftMach, 2)}`),
+        text: csv([...head, `isolated airfoil at Mach ${d.mach.join(", ")}`, "units: reduced frequency k –, C′(k) –"],
+          ["k", ...d.mach.flatMap((m) => [`re_c_prime_M${m}`, `im_c_prime_M${m}`])], d.k.map((k, i) => [k, ...d.c_prime.flatMap((c) => c[i])])),
+      };
     }
     case "section-plot": {
       const d = teaching.section; if (!d) return null;
-      return csv(["sigma_deg", "re_l_h", "im_l_h", "re_l_delta", "im_l_delta", "re_m_h", "im_m_h", "re_m_delta", "im_m_delta"],
-        d.sigma_deg.map((s, i) => [s, ...d.l_h[i], ...d.l_delta[i], ...d.m_h[i], ...d.m_delta[i]]));
+      return {
+        name: file(`r${tag(d.radius, 3)}`, `M${tag(Number(ui.secMach.value), 2)}`, `k${tag(d.reduced_frequency, 2)}`),
+        text: csv([...head, `section r = ${csvCell(d.radius)} m, flight Mach ${ui.secMach.value}, effective Mach ${csvCell(d.effective_mach)}, k = ${d.reduced_frequency}, stagger ${csvCell(d.stagger_deg)} deg, s/c ${csvCell(d.spacing)}`,
+          "units: σ deg, coefficients – (L/(ρW²c) = L_h h/c + L_δ δ, M_LE/(ρW²c²) = M_h h/c + M_δ δ)"],
+        ["sigma_deg", "re_l_h", "im_l_h", "re_l_delta", "im_l_delta", "re_m_h", "im_m_h", "re_m_delta", "im_m_delta"],
+        d.sigma_deg.map((s, i) => [s, ...d.l_h[i], ...d.l_delta[i], ...d.m_h[i], ...d.m_delta[i]])),
+      };
     }
   }
   return null;
 }
+/** CSV text of what canvas `id` draws (null if it shows nothing). */
+const csvOf = (id) => exportOf(id)?.text ?? null;
+
+/** The loaded case as JSON with the slider's fibre sweep (the core writes it). */
+const caseAtSlider = () => pf.case_json_at_fiber(state.source, state.fiber);
+const caseFileName = () => `${caseName()}${state.info?.has_material ? `-LF${tag(state.fiber)}` : ""}.json`;
 
 /** Everything on screen as one object (the JSON bundle). */
 function bundle() {
   return {
     propflutter: pf.version(), url: location.href, case: state.info?.name, case_source: PRESETS.includes(state.base) ? state.base : "custom",
     settings: { fiber_deg: state.fiber, rpm_fibre_plot: state.rpm, phase_index: phaseIndex(), speed_index: Number(ui.speed.value), abscissa: xAxis(), units: { ...units } },
+    case_file: state.info ? JSON.parse(caseAtSlider()) : null,
     case_info: state.info, fiber_sweep: state.sweep, campbell: state.campbell, modes_at_rest: state.modes,
     flutter: flutter.solution, tailoring_map: { fibers_deg: MAP_FIBERS, rows: flutter.map.rows }, mode_shapes: state.shapes,
     teaching: { lift_deficiency: teaching.lift, section_vs_phase: teaching.section },
   };
+}
+
+/** Redraw canvas `id` from its data (the PNG export draws it at a higher resolution). */
+const REDRAW = {
+  "fiber-plot": () => drawFiber(), "campbell-plot": () => drawCampbell(),
+  "flutter-frequency-plot": () => drawFlutterPlot(0), "flutter-damping-plot": () => drawFlutterPlot(1), "flutter-phase-plot": () => drawFlutterPlot(2),
+  "tailoring-plot": () => drawMap(), "shapes-plot": () => drawShapes(anim.on ? anim.scale : 1), "lift-deficiency-plot": () => drawLift(), "section-plot": () => drawSection(),
+};
+/** PNG exports are drawn at (at least) twice the on-screen CSS size, for slides. */
+const PNG_SCALE = 2;
+/** The PNG of canvas `c` at PNG_SCALE: drawn once at that size, snapshot, then drawn back. */
+function pngOf(c) {
+  return new Promise((resolve) => {
+    const scale = Math.max(PNG_SCALE, window.devicePixelRatio || 1);
+    c.width = Math.round(c.clientWidth * scale);
+    c.height = Math.round(c.clientHeight * scale);
+    try { REDRAW[c.id](); } catch (e) { showError(e, "PNG export"); }
+    c.toBlob((b) => resolve(b), "image/png"); // the bitmap is copied now (the encoding follows)
+    sizeCanvas(c);
+    try { REDRAW[c.id](); } catch (e) { showError(e, "Redraw"); }
+  });
 }
 
 function addPlotTools() {
@@ -1316,14 +1502,18 @@ function addPlotTools() {
     bar.className = "plot-tools";
     const name = c.getAttribute("aria-label") || c.id;
     const png = document.createElement("button");
-    png.type = "button"; png.textContent = "PNG"; png.dataset.export = "png"; png.setAttribute("aria-label", `Download ${name} as PNG`);
-    png.addEventListener("click", () => c.toBlob((b) => b && download(`${caseName()}-${c.id}.png`, b), "image/png"));
+    png.type = "button"; png.textContent = "PNG"; png.dataset.export = "png"; png.setAttribute("aria-label", `Download ${name} as PNG (${PNG_SCALE}× size)`);
+    png.addEventListener("click", async () => {
+      const name = exportOf(c.id)?.name.replace(/\.csv$/, ".png") ?? `${caseName()}-${c.id}.png`;
+      const b = await pngOf(c);
+      if (b) download(name, b);
+    });
     const cs = document.createElement("button");
     cs.type = "button"; cs.textContent = "CSV"; cs.dataset.export = "csv"; cs.setAttribute("aria-label", `Download the data of ${name} as CSV`);
     cs.addEventListener("click", () => {
-      const t = csvOf(c.id);
+      const t = exportOf(c.id);
       if (t == null) { showError("nothing to export yet", `CSV of ${name}`); return; }
-      download(`${caseName()}-${c.id}.csv`, new Blob([t], { type: "text/csv" }));
+      download(t.name, new Blob([t.text], { type: "text/csv" }));
     });
     bar.append(png, cs);
     c.parentElement.insertBefore(bar, c);
@@ -1334,27 +1524,51 @@ function addPlotTools() {
 
 // ---- hover read-outs -----------------------------------------------------------------------------------
 
-function hover(c, e) {
+/** The tailoring-map cell at plot coordinates (x, y): its fibre angle, phase index and row (if computed). */
+function mapCell(x, y) {
+  const i = Math.round(x), j = Math.round(y), fib = MAP_FIBERS[i];
+  const ns = flutter.sigmas.length || flutter.info?.blades || 0;
+  return { fib, j: j >= 0 && j < ns ? j : null, row: flutter.map.rows.find((q) => q.fiber_deg === fib) };
+}
+
+/** Plot coordinates of a mouse event on canvas `c` (null outside its plot area). */
+function plotPoint(c, e) {
   let k;
   try { k = pf.plot_coords(c.id); } catch { k = []; }
-  if (k.length !== 8) { ui.tooltip.hidden = true; return; }
+  if (k.length !== 8) return null;
   const rect = c.getBoundingClientRect();
   const px = (e.clientX - rect.left) * c.width / rect.width, py = (e.clientY - rect.top) * c.height / rect.height;
   const [l, r, t, b, x0, x1, y0, y1] = k;
-  if (px < l || px > r || py < t || py > b) { ui.tooltip.hidden = true; return; }
-  const x = x0 + (px - l) / (r - l) * (x1 - x0), y = y1 - (py - t) / (b - t) * (y1 - y0);
+  if (px < l || px > r || py < t || py > b) return null;
+  return { x: x0 + (px - l) / (r - l) * (x1 - x0), y: y1 - (py - t) / (b - t) * (y1 - y0) };
+}
+
+/** A click on the tailoring map sets the fibre slider and the phase slider to that cell. */
+function mapClick(e) {
+  const p = plotPoint(ui.mapPlot, e);
+  if (!p || !state.info?.has_material) return;
+  const { fib, j } = mapCell(p.x, p.y);
+  if (fib == null || j == null) return;
+  if (!ui.phase.disabled) { ui.phase.value = String(j); onPhaseInput(); }
+  ui.fiber.value = String(fib);
+  onFiberChange();
+}
+
+function hover(c, e) {
+  const pt = plotPoint(c, e);
+  if (!pt) { ui.tooltip.hidden = true; return; }
+  const { x, y } = pt;
   const f = (v) => (Math.abs(v) >= 100 ? v.toFixed(0) : Math.abs(v) >= 1 ? v.toFixed(2) : v.toPrecision(3));
   let text;
   if (c.id === "tailoring-plot") {
-    const i = Math.round(x), j = Math.round(y), fib = MAP_FIBERS[i], row = flutter.map.rows.find((q) => q.fiber_deg === fib);
+    const { fib, j, row } = mapCell(x, y);
     if (fib == null || !row || row.sigma_deg[j] == null) { text = fib == null ? "" : `Λ_F = ${fib}°: pending`; }
-    else { const m = row.onset_mach[j]; text = `Λ_F = ${fib}°, σ = ${row.sigma_deg[j]}°: ${m == null ? "no flutter in the range" : `onset M ${m.toFixed(3)} (mode ${row.onset_mode?.[j]})`}`; }
+    else { const m = row.onset_mach[j]; text = `Λ_F = ${fib}°, σ = ${row.sigma_deg[j]}°: ${m == null ? "no flutter in the range" : `onset M ${m.toFixed(3)} (mode ${row.onset_mode?.[j]})`} · click: set Λ_F and σ`; }
   } else {
-    const rotor = units.rotor === "rpm" ? "rpm" : "Ω [rad/s]";
+    const L = unitLabels, rotor = L.rotor_symbol;
     const xl = { "fiber-plot": "Λ_F [deg]", "campbell-plot": rotor, "flutter-phase-plot": "σ [deg]", "section-plot": "σ [deg]" }[c.id] ??
-      (xAxis() === "mach" ? "M" : xAxis() === "speed" ? "V [m/s]" : units.rotor === "rpm" ? "rpm" : "Ω [rad/s]");
-    const yl = c.id === "section-plot" ? "coefficient" : c.id === "flutter-damping-plot" || c.id === "flutter-phase-plot" ? (units.damp === "re_p" ? "Re p [1/s]" : "ζ") :
-      units.freq === "hz" ? "f [Hz]" : "ω [rad/s]";
+      (xAxis() === "mach" ? "M" : xAxis() === "speed" ? "V [m/s]" : rotor);
+    const yl = c.id === "section-plot" ? "coefficient" : c.id === "flutter-damping-plot" || c.id === "flutter-phase-plot" ? L.damping_symbol : L.frequency_symbol;
     text = `${xl} ${f(x)} · ${yl} ${f(y)}`;
   }
   if (!text) { ui.tooltip.hidden = true; return; }
@@ -1384,10 +1598,11 @@ let PRESETS = [];
 let wasmExports = null;
 async function main() {
   try {
-    wasmExports = await init();
+    pf = await import("./pkg/propflutter.js");
+    wasmExports = await pf.default();
   } catch (e) {
-    ui.status.textContent = "The WebAssembly module did not load.";
-    showError(e, "Could not load www/pkg/propflutter_bg.wasm (build it with scripts/serve.sh)");
+    probe.loadError = message(e);
+    window.__propflutterLoadFailed?.("module", message(e));
     return;
   }
   PRESETS = pf.preset_names();
@@ -1403,11 +1618,12 @@ async function main() {
   startFlutterWorker();
 
   const h = readHash();
-  ui.preset.value = h.preset;
   applyGlobalRestore(h);
   state.restore = h;
   state.model = h.model;
-  await loadCase(h.preset);
+  const source = await sourceOfHash(h);
+  ui.preset.value = PRESETS.includes(source) ? source : "";
+  await loadCase(source);
   if (ui.animate.checked) setAnimation(true);
 
   ui.preset.addEventListener("change", () => { if (ui.preset.value) { state.model = null; loadCase(ui.preset.value); } });
@@ -1417,6 +1633,7 @@ async function main() {
   ui.rpm.addEventListener("change", onRpmChange);
   ui.phase.addEventListener("input", onPhaseInput);
   ui.speed.addEventListener("input", onSpeedInput);
+  ui.mapPlot.addEventListener("click", mapClick);
   for (const r of document.querySelectorAll("input[name=x-axis]")) r.addEventListener("change", () => { flutter.autoAxis = false; redrawFlutter("x"); });
   for (const r of document.querySelectorAll("input[name=u-rotor], input[name=u-freq], input[name=u-damp]")) r.addEventListener("change", onUnitsChange);
   ui.animate.addEventListener("change", () => { setAnimation(ui.animate.checked); updateHash(); });
@@ -1430,8 +1647,9 @@ async function main() {
     applyGlobalRestore(h2);
     state.restore = h2;
     state.model = h2.model;
-    ui.preset.value = h2.preset;
-    await loadCase(h2.preset);
+    const source = await sourceOfHash(h2);
+    ui.preset.value = PRESETS.includes(source) ? source : "";
+    await loadCase(source);
   });
   // An edited or loaded case file carries its own model choices.
   ui.applyCase.addEventListener("click", async () => {
@@ -1445,7 +1663,7 @@ async function main() {
     state.model = null;
     if (await loadCase(ui.caseJson.value)) ui.preset.value = "";
   });
-  ui.download.addEventListener("click", () => download(`${caseName()}.json`, new Blob([ui.caseJson.value], { type: "application/json" })));
+  ui.download.addEventListener("click", () => { if (state.info) download(caseFileName(), new Blob([caseAtSlider()], { type: "application/json" })); });
   ui.exportJson.addEventListener("click", () => download(`${caseName()}-view.json`, new Blob([JSON.stringify(bundle(), null, 1)], { type: "application/json" })));
   ui.exportCsv.addEventListener("click", () => {
     const parts = ALL_CANVASES().map((c) => [c.id, csvOf(c.id)]).filter(([, t]) => t != null).map(([id, t]) => `# ${id}\n${t}`);
@@ -1456,6 +1674,10 @@ async function main() {
   /** wasm memory [bytes] of the page and of the studies worker (the browser test's memory check). */
   window.__propflutter.wasmMemory = async () => ({ page: wasmExports.memory.buffer.byteLength, studies: (await call("memory_bytes", [])).result });
   window.__propflutter.csvOf = csvOf;
+  /** The texts (titles, axis titles, notes) of the last drawing on a canvas (`plot_texts`). */
+  window.__propflutter.plotTexts = (id) => pf.plot_texts(id);
+  /** The plot area of a canvas for hover and clicks (`plot_coords`). */
+  window.__propflutter.plotCoords = (id) => Array.from(pf.plot_coords(id));
   /** True when no drawing is queued (the browser test waits for it before screenshots). */
   window.__propflutter.idle = () => drawQueue.size === 0 && !drawTimer;
   window.__propflutter.bundle = bundle;

@@ -7,8 +7,10 @@
 import { test, before, after } from "node:test";
 import assert from "node:assert/strict";
 import { createServer } from "node:http";
-import { readFile, mkdir, stat } from "node:fs/promises";
-import { fileURLToPath } from "node:url";
+import { readFile, mkdir, stat, mkdtemp, rm } from "node:fs/promises";
+import { execFileSync } from "node:child_process";
+import { fileURLToPath, pathToFileURL } from "node:url";
+import os from "node:os";
 import path from "node:path";
 import { chromium } from "playwright-core";
 
@@ -23,13 +25,18 @@ let server, url, browser, page;
 const pageErrors = [];
 const consoleErrors = [];
 
-/** Minimal static server for the repository root (used only when PROPFLUTTER_URL is unset). */
-async function serveRoot() {
+/**
+ * Minimal static server of folder `dir` under the URL path `prefix` (the repository root when
+ * PROPFLUTTER_URL is unset; the folder of scripts/build-site.sh under a sub-path).
+ */
+async function serveRoot(dir = root, prefix = "/") {
   const types = { ".html": "text/html", ".js": "text/javascript", ".css": "text/css", ".wasm": "application/wasm", ".json": "application/json" };
   const s = createServer(async (req, res) => {
-    const rel = decodeURIComponent(new URL(req.url, "http://x").pathname);
-    const file = path.join(root, rel.endsWith("/") ? rel + "index.html" : rel);
-    if (!file.startsWith(root)) { res.writeHead(403).end(); return; }
+    const pathname = decodeURIComponent(new URL(req.url, "http://x").pathname);
+    if (!pathname.startsWith(prefix)) { res.writeHead(404).end("not found"); return; }
+    const rel = "/" + pathname.slice(prefix.length);
+    const file = path.join(dir, rel.endsWith("/") ? rel + "index.html" : rel);
+    if (!file.startsWith(dir)) { res.writeHead(403).end(); return; }
     try {
       const body = await readFile(file);
       res.writeHead(200, { "content-type": types[path.extname(file)] ?? "application/octet-stream", "cache-control": "no-store" });
@@ -122,6 +129,15 @@ test("opens on the sr3 preset with both plots drawn", async () => {
   assert.match(status, /fibre sweep \(\d+ points\): \d+\.\d ms/);
   assert.match(status, /Campbell \(\d+ speeds\): \d+\.\d ms/);
   assert.match(await page.locator("#description").textContent(), /stand-in/i);
+  // First load: a "start here" line, the paper and the README, no references to notes the visitor cannot open.
+  assert.match(await page.locator("#start-here").textContent(), /^Start here: drag the fibre sweep/);
+  assert.ok(await page.locator("#start-here").isVisible());
+  assert.match(await page.locator("header").textContent(), /Yamane & Friedmann, AIAA paper 90-1160 \(1990\)/);
+  assert.match(await page.locator("footer").textContent(), /T\. Yamane and P\. P\. Friedmann, Aeroelastic tailoring analysis/);
+  assert.equal(await page.locator("#readme-link").getAttribute("href"), "README.md");
+  assert.equal(await page.evaluate(async () => (await fetch(new URL("README.md", location.href))).status), 200);
+  assert.doesNotMatch(await page.evaluate(() => document.body.innerText), /\.md §|docs\/method/);
+  assert.equal(await page.locator("#busy").evaluate((e) => e.closest("header") !== null), true, "the spinner is not in the header line");
   assert.ok(await page.locator("#fiber").isEnabled());
   assert.equal(await page.locator("label[for=fiber]").count(), 1);
   console.log(`sr3 page timing: fibre sweep ${p.sweepComputeMs.toFixed(1)} ms, Campbell ${p.campbellComputeMs.toFixed(1)} ms, draw ${p.drawMs.toFixed(1)} ms`);
@@ -159,9 +175,28 @@ test("flutter: the workers set up the line, then the first solution is drawn", {
 
 test("tailoring map: computed row by row in the worker with a moving progress bar, then drawn", { timeout: 400_000 }, async () => {
   const seen = new Set();
+  /** Rectangles of the spinner and of every caption and text block it must not cover. */
+  const overlaps = () => page.evaluate(() => {
+    const busy = document.getElementById("busy");
+    if (busy.hidden) return null;
+    const b = busy.getBoundingClientRect();
+    return [...document.querySelectorAll("figcaption, #description, #start-here, .onset, .section-head")].filter((el) => {
+      const r = el.getBoundingClientRect();
+      return r.width > 0 && r.left < b.right && b.left < r.right && r.top < b.bottom && b.top < r.bottom;
+    }).map((el) => el.id || el.className || el.tagName);
+  });
+  let spinnerSeen = false;
   for (let i = 0; i < 1500; i++) {
     const m = await page.evaluate(() => ({ ...window.__propflutter.map }));
     seen.add(m.rows);
+    if (i % 4 === 0) {
+      for (const y of [0, 700, 1400]) {
+        await page.evaluate((y) => window.scrollTo(0, y), y);
+        const o = await overlaps();
+        if (o) { spinnerSeen = true; assert.deepEqual(o, [], "the spinner covers text"); }
+      }
+      await page.evaluate(() => window.scrollTo(0, 0));
+    }
     if (m.done) break;
     await page.waitForTimeout(250);
   }
@@ -172,9 +207,31 @@ test("tailoring map: computed row by row in the worker with a moving progress ba
   assert.equal(Number(await page.locator("#map-progress").evaluate((e) => e.value)), 1);
   assert.notEqual((await images(["tailoring-plot"]))["tailoring-plot"], await blankOf("tailoring-plot"));
   const csv = await page.evaluate(() => window.__propflutter.csvOf("tailoring-plot"));
-  const lines = csv.trim().split("\n");
+  assert.match(csv, /^# propflutter .*\n# case: sr3\n# fibre sweep Λ_F: /);
+  const lines = csv.trim().split("\n").filter((l) => !l.startsWith("#"));
   assert.equal(lines.length, 1 + 19 * 8, "one CSV line per fibre angle and σ");
   assert.ok(lines.slice(1).some((l) => l.split(",")[2] === ""), "no 'no flutter' cell (empty onset) in the SR-3 map");
+  assert.ok(spinnerSeen, "the spinner was never seen while the map was computed");
+  // −90 … 90° like the slider; the colour scale spans the onsets found; the title fits.
+  assert.deepEqual([...new Set(lines.slice(1).map((l) => Number(l.split(",")[0])))], Array.from({ length: 19 }, (_, i) => -90 + 10 * i));
+  const onsets = await page.evaluate(() => window.__propflutter.bundle().tailoring_map.rows.flatMap((r) => r.onset_mach.filter((m) => m != null)));
+  const lo = Math.min(...onsets), hi = Math.max(...onsets), dm = hi - lo < 0.2 ? 3 : 2;
+  const mapTexts = await page.evaluate(() => window.__propflutter.plotTexts("tailoring-plot"));
+  assert.ok(mapTexts.includes(`colour scale: onset M ${lo.toFixed(dm)} … ${hi.toFixed(dm)}`), mapTexts.join(" | "));
+  assert.ok(mapTexts.includes("title fits: Flutter-onset Mach over Λ_F and σ (19 of 19 fibre angles)"), mapTexts.join(" | "));
+  // A click on a cell sets Λ_F and σ.
+  await page.locator("#tailoring-plot").scrollIntoViewIfNeeded();
+  const [cx, cy] = await page.evaluate(([i, j]) => {
+    const c = document.getElementById("tailoring-plot"), [l, r, t, b, x0, x1, y0, y1] = window.__propflutter.plotCoords("tailoring-plot");
+    const rect = c.getBoundingClientRect(), k = rect.width / c.width;
+    return [rect.left + k * (l + (i - x0) / (x1 - x0) * (r - l)), rect.top + k * (t + (y1 - j) / (y1 - y0) * (b - t))];
+  }, [13, 2]);
+  const solves = (await flutterProbe()).solveCount;
+  await page.mouse.click(cx, cy);
+  assert.equal(await page.locator("#fiber").inputValue(), "40");
+  assert.equal(await page.locator("#phase").inputValue(), "2");
+  await page.waitForFunction((n) => window.__propflutter.flutter.solveCount > n && window.__propflutter.flutter.fiberDeg === 40, solves, { timeout: 60_000 });
+  await setInput("phase", 8, ["input"]);
   console.log(`tailoring map: ${m.rows} fibre angles × 8 σ in ${ms(m.totalMs)} (last row ${ms(m.rowMs)}), progress seen at ${[...seen].join(", ")} rows`);
 });
 
@@ -370,6 +427,18 @@ test("units: rad/s, damping ratio and hover read-outs", async () => {
   await page.waitForFunction((n) => window.__propflutter.flutter.drawCount > n, f0.drawCount);
   const img1 = await images(FLUTTER_PLOTS);
   assert.notEqual(img1["flutter-damping-plot"], img0["flutter-damping-plot"], "damping ratio not drawn");
+  // Captions and the texts drawn in the plots follow the units (the core's unit texts).
+  const caps = () => page.evaluate(() => Object.fromEntries(["fiber-caption", "campbell-caption", "flutter-frequency-caption", "flutter-damping-caption",
+    "flutter-phase-caption", "rpm-label"].map((id) => [id, document.getElementById(id).textContent])));
+  const texts = (id) => page.evaluate((id) => window.__propflutter.plotTexts(id).join(" | "), id);
+  let cap = await caps();
+  assert.match(cap["flutter-damping-caption"], /Damping ratio ζ = −Re p\/\|p\| \[–\].*ζ < 0: unstable/);
+  assert.match(cap["flutter-phase-caption"], /^Damping ratio ζ = −Re p\/\|p\|/);
+  assert.doesNotMatch(cap["flutter-damping-caption"] + cap["flutter-phase-caption"], /Re p \[1\/s\]/);
+  assert.match(await texts("flutter-damping-plot"), /Damping ratio ζ = −Re p\/\|p\| \[–\].*ζ < 0: unstable/);
+  assert.match(await texts("flutter-phase-plot"), /Damping ratio ζ/);
+  const rpm0 = Number(await page.locator("#rpm").inputValue());
+  assert.match(cap["rpm-label"], /\[rpm\]$/);
   const camp0 = (await canvases()).campbell;
   const cd = (await probe()).campbellDrawCount;
   await page.locator("input[name=u-rotor][value='rad/s']").check();
@@ -377,6 +446,30 @@ test("units: rad/s, damping ratio and hover read-outs", async () => {
   await page.waitForFunction((n) => window.__propflutter.campbellDrawCount >= n + 2, cd);
   assert.notEqual((await canvases()).campbell, camp0, "the Campbell diagram did not change units");
   assert.match(await page.locator("#speed-value").textContent(), /rad\/s/);
+  await page.waitForFunction((n) => window.__propflutter.flutter.drawCount > n, (await flutterProbe()).drawCount - 1);
+  await page.waitForFunction(() => window.__propflutter.idle());
+  cap = await caps();
+  assert.match(cap["rpm-label"], /\[rad\/s\]$/);
+  assert.ok(Math.abs(Number(await page.locator("#rpm").inputValue()) - rpm0 * Math.PI / 30) < 0.06, "the rotor-speed box is not in rad/s");
+  assert.match(cap["fiber-caption"], /^Natural frequencies \[rad\/s\]/);
+  assert.match(cap["campbell-caption"], /frequencies \[rad\/s\] against rotor speed \[rad\/s\], with engine-order lines ω = n·Ω/);
+  assert.match(cap["flutter-frequency-caption"], /Im p \[rad\/s\]/);
+  for (const id of FLUTTER_PLOTS) assert.doesNotMatch(await texts(id), /Hz|rpm/, `${id} still shows Hz or rpm`);
+  assert.match(await texts("flutter-phase-plot"), /^Damping vs σ at M \d\.\d{3}, \d+\.\d rad\/s/);
+  assert.match(await texts("flutter-frequency-plot"), /Frequency ω \[rad\/s\]/);
+  if ((await flutterProbe()).onset) assert.match(await texts("flutter-damping-plot"), /flutter M \d\.\d{3}, \d+ rad\/s/);
+  assert.match(await texts("campbell-plot"), /Rotor speed Ω \[rad\/s\].*Frequency ω \[rad\/s\]/);
+  // The V-g convention: g = 2 Re p/|p|, positive unstable.
+  let fd = (await flutterProbe()).drawCount;
+  await page.locator("input[name=u-damp][value=g]").check();
+  await page.waitForFunction((n) => window.__propflutter.flutter.drawCount > n, fd);
+  cap = await caps();
+  assert.match(cap["flutter-damping-caption"], /^Damping g = 2 Re p\/\|p\| \[–\] \(NASTRAN V-g convention: g > 0: unstable, flutter is an upward crossing of zero\)/);
+  assert.match(await texts("flutter-damping-plot"), /Damping g = 2 Re p\/\|p\| \[–\].*g > 0: unstable/);
+  await urlMatches(/damp=g/);
+  fd = (await flutterProbe()).drawCount;
+  await page.locator("input[name=u-damp][value=ratio]").check();
+  await page.waitForFunction((n) => window.__propflutter.flutter.drawCount > n, fd);
   if ((await flutterProbe()).onset) assert.match(await page.locator("#flutter-onset").textContent(), /\d+\.\d rad\/s · .* \d+ rad\/s · mode/);
   await urlMatches(/rotor=rad(%2F|\/)s/);
   await urlMatches(/damp=ratio/);
@@ -391,11 +484,15 @@ test("units: rad/s, damping ratio and hover read-outs", async () => {
   await page.locator("#tailoring-plot").scrollIntoViewIfNeeded();
   const b3 = await page.locator("#tailoring-plot").boundingBox();
   await page.mouse.move(b3.x + b3.width * 0.4, b3.y + b3.height * 0.4);
-  await page.waitForFunction(() => /Λ_F = \d+°, σ = \d+°: (onset M|no flutter)/.test(document.getElementById("tooltip").textContent));
+  await page.waitForFunction(() => /Λ_F = -?\d+°, σ = \d+°: (onset M|no flutter)/.test(document.getElementById("tooltip").textContent));
   console.log(`hover read-out over the tailoring map: “${await page.evaluate(() => window.__propflutter.lastHover)}”`);
   void box;
   for (const [n, v] of [["u-damp", "re_p"], ["u-rotor", "rpm"], ["u-freq", "hz"]]) await page.locator(`input[name=${n}][value='${v}']`).check();
   await page.mouse.move(1, 1);
+  cap = await caps();
+  assert.match(cap["fiber-caption"], /^Natural frequencies \[Hz\]/);
+  assert.match(cap["flutter-damping-caption"], /^Damping Re p \[1\/s\] \(Re p > 0: unstable\)/);
+  assert.equal(Number(await page.locator("#rpm").inputValue()), rpm0);
 });
 
 test("the URL keeps the view: a link reproduces it", async () => {
@@ -405,7 +502,12 @@ test("the URL keeps the view: a link reproduces it", async () => {
   await page.locator("input[name=x-axis][value=speed]").check();
   await page.locator("input[name=u-damp][value=ratio]").check();
   await setInput("ld-mach", 0.3, ["input"]);
-  await page.waitForFunction(() => /fiber=33/.test(location.hash) && /ldm=0\.3/.test(location.hash));
+  const rpm0 = await page.locator("#rpm").inputValue();
+  const cc = (await probe()).computeCount;
+  await page.locator("#rpm").fill("7000");
+  await page.locator("#rpm").dispatchEvent("change");
+  await page.waitForFunction((n) => window.__propflutter.computeCount > n && !window.__propflutter.busy, cc);
+  await page.waitForFunction(() => /fiber=33/.test(location.hash) && /ldm=0\.3/.test(location.hash) && /rpm=7000/.test(location.hash));
   const link = page.url();
   assert.match(link, /preset=sr3/);
   assert.match(link, /phase=3/);
@@ -421,8 +523,9 @@ test("the URL keeps the view: a link reproduces it", async () => {
     fiber: document.getElementById("fiber").value, phase: document.getElementById("phase").value, speed: document.getElementById("speed").value,
     x: document.querySelector("input[name=x-axis]:checked").value, damp: document.querySelector("input[name=u-damp]:checked").value,
     ldm: document.getElementById("ld-mach").value, fiberLabel: document.getElementById("fiber-value").textContent, hash: location.hash,
+    rpm: document.getElementById("rpm").value,
   }));
-  assert.deepEqual([v.fiber, v.phase, v.speed, v.x, v.damp, v.ldm, v.fiberLabel], ["33", "3", "12", "speed", "ratio", "0.3", "33°"]);
+  assert.deepEqual([v.fiber, v.phase, v.speed, v.x, v.damp, v.ldm, v.fiberLabel, v.rpm], ["33", "3", "12", "speed", "ratio", "0.3", "33°", "7000"]);
   assert.equal("#" + link.split("#")[1], v.hash, "the restored page writes the same URL");
   await p2.close();
   assert.deepEqual(errs, []);
@@ -432,6 +535,10 @@ test("the URL keeps the view: a link reproduces it", async () => {
   await setInput("phase", 8, ["input"]);
   await setInput("speed", 24, ["input"]);
   await setInput("ld-mach", 0.5, ["input"]);
+  const cc2 = (await probe()).computeCount;
+  await page.locator("#rpm").fill(rpm0);
+  await page.locator("#rpm").dispatchEvent("change");
+  await page.waitForFunction((n) => window.__propflutter.computeCount > n && !window.__propflutter.busy, cc2);
 });
 
 test("exports: PNG and CSV of a plot, JSON and CSV bundles, the case file", async () => {
@@ -440,27 +547,65 @@ test("exports: PNG and CSV of a plot, JSON and CSV bundles, the case file", asyn
     const file = await d.path();
     return { name: d.suggestedFilename(), text: await readFile(file, "utf8").catch(() => ""), size: (await stat(file)).size, file };
   };
+  const fiber = Number(await page.locator("#fiber").inputValue());
+  await page.waitForFunction((v) => window.__propflutter.flutter.fiberDeg === v && window.__propflutter.fiberDeg === v && window.__propflutter.idle(), fiber, { timeout: 30_000 });
   const png = await got(() => page.locator("#flutter-damping-plot").locator("xpath=..").locator("button[data-export=png]").click());
-  assert.match(png.name, /^sr3-flutter-damping-plot\.png$/);
+  assert.equal(png.name, `sr3-flutter-damping-plot-LF${fiber}-least-stable.png`);
   const head = await readFile(png.file);
   assert.equal(head.subarray(1, 4).toString(), "PNG");
+  // Twice the on-screen size, for slides (IHDR width and height).
+  const css = await page.evaluate(() => { const c = document.getElementById("flutter-damping-plot"); return [c.clientWidth, c.clientHeight, c.width]; });
+  assert.deepEqual([head.readUInt32BE(16), head.readUInt32BE(20)], [2 * css[0], 2 * css[1]]);
+  assert.equal(css[2], Math.round(css[0] * await page.evaluate(() => devicePixelRatio)), "the canvas was not drawn back at screen size");
+  /** '#' comment lines and the table of a CSV. */
+  const parse = (text) => { const lines = text.trimEnd().split("\n"); return { meta: lines.filter((l) => l.startsWith("#")), table: lines.filter((l) => !l.startsWith("#")) }; };
+  /** At most 6 significant digits in every number of a table. */
+  const sixDigits = (table) => table.slice(1).every((l) => l.split(",").every((cell) => !/^-?[\d.]+(e[-+]?\d+)?$/.test(cell) ||
+    cell.replace(/^-/, "").replace(/e.*$/, "").replace(".", "").replace(/^0+/, "").length <= 6));
   const c = await got(() => page.locator("#campbell-plot").locator("xpath=..").locator("button[data-export=csv]").click());
-  assert.match(c.text.split("\n")[0], /^rpm,mode1_/);
-  const f = await got(() => page.locator("#flutter-frequency-plot").locator("xpath=..").locator("button[data-export=csv]").click());
-  assert.match(f.text.split("\n")[0], /^fiber_deg,sigma_deg,mach,rpm,speed_m_s,mode,label,re_p_per_s,im_p_per_s,frequency_hz,damping_ratio,converged$/);
-  assert.ok(f.text.split("\n").length > 25 * 8 * 6);
+  assert.equal(c.name, `sr3-campbell-plot-LF${fiber}.csv`);
+  let t = parse(c.text);
+  assert.ok(c.text.startsWith("# propflutter "), "the CSV does not start with its '#' header");
+  assert.ok(t.meta.includes("# case: sr3") && t.meta.includes(`# fibre sweep Λ_F: ${fiber} deg`), t.meta.join("\n"));
+  assert.ok(t.meta.some((l) => /^# units: rotor speed rpm, frequencies Hz/.test(l)));
+  assert.match(t.table[0], /^rpm,mode1_/);
+  assert.ok(sixDigits(t.table), "more than 6 significant digits in the Campbell CSV");
+  // The three flutter CSVs: each what its plot draws.
+  const rpmTop = Number(await page.locator("#rpm").inputValue());
+  const fq = await got(() => page.locator("#flutter-frequency-plot").locator("xpath=..").locator("button[data-export=csv]").click());
+  const dm = await got(() => page.locator("#flutter-damping-plot").locator("xpath=..").locator("button[data-export=csv]").click());
+  const ph = await got(() => page.locator("#flutter-phase-plot").locator("xpath=..").locator("button[data-export=csv]").click());
+  assert.equal(fq.name, `sr3-flutter-frequency-plot-LF${fiber}-least-stable.csv`);
+  assert.equal(dm.name, `sr3-flutter-damping-plot-LF${fiber}-least-stable.csv`);
+  assert.equal(ph.name, `sr3-flutter-phase-plot-LF${fiber}-M0.800-${rpmTop}rpm.csv`);
+  t = parse(fq.text);
+  assert.equal(t.table[0], "mach,rotor_speed_rpm,speed_m_s,mode,label,sigma_deg,frequency_hz,converged");
+  assert.equal(t.table.length, 1 + 25 * 6);
+  assert.ok(t.meta.includes(`# fibre sweep Λ_F: ${fiber} deg`) && t.meta.some((l) => /^# interblade phase σ: least stable/.test(l)) && t.meta.some((l) => /^# units: .*Im p\/2π \[Hz\]/.test(l)));
+  assert.ok(sixDigits(t.table), "more than 6 significant digits in the flutter CSV");
+  t = parse(dm.text);
+  assert.equal(t.table[0], "mach,rotor_speed_rpm,speed_m_s,mode,label,sigma_deg,re_p_per_s,converged");
+  assert.equal(t.table.length, 1 + 25 * 6);
+  t = parse(ph.text);
+  assert.equal(t.table[0], "sigma_deg,mode,label,re_p_per_s,unstable,converged");
+  assert.equal(t.table.length, 1 + 8 * 6);
+  assert.ok(t.meta.some((l) => new RegExp(`^# operating point: M 0\\.8000, ${rpmTop} rpm, \\d+\\.\\d\\d m/s$`).test(l)), t.meta.join("\n"));
   const j = await got(() => page.locator("#export-json").click());
   const b = JSON.parse(j.text);
   assert.equal(b.case, "sr3");
   assert.ok(b.flutter && b.fiber_sweep && b.campbell && b.mode_shapes && b.tailoring_map.rows.length === 19);
   assert.match(b.url, /#preset=sr3/);
+  assert.equal(b.case_file.name, "sr3", "the JSON bundle lacks the case");
+  assert.equal(b.case_file.blade.fiber_deg, fiber, "the bundle's case is not at the slider's fibre sweep");
   const all = await got(() => page.locator("#export-csv").click());
-  for (const id of ["fiber-plot", "campbell-plot", "flutter-frequency-plot", "tailoring-plot", "shapes-plot", "lift-deficiency-plot", "section-plot"]) assert.match(all.text, new RegExp(`^# ${id}$`, "m"));
+  for (const id of ["fiber-plot", "campbell-plot", "flutter-frequency-plot", "flutter-damping-plot", "flutter-phase-plot", "tailoring-plot", "shapes-plot", "lift-deficiency-plot", "section-plot"]) assert.match(all.text, new RegExp(`^# ${id}$`, "m"));
   await page.locator("#case-editor summary").click();
   const cs = await got(() => page.locator("#download-case").click());
-  assert.equal(cs.name, "sr3.json");
+  assert.equal(cs.name, `sr3-LF${fiber}.json`);
   assert.equal(JSON.parse(cs.text).name, "sr3");
+  assert.equal(JSON.parse(cs.text).blade.fiber_deg, fiber, "the downloaded case is not at the slider's fibre sweep");
   await page.locator("#case-editor summary").click();
+  const f = fq;
   console.log(`exports: PNG ${png.size} bytes, flutter CSV ${f.text.length} bytes, JSON bundle ${j.size} bytes, CSV bundle ${all.size} bytes`);
 });
 
@@ -656,6 +801,7 @@ test("goland: fibre slider disabled with a note, plots redrawn", async () => {
   assert.ok(await page.locator("#fiber").isDisabled());
   assert.ok(await page.locator("#fiber-note").isVisible());
   assert.match(await page.locator("#fiber-note").textContent(), /section properties/);
+  assert.match(await page.locator("#description").textContent(), /^Goland wing \(Goland 1945\): semispan/);
   assert.equal(after.lastError, null);
   assert.match(await page.locator("#status").textContent(), /goland/);
   // Flutter of the wing: one phase (σ slider disabled), flight speed as abscissa.
@@ -675,15 +821,22 @@ test("uniform-beam: slider disabled, Campbell diagram drawn", async () => {
   await page.waitForFunction(() => window.__propflutter.preset === "uniform-beam" && !window.__propflutter.busy);
   assert.ok(await page.locator("#fiber").isDisabled());
   assert.match(await page.locator("#status").textContent(), /Campbell \(\d+ speeds\): \d+\.\d ms/);
+  assert.doesNotMatch(await page.locator("#description").textContent(), /\.md|docs\/method|\(\)/);
   assert.equal((await probe()).lastError, null);
-  // The nondimensional beam has no aerodynamic model: the flutter section shows the core's message
-  // in its own box (not the page's error box), or a solution if the core can give one.
-  await page.waitForFunction(() => window.__propflutter.flutter.fiberDeg !== null || window.__propflutter.flutter.error, null, { timeout: 60_000 });
+  // The nondimensional beam has no aerodynamic model: a neutral note (no red box, no flutter set-up)
+  // and no operating-point read-out.
+  await page.waitForFunction(() => window.__propflutter.flutter.note !== null && window.__propflutter.idle(), null, { timeout: 30_000 });
   const f = await flutterProbe();
-  if (f.error) {
-    assert.ok(await page.locator("#flutter-error").isVisible());
-    assert.match(await page.locator("#flutter-onset").textContent(), /not available/);
-  }
+  assert.equal(f.error, null);
+  assert.match(f.note, /structural benchmark with no aerodynamic model/);
+  assert.ok(await page.locator("#flutter-error").isHidden(), "a red flutter error box for uniform-beam");
+  assert.ok(await page.locator("#error").isHidden());
+  assert.match(await page.locator("#flutter-onset").textContent(), /does not apply — a structural benchmark without aerodynamics/);
+  assert.equal(await page.locator("#flutter-onset").getAttribute("class"), "onset na");
+  assert.equal(await page.locator("#speed-value").textContent(), "–");
+  assert.ok(await page.locator("#validity").isHidden());
+  assert.ok(await page.locator("#flutter-progress-box").isHidden());
+  assert.match(await page.evaluate(() => window.__propflutter.plotTexts("flutter-damping-plot").join(" ")), /^No aerodynamics in this case/);
   assert.equal((await probe()).lastError, null, "a flutter failure must not use the page's error box");
   await page.screenshot({ path: path.join(here, "page-uniform-beam.png") });
 });
@@ -717,6 +870,33 @@ test("an invalid case shows the core's message in the error box, not an exceptio
   await page.waitForFunction(() => window.__propflutter.preset === "custom" && !window.__propflutter.busy);
   assert.equal(await page.locator("#preset").inputValue(), "");
   assert.ok(await page.locator("#case-error").isHidden());
+  // The edited case is in the link (compressed); the link and a reload restore it.
+  await urlMatches(/#.*&case=[\w-]+$/);
+  assert.doesNotMatch(page.url(), /preset=/);
+  assert.ok(await page.locator("#link-note").isHidden(), "a short link flagged as long");
+  const link = page.url();
+  const p2 = await browser.newPage({ viewport: { width: 1280, height: 720 } });
+  const errs = [];
+  p2.on("pageerror", (e) => errs.push(String(e)));
+  for (const go of [() => p2.goto(link), () => p2.reload()]) {
+    await go();
+    await p2.waitForFunction(() => window.__propflutter?.ready === true && window.__propflutter.preset === "custom" && !window.__propflutter.busy, null, { timeout: 60_000 });
+    const c2 = JSON.parse(await p2.locator("#case-json").inputValue());
+    assert.equal(c2.blade.stations[3].chord, 0.11, "the link did not restore the edited case");
+    assert.equal(await p2.locator("#preset").inputValue(), "");
+    assert.match(await p2.locator("#status").textContent(), /custom case/);
+    await p2.waitForFunction(() => /&case=/.test(location.hash));
+  }
+  assert.equal(p2.url(), link, "the restored page writes the same link");
+  await p2.close();
+  assert.deepEqual(errs, []);
+  // A case whose link is long: said so, visibly.
+  const long = { ...bad, description: Array.from({ length: 1400 }, (_, i) => ((i * 2654435761) >>> 0).toString(36)).join(" ") };
+  await page.locator("#case-json").fill(JSON.stringify(long));
+  await page.locator("#apply-case").click();
+  await page.locator("#link-note").waitFor({ state: "visible", timeout: 20_000 });
+  assert.match(await page.locator("#link-note").textContent(), /The link holds the edited case, compressed, and is \d+ characters long/);
+  assert.ok(page.url().length > 8000);
   // A case file through the file input: an error names the field next to the editor.
   bad.analysis.elements = 0;
   await page.locator("#case-file").setInputFiles({ name: "bad.json", mimeType: "application/json", buffer: Buffer.from(JSON.stringify(bad, null, 2)) });
@@ -789,6 +969,46 @@ test("model panel: the pitch model and the air re-solve live, the read-out names
   await solvedWith(/Model: δ = section rotation; fixed air/);
   await page.waitForFunction(() => !/pitch=/.test(location.href), null, { timeout: 5_000 });
   console.log(`model panel: elastic twist at 10 668 m: onset ${onsetAltitude ? `M ${onsetAltitude.mach?.toFixed?.(3)}` : "none"}`);
+});
+
+test("deployment: the build-site.sh folder works from a sub-path; a missing module or file:// says what to do", { timeout: 120_000 }, async () => {
+  const dir = await mkdtemp(path.join(os.tmpdir(), "propflutter-site-"));
+  execFileSync("bash", [path.join(root, "scripts", "build-site.sh"), "--no-build", dir], { stdio: "pipe" });
+  for (const f of ["index.html", "README.md", "www/main.js", "www/worker.js", "www/style.css", "www/pkg/propflutter.js", "www/pkg/propflutter_bg.wasm",
+    "presets/sr3.json", "presets/goland.json", "presets/uniform-beam.json"]) assert.ok((await stat(path.join(dir, f))).size > 0, `${f} missing in the site folder`);
+  const site = await serveRoot(dir, "/deep/sub/path/");
+  const base = `http://127.0.0.1:${site.address().port}/deep/sub/path/`;
+  try {
+    const p = await browser.newPage({ viewport: { width: 1280, height: 720 } });
+    const errs = [];
+    p.on("pageerror", (e) => errs.push(String(e)));
+    await p.goto(base);
+    await p.waitForFunction(() => window.__propflutter?.ready === true && window.__propflutter.preset === "sr3" && !window.__propflutter.busy, null, { timeout: 60_000 });
+    assert.ok(await p.locator("#load-error").isHidden());
+    assert.equal(await p.evaluate(async () => (await fetch(new URL("README.md", location.href))).status), 200, "the README link of the site");
+    assert.equal((await p.evaluate(() => window.__propflutter.lastError)), null);
+    await p.close();
+    assert.deepEqual(errs, []);
+    // The module missing (www/pkg is built, not checked in): a visible message with what to do.
+    const q = await browser.newPage({ viewport: { width: 1280, height: 720 } });
+    await q.route("**/www/pkg/**", (r) => r.fulfill({ status: 404, body: "not found" }));
+    await q.goto(base);
+    await q.locator("#load-error").waitFor({ state: "visible", timeout: 20_000 });
+    const text = await q.locator("#load-error").textContent();
+    assert.match(text, /The WebAssembly module could not load \(www\/pkg\/propflutter\.js/);
+    assert.match(text, /bash scripts\/serve\.sh/);
+    assert.match(text, /bash scripts\/build-site\.sh/);
+    assert.match(await q.locator("#status").textContent(), /could not start/);
+    // Opened from a file: the same box, saying so.
+    await q.unroute("**/www/pkg/**");
+    await q.goto(pathToFileURL(path.join(dir, "index.html")).href);
+    await q.locator("#load-error").waitFor({ state: "visible", timeout: 20_000 });
+    assert.match(await q.locator("#load-error").textContent(), /opened from a file \(file:\/\/\).*serve the folder over http/);
+    await q.close();
+  } finally {
+    await new Promise((ok) => site.close(ok));
+    await rm(dir, { recursive: true, force: true });
+  }
 });
 
 test("no uncaught page errors and no console errors", () => {
