@@ -185,7 +185,9 @@ pub enum AirSetting {
 #[serde(deny_unknown_fields)]
 pub struct ModelSetting {
     pub aero_pitch: PitchModel,
-    pub air: AirSetting,
+    /// `None` keeps the case's own air.
+    #[serde(default)]
+    pub air: Option<AirSetting>,
 }
 
 /// The design what-ifs of the page's form (README "Case files"): factors on the geometry of
@@ -557,14 +559,18 @@ impl Case {
                 AirSetting::Fixed { air_density: a.density_kg_m3, speed_of_sound: a.speed_of_sound_m_s }
             }
         };
-        ModelSetting { aero_pitch: self.analysis.aero_pitch, air }
+        ModelSetting { aero_pitch: self.analysis.aero_pitch, air: Some(air) }
     }
 
     /// The same case with the modelling choices `m` (validated; a wing takes only fixed air).
     pub fn with_model(&self, m: &ModelSetting) -> Result<Case> {
         let mut c = self.clone();
         c.analysis.aero_pitch = m.aero_pitch;
-        match (&mut c.operating, m.air) {
+        let Some(air) = m.air else {
+            c.validate()?;
+            return Ok(c);
+        };
+        match (&mut c.operating, air) {
             (Operating::Propeller { air_density, speed_of_sound, altitude_m, wind_tunnel, .. }, air) => {
                 (*air_density, *speed_of_sound, *altitude_m, *wind_tunnel) = match air {
                     AirSetting::Fixed { air_density, speed_of_sound } => (Some(air_density), Some(speed_of_sound), None, None),

@@ -581,8 +581,8 @@ function writeHash() {
   if (state.model) {
     const a = state.model.air;
     p.set("pitch", state.model.aero_pitch);
-    p.set("air", a.kind);
-    if (a.kind === "fixed") { p.set("rho", String(a.air_density)); p.set("a", String(a.speed_of_sound)); }
+    if (a) p.set("air", a.kind);
+    if (!a) { /* the case's own air */ } else if (a.kind === "fixed") { p.set("rho", String(a.air_density)); p.set("a", String(a.speed_of_sound)); }
     if (a.kind === "altitude") p.set("alt", String(a.altitude_m));
     if (a.kind === "wind_tunnel") { p.set("p0", String(a.total_pressure_pa)); p.set("t0", String(a.total_temperature_k)); }
   }
@@ -669,7 +669,7 @@ function modelFromHash(p, num) {
   if (!pitch && !kind) return null;
   const air = kind === "altitude" ? { kind, altitude_m: num("alt") ?? 10668 }
     : kind === "wind_tunnel" ? { kind, total_pressure_pa: num("p0") ?? 101325, total_temperature_k: num("t0") ?? 288.15 }
-    : kind === "fixed" ? { kind, air_density: num("rho") ?? 1.225, speed_of_sound: num("a") ?? 340.3 } : null;
+    : kind === "fixed" ? { kind, air_density: num("rho") ?? 1.225, speed_of_sound: num("a") ?? 340.3 } : null; // null: the case's own
   return { aero_pitch: pitch === "elastic_twist" ? "elastic_twist" : "section_rotation", air };
 }
 
@@ -690,16 +690,22 @@ function showModelFields() {
   ui.mTunnel.hidden = ui.mAir.value !== "wind_tunnel";
 }
 
-/** Show the loaded case's choices (its own, or the panel's applied to it). */
+/** Show the loaded case's own choices; choices the user made in the panel stay as they are typed. */
 function setModelPanel(info) {
-  const m = info.model, a = m.air;
+  // A fixed wing flies in fixed air: only ρ and a apply.
+  for (const o of ui.mAir.options) o.disabled = !info.rotating && o.value !== "fixed";
+  if (!state.model) showModel(info.model);
+}
+
+/** Put a ModelSetting into the panel's controls. */
+function showModel(m) {
+  const a = m.air;
   ui.mPitch.value = m.aero_pitch;
+  if (!a) return; // the case's own air
   ui.mAir.value = a.kind;
   if (a.kind === "fixed") { ui.mRho.value = String(a.air_density); ui.mA.value = String(a.speed_of_sound); }
   if (a.kind === "altitude") ui.mAltitude.value = String(a.altitude_m);
   if (a.kind === "wind_tunnel") { ui.mP0.value = String(a.total_pressure_pa); ui.mT0.value = String(a.total_temperature_k); }
-  // A fixed wing flies in fixed air: only ρ and a apply.
-  for (const o of ui.mAir.options) o.disabled = !info.rotating && o.value !== "fixed";
   showModelFields();
 }
 
@@ -1621,6 +1627,7 @@ async function main() {
   applyGlobalRestore(h);
   state.restore = h;
   state.model = h.model;
+  if (h.model) showModel(h.model);
   const source = await sourceOfHash(h);
   ui.preset.value = PRESETS.includes(source) ? source : "";
   await loadCase(source);
@@ -1647,6 +1654,7 @@ async function main() {
     applyGlobalRestore(h2);
     state.restore = h2;
     state.model = h2.model;
+    if (h2.model) showModel(h2.model);
     const source = await sourceOfHash(h2);
     ui.preset.value = PRESETS.includes(source) ? source : "";
     await loadCase(source);

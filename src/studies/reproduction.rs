@@ -54,7 +54,7 @@ pub fn variant(case: &Case, pitch: PitchModel, air: AirChoice) -> Result<Case> {
         AirChoice::DesignAltitude => AirSetting::Altitude { altitude_m: DESIGN_ALTITUDE_M },
         AirChoice::Tunnel => AirSetting::WindTunnel { total_pressure_pa: 101_325.0, total_temperature_k: 288.15 },
     };
-    case.with_model(&ModelSetting { aero_pitch: pitch, air })
+    case.with_model(&ModelSetting { aero_pitch: pitch, air: Some(air) })
 }
 
 /// The onset of one cell (`None` in `onset`: no flutter in the case's range).
