@@ -107,7 +107,7 @@ impl AirModel {
         }
     }
 
-    /// One line for a read-out: "sea level-style fixed air ρ … a …", "ISA 10 668 m", "tunnel p₀ … T₀ …".
+    /// The air model in words for a read-out: "fixed air, ρ = …", "ISA at 10668 m, ρ = …", "wind tunnel, p₀ = …".
     pub fn describe(&self) -> String {
         match *self {
             AirModel::Fixed(a) => format!("fixed air, ρ = {:.4} kg/m³, a = {:.1} m/s", a.density_kg_m3, a.speed_of_sound_m_s),
