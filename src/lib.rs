@@ -8,10 +8,10 @@
 
 pub mod aero;
 pub mod atmosphere;
-pub mod case;
 pub mod coupling;
 pub mod error;
 pub mod flutter;
+pub mod input;
 pub mod material;
 pub mod quadrature;
 pub mod section;
@@ -22,5 +22,7 @@ pub mod units;
 #[cfg(target_arch = "wasm32")]
 pub mod web;
 
-pub use case::Case;
+/// The input layer under its former name (the case file).
+pub use input as case;
+pub use input::Case;
 pub use error::{Error, Result};

@@ -5,7 +5,7 @@
 //! Section axes: η along the chord, positive towards the leading edge; ζ normal to the chord.
 //! All properties refer to the elastic axis (shear centre).
 
-use crate::case::DirectSection;
+use crate::input::DirectSection;
 use crate::material::{beam_q, rotated_compliance, Orthotropic};
 use crate::quadrature::gauss_legendre_cached;
 use nalgebra::Matrix4;

@@ -3,7 +3,7 @@
 
 pub mod reproduction;
 
-use crate::case::Case;
+use crate::input::Case;
 use crate::error::{Error, Result};
 use crate::structure::modes::track;
 use crate::structure::{continue_equilibrium, linearise, natural_modes, BladeModel, Equilibrium, LinearSystem, Mode, NewtonSettings};

@@ -8,7 +8,7 @@
 //! the set (a coefficient passing through zero carries no weight in the section forces).
 
 use propflutter::aero::cascade::Coefficients;
-use propflutter::case::preset;
+use propflutter::input::preset;
 use propflutter::flutter::aero_table::{resonance_wavenumbers, strip_coefficients, StripModel, K_MAX, K_MIN};
 use propflutter::flutter::FlutterSession;
 

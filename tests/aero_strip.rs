@@ -7,7 +7,7 @@ use propflutter::aero::momentum;
 use propflutter::coupling::steady::steady_load_vector;
 use propflutter::coupling::strip::{aero_matrix, heave_pitch_rows, propeller_strips, wing_strips};
 use propflutter::aero::theodorsen::isolated_incompressible;
-use propflutter::case::preset;
+use propflutter::input::preset;
 use propflutter::structure::assembly::{dof_kind, gather, DofKind};
 use propflutter::structure::BladeModel;
 

@@ -778,6 +778,6 @@ fn one_collocation_default_for_flutter_and_teaching_panel() {
     use propflutter::coupling::strip::AeroSettings;
     assert_eq!(CascadeParams::default().points, COLLOCATION_POINTS);
     assert_eq!(AeroSettings::default().points, COLLOCATION_POINTS);
-    let wing = propflutter::case::preset("goland").unwrap();
+    let wing = propflutter::input::preset("goland").unwrap();
     assert_eq!(propflutter::flutter::aero_table::default_settings(&wing).points, COLLOCATION_POINTS);
 }

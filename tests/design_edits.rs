@@ -3,7 +3,7 @@
 //! stiffness follows the thin-section scaling laws, and every listed material is a valid lamina
 //! whose isotropic entries have G = E/2(1 + ν).
 
-use propflutter::case::{preset, DesignEdit};
+use propflutter::input::{preset, DesignEdit};
 use propflutter::material::{material_library, Orthotropic};
 use propflutter::section::naca16_integrals;
 use propflutter::Error;

@@ -2,7 +2,7 @@
 //! with the number of modes, independence of the σ ordering, the panel interpolant against exact
 //! aerodynamics on whole p-k solutions.
 
-use propflutter::case::{preset, Case, Operating};
+use propflutter::input::{preset, Case, Operating};
 use propflutter::flutter::aero_table::{default_settings, interblade_phases};
 use propflutter::flutter::{modal_line, pk_line, AeroEvaluation, FlutterSession};
 

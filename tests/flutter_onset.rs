@@ -3,7 +3,7 @@
 //! does not depend on the grid of speeds; a crossing is located to 1e-4 in flight Mach; a band
 //! narrower than the grid spacing is found.
 
-use propflutter::case::{preset, Case, Operating};
+use propflutter::input::{preset, Case, Operating};
 use propflutter::flutter::aero_table::default_settings;
 use propflutter::units::growth;
 use propflutter::flutter::{AeroEvaluation, FlutterSession, FlutterSolution};

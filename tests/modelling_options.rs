@@ -5,7 +5,7 @@
 
 use propflutter::coupling::strip::{heave_pitch_rows, wing_strips, PitchModel};
 use propflutter::atmosphere::{isa, isentropic_static, HEAT_RATIO};
-use propflutter::case::{preset, Case, Operating};
+use propflutter::input::{preset, Case, Operating};
 use propflutter::structure::shape::{PHI1, PHI2, PHIM, W1X, W2, W2X};
 use propflutter::structure::BladeModel;
 use propflutter::Error;

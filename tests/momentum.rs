@@ -2,7 +2,7 @@
 //! independent check with a stated tolerance.
 
 use propflutter::aero::momentum::*;
-use propflutter::case::preset;
+use propflutter::input::preset;
 use propflutter::Error;
 use std::f64::consts::PI;
 

@@ -1,7 +1,7 @@
 //! The README's paper-reproduction table is the output of `propflutter paper --markdown`
 //! (README "Reproducing the paper"): regenerate it and compare, so the table cannot go stale.
 
-use propflutter::case::preset;
+use propflutter::input::preset;
 use propflutter::studies::reproduction::{markdown, paper_study, PAPER_MODES};
 
 #[test]

@@ -3,7 +3,7 @@
 
 use propflutter::aero::cascade::{cascade_coefficients, CascadeParams};
 use propflutter::aero::momentum;
-use propflutter::case::{preset, Case};
+use propflutter::input::{preset, Case};
 use propflutter::studies;
 use serde_json::{json, Value};
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -164,7 +164,7 @@ fn entry_points_reject_nonsense_arguments() {
     // Mach ≥ 1 in the cascade and along the line.
     assert!(cascade_coefficients(&CascadeParams { mach: 1.0, ..Default::default() }).is_err());
     let mut fast = case.clone();
-    if let propflutter::case::Operating::Propeller { mach_max, .. } = &mut fast.operating {
+    if let propflutter::input::Operating::Propeller { mach_max, .. } = &mut fast.operating {
         *mach_max = 0.99;
     }
     let r = no_panic("flutter at M 0.99", || propflutter::flutter::FlutterSession::new(&fast));

@@ -2,7 +2,7 @@
 //! coefficient (§4.7), matrix identities (M, K symmetric, M positive definite, G skew), and the
 //! SR-3 stand-in's response to fibre sweep (paper Fig. 5).
 
-use propflutter::case::{preset, Case, DirectSection};
+use propflutter::input::{preset, Case, DirectSection};
 use propflutter::structure::assembly::{dof_kind, DofKind};
 use propflutter::structure::{linearise, natural_modes, solve_equilibrium, BladeModel, NewtonSettings};
 use propflutter::studies;
@@ -13,7 +13,7 @@ fn direct_beam(elements: usize, section: DirectSection, pitch_deg: f64) -> Case 
     c.analysis.elements = elements;
     c.blade.stations[0].section = Some(section.clone());
     c.blade.stations[1].section = Some(section);
-    if let propflutter::case::Operating::Propeller { pitch_075_deg, .. } = &mut c.operating {
+    if let propflutter::input::Operating::Propeller { pitch_075_deg, .. } = &mut c.operating {
         *pitch_075_deg = pitch_deg;
     }
     c

@@ -4,7 +4,7 @@
 
 use nalgebra::DVector;
 use propflutter::coupling::steady::steady_load_vector;
-use propflutter::case::preset;
+use propflutter::input::preset;
 use propflutter::flutter::aero_table::strips_at;
 use propflutter::flutter::operating::operating_line;
 use propflutter::structure::assembly::potential_gradient;

@@ -3,7 +3,7 @@
 //! labels and contents; its fallbacks (coincident eigenvalues, indefinite stiffness).
 
 use nalgebra::DVector;
-use propflutter::case::{preset, Case};
+use propflutter::input::{preset, Case};
 use propflutter::structure::modes::{mac, take_lanczos_stats, Mode};
 use propflutter::structure::{linearise, natural_modes, natural_modes_from, natural_modes_full, solve_equilibrium, BladeModel, LinearSystem, NewtonSettings};
 

@@ -5,7 +5,7 @@
 use propflutter::aero::momentum::MomentumSolution;
 use propflutter::coupling::steady::steady_load_vector;
 use propflutter::coupling::strip::Strip;
-use propflutter::case::{preset, Case};
+use propflutter::input::{preset, Case};
 use propflutter::flutter::aero_table::strips_at;
 use propflutter::flutter::operating::{operating_line, OperatingPoint};
 use propflutter::structure::{continue_equilibrium, continue_equilibrium_from, line_guess, predict_state, linearise, natural_modes, BladeModel, Equilibrium, NewtonSettings};

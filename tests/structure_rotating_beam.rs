@@ -1,7 +1,7 @@
 //! Rotating uniform cantilever: Wright et al. (1982) table (docs/method/beam-model.md §4.1), the lag identity
 //! ω_lag² = ω_flap² − Ω², Southwell coefficients, element convergence.
 
-use propflutter::case::{preset, Case};
+use propflutter::input::{preset, Case};
 use propflutter::structure::{linearise, natural_modes, solve_equilibrium, BladeModel, Mode, NewtonSettings};
 
 fn uniform(elements: usize, hub: f64) -> Case {

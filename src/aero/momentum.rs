@@ -97,7 +97,7 @@
 //!
 //! Left out: profile drag, stall, sweep-induced spanwise flow and any tip-relief beyond F.
 
-use crate::case::{Case, Operating};
+use crate::input::{Case, Operating};
 use crate::error::{require_finite, require_positive, Error, Result};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::{FRAC_PI_2, PI};

@@ -1,7 +1,7 @@
 //! The command-line front end: parses arguments, calls the library, prints JSON (or CSV).
 //! No physics here.
 
-use propflutter::case::{preset, Case, PRESET_NAMES};
+use propflutter::input::{preset, Case, PRESET_NAMES};
 use propflutter::error::Error;
 use propflutter::studies;
 use std::collections::HashMap;

@@ -23,7 +23,7 @@ use super::operating::{operating_line, OperatingPoint};
 use crate::aero::cascade::Coefficients;
 use crate::aero::momentum::{self, MomentumSolution};
 use crate::coupling::strip::{propeller_strips, wing_strips, AeroSettings, Strip};
-use crate::case::{Case, Operating};
+use crate::input::{Case, Operating};
 use crate::error::{Error, Result};
 use crate::structure::BladeModel;
 use nalgebra::SMatrix;

@@ -11,7 +11,7 @@ pub mod operating;
 pub mod pk;
 pub mod solution;
 
-use crate::case::Case;
+use crate::input::Case;
 use crate::error::{Error, Result};
 pub use aero_table::AeroEvaluation;
 use aero_table::{aero_database, default_settings, interblade_phases, AeroDatabase};

@@ -6,7 +6,7 @@ use super::aero_table::{AeroDatabase, PointAero};
 use super::operating::OperatingPoint;
 use crate::coupling::steady::steady_load_vector;
 use crate::coupling::strip::{modal_strip_rows, ModalStripRows};
-use crate::case::Case;
+use crate::input::Case;
 use crate::error::{Error, Result};
 use crate::structure::modes::{track, ModeContent};
 use crate::structure::{continue_equilibrium_from, line_guess, linearise, natural_modes, BladeModel, Equilibrium, LinearSystem, Mode, NewtonSettings};

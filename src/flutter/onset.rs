@@ -18,7 +18,7 @@ use super::pk::{pk_root_seeded, PkRoot, PkSettings};
 use super::solution::{Band, BandEdge, Onset};
 use crate::aero::cascade::waves::wrap_pi;
 use crate::coupling::strip::{AeroSettings, ModalStripRows, Strip};
-use crate::case::Case;
+use crate::input::Case;
 use crate::units::{growth, is_unstable};
 use nalgebra::{DVector, SMatrix};
 use num_complex::Complex64;

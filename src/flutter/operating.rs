@@ -4,7 +4,7 @@
 //! (fixed, ISA altitude or wind tunnel: docs/method/atmosphere.md).
 
 use crate::atmosphere::Atmosphere;
-use crate::case::{Case, Operating};
+use crate::input::{Case, Operating};
 use serde::{Deserialize, Serialize};
 
 /// One point of the operating line.

@@ -141,7 +141,7 @@ pub struct ModelChoices {
 }
 
 impl ModelChoices {
-    pub fn of(case: &crate::case::Case) -> ModelChoices {
+    pub fn of(case: &crate::input::Case) -> ModelChoices {
         ModelChoices { aero_pitch: case.analysis.aero_pitch, air: case.air_model().describe() }
     }
 }

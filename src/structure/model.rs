@@ -9,7 +9,7 @@
 //! v is the paper's lead displacement and w the flap displacement; Ω = Ω(sin β₀.₇₅ C + cos β₀.₇₅ N).
 
 use super::shape::{field_rows, FieldRows};
-use crate::case::{Case, DirectSection, Station};
+use crate::input::{Case, DirectSection, Station};
 use crate::error::{Error, Result};
 use crate::quadrature::gauss_legendre_unit;
 use crate::section::{direct_section, material_section, naca16_integrals, SectionProperties};

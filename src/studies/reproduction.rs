@@ -5,7 +5,7 @@
 //! each row is the case with only those two keys changed.
 
 use crate::coupling::pitch::PitchModel;
-use crate::case::{AirSetting, Case, ModelSetting};
+use crate::input::{AirSetting, Case, ModelSetting};
 use crate::error::{Error, Result};
 use crate::flutter::FlutterSession;
 use serde::{Deserialize, Serialize};

@@ -1,0 +1,105 @@
+//! Edits of a case that the front ends make without editing the file: the design what-ifs
+//! (`DesignEdit`), the modelling choices (`ModelSetting`) and another fibre sweep. Each returns a
+//! validated copy.
+
+use super::schema::{AirSetting, Case, DesignEdit, ModelSetting, Operating, WindTunnel};
+use crate::atmosphere::AirModel;
+use crate::error::{require_finite, Error, Result};
+
+impl Case {
+    /// The same case with the design edit `d` applied and validated (errors name the case key, or
+    /// the edit's own field for a bad factor).
+    pub fn with_design(&self, d: &DesignEdit) -> Result<Case> {
+        let mut c = self.clone();
+        for (name, factor) in [("chord_scale", d.chord_scale), ("thickness_scale", d.thickness_scale), ("sweep_scale", d.sweep_scale)] {
+            if let Some(f) = factor {
+                if !f.is_finite() || f < 0.0 || (f == 0.0 && name != "sweep_scale") {
+                    return Err(Error::input(name, format!("must be a {} factor, got {f}", if name == "sweep_scale" { "non-negative" } else { "positive" })));
+                }
+            }
+        }
+        for s in &mut c.blade.stations {
+            if let Some(f) = d.chord_scale {
+                s.chord *= f;
+            }
+            if let Some(f) = d.thickness_scale {
+                s.thickness_ratio *= f;
+            }
+            if let Some(f) = d.sweep_scale {
+                s.sweep_deg = (s.sweep_deg.to_radians().tan() * f).atan().to_degrees();
+            }
+        }
+        if let Some(b) = d.blades {
+            c.blade.blades = b;
+        }
+        if let Some(m) = d.material {
+            c.blade.material = Some(m);
+        }
+        if let Operating::Propeller { advance_ratio, pitch_075_deg, mach_min, mach_max, .. } = &mut c.operating {
+            let set = |target: &mut f64, v: Option<f64>| {
+                if let Some(v) = v {
+                    *target = v;
+                }
+            };
+            set(advance_ratio, d.advance_ratio);
+            set(pitch_075_deg, d.pitch_075_deg);
+            set(mach_min, d.mach_min);
+            set(mach_max, d.mach_max);
+        } else if d.advance_ratio.or(d.pitch_075_deg).or(d.mach_min).or(d.mach_max).is_some() {
+            return Err(Error::input("operating.kind", "J, β₀.₇₅ and the Mach range apply to propeller lines; this case is a fixed wing"));
+        }
+        c.validate()?;
+        Ok(c)
+    }
+
+    /// The case's modelling choices (pitch model and air).
+    pub fn model_setting(&self) -> ModelSetting {
+        let air = match &self.operating {
+            Operating::Propeller { wind_tunnel: Some(t), .. } => {
+                AirSetting::WindTunnel { total_pressure_pa: t.total_pressure_pa, total_temperature_k: t.total_temperature_k }
+            }
+            Operating::Propeller { altitude_m: Some(h), .. } => AirSetting::Altitude { altitude_m: *h },
+            _ => {
+                let a = match self.air_model() {
+                    AirModel::Fixed(a) => a,
+                    other => other.at_mach(0.0),
+                };
+                AirSetting::Fixed { air_density: a.density_kg_m3, speed_of_sound: a.speed_of_sound_m_s }
+            }
+        };
+        ModelSetting { aero_pitch: self.analysis.aero_pitch, air }
+    }
+
+    /// The same case with the modelling choices `m` (validated; a wing takes only fixed air).
+    pub fn with_model(&self, m: &ModelSetting) -> Result<Case> {
+        let mut c = self.clone();
+        c.analysis.aero_pitch = m.aero_pitch;
+        match (&mut c.operating, m.air) {
+            (Operating::Propeller { air_density, speed_of_sound, altitude_m, wind_tunnel, .. }, air) => {
+                (*air_density, *speed_of_sound, *altitude_m, *wind_tunnel) = match air {
+                    AirSetting::Fixed { air_density, speed_of_sound } => (Some(air_density), Some(speed_of_sound), None, None),
+                    AirSetting::Altitude { altitude_m } => (None, None, Some(altitude_m), None),
+                    AirSetting::WindTunnel { total_pressure_pa, total_temperature_k } => {
+                        (None, None, None, Some(WindTunnel { total_pressure_pa, total_temperature_k }))
+                    }
+                };
+            }
+            (Operating::Wing { air_density, speed_of_sound, .. }, AirSetting::Fixed { air_density: rho, speed_of_sound: a }) => {
+                (*air_density, *speed_of_sound) = (rho, a);
+            }
+            (Operating::Wing { .. }, _) => {
+                return Err(Error::input("operating.kind", "a fixed wing flies in fixed air; altitude and wind tunnel apply to propeller lines"))
+            }
+        }
+        c.validate()?;
+        Ok(c)
+    }
+
+    /// The same case with another fibre sweep [deg].
+    pub fn with_fiber_deg(&self, fiber_deg: f64) -> Result<Case> {
+        require_finite("fiber_deg", fiber_deg)?;
+        let mut c = self.clone();
+        c.blade.fiber_deg = fiber_deg;
+        Ok(c)
+    }
+}

@@ -1,0 +1,16 @@
+//! The input layer: the case file (its JSON schema, parsing with named errors, range checks,
+//! presets and the edits the front ends make) and its conversion into the domain types the model
+//! is built of (`convert`).
+//!
+//! A case is plain JSON (every key is documented in the README, "Case files"). Parsing reports the
+//! dotted path of a malformed key (`blade.stations[3].chord`), and `Case::validate` checks physical
+//! ranges with the same naming. Presets are shipped as such files under `presets/`.
+
+mod edits;
+mod parse;
+mod presets;
+mod schema;
+mod validate;
+
+pub use presets::{preset, PRESET_NAMES};
+pub use schema::{AirSetting, Analysis, Blade, Case, DesignEdit, DirectSection, ModelSetting, Operating, Station, WindTunnel};

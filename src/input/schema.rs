@@ -1,0 +1,316 @@
+//! The case file's schema: the JSON types of a case (every key is documented in the README,
+//! "Case files") and the questions a reader asks of it. Parsing is in `parse.rs`, the range checks
+//! in `validate.rs`, the edits in `edits.rs`; the domain types the model is built of come out of
+//! `convert.rs`.
+
+use crate::atmosphere::{isa, AirModel, Atmosphere};
+use crate::coupling::pitch::PitchModel;
+use crate::material::Orthotropic;
+use serde::{Deserialize, Serialize};
+
+/// A complete analysis case.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Case {
+    /// Short name (shown in the page).
+    #[serde(default)]
+    pub name: String,
+    /// Free text: where the data come from, what is a stand-in.
+    #[serde(default)]
+    pub description: String,
+    pub blade: Blade,
+    pub operating: Operating,
+    #[serde(default)]
+    pub analysis: Analysis,
+}
+
+/// Blade (or wing) geometry and construction.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Blade {
+    /// Number of blades B (1 for a wing).
+    #[serde(default = "one")]
+    pub blades: usize,
+    /// Tip radius R [m] (the blade ends here; for a wing, the semispan measured from the axis).
+    pub tip_radius: f64,
+    /// Root cut-off radius [m]: the clamped root of the beam (paper Eq. 8).
+    pub root_radius: f64,
+    /// Airfoil family of the thickness form. Only `"naca16"` is implemented.
+    #[serde(default = "naca16")]
+    pub airfoil: String,
+    /// Spanwise stations, radii increasing; blade properties are interpolated linearly between them.
+    pub stations: Vec<Station>,
+    /// Lamina constants, for blades built of one unidirectional material (homogeneous anisotropy).
+    /// Either `material` or every station's `section` must be given.
+    #[serde(default)]
+    pub material: Option<Orthotropic>,
+    /// Fibre sweep Λ_F [deg] measured from the pitch-change axis in the blade plane, positive swept back.
+    #[serde(default)]
+    pub fiber_deg: f64,
+    /// Out-of-plane fibre angle [deg] (rotation about the chord), positive tip-fibre towards +ζ.
+    #[serde(default)]
+    pub fiber_out_of_plane_deg: f64,
+}
+
+/// One spanwise station.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Station {
+    /// Radius r [m] from the rotation axis, along the pitch-change axis.
+    pub radius: f64,
+    /// Chord c [m] of the section normal to the pitch-change axis.
+    pub chord: f64,
+    /// Thickness ratio t/c of that section.
+    #[serde(default)]
+    pub thickness_ratio: f64,
+    /// Pretwist Δβ [deg] measured from the blade angle at 0.75R (the paper's β(r)).
+    #[serde(default)]
+    pub twist_deg: f64,
+    /// Local sweep Λ [deg] of the mid-chord line in the blade plane, positive swept back.
+    #[serde(default)]
+    pub sweep_deg: f64,
+    /// Section properties given directly (overrides the material and NACA 16 computation).
+    #[serde(default)]
+    pub section: Option<DirectSection>,
+}
+
+/// Section properties given directly, as from another section tool or a published wing (Goland).
+/// Stiffnesses refer to the elastic axis (shear centre); chordwise positions are fractions of the
+/// chord from the leading edge.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DirectSection {
+    /// Mass per unit length m [kg/m].
+    pub mass_per_length: f64,
+    /// Polar mass moment of inertia per unit length about the elastic axis I_θ [kg·m].
+    pub polar_inertia: f64,
+    /// Flapwise mass moment ∫ρζ² dA [kg·m] (part of I_θ; the propeller moment needs it). Default 0.
+    #[serde(default)]
+    pub flap_inertia: f64,
+    /// Elastic axis (shear centre) position, fraction of chord from the leading edge.
+    pub elastic_axis: f64,
+    /// Centre of mass position, fraction of chord from the leading edge.
+    pub center_of_mass: f64,
+    /// Axial stiffness EA [N]. Default: effectively inextensible (10⁶ · EI_flap / c²).
+    #[serde(default)]
+    pub ea: Option<f64>,
+    /// Flapwise bending stiffness EI_flap [N·m²].
+    pub ei_flap: f64,
+    /// Chordwise (lag) bending stiffness EI_lag [N·m²]. Default: 100 · EI_flap.
+    #[serde(default)]
+    pub ei_lag: Option<f64>,
+    /// Torsional stiffness GJ [N·m²].
+    pub gj: f64,
+    /// Flap-bending–twist coupling K_ft [N·m²] (docs/method/beam-model.md §3.4 sign). Default 0.
+    #[serde(default)]
+    pub k_flap_twist: f64,
+    /// Extension–twist coupling K_eφ [N·m]. Default 0.
+    #[serde(default)]
+    pub k_ext_twist: f64,
+    /// Squared radius of gyration k_A² of the tension-carrying area [m²] (trapeze effect). Default 0.
+    #[serde(default)]
+    pub tension_radius_sq: f64,
+}
+
+/// The operating condition swept by the flutter analysis.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum Operating {
+    /// A propeller line: advance ratio J = πV/(ΩR) fixed, flight Mach proportional to Ω.
+    Propeller {
+        advance_ratio: f64,
+        /// Blade angle β_0.75 at 0.75R [deg], measured from the plane of rotation.
+        pitch_075_deg: f64,
+        /// Flight Mach range of the operating line.
+        mach_min: f64,
+        mach_max: f64,
+        /// Number of points along the line.
+        #[serde(default = "default_speeds")]
+        speeds: usize,
+        /// Air density ρ [kg/m³], with `speed_of_sound` (fixed air at every point).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        air_density: Option<f64>,
+        /// Speed of sound a [m/s], with `air_density`.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        speed_of_sound: Option<f64>,
+        /// Geopotential altitude [m] of the ISA standard atmosphere (instead of `air_density`
+        /// and `speed_of_sound`).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        altitude_m: Option<f64>,
+        /// A wind tunnel at constant total conditions (instead of the two above): the static air
+        /// follows the isentropic relations at each point's flight Mach.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        wind_tunnel: Option<WindTunnel>,
+    },
+    /// A fixed wing in uniform flow (validation: Goland). No rotation.
+    Wing {
+        /// Flight speed range [m/s].
+        speed_min: f64,
+        speed_max: f64,
+        #[serde(default = "default_speeds")]
+        speeds: usize,
+        air_density: f64,
+        /// Speed of sound a [m/s] (Mach of the strips). Default 340.3.
+        #[serde(default = "default_sound")]
+        speed_of_sound: f64,
+    },
+}
+
+/// Total (stagnation) conditions of a wind tunnel.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WindTunnel {
+    /// Total pressure p₀ [Pa].
+    pub total_pressure_pa: f64,
+    /// Total temperature T₀ [K].
+    pub total_temperature_k: f64,
+}
+
+/// The air of a propeller line, as one value (the page's Model panel, the reproduction study).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum AirSetting {
+    /// `air_density` [kg/m³] and `speed_of_sound` [m/s].
+    Fixed { air_density: f64, speed_of_sound: f64 },
+    /// `altitude_m` of the ISA [m].
+    Altitude { altitude_m: f64 },
+    /// `wind_tunnel` total conditions [Pa], [K].
+    WindTunnel { total_pressure_pa: f64, total_temperature_k: f64 },
+}
+
+/// The modelling choices a user switches without editing the case file.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ModelSetting {
+    pub aero_pitch: PitchModel,
+    pub air: AirSetting,
+}
+
+/// The design what-ifs of the page's form (README "Case files"): factors on the geometry of
+/// every station and new operating values; `None` leaves a value as it is.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct DesignEdit {
+    /// Factor on every station's chord (t/c kept, so the thickness scales with it).
+    pub chord_scale: Option<f64>,
+    /// Factor on every station's thickness ratio t/c.
+    pub thickness_scale: Option<f64>,
+    /// Factor on tan Λ of every station, so the mid-chord line's offset ∫tan Λ dr scales with it.
+    pub sweep_scale: Option<f64>,
+    pub blades: Option<usize>,
+    pub advance_ratio: Option<f64>,
+    pub pitch_075_deg: Option<f64>,
+    pub mach_min: Option<f64>,
+    pub mach_max: Option<f64>,
+    /// New lamina constants (the material list or custom).
+    pub material: Option<Orthotropic>,
+}
+
+/// Discretisation and solver settings.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Analysis {
+    /// Number of beam finite elements n (8n DOF).
+    #[serde(default = "default_elements")]
+    pub elements: usize,
+    /// Number of modes m kept in the modal reduction and reported.
+    #[serde(default = "default_modes")]
+    pub modes: usize,
+    /// Include the Coriolis (gyroscopic) matrix in the dynamic analyses.
+    #[serde(default = "yes")]
+    pub coriolis: bool,
+    /// Structural damping ratio applied to every mode in the flutter analysis.
+    #[serde(default)]
+    pub structural_damping: f64,
+    /// What the aerodynamic pitch δ of a strip is: the whole section rotation about the radius
+    /// (`section_rotation`, the default) or the elastic twist alone (`elastic_twist`).
+    #[serde(default)]
+    pub aero_pitch: PitchModel,
+}
+
+impl Default for Analysis {
+    fn default() -> Self {
+        Analysis {
+            elements: default_elements(),
+            modes: default_modes(),
+            coriolis: true,
+            structural_damping: 0.0,
+            aero_pitch: PitchModel::default(),
+        }
+    }
+}
+
+fn one() -> usize {
+    1
+}
+fn yes() -> bool {
+    true
+}
+fn naca16() -> String {
+    "naca16".into()
+}
+fn default_speeds() -> usize {
+    25
+}
+fn default_sound() -> f64 {
+    340.3
+}
+fn default_elements() -> usize {
+    12
+}
+fn default_modes() -> usize {
+    6
+}
+
+impl Case {
+    /// Serialise back to pretty JSON (the page's "download case").
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).unwrap_or_default()
+    }
+
+    /// How the air follows the operating line (the case is validated, so exactly one
+    /// description is given; missing values are NaN and rejected where they are used).
+    pub fn air_model(&self) -> AirModel {
+        match &self.operating {
+            Operating::Propeller { wind_tunnel: Some(t), .. } => {
+                AirModel::WindTunnel { total_pressure_pa: t.total_pressure_pa, total_temperature_k: t.total_temperature_k }
+            }
+            Operating::Propeller { altitude_m: Some(h), .. } => AirModel::Standard {
+                altitude_m: *h,
+                state: isa(*h).map(|s| s.atmosphere()).unwrap_or(Atmosphere { density_kg_m3: f64::NAN, speed_of_sound_m_s: f64::NAN }),
+            },
+            Operating::Propeller { air_density, speed_of_sound, .. } => AirModel::Fixed(Atmosphere {
+                density_kg_m3: air_density.unwrap_or(f64::NAN),
+                speed_of_sound_m_s: speed_of_sound.unwrap_or(f64::NAN),
+            }),
+            Operating::Wing { air_density, speed_of_sound, .. } => {
+                AirModel::Fixed(Atmosphere { density_kg_m3: *air_density, speed_of_sound_m_s: *speed_of_sound })
+            }
+        }
+    }
+
+    /// Blade angle at 0.75R [rad] (zero for a wing).
+    pub fn pitch_075(&self) -> f64 {
+        match self.operating {
+            Operating::Propeller { pitch_075_deg, .. } => pitch_075_deg.to_radians(),
+            Operating::Wing { .. } => 0.0,
+        }
+    }
+
+    /// Whether the case rotates (a propeller line) or not (a wing).
+    pub fn is_rotating(&self) -> bool {
+        matches!(self.operating, Operating::Propeller { .. })
+    }
+
+    /// Whether the case has an aerodynamic model: a propeller line needs every station at r > 0
+    /// (momentum theory and the strips divide by r); a blade from the axis (`uniform-beam`) is a
+    /// structural benchmark only.
+    pub fn has_aerodynamics(&self) -> bool {
+        !(self.is_rotating() && self.blade.stations.iter().any(|s| s.radius <= 0.0))
+    }
+
+    /// Whether the blade is built of a material whose fibre angle can be changed.
+    pub fn has_material(&self) -> bool {
+        self.blade.material.is_some() && self.blade.stations.iter().any(|s| s.section.is_none())
+    }
+}

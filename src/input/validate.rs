@@ -1,0 +1,221 @@
+//! Physical-range checks of a case. Each error names the key in the case file.
+
+use super::schema::{Case, DirectSection, Operating};
+use crate::atmosphere::{isa, validate_tunnel};
+use crate::error::{require_finite, require_positive, Error, Result};
+
+impl Case {
+    /// Physical-range checks. Each error names the key in the case file.
+    pub fn validate(&self) -> Result<()> {
+        let b = &self.blade;
+        if b.blades == 0 {
+            return Err(Error::input("blade.blades", "must be at least 1"));
+        }
+        require_positive("blade.tip_radius", b.tip_radius)?;
+        require_finite("blade.root_radius", b.root_radius)?;
+        if b.root_radius < 0.0 || b.root_radius >= b.tip_radius {
+            return Err(Error::input("blade.root_radius", "must lie in [0, tip_radius)"));
+        }
+        if b.airfoil != "naca16" {
+            return Err(Error::input("blade.airfoil", format!("unknown airfoil `{}`; only `naca16` is implemented", b.airfoil)));
+        }
+        require_finite("blade.fiber_deg", b.fiber_deg)?;
+        require_finite("blade.fiber_out_of_plane_deg", b.fiber_out_of_plane_deg)?;
+        if b.stations.len() < 2 {
+            return Err(Error::input("blade.stations", format!("needs at least 2 stations, got {}", b.stations.len())));
+        }
+        let mut previous = f64::NEG_INFINITY;
+        for (i, s) in b.stations.iter().enumerate() {
+            let p = format!("blade.stations[{i}]");
+            require_finite(&format!("{p}.radius"), s.radius)?;
+            if s.radius <= previous {
+                return Err(Error::input(format!("{p}.radius"), "radii must increase strictly from station to station"));
+            }
+            previous = s.radius;
+            require_positive(&format!("{p}.chord"), s.chord)?;
+            require_finite(&format!("{p}.twist_deg"), s.twist_deg)?;
+            require_finite(&format!("{p}.sweep_deg"), s.sweep_deg)?;
+            if s.sweep_deg.abs() >= 80.0 {
+                return Err(Error::input(format!("{p}.sweep_deg"), "must lie within ±80°"));
+            }
+            match &s.section {
+                Some(d) => d.validate(&format!("{p}.section"))?,
+                None => {
+                    if b.material.is_none() {
+                        return Err(Error::input(
+                            format!("{p}.section"),
+                            "no section properties and no blade.material to compute them from",
+                        ));
+                    }
+                    require_positive(&format!("{p}.thickness_ratio"), s.thickness_ratio)?;
+                    if s.thickness_ratio > 0.5 {
+                        return Err(Error::input(format!("{p}.thickness_ratio"), "must not exceed 0.5 for a thin-section model"));
+                    }
+                }
+            }
+        }
+        let first = b.stations[0].radius;
+        let last = b.stations[b.stations.len() - 1].radius;
+        if b.root_radius < first - 1e-12 {
+            return Err(Error::input("blade.root_radius", format!("lies inboard of the first station (r = {first})")));
+        }
+        if b.tip_radius > last * 1.05 + 1e-12 {
+            return Err(Error::input(
+                "blade.tip_radius",
+                format!("lies more than 5 % outboard of the last station (r = {last}); add a tip station"),
+            ));
+        }
+        if let Some(m) = &b.material {
+            m.validate("blade.material")?;
+        }
+        match &self.operating {
+            Operating::Propeller { advance_ratio, pitch_075_deg, mach_min, mach_max, speeds, .. } => {
+                require_positive("operating.advance_ratio", *advance_ratio)?;
+                require_finite("operating.pitch_075_deg", *pitch_075_deg)?;
+                if pitch_075_deg.abs() >= 90.0 {
+                    return Err(Error::input("operating.pitch_075_deg", "must lie within ±90°"));
+                }
+                require_positive("operating.mach_min", *mach_min)?;
+                require_positive("operating.mach_max", *mach_max)?;
+                if mach_max < mach_min {
+                    return Err(Error::input("operating.mach_max", "must not be below mach_min"));
+                }
+                if *mach_max >= 1.0 {
+                    return Err(Error::input("operating.mach_max", "flight Mach must be subsonic (< 1)"));
+                }
+                check_speeds(*speeds)?;
+                self.check_air()?;
+                self.check_effective_mach()?;
+            }
+            Operating::Wing { speed_min, speed_max, speeds, air_density, speed_of_sound } => {
+                require_positive("operating.speed_min", *speed_min)?;
+                require_positive("operating.speed_max", *speed_max)?;
+                if speed_max < speed_min {
+                    return Err(Error::input("operating.speed_max", "must not be below speed_min"));
+                }
+                check_speeds(*speeds)?;
+                require_positive("operating.air_density", *air_density)?;
+                require_positive("operating.speed_of_sound", *speed_of_sound)?;
+                if speed_max / speed_of_sound >= 1.0 {
+                    return Err(Error::input("operating.speed_max", "must be subsonic (below speed_of_sound)"));
+                }
+            }
+        }
+        let a = &self.analysis;
+        if a.elements == 0 || a.elements > 200 {
+            return Err(Error::input("analysis.elements", format!("must lie in 1 … 200, got {}", a.elements)));
+        }
+        if a.modes == 0 || a.modes > 8 * a.elements {
+            return Err(Error::input("analysis.modes", format!("must lie in 1 … 8·elements = {}, got {}", 8 * a.elements, a.modes)));
+        }
+        require_finite("analysis.structural_damping", a.structural_damping)?;
+        if !(0.0..1.0).contains(&a.structural_damping) {
+            return Err(Error::input("analysis.structural_damping", "must lie in [0, 1)"));
+        }
+        Ok(())
+    }
+
+    /// Exactly one description of the air: `air_density` with `speed_of_sound`, `altitude_m`, or
+    /// `wind_tunnel`. Errors name the key.
+    fn check_air(&self) -> Result<()> {
+        let Operating::Propeller { air_density, speed_of_sound, altitude_m, wind_tunnel, .. } = &self.operating else {
+            return Ok(());
+        };
+        let fixed = air_density.is_some() || speed_of_sound.is_some();
+        let given: Vec<&str> = [(fixed, "air_density/speed_of_sound"), (altitude_m.is_some(), "altitude_m"), (wind_tunnel.is_some(), "wind_tunnel")]
+            .iter()
+            .filter(|g| g.0)
+            .map(|g| g.1)
+            .collect();
+        if given.len() > 1 {
+            let key = if altitude_m.is_some() { "operating.altitude_m" } else { "operating.wind_tunnel" };
+            return Err(Error::input(key, format!("contradicts {}: give only one description of the air", given.join(" and "))));
+        }
+        if let Some(h) = altitude_m {
+            isa(*h)?;
+        } else if let Some(t) = wind_tunnel {
+            validate_tunnel(t.total_pressure_pa, t.total_temperature_k)?;
+        } else {
+            let missing = "the air is not given: set air_density and speed_of_sound, or altitude_m, or wind_tunnel";
+            match (air_density, speed_of_sound) {
+                (None, None) => return Err(Error::input("operating.air_density", missing)),
+                (Some(_), None) => return Err(Error::input("operating.speed_of_sound", "is missing: give it with air_density")),
+                (None, Some(_)) => return Err(Error::input("operating.air_density", "is missing: give it with speed_of_sound")),
+                (Some(rho), Some(a)) => {
+                    require_positive("operating.air_density", *rho)?;
+                    require_positive("operating.speed_of_sound", *a)?;
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The cascade theory is subsonic: at `mach_max` every station's effective Mach
+    /// M₀cos Λ = √(V² + (Ωr)²) cos Λ / a (without the small induced velocity) must be below 1.
+    fn check_effective_mach(&self) -> Result<()> {
+        let Operating::Propeller { advance_ratio, mach_max, .. } = self.operating else {
+            return Ok(());
+        };
+        let air = self.air_model().at_mach(mach_max);
+        let v = mach_max * air.speed_of_sound_m_s;
+        let omega = crate::units::propeller_rotor_speed(v, advance_ratio, self.blade.tip_radius);
+        for (i, s) in self.blade.stations.iter().enumerate() {
+            let m_eff = (v * v + (omega * s.radius).powi(2)).sqrt() * s.sweep_deg.to_radians().cos() / air.speed_of_sound_m_s;
+            if m_eff >= 1.0 {
+                return Err(Error::input(
+                    "operating.mach_max",
+                    format!(
+                        "at flight Mach {mach_max} station {i} (r = {} m) has effective Mach M₀cos Λ = {m_eff:.3} ≥ 1, outside the subsonic cascade theory; lower mach_max",
+                        s.radius
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+fn check_speeds(n: usize) -> Result<()> {
+    if !(2..=400).contains(&n) {
+        return Err(Error::input("operating.speeds", format!("must lie in 2 … 400, got {n}")));
+    }
+    Ok(())
+}
+
+impl DirectSection {
+    fn validate(&self, p: &str) -> Result<()> {
+        require_positive(&format!("{p}.mass_per_length"), self.mass_per_length)?;
+        require_positive(&format!("{p}.polar_inertia"), self.polar_inertia)?;
+        require_finite(&format!("{p}.flap_inertia"), self.flap_inertia)?;
+        if self.flap_inertia < 0.0 || self.flap_inertia > self.polar_inertia {
+            return Err(Error::input(format!("{p}.flap_inertia"), "must lie in [0, polar_inertia]"));
+        }
+        for (k, v) in [("elastic_axis", self.elastic_axis), ("center_of_mass", self.center_of_mass)] {
+            require_finite(&format!("{p}.{k}"), v)?;
+            if !(-0.5..=1.5).contains(&v) {
+                return Err(Error::input(format!("{p}.{k}"), "is a fraction of the chord from the leading edge; expected 0 … 1"));
+            }
+        }
+        if let Some(ea) = self.ea {
+            require_positive(&format!("{p}.ea"), ea)?;
+        }
+        require_positive(&format!("{p}.ei_flap"), self.ei_flap)?;
+        if let Some(v) = self.ei_lag {
+            require_positive(&format!("{p}.ei_lag"), v)?;
+        }
+        require_positive(&format!("{p}.gj"), self.gj)?;
+        require_finite(&format!("{p}.k_flap_twist"), self.k_flap_twist)?;
+        require_finite(&format!("{p}.k_ext_twist"), self.k_ext_twist)?;
+        require_finite(&format!("{p}.tension_radius_sq"), self.tension_radius_sq)?;
+        if self.k_flap_twist * self.k_flap_twist >= self.ei_flap * self.gj {
+            return Err(Error::input(
+                format!("{p}.k_flap_twist"),
+                "K_ft² must be below EI_flap·GJ (otherwise the section stiffness is not positive definite)",
+            ));
+        }
+        if self.tension_radius_sq < 0.0 {
+            return Err(Error::input(format!("{p}.tension_radius_sq"), "must not be negative"));
+        }
+        Ok(())
+    }
+}
