@@ -8,6 +8,7 @@
 
 pub mod aero;
 pub mod atmosphere;
+pub mod blade;
 pub mod coupling;
 pub mod error;
 pub mod flutter;

@@ -333,7 +333,7 @@ pub fn mode_shapes(case: &Case, fiber_deg: f64, rpm: f64, count: usize) -> Resul
     let omega = omega_from_rpm(rpm)?;
     let st = modal_state(case, fiber_deg, omega, count, None)?;
     let radius = st.model.node_radius.clone();
-    let semichord: Vec<f64> = radius.iter().map(|&r| 0.5 * st.model.aero_section(r).0).collect();
+    let semichord: Vec<f64> = radius.iter().map(|&r| 0.5 * st.model.aero_section(r).chord).collect();
     let modes = st
         .modes
         .iter()

@@ -77,7 +77,7 @@ fn steady_loads_carry_the_momentum_thrust() {
     // forces) equals the blade-element thrust of momentum theory to the quadrature accuracy.
     let case = preset("sr3").unwrap();
     let model = BladeModel::from_case(&case, 30.0).unwrap();
-    let sol = momentum::solve(&momentum::from_case(&case, 0.7).unwrap()).unwrap();
+    let sol = momentum::solve(&propflutter::input::momentum_input(&case, 0.7).unwrap()).unwrap();
     let strips = propeller_strips(&model, 8, &sol, 340.3, 1.225, |r| model.aero_section(r));
     let f = steady_load_vector(&model, &strips, &sol);
     // Sum nodal forces per node in blade axes: node k's DOFs are in element k's frame.

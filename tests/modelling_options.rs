@@ -81,7 +81,7 @@ fn tunnel_line_has_the_tunnel_air_at_every_point() {
         assert!((p.omega - std::f64::consts::PI * p.speed_m_s / (3.0 * case.blade.tip_radius)).abs() < 1e-9);
     }
     // The steady momentum solution flies in the same air.
-    let input = propflutter::aero::momentum::from_case(&case, 0.7).unwrap();
+    let input = propflutter::input::momentum_input(&case, 0.7).unwrap();
     let s = isentropic_static(101_325.0, 288.15, 0.7);
     assert!((input.air_density - s.density_kg_m3).abs() < 1e-12 && (input.speed_of_sound - s.speed_of_sound_m_s).abs() < 1e-12);
 }

@@ -2,7 +2,7 @@
 //! independent check with a stated tolerance.
 
 use propflutter::aero::momentum::*;
-use propflutter::input::preset;
+use propflutter::input::{momentum_input, preset};
 use propflutter::Error;
 use std::f64::consts::PI;
 
@@ -46,7 +46,7 @@ fn c_l_eq11(inp: &MomentumInput, s: &MomentumStation, a: f64, b: f64) -> f64 {
 }
 
 fn sr3(mach: f64) -> MomentumInput {
-    from_case(&preset("sr3").unwrap(), mach).unwrap()
+    momentum_input(&preset("sr3").unwrap(), mach).unwrap()
 }
 
 fn field_of(e: Error) -> String {
@@ -288,13 +288,13 @@ fn bad_inputs_name_the_field() {
     check(&|i| i.omega *= 3.0, "flight_speed");
     check(&|i| i.flight_speed = 1.05 * i.speed_of_sound, "flight_speed");
     let sr3_case = preset("sr3").unwrap();
-    assert_eq!(field_of(from_case(&sr3_case, 0.99).unwrap_err()), "mach");
-    assert_eq!(field_of(from_case(&sr3_case, 1.0).unwrap_err()), "mach");
-    assert_eq!(field_of(from_case(&sr3_case, f64::NAN).unwrap_err()), "mach");
-    assert_eq!(field_of(from_case(&preset("goland").unwrap(), 0.5).unwrap_err()), "operating.kind");
+    assert_eq!(field_of(momentum_input(&sr3_case, 0.99).unwrap_err()), "mach");
+    assert_eq!(field_of(momentum_input(&sr3_case, 1.0).unwrap_err()), "mach");
+    assert_eq!(field_of(momentum_input(&sr3_case, f64::NAN).unwrap_err()), "mach");
+    assert_eq!(field_of(momentum_input(&preset("goland").unwrap(), 0.5).unwrap_err()), "operating.kind");
     let mut c = sr3_case.clone();
     c.blade.stations[3].chord = -1.0;
-    assert_eq!(field_of(from_case(&c, 0.6).unwrap_err()), "blade.stations[3].chord");
+    assert_eq!(field_of(momentum_input(&c, 0.6).unwrap_err()), "blade.stations[3].chord");
 }
 
 // Reverse-flow states (blade angle ≤ 0) are outside momentum theory: a not-converged error, not a panic.

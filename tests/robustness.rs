@@ -159,7 +159,7 @@ fn entry_points_reject_nonsense_arguments() {
         if let Ok(r) = no_panic("cascade k", || cascade_coefficients(&p)) {
             assert!(r.coefficients.l_h.norm().is_finite());
         }
-        assert!(no_panic("momentum", || momentum::from_case(&case, x).and_then(|i| momentum::solve(&i))).is_err() || (x > 0.0 && x < 1.0));
+        assert!(no_panic("momentum", || propflutter::input::momentum_input(&case, x).and_then(|i| momentum::solve(&i))).is_err() || (x > 0.0 && x < 1.0));
     }
     // Mach ≥ 1 in the cascade and along the line.
     assert!(cascade_coefficients(&CascadeParams { mach: 1.0, ..Default::default() }).is_err());

@@ -97,7 +97,6 @@
 //!
 //! Left out: profile drag, stall, sweep-induced spanwise flow and any tip-relief beyond F.
 
-use crate::input::{Case, Operating};
 use crate::error::{require_finite, require_positive, Error, Result};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::{FRAC_PI_2, PI};
@@ -476,69 +475,3 @@ pub fn solve(input: &MomentumInput) -> Result<MomentumSolution> {
     Ok(MomentumSolution { stations: out, thrust, torque, power })
 }
 
-/// Build the input from a case at flight Mach `mach` on its operating line: V = M·a_sound,
-/// Ω = πV/(J R), with ρ and a of the case's air model at that Mach. Stations are the case's `blade.stations`, blade angle = twist_deg + pitch_075_deg,
-/// sweep = sweep_deg (both converted to radians); C_Lα = 2π, tip loss on. Propeller cases only.
-pub fn from_case(case: &Case, mach: f64) -> Result<MomentumInput> {
-    let (advance_ratio, pitch_075_deg) = match &case.operating {
-        Operating::Propeller { advance_ratio, pitch_075_deg, .. } => (*advance_ratio, *pitch_075_deg),
-        Operating::Wing { .. } => {
-            return Err(Error::input(
-                "operating.kind",
-                "momentum theory needs a propeller operating line; this case is a fixed wing",
-            ))
-        }
-    };
-    require_positive("mach", mach)?;
-    if mach >= 1.0 {
-        return Err(Error::input("mach", format!("flight Mach must be subsonic (< 1), got {mach}")));
-    }
-    let air = case.air_model().at_mach(mach);
-    let (air_density, speed_of_sound) = (air.density_kg_m3, air.speed_of_sound_m_s);
-    require_positive("operating.advance_ratio", advance_ratio)?;
-    require_finite("operating.pitch_075_deg", pitch_075_deg)?;
-    require_positive("operating.air_density", air_density)?;
-    require_positive("operating.speed_of_sound", speed_of_sound)?;
-    require_positive("blade.tip_radius", case.blade.tip_radius)?;
-    let v = mach * speed_of_sound;
-    let omega = crate::units::propeller_rotor_speed(v, advance_ratio, case.blade.tip_radius);
-    let input = MomentumInput {
-        blades: case.blade.blades,
-        tip_radius: case.blade.tip_radius,
-        stations: case
-            .blade
-            .stations
-            .iter()
-            .map(|s| MomentumStation {
-                radius: s.radius,
-                chord: s.chord,
-                blade_angle: (s.twist_deg + pitch_075_deg).to_radians(),
-                sweep: s.sweep_deg.to_radians(),
-            })
-            .collect(),
-        flight_speed: v,
-        omega,
-        air_density,
-        speed_of_sound,
-        lift_slope: DEFAULT_LIFT_SLOPE,
-        tip_loss: true,
-    };
-    // Name the case's keys, not the struct's, in the error.
-    input.validate().map_err(|e| match e {
-        Error::Input { field, message } => {
-            let field = if field == "flight_speed" || field == "omega" {
-                "mach".to_string()
-            } else if field == "blades" || field == "tip_radius" {
-                format!("blade.{field}")
-            } else if let Some(rest) = field.strip_prefix("stations") {
-                let rest = rest.replace(".blade_angle", ".twist_deg").replace(".sweep", ".sweep_deg");
-                format!("blade.stations{rest}")
-            } else {
-                field
-            };
-            Error::Input { field, message }
-        }
-        e => e,
-    })?;
-    Ok(input)
-}

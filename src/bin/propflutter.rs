@@ -230,7 +230,7 @@ fn run(args: &[String]) -> Result<String, Error> {
         "momentum" => {
             o.check_known(&["mach"])?;
             let case = o.case()?;
-            let input = propflutter::aero::momentum::from_case(&case, o.required("mach")?)?;
+            let input = propflutter::input::momentum_input(&case, o.required("mach")?)?;
             let sol = propflutter::aero::momentum::solve(&input)?;
             if csv {
                 let mut s = String::from("radius_m,a,b,f,c_l,inflow_deg,alpha_deg,w_m_s,helical_mach,lift_n_m,thrust_n_m,tangential_n_m\n");

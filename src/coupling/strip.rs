@@ -12,6 +12,7 @@
 use crate::aero::cascade::{cascade_coefficients, CascadeParams, Coefficients};
 use crate::aero::momentum::MomentumSolution;
 use crate::aero::theodorsen::isolated_incompressible;
+use crate::blade::AeroSection;
 use crate::error::{Error, Result};
 use crate::structure::model::{BladeModel, Element, GaussPoint};
 use crate::structure::shape::{F_PHI, F_U, F_V, F_VX, F_W, F_WX};
@@ -154,22 +155,22 @@ fn chord_direction(pretwist: f64) -> Vector3<f64> {
 }
 
 /// Strips of a propeller on the structural node radii from the steady momentum solution
-/// (W, inflow angle, F interpolated in radius). `sections` gives chord, sweep, pretwist and the
-/// elastic-axis fraction at a radius.
+/// (W, inflow angle, F interpolated in radius). `section_at` gives the aerodynamic section
+/// (chord, sweep, pretwist, elastic axis) at a radius.
 pub fn propeller_strips(
     model: &BladeModel,
     blades: usize,
     solution: &MomentumSolution,
     speed_of_sound: f64,
     air_density: f64,
-    section_at: impl Fn(f64) -> (f64, f64, f64, f64),
+    section_at: impl Fn(f64) -> AeroSection,
 ) -> Vec<Strip> {
     let (e_y, e_z) = hub_axes(model);
     model
         .node_radius
         .iter()
         .map(|&r| {
-            let (chord, sweep, pretwist, elastic_axis) = section_at(r);
+            let AeroSection { chord, sweep, pretwist, elastic_axis } = section_at(r);
             let w = station_value(solution, r, |s| s.relative_speed, TipBehaviour::Hold);
             let phi = station_value(solution, r, |s| s.inflow_angle, TipBehaviour::Hold);
             // F falls to zero at the tip: beyond the last station extrapolate linearly to F(R) = 0.
@@ -197,12 +198,12 @@ pub fn propeller_strips(
 }
 
 /// Strips of a fixed wing in uniform flow at `speed` (flow along the chord line C, lift along N).
-pub fn wing_strips(model: &BladeModel, speed: f64, speed_of_sound: f64, air_density: f64, section_at: impl Fn(f64) -> (f64, f64, f64, f64)) -> Vec<Strip> {
+pub fn wing_strips(model: &BladeModel, speed: f64, speed_of_sound: f64, air_density: f64, section_at: impl Fn(f64) -> AeroSection) -> Vec<Strip> {
     model
         .node_radius
         .iter()
         .map(|&r| {
-            let (chord, sweep, pretwist, elastic_axis) = section_at(r);
+            let AeroSection { chord, sweep, pretwist, elastic_axis } = section_at(r);
             Strip {
                 radius: r,
                 chord,

@@ -413,7 +413,7 @@ pub fn strips_at(case: &Case, model: &BladeModel, p: &OperatingPoint) -> Result<
     let section = |r: f64| model.aero_section(r);
     match case.operating {
         Operating::Propeller { .. } => {
-            let input = momentum::from_case(case, p.mach)?;
+            let input = crate::input::momentum_input(case, p.mach)?;
             let sol = momentum::solve(&input)?;
             let strips = propeller_strips(model, case.blade.blades, &sol, input.speed_of_sound, input.air_density, section);
             for s in &strips {

@@ -6,11 +6,13 @@
 //! dotted path of a malformed key (`blade.stations[3].chord`), and `Case::validate` checks physical
 //! ranges with the same naming. Presets are shipped as such files under `presets/`.
 
+pub mod convert;
 mod edits;
 mod parse;
 mod presets;
 mod schema;
 mod validate;
 
+pub use convert::{blade_geometry, construction, momentum_input};
 pub use presets::{preset, PRESET_NAMES};
 pub use schema::{AirSetting, Analysis, Blade, Case, DesignEdit, DirectSection, ModelSetting, Operating, Station, WindTunnel};

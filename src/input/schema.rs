@@ -6,6 +6,7 @@
 use crate::atmosphere::{isa, AirModel, Atmosphere};
 use crate::coupling::pitch::PitchModel;
 use crate::material::Orthotropic;
+pub use crate::section::DirectSection;
 use serde::{Deserialize, Serialize};
 
 /// A complete analysis case.
@@ -72,44 +73,6 @@ pub struct Station {
     /// Section properties given directly (overrides the material and NACA 16 computation).
     #[serde(default)]
     pub section: Option<DirectSection>,
-}
-
-/// Section properties given directly, as from another section tool or a published wing (Goland).
-/// Stiffnesses refer to the elastic axis (shear centre); chordwise positions are fractions of the
-/// chord from the leading edge.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct DirectSection {
-    /// Mass per unit length m [kg/m].
-    pub mass_per_length: f64,
-    /// Polar mass moment of inertia per unit length about the elastic axis I_θ [kg·m].
-    pub polar_inertia: f64,
-    /// Flapwise mass moment ∫ρζ² dA [kg·m] (part of I_θ; the propeller moment needs it). Default 0.
-    #[serde(default)]
-    pub flap_inertia: f64,
-    /// Elastic axis (shear centre) position, fraction of chord from the leading edge.
-    pub elastic_axis: f64,
-    /// Centre of mass position, fraction of chord from the leading edge.
-    pub center_of_mass: f64,
-    /// Axial stiffness EA [N]. Default: effectively inextensible (10⁶ · EI_flap / c²).
-    #[serde(default)]
-    pub ea: Option<f64>,
-    /// Flapwise bending stiffness EI_flap [N·m²].
-    pub ei_flap: f64,
-    /// Chordwise (lag) bending stiffness EI_lag [N·m²]. Default: 100 · EI_flap.
-    #[serde(default)]
-    pub ei_lag: Option<f64>,
-    /// Torsional stiffness GJ [N·m²].
-    pub gj: f64,
-    /// Flap-bending–twist coupling K_ft [N·m²] (docs/method/beam-model.md §3.4 sign). Default 0.
-    #[serde(default)]
-    pub k_flap_twist: f64,
-    /// Extension–twist coupling K_eφ [N·m]. Default 0.
-    #[serde(default)]
-    pub k_ext_twist: f64,
-    /// Squared radius of gyration k_A² of the tension-carrying area [m²] (trapeze effect). Default 0.
-    #[serde(default)]
-    pub tension_radius_sq: f64,
 }
 
 /// The operating condition swept by the flutter analysis.

@@ -1,0 +1,172 @@
+//! Blade geometry and construction as the model sees them: the spanwise stations interpolated
+//! linearly in radius (chord, t/c, pretwist, sweep, the mid-chord line's offset, the elastic axis
+//! of the section), and what the blade is built of (one material and its fibre sweep, or section
+//! properties given per station).
+//!
+//! The case file (`crate::input`) converts into these types in `input/convert.rs`; nothing here
+//! knows the file format. The fibre sweep Λ_F has one home, [`Construction::fiber_deg`].
+
+use crate::material::Orthotropic;
+use crate::section::{naca16_integrals, DirectSection};
+
+/// One spanwise station (angles in degrees, as measured on the drawing).
+#[derive(Debug, Clone, PartialEq)]
+pub struct BladeStation {
+    /// Radius r [m] from the rotation axis, along the pitch-change axis.
+    pub radius: f64,
+    /// Chord c [m] of the section normal to the pitch-change axis.
+    pub chord: f64,
+    /// Thickness ratio t/c of that section.
+    pub thickness_ratio: f64,
+    /// Pretwist Δβ [deg] measured from the blade angle at 0.75R.
+    pub twist_deg: f64,
+    /// Local sweep Λ [deg] of the mid-chord line in the blade plane, positive swept back.
+    pub sweep_deg: f64,
+    /// Section properties given directly (instead of the material and the NACA 16 form).
+    pub section: Option<DirectSection>,
+}
+
+/// The blade's planform between its clamped root and its tip.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BladeGeometry {
+    /// Root cut-off radius [m]: the clamped root of the beam.
+    pub root_radius: f64,
+    /// Tip radius R [m].
+    pub tip_radius: f64,
+    /// Stations, radii strictly increasing (at least two).
+    pub stations: Vec<BladeStation>,
+}
+
+/// What the blade is built of: one unidirectional material at fibre sweep `fiber_deg`, or (no
+/// material) the stations' direct section properties.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Construction {
+    pub material: Option<Orthotropic>,
+    /// Fibre sweep Λ_F [deg] from the pitch-change axis in the blade plane, positive swept back.
+    pub fiber_deg: f64,
+    /// Out-of-plane fibre angle [deg] (rotation about the chord).
+    pub fiber_out_of_plane_deg: f64,
+}
+
+/// The aerodynamic section at a radius, as the strips read it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AeroSection {
+    /// Chord normal to the pitch-change axis [m].
+    pub chord: f64,
+    /// Local sweep Λ [rad].
+    pub sweep: f64,
+    /// Pretwist Δβ [rad].
+    pub pretwist: f64,
+    /// Elastic axis, fraction of the chord from the leading edge.
+    pub elastic_axis: f64,
+}
+
+impl BladeGeometry {
+    /// The station interval holding r and the weight towards its outer end (held constant
+    /// beyond the table's ends).
+    fn locate(&self, r: f64) -> (usize, f64) {
+        let s = &self.stations;
+        if r <= s[0].radius {
+            return (0, 0.0);
+        }
+        for i in 0..s.len() - 1 {
+            if r <= s[i + 1].radius {
+                return (i, (r - s[i].radius) / (s[i + 1].radius - s[i].radius));
+            }
+        }
+        (s.len() - 2, 1.0)
+    }
+
+    fn interp(&self, r: f64, f: impl Fn(&BladeStation) -> f64) -> f64 {
+        let (i, a) = self.locate(r);
+        (1.0 - a) * f(&self.stations[i]) + a * f(&self.stations[i + 1])
+    }
+
+    /// Chord c(r) [m].
+    pub fn chord(&self, r: f64) -> f64 {
+        self.interp(r, |s| s.chord)
+    }
+
+    /// Thickness ratio t/c at r.
+    pub fn thickness_ratio(&self, r: f64) -> f64 {
+        self.interp(r, |s| s.thickness_ratio)
+    }
+
+    /// Pretwist Δβ(r) [rad].
+    pub fn twist(&self, r: f64) -> f64 {
+        self.interp(r, |s| s.twist_deg.to_radians())
+    }
+
+    /// Local mid-chord sweep Λ(r) [rad].
+    pub fn sweep(&self, r: f64) -> f64 {
+        self.interp(r, |s| s.sweep_deg).to_radians()
+    }
+
+    /// dΔβ/dr [rad/m] of the piecewise-linear twist (zero beyond the table).
+    pub fn twist_slope(&self, r: f64) -> f64 {
+        let s = &self.stations;
+        if r < s[0].radius || r > s[s.len() - 1].radius {
+            return 0.0;
+        }
+        let (i, _) = self.locate(r);
+        (s[i + 1].twist_deg - s[i].twist_deg).to_radians() / (s[i + 1].radius - s[i].radius)
+    }
+
+    /// Aft offset of the mid-chord line at r: ∫ tan Λ dr from the root cut-off
+    /// (docs/method/sr3-blade.md §7).
+    pub fn midchord_offset(&self, r: f64) -> f64 {
+        let r0 = self.root_radius;
+        let steps = 400;
+        let h = (r - r0) / steps as f64;
+        (0..steps).map(|k| self.interp(r0 + (k as f64 + 0.5) * h, |s| s.sweep_deg).to_radians().tan() * h).sum()
+    }
+
+    /// Elastic-axis position as a chord fraction from the leading edge: the given value of direct
+    /// sections, or the τ³-weighted centroid of the NACA 16 form (the material-independent part of
+    /// Eq. 6); the fibre-dependent part of Eq. 6 enters as the section's mass offset.
+    pub fn elastic_axis(&self, r: f64) -> f64 {
+        match self.direct(r) {
+            Some(d) => d.elastic_axis,
+            None => {
+                let g = naca16_integrals(1.0, self.thickness_ratio(r).max(1e-6), 0.0);
+                g.centroid + g.tau3_x / g.tau3
+            }
+        }
+    }
+
+    /// Aft offset of the elastic axis from the pitch-change axis at r [m]: the mid-chord line
+    /// plus the elastic axis's chordwise distance aft of mid-chord.
+    pub fn axis_offset(&self, r: f64) -> f64 {
+        self.midchord_offset(r) + (self.elastic_axis(r) - 0.5) * self.chord(r)
+    }
+
+    /// The aerodynamic section at radius r.
+    pub fn aero_section(&self, r: f64) -> AeroSection {
+        AeroSection { chord: self.chord(r), sweep: self.sweep(r), pretwist: self.twist(r), elastic_axis: self.elastic_axis(r) }
+    }
+
+    /// Direct section properties interpolated linearly (all fields), if the bracketing stations have them.
+    pub fn direct(&self, r: f64) -> Option<DirectSection> {
+        let (i, a) = self.locate(r);
+        let (s0, s1) = (self.stations[i].section.as_ref()?, self.stations[i + 1].section.as_ref()?);
+        let l = |x: f64, y: f64| (1.0 - a) * x + a * y;
+        let lo = |x: Option<f64>, y: Option<f64>| match (x, y) {
+            (Some(x), Some(y)) => Some(l(x, y)),
+            _ => None,
+        };
+        Some(DirectSection {
+            mass_per_length: l(s0.mass_per_length, s1.mass_per_length),
+            polar_inertia: l(s0.polar_inertia, s1.polar_inertia),
+            flap_inertia: l(s0.flap_inertia, s1.flap_inertia),
+            elastic_axis: l(s0.elastic_axis, s1.elastic_axis),
+            center_of_mass: l(s0.center_of_mass, s1.center_of_mass),
+            ea: lo(s0.ea, s1.ea),
+            ei_flap: l(s0.ei_flap, s1.ei_flap),
+            ei_lag: lo(s0.ei_lag, s1.ei_lag),
+            gj: l(s0.gj, s1.gj),
+            k_flap_twist: l(s0.k_flap_twist, s1.k_flap_twist),
+            k_ext_twist: l(s0.k_ext_twist, s1.k_ext_twist),
+            tension_radius_sq: l(s0.tension_radius_sq, s1.tension_radius_sq),
+        })
+    }
+}
