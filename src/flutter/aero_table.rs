@@ -509,7 +509,7 @@ impl AeroDatabase {
             let pa = &self.points[key.point];
             pa.models[key.sigma][key.strip].fill_panel(key.panel, &pa.strips[key.strip], self.sigmas[key.sigma], &self.settings);
         };
-        super::modal::parallel_map(keys.len(), &fill);
+        super::parallel::parallel_map(keys.len(), &fill);
     }
 
     /// Number of evaluated panels and leaves over the line (each leaf cost [`PANEL_NODES`]

@@ -4,6 +4,7 @@
 
 use super::aero_table::{AeroDatabase, PointAero};
 use super::operating::OperatingPoint;
+use super::parallel::parallel_map;
 use crate::coupling::steady::steady_load_vector;
 use crate::coupling::strip::{modal_strip_rows, ModalStripRows};
 use crate::input::Case;
@@ -142,23 +143,6 @@ impl ModalLine {
     pub fn equilibria(&self) -> Vec<Equilibrium> {
         self.points.iter().map(|p| p.equilibrium.clone()).collect()
     }
-}
-
-/// `f(0) … f(n−1)` in order; natively on all cores (scoped threads over contiguous chunks), in
-/// wasm in turn.
-pub(crate) fn parallel_map<T: Send>(n: usize, f: &(dyn Fn(usize) -> T + Sync)) -> Vec<T> {
-    #[cfg(not(target_arch = "wasm32"))]
-    {
-        let threads = std::thread::available_parallelism().map_or(1, |t| t.get()).min(n).max(1);
-        if threads > 1 {
-            let chunk = n.div_ceil(threads);
-            return std::thread::scope(|scope| {
-                let handles: Vec<_> = (0..n).step_by(chunk).map(|lo| scope.spawn(move || (lo..(lo + chunk).min(n)).map(f).collect::<Vec<T>>())).collect();
-                handles.into_iter().flat_map(|h| h.join().unwrap_or_else(|e| std::panic::resume_unwind(e))).collect()
-            });
-        }
-    }
-    (0..n).map(f).collect()
 }
 
 /// Largest nodal translation over the blade length, and largest elastic twist [deg], of a steady state.

@@ -15,7 +15,7 @@ use super::aero_table::{point_aero, strip_coefficients, AeroDatabase, AeroEvalua
 use super::modal::{modal_point_near, ModalLine};
 use super::operating::{point_at_mach, OperatingPoint};
 use super::pk::{pk_root_seeded, PkRoot, PkSettings};
-use super::solution::{Band, BandEdge, Onset};
+use super::solution::BandEdge;
 use crate::aero::cascade::waves::wrap_pi;
 use crate::coupling::strip::{AeroSettings, ModalStripRows, Strip};
 use crate::input::Case;
@@ -330,16 +330,3 @@ fn cut_on_crossings(a: &LineSample, b: &LineSample, sigma: f64, settings: &crate
     out
 }
 
-/// The onset and the bands of a phase from its modes' bands.
-pub fn phase_onset(bands: &[Band]) -> Option<Onset> {
-    bands.iter().min_by(|x, y| x.from.mach.total_cmp(&y.from.mach)).map(|b| Onset {
-        speed_m_s: b.from.speed_m_s,
-        mach: b.from.mach,
-        rpm: b.from.rpm,
-        frequency_rad_s: crate::units::hz_to_rad_s(b.from.frequency_hz),
-        frequency_hz: b.from.frequency_hz,
-        mode: b.mode,
-        sigma_deg: b.sigma_deg,
-        at_range_start: b.from.at_line_end,
-    })
-}

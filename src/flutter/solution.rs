@@ -173,7 +173,7 @@ impl FlutterSolution {
                 best
             })
             .collect();
-        let onset = super::onset::phase_onset(&bands);
+        let onset = phase_onset(&bands);
         let atmosphere = phases.first().and_then(|p| p.speeds.last()).map(|s| s.atmosphere).unwrap_or_default();
         FlutterSolution { fiber_deg, labels, phases, least_stable, onset, bands, warnings, validity, stats, atmosphere, model: ModelChoices::default() }
     }
@@ -272,4 +272,18 @@ pub(crate) fn validity(modal: &[ModalPoint], db: &AeroDatabase) -> Validity {
         warnings.push(format!("steady elastic twist reaches {max_steady_twist_deg:.1}°: beyond small twist"));
     }
     Validity { max_effective_mach, max_tip_deflection_ratio, max_steady_twist_deg, warnings }
+}
+
+/// The onset and the bands of a phase from its modes' bands.
+pub fn phase_onset(bands: &[Band]) -> Option<Onset> {
+    bands.iter().min_by(|x, y| x.from.mach.total_cmp(&y.from.mach)).map(|b| Onset {
+        speed_m_s: b.from.speed_m_s,
+        mach: b.from.mach,
+        rpm: b.from.rpm,
+        frequency_rad_s: crate::units::hz_to_rad_s(b.from.frequency_hz),
+        frequency_hz: b.from.frequency_hz,
+        mode: b.mode,
+        sigma_deg: b.sigma_deg,
+        at_range_start: b.from.at_line_end,
+    })
 }

@@ -1,0 +1,142 @@
+//! The p-k solution along the operating line: for each interblade phase, the root of every mode
+//! at every speed (`pk`), modes followed by their eigenvectors, then the crossings and unstable
+//! bands of each mode on the continuous line (`onset`); the phases share the cores.
+
+use super::aero_table::{AeroDatabase, AeroEvaluation};
+use super::modal::ModalLine;
+use super::onset::{LineSample, PhaseLine};
+use super::parallel::parallel_map;
+use super::pk::{self, pk_root_seeded, PkSettings};
+use super::solution::{self, phase_onset, Band, FlutterSolution, PhaseSolution, Root, SolveStats, SpeedRoots};
+use crate::error::{Error, Result};
+use crate::input::Case;
+use nalgebra::{DMatrix, DVector};
+use num_complex::Complex64;
+
+/// p-k over all speeds and the phases `sigma_indices` of the database ([`AeroEvaluation::Cached`]).
+pub fn pk_line(case: &Case, line: &ModalLine, db: &AeroDatabase, sigma_indices: &[usize], fiber_deg: f64) -> Result<FlutterSolution> {
+    pk_line_with(case, line, db, sigma_indices, fiber_deg, AeroEvaluation::Cached)
+}
+
+/// As [`pk_line`] with a choice of aerodynamic evaluation.
+pub fn pk_line_with(case: &Case, line: &ModalLine, db: &AeroDatabase, sigma_indices: &[usize], fiber_deg: f64, evaluation: AeroEvaluation) -> Result<FlutterSolution> {
+    let solve = |k: usize| solve_phase(case, line, db, sigma_indices[k], evaluation);
+    // The phases are independent: natively they share the cores.
+    let results = parallel_map(sigma_indices.len(), &solve);
+    let mut phases = Vec::with_capacity(results.len());
+    let mut bands = Vec::new();
+    let mut warnings = Vec::new();
+    let mut probes = 0;
+    for r in results {
+        let out = r?;
+        phases.push(out.phase);
+        bands.extend(out.bands);
+        warnings.extend(out.warnings);
+        probes += out.probes;
+    }
+    let (panels, leaves) = db.evaluated();
+    let mut sol = FlutterSolution::assemble(fiber_deg, line.labels.clone(), phases, bands, warnings, solution::validity(&line.points, db), SolveStats { probes, panels, leaves });
+    sol.model = solution::ModelChoices::of(case);
+    Ok(sol)
+}
+
+/// The p-k solution of one phase with its bands.
+struct PhaseOutput {
+    phase: PhaseSolution,
+    bands: Vec<Band>,
+    warnings: Vec<String>,
+    probes: usize,
+}
+
+/// p-k for every speed and mode at the phase `si` of the database, then the crossings and bands
+/// of each mode on the continuous line.
+fn solve_phase(case: &Case, line: &ModalLine, db: &AeroDatabase, si: usize, evaluation: AeroEvaluation) -> Result<PhaseOutput> {
+    let settings = PkSettings::default();
+    let labels = &line.labels;
+    let m = labels.len();
+    let blades = db.sigmas.len();
+    let mut warnings = Vec::new();
+    let sigma = *db.sigmas.get(si).ok_or_else(|| Error::input("sigma", format!("phase index {si} out of range")))?;
+    let sigma_deg = sigma.to_degrees();
+    let mut speeds = Vec::with_capacity(line.points.len());
+    // grid[r][i]: the converged root of mode r at grid point i
+    let mut grid: Vec<Vec<Option<LineSample>>> = vec![Vec::with_capacity(line.points.len()); m];
+    let mut refs: Vec<DVector<Complex64>> = (0..m).map(|r| DVector::from_fn(m, |i, _| Complex64::new(if i == r { 1.0 } else { 0.0 }, 0.0))).collect();
+    let mut prev_omega: Vec<Option<[f64; 2]>> = vec![None; m];
+    let mut prev_slope: Vec<Option<f64>> = vec![None; m];
+    for (i, (mp, pa)) in line.points.iter().zip(&db.points).enumerate() {
+        let failure = std::cell::RefCell::new(None);
+        let aero = |w: f64| match pa.section_matrices(db, si, w, evaluation) {
+            Ok(q) => mp.rows.modal_matrix(&q),
+            Err(e) => {
+                failure.replace(Some(e));
+                DMatrix::zeros(m, m)
+            }
+        };
+        let mut roots = Vec::with_capacity(m);
+        let strips: std::sync::Arc<[crate::coupling::strip::Strip]> = pa.strips.clone().into();
+        for r in 0..m {
+            // Start from the ratio of aeroelastic to structural frequency, extrapolated along the
+            // line from the two previous speeds, and with the previous speed's slope of the
+            // fixed-point residual.
+            let start = match prev_omega[r] {
+                Some([w1, w2]) if i >= 2 && w2.is_finite() => {
+                    let (a, b) = (w1 / line.points[i - 1].omega[r], w2 / line.points[i - 2].omega[r]);
+                    (2.0 * a - b) * mp.omega[r]
+                }
+                Some([w1, _]) if i >= 1 => w1 / line.points[i - 1].omega[r] * mp.omega[r],
+                _ => mp.omega[r],
+            };
+            let mut root = pk_root_seeded(&mp.stiffness, &mp.damping, &aero, start, prev_slope[r], &refs[r], &settings).unwrap_or_else(|| {
+                warnings.push(format!(
+                    "p-k eigen-solution failed (Schur iteration cap) for mode {} at σ = {sigma_deg:.1}°, {:.1} m/s",
+                    r + 1,
+                    pa.point.speed_m_s
+                ));
+                pk::PkRoot { p: Complex64::new(0.0, start), vector: refs[r].clone(), converged: false, iterations: 0, slope: None }
+            });
+            if let Some(e) = failure.take() {
+                warnings.push(format!("mode {} at σ = {sigma_deg:.1}°, {:.1} m/s: aerodynamics failed: {e}", r + 1, pa.point.speed_m_s));
+                root.converged = false;
+            } else if !root.converged {
+                warnings.push(format!(
+                    "p-k root of mode {} did not converge in {} iterations at σ = {sigma_deg:.1}°, {:.1} m/s",
+                    r + 1,
+                    root.iterations,
+                    pa.point.speed_m_s
+                ));
+            }
+            refs[r] = root.vector.clone();
+            // [this speed, the one before] for the extrapolation; reset after a failed root.
+            prev_omega[r] = match (root.converged, prev_omega[r]) {
+                (true, Some(w)) if i > 0 => Some([root.p.im, w[0]]),
+                (true, _) => Some([root.p.im, f64::NAN]),
+                _ => None,
+            };
+            prev_slope[r] = if root.converged { root.slope } else { None };
+            grid[r].push(root.converged.then(|| LineSample { point: pa.point, p: root.p, vector: root.vector.clone(), slope: root.slope, strips: strips.clone(), rows: mp.rows.clone() }));
+            roots.push(Root {
+                mode: r + 1,
+                label: labels[r].clone(),
+                p: [root.p.re, root.p.im],
+                frequency_hz: crate::units::rad_s_to_hz(root.p.im),
+                damping_ratio: crate::units::damping_ratio(root.p),
+                converged: root.converged,
+                iterations: root.iterations,
+            });
+        }
+        speeds.push(SpeedRoots { speed_m_s: pa.point.speed_m_s, mach: pa.point.mach, rpm: pa.point.rpm, atmosphere: pa.point.atmosphere, roots });
+    }
+    let probe_line = PhaseLine { case, line, db, sigma_index: si };
+    let mut bands = Vec::new();
+    let mut probes = 0;
+    for (r, samples) in grid.iter().enumerate() {
+        let found = probe_line.bands(r, samples);
+        probes += found.probes;
+        warnings.extend(found.warnings);
+        bands.extend(found.bands.into_iter().map(|(from, to)| Band { mode: r + 1, label: labels[r].clone(), sigma_deg, from, to }));
+    }
+    let onset = phase_onset(&bands);
+    Ok(PhaseOutput { phase: PhaseSolution { sigma_deg, nodal_diameter: si % blades.max(1), speeds, onset }, bands, warnings, probes })
+}
+

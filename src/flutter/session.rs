@@ -1,0 +1,121 @@
+//! A flutter problem set up once per case and solved at many fibre angles (the page's session).
+
+use super::aero_table::{self, aero_database, default_settings, interblade_phases, AeroDatabase, AeroEvaluation};
+use super::line::pk_line_with;
+use super::modal::{self, ModalLine};
+use super::operating::OperatingPoint;
+use super::solution::{FlutterSolution, TailoringRow};
+use crate::error::{Error, Result};
+use crate::input::Case;
+
+/// A flutter problem set up once per case: the fibre-independent aerodynamics (strips and the
+/// coefficient panels, solved as they are wanted) are kept; `solve(fiber_deg)` redoes the
+/// structure (warm-started from the previous solve's steady states) and the p-k loop, using
+/// every panel solved so far and Smith's theory directly elsewhere.
+#[derive(Debug)]
+pub struct FlutterSession {
+    pub case: Case,
+    pub db: AeroDatabase,
+    /// Steady states of the last solve's line (the next solve's Newton starts).
+    last_line: std::sync::Mutex<Option<Vec<crate::structure::Equilibrium>>>,
+}
+
+impl Clone for FlutterSession {
+    fn clone(&self) -> Self {
+        FlutterSession { case: self.case.clone(), db: self.db.clone(), last_line: std::sync::Mutex::new(self.previous_line()) }
+    }
+}
+
+impl FlutterSession {
+    /// Set up the aerodynamics of `case` for all σ = 2πn/B.
+    pub fn new(case: &Case) -> Result<FlutterSession> {
+        let sigmas = interblade_phases(case.blade.blades);
+        let db = aero_database(case, default_settings(case), &sigmas)?;
+        Ok(FlutterSession { case: case.clone(), db, last_line: Default::default() })
+    }
+
+    /// As `new` with explicit aerodynamic switches (an isolated airfoil needs only σ = 0).
+    pub fn with_settings(case: &Case, settings: crate::coupling::strip::AeroSettings) -> Result<FlutterSession> {
+        let sigmas = if settings.isolated { vec![0.0] } else { interblade_phases(case.blade.blades) };
+        Self::with_phases(case, settings, &sigmas)
+    }
+
+    /// As `new` with explicit switches and interblade phases σ [rad].
+    pub fn with_phases(case: &Case, settings: crate::coupling::strip::AeroSettings, sigmas: &[f64]) -> Result<FlutterSession> {
+        if sigmas.is_empty() {
+            return Err(Error::input("sigma", "at least one interblade phase is needed"));
+        }
+        let db = aero_database(case, settings, sigmas)?;
+        Ok(FlutterSession { case: case.clone(), db, last_line: Default::default() })
+    }
+
+    /// The session of `case` reusing this one's strips and solved panels when the aerodynamics do
+    /// not depend on what changed (a new material, fibre angle or mode count: [`aero_table::aero_key`]);
+    /// `None` when they do.
+    pub fn reuse_for(&self, case: &Case) -> Option<FlutterSession> {
+        (aero_table::aero_key(case) == aero_table::aero_key(&self.case)).then(|| FlutterSession { case: case.clone(), db: self.db.clone(), last_line: Default::default() })
+    }
+
+    /// Flutter solution at `fiber_deg` for all phases (solved panels where there are, Smith's
+    /// theory directly elsewhere: see [`AeroEvaluation::Cached`]).
+    pub fn solve(&self, fiber_deg: f64) -> Result<FlutterSolution> {
+        self.solve_with(fiber_deg, AeroEvaluation::Cached)
+    }
+
+    /// As `solve`, with Smith's theory solved at every trial frequency instead of interpolated:
+    /// the independent check on the interpolant.
+    pub fn solve_exact(&self, fiber_deg: f64) -> Result<FlutterSolution> {
+        self.solve_with(fiber_deg, AeroEvaluation::Exact)
+    }
+
+    /// Flutter solution at `fiber_deg` with the chosen aerodynamic evaluation.
+    pub fn solve_with(&self, fiber_deg: f64, evaluation: AeroEvaluation) -> Result<FlutterSolution> {
+        let all: Vec<usize> = (0..self.db.sigmas.len()).collect();
+        self.solve_phases(fiber_deg, &all, evaluation)
+    }
+
+    /// The solution for the phase indices `phases` only (a front end that spreads the phases over
+    /// several workers joins the parts with [`FlutterSolution::merge`]).
+    pub fn solve_phases(&self, fiber_deg: f64, phases: &[usize], evaluation: AeroEvaluation) -> Result<FlutterSolution> {
+        if let Some(&bad) = phases.iter().find(|&&i| i >= self.db.sigmas.len()) {
+            return Err(Error::input("phases", format!("phase index {bad} out of range (0 … {})", self.db.sigmas.len() - 1)));
+        }
+        let line = self.modal_line(fiber_deg)?;
+        pk_line_with(&self.case, &line, &self.db, phases, fiber_deg, evaluation)
+    }
+
+    /// The modal line at `fiber_deg`, warm-started from the previous one.
+    pub fn modal_line(&self, fiber_deg: f64) -> Result<ModalLine> {
+        let previous = self.previous_line();
+        let line = modal::modal_line_from(&self.case, fiber_deg, &self.db, previous.as_deref())?;
+        if let Ok(mut last) = self.last_line.lock() {
+            *last = Some(line.equilibria());
+        }
+        Ok(line)
+    }
+
+    fn previous_line(&self) -> Option<Vec<crate::structure::Equilibrium>> {
+        self.last_line.lock().ok().and_then(|l| l.clone())
+    }
+
+    /// Solve up to `limit` of the panels earlier solves wanted (the work to do when the user
+    /// is idle: later solves near the same fibre angle then interpolate); returns how many are
+    /// left.
+    pub fn fill_wanted_panels(&self, limit: usize) -> usize {
+        let wanted = self.db.wanted_panels();
+        let n = wanted.len().min(limit);
+        self.db.fill_panels(&wanted[..n]);
+        wanted.len() - n
+    }
+
+    /// Tailoring-map row at `fiber_deg` (one full solve); a front end calls it per fibre angle to
+    /// build the map progressively.
+    pub fn tailoring_row(&self, fiber_deg: f64) -> Result<TailoringRow> {
+        Ok(TailoringRow::of(&self.solve(fiber_deg)?))
+    }
+
+    /// The operating points of the line.
+    pub fn points(&self) -> Vec<OperatingPoint> {
+        self.db.points.iter().map(|p| p.point).collect()
+    }
+}
