@@ -5,9 +5,8 @@ pub mod reproduction;
 
 use crate::input::Case;
 use crate::error::{Error, Result};
-use crate::structure::modes::track;
+use crate::structure::tracking::{ModeTracker, TRACKING_SPARE};
 use crate::structure::{continue_equilibrium, linearise, natural_modes, BladeModel, Equilibrium, LinearSystem, Mode, NewtonSettings};
-use nalgebra::DVector;
 use serde::{Deserialize, Serialize};
 
 /// One natural mode as reported to the user.
@@ -107,34 +106,20 @@ pub fn modes_at(case: &Case, fiber_deg: f64, rpm: f64) -> Result<ModesReport> {
     Ok(ModesReport { rpm, fiber_deg, modes: summaries(&st.modes) })
 }
 
-/// Extra modes computed beyond those reported, so that a tracked mode can be found again when
-/// another one crosses it.
-const TRACKING_SPARE: usize = 3;
-
-/// Follows the first `count` modes along a sweep by modal assurance (MAC); returns, per tracked
-/// curve, its label (at the first point) and its frequencies.
+/// Follows the first `count` modes along a sweep ([`ModeTracker`]) and keeps, per followed
+/// curve, its frequencies.
 struct Tracker {
-    count: usize,
-    labels: Vec<String>,
-    shapes: Vec<DVector<f64>>,
+    modes: ModeTracker,
     curves: Vec<Vec<f64>>,
 }
 
 impl Tracker {
     fn new(count: usize) -> Self {
-        Tracker { count, labels: Vec::new(), shapes: Vec::new(), curves: vec![Vec::new(); count] }
+        Tracker { modes: ModeTracker::new(count), curves: vec![Vec::new(); count] }
     }
     fn push(&mut self, st: &ModalState) {
-        let modes = &st.modes;
-        let order: Vec<usize> = if self.shapes.is_empty() {
-            self.labels = modes.iter().take(self.count).map(|m| m.label.clone()).collect();
-            (0..self.count.min(modes.len())).collect()
-        } else {
-            track(&st.system.mass, &self.shapes, modes)
-        };
-        self.shapes = order.iter().map(|&j| modes[j].shape.clone()).collect();
-        for (k, &j) in order.iter().enumerate() {
-            self.curves[k].push(modes[j].frequency_hz());
+        for (k, j) in self.modes.next(&st.system.mass, &st.modes).into_iter().enumerate() {
+            self.curves[k].push(st.modes[j].frequency_hz());
         }
     }
 }
@@ -176,7 +161,7 @@ pub fn fiber_sweep(case: &Case, from: f64, to: f64, step: f64, rpm: f64) -> Resu
         .enumerate()
         .map(|(i, &x)| FiberPoint { fiber_deg: x, frequencies_hz: tracker.curves.iter().map(|c| c[i]).collect() })
         .collect();
-    Ok(FiberSweep { rpm, labels: tracker.labels, points })
+    Ok(FiberSweep { rpm, labels: tracker.modes.labels, points })
 }
 
 /// Campbell diagram at `fiber_deg` from rest to `rpm_max` in `steps` equal steps (paper Fig. 6),
@@ -198,7 +183,7 @@ pub fn campbell(case: &Case, fiber_deg: f64, rpm_max: f64, steps: usize) -> Resu
         previous = Some(st.equilibrium);
         rpm.push(r);
     }
-    Ok(Campbell { fiber_deg, labels: tracker.labels, rpm, frequencies_hz: tracker.curves })
+    Ok(Campbell { fiber_deg, labels: tracker.modes.labels, rpm, frequencies_hz: tracker.curves })
 }
 
 /// Cascade coefficients of one blade section against interblade phase (teaching panel):

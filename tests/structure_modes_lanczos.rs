@@ -4,7 +4,8 @@
 
 use nalgebra::DVector;
 use propflutter::input::{preset, Case};
-use propflutter::structure::modes::{mac, take_lanczos_stats, Mode};
+use propflutter::structure::modes::{take_lanczos_stats, Mode};
+use propflutter::structure::tracking::mac;
 use propflutter::structure::{linearise, natural_modes, natural_modes_from, natural_modes_full, solve_equilibrium, BladeModel, LinearSystem, NewtonSettings};
 
 fn system(case: &Case, fiber: f64, omega: f64) -> LinearSystem {

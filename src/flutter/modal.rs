@@ -9,7 +9,8 @@ use crate::coupling::steady::steady_load_vector;
 use crate::coupling::strip::{modal_strip_rows, ModalStripRows};
 use crate::input::Case;
 use crate::error::{Error, Result};
-use crate::structure::modes::{track, ModeContent};
+use crate::structure::modes::ModeContent;
+use crate::structure::tracking::{track, ModeTracker, TRACKING_SPARE};
 use crate::structure::{continue_equilibrium_from, line_guess, linearise, natural_modes, BladeModel, Equilibrium, LinearSystem, Mode, NewtonSettings};
 use nalgebra::{DMatrix, DVector};
 
@@ -45,9 +46,6 @@ pub struct ModalLine {
     pub points: Vec<ModalPoint>,
 }
 
-/// Extra modes computed for tracking (a tracked mode may move up past the m-th).
-const SPARE: usize = 3;
-
 /// The modal line at fibre sweep `fiber_deg` over the operating points of `db`, modes tracked
 /// along the line by MAC.
 pub fn modal_line(case: &Case, fiber_deg: f64, db: &AeroDatabase) -> Result<ModalLine> {
@@ -70,28 +68,22 @@ pub fn modal_line_from(case: &Case, fiber_deg: f64, db: &AeroDatabase, previous:
     // 2. Linearisation and modes at every point: independent, so natively they share the cores.
     let analyse = |i: usize| -> Result<(LinearSystem, Vec<Mode>)> {
         let sys = linearise(&model, &equilibria[i]);
-        let modes = natural_modes(&sys, m + SPARE).map_err(|e| at_point(e, &db.points[i].point))?;
+        let modes = natural_modes(&sys, m + TRACKING_SPARE).map_err(|e| at_point(e, &db.points[i].point))?;
         Ok((sys, modes))
     };
     let analysed = parallel_map(equilibria.len(), &analyse);
     // 3. Tracking along the line and the modal reduction (Eq. 24).
-    let mut labels = Vec::new();
+    let mut tracker = ModeTracker::new(m);
     let mut points: Vec<ModalPoint> = Vec::with_capacity(db.points.len());
     for ((pa, eq), result) in db.points.iter().zip(equilibria).zip(analysed) {
         let (sys, modes) = result?;
         if modes.len() < m {
             return Err(Error::input("analysis.modes", "more modes requested than the model has"));
         }
-        let order: Vec<usize> = match points.last() {
-            None => {
-                labels = modes.iter().take(m).map(|md| md.label.clone()).collect();
-                (0..m).collect()
-            }
-            Some(prev) => track(&sys.mass, &shape_columns(&prev.shapes), &modes),
-        };
+        let order = tracker.next(&sys.mass, &modes);
         points.push(reduce(case, &model, pa, eq, &sys, &modes, &order)?);
     }
-    Ok(ModalLine { model, labels, points })
+    Ok(ModalLine { model, labels: tracker.labels, points })
 }
 
 /// The modal system at an operating point between the grid points: the equilibrium continued
@@ -100,7 +92,7 @@ pub fn modal_point_near(case: &Case, model: &BladeModel, pa: &PointAero, near: &
     let m = near.omega.len();
     let eq = equilibrium_at(model, Some(&near.equilibrium), None, pa)?;
     let sys = linearise(model, &eq);
-    let modes = natural_modes(&sys, m + SPARE).map_err(|e| at_point(e, &pa.point))?;
+    let modes = natural_modes(&sys, m + TRACKING_SPARE).map_err(|e| at_point(e, &pa.point))?;
     let order = track(&sys.mass, &shape_columns(&near.shapes), &modes);
     reduce(case, model, pa, eq, &sys, &modes, &order)
 }

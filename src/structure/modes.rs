@@ -454,50 +454,6 @@ pub fn label_modes(modes: &mut [Mode]) {
     }
 }
 
-/// Modal assurance criterion weighted by M: (aᵀMb)² / ((aᵀMa)(bᵀMb)).
-pub fn mac(m: &DMatrix<f64>, a: &DVector<f64>, b: &DVector<f64>) -> f64 {
-    let mb = m * b;
-    let ab = a.dot(&mb);
-    let aa = a.dot(&(m * a));
-    let bb = b.dot(&mb);
-    if aa <= 0.0 || bb <= 0.0 {
-        return 0.0;
-    }
-    ab * ab / (aa * bb)
-}
-
-/// Order `current` so that entry k continues `previous[k]`: greedy assignment by largest MAC.
-/// Returns, for each previous mode, the index into `current`.
-pub fn track(m: &DMatrix<f64>, previous: &[DVector<f64>], current: &[Mode]) -> Vec<usize> {
-    let m_current: Vec<DVector<f64>> = current.iter().map(|c| m * &c.shape).collect();
-    let norms_current: Vec<f64> = current.iter().zip(&m_current).map(|(c, mc)| c.shape.dot(mc)).collect();
-    let mut pairs = Vec::new();
-    for (i, p) in previous.iter().enumerate() {
-        let pp = p.dot(&(m * p));
-        for (j, mc) in m_current.iter().enumerate() {
-            let ab = p.dot(mc);
-            let value = if pp > 0.0 && norms_current[j] > 0.0 { ab * ab / (pp * norms_current[j]) } else { 0.0 };
-            pairs.push((value, i, j));
-        }
-    }
-    pairs.sort_by(|a, b| b.0.total_cmp(&a.0));
-    let mut assigned = vec![usize::MAX; previous.len()];
-    let mut used = vec![false; current.len()];
-    for (_, i, j) in pairs {
-        if assigned[i] == usize::MAX && !used[j] {
-            assigned[i] = j;
-            used[j] = true;
-        }
-    }
-    // Any previous mode left without a partner (fewer current modes) keeps its own index.
-    for (i, a) in assigned.iter_mut().enumerate() {
-        if *a == usize::MAX {
-            *a = i.min(current.len().saturating_sub(1));
-        }
-    }
-    assigned
-}
-
 /// Eigenvalues of the symmetric tridiagonal matrix (diagonal `d`, sub-diagonal `e`) by the
 /// implicit QL algorithm with Wilkinson shifts (Numerical Recipes `tqli`; Golub & Van Loan
 /// §8.3), overwriting `d`. `z` holds `rows` rows of a matrix Z (column-major, column i in
