@@ -1,12 +1,10 @@
-//! The command-line front end: parses arguments, calls the library, prints JSON (or CSV).
-//! No physics here.
+//! The commands: each parses its options, calls the library and formats the result.
 
-use propflutter::input::{preset, Case, PRESET_NAMES};
+use crate::options::Options;
+use crate::output::{json, Table};
 use propflutter::error::Error;
+use propflutter::input::PRESET_NAMES;
 use propflutter::studies;
-use std::collections::HashMap;
-use std::io::Write;
-use std::process::ExitCode;
 
 const USAGE: &str = "propflutter — aeroelastic tailoring calculator for composite propfan blades
 
@@ -32,110 +30,7 @@ COMMANDS
 Presets: sr3 (default), uniform-beam, goland. Angles in degrees, rotor speed in rpm.
 Output: JSON on stdout; --csv for tables. Errors on stderr, exit status 1.";
 
-fn main() -> ExitCode {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    match run(&args) {
-        Ok(out) => write_output(&mut std::io::stdout().lock(), &out),
-        Err(e) => {
-            // Nothing more can be reported if stderr is closed too; the exit status still says it.
-            let _ = writeln!(std::io::stderr().lock(), "error: {e}");
-            ExitCode::FAILURE
-        }
-    }
-}
-
-/// Writes the command's output and a final newline. A reader that closed the pipe early
-/// (`propflutter modes | head`) wanted no more: that is a clean exit, not a panic (`println!`
-/// panics on a closed pipe). Any other write error is reported with exit status 1.
-fn write_output(w: &mut impl Write, out: &str) -> ExitCode {
-    match w.write_all(out.as_bytes()).and_then(|_| w.write_all(b"\n")).and_then(|_| w.flush()) {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
-        Err(e) => {
-            let _ = writeln!(std::io::stderr().lock(), "error: cannot write the output: {e}");
-            ExitCode::FAILURE
-        }
-    }
-}
-
-/// Parsed `--key value` options and `--flag`s.
-struct Options {
-    values: HashMap<String, String>,
-    flags: Vec<String>,
-}
-
-const FLAGS: [&str; 7] = ["--csv", "--isolated", "--help", "--all-phases", "--no-tip-loss", "--exact-aero", "--markdown"];
-
-impl Options {
-    fn parse(args: &[String]) -> Result<Options, Error> {
-        let mut values = HashMap::new();
-        let mut flags = Vec::new();
-        let mut i = 0;
-        while i < args.len() {
-            let a = &args[i];
-            if !a.starts_with("--") {
-                return Err(Error::input(a.clone(), "unexpected argument (options start with --)"));
-            }
-            if FLAGS.contains(&a.as_str()) {
-                flags.push(a.clone());
-                i += 1;
-                continue;
-            }
-            let v = args.get(i + 1).ok_or_else(|| Error::input(a.clone(), "needs a value"))?;
-            values.insert(a.trim_start_matches("--").to_string(), v.clone());
-            i += 2;
-        }
-        Ok(Options { values, flags })
-    }
-    fn flag(&self, name: &str) -> bool {
-        self.flags.iter().any(|f| f == name)
-    }
-    fn number(&self, key: &str) -> Result<Option<f64>, Error> {
-        match self.values.get(key) {
-            None => Ok(None),
-            Some(v) => v
-                .parse::<f64>()
-                .map(Some)
-                .map_err(|_| Error::input(format!("--{key}"), format!("`{v}` is not a number"))),
-        }
-    }
-    fn required(&self, key: &str) -> Result<f64, Error> {
-        self.number(key)?.ok_or_else(|| Error::input(format!("--{key}"), "is required"))
-    }
-    fn count(&self, key: &str) -> Result<Option<usize>, Error> {
-        match self.values.get(key) {
-            None => Ok(None),
-            Some(v) => v
-                .parse::<usize>()
-                .map(Some)
-                .map_err(|_| Error::input(format!("--{key}"), format!("`{v}` is not a whole number"))),
-        }
-    }
-    fn check_known(&self, known: &[&str]) -> Result<(), Error> {
-        for k in self.values.keys() {
-            if !known.contains(&k.as_str()) && k != "case" && k != "preset" {
-                return Err(Error::input(format!("--{k}"), "is not an option of this command"));
-            }
-        }
-        Ok(())
-    }
-    fn case(&self) -> Result<Case, Error> {
-        match (self.values.get("case"), self.values.get("preset")) {
-            (Some(_), Some(_)) => Err(Error::input("--case", "give either --case or --preset, not both")),
-            (Some(path), None) => {
-                let text = std::fs::read_to_string(path).map_err(|e| Error::input("--case", format!("cannot read `{path}`: {e}")))?;
-                Case::from_json(&text)
-            }
-            (None, name) => preset(name.map(String::as_str).unwrap_or("sr3")),
-        }
-    }
-}
-
-fn json(value: &impl serde::Serialize) -> String {
-    serde_json::to_string_pretty(value).unwrap_or_else(|e| format!("{{\"error\":\"{e}\"}}"))
-}
-
-fn run(args: &[String]) -> Result<String, Error> {
+pub fn run(args: &[String]) -> Result<String, Error> {
     let Some(command) = args.first() else { return Ok(USAGE.to_string()) };
     if command == "--help" || command == "help" || command == "-h" {
         return Ok(USAGE.to_string());
@@ -157,11 +52,11 @@ fn run(args: &[String]) -> Result<String, Error> {
             let fiber = o.number("fiber-deg")?.unwrap_or(case.blade.fiber_deg);
             let r = studies::modes_at(&case, fiber, o.number("rpm")?.unwrap_or(0.0))?;
             if csv {
-                let mut s = String::from("index,label,frequency_hz\n");
+                let mut t = Table::new(["index", "label", "frequency_hz"]);
                 for m in &r.modes {
-                    s += &format!("{},{},{}\n", m.index, m.label, m.frequency_hz);
+                    t.row([m.index.to_string(), m.label.clone(), m.frequency_hz.to_string()]);
                 }
-                Ok(s.trim_end().to_string())
+                Ok(t.to_string())
             } else {
                 Ok(json(&r))
             }
@@ -171,11 +66,11 @@ fn run(args: &[String]) -> Result<String, Error> {
             let case = o.case()?;
             let r = studies::fiber_sweep(&case, o.required("from")?, o.required("to")?, o.required("step")?, o.number("rpm")?.unwrap_or(0.0))?;
             if csv {
-                let mut s = format!("fiber_deg,{}\n", r.labels.iter().map(|l| format!("{l}_hz")).collect::<Vec<_>>().join(","));
+                let mut t = Table::new(std::iter::once("fiber_deg".to_string()).chain(r.labels.iter().map(|l| format!("{l}_hz"))));
                 for p in &r.points {
-                    s += &format!("{},{}\n", p.fiber_deg, p.frequencies_hz.iter().map(|f| f.to_string()).collect::<Vec<_>>().join(","));
+                    t.row(std::iter::once(&p.fiber_deg).chain(&p.frequencies_hz));
                 }
-                Ok(s.trim_end().to_string())
+                Ok(t.to_string())
             } else {
                 Ok(json(&r))
             }
@@ -187,11 +82,11 @@ fn run(args: &[String]) -> Result<String, Error> {
             let steps = o.count("steps")?.unwrap_or(20);
             let r = studies::campbell(&case, fiber, o.required("rpm-max")?, steps)?;
             if csv {
-                let mut s = format!("rpm,{}\n", r.labels.iter().map(|l| format!("{l}_hz")).collect::<Vec<_>>().join(","));
+                let mut t = Table::new(std::iter::once("rpm".to_string()).chain(r.labels.iter().map(|l| format!("{l}_hz"))));
                 for (i, rpm) in r.rpm.iter().enumerate() {
-                    s += &format!("{},{}\n", rpm, r.frequencies_hz.iter().map(|c| c[i].to_string()).collect::<Vec<_>>().join(","));
+                    t.row(std::iter::once(*rpm).chain(r.frequencies_hz.iter().map(|c| c[i])));
                 }
-                Ok(s.trim_end().to_string())
+                Ok(t.to_string())
             } else {
                 Ok(json(&r))
             }
@@ -214,15 +109,11 @@ fn run(args: &[String]) -> Result<String, Error> {
             }
             let report = propflutter::aero::cascade::cascade_report(&p)?;
             if csv {
-                let pair = |k: &str| format!("{},{}", report[k][0], report[k][1]);
-                Ok(format!(
-                    "coefficient,re,im\nl_h,{}\nl_delta,{}\nm_h,{}\nm_delta,{}\nc_prime,{}",
-                    pair("l_h"),
-                    pair("l_delta"),
-                    pair("m_h"),
-                    pair("m_delta"),
-                    pair("c_prime")
-                ))
+                let mut t = Table::new(["coefficient", "re", "im"]);
+                for k in ["l_h", "l_delta", "m_h", "m_delta", "c_prime"] {
+                    t.row([k.to_string(), report[k][0].to_string(), report[k][1].to_string()]);
+                }
+                Ok(t.to_string())
             } else {
                 Ok(serde_json::to_string_pretty(&report).unwrap_or_default())
             }
@@ -233,10 +124,9 @@ fn run(args: &[String]) -> Result<String, Error> {
             let input = propflutter::input::momentum_input(&case, o.required("mach")?)?;
             let sol = propflutter::aero::momentum::solve(&input)?;
             if csv {
-                let mut s = String::from("radius_m,a,b,f,c_l,inflow_deg,alpha_deg,w_m_s,helical_mach,lift_n_m,thrust_n_m,tangential_n_m\n");
+                let mut t = Table::new(["radius_m", "a", "b", "f", "c_l", "inflow_deg", "alpha_deg", "w_m_s", "helical_mach", "lift_n_m", "thrust_n_m", "tangential_n_m"]);
                 for st in &sol.stations {
-                    s += &format!(
-                        "{},{},{},{},{},{},{},{},{},{},{},{}\n",
+                    t.row([
                         st.radius,
                         st.a,
                         st.b,
@@ -248,10 +138,10 @@ fn run(args: &[String]) -> Result<String, Error> {
                         st.helical_mach,
                         st.lift_per_length,
                         st.thrust_per_length,
-                        st.tangential_force_per_length
-                    );
+                        st.tangential_force_per_length,
+                    ]);
                 }
-                Ok(s.trim_end().to_string())
+                Ok(t.to_string())
             } else {
                 Ok(json(&sol))
             }
@@ -267,11 +157,11 @@ fn run(args: &[String]) -> Result<String, Error> {
             };
             let r = studies::lift_deficiency(&machs, o.number("k-min")?.unwrap_or(0.01), o.number("k-max")?.unwrap_or(2.0), o.count("points")?.unwrap_or(40))?;
             if csv {
-                let mut s = format!("k,{}\n", r.mach.iter().map(|m| format!("re_c_prime_m{m},im_c_prime_m{m}")).collect::<Vec<_>>().join(","));
+                let mut t = Table::new(std::iter::once("k".to_string()).chain(r.mach.iter().flat_map(|m| [format!("re_c_prime_m{m}"), format!("im_c_prime_m{m}")])));
                 for (i, k) in r.k.iter().enumerate() {
-                    s += &format!("{k},{}\n", r.c_prime.iter().map(|c| format!("{},{}", c[i][0], c[i][1])).collect::<Vec<_>>().join(","));
+                    t.row(std::iter::once(*k).chain(r.c_prime.iter().flat_map(|c| c[i])));
                 }
-                Ok(s.trim_end().to_string())
+                Ok(t.to_string())
             } else {
                 Ok(json(&r))
             }
@@ -302,18 +192,19 @@ fn run(args: &[String]) -> Result<String, Error> {
             let session = propflutter::flutter::FlutterSession::with_phases(&case, settings, &sigmas)?;
             let sol = if o.flag("--exact-aero") { session.solve_exact(fiber)? } else { session.solve(fiber)? };
             if csv {
-                let mut s = String::from("sigma_deg,speed_m_s,mach,rpm,mode,label,re_p,im_p,frequency_hz,damping_ratio,converged\n");
+                let mut t = Table::new(["sigma_deg", "speed_m_s", "mach", "rpm", "mode", "label", "re_p", "im_p", "frequency_hz", "damping_ratio", "converged"]);
                 for ph in &sol.phases {
                     for sp in &ph.speeds {
                         for r in &sp.roots {
-                            s += &format!(
-                                "{},{},{},{},{},{},{},{},{},{},{}\n",
-                                ph.sigma_deg, sp.speed_m_s, sp.mach, sp.rpm, r.mode, r.label, r.p[0], r.p[1], r.frequency_hz, r.damping_ratio, r.converged
-                            );
+                            let [re, im] = r.p;
+                            let (mode, label, converged) = (r.mode.to_string(), r.label.clone(), r.converged.to_string());
+                            let numbers = [ph.sigma_deg, sp.speed_m_s, sp.mach, sp.rpm].map(|x| x.to_string());
+                            let tail = [re, im, r.frequency_hz, r.damping_ratio].map(|x| x.to_string());
+                            t.row(numbers.into_iter().chain([mode, label]).chain(tail).chain([converged]));
                         }
                     }
                 }
-                Ok(s.trim_end().to_string())
+                Ok(t.to_string())
             } else {
                 Ok(json(&sol))
             }
@@ -324,13 +215,14 @@ fn run(args: &[String]) -> Result<String, Error> {
             let fiber = o.number("fiber-deg")?.unwrap_or(case.blade.fiber_deg);
             let r = studies::mode_shapes(&case, fiber, o.number("rpm")?.unwrap_or(0.0), o.count("count")?.unwrap_or(4))?;
             if csv {
-                let mut s = String::from("mode,label,radius_m,lead,flap,torsion,elongation\n");
+                let mut t = Table::new(["mode", "label", "radius_m", "lead", "flap", "torsion", "elongation"]);
                 for (i, m) in r.modes.iter().enumerate() {
                     for (k, rad) in r.radius.iter().enumerate() {
-                        s += &format!("{},{},{},{},{},{},{}\n", i + 1, m.label, rad, m.lead[k], m.flap[k], m.torsion[k], m.elongation[k]);
+                        let numbers = [*rad, m.lead[k], m.flap[k], m.torsion[k], m.elongation[k]].map(|x| x.to_string());
+                        t.row([(i + 1).to_string(), m.label.clone()].into_iter().chain(numbers));
                     }
                 }
-                Ok(s.trim_end().to_string())
+                Ok(t.to_string())
             } else {
                 Ok(json(&r))
             }
@@ -341,7 +233,7 @@ fn run(args: &[String]) -> Result<String, Error> {
             if o.flag("--markdown") {
                 Ok(studies::reproduction::markdown(&rows).trim_end().to_string())
             } else if csv {
-                let mut s = String::from("aero_pitch,air,fiber_deg,mode,label,onset_mach,sigma_deg,paper_mode\n");
+                let mut t = Table::new(["aero_pitch", "air", "fiber_deg", "mode", "label", "onset_mach", "sigma_deg", "paper_mode"]);
                 for r in &rows {
                     for (c, p) in r.cells.iter().zip(studies::reproduction::PAPER_MODES) {
                         let (mode, label, mach, sigma) = match &c.onset {
@@ -350,10 +242,10 @@ fn run(args: &[String]) -> Result<String, Error> {
                         };
                         let air = serde_json::to_value(r.air).ok().and_then(|v| v.as_str().map(String::from)).unwrap_or_default();
                         let pitch = serde_json::to_value(r.aero_pitch).ok().and_then(|v| v.as_str().map(String::from)).unwrap_or_default();
-                        s += &format!("{pitch},{air},{},{mode},{label},{mach},{sigma},{}\n", c.fiber_deg, p.map(|m| m.to_string()).unwrap_or_default());
+                        t.row([pitch, air, c.fiber_deg.to_string(), mode, label, mach, sigma, p.map(|m| m.to_string()).unwrap_or_default()]);
                     }
                 }
-                Ok(s.trim_end().to_string())
+                Ok(t.to_string())
             } else {
                 Ok(json(&rows))
             }
@@ -375,11 +267,11 @@ fn run(args: &[String]) -> Result<String, Error> {
             }
             if csv {
                 let sig = rows.first().map(|r| r.sigma_deg.clone()).unwrap_or_default();
-                let mut s = format!("fiber_deg,{}\n", sig.iter().map(|x| format!("onset_mach_sigma_{x}")).collect::<Vec<_>>().join(","));
+                let mut t = Table::new(std::iter::once("fiber_deg".to_string()).chain(sig.iter().map(|x| format!("onset_mach_sigma_{x}"))));
                 for r in &rows {
-                    s += &format!("{},{}\n", r.fiber_deg, r.onset_mach.iter().map(|m| m.map(|v| v.to_string()).unwrap_or_default()).collect::<Vec<_>>().join(","));
+                    t.row(std::iter::once(r.fiber_deg.to_string()).chain(r.onset_mach.iter().map(|m| m.map(|v| v.to_string()).unwrap_or_default())));
                 }
-                Ok(s.trim_end().to_string())
+                Ok(t.to_string())
             } else {
                 Ok(json(&rows))
             }
