@@ -1,10 +1,16 @@
 //! propflutter — aeroelastic tailoring calculator for composite propfan blades.
 //!
-//! Yamane & Friedmann's preliminary-design analysis (AIAA 90-1160): the physics core
-//! (`material`, `section`, `structure`, `aero`, `coupling`, `flutter`, with the derived quantities in
-//! `units`) works on plain data and knows nothing of the web; `aero` is theory only and `coupling`
-//! joins it to the finite-element blade; `studies` are the analyses the front ends call; `web` (wasm
-//! only) and the CLI (`src/bin/propflutter.rs`) only translate. The layering: README "Architecture".
+//! Yamane & Friedmann's preliminary-design analysis (AIAA 90-1160). The layers, bottom up (README
+//! "Architecture"): `units`, `error`, `material`, `atmosphere`; `section`; `blade` (geometry and
+//! construction); `structure` (the beam model and its analyses); `aero` (theory only); `coupling`
+//! (aerodynamics on the finite-element blade); `input` (the case file and its conversion into
+//! the domain types); `flutter` and `studies` (the analyses, which still take the input `Case`);
+//! and the front ends, `web` (wasm only) and the CLI (`src/bin/propflutter/`), which only translate.
+//!
+//! The entry points a front end needs are re-exported here: a [`Case`] (from JSON or a
+//! [`preset`]), the [`studies`], and a [`FlutterSession`] giving a [`FlutterSolution`] per fibre
+//! angle. Modules that are implementation detail (quadrature, Bessel functions, polylogarithms,
+//! band solver, element matrices, the flutter stages) are `pub(crate)`.
 
 pub mod aero;
 pub mod atmosphere;
@@ -14,7 +20,7 @@ pub mod error;
 pub mod flutter;
 pub mod input;
 pub mod material;
-pub mod quadrature;
+pub(crate) mod quadrature;
 pub mod section;
 pub mod structure;
 pub mod studies;
@@ -25,5 +31,9 @@ pub mod web;
 
 /// The input layer under its former name (the case file).
 pub use input as case;
-pub use input::Case;
+
+pub use blade::{AeroSection, BladeGeometry, Construction};
 pub use error::{Error, Result};
+pub use flutter::{FlutterSession, FlutterSolution};
+pub use input::{preset, Case, PRESET_NAMES};
+pub use structure::BladeModel;

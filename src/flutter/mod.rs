@@ -11,14 +11,14 @@
 //! `session` (set up once, solved per fibre angle).
 
 pub mod aero_table;
-pub mod line;
-pub mod modal;
-pub mod onset;
+pub(crate) mod line;
+pub(crate) mod modal;
+pub(crate) mod onset;
 pub mod operating;
 mod parallel;
 pub mod pk;
-pub mod session;
-pub mod solution;
+pub(crate) mod session;
+pub(crate) mod solution;
 
 pub use aero_table::AeroEvaluation;
 pub use line::{pk_line, pk_line_with};

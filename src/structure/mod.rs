@@ -4,14 +4,14 @@
 //! Paper Eq. (1)–(10), (20)–(23); docs/method/beam-model.md §3.
 
 pub mod assembly;
-pub mod band;
-pub mod element;
-pub mod equilibrium;
-pub mod model;
+pub(crate) mod band;
+pub(crate) mod element;
+pub(crate) mod equilibrium;
+pub(crate) mod model;
 pub mod modes;
 pub mod shape;
 pub mod tracking;
 
 pub use equilibrium::{continue_equilibrium, continue_equilibrium_from, line_guess, predict_state, solve_equilibrium, Equilibrium, NewtonSettings};
-pub use model::BladeModel;
+pub use model::{node_transfer, BladeModel, Element, GaussPoint, GAUSS_POINTS};
 pub use modes::{linearise, natural_modes, natural_modes_from, natural_modes_full, LinearSystem, Mode};

@@ -11,9 +11,9 @@
 //! beside this folder: `aero::theodorsen` (§7, §9.1), `aero::bessel`, `aero::coefficients`.
 
 pub mod collocation;
-pub mod isolated;
+pub(crate) mod isolated;
 pub mod kernel;
-pub mod polylog;
+pub(crate) mod polylog;
 pub mod waves;
 
 pub use super::coefficients::Coefficients;
