@@ -5,7 +5,7 @@
 
 use propflutter::coupling::strip::{heave_pitch_rows, wing_strips, PitchModel};
 use propflutter::atmosphere::{isa, isentropic_static, HEAT_RATIO};
-use propflutter::case::{preset, Case, Operating};
+use propflutter::input::{preset, Case, Operating};
 use propflutter::structure::shape::{PHI1, PHI2, PHIM, W1X, W2, W2X};
 use propflutter::structure::BladeModel;
 use propflutter::Error;
@@ -81,7 +81,7 @@ fn tunnel_line_has_the_tunnel_air_at_every_point() {
         assert!((p.omega - std::f64::consts::PI * p.speed_m_s / (3.0 * case.blade.tip_radius)).abs() < 1e-9);
     }
     // The steady momentum solution flies in the same air.
-    let input = propflutter::aero::momentum::from_case(&case, 0.7).unwrap();
+    let input = propflutter::input::momentum_input(&case, 0.7).unwrap();
     let s = isentropic_static(101_325.0, 288.15, 0.7);
     assert!((input.air_density - s.density_kg_m3).abs() < 1e-12 && (input.speed_of_sound - s.speed_of_sound_m_s).abs() < 1e-12);
 }

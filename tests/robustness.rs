@@ -3,7 +3,7 @@
 
 use propflutter::aero::cascade::{cascade_coefficients, CascadeParams};
 use propflutter::aero::momentum;
-use propflutter::case::{preset, Case};
+use propflutter::input::{preset, Case};
 use propflutter::studies;
 use serde_json::{json, Value};
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -159,12 +159,12 @@ fn entry_points_reject_nonsense_arguments() {
         if let Ok(r) = no_panic("cascade k", || cascade_coefficients(&p)) {
             assert!(r.coefficients.l_h.norm().is_finite());
         }
-        assert!(no_panic("momentum", || momentum::from_case(&case, x).and_then(|i| momentum::solve(&i))).is_err() || (x > 0.0 && x < 1.0));
+        assert!(no_panic("momentum", || propflutter::input::momentum_input(&case, x).and_then(|i| momentum::solve(&i))).is_err() || (x > 0.0 && x < 1.0));
     }
     // Mach ≥ 1 in the cascade and along the line.
     assert!(cascade_coefficients(&CascadeParams { mach: 1.0, ..Default::default() }).is_err());
     let mut fast = case.clone();
-    if let propflutter::case::Operating::Propeller { mach_max, .. } = &mut fast.operating {
+    if let propflutter::input::Operating::Propeller { mach_max, .. } = &mut fast.operating {
         *mach_max = 0.99;
     }
     let r = no_panic("flutter at M 0.99", || propflutter::flutter::FlutterSession::new(&fast));

@@ -23,7 +23,7 @@ use super::operating::{operating_line, OperatingPoint};
 use crate::aero::cascade::Coefficients;
 use crate::aero::momentum::{self, MomentumSolution};
 use crate::coupling::strip::{propeller_strips, wing_strips, AeroSettings, Strip};
-use crate::case::{Case, Operating};
+use crate::input::{Case, Operating};
 use crate::error::{Error, Result};
 use crate::structure::BladeModel;
 use nalgebra::SMatrix;
@@ -413,7 +413,7 @@ pub fn strips_at(case: &Case, model: &BladeModel, p: &OperatingPoint) -> Result<
     let section = |r: f64| model.aero_section(r);
     match case.operating {
         Operating::Propeller { .. } => {
-            let input = momentum::from_case(case, p.mach)?;
+            let input = crate::input::momentum_input(case, p.mach)?;
             let sol = momentum::solve(&input)?;
             let strips = propeller_strips(model, case.blade.blades, &sol, input.speed_of_sound, input.air_density, section);
             for s in &strips {
@@ -509,7 +509,7 @@ impl AeroDatabase {
             let pa = &self.points[key.point];
             pa.models[key.sigma][key.strip].fill_panel(key.panel, &pa.strips[key.strip], self.sigmas[key.sigma], &self.settings);
         };
-        super::modal::parallel_map(keys.len(), &fill);
+        super::parallel::parallel_map(keys.len(), &fill);
     }
 
     /// Number of evaluated panels and leaves over the line (each leaf cost [`PANEL_NODES`]

@@ -7,8 +7,6 @@
 //! result and draw it with plotters on the canvas. No physics here beyond unit conversion:
 //! errors of the core (`crate::Error`) become JS exceptions carrying the core's message.
 
-// Temporary: the two lints plot.rs has today (its owner fixes them; then this allow goes).
-#[allow(clippy::neg_cmp_op_on_partial_ord, clippy::unnecessary_map_or)]
 mod plot;
 
 use crate::case::{self, Case};

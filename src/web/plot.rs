@@ -64,7 +64,7 @@ fn font(size: f64, s: f64, color: &RGBColor) -> TextStyle<'static> {
 
 /// Decimals for tick labels of an axis spanning 0 … `max`.
 fn decimals(max: f64) -> usize {
-    if !(max > 0.0) || !max.is_finite() {
+    if !max.is_finite() || max <= 0.0 {
         return 0;
     }
     (2 - max.log10().floor() as i64).clamp(0, 4) as usize
@@ -318,7 +318,7 @@ pub fn campbell(id: &str, c: &Campbell, marker_rpm: f64, u: Units) -> R<()> {
                 .draw_series(DashedLineSeries::new([(0.0, 0.0), (x_exit, ymax)], px(6.0, s), px(4.0, s), ORDER.stroke_width(thin)))
                 .map_err(de)?;
             let (lx, ly) = chart.backend_coord(&(x_exit, ymax));
-            if last_top_label.map_or(true, |p| (p - lx).abs() >= px(26.0, s)) {
+            if last_top_label.is_none_or(|p| (p - lx).abs() >= px(26.0, s)) {
                 let style = font(12.0, s, &ORDER_TEXT).pos(Pos::new(HPos::Left, VPos::Top));
                 root.draw(&Text::new(label, (lx + px(3.0, s), ly + px(3.0, s)), style)).map_err(de)?;
                 last_top_label = Some(lx);
@@ -1401,7 +1401,7 @@ pub fn tailoring_map(id: &str, rows: &[TailoringRowData], fibers: &[f64], sigmas
         .map_err(de)?;
     let fx = |v: &f64| {
         let i = v.round();
-        if (v - i).abs() < 1e-6 && i >= 0.0 && (i as usize) < fibers.len() && (i as usize) % every == 0 { format!("{:.0}", fibers[i as usize]) } else { String::new() }
+        if (v - i).abs() < 1e-6 && i >= 0.0 && (i as usize) < fibers.len() && (i as usize).is_multiple_of(every) { format!("{:.0}", fibers[i as usize]) } else { String::new() }
     };
     let fy = |v: &f64| {
         let i = v.round();
