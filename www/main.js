@@ -45,6 +45,10 @@ const ui = {
   ldMach: $("ld-mach"), ldMachValue: $("ld-mach-value"), ldLog: $("ld-log"),
   secRadius: $("sec-radius"), secMach: $("sec-mach"), secK: $("sec-k"), secParts: $("sec-parts"),
   liftPlot: $("lift-deficiency-plot"), sectionPlot: $("section-plot"), teachingError: $("teaching-error"), teachingStatus: $("teaching-status"),
+  // design what-if form
+  design: $("design"), designForm: $("design-form"), dChord: $("d-chord"), dThick: $("d-thick"), dSweep: $("d-sweep"),
+  dBlades: $("d-blades"), dJ: $("d-j"), dPitch: $("d-pitch"), dMachMin: $("d-mach-min"), dMachMax: $("d-mach-max"),
+  dMaterial: $("d-material"), dCustom: $("d-custom"), dMaterialSource: $("d-material-source"), dReset: $("d-reset"), designError: $("design-error"),
   exportJson: $("export-json"), exportCsv: $("export-csv"), tooltip: $("tooltip"),
 };
 const ALL_CANVASES = () => [ui.fiberPlot, ui.campbellPlot, ui.freqPlot, ui.dampPlot, ui.phasePlot, ui.mapPlot, ui.shapesPlot, ui.liftPlot, ui.sectionPlot];
@@ -94,6 +98,7 @@ const state = {
   timing: { sweep: null, campbell: null, draw: null },
   restore: null, // settings from the URL, applied when the case is loaded
   caseLink: null, // an edited case, compressed for the link (null for a preset)
+  designBase: null, // the case (preset name or JSON) the Design form's factors apply to, once a what-if is applied
 };
 
 const message = (e) => (e instanceof Error ? e.message : String(e));
@@ -344,6 +349,7 @@ async function loadCase(base) {
   state.source = source;
   state.info = info;
   setModelPanel(info);
+  setDesignForm(info);
   // An edited case goes into the link, compressed (the URL is written once it is ready).
   state.caseLink = null;
   showLinkNote();
@@ -714,6 +720,145 @@ function modelText(sol) {
   if (!sol.model) return "";
   const pitch = sol.model.aero_pitch === "elastic_twist" ? "δ = elastic twist" : "δ = section rotation";
   return ` Model: ${pitch}; ${sol.model.air}.`;
+}
+
+// ---- Design what-if form: the core applies the edit (Case::with_design), as the Model panel's choices ----
+
+/** The form's number inputs: id → [key of the core's DesignEdit, what the field is called]. */
+const DESIGN_FIELDS = {
+  "d-chord": ["chord_scale", "Chord scale"], "d-thick": ["thickness_scale", "Thickness scale"], "d-sweep": ["sweep_scale", "Sweep scale on tan Λ"],
+  "d-blades": ["blades", "Blades B"], "d-j": ["advance_ratio", "Advance ratio J"], "d-pitch": ["pitch_075_deg", "Blade pitch β0.75"],
+  "d-mach-min": ["mach_min", "Flight Mach, start of the line"], "d-mach-max": ["mach_max", "Flight Mach, top of the line"],
+};
+const CUSTOM = "custom";
+let materials = [];
+const shortNum = (v) => String(Number(Number(v).toPrecision(6)));
+
+function fillMaterialList() {
+  materials = pf.material_list();
+  ui.dMaterial.replaceChildren(...materials.map((m) => new Option(m.name, m.key)), new Option("custom constants", CUSTOM));
+}
+
+function showMaterial() {
+  const custom = ui.dMaterial.value === CUSTOM;
+  ui.dCustom.hidden = !custom || ui.dMaterial.disabled;
+  const m = materials.find((x) => x.key === ui.dMaterial.value);
+  ui.dMaterialSource.textContent = ui.dMaterial.disabled ? "(this case gives section properties directly: no material)" :
+    m ? `Source: ${m.source}.` : "Lamina constants of your own.";
+}
+
+function setCustomConstants(c) {
+  for (const el of ui.dCustom.querySelectorAll("input")) el.value = shortNum(c[el.dataset.key] / Number(el.dataset.scale || 1));
+}
+
+/** Show the loaded case's values and the ranges the core accepts (CaseInfo.design). */
+function setDesignForm(info) {
+  const d = info.design;
+  ui.designError.hidden = true;
+  for (const id of Object.keys(DESIGN_FIELDS)) $(id).removeAttribute("aria-invalid");
+  if (!state.designBase) for (const el of [ui.dChord, ui.dThick, ui.dSweep]) el.value = "1";
+  ui.dBlades.value = String(d.blades);
+  for (const [el, v] of [[ui.dJ, d.advance_ratio], [ui.dPitch, d.pitch_075_deg], [ui.dMachMin, d.mach_min], [ui.dMachMax, d.mach_max]]) {
+    el.disabled = !d.propeller;
+    el.value = v == null ? "" : shortNum(v);
+  }
+  ui.dThick.disabled = d.thickness_scale_max == null;
+  ui.dThick.max = d.thickness_scale_max == null ? "" : String(Math.floor(d.thickness_scale_max * 100) / 100);
+  $("d-thick-range").textContent = d.thickness_scale_max == null ? "no station built of the material" : `> 0, ≤ ${(Math.floor(d.thickness_scale_max * 100) / 100).toFixed(2)} (t/c ≤ 0.5)`;
+  ui.dSweep.max = d.sweep_scale_max == null ? "" : String(Math.floor(d.sweep_scale_max * 100) / 100);
+  $("d-sweep-range").textContent = d.sweep_scale_max == null ? "≥ 0 (no swept station)" : `0 … < ${(Math.floor(d.sweep_scale_max * 100) / 100).toFixed(2)} (|Λ| < 80°)`;
+  const top = d.mach_max_limit;
+  if (top != null) ui.dMachMax.max = String(top);
+  $("d-mach-max-range").textContent = top == null ? "does not apply (fixed wing)" : `≥ the start, ≤ ${top.toFixed(3)} (M₀cos Λ < 1 at every station)`;
+  ui.dMaterial.disabled = !d.material;
+  if (d.material) {
+    ui.dMaterial.value = d.material_key ?? CUSTOM;
+    setCustomConstants(d.material);
+  }
+  showMaterial();
+}
+
+/** The form as the core's DesignEdit, or an error naming the field. */
+function designEdit() {
+  const edit = {};
+  for (const [id, [key, name]] of Object.entries(DESIGN_FIELDS)) {
+    const el = $(id);
+    if (el.disabled) continue;
+    const v = el.value.trim() === "" ? NaN : Number(el.value);
+    if (!Number.isFinite(v)) return { error: { id, text: `${name}: enter a number (got “${el.value}”)` } };
+    if (key === "blades" && !(Number.isInteger(v) && v >= 1)) return { error: { id, text: `${name}: must be a whole number ≥ 1 (got ${el.value})` } };
+    edit[key] = v;
+  }
+  if (!ui.dMaterial.disabled) {
+    const m = materials.find((x) => x.key === ui.dMaterial.value);
+    if (m) edit.material = { ...m.constants };
+    else {
+      const c = {};
+      for (const el of ui.dCustom.querySelectorAll("input")) {
+        const v = el.value.trim() === "" ? NaN : Number(el.value) * Number(el.dataset.scale || 1);
+        if (!Number.isFinite(v)) return { error: { id: el.id, text: `Material ${el.dataset.key}: enter a number (got “${el.value}”)` } };
+        c[el.dataset.key] = v;
+      }
+      edit.material = c;
+    }
+  }
+  return { edit };
+}
+
+/** The form input a core error's key belongs to (`operating.mach_max` → the top-of-line Mach field). */
+function designFieldOf(field) {
+  const m = field.match(/^blade\.material\.(\w+)$/);
+  if (m) return ui.dCustom.querySelector(`input[data-key="${m[1]}"]`)?.id ?? "d-material";
+  if (/^blade\.material/.test(field)) return "d-material";
+  if (/thickness_(scale|ratio)$/.test(field)) return "d-thick";
+  if (/sweep_(scale|deg)$/.test(field)) return "d-sweep";
+  for (const [id, [key]] of Object.entries(DESIGN_FIELDS)) if (field === key || field.endsWith("." + key)) return id;
+  return null;
+}
+
+function designError(id, text) {
+  for (const x of Object.keys(DESIGN_FIELDS)) $(x).removeAttribute("aria-invalid");
+  for (const el of ui.dCustom.querySelectorAll("input")) el.removeAttribute("aria-invalid");
+  ui.designError.textContent = text;
+  ui.designError.hidden = false;
+  ui.design.open = true;
+  probe.designError = text;
+  const el = id && $(id);
+  if (el) {
+    if (el.closest("#d-custom") && ui.dMaterial.value !== CUSTOM) { ui.dMaterial.value = CUSTOM; showMaterial(); }
+    el.setAttribute("aria-invalid", "true");
+    ui.designError.dataset.input = id;
+    el.focus();
+  } else delete ui.designError.dataset.input;
+}
+
+/** Apply the what-if: the core edits the case (apply_design); then it loads as after “Use this case”. */
+async function onDesignApply(e) {
+  e?.preventDefault();
+  if (!state.info) return;
+  const { edit, error } = designEdit();
+  if (error) { designError(error.id, error.text); return; }
+  const base = state.designBase ?? state.base;
+  const r = await call("apply_design", [base, edit]);
+  if (r.error) {
+    const m = r.error.match(/invalid input `([^`]+)`: ([\s\S]*)/);
+    const id = m ? designFieldOf(m[1]) : null;
+    const name = id && DESIGN_FIELDS[id] ? DESIGN_FIELDS[id][1] : id ? $(id).closest("label")?.textContent.trim().split(/\s{2,}|\n/)[0] : null;
+    designError(id, m ? `${name ? name + " (" + m[1] + ")" : m[1]}: ${m[2]}` : r.error);
+    return;
+  }
+  state.designBase = base;
+  probe.designError = null;
+  ui.caseJson.value = r.result;
+  if (await loadCase(r.result)) { ui.preset.value = ""; probe.designApplied = (probe.designApplied ?? 0) + 1; }
+}
+
+/** Back to the case the factors apply to. */
+async function onDesignReset() {
+  const base = state.designBase;
+  if (base == null) return;
+  state.designBase = null;
+  if (await loadCase(base)) ui.preset.value = PRESETS.includes(base) ? base : "";
 }
 
 /** Settings of the URL that do not depend on the case (units, abscissa, teaching panel). */
@@ -1611,6 +1756,7 @@ async function main() {
   ui.preset.add(new Option("custom (JSON)", "", false, false));
   ui.preset.options[ui.preset.options.length - 1].disabled = true;
   ui.preset.disabled = false;
+  fillMaterialList();
 
   ALL_CANVASES().forEach(sizeCanvas);
   addPlotTools();
@@ -1626,7 +1772,14 @@ async function main() {
   await loadCase(source);
   if (ui.animate.checked) setAnimation(true);
 
-  ui.preset.addEventListener("change", () => { if (ui.preset.value) { state.model = null; loadCase(ui.preset.value); } });
+  ui.preset.addEventListener("change", () => { if (ui.preset.value) { state.model = null; state.designBase = null; loadCase(ui.preset.value); } });
+  ui.designForm.addEventListener("submit", onDesignApply);
+  ui.dMaterial.addEventListener("change", () => {
+    const m = materials.find((x) => x.key === ui.dMaterial.value);
+    if (m) setCustomConstants(m.constants); // custom starts from the last choice
+    showMaterial();
+  });
+  ui.dReset.addEventListener("click", onDesignReset);
   for (const el of [ui.mPitch, ui.mAir, ui.mRho, ui.mA, ui.mAltitude, ui.mP0, ui.mT0]) el.addEventListener("change", onModelChange);
   ui.fiber.addEventListener("input", onFiberInput);
   ui.fiber.addEventListener("change", onFiberChange);
@@ -1647,6 +1800,7 @@ async function main() {
     applyGlobalRestore(h2);
     state.restore = h2;
     state.model = h2.model;
+    state.designBase = null;
     const source = await sourceOfHash(h2);
     ui.preset.value = PRESETS.includes(source) ? source : "";
     await loadCase(source);
@@ -1654,6 +1808,7 @@ async function main() {
   // An edited or loaded case file carries its own model choices.
   ui.applyCase.addEventListener("click", async () => {
     state.model = null;
+    state.designBase = null;
     if (await loadCase(ui.caseJson.value)) ui.preset.value = "";
   });
   ui.caseFile.addEventListener("change", async () => {
@@ -1661,6 +1816,7 @@ async function main() {
     if (!file) return;
     ui.caseJson.value = await file.text();
     state.model = null;
+    state.designBase = null;
     if (await loadCase(ui.caseJson.value)) ui.preset.value = "";
   });
   ui.download.addEventListener("click", () => { if (state.info) download(caseFileName(), new Blob([caseAtSlider()], { type: "application/json" })); });

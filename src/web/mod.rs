@@ -63,6 +63,73 @@ pub struct CaseInfo {
     /// the momentum theory and the strips need r > 0, so the case is a structural benchmark without
     /// an aerodynamic model and the page does not set up a flutter solution.
     pub aerodynamics: bool,
+    /// The values and valid ranges of the page's Design form (`design_info`).
+    pub design: DesignInfo,
+}
+
+/// What the Design form shows of a case: its current values (the form's fields) and the ranges the
+/// core accepts for the edit (`Case::with_design`, `Case::validate`).
+#[derive(Debug, Serialize, Deserialize)]
+pub struct DesignInfo {
+    /// A propeller line (J, β₀.₇₅ and the Mach range apply) or a fixed wing.
+    pub propeller: bool,
+    pub blades: usize,
+    pub advance_ratio: Option<f64>,
+    pub pitch_075_deg: Option<f64>,
+    pub mach_min: Option<f64>,
+    pub mach_max: Option<f64>,
+    /// The lamina constants (None: the case gives section properties directly).
+    pub material: Option<crate::material::Orthotropic>,
+    /// The key of `material_list()` entry equal to `material`, if any.
+    pub material_key: Option<String>,
+    /// Largest thickness factor: t/c ≤ 0.5 at every station built of the material.
+    pub thickness_scale_max: Option<f64>,
+    /// Largest factor on tan Λ: |Λ| < 80° at every station (None: no swept station).
+    pub sweep_scale_max: Option<f64>,
+    /// Largest flight Mach the core accepts at the top of the line (subsonic, and the effective
+    /// Mach M₀cos Λ below 1 at every station), to 3 decimals, found by asking `with_design`.
+    pub mach_max_limit: Option<f64>,
+}
+
+fn design_info(c: &Case) -> DesignInfo {
+    use crate::case::Operating;
+    let (advance_ratio, pitch_075_deg, mach_min, mach_max) = match &c.operating {
+        Operating::Propeller { advance_ratio, pitch_075_deg, mach_min, mach_max, .. } => {
+            (Some(*advance_ratio), Some(*pitch_075_deg), Some(*mach_min), Some(*mach_max))
+        }
+        _ => (None, None, None, None),
+    };
+    let material = c.blade.material;
+    let material_key = material.and_then(|m| crate::material::material_library().iter().find(|n| n.constants == m).map(|n| n.key.to_string()));
+    let tc = c.blade.stations.iter().filter(|s| s.section.is_none()).map(|s| s.thickness_ratio).fold(0.0_f64, f64::max);
+    let tan = c.blade.stations.iter().map(|s| s.sweep_deg.to_radians().tan().abs()).fold(0.0_f64, f64::max);
+    // Bisection on the core's own check (the line is valid at its mach_max).
+    let mach_max_limit = mach_max.map(|m0| {
+        let ok = |m: f64| c.with_design(&crate::case::DesignEdit { mach_max: Some(m), ..Default::default() }).is_ok();
+        let (mut lo, mut hi) = (m0, 1.0);
+        for _ in 0..30 {
+            let mid = 0.5 * (lo + hi);
+            if ok(mid) {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        (lo * 1000.0).floor() / 1000.0
+    });
+    DesignInfo {
+        propeller: mach_max.is_some(),
+        blades: c.blade.blades,
+        advance_ratio,
+        pitch_075_deg,
+        mach_min,
+        mach_max,
+        material,
+        material_key,
+        thickness_scale_max: (tc > 0.0).then(|| 0.5 / tc),
+        sweep_scale_max: (tan > 1e-12).then(|| 80f64.to_radians().tan() / tan),
+        mach_max_limit,
+    }
 }
 
 /// The page's material list (`material::material_library`), each with its constants and source.
@@ -134,6 +201,7 @@ pub fn case_info(source: &str) -> Result<JsValue, JsError> {
         station_radii_m: c.blade.stations.iter().map(|st| st.radius).collect(),
         line: line.iter().map(|p| LinePoint { speed_m_s: p.speed_m_s, mach: p.mach, rpm: p.rpm }).collect(),
         aerodynamics: c.has_aerodynamics(),
+        design: design_info(&c),
     })
 }
 

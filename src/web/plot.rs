@@ -1401,7 +1401,7 @@ pub fn tailoring_map(id: &str, rows: &[TailoringRowData], fibers: &[f64], sigmas
         .map_err(de)?;
     let fx = |v: &f64| {
         let i = v.round();
-        if (v - i).abs() < 1e-6 && i >= 0.0 && (i as usize) < fibers.len() && (i as usize) % every == 0 { format!("{:.0}", fibers[i as usize]) } else { String::new() }
+        if (v - i).abs() < 1e-6 && i >= 0.0 && (i as usize) < fibers.len() && (i as usize).is_multiple_of(every) { format!("{:.0}", fibers[i as usize]) } else { String::new() }
     };
     let fy = |v: &f64| {
         let i = v.round();

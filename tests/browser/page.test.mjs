@@ -971,6 +971,72 @@ test("model panel: the pitch model and the air re-solve live, the read-out names
   console.log(`model panel: elastic twist at 10 668 m: onset ${onsetAltitude ? `M ${onsetAltitude.mach?.toFixed?.(3)}` : "none"}`);
 });
 
+test("design what-if form: units and ranges, the core applies the edit, the JSON view follows, errors name the field", { timeout: 200_000 }, async () => {
+  const settled = (what) => page.waitForFunction((w) => window.__propflutter.preset === w && !window.__propflutter.busy, what, { timeout: 60_000 });
+  await page.selectOption("#preset", "sr3");
+  await settled("sr3");
+  const orig = JSON.parse(await page.locator("#case-json").inputValue());
+  await page.locator("#design summary").click();
+  // Every field shows its unit and the range the core accepts.
+  const labels = await page.locator("#design-form > label").allTextContents();
+  for (const l of labels.filter((x) => !/^Material/.test(x))) assert.match(l, /\[(–|deg)\]/, `no unit in “${l}”`);
+  assert.match(await page.locator("#d-mach-max-range").textContent(), /≤ 0\.\d{3} \(M₀cos Λ < 1 at every station\)/);
+  assert.match(await page.locator("#d-thick-range").textContent(), /≤ \d+\.\d\d \(t\/c ≤ 0\.5\)/);
+  assert.match(await page.locator("#d-sweep-range").textContent(), /< \d+\.\d\d \(\|Λ\| < 80°\)/);
+  assert.equal(await page.locator("#d-mach-max").inputValue(), String(orig.operating.mach_max));
+  assert.equal(await page.locator("#d-blades").inputValue(), String(orig.blade.blades));
+  // The material list: five materials with their sources, and custom constants.
+  assert.equal(await page.locator("#d-material option").count(), 6);
+  assert.equal(await page.locator("#d-material").inputValue(), "graphite_epoxy");
+  assert.match(await page.locator("#d-material-source").textContent(), /Yamane & Friedmann/);
+  // A Mach beyond the core's range: the error names the field, the field is marked, nothing loads.
+  const limit = Number((await page.locator("#d-mach-max-range").textContent()).match(/≤ (0\.\d+)/)[1]);
+  await page.locator("#d-mach-max").fill(String(Math.min(0.99, limit + 0.02)));
+  await page.locator("#d-apply").click();
+  await page.locator("#design-error").waitFor({ state: "visible" });
+  assert.match(await page.locator("#design-error").textContent(), /^Flight Mach, top of the line \(operating\.mach_max\): /);
+  assert.equal(await page.locator("#d-mach-max").getAttribute("aria-invalid"), "true");
+  assert.equal((await probe()).preset, "sr3");
+  // A valid what-if: glass/epoxy, chord × 1.1, three fewer blades … written into the case.
+  await page.locator("#d-mach-max").fill(String(orig.operating.mach_max));
+  await page.selectOption("#d-material", "glass_epoxy");
+  assert.match(await page.locator("#d-material-source").textContent(), /Tsai & Hahn/);
+  await page.locator("#d-chord").fill("1.1");
+  await page.locator("#d-blades").fill(String(orig.blade.blades - 2));
+  await page.locator("#d-apply").click();
+  await settled("custom");
+  assert.ok(await page.locator("#design-error").isHidden());
+  let c = JSON.parse(await page.locator("#case-json").inputValue());
+  assert.ok(Math.abs(c.blade.stations[0].chord - 1.1 * orig.blade.stations[0].chord) < 1e-9);
+  assert.equal(c.blade.material.e_l, 38.6e9);
+  assert.equal(c.blade.blades, orig.blade.blades - 2);
+  assert.equal(await page.locator("#preset").inputValue(), "");
+  assert.equal(await page.locator("#d-material").inputValue(), "glass_epoxy");
+  assert.equal(await page.locator("#d-chord").inputValue(), "1.1", "the factor did not stay as typed");
+  // The factors apply to the case before the first what-if: 1.2 is 1.2 × the original, not 1.2 × 1.1.
+  await page.locator("#d-chord").fill("1.2");
+  await page.locator("#d-apply").click();
+  await page.waitForFunction((n) => JSON.parse(document.getElementById("case-json").value).blade.stations[0].chord > n, 1.15 * orig.blade.stations[0].chord, { timeout: 60_000 });
+  await settled("custom");
+  c = JSON.parse(await page.locator("#case-json").inputValue());
+  assert.ok(Math.abs(c.blade.stations[0].chord - 1.2 * orig.blade.stations[0].chord) < 1e-9);
+  await urlMatches(/&case=[\w-]+$/);
+  // Custom constants out of range: the core's key and the field.
+  await page.selectOption("#d-material", "custom");
+  assert.ok(await page.locator("#d-nutt").isVisible());
+  await page.locator("#d-nutt").fill("1.5");
+  await page.locator("#d-apply").click();
+  await page.waitForFunction(() => /blade\.material\.nu_tt/.test(document.getElementById("design-error").textContent), null, { timeout: 30_000 });
+  assert.equal(await page.locator("#d-nutt").getAttribute("aria-invalid"), "true");
+  // Back to the case before the what-if.
+  await page.locator("#d-reset").click();
+  await settled("sr3");
+  assert.equal(await page.locator("#preset").inputValue(), "sr3");
+  assert.equal(await page.locator("#d-chord").inputValue(), "1");
+  assert.equal(JSON.parse(await page.locator("#case-json").inputValue()).blade.stations[0].chord, orig.blade.stations[0].chord);
+  await page.locator("#design").evaluate((d) => { d.open = false; });
+});
+
 test("deployment: the build-site.sh folder works from a sub-path; a missing module or file:// says what to do", { timeout: 120_000 }, async () => {
   const dir = await mkdtemp(path.join(os.tmpdir(), "propflutter-site-"));
   execFileSync("bash", [path.join(root, "scripts", "build-site.sh"), "--no-build", dir], { stdio: "pipe" });
