@@ -345,6 +345,7 @@ async function loadCase(base) {
   const info = r.result;
   if (token !== loadToken) return false;
   clearError();
+  setStale(false);
   state.base = base;
   state.source = source;
   state.info = info;
@@ -481,8 +482,18 @@ function showCaseError(e) {
   ui.caseEditor.open = true;
   ui.caseError.hidden = false;
   ui.caseError.replaceChildren();
+  if (state.info) setStale(true);
   if (!m) { ui.caseError.textContent = text; return; }
   const [, field, msg] = m;
+  if (field === "case" && /^JSON syntax:/.test(msg)) {
+    const where = selectSyntaxError(msg);
+    const b = document.createElement("code");
+    b.className = "field";
+    b.textContent = where ?? "case";
+    ui.caseError.append("JSON syntax error at ", b, `: ${msg.replace(/^JSON syntax: /, "")} (selected in the editor)`);
+    ui.caseError.dataset.field = "case";
+    return;
+  }
   const b = document.createElement("code");
   b.className = "field";
   b.textContent = field;
@@ -498,6 +509,38 @@ function showCaseError(e) {
   }
   ui.caseError.append("Error in ", b, `${lineText}: ${msg}`);
   ui.caseError.dataset.field = field;
+}
+
+/**
+ * A JSON syntax error of the core (field `case`, "JSON syntax: … at line L column C", the column in
+ * UTF-8 bytes): select that place in the editor, from the start of the line's text to the column
+ * (a missing comma: the value after which it is missing). Returns the "line L column C" text.
+ */
+function selectSyntaxError(msg) {
+  const m = msg.match(/at line (\d+) column (\d+)/);
+  if (!m) return null;
+  const text = ui.caseJson.value, line = Number(m[1]), col = Number(m[2]);
+  let start = 0;
+  for (let l = 1; l < line && start >= 0; l++) start = text.indexOf("\n", start) + 1;
+  if (start < 0 || (line > 1 && start === 0)) return null;
+  const lineEnd = text.indexOf("\n", start) < 0 ? text.length : text.indexOf("\n", start);
+  const enc = new TextEncoder();
+  let at = start, bytes = 0;
+  while (at < lineEnd && bytes < col - 1) { const ch = String.fromCodePoint(text.codePointAt(at)); bytes += enc.encode(ch).length; at += ch.length; }
+  const lead = start + (text.slice(start, lineEnd).length - text.slice(start, lineEnd).trimStart().length);
+  ui.caseJson.focus();
+  if (at > lead) ui.caseJson.setSelectionRange(lead, at); else ui.caseJson.setSelectionRange(start, Math.max(lineEnd, start + 1));
+  const lh = parseFloat(getComputedStyle(ui.caseJson).lineHeight) || 16;
+  ui.caseJson.scrollTop = Math.max(0, (line - 3) * lh);
+  probe.syntaxAt = { line, column: col, offset: at };
+  return `line ${line} column ${col}`;
+}
+
+/** Mark every plot stale after a rejected case (they still show the last valid case); cleared by a good load. */
+function setStale(on) {
+  probe.stale = on;
+  document.body.classList.toggle("stale", on);
+  for (const b of document.querySelectorAll(".stale-badge")) b.hidden = !on;
 }
 
 // ---- events -------------------------------------------------------------------------------------
@@ -540,6 +583,7 @@ async function onRpmChange() {
   if (probe.busy) return;
   const v = pf.rotor_to_rpm(shown, units);
   state.rpm = v;
+  showRpmNote();
   probe.busy = true;
   updateHash();
   ui.status.textContent = `Case ${caseLabel()} · computing the fibre sweep at ${fmtRotor(v)}…`;
@@ -902,6 +946,19 @@ function showRpmBox() {
   ui.rpm.value = String(units.rotor === "rpm" ? Math.round(shown) : Number(shown.toFixed(1)));
   ui.rpm.step = String(niceCeil(top / 50) || 1);
   ui.rpm.setAttribute("aria-valuetext", fmtRotor(state.rpm));
+  showRpmNote();
+}
+
+/** Warn when the rotor speed of the fibre plot lies off the case's operating line (rpm_min … rpm_max). */
+function showRpmNote() {
+  const note = $("rpm-note"), info = state.info;
+  const off = info && info.rotating && info.has_material && info.aerodynamics !== false
+    ? (state.rpm > info.rpm_max + 0.5 ? "above" : state.rpm < info.rpm_min - 0.5 ? "below" : null) : null;
+  probe.rpmOffLine = off;
+  note.hidden = !off;
+  note.className = off ? "note rpm-note out" : "note rpm-note";
+  note.textContent = off ? `Off the operating line: ${fmtRotor(state.rpm)} is ${off} its ${fmtRotor(off === "above" ? info.rpm_max : info.rpm_min)} ` +
+    `(the line runs ${fmtRotor(info.rpm_min).replace(/ (rpm|rad\/s)$/, "")} … ${fmtRotor(info.rpm_max)}); the fibre plot and the mode shapes are at a speed the propeller does not fly.` : "";
 }
 const fmtRotor = (rpm) => pf.rotor_text(rpm, units);
 const fmtFreq = (hz) => pf.frequency_text(hz, units);
@@ -1662,6 +1719,12 @@ function addPlotTools() {
     });
     bar.append(png, cs);
     c.parentElement.insertBefore(bar, c);
+    const stale = document.createElement("span");
+    stale.className = "stale-badge";
+    stale.hidden = true;
+    stale.setAttribute("role", "status");
+    stale.textContent = "stale: showing the last valid case";
+    c.parentElement.insertBefore(stale, c);
     c.addEventListener("mousemove", (e) => hover(c, e));
     c.addEventListener("mouseleave", () => { ui.tooltip.hidden = true; });
   }

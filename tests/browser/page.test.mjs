@@ -774,6 +774,19 @@ test("changing the rotor speed of the fibre plot recomputes the fibre sweep", as
   assert.notEqual((await canvases()).fiber, c0.fiber);
   assert.equal((await probe()).lastError, null);
   console.log(`sr3 page timing: fibre sweep at 0 rpm ${(await probe()).sweepComputeMs.toFixed(1)} ms`);
+  // Off the operating line: warned next to the box, as the validity box does; on the line: no warning.
+  assert.equal((await probe()).rpmOffLine, "below");
+  assert.ok(await page.locator("#rpm-note.out").isVisible());
+  assert.match(await page.locator("#rpm-note").textContent(), /^Off the operating line: 0 rpm is below its \d+ rpm \(the line runs \d+ … \d+ rpm\)/);
+  const top = Number((await page.locator("#rpm-note").textContent()).match(/… (\d+) rpm/)[1]);
+  for (const [v, off] of [[2 * top, "above"], [top, null]]) {
+    const n = (await probe()).computeCount;
+    await page.locator("#rpm").fill(String(v));
+    await page.locator("#rpm").dispatchEvent("change");
+    await page.waitForFunction((n) => window.__propflutter.computeCount > n && !window.__propflutter.busy, n);
+    assert.equal((await probe()).rpmOffLine, off);
+    assert.equal(await page.locator("#rpm-note").isVisible(), off != null);
+  }
 });
 
 test("resizing to a laptop and a narrow window redraws crisp canvases", async () => {
@@ -862,6 +875,24 @@ test("an invalid case shows the core's message in the error box, not an exceptio
   assert.match(sel, /^"chord": "wide"$/);
   const expected = JSON.stringify(bad, null, 2).split("\n").findIndex((l) => l.includes('"wide"')) + 1;
   assert.equal(line, expected);
+  // The old plots are marked stale, visibly, on every canvas.
+  assert.equal((await probe()).stale, true);
+  assert.equal(await page.locator(".stale-badge:visible").count(), 9);
+  assert.equal(await page.locator("figure:has(#flutter-damping-plot) .stale-badge").textContent(), "stale: showing the last valid case");
+  // A missing comma (after the non-ASCII description): the core's line and column, selected in the editor.
+  const lines = JSON.stringify({ ...bad, blade: { ...bad.blade, stations: bad.blade.stations.map((s) => ({ ...s, chord: 0.11 })) } }, null, 2).split("\n");
+  const k = lines.findIndex((l) => l.trimStart().startsWith('"description":'));
+  assert.ok(k > 0 && lines[k].endsWith(","));
+  lines[k] = lines[k].slice(0, -1);
+  await page.locator("#case-json").fill(lines.join("\n"));
+  await page.locator("#apply-case").click();
+  await page.waitForFunction(() => document.getElementById("case-error").dataset.field === "case", null, { timeout: 20_000 });
+  const col = Buffer.byteLength(lines[k], "utf8") + 1;
+  assert.equal(await page.locator("#case-error code.field").textContent(), `line ${k + 1} column ${col}`);
+  assert.match(await page.locator("#case-error").textContent(), /^JSON syntax error at line \d+ column \d+: expected `,`/);
+  const sel2 = await page.locator("#case-json").evaluate((t) => t.value.slice(t.selectionStart, t.selectionEnd));
+  assert.equal(sel2, lines[k].trimStart());
+  assert.equal((await probe()).stale, true);
   // A valid edited case is accepted and clears the error.
   bad.blade.stations[3].chord = 0.11;
   await page.locator("#case-json").fill(JSON.stringify(bad));
@@ -870,6 +901,8 @@ test("an invalid case shows the core's message in the error box, not an exceptio
   await page.waitForFunction(() => window.__propflutter.preset === "custom" && !window.__propflutter.busy);
   assert.equal(await page.locator("#preset").inputValue(), "");
   assert.ok(await page.locator("#case-error").isHidden());
+  assert.equal((await probe()).stale, false);
+  assert.equal(await page.locator(".stale-badge:visible").count(), 0);
   // The edited case is in the link (compressed); the link and a reload restore it.
   await urlMatches(/#.*&case=[\w-]+$/);
   assert.doesNotMatch(page.url(), /preset=/);
