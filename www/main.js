@@ -38,6 +38,7 @@ const ui = {
   modelPanel: $("model-panel"), mPitch: $("m-pitch"), mAir: $("m-air"), mRho: $("m-rho"), mA: $("m-a"), mAltitude: $("m-altitude"),
   mP0: $("m-p0"), mT0: $("m-t0"), mFixed: $("m-fixed"), mAlt: $("m-alt"), mTunnel: $("m-tunnel"),
   freqPlot: $("flutter-frequency-plot"), dampPlot: $("flutter-damping-plot"), phasePlot: $("flutter-phase-plot"),
+  allSigmaPlot: $("flutter-allsigma-plot"), allSigmaMode: $("allsigma-mode"),
   // tailoring map, mode shapes
   mapPlot: $("tailoring-plot"), mapProgress: $("map-progress"), mapProgressText: $("map-progress-text"),
   shapesPlot: $("shapes-plot"), animate: $("animate"), shapesNote: $("shapes-note"),
@@ -51,7 +52,7 @@ const ui = {
   dMaterial: $("d-material"), dCustom: $("d-custom"), dMaterialSource: $("d-material-source"), dReset: $("d-reset"), designError: $("design-error"),
   exportJson: $("export-json"), exportCsv: $("export-csv"), tooltip: $("tooltip"),
 };
-const ALL_CANVASES = () => [ui.fiberPlot, ui.campbellPlot, ui.freqPlot, ui.dampPlot, ui.phasePlot, ui.mapPlot, ui.shapesPlot, ui.liftPlot, ui.sectionPlot];
+const ALL_CANVASES = () => [ui.fiberPlot, ui.campbellPlot, ui.freqPlot, ui.dampPlot, ui.phasePlot, ui.allSigmaPlot, ui.mapPlot, ui.shapesPlot, ui.liftPlot, ui.sectionPlot];
 /** Captions that name units: rebuilt from the core's unit texts (`unit_labels`) whenever the units change. */
 const CAPTIONS = {
   "fiber-caption": (L) => `Natural frequencies [${L.frequency}] of the modes against fibre sweep [deg] (paper Fig. 5); the vertical line marks the slider value.`,
@@ -60,6 +61,7 @@ const CAPTIONS = {
     : `Campbell diagram at the slider's fibre sweep: frequencies [${L.frequency}] against rotor speed [${L.rotor}], with engine-order lines ${L.engine_order} (1P, 2P, …).`,
   "flutter-frequency-caption": (L) => `Frequencies ${L.frequency_of_root} of the modes along the operating line (paper Figs. 7, 10, 12).`,
   "flutter-damping-caption": (L) => `${L.damping_caption}; the red dot marks the flutter onset (Figs. 8, 11, 13).`,
+  "flutter-allsigma-caption": (L) => `${L.damping_caption} of the chosen mode against the abscissa, one curve per interblade phase σ (paper Figs. 12–13); the red dot marks the mode's onset. Its CSV is the mode's V-g/V-f table (flight speed, damping, frequency per σ).`,
   "flutter-phase-caption": (L) => `${L.damping_caption} against interblade phase σ [deg] at the chosen operating point (Fig. 9); rings mark unstable roots.`,
   "rpm-label": (L) => `Rotor speed of fibre plot and mode shapes [${L.rotor}]`,
 };
@@ -390,7 +392,9 @@ async function loadCase(base) {
 
   call("case_json", [source]).then((j) => { if (token === loadToken) ui.caseJson.value = j.error ? source : j.result; });
   flutterLoad(source, info);     // the flutter workers set up the line meanwhile
-  teachingCase(info);
+  const strips = info.rotating && info.aerodynamics ? await call("section_radii", [source]) : null;
+  if (token !== loadToken) return false;
+  teachingCase(info, strips?.result);
   ui.status.textContent = `Case ${caseLabel()} · computing…`;
   busy("load", "natural frequencies…");
   const [okSweep, okCampbell] = await Promise.all([computeSweep(), computeCampbell()]);
@@ -1155,6 +1159,7 @@ function onWorkerMessage(m) {
       }
       flutter.solution = m.solution;
       flutter.message = null;
+      setAllSigmaModes(m.solution);
       probe.flutter.onset = m.solution.onset;
       probe.flutter.warnings = m.solution.warnings.length;
       ui.flutterError.hidden = true;
@@ -1273,9 +1278,19 @@ function xAxis() {
   return radio("x-axis") || "mach";
 }
 
-const FLUTTER_IDS = ["flutter-frequency-plot", "flutter-damping-plot", "flutter-phase-plot"];
+const FLUTTER_IDS = ["flutter-frequency-plot", "flutter-damping-plot", "flutter-phase-plot", "flutter-allsigma-plot"];
+/** The mode (1-based) of the all-σ view. */
+const allSigmaMode = () => Math.max(1, Number(ui.allSigmaMode.value) || 1);
 
-/** Draw flutter plot `k` (0 frequency, 1 damping, 2 damping against σ) from the last solution. */
+/** A new solution: the all-σ view's mode list (its labels), keeping the chosen mode. */
+function setAllSigmaModes(sol) {
+  const keep = ui.allSigmaMode.value || String(sol.onset?.mode ?? 1);
+  ui.allSigmaMode.replaceChildren(...sol.labels.map((l, i) => new Option(`mode ${i + 1} (${l})`, String(i + 1))));
+  ui.allSigmaMode.value = Number(keep) <= sol.labels.length ? keep : "1";
+  ui.allSigmaMode.disabled = false;
+}
+
+/** Draw flutter plot `k` (0 frequency, 1 damping, 2 damping against σ, 3 one mode at every σ) from the last solution. */
 function drawFlutterPlot(k) {
   const sol = flutter.solution, ids = FLUTTER_IDS;
   if (!sol) {
@@ -1287,6 +1302,7 @@ function drawFlutterPlot(k) {
     if (k === 0) pf.draw_flutter_frequency(ids[0], sol, phase, x, speed, units);
     if (k === 1) pf.draw_flutter_damping(ids[1], sol, phase, x, speed, units);
     if (k === 2) pf.draw_damping_vs_phase(ids[2], sol, speed, phase, units);
+    if (k === 3) pf.draw_damping_all_phases(ids[3], sol, allSigmaMode(), x, speed, units);
   } catch (e) {
     flutterError(`Drawing the flutter plots failed: ${message(e)}`);
   }
@@ -1304,13 +1320,13 @@ function scheduleFlutterDraw(then) {
     const t0 = performance.now();
     drawFlutterPlot(k);
     t += performance.now() - t0;
-    if (k === 2) {
+    if (k === 3) {
       probe.flutter.drawCount += 1;
       probe.flutter.lastDrawMs = t;
       then?.(t);
     }
   };
-  for (let k = 0; k < 3; k++) scheduleDraw(`flutter${k}`, one(k));
+  for (let k = 0; k < 4; k++) scheduleDraw(`flutter${k}`, one(k));
 }
 
 /** Phase slider, speed slider, abscissa: redraw from the last solution (no recompute). */
@@ -1451,6 +1467,9 @@ function setAnimation(on) {
 // ---- teaching panel: cascade aerodynamics ----------------------------------------------------------
 
 const LD_K_MIN = 0.01, LD_K_MAX = 2, LD_POINTS = 60, SECTION_POINTS = 145; // σ every 2.5°
+/** Typing in the section's Mach or k recomputes after this pause [ms]. */
+const SECTION_DEBOUNCE_MS = 300;
+let sectionTyping = 0;
 const teaching = { lift: null, liftMach: null, section: null, liftMs: null, sectionMs: null };
 
 function teachingError(text) {
@@ -1465,14 +1484,19 @@ function teachingStatus() {
   ui.teachingStatus.textContent = `C′(k) (${LD_POINTS} k values): ${ms(teaching.liftMs)} · section against σ (${SECTION_POINTS} phases): ${ms(teaching.sectionMs)} (in the worker)`;
 }
 
-/** New case: the section selector lists the blade's stations (default: the one nearest 0.75 R). */
-function teachingCase(info) {
+/**
+ * New case: the section selector lists the radii of the aerodynamic strips the section plot uses
+ * (`section_radii`, so that the selector and the plot title name the same radius; the blade's
+ * stations for a case without a cascade); default: the one nearest 0.75 R.
+ */
+function teachingCase(info, stripRadii) {
   ui.secRadius.replaceChildren();
-  const radii = info.station_radii_m;
-  const tip = radii.length ? radii[radii.length - 1] : 1;
+  const radii = stripRadii?.length ? stripRadii : info.station_radii_m;
+  const stations = info.station_radii_m;
+  const tip = stations.length ? stations[stations.length - 1] : 1;
   let best = 0;
   radii.forEach((r, i) => {
-    ui.secRadius.add(new Option(`${r.toFixed(3)} m (r/R ${(r / tip).toFixed(2)})`, String(r)));
+    ui.secRadius.add(new Option(`r = ${r.toFixed(3)} m (r/R ${(r / tip).toFixed(2)})`, String(r)));
     if (Math.abs(r - 0.75 * tip) < Math.abs(radii[best] - 0.75 * tip)) best = i;
   });
   const want = state.restore?.sec;
@@ -1507,11 +1531,20 @@ async function computeSection() {
   const mach = Number(ui.secMach.value), k = Number(ui.secK.value), radius = Number(ui.secRadius.value);
   const r = await chan.section("section_vs_phase", [state.source, mach, radius, k, SECTION_POINTS]);
   if (!r) return;
-  if (r.error) { teaching.section = null; teachingError(`Section coefficients: ${r.error}`); }
-  else {
+  const opt = ui.secRadius.selectedOptions[0];
+  const station = `section ${ui.secRadius.selectedIndex + 1} of ${ui.secRadius.options.length}, ${opt?.textContent ?? `r = ${radius} m`}`;
+  if (r.error) {
+    teaching.section = null;
+    teachingError(`Section coefficients at ${station}, flight Mach ${ui.secMach.value}, k ${ui.secK.value}: ${r.error}`);
+    $("section-readout").textContent = "";
+  } else {
     teaching.section = r.result;
     teaching.sectionMs = probe.teaching.sectionMs = r.ms;
     ui.teachingError.hidden = true;
+    probe.teaching.error = null;
+    const d = r.result;
+    $("section-readout").textContent = `At ${station} and flight Mach ${Number(ui.secMach.value).toFixed(2)}: M_eff = ${d.effective_mach.toFixed(3)}, ` +
+      `stagger ξ = ${d.stagger_deg.toFixed(1)}°, s/c = ${d.spacing.toFixed(2)}.`;
   }
   teachingStatus();
   scheduleDraw("section", drawSection);
@@ -1571,6 +1604,8 @@ const caseName = () => (state.info?.name || "case").replace(/[^\w.-]+/g, "_");
 const tag = (v, digits = 0) => (v < 0 ? "m" : "") + Math.abs(v).toFixed(digits);
 const sigmaTag = () => (phaseIndex() < 0 || (flutter.info?.blades ?? 1) <= 1 ? "least-stable" : `sigma${tag(flutter.sigmas[phaseIndex()] ?? 0)}`);
 const FLUTTER_TABLE = { "flutter-frequency-plot": "frequency", "flutter-damping-plot": "damping", "flutter-phase-plot": "phase" };
+/** The flutter view names of `flutter_nearest`, by canvas. */
+const FLUTTER_VIEW = { "flutter-frequency-plot": "frequency", "flutter-damping-plot": "damping", "flutter-phase-plot": "phase", "flutter-allsigma-plot": "all" };
 
 /** The CSV of what canvas `id` draws, with its file name: {name, text}, or null if it shows nothing. */
 function exportOf(id) {
@@ -1612,6 +1647,15 @@ function exportOf(id) {
       }
       meta.push(`interblade phase σ: ${phaseIndex() < 0 ? "least stable (per mode and speed the σ of largest Re p, column sigma_deg)" : `${flutter.sigmas[phaseIndex()]} deg (n = ${phaseIndex()})`}`, unitsLine);
       return { name: file(`LF${tag(sol.fiber_deg)}`, sigmaTag()), text: csv(meta, t.columns, t.rows) };
+    }
+    case "flutter-allsigma-plot": {
+      if (!sol) return null;
+      const mode = allSigmaMode(), t = pf.mode_vg_table(sol, mode, units);
+      return {
+        name: file(`LF${tag(sol.fiber_deg)}`, `mode${mode}`),
+        text: csv([...head, `fibre sweep Λ_F: ${sol.fiber_deg} deg`, `V-g/V-f table of mode ${mode} (${sol.labels[mode - 1]}) at every interblade phase σ`,
+          `units: Mach –, rotor speed ${L.rotor}, flight speed m/s, σ deg, ${L.damping_caption}, frequency ${L.frequency_of_root}`], t.columns, t.rows),
+      };
     }
     case "tailoring-plot": {
       const rows = [];
@@ -1681,6 +1725,7 @@ function bundle() {
 const REDRAW = {
   "fiber-plot": () => drawFiber(), "campbell-plot": () => drawCampbell(),
   "flutter-frequency-plot": () => drawFlutterPlot(0), "flutter-damping-plot": () => drawFlutterPlot(1), "flutter-phase-plot": () => drawFlutterPlot(2),
+  "flutter-allsigma-plot": () => drawFlutterPlot(3),
   "tailoring-plot": () => drawMap(), "shapes-plot": () => drawShapes(anim.on ? anim.scale : 1), "lift-deficiency-plot": () => drawLift(), "section-plot": () => drawSection(),
 };
 /** PNG exports are drawn at (at least) twice the on-screen CSS size, for slides. */
@@ -1748,7 +1793,48 @@ function plotPoint(c, e) {
   const px = (e.clientX - rect.left) * c.width / rect.width, py = (e.clientY - rect.top) * c.height / rect.height;
   const [l, r, t, b, x0, x1, y0, y1] = k;
   if (px < l || px > r || py < t || py > b) return null;
-  return { x: x0 + (px - l) / (r - l) * (x1 - x0), y: y1 - (py - t) / (b - t) * (y1 - y0) };
+  return { x: x0 + (px - l) / (r - l) * (x1 - x0), y: y1 - (py - t) / (b - t) * (y1 - y0), pxPerX: (r - l) / (x1 - x0), pxPerY: (b - t) / (y1 - y0) };
+}
+
+/** The core's reading of a pointer on a flutter plot: the nearest drawn point and operating point (`flutter_nearest`). */
+function flutterPointer(c, pt) {
+  const sol = flutter.solution;
+  if (!sol || !FLUTTER_VIEW[c.id] || !pt) return null;
+  try {
+    return pf.flutter_nearest(sol, { view: FLUTTER_VIEW[c.id], phase: phaseIndex(), mode: allSigmaMode(), x_axis: xAxis(),
+      speed_index: Number(ui.speed.value), x: pt.x, y: pt.y, px_per_x: pt.pxPerX, px_per_y: pt.pxPerY }, units);
+  } catch (e) { flutterError(`Reading the plot failed: ${message(e)}`); return null; }
+}
+
+/** A click on a flutter plot: the operating point nearest the abscissa (the σ plot: the nearest σ). */
+function flutterClick(c, e) {
+  const a = flutterPointer(c, plotPoint(c, e));
+  if (!a) return;
+  if (c.id === "flutter-phase-plot") {
+    const b = Math.max(1, flutter.info?.blades ?? 1);
+    if (ui.phase.disabled || !a.nearest) return;
+    ui.phase.value = String(Math.round(a.nearest.sigma_deg * b / 360) % b);
+    onPhaseInput();
+    return;
+  }
+  if (a.speed_index_at == null || ui.speed.disabled) return;
+  ui.speed.value = String(a.speed_index_at);
+  onSpeedInput();
+}
+
+/** Hover text of a flutter plot: the nearest curve's mode, σ, abscissa and value. */
+function flutterHoverText(c, pt) {
+  const a = flutterPointer(c, pt), n = a?.nearest;
+  if (!n) return null;
+  probe.lastNearest = { id: c.id, ...n };
+  const L = unitLabels, f = (v) => (Math.abs(v) >= 100 ? v.toFixed(0) : Math.abs(v) >= 1 ? v.toFixed(2) : v.toPrecision(3));
+  const p = flutter.info.line[n.speed_index];
+  const where = c.id === "flutter-phase-plot" ? `at M ${p.mach.toFixed(3)}`
+    : xAxis() === "mach" ? `M ${n.x.toFixed(3)}` : xAxis() === "speed" ? `V ${n.x.toFixed(1)} m/s` : `${f(n.x)} ${L.rotor}`;
+  const sym = c.id === "flutter-frequency-plot" ? L.frequency_symbol : L.damping_symbol;
+  const b = Math.max(1, flutter.info.blades);
+  return `mode ${n.mode} (${n.label})${b > 1 ? ` · σ ${n.sigma_deg.toFixed(1).replace(/\.0$/, "")}°` : ""} · ${where} · ${sym} ${f(n.value)}${n.converged ? "" : " (not converged)"}` +
+    (c.id === "flutter-phase-plot" ? " · click: set σ" : " · click: set the operating point");
 }
 
 /** A click on the tailoring map sets the fibre slider and the phase slider to that cell. */
@@ -1772,6 +1858,8 @@ function hover(c, e) {
     const { fib, j, row } = mapCell(x, y);
     if (fib == null || !row || row.sigma_deg[j] == null) { text = fib == null ? "" : `Λ_F = ${fib}°: pending`; }
     else { const m = row.onset_mach[j]; text = `Λ_F = ${fib}°, σ = ${row.sigma_deg[j]}°: ${m == null ? "no flutter in the range" : `onset M ${m.toFixed(3)} (mode ${row.onset_mode?.[j]})`} · click: set Λ_F and σ`; }
+  } else if (FLUTTER_VIEW[c.id] && flutter.solution) {
+    text = flutterHoverText(c, pt);
   } else {
     const L = unitLabels, rotor = L.rotor_symbol;
     const xl = { "fiber-plot": "Λ_F [deg]", "campbell-plot": rotor, "flutter-phase-plot": "σ [deg]", "section-plot": "σ [deg]" }[c.id] ??
@@ -1850,12 +1938,19 @@ async function main() {
   ui.phase.addEventListener("input", onPhaseInput);
   ui.speed.addEventListener("input", onSpeedInput);
   ui.mapPlot.addEventListener("click", mapClick);
+  for (const c of [ui.freqPlot, ui.dampPlot, ui.phasePlot, ui.allSigmaPlot]) c.addEventListener("click", (e) => flutterClick(c, e));
+  ui.allSigmaMode.addEventListener("change", () => scheduleDraw("flutter3", () => drawFlutterPlot(3)));
   for (const r of document.querySelectorAll("input[name=x-axis]")) r.addEventListener("change", () => { flutter.autoAxis = false; redrawFlutter("x"); });
   for (const r of document.querySelectorAll("input[name=u-rotor], input[name=u-freq], input[name=u-damp]")) r.addEventListener("change", onUnitsChange);
   ui.animate.addEventListener("change", () => { setAnimation(ui.animate.checked); updateHash(); });
   ui.ldMach.addEventListener("input", onLdMachInput);
   ui.ldLog.addEventListener("change", () => { scheduleDraw("lift", drawLift); updateHash(); });
-  for (const el of [ui.secRadius, ui.secMach, ui.secK]) el.addEventListener("change", () => { computeSection(); updateHash(); });
+  for (const el of [ui.secRadius, ui.secMach, ui.secK]) el.addEventListener("change", () => { clearTimeout(sectionTyping); computeSection(); updateHash(); });
+  // While typing: the section follows, debounced (the channel drops superseded results anyway).
+  for (const el of [ui.secMach, ui.secK]) el.addEventListener("input", () => {
+    clearTimeout(sectionTyping);
+    sectionTyping = setTimeout(() => { computeSection(); updateHash(); }, SECTION_DEBOUNCE_MS);
+  });
   ui.secParts.addEventListener("change", () => { scheduleDraw("section", drawSection); updateHash(); });
   window.addEventListener("resize", onResize);
   window.addEventListener("hashchange", async () => {

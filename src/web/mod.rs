@@ -449,6 +449,70 @@ pub fn flutter_table(solution: JsValue, plot: &str, phase: i32, speed_index: u32
     to_js(&t)
 }
 
+/// Draw the damping of mode `mode` (1-based) against Mach/rpm/speed with one curve per σ (paper
+/// Figs. 12–13), the operating point `speed_index` marked.
+#[wasm_bindgen]
+pub fn draw_damping_all_phases(canvas_id: &str, solution: JsValue, mode: u32, x_axis_name: &str, speed_index: i32, units: JsValue) -> Result<(), JsError> {
+    let sol: Solution = from_js(solution, "flutter solution")?;
+    let r = (mode as usize).checked_sub(1).ok_or_else(|| JsError::new("mode numbers start at 1"))?;
+    plot::damping_all_phases(canvas_id, &sol, r, x_axis(x_axis_name)?, speed_index, units_of(units)?).map_err(err)
+}
+
+/// The per-mode V-g/V-f table of mode `mode` (1-based): per σ and operating point the flight speed,
+/// damping and frequency in the display `units` (`{columns, rows}`).
+#[wasm_bindgen]
+pub fn mode_vg_table(solution: JsValue, mode: u32, units: JsValue) -> Result<JsValue, JsError> {
+    let sol: Solution = from_js(solution, "flutter solution")?;
+    let r = (mode as usize).checked_sub(1).filter(|r| *r < sol.labels.len()).ok_or_else(|| JsError::new(&format!("mode {mode} out of range")))?;
+    to_js(&plot::mode_vg_table(&sol, r, units_of(units)?))
+}
+
+/// A hover or click on a flutter plot (`flutter_nearest`).
+#[derive(Debug, Deserialize)]
+struct PointerQuery {
+    /// "frequency", "damping", "phase" or "all" (the all-σ view of `mode`).
+    view: String,
+    /// Phase index of the plot (negative: least stable).
+    phase: i32,
+    /// Mode of the all-σ view (1-based).
+    #[serde(default)]
+    mode: usize,
+    x_axis: String,
+    speed_index: usize,
+    /// The pointer in plot units and the plot's scale [backing pixels per unit].
+    x: f64,
+    y: f64,
+    px_per_x: f64,
+    px_per_y: f64,
+}
+
+/// What the pointer is over on a flutter plot: `{nearest, speed_index_at}`, the drawn point
+/// nearest the pointer (`plot::Nearest`: mode, label, σ, abscissa, value in the display units) and
+/// the operating point nearest its abscissa (for a click).
+#[wasm_bindgen]
+pub fn flutter_nearest(solution: JsValue, query: JsValue, units: JsValue) -> Result<JsValue, JsError> {
+    let sol: Solution = from_js(solution, "flutter solution")?;
+    let q: PointerQuery = from_js(query, "pointer query")?;
+    let u = units_of(units)?;
+    let choice = phase_choice(&sol, q.phase)?;
+    let view = match q.view.as_str() {
+        "frequency" => plot::FlutterView::Frequency,
+        "damping" => plot::FlutterView::Damping,
+        "phase" => plot::FlutterView::Phase,
+        "all" => plot::FlutterView::AllPhases(q.mode.saturating_sub(1)),
+        o => return Err(JsError::new(&format!("flutter view must be frequency, damping, phase or all, got “{o}”"))),
+    };
+    let x = x_axis(&q.x_axis)?;
+    #[derive(Serialize)]
+    struct Answer {
+        nearest: Option<plot::Nearest>,
+        speed_index_at: Option<usize>,
+    }
+    let nearest = plot::nearest(&sol, view, choice, x, q.speed_index, u, (q.x, q.y), (q.px_per_x, q.px_per_y));
+    let speed_index_at = if view == plot::FlutterView::Phase { None } else { plot::speed_index_at(&sol, x, u, q.x) };
+    to_js(&Answer { nearest, speed_index_at })
+}
+
 /// The case `source` as pretty JSON with its fibre sweep set to `fiber_deg` [deg] (a case built of
 /// one material; others unchanged): "download case" and the JSON bundle give what the page shows.
 #[wasm_bindgen]
@@ -475,6 +539,22 @@ pub fn lift_deficiency(machs: Vec<f64>, k_min: f64, k_max: f64, points: usize) -
 pub fn section_vs_phase(source: &str, mach: f64, radius_m: f64, k: f64, points: usize) -> Result<JsValue, JsError> {
     let c = load(source)?;
     to_js(&studies::section_vs_phase(&c, mach, radius_m, k, points).map_err(err)?)
+}
+
+/// The radii [m] of the aerodynamic strips the section plot uses (`section_vs_phase` takes the
+/// strip nearest the radius asked for), at the top of the operating line: the page's section
+/// selector lists these, so that it and the plot title name the same radius. Empty for a case
+/// without a cascade (a fixed wing, a structural benchmark).
+#[wasm_bindgen]
+pub fn section_radii(source: &str) -> Result<Vec<f64>, JsError> {
+    let c = load(source)?;
+    if !c.is_rotating() || !c.has_aerodynamics() {
+        return Ok(Vec::new());
+    }
+    let Some(top) = operating_line(&c).pop() else { return Ok(Vec::new()) };
+    let model = crate::structure::BladeModel::from_case(&c, c.blade.fiber_deg).map_err(err)?;
+    let (strips, _) = crate::flutter::aero_table::strips_at(&c, &model, &top).map_err(err)?;
+    Ok(strips.iter().map(|s| s.radius).collect())
 }
 
 pub(crate) type LiftDeficiencyData = studies::LiftDeficiency;

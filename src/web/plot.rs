@@ -985,6 +985,7 @@ pub fn section_vs_phase(id: &str, d: &SectionData, parts: &str) -> R<()> {
         "Section r = {:.3} m: M_eff {:.2}, k {:.2}, stagger {:.0}°, s/c {:.2}",
         d.radius, d.effective_mach, d.reduced_frequency, d.stagger_deg, d.spacing
     );
+    note(id, &title);
     let keys: Vec<f64> = (0..=8).map(|j| -180.0 + 45.0 * j as f64).collect();
     let mut chart = ChartBuilder::on(&root)
         .caption(title, font(14.0, s, &INK))
@@ -1489,5 +1490,248 @@ pub fn tailoring_map(id: &str, rows: &[TailoringRowData], fibers: &[f64], sigmas
     bar.draw(&Rectangle::new([(x0, ly + px(40.0, s)), (x0 + px(12.0, s), ly + px(52.0, s))], INK.stroke_width(2))).map_err(de)?;
     bar.draw(&Text::new("setting", (x0 + px(16.0, s), ly + px(40.0, s)), font(11.0, s, &INK))).map_err(de)?;
     let _ = bw;
+    root.present().map_err(de)
+}
+
+// ---- reading the flutter plots: nearest curve, all σ of one mode (paper Figs. 12–13) ---------------
+
+/// A flutter plot the pointer can be over.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum FlutterView {
+    /// Frequency against the abscissa (at the σ choice).
+    Frequency,
+    /// Damping against the abscissa (at the σ choice).
+    Damping,
+    /// Damping against σ at one operating point.
+    Phase,
+    /// Damping of mode r (0-based) against the abscissa, one curve per σ.
+    AllPhases(usize),
+}
+
+/// The drawn point nearest the pointer: its mode (1-based) and label, σ, abscissa and value in the
+/// display units, operating point and convergence.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct Nearest {
+    pub mode: usize,
+    pub label: String,
+    pub sigma_deg: f64,
+    pub x: f64,
+    pub value: f64,
+    pub speed_index: usize,
+    pub converged: bool,
+}
+
+/// One drawn point of a flutter view: (x, y, σ [deg], speed index, converged).
+type ViewPoint = (f64, f64, f64, usize, bool);
+
+/// The curves of flutter view `view` as drawn (display units): (mode index, points).
+fn view_curves(sol: &Solution, view: FlutterView, choice: Option<usize>, x: XAxis, speed_index: usize, u: Units) -> Vec<(usize, Vec<ViewPoint>)> {
+    let Some(first) = sol.phases.first() else { return Vec::new() };
+    let line = |pick_root: &dyn Fn(usize) -> Option<(SolutionRoot, f64)>, q: Quantity| -> Vec<ViewPoint> {
+        first
+            .speeds
+            .iter()
+            .enumerate()
+            .filter_map(|(i, sp)| {
+                let (root, sigma) = pick_root(i)?;
+                let y = match q {
+                    Quantity::Frequency => u.frequency(root.frequency_hz),
+                    Quantity::Damping => u.damping(&root),
+                };
+                Some((x_of(x, sp.speed_m_s, sp.mach, sp.rpm, u), y, sigma, i, root.converged))
+            })
+            .collect()
+    };
+    match view {
+        FlutterView::Frequency | FlutterView::Damping => {
+            let q = if view == FlutterView::Frequency { Quantity::Frequency } else { Quantity::Damping };
+            (0..sol.labels.len()).map(|r| (r, line(&|i| pick(sol, choice, i, r).map(|(a, b)| (a.clone(), b)), q))).collect()
+        }
+        FlutterView::Phase => (0..sol.labels.len())
+            .map(|r| {
+                let pts = sol
+                    .phases
+                    .iter()
+                    .filter_map(|ph| {
+                        let root = ph.speeds.get(speed_index)?.roots.get(r)?;
+                        Some((ph.sigma_deg, u.damping(root), ph.sigma_deg, speed_index, root.converged))
+                    })
+                    .collect();
+                (r, pts)
+            })
+            .collect(),
+        FlutterView::AllPhases(r) => sol
+            .phases
+            .iter()
+            .enumerate()
+            .map(|(n, _)| (r, line(&|i| pick(sol, Some(n), i, r).map(|(a, b)| (a.clone(), b)), Quantity::Damping)))
+            .collect(),
+    }
+}
+
+/// The drawn point of `view` nearest the pointer at (`at_x`, `at_y`) in plot units, measured in
+/// pixels (`px_per_x`, `px_per_y`): the curve is chosen by its distance to the pointer (segments
+/// between drawn points), the point reported is the nearer end of that segment.
+#[allow(clippy::too_many_arguments)] // the page's hover query, flattened by the caller
+pub fn nearest(sol: &Solution, view: FlutterView, choice: Option<usize>, x: XAxis, speed_index: usize, u: Units, at: (f64, f64), px_per: (f64, f64)) -> Option<Nearest> {
+    let (ax, ay) = (at.0 * px_per.0, at.1 * px_per.1);
+    let mut best: Option<(f64, usize, ViewPoint)> = None;
+    let mut consider = |d: f64, r: usize, p: ViewPoint| {
+        if d.is_finite() && best.as_ref().is_none_or(|b| d < b.0) {
+            best = Some((d, r, p));
+        }
+    };
+    for (r, pts) in view_curves(sol, view, choice, x, speed_index, u) {
+        let pts: Vec<ViewPoint> = pts.into_iter().filter(|p| p.0.is_finite() && p.1.is_finite()).collect();
+        for (k, p) in pts.iter().enumerate() {
+            let (px_, py_) = (p.0 * px_per.0, p.1 * px_per.1);
+            consider(((px_ - ax).powi(2) + (py_ - ay).powi(2)).sqrt(), r, *p);
+            if let Some(q) = pts.get(k + 1) {
+                let (qx, qy) = (q.0 * px_per.0, q.1 * px_per.1);
+                let (dx, dy) = (qx - px_, qy - py_);
+                let len2 = dx * dx + dy * dy;
+                if len2 > 0.0 {
+                    let t = (((ax - px_) * dx + (ay - py_) * dy) / len2).clamp(0.0, 1.0);
+                    let d = ((px_ + t * dx - ax).powi(2) + (py_ + t * dy - ay).powi(2)).sqrt();
+                    consider(d, r, if t < 0.5 { *p } else { *q });
+                }
+            }
+        }
+    }
+    best.map(|(_, r, p)| Nearest {
+        mode: r + 1,
+        label: sol.labels.get(r).cloned().unwrap_or_default(),
+        sigma_deg: p.2,
+        x: p.0,
+        value: p.1,
+        speed_index: p.3,
+        converged: p.4,
+    })
+}
+
+/// The operating point whose abscissa is nearest `at_x` (a click on a flutter plot).
+pub fn speed_index_at(sol: &Solution, x: XAxis, u: Units, at_x: f64) -> Option<usize> {
+    let first = sol.phases.first()?;
+    first
+        .speeds
+        .iter()
+        .enumerate()
+        .map(|(i, sp)| (i, (x_of(x, sp.speed_m_s, sp.mach, sp.rpm, u) - at_x).abs()))
+        .filter(|p| p.1.is_finite())
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+        .map(|p| p.0)
+}
+
+/// The per-mode V-g/V-f table (NASTRAN style) of mode `r` (0-based): per σ and operating point,
+/// Mach, rotor speed, flight speed, σ, the damping and the frequency in the display units.
+pub fn mode_vg_table(sol: &Solution, r: usize, u: Units) -> Table {
+    let rotating = sol.phases.first().is_some_and(|ph| ph.speeds.iter().any(|sp| sp.rpm > 0.0));
+    let mut columns = vec!["mach".to_string()];
+    if rotating {
+        columns.push(u.rotor_column().to_string());
+    }
+    columns.extend(["speed_m_s", "sigma_deg"].map(String::from));
+    columns.push(u.damping_column().to_string());
+    columns.push(u.frequency_column().to_string());
+    columns.push("converged".to_string());
+    let mut rows = Vec::new();
+    for ph in &sol.phases {
+        for sp in &ph.speeds {
+            let Some(root) = sp.roots.get(r) else { continue };
+            let mut row = vec![num(sp.mach)];
+            if rotating {
+                row.push(num(u.rotor(sp.rpm)));
+            }
+            row.extend([num(sp.speed_m_s), num(ph.sigma_deg), num(u.damping(root)), num(u.frequency(root.frequency_hz)), root.converged.into()]);
+            rows.push(row);
+        }
+    }
+    Table { columns, rows }
+}
+
+/// Damping of mode `r` (0-based) against Mach/rpm/speed with one curve per σ (paper Figs. 12–13):
+/// the "least stable" curves of the damping plot jump between these.
+pub fn damping_all_phases(id: &str, sol: &Solution, r: usize, x: XAxis, speed_index: i32, u: Units) -> R<()> {
+    if r >= sol.labels.len() {
+        return Err(format!("mode {} out of range (1 … {})", r + 1, sol.labels.len()));
+    }
+    let (root, s) = open(id)?;
+    let curves: Vec<Vec<(f64, f64, bool)>> = view_curves(sol, FlutterView::AllPhases(r), None, x, 0, u)
+        .into_iter()
+        .map(|(_, pts)| pts.into_iter().map(|p| (p.0, p.1, p.4)).collect())
+        .collect();
+    let xs: Vec<f64> = curves.iter().flatten().map(|p| p.0).filter(|v| v.is_finite()).collect();
+    let (mut x0, mut x1) = (xs.iter().copied().fold(f64::INFINITY, f64::min), xs.iter().copied().fold(f64::NEG_INFINITY, f64::max));
+    if !(x0.is_finite() && x1.is_finite()) {
+        (x0, x1) = (0.0, 1.0);
+    }
+    if x1 <= x0 {
+        x1 = x0 + 1.0;
+    }
+    let ys: Vec<f64> = curves.iter().flatten().map(|p| p.1).filter(|v| v.is_finite()).collect();
+    let lo = ys.iter().copied().fold(0.0_f64, f64::min);
+    let hi = ys.iter().copied().fold(0.0_f64, f64::max);
+    let span = (hi - lo).max(1e-6);
+    let (y0, y1) = (lo - 0.06 * span, hi + 0.12 * span);
+    let dxd = x_decimals(x, x1 - x0);
+    let dy = decimals(span.max(hi.abs()).max(lo.abs()));
+    let fx = move |v: &f64| format!("{v:.dxd$}");
+    let fy = move |v: &f64| format!("{v:.dy$}");
+    let label = &sol.labels[r];
+    let title = format!("Mode {} ({label}) at every σ, Λ_F = {:.0}°", r + 1, sol.fiber_deg);
+    note(id, &title);
+    note(id, x_desc(x, u));
+    note(id, u.damping_desc());
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, font(15.0, s, &INK))
+        .margin_top(px(6.0, s))
+        .margin_left(px(8.0, s))
+        .margin_bottom(px(6.0, s))
+        .margin_right(px(58.0, s))
+        .x_label_area_size(px(42.0, s))
+        .y_label_area_size(px(58.0, s))
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(de)?;
+    chart
+        .configure_mesh()
+        .x_desc(x_desc(x, u))
+        .y_desc(u.damping_desc())
+        .house_style(12.0, s)
+        .x_labels(7)
+        .y_labels(7)
+        .x_label_formatter(&fx)
+        .y_label_formatter(&fy)
+        .draw()
+        .map_err(de)?;
+    remember(id, &chart);
+    let thin = s.round().max(1.0) as u32;
+    let width = (2.0 * s).round().max(1.0) as u32;
+    chart.draw_series(LineSeries::new([(x0, 0.0), (x1, 0.0)], ZERO.stroke_width(width))).map_err(de)?;
+    let text = u.labels().damping_unstable;
+    note(id, text);
+    let (zx, zy) = chart.backend_coord(&(x0, y0));
+    root.draw(&Text::new(text, (zx + px(4.0, s), zy - px(4.0, s)), font(11.0, s, &ZERO).pos(Pos::new(HPos::Left, VPos::Bottom)))).map_err(de)?;
+    if let Some(sp) = sol.phases.first().and_then(|ph| usize::try_from(speed_index).ok().and_then(|i| ph.speeds.get(i))) {
+        let xv = x_of(x, sp.speed_m_s, sp.mach, sp.rpm, u);
+        chart
+            .draw_series(DashedLineSeries::new([(xv, y0), (xv, y1)], px(5.0, s), px(4.0, s), SELECTED.stroke_width(thin)))
+            .map_err(de)?;
+    }
+    let labels: Vec<String> = sol.phases.iter().map(|ph| format!("σ {:.0}°", ph.sigma_deg)).collect();
+    let ends = root_curves(&mut chart, &curves, &labels, width, 2.2, s)?;
+    // The onset of this mode over all σ: the first zero crossing of its curves.
+    let onset = sol.phases.iter().filter_map(|ph| ph.onset.filter(|o| o.mode == r + 1)).min_by(|a, b| a.speed_m_s.total_cmp(&b.speed_m_s));
+    if let Some(o) = onset {
+        let xv = x_of(x, o.speed_m_s, o.mach, o.rpm, u);
+        chart.draw_series([Circle::new((xv, 0.0), px(6.0, s), MARKER.filled())]).map_err(de)?;
+        let (mx, my) = chart.backend_coord(&(xv, 0.0));
+        let right = xv > x0 + 0.55 * (x1 - x0);
+        let pos = Pos::new(if right { HPos::Right } else { HPos::Left }, VPos::Bottom);
+        let dx = if right { -px(10.0, s) } else { px(10.0, s) };
+        let text = format!("onset σ {:.0}°, M {:.3}", o.sigma_deg, o.mach);
+        note(id, &text);
+        root.draw(&Text::new(text, (mx + dx, my - px(8.0, s)), font(12.0, s, &MARKER).pos(pos))).map_err(de)?;
+    }
+    end_labels_sized(&root, ends, s, 11.0)?;
     root.present().map_err(de)
 }

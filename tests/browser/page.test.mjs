@@ -309,6 +309,65 @@ test("flutter: the phase slider, the speed selector and the abscissa redraw with
   await setInput("phase", 8, ["input"]);
 });
 
+test("reading the plots: hover names the nearest curve, a click sets the operating point, one mode at every σ", { timeout: 200_000 }, async () => {
+  await page.waitForFunction(() => window.__propflutter.flutter.solveCount > 0 && window.__propflutter.idle(), null, { timeout: 180_000 });
+  const id = "flutter-damping-plot";
+  await page.locator("#" + id).scrollIntoViewIfNeeded();
+  /** Client coordinates of plot point (x, y) on canvas `id` (the plot area of `plot_coords`). */
+  const clientOf = (id, x, y) => page.evaluate(([id, x, y]) => {
+    const c = document.getElementById(id), [l, r, t, b, x0, x1, y0, y1] = window.__propflutter.plotCoords(id), rect = c.getBoundingClientRect();
+    const px = l + (x - x0) / (x1 - x0) * (r - l), py = t + (y1 - y) / (y1 - y0) * (b - t);
+    return [rect.left + px * rect.width / c.width, rect.top + py * rect.height / c.height];
+  }, [id, x, y]);
+  // The highest drawn point of the damping plot (least stable σ): hover shows its mode, σ and value.
+  const top = await page.evaluate(() => {
+    const f = window.__propflutter, t = f.csvOf("flutter-damping-plot").split("\n").filter((l) => l && !l.startsWith("#"));
+    const cols = t[0].split(","), rows = t.slice(1).map((l) => l.split(","));
+    const d = cols.length - 2, best = rows.reduce((a, r) => (Number(r[d]) > Number(a[d]) ? r : a));
+    return { mach: Number(best[0]), mode: Number(best[cols.indexOf("mode")]), label: best[cols.indexOf("label")], sigma: Number(best[cols.indexOf("sigma_deg")]), value: Number(best[d]) };
+  });
+  const [cx, cy] = await clientOf(id, top.mach, top.value);
+  await page.mouse.move(cx - 3, cy + 3); // inside the plot area (the top point may lie on its right edge)
+  await page.waitForFunction(() => window.__propflutter.lastNearest?.id === "flutter-damping-plot", null, { timeout: 5000 });
+  const n = (await probe()).lastNearest;
+  assert.equal(n.mode, top.mode);
+  assert.ok(Math.abs(n.value - top.value) <= 1e-5 * Math.max(1, Math.abs(top.value)), `nearest value ${n.value} vs ${top.value}`);
+  assert.equal(n.sigma_deg, top.sigma);
+  const tip = await page.locator("#tooltip").textContent();
+  assert.ok(tip.startsWith(`mode ${top.mode} (${top.label}) · σ ${String(top.sigma)}°`), tip);
+  assert.match(tip, /· M \d\.\d{3} · Re p \[1\/s\] -?[\d.]+/);
+  // A click moves the operating point to the nearest speed (no solve).
+  const before = await flutterProbe();
+  const line = await page.evaluate(() => { const t = window.__propflutter.csvOf("flutter-frequency-plot").split("\n").filter((l) => l && !l.startsWith("#")); return [...new Set(t.slice(1).map((l) => Number(l.split(",")[0])))]; });
+  const k = 5;
+  const y = (await page.evaluate((id) => window.__propflutter.plotCoords(id), id));
+  const [kx, ky] = await clientOf(id, line[k], 0.5 * (y[6] + y[7]));
+  await page.mouse.click(kx, ky);
+  await page.waitForFunction((k) => document.getElementById("speed").value === String(k), k, { timeout: 5000 });
+  assert.match(await page.locator("#speed-value").textContent(), new RegExp(`^M ${line[k].toFixed(3)}`));
+  await page.waitForFunction(() => window.__propflutter.idle());
+  assert.equal((await flutterProbe()).solveCount, before.solveCount, "a click re-solved");
+  // One mode at every σ (Figs. 12–13): one curve per σ, its V-g/V-f table as CSV.
+  await page.locator("#flutter-allsigma-plot").scrollIntoViewIfNeeded();
+  const blades = await page.evaluate(() => Number(document.getElementById("phase").max));
+  assert.ok(await page.locator("#allsigma-mode").isEnabled());
+  await page.selectOption("#allsigma-mode", "2");
+  await page.waitForFunction(() => window.__propflutter.plotTexts("flutter-allsigma-plot").some((t) => /^Mode 2 \(\w+\) at every σ, Λ_F = -?\d+°$/.test(t)), null, { timeout: 5000 });
+  const vg = await page.evaluate(() => window.__propflutter.csvOf("flutter-allsigma-plot"));
+  const vrows = vg.split("\n").filter((l) => l && !l.startsWith("#"));
+  assert.equal(vrows[0], "mach,rotor_speed_rpm,speed_m_s,sigma_deg,re_p_per_s,frequency_hz,converged");
+  assert.equal(vrows.length - 1, blades * line.length);
+  assert.match(vg, /# V-g\/V-f table of mode 2 \(\w+\) at every interblade phase σ/);
+  assert.equal(new Set(vrows.slice(1).map((l) => l.split(",")[3])).size, blades);
+  // Hover on the all-σ view names a σ; a click there also sets the operating point.
+  const b = await page.locator("#flutter-allsigma-plot").boundingBox();
+  await page.mouse.move(b.x + b.width * 0.6, b.y + b.height * 0.5);
+  await page.waitForFunction(() => window.__propflutter.lastNearest?.id === "flutter-allsigma-plot", null, { timeout: 5000 });
+  assert.equal((await probe()).lastNearest.mode, 2);
+  assert.match(await page.locator("#tooltip").textContent(), /^mode 2 \(\w+\) · σ \d+(\.\d)?° · M /);
+  await page.mouse.move(0, 0);
+});
+
 test("teaching panel: C′(k) and the section coefficients against σ are drawn and follow their inputs", async () => {
   const t0 = await page.evaluate(() => ({ ...window.__propflutter.teaching }));
   assert.equal(t0.error, null, `teaching panel error: ${t0.error}`);
@@ -332,6 +391,29 @@ test("teaching panel: C′(k) and the section coefficients against σ are drawn 
   await page.locator("#sec-parts").selectOption("abs");
   await setInput("sec-k", 0.2, ["change"]);
   await setInput("ld-mach", 0.5, ["input"]);
+});
+
+test("teaching panel: the Mach inputs, M_eff and stagger explained; selector and title agree; errors name the section; typing updates", { timeout: 60_000 }, async () => {
+  await page.locator("#teaching-title").scrollIntoViewIfNeeded();
+  assert.match(await page.locator("#teaching-explain").textContent(), /Two Mach numbers\..*isolated airfoil.*flight Mach.*M_eff = M₀ cos Λ.*stagger.*s\/c/s);
+  const n = await page.locator("#sec-radius option").count();
+  assert.ok(n >= 3);
+  await page.selectOption("#sec-radius", { index: 2 });
+  const r = (await page.locator("#sec-radius option:checked").textContent()).match(/^r = (\d+\.\d{3}) m \(r\/R \d\.\d\d\)$/)[1];
+  await page.waitForFunction((r) => window.__propflutter.plotTexts("section-plot").some((t) => t.startsWith(`Section r = ${r} m:`)), r, { timeout: 30_000 });
+  assert.match(await page.locator("#section-readout").textContent(),
+    new RegExp(`^At section 3 of ${n}, r = ${r} m \\(r/R [\\d.]+\\) and flight Mach \\d\\.\\d\\d: M_eff = \\d\\.\\d{3}, stagger ξ = -?\\d+\\.\\d°, s/c = \\d+\\.\\d\\d\\.$`));
+  // Typing (input events, no change) updates the section, debounced.
+  const before = (await probe()).teaching.sectionDrawCount;
+  await page.locator("#sec-mach").fill("0.6");
+  await page.waitForFunction((n) => window.__propflutter.teaching.sectionDrawCount > n && /flight Mach 0\.60:/.test(document.getElementById("section-readout").textContent), before, { timeout: 30_000 });
+  // An error names the selected section.
+  await page.locator("#sec-k").fill("-1");
+  await page.locator("#teaching-error").waitFor({ state: "visible", timeout: 30_000 });
+  assert.match(await page.locator("#teaching-error").textContent(), new RegExp(`^Section coefficients at section 3 of ${n}, r = ${r} m .*: invalid input \`k\``));
+  await page.locator("#sec-k").fill("0.2");
+  await page.locator("#sec-mach").fill("0.8");
+  await page.locator("#teaching-error").waitFor({ state: "hidden", timeout: 30_000 });
 });
 
 test("keyboard ArrowRight on the fibre slider redraws both plots", async () => {
@@ -480,7 +562,7 @@ test("units: rad/s, damping ratio and hover read-outs", async () => {
   const b2 = await page.locator("#flutter-damping-plot").boundingBox();
   await page.mouse.move(b2.x + b2.width * 0.5, b2.y + b2.height * 0.5);
   await page.locator("#tooltip").waitFor({ state: "visible", timeout: 5000 });
-  assert.match(await page.locator("#tooltip").textContent(), /^M \d\.\d+ · ζ -?[\d.e-]+$/);
+  assert.match(await page.locator("#tooltip").textContent(), /^mode \d \(\w+\) · σ \d+(\.\d)?° · M \d\.\d+ · ζ -?[\d.e-]+/);
   await page.locator("#tailoring-plot").scrollIntoViewIfNeeded();
   const b3 = await page.locator("#tailoring-plot").boundingBox();
   await page.mouse.move(b3.x + b3.width * 0.4, b3.y + b3.height * 0.4);
@@ -877,7 +959,7 @@ test("an invalid case shows the core's message in the error box, not an exceptio
   assert.equal(line, expected);
   // The old plots are marked stale, visibly, on every canvas.
   assert.equal((await probe()).stale, true);
-  assert.equal(await page.locator(".stale-badge:visible").count(), 9);
+  assert.equal(await page.locator(".stale-badge:visible").count(), await page.locator("figure canvas").count());
   assert.equal(await page.locator("figure:has(#flutter-damping-plot) .stale-badge").textContent(), "stale: showing the last valid case");
   // A missing comma (after the non-ASCII description): the core's line and column, selected in the editor.
   const lines = JSON.stringify({ ...bad, blade: { ...bad.blade, stations: bad.blade.stations.map((s) => ({ ...s, chord: 0.11 })) } }, null, 2).split("\n");
