@@ -38,6 +38,7 @@ const ui = {
   modelPanel: $("model-panel"), mPitch: $("m-pitch"), mAir: $("m-air"), mRho: $("m-rho"), mA: $("m-a"), mAltitude: $("m-altitude"),
   mP0: $("m-p0"), mT0: $("m-t0"), mFixed: $("m-fixed"), mAlt: $("m-alt"), mTunnel: $("m-tunnel"),
   freqPlot: $("flutter-frequency-plot"), dampPlot: $("flutter-damping-plot"), phasePlot: $("flutter-phase-plot"),
+  allSigmaPlot: $("flutter-allsigma-plot"), allSigmaMode: $("allsigma-mode"),
   // tailoring map, mode shapes
   mapPlot: $("tailoring-plot"), mapProgress: $("map-progress"), mapProgressText: $("map-progress-text"),
   shapesPlot: $("shapes-plot"), animate: $("animate"), shapesNote: $("shapes-note"),
@@ -45,9 +46,13 @@ const ui = {
   ldMach: $("ld-mach"), ldMachValue: $("ld-mach-value"), ldLog: $("ld-log"),
   secRadius: $("sec-radius"), secMach: $("sec-mach"), secK: $("sec-k"), secParts: $("sec-parts"),
   liftPlot: $("lift-deficiency-plot"), sectionPlot: $("section-plot"), teachingError: $("teaching-error"), teachingStatus: $("teaching-status"),
+  // design what-if form
+  design: $("design"), designForm: $("design-form"), dChord: $("d-chord"), dThick: $("d-thick"), dSweep: $("d-sweep"),
+  dBlades: $("d-blades"), dJ: $("d-j"), dPitch: $("d-pitch"), dMachMin: $("d-mach-min"), dMachMax: $("d-mach-max"),
+  dMaterial: $("d-material"), dCustom: $("d-custom"), dMaterialSource: $("d-material-source"), dReset: $("d-reset"), designError: $("design-error"),
   exportJson: $("export-json"), exportCsv: $("export-csv"), tooltip: $("tooltip"),
 };
-const ALL_CANVASES = () => [ui.fiberPlot, ui.campbellPlot, ui.freqPlot, ui.dampPlot, ui.phasePlot, ui.mapPlot, ui.shapesPlot, ui.liftPlot, ui.sectionPlot];
+const ALL_CANVASES = () => [ui.fiberPlot, ui.campbellPlot, ui.freqPlot, ui.dampPlot, ui.phasePlot, ui.allSigmaPlot, ui.mapPlot, ui.shapesPlot, ui.liftPlot, ui.sectionPlot];
 /** Captions that name units: rebuilt from the core's unit texts (`unit_labels`) whenever the units change. */
 const CAPTIONS = {
   "fiber-caption": (L) => `Natural frequencies [${L.frequency}] of the modes against fibre sweep [deg] (paper Fig. 5); the vertical line marks the slider value.`,
@@ -56,6 +61,7 @@ const CAPTIONS = {
     : `Campbell diagram at the slider's fibre sweep: frequencies [${L.frequency}] against rotor speed [${L.rotor}], with engine-order lines ${L.engine_order} (1P, 2P, …).`,
   "flutter-frequency-caption": (L) => `Frequencies ${L.frequency_of_root} of the modes along the operating line (paper Figs. 7, 10, 12).`,
   "flutter-damping-caption": (L) => `${L.damping_caption}; the red dot marks the flutter onset (Figs. 8, 11, 13).`,
+  "flutter-allsigma-caption": (L) => `${L.damping_caption} of the chosen mode against the abscissa, one curve per interblade phase σ (paper Figs. 12–13); the red dot marks the mode's onset. Its CSV is the mode's V-g/V-f table (flight speed, damping, frequency per σ).`,
   "flutter-phase-caption": (L) => `${L.damping_caption} against interblade phase σ [deg] at the chosen operating point (Fig. 9); rings mark unstable roots.`,
   "rpm-label": (L) => `Rotor speed of fibre plot and mode shapes [${L.rotor}]`,
 };
@@ -94,6 +100,7 @@ const state = {
   timing: { sweep: null, campbell: null, draw: null },
   restore: null, // settings from the URL, applied when the case is loaded
   caseLink: null, // an edited case, compressed for the link (null for a preset)
+  designBase: null, // the case (preset name or JSON) the Design form's factors apply to, once a what-if is applied
 };
 
 const message = (e) => (e instanceof Error ? e.message : String(e));
@@ -305,10 +312,13 @@ function drawFiber() {
   });
 }
 
+/** The rotor speed marked in the Campbell diagram, at which its modes are named: that of the fibre plot and the mode shapes. */
+const campbellMarker = () => (state.info?.has_material ? state.rpm : NaN);
+
 function drawCampbell() {
   timedDraw(() => {
     if (state.campbell) {
-      pf.draw_campbell(ui.campbellPlot.id, state.campbell, state.info.has_material ? state.rpm : NaN, units);
+      pf.draw_campbell(ui.campbellPlot.id, state.campbell, campbellMarker(), units);
       plotted(ui.campbellPlot.id, [...state.campbell.rpm, ...state.campbell.frequencies_hz.flat()]);
     } else if (state.modes) {
       pf.draw_modes(ui.campbellPlot.id, state.modes, "Natural frequencies at rest (fixed wing: no Campbell diagram)", units);
@@ -340,10 +350,12 @@ async function loadCase(base) {
   const info = r.result;
   if (token !== loadToken) return false;
   clearError();
+  setStale(false);
   state.base = base;
   state.source = source;
   state.info = info;
   setModelPanel(info);
+  setDesignForm(info);
   // An edited case goes into the link, compressed (the URL is written once it is ready).
   state.caseLink = null;
   showLinkNote();
@@ -383,7 +395,9 @@ async function loadCase(base) {
 
   call("case_json", [source]).then((j) => { if (token === loadToken) ui.caseJson.value = j.error ? source : j.result; });
   flutterLoad(source, info);     // the flutter workers set up the line meanwhile
-  teachingCase(info);
+  const strips = info.rotating && info.aerodynamics ? await call("section_radii", [source]) : null;
+  if (token !== loadToken) return false;
+  teachingCase(info, strips?.result);
   ui.status.textContent = `Case ${caseLabel()} · computing…`;
   busy("load", "natural frequencies…");
   const [okSweep, okCampbell] = await Promise.all([computeSweep(), computeCampbell()]);
@@ -475,8 +489,18 @@ function showCaseError(e) {
   ui.caseEditor.open = true;
   ui.caseError.hidden = false;
   ui.caseError.replaceChildren();
+  if (state.info) setStale(true);
   if (!m) { ui.caseError.textContent = text; return; }
   const [, field, msg] = m;
+  if (field === "case" && /^JSON syntax:/.test(msg)) {
+    const where = selectSyntaxError(msg);
+    const b = document.createElement("code");
+    b.className = "field";
+    b.textContent = where ?? "case";
+    ui.caseError.append("JSON syntax error at ", b, `: ${msg.replace(/^JSON syntax: /, "")} (selected in the editor)`);
+    ui.caseError.dataset.field = "case";
+    return;
+  }
   const b = document.createElement("code");
   b.className = "field";
   b.textContent = field;
@@ -492,6 +516,38 @@ function showCaseError(e) {
   }
   ui.caseError.append("Error in ", b, `${lineText}: ${msg}`);
   ui.caseError.dataset.field = field;
+}
+
+/**
+ * A JSON syntax error of the core (field `case`, "JSON syntax: … at line L column C", the column in
+ * UTF-8 bytes): select that place in the editor, from the start of the line's text to the column
+ * (a missing comma: the value after which it is missing). Returns the "line L column C" text.
+ */
+function selectSyntaxError(msg) {
+  const m = msg.match(/at line (\d+) column (\d+)/);
+  if (!m) return null;
+  const text = ui.caseJson.value, line = Number(m[1]), col = Number(m[2]);
+  let start = 0;
+  for (let l = 1; l < line && start >= 0; l++) start = text.indexOf("\n", start) + 1;
+  if (start < 0 || (line > 1 && start === 0)) return null;
+  const lineEnd = text.indexOf("\n", start) < 0 ? text.length : text.indexOf("\n", start);
+  const enc = new TextEncoder();
+  let at = start, bytes = 0;
+  while (at < lineEnd && bytes < col - 1) { const ch = String.fromCodePoint(text.codePointAt(at)); bytes += enc.encode(ch).length; at += ch.length; }
+  const lead = start + (text.slice(start, lineEnd).length - text.slice(start, lineEnd).trimStart().length);
+  ui.caseJson.focus();
+  if (at > lead) ui.caseJson.setSelectionRange(lead, at); else ui.caseJson.setSelectionRange(start, Math.max(lineEnd, start + 1));
+  const lh = parseFloat(getComputedStyle(ui.caseJson).lineHeight) || 16;
+  ui.caseJson.scrollTop = Math.max(0, (line - 3) * lh);
+  probe.syntaxAt = { line, column: col, offset: at };
+  return `line ${line} column ${col}`;
+}
+
+/** Mark every plot stale after a rejected case (they still show the last valid case); cleared by a good load. */
+function setStale(on) {
+  probe.stale = on;
+  document.body.classList.toggle("stale", on);
+  for (const b of document.querySelectorAll(".stale-badge")) b.hidden = !on;
 }
 
 // ---- events -------------------------------------------------------------------------------------
@@ -534,6 +590,7 @@ async function onRpmChange() {
   if (probe.busy) return;
   const v = pf.rotor_to_rpm(shown, units);
   state.rpm = v;
+  showRpmNote();
   probe.busy = true;
   updateHash();
   ui.status.textContent = `Case ${caseLabel()} · computing the fibre sweep at ${fmtRotor(v)}…`;
@@ -722,6 +779,145 @@ function modelText(sol) {
   return ` Model: ${pitch}; ${sol.model.air}.`;
 }
 
+// ---- Design what-if form: the core applies the edit (Case::with_design), as the Model panel's choices ----
+
+/** The form's number inputs: id → [key of the core's DesignEdit, what the field is called]. */
+const DESIGN_FIELDS = {
+  "d-chord": ["chord_scale", "Chord scale"], "d-thick": ["thickness_scale", "Thickness scale"], "d-sweep": ["sweep_scale", "Sweep scale on tan Λ"],
+  "d-blades": ["blades", "Blades B"], "d-j": ["advance_ratio", "Advance ratio J"], "d-pitch": ["pitch_075_deg", "Blade pitch β0.75"],
+  "d-mach-min": ["mach_min", "Flight Mach, start of the line"], "d-mach-max": ["mach_max", "Flight Mach, top of the line"],
+};
+const CUSTOM = "custom";
+let materials = [];
+const shortNum = (v) => String(Number(Number(v).toPrecision(6)));
+
+function fillMaterialList() {
+  materials = pf.material_list();
+  ui.dMaterial.replaceChildren(...materials.map((m) => new Option(m.name, m.key)), new Option("custom constants", CUSTOM));
+}
+
+function showMaterial() {
+  const custom = ui.dMaterial.value === CUSTOM;
+  ui.dCustom.hidden = !custom || ui.dMaterial.disabled;
+  const m = materials.find((x) => x.key === ui.dMaterial.value);
+  ui.dMaterialSource.textContent = ui.dMaterial.disabled ? "(this case gives section properties directly: no material)" :
+    m ? `Source: ${m.source}.` : "Lamina constants of your own.";
+}
+
+function setCustomConstants(c) {
+  for (const el of ui.dCustom.querySelectorAll("input")) el.value = shortNum(c[el.dataset.key] / Number(el.dataset.scale || 1));
+}
+
+/** Show the loaded case's values and the ranges the core accepts (CaseInfo.design). */
+function setDesignForm(info) {
+  const d = info.design;
+  ui.designError.hidden = true;
+  for (const id of Object.keys(DESIGN_FIELDS)) $(id).removeAttribute("aria-invalid");
+  if (!state.designBase) for (const el of [ui.dChord, ui.dThick, ui.dSweep]) el.value = "1";
+  ui.dBlades.value = String(d.blades);
+  for (const [el, v] of [[ui.dJ, d.advance_ratio], [ui.dPitch, d.pitch_075_deg], [ui.dMachMin, d.mach_min], [ui.dMachMax, d.mach_max]]) {
+    el.disabled = !d.propeller;
+    el.value = v == null ? "" : shortNum(v);
+  }
+  ui.dThick.disabled = d.thickness_scale_max == null;
+  ui.dThick.max = d.thickness_scale_max == null ? "" : String(Math.floor(d.thickness_scale_max * 100) / 100);
+  $("d-thick-range").textContent = d.thickness_scale_max == null ? "no station built of the material" : `> 0, ≤ ${(Math.floor(d.thickness_scale_max * 100) / 100).toFixed(2)} (t/c ≤ 0.5)`;
+  ui.dSweep.max = d.sweep_scale_max == null ? "" : String(Math.floor(d.sweep_scale_max * 100) / 100);
+  $("d-sweep-range").textContent = d.sweep_scale_max == null ? "≥ 0 (no swept station)" : `0 … < ${(Math.floor(d.sweep_scale_max * 100) / 100).toFixed(2)} (|Λ| < 80°)`;
+  const top = d.mach_max_limit;
+  if (top != null) ui.dMachMax.max = String(top);
+  $("d-mach-max-range").textContent = top == null ? "does not apply (fixed wing)" : `≥ the start, ≤ ${top.toFixed(3)} (M₀cos Λ < 1 at every station)`;
+  ui.dMaterial.disabled = !d.material;
+  if (d.material) {
+    ui.dMaterial.value = d.material_key ?? CUSTOM;
+    setCustomConstants(d.material);
+  }
+  showMaterial();
+}
+
+/** The form as the core's DesignEdit, or an error naming the field. */
+function designEdit() {
+  const edit = {};
+  for (const [id, [key, name]] of Object.entries(DESIGN_FIELDS)) {
+    const el = $(id);
+    if (el.disabled) continue;
+    const v = el.value.trim() === "" ? NaN : Number(el.value);
+    if (!Number.isFinite(v)) return { error: { id, text: `${name}: enter a number (got “${el.value}”)` } };
+    if (key === "blades" && !(Number.isInteger(v) && v >= 1)) return { error: { id, text: `${name}: must be a whole number ≥ 1 (got ${el.value})` } };
+    edit[key] = v;
+  }
+  if (!ui.dMaterial.disabled) {
+    const m = materials.find((x) => x.key === ui.dMaterial.value);
+    if (m) edit.material = { ...m.constants };
+    else {
+      const c = {};
+      for (const el of ui.dCustom.querySelectorAll("input")) {
+        const v = el.value.trim() === "" ? NaN : Number(el.value) * Number(el.dataset.scale || 1);
+        if (!Number.isFinite(v)) return { error: { id: el.id, text: `Material ${el.dataset.key}: enter a number (got “${el.value}”)` } };
+        c[el.dataset.key] = v;
+      }
+      edit.material = c;
+    }
+  }
+  return { edit };
+}
+
+/** The form input a core error's key belongs to (`operating.mach_max` → the top-of-line Mach field). */
+function designFieldOf(field) {
+  const m = field.match(/^blade\.material\.(\w+)$/);
+  if (m) return ui.dCustom.querySelector(`input[data-key="${m[1]}"]`)?.id ?? "d-material";
+  if (/^blade\.material/.test(field)) return "d-material";
+  if (/thickness_(scale|ratio)$/.test(field)) return "d-thick";
+  if (/sweep_(scale|deg)$/.test(field)) return "d-sweep";
+  for (const [id, [key]] of Object.entries(DESIGN_FIELDS)) if (field === key || field.endsWith("." + key)) return id;
+  return null;
+}
+
+function designError(id, text) {
+  for (const x of Object.keys(DESIGN_FIELDS)) $(x).removeAttribute("aria-invalid");
+  for (const el of ui.dCustom.querySelectorAll("input")) el.removeAttribute("aria-invalid");
+  ui.designError.textContent = text;
+  ui.designError.hidden = false;
+  ui.design.open = true;
+  probe.designError = text;
+  const el = id && $(id);
+  if (el) {
+    if (el.closest("#d-custom") && ui.dMaterial.value !== CUSTOM) { ui.dMaterial.value = CUSTOM; showMaterial(); }
+    el.setAttribute("aria-invalid", "true");
+    ui.designError.dataset.input = id;
+    el.focus();
+  } else delete ui.designError.dataset.input;
+}
+
+/** Apply the what-if: the core edits the case (apply_design); then it loads as after “Use this case”. */
+async function onDesignApply(e) {
+  e?.preventDefault();
+  if (!state.info) return;
+  const { edit, error } = designEdit();
+  if (error) { designError(error.id, error.text); return; }
+  const base = state.designBase ?? state.base;
+  const r = await call("apply_design", [base, edit]);
+  if (r.error) {
+    const m = r.error.match(/invalid input `([^`]+)`: ([\s\S]*)/);
+    const id = m ? designFieldOf(m[1]) : null;
+    const name = id && DESIGN_FIELDS[id] ? DESIGN_FIELDS[id][1] : id ? $(id).closest("label")?.textContent.trim().split(/\s{2,}|\n/)[0] : null;
+    designError(id, m ? `${name ? name + " (" + m[1] + ")" : m[1]}: ${m[2]}` : r.error);
+    return;
+  }
+  state.designBase = base;
+  probe.designError = null;
+  ui.caseJson.value = r.result;
+  if (await loadCase(r.result)) { ui.preset.value = ""; probe.designApplied = (probe.designApplied ?? 0) + 1; }
+}
+
+/** Back to the case the factors apply to. */
+async function onDesignReset() {
+  const base = state.designBase;
+  if (base == null) return;
+  state.designBase = null;
+  if (await loadCase(base)) ui.preset.value = PRESETS.includes(base) ? base : "";
+}
+
 /** Settings of the URL that do not depend on the case (units, abscissa, teaching panel). */
 function applyGlobalRestore(h) {
   if (h.rotor) setRadio("u-rotor", h.rotor);
@@ -763,6 +959,19 @@ function showRpmBox() {
   ui.rpm.value = String(units.rotor === "rpm" ? Math.round(shown) : Number(shown.toFixed(1)));
   ui.rpm.step = String(niceCeil(top / 50) || 1);
   ui.rpm.setAttribute("aria-valuetext", fmtRotor(state.rpm));
+  showRpmNote();
+}
+
+/** Warn when the rotor speed of the fibre plot lies off the case's operating line (rpm_min … rpm_max). */
+function showRpmNote() {
+  const note = $("rpm-note"), info = state.info;
+  const off = info && info.rotating && info.has_material && info.aerodynamics !== false
+    ? (state.rpm > info.rpm_max + 0.5 ? "above" : state.rpm < info.rpm_min - 0.5 ? "below" : null) : null;
+  probe.rpmOffLine = off;
+  note.hidden = !off;
+  note.className = off ? "note rpm-note out" : "note rpm-note";
+  note.textContent = off ? `Off the operating line: ${fmtRotor(state.rpm)} is ${off} its ${fmtRotor(off === "above" ? info.rpm_max : info.rpm_min)} ` +
+    `(the line runs ${fmtRotor(info.rpm_min).replace(/ (rpm|rad\/s)$/, "")} … ${fmtRotor(info.rpm_max)}); the fibre plot and the mode shapes are at a speed the propeller does not fly.` : "";
 }
 const fmtRotor = (rpm) => pf.rotor_text(rpm, units);
 const fmtFreq = (hz) => pf.frequency_text(hz, units);
@@ -959,6 +1168,7 @@ function onWorkerMessage(m) {
       }
       flutter.solution = m.solution;
       flutter.message = null;
+      setAllSigmaModes(m.solution);
       probe.flutter.onset = m.solution.onset;
       probe.flutter.warnings = m.solution.warnings.length;
       ui.flutterError.hidden = true;
@@ -1077,9 +1287,19 @@ function xAxis() {
   return radio("x-axis") || "mach";
 }
 
-const FLUTTER_IDS = ["flutter-frequency-plot", "flutter-damping-plot", "flutter-phase-plot"];
+const FLUTTER_IDS = ["flutter-frequency-plot", "flutter-damping-plot", "flutter-phase-plot", "flutter-allsigma-plot"];
+/** The mode (1-based) of the all-σ view. */
+const allSigmaMode = () => Math.max(1, Number(ui.allSigmaMode.value) || 1);
 
-/** Draw flutter plot `k` (0 frequency, 1 damping, 2 damping against σ) from the last solution. */
+/** A new solution: the all-σ view's mode list (its labels), keeping the chosen mode. */
+function setAllSigmaModes(sol) {
+  const keep = ui.allSigmaMode.value || String(sol.onset?.mode ?? 1);
+  ui.allSigmaMode.replaceChildren(...sol.labels.map((l, i) => new Option(`mode ${i + 1} (${l})`, String(i + 1))));
+  ui.allSigmaMode.value = Number(keep) <= sol.labels.length ? keep : "1";
+  ui.allSigmaMode.disabled = false;
+}
+
+/** Draw flutter plot `k` (0 frequency, 1 damping, 2 damping against σ, 3 one mode at every σ) from the last solution. */
 function drawFlutterPlot(k) {
   const sol = flutter.solution, ids = FLUTTER_IDS;
   if (!sol) {
@@ -1091,6 +1311,7 @@ function drawFlutterPlot(k) {
     if (k === 0) pf.draw_flutter_frequency(ids[0], sol, phase, x, speed, units);
     if (k === 1) pf.draw_flutter_damping(ids[1], sol, phase, x, speed, units);
     if (k === 2) pf.draw_damping_vs_phase(ids[2], sol, speed, phase, units);
+    if (k === 3) pf.draw_damping_all_phases(ids[3], sol, allSigmaMode(), x, speed, units);
   } catch (e) {
     flutterError(`Drawing the flutter plots failed: ${message(e)}`);
   }
@@ -1108,13 +1329,13 @@ function scheduleFlutterDraw(then) {
     const t0 = performance.now();
     drawFlutterPlot(k);
     t += performance.now() - t0;
-    if (k === 2) {
+    if (k === 3) {
       probe.flutter.drawCount += 1;
       probe.flutter.lastDrawMs = t;
       then?.(t);
     }
   };
-  for (let k = 0; k < 3; k++) scheduleDraw(`flutter${k}`, one(k));
+  for (let k = 0; k < 4; k++) scheduleDraw(`flutter${k}`, one(k));
 }
 
 /** Phase slider, speed slider, abscissa: redraw from the last solution (no recompute). */
@@ -1255,6 +1476,9 @@ function setAnimation(on) {
 // ---- teaching panel: cascade aerodynamics ----------------------------------------------------------
 
 const LD_K_MIN = 0.01, LD_K_MAX = 2, LD_POINTS = 60, SECTION_POINTS = 145; // σ every 2.5°
+/** Typing in the section's Mach or k recomputes after this pause [ms]. */
+const SECTION_DEBOUNCE_MS = 300;
+let sectionTyping = 0;
 const teaching = { lift: null, liftMach: null, section: null, liftMs: null, sectionMs: null };
 
 function teachingError(text) {
@@ -1269,14 +1493,19 @@ function teachingStatus() {
   ui.teachingStatus.textContent = `C′(k) (${LD_POINTS} k values): ${ms(teaching.liftMs)} · section against σ (${SECTION_POINTS} phases): ${ms(teaching.sectionMs)} (in the worker)`;
 }
 
-/** New case: the section selector lists the blade's stations (default: the one nearest 0.75 R). */
-function teachingCase(info) {
+/**
+ * New case: the section selector lists the radii of the aerodynamic strips the section plot uses
+ * (`section_radii`, so that the selector and the plot title name the same radius; the blade's
+ * stations for a case without a cascade); default: the one nearest 0.75 R.
+ */
+function teachingCase(info, stripRadii) {
   ui.secRadius.replaceChildren();
-  const radii = info.station_radii_m;
-  const tip = radii.length ? radii[radii.length - 1] : 1;
+  const radii = stripRadii?.length ? stripRadii : info.station_radii_m;
+  const stations = info.station_radii_m;
+  const tip = stations.length ? stations[stations.length - 1] : 1;
   let best = 0;
   radii.forEach((r, i) => {
-    ui.secRadius.add(new Option(`${r.toFixed(3)} m (r/R ${(r / tip).toFixed(2)})`, String(r)));
+    ui.secRadius.add(new Option(`r = ${r.toFixed(3)} m (r/R ${(r / tip).toFixed(2)})`, String(r)));
     if (Math.abs(r - 0.75 * tip) < Math.abs(radii[best] - 0.75 * tip)) best = i;
   });
   const want = state.restore?.sec;
@@ -1311,11 +1540,20 @@ async function computeSection() {
   const mach = Number(ui.secMach.value), k = Number(ui.secK.value), radius = Number(ui.secRadius.value);
   const r = await chan.section("section_vs_phase", [state.source, mach, radius, k, SECTION_POINTS]);
   if (!r) return;
-  if (r.error) { teaching.section = null; teachingError(`Section coefficients: ${r.error}`); }
-  else {
+  const opt = ui.secRadius.selectedOptions[0];
+  const station = `section ${ui.secRadius.selectedIndex + 1} of ${ui.secRadius.options.length}, ${opt?.textContent ?? `r = ${radius} m`}`;
+  if (r.error) {
+    teaching.section = null;
+    teachingError(`Section coefficients at ${station}, flight Mach ${ui.secMach.value}, k ${ui.secK.value}: ${r.error}`);
+    $("section-readout").textContent = "";
+  } else {
     teaching.section = r.result;
     teaching.sectionMs = probe.teaching.sectionMs = r.ms;
     ui.teachingError.hidden = true;
+    probe.teaching.error = null;
+    const d = r.result;
+    $("section-readout").textContent = `At ${station} and flight Mach ${Number(ui.secMach.value).toFixed(2)}: M_eff = ${d.effective_mach.toFixed(3)}, ` +
+      `stagger ξ = ${d.stagger_deg.toFixed(1)}°, s/c = ${d.spacing.toFixed(2)}.`;
   }
   teachingStatus();
   scheduleDraw("section", drawSection);
@@ -1375,6 +1613,8 @@ const caseName = () => (state.info?.name || "case").replace(/[^\w.-]+/g, "_");
 const tag = (v, digits = 0) => (v < 0 ? "m" : "") + Math.abs(v).toFixed(digits);
 const sigmaTag = () => (phaseIndex() < 0 || (flutter.info?.blades ?? 1) <= 1 ? "least-stable" : `sigma${tag(flutter.sigmas[phaseIndex()] ?? 0)}`);
 const FLUTTER_TABLE = { "flutter-frequency-plot": "frequency", "flutter-damping-plot": "damping", "flutter-phase-plot": "phase" };
+/** The flutter view names of `flutter_nearest`, by canvas. */
+const FLUTTER_VIEW = { "flutter-frequency-plot": "frequency", "flutter-damping-plot": "damping", "flutter-phase-plot": "phase", "flutter-allsigma-plot": "all" };
 
 /** The CSV of what canvas `id` draws, with its file name: {name, text}, or null if it shows nothing. */
 function exportOf(id) {
@@ -1389,7 +1629,7 @@ function exportOf(id) {
         name: file(`${tag(s.rpm)}rpm`),
         text: csv([...head, `rotor speed: ${s.rpm} rpm`, `fibre sweep Λ_F: ${FIBER_FROM} … ${FIBER_TO} deg in ${FIBER_STEP} deg steps (slider at ${state.fiber} deg)`,
           "units: fibre sweep deg, frequencies Hz"],
-        ["fiber_deg", ...s.labels.map((l, i) => `mode${i + 1}_${l}_hz`)], s.points.map((p) => [p.fiber_deg, ...p.frequencies_hz])),
+        ["fiber_deg", ...pf.fiber_sweep_labels(s, state.fiber).map((l, i) => `mode${i + 1}_${l}_hz`)], s.points.map((p) => [p.fiber_deg, ...p.frequencies_hz])),
       };
     }
     case "campbell-plot": {
@@ -1397,7 +1637,7 @@ function exportOf(id) {
       if (c) return {
         name: file(`LF${tag(c.fiber_deg)}`),
         text: csv([...head, `fibre sweep Λ_F: ${c.fiber_deg} deg`, "units: rotor speed rpm, frequencies Hz (engine order nP: f = n·rpm/60)"],
-          ["rpm", ...c.labels.map((l, i) => `mode${i + 1}_${l}_hz`)], c.rpm.map((r, i) => [r, ...c.frequencies_hz.map((f) => f[i])])),
+          ["rpm", ...pf.campbell_labels(c, campbellMarker()).map((l, i) => `mode${i + 1}_${l}_hz`)], c.rpm.map((r, i) => [r, ...c.frequencies_hz.map((f) => f[i])])),
       };
       const m = state.modes; if (!m) return null;
       return { name: file("at-rest"), text: csv([...head, "natural frequencies at rest", "units: frequency Hz"], ["mode", "label", "frequency_hz"], m.modes.map((x) => [x.index, x.label, x.frequency_hz])) };
@@ -1416,6 +1656,15 @@ function exportOf(id) {
       }
       meta.push(`interblade phase σ: ${phaseIndex() < 0 ? "least stable (per mode and speed the σ of largest Re p, column sigma_deg)" : `${flutter.sigmas[phaseIndex()]} deg (n = ${phaseIndex()})`}`, unitsLine);
       return { name: file(`LF${tag(sol.fiber_deg)}`, sigmaTag()), text: csv(meta, t.columns, t.rows) };
+    }
+    case "flutter-allsigma-plot": {
+      if (!sol) return null;
+      const mode = allSigmaMode(), t = pf.mode_vg_table(sol, mode, units);
+      return {
+        name: file(`LF${tag(sol.fiber_deg)}`, `mode${mode}`),
+        text: csv([...head, `fibre sweep Λ_F: ${sol.fiber_deg} deg`, `V-g/V-f table of mode ${mode} (${sol.labels[mode - 1]}) at every interblade phase σ`,
+          `units: Mach –, rotor speed ${L.rotor}, flight speed m/s, σ deg, ${L.damping_caption}, frequency ${L.frequency_of_root}`], t.columns, t.rows),
+      };
     }
     case "tailoring-plot": {
       const rows = [];
@@ -1485,6 +1734,7 @@ function bundle() {
 const REDRAW = {
   "fiber-plot": () => drawFiber(), "campbell-plot": () => drawCampbell(),
   "flutter-frequency-plot": () => drawFlutterPlot(0), "flutter-damping-plot": () => drawFlutterPlot(1), "flutter-phase-plot": () => drawFlutterPlot(2),
+  "flutter-allsigma-plot": () => drawFlutterPlot(3),
   "tailoring-plot": () => drawMap(), "shapes-plot": () => drawShapes(anim.on ? anim.scale : 1), "lift-deficiency-plot": () => drawLift(), "section-plot": () => drawSection(),
 };
 /** PNG exports are drawn at (at least) twice the on-screen CSS size, for slides. */
@@ -1523,6 +1773,12 @@ function addPlotTools() {
     });
     bar.append(png, cs);
     c.parentElement.insertBefore(bar, c);
+    const stale = document.createElement("span");
+    stale.className = "stale-badge";
+    stale.hidden = true;
+    stale.setAttribute("role", "status");
+    stale.textContent = "stale: showing the last valid case";
+    c.parentElement.insertBefore(stale, c);
     c.addEventListener("mousemove", (e) => hover(c, e));
     c.addEventListener("mouseleave", () => { ui.tooltip.hidden = true; });
   }
@@ -1546,7 +1802,48 @@ function plotPoint(c, e) {
   const px = (e.clientX - rect.left) * c.width / rect.width, py = (e.clientY - rect.top) * c.height / rect.height;
   const [l, r, t, b, x0, x1, y0, y1] = k;
   if (px < l || px > r || py < t || py > b) return null;
-  return { x: x0 + (px - l) / (r - l) * (x1 - x0), y: y1 - (py - t) / (b - t) * (y1 - y0) };
+  return { x: x0 + (px - l) / (r - l) * (x1 - x0), y: y1 - (py - t) / (b - t) * (y1 - y0), pxPerX: (r - l) / (x1 - x0), pxPerY: (b - t) / (y1 - y0) };
+}
+
+/** The core's reading of a pointer on a flutter plot: the nearest drawn point and operating point (`flutter_nearest`). */
+function flutterPointer(c, pt) {
+  const sol = flutter.solution;
+  if (!sol || !FLUTTER_VIEW[c.id] || !pt) return null;
+  try {
+    return pf.flutter_nearest(sol, { view: FLUTTER_VIEW[c.id], phase: phaseIndex(), mode: allSigmaMode(), x_axis: xAxis(),
+      speed_index: Number(ui.speed.value), x: pt.x, y: pt.y, px_per_x: pt.pxPerX, px_per_y: pt.pxPerY }, units);
+  } catch (e) { flutterError(`Reading the plot failed: ${message(e)}`); return null; }
+}
+
+/** A click on a flutter plot: the operating point nearest the abscissa (the σ plot: the nearest σ). */
+function flutterClick(c, e) {
+  const a = flutterPointer(c, plotPoint(c, e));
+  if (!a) return;
+  if (c.id === "flutter-phase-plot") {
+    const b = Math.max(1, flutter.info?.blades ?? 1);
+    if (ui.phase.disabled || !a.nearest) return;
+    ui.phase.value = String(Math.round(a.nearest.sigma_deg * b / 360) % b);
+    onPhaseInput();
+    return;
+  }
+  if (a.speed_index_at == null || ui.speed.disabled) return;
+  ui.speed.value = String(a.speed_index_at);
+  onSpeedInput();
+}
+
+/** Hover text of a flutter plot: the nearest curve's mode, σ, abscissa and value. */
+function flutterHoverText(c, pt) {
+  const a = flutterPointer(c, pt), n = a?.nearest;
+  if (!n) return null;
+  probe.lastNearest = { id: c.id, ...n };
+  const L = unitLabels, f = (v) => (Math.abs(v) >= 100 ? v.toFixed(0) : Math.abs(v) >= 1 ? v.toFixed(2) : v.toPrecision(3));
+  const p = flutter.info.line[n.speed_index];
+  const where = c.id === "flutter-phase-plot" ? `at M ${p.mach.toFixed(3)}`
+    : xAxis() === "mach" ? `M ${n.x.toFixed(3)}` : xAxis() === "speed" ? `V ${n.x.toFixed(1)} m/s` : `${f(n.x)} ${L.rotor}`;
+  const sym = c.id === "flutter-frequency-plot" ? L.frequency_symbol : L.damping_symbol;
+  const b = Math.max(1, flutter.info.blades);
+  return `mode ${n.mode} (${n.label})${b > 1 ? ` · σ ${n.sigma_deg.toFixed(1).replace(/\.0$/, "")}°` : ""} · ${where} · ${sym} ${f(n.value)}${n.converged ? "" : " (not converged)"}` +
+    (c.id === "flutter-phase-plot" ? " · click: set σ" : " · click: set the operating point");
 }
 
 /** A click on the tailoring map sets the fibre slider and the phase slider to that cell. */
@@ -1570,6 +1867,8 @@ function hover(c, e) {
     const { fib, j, row } = mapCell(x, y);
     if (fib == null || !row || row.sigma_deg[j] == null) { text = fib == null ? "" : `Λ_F = ${fib}°: pending`; }
     else { const m = row.onset_mach[j]; text = `Λ_F = ${fib}°, σ = ${row.sigma_deg[j]}°: ${m == null ? "no flutter in the range" : `onset M ${m.toFixed(3)} (mode ${row.onset_mode?.[j]})`} · click: set Λ_F and σ`; }
+  } else if (FLUTTER_VIEW[c.id] && flutter.solution) {
+    text = flutterHoverText(c, pt);
   } else {
     const L = unitLabels, rotor = L.rotor_symbol;
     const xl = { "fiber-plot": "Λ_F [deg]", "campbell-plot": rotor, "flutter-phase-plot": "σ [deg]", "section-plot": "σ [deg]" }[c.id] ??
@@ -1617,6 +1916,7 @@ async function main() {
   ui.preset.add(new Option("custom (JSON)", "", false, false));
   ui.preset.options[ui.preset.options.length - 1].disabled = true;
   ui.preset.disabled = false;
+  fillMaterialList();
 
   ALL_CANVASES().forEach(sizeCanvas);
   addPlotTools();
@@ -1633,7 +1933,14 @@ async function main() {
   await loadCase(source);
   if (ui.animate.checked) setAnimation(true);
 
-  ui.preset.addEventListener("change", () => { if (ui.preset.value) { state.model = null; loadCase(ui.preset.value); } });
+  ui.preset.addEventListener("change", () => { if (ui.preset.value) { state.model = null; state.designBase = null; loadCase(ui.preset.value); } });
+  ui.designForm.addEventListener("submit", onDesignApply);
+  ui.dMaterial.addEventListener("change", () => {
+    const m = materials.find((x) => x.key === ui.dMaterial.value);
+    if (m) setCustomConstants(m.constants); // custom starts from the last choice
+    showMaterial();
+  });
+  ui.dReset.addEventListener("click", onDesignReset);
   for (const el of [ui.mPitch, ui.mAir, ui.mRho, ui.mA, ui.mAltitude, ui.mP0, ui.mT0]) el.addEventListener("change", onModelChange);
   ui.fiber.addEventListener("input", onFiberInput);
   ui.fiber.addEventListener("change", onFiberChange);
@@ -1641,12 +1948,19 @@ async function main() {
   ui.phase.addEventListener("input", onPhaseInput);
   ui.speed.addEventListener("input", onSpeedInput);
   ui.mapPlot.addEventListener("click", mapClick);
+  for (const c of [ui.freqPlot, ui.dampPlot, ui.phasePlot, ui.allSigmaPlot]) c.addEventListener("click", (e) => flutterClick(c, e));
+  ui.allSigmaMode.addEventListener("change", () => scheduleDraw("flutter3", () => drawFlutterPlot(3)));
   for (const r of document.querySelectorAll("input[name=x-axis]")) r.addEventListener("change", () => { flutter.autoAxis = false; redrawFlutter("x"); });
   for (const r of document.querySelectorAll("input[name=u-rotor], input[name=u-freq], input[name=u-damp]")) r.addEventListener("change", onUnitsChange);
   ui.animate.addEventListener("change", () => { setAnimation(ui.animate.checked); updateHash(); });
   ui.ldMach.addEventListener("input", onLdMachInput);
   ui.ldLog.addEventListener("change", () => { scheduleDraw("lift", drawLift); updateHash(); });
-  for (const el of [ui.secRadius, ui.secMach, ui.secK]) el.addEventListener("change", () => { computeSection(); updateHash(); });
+  for (const el of [ui.secRadius, ui.secMach, ui.secK]) el.addEventListener("change", () => { clearTimeout(sectionTyping); computeSection(); updateHash(); });
+  // While typing: the section follows, debounced (the channel drops superseded results anyway).
+  for (const el of [ui.secMach, ui.secK]) el.addEventListener("input", () => {
+    clearTimeout(sectionTyping);
+    sectionTyping = setTimeout(() => { computeSection(); updateHash(); }, SECTION_DEBOUNCE_MS);
+  });
   ui.secParts.addEventListener("change", () => { scheduleDraw("section", drawSection); updateHash(); });
   window.addEventListener("resize", onResize);
   window.addEventListener("hashchange", async () => {
@@ -1655,6 +1969,7 @@ async function main() {
     state.restore = h2;
     state.model = h2.model;
     if (h2.model) showModel(h2.model);
+    state.designBase = null;
     const source = await sourceOfHash(h2);
     ui.preset.value = PRESETS.includes(source) ? source : "";
     await loadCase(source);
@@ -1662,6 +1977,7 @@ async function main() {
   // An edited or loaded case file carries its own model choices.
   ui.applyCase.addEventListener("click", async () => {
     state.model = null;
+    state.designBase = null;
     if (await loadCase(ui.caseJson.value)) ui.preset.value = "";
   });
   ui.caseFile.addEventListener("change", async () => {
@@ -1669,6 +1985,7 @@ async function main() {
     if (!file) return;
     ui.caseJson.value = await file.text();
     state.model = null;
+    state.designBase = null;
     if (await loadCase(ui.caseJson.value)) ui.preset.value = "";
   });
   ui.download.addEventListener("click", () => { if (state.info) download(caseFileName(), new Blob([caseAtSlider()], { type: "application/json" })); });

@@ -61,6 +61,73 @@ pub struct CaseInfo {
     /// the momentum theory and the strips need r > 0, so the case is a structural benchmark without
     /// an aerodynamic model and the page does not set up a flutter solution.
     pub aerodynamics: bool,
+    /// The values and valid ranges of the page's Design form (`design_info`).
+    pub design: DesignInfo,
+}
+
+/// What the Design form shows of a case: its current values (the form's fields) and the ranges the
+/// core accepts for the edit (`Case::with_design`, `Case::validate`).
+#[derive(Debug, Serialize, Deserialize)]
+pub struct DesignInfo {
+    /// A propeller line (J, β₀.₇₅ and the Mach range apply) or a fixed wing.
+    pub propeller: bool,
+    pub blades: usize,
+    pub advance_ratio: Option<f64>,
+    pub pitch_075_deg: Option<f64>,
+    pub mach_min: Option<f64>,
+    pub mach_max: Option<f64>,
+    /// The lamina constants (None: the case gives section properties directly).
+    pub material: Option<crate::material::Orthotropic>,
+    /// The key of `material_list()` entry equal to `material`, if any.
+    pub material_key: Option<String>,
+    /// Largest thickness factor: t/c ≤ 0.5 at every station built of the material.
+    pub thickness_scale_max: Option<f64>,
+    /// Largest factor on tan Λ: |Λ| < 80° at every station (None: no swept station).
+    pub sweep_scale_max: Option<f64>,
+    /// Largest flight Mach the core accepts at the top of the line (subsonic, and the effective
+    /// Mach M₀cos Λ below 1 at every station), to 3 decimals, found by asking `with_design`.
+    pub mach_max_limit: Option<f64>,
+}
+
+fn design_info(c: &Case) -> DesignInfo {
+    use crate::case::Operating;
+    let (advance_ratio, pitch_075_deg, mach_min, mach_max) = match &c.operating {
+        Operating::Propeller { advance_ratio, pitch_075_deg, mach_min, mach_max, .. } => {
+            (Some(*advance_ratio), Some(*pitch_075_deg), Some(*mach_min), Some(*mach_max))
+        }
+        _ => (None, None, None, None),
+    };
+    let material = c.blade.material;
+    let material_key = material.and_then(|m| crate::material::material_library().iter().find(|n| n.constants == m).map(|n| n.key.to_string()));
+    let tc = c.blade.stations.iter().filter(|s| s.section.is_none()).map(|s| s.thickness_ratio).fold(0.0_f64, f64::max);
+    let tan = c.blade.stations.iter().map(|s| s.sweep_deg.to_radians().tan().abs()).fold(0.0_f64, f64::max);
+    // Bisection on the core's own check (the line is valid at its mach_max).
+    let mach_max_limit = mach_max.map(|m0| {
+        let ok = |m: f64| c.with_design(&crate::case::DesignEdit { mach_max: Some(m), ..Default::default() }).is_ok();
+        let (mut lo, mut hi) = (m0, 1.0);
+        for _ in 0..30 {
+            let mid = 0.5 * (lo + hi);
+            if ok(mid) {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        (lo * 1000.0).floor() / 1000.0
+    });
+    DesignInfo {
+        propeller: mach_max.is_some(),
+        blades: c.blade.blades,
+        advance_ratio,
+        pitch_075_deg,
+        mach_min,
+        mach_max,
+        material,
+        material_key,
+        thickness_scale_max: (tc > 0.0).then(|| 0.5 / tc),
+        sweep_scale_max: (tan > 1e-12).then(|| 80f64.to_radians().tan() / tan),
+        mach_max_limit,
+    }
 }
 
 /// The page's material list (`material::material_library`), each with its constants and source.
@@ -132,6 +199,7 @@ pub fn case_info(source: &str) -> Result<JsValue, JsError> {
         station_radii_m: c.blade.stations.iter().map(|st| st.radius).collect(),
         line: line.iter().map(|p| LinePoint { speed_m_s: p.speed_m_s, mach: p.mach, rpm: p.rpm }).collect(),
         aerodynamics: c.has_aerodynamics(),
+        design: design_info(&c),
     })
 }
 
@@ -186,6 +254,21 @@ pub fn fiber_sweep(source: &str, from: f64, to: f64, step: f64, rpm: f64) -> Res
 pub fn campbell(source: &str, fiber_deg: f64, rpm_max: f64, steps: usize) -> Result<JsValue, JsError> {
     let c = load(source)?;
     to_js(&studies::campbell(&c, fiber_deg, rpm_max, steps).map_err(err)?)
+}
+
+/// The names of a `fiber_sweep` result's curves at the computed angle nearest `fiber_deg` (the
+/// page names modes at the slider's angle: plot, CSV).
+#[wasm_bindgen]
+pub fn fiber_sweep_labels(sweep: JsValue, fiber_deg: f64) -> Result<Vec<String>, JsError> {
+    let s: FiberSweep = from_js(sweep, "fiber sweep data")?;
+    Ok(s.labels_near(fiber_deg))
+}
+
+/// The names of a `campbell` result's curves at the computed rotor speed nearest `rpm`.
+#[wasm_bindgen]
+pub fn campbell_labels(campbell: JsValue, rpm: f64) -> Result<Vec<String>, JsError> {
+    let c: Campbell = from_js(campbell, "Campbell data")?;
+    Ok(c.labels_near(rpm))
 }
 
 /// Draw a `fiber_sweep` result on canvas `canvas_id`, with the current fibre sweep `marker_deg`
@@ -379,6 +462,70 @@ pub fn flutter_table(solution: JsValue, plot: &str, phase: i32, speed_index: u32
     to_js(&t)
 }
 
+/// Draw the damping of mode `mode` (1-based) against Mach/rpm/speed with one curve per σ (paper
+/// Figs. 12–13), the operating point `speed_index` marked.
+#[wasm_bindgen]
+pub fn draw_damping_all_phases(canvas_id: &str, solution: JsValue, mode: u32, x_axis_name: &str, speed_index: i32, units: JsValue) -> Result<(), JsError> {
+    let sol: Solution = from_js(solution, "flutter solution")?;
+    let r = (mode as usize).checked_sub(1).ok_or_else(|| JsError::new("mode numbers start at 1"))?;
+    plot::damping_all_phases(canvas_id, &sol, r, x_axis(x_axis_name)?, speed_index, units_of(units)?).map_err(err)
+}
+
+/// The per-mode V-g/V-f table of mode `mode` (1-based): per σ and operating point the flight speed,
+/// damping and frequency in the display `units` (`{columns, rows}`).
+#[wasm_bindgen]
+pub fn mode_vg_table(solution: JsValue, mode: u32, units: JsValue) -> Result<JsValue, JsError> {
+    let sol: Solution = from_js(solution, "flutter solution")?;
+    let r = (mode as usize).checked_sub(1).filter(|r| *r < sol.labels.len()).ok_or_else(|| JsError::new(&format!("mode {mode} out of range")))?;
+    to_js(&plot::mode_vg_table(&sol, r, units_of(units)?))
+}
+
+/// A hover or click on a flutter plot (`flutter_nearest`).
+#[derive(Debug, Deserialize)]
+struct PointerQuery {
+    /// "frequency", "damping", "phase" or "all" (the all-σ view of `mode`).
+    view: String,
+    /// Phase index of the plot (negative: least stable).
+    phase: i32,
+    /// Mode of the all-σ view (1-based).
+    #[serde(default)]
+    mode: usize,
+    x_axis: String,
+    speed_index: usize,
+    /// The pointer in plot units and the plot's scale [backing pixels per unit].
+    x: f64,
+    y: f64,
+    px_per_x: f64,
+    px_per_y: f64,
+}
+
+/// What the pointer is over on a flutter plot: `{nearest, speed_index_at}`, the drawn point
+/// nearest the pointer (`plot::Nearest`: mode, label, σ, abscissa, value in the display units) and
+/// the operating point nearest its abscissa (for a click).
+#[wasm_bindgen]
+pub fn flutter_nearest(solution: JsValue, query: JsValue, units: JsValue) -> Result<JsValue, JsError> {
+    let sol: Solution = from_js(solution, "flutter solution")?;
+    let q: PointerQuery = from_js(query, "pointer query")?;
+    let u = units_of(units)?;
+    let choice = phase_choice(&sol, q.phase)?;
+    let view = match q.view.as_str() {
+        "frequency" => plot::FlutterView::Frequency,
+        "damping" => plot::FlutterView::Damping,
+        "phase" => plot::FlutterView::Phase,
+        "all" => plot::FlutterView::AllPhases(q.mode.saturating_sub(1)),
+        o => return Err(JsError::new(&format!("flutter view must be frequency, damping, phase or all, got “{o}”"))),
+    };
+    let x = x_axis(&q.x_axis)?;
+    #[derive(Serialize)]
+    struct Answer {
+        nearest: Option<plot::Nearest>,
+        speed_index_at: Option<usize>,
+    }
+    let nearest = plot::nearest(&sol, view, choice, x, q.speed_index, u, (q.x, q.y), (q.px_per_x, q.px_per_y));
+    let speed_index_at = if view == plot::FlutterView::Phase { None } else { plot::speed_index_at(&sol, x, u, q.x) };
+    to_js(&Answer { nearest, speed_index_at })
+}
+
 /// The case `source` as pretty JSON with its fibre sweep set to `fiber_deg` [deg] (a case built of
 /// one material; others unchanged): "download case" and the JSON bundle give what the page shows.
 #[wasm_bindgen]
@@ -405,6 +552,22 @@ pub fn lift_deficiency(machs: Vec<f64>, k_min: f64, k_max: f64, points: usize) -
 pub fn section_vs_phase(source: &str, mach: f64, radius_m: f64, k: f64, points: usize) -> Result<JsValue, JsError> {
     let c = load(source)?;
     to_js(&studies::section_vs_phase(&c, mach, radius_m, k, points).map_err(err)?)
+}
+
+/// The radii [m] of the aerodynamic strips the section plot uses (`section_vs_phase` takes the
+/// strip nearest the radius asked for), at the top of the operating line: the page's section
+/// selector lists these, so that it and the plot title name the same radius. Empty for a case
+/// without a cascade (a fixed wing, a structural benchmark).
+#[wasm_bindgen]
+pub fn section_radii(source: &str) -> Result<Vec<f64>, JsError> {
+    let c = load(source)?;
+    if !c.is_rotating() || !c.has_aerodynamics() {
+        return Ok(Vec::new());
+    }
+    let Some(top) = operating_line(&c).pop() else { return Ok(Vec::new()) };
+    let model = crate::structure::BladeModel::from_case(&c, c.blade.fiber_deg).map_err(err)?;
+    let (strips, _) = crate::flutter::aero_table::strips_at(&c, &model, &top).map_err(err)?;
+    Ok(strips.iter().map(|s| s.radius).collect())
 }
 
 pub(crate) type LiftDeficiencyData = studies::LiftDeficiency;

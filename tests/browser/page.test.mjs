@@ -309,6 +309,65 @@ test("flutter: the phase slider, the speed selector and the abscissa redraw with
   await setInput("phase", 8, ["input"]);
 });
 
+test("reading the plots: hover names the nearest curve, a click sets the operating point, one mode at every σ", { timeout: 200_000 }, async () => {
+  await page.waitForFunction(() => window.__propflutter.flutter.solveCount > 0 && window.__propflutter.idle(), null, { timeout: 180_000 });
+  const id = "flutter-damping-plot";
+  await page.locator("#" + id).scrollIntoViewIfNeeded();
+  /** Client coordinates of plot point (x, y) on canvas `id` (the plot area of `plot_coords`). */
+  const clientOf = (id, x, y) => page.evaluate(([id, x, y]) => {
+    const c = document.getElementById(id), [l, r, t, b, x0, x1, y0, y1] = window.__propflutter.plotCoords(id), rect = c.getBoundingClientRect();
+    const px = l + (x - x0) / (x1 - x0) * (r - l), py = t + (y1 - y) / (y1 - y0) * (b - t);
+    return [rect.left + px * rect.width / c.width, rect.top + py * rect.height / c.height];
+  }, [id, x, y]);
+  // The highest drawn point of the damping plot (least stable σ): hover shows its mode, σ and value.
+  const top = await page.evaluate(() => {
+    const f = window.__propflutter, t = f.csvOf("flutter-damping-plot").split("\n").filter((l) => l && !l.startsWith("#"));
+    const cols = t[0].split(","), rows = t.slice(1).map((l) => l.split(","));
+    const d = cols.length - 2, best = rows.reduce((a, r) => (Number(r[d]) > Number(a[d]) ? r : a));
+    return { mach: Number(best[0]), mode: Number(best[cols.indexOf("mode")]), label: best[cols.indexOf("label")], sigma: Number(best[cols.indexOf("sigma_deg")]), value: Number(best[d]) };
+  });
+  const [cx, cy] = await clientOf(id, top.mach, top.value);
+  await page.mouse.move(cx - 3, cy + 3); // inside the plot area (the top point may lie on its right edge)
+  await page.waitForFunction(() => window.__propflutter.lastNearest?.id === "flutter-damping-plot", null, { timeout: 5000 });
+  const n = (await probe()).lastNearest;
+  assert.equal(n.mode, top.mode);
+  assert.ok(Math.abs(n.value - top.value) <= 1e-5 * Math.max(1, Math.abs(top.value)), `nearest value ${n.value} vs ${top.value}`);
+  assert.equal(n.sigma_deg, top.sigma);
+  const tip = await page.locator("#tooltip").textContent();
+  assert.ok(tip.startsWith(`mode ${top.mode} (${top.label}) · σ ${String(top.sigma)}°`), tip);
+  assert.match(tip, /· M \d\.\d{3} · Re p \[1\/s\] -?[\d.]+/);
+  // A click moves the operating point to the nearest speed (no solve).
+  const before = await flutterProbe();
+  const line = await page.evaluate(() => { const t = window.__propflutter.csvOf("flutter-frequency-plot").split("\n").filter((l) => l && !l.startsWith("#")); return [...new Set(t.slice(1).map((l) => Number(l.split(",")[0])))]; });
+  const k = 5;
+  const y = (await page.evaluate((id) => window.__propflutter.plotCoords(id), id));
+  const [kx, ky] = await clientOf(id, line[k], 0.5 * (y[6] + y[7]));
+  await page.mouse.click(kx, ky);
+  await page.waitForFunction((k) => document.getElementById("speed").value === String(k), k, { timeout: 5000 });
+  assert.match(await page.locator("#speed-value").textContent(), new RegExp(`^M ${line[k].toFixed(3)}`));
+  await page.waitForFunction(() => window.__propflutter.idle());
+  assert.equal((await flutterProbe()).solveCount, before.solveCount, "a click re-solved");
+  // One mode at every σ (Figs. 12–13): one curve per σ, its V-g/V-f table as CSV.
+  await page.locator("#flutter-allsigma-plot").scrollIntoViewIfNeeded();
+  const blades = await page.evaluate(() => Number(document.getElementById("phase").max));
+  assert.ok(await page.locator("#allsigma-mode").isEnabled());
+  await page.selectOption("#allsigma-mode", "2");
+  await page.waitForFunction(() => window.__propflutter.plotTexts("flutter-allsigma-plot").some((t) => /^Mode 2 \(\w+\) at every σ, Λ_F = -?\d+°$/.test(t)), null, { timeout: 5000 });
+  const vg = await page.evaluate(() => window.__propflutter.csvOf("flutter-allsigma-plot"));
+  const vrows = vg.split("\n").filter((l) => l && !l.startsWith("#"));
+  assert.equal(vrows[0], "mach,rotor_speed_rpm,speed_m_s,sigma_deg,re_p_per_s,frequency_hz,converged");
+  assert.equal(vrows.length - 1, blades * line.length);
+  assert.match(vg, /# V-g\/V-f table of mode 2 \(\w+\) at every interblade phase σ/);
+  assert.equal(new Set(vrows.slice(1).map((l) => l.split(",")[3])).size, blades);
+  // Hover on the all-σ view names a σ; a click there also sets the operating point.
+  const b = await page.locator("#flutter-allsigma-plot").boundingBox();
+  await page.mouse.move(b.x + b.width * 0.6, b.y + b.height * 0.5);
+  await page.waitForFunction(() => window.__propflutter.lastNearest?.id === "flutter-allsigma-plot", null, { timeout: 5000 });
+  assert.equal((await probe()).lastNearest.mode, 2);
+  assert.match(await page.locator("#tooltip").textContent(), /^mode 2 \(\w+\) · σ \d+(\.\d)?° · M /);
+  await page.mouse.move(0, 0);
+});
+
 test("teaching panel: C′(k) and the section coefficients against σ are drawn and follow their inputs", async () => {
   const t0 = await page.evaluate(() => ({ ...window.__propflutter.teaching }));
   assert.equal(t0.error, null, `teaching panel error: ${t0.error}`);
@@ -332,6 +391,29 @@ test("teaching panel: C′(k) and the section coefficients against σ are drawn 
   await page.locator("#sec-parts").selectOption("abs");
   await setInput("sec-k", 0.2, ["change"]);
   await setInput("ld-mach", 0.5, ["input"]);
+});
+
+test("teaching panel: the Mach inputs, M_eff and stagger explained; selector and title agree; errors name the section; typing updates", { timeout: 60_000 }, async () => {
+  await page.locator("#teaching-title").scrollIntoViewIfNeeded();
+  assert.match(await page.locator("#teaching-explain").textContent(), /Two Mach numbers\..*isolated airfoil.*flight Mach.*M_eff = M₀ cos Λ.*stagger.*s\/c/s);
+  const n = await page.locator("#sec-radius option").count();
+  assert.ok(n >= 3);
+  await page.selectOption("#sec-radius", { index: 2 });
+  const r = (await page.locator("#sec-radius option:checked").textContent()).match(/^r = (\d+\.\d{3}) m \(r\/R \d\.\d\d\)$/)[1];
+  await page.waitForFunction((r) => window.__propflutter.plotTexts("section-plot").some((t) => t.startsWith(`Section r = ${r} m:`)), r, { timeout: 30_000 });
+  assert.match(await page.locator("#section-readout").textContent(),
+    new RegExp(`^At section 3 of ${n}, r = ${r} m \\(r/R [\\d.]+\\) and flight Mach \\d\\.\\d\\d: M_eff = \\d\\.\\d{3}, stagger ξ = -?\\d+\\.\\d°, s/c = \\d+\\.\\d\\d\\.$`));
+  // Typing (input events, no change) updates the section, debounced.
+  const before = (await probe()).teaching.sectionDrawCount;
+  await page.locator("#sec-mach").fill("0.6");
+  await page.waitForFunction((n) => window.__propflutter.teaching.sectionDrawCount > n && /flight Mach 0\.60:/.test(document.getElementById("section-readout").textContent), before, { timeout: 30_000 });
+  // An error names the selected section.
+  await page.locator("#sec-k").fill("-1");
+  await page.locator("#teaching-error").waitFor({ state: "visible", timeout: 30_000 });
+  assert.match(await page.locator("#teaching-error").textContent(), new RegExp(`^Section coefficients at section 3 of ${n}, r = ${r} m .*: invalid input \`k\``));
+  await page.locator("#sec-k").fill("0.2");
+  await page.locator("#sec-mach").fill("0.8");
+  await page.locator("#teaching-error").waitFor({ state: "hidden", timeout: 30_000 });
 });
 
 test("keyboard ArrowRight on the fibre slider redraws both plots", async () => {
@@ -420,6 +502,57 @@ test("mode shapes: four modes along the span with their coupling, following the 
   console.log(`mode shapes: computed in ${ms(sh.ms)} (worker), couplings ${sh.couplings.map((c) => c.toExponential(2)).join(", ")}; ${f1 - f0} animation frames in 0.6 s`);
 });
 
+test("one mode, one name: the fibre plot, the Campbell diagram, the mode shapes and their CSVs name a mode alike", { timeout: 120_000 }, async () => {
+  await page.selectOption("#preset", "sr3");
+  await page.waitForFunction(() => window.__propflutter.preset === "sr3" && !window.__propflutter.busy, null, { timeout: 60_000 });
+  // The slider on a computed fibre angle, the rotor speed on a Campbell point (0 … 10 000 rpm in 24 steps).
+  await setInput("fiber", 30);
+  await page.locator("#rpm").fill("8750");
+  await page.locator("#rpm").dispatchEvent("change");
+  await page.waitForFunction(() => {
+    const f = window.__propflutter, b = f.bundle();
+    return !f.busy && f.idle() && b.mode_shapes?.fiber_deg === 30 && b.mode_shapes.rpm === 8750 && b.fiber_sweep?.rpm === 8750 &&
+      b.campbell?.fiber_deg === 30 && b.campbell.rpm.length === 25 && f.fiberDeg === 30;
+  }, null, { timeout: 60_000 });
+  await page.waitForFunction(() => window.__propflutter.idle());
+  const data = await page.evaluate(() => {
+    const f = window.__propflutter, rows = (id) => f.csvOf(id).split("\n").filter((l) => l && !l.startsWith("#")).map((l) => l.split(","));
+    return { shapes: f.bundle().mode_shapes.modes.map((m) => ({ label: m.label, f: m.frequency_hz })), fiber: rows("fiber-plot"), campbell: rows("campbell-plot"),
+      fiberTexts: f.plotTexts("fiber-plot"), campbellTexts: f.plotTexts("campbell-plot"), shapeTexts: f.plotTexts("shapes-plot") };
+  });
+  /** The name a CSV gives the mode of frequency f in its row whose first cell is x. */
+  const nameIn = (rows, x, f) => {
+    const row = rows.find((r, i) => i > 0 && Number(r[0]) === x);
+    const k = row.findIndex((v, j) => j > 0 && Math.abs(Number(v) - f) <= 2e-5 * f);
+    return k > 0 ? rows[0][k].match(/^mode\d+_(\w+?)_hz$/)[1] : null;
+  };
+  let compared = 0;
+  for (const m of data.shapes) {
+    assert.ok(data.shapeTexts.some((t) => t.includes(`(${m.label})`)), `shape title without ${m.label}`);
+    for (const [what, rows, x, texts] of [["fibre plot", data.fiber, 30, data.fiberTexts], ["Campbell diagram", data.campbell, 8750, data.campbellTexts]]) {
+      const name = nameIn(rows, x, m.f);
+      if (name == null) continue;
+      assert.equal(name, m.label, `the ${m.f.toFixed(1)} Hz mode is ${m.label} in the mode shapes but ${name} in the ${what} CSV`);
+      assert.ok(texts.includes(`curve ${m.label}`), `the ${what} does not label a curve ${m.label}`);
+      compared += 1;
+    }
+  }
+  assert.ok(compared >= 6, `only ${compared} names compared`);
+  // At another angle the fibre plot's names follow the slider (the curve labels drawn are those at the slider).
+  await setInput("fiber", -60);
+  await page.waitForFunction(() => window.__propflutter.fiberDeg === -60 && window.__propflutter.idle() && window.__propflutter.bundle().mode_shapes?.fiber_deg === -60, null, { timeout: 60_000 });
+  const at60 = await page.evaluate(() => {
+    const f = window.__propflutter, rows = f.csvOf("fiber-plot").split("\n").filter((l) => l && !l.startsWith("#")).map((l) => l.split(","));
+    return { shapes: f.bundle().mode_shapes.modes.map((m) => ({ label: m.label, f: m.frequency_hz })), rows };
+  });
+  for (const m of at60.shapes) {
+    const name = nameIn(at60.rows, -60, m.f);
+    if (name != null) assert.equal(name, m.label, `at −60°: ${m.label} in the shapes, ${name} in the fibre CSV`);
+  }
+  await setInput("fiber", 30);
+  await page.waitForFunction(() => window.__propflutter.fiberDeg === 30 && window.__propflutter.idle(), null, { timeout: 60_000 });
+});
+
 test("units: rad/s, damping ratio and hover read-outs", async () => {
   const f0 = await flutterProbe();
   const img0 = await images(FLUTTER_PLOTS);
@@ -480,7 +613,7 @@ test("units: rad/s, damping ratio and hover read-outs", async () => {
   const b2 = await page.locator("#flutter-damping-plot").boundingBox();
   await page.mouse.move(b2.x + b2.width * 0.5, b2.y + b2.height * 0.5);
   await page.locator("#tooltip").waitFor({ state: "visible", timeout: 5000 });
-  assert.match(await page.locator("#tooltip").textContent(), /^M \d\.\d+ · ζ -?[\d.e-]+$/);
+  assert.match(await page.locator("#tooltip").textContent(), /^mode \d \(\w+\) · σ \d+(\.\d)?° · M \d\.\d+ · ζ -?[\d.e-]+/);
   await page.locator("#tailoring-plot").scrollIntoViewIfNeeded();
   const b3 = await page.locator("#tailoring-plot").boundingBox();
   await page.mouse.move(b3.x + b3.width * 0.4, b3.y + b3.height * 0.4);
@@ -774,6 +907,19 @@ test("changing the rotor speed of the fibre plot recomputes the fibre sweep", as
   assert.notEqual((await canvases()).fiber, c0.fiber);
   assert.equal((await probe()).lastError, null);
   console.log(`sr3 page timing: fibre sweep at 0 rpm ${(await probe()).sweepComputeMs.toFixed(1)} ms`);
+  // Off the operating line: warned next to the box, as the validity box does; on the line: no warning.
+  assert.equal((await probe()).rpmOffLine, "below");
+  assert.ok(await page.locator("#rpm-note.out").isVisible());
+  assert.match(await page.locator("#rpm-note").textContent(), /^Off the operating line: 0 rpm is below its \d+ rpm \(the line runs \d+ … \d+ rpm\)/);
+  const top = Number((await page.locator("#rpm-note").textContent()).match(/… (\d+) rpm/)[1]);
+  for (const [v, off] of [[2 * top, "above"], [top, null]]) {
+    const n = (await probe()).computeCount;
+    await page.locator("#rpm").fill(String(v));
+    await page.locator("#rpm").dispatchEvent("change");
+    await page.waitForFunction((n) => window.__propflutter.computeCount > n && !window.__propflutter.busy, n);
+    assert.equal((await probe()).rpmOffLine, off);
+    assert.equal(await page.locator("#rpm-note").isVisible(), off != null);
+  }
 });
 
 test("resizing to a laptop and a narrow window redraws crisp canvases", async () => {
@@ -862,6 +1008,24 @@ test("an invalid case shows the core's message in the error box, not an exceptio
   assert.match(sel, /^"chord": "wide"$/);
   const expected = JSON.stringify(bad, null, 2).split("\n").findIndex((l) => l.includes('"wide"')) + 1;
   assert.equal(line, expected);
+  // The old plots are marked stale, visibly, on every canvas.
+  assert.equal((await probe()).stale, true);
+  assert.equal(await page.locator(".stale-badge:visible").count(), await page.locator("figure canvas").count());
+  assert.equal(await page.locator("figure:has(#flutter-damping-plot) .stale-badge").textContent(), "stale: showing the last valid case");
+  // A missing comma (after the non-ASCII description): the core's line and column, selected in the editor.
+  const lines = JSON.stringify({ ...bad, blade: { ...bad.blade, stations: bad.blade.stations.map((s) => ({ ...s, chord: 0.11 })) } }, null, 2).split("\n");
+  const k = lines.findIndex((l) => l.trimStart().startsWith('"description":'));
+  assert.ok(k > 0 && lines[k].endsWith(","));
+  lines[k] = lines[k].slice(0, -1);
+  await page.locator("#case-json").fill(lines.join("\n"));
+  await page.locator("#apply-case").click();
+  await page.waitForFunction(() => document.getElementById("case-error").dataset.field === "case", null, { timeout: 20_000 });
+  const col = Buffer.byteLength(lines[k], "utf8") + 1;
+  assert.equal(await page.locator("#case-error code.field").textContent(), `line ${k + 1} column ${col}`);
+  assert.match(await page.locator("#case-error").textContent(), /^JSON syntax error at line \d+ column \d+: expected `,`/);
+  const sel2 = await page.locator("#case-json").evaluate((t) => t.value.slice(t.selectionStart, t.selectionEnd));
+  assert.equal(sel2, lines[k].trimStart());
+  assert.equal((await probe()).stale, true);
   // A valid edited case is accepted and clears the error.
   bad.blade.stations[3].chord = 0.11;
   await page.locator("#case-json").fill(JSON.stringify(bad));
@@ -870,6 +1034,8 @@ test("an invalid case shows the core's message in the error box, not an exceptio
   await page.waitForFunction(() => window.__propflutter.preset === "custom" && !window.__propflutter.busy);
   assert.equal(await page.locator("#preset").inputValue(), "");
   assert.ok(await page.locator("#case-error").isHidden());
+  assert.equal((await probe()).stale, false);
+  assert.equal(await page.locator(".stale-badge:visible").count(), 0);
   // The edited case is in the link (compressed); the link and a reload restore it.
   await urlMatches(/#.*&case=[\w-]+$/);
   assert.doesNotMatch(page.url(), /preset=/);
@@ -969,6 +1135,72 @@ test("model panel: the pitch model and the air re-solve live, the read-out names
   await solvedWith(/Model: δ = section rotation; fixed air/);
   await page.waitForFunction(() => !/pitch=/.test(location.href), null, { timeout: 5_000 });
   console.log(`model panel: elastic twist at 10 668 m: onset ${onsetAltitude ? `M ${onsetAltitude.mach?.toFixed?.(3)}` : "none"}`);
+});
+
+test("design what-if form: units and ranges, the core applies the edit, the JSON view follows, errors name the field", { timeout: 200_000 }, async () => {
+  const settled = (what) => page.waitForFunction((w) => window.__propflutter.preset === w && !window.__propflutter.busy, what, { timeout: 60_000 });
+  await page.selectOption("#preset", "sr3");
+  await settled("sr3");
+  const orig = JSON.parse(await page.locator("#case-json").inputValue());
+  await page.locator("#design summary").click();
+  // Every field shows its unit and the range the core accepts.
+  const labels = await page.locator("#design-form > label").allTextContents();
+  for (const l of labels.filter((x) => !/^Material/.test(x))) assert.match(l, /\[(–|deg)\]/, `no unit in “${l}”`);
+  assert.match(await page.locator("#d-mach-max-range").textContent(), /≤ 0\.\d{3} \(M₀cos Λ < 1 at every station\)/);
+  assert.match(await page.locator("#d-thick-range").textContent(), /≤ \d+\.\d\d \(t\/c ≤ 0\.5\)/);
+  assert.match(await page.locator("#d-sweep-range").textContent(), /< \d+\.\d\d \(\|Λ\| < 80°\)/);
+  assert.equal(await page.locator("#d-mach-max").inputValue(), String(orig.operating.mach_max));
+  assert.equal(await page.locator("#d-blades").inputValue(), String(orig.blade.blades));
+  // The material list: five materials with their sources, and custom constants.
+  assert.equal(await page.locator("#d-material option").count(), 6);
+  assert.equal(await page.locator("#d-material").inputValue(), "graphite_epoxy");
+  assert.match(await page.locator("#d-material-source").textContent(), /Yamane & Friedmann/);
+  // A Mach beyond the core's range: the error names the field, the field is marked, nothing loads.
+  const limit = Number((await page.locator("#d-mach-max-range").textContent()).match(/≤ (0\.\d+)/)[1]);
+  await page.locator("#d-mach-max").fill(String(Math.min(0.99, limit + 0.02)));
+  await page.locator("#d-apply").click();
+  await page.locator("#design-error").waitFor({ state: "visible" });
+  assert.match(await page.locator("#design-error").textContent(), /^Flight Mach, top of the line \(operating\.mach_max\): /);
+  assert.equal(await page.locator("#d-mach-max").getAttribute("aria-invalid"), "true");
+  assert.equal((await probe()).preset, "sr3");
+  // A valid what-if: glass/epoxy, chord × 1.1, three fewer blades … written into the case.
+  await page.locator("#d-mach-max").fill(String(orig.operating.mach_max));
+  await page.selectOption("#d-material", "glass_epoxy");
+  assert.match(await page.locator("#d-material-source").textContent(), /Tsai & Hahn/);
+  await page.locator("#d-chord").fill("1.1");
+  await page.locator("#d-blades").fill(String(orig.blade.blades - 2));
+  await page.locator("#d-apply").click();
+  await settled("custom");
+  assert.ok(await page.locator("#design-error").isHidden());
+  let c = JSON.parse(await page.locator("#case-json").inputValue());
+  assert.ok(Math.abs(c.blade.stations[0].chord - 1.1 * orig.blade.stations[0].chord) < 1e-9);
+  assert.equal(c.blade.material.e_l, 38.6e9);
+  assert.equal(c.blade.blades, orig.blade.blades - 2);
+  assert.equal(await page.locator("#preset").inputValue(), "");
+  assert.equal(await page.locator("#d-material").inputValue(), "glass_epoxy");
+  assert.equal(await page.locator("#d-chord").inputValue(), "1.1", "the factor did not stay as typed");
+  // The factors apply to the case before the first what-if: 1.2 is 1.2 × the original, not 1.2 × 1.1.
+  await page.locator("#d-chord").fill("1.2");
+  await page.locator("#d-apply").click();
+  await page.waitForFunction((n) => JSON.parse(document.getElementById("case-json").value).blade.stations[0].chord > n, 1.15 * orig.blade.stations[0].chord, { timeout: 60_000 });
+  await settled("custom");
+  c = JSON.parse(await page.locator("#case-json").inputValue());
+  assert.ok(Math.abs(c.blade.stations[0].chord - 1.2 * orig.blade.stations[0].chord) < 1e-9);
+  await urlMatches(/&case=[\w-]+$/);
+  // Custom constants out of range: the core's key and the field.
+  await page.selectOption("#d-material", "custom");
+  assert.ok(await page.locator("#d-nutt").isVisible());
+  await page.locator("#d-nutt").fill("1.5");
+  await page.locator("#d-apply").click();
+  await page.waitForFunction(() => /blade\.material\.nu_tt/.test(document.getElementById("design-error").textContent), null, { timeout: 30_000 });
+  assert.equal(await page.locator("#d-nutt").getAttribute("aria-invalid"), "true");
+  // Back to the case before the what-if.
+  await page.locator("#d-reset").click();
+  await settled("sr3");
+  assert.equal(await page.locator("#preset").inputValue(), "sr3");
+  assert.equal(await page.locator("#d-chord").inputValue(), "1");
+  assert.equal(JSON.parse(await page.locator("#case-json").inputValue()).blade.stations[0].chord, orig.blade.stations[0].chord);
+  await page.locator("#design").evaluate((d) => { d.open = false; });
 });
 
 test("deployment: the build-site.sh folder works from a sub-path; a missing module or file:// says what to do", { timeout: 120_000 }, async () => {
