@@ -29,9 +29,6 @@ pub mod units;
 #[cfg(target_arch = "wasm32")]
 pub mod web;
 
-/// The input layer under its former name (the case file).
-pub use input as case;
-
 pub use blade::{AeroSection, BladeGeometry, Construction};
 pub use error::{Error, Result};
 pub use flutter::{FlutterSession, FlutterSolution};

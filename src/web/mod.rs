@@ -9,7 +9,7 @@
 
 mod plot;
 
-use crate::case::{self, Case};
+use crate::input::{self, Case};
 use crate::flutter::aero_table::interblade_phases;
 use crate::flutter::operating::operating_line;
 use crate::studies::{self, Campbell, FiberSweep, ModesReport};
@@ -30,7 +30,7 @@ pub fn version() -> String {
 /// Names of the shipped presets, the default first.
 #[wasm_bindgen]
 pub fn preset_names() -> Vec<String> {
-    case::PRESET_NAMES.iter().map(|s| s.to_string()).collect()
+    input::PRESET_NAMES.iter().map(|s| s.to_string()).collect()
 }
 
 /// What the page needs to know about a case before it computes anything.
@@ -56,7 +56,7 @@ pub struct CaseInfo {
     /// The operating line: the points of the flutter solution.
     pub line: Vec<LinePoint>,
     /// The modelling choices of the case (the Model panel).
-    pub model: crate::case::ModelSetting,
+    pub model: crate::input::ModelSetting,
     /// False for a blade that starts at the rotation axis (a station at r ≤ 0, `uniform-beam`):
     /// the momentum theory and the strips need r > 0, so the case is a structural benchmark without
     /// an aerodynamic model and the page does not set up a flutter solution.
@@ -72,14 +72,14 @@ pub fn material_list() -> Result<JsValue, JsError> {
 /// `source` with the design form's edit `edit` (`DesignEdit`), as pretty JSON.
 #[wasm_bindgen]
 pub fn apply_design(source: &str, edit: JsValue) -> Result<String, JsError> {
-    let d: crate::case::DesignEdit = from_js(edit, "design")?;
+    let d: crate::input::DesignEdit = from_js(edit, "design")?;
     Ok(load(source)?.with_design(&d).map_err(err)?.to_json())
 }
 
 /// `source` with the Model panel's choices `model` (`ModelSetting`), as pretty JSON.
 #[wasm_bindgen]
 pub fn apply_model(source: &str, model: JsValue) -> Result<String, JsError> {
-    let m: crate::case::ModelSetting = from_js(model, "model")?;
+    let m: crate::input::ModelSetting = from_js(model, "model")?;
     Ok(load(source)?.with_model(&m).map_err(err)?.to_json())
 }
 
@@ -94,7 +94,7 @@ pub struct LinePoint {
 /// Parse `source`: JSON text if it starts with `{`, a preset name otherwise.
 fn load(source: &str) -> Result<Case, JsError> {
     let s = source.trim();
-    let r = if s.starts_with('{') { Case::from_json(s) } else { case::preset(s) };
+    let r = if s.starts_with('{') { Case::from_json(s) } else { input::preset(s) };
     r.map_err(err)
 }
 
