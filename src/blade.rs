@@ -48,6 +48,30 @@ pub struct Construction {
     pub fiber_out_of_plane_deg: f64,
 }
 
+/// The blade's geometry on the nodes of its element layout, at blade angle `pitch_075`: what the
+/// aerodynamic strips are built on. It holds nothing of the construction (material, fibre sweep),
+/// so a fibre change keeps the strips and everything solved on them.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StripLayout {
+    pub geometry: BladeGeometry,
+    /// Node radii r₀ (root cut-off) … r_n (tip) [m] of the beam elements ([`BladeGeometry::node_radii`]).
+    pub node_radius: Vec<f64>,
+    /// Blade angle at 0.75R [rad].
+    pub pitch_075: f64,
+}
+
+impl StripLayout {
+    /// The layout of `elements` beam elements on `geometry` at blade angle `pitch_075` [rad].
+    pub fn new(geometry: &BladeGeometry, pitch_075: f64, elements: usize) -> StripLayout {
+        StripLayout { geometry: geometry.clone(), node_radius: geometry.node_radii(elements), pitch_075 }
+    }
+
+    /// The aerodynamic section at radius r.
+    pub fn aero_section(&self, r: f64) -> AeroSection {
+        self.geometry.aero_section(r)
+    }
+}
+
 /// The aerodynamic section at a radius, as the strips read it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AeroSection {
@@ -80,6 +104,13 @@ impl BladeGeometry {
     fn interp(&self, r: f64, f: impl Fn(&BladeStation) -> f64) -> f64 {
         let (i, a) = self.locate(r);
         (1.0 - a) * f(&self.stations[i]) + a * f(&self.stations[i + 1])
+    }
+
+    /// Node radii of `elements` equal beam elements from the root cut-off to the tip: the element
+    /// layout the structural model and the aerodynamic strips share.
+    pub fn node_radii(&self, elements: usize) -> Vec<f64> {
+        let n = elements;
+        (0..=n).map(|k| self.root_radius + (self.tip_radius - self.root_radius) * k as f64 / n as f64).collect()
     }
 
     /// Chord c(r) [m].

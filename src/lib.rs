@@ -29,7 +29,7 @@ pub mod units;
 #[cfg(target_arch = "wasm32")]
 pub mod web;
 
-pub use blade::{AeroSection, BladeGeometry, Construction};
+pub use blade::{AeroSection, BladeGeometry, Construction, StripLayout};
 pub use error::{Error, Result};
 pub use flutter::{FlutterSession, FlutterSolution};
 pub use input::{preset, Case, PRESET_NAMES};

@@ -213,13 +213,13 @@ pub fn section_vs_phase(case: &Case, mach: f64, radius: f64, k: f64, points: usi
         return Err(Error::input("points", format!("must lie in 2 … 2000, got {points}")));
     }
     crate::error::require_positive("k", k)?;
-    let model = BladeModel::from_case(case, case.blade.fiber_deg)?;
+    let layout = crate::input::strip_layout(case)?;
     if !case.is_rotating() {
         return Err(Error::input("operating.kind", "the cascade panel needs a propeller case"));
     }
     crate::error::require_positive("mach", mach)?;
     let p = crate::flutter::operating::point_at_mach(case, mach);
-    let (strips, _) = crate::flutter::aero_table::strips_at(case, &model, &p)?;
+    let (strips, _) = crate::flutter::aero_table::strips_at(case, &layout, &p)?;
     let strip = strips
         .iter()
         .min_by(|a, b| (a.radius - radius).abs().total_cmp(&(b.radius - radius).abs()))

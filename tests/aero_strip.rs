@@ -20,7 +20,7 @@ fn uniform(model: &BladeModel, value: impl Fn(DofKind) -> f64) -> DVector<f64> {
 fn rigid_heave_and_twist_map_to_h_and_delta() {
     let case = preset("goland").unwrap();
     let model = BladeModel::from_case(&case, 0.0).unwrap();
-    let strips = wing_strips(&model, 100.0, 340.3, 1.225, |r| model.aero_section(r));
+    let strips = wing_strips(&model.strip_layout(), 100.0, 340.3, 1.225);
     let heave = uniform(&model, |k| if k == DofKind::Flap { 1.0 } else { 0.0 });
     let twist = uniform(&model, |k| if k == DofKind::Twist { 1.0 } else { 0.0 });
     let (c, xea) = (1.8288, 0.33);
@@ -48,7 +48,7 @@ fn wing_aero_matrix_gives_the_strip_lift() {
     let case = preset("goland").unwrap();
     let model = BladeModel::from_case(&case, 0.0).unwrap();
     let (v, rho, c, xea, span) = (120.0, 1.225, 1.8288, 0.33, 6.096);
-    let strips = wing_strips(&model, v, 340.3, rho, |r| model.aero_section(r));
+    let strips = wing_strips(&model.strip_layout(), v, 340.3, rho);
     let k = 0.3;
     let coeff = isolated_incompressible(k);
     let settings = propflutter::flutter::aero_table::default_settings(&case);
@@ -78,7 +78,7 @@ fn steady_loads_carry_the_momentum_thrust() {
     let case = preset("sr3").unwrap();
     let model = BladeModel::from_case(&case, 30.0).unwrap();
     let sol = momentum::solve(&propflutter::input::momentum_input(&case, 0.7).unwrap()).unwrap();
-    let strips = propeller_strips(&model, 8, &sol, 340.3, 1.225, |r| model.aero_section(r));
+    let strips = propeller_strips(&model.strip_layout(), 8, &sol, 340.3, 1.225);
     let f = steady_load_vector(&model, &strips, &sol);
     // Sum nodal forces per node in blade axes: node k's DOFs are in element k's frame.
     let mut total = nalgebra::Vector3::zeros();

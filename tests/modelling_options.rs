@@ -124,7 +124,7 @@ fn elastic_twist_pitch_against_hand_computed_strips() {
     }
     let case = Case::from_json(&v.to_string()).unwrap();
     let model = BladeModel::from_case(&case, 0.0).unwrap();
-    let strips = wing_strips(&model, 100.0, 340.3, 1.225, |r| model.aero_section(r));
+    let strips = wing_strips(&model.strip_layout(), 100.0, 340.3, 1.225);
     let (c, s) = (sweep.to_radians().cos(), sweep.to_radians().sin());
     let mut checked = 0;
     for (k, el) in model.elements.iter().enumerate() {

@@ -17,10 +17,10 @@ type Guess<'a> = &'a dyn Fn(usize, &[Equilibrium]) -> Option<DVector<f64>>;
 fn line(fiber: f64, guess: Guess) -> Vec<Equilibrium> {
     let case = preset("sr3").unwrap();
     let model = BladeModel::from_case(&case, fiber).unwrap();
-    let strip_model = BladeModel::from_case(&case, case.blade.fiber_deg).unwrap();
+    let layout = propflutter::input::strip_layout(&case).unwrap();
     let mut path: Vec<Equilibrium> = Vec::new();
     for (i, p) in operating_line(&case).iter().enumerate() {
-        let (strips, mom) = strips_at(&case, &strip_model, p).unwrap();
+        let (strips, mom) = strips_at(&case, &layout, p).unwrap();
         let loads = mom.as_ref().map(|s| steady_load_vector(&model, &strips, s));
         let g = guess(i, &path);
         let eq = continue_equilibrium_from(&model, path.last(), g.as_ref(), p.omega, loads.as_ref(), &NewtonSettings::default()).unwrap();

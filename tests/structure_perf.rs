@@ -19,11 +19,11 @@ fn median(mut v: Vec<f64>) -> f64 {
 type Line = Vec<(OperatingPoint, Vec<Strip>, Option<MomentumSolution>)>;
 
 fn line(case: &Case) -> Line {
-    let model = BladeModel::from_case(case, case.blade.fiber_deg).unwrap();
+    let layout = propflutter::input::strip_layout(case).unwrap();
     operating_line(case)
         .into_iter()
         .map(|p| {
-            let (s, m) = strips_at(case, &model, &p).unwrap();
+            let (s, m) = strips_at(case, &layout, &p).unwrap();
             (p, s, m)
         })
         .collect()

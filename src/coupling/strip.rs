@@ -12,7 +12,7 @@
 use crate::aero::cascade::{cascade_coefficients, CascadeParams, Coefficients};
 use crate::aero::momentum::MomentumSolution;
 use crate::aero::theodorsen::isolated_incompressible;
-use crate::blade::AeroSection;
+use crate::blade::{AeroSection, StripLayout};
 use crate::error::{Error, Result};
 use crate::structure::model::{BladeModel, Element, GaussPoint};
 use crate::structure::shape::{F_PHI, F_U, F_V, F_VX, F_W, F_WX};
@@ -144,8 +144,8 @@ pub fn station_value(solution: &MomentumSolution, r: f64, f: impl Fn(&super::mom
 }
 
 /// Unit vectors e_Y (direction of rotation) and e_Z (rotation axis) in the blade frame.
-fn hub_axes(model: &BladeModel) -> (Vector3<f64>, Vector3<f64>) {
-    let (s, c) = model.pitch_075.sin_cos();
+fn hub_axes(layout: &StripLayout) -> (Vector3<f64>, Vector3<f64>) {
+    let (s, c) = layout.pitch_075.sin_cos();
     (Vector3::new(0.0, c, -s), Vector3::new(0.0, s, c))
 }
 
@@ -154,27 +154,20 @@ fn chord_direction(pretwist: f64) -> Vector3<f64> {
     Vector3::new(0.0, pretwist.cos(), pretwist.sin())
 }
 
-/// Strips of a propeller on the structural node radii from the steady momentum solution
-/// (W, inflow angle, F interpolated in radius). `section_at` gives the aerodynamic section
-/// (chord, sweep, pretwist, elastic axis) at a radius.
-pub fn propeller_strips(
-    model: &BladeModel,
-    blades: usize,
-    solution: &MomentumSolution,
-    speed_of_sound: f64,
-    air_density: f64,
-    section_at: impl Fn(f64) -> AeroSection,
-) -> Vec<Strip> {
-    let (e_y, e_z) = hub_axes(model);
-    model
+/// Strips of a propeller on the node radii of `layout` from the steady momentum solution
+/// (W, inflow angle, F interpolated in radius), with the layout's aerodynamic sections (chord,
+/// sweep, pretwist, elastic axis).
+pub fn propeller_strips(layout: &StripLayout, blades: usize, solution: &MomentumSolution, speed_of_sound: f64, air_density: f64) -> Vec<Strip> {
+    let (e_y, e_z) = hub_axes(layout);
+    layout
         .node_radius
         .iter()
         .map(|&r| {
-            let AeroSection { chord, sweep, pretwist, elastic_axis } = section_at(r);
+            let AeroSection { chord, sweep, pretwist, elastic_axis } = layout.aero_section(r);
             let w = station_value(solution, r, |s| s.relative_speed, TipBehaviour::Hold);
             let phi = station_value(solution, r, |s| s.inflow_angle, TipBehaviour::Hold);
             // F falls to zero at the tip: beyond the last station extrapolate linearly to F(R) = 0.
-            let tip = *model.node_radius.last().unwrap_or(&r);
+            let tip = *layout.node_radius.last().unwrap_or(&r);
             let f = station_value(solution, r, |s| s.f, TipBehaviour::ToZeroAt(tip));
             let flow = e_y * phi.cos() + e_z * phi.sin();
             let normal = -e_y * phi.sin() + e_z * phi.cos();
@@ -197,13 +190,14 @@ pub fn propeller_strips(
         .collect()
 }
 
-/// Strips of a fixed wing in uniform flow at `speed` (flow along the chord line C, lift along N).
-pub fn wing_strips(model: &BladeModel, speed: f64, speed_of_sound: f64, air_density: f64, section_at: impl Fn(f64) -> AeroSection) -> Vec<Strip> {
-    model
+/// Strips of a fixed wing in uniform flow at `speed` (flow along the chord line C, lift along N)
+/// on the node radii of `layout`.
+pub fn wing_strips(layout: &StripLayout, speed: f64, speed_of_sound: f64, air_density: f64) -> Vec<Strip> {
+    layout
         .node_radius
         .iter()
         .map(|&r| {
-            let AeroSection { chord, sweep, pretwist, elastic_axis } = section_at(r);
+            let AeroSection { chord, sweep, pretwist, elastic_axis } = layout.aero_section(r);
             Strip {
                 radius: r,
                 chord,

@@ -25,7 +25,7 @@ use crate::aero::momentum::{self, MomentumSolution};
 use crate::coupling::strip::{propeller_strips, wing_strips, AeroSettings, Strip};
 use crate::input::{Case, Operating};
 use crate::error::{Error, Result};
-use crate::structure::BladeModel;
+use crate::blade::StripLayout;
 use nalgebra::SMatrix;
 use num_complex::Complex64;
 use std::f64::consts::PI;
@@ -346,6 +346,8 @@ pub struct PointAero {
 /// Everything aerodynamic the flutter solution needs, for all speeds and phases.
 #[derive(Debug, Clone)]
 pub struct AeroDatabase {
+    /// The geometry on the element layout the strips were built on (no material, no fibre sweep).
+    pub layout: StripLayout,
     pub settings: AeroSettings,
     /// Interblade phases σ [rad].
     pub sigmas: Vec<f64>,
@@ -389,33 +391,33 @@ pub fn aero_key(case: &Case) -> String {
     v.to_string()
 }
 
-/// Set up the database for `case` (its geometry at any fibre angle: the strips do not depend on
-/// it). Only the steady momentum solutions and the strips are computed here; the coefficient
-/// panels are solved when the p-k loop first asks for them.
+/// Set up the database for `case` from its blade geometry and element layout only
+/// ([`crate::input::strip_layout`]): nothing of the material or the fibre sweep is built, so one
+/// database serves every fibre angle. Only the steady momentum solutions and the strips are
+/// computed here; the coefficient panels are solved when the p-k loop first asks for them.
 pub fn aero_database(case: &Case, settings: AeroSettings, sigmas: &[f64]) -> Result<AeroDatabase> {
     if sigmas.is_empty() || sigmas.iter().any(|s| !s.is_finite()) {
         return Err(Error::input("sigma", "interblade phases must be finite and at least one"));
     }
-    let model = BladeModel::from_case(case, case.blade.fiber_deg)?;
-    let points = operating_line(case).into_iter().map(|p| point_aero(case, &model, p, settings, sigmas)).collect::<Result<_>>()?;
-    Ok(AeroDatabase { settings, sigmas: sigmas.to_vec(), points })
+    let layout = crate::input::strip_layout(case)?;
+    let points = operating_line(case).into_iter().map(|p| point_aero(case, &layout, p, settings, sigmas)).collect::<Result<_>>()?;
+    Ok(AeroDatabase { layout, settings, sigmas: sigmas.to_vec(), points })
 }
 
 /// The aerodynamic data at one operating point `p` (on the grid of the line or between).
-pub fn point_aero(case: &Case, model: &BladeModel, p: OperatingPoint, settings: AeroSettings, sigmas: &[f64]) -> Result<PointAero> {
-    let (strips, momentum) = strips_at(case, model, &p)?;
+pub fn point_aero(case: &Case, layout: &StripLayout, p: OperatingPoint, settings: AeroSettings, sigmas: &[f64]) -> Result<PointAero> {
+    let (strips, momentum) = strips_at(case, layout, &p)?;
     let models = sigmas.iter().map(|&sg| strips.iter().map(|s| StripModel::new(s, sg, &settings)).collect()).collect();
     Ok(PointAero { point: p, strips, momentum, models })
 }
 
-/// Strips (and the momentum solution) at one operating point.
-pub fn strips_at(case: &Case, model: &BladeModel, p: &OperatingPoint) -> Result<(Vec<Strip>, Option<MomentumSolution>)> {
-    let section = |r: f64| model.aero_section(r);
+/// Strips (and the momentum solution) at one operating point, on the node radii of `layout`.
+pub fn strips_at(case: &Case, layout: &StripLayout, p: &OperatingPoint) -> Result<(Vec<Strip>, Option<MomentumSolution>)> {
     match case.operating {
         Operating::Propeller { .. } => {
             let input = crate::input::momentum_input(case, p.mach)?;
             let sol = momentum::solve(&input)?;
-            let strips = propeller_strips(model, case.blade.blades, &sol, input.speed_of_sound, input.air_density, section);
+            let strips = propeller_strips(layout, case.blade.blades, &sol, input.speed_of_sound, input.air_density);
             for s in &strips {
                 if s.effective_mach() >= 1.0 {
                     return Err(Error::input(
@@ -431,7 +433,7 @@ pub fn strips_at(case: &Case, model: &BladeModel, p: &OperatingPoint) -> Result<
             }
             Ok((strips, Some(sol)))
         }
-        Operating::Wing { .. } => Ok((wing_strips(model, p.speed_m_s, p.atmosphere.speed_of_sound_m_s, p.atmosphere.density_kg_m3, section), None)),
+        Operating::Wing { .. } => Ok((wing_strips(layout, p.speed_m_s, p.atmosphere.speed_of_sound_m_s, p.atmosphere.density_kg_m3), None)),
     }
 }
 

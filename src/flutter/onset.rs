@@ -113,7 +113,7 @@ impl PhaseLine<'_> {
             _ => near.p.im,
         };
         let point = point_at_mach(self.case, mach);
-        let pa = point_aero(self.case, &self.line.model, point, self.db.settings, &self.db.sigmas).map_err(|e| e.to_string())?;
+        let pa = point_aero(self.case, &self.db.layout, point, self.db.settings, &self.db.sigmas).map_err(|e| e.to_string())?;
         let mp = modal_point_near(self.case, &self.line.model, &pa, &self.line.points[base]).map_err(|e| e.to_string())?;
         let failure = std::cell::RefCell::new(None);
         let aero = |w: f64| match pa.section_matrices(self.db, self.sigma_index, w, AeroEvaluation::Exact) {

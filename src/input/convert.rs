@@ -1,10 +1,10 @@
 //! The one place where the case file becomes domain types: the blade geometry and construction
-//! (`crate::blade`), the finite-element model (`structure`) and the momentum-theory input (`aero`).
+//! (`crate::blade`), the strips' layout, the finite-element model (`structure`) and the momentum-theory input (`aero`).
 //! Nothing below this layer reads the case file.
 
 use super::schema::{Case, Operating};
 use crate::aero::momentum::{MomentumInput, MomentumStation, DEFAULT_LIFT_SLOPE};
-use crate::blade::{BladeGeometry, BladeStation, Construction};
+use crate::blade::{BladeGeometry, BladeStation, Construction, StripLayout};
 use crate::error::{require_finite, require_positive, Error, Result};
 use crate::structure::BladeModel;
 
@@ -34,6 +34,13 @@ pub fn blade_geometry(case: &Case) -> BladeGeometry {
 pub fn construction(case: &Case, fiber_deg: f64) -> Construction {
     let b = &case.blade;
     Construction { material: b.material, fiber_deg, fiber_out_of_plane_deg: b.fiber_out_of_plane_deg }
+}
+
+/// Where the aerodynamic strips of `case` sit: its geometry on `analysis.elements` elements at its
+/// blade angle (the case validated). Nothing of the material or the fibre sweep enters.
+pub fn strip_layout(case: &Case) -> Result<StripLayout> {
+    case.validate()?;
+    Ok(StripLayout::new(&blade_geometry(case), case.pitch_075(), case.analysis.elements))
 }
 
 impl BladeModel {

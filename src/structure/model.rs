@@ -9,7 +9,7 @@
 //! v is the paper's lead displacement and w the flap displacement; Ω = Ω(sin β₀.₇₅ C + cos β₀.₇₅ N).
 
 use super::shape::{field_rows, FieldRows};
-use crate::blade::{AeroSection, BladeGeometry, Construction};
+use crate::blade::{AeroSection, BladeGeometry, Construction, StripLayout};
 use crate::error::{Error, Result};
 use crate::quadrature::gauss_legendre_unit;
 use crate::section::{direct_section, material_section, SectionProperties};
@@ -76,7 +76,7 @@ impl BladeModel {
     /// `BladeModel::from_case`, input/convert.rs).
     pub fn new(geometry: &BladeGeometry, construction: &Construction, pitch_075: f64, elements: usize) -> Result<BladeModel> {
         let (n, pitch) = (elements, pitch_075);
-        let node_radius: Vec<f64> = (0..=n).map(|k| geometry.root_radius + (geometry.tip_radius - geometry.root_radius) * k as f64 / n as f64).collect();
+        let node_radius = geometry.node_radii(n);
         let node_position: Vec<Vector3<f64>> = node_radius.iter().map(|&r| Vector3::new(r, -geometry.axis_offset(r), 0.0)).collect();
         let rule = gauss_legendre_unit(GAUSS_POINTS);
         let mut elements: Vec<Element> = Vec::with_capacity(n);
@@ -139,6 +139,11 @@ impl BladeModel {
     /// Aerodynamic section at radius r.
     pub fn aero_section(&self, r: f64) -> AeroSection {
         self.geometry.aero_section(r)
+    }
+
+    /// The strips' layout of this model (its geometry, node radii and blade angle).
+    pub fn strip_layout(&self) -> StripLayout {
+        StripLayout { geometry: self.geometry.clone(), node_radius: self.node_radius.clone(), pitch_075: self.pitch_075 }
     }
 
     /// Total mass of the blade [kg] (a check on the geometry).
