@@ -1,6 +1,7 @@
 //! Blade geometry and construction as the model sees them: the spanwise stations interpolated
 //! linearly in radius (chord, t/c, pretwist, sweep, the mid-chord line's offset, the elastic axis
-//! of the section), and what the blade is built of (one material and its fibre sweep, or section
+//! of the section), the element layout's node radii and the [`StripLayout`] the aerodynamic strips
+//! are built on, and what the blade is built of (one material and its fibre sweep, or section
 //! properties given per station).
 //!
 //! The case file (`crate::input`) converts into these types in `input/convert.rs`; nothing here
