@@ -2,7 +2,7 @@
 //! their points as `modes_at` names the modes there (`labels_at`, `labels_near`), so the page can
 //! name them at the slider's fibre angle and the rotor speed of the mode shapes.
 
-use propflutter::case::preset;
+use propflutter::input::preset;
 use propflutter::studies::{campbell, fiber_sweep, modes_at};
 
 /// The label `modes_at` gives the mode of frequency `f` [Hz] (None: not among its modes).
