@@ -46,6 +46,11 @@ pub struct FiberSweep {
     /// Label of each tracked curve (taken at the first point).
     pub labels: Vec<String>,
     pub points: Vec<FiberPoint>,
+    /// `labels_at[i][k]`: the name of tracked curve k at point i (its mode's own label there, as
+    /// `modes_at` names it), so that a curve can be named at any fibre angle (the page: at the
+    /// slider's). Empty in files written before it existed.
+    #[serde(default)]
+    pub labels_at: Vec<Vec<String>>,
 }
 
 /// `propflutter campbell`: frequencies against rotor speed.
@@ -56,6 +61,37 @@ pub struct Campbell {
     pub rpm: Vec<f64>,
     /// `frequencies_hz[mode][point]`.
     pub frequencies_hz: Vec<Vec<f64>>,
+    /// `labels_at[point][mode]`: the name of each tracked curve at each rotor speed (as
+    /// `FiberSweep::labels_at`).
+    #[serde(default)]
+    pub labels_at: Vec<Vec<String>>,
+}
+
+impl FiberSweep {
+    /// The names of the tracked curves at the computed fibre angle nearest `fiber_deg` (the
+    /// page names modes at the slider's angle); `labels` where `labels_at` is missing.
+    pub fn labels_near(&self, fiber_deg: f64) -> Vec<String> {
+        nearest_labels(&self.labels, &self.labels_at, self.points.iter().map(|p| p.fiber_deg), fiber_deg)
+    }
+}
+
+impl Campbell {
+    /// The names of the tracked curves at the computed rotor speed nearest `rpm`.
+    pub fn labels_near(&self, rpm: f64) -> Vec<String> {
+        nearest_labels(&self.labels, &self.labels_at, self.rpm.iter().copied(), rpm)
+    }
+}
+
+fn nearest_labels(first: &[String], at: &[Vec<String>], xs: impl Iterator<Item = f64>, x: f64) -> Vec<String> {
+    if !x.is_finite() {
+        return first.to_vec();
+    }
+    xs.enumerate()
+        .min_by(|a, b| (a.1 - x).abs().total_cmp(&(b.1 - x).abs()))
+        .and_then(|(i, _)| at.get(i))
+        .filter(|l| l.len() == first.len())
+        .cloned()
+        .unwrap_or_else(|| first.to_vec())
 }
 
 /// Rotor speed in rad/s from rpm, rejecting non-finite or negative values.
@@ -118,11 +154,13 @@ struct Tracker {
     labels: Vec<String>,
     shapes: Vec<DVector<f64>>,
     curves: Vec<Vec<f64>>,
+    /// Per point, the label of each tracked curve's mode there.
+    labels_at: Vec<Vec<String>>,
 }
 
 impl Tracker {
     fn new(count: usize) -> Self {
-        Tracker { count, labels: Vec::new(), shapes: Vec::new(), curves: vec![Vec::new(); count] }
+        Tracker { count, labels: Vec::new(), shapes: Vec::new(), curves: vec![Vec::new(); count], labels_at: Vec::new() }
     }
     fn push(&mut self, st: &ModalState) {
         let modes = &st.modes;
@@ -136,6 +174,7 @@ impl Tracker {
         for (k, &j) in order.iter().enumerate() {
             self.curves[k].push(modes[j].frequency_hz());
         }
+        self.labels_at.push(order.iter().map(|&j| modes[j].label.clone()).collect());
     }
 }
 
@@ -176,7 +215,7 @@ pub fn fiber_sweep(case: &Case, from: f64, to: f64, step: f64, rpm: f64) -> Resu
         .enumerate()
         .map(|(i, &x)| FiberPoint { fiber_deg: x, frequencies_hz: tracker.curves.iter().map(|c| c[i]).collect() })
         .collect();
-    Ok(FiberSweep { rpm, labels: tracker.labels, points })
+    Ok(FiberSweep { rpm, labels: tracker.labels, points, labels_at: tracker.labels_at })
 }
 
 /// Campbell diagram at `fiber_deg` from rest to `rpm_max` in `steps` equal steps (paper Fig. 6),
@@ -198,7 +237,7 @@ pub fn campbell(case: &Case, fiber_deg: f64, rpm_max: f64, steps: usize) -> Resu
         previous = Some(st.equilibrium);
         rpm.push(r);
     }
-    Ok(Campbell { fiber_deg, labels: tracker.labels, rpm, frequencies_hz: tracker.curves })
+    Ok(Campbell { fiber_deg, labels: tracker.labels, rpm, frequencies_hz: tracker.curves, labels_at: tracker.labels_at })
 }
 
 /// Cascade coefficients of one blade section against interblade phase (teaching panel):

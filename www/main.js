@@ -312,10 +312,13 @@ function drawFiber() {
   });
 }
 
+/** The rotor speed marked in the Campbell diagram, at which its modes are named: that of the fibre plot and the mode shapes. */
+const campbellMarker = () => (state.info?.has_material ? state.rpm : NaN);
+
 function drawCampbell() {
   timedDraw(() => {
     if (state.campbell) {
-      pf.draw_campbell(ui.campbellPlot.id, state.campbell, state.info.has_material ? state.rpm : NaN, units);
+      pf.draw_campbell(ui.campbellPlot.id, state.campbell, campbellMarker(), units);
       plotted(ui.campbellPlot.id, [...state.campbell.rpm, ...state.campbell.frequencies_hz.flat()]);
     } else if (state.modes) {
       pf.draw_modes(ui.campbellPlot.id, state.modes, "Natural frequencies at rest (fixed wing: no Campbell diagram)", units);
@@ -1620,7 +1623,7 @@ function exportOf(id) {
         name: file(`${tag(s.rpm)}rpm`),
         text: csv([...head, `rotor speed: ${s.rpm} rpm`, `fibre sweep Λ_F: ${FIBER_FROM} … ${FIBER_TO} deg in ${FIBER_STEP} deg steps (slider at ${state.fiber} deg)`,
           "units: fibre sweep deg, frequencies Hz"],
-        ["fiber_deg", ...s.labels.map((l, i) => `mode${i + 1}_${l}_hz`)], s.points.map((p) => [p.fiber_deg, ...p.frequencies_hz])),
+        ["fiber_deg", ...pf.fiber_sweep_labels(s, state.fiber).map((l, i) => `mode${i + 1}_${l}_hz`)], s.points.map((p) => [p.fiber_deg, ...p.frequencies_hz])),
       };
     }
     case "campbell-plot": {
@@ -1628,7 +1631,7 @@ function exportOf(id) {
       if (c) return {
         name: file(`LF${tag(c.fiber_deg)}`),
         text: csv([...head, `fibre sweep Λ_F: ${c.fiber_deg} deg`, "units: rotor speed rpm, frequencies Hz (engine order nP: f = n·rpm/60)"],
-          ["rpm", ...c.labels.map((l, i) => `mode${i + 1}_${l}_hz`)], c.rpm.map((r, i) => [r, ...c.frequencies_hz.map((f) => f[i])])),
+          ["rpm", ...pf.campbell_labels(c, campbellMarker()).map((l, i) => `mode${i + 1}_${l}_hz`)], c.rpm.map((r, i) => [r, ...c.frequencies_hz.map((f) => f[i])])),
       };
       const m = state.modes; if (!m) return null;
       return { name: file("at-rest"), text: csv([...head, "natural frequencies at rest", "units: frequency Hz"], ["mode", "label", "frequency_hz"], m.modes.map((x) => [x.index, x.label, x.frequency_hz])) };

@@ -258,6 +258,21 @@ pub fn campbell(source: &str, fiber_deg: f64, rpm_max: f64, steps: usize) -> Res
     to_js(&studies::campbell(&c, fiber_deg, rpm_max, steps).map_err(err)?)
 }
 
+/// The names of a `fiber_sweep` result's curves at the computed angle nearest `fiber_deg` (the
+/// page names modes at the slider's angle: plot, CSV).
+#[wasm_bindgen]
+pub fn fiber_sweep_labels(sweep: JsValue, fiber_deg: f64) -> Result<Vec<String>, JsError> {
+    let s: FiberSweep = from_js(sweep, "fiber sweep data")?;
+    Ok(s.labels_near(fiber_deg))
+}
+
+/// The names of a `campbell` result's curves at the computed rotor speed nearest `rpm`.
+#[wasm_bindgen]
+pub fn campbell_labels(campbell: JsValue, rpm: f64) -> Result<Vec<String>, JsError> {
+    let c: Campbell = from_js(campbell, "Campbell data")?;
+    Ok(c.labels_near(rpm))
+}
+
 /// Draw a `fiber_sweep` result on canvas `canvas_id`, with the current fibre sweep `marker_deg`
 /// marked by a vertical line (NaN: no marker).
 #[wasm_bindgen]

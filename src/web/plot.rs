@@ -37,6 +37,13 @@ const PALETTE: [RGBColor; 8] = [
     RGBColor(0x8c, 0x56, 0x4b),
 ];
 const FONT: &str = "sans-serif";
+
+/// One colour per mode name in every plot (fibre sweep, Campbell, modes at rest, flutter): the
+/// common names in order of their usual appearance; other names by curve index.
+const NAMED: [&str; 8] = ["1F", "2F", "1L", "1T", "3F", "2T", "4F", "2L"];
+fn label_color(label: &str, index: usize) -> RGBColor {
+    NAMED.iter().position(|l| *l == label).map_or(PALETTE[index % PALETTE.len()], |i| PALETTE[i])
+}
 /// Highest engine order drawn in the Campbell diagram.
 const MAX_ORDER: u32 = 12;
 
@@ -94,7 +101,7 @@ fn root_curves(
 ) -> R<Vec<(i32, i32, String, RGBColor)>> {
     let mut ends = Vec::new();
     for (r, curve) in curves.iter().enumerate() {
-        let color = PALETTE[r % PALETTE.len()];
+        let color = label_color(labels.get(r).map_or("", String::as_str), r);
         let segs = segments(curve.iter().map(|p| (p.0, p.1)));
         for seg in &segs {
             chart.draw_series(LineSeries::new(seg.iter().copied(), color.stroke_width(width))).map_err(de)?;
@@ -214,8 +221,13 @@ pub fn fiber_sweep(id: &str, sw: &FiberSweep, marker_deg: f64, u: Units) -> R<()
     remember(id, &chart);
     let width = (2.0 * s).round().max(1.0) as u32;
     let mut ends = Vec::new();
-    for (k, label) in sw.labels.iter().enumerate() {
-        let color = PALETTE[k % PALETTE.len()];
+    // Modes named at the slider's fibre angle (the mode shapes' names there).
+    let labels = sw.labels_near(marker_deg);
+    for label in &labels {
+        note(id, format!("curve {label}"));
+    }
+    for (k, label) in labels.iter().enumerate() {
+        let color = label_color(label, k);
         let pts = sw.points.iter().map(|p| (p.fiber_deg, p.frequencies_hz.get(k).copied().unwrap_or(f64::NAN)));
         let segs = segments(pts);
         for seg in &segs {
@@ -231,10 +243,10 @@ pub fn fiber_sweep(id: &str, sw: &FiberSweep, marker_deg: f64, u: Units) -> R<()
         chart
             .draw_series(LineSeries::new([(m, 0.0), (m, ymax)], MARKER.stroke_width(width)))
             .map_err(de)?;
-        for (k, _) in sw.labels.iter().enumerate() {
+        for (k, label) in labels.iter().enumerate() {
             let ys: Vec<f64> = sw.points.iter().map(|p| p.frequencies_hz.get(k).copied().unwrap_or(f64::NAN)).collect();
             if let Some(y) = interpolate(&xs, &ys, m) {
-                let color = PALETTE[k % PALETTE.len()];
+                let color = label_color(label, k);
                 chart
                     .draw_series(std::iter::once(Circle::new((m, y), px(4.0, s), color.filled())))
                     .map_err(de)?;
@@ -327,8 +339,13 @@ pub fn campbell(id: &str, c: &Campbell, marker_rpm: f64, u: Units) -> R<()> {
     }
     let width = (2.0 * s).round().max(1.0) as u32;
     let mut ends = Vec::new();
-    for (k, label) in c.labels.iter().enumerate() {
-        let color = PALETTE[k % PALETTE.len()];
+    // Modes named at the rotor speed of the fibre plot and the mode shapes (`marker_rpm`; NaN: at rest).
+    let labels = c.labels_near(marker_rpm);
+    for label in &labels {
+        note(id, format!("curve {label}"));
+    }
+    for (k, label) in labels.iter().enumerate() {
+        let color = label_color(label, k);
         let Some(f) = c.frequencies_hz.get(k) else { continue };
         let segs = segments(c.rpm.iter().copied().zip(f.iter().copied()));
         for seg in &segs {
@@ -399,7 +416,7 @@ pub fn modes(id: &str, r: &ModesReport, title: &str, u: Units) -> R<()> {
         if !f.is_finite() {
             continue;
         }
-        let color = PALETTE[k % PALETTE.len()];
+        let color = label_color(&m.label, k);
         let x = (k + 1) as f64;
         chart
             .draw_series(LineSeries::new([(x, 0.0), (x, f)], color.stroke_width(width)))
@@ -1300,7 +1317,7 @@ pub fn mode_shapes(id: &str, d: &ModeShapesData, scale: f64, u: Units) -> R<()> 
         let title = format!("{} ({}) {:.1} {} · coupling {:.1e}", m + 1, mode.label, f, u.labels().frequency, mode.coupling);
         note(id, &title);
         let mut chart = ChartBuilder::on(area)
-            .caption(title, font(13.0, s, &INK))
+            .caption(title, font(13.0, s, &label_color(&mode.label, m)))
             .margin(px(4.0, s))
             .margin_right(px(12.0, s))
             .x_label_area_size(px(if m >= 2 { 38.0 } else { 24.0 }, s))

@@ -502,6 +502,66 @@ test("mode shapes: four modes along the span with their coupling, following the 
   console.log(`mode shapes: computed in ${ms(sh.ms)} (worker), couplings ${sh.couplings.map((c) => c.toExponential(2)).join(", ")}; ${f1 - f0} animation frames in 0.6 s`);
 });
 
+test("one mode, one name: the fibre plot, the Campbell diagram, the mode shapes and their CSVs name a mode alike", { timeout: 180_000 }, async () => {
+  // On sr3 already (choosing it again would reload the case and restart the tailoring map).
+  assert.equal((await probe()).preset, "sr3");
+  await page.waitForFunction(() => !window.__propflutter.busy, null, { timeout: 60_000 });
+  // The slider on a computed fibre angle, the rotor speed on a Campbell point (0 … 10 000 rpm in 24 steps).
+  const rpm0 = await page.locator("#rpm").inputValue();
+  await setInput("fiber", 30);
+  await page.locator("#rpm").fill("8750");
+  await page.locator("#rpm").dispatchEvent("change");
+  await page.waitForFunction(() => {
+    const f = window.__propflutter, b = f.bundle();
+    return !f.busy && f.idle() && b.mode_shapes?.fiber_deg === 30 && b.mode_shapes.rpm === 8750 && b.fiber_sweep?.rpm === 8750 &&
+      b.campbell?.fiber_deg === 30 && b.campbell.rpm.length === 25 && f.fiberDeg === 30;
+  }, null, { timeout: 60_000 });
+  await page.waitForFunction(() => window.__propflutter.idle());
+  const data = await page.evaluate(() => {
+    const f = window.__propflutter, rows = (id) => f.csvOf(id).split("\n").filter((l) => l && !l.startsWith("#")).map((l) => l.split(","));
+    return { shapes: f.bundle().mode_shapes.modes.map((m) => ({ label: m.label, f: m.frequency_hz })), fiber: rows("fiber-plot"), campbell: rows("campbell-plot"),
+      fiberTexts: f.plotTexts("fiber-plot"), campbellTexts: f.plotTexts("campbell-plot"), shapeTexts: f.plotTexts("shapes-plot") };
+  });
+  /** The name a CSV gives the mode of frequency f in its row whose first cell is x. */
+  const nameIn = (rows, x, f) => {
+    const row = rows.find((r, i) => i > 0 && Number(r[0]) === x);
+    const k = row.findIndex((v, j) => j > 0 && Math.abs(Number(v) - f) <= 2e-5 * f);
+    return k > 0 ? rows[0][k].match(/^mode\d+_(\w+?)_hz$/)[1] : null;
+  };
+  let compared = 0;
+  for (const m of data.shapes) {
+    assert.ok(data.shapeTexts.some((t) => t.includes(`(${m.label})`)), `shape title without ${m.label}`);
+    for (const [what, rows, x, texts] of [["fibre plot", data.fiber, 30, data.fiberTexts], ["Campbell diagram", data.campbell, 8750, data.campbellTexts]]) {
+      const name = nameIn(rows, x, m.f);
+      if (name == null) continue;
+      assert.equal(name, m.label, `the ${m.f.toFixed(1)} Hz mode is ${m.label} in the mode shapes but ${name} in the ${what} CSV`);
+      assert.ok(texts.includes(`curve ${m.label}`), `the ${what} does not label a curve ${m.label}`);
+      compared += 1;
+    }
+  }
+  assert.ok(compared >= 6, `only ${compared} names compared`);
+  // At another angle the fibre plot's names follow the slider (the curve labels drawn are those at the slider).
+  await setInput("fiber", -60);
+  await page.waitForFunction(() => window.__propflutter.fiberDeg === -60 && window.__propflutter.idle() && window.__propflutter.bundle().mode_shapes?.fiber_deg === -60, null, { timeout: 60_000 });
+  const at60 = await page.evaluate(() => {
+    const f = window.__propflutter, rows = f.csvOf("fiber-plot").split("\n").filter((l) => l && !l.startsWith("#")).map((l) => l.split(","));
+    return { shapes: f.bundle().mode_shapes.modes.map((m) => ({ label: m.label, f: m.frequency_hz })), rows };
+  });
+  for (const m of at60.shapes) {
+    const name = nameIn(at60.rows, -60, m.f);
+    if (name != null) assert.equal(name, m.label, `at −60°: ${m.label} in the shapes, ${name} in the fibre CSV`);
+  }
+  // Back to the rotor speed and 30°, and wait for its flutter solution, so that the next test starts settled.
+  const n0 = (await probe()).computeCount;
+  await page.locator("#rpm").fill(rpm0);
+  await page.locator("#rpm").dispatchEvent("change");
+  await page.waitForFunction((n) => window.__propflutter.computeCount > n && !window.__propflutter.busy, n0);
+  const solves = (await flutterProbe()).solveCount;
+  await setInput("fiber", 30);
+  await page.waitForFunction((n) => window.__propflutter.fiberDeg === 30 && window.__propflutter.flutter.solveCount > n &&
+    window.__propflutter.flutter.fiberDeg === 30 && window.__propflutter.idle(), solves, { timeout: 120_000 });
+});
+
 test("units: rad/s, damping ratio and hover read-outs", async () => {
   const f0 = await flutterProbe();
   const img0 = await images(FLUTTER_PLOTS);
