@@ -502,10 +502,12 @@ test("mode shapes: four modes along the span with their coupling, following the 
   console.log(`mode shapes: computed in ${ms(sh.ms)} (worker), couplings ${sh.couplings.map((c) => c.toExponential(2)).join(", ")}; ${f1 - f0} animation frames in 0.6 s`);
 });
 
-test("one mode, one name: the fibre plot, the Campbell diagram, the mode shapes and their CSVs name a mode alike", { timeout: 120_000 }, async () => {
-  await page.selectOption("#preset", "sr3");
-  await page.waitForFunction(() => window.__propflutter.preset === "sr3" && !window.__propflutter.busy, null, { timeout: 60_000 });
+test("one mode, one name: the fibre plot, the Campbell diagram, the mode shapes and their CSVs name a mode alike", { timeout: 180_000 }, async () => {
+  // On sr3 already (choosing it again would reload the case and restart the tailoring map).
+  assert.equal((await probe()).preset, "sr3");
+  await page.waitForFunction(() => !window.__propflutter.busy, null, { timeout: 60_000 });
   // The slider on a computed fibre angle, the rotor speed on a Campbell point (0 … 10 000 rpm in 24 steps).
+  const rpm0 = await page.locator("#rpm").inputValue();
   await setInput("fiber", 30);
   await page.locator("#rpm").fill("8750");
   await page.locator("#rpm").dispatchEvent("change");
@@ -549,8 +551,15 @@ test("one mode, one name: the fibre plot, the Campbell diagram, the mode shapes 
     const name = nameIn(at60.rows, -60, m.f);
     if (name != null) assert.equal(name, m.label, `at −60°: ${m.label} in the shapes, ${name} in the fibre CSV`);
   }
+  // Back to the rotor speed and 30°, and wait for its flutter solution, so that the next test starts settled.
+  const n0 = (await probe()).computeCount;
+  await page.locator("#rpm").fill(rpm0);
+  await page.locator("#rpm").dispatchEvent("change");
+  await page.waitForFunction((n) => window.__propflutter.computeCount > n && !window.__propflutter.busy, n0);
+  const solves = (await flutterProbe()).solveCount;
   await setInput("fiber", 30);
-  await page.waitForFunction(() => window.__propflutter.fiberDeg === 30 && window.__propflutter.idle(), null, { timeout: 60_000 });
+  await page.waitForFunction((n) => window.__propflutter.fiberDeg === 30 && window.__propflutter.flutter.solveCount > n &&
+    window.__propflutter.flutter.fiberDeg === 30 && window.__propflutter.idle(), solves, { timeout: 120_000 });
 });
 
 test("units: rad/s, damping ratio and hover read-outs", async () => {
