@@ -50,6 +50,7 @@ const ui = {
   design: $("design"), designForm: $("design-form"), dChord: $("d-chord"), dThick: $("d-thick"), dSweep: $("d-sweep"),
   dBlades: $("d-blades"), dJ: $("d-j"), dPitch: $("d-pitch"), dMachMin: $("d-mach-min"), dMachMax: $("d-mach-max"),
   dMaterial: $("d-material"), dCustom: $("d-custom"), dMaterialSource: $("d-material-source"), dReset: $("d-reset"), designError: $("design-error"),
+  big: $("big"),
   exportJson: $("export-json"), exportCsv: $("export-csv"), tooltip: $("tooltip"),
 };
 const ALL_CANVASES = () => [ui.fiberPlot, ui.campbellPlot, ui.freqPlot, ui.dampPlot, ui.phasePlot, ui.allSigmaPlot, ui.mapPlot, ui.shapesPlot, ui.liftPlot, ui.sectionPlot];
@@ -602,12 +603,33 @@ async function onRpmChange() {
   if (ok) clearError();
 }
 
+/** The projector mode's factor on the plots' texts, lines and margins (`set_presentation`). */
+const PRESENTATION = 1.5;
+function applyPresentation() {
+  const f = ui.big.checked ? PRESENTATION : 1;
+  pf.set_presentation(f);
+  document.documentElement.classList.toggle("big", f > 1);
+  probe.presentation = f;
+}
+/** Narrow screens show the PNG/CSV buttons above each canvas (style.css), so titles need not clear them. */
+const PHONE = window.matchMedia("(max-width: 600px)");
+function setTitleReserve() {
+  const bar = document.querySelector(".plot-tools");
+  pf.set_title_reserve(PHONE.matches || !bar ? 0 : Math.ceil(bar.getBoundingClientRect().width) + 4);
+}
+function onBigChange() {
+  applyPresentation();
+  updateHash();
+  onResize(); // the page's text grows too: size the canvases again and redraw every plot
+}
+
 let resizeFrame = 0;
 function onResize() {
   if (resizeFrame) return;
   resizeFrame = requestAnimationFrame(() => {
     resizeFrame = 0;
     ALL_CANVASES().forEach(sizeCanvas);
+    setTitleReserve();
     if (!state.info) return;
     scheduleDraw("fiber", drawFiber);
     scheduleDraw("campbell", drawCampbell);
@@ -653,6 +675,7 @@ function writeHash() {
   if (ui.secRadius.selectedIndex >= 0) p.set("sec", String(ui.secRadius.selectedIndex));
   p.set("secm", ui.secMach.value); p.set("seck", ui.secK.value); p.set("parts", ui.secParts.value);
   if (ui.animate.checked) p.set("anim", "1");
+  if (ui.big.checked) p.set("big", "1");
   if (!PRESETS.includes(state.base)) p.set("case", state.caseLink); // last: the long one
   history.replaceState(null, "", "#" + p.toString());
   if (state.caseLink) {
@@ -714,6 +737,7 @@ function readHash() {
     ldm: num("ldm"), ldlog: p.get("ldlog"), sec: num("sec"), secm: num("secm") != null ? p.get("secm") : null,
     seck: num("seck") != null ? p.get("seck") : null, parts: p.get("parts"),
     anim: p.get("anim") === "1",
+    big: p.get("big") === "1",
     model: modelFromHash(p, num),
     rpm: num("rpm") != null && num("rpm") >= 0 ? num("rpm") : null,
     caseLink: p.get("case") || null,
@@ -924,6 +948,8 @@ function applyGlobalRestore(h) {
   if (h.seck != null) ui.secK.value = h.seck;
   if (h.parts && [...ui.secParts.options].some((o) => o.value === h.parts)) ui.secParts.value = h.parts;
   ui.animate.checked = h.anim;
+  ui.big.checked = h.big;
+  applyPresentation();
   applyUnits();
 }
 
@@ -1914,6 +1940,7 @@ async function main() {
 
   ALL_CANVASES().forEach(sizeCanvas);
   addPlotTools();
+  setTitleReserve();
   startStudiesWorker();
   startFlutterWorker();
 
@@ -1956,6 +1983,7 @@ async function main() {
   });
   ui.secParts.addEventListener("change", () => { scheduleDraw("section", drawSection); updateHash(); });
   window.addEventListener("resize", onResize);
+  ui.big.addEventListener("change", onBigChange);
   window.addEventListener("hashchange", async () => {
     const h2 = readHash();
     applyGlobalRestore(h2);

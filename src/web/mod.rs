@@ -707,6 +707,20 @@ pub fn frequency_text(hz: f64, units: JsValue) -> Result<String, JsError> {
     Ok(units_of(units)?.frequency_text(hz))
 }
 
+/// The projector mode: every later drawing scales its texts, line widths and margins by `factor`
+/// (1 … 2; 1 is the normal page). The page redraws every plot after setting it.
+#[wasm_bindgen]
+pub fn set_presentation(factor: f64) {
+    plot::set_presentation(factor);
+}
+
+/// The width [CSS px] of the PNG/CSV buttons over the top right of each canvas (0: the page shows
+/// them above the canvas): titles shrink to clear it.
+#[wasm_bindgen]
+pub fn set_title_reserve(css_px: f64) {
+    plot::set_title_reserve(css_px);
+}
+
 /// The texts (title, axis titles, notes, onset label) of the last drawing on canvas `canvas_id`
 /// (the browser test reads them to check the units).
 #[wasm_bindgen]

@@ -62,7 +62,64 @@ fn open(id: &str) -> R<(Area, f64)> {
     let root = backend.into_drawing_area();
     root.fill(&WHITE).map_err(de)?;
     TEXTS.with(|m| m.borrow_mut().remove(id));
-    Ok((root, s.clamp(0.5, 4.0)))
+    let s = s.clamp(0.5, 4.0);
+    PIXEL_SCALE.with(|p| p.set(s));
+    // The projector mode scales every text, line width and margin by the same factor.
+    Ok((root, s * PRESENTATION.with(|p| p.get())))
+}
+
+thread_local! {
+    /// The projector mode's factor on texts, lines and margins (1: normal; `set_presentation`).
+    static PRESENTATION: std::cell::Cell<f64> = const { std::cell::Cell::new(1.0) };
+    /// Backing pixels per CSS pixel of the canvas being drawn (the page's buttons are CSS-sized).
+    static PIXEL_SCALE: std::cell::Cell<f64> = const { std::cell::Cell::new(1.0) };
+    /// Width [CSS px] the page's PNG/CSV buttons take over the top right of a canvas (0 when the
+    /// page puts them above the canvas, as on a phone; `set_title_reserve`).
+    static TITLE_RESERVE: std::cell::Cell<f64> = const { std::cell::Cell::new(TOOLS_CSS_PX) };
+}
+
+/// Tell the plots how wide [CSS px] the PNG/CSV buttons over a canvas's top right are.
+pub fn set_title_reserve(css_px: f64) {
+    TITLE_RESERVE.with(|r| r.set(if css_px.is_finite() { css_px.clamp(0.0, 400.0) } else { TOOLS_CSS_PX }));
+}
+
+/// Backing pixels kept free on each side of a centred title (the buttons' width).
+fn title_reserve(s: f64) -> f64 {
+    let css = TITLE_RESERVE.with(|r| r.get());
+    if css > 0.0 {
+        css * PIXEL_SCALE.with(|p| p.get()) + 4.0 * s
+    } else {
+        4.0 * s
+    }
+}
+
+/// Set the projector mode's factor on texts, lines and margins (clamped to 1 … 2).
+pub fn set_presentation(factor: f64) {
+    let f = if factor.is_finite() { factor.clamp(1.0, 2.0) } else { 1.0 };
+    PRESENTATION.with(|p| p.set(f));
+}
+
+/// Width [CSS px] of the page's PNG/CSV buttons at the top right of every canvas.
+const TOOLS_CSS_PX: f64 = 86.0;
+
+/// The style of a title centred over `area` (`size` at scale `s`), shrunk until it clears the
+/// PNG/CSV buttons on the right (the same width kept free on the left, as it is centred); notes
+/// "title fits: …" or, below 9 pt, "title clipped: …" for the browser test.
+fn fit_title(id: &str, area: &Area, text: &str, size: f64, s: f64, color: &RGBColor) -> R<TextStyle<'static>> {
+    let avail = area.dim_in_pixel().0 as f64 - 2.0 * title_reserve(s);
+    let mut sz = size;
+    loop {
+        let w = area.estimate_text_size(text, &font(sz, s, color)).map_err(de)?.0 as f64;
+        if w <= avail {
+            note(id, format!("title fits: {text}"));
+            return Ok(font(sz, s, color));
+        }
+        if sz <= 9.0 {
+            note(id, format!("title clipped: {text}"));
+            return Ok(font(sz, s, color));
+        }
+        sz -= 0.5;
+    }
 }
 
 fn font(size: f64, s: f64, color: &RGBColor) -> TextStyle<'static> {
@@ -198,7 +255,7 @@ pub fn fiber_sweep(id: &str, sw: &FiberSweep, marker_deg: f64, u: Units) -> R<()
     note(id, &title);
     note(id, u.frequency_desc());
     let mut chart = ChartBuilder::on(&root)
-        .caption(title, caption_style(s))
+        .caption(&title, fit_title(id, &root, &title, 16.0, s, &INK)?)
         .margin_top(px(6.0, s))
         .margin_left(px(10.0, s))
         .margin_bottom(px(8.0, s))
@@ -286,7 +343,7 @@ pub fn campbell(id: &str, c: &Campbell, marker_rpm: f64, u: Units) -> R<()> {
     note(id, u.labels().rotor_axis);
     note(id, u.frequency_desc());
     let mut chart = ChartBuilder::on(&root)
-        .caption(title, caption_style(s))
+        .caption(&title, fit_title(id, &root, &title, 16.0, s, &INK)?)
         .margin_top(px(6.0, s))
         .margin_left(px(10.0, s))
         .margin_bottom(px(8.0, s))
@@ -389,7 +446,7 @@ pub fn modes(id: &str, r: &ModesReport, title: &str, u: Units) -> R<()> {
     let fy = move |v: &f64| format!("{v:.d$}");
     let fx = |v: &f64| if (v - v.round()).abs() < 1e-9 && *v >= 1.0 { format!("{v:.0}") } else { String::new() };
     let mut chart = ChartBuilder::on(&root)
-        .caption(title, caption_style(s))
+        .caption(title, fit_title(id, &root, title, 16.0, s, &INK)?)
         .margin_top(px(6.0, s))
         .margin_left(px(10.0, s))
         .margin_bottom(px(8.0, s))
@@ -660,7 +717,7 @@ pub fn flutter_vs_speed(id: &str, sol: &Solution, choice: Option<usize>, x: XAxi
     note(id, x_desc(x, u));
     note(id, y_title);
     let mut chart = ChartBuilder::on(&root)
-        .caption(title, font(15.0, s, &INK))
+        .caption(&title, fit_title(id, &root, &title, 15.0, s, &INK)?)
         .margin_top(px(6.0, s))
         .margin_left(px(8.0, s))
         .margin_bottom(px(6.0, s))
@@ -771,7 +828,7 @@ pub fn damping_vs_phase(id: &str, sol: &Solution, speed_index: usize, choice: Op
     note(id, &title);
     note(id, u.damping_desc());
     let mut chart = ChartBuilder::on(&root)
-        .caption(title, font(15.0, s, &INK))
+        .caption(&title, fit_title(id, &root, &title, 15.0, s, &INK)?)
         .margin_top(px(6.0, s))
         .margin_left(px(8.0, s))
         .margin_bottom(px(6.0, s))
@@ -920,11 +977,11 @@ pub fn lift_deficiency(id: &str, d: &LiftDeficiencyData, log_k: bool, highlight_
                 String::new()
             }
         };
-        let chart = teaching_builder(&root, title, s).build_cartesian_2d((k0..k1).log_scale(), y0..y1).map_err(de)?;
+        let chart = teaching_builder(id, &root, title, s)?.build_cartesian_2d((k0..k1).log_scale(), y0..y1).map_err(de)?;
         body!(chart, &fx);
     } else {
         let fx = |v: &f64| format!("{v:.1}");
-        let chart = teaching_builder(&root, title, s).build_cartesian_2d(0.0..k1, y0..y1).map_err(de)?;
+        let chart = teaching_builder(id, &root, title, s)?.build_cartesian_2d(0.0..k1, y0..y1).map_err(de)?;
         body!(chart, &fx);
     }
     let legend = font(12.0, s, &MUTED).pos(Pos::new(HPos::Right, VPos::Top));
@@ -933,16 +990,16 @@ pub fn lift_deficiency(id: &str, d: &LiftDeficiencyData, log_k: bool, highlight_
     root.present().map_err(de)
 }
 
-fn teaching_builder<'a, 'b>(root: &'a Area, title: &'b str, s: f64) -> ChartBuilder<'a, 'b, CanvasBackend> {
+fn teaching_builder<'a, 'b>(id: &str, root: &'a Area, title: &'b str, s: f64) -> R<ChartBuilder<'a, 'b, CanvasBackend>> {
     let mut b = ChartBuilder::on(root);
-    b.caption(title, font(15.0, s, &INK))
+    b.caption(title, fit_title(id, root, title, 15.0, s, &INK)?)
         .margin_top(px(6.0, s))
         .margin_left(px(8.0, s))
         .margin_bottom(px(6.0, s))
         .margin_right(px(56.0, s))
         .x_label_area_size(px(42.0, s))
         .y_label_area_size(px(52.0, s));
-    b
+    Ok(b)
 }
 
 /// Vertical grid lines and tick labels at the phases `keys` [deg] (plotters' own ticks would be at
@@ -1005,7 +1062,7 @@ pub fn section_vs_phase(id: &str, d: &SectionData, parts: &str) -> R<()> {
     note(id, &title);
     let keys: Vec<f64> = (0..=8).map(|j| -180.0 + 45.0 * j as f64).collect();
     let mut chart = ChartBuilder::on(&root)
-        .caption(title, font(14.0, s, &INK))
+        .caption(&title, fit_title(id, &root, &title, 14.0, s, &INK)?)
         .margin_top(px(6.0, s))
         .margin_left(px(8.0, s))
         .margin_bottom(px(6.0, s))
@@ -1368,7 +1425,7 @@ const NO_FLUTTER: RGBColor = RGBColor(0x2b, 0x6c, 0xb0);
 /// A caption style for `text` on `area` at `size` (scaled by `s`), shrunk down to 10 pt until the
 /// text fits the area's width less `margin` pixels each side; notes on canvas `id` whether it fits.
 fn fitted_caption(id: &str, area: &Area, text: &str, size: f64, margin: i32, s: f64) -> R<TextStyle<'static>> {
-    let avail = area.dim_in_pixel().0 as i32 - 2 * margin;
+    let avail = area.dim_in_pixel().0 as i32 - 2 * margin.max(title_reserve(s).round() as i32);
     let mut sz = size;
     loop {
         let w = area.estimate_text_size(text, &font(sz, s, &INK)).map_err(de)?.0 as i32;
@@ -1405,8 +1462,14 @@ pub fn tailoring_map(id: &str, rows: &[TailoringRowData], fibers: &[f64], sigmas
     let (root, s) = open(id)?;
     let nf = fibers.len().max(1);
     let ns = sigmas.len().max(1);
-    let (main, bar) = root.split_horizontally(root.dim_in_pixel().0 as i32 - px(150.0, s));
-    let title = format!("Flutter-onset Mach over Λ_F and σ ({} of {} fibre angles)", rows.len(), fibers.len());
+    // A narrow canvas (a phone): a narrower colour bar and a shorter title.
+    let narrow = (root.dim_in_pixel().0 as f64 / s) < 520.0;
+    let (main, bar) = root.split_horizontally(root.dim_in_pixel().0 as i32 - px(if narrow { 120.0 } else { 150.0 }, s));
+    let title = if narrow {
+        format!("Onset Mach over Λ_F, σ ({}/{})", rows.len(), fibers.len())
+    } else {
+        format!("Flutter-onset Mach over Λ_F and σ ({} of {} fibre angles)", rows.len(), fibers.len())
+    };
     let title_style = fitted_caption(id, &main, &title, 15.0, px(6.0, s), s)?;
     // Every fibre angle labelled if there is room (about 30 px each), else every other one.
     let every = if (main.dim_in_pixel().0 as f64 / s - 70.0) / nf as f64 >= 30.0 { 1 } else { 2 };
@@ -1700,7 +1763,7 @@ pub fn damping_all_phases(id: &str, sol: &Solution, r: usize, x: XAxis, speed_in
     note(id, x_desc(x, u));
     note(id, u.damping_desc());
     let mut chart = ChartBuilder::on(&root)
-        .caption(title, font(15.0, s, &INK))
+        .caption(&title, fit_title(id, &root, &title, 15.0, s, &INK)?)
         .margin_top(px(6.0, s))
         .margin_left(px(8.0, s))
         .margin_bottom(px(6.0, s))

@@ -677,6 +677,7 @@ test("the URL keeps the view: a link reproduces it", async () => {
   await setInput("phase", 8, ["input"]);
   await setInput("speed", 24, ["input"]);
   await setInput("ld-mach", 0.5, ["input"]);
+  await page.waitForFunction(() => !window.__propflutter.busy && window.__propflutter.idle(), null, { timeout: 60_000 });
   const cc2 = (await probe()).computeCount;
   await page.locator("#rpm").fill(rpm0);
   await page.locator("#rpm").dispatchEvent("change");
@@ -690,7 +691,8 @@ test("exports: PNG and CSV of a plot, JSON and CSV bundles, the case file", asyn
     return { name: d.suggestedFilename(), text: await readFile(file, "utf8").catch(() => ""), size: (await stat(file)).size, file };
   };
   const fiber = Number(await page.locator("#fiber").inputValue());
-  await page.waitForFunction((v) => window.__propflutter.flutter.fiberDeg === v && window.__propflutter.fiberDeg === v && window.__propflutter.idle(), fiber, { timeout: 30_000 });
+  // Settled: the flutter solution, the fibre sweep (recomputed after the URL test's rotor speed) and the map.
+  await page.waitForFunction((v) => { const f = window.__propflutter; return f.flutter.fiberDeg === v && f.fiberDeg === v && f.idle() && !f.busy && f.bundle().fiber_sweep && f.map.done; }, fiber, { timeout: 120_000 });
   const png = await got(() => page.locator("#flutter-damping-plot").locator("xpath=..").locator("button[data-export=png]").click());
   assert.equal(png.name, `sr3-flutter-damping-plot-LF${fiber}-least-stable.png`);
   const head = await readFile(png.file);
@@ -862,6 +864,55 @@ test("accessible: labelled sliders with units in aria-valuetext, keyboard operat
     return !hasLabel;
   }).map((el) => el.id || el.outerHTML.slice(0, 60)));
   assert.deepEqual(unlabelled, []);
+});
+
+test("projector and phone: large text and thick lines, titles clear the PNG/CSV buttons, 390×844 readable", { timeout: 180_000 }, async () => {
+  const CHARTS = ["fiber-plot", "campbell-plot", ...FLUTTER_PLOTS, "flutter-allsigma-plot", "tailoring-plot", ...TEACHING_PLOTS];
+  await page.waitForFunction(() => window.__propflutter.flutter.solveCount > 0 && window.__propflutter.map.done, null, { timeout: 170_000 });
+  const drawn = async () => {
+    await page.waitForFunction(() => window.__propflutter.idle());
+    await page.waitForTimeout(50);
+    await page.waitForFunction(() => window.__propflutter.idle());
+  };
+  /** Every chart's title was fitted (shrunk if need be) to clear the buttons. */
+  const titlesFit = async (label) => {
+    await drawn();
+    for (const id of CHARTS) {
+      const t = await page.evaluate((id) => window.__propflutter.plotTexts(id), id);
+      const fit = t.filter((x) => /^title (fits|clipped): /.test(x));
+      assert.ok(fit.length >= 1, `${label}: ${id} has no fitted title (${t.slice(0, 2).join(" | ")})`);
+      assert.ok(fit.every((x) => x.startsWith("title fits: ")), `${label}: ${id}: ${fit.join(" | ")}`);
+    }
+  };
+  await titlesFit("1280×720");
+  const before = await images(["flutter-damping-plot", "fiber-plot"]);
+  await page.locator("#big").check();
+  await page.waitForFunction(() => window.__propflutter.presentation === 1.5);
+  await urlMatches(/big=1/);
+  await drawn();
+  const after = await images(["flutter-damping-plot", "fiber-plot"]);
+  for (const id of Object.keys(before)) assert.notEqual(after[id], before[id], `${id} not redrawn in the projector mode`);
+  assert.ok(await page.evaluate(() => parseFloat(getComputedStyle(document.documentElement).fontSize)) > 17, "the page text did not grow");
+  await titlesFit("projector 1280×720");
+  await page.locator("#big").uncheck();
+  await page.waitForFunction(() => window.__propflutter.presentation === 1);
+  await urlMatches(/^(?!.*big=1)/);
+  // A phone: the buttons above the canvases, every title fitting, no horizontal scrolling.
+  await page.setViewportSize({ width: 390, height: 844 });
+  await page.waitForFunction(() => document.getElementById("fiber-plot").clientWidth < 390);
+  await page.waitForTimeout(100);
+  await titlesFit("390×844");
+  const layout = await page.evaluate(() => {
+    const bar = document.querySelector("#tailoring-plot").parentElement.querySelector(".plot-tools").getBoundingClientRect();
+    const c = document.getElementById("tailoring-plot").getBoundingClientRect();
+    return { scroll: document.documentElement.scrollWidth, barBottom: bar.bottom, canvasTop: c.top };
+  });
+  assert.ok(layout.scroll <= 391, `horizontal scrolling at 390 px: ${layout.scroll}`);
+  assert.ok(layout.barBottom <= layout.canvasTop + 0.5, "the PNG/CSV buttons cover the map on a phone");
+  await page.setViewportSize({ width: 1280, height: 720 });
+  await page.waitForFunction(() => document.getElementById("fiber-plot").clientWidth > 500);
+  await drawn();
+  await titlesFit("1280×720 again");
 });
 
 test("screenshots at 1280×720 and 1920×1080 (docs/screenshots)", async () => {
