@@ -565,6 +565,11 @@ fn x_decimals(x: XAxis, span: f64) -> usize {
 
 /// The root of mode `r` at speed index `i` and its σ [deg]: of phase index `choice`, or for None
 /// the least stable σ (the σ of largest Re p, per mode and speed).
+/// The core's instability test (`units::is_unstable`, Re p > 1e-7|p|) on a root of the solution.
+fn unstable(root: &SolutionRoot) -> bool {
+    crate::units::is_unstable(num_complex::Complex64::new(root.p[0], root.p[1]))
+}
+
 fn pick(sol: &Solution, choice: Option<usize>, i: usize, r: usize) -> Option<(&SolutionRoot, f64)> {
     match choice {
         Some(n) => {
@@ -652,7 +657,7 @@ pub fn damping_vs_phase_table(sol: &Solution, speed_index: usize, u: Units) -> T
         let Some(sp) = ph.speeds.get(speed_index) else { continue };
         for (r, root) in sp.roots.iter().enumerate() {
             let d = u.damping(root);
-            rows.push(vec![num(ph.sigma_deg), (r + 1).into(), sol.labels.get(r).cloned().unwrap_or_default().into(), num(d), u.is_unstable(d).into(), root.converged.into()]);
+            rows.push(vec![num(ph.sigma_deg), (r + 1).into(), sol.labels.get(r).cloned().unwrap_or_default().into(), num(d), unstable(root).into(), root.converged.into()]);
         }
     }
     Table { columns, rows }
@@ -874,12 +879,11 @@ pub fn damping_vs_phase(id: &str, sol: &Solution, speed_index: usize, choice: Op
         root.draw(&Text::new(text, (mx + dx, my + px(3.0, s)), font(12.0, s, &SELECTED).pos(pos))).map_err(de)?;
     }
     let ends = root_curves(&mut chart, &curves, &sol.labels, width, 3.0, s)?;
-    // Unstable roots at this speed: ring them.
-    for curve in &curves {
-        chart
-            .draw_series(curve.iter().filter(|p| u.is_unstable(p.1) && p.0 < 360.0).map(|&(xv, yv, _)| Circle::new((xv, yv), px(6.5, s), MARKER.stroke_width(width))))
-            .map_err(de)?;
-    }
+    // Unstable roots at this speed (the core's test): ring them.
+    let rings = sol.phases.iter().flat_map(|ph| {
+        ph.speeds.get(speed_index).into_iter().flat_map(move |v| v.roots.iter().filter(|r| unstable(r)).map(move |r| (ph.sigma_deg, u.damping(r))))
+    });
+    chart.draw_series(rings.map(|(xv, yv)| Circle::new((xv, yv), px(6.5, s), MARKER.stroke_width(width)))).map_err(de)?;
     end_labels_sized(&root, ends, s, 12.0)?;
     root.present().map_err(de)
 }
@@ -1184,7 +1188,7 @@ impl Units {
     /// Rotor speed `rpm` in the display unit.
     pub fn rotor(&self, rpm: f64) -> f64 {
         if self.rotor_rad_s {
-            rpm * std::f64::consts::PI / 30.0
+            crate::units::rpm_to_rad_s(rpm)
         } else {
             rpm
         }
@@ -1192,7 +1196,7 @@ impl Units {
     /// A rotor speed in the display unit back to rpm.
     pub fn rotor_to_rpm(&self, v: f64) -> f64 {
         if self.rotor_rad_s {
-            v * 30.0 / std::f64::consts::PI
+            crate::units::rad_s_to_rpm(v)
         } else {
             v
         }
@@ -1200,7 +1204,7 @@ impl Units {
     /// Frequency `hz` in the display unit.
     pub fn frequency(&self, hz: f64) -> f64 {
         if self.frequency_rad_s {
-            hz * 2.0 * std::f64::consts::PI
+            crate::units::hz_to_rad_s(hz)
         } else {
             hz
         }
@@ -1246,14 +1250,15 @@ impl Units {
             Damping::G => "damping_g",
         }
     }
-    /// The damping of root p = [Re, Im] in the display convention.
+    /// The damping of root p = [Re, Im] in the display convention (NaN for p = 0, where a ratio
+    /// has no meaning); g = 2 Re p/|p| = −2ζ.
     pub fn damping_of(&self, p: [f64; 2]) -> f64 {
-        let m = p[0].hypot(p[1]);
+        let z = num_complex::Complex64::new(p[0], p[1]);
         match self.damping {
             Damping::ReP => p[0],
-            Damping::Ratio if m > 0.0 => -p[0] / m,
-            Damping::G if m > 0.0 => 2.0 * p[0] / m,
-            _ => f64::NAN,
+            _ if z.norm() == 0.0 => f64::NAN,
+            Damping::Ratio => crate::units::damping_ratio(z),
+            Damping::G => -2.0 * crate::units::damping_ratio(z),
         }
     }
     fn damping(&self, r: &SolutionRoot) -> f64 {
@@ -1261,12 +1266,6 @@ impl Units {
     }
     fn damping_desc(&self) -> &'static str {
         self.labels().damping_axis
-    }
-    fn is_unstable(&self, d: f64) -> bool {
-        match self.damping {
-            Damping::Ratio => d < 0.0,
-            Damping::ReP | Damping::G => d > 0.0,
-        }
     }
     pub fn labels(&self) -> UnitLabels {
         let (rotor, rotor_axis, rotor_symbol) =
