@@ -3,7 +3,6 @@
 //! validated copy.
 
 use super::schema::{AirSetting, Case, DesignEdit, ModelSetting, Operating, WindTunnel};
-use crate::atmosphere::AirModel;
 use crate::error::{require_finite, Error, Result};
 
 impl Case {
@@ -60,10 +59,8 @@ impl Case {
             }
             Operating::Propeller { altitude_m: Some(h), .. } => AirSetting::Altitude { altitude_m: *h },
             _ => {
-                let a = match self.air_model() {
-                    AirModel::Fixed(a) => a,
-                    other => other.at_mach(0.0),
-                };
+                // Fixed air: the same state at every Mach.
+                let a = self.air_model().at_mach(0.0);
                 AirSetting::Fixed { air_density: a.density_kg_m3, speed_of_sound: a.speed_of_sound_m_s }
             }
         };
