@@ -60,10 +60,10 @@ const CAPTIONS = {
   "campbell-caption": (L) => state.info && !state.info.rotating
     ? `A fixed wing does not rotate: its natural frequencies [${L.frequency}] at rest, by mode number.`
     : `Campbell diagram at the slider's fibre sweep: frequencies [${L.frequency}] against rotor speed [${L.rotor}], with engine-order lines ${L.engine_order} (1P, 2P, …).`,
-  "flutter-frequency-caption": (L) => `Frequencies ${L.frequency_of_root} of the modes along the operating line (paper Figs. 7, 10, 12).`,
-  "flutter-damping-caption": (L) => `${L.damping_caption}; the red dot marks the flutter onset (Figs. 8, 11, 13).`,
+  "flutter-frequency-caption": (L) => `Frequencies ${L.frequency_of_root} of the modes along the operating line (paper Figs. 7, 10, 12); a grey × marks a p-k root that did not converge (see the warnings).`,
+  "flutter-damping-caption": (L) => `${L.damping_caption}; the red dot marks the flutter onset (Figs. 8, 11, 13); a grey × marks a p-k root that did not converge.`,
   "flutter-allsigma-caption": (L) => `${L.damping_caption} of the chosen mode against the abscissa, one curve per interblade phase σ (paper Figs. 12–13); the red dot marks the mode's onset. Its CSV is the mode's V-g/V-f table (flight speed, damping, frequency per σ).`,
-  "flutter-phase-caption": (L) => `${L.damping_caption} against interblade phase σ [deg] at the chosen operating point (Fig. 9); rings mark unstable roots.`,
+  "flutter-phase-caption": (L) => `${L.damping_caption} against interblade phase σ [deg] at the chosen operating point (Fig. 9); red rings mark unstable roots, a grey × a p-k root that did not converge.`,
   "rpm-label": (L) => `Rotor speed of fibre plot and mode shapes [${L.rotor}]`,
 };
 

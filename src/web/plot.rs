@@ -164,13 +164,12 @@ fn root_curves(
             chart.draw_series(LineSeries::new(seg.iter().copied(), color.stroke_width(width))).map_err(de)?;
         }
         chart
-            .draw_series(curve.iter().filter(|p| p.0.is_finite() && p.1.is_finite()).map(|&(xv, yv, ok)| {
-                if ok {
-                    Circle::new((xv, yv), px(dot, s), color.filled())
-                } else {
-                    Circle::new((xv, yv), px(4.5, s), MARKER.stroke_width(width))
-                }
-            }))
+            .draw_series(curve.iter().filter(|p| p.0.is_finite() && p.1.is_finite() && p.2).map(|&(xv, yv, _)| Circle::new((xv, yv), px(dot, s), color.filled())))
+            .map_err(de)?;
+        // A p-k root that did not converge: a grey cross, so that it is not read as the red ring
+        // of an unstable root.
+        chart
+            .draw_series(curve.iter().filter(|p| p.0.is_finite() && p.1.is_finite() && !p.2).map(|&(xv, yv, _)| Cross::new((xv, yv), px(4.5, s), MUTED.stroke_width(width))))
             .map_err(de)?;
         if let Some(&(xe, ye)) = segs.last().and_then(|seg| seg.last()) {
             let (px_, py_) = chart.backend_coord(&(xe, ye));
