@@ -186,36 +186,76 @@ thread_local! {
     static CACHE: std::cell::RefCell<Vec<std::sync::Arc<Collocation>>> = const { std::cell::RefCell::new(Vec::new()) };
 }
 
-impl Collocation {
-    pub fn new(mach: f64, lambda: f64, n: usize) -> Collocation {
+/// What of §4 depends on N alone: the points, cos(mε_i)/m and cos(mψ_j) (m = 1..N−1) of the
+/// log-correction series, and the mirror pairs. Built once per N and thread (`point_tables`).
+struct PointTables {
+    n: usize,
+    zv: Vec<f64>,
+    zc: Vec<f64>,
+    ce: Vec<f64>,
+    cp: Vec<f64>,
+    partner: Vec<Option<usize>>,
+}
+
+thread_local! {
+    static POINT_TABLES: std::cell::RefCell<Vec<std::rc::Rc<PointTables>>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
+fn point_tables(n: usize) -> std::rc::Rc<PointTables> {
+    POINT_TABLES.with(|c| {
+        let mut v = c.borrow_mut();
+        if let Some(t) = v.iter().find(|t| t.n == n) {
+            return t.clone();
+        }
         let (psi, eps, zv, zc) = points(n);
+        let ce: Vec<f64> = (0..n).flat_map(|ii| (1..n).map(|m| (m as f64 * eps[ii]).cos() / m as f64).collect::<Vec<_>>()).collect();
+        let cp: Vec<f64> = (0..n).flat_map(|jj| (1..n).map(|m| (m as f64 * psi[jj]).cos()).collect::<Vec<_>>()).collect();
+        let partner = mirror_partners(&zc, &zv);
+        let t = std::rc::Rc::new(PointTables { n, zv, zc, ce, cp, partner });
+        v.push(t.clone());
+        t
+    })
+}
+
+impl Collocation {
+    /// The (M, λ, N) context. The log correction of a pair with Δ < 0 is taken from its mirror
+    /// pair (Δ' = −Δ > 0): there F₁(−x) = conj F₁(x) (J₀ even, J₁ odd, the phases conjugate), the
+    /// bracket ln(4|Δ|) + 2Σ cos nε cos nψ/n is unchanged (cos n(π−ε) cos n(π−ψ) = cos nε cos nψ),
+    /// so m(Δ')[…] = −conj(m(Δ)[…]); every pair with Δ < 0 has a mirror (`mirror_partners`).
+    pub fn new(mach: f64, lambda: f64, n: usize) -> Collocation {
+        let t = point_tables(n);
+        let (zv, zc) = (&t.zv, &t.zc);
         let b = (1.0 - mach * mach).sqrt();
         let lm = LogMultiplier::new(mach, lambda);
         let i = C::i();
-        // cos(mε_i)/m and cos(mψ_j), m = 1..N−1
-        let (eps, psi) = (&eps, &psi);
-        let ce: Vec<f64> = (0..n).flat_map(|ii| (1..n).map(move |m| (m as f64 * eps[ii]).cos() / m as f64)).collect();
-        let cp: Vec<f64> = (0..n).flat_map(|jj| (1..n).map(move |m| (m as f64 * psi[jj]).cos())).collect();
         let nm = n - 1;
         let mut delta = vec![0.0; n * n];
         let mut corr = vec![C::new(0.0, 0.0); n * n];
         let mut wake = vec![C::new(0.0, 0.0); n * n];
         for ii in 0..n {
             for jj in 0..n {
+                let idx = ii * n + jj;
                 let d = zc[ii] - zv[jj];
-                let series: f64 = ce[ii * nm..(ii + 1) * nm].iter().zip(&cp[jj * nm..(jj + 1) * nm]).map(|(x, y)| x * y).sum();
+                delta[idx] = d;
+                if t.partner[idx].is_some() {
+                    continue;
+                }
+                let series: f64 = t.ce[ii * nm..(ii + 1) * nm].iter().zip(&t.cp[jj * nm..(jj + 1) * nm]).map(|(x, y)| x * y).sum();
                 let bracket = (4.0 * d.abs()).ln() + 2.0 * series;
                 let ph = C::from_polar(1.0, -lambda * d);
                 let mult = i * lambda / (2.0 * PI * b) * ph * lm.f1(lambda * d);
-                delta[ii * n + jj] = d;
-                corr[ii * n + jj] = mult * bracket;
+                corr[idx] = mult * bracket;
                 if d > 0.0 {
-                    wake[ii * n + jj] = ph;
+                    wake[idx] = ph;
                 }
             }
         }
-        let partner = mirror_partners(&zc, &zv);
-        Collocation { n, mach, lambda, zv, zc, delta, partner, wake, corr }
+        for (idx, p) in t.partner.iter().enumerate() {
+            if let Some(p) = *p {
+                corr[idx] = -corr[p].conj();
+            }
+        }
+        Collocation { n, mach, lambda, zv: zv.clone(), zc: zc.clone(), delta, partner: t.partner.clone(), wake, corr }
     }
 
     /// The context for (M, λ, N) from a small per-thread cache of the most recently used ones
@@ -356,6 +396,28 @@ mod tests {
                 let q = 1.0 + m * m * (j0(y) * ph - 1.0) - C::i() * m * j1(y) * ph - m * x * integral;
                 assert!((lm.f1(x) - q).norm() < 1e-12, "M={m} x={x}: {} vs {q}", lm.f1(x));
             }
+        }
+    }
+
+    /// The mirrored log correction equals the formula evaluated at every pair directly.
+    #[test]
+    fn mirrored_log_correction_equals_direct() {
+        for &(m, lambda, n) in &[(0.3, 0.4, 8), (0.7, 2.0, 8), (0.87, 9.0, 12), (0.5, 30.0, 6)] {
+            let col = Collocation::new(m, lambda, n);
+            let (psi, eps, zv, zc) = points(n);
+            let lm = LogMultiplier::new(m, lambda);
+            let b = (1.0f64 - m * m).sqrt();
+            let mut worst: f64 = 0.0;
+            for ii in 0..n {
+                for jj in 0..n {
+                    let d = zc[ii] - zv[jj];
+                    let series: f64 = (1..n).map(|k| (k as f64 * eps[ii]).cos() / k as f64 * (k as f64 * psi[jj]).cos()).sum();
+                    let bracket = (4.0 * d.abs()).ln() + 2.0 * series;
+                    let direct = C::i() * lambda / (2.0 * PI * b) * C::from_polar(1.0, -lambda * d) * lm.f1(lambda * d) * bracket;
+                    worst = worst.max((col.corr[ii * n + jj] - direct).norm() / direct.norm().max(1e-300));
+                }
+            }
+            assert!(worst < 1e-12, "M {m} λ {lambda} N {n}: worst relative difference {worst:e}");
         }
     }
 }
