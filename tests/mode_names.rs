@@ -51,3 +51,40 @@ fn campbell_curves_are_named_at_the_nearest_rotor_speed() {
     // Without a rotor speed (NaN): the names at the first point.
     assert_eq!(c.labels_near(f64::NAN), c.labels);
 }
+
+/// The flutter line names each tracked mode at every speed as the modes there are named: at SR-3
+/// Λ_F = 60° the names change along the line (1F 2F 1T 3F 4F 2T at M 0.1, 2T and 4F swap names
+/// higher up), and the names at a point equal those of a line that starts at that point (its
+/// first-point labels, an independent solve). The roots carry the name of their point.
+#[test]
+fn flutter_curves_are_named_at_every_speed_as_the_modes_there() {
+    use propflutter::flutter::aero_table::default_settings;
+    use propflutter::flutter::FlutterSession;
+    let case = preset("sr3").unwrap();
+    let sigma = [0.0];
+    let full = FlutterSession::with_phases(&case, default_settings(&case), &sigma).unwrap().solve(60.0).unwrap();
+    let speeds = &full.phases[0].speeds;
+    assert_eq!(full.labels_at.len(), speeds.len());
+    assert_eq!(full.labels_at[0], full.labels);
+    let renamed: Vec<usize> = (0..speeds.len()).filter(|&i| full.labels_at[i] != full.labels).collect();
+    assert!(!renamed.is_empty(), "no name changes along the line: the test would not tell the rules apart");
+    for (i, sp) in speeds.iter().enumerate() {
+        for (r, root) in sp.roots.iter().enumerate() {
+            assert_eq!(root.label, full.labels_at[i][r], "speed {i} mode {}", r + 1);
+        }
+    }
+    for &i in &[renamed[0], speeds.len() - 1] {
+        let mut v = serde_json::to_value(&case).unwrap();
+        v["operating"]["mach_min"] = serde_json::json!(speeds[i].mach);
+        v["operating"]["mach_max"] = serde_json::json!(speeds[i].mach + 0.01);
+        v["operating"]["speeds"] = serde_json::json!(2);
+        let start = propflutter::input::Case::from_json(&v.to_string()).unwrap();
+        let from_here = FlutterSession::with_phases(&start, default_settings(&start), &sigma).unwrap().solve(60.0).unwrap();
+        let (mut a, mut b) = (full.labels_at[i].clone(), from_here.labels.clone());
+        a.sort();
+        b.sort();
+        assert_eq!(a, b, "names at M {:.4}", speeds[i].mach);
+        assert_eq!(full.labels_near_speed(i), full.labels_at[i]);
+        assert_eq!(full.label_near_mach(1, speeds[i].mach + 1e-4), full.labels_at[i][0]);
+    }
+}

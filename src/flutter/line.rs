@@ -117,7 +117,7 @@ fn solve_phase(case: &Case, line: &ModalLine, db: &AeroDatabase, si: usize, eval
             grid[r].push(root.converged.then(|| LineSample { point: pa.point, p: root.p, vector: root.vector.clone(), slope: root.slope, strips: strips.clone(), rows: mp.rows.clone() }));
             roots.push(Root {
                 mode: r + 1,
-                label: labels[r].clone(),
+                label: line.labels_at.get(i).and_then(|l| l.get(r)).unwrap_or(&labels[r]).clone(),
                 p: [root.p.re, root.p.im],
                 frequency_hz: crate::units::rad_s_to_hz(root.p.im),
                 damping_ratio: crate::units::damping_ratio(root.p),
@@ -134,9 +134,23 @@ fn solve_phase(case: &Case, line: &ModalLine, db: &AeroDatabase, si: usize, eval
         let found = probe_line.bands(r, samples);
         probes += found.probes;
         warnings.extend(found.warnings);
-        bands.extend(found.bands.into_iter().map(|(from, to)| Band { mode: r + 1, label: labels[r].clone(), sigma_deg, from, to }));
+        bands.extend(found.bands.into_iter().map(|(from, to)| {
+            let label = name_near(line, r, from.mach, db);
+            Band { mode: r + 1, label, sigma_deg, from, to }
+        }));
     }
     let onset = phase_onset(&bands);
     Ok(PhaseOutput { phase: PhaseSolution { sigma_deg, nodal_diameter: si % blades.max(1), speeds, onset }, bands, warnings, probes })
 }
 
+/// The name of tracked mode `r` at the grid point nearest flight Mach `mach` (`ModalLine::labels_at`).
+fn name_near(line: &ModalLine, r: usize, mach: f64, db: &AeroDatabase) -> String {
+    db.points
+        .iter()
+        .enumerate()
+        .min_by(|a, b| (a.1.point.mach - mach).abs().total_cmp(&(b.1.point.mach - mach).abs()))
+        .and_then(|(i, _)| line.labels_at.get(i))
+        .and_then(|l| l.get(r))
+        .unwrap_or(&line.labels[r])
+        .clone()
+}

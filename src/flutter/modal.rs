@@ -43,6 +43,9 @@ pub struct ModalPoint {
 pub struct ModalLine {
     pub model: BladeModel,
     pub labels: Vec<String>,
+    /// `labels_at[i][r]`: the name of tracked mode r at point i, its own label there
+    /// (`structure::modes`), as the studies name their curves (`studies::FiberSweep::labels_at`).
+    pub labels_at: Vec<Vec<String>>,
     pub points: Vec<ModalPoint>,
 }
 
@@ -75,15 +78,17 @@ pub fn modal_line_from(case: &Case, fiber_deg: f64, db: &AeroDatabase, previous:
     // 3. Tracking along the line and the modal reduction (Eq. 24).
     let mut tracker = ModeTracker::new(m);
     let mut points: Vec<ModalPoint> = Vec::with_capacity(db.points.len());
+    let mut labels_at: Vec<Vec<String>> = Vec::with_capacity(db.points.len());
     for ((pa, eq), result) in db.points.iter().zip(equilibria).zip(analysed) {
         let (sys, modes) = result?;
         if modes.len() < m {
             return Err(Error::input("analysis.modes", "more modes requested than the model has"));
         }
         let order = tracker.next(&sys.mass, &modes);
+        labels_at.push(order.iter().map(|&j| modes[j].label.clone()).collect());
         points.push(reduce(case, &model, pa, eq, &sys, &modes, &order)?);
     }
-    Ok(ModalLine { model, labels: tracker.labels, points })
+    Ok(ModalLine { model, labels: tracker.labels, labels_at, points })
 }
 
 /// The modal system at an operating point between the grid points: the equilibrium continued

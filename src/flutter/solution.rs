@@ -109,7 +109,12 @@ pub struct SolveStats {
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct FlutterSolution {
     pub fiber_deg: f64,
+    /// Name of each tracked mode at the line's first point.
     pub labels: Vec<String>,
+    /// `labels_at[i][r]`: the name of tracked mode r at speed i, its own label there (each root's
+    /// `label`); the page names a curve at the operating point it marks (`labels_near_speed`).
+    #[serde(default)]
+    pub labels_at: Vec<Vec<String>>,
     pub phases: Vec<PhaseSolution>,
     pub least_stable: Vec<LeastStable>,
     /// Lowest-speed onset over all σ and modes, or `None`: no flutter in the range.
@@ -175,7 +180,8 @@ impl FlutterSolution {
             .collect();
         let onset = phase_onset(&bands);
         let atmosphere = phases.first().and_then(|p| p.speeds.last()).map(|s| s.atmosphere).unwrap_or_default();
-        FlutterSolution { fiber_deg, labels, phases, least_stable, onset, bands, warnings, validity, stats, atmosphere, model: ModelChoices::default() }
+        let labels_at = (0..speeds).map(|i| (0..labels.len()).map(|r| phases[0].speeds[i].roots.get(r).map_or_else(|| labels[r].clone(), |x| x.label.clone())).collect()).collect();
+        FlutterSolution { fiber_deg, labels, labels_at, phases, least_stable, onset, bands, warnings, validity, stats, atmosphere, model: ModelChoices::default() }
     }
 
     /// Join solutions of the same line and fibre angle computed for disjoint sets of phases
@@ -196,6 +202,21 @@ impl FlutterSolution {
         let mut sol = FlutterSolution::assemble(first.fiber_deg, first.labels, phases, bands, warnings, first.validity, stats);
         sol.model = first.model;
         Some(sol)
+    }
+}
+
+impl FlutterSolution {
+    /// The names of the tracked modes at speed index `i` (the first point's where unknown).
+    pub fn labels_near_speed(&self, i: usize) -> Vec<String> {
+        self.labels_at.get(i).filter(|l| l.len() == self.labels.len()).cloned().unwrap_or_else(|| self.labels.clone())
+    }
+
+    /// The name of tracked mode `mode` (1-based, as `Onset::mode`) at the speed nearest flight
+    /// Mach `mach`: what an onset or a band at that Mach is called.
+    pub fn label_near_mach(&self, mode: usize, mach: f64) -> String {
+        let speeds = self.phases.first().map(|p| p.speeds.as_slice()).unwrap_or(&[]);
+        let i = speeds.iter().enumerate().min_by(|a, b| (a.1.mach - mach).abs().total_cmp(&(b.1.mach - mach).abs())).map_or(0, |(i, _)| i);
+        self.labels_near_speed(i).get(mode.saturating_sub(1)).cloned().unwrap_or_default()
     }
 }
 

@@ -100,7 +100,7 @@ pub fn paper_study(case: &Case) -> Result<Vec<ReproductionRow>> {
                 let sol = session.solve(fiber_deg)?;
                 let onset = sol.onset.map(|o| CellOnset {
                     mode: o.mode,
-                    label: sol.labels.get(o.mode - 1).cloned().unwrap_or_default(),
+                    label: sol.label_near_mach(o.mode, o.mach),
                     mach: o.mach,
                     sigma_deg: o.sigma_deg,
                 });
