@@ -4,7 +4,7 @@
 //! are built on, and what the blade is built of (one material and its fibre sweep, or section
 //! properties given per station).
 //!
-//! The case file (`crate::input`) converts into these types in `input/convert.rs`; nothing here
+//! The case file (the `input` layer) converts into these types in `input/convert.rs`; nothing here
 //! knows the file format. The fibre sweep Λ_F has one home, [`Construction::fiber_deg`].
 
 use crate::material::Orthotropic;

@@ -20,6 +20,7 @@ pub mod error;
 pub mod flutter;
 pub mod input;
 pub mod material;
+pub mod problem;
 pub(crate) mod quadrature;
 pub mod section;
 pub mod structure;
@@ -29,8 +30,53 @@ pub mod units;
 #[cfg(target_arch = "wasm32")]
 pub mod web;
 
-pub use blade::{AeroSection, BladeGeometry, Construction, StripLayout};
-pub use error::{Error, Result};
-pub use flutter::{FlutterSession, FlutterSolution};
-pub use input::{preset, Case, PRESET_NAMES};
-pub use structure::BladeModel;
+// The public API, by layer (bottom up). Everything a front end or an integration test names is
+// listed here, so that files can move inside the crate without breaking them.
+
+// Errors and units.
+pub use error::{require_finite, require_positive, Error, Result};
+pub use units::{damping_ratio, growth, is_unstable, rad_s_to_hz, rad_s_to_rpm, rpm_to_rad_s, UNSTABLE};
+
+// Material, air, sections.
+pub use atmosphere::{isa, isentropic_static, AirModel, Atmosphere, GasState, HEAT_RATIO};
+pub use material::{beam_q, bond_rotation, fibre_direction_cosines, material_library, rotated_compliance, rotated_stiffness, stiffness, NamedMaterial, Orthotropic};
+pub use section::{material_section, naca16_integrals, DirectSection, SectionIntegrals, SectionProperties, EXT, FLAP, LAG, TWIST};
+
+// The blade and its finite-element model.
+pub use blade::{AeroSection, BladeGeometry, BladeStation, Construction, StripLayout};
+pub use structure::assembly::{dof_kind, gather, potential_gradient, DofKind};
+pub use structure::modes::{take_lanczos_stats, ModeContent};
+pub use structure::shape::{PHI1, PHI2, PHIM, W1X, W2, W2X};
+pub use structure::tracking::mac;
+pub use structure::{
+    continue_equilibrium, continue_equilibrium_from, line_guess, linearise, natural_modes, natural_modes_from, natural_modes_full, predict_state, solve_equilibrium, BladeModel,
+    Element, Equilibrium, GaussPoint, LinearSystem, Mode, NewtonSettings,
+};
+
+// Aerodynamic theory: momentum theory, Smith's cascade theory and its isolated limits.
+pub use aero::cascade::collocation::{points as collocation_points, solve as solve_collocation};
+pub use aero::cascade::kernel::CascadeKernel;
+pub use aero::cascade::waves::Flow;
+pub use aero::cascade::{
+    c_prime_curve, cascade_coefficients, cascade_coefficients_phases, cascade_report, isolated_collocation, kernel, resonance_phases, CascadeContext, CascadeParams, CascadeResult,
+    Coefficients, COLLOCATION_POINTS,
+};
+pub use aero::momentum::{solve as solve_momentum, MomentumInput, MomentumSolution, MomentumStation, DEFAULT_LIFT_SLOPE};
+pub use aero::theodorsen::{isolated_incompressible, theodorsen};
+
+// Aerodynamics on the finite-element blade.
+pub use coupling::pitch::PitchModel;
+pub use coupling::steady::steady_load_vector;
+pub use coupling::strip::{aero_matrix, heave_pitch_rows, propeller_strips, wing_strips, AeroSettings, Strip};
+
+// The case file, and the domain problem it converts into.
+pub use input::{momentum_input, preset, strip_layout, AirSetting, Analysis, Blade, Case, DesignEdit, ModelSetting, Operating, Station, WindTunnel, PRESET_NAMES};
+pub use problem::{AnalysisSettings, OperatingLine, Problem};
+
+// Flutter along the operating line.
+pub use flutter::aero_table::{default_settings, interblade_phases, resonance_wavenumbers, strip_coefficients, strips_at, StripModel, K_MAX, K_MIN, PANEL_NODES};
+pub use flutter::operating::{operating_line, point_at_mach, OperatingPoint};
+pub use flutter::{
+    modal_line, pk_line, pk_line_with, AeroEvaluation, Band, BandEdge, FlutterSession, FlutterSolution, LeastStable, ModalLine, ModalPoint, Onset, PhaseSolution, Root, SolveStats, SpeedRoots,
+    TailoringRow, Validity,
+};

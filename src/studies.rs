@@ -1,9 +1,10 @@
 //! The analyses the front ends call: modes at one setting, frequencies against fibre sweep
-//! (paper Fig. 5), the Campbell diagram (Fig. 6). Functions over a `Case`; plain serialisable results.
+//! (paper Fig. 5), the Campbell diagram (Fig. 6). Functions over a [`Problem`] (the domain data,
+//! `input` converts the case file into it); plain serialisable results.
 
 pub mod reproduction;
 
-use crate::input::Case;
+use crate::problem::Problem;
 use crate::error::{Error, Result};
 use crate::structure::tracking::{ModeTracker, TRACKING_SPARE};
 use crate::structure::{continue_equilibrium, linearise, natural_modes, BladeModel, Equilibrium, LinearSystem, Mode, NewtonSettings};
@@ -114,8 +115,8 @@ pub struct ModalState {
 }
 
 /// Steady state (continued from `start` when given), linearisation and the lowest `count` modes.
-pub fn modal_state(case: &Case, fiber_deg: f64, omega: f64, count: usize, start: Option<&Equilibrium>) -> Result<ModalState> {
-    let model = BladeModel::from_case(case, fiber_deg)?;
+pub fn modal_state(problem: &Problem, fiber_deg: f64, omega: f64, count: usize, start: Option<&Equilibrium>) -> Result<ModalState> {
+    let model = problem.blade_model(fiber_deg)?;
     modal_state_of(model, omega, count, start)
 }
 
@@ -136,9 +137,9 @@ fn summaries(modes: &[Mode]) -> Vec<ModeSummary> {
 }
 
 /// Natural frequencies and labels at one fibre sweep and rotor speed.
-pub fn modes_at(case: &Case, fiber_deg: f64, rpm: f64) -> Result<ModesReport> {
+pub fn modes_at(problem: &Problem, fiber_deg: f64, rpm: f64) -> Result<ModesReport> {
     let omega = omega_from_rpm(rpm)?;
-    let st = modal_state(case, fiber_deg, omega, case.analysis.modes, None)?;
+    let st = modal_state(problem, fiber_deg, omega, problem.settings.modes, None)?;
     Ok(ModesReport { rpm, fiber_deg, modes: summaries(&st.modes) })
 }
 
@@ -185,14 +186,14 @@ fn sweep_values(field: &str, from: f64, to: f64, step: f64) -> Result<Vec<f64>> 
 
 /// Frequencies against fibre sweep from `from` to `to` [deg] in steps of `step`, at `rpm`
 /// (paper Fig. 5), modes tracked by MAC so that curves do not swap.
-pub fn fiber_sweep(case: &Case, from: f64, to: f64, step: f64, rpm: f64) -> Result<FiberSweep> {
+pub fn fiber_sweep(problem: &Problem, from: f64, to: f64, step: f64, rpm: f64) -> Result<FiberSweep> {
     let omega = omega_from_rpm(rpm)?;
     let fibers = sweep_values("fiber", from, to, step)?;
-    let count = case.analysis.modes;
+    let count = problem.settings.modes;
     let mut tracker = Tracker::new(count);
     let mut previous: Option<Equilibrium> = None;
     for &x in &fibers {
-        let st = modal_state(case, x, omega, count + TRACKING_SPARE, previous.as_ref())?;
+        let st = modal_state(problem, x, omega, count + TRACKING_SPARE, previous.as_ref())?;
         tracker.push(&st);
         previous = Some(st.equilibrium);
     }
@@ -206,13 +207,13 @@ pub fn fiber_sweep(case: &Case, from: f64, to: f64, step: f64, rpm: f64) -> Resu
 
 /// Campbell diagram at `fiber_deg` from rest to `rpm_max` in `steps` equal steps (paper Fig. 6),
 /// each steady state continued from the previous one, modes tracked by MAC.
-pub fn campbell(case: &Case, fiber_deg: f64, rpm_max: f64, steps: usize) -> Result<Campbell> {
+pub fn campbell(problem: &Problem, fiber_deg: f64, rpm_max: f64, steps: usize) -> Result<Campbell> {
     omega_from_rpm(rpm_max)?;
     if steps == 0 || steps > 1000 {
         return Err(Error::input("steps", format!("must lie in 1 … 1000, got {steps}")));
     }
-    let count = case.analysis.modes;
-    let model = BladeModel::from_case(case, fiber_deg)?;
+    let count = problem.settings.modes;
+    let model = problem.blade_model(fiber_deg)?;
     let mut tracker = Tracker::new(count);
     let mut rpm = Vec::with_capacity(steps + 1);
     let mut previous: Option<Equilibrium> = None;
@@ -227,7 +228,7 @@ pub fn campbell(case: &Case, fiber_deg: f64, rpm_max: f64, steps: usize) -> Resu
 }
 
 /// Cascade coefficients of one blade section against interblade phase (teaching panel):
-/// the strip at radius `radius` of the case's operating line at flight Mach `mach` (stagger, s/c,
+/// the strip at radius `radius` of the problem's operating line at flight Mach `mach` (stagger, s/c,
 /// effective Mach M₀cos Λ from the steady momentum solution), reduced frequency `k`.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct SectionVsPhase {
@@ -247,19 +248,19 @@ pub struct SectionVsPhase {
 }
 
 /// See [`SectionVsPhase`]; `points` σ values from −180° to 180°.
-pub fn section_vs_phase(case: &Case, mach: f64, radius: f64, k: f64, points: usize) -> Result<SectionVsPhase> {
+pub fn section_vs_phase(problem: &Problem, mach: f64, radius: f64, k: f64, points: usize) -> Result<SectionVsPhase> {
     use crate::aero::cascade::{cascade_coefficients, resonance_phases, CascadeParams};
     if !(2..=2000).contains(&points) {
         return Err(Error::input("points", format!("must lie in 2 … 2000, got {points}")));
     }
     crate::error::require_positive("k", k)?;
-    let layout = crate::input::strip_layout(case)?;
-    if !case.is_rotating() {
+    let layout = problem.strip_layout();
+    if !problem.is_rotating() {
         return Err(Error::input("operating.kind", "the cascade panel needs a propeller case"));
     }
     crate::error::require_positive("mach", mach)?;
-    let p = crate::flutter::operating::point_at_mach(case, mach);
-    let (strips, _) = crate::flutter::aero_table::strips_at(case, &layout, &p)?;
+    let p = crate::flutter::operating::point_at_mach(problem, mach);
+    let (strips, _) = crate::flutter::aero_table::strips_at(problem, &layout, &p)?;
     let strip = strips
         .iter()
         .min_by(|a, b| (a.radius - radius).abs().total_cmp(&(b.radius - radius).abs()))
@@ -350,13 +351,13 @@ pub struct ModeShapes {
     pub modes: Vec<ModeShape>,
 }
 
-pub fn mode_shapes(case: &Case, fiber_deg: f64, rpm: f64, count: usize) -> Result<ModeShapes> {
+pub fn mode_shapes(problem: &Problem, fiber_deg: f64, rpm: f64, count: usize) -> Result<ModeShapes> {
     use crate::structure::assembly::{NODE_PHI, NODE_U, NODE_V, NODE_W};
-    if count == 0 || count > 8 * case.analysis.elements {
-        return Err(Error::input("count", format!("must lie in 1 … {}", 8 * case.analysis.elements)));
+    if count == 0 || count > 8 * problem.elements {
+        return Err(Error::input("count", format!("must lie in 1 … {}", 8 * problem.elements)));
     }
     let omega = omega_from_rpm(rpm)?;
-    let st = modal_state(case, fiber_deg, omega, count, None)?;
+    let st = modal_state(problem, fiber_deg, omega, count, None)?;
     let radius = st.model.node_radius.clone();
     let semichord: Vec<f64> = radius.iter().map(|&r| 0.5 * st.model.aero_section(r).chord).collect();
     let modes = st

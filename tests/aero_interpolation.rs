@@ -7,10 +7,7 @@
 //! relative to the coefficient itself, with a floor at a tenth of the largest coefficient of
 //! the set (a coefficient passing through zero carries no weight in the section forces).
 
-use propflutter::aero::cascade::Coefficients;
-use propflutter::input::preset;
-use propflutter::flutter::aero_table::{resonance_wavenumbers, strip_coefficients, StripModel, K_MAX, K_MIN};
-use propflutter::flutter::FlutterSession;
+use propflutter::{preset, resonance_wavenumbers, strip_coefficients, Coefficients, FlutterSession, K_MAX, K_MIN, StripModel};
 
 fn parts(c: &Coefficients) -> [num_complex::Complex64; 4] {
     [c.l_h, c.l_delta, c.m_h, c.m_delta]
@@ -28,7 +25,7 @@ const BOUND: f64 = 1e-3;
 #[test]
 fn interpolant_matches_direct_evaluation_at_real_pk_queries() {
     let case = preset("sr3").unwrap();
-    let session = FlutterSession::new(&case).unwrap();
+    let session = FlutterSession::new(&case.to_problem().unwrap()).unwrap();
     let mut queries = Vec::new(); // (point, σ, strip, k)
     for fiber in [0.0, 30.0, 60.0, -45.0] {
         let sol = session.solve(fiber).unwrap();
@@ -96,7 +93,7 @@ fn interpolant_matches_direct_evaluation_at_real_pk_queries() {
 #[test]
 fn panels_end_at_every_resonance() {
     let case = preset("sr3").unwrap();
-    let session = FlutterSession::new(&case).unwrap();
+    let session = FlutterSession::new(&case.to_problem().unwrap()).unwrap();
     let mut count = 0;
     for pa in session.db.points.iter().step_by(6) {
         for (si, models) in pa.models.iter().enumerate() {
@@ -115,7 +112,7 @@ fn panels_end_at_every_resonance() {
 /// The resonance wavenumbers are where a cascade wave is exactly cut off: E(β_r) = 0.
 #[test]
 fn resonance_wavenumbers_zero_the_wave_discriminant() {
-    use propflutter::aero::cascade::waves::Flow;
+    use propflutter::Flow;
     for &(m, xi, s, sig) in &[(0.7, 45.0f64, 1.0, 60.0f64), (0.8, 60.0, 2.5, -135.0), (0.5, 30.0, 0.8, 180.0)] {
         let ks = resonance_wavenumbers(m, xi.to_radians(), s, sig.to_radians(), 1e-3, 20.0);
         assert!(!ks.is_empty());
@@ -132,7 +129,7 @@ fn resonance_wavenumbers_zero_the_wave_discriminant() {
 #[test]
 fn panel_next_to_a_resonance_converges() {
     let case = preset("sr3").unwrap();
-    let session = FlutterSession::new(&case).unwrap();
+    let session = FlutterSession::new(&case.to_problem().unwrap()).unwrap();
     let pa = &session.db.points[20];
     let (si, j) = (2, 9);
     let (s, sigma) = (&pa.strips[j], session.db.sigmas[si]);

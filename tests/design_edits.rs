@@ -3,10 +3,7 @@
 //! stiffness follows the thin-section scaling laws, and every listed material is a valid lamina
 //! whose isotropic entries have G = E/2(1 + ν).
 
-use propflutter::input::{preset, DesignEdit};
-use propflutter::material::{material_library, Orthotropic};
-use propflutter::section::naca16_integrals;
-use propflutter::Error;
+use propflutter::{material_library, naca16_integrals, preset, DesignEdit, Error, Orthotropic};
 
 #[test]
 fn edits_change_what_they_say() {

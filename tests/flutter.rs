@@ -2,15 +2,13 @@
 //! with the number of modes, independence of the σ ordering, the panel interpolant against exact
 //! aerodynamics on whole p-k solutions.
 
-use propflutter::input::{preset, Case, Operating};
-use propflutter::flutter::aero_table::{default_settings, interblade_phases};
-use propflutter::flutter::{modal_line, pk_line, AeroEvaluation, FlutterSession};
+use propflutter::{default_settings, interblade_phases, modal_line, pk_line, preset, AeroEvaluation, Case, FlutterSession, Operating};
 
 #[test]
 fn goland_wing_flutters_at_137_m_s_and_70_rad_s() {
     // Reference (V-g, exact Theodorsen strip theory): 136.95 m/s, 70.02 rad/s at ρ = 1.225 kg/m³.
     let case = preset("goland").unwrap();
-    let sol = FlutterSession::new(&case).unwrap().solve(0.0).unwrap();
+    let sol = FlutterSession::new(&case.to_problem().unwrap()).unwrap().solve(0.0).unwrap();
     let onset = sol.onset.expect("Goland must flutter in 20 … 200 m/s");
     let (ev, ew) = ((onset.speed_m_s / 136.95 - 1.0).abs(), (onset.frequency_rad_s / 70.02 - 1.0).abs());
     eprintln!("Goland: {:.2} m/s ({:.2e}), {:.2} rad/s ({:.2e}), mode {} ({})", onset.speed_m_s, ev, onset.frequency_rad_s, ew, onset.mode, sol.labels[onset.mode - 1]);
@@ -23,11 +21,11 @@ fn goland_wing_flutters_at_137_m_s_and_70_rad_s() {
 fn goland_flutter_point_settles_with_modes() {
     // Beyond 6 modes the flutter point moves by less than 1 %.
     let case = preset("goland").unwrap();
-    let session = FlutterSession::new(&case).unwrap();
+    let session = FlutterSession::new(&case.to_problem().unwrap()).unwrap();
     let mut speeds = Vec::new();
     for m in [6usize, 8, 10] {
         let mut s = session.clone();
-        s.case.analysis.modes = m;
+        s.problem.settings.modes = m;
         speeds.push(s.solve(0.0).unwrap().onset.unwrap().speed_m_s);
     }
     eprintln!("Goland onset with 6/8/10 modes: {speeds:?}");
@@ -43,9 +41,10 @@ fn pk_at_zero_airspeed_gives_the_structural_eigenvalues() {
     if let Operating::Wing { air_density, .. } = &mut case.operating {
         *air_density = 1e-12;
     }
-    let session = FlutterSession::new(&case).unwrap();
-    let line = modal_line(&case, 0.0, &session.db).unwrap();
-    let sol = pk_line(&case, &line, &session.db, &[0], 0.0).unwrap();
+    let problem = case.to_problem().unwrap();
+    let session = FlutterSession::new(&problem).unwrap();
+    let line = modal_line(&problem, 0.0, &session.db).unwrap();
+    let sol = pk_line(&problem, &line, &session.db, &[0], 0.0).unwrap();
     for (i, sp) in sol.phases[0].speeds.iter().enumerate() {
         for (r, root) in sp.roots.iter().enumerate() {
             let w = line.points[i].omega[r];
@@ -68,13 +67,13 @@ fn small_sr3() -> Case {
 
 #[test]
 fn results_do_not_depend_on_the_order_of_the_phases() {
-    let case = small_sr3();
-    let settings = default_settings(&case);
+    let problem = small_sr3().to_problem().unwrap();
+    let settings = default_settings(&problem);
     let sig = interblade_phases(8);
     let forward = [sig[1], sig[3], sig[6]];
     let backward = [sig[6], sig[3], sig[1]];
-    let fw = FlutterSession::with_phases(&case, settings, &forward).unwrap().solve(10.0).unwrap();
-    let bw = FlutterSession::with_phases(&case, settings, &backward).unwrap().solve(10.0).unwrap();
+    let fw = FlutterSession::with_phases(&problem, settings, &forward).unwrap().solve(10.0).unwrap();
+    let bw = FlutterSession::with_phases(&problem, settings, &backward).unwrap().solve(10.0).unwrap();
     for (i, j) in [(0usize, 2usize), (1, 1), (2, 0)] {
         let (a, b) = (&fw.phases[i], &bw.phases[j]);
         assert_eq!(a.sigma_deg, b.sigma_deg);
@@ -90,11 +89,11 @@ fn results_do_not_depend_on_the_order_of_the_phases() {
 #[test]
 fn sr3_modes_beyond_six_move_the_boundary_by_less_than_one_percent() {
     let case = small_sr3();
-    let session = FlutterSession::new(&case).unwrap();
+    let session = FlutterSession::new(&case.to_problem().unwrap()).unwrap();
     let mut damping = Vec::new();
     for m in [6usize, 8] {
         let mut s = session.clone();
-        s.case.analysis.modes = m;
+        s.problem.settings.modes = m;
         let sol = s.solve(0.0).unwrap();
         // Least-stable Re p of mode 1 at the last speed over all σ.
         let g = sol.phases.iter().map(|p| p.speeds.last().unwrap().roots[0].p[0]).fold(f64::NEG_INFINITY, f64::max);
@@ -115,9 +114,9 @@ fn interpolated_aerodynamics_agree_with_exact_evaluation_for_every_mode() {
     // The whole p-k solution with the panel interpolant (every panel solved as the loop asks)
     // against Smith's theory solved at every trial frequency: every converged root of every mode,
     // k up to ~17 on the inboard strips at low speed.
-    let case = small_sr3();
+    let problem = small_sr3().to_problem().unwrap();
     let sig = interblade_phases(8);
-    let session = FlutterSession::with_phases(&case, default_settings(&case), &[sig[2], sig[4], sig[6]]).unwrap();
+    let session = FlutterSession::with_phases(&problem, default_settings(&problem), &[sig[2], sig[4], sig[6]]).unwrap();
     let (table, exact) = (session.solve_with(15.0, AeroEvaluation::Table).unwrap(), session.solve_exact(15.0).unwrap());
     let mut d = Vec::new();
     for (pt, pe) in table.phases.iter().zip(&exact.phases) {
@@ -144,13 +143,13 @@ fn interpolated_aerodynamics_agree_with_exact_evaluation_for_every_mode() {
 fn phases_solved_in_parts_and_merged_equal_the_whole_solution() {
     // What the page does with one worker per core: each solves some σ, the parts are joined.
     let case = small_sr3();
-    let session = FlutterSession::new(&case).unwrap();
+    let session = FlutterSession::new(&case.to_problem().unwrap()).unwrap();
     let whole = session.solve(20.0).unwrap();
     let parts = vec![
         session.solve_phases(20.0, &[0, 2, 4, 6], AeroEvaluation::Cached).unwrap(),
         session.solve_phases(20.0, &[1, 3, 5, 7], AeroEvaluation::Cached).unwrap(),
     ];
-    let merged = propflutter::flutter::FlutterSolution::merge(parts).unwrap();
+    let merged = propflutter::FlutterSolution::merge(parts).unwrap();
     assert_eq!(merged.phases.len(), whole.phases.len());
     for (a, b) in merged.phases.iter().zip(&whole.phases) {
         assert_eq!(a.sigma_deg, b.sigma_deg);
@@ -171,7 +170,7 @@ fn phases_solved_in_parts_and_merged_equal_the_whole_solution() {
 #[test]
 fn a_material_edit_keeps_the_aerodynamics() {
     let case = small_sr3();
-    let session = FlutterSession::new(&case).unwrap();
+    let session = FlutterSession::new(&case.to_problem().unwrap()).unwrap();
     session.solve_with(0.0, AeroEvaluation::Table).unwrap();
     let mut edited = case.clone();
     if let Some(m) = edited.blade.material.as_mut() {
@@ -179,10 +178,10 @@ fn a_material_edit_keeps_the_aerodynamics() {
     }
     edited.blade.fiber_deg = 30.0;
     edited.analysis.modes = 5;
-    let reused = session.reuse_for(&edited).expect("material, fibre and mode edits keep the aerodynamics");
+    let reused = session.reuse_for(&edited.to_problem().unwrap()).expect("material, fibre and mode edits keep the aerodynamics");
     assert_eq!(reused.db.evaluated(), session.db.evaluated());
     // the reused session solves the edited case exactly as a fresh one does
-    let (a, b) = (reused.solve(10.0).unwrap(), FlutterSession::new(&edited).unwrap().solve(10.0).unwrap());
+    let (a, b) = (reused.solve(10.0).unwrap(), FlutterSession::new(&edited.to_problem().unwrap()).unwrap().solve(10.0).unwrap());
     assert_eq!(a.labels.len(), 5);
     for (pa, pb) in a.phases.iter().zip(&b.phases) {
         for (sa, sb) in pa.speeds.iter().zip(&pb.speeds) {
@@ -195,5 +194,5 @@ fn a_material_edit_keeps_the_aerodynamics() {
     if let Operating::Propeller { advance_ratio, .. } = &mut moved.operating {
         *advance_ratio *= 1.05;
     }
-    assert!(session.reuse_for(&moved).is_none(), "a new operating line needs new aerodynamics");
+    assert!(session.reuse_for(&moved.to_problem().unwrap()).is_none(), "a new operating line needs new aerodynamics");
 }

@@ -3,10 +3,7 @@
 //! does not depend on the grid of speeds; a crossing is located to 1e-4 in flight Mach; a band
 //! narrower than the grid spacing is found.
 
-use propflutter::input::{preset, Case, Operating};
-use propflutter::flutter::aero_table::default_settings;
-use propflutter::units::growth;
-use propflutter::flutter::{AeroEvaluation, FlutterSession, FlutterSolution};
+use propflutter::{default_settings, growth, preset, AeroEvaluation, Case, FlutterSession, FlutterSolution, Operating};
 
 fn sr3_with_speeds(n: usize) -> Case {
     let mut case = preset("sr3").unwrap();
@@ -38,7 +35,7 @@ fn assert_same_onset(a: &FlutterSolution, b: &FlutterSolution, tolerance: f64, w
 #[test]
 fn interpolated_and_exact_aerodynamics_give_the_same_onset_on_sr3() {
     let case = sr3_with_speeds(25);
-    let session = FlutterSession::new(&case).unwrap();
+    let session = FlutterSession::new(&case.to_problem().unwrap()).unwrap();
     let mut worst = 0.0f64;
     for fiber in [0.0, 15.0, 30.0, 45.0, 60.0] {
         let table = session.solve_with(fiber, AeroEvaluation::Table).unwrap();
@@ -54,7 +51,7 @@ fn interpolated_and_exact_aerodynamics_give_the_same_onset_on_sr3() {
 
 #[test]
 fn the_onset_does_not_depend_on_the_grid_of_speeds() {
-    let (coarse, fine) = (FlutterSession::new(&sr3_with_speeds(25)).unwrap(), FlutterSession::new(&sr3_with_speeds(37)).unwrap());
+    let (coarse, fine) = (FlutterSession::new(&sr3_with_speeds(25).to_problem().unwrap()).unwrap(), FlutterSession::new(&sr3_with_speeds(37).to_problem().unwrap()).unwrap());
     let mut worst = 0.0f64;
     for fiber in [0.0, 15.0, 30.0, 45.0, 60.0] {
         let (a, b) = (coarse.solve(fiber).unwrap(), fine.solve(fiber).unwrap());
@@ -70,7 +67,7 @@ fn the_onset_does_not_depend_on_the_grid_of_speeds() {
 #[test]
 fn a_band_narrower_than_the_grid_spacing_is_found() {
     // At Λ_F = 30° the first band (σ = 90°, 1F) is about 0.018 wide in Mach; 13 points are 0.058 apart.
-    let (coarse, fine) = (FlutterSession::new(&sr3_with_speeds(13)).unwrap(), FlutterSession::new(&sr3_with_speeds(37)).unwrap());
+    let (coarse, fine) = (FlutterSession::new(&sr3_with_speeds(13).to_problem().unwrap()).unwrap(), FlutterSession::new(&sr3_with_speeds(37).to_problem().unwrap()).unwrap());
     let (a, b) = (coarse.solve(30.0).unwrap(), fine.solve(30.0).unwrap());
     let first = |s: &FlutterSolution| s.bands.first().cloned().expect("a band");
     let (x, y) = (first(&a), first(&b));
@@ -87,7 +84,7 @@ fn a_band_narrower_than_the_grid_spacing_is_found() {
 fn the_onset_is_located_to_1e_4_in_flight_mach() {
     // Solve the line at exactly M* ∓ 1e-4 around the reported onset M*: the onset's root must be
     // stable just below and unstable just above.
-    let session = FlutterSession::new(&sr3_with_speeds(25)).unwrap();
+    let session = FlutterSession::new(&sr3_with_speeds(25).to_problem().unwrap()).unwrap();
     let sol = session.solve(30.0).unwrap();
     let o = sol.onset.expect("SR-3 at 30° flutters");
     let label = &sol.labels[o.mode - 1];
@@ -96,7 +93,8 @@ fn the_onset_is_located_to_1e_4_in_flight_mach() {
         *mach_min = o.mach - 1e-4;
         *mach_max = o.mach + 1e-4;
     }
-    let probe = FlutterSession::with_phases(&case, default_settings(&case), &[o.sigma_deg.to_radians()]).unwrap().solve(30.0).unwrap();
+    let problem = case.to_problem().unwrap();
+    let probe = FlutterSession::with_phases(&problem, default_settings(&problem), &[o.sigma_deg.to_radians()]).unwrap().solve(30.0).unwrap();
     let r = probe.labels.iter().position(|l| l == label).expect("the onset mode at the probe line");
     let speeds = &probe.phases[0].speeds;
     let (below, above) = (&speeds[0].roots[r], &speeds[1].roots[r]);

@@ -2,7 +2,7 @@
 //! their points as `modes_at` names the modes there (`labels_at`, `labels_near`), so the page can
 //! name them at the slider's fibre angle and the rotor speed of the mode shapes.
 
-use propflutter::input::preset;
+use propflutter::preset;
 use propflutter::studies::{campbell, fiber_sweep, modes_at};
 
 /// The label `modes_at` gives the mode of frequency `f` [Hz] (None: not among its modes).
@@ -12,14 +12,14 @@ fn name_of(report: &propflutter::studies::ModesReport, f: f64) -> Option<String>
 
 #[test]
 fn fibre_sweep_curves_are_named_at_every_point_as_the_modes_there() {
-    let case = preset("sr3").unwrap();
+    let problem = preset("sr3").unwrap().to_problem().unwrap();
     let rpm = 8000.0;
-    let sweep = fiber_sweep(&case, -30.0, 60.0, 30.0, rpm).unwrap();
+    let sweep = fiber_sweep(&problem, -30.0, 60.0, 30.0, rpm).unwrap();
     assert_eq!(sweep.labels_at.len(), sweep.points.len());
     assert_eq!(sweep.labels_at[0], sweep.labels);
     let mut checked = 0;
     for (i, p) in sweep.points.iter().enumerate() {
-        let report = modes_at(&case, p.fiber_deg, rpm).unwrap();
+        let report = modes_at(&problem, p.fiber_deg, rpm).unwrap();
         let names = sweep.labels_near(p.fiber_deg + 0.4);
         assert_eq!(names, sweep.labels_at[i]);
         for (k, f) in p.frequencies_hz.iter().enumerate() {
@@ -34,12 +34,12 @@ fn fibre_sweep_curves_are_named_at_every_point_as_the_modes_there() {
 
 #[test]
 fn campbell_curves_are_named_at_the_nearest_rotor_speed() {
-    let case = preset("sr3").unwrap();
-    let c = campbell(&case, 30.0, 9000.0, 3).unwrap();
+    let problem = preset("sr3").unwrap().to_problem().unwrap();
+    let c = campbell(&problem, 30.0, 9000.0, 3).unwrap();
     assert_eq!(c.labels_at.len(), c.rpm.len());
     let top = c.labels_near(8900.0);
     assert_eq!(top, c.labels_at[3]);
-    let report = modes_at(&case, 30.0, 9000.0).unwrap();
+    let report = modes_at(&problem, 30.0, 9000.0).unwrap();
     let mut checked = 0;
     for (k, f) in c.frequencies_hz.iter().enumerate() {
         if let Some(name) = name_of(&report, f[3]) {

@@ -3,12 +3,9 @@
 //! against the isentropic closed forms and table, the `elastic_twist` pitch against hand-computed
 //! strip pitch, and bad or contradictory keys rejected with the key named.
 
-use propflutter::coupling::strip::{heave_pitch_rows, wing_strips, PitchModel};
-use propflutter::atmosphere::{isa, isentropic_static, HEAT_RATIO};
-use propflutter::input::{preset, Case, Operating};
-use propflutter::structure::shape::{PHI1, PHI2, PHIM, W1X, W2, W2X};
-use propflutter::structure::BladeModel;
-use propflutter::Error;
+use propflutter::{
+    heave_pitch_rows, isa, isentropic_static, preset, wing_strips, BladeModel, Case, Error, HEAT_RATIO, Operating, PHI1, PHI2, PHIM, PitchModel, W1X, W2, W2X,
+};
 
 /// ICAO standard atmosphere (Doc 7488, geopotential altitude; the same values as the
 /// U.S. Standard Atmosphere 1976 below 20 km): H [m], T [K], p [Pa], ρ [kg/m³], a [m/s], as printed
@@ -73,7 +70,7 @@ fn with_tunnel(mut v: serde_json::Value) -> serde_json::Value {
 #[test]
 fn tunnel_line_has_the_tunnel_air_at_every_point() {
     let case = Case::from_json(&with_tunnel(sr3_json()).to_string()).unwrap();
-    for p in propflutter::flutter::operating::operating_line(&case) {
+    for p in propflutter::operating_line(&case.to_problem().unwrap()) {
         let s = isentropic_static(101_325.0, 288.15, p.mach);
         assert!((p.atmosphere.density_kg_m3 - s.density_kg_m3).abs() < 1e-12);
         assert!((p.speed_m_s - p.mach * s.speed_of_sound_m_s).abs() < 1e-9);
@@ -81,7 +78,7 @@ fn tunnel_line_has_the_tunnel_air_at_every_point() {
         assert!((p.omega - std::f64::consts::PI * p.speed_m_s / (3.0 * case.blade.tip_radius)).abs() < 1e-9);
     }
     // The steady momentum solution flies in the same air.
-    let input = propflutter::input::momentum_input(&case, 0.7).unwrap();
+    let input = propflutter::momentum_input(&case, 0.7).unwrap();
     let s = isentropic_static(101_325.0, 288.15, 0.7);
     assert!((input.air_density - s.density_kg_m3).abs() < 1e-12 && (input.speed_of_sound - s.speed_of_sound_m_s).abs() < 1e-12);
 }
@@ -94,7 +91,8 @@ fn flutter_result_reports_the_air_at_the_top_point_and_per_point() {
     v["operating"]["mach_max"] = serde_json::json!(0.4);
     v["analysis"]["modes"] = serde_json::json!(2);
     let case = Case::from_json(&v.to_string()).unwrap();
-    let session = propflutter::flutter::FlutterSession::with_phases(&case, propflutter::flutter::aero_table::default_settings(&case), &[std::f64::consts::PI]).unwrap();
+    let problem = case.to_problem().unwrap();
+    let session = propflutter::FlutterSession::with_phases(&problem, propflutter::default_settings(&problem), &[std::f64::consts::PI]).unwrap();
     let sol = session.solve(30.0).unwrap();
     let json: serde_json::Value = serde_json::to_value(&sol).unwrap();
     let top = isentropic_static(101_325.0, 288.15, 0.4);

@@ -1,9 +1,7 @@
 //! Glauert momentum theory with Prandtl's tip loss (src/aero/momentum.rs), each test against an
 //! independent check with a stated tolerance.
 
-use propflutter::aero::momentum::*;
-use propflutter::input::{momentum_input, preset};
-use propflutter::Error;
+use propflutter::{momentum_input, preset, solve_momentum as solve, DEFAULT_LIFT_SLOPE, Error, MomentumInput, MomentumStation};
 use std::f64::consts::PI;
 
 fn one_station(blades: usize, radius: f64, chord: f64, beta_deg: f64, sweep_deg: f64, tip_loss: bool) -> MomentumInput {

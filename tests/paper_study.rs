@@ -1,12 +1,12 @@
 //! The README's paper-reproduction table is the output of `propflutter paper --markdown`
 //! (README "Reproducing the paper"): regenerate it and compare, so the table cannot go stale.
 
-use propflutter::input::preset;
+use propflutter::preset;
 use propflutter::studies::reproduction::{markdown, paper_study, PAPER_MODES};
 
 #[test]
 fn readme_table_is_the_study_output() {
-    let rows = paper_study(&preset("sr3").unwrap()).unwrap();
+    let rows = paper_study(&preset("sr3").unwrap().to_problem().unwrap()).unwrap();
     assert_eq!(rows.len(), 6);
     for r in &rows {
         assert_eq!(r.cells.len(), PAPER_MODES.len());

@@ -1,10 +1,7 @@
 //! Inputs that cannot break it: random and malformed case files and arguments to every entry
 //! point give a clear error or a finite answer, never a panic and never a NaN.
 
-use propflutter::aero::cascade::{cascade_coefficients, CascadeParams};
-use propflutter::aero::momentum;
-use propflutter::input::{preset, Case};
-use propflutter::studies;
+use propflutter::{cascade_coefficients, preset, solve_momentum, studies, CascadeParams, Case};
 use serde_json::{json, Value};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
@@ -127,7 +124,7 @@ fn mutated_case_files_never_panic() {
                     accepted += 1;
                     case.analysis.elements = case.analysis.elements.min(16);
                     case.analysis.modes = case.analysis.modes.min(8 * case.analysis.elements);
-                    let r = no_panic(&text, || studies::modes_at(&case, case.blade.fiber_deg, 0.0));
+                    let r = no_panic(&text, || case.to_problem().and_then(|p| studies::modes_at(&p, case.blade.fiber_deg, 0.0)));
                     if let Ok(r) = r {
                         assert!(finite_modes(&r), "non-finite frequency for {text}");
                     }
@@ -145,34 +142,35 @@ fn mutated_case_files_never_panic() {
 #[test]
 fn entry_points_reject_nonsense_arguments() {
     let case = preset("sr3").unwrap();
+    let problem = case.to_problem().unwrap();
     let bad = [f64::NAN, f64::INFINITY, f64::NEG_INFINITY, -1.0, 1e300];
     for &x in &bad {
-        let r = no_panic("modes_at", || studies::modes_at(&case, x, 0.0));
+        let r = no_panic("modes_at", || studies::modes_at(&problem, x, 0.0));
         assert!(r.map(|r| finite_modes(&r)).unwrap_or(true));
-        let r = no_panic("modes_at rpm", || studies::modes_at(&case, 30.0, x));
+        let r = no_panic("modes_at rpm", || studies::modes_at(&problem, 30.0, x));
         assert!(r.is_err() || r.map(|r| finite_modes(&r)).unwrap_or(true));
-        assert!(no_panic("fiber_sweep", || studies::fiber_sweep(&case, 0.0, 90.0, x, 0.0)).is_err() || x > 1.0);
-        assert!(no_panic("campbell", || studies::campbell(&case, 30.0, x, 4)).is_err() || x > 0.0);
+        assert!(no_panic("fiber_sweep", || studies::fiber_sweep(&problem, 0.0, 90.0, x, 0.0)).is_err() || x > 1.0);
+        assert!(no_panic("campbell", || studies::campbell(&problem, 30.0, x, 4)).is_err() || x > 0.0);
         let p = CascadeParams { mach: x, reduced_frequency: 0.5, ..Default::default() };
         assert!(no_panic("cascade mach", || cascade_coefficients(&p)).is_err());
         let p = CascadeParams { mach: 0.5, reduced_frequency: x, ..Default::default() };
         if let Ok(r) = no_panic("cascade k", || cascade_coefficients(&p)) {
             assert!(r.coefficients.l_h.norm().is_finite());
         }
-        assert!(no_panic("momentum", || propflutter::input::momentum_input(&case, x).and_then(|i| momentum::solve(&i))).is_err() || (x > 0.0 && x < 1.0));
+        assert!(no_panic("momentum", || propflutter::momentum_input(&case, x).and_then(|i| solve_momentum(&i))).is_err() || (x > 0.0 && x < 1.0));
     }
     // Mach ≥ 1 in the cascade and along the line.
     assert!(cascade_coefficients(&CascadeParams { mach: 1.0, ..Default::default() }).is_err());
     let mut fast = case.clone();
-    if let propflutter::input::Operating::Propeller { mach_max, .. } = &mut fast.operating {
+    if let propflutter::Operating::Propeller { mach_max, .. } = &mut fast.operating {
         *mach_max = 0.99;
     }
-    let r = no_panic("flutter at M 0.99", || propflutter::flutter::FlutterSession::new(&fast));
+    let r = no_panic("flutter at M 0.99", || fast.to_problem().and_then(|p| propflutter::FlutterSession::new(&p)));
     if let Err(e) = r {
         assert!(e.to_string().contains("Mach"), "{e}");
     }
     // A phase exactly at an acoustic resonance gives finite values and says so.
-    let phases = propflutter::aero::cascade::resonance_phases(0.7, 0.5, 45f64.to_radians(), 1.0);
+    let phases = propflutter::resonance_phases(0.7, 0.5, 45f64.to_radians(), 1.0);
     for s in phases {
         let r = cascade_coefficients(&CascadeParams { mach: 0.7, reduced_frequency: 0.5, interblade_phase: s, stagger: 45f64.to_radians(), spacing: 1.0, isolated: false, points: 12 }).unwrap();
         let c = r.coefficients;
@@ -186,11 +184,11 @@ fn extreme_discretisations() {
     let mut case = preset("sr3").unwrap();
     case.analysis.elements = 1;
     case.analysis.modes = 4;
-    let r = studies::modes_at(&case, 30.0, 6000.0).unwrap();
+    let r = studies::modes_at(&case.to_problem().unwrap(), 30.0, 6000.0).unwrap();
     assert!(finite_modes(&r));
     case.analysis.elements = 150;
     case.analysis.modes = 6;
-    let r = studies::modes_at(&case, 30.0, 0.0).unwrap();
+    let r = studies::modes_at(&case.to_problem().unwrap(), 30.0, 0.0).unwrap();
     assert!(finite_modes(&r));
     case.analysis.elements = 0;
     assert!(case.validate().is_err());

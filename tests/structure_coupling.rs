@@ -2,10 +2,7 @@
 //! coefficient (§4.7), matrix identities (M, K symmetric, M positive definite, G skew), and the
 //! SR-3 stand-in's response to fibre sweep (paper Fig. 5).
 
-use propflutter::input::{preset, Case, DirectSection};
-use propflutter::structure::assembly::{dof_kind, DofKind};
-use propflutter::structure::{linearise, natural_modes, solve_equilibrium, BladeModel, NewtonSettings};
-use propflutter::studies;
+use propflutter::{dof_kind, linearise, natural_modes, preset, solve_equilibrium, studies, BladeModel, Case, DirectSection, DofKind, NewtonSettings};
 use nalgebra::DVector;
 
 fn direct_beam(elements: usize, section: DirectSection, pitch_deg: f64) -> Case {
@@ -13,7 +10,7 @@ fn direct_beam(elements: usize, section: DirectSection, pitch_deg: f64) -> Case 
     c.analysis.elements = elements;
     c.blade.stations[0].section = Some(section.clone());
     c.blade.stations[1].section = Some(section);
-    if let propflutter::input::Operating::Propeller { pitch_075_deg, .. } = &mut c.operating {
+    if let propflutter::Operating::Propeller { pitch_075_deg, .. } = &mut c.operating {
         *pitch_075_deg = pitch_deg;
     }
     c
@@ -99,7 +96,7 @@ fn matrix_identities_on_the_sr3_blade() {
         }
     }
     // Tangent is the derivative of the residual (central differences).
-    let (_, kt) = propflutter::structure::assembly::potential_gradient(&model, &eq.q, 800.0, true);
+    let (_, kt) = propflutter::potential_gradient(&model, &eq.q, 800.0, true);
     let kt = kt.unwrap();
     for j in [0usize, 5, 17, 40, 95] {
         let h = 1e-7;
@@ -107,8 +104,8 @@ fn matrix_identities_on_the_sr3_blade() {
         qp[j] += h;
         let mut qm = eq.q.clone();
         qm[j] -= h;
-        let (rp, _) = propflutter::structure::assembly::potential_gradient(&model, &qp, 800.0, false);
-        let (rm, _) = propflutter::structure::assembly::potential_gradient(&model, &qm, 800.0, false);
+        let (rp, _) = propflutter::potential_gradient(&model, &qp, 800.0, false);
+        let (rm, _) = propflutter::potential_gradient(&model, &qm, 800.0, false);
         let fd = (rp - rm) / (2.0 * h);
         assert!((&fd - kt.column(j)).norm() < 1e-5 * kt.column(j).norm(), "column {j}");
     }
@@ -119,7 +116,7 @@ fn sr3_first_flap_follows_fibre_sweep() {
     // Paper Fig. 5: the first flap frequency at rest changes by 53 % over fibre sweep, maximum at
     // 23° (fibres along the elastic axis). Requirement: ≥ 40 % change over 0…90°, maximum in 15…30°.
     let case = preset("sr3").unwrap();
-    let sweep = studies::fiber_sweep(&case, 0.0, 90.0, 1.0, 0.0).unwrap();
+    let sweep = studies::fiber_sweep(&case.to_problem().unwrap(), 0.0, 90.0, 1.0, 0.0).unwrap();
     let k = sweep.labels.iter().position(|l| l == "1F").unwrap();
     let f: Vec<f64> = sweep.points.iter().map(|p| p.frequencies_hz[k]).collect();
     let (imax, fmax) = f.iter().enumerate().fold((0, 0.0), |a, (i, &v)| if v > a.1 { (i, v) } else { a });
@@ -140,7 +137,7 @@ fn element_count_convergence_on_sr3() {
     let mut f = Vec::new();
     for n in [6usize, 12, 24, 48] {
         case.analysis.elements = n;
-        f.push(studies::modes_at(&case, 30.0, 6000.0).unwrap().modes[0].frequency_hz);
+        f.push(studies::modes_at(&case.to_problem().unwrap(), 30.0, 6000.0).unwrap().modes[0].frequency_hz);
     }
     let d: Vec<f64> = f.windows(2).map(|w| (w[1] - w[0]).abs()).collect();
     eprintln!("SR-3 1F at 6000 rpm for 6/12/24/48 elements: {f:?}");
@@ -152,8 +149,8 @@ fn element_count_convergence_on_sr3() {
 fn mode_shapes_and_coupling_follow_the_fibre() {
     // Paper Fig. 14 / Results: the first flap mode has the least bending–torsion coupling with
     // fibres along the elastic axis; shapes are normalised and vanish at the clamped root.
-    let case = preset("sr3").unwrap();
-    let coupling = |fiber: f64| studies::mode_shapes(&case, fiber, 7500.0, 4).unwrap();
+    let problem = preset("sr3").unwrap().to_problem().unwrap();
+    let coupling = |fiber: f64| studies::mode_shapes(&problem, fiber, 7500.0, 4).unwrap();
     let (c0, c23, c60) = (coupling(0.0), coupling(23.0), coupling(60.0));
     for s in [&c0, &c23, &c60] {
         assert_eq!(s.modes.len(), 4);

@@ -3,12 +3,10 @@
 //! iterations; a poor or unusable guess falls back to the continuation.
 
 use nalgebra::DVector;
-use propflutter::coupling::steady::steady_load_vector;
-use propflutter::input::preset;
-use propflutter::flutter::aero_table::strips_at;
-use propflutter::flutter::operating::operating_line;
-use propflutter::structure::assembly::potential_gradient;
-use propflutter::structure::{continue_equilibrium, continue_equilibrium_from, line_guess, predict_state, BladeModel, Equilibrium, NewtonSettings};
+use propflutter::{
+    continue_equilibrium, continue_equilibrium_from, line_guess, operating_line, potential_gradient, predict_state, preset, steady_load_vector, strips_at, BladeModel,
+    Equilibrium, NewtonSettings,
+};
 
 /// A guess for point i from the states solved so far.
 type Guess<'a> = &'a dyn Fn(usize, &[Equilibrium]) -> Option<DVector<f64>>;
@@ -17,10 +15,11 @@ type Guess<'a> = &'a dyn Fn(usize, &[Equilibrium]) -> Option<DVector<f64>>;
 fn line(fiber: f64, guess: Guess) -> Vec<Equilibrium> {
     let case = preset("sr3").unwrap();
     let model = BladeModel::from_case(&case, fiber).unwrap();
-    let layout = propflutter::input::strip_layout(&case).unwrap();
+    let layout = propflutter::strip_layout(&case).unwrap();
     let mut path: Vec<Equilibrium> = Vec::new();
-    for (i, p) in operating_line(&case).iter().enumerate() {
-        let (strips, mom) = strips_at(&case, &layout, p).unwrap();
+    let problem = case.to_problem().unwrap();
+    for (i, p) in operating_line(&problem).iter().enumerate() {
+        let (strips, mom) = strips_at(&problem, &layout, p).unwrap();
         let loads = mom.as_ref().map(|s| steady_load_vector(&model, &strips, s));
         let g = guess(i, &path);
         let eq = continue_equilibrium_from(&model, path.last(), g.as_ref(), p.omega, loads.as_ref(), &NewtonSettings::default()).unwrap();
@@ -45,8 +44,9 @@ fn max_difference(a: &[Equilibrium], b: &[Equilibrium]) -> f64 {
 #[test]
 fn predictors_reach_the_same_states_in_fewer_iterations() {
     let cold = line(30.0, &|_, _| None);
-    let along = line(30.0, &|i, path| predict_state(path, operating_line(&preset("sr3").unwrap())[i].omega));
-    let previous = line(29.0, &|i, path| predict_state(path, operating_line(&preset("sr3").unwrap())[i].omega));
+    let sr3 = preset("sr3").unwrap().to_problem().unwrap();
+    let along = line(30.0, &|i, path| predict_state(path, operating_line(&sr3)[i].omega));
+    let previous = line(29.0, &|i, path| predict_state(path, operating_line(&sr3)[i].omega));
     let across = line(30.0, &|i, path| line_guess(path, Some(&previous), previous[i].omega));
     eprintln!("Newton iterations per line: cold {}, along the line {}, from the previous fibre angle {}", iterations(&cold), iterations(&along), iterations(&across));
     assert!(iterations(&along) < iterations(&cold));

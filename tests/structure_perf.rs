@@ -2,13 +2,10 @@
 //! `cargo test --release --test structure_perf -- --ignored --nocapture`.
 //! The strips come from `strips_at` (no aerodynamic tables), so it also runs under callgrind.
 
-use propflutter::aero::momentum::MomentumSolution;
-use propflutter::coupling::steady::steady_load_vector;
-use propflutter::coupling::strip::Strip;
-use propflutter::input::{preset, Case};
-use propflutter::flutter::aero_table::strips_at;
-use propflutter::flutter::operating::{operating_line, OperatingPoint};
-use propflutter::structure::{continue_equilibrium, continue_equilibrium_from, line_guess, predict_state, linearise, natural_modes, BladeModel, Equilibrium, NewtonSettings};
+use propflutter::{
+    continue_equilibrium, continue_equilibrium_from, line_guess, linearise, natural_modes, operating_line, predict_state, preset, steady_load_vector, strips_at,
+    BladeModel, Case, Equilibrium, MomentumSolution, NewtonSettings, OperatingPoint, Strip,
+};
 use std::time::Instant;
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -19,11 +16,12 @@ fn median(mut v: Vec<f64>) -> f64 {
 type Line = Vec<(OperatingPoint, Vec<Strip>, Option<MomentumSolution>)>;
 
 fn line(case: &Case) -> Line {
-    let layout = propflutter::input::strip_layout(case).unwrap();
-    operating_line(case)
+    let problem = case.to_problem().unwrap();
+    let layout = problem.strip_layout();
+    operating_line(&problem)
         .into_iter()
         .map(|p| {
-            let (s, m) = strips_at(case, &layout, &p).unwrap();
+            let (s, m) = strips_at(&problem, &layout, &p).unwrap();
             (p, s, m)
         })
         .collect()
@@ -45,18 +43,18 @@ fn equilibria(case: &Case, fiber: f64, line: &Line) -> (f64, usize, Vec<Equilibr
 }
 
 #[inline(never)]
-fn linearise_all(model: &BladeModel, eqs: &[Equilibrium]) -> Vec<propflutter::structure::LinearSystem> {
+fn linearise_all(model: &BladeModel, eqs: &[Equilibrium]) -> Vec<propflutter::LinearSystem> {
     eqs.iter().map(|e| linearise(model, e)).collect()
 }
 
 #[inline(never)]
-fn eigen_all(systems: &[propflutter::structure::LinearSystem], count: usize) -> usize {
+fn eigen_all(systems: &[propflutter::LinearSystem], count: usize) -> usize {
     systems.iter().map(|s| natural_modes(s, count).unwrap().len()).sum()
 }
 
 #[inline(never)]
-fn eigen_all_full(systems: &[propflutter::structure::LinearSystem], count: usize) -> usize {
-    systems.iter().map(|s| propflutter::structure::natural_modes_full(s, count).unwrap().len()).sum()
+fn eigen_all_full(systems: &[propflutter::LinearSystem], count: usize) -> usize {
+    systems.iter().map(|s| propflutter::natural_modes_full(s, count).unwrap().len()).sum()
 }
 
 #[test]
@@ -145,7 +143,7 @@ fn equilibrium_warm_starts() {
 #[test]
 #[ignore]
 fn fibre_move_single_thread() {
-    use propflutter::structure::natural_modes_full;
+    use propflutter::natural_modes_full;
     let case = preset("sr3").unwrap();
     let l = line(&case);
     let count = case.analysis.modes + 3;

@@ -2,8 +2,7 @@
 //! data as in docs/method/beam-model.md §4.3). An independent, experimental check of the rotating, swept
 //! beam: the first three flap-bending frequencies at 0, 500 and 750 rpm for tip sweeps 0–45°.
 
-use propflutter::input::{preset, Case, DirectSection, Station};
-use propflutter::studies;
+use propflutter::{preset, studies, Case, DirectSection, Station};
 
 const INCH: f64 = 0.0254;
 const PSI: f64 = 6894.757;
@@ -69,7 +68,7 @@ fn model() -> Vec<[[f64; 3]; 3]> {
             let case = beam(*sweep);
             let mut out = [[0.0; 3]; 3];
             for (j, rpm) in [0.0, 500.0, 750.0].into_iter().enumerate() {
-                let r = studies::modes_at(&case, 0.0, rpm).unwrap();
+                let r = studies::modes_at(&case.to_problem().unwrap(), 0.0, rpm).unwrap();
                 let flap: Vec<f64> = r.modes.iter().filter(|m| m.label.ends_with('F')).map(|m| m.frequency_hz).collect();
                 out[j].copy_from_slice(&flap[..3]);
             }

@@ -23,9 +23,10 @@ use super::operating::{operating_line, OperatingPoint};
 use crate::aero::cascade::Coefficients;
 use crate::aero::momentum::{self, MomentumSolution};
 use crate::coupling::strip::{propeller_strips, wing_strips, AeroSettings, Strip};
-use crate::input::{Case, Operating};
 use crate::error::{Error, Result};
-use crate::blade::StripLayout;
+use crate::blade::{BladeGeometry, StripLayout};
+use crate::problem::{OperatingLine, Problem};
+use crate::atmosphere::AirModel;
 use nalgebra::SMatrix;
 use num_complex::Complex64;
 use std::f64::consts::PI;
@@ -359,65 +360,68 @@ pub fn interblade_phases(blades: usize) -> Vec<f64> {
     (0..blades.max(1)).map(|n| 2.0 * std::f64::consts::PI * n as f64 / blades.max(1) as f64).collect()
 }
 
-/// Aerodynamic model of the case: a propeller line uses the cascade (or isolated) theory with
+/// Aerodynamic model of the problem: a propeller line uses the cascade (or isolated) theory with
 /// tip loss; a wing uses the isolated incompressible airfoil without tip loss.
-pub fn default_settings(case: &Case) -> AeroSettings {
-    match case.operating {
-        Operating::Propeller { .. } => AeroSettings::default(),
-        Operating::Wing { .. } => AeroSettings { isolated: true, tip_loss: false, incompressible: true, points: crate::aero::cascade::COLLOCATION_POINTS },
+pub fn default_settings(problem: &Problem) -> AeroSettings {
+    match problem.line {
+        OperatingLine::Propeller { .. } => AeroSettings::default(),
+        OperatingLine::Wing { .. } => AeroSettings { isolated: true, tip_loss: false, incompressible: true, points: crate::aero::cascade::COLLOCATION_POINTS },
     }
 }
 
-/// What the aerodynamic data of a case depend on: the case without its material, fibre angles,
-/// mode count, structural damping, Coriolis switch, name and description (the strips come from
-/// the rigid blade's geometry and the operating line). Two cases with the same key share their
-/// strips and every solved panel.
-pub fn aero_key(case: &Case) -> String {
-    let mut v = serde_json::to_value(case).unwrap_or(serde_json::Value::Null);
-    if let Some(o) = v.as_object_mut() {
-        o.remove("name");
-        o.remove("description");
-        if let Some(b) = o.get_mut("blade").and_then(|b| b.as_object_mut()) {
-            for k in ["material", "fiber_deg", "fiber_out_of_plane_deg"] {
-                b.remove(k);
-            }
-        }
-        if let Some(a) = o.get_mut("analysis").and_then(|a| a.as_object_mut()) {
-            for k in ["modes", "coriolis", "structural_damping", "aero_pitch"] {
-                a.remove(k);
-            }
-        }
-    }
-    v.to_string()
+/// What the aerodynamic data of a problem depend on: the rigid blade's geometry on its element
+/// layout, the blade count and angle, the operating line and the air; not the construction
+/// (material, fibre angles) nor the analysis settings (modes, Coriolis, structural damping, pitch
+/// model). Two problems with the same key share their strips and every solved panel.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AeroKey {
+    geometry: BladeGeometry,
+    blades: usize,
+    pitch_075_deg: f64,
+    elements: usize,
+    line: OperatingLine,
+    air: AirModel,
 }
 
-/// Set up the database for `case` from its blade geometry and element layout only
-/// ([`crate::input::strip_layout`]): nothing of the material or the fibre sweep is built, so one
+/// The [`AeroKey`] of `problem`.
+pub fn aero_key(problem: &Problem) -> AeroKey {
+    AeroKey {
+        geometry: problem.geometry.clone(),
+        blades: problem.blades,
+        pitch_075_deg: problem.pitch_075_deg,
+        elements: problem.elements,
+        line: problem.line,
+        air: problem.air,
+    }
+}
+
+/// Set up the database for `problem` from its blade geometry and element layout only
+/// ([`Problem::strip_layout`]): nothing of the material or the fibre sweep is built, so one
 /// database serves every fibre angle. Only the steady momentum solutions and the strips are
 /// computed here; the coefficient panels are solved when the p-k loop first asks for them.
-pub fn aero_database(case: &Case, settings: AeroSettings, sigmas: &[f64]) -> Result<AeroDatabase> {
+pub fn aero_database(problem: &Problem, settings: AeroSettings, sigmas: &[f64]) -> Result<AeroDatabase> {
     if sigmas.is_empty() || sigmas.iter().any(|s| !s.is_finite()) {
         return Err(Error::input("sigma", "interblade phases must be finite and at least one"));
     }
-    let layout = crate::input::strip_layout(case)?;
-    let points = operating_line(case).into_iter().map(|p| point_aero(case, &layout, p, settings, sigmas)).collect::<Result<_>>()?;
+    let layout = problem.strip_layout();
+    let points = operating_line(problem).into_iter().map(|p| point_aero(problem, &layout, p, settings, sigmas)).collect::<Result<_>>()?;
     Ok(AeroDatabase { layout, settings, sigmas: sigmas.to_vec(), points })
 }
 
 /// The aerodynamic data at one operating point `p` (on the grid of the line or between).
-pub fn point_aero(case: &Case, layout: &StripLayout, p: OperatingPoint, settings: AeroSettings, sigmas: &[f64]) -> Result<PointAero> {
-    let (strips, momentum) = strips_at(case, layout, &p)?;
+pub fn point_aero(problem: &Problem, layout: &StripLayout, p: OperatingPoint, settings: AeroSettings, sigmas: &[f64]) -> Result<PointAero> {
+    let (strips, momentum) = strips_at(problem, layout, &p)?;
     let models = sigmas.iter().map(|&sg| strips.iter().map(|s| StripModel::new(s, sg, &settings)).collect()).collect();
     Ok(PointAero { point: p, strips, momentum, models })
 }
 
 /// Strips (and the momentum solution) at one operating point, on the node radii of `layout`.
-pub fn strips_at(case: &Case, layout: &StripLayout, p: &OperatingPoint) -> Result<(Vec<Strip>, Option<MomentumSolution>)> {
-    match case.operating {
-        Operating::Propeller { .. } => {
-            let input = crate::input::momentum_input(case, p.mach)?;
+pub fn strips_at(problem: &Problem, layout: &StripLayout, p: &OperatingPoint) -> Result<(Vec<Strip>, Option<MomentumSolution>)> {
+    match problem.line {
+        OperatingLine::Propeller { .. } => {
+            let input = problem.momentum_input(p.mach)?;
             let sol = momentum::solve(&input)?;
-            let strips = propeller_strips(layout, case.blade.blades, &sol, input.speed_of_sound, input.air_density);
+            let strips = propeller_strips(layout, problem.blades, &sol, input.speed_of_sound, input.air_density);
             for s in &strips {
                 if s.effective_mach() >= 1.0 {
                     return Err(Error::input(
@@ -433,7 +437,7 @@ pub fn strips_at(case: &Case, layout: &StripLayout, p: &OperatingPoint) -> Resul
             }
             Ok((strips, Some(sol)))
         }
-        Operating::Wing { .. } => Ok((wing_strips(layout, p.speed_m_s, p.atmosphere.speed_of_sound_m_s, p.atmosphere.density_kg_m3), None)),
+        OperatingLine::Wing { .. } => Ok((wing_strips(layout, p.speed_m_s, p.atmosphere.speed_of_sound_m_s, p.atmosphere.density_kg_m3), None)),
     }
 }
 

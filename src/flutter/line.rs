@@ -9,18 +9,18 @@ use super::parallel::parallel_map;
 use super::pk::{self, pk_root_seeded, PkSettings};
 use super::solution::{self, phase_onset, Band, FlutterSolution, PhaseSolution, Root, SolveStats, SpeedRoots};
 use crate::error::{Error, Result};
-use crate::input::Case;
+use crate::problem::Problem;
 use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
 
 /// p-k over all speeds and the phases `sigma_indices` of the database ([`AeroEvaluation::Cached`]).
-pub fn pk_line(case: &Case, line: &ModalLine, db: &AeroDatabase, sigma_indices: &[usize], fiber_deg: f64) -> Result<FlutterSolution> {
-    pk_line_with(case, line, db, sigma_indices, fiber_deg, AeroEvaluation::Cached)
+pub fn pk_line(problem: &Problem, line: &ModalLine, db: &AeroDatabase, sigma_indices: &[usize], fiber_deg: f64) -> Result<FlutterSolution> {
+    pk_line_with(problem, line, db, sigma_indices, fiber_deg, AeroEvaluation::Cached)
 }
 
 /// As [`pk_line`] with a choice of aerodynamic evaluation.
-pub fn pk_line_with(case: &Case, line: &ModalLine, db: &AeroDatabase, sigma_indices: &[usize], fiber_deg: f64, evaluation: AeroEvaluation) -> Result<FlutterSolution> {
-    let solve = |k: usize| solve_phase(case, line, db, sigma_indices[k], evaluation);
+pub fn pk_line_with(problem: &Problem, line: &ModalLine, db: &AeroDatabase, sigma_indices: &[usize], fiber_deg: f64, evaluation: AeroEvaluation) -> Result<FlutterSolution> {
+    let solve = |k: usize| solve_phase(problem, line, db, sigma_indices[k], evaluation);
     // The phases are independent: natively they share the cores.
     let results = parallel_map(sigma_indices.len(), &solve);
     let mut phases = Vec::with_capacity(results.len());
@@ -36,7 +36,7 @@ pub fn pk_line_with(case: &Case, line: &ModalLine, db: &AeroDatabase, sigma_indi
     }
     let (panels, leaves) = db.evaluated();
     let mut sol = FlutterSolution::assemble(fiber_deg, line.labels.clone(), phases, bands, warnings, solution::validity(&line.points, db), SolveStats { probes, panels, leaves });
-    sol.model = solution::ModelChoices::of(case);
+    sol.model = solution::ModelChoices::of(problem);
     Ok(sol)
 }
 
@@ -50,7 +50,7 @@ struct PhaseOutput {
 
 /// p-k for every speed and mode at the phase `si` of the database, then the crossings and bands
 /// of each mode on the continuous line.
-fn solve_phase(case: &Case, line: &ModalLine, db: &AeroDatabase, si: usize, evaluation: AeroEvaluation) -> Result<PhaseOutput> {
+fn solve_phase(problem: &Problem, line: &ModalLine, db: &AeroDatabase, si: usize, evaluation: AeroEvaluation) -> Result<PhaseOutput> {
     let settings = PkSettings::default();
     let labels = &line.labels;
     let m = labels.len();
@@ -127,7 +127,7 @@ fn solve_phase(case: &Case, line: &ModalLine, db: &AeroDatabase, si: usize, eval
         }
         speeds.push(SpeedRoots { speed_m_s: pa.point.speed_m_s, mach: pa.point.mach, rpm: pa.point.rpm, atmosphere: pa.point.atmosphere, roots });
     }
-    let probe_line = PhaseLine { case, line, db, sigma_index: si };
+    let probe_line = PhaseLine { problem, line, db, sigma_index: si };
     let mut bands = Vec::new();
     let mut probes = 0;
     for (r, samples) in grid.iter().enumerate() {

@@ -7,7 +7,7 @@ use super::operating::OperatingPoint;
 use super::parallel::parallel_map;
 use crate::coupling::steady::steady_load_vector;
 use crate::coupling::strip::{modal_strip_rows, ModalStripRows};
-use crate::input::Case;
+use crate::problem::Problem;
 use crate::error::{Error, Result};
 use crate::structure::modes::ModeContent;
 use crate::structure::tracking::{track, ModeTracker, TRACKING_SPARE};
@@ -48,16 +48,16 @@ pub struct ModalLine {
 
 /// The modal line at fibre sweep `fiber_deg` over the operating points of `db`, modes tracked
 /// along the line by MAC.
-pub fn modal_line(case: &Case, fiber_deg: f64, db: &AeroDatabase) -> Result<ModalLine> {
-    modal_line_from(case, fiber_deg, db, None)
+pub fn modal_line(problem: &Problem, fiber_deg: f64, db: &AeroDatabase) -> Result<ModalLine> {
+    modal_line_from(problem, fiber_deg, db, None)
 }
 
 /// As [`modal_line`], each Newton solution started from the extrapolation along the line
 /// corrected by the same extrapolation's error on `previous` (the steady states of the line at a
 /// nearby fibre angle), `structure::line_guess`; the same converged states, fewer iterations.
-pub fn modal_line_from(case: &Case, fiber_deg: f64, db: &AeroDatabase, previous: Option<&[Equilibrium]>) -> Result<ModalLine> {
-    let model = BladeModel::from_case(case, fiber_deg)?;
-    let m = case.analysis.modes;
+pub fn modal_line_from(problem: &Problem, fiber_deg: f64, db: &AeroDatabase, previous: Option<&[Equilibrium]>) -> Result<ModalLine> {
+    let model = problem.blade_model(fiber_deg)?;
+    let m = problem.settings.modes;
     // 1. The steady states, each continued from the previous speed (sequential by nature).
     let mut equilibria: Vec<Equilibrium> = Vec::with_capacity(db.points.len());
     for pa in &db.points {
@@ -81,20 +81,20 @@ pub fn modal_line_from(case: &Case, fiber_deg: f64, db: &AeroDatabase, previous:
             return Err(Error::input("analysis.modes", "more modes requested than the model has"));
         }
         let order = tracker.next(&sys.mass, &modes);
-        points.push(reduce(case, &model, pa, eq, &sys, &modes, &order)?);
+        points.push(reduce(problem, &model, pa, eq, &sys, &modes, &order)?);
     }
     Ok(ModalLine { model, labels: tracker.labels, points })
 }
 
 /// The modal system at an operating point between the grid points: the equilibrium continued
 /// from `near` (a neighbouring grid point), the modes tracked against `near`'s shapes.
-pub fn modal_point_near(case: &Case, model: &BladeModel, pa: &PointAero, near: &ModalPoint) -> Result<ModalPoint> {
+pub fn modal_point_near(problem: &Problem, model: &BladeModel, pa: &PointAero, near: &ModalPoint) -> Result<ModalPoint> {
     let m = near.omega.len();
     let eq = equilibrium_at(model, Some(&near.equilibrium), None, pa)?;
     let sys = linearise(model, &eq);
     let modes = natural_modes(&sys, m + TRACKING_SPARE).map_err(|e| at_point(e, &pa.point))?;
     let order = track(&sys.mass, &shape_columns(&near.shapes), &modes);
-    reduce(case, model, pa, eq, &sys, &modes, &order)
+    reduce(problem, model, pa, eq, &sys, &modes, &order)
 }
 
 fn shape_columns(shapes: &DMatrix<f64>) -> Vec<DVector<f64>> {
@@ -108,7 +108,7 @@ fn equilibrium_at(model: &BladeModel, start: Option<&Equilibrium>, guess: Option
 }
 
 /// The modal reduction of Eq. (24) on the modes `order` of `modes`.
-fn reduce(case: &Case, model: &BladeModel, pa: &PointAero, eq: Equilibrium, sys: &LinearSystem, modes: &[Mode], order: &[usize]) -> Result<ModalPoint> {
+fn reduce(problem: &Problem, model: &BladeModel, pa: &PointAero, eq: Equilibrium, sys: &LinearSystem, modes: &[Mode], order: &[usize]) -> Result<ModalPoint> {
     let m = order.len();
     if let Some(bad) = order.iter().map(|&j| modes[j].omega).find(|w| *w <= 0.0) {
         return Err(Error::not_converged(
@@ -120,11 +120,11 @@ fn reduce(case: &Case, model: &BladeModel, pa: &PointAero, eq: Equilibrium, sys:
     let shapes = DMatrix::from_fn(n, m, |i, c| modes[order[c]].shape[i]);
     let omega: Vec<f64> = order.iter().map(|&j| modes[j].omega).collect();
     let stiffness = shapes.transpose() * &sys.stiffness * &shapes;
-    let mut damping = if case.analysis.coriolis { shapes.transpose() * &sys.gyroscopic * &shapes } else { DMatrix::zeros(m, m) };
+    let mut damping = if problem.settings.coriolis { shapes.transpose() * &sys.gyroscopic * &shapes } else { DMatrix::zeros(m, m) };
     for (r, w) in omega.iter().enumerate() {
-        damping[(r, r)] += 2.0 * case.analysis.structural_damping * w;
+        damping[(r, r)] += 2.0 * problem.settings.structural_damping * w;
     }
-    let rows = std::sync::Arc::new(modal_strip_rows(model, &pa.strips, &shapes, case.analysis.aero_pitch));
+    let rows = std::sync::Arc::new(modal_strip_rows(model, &pa.strips, &shapes, problem.settings.aero_pitch));
     let content = order.iter().map(|&j| modes[j].content).collect();
     let (deflection_ratio, steady_twist_deg) = steady_extremes(model, &eq.q);
     Ok(ModalPoint { omega, stiffness, damping, rows, shapes, content, deflection_ratio, steady_twist_deg, equilibrium: eq })

@@ -18,7 +18,7 @@ use super::pk::{pk_root_seeded, PkRoot, PkSettings};
 use super::solution::BandEdge;
 use crate::aero::cascade::waves::wrap_pi;
 use crate::coupling::strip::{AeroSettings, ModalStripRows, Strip};
-use crate::input::Case;
+use crate::problem::Problem;
 use crate::units::{growth, is_unstable};
 use nalgebra::{DVector, SMatrix};
 use num_complex::Complex64;
@@ -78,7 +78,7 @@ impl LineSample {
 
 /// One σ of the line: what a probe needs.
 pub struct PhaseLine<'a> {
-    pub case: &'a Case,
+    pub problem: &'a Problem,
     pub line: &'a ModalLine,
     pub db: &'a AeroDatabase,
     pub sigma_index: usize,
@@ -112,9 +112,9 @@ impl PhaseLine<'_> {
             (Some(a), Some(b)) => a.p.im + (b.p.im - a.p.im) * (mach - a.mach()) / (b.mach() - a.mach()),
             _ => near.p.im,
         };
-        let point = point_at_mach(self.case, mach);
-        let pa = point_aero(self.case, &self.db.layout, point, self.db.settings, &self.db.sigmas).map_err(|e| e.to_string())?;
-        let mp = modal_point_near(self.case, &self.line.model, &pa, &self.line.points[base]).map_err(|e| e.to_string())?;
+        let point = point_at_mach(self.problem, mach);
+        let pa = point_aero(self.problem, &self.db.layout, point, self.db.settings, &self.db.sigmas).map_err(|e| e.to_string())?;
+        let mp = modal_point_near(self.problem, &self.line.model, &pa, &self.line.points[base]).map_err(|e| e.to_string())?;
         let failure = std::cell::RefCell::new(None);
         let aero = |w: f64| match pa.section_matrices(self.db, self.sigma_index, w, AeroEvaluation::Exact) {
             Ok(q) => mp.rows.modal_matrix(&q),

@@ -1,10 +1,10 @@
 //! The operating line (paper, Results): advance ratio J = πV/(ΩR) fixed and flight Mach
 //! proportional to the rotor speed, so V = M a and Ω = πV/(J R); or, for a fixed wing, a range
-//! of flight speeds without rotation. The air at each point follows the case's air model
+//! of flight speeds without rotation. The air at each point follows the problem's air model
 //! (fixed, ISA altitude or wind tunnel: docs/method/atmosphere.md).
 
 use crate::atmosphere::Atmosphere;
-use crate::input::{Case, Operating};
+use crate::problem::{OperatingLine, Problem};
 use serde::{Deserialize, Serialize};
 
 /// One point of the operating line.
@@ -24,27 +24,28 @@ pub struct OperatingPoint {
     pub atmosphere: Atmosphere,
 }
 
-/// The `operating.speeds` points of the case's line, equally spaced in Mach (propeller) or speed (wing).
-pub fn operating_line(case: &Case) -> Vec<OperatingPoint> {
+/// The points of the problem's line, equally spaced in Mach (propeller) or speed (wing).
+pub fn operating_line(problem: &Problem) -> Vec<OperatingPoint> {
     let lin = |a: f64, b: f64, n: usize, i: usize| if n < 2 { a } else { a + (b - a) * i as f64 / (n - 1) as f64 };
-    match case.operating {
-        Operating::Propeller { mach_min, mach_max, speeds, .. } => (0..speeds).map(|i| point_at_mach(case, lin(mach_min, mach_max, speeds, i))).collect(),
-        Operating::Wing { speed_min, speed_max, speeds, speed_of_sound, .. } => {
-            (0..speeds).map(|i| point_at_mach(case, lin(speed_min, speed_max, speeds, i) / speed_of_sound)).collect()
+    match problem.line {
+        OperatingLine::Propeller { mach_min, mach_max, points, .. } => (0..points).map(|i| point_at_mach(problem, lin(mach_min, mach_max, points, i))).collect(),
+        OperatingLine::Wing { speed_min, speed_max, points } => {
+            let speed_of_sound = problem.air.at_mach(0.0).speed_of_sound_m_s;
+            (0..points).map(|i| point_at_mach(problem, lin(speed_min, speed_max, points, i) / speed_of_sound)).collect()
         }
     }
 }
 
 /// The point of the continuous operating line at flight Mach `mach`: V = M a(M) and, for a
 /// propeller, Ω = πV/(J R).
-pub fn point_at_mach(case: &Case, mach: f64) -> OperatingPoint {
-    let atmosphere = case.air_model().at_mach(mach);
+pub fn point_at_mach(problem: &Problem, mach: f64) -> OperatingPoint {
+    let atmosphere = problem.air.at_mach(mach);
     let v = mach * atmosphere.speed_of_sound_m_s;
-    match case.operating {
-        Operating::Propeller { advance_ratio, .. } => {
-            let omega = crate::units::propeller_rotor_speed(v, advance_ratio, case.blade.tip_radius);
+    match problem.line {
+        OperatingLine::Propeller { advance_ratio, .. } => {
+            let omega = crate::units::propeller_rotor_speed(v, advance_ratio, problem.geometry.tip_radius);
             OperatingPoint { speed_m_s: v, mach, rpm: crate::units::rad_s_to_rpm(omega), omega, atmosphere }
         }
-        Operating::Wing { .. } => OperatingPoint { speed_m_s: v, mach, rpm: 0.0, omega: 0.0, atmosphere },
+        OperatingLine::Wing { .. } => OperatingPoint { speed_m_s: v, mach, rpm: 0.0, omega: 0.0, atmosphere },
     }
 }

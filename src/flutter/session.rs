@@ -1,4 +1,4 @@
-//! A flutter problem set up once per case and solved at many fibre angles (the page's session).
+//! A flutter problem set up once and solved at many fibre angles (the page's session).
 
 use super::aero_table::{self, aero_database, default_settings, interblade_phases, AeroDatabase, AeroEvaluation};
 use super::line::pk_line_with;
@@ -6,15 +6,15 @@ use super::modal::{self, ModalLine};
 use super::operating::OperatingPoint;
 use super::solution::{FlutterSolution, TailoringRow};
 use crate::error::{Error, Result};
-use crate::input::Case;
+use crate::problem::Problem;
 
-/// A flutter problem set up once per case: the fibre-independent aerodynamics (strips and the
+/// A flutter problem set up once: the fibre-independent aerodynamics (strips and the
 /// coefficient panels, solved as they are wanted) are kept; `solve(fiber_deg)` redoes the
 /// structure (warm-started from the previous solve's steady states) and the p-k loop, using
 /// every panel solved so far and Smith's theory directly elsewhere.
 #[derive(Debug)]
 pub struct FlutterSession {
-    pub case: Case,
+    pub problem: Problem,
     pub db: AeroDatabase,
     /// Steady states of the last solve's line (the next solve's Newton starts).
     last_line: std::sync::Mutex<Option<Vec<crate::structure::Equilibrium>>>,
@@ -22,38 +22,39 @@ pub struct FlutterSession {
 
 impl Clone for FlutterSession {
     fn clone(&self) -> Self {
-        FlutterSession { case: self.case.clone(), db: self.db.clone(), last_line: std::sync::Mutex::new(self.previous_line()) }
+        FlutterSession { problem: self.problem.clone(), db: self.db.clone(), last_line: std::sync::Mutex::new(self.previous_line()) }
     }
 }
 
 impl FlutterSession {
-    /// Set up the aerodynamics of `case` for all σ = 2πn/B.
-    pub fn new(case: &Case) -> Result<FlutterSession> {
-        let sigmas = interblade_phases(case.blade.blades);
-        let db = aero_database(case, default_settings(case), &sigmas)?;
-        Ok(FlutterSession { case: case.clone(), db, last_line: Default::default() })
+    /// Set up the aerodynamics of `problem` for all σ = 2πn/B.
+    pub fn new(problem: &Problem) -> Result<FlutterSession> {
+        let sigmas = interblade_phases(problem.blades);
+        let db = aero_database(problem, default_settings(problem), &sigmas)?;
+        Ok(FlutterSession { problem: problem.clone(), db, last_line: Default::default() })
     }
 
     /// As `new` with explicit aerodynamic switches (an isolated airfoil needs only σ = 0).
-    pub fn with_settings(case: &Case, settings: crate::coupling::strip::AeroSettings) -> Result<FlutterSession> {
-        let sigmas = if settings.isolated { vec![0.0] } else { interblade_phases(case.blade.blades) };
-        Self::with_phases(case, settings, &sigmas)
+    pub fn with_settings(problem: &Problem, settings: crate::coupling::strip::AeroSettings) -> Result<FlutterSession> {
+        let sigmas = if settings.isolated { vec![0.0] } else { interblade_phases(problem.blades) };
+        Self::with_phases(problem, settings, &sigmas)
     }
 
     /// As `new` with explicit switches and interblade phases σ [rad].
-    pub fn with_phases(case: &Case, settings: crate::coupling::strip::AeroSettings, sigmas: &[f64]) -> Result<FlutterSession> {
+    pub fn with_phases(problem: &Problem, settings: crate::coupling::strip::AeroSettings, sigmas: &[f64]) -> Result<FlutterSession> {
         if sigmas.is_empty() {
             return Err(Error::input("sigma", "at least one interblade phase is needed"));
         }
-        let db = aero_database(case, settings, sigmas)?;
-        Ok(FlutterSession { case: case.clone(), db, last_line: Default::default() })
+        let db = aero_database(problem, settings, sigmas)?;
+        Ok(FlutterSession { problem: problem.clone(), db, last_line: Default::default() })
     }
 
-    /// The session of `case` reusing this one's strips and solved panels when the aerodynamics do
-    /// not depend on what changed (a new material, fibre angle or mode count: [`aero_table::aero_key`]);
-    /// `None` when they do.
-    pub fn reuse_for(&self, case: &Case) -> Option<FlutterSession> {
-        (aero_table::aero_key(case) == aero_table::aero_key(&self.case)).then(|| FlutterSession { case: case.clone(), db: self.db.clone(), last_line: Default::default() })
+    /// The session of `problem` reusing this one's strips and solved panels when the aerodynamics
+    /// do not depend on what changed (a new material, fibre angle or analysis setting:
+    /// [`aero_table::aero_key`]); `None` when they do.
+    pub fn reuse_for(&self, problem: &Problem) -> Option<FlutterSession> {
+        (aero_table::aero_key(problem) == aero_table::aero_key(&self.problem))
+            .then(|| FlutterSession { problem: problem.clone(), db: self.db.clone(), last_line: Default::default() })
     }
 
     /// Flutter solution at `fiber_deg` for all phases (solved panels where there are, Smith's
@@ -81,13 +82,13 @@ impl FlutterSession {
             return Err(Error::input("phases", format!("phase index {bad} out of range (0 … {})", self.db.sigmas.len() - 1)));
         }
         let line = self.modal_line(fiber_deg)?;
-        pk_line_with(&self.case, &line, &self.db, phases, fiber_deg, evaluation)
+        pk_line_with(&self.problem, &line, &self.db, phases, fiber_deg, evaluation)
     }
 
     /// The modal line at `fiber_deg`, warm-started from the previous one.
     pub fn modal_line(&self, fiber_deg: f64) -> Result<ModalLine> {
         let previous = self.previous_line();
-        let line = modal::modal_line_from(&self.case, fiber_deg, &self.db, previous.as_deref())?;
+        let line = modal::modal_line_from(&self.problem, fiber_deg, &self.db, previous.as_deref())?;
         if let Ok(mut last) = self.last_line.lock() {
             *last = Some(line.equilibria());
         }

@@ -141,8 +141,8 @@ pub struct ModelChoices {
 }
 
 impl ModelChoices {
-    pub fn of(case: &crate::input::Case) -> ModelChoices {
-        ModelChoices { aero_pitch: case.analysis.aero_pitch, air: case.air_model().describe() }
+    pub fn of(problem: &crate::problem::Problem) -> ModelChoices {
+        ModelChoices { aero_pitch: problem.settings.aero_pitch, air: problem.air.describe() }
     }
 }
 

@@ -1,11 +1,13 @@
-//! The one place where the case file becomes domain types: the blade geometry and construction
-//! (`crate::blade`), the strips' layout, the finite-element model (`structure`) and the momentum-theory input (`aero`).
+//! The one place where the case file becomes domain types: the [`Problem`] the analyses take
+//! (`Case::to_problem`), and through it the blade geometry and construction (`crate::blade`), the
+//! strips' layout, the finite-element model (`structure`) and the momentum-theory input (`aero`).
 //! Nothing below this layer reads the case file.
 
 use super::schema::{Case, Operating};
-use crate::aero::momentum::{MomentumInput, MomentumStation, DEFAULT_LIFT_SLOPE};
+use crate::aero::momentum::MomentumInput;
 use crate::blade::{BladeGeometry, BladeStation, Construction, StripLayout};
-use crate::error::{require_finite, require_positive, Error, Result};
+use crate::error::{Error, Result};
+use crate::problem::{AnalysisSettings, OperatingLine, Problem};
 use crate::structure::BladeModel;
 
 /// The blade's planform and stations.
@@ -36,89 +38,63 @@ pub fn construction(case: &Case, fiber_deg: f64) -> Construction {
     Construction { material: b.material, fiber_deg, fiber_out_of_plane_deg: b.fiber_out_of_plane_deg }
 }
 
+impl Case {
+    /// The domain description the analyses take ([`Problem`]): the case validated once, then
+    /// converted ([`blade_geometry`], [`construction`] at the case's own `blade.fiber_deg`, the
+    /// blade count and angle, `analysis`, the operating line and [`Case::air_model`]).
+    pub fn to_problem(&self) -> Result<Problem> {
+        self.validate()?;
+        Ok(self.problem_unchecked())
+    }
+
+    /// The conversion without the validation (for `validate`'s own checks on the converted
+    /// values; everything else takes [`Case::to_problem`]).
+    pub(super) fn problem_unchecked(&self) -> Problem {
+        let line = match self.operating {
+            Operating::Propeller { advance_ratio, mach_min, mach_max, speeds, .. } => {
+                OperatingLine::Propeller { advance_ratio, mach_min, mach_max, points: speeds }
+            }
+            Operating::Wing { speed_min, speed_max, speeds, .. } => OperatingLine::Wing { speed_min, speed_max, points: speeds },
+        };
+        let pitch_075_deg = match self.operating {
+            Operating::Propeller { pitch_075_deg, .. } => pitch_075_deg,
+            Operating::Wing { .. } => 0.0,
+        };
+        let a = &self.analysis;
+        Problem {
+            geometry: blade_geometry(self),
+            construction: construction(self, self.blade.fiber_deg),
+            blades: self.blade.blades,
+            pitch_075_deg,
+            elements: a.elements,
+            settings: AnalysisSettings { modes: a.modes, coriolis: a.coriolis, structural_damping: a.structural_damping, aero_pitch: a.aero_pitch },
+            line,
+            air: self.air_model(),
+        }
+    }
+}
+
 /// Where the aerodynamic strips of `case` sit: its geometry on `analysis.elements` elements at its
-/// blade angle (the case validated). Nothing of the material or the fibre sweep enters.
+/// blade angle (the case validated; [`Problem::strip_layout`]). Nothing of the material or the
+/// fibre sweep enters.
 pub fn strip_layout(case: &Case) -> Result<StripLayout> {
-    case.validate()?;
-    Ok(StripLayout::new(&blade_geometry(case), case.pitch_075(), case.analysis.elements))
+    Ok(case.to_problem()?.strip_layout())
 }
 
 impl BladeModel {
     /// Build the model of `case` with fibre sweep `fiber_deg` [deg] (ignored for direct sections):
-    /// the case validated and converted ([`blade_geometry`], [`construction`]), then
-    /// [`BladeModel::new`].
+    /// the case validated and converted ([`Case::to_problem`]), then [`Problem::blade_model`].
     pub fn from_case(case: &Case, fiber_deg: f64) -> Result<BladeModel> {
-        case.validate()?;
-        if !fiber_deg.is_finite() {
-            return Err(Error::input("fiber_deg", format!("must be a finite number, got {fiber_deg}")));
-        }
-        BladeModel::new(&blade_geometry(case), &construction(case, fiber_deg), case.pitch_075(), case.analysis.elements)
+        case.to_problem()?.blade_model(fiber_deg)
     }
 }
 
-/// The momentum-theory input (`aero::momentum`) of a case at flight Mach `mach` on its operating line: V = M·a_sound,
-/// Ω = πV/(J R), with ρ and a of the case's air model at that Mach. Stations are the case's `blade.stations`, blade angle = twist_deg + pitch_075_deg,
-/// sweep = sweep_deg (both converted to radians); C_Lα = 2π, tip loss on. Propeller cases only.
+/// The momentum-theory input (`aero::momentum`) of a case at flight Mach `mach` on its operating
+/// line ([`Problem::momentum_input`]; the case validated first). Propeller cases only; errors name
+/// the case file's keys.
 pub fn momentum_input(case: &Case, mach: f64) -> Result<MomentumInput> {
-    let (advance_ratio, pitch_075_deg) = match &case.operating {
-        Operating::Propeller { advance_ratio, pitch_075_deg, .. } => (*advance_ratio, *pitch_075_deg),
-        Operating::Wing { .. } => {
-            return Err(Error::input(
-                "operating.kind",
-                "momentum theory needs a propeller operating line; this case is a fixed wing",
-            ))
-        }
-    };
-    require_positive("mach", mach)?;
-    if mach >= 1.0 {
-        return Err(Error::input("mach", format!("flight Mach must be subsonic (< 1), got {mach}")));
+    if !case.is_rotating() {
+        return Err(Error::input("operating.kind", "momentum theory needs a propeller operating line; this case is a fixed wing"));
     }
-    let air = case.air_model().at_mach(mach);
-    let (air_density, speed_of_sound) = (air.density_kg_m3, air.speed_of_sound_m_s);
-    require_positive("operating.advance_ratio", advance_ratio)?;
-    require_finite("operating.pitch_075_deg", pitch_075_deg)?;
-    require_positive("operating.air_density", air_density)?;
-    require_positive("operating.speed_of_sound", speed_of_sound)?;
-    require_positive("blade.tip_radius", case.blade.tip_radius)?;
-    let v = mach * speed_of_sound;
-    let omega = crate::units::propeller_rotor_speed(v, advance_ratio, case.blade.tip_radius);
-    let input = MomentumInput {
-        blades: case.blade.blades,
-        tip_radius: case.blade.tip_radius,
-        stations: case
-            .blade
-            .stations
-            .iter()
-            .map(|s| MomentumStation {
-                radius: s.radius,
-                chord: s.chord,
-                blade_angle: (s.twist_deg + pitch_075_deg).to_radians(),
-                sweep: s.sweep_deg.to_radians(),
-            })
-            .collect(),
-        flight_speed: v,
-        omega,
-        air_density,
-        speed_of_sound,
-        lift_slope: DEFAULT_LIFT_SLOPE,
-        tip_loss: true,
-    };
-    // Name the case's keys, not the struct's, in the error.
-    input.validate().map_err(|e| match e {
-        Error::Input { field, message } => {
-            let field = if field == "flight_speed" || field == "omega" {
-                "mach".to_string()
-            } else if field == "blades" || field == "tip_radius" {
-                format!("blade.{field}")
-            } else if let Some(rest) = field.strip_prefix("stations") {
-                let rest = rest.replace(".blade_angle", ".twist_deg").replace(".sweep", ".sweep_deg");
-                format!("blade.stations{rest}")
-            } else {
-                field
-            };
-            Error::Input { field, message }
-        }
-        e => e,
-    })?;
-    Ok(input)
+    case.to_problem()?.momentum_input(mach)
 }

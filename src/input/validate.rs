@@ -150,28 +150,10 @@ impl Case {
         Ok(())
     }
 
-    /// The cascade theory is subsonic: at `mach_max` every station's effective Mach
-    /// M₀cos Λ = √(V² + (Ωr)²) cos Λ / a (without the small induced velocity) must be below 1.
+    /// The cascade theory is subsonic: at `mach_max` every station's effective Mach must be
+    /// below 1 ([`crate::problem::Problem::check_subsonic`]).
     fn check_effective_mach(&self) -> Result<()> {
-        let Operating::Propeller { advance_ratio, mach_max, .. } = self.operating else {
-            return Ok(());
-        };
-        let air = self.air_model().at_mach(mach_max);
-        let v = mach_max * air.speed_of_sound_m_s;
-        let omega = crate::units::propeller_rotor_speed(v, advance_ratio, self.blade.tip_radius);
-        for (i, s) in self.blade.stations.iter().enumerate() {
-            let m_eff = (v * v + (omega * s.radius).powi(2)).sqrt() * s.sweep_deg.to_radians().cos() / air.speed_of_sound_m_s;
-            if m_eff >= 1.0 {
-                return Err(Error::input(
-                    "operating.mach_max",
-                    format!(
-                        "at flight Mach {mach_max} station {i} (r = {} m) has effective Mach M₀cos Λ = {m_eff:.3} ≥ 1, outside the subsonic cascade theory; lower mach_max",
-                        s.radius
-                    ),
-                ));
-            }
-        }
-        Ok(())
+        self.problem_unchecked().check_subsonic()
     }
 }
 

@@ -2,10 +2,11 @@
 //! onset at the paper's fibre sweeps Λ_F = 0, 15, 30, 45, 60° for every combination of the
 //! modelling choices the paper leaves open — the aerodynamic pitch model and the air the blade
 //! flies in (docs/method/strip-theory.md "Pitch", docs/method/atmosphere.md). Nothing is tuned:
-//! each row is the case with only those two keys changed.
+//! each row is the problem with only those two choices changed.
 
 use crate::coupling::pitch::PitchModel;
-use crate::input::{AirSetting, Case, ModelSetting};
+use crate::atmosphere::{isa, AirModel, Atmosphere};
+use crate::problem::Problem;
 use crate::error::{Error, Result};
 use crate::flutter::FlutterSession;
 use serde::{Deserialize, Serialize};
@@ -44,17 +45,28 @@ impl AirChoice {
     }
 }
 
-/// `case` with the air of `air` and the pitch model `pitch` (everything else unchanged).
-pub fn variant(case: &Case, pitch: PitchModel, air: AirChoice) -> Result<Case> {
-    if !case.is_rotating() {
+impl AirChoice {
+    /// The air model of this choice.
+    pub fn air_model(self) -> Result<AirModel> {
+        Ok(match self {
+            AirChoice::SeaLevel => AirModel::Fixed(Atmosphere { density_kg_m3: 1.225, speed_of_sound_m_s: 340.3 }),
+            AirChoice::DesignAltitude => AirModel::Standard { altitude_m: DESIGN_ALTITUDE_M, state: isa(DESIGN_ALTITUDE_M)?.atmosphere() },
+            AirChoice::Tunnel => AirModel::WindTunnel { total_pressure_pa: 101_325.0, total_temperature_k: 288.15 },
+        })
+    }
+}
+
+/// `problem` with the air of `air` and the pitch model `pitch` (everything else unchanged; the
+/// line checked to stay subsonic in the new air).
+pub fn variant(problem: &Problem, pitch: PitchModel, air: AirChoice) -> Result<Problem> {
+    if !problem.is_rotating() {
         return Err(Error::input("operating.kind", "the paper-reproduction study needs a propeller case"));
     }
-    let air = match air {
-        AirChoice::SeaLevel => AirSetting::Fixed { air_density: 1.225, speed_of_sound: 340.3 },
-        AirChoice::DesignAltitude => AirSetting::Altitude { altitude_m: DESIGN_ALTITUDE_M },
-        AirChoice::Tunnel => AirSetting::WindTunnel { total_pressure_pa: 101_325.0, total_temperature_k: 288.15 },
-    };
-    case.with_model(&ModelSetting { aero_pitch: pitch, air: Some(air) })
+    let mut p = problem.clone();
+    p.settings.aero_pitch = pitch;
+    p.air = air.air_model()?;
+    p.check_subsonic()?;
+    Ok(p)
 }
 
 /// The onset of one cell (`None` in `onset`: no flutter in the case's range).
@@ -88,12 +100,12 @@ pub fn agrees(cell: &ReproductionCell, paper: Option<usize>) -> bool {
     cell.onset.as_ref().map(|o| o.mode) == paper
 }
 
-/// The whole study on `case` (the SR-3 preset in the README): 2 pitch models × 3 airs × 5 angles.
-pub fn paper_study(case: &Case) -> Result<Vec<ReproductionRow>> {
+/// The whole study on `problem` (the SR-3 preset in the README): 2 pitch models × 3 airs × 5 angles.
+pub fn paper_study(problem: &Problem) -> Result<Vec<ReproductionRow>> {
     let mut rows = Vec::new();
     for pitch in [PitchModel::SectionRotation, PitchModel::ElasticTwist] {
         for air in AirChoice::ALL {
-            let c = variant(case, pitch, air)?;
+            let c = variant(problem, pitch, air)?;
             let session = FlutterSession::new(&c)?;
             let mut cells = Vec::with_capacity(FIBER_DEG.len());
             for &fiber_deg in &FIBER_DEG {

@@ -10,6 +10,7 @@
 mod plot;
 
 use crate::input::{self, Case};
+use crate::problem::Problem;
 use crate::flutter::aero_table::interblade_phases;
 use crate::flutter::operating::operating_line;
 use crate::studies::{self, Campbell, FiberSweep, ModesReport};
@@ -165,6 +166,11 @@ fn load(source: &str) -> Result<Case, JsError> {
     r.map_err(err)
 }
 
+/// `source` loaded and converted (validated) into what the analyses take.
+fn load_problem(source: &str) -> Result<Problem, JsError> {
+    load(source)?.to_problem().map_err(err)
+}
+
 fn err(e: impl std::fmt::Display) -> JsError {
     JsError::new(&e.to_string())
 }
@@ -181,7 +187,7 @@ fn from_js<T: for<'de> Deserialize<'de>>(value: JsValue, what: &str) -> Result<T
 #[wasm_bindgen]
 pub fn case_info(source: &str) -> Result<JsValue, JsError> {
     let c = load(source)?;
-    let line = operating_line(&c);
+    let line = operating_line(&c.to_problem().map_err(err)?);
     // Rotor speed at the first and last point of the line (0 for a wing).
     let rpm_min = line.first().map_or(0.0, |p| p.rpm);
     let rpm_max = line.last().map_or(0.0, |p| p.rpm);
@@ -238,21 +244,21 @@ pub fn case_json(source: &str) -> Result<String, JsError> {
 /// `studies::modes_at`: natural modes at fibre sweep `fiber_deg` [deg] and rotor speed `rpm`.
 #[wasm_bindgen]
 pub fn modes_at(source: &str, fiber_deg: f64, rpm: f64) -> Result<JsValue, JsError> {
-    let c = load(source)?;
+    let c = load_problem(source)?;
     to_js(&studies::modes_at(&c, fiber_deg, rpm).map_err(err)?)
 }
 
 /// `studies::fiber_sweep`: frequencies from `from` to `to` [deg] in steps of `step` [deg] at `rpm`.
 #[wasm_bindgen]
 pub fn fiber_sweep(source: &str, from: f64, to: f64, step: f64, rpm: f64) -> Result<JsValue, JsError> {
-    let c = load(source)?;
+    let c = load_problem(source)?;
     to_js(&studies::fiber_sweep(&c, from, to, step, rpm).map_err(err)?)
 }
 
 /// `studies::campbell`: frequencies from 0 to `rpm_max` in `steps` steps at fibre sweep `fiber_deg`.
 #[wasm_bindgen]
 pub fn campbell(source: &str, fiber_deg: f64, rpm_max: f64, steps: usize) -> Result<JsValue, JsError> {
-    let c = load(source)?;
+    let c = load_problem(source)?;
     to_js(&studies::campbell(&c, fiber_deg, rpm_max, steps).map_err(err)?)
 }
 
@@ -308,7 +314,6 @@ pub fn draw_message(canvas_id: &str, title: &str, message: &str) -> Result<(), J
 /// σ (`solve_phases` for a share of them), and `fill_panels` uses idle time.
 #[wasm_bindgen(js_name = FlutterSession)]
 pub struct WebFlutterSession {
-    case: Case,
     session: crate::flutter::FlutterSession,
 }
 
@@ -318,21 +323,19 @@ impl WebFlutterSession {
     /// its strips; the coefficient panels are solved as solves want them (`fill_panels`).
     #[wasm_bindgen(constructor)]
     pub fn new(source: &str) -> Result<WebFlutterSession, JsError> {
-        let c = load(source)?;
-        let session = crate::flutter::FlutterSession::new(&c).map_err(err)?;
-        Ok(WebFlutterSession { case: c, session })
+        let session = crate::flutter::FlutterSession::new(&load_problem(source)?).map_err(err)?;
+        Ok(WebFlutterSession { session })
     }
 
     /// Switch to the case `source`, keeping the strips and every solved panel when its
     /// aerodynamics are those of the current case (material, fibre angle or mode count edited);
     /// returns whether they were kept (otherwise the session is set up afresh).
     pub fn replace_case(&mut self, source: &str) -> Result<bool, JsError> {
-        let c = load(source)?;
+        let c = load_problem(source)?;
         let (session, kept) = match self.session.reuse_for(&c) {
             Some(s) => (s, true),
             None => (crate::flutter::FlutterSession::new(&c).map_err(err)?, false),
         };
-        self.case = c;
         self.session = session;
         Ok(kept)
     }
@@ -346,7 +349,7 @@ impl WebFlutterSession {
 
     /// Interblade phases σ [deg] of the solution (σ = 360°·n/B).
     pub fn sigmas_deg(&self) -> Vec<f64> {
-        interblade_phases(self.case.blade.blades).iter().map(|s| s.to_degrees()).collect()
+        interblade_phases(self.session.problem.blades).iter().map(|s| s.to_degrees()).collect()
     }
 
     /// The flutter solution (`FlutterSolution`) at fibre sweep `fiber_deg` [deg] as a plain object.
@@ -550,7 +553,7 @@ pub fn lift_deficiency(machs: Vec<f64>, k_min: f64, k_max: f64, points: usize) -
 /// flight Mach `mach` and reduced frequency `k`, at `points` σ from −180° to 180°.
 #[wasm_bindgen]
 pub fn section_vs_phase(source: &str, mach: f64, radius_m: f64, k: f64, points: usize) -> Result<JsValue, JsError> {
-    let c = load(source)?;
+    let c = load_problem(source)?;
     to_js(&studies::section_vs_phase(&c, mach, radius_m, k, points).map_err(err)?)
 }
 
@@ -564,9 +567,9 @@ pub fn section_radii(source: &str) -> Result<Vec<f64>, JsError> {
     if !c.is_rotating() || !c.has_aerodynamics() {
         return Ok(Vec::new());
     }
-    let Some(top) = operating_line(&c).pop() else { return Ok(Vec::new()) };
-    let layout = crate::input::strip_layout(&c).map_err(err)?;
-    let (strips, _) = crate::flutter::aero_table::strips_at(&c, &layout, &top).map_err(err)?;
+    let p = c.to_problem().map_err(err)?;
+    let Some(top) = operating_line(&p).pop() else { return Ok(Vec::new()) };
+    let (strips, _) = crate::flutter::aero_table::strips_at(&p, &p.strip_layout(), &top).map_err(err)?;
     Ok(strips.iter().map(|s| s.radius).collect())
 }
 
@@ -605,7 +608,7 @@ impl WebFlutterSession {
 /// `studies::mode_shapes`: the first `count` mode shapes at fibre sweep `fiber_deg` and `rpm`.
 #[wasm_bindgen]
 pub fn mode_shapes(source: &str, fiber_deg: f64, rpm: f64, count: usize) -> Result<JsValue, JsError> {
-    let c = load(source)?;
+    let c = load_problem(source)?;
     to_js(&studies::mode_shapes(&c, fiber_deg, rpm, count).map_err(err)?)
 }
 

@@ -2,8 +2,8 @@
 
 use crate::options::Options;
 use crate::output::{json, Table};
-use propflutter::error::Error;
-use propflutter::input::PRESET_NAMES;
+use propflutter::Error;
+use propflutter::PRESET_NAMES;
 use propflutter::studies;
 
 const USAGE: &str = "propflutter — aeroelastic tailoring calculator for composite propfan blades
@@ -48,9 +48,9 @@ pub fn run(args: &[String]) -> Result<String, Error> {
         }
         "modes" => {
             o.check_known(&["fiber-deg", "rpm"])?;
-            let case = o.case()?;
-            let fiber = o.number("fiber-deg")?.unwrap_or(case.blade.fiber_deg);
-            let r = studies::modes_at(&case, fiber, o.number("rpm")?.unwrap_or(0.0))?;
+            let problem = o.problem()?;
+            let fiber = o.number("fiber-deg")?.unwrap_or(problem.construction.fiber_deg);
+            let r = studies::modes_at(&problem, fiber, o.number("rpm")?.unwrap_or(0.0))?;
             if csv {
                 let mut t = Table::new(["index", "label", "frequency_hz"]);
                 for m in &r.modes {
@@ -63,8 +63,8 @@ pub fn run(args: &[String]) -> Result<String, Error> {
         }
         "fiber-sweep" => {
             o.check_known(&["from", "to", "step", "rpm"])?;
-            let case = o.case()?;
-            let r = studies::fiber_sweep(&case, o.required("from")?, o.required("to")?, o.required("step")?, o.number("rpm")?.unwrap_or(0.0))?;
+            let problem = o.problem()?;
+            let r = studies::fiber_sweep(&problem, o.required("from")?, o.required("to")?, o.required("step")?, o.number("rpm")?.unwrap_or(0.0))?;
             if csv {
                 let mut t = Table::new(std::iter::once("fiber_deg".to_string()).chain(r.labels.iter().map(|l| format!("{l}_hz"))));
                 for p in &r.points {
@@ -77,10 +77,10 @@ pub fn run(args: &[String]) -> Result<String, Error> {
         }
         "campbell" => {
             o.check_known(&["fiber-deg", "rpm-max", "steps"])?;
-            let case = o.case()?;
-            let fiber = o.number("fiber-deg")?.unwrap_or(case.blade.fiber_deg);
+            let problem = o.problem()?;
+            let fiber = o.number("fiber-deg")?.unwrap_or(problem.construction.fiber_deg);
             let steps = o.count("steps")?.unwrap_or(20);
-            let r = studies::campbell(&case, fiber, o.required("rpm-max")?, steps)?;
+            let r = studies::campbell(&problem, fiber, o.required("rpm-max")?, steps)?;
             if csv {
                 let mut t = Table::new(std::iter::once("rpm".to_string()).chain(r.labels.iter().map(|l| format!("{l}_hz"))));
                 for (i, rpm) in r.rpm.iter().enumerate() {
@@ -94,20 +94,20 @@ pub fn run(args: &[String]) -> Result<String, Error> {
         "cascade" => {
             o.check_known(&["mach", "k", "sigma-deg", "stagger-deg", "spacing", "points"])?;
             let isolated = o.flag("--isolated");
-            let p = propflutter::aero::cascade::CascadeParams {
+            let p = propflutter::CascadeParams {
                 mach: o.required("mach")?,
                 reduced_frequency: o.required("k")?,
                 interblade_phase: o.number("sigma-deg")?.unwrap_or(0.0).to_radians(),
                 stagger: o.number("stagger-deg")?.unwrap_or(0.0).to_radians(),
                 spacing: if isolated { o.number("spacing")?.unwrap_or(1.0) } else { o.required("spacing")? },
                 isolated,
-                points: o.count("points")?.unwrap_or(propflutter::aero::cascade::COLLOCATION_POINTS),
+                points: o.count("points")?.unwrap_or(propflutter::COLLOCATION_POINTS),
             };
             if !isolated {
                 o.required("sigma-deg")?;
                 o.required("stagger-deg")?;
             }
-            let report = propflutter::aero::cascade::cascade_report(&p)?;
+            let report = propflutter::cascade_report(&p)?;
             if csv {
                 let mut t = Table::new(["coefficient", "re", "im"]);
                 for k in ["l_h", "l_delta", "m_h", "m_delta", "c_prime"] {
@@ -120,9 +120,8 @@ pub fn run(args: &[String]) -> Result<String, Error> {
         }
         "momentum" => {
             o.check_known(&["mach"])?;
-            let case = o.case()?;
-            let input = propflutter::input::momentum_input(&case, o.required("mach")?)?;
-            let sol = propflutter::aero::momentum::solve(&input)?;
+            let input = o.problem()?.momentum_input(o.required("mach")?)?;
+            let sol = propflutter::solve_momentum(&input)?;
             if csv {
                 let mut t = Table::new(["radius_m", "a", "b", "f", "c_l", "inflow_deg", "alpha_deg", "w_m_s", "helical_mach", "lift_n_m", "thrust_n_m", "tangential_n_m"]);
                 for st in &sol.stations {
@@ -168,9 +167,9 @@ pub fn run(args: &[String]) -> Result<String, Error> {
         }
         "flutter" => {
             o.check_known(&["fiber-deg", "sigma-deg"])?;
-            let case = o.case()?;
-            let fiber = o.number("fiber-deg")?.unwrap_or(case.blade.fiber_deg);
-            let mut settings = propflutter::flutter::aero_table::default_settings(&case);
+            let problem = o.problem()?;
+            let fiber = o.number("fiber-deg")?.unwrap_or(problem.construction.fiber_deg);
+            let mut settings = propflutter::default_settings(&problem);
             if o.flag("--isolated") {
                 settings.isolated = true;
             }
@@ -183,13 +182,13 @@ pub fn run(args: &[String]) -> Result<String, Error> {
             }
             let sigmas = match sigma {
                 Some(deg) => {
-                    propflutter::error::require_finite("--sigma-deg", deg)?;
+                    propflutter::require_finite("--sigma-deg", deg)?;
                     vec![deg.to_radians()]
                 }
                 None if settings.isolated => vec![0.0],
-                None => propflutter::flutter::aero_table::interblade_phases(case.blade.blades),
+                None => propflutter::interblade_phases(problem.blades),
             };
-            let session = propflutter::flutter::FlutterSession::with_phases(&case, settings, &sigmas)?;
+            let session = propflutter::FlutterSession::with_phases(&problem, settings, &sigmas)?;
             let sol = if o.flag("--exact-aero") { session.solve_exact(fiber)? } else { session.solve(fiber)? };
             if csv {
                 let mut t = Table::new(["sigma_deg", "speed_m_s", "mach", "rpm", "mode", "label", "re_p", "im_p", "frequency_hz", "damping_ratio", "converged"]);
@@ -211,9 +210,9 @@ pub fn run(args: &[String]) -> Result<String, Error> {
         }
         "mode-shapes" => {
             o.check_known(&["fiber-deg", "rpm", "count"])?;
-            let case = o.case()?;
-            let fiber = o.number("fiber-deg")?.unwrap_or(case.blade.fiber_deg);
-            let r = studies::mode_shapes(&case, fiber, o.number("rpm")?.unwrap_or(0.0), o.count("count")?.unwrap_or(4))?;
+            let problem = o.problem()?;
+            let fiber = o.number("fiber-deg")?.unwrap_or(problem.construction.fiber_deg);
+            let r = studies::mode_shapes(&problem, fiber, o.number("rpm")?.unwrap_or(0.0), o.count("count")?.unwrap_or(4))?;
             if csv {
                 let mut t = Table::new(["mode", "label", "radius_m", "lead", "flap", "torsion", "elongation"]);
                 for (i, m) in r.modes.iter().enumerate() {
@@ -229,7 +228,7 @@ pub fn run(args: &[String]) -> Result<String, Error> {
         }
         "paper" => {
             o.check_known(&[])?;
-            let rows = studies::reproduction::paper_study(&o.case()?)?;
+            let rows = studies::reproduction::paper_study(&o.problem()?)?;
             if o.flag("--markdown") {
                 Ok(studies::reproduction::markdown(&rows).trim_end().to_string())
             } else if csv {
@@ -252,14 +251,14 @@ pub fn run(args: &[String]) -> Result<String, Error> {
         }
         "tailoring" => {
             o.check_known(&["from", "to", "step"])?;
-            let case = o.case()?;
+            let problem = o.problem()?;
             let (from, to, step) = (o.required("from")?, o.required("to")?, o.required("step")?);
             // Written so that a NaN fails every comparison and is rejected.
             let valid = step > 0.0 && to >= from && (to - from) / step <= 360.0;
             if !valid {
                 return Err(Error::input("--step", "need step > 0, to ≥ from and at most 361 fibre angles"));
             }
-            let session = propflutter::flutter::FlutterSession::new(&case)?;
+            let session = propflutter::FlutterSession::new(&problem)?;
             let n = ((to - from) / step + 1e-9).floor() as usize + 1;
             let mut rows = Vec::with_capacity(n);
             for i in 0..n {
@@ -279,15 +278,16 @@ pub fn run(args: &[String]) -> Result<String, Error> {
         "bench" => {
             o.check_known(&["repeat", "fiber-deg"])?;
             let case = o.case()?;
+            let problem = case.to_problem()?;
             let repeat = o.count("repeat")?.unwrap_or(5).max(1);
-            let fiber = o.number("fiber-deg")?.unwrap_or(case.blade.fiber_deg);
+            let fiber = o.number("fiber-deg")?.unwrap_or(problem.construction.fiber_deg);
             let ms = |t: std::time::Instant| t.elapsed().as_secs_f64() * 1e3;
             let median = |v: &mut Vec<f64>| {
                 v.sort_by(f64::total_cmp);
                 v[v.len() / 2]
             };
             let t = std::time::Instant::now();
-            let session = propflutter::flutter::FlutterSession::new(&case)?;
+            let session = propflutter::FlutterSession::new(&problem)?;
             let setup_ms = ms(t);
             let t = std::time::Instant::now();
             let first = session.solve(fiber)?;
@@ -306,7 +306,7 @@ pub fn run(args: &[String]) -> Result<String, Error> {
                 let t = std::time::Instant::now();
                 let line = session.modal_line(f)?;
                 let t1 = ms(t);
-                let sol = propflutter::flutter::pk_line_with(&session.case, &line, &session.db, &all, f, propflutter::flutter::AeroEvaluation::Cached)?;
+                let sol = propflutter::pk_line_with(&session.problem, &line, &session.db, &all, f, propflutter::AeroEvaluation::Cached)?;
                 let total = ms(t);
                 probes = sol.stats.probes;
                 times.push(total);
@@ -332,7 +332,7 @@ pub fn run(args: &[String]) -> Result<String, Error> {
                 "fill_panels_ms": fill_ms,
                 "panels_filled": panels_first,
                 "leaves_filled": leaves_first,
-                "cascade_solutions_filled": leaves_first * propflutter::flutter::aero_table::PANEL_NODES,
+                "cascade_solutions_filled": leaves_first * propflutter::PANEL_NODES,
                 "solve_ms_min": times.iter().copied().fold(f64::INFINITY, f64::min),
                 "solve_ms_median": median(&mut times),
                 "structure_ms_median": median(&mut structure),

@@ -1,7 +1,7 @@
 //! `--key value` options and `--flag`s, and the case they name (`--case FILE`, `--preset NAME`).
 
-use propflutter::error::Error;
-use propflutter::input::{preset, Case};
+use propflutter::Error;
+use propflutter::{preset, Case, Problem};
 use std::collections::HashMap;
 
 /// Parsed `--key value` options and `--flag`s.
@@ -74,6 +74,10 @@ impl Options {
             }
             (None, name) => preset(name.map(String::as_str).unwrap_or("sr3")),
         }
+    }
+    /// The case converted (and validated) into what the analyses take.
+    pub fn problem(&self) -> Result<Problem, Error> {
+        self.case()?.to_problem()
     }
 }
 
