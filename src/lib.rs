@@ -12,20 +12,20 @@
 //! angle. Modules that are implementation detail (quadrature, Bessel functions, polylogarithms,
 //! band solver, element matrices, the flutter stages) are `pub(crate)`.
 
-pub mod aero;
-pub mod atmosphere;
-pub mod blade;
-pub mod coupling;
-pub mod error;
-pub mod flutter;
-pub mod input;
-pub mod material;
-pub mod problem;
+pub(crate) mod aero;
+pub(crate) mod atmosphere;
+pub(crate) mod blade;
+pub(crate) mod coupling;
+pub(crate) mod error;
+pub(crate) mod flutter;
+pub(crate) mod input;
+pub(crate) mod material;
+pub(crate) mod problem;
 pub(crate) mod quadrature;
-pub mod section;
-pub mod structure;
+pub(crate) mod section;
+pub(crate) mod structure;
 pub mod studies;
-pub mod units;
+pub(crate) mod units;
 
 #[cfg(target_arch = "wasm32")]
 pub mod web;

@@ -167,20 +167,9 @@ fn correlation(a: &DVector<Complex64>, b: &DVector<Complex64>) -> f64 {
 }
 
 /// p-k iteration for one mode: start at `omega0`, follow the root whose eigenvector correlates
-/// best with `reference` (displacement part, modal coordinates), until ω converges.
-pub fn pk_root(
-    k: &DMatrix<f64>,
-    d: &DMatrix<f64>,
-    aero: &dyn Fn(f64) -> DMatrix<Complex64>,
-    omega0: f64,
-    reference: &DVector<Complex64>,
-    s: &PkSettings,
-) -> Option<PkRoot> {
-    pk_root_seeded(k, d, aero, omega0, None, reference, s)
-}
-
-/// As [`pk_root`], the first update a Newton step with the slope `slope0` of f(ω) = Im p(ω) − ω
-/// (that of the same root at the neighbouring speed) instead of the plain ω ← Im p.
+/// best with `reference` (displacement part, modal coordinates), until ω converges. With
+/// `slope0` (the slope of f(ω) = Im p(ω) − ω of the same root at the neighbouring speed) the
+/// first update is a Newton step instead of the plain ω ← Im p.
 pub fn pk_root_seeded(
     k: &DMatrix<f64>,
     d: &DMatrix<f64>,

@@ -13,6 +13,6 @@ mod presets;
 mod schema;
 mod validate;
 
-pub use convert::{blade_geometry, construction, momentum_input, strip_layout};
+pub use convert::{momentum_input, strip_layout};
 pub use presets::{preset, PRESET_NAMES};
-pub use schema::{AirSetting, Analysis, Blade, Case, DesignEdit, DirectSection, ModelSetting, Operating, Station, WindTunnel};
+pub use schema::{AirSetting, Analysis, Blade, Case, DesignEdit, ModelSetting, Operating, Station, WindTunnel};

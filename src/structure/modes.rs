@@ -405,12 +405,8 @@ fn lanczos_run(sys: &LinearSystem, b: usize, count: usize, start: Option<&[DVect
     (sturm.negative_pivots() == count).then_some(pairs)
 }
 
-/// Kinetic-energy shares of a shape in the DOF groups (diagonal blocks of M).
-pub fn mode_content(m: &DMatrix<f64>, shape: &DVector<f64>) -> ModeContent {
-    mode_content_band(m, shape.len(), shape)
-}
-
-/// [`mode_content`] for a mass matrix of half-bandwidth `b` (the sums skip the zeros outside).
+/// Kinetic-energy shares of a shape in the DOF groups (diagonal blocks of M), for a mass matrix
+/// of half-bandwidth `b` (the sums skip the zeros outside).
 fn mode_content_band(m: &DMatrix<f64>, b: usize, shape: &DVector<f64>) -> ModeContent {
     let n = shape.len();
     let groups: Vec<usize> = (0..n).map(|i| group(dof_kind(i))).collect();
