@@ -3,14 +3,17 @@
 //! Yamane & Friedmann's preliminary-design analysis (AIAA 90-1160). The layers, bottom up (README
 //! "Architecture"): `units`, `error`, `material`, `atmosphere`; `section`; `blade` (geometry and
 //! construction); `structure` (the beam model and its analyses); `aero` (theory only); `coupling`
-//! (aerodynamics on the finite-element blade); `input` (the case file and its conversion into
-//! the domain types); `flutter` and `studies` (the analyses, which still take the input `Case`);
-//! and the front ends, `web` (wasm only) and the CLI (`src/bin/propflutter/`), which only translate.
+//! (aerodynamics on the finite-element blade); `problem` (the domain data the analyses take: a
+//! [`Problem`]); `flutter` and `studies` (the analyses, functions over a `Problem`; neither knows
+//! the case file); `input` (the case file, and its one conversion into a `Problem`,
+//! [`Case::to_problem`]); and the front ends, `web` (wasm only) and the CLI
+//! (`src/bin/propflutter/`), which convert the case once and only translate.
 //!
-//! The entry points a front end needs are re-exported here: a [`Case`] (from JSON or a
-//! [`preset`]), the [`studies`], and a [`FlutterSession`] giving a [`FlutterSolution`] per fibre
-//! angle. Modules that are implementation detail (quadrature, Bessel functions, polylogarithms,
-//! band solver, element matrices, the flutter stages) are `pub(crate)`.
+//! The public API is the list of re-exports below: a [`Case`] (from JSON or a [`preset`]) and the
+//! [`Problem`] it converts into, the [`studies`], a [`FlutterSession`] giving a
+//! [`FlutterSolution`] per fibre angle, and the pieces the validation tests check on their own
+//! (sections, beam model, momentum and cascade theory, strips). The modules are `pub(crate)`
+//! (except `studies` and `web`), so files can move without breaking a front end or a test.
 
 pub(crate) mod aero;
 pub(crate) mod atmosphere;

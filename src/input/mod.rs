@@ -1,6 +1,6 @@
 //! The input layer: the case file (its JSON schema, parsing with named errors, range checks,
-//! presets and the edits the front ends make) and its conversion into the domain types the model
-//! is built of (`convert`).
+//! presets and the edits the front ends make) and its conversion into the domain types
+//! (`convert`): `Case::to_problem`, validated once, gives the `Problem` the analyses take.
 //!
 //! A case is plain JSON (every key is documented in the README, "Case files"). Parsing reports the
 //! dotted path of a malformed key (`blade.stations[3].chord`), and `Case::validate` checks physical

@@ -72,8 +72,8 @@ impl BladeModel {
     }
 
     /// Build the model of the blade `geometry` built as `construction`, at blade angle
-    /// `pitch_075` [rad] (0.75R), with `elements` beam elements (the case file's conversion is
-    /// `BladeModel::from_case`, input/convert.rs).
+    /// `pitch_075` [rad] (0.75R), with `elements` beam elements (the analyses build it through
+    /// `Problem::blade_model`).
     pub fn new(geometry: &BladeGeometry, construction: &Construction, pitch_075: f64, elements: usize) -> Result<BladeModel> {
         let (n, pitch) = (elements, pitch_075);
         let node_radius = geometry.node_radii(n);

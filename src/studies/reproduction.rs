@@ -69,7 +69,7 @@ pub fn variant(problem: &Problem, pitch: PitchModel, air: AirChoice) -> Result<P
     Ok(p)
 }
 
-/// The onset of one cell (`None` in `onset`: no flutter in the case's range).
+/// The onset of one cell (`None` in `onset`: no flutter in the line's range).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ReproductionCell {
     pub fiber_deg: f64,
