@@ -11,7 +11,7 @@ use crate::problem::{AnalysisSettings, OperatingLine, Problem};
 use crate::structure::BladeModel;
 
 /// The blade's planform and stations.
-pub fn blade_geometry(case: &Case) -> BladeGeometry {
+fn blade_geometry(case: &Case) -> BladeGeometry {
     let b = &case.blade;
     BladeGeometry {
         root_radius: b.root_radius,
@@ -31,16 +31,16 @@ pub fn blade_geometry(case: &Case) -> BladeGeometry {
     }
 }
 
-/// What the blade is built of, at fibre sweep `fiber_deg` [deg] (the case's own
-/// `blade.fiber_deg`, or another one an analysis sweeps over).
-pub fn construction(case: &Case, fiber_deg: f64) -> Construction {
+/// What the blade is built of, at the case's own fibre sweep `blade.fiber_deg` (an analysis at
+/// another angle takes `Problem::construction_at`).
+fn construction(case: &Case) -> Construction {
     let b = &case.blade;
-    Construction { material: b.material, fiber_deg, fiber_out_of_plane_deg: b.fiber_out_of_plane_deg }
+    Construction { material: b.material, fiber_deg: b.fiber_deg, fiber_out_of_plane_deg: b.fiber_out_of_plane_deg }
 }
 
 impl Case {
     /// The domain description the analyses take ([`Problem`]): the case validated once, then
-    /// converted ([`blade_geometry`], [`construction`] at the case's own `blade.fiber_deg`, the
+    /// converted (the blade geometry, the construction at the case's own `blade.fiber_deg`, the
     /// blade count and angle, `analysis`, the operating line and [`Case::air_model`]).
     pub fn to_problem(&self) -> Result<Problem> {
         self.validate()?;
@@ -63,7 +63,7 @@ impl Case {
         let a = &self.analysis;
         Problem {
             geometry: blade_geometry(self),
-            construction: construction(self, self.blade.fiber_deg),
+            construction: construction(self),
             blades: self.blade.blades,
             pitch_075_deg,
             elements: a.elements,
