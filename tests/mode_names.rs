@@ -2,7 +2,7 @@
 //! their points as `modes_at` names the modes there (`labels_at`, `labels_near`), so the page can
 //! name them at the slider's fibre angle and the rotor speed of the mode shapes.
 
-use propflutter::input::preset;
+use propflutter::preset;
 use propflutter::studies::{campbell, fiber_sweep, modes_at};
 
 /// The label `modes_at` gives the mode of frequency `f` [Hz] (None: not among its modes).
@@ -12,14 +12,14 @@ fn name_of(report: &propflutter::studies::ModesReport, f: f64) -> Option<String>
 
 #[test]
 fn fibre_sweep_curves_are_named_at_every_point_as_the_modes_there() {
-    let case = preset("sr3").unwrap();
+    let problem = preset("sr3").unwrap().to_problem().unwrap();
     let rpm = 8000.0;
-    let sweep = fiber_sweep(&case, -30.0, 60.0, 30.0, rpm).unwrap();
+    let sweep = fiber_sweep(&problem, -30.0, 60.0, 30.0, rpm).unwrap();
     assert_eq!(sweep.labels_at.len(), sweep.points.len());
     assert_eq!(sweep.labels_at[0], sweep.labels);
     let mut checked = 0;
     for (i, p) in sweep.points.iter().enumerate() {
-        let report = modes_at(&case, p.fiber_deg, rpm).unwrap();
+        let report = modes_at(&problem, p.fiber_deg, rpm).unwrap();
         let names = sweep.labels_near(p.fiber_deg + 0.4);
         assert_eq!(names, sweep.labels_at[i]);
         for (k, f) in p.frequencies_hz.iter().enumerate() {
@@ -34,12 +34,12 @@ fn fibre_sweep_curves_are_named_at_every_point_as_the_modes_there() {
 
 #[test]
 fn campbell_curves_are_named_at_the_nearest_rotor_speed() {
-    let case = preset("sr3").unwrap();
-    let c = campbell(&case, 30.0, 9000.0, 3).unwrap();
+    let problem = preset("sr3").unwrap().to_problem().unwrap();
+    let c = campbell(&problem, 30.0, 9000.0, 3).unwrap();
     assert_eq!(c.labels_at.len(), c.rpm.len());
     let top = c.labels_near(8900.0);
     assert_eq!(top, c.labels_at[3]);
-    let report = modes_at(&case, 30.0, 9000.0).unwrap();
+    let report = modes_at(&problem, 30.0, 9000.0).unwrap();
     let mut checked = 0;
     for (k, f) in c.frequencies_hz.iter().enumerate() {
         if let Some(name) = name_of(&report, f[3]) {
@@ -58,11 +58,11 @@ fn campbell_curves_are_named_at_the_nearest_rotor_speed() {
 /// first-point labels, an independent solve). The roots carry the name of their point.
 #[test]
 fn flutter_curves_are_named_at_every_speed_as_the_modes_there() {
-    use propflutter::flutter::aero_table::default_settings;
-    use propflutter::flutter::FlutterSession;
+    use propflutter::{default_settings, FlutterSession};
     let case = preset("sr3").unwrap();
     let sigma = [0.0];
-    let full = FlutterSession::with_phases(&case, default_settings(&case), &sigma).unwrap().solve(60.0).unwrap();
+    let problem = case.to_problem().unwrap();
+    let full = FlutterSession::with_phases(&problem, default_settings(&problem), &sigma).unwrap().solve(60.0).unwrap();
     let speeds = &full.phases[0].speeds;
     assert_eq!(full.labels_at.len(), speeds.len());
     assert_eq!(full.labels_at[0], full.labels);
@@ -78,7 +78,7 @@ fn flutter_curves_are_named_at_every_speed_as_the_modes_there() {
         v["operating"]["mach_min"] = serde_json::json!(speeds[i].mach);
         v["operating"]["mach_max"] = serde_json::json!(speeds[i].mach + 0.01);
         v["operating"]["speeds"] = serde_json::json!(2);
-        let start = propflutter::input::Case::from_json(&v.to_string()).unwrap();
+        let start = propflutter::Case::from_json(&v.to_string()).unwrap().to_problem().unwrap();
         let from_here = FlutterSession::with_phases(&start, default_settings(&start), &sigma).unwrap().solve(60.0).unwrap();
         let (mut a, mut b) = (full.labels_at[i].clone(), from_here.labels.clone());
         a.sort();
