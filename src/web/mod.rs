@@ -7,12 +7,14 @@
 //! result and draw it with plotters on the canvas. No physics here beyond unit conversion:
 //! errors of the core (`crate::Error`) become JS exceptions carrying the core's message.
 
+mod canvas;
 mod plot;
 
 use crate::input::{self, Case};
 use crate::flutter::aero_table::interblade_phases;
 use crate::flutter::operating::operating_line;
 use crate::studies::{self, Campbell, FiberSweep, ModesReport};
+use plot::{Figure, XAxis};
 use serde::{Deserialize, Serialize};
 use wasm_bindgen::prelude::*;
 
@@ -276,7 +278,7 @@ pub fn campbell_labels(campbell: JsValue, rpm: f64) -> Result<Vec<String>, JsErr
 #[wasm_bindgen]
 pub fn draw_fiber_sweep(canvas_id: &str, sweep: JsValue, marker_deg: f64, units: JsValue) -> Result<(), JsError> {
     let s: FiberSweep = from_js(sweep, "fiber sweep data")?;
-    plot::fiber_sweep(canvas_id, &s, marker_deg, units_of(units)?).map_err(err)
+    canvas::draw(canvas_id, Figure::FiberSweep { sweep: s, marker_deg, units: units_of(units)? }).map_err(err)
 }
 
 /// Draw a `campbell` result on canvas `canvas_id` with the engine-order lines 1P, 2P, …;
@@ -284,7 +286,7 @@ pub fn draw_fiber_sweep(canvas_id: &str, sweep: JsValue, marker_deg: f64, units:
 #[wasm_bindgen]
 pub fn draw_campbell(canvas_id: &str, campbell: JsValue, marker_rpm: f64, units: JsValue) -> Result<(), JsError> {
     let c: Campbell = from_js(campbell, "Campbell data")?;
-    plot::campbell(canvas_id, &c, marker_rpm, units_of(units)?).map_err(err)
+    canvas::draw(canvas_id, Figure::Campbell { campbell: c, marker_rpm, units: units_of(units)? }).map_err(err)
 }
 
 /// Draw a `modes_at` result (frequencies of the modes at one setting) on canvas `canvas_id`;
@@ -292,13 +294,13 @@ pub fn draw_campbell(canvas_id: &str, campbell: JsValue, marker_rpm: f64, units:
 #[wasm_bindgen]
 pub fn draw_modes(canvas_id: &str, report: JsValue, title: &str, units: JsValue) -> Result<(), JsError> {
     let r: ModesReport = from_js(report, "modes data")?;
-    plot::modes(canvas_id, &r, title, units_of(units)?).map_err(err)
+    canvas::draw(canvas_id, Figure::Modes { report: r, title: title.to_string(), units: units_of(units)? }).map_err(err)
 }
 
 /// Clear canvas `canvas_id` and write `title` and `message` on it (a plot that does not apply).
 #[wasm_bindgen]
 pub fn draw_message(canvas_id: &str, title: &str, message: &str) -> Result<(), JsError> {
-    plot::message(canvas_id, title, message).map_err(err)
+    canvas::draw(canvas_id, Figure::Message { title: title.to_string(), text: message.to_string() }).map_err(err)
 }
 
 // ---- flutter (run in the page's Web Worker, www/worker.js) ---------------------------------------
@@ -385,16 +387,6 @@ pub fn merge_tailoring_rows(parts: JsValue) -> Result<JsValue, JsError> {
 
 // The drawing functions read a posted solution back into the core's own types.
 pub(crate) type Solution = crate::flutter::FlutterSolution;
-pub(crate) type SolutionRoot = crate::flutter::Root;
-pub(crate) type SolutionOnset = crate::flutter::Onset;
-
-/// The abscissa of the flutter plots.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) enum XAxis {
-    Mach,
-    Rpm,
-    Speed,
-}
 
 fn x_axis(name: &str) -> Result<XAxis, JsError> {
     match name {
@@ -424,7 +416,8 @@ fn phase_choice(sol: &Solution, phase: i32) -> Result<Option<usize>, JsError> {
 pub fn draw_flutter_frequency(canvas_id: &str, solution: JsValue, phase: i32, x_axis_name: &str, speed_index: i32, units: JsValue) -> Result<(), JsError> {
     let sol: Solution = from_js(solution, "flutter solution")?;
     let choice = phase_choice(&sol, phase)?;
-    plot::flutter_vs_speed(canvas_id, &sol, choice, x_axis(x_axis_name)?, speed_index, plot::Quantity::Frequency, units_of(units)?).map_err(err)
+    let figure = Figure::FlutterVsSpeed { solution: sol, choice, x: x_axis(x_axis_name)?, speed_index, quantity: plot::Quantity::Frequency, units: units_of(units)? };
+    canvas::draw(canvas_id, figure).map_err(err)
 }
 
 /// Draw the damping (in the display convention of `units`) against Mach/rpm/speed with the zero
@@ -433,7 +426,8 @@ pub fn draw_flutter_frequency(canvas_id: &str, solution: JsValue, phase: i32, x_
 pub fn draw_flutter_damping(canvas_id: &str, solution: JsValue, phase: i32, x_axis_name: &str, speed_index: i32, units: JsValue) -> Result<(), JsError> {
     let sol: Solution = from_js(solution, "flutter solution")?;
     let choice = phase_choice(&sol, phase)?;
-    plot::flutter_vs_speed(canvas_id, &sol, choice, x_axis(x_axis_name)?, speed_index, plot::Quantity::Damping, units_of(units)?).map_err(err)
+    let figure = Figure::FlutterVsSpeed { solution: sol, choice, x: x_axis(x_axis_name)?, speed_index, quantity: plot::Quantity::Damping, units: units_of(units)? };
+    canvas::draw(canvas_id, figure).map_err(err)
 }
 
 /// Draw the damping against σ [deg] at operating point `speed_index`; `phase` (index,
@@ -442,7 +436,8 @@ pub fn draw_flutter_damping(canvas_id: &str, solution: JsValue, phase: i32, x_ax
 pub fn draw_damping_vs_phase(canvas_id: &str, solution: JsValue, speed_index: u32, phase: i32, units: JsValue) -> Result<(), JsError> {
     let sol: Solution = from_js(solution, "flutter solution")?;
     let choice = phase_choice(&sol, phase)?;
-    plot::damping_vs_phase(canvas_id, &sol, speed_index as usize, choice, units_of(units)?).map_err(err)
+    let figure = Figure::DampingVsPhase { solution: sol, speed_index: speed_index as usize, choice, units: units_of(units)? };
+    canvas::draw(canvas_id, figure).map_err(err)
 }
 
 /// What a flutter plot draws, as a table `{columns, rows}` in the display `units`: `plot` is
@@ -468,7 +463,8 @@ pub fn flutter_table(solution: JsValue, plot: &str, phase: i32, speed_index: u32
 pub fn draw_damping_all_phases(canvas_id: &str, solution: JsValue, mode: u32, x_axis_name: &str, speed_index: i32, units: JsValue) -> Result<(), JsError> {
     let sol: Solution = from_js(solution, "flutter solution")?;
     let r = (mode as usize).checked_sub(1).ok_or_else(|| JsError::new("mode numbers start at 1"))?;
-    plot::damping_all_phases(canvas_id, &sol, r, x_axis(x_axis_name)?, speed_index, units_of(units)?).map_err(err)
+    let figure = Figure::DampingAllPhases { solution: sol, mode: r, x: x_axis(x_axis_name)?, speed_index, units: units_of(units)? };
+    canvas::draw(canvas_id, figure).map_err(err)
 }
 
 /// The per-mode V-g/V-f table of mode `mode` (1-based): per σ and operating point the flight speed,
@@ -578,7 +574,7 @@ pub(crate) type SectionData = studies::SectionVsPhase;
 #[wasm_bindgen]
 pub fn draw_lift_deficiency(canvas_id: &str, data: JsValue, log_k: bool, highlight_mach: f64) -> Result<(), JsError> {
     let d: LiftDeficiencyData = from_js(data, "lift-deficiency data")?;
-    plot::lift_deficiency(canvas_id, &d, log_k, highlight_mach).map_err(err)
+    canvas::draw(canvas_id, Figure::LiftDeficiency { data: d, log_k, highlight_mach }).map_err(err)
 }
 
 /// Draw a `section_vs_phase` result: |L_h|, |L_δ|, |M_h|, |M_δ| (`parts` = "abs") or the real and
@@ -587,7 +583,7 @@ pub fn draw_lift_deficiency(canvas_id: &str, data: JsValue, log_k: bool, highlig
 #[wasm_bindgen]
 pub fn draw_section_vs_phase(canvas_id: &str, data: JsValue, parts: &str) -> Result<(), JsError> {
     let d: SectionData = from_js(data, "section data")?;
-    plot::section_vs_phase(canvas_id, &d, parts).map_err(err)
+    canvas::draw(canvas_id, Figure::SectionVsPhase { data: d, parts: parts.to_string() }).map_err(err)
 }
 
 // ---- mode shapes, tailoring map, display units, hover mapping, cascade benchmark ---------------------
@@ -616,7 +612,7 @@ pub(crate) type ModeShapesData = studies::ModeShapes;
 #[wasm_bindgen]
 pub fn draw_mode_shapes(canvas_id: &str, data: JsValue, scale: f64, units: JsValue) -> Result<(), JsError> {
     let d: ModeShapesData = from_js(data, "mode-shape data")?;
-    plot::mode_shapes(canvas_id, &d, scale, units_of(units)?).map_err(err)
+    canvas::draw(canvas_id, Figure::ModeShapes { data: d, scale, units: units_of(units)? }).map_err(err)
 }
 
 pub(crate) type TailoringRowData = crate::flutter::TailoringRow;
@@ -639,7 +635,8 @@ pub fn draw_tailoring_map(
     marker_phase: i32,
 ) -> Result<(), JsError> {
     let r: Vec<TailoringRowData> = from_js(rows, "tailoring rows")?;
-    plot::tailoring_map(canvas_id, &r, &fibers, &sigmas_deg, mach_min, mach_max, marker_fiber, marker_phase).map_err(err)
+    let map = plot::map::TailoringMap { rows: r, fibers, sigmas: sigmas_deg, mach_min, mach_max, marker_fiber, marker_phase };
+    canvas::draw(canvas_id, Figure::TailoringMap(map)).map_err(err)
 }
 
 /// The page's display units, `{rotor, freq, damp}`: rotor speed `rpm` or `rad/s`, frequency `hz`

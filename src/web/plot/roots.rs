@@ -1,0 +1,111 @@
+//! Which roots of a flutter solution the flutter figures, tables and hover read-outs draw: the
+//! abscissa (Mach, rotor speed, flight speed), the σ choice (one phase or the least stable), the
+//! quantity (frequency or damping), and the texts naming them.
+
+use super::Units;
+use super::decimals;
+use crate::flutter::{FlutterSolution as Solution, Onset as SolutionOnset, Root as SolutionRoot};
+
+/// The abscissa of the flutter plots.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum XAxis {
+    Mach,
+    Rpm,
+    Speed,
+}
+
+/// What a flutter plot against speed shows.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Quantity {
+    Frequency,
+    Damping,
+}
+
+/// The abscissa of an operating point.
+pub(crate) fn x_of(x: XAxis, speed_m_s: f64, mach: f64, rpm: f64, u: Units) -> f64 {
+    match x {
+        XAxis::Mach => mach,
+        XAxis::Rpm => u.rotor(rpm),
+        XAxis::Speed => speed_m_s,
+    }
+}
+
+/// The abscissa's axis title.
+pub(crate) fn x_desc(x: XAxis, u: Units) -> &'static str {
+    match x {
+        XAxis::Mach => "Flight Mach number M [–]",
+        XAxis::Rpm => u.labels().rotor_axis,
+        XAxis::Speed => "Flight speed V [m/s]",
+    }
+}
+
+/// Decimals of the abscissa's tick labels over `span`.
+pub(crate) fn x_decimals(x: XAxis, span: f64) -> usize {
+    match x {
+        XAxis::Mach => {
+            if span < 0.2 {
+                3
+            } else {
+                2
+            }
+        }
+        _ => decimals(span).min(1),
+    }
+}
+
+/// The core's instability test (`units::is_unstable`, Re p > 1e-7|p|) on a root of the solution.
+pub(crate) fn unstable(root: &SolutionRoot) -> bool {
+    crate::units::is_unstable(num_complex::Complex64::new(root.p[0], root.p[1]))
+}
+
+/// The root of mode `r` at speed index `i` and its σ [deg]: of phase index `choice`, or for None
+/// the least stable σ (the σ of largest Re p, per mode and speed).
+pub(crate) fn pick(sol: &Solution, choice: Option<usize>, i: usize, r: usize) -> Option<(&SolutionRoot, f64)> {
+    match choice {
+        Some(n) => {
+            let ph = sol.phases.get(n)?;
+            Some((ph.speeds.get(i)?.roots.get(r)?, ph.sigma_deg))
+        }
+        None => sol
+            .phases
+            .iter()
+            .filter_map(|ph| Some((ph.speeds.get(i)?.roots.get(r)?, ph.sigma_deg)))
+            .max_by(|a, b| a.0.p[0].total_cmp(&b.0.p[0])),
+    }
+}
+
+/// Curves of one mode against the chosen abscissa: (x, y, converged) per speed. `choice` is a phase
+/// index, or None for the least stable σ (the σ of largest Re p, per mode and speed).
+pub(crate) fn mode_curve(sol: &Solution, choice: Option<usize>, r: usize, x: XAxis, q: Quantity, u: Units) -> Vec<(f64, f64, bool)> {
+    let Some(first) = sol.phases.first() else { return Vec::new() };
+    (0..first.speeds.len())
+        .filter_map(|i| {
+            let (root, _) = pick(sol, choice, i, r)?;
+            let sp = &first.speeds[i];
+            let y = match q {
+                Quantity::Frequency => u.frequency(root.frequency_hz),
+                Quantity::Damping => u.damping(root),
+            };
+            Some((x_of(x, sp.speed_m_s, sp.mach, sp.rpm, u), y, root.converged))
+        })
+        .collect()
+}
+
+
+/// The σ a flutter figure is drawn at, for its title.
+pub(crate) fn phase_text(sol: &Solution, choice: Option<usize>) -> String {
+    if sol.phases.len() == 1 {
+        return "σ = 0°".to_string();
+    }
+    match choice {
+        Some(n) => format!("σ = {:.1}° (n = {n})", sol.phases[n].sigma_deg),
+        None => "least stable σ".to_string(),
+    }
+}
+
+/// The onset label of a flutter figure.
+pub(crate) fn onset_text(o: &SolutionOnset, labels: &[String], u: Units) -> String {
+    let label = labels.get(o.mode.wrapping_sub(1)).map(String::as_str).unwrap_or("?");
+    format!("flutter M {:.3}, {}, {label}, σ {:.0}°", o.mach, u.frequency_text(o.frequency_hz), o.sigma_deg)
+}
+
