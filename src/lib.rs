@@ -28,6 +28,12 @@ pub mod units;
 
 #[cfg(target_arch = "wasm32")]
 pub mod web;
+/// The page's figures (`src/web/plot/`) compiled natively for their unit tests, which draw them
+/// into SVG; the page's API around them is wasm-only, so much of it is unused here.
+#[cfg(all(test, not(target_arch = "wasm32")))]
+#[allow(dead_code, unused_imports)]
+#[path = "web/plot/mod.rs"]
+mod plot;
 
 pub use blade::{AeroSection, BladeGeometry, Construction, StripLayout};
 pub use error::{Error, Result};

@@ -1,6 +1,6 @@
 //! The page's canvases: a figure drawn on the `<canvas>` of an id (plotters-canvas), what the
 //! drawing recorded kept for `plot_texts` and `plot_coords`, and the last figure of each canvas
-//! kept with its arguments, to be drawn again.
+//! kept with its arguments so that `plot_svg` can draw it again as SVG.
 
 use super::plot::{self, Figure, Sheet, R};
 use plotters::prelude::IntoDrawingArea;
@@ -39,3 +39,12 @@ pub fn draw(id: &str, figure: Figure) -> R<()> {
     Ok(())
 }
 
+/// The last figure drawn on canvas `id` drawn again as an SVG document at the canvas's CSS size.
+pub fn svg(id: &str) -> R<String> {
+    let canvas = element(id)?;
+    let (w, h) = match (canvas.client_width(), canvas.client_height()) {
+        (w, h) if w > 0 && h > 0 => (w as u32, h as u32),
+        _ => (canvas.width(), canvas.height()),
+    };
+    LAST.with(|m| m.borrow().get(id).map(|f| f.svg(w, h, 1.0))).unwrap_or_else(|| Err(format!("nothing has been drawn on canvas #{id} yet")))
+}

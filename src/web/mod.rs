@@ -723,6 +723,13 @@ pub fn plot_texts(canvas_id: &str) -> Vec<String> {
     plot::texts(canvas_id)
 }
 
+/// The last figure drawn on canvas `canvas_id`, drawn again as an SVG document at the canvas's CSS
+/// size (for the page's SVG export); an error naming the canvas if nothing was drawn there yet.
+#[wasm_bindgen]
+pub fn plot_svg(canvas_id: &str) -> Result<String, JsError> {
+    canvas::svg(canvas_id).map_err(err)
+}
+
 /// The last plot area of canvas `canvas_id` for hover read-outs: [left, right, top, bottom] in
 /// backing pixels and [x at left, x at right, y at bottom, y at top] in the plot's display units
 /// (empty if the canvas holds no chart). A linear map; the page inverts it.

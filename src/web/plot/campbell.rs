@@ -71,5 +71,6 @@ pub fn campbell<DB: DrawingBackend>(sheet: &Sheet<DB>, c: &Campbell, marker_rpm:
     if marked {
         chart.draw_series(LineSeries::new([(marker_rpm, 0.0), (marker_rpm, ymax)], MARKER.stroke_width(thin))).map_err(de)?;
     }
-    placed.end_labels(sheet, ends, 13.0, plot)
+    placed.end_labels(sheet, ends, 13.0, plot)?;
+    Ok(())
 }

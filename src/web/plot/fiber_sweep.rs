@@ -48,5 +48,6 @@ pub fn fiber_sweep<DB: DrawingBackend>(sheet: &Sheet<DB>, sw: &FiberSweep, marke
         let order = if m > x0 + 0.75 * (x1 - x0) { [right, left] } else { [left, right] };
         placed.place(sheet, &Note { text: &text, size: 14.0, color: MARKER }, &order, plot)?;
     }
-    placed.end_labels(sheet, ends, 13.0, plot)
+    placed.end_labels(sheet, ends, 13.0, plot)?;
+    Ok(())
 }

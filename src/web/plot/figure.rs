@@ -1,5 +1,5 @@
 //! A figure and its arguments, as the page last asked for it: what `Figure::draw` draws on any
-//! backend, so that the canvas a figure was drawn on can be drawn again.
+//! backend, so that the canvas a figure was drawn on can be drawn again into SVG (`plot_svg`).
 
 use super::map::TailoringMap;
 use super::roots::{Quantity, XAxis};
@@ -51,5 +51,18 @@ impl Figure {
             Figure::ModeShapes { data, scale, units } => mode_shapes::mode_shapes(sheet, data, *scale, *units),
             Figure::TailoringMap(m) => map::tailoring_map(sheet, m),
         }
+    }
+
+    /// The figure drawn into an SVG document of `width` × `height` pixels at `pixel_ratio` pixels
+    /// per design pixel (no page buttons over it).
+    pub fn svg(&self, width: u32, height: u32, pixel_ratio: f64) -> R<String> {
+        let mut out = String::new();
+        {
+            let root = plotters::prelude::IntoDrawingArea::into_drawing_area(plotters::prelude::SVGBackend::with_string(&mut out, (width.max(1), height.max(1))));
+            let sheet = Sheet::new(root, pixel_ratio, 0.0)?;
+            self.draw(&sheet)?;
+            sheet.finish()?;
+        }
+        Ok(out)
     }
 }

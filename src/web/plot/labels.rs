@@ -102,8 +102,8 @@ impl Labels {
     /// `within` and clear of every label taken, covering the fewest drawn points; failing that,
     /// the same with the box slid sideways into `within`, then at smaller sizes (down to 9 pt);
     /// if none is clear, where it overlaps least (the earlier on a tie). The box is taken.
-    /// Returns the candidate's index.
-    pub fn place<DB: DrawingBackend>(&mut self, sheet: &Sheet<DB>, note: &Note, candidates: &[((i32, i32), Pos)], within: Rect) -> R<usize> {
+    /// Returns the candidate's index and the box.
+    pub fn place<DB: DrawingBackend>(&mut self, sheet: &Sheet<DB>, note: &Note, candidates: &[((i32, i32), Pos)], within: Rect) -> R<(usize, Rect)> {
         // ((overlap with labels and outside `within`, with points), candidate, box, anchor point, anchor, size)
         struct Spot((i64, i64), usize, Rect, (i32, i32), Pos, f64);
         let mut best: Option<Spot> = None;
@@ -129,10 +129,10 @@ impl Labels {
             }
             size = (size - 1.5).max(9.0);
         }
-        let Some(Spot(_, k, r, at, pos, size)) = best else { return Ok(0) };
+        let Some(Spot(_, k, r, at, pos, size)) = best else { return Ok((0, within)) };
         sheet.root.draw(&Text::new(note.text.to_string(), at, font(size, sheet.s, &note.color).pos(pos))).map_err(de)?;
         self.take(r);
-        Ok(k)
+        Ok((k, r))
     }
 
     /// Draw `note` at `at` by `pos` only where it is clear of every label taken (then taken).
@@ -149,8 +149,8 @@ impl Labels {
 
     /// Labels (`size` pt) at the right end of the curves, pushed apart vertically so they do not
     /// overlap, within the height of `plot` (or down to the sheet's bottom when they need more
-    /// room) and below the page's buttons; their boxes are taken.
-    pub fn end_labels<DB: DrawingBackend>(&mut self, sheet: &Sheet<DB>, mut ends: Vec<End>, size: f64, plot: Rect) -> R<()> {
+    /// room) and below the page's buttons; their boxes are taken (and returned).
+    pub fn end_labels<DB: DrawingBackend>(&mut self, sheet: &Sheet<DB>, mut ends: Vec<End>, size: f64, plot: Rect) -> R<Vec<Rect>> {
         let s = sheet.s;
         let gap = ((size + 2.0) * s).round() as i32;
         let half = gap / 2;
@@ -180,12 +180,14 @@ impl Labels {
             }
         }
         let pos = Pos::new(HPos::Left, VPos::Center);
+        let mut boxes = Vec::new();
         for (x, y, label, color) in ends {
             let style = font(size, s, &color);
             let r = Self::bounds(&sheet.root, &label, &style, (x + dx, y), pos)?;
             sheet.root.draw(&Text::new(label, (x + dx, y), style.pos(pos))).map_err(de)?;
             self.take(r);
+            boxes.push(r);
         }
-        Ok(())
+        Ok(boxes)
     }
 }

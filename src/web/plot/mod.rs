@@ -1,5 +1,5 @@
 //! The page's figures, drawn with plotters on any `DrawingBackend`: the page's `<canvas>` elements
-//! (plotters-canvas, `super::canvas`). One file per figure;
+//! (plotters-canvas, `super::canvas`) and SVG strings for export (`plot_svg`). One file per figure;
 //! this file holds what they share: colours, fonts, the sheet a figure draws on (its area, scale
 //! and record), title fitting, the house mesh style, curve helpers, and the registry of the texts
 //! and plot areas drawn on each canvas (`texts`, `coords`).
@@ -24,6 +24,8 @@ pub mod tables;
 pub mod teaching;
 pub mod units;
 
+#[cfg(test)]
+mod tests;
 
 pub use figure::Figure;
 pub use hover::{nearest, speed_index_at, FlutterView, Nearest};

@@ -145,5 +145,6 @@ pub fn section_vs_phase<DB: DrawingBackend>(sheet: &Sheet<DB>, d: &SectionVsPhas
             ends.push((x, y, label.clone(), color));
         }
     }
-    placed.end_labels(sheet, ends, 12.0, Rect::of_plot(&chart))
+    placed.end_labels(sheet, ends, 12.0, Rect::of_plot(&chart))?;
+    Ok(())
 }

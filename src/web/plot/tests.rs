@@ -1,0 +1,87 @@
+//! The figures drawn natively into SVG: what the page's SVG export writes.
+
+use super::labels::{Labels, Note, Rect};
+use super::roots::{Quantity, XAxis};
+use super::{Figure, Sheet, Units, INK};
+use crate::flutter::solution::{PhaseSolution, Root, SpeedRoots, Validity};
+use crate::flutter::{FlutterSolution, Onset};
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+/// Two modes on three speeds at four phases; mode 2 goes unstable at σ = 90° between the last two
+/// speeds.
+fn solution() -> FlutterSolution {
+    let root = |mode: usize, re: f64, f: f64| Root {
+        mode,
+        label: ["1F", "1T"][mode - 1].to_string(),
+        p: [re, 2.0 * std::f64::consts::PI * f],
+        frequency_hz: f,
+        damping_ratio: 0.0,
+        converged: true,
+        iterations: 3,
+    };
+    let phases = (0..4)
+        .map(|n| {
+            let sigma = 90.0 * n as f64;
+            let speeds = (0..3)
+                .map(|i| {
+                    let mach = 0.5 + 0.1 * i as f64;
+                    let second = if n == 1 { -2.0 + 2.0 * i as f64 } else { -3.0 };
+                    SpeedRoots { speed_m_s: 340.0 * mach, mach, rpm: 6000.0 + 500.0 * i as f64, atmosphere: Default::default(), roots: vec![root(1, -5.0, 80.0), root(2, second, 200.0 - 10.0 * i as f64)] }
+                })
+                .collect();
+            let onset = (n == 1).then_some(Onset { speed_m_s: 204.0, mach: 0.6, rpm: 6500.0, frequency_rad_s: 1200.0, frequency_hz: 190.0, mode: 2, sigma_deg: 90.0, at_range_start: false });
+            PhaseSolution { sigma_deg: sigma, nodal_diameter: n, speeds, onset }
+        })
+        .collect();
+    let validity = Validity { max_effective_mach: 0.8, max_tip_deflection_ratio: 0.01, max_steady_twist_deg: 1.0, warnings: Vec::new() };
+    let mut sol = FlutterSolution::assemble(30.0, vec!["1F".into(), "1T".into()], phases, Vec::new(), Vec::new(), validity, Default::default());
+    sol.onset = sol.phases[1].onset;
+    sol
+}
+
+#[test]
+fn the_flutter_figure_draws_into_svg_with_its_title_and_axis_titles() {
+    let figure = Figure::FlutterVsSpeed { solution: solution(), choice: None, x: XAxis::Mach, speed_index: 1, quantity: Quantity::Damping, units: Units::default() };
+    let svg = figure.svg(640, 360, 1.0).unwrap();
+    assert!(svg.starts_with("<svg"), "{}", &svg[..80.min(svg.len())]);
+    for text in ["Damping at least stable σ, Λ_F = 30°", "Flight Mach number M [–]", "Damping Re p [1/s]", "Re p &gt; 0: unstable", "flutter M 0.600", "1F", "1T"] {
+        assert!(svg.contains(text), "no “{text}” in the SVG");
+    }
+}
+
+#[test]
+fn the_phase_figure_and_a_message_draw_into_svg() {
+    let svg = Figure::DampingVsPhase { solution: solution(), speed_index: 2, choice: None, units: Units::default() }.svg(390, 300, 2.0).unwrap();
+    assert!(svg.contains("Damping vs σ at M 0.700"), "no title");
+    assert!(svg.contains("least stable σ = 90.0°"), "no marked phase");
+    let svg = Figure::Message { title: "Nothing here".into(), text: "A plot that does not apply.".into() }.svg(300, 200, 1.0).unwrap();
+    assert!(svg.contains("Nothing here") && svg.contains("does not apply"));
+}
+
+#[test]
+fn a_note_goes_to_the_first_free_place_and_end_labels_stay_apart_below_the_buttons() {
+    let mut out = String::new();
+    let sheet = Sheet::new(SVGBackend::with_string(&mut out, (400, 300)).into_drawing_area(), 1.0, 86.0).unwrap();
+    let mut labels = Labels::new(&sheet);
+    let plot = Rect { left: 50, top: 10, right: 350, bottom: 260 };
+    labels.take(Rect { left: 100, top: 80, right: 200, bottom: 120 });
+    let note = Note { text: "onset", size: 12.0, color: INK };
+    let blocked = ((110, 100), Pos::new(HPos::Left, VPos::Center));
+    let free = ((110, 200), Pos::new(HPos::Left, VPos::Center));
+    assert_eq!(labels.place(&sheet, &note, &[blocked, free], plot).unwrap().0, 1);
+    // A note sticking out of the plot is slid into it.
+    let (k, r) = labels.place(&sheet, &note, &[((340, 150), Pos::new(HPos::Left, VPos::Center))], plot).unwrap();
+    assert!(k == 0 && r.left >= plot.left && r.right <= plot.right, "{r:?}");
+    // Three curve ends at the plot's top right: spread apart, below the page's buttons (28 px).
+    let ends = (0..3).map(|k| (350, 12, format!("{k}F"), INK)).collect();
+    let boxes = labels.end_labels(&sheet, ends, 12.0, plot).unwrap();
+    assert_eq!(boxes.len(), 3);
+    for (a, b) in boxes.iter().zip(boxes.iter().skip(1)) {
+        assert!(a.bottom <= b.top + 2 && a.top < b.top, "{a:?} {b:?}");
+    }
+    assert!(boxes[0].top >= 28 && boxes[2].bottom <= plot.bottom, "{boxes:?}");
+    drop(labels);
+    sheet.finish().unwrap();
+    assert!(out.contains("0F") && out.contains("2F"));
+}
