@@ -4,7 +4,8 @@
 //! `goland`) or the JSON text of a case file. It parses the case, calls `crate::studies`, and hands
 //! the result back through serde-wasm-bindgen (`Serializer::json_compatible()`, so maps are plain
 //! objects and `None` is `null`). The `draw_*` functions take a canvas element id plus such a
-//! result and draw it with plotters on the canvas. No physics here beyond unit conversion:
+//! result and draw it with plotters on the canvas (`canvas`, the figures in `plot/`), which keeps
+//! it as the canvas's last figure for `plot_svg`. No physics here beyond unit conversion:
 //! errors of the core (`crate::Error`) become JS exceptions carrying the core's message.
 
 mod canvas;

@@ -179,9 +179,9 @@ impl<DB: DrawingBackend> Sheet<DB> {
 
 /// Width [CSS px] of the page's PNG/CSV buttons at the top right of every canvas.
 const TOOLS_CSS_PX: f64 = 86.0;
-/// Height [CSS px] the page's PNG/CSV buttons take from the top of a canvas (their top margin and
-/// one row of buttons, in the projector mode's larger font too).
-const TOOLS_CSS_HEIGHT: f64 = 28.0;
+/// Height [CSS px] the page's PNG/CSV buttons take from the top of a canvas: their top margin and
+/// one row of buttons (measured in Chromium: 23.8 px, 28.3 px in the projector mode's larger font).
+const TOOLS_CSS_HEIGHT: f64 = 29.0;
 
 thread_local! {
     /// The projector mode's factor on texts, lines and margins (1: normal; `set_presentation`).

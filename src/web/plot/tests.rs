@@ -73,14 +73,14 @@ fn a_note_goes_to_the_first_free_place_and_end_labels_stay_apart_below_the_butto
     // A note sticking out of the plot is slid into it.
     let (k, r) = labels.place(&sheet, &note, &[((340, 150), Pos::new(HPos::Left, VPos::Center))], plot).unwrap();
     assert!(k == 0 && r.left >= plot.left && r.right <= plot.right, "{r:?}");
-    // Three curve ends at the plot's top right: spread apart, below the page's buttons (28 px).
+    // Three curve ends at the plot's top right: spread apart, below the page's buttons (29 px).
     let ends = (0..3).map(|k| (350, 12, format!("{k}F"), INK)).collect();
     let boxes = labels.end_labels(&sheet, ends, 12.0, plot).unwrap();
     assert_eq!(boxes.len(), 3);
     for (a, b) in boxes.iter().zip(boxes.iter().skip(1)) {
         assert!(a.bottom <= b.top + 2 && a.top < b.top, "{a:?} {b:?}");
     }
-    assert!(boxes[0].top >= 28 && boxes[2].bottom <= plot.bottom, "{boxes:?}");
+    assert!(boxes[0].top >= 29 && boxes[2].bottom <= plot.bottom, "{boxes:?}");
     drop(labels);
     sheet.finish().unwrap();
     assert!(out.contains("0F") && out.contains("2F"));
