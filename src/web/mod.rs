@@ -471,6 +471,23 @@ pub fn draw_damping_all_phases(canvas_id: &str, solution: JsValue, mode: u32, x_
     canvas::draw(canvas_id, figure).map_err(err)
 }
 
+/// The names of the tracked modes at speed index `speed_index` (the marked operating point; the
+/// line's last point when out of range), as the flutter plots name their curves
+/// (`FlutterSolution::labels_near_speed`), for the page's mode list and read-outs.
+#[wasm_bindgen]
+pub fn flutter_mode_names(solution: JsValue, speed_index: i32) -> Result<Vec<String>, JsError> {
+    let sol: Solution = from_js(solution, "flutter solution")?;
+    Ok(sol.labels_near_speed(plot::marked_speed(&sol, speed_index)))
+}
+
+/// The name of mode `mode` (1-based) at flight Mach `mach` (an onset's or a band's), as the
+/// flutter plots' onset label gives it (`FlutterSolution::label_near_mach`).
+#[wasm_bindgen]
+pub fn flutter_mode_name_at(solution: JsValue, mode: u32, mach: f64) -> Result<String, JsError> {
+    let sol: Solution = from_js(solution, "flutter solution")?;
+    Ok(sol.label_near_mach(mode as usize, mach))
+}
+
 /// The per-mode V-g/V-f table of mode `mode` (1-based): per σ and operating point the flight speed,
 /// damping and frequency in the display `units` (`{columns, rows}`).
 #[wasm_bindgen]

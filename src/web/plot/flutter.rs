@@ -127,7 +127,9 @@ pub fn flutter_vs_speed<DB: DrawingBackend>(sheet: &Sheet<DB>, sol: &Solution, c
         zero_line(sheet, &mut chart, &mut placed, x0, x1, u)?;
     }
     operating_point(&mut chart, sol, x, speed_index, u, (y0, y1), s)?;
-    let ends = root_curves(&mut chart, &curves, &sol.labels, width, 2.2, s)?;
+    // Curves named as their modes are at the marked operating point (the last without one).
+    let names = sol.labels_near_speed(marked_speed(sol, speed_index));
+    let ends = root_curves(&mut chart, &curves, &names, width, 2.2, s)?;
     placed.end_labels(sheet, ends, 12.0, Rect::of_plot(&chart))?;
     take_roots(&mut placed, &chart, &curves, 2.2, s);
     if let Some(o) = onset {
@@ -139,7 +141,7 @@ pub fn flutter_vs_speed<DB: DrawingBackend>(sheet: &Sheet<DB>, sol: &Solution, c
         chart
             .draw_series([Circle::new((xv, yv), px(6.0, s), MARKER.filled()), Circle::new((xv, yv), px(9.0, s), MARKER.stroke_width(width))])
             .map_err(de)?;
-        let text = onset_text(&o, &sol.labels, u);
+        let text = onset_text(sol, &o, u);
         sheet.note(&text);
         onset_label(sheet, &chart, &mut placed, (xv, yv), &text, xv > x0 + 0.55 * (x1 - x0))?;
     }
@@ -159,7 +161,7 @@ pub fn damping_all_phases<DB: DrawingBackend>(sheet: &Sheet<DB>, sol: &Solution,
     let ys: Vec<f64> = curves.iter().flatten().map(|p| p.1).filter(|v| v.is_finite()).collect();
     let (y0, y1, dy) = damping_range(&ys);
     let dxd = x_decimals(x, x1 - x0);
-    let label = &sol.labels[r];
+    let label = &sol.labels_near_speed(marked_speed(sol, speed_index))[r];
     let title = format!("Mode {} ({label}) at every σ, Λ_F = {:.0}°", r + 1, sol.fiber_deg);
     sheet.note(&title);
     sheet.note(x_desc(x, u));
@@ -185,4 +187,11 @@ pub fn damping_all_phases<DB: DrawingBackend>(sheet: &Sheet<DB>, sol: &Solution,
         onset_label(sheet, &chart, &mut placed, (xv, 0.0), &text, xv > x0 + 0.55 * (x1 - x0))?;
     }
     Ok(())
+}
+
+/// The speed index whose mode names a flutter figure shows: the marked operating point, or the
+/// line's last point when none is marked (`speed_index` < 0 or out of range).
+pub fn marked_speed(sol: &Solution, speed_index: i32) -> usize {
+    let n = sol.phases.first().map_or(0, |p| p.speeds.len());
+    usize::try_from(speed_index).ok().filter(|&i| i < n).unwrap_or(n.saturating_sub(1))
 }

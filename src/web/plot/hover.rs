@@ -110,7 +110,7 @@ pub fn nearest(sol: &Solution, view: FlutterView, choice: Option<usize>, x: XAxi
     }
     best.map(|(_, r, p)| Nearest {
         mode: r + 1,
-        label: sol.labels.get(r).cloned().unwrap_or_default(),
+        label: sol.labels_near_speed(p.3).get(r).cloned().unwrap_or_default(),
         sigma_deg: p.2,
         x: p.0,
         value: p.1,

@@ -104,8 +104,8 @@ pub(crate) fn phase_text(sol: &Solution, choice: Option<usize>) -> String {
 }
 
 /// The onset label of a flutter figure.
-pub(crate) fn onset_text(o: &SolutionOnset, labels: &[String], u: Units) -> String {
-    let label = labels.get(o.mode.wrapping_sub(1)).map(String::as_str).unwrap_or("?");
+pub(crate) fn onset_text(sol: &Solution, o: &SolutionOnset, u: Units) -> String {
+    let label = sol.label_near_mach(o.mode, o.mach);
     format!("flutter M {:.3}, {}, {label}, σ {:.0}°", o.mach, u.frequency_text(o.frequency_hz), o.sigma_deg)
 }
 

@@ -45,7 +45,7 @@ pub fn flutter_vs_speed_table(sol: &Solution, choice: Option<usize>, q: Quantity
                     Quantity::Frequency => u.frequency(root.frequency_hz),
                     Quantity::Damping => u.damping(root),
                 };
-                row.extend([num(sp.speed_m_s), (r + 1).into(), sol.labels[r].clone().into(), num(sigma), num(y), root.converged.into()]);
+                row.extend([num(sp.speed_m_s), (r + 1).into(), root.label.clone().into(), num(sigma), num(y), root.converged.into()]);
                 rows.push(row);
             }
         }
@@ -61,7 +61,7 @@ pub fn damping_vs_phase_table(sol: &Solution, speed_index: usize, u: Units) -> T
         let Some(sp) = ph.speeds.get(speed_index) else { continue };
         for (r, root) in sp.roots.iter().enumerate() {
             let d = u.damping(root);
-            rows.push(vec![num(ph.sigma_deg), (r + 1).into(), sol.labels.get(r).cloned().unwrap_or_default().into(), num(d), unstable(root).into(), root.converged.into()]);
+            rows.push(vec![num(ph.sigma_deg), (r + 1).into(), root.label.clone().into(), num(d), unstable(root).into(), root.converged.into()]);
         }
     }
     Table { columns, rows }
