@@ -60,6 +60,18 @@ pub enum OperatingLine {
     Wing { speed_min: f64, speed_max: f64, points: usize },
 }
 
+impl OperatingLine {
+    /// The line's grid: `points` equal steps of flight Mach (propeller) or flight speed [m/s]
+    /// (wing) from the lower to the upper end.
+    pub fn grid(&self) -> Vec<f64> {
+        let (a, b, n) = match *self {
+            OperatingLine::Propeller { mach_min, mach_max, points, .. } => (mach_min, mach_max, points),
+            OperatingLine::Wing { speed_min, speed_max, points } => (speed_min, speed_max, points),
+        };
+        (0..n).map(|i| if n < 2 { a } else { a + (b - a) * i as f64 / (n - 1) as f64 }).collect()
+    }
+}
+
 impl Problem {
     /// Blade angle at 0.75R [rad].
     pub fn pitch_075(&self) -> f64 {
@@ -90,26 +102,73 @@ impl Problem {
         BladeModel::new(&self.geometry, &self.construction_at(fiber_deg), self.pitch_075(), self.elements)
     }
 
-    /// The cascade theory is subsonic: at the top of a propeller line every station's effective
-    /// Mach M₀cos Λ = √(V² + (Ωr)²) cos Λ / a (without the small induced velocity) must be below 1.
-    pub fn check_subsonic(&self) -> Result<()> {
-        let OperatingLine::Propeller { advance_ratio, mach_max, .. } = self.line else { return Ok(()) };
-        let air = self.air.at_mach(mach_max);
-        let v = mach_max * air.speed_of_sound_m_s;
+    /// The first station at flight Mach `mach` whose effective Mach
+    /// M₀cos Λ = √(V² + (Ωr)²) cos Λ / a (without the small induced velocity) is 1 or more, as
+    /// (station index, radius [m], M₀cos Λ); None on a wing or where every station is subsonic.
+    pub fn supersonic_station(&self, mach: f64) -> Option<(usize, f64, f64)> {
+        let OperatingLine::Propeller { advance_ratio, .. } = self.line else { return None };
+        let air = self.air.at_mach(mach);
+        let v = mach * air.speed_of_sound_m_s;
         let omega = crate::units::propeller_rotor_speed(v, advance_ratio, self.geometry.tip_radius);
-        for (i, s) in self.geometry.stations.iter().enumerate() {
+        self.geometry.stations.iter().enumerate().find_map(|(i, s)| {
             let m_eff = (v * v + (omega * s.radius).powi(2)).sqrt() * s.sweep_deg.to_radians().cos() / air.speed_of_sound_m_s;
-            if m_eff >= 1.0 {
-                return Err(Error::input(
-                    "operating.mach_max",
-                    format!(
-                        "at flight Mach {mach_max} station {i} (r = {} m) has effective Mach M₀cos Λ = {m_eff:.3} ≥ 1, outside the subsonic cascade theory; lower mach_max",
-                        s.radius
-                    ),
-                ));
+            (m_eff >= 1.0).then_some((i, s.radius, m_eff))
+        })
+    }
+
+    /// How many of the line's grid points ([`OperatingLine::grid`]), from the first, have every
+    /// station subsonic: the points the cascade theory can solve (all of them on a wing).
+    pub fn subsonic_points(&self) -> usize {
+        match self.line {
+            OperatingLine::Propeller { .. } => self.line.grid().iter().take_while(|&&m| self.supersonic_station(m).is_none()).count(),
+            OperatingLine::Wing { points, .. } => points,
+        }
+    }
+
+    /// The cascade theory is subsonic: the line's first point must have every station's effective
+    /// Mach below 1 ([`Problem::supersonic_station`]); beyond the first point the line is solved
+    /// up to its last subsonic point ([`Problem::line_cut`]).
+    pub fn check_subsonic(&self) -> Result<()> {
+        let OperatingLine::Propeller { mach_min, .. } = self.line else { return Ok(()) };
+        match self.supersonic_station(mach_min) {
+            Some((i, r, m_eff)) => Err(Error::input(
+                "operating.mach_min",
+                format!("at flight Mach {mach_min} station {i} (r = {r} m) has effective Mach M₀cos Λ = {m_eff:.3} ≥ 1, outside the subsonic cascade theory; lower mach_min"),
+            )),
+            None => Ok(()),
+        }
+    }
+
+    /// Largest flight Mach at which every station is subsonic (bisection of
+    /// [`Problem::supersonic_station`] to 1e-6 between `mach_min` and 1); None on a wing.
+    pub fn subsonic_mach_limit(&self) -> Option<f64> {
+        let OperatingLine::Propeller { mach_min, .. } = self.line else { return None };
+        let (mut lo, mut hi) = (mach_min, 1.0);
+        if self.supersonic_station(lo).is_some() {
+            return Some(lo);
+        }
+        while hi - lo > 1e-6 {
+            let mid = 0.5 * (lo + hi);
+            if self.supersonic_station(mid).is_none() {
+                lo = mid;
+            } else {
+                hi = mid;
             }
         }
-        Ok(())
+        Some(lo)
+    }
+
+    /// When the top of the line leaves the subsonic cascade theory: what the user is told at once
+    /// (naming `operating.mach_max`), and that the line is solved up to its last subsonic point.
+    pub fn line_cut(&self) -> Option<String> {
+        let OperatingLine::Propeller { mach_max, points, .. } = self.line else { return None };
+        let (i, r, m_eff) = self.supersonic_station(mach_max)?;
+        let valid = self.subsonic_points();
+        let last = self.line.grid().get(valid.checked_sub(1)?).copied()?;
+        let limit = self.subsonic_mach_limit().unwrap_or(last);
+        Some(format!(
+            "operating.mach_max: at flight Mach {mach_max} station {i} (r = {r} m) has effective Mach M₀cos Λ = {m_eff:.3} ≥ 1, outside the subsonic cascade theory (its limit is M {limit:.4}); the line is solved up to M {last:.4}, {valid} of its {points} points"
+        ))
     }
 
     /// The momentum-theory input (`aero::momentum`) at flight Mach `mach` on the propeller line:

@@ -25,9 +25,11 @@ fn edits_change_what_they_say() {
     assert_eq!(json["operating"]["mach_min"], serde_json::from_str::<serde_json::Value>(&base.to_json()).unwrap()["operating"]["mach_min"]);
     // An empty edit is the identity; a zero sweep factor straightens the blade.
     assert_eq!(base.with_design(&DesignEdit::default()).unwrap(), base);
-    // Unswept, the outboard strips are supersonic at M 0.8 (sweep is what keeps them subsonic).
+    // Unswept, the outboard strips are supersonic at M 0.8 (sweep is what keeps them subsonic):
+    // the line is cut there, and the cut names the key.
     let straight = DesignEdit { sweep_scale: Some(0.0), ..Default::default() };
-    assert!(matches!(base.with_design(&straight), Err(Error::Input { ref field, .. }) if field == "operating.mach_max"));
+    let cut = base.with_design(&straight).unwrap().to_problem().unwrap().line_cut();
+    assert!(cut.as_deref().is_some_and(|c| c.starts_with("operating.mach_max: ")), "{cut:?}");
     let straight = base.with_design(&DesignEdit { mach_max: Some(0.6), ..straight }).unwrap();
     assert!(straight.blade.stations.iter().all(|s| s.sweep_deg == 0.0));
 }
@@ -44,7 +46,8 @@ fn bad_edits_are_named() {
     named(DesignEdit { sweep_scale: Some(-1.0), ..Default::default() }, "sweep_scale");
     // Results outside the model's range name the case key.
     named(DesignEdit { thickness_scale: Some(20.0), ..Default::default() }, "blade.stations[0].thickness_ratio");
-    named(DesignEdit { mach_max: Some(0.97), ..Default::default() }, "operating.mach_max");
+    named(DesignEdit { mach_max: Some(1.0), ..Default::default() }, "operating.mach_max");
+    named(DesignEdit { mach_min: Some(0.96), mach_max: Some(0.97), ..Default::default() }, "operating.mach_min");
     named(DesignEdit { blades: Some(0), ..Default::default() }, "blade.blades");
     let wing = preset("goland").unwrap();
     assert!(matches!(wing.with_design(&DesignEdit { advance_ratio: Some(3.0), ..Default::default() }), Err(Error::Input { ref field, .. }) if field == "operating.kind"));

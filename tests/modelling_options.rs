@@ -197,10 +197,13 @@ fn bad_or_contradictory_keys_are_named() {
     let mut v = base.clone();
     v["analysis"]["aero_pitch"] = serde_json::json!("twist");
     assert!(rejected_with(&v, "analysis.aero_pitch").contains("elastic_twist"));
-    // The subsonic limit is checked when the case loads and names the key that sets it.
+    // The subsonic limit is checked when the case loads: a line already beyond it at its first
+    // point is refused, naming the key that sets it (a line leaving it higher up is solved up to
+    // its last subsonic point: `a_line_leaving_the_subsonic_theory_is_solved_up_to_its_last_subsonic_point`).
     let mut v = base.clone();
     v["operating"]["mach_max"] = serde_json::json!(0.95);
-    assert!(rejected_with(&v, "operating.mach_max").contains("M₀cos Λ"));
+    v["operating"]["mach_min"] = serde_json::json!(0.93);
+    assert!(rejected_with(&v, "operating.mach_min").contains("M₀cos Λ"));
     // Both choices round-trip through the case file.
     let mut v = with_tunnel(base);
     v["analysis"]["aero_pitch"] = serde_json::json!("elastic_twist");
@@ -208,4 +211,47 @@ fn bad_or_contradictory_keys_are_named() {
     assert_eq!(case.analysis.aero_pitch, PitchModel::ElasticTwist);
     assert!(matches!(case.operating, Operating::Propeller { wind_tunnel: Some(_), air_density: None, .. }));
     assert_eq!(Case::from_json(&case.to_json()).unwrap(), case);
+}
+
+/// A line whose top leaves the subsonic cascade theory (SR-3 with mach_max 0.95) loads; the user
+/// is told at once, with `operating.mach_max` named, and the line is solved up to its last point
+/// with every station subsonic. Checked against M₀cos Λ = √(V² + (Ωr)²) cos Λ / a evaluated here
+/// from the case file's stations (V = M a, Ω = πV/(JR), fixed air): every kept point is below 1
+/// at every station, the next grid point is not; the flutter solution has the kept points and
+/// names the cut first among its range warnings.
+#[test]
+fn a_line_leaving_the_subsonic_theory_is_solved_up_to_its_last_subsonic_point() {
+    let mut v = sr3_json();
+    v["operating"]["mach_max"] = serde_json::json!(0.95);
+    v["operating"]["speeds"] = serde_json::json!(12);
+    let case = Case::from_json(&v.to_string()).expect("a line leaving the subsonic theory loads");
+    let problem = case.to_problem().unwrap();
+    let cut = problem.line_cut().expect("the cut is reported when the case loads");
+    assert!(cut.starts_with("operating.mach_max: ") && cut.contains("M₀cos Λ"), "{cut}");
+    let o = &v["operating"];
+    let (j, a, m0, m1, n) = (o["advance_ratio"].as_f64().unwrap(), o["speed_of_sound"].as_f64().unwrap(), o["mach_min"].as_f64().unwrap(), 0.95, 12);
+    let tip = v["blade"]["tip_radius"].as_f64().unwrap();
+    let max_effective = |m: f64| {
+        let speed = m * a;
+        let omega = std::f64::consts::PI * speed / (j * tip);
+        v["blade"]["stations"].as_array().unwrap().iter().map(|s| {
+            let (r, sweep) = (s["radius"].as_f64().unwrap(), s["sweep_deg"].as_f64().unwrap());
+            (speed * speed + (omega * r).powi(2)).sqrt() * sweep.to_radians().cos() / a
+        }).fold(0.0f64, f64::max)
+    };
+    let grid: Vec<f64> = (0..n).map(|i| m0 + (m1 - m0) * i as f64 / (n - 1) as f64).collect();
+    let line = propflutter::operating_line(&problem);
+    let kept = line.len();
+    assert!(kept >= 2 && kept < n, "kept {kept} of {n} points");
+    for (p, m) in line.iter().zip(&grid) {
+        assert!((p.mach - m).abs() < 1e-12);
+        assert!(max_effective(*m) < 1.0, "kept M {m}: M₀cos Λ {}", max_effective(*m));
+    }
+    assert!(max_effective(grid[kept]) >= 1.0, "dropped M {}: M₀cos Λ {}", grid[kept], max_effective(grid[kept]));
+    let limit = problem.subsonic_mach_limit().unwrap();
+    assert!(max_effective(limit) < 1.0 && max_effective(limit + 1e-5) >= 1.0, "limit M {limit}");
+    let session = propflutter::FlutterSession::with_phases(&problem, propflutter::default_settings(&problem), &[0.0]).unwrap();
+    let sol = session.solve(30.0).unwrap();
+    assert_eq!(sol.phases[0].speeds.len(), kept);
+    assert_eq!(sol.validity.warnings.first(), Some(&cut));
 }

@@ -24,14 +24,16 @@ pub struct OperatingPoint {
     pub atmosphere: Atmosphere,
 }
 
-/// The points of the problem's line, equally spaced in Mach (propeller) or speed (wing).
+/// The points of the problem's line ([`OperatingLine::grid`]): equally spaced in Mach
+/// (propeller) or speed (wing); a propeller line ends at its last point with every station
+/// subsonic ([`Problem::subsonic_points`], [`Problem::line_cut`]).
 pub fn operating_line(problem: &Problem) -> Vec<OperatingPoint> {
-    let lin = |a: f64, b: f64, n: usize, i: usize| if n < 2 { a } else { a + (b - a) * i as f64 / (n - 1) as f64 };
+    let grid = problem.line.grid();
     match problem.line {
-        OperatingLine::Propeller { mach_min, mach_max, points, .. } => (0..points).map(|i| point_at_mach(problem, lin(mach_min, mach_max, points, i))).collect(),
-        OperatingLine::Wing { speed_min, speed_max, points } => {
+        OperatingLine::Propeller { .. } => grid.into_iter().take(problem.subsonic_points()).map(|m| point_at_mach(problem, m)).collect(),
+        OperatingLine::Wing { .. } => {
             let speed_of_sound = problem.air.at_mach(0.0).speed_of_sound_m_s;
-            (0..points).map(|i| point_at_mach(problem, lin(speed_min, speed_max, points, i) / speed_of_sound)).collect()
+            grid.into_iter().map(|v| point_at_mach(problem, v / speed_of_sound)).collect()
         }
     }
 }

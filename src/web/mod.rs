@@ -67,6 +67,9 @@ pub struct CaseInfo {
     pub aerodynamics: bool,
     /// The values and valid ranges of the page's Design form (`design_info`).
     pub design: DesignInfo,
+    /// When the top of the line leaves the subsonic theory: the warning naming
+    /// `operating.mach_max` (`Problem::line_cut`); the line above ends at its last subsonic point.
+    pub line_cut: Option<String>,
 }
 
 /// What the Design form shows of a case: its current values (the form's fields) and the ranges the
@@ -88,8 +91,9 @@ pub struct DesignInfo {
     pub thickness_scale_max: Option<f64>,
     /// Largest factor on tan Λ: |Λ| < 80° at every station (None: no swept station).
     pub sweep_scale_max: Option<f64>,
-    /// Largest flight Mach the core accepts at the top of the line (subsonic, and the effective
-    /// Mach M₀cos Λ below 1 at every station), to 3 decimals, found by asking `with_design`.
+    /// Largest flight Mach with the effective Mach M₀cos Λ below 1 at every station
+    /// (`Problem::subsonic_mach_limit`), rounded down to 3 decimals: the top of a line solved
+    /// whole (above it the line is solved up to its last subsonic point).
     pub mach_max_limit: Option<f64>,
 }
 
@@ -105,20 +109,7 @@ fn design_info(c: &Case) -> DesignInfo {
     let material_key = material.and_then(|m| crate::material::material_library().iter().find(|n| n.constants == m).map(|n| n.key.to_string()));
     let tc = c.blade.stations.iter().filter(|s| s.section.is_none()).map(|s| s.thickness_ratio).fold(0.0_f64, f64::max);
     let tan = c.blade.stations.iter().map(|s| s.sweep_deg.to_radians().tan().abs()).fold(0.0_f64, f64::max);
-    // Bisection on the core's own check (the line is valid at its mach_max).
-    let mach_max_limit = mach_max.map(|m0| {
-        let ok = |m: f64| c.with_design(&crate::input::DesignEdit { mach_max: Some(m), ..Default::default() }).is_ok();
-        let (mut lo, mut hi) = (m0, 1.0);
-        for _ in 0..30 {
-            let mid = 0.5 * (lo + hi);
-            if ok(mid) {
-                lo = mid;
-            } else {
-                hi = mid;
-            }
-        }
-        (lo * 1000.0).floor() / 1000.0
-    });
+    let mach_max_limit = c.to_problem().ok().and_then(|p| p.subsonic_mach_limit()).map(|m| (m * 1000.0).floor() / 1000.0);
     DesignInfo {
         propeller: mach_max.is_some(),
         blades: c.blade.blades,
@@ -190,7 +181,8 @@ fn from_js<T: for<'de> Deserialize<'de>>(value: JsValue, what: &str) -> Result<T
 #[wasm_bindgen]
 pub fn case_info(source: &str) -> Result<JsValue, JsError> {
     let c = load(source)?;
-    let line = operating_line(&c.to_problem().map_err(err)?);
+    let problem = c.to_problem().map_err(err)?;
+    let line = operating_line(&problem);
     // Rotor speed at the first and last point of the line (0 for a wing).
     let rpm_min = line.first().map_or(0.0, |p| p.rpm);
     let rpm_max = line.last().map_or(0.0, |p| p.rpm);
@@ -209,6 +201,7 @@ pub fn case_info(source: &str) -> Result<JsValue, JsError> {
         line: line.iter().map(|p| LinePoint { speed_m_s: p.speed_m_s, mach: p.mach, rpm: p.rpm }).collect(),
         aerodynamics: c.has_aerodynamics(),
         design: design_info(&c),
+        line_cut: problem.line_cut(),
     })
 }
 
