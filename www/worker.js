@@ -1,7 +1,7 @@
-// propflutter compute worker. The page starts two of these (www/main.js): a "studies" worker for the
-// quick studies (fibre sweep, Campbell, teaching panel, mode shapes, cascade benchmark) and a
-// "flutter" worker that holds the wasm FlutterSession of the current case, solves the p-k problem
-// for each fibre sweep asked for, solves the coefficient panels those solves wanted while idle,
+// propflutter compute worker. The page starts these (www/app/workers.js): a "studies" worker for the
+// quick studies (fibre sweep, Campbell, teaching panel, mode shapes, cascade benchmark) and one
+// "flutter" worker per core (up to four) that holds the wasm FlutterSession of the current case,
+// solves the p-k problem (its share of the phases) for each fibre sweep asked for, solves the coefficient panels those solves wanted while idle,
 // and computes the tailoring map one row per message. No physics here and no
 // drawing (plotters needs the DOM): the page draws the posted results on the main thread.
 //

@@ -7,7 +7,7 @@
 import { test, before, after } from "node:test";
 import assert from "node:assert/strict";
 import { createServer } from "node:http";
-import { readFile, mkdir, stat, mkdtemp, rm } from "node:fs/promises";
+import { readFile, readdir, mkdir, stat, mkdtemp, rm } from "node:fs/promises";
 import { execFileSync } from "node:child_process";
 import { fileURLToPath, pathToFileURL } from "node:url";
 import os from "node:os";
@@ -1268,6 +1268,10 @@ test("deployment: the build-site.sh folder works from a sub-path; a missing modu
   execFileSync("bash", [path.join(root, "scripts", "build-site.sh"), "--no-build", dir], { stdio: "pipe" });
   for (const f of ["index.html", "README.md", "www/main.js", "www/worker.js", "www/style.css", "www/pkg/propflutter.js", "www/pkg/propflutter_bg.wasm",
     "presets/sr3.json", "presets/goland.json", "presets/uniform-beam.json"]) assert.ok((await stat(path.join(dir, f))).size > 0, `${f} missing in the site folder`);
+  // Every ES module of the page (www/app/*.js) is in the site.
+  const modules = (await readdir(path.join(root, "www", "app"))).filter((f) => f.endsWith(".js"));
+  assert.ok(modules.length > 10, `www/app holds ${modules.length} modules`);
+  for (const f of modules) assert.ok((await stat(path.join(dir, "www", "app", f))).size > 0, `www/app/${f} missing in the site folder`);
   const site = await serveRoot(dir, "/deep/sub/path/");
   const base = `http://127.0.0.1:${site.address().port}/deep/sub/path/`;
   try {

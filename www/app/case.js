@@ -1,0 +1,102 @@
+// Loading a case (a preset name or case JSON text): the core reads it (`case_info`), then every
+// panel is reset and recomputed.
+import { PRESETS, message, state, ui } from "./state.js";
+import { probe } from "./probe.js";
+import { busy, caseLabel, clearError, niceCeil } from "./page.js";
+import { call, chan } from "./workers.js";
+import { drawsSettled, scheduleDraw } from "./draw-queue.js";
+import { computeCampbell, computeSweep, drawCampbell, drawFiber } from "./frequencies.js";
+import { setStale, showCaseError } from "./case-errors.js";
+import { setFiberLabel } from "./controls.js";
+import { encodeCase, showLinkNote, updateHash } from "./url-state.js";
+import { setModelPanel } from "./model-panel.js";
+import { setDesignForm } from "./design-form.js";
+import { showRpmBox, updateCaptions } from "./units.js";
+import { flutterLoad } from "./flutter.js";
+import { computeShapes } from "./shapes.js";
+import { computeTeaching, teachingCase } from "./teaching.js";
+
+let loadToken = 0;
+
+export async function loadCase(base) {
+  const token = ++loadToken;
+  busy("case", "reading the case…");
+  // The Model panel's choices are applied by the core (Case::with_model), never here.
+  let source = base;
+  if (state.model) {
+    const m = await call("apply_model", [base, state.model]);
+    if (m.error) { busy("case", null); showCaseError(m.error); return false; }
+    source = m.result;
+  }
+  const r = await chan.info("case_info", [source]);
+  busy("case", null);
+  if (!r) return false;
+  if (r.error) { showCaseError(r.error); return false; }
+  const info = r.result;
+  if (token !== loadToken) return false;
+  clearError();
+  setStale(false);
+  state.base = base;
+  state.source = source;
+  state.info = info;
+  setModelPanel(info);
+  setDesignForm(info);
+  // An edited case goes into the link, compressed (the URL is written once it is ready).
+  state.caseLink = null;
+  showLinkNote();
+  if (!PRESETS.includes(base)) {
+    encodeCase(base).then((l) => { if (token === loadToken) { state.caseLink = l; updateHash(); } },
+      (e) => { if (token === loadToken) showLinkNote(`The link cannot hold this case (${message(e)}): download the case file to share it.`); });
+  }
+  state.sweep = state.campbell = state.modes = state.shapes = null;
+  probe.busy = true;
+
+  ui.description.innerHTML = "";
+  if (info.name === "sr3" || /stand-in/i.test(info.description)) {
+    const b = document.createElement("strong");
+    b.textContent = "Stand-in geometry: ";
+    ui.description.append(b);
+  }
+  ui.description.append(document.createTextNode(info.description || "(no description)"));
+
+  // Fibre slider.
+  ui.fiber.disabled = !info.has_material;
+  ui.fiberNote.hidden = info.has_material;
+  ui.fiberNote.textContent = info.has_material ? "" : "Disabled: this case gives section properties directly (no material).";
+  const f0 = Math.max(-90, Math.min(90, Math.round(info.fiber_deg)));
+  const want = state.restore?.fiber;
+  state.fiber = want != null && info.has_material ? want : f0;
+  ui.fiber.value = String(state.fiber);
+  setFiberLabel(state.fiber);
+
+  updateCaptions();
+
+  // Rotor speeds: the fibre-sweep plot at the top of the operating line; the Campbell diagram a bit beyond.
+  ui.rpm.disabled = !(info.rotating && info.has_material);
+  state.rpm = info.rotating ? Math.round(info.rpm_max) : 0;
+  if (state.restore?.rpm != null && info.rotating && info.has_material) state.rpm = state.restore.rpm;
+  showRpmBox();
+  state.campbellRpmMax = niceCeil(info.rpm_max * 1.05);
+
+  call("case_json", [source]).then((j) => { if (token === loadToken) ui.caseJson.value = j.error ? source : j.result; });
+  flutterLoad(source, info);     // the flutter workers set up the line meanwhile
+  const strips = info.rotating && info.aerodynamics ? await call("section_radii", [source]) : null;
+  if (token !== loadToken) return false;
+  teachingCase(info, strips?.result);
+  ui.status.textContent = `Case ${caseLabel()} · computing…`;
+  busy("load", "natural frequencies…");
+  const [okSweep, okCampbell] = await Promise.all([computeSweep(), computeCampbell()]);
+  busy("load", null);
+  if (token !== loadToken) return false; // another case was chosen meanwhile
+  if (okSweep) scheduleDraw("fiber", drawFiber);
+  if (okCampbell) scheduleDraw("campbell", drawCampbell);
+  computeShapes();
+  computeTeaching();
+  await drawsSettled();
+  probe.preset = PRESETS.includes(base) ? base : "custom";
+  probe.fiberDeg = state.fiber;
+  probe.busy = false;
+  state.restore = null;
+  updateHash();
+  return true;
+}

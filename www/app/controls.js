@@ -1,0 +1,107 @@
+// The fibre slider, the rotor-speed box, the projector mode and resizing.
+import { ALL_CANVASES, CAMPBELL_STEPS, CAMPBELL_STEPS_DRAG, pf, state, ui } from "./state.js";
+import { probe } from "./probe.js";
+import { caseLabel, clearError, showError, sizeCanvas } from "./page.js";
+import { drawsSettled, scheduleDraw } from "./draw-queue.js";
+import { computeCampbell, computeSweep, drawCampbell, drawFiber } from "./frequencies.js";
+import { updateHash } from "./url-state.js";
+import { fmtRotor, showRpmNote, units } from "./units.js";
+import { requestSolve } from "./flutter.js";
+import { scheduleFlutterDraw } from "./flutter-plots.js";
+import { drawMap } from "./tailoring-map.js";
+import { computeShapes, drawShapes } from "./shapes.js";
+import { drawLift, drawSection } from "./teaching.js";
+
+export function setFiberLabel(v) {
+  ui.fiberValue.textContent = `${v}°`;
+  ui.fiber.setAttribute("aria-valuetext", `fibre sweep ${v} degrees`);
+}
+// ---- events -------------------------------------------------------------------------------------
+
+// While dragging (`input`) a coarse Campbell preview; on release or a key press (`change`, which
+// follows its `input` synchronously) the full resolution. The worker calls are coalesced.
+export function onFiberInput() {
+  const v = Number(ui.fiber.value);
+  setFiberLabel(v);
+  updateFiber(CAMPBELL_STEPS_DRAG);
+}
+
+export function onFiberChange() {
+  setFiberLabel(Number(ui.fiber.value));
+  updateFiber(CAMPBELL_STEPS);
+}
+
+async function updateFiber(steps) {
+  const v = Number(ui.fiber.value);
+  if (!state.info?.has_material || probe.busy) return; // a case load in progress uses the slider value
+  if (v === state.fiber && steps <= state.campbellWant) return;
+  state.fiber = v;
+  state.campbellWant = steps;
+  requestSolve(v);                         // the flutter solution, in the flutter worker
+  scheduleDraw("fiber", drawFiber);        // the fibre curve does not change: only its marker moves
+  scheduleDraw("map", drawMap);
+  computeShapes();
+  updateHash();
+  const ok = await computeCampbell(steps); // the Campbell diagram depends on the fibre sweep
+  if (!ok) return;
+  scheduleDraw("campbell", drawCampbell);
+  await drawsSettled();
+  if (state.fiber === v) { probe.fiberDeg = v; clearErrorIfFiber(); }
+}
+function clearErrorIfFiber() { if (probe.lastError && /Computation failed/.test(ui.error.textContent)) clearError(); }
+
+export async function onRpmChange() {
+  const shown = Number(ui.rpm.value);
+  if (!Number.isFinite(shown) || shown < 0) { showError(`rotor speed must be a non-negative number, got “${ui.rpm.value}”`, "Input"); return; }
+  if (probe.busy) return;
+  const v = pf.rotor_to_rpm(shown, units);
+  state.rpm = v;
+  showRpmNote();
+  probe.busy = true;
+  updateHash();
+  ui.status.textContent = `Case ${caseLabel()} · computing the fibre sweep at ${fmtRotor(v)}…`;
+  const ok = await computeSweep();
+  if (ok) { scheduleDraw("fiber", drawFiber); scheduleDraw("campbell", drawCampbell); }
+  computeShapes();
+  await drawsSettled();
+  probe.busy = false;
+  if (ok) clearError();
+}
+
+/** The projector mode's factor on the plots' texts, lines and margins (`set_presentation`). */
+const PRESENTATION = 1.5;
+export function applyPresentation() {
+  const f = ui.big.checked ? PRESENTATION : 1;
+  pf.set_presentation(f);
+  document.documentElement.classList.toggle("big", f > 1);
+  probe.presentation = f;
+}
+/** Narrow screens show the PNG/CSV buttons above each canvas (style.css), so titles need not clear them. */
+const PHONE = window.matchMedia("(max-width: 600px)");
+export function setTitleReserve() {
+  const bar = document.querySelector(".plot-tools");
+  pf.set_title_reserve(PHONE.matches || !bar ? 0 : Math.ceil(bar.getBoundingClientRect().width) + 4);
+}
+export function onBigChange() {
+  applyPresentation();
+  updateHash();
+  onResize(); // the page's text grows too: size the canvases again and redraw every plot
+}
+
+let resizeFrame = 0;
+export function onResize() {
+  if (resizeFrame) return;
+  resizeFrame = requestAnimationFrame(() => {
+    resizeFrame = 0;
+    ALL_CANVASES().forEach(sizeCanvas);
+    setTitleReserve();
+    if (!state.info) return;
+    scheduleDraw("fiber", drawFiber);
+    scheduleDraw("campbell", drawCampbell);
+    scheduleFlutterDraw();
+    scheduleDraw("map", drawMap);
+    scheduleDraw("shapes", () => drawShapes(1));
+    scheduleDraw("lift", drawLift);
+    scheduleDraw("section", drawSection);
+  });
+}

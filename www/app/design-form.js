@@ -1,0 +1,154 @@
+// The design what-if form: the core applies the edit (`apply_design`, Case::with_design), as it
+// does the Model panel's choices.
+import { $, PRESETS, pf, state, ui } from "./state.js";
+import { probe } from "./probe.js";
+import { call } from "./workers.js";
+import { loadCase } from "./case.js";
+
+/** The form's number inputs: id → [key of the core's DesignEdit, what the field is called]. */
+const DESIGN_FIELDS = {
+  "d-chord": ["chord_scale", "Chord scale"], "d-thick": ["thickness_scale", "Thickness scale"], "d-sweep": ["sweep_scale", "Sweep scale on tan Λ"],
+  "d-blades": ["blades", "Blades B"], "d-j": ["advance_ratio", "Advance ratio J"], "d-pitch": ["pitch_075_deg", "Blade pitch β0.75"],
+  "d-mach-min": ["mach_min", "Flight Mach, start of the line"], "d-mach-max": ["mach_max", "Flight Mach, top of the line"],
+};
+const CUSTOM = "custom";
+let materials = [];
+const shortNum = (v) => String(Number(Number(v).toPrecision(6)));
+
+export function fillMaterialList() {
+  materials = pf.material_list();
+  ui.dMaterial.replaceChildren(...materials.map((m) => new Option(m.name, m.key)), new Option("custom constants", CUSTOM));
+}
+
+function showMaterial() {
+  const custom = ui.dMaterial.value === CUSTOM;
+  ui.dCustom.hidden = !custom || ui.dMaterial.disabled;
+  const m = materials.find((x) => x.key === ui.dMaterial.value);
+  ui.dMaterialSource.textContent = ui.dMaterial.disabled ? "(this case gives section properties directly: no material)" :
+    m ? `Source: ${m.source}.` : "Lamina constants of your own.";
+}
+
+function setCustomConstants(c) {
+  for (const el of ui.dCustom.querySelectorAll("input")) el.value = shortNum(c[el.dataset.key] / Number(el.dataset.scale || 1));
+}
+
+/** Show the loaded case's values and the ranges the core accepts (CaseInfo.design). */
+export function setDesignForm(info) {
+  const d = info.design;
+  ui.designError.hidden = true;
+  for (const id of Object.keys(DESIGN_FIELDS)) $(id).removeAttribute("aria-invalid");
+  if (!state.designBase) for (const el of [ui.dChord, ui.dThick, ui.dSweep]) el.value = "1";
+  ui.dBlades.value = String(d.blades);
+  for (const [el, v] of [[ui.dJ, d.advance_ratio], [ui.dPitch, d.pitch_075_deg], [ui.dMachMin, d.mach_min], [ui.dMachMax, d.mach_max]]) {
+    el.disabled = !d.propeller;
+    el.value = v == null ? "" : shortNum(v);
+  }
+  ui.dThick.disabled = d.thickness_scale_max == null;
+  ui.dThick.max = d.thickness_scale_max == null ? "" : String(Math.floor(d.thickness_scale_max * 100) / 100);
+  $("d-thick-range").textContent = d.thickness_scale_max == null ? "no station built of the material" : `> 0, ≤ ${(Math.floor(d.thickness_scale_max * 100) / 100).toFixed(2)} (t/c ≤ 0.5)`;
+  ui.dSweep.max = d.sweep_scale_max == null ? "" : String(Math.floor(d.sweep_scale_max * 100) / 100);
+  $("d-sweep-range").textContent = d.sweep_scale_max == null ? "≥ 0 (no swept station)" : `0 … < ${(Math.floor(d.sweep_scale_max * 100) / 100).toFixed(2)} (|Λ| < 80°)`;
+  const top = d.mach_max_limit;
+  if (top != null) ui.dMachMax.max = String(top);
+  $("d-mach-max-range").textContent = top == null ? "does not apply (fixed wing)" : `≥ the start, ≤ ${top.toFixed(3)} (M₀cos Λ < 1 at every station)`;
+  ui.dMaterial.disabled = !d.material;
+  if (d.material) {
+    ui.dMaterial.value = d.material_key ?? CUSTOM;
+    setCustomConstants(d.material);
+  }
+  showMaterial();
+}
+
+/** The form as the core's DesignEdit, or an error naming the field. */
+function designEdit() {
+  const edit = {};
+  for (const [id, [key, name]] of Object.entries(DESIGN_FIELDS)) {
+    const el = $(id);
+    if (el.disabled) continue;
+    const v = el.value.trim() === "" ? NaN : Number(el.value);
+    if (!Number.isFinite(v)) return { error: { id, text: `${name}: enter a number (got “${el.value}”)` } };
+    if (key === "blades" && !(Number.isInteger(v) && v >= 1)) return { error: { id, text: `${name}: must be a whole number ≥ 1 (got ${el.value})` } };
+    edit[key] = v;
+  }
+  if (!ui.dMaterial.disabled) {
+    const m = materials.find((x) => x.key === ui.dMaterial.value);
+    if (m) edit.material = { ...m.constants };
+    else {
+      const c = {};
+      for (const el of ui.dCustom.querySelectorAll("input")) {
+        const v = el.value.trim() === "" ? NaN : Number(el.value) * Number(el.dataset.scale || 1);
+        if (!Number.isFinite(v)) return { error: { id: el.id, text: `Material ${el.dataset.key}: enter a number (got “${el.value}”)` } };
+        c[el.dataset.key] = v;
+      }
+      edit.material = c;
+    }
+  }
+  return { edit };
+}
+
+/** The form input a core error's key belongs to (`operating.mach_max` → the top-of-line Mach field). */
+function designFieldOf(field) {
+  const m = field.match(/^blade\.material\.(\w+)$/);
+  if (m) return ui.dCustom.querySelector(`input[data-key="${m[1]}"]`)?.id ?? "d-material";
+  if (/^blade\.material/.test(field)) return "d-material";
+  if (/thickness_(scale|ratio)$/.test(field)) return "d-thick";
+  if (/sweep_(scale|deg)$/.test(field)) return "d-sweep";
+  for (const [id, [key]] of Object.entries(DESIGN_FIELDS)) if (field === key || field.endsWith("." + key)) return id;
+  return null;
+}
+
+function designError(id, text) {
+  for (const x of Object.keys(DESIGN_FIELDS)) $(x).removeAttribute("aria-invalid");
+  for (const el of ui.dCustom.querySelectorAll("input")) el.removeAttribute("aria-invalid");
+  ui.designError.textContent = text;
+  ui.designError.hidden = false;
+  ui.design.open = true;
+  probe.designError = text;
+  const el = id && $(id);
+  if (el) {
+    if (el.closest("#d-custom") && ui.dMaterial.value !== CUSTOM) { ui.dMaterial.value = CUSTOM; showMaterial(); }
+    el.setAttribute("aria-invalid", "true");
+    ui.designError.dataset.input = id;
+    el.focus();
+  } else delete ui.designError.dataset.input;
+}
+
+/** Apply the what-if: the core edits the case (apply_design); then it loads as after “Use this case”. */
+async function onDesignApply(e) {
+  e?.preventDefault();
+  if (!state.info) return;
+  const { edit, error } = designEdit();
+  if (error) { designError(error.id, error.text); return; }
+  const base = state.designBase ?? state.base;
+  const r = await call("apply_design", [base, edit]);
+  if (r.error) {
+    const m = r.error.match(/invalid input `([^`]+)`: ([\s\S]*)/);
+    const id = m ? designFieldOf(m[1]) : null;
+    const name = id && DESIGN_FIELDS[id] ? DESIGN_FIELDS[id][1] : id ? $(id).closest("label")?.textContent.trim().split(/\s{2,}|\n/)[0] : null;
+    designError(id, m ? `${name ? name + " (" + m[1] + ")" : m[1]}: ${m[2]}` : r.error);
+    return;
+  }
+  state.designBase = base;
+  probe.designError = null;
+  ui.caseJson.value = r.result;
+  if (await loadCase(r.result)) { ui.preset.value = ""; probe.designApplied = (probe.designApplied ?? 0) + 1; }
+}
+
+/** Back to the case the factors apply to. */
+async function onDesignReset() {
+  const base = state.designBase;
+  if (base == null) return;
+  state.designBase = null;
+  if (await loadCase(base)) ui.preset.value = PRESETS.includes(base) ? base : "";
+}
+
+/** The form's controls: the material choice, Apply and Back. */
+export function wireDesignForm() {
+  ui.designForm.addEventListener("submit", onDesignApply);
+  ui.dMaterial.addEventListener("change", () => {
+    const m = materials.find((x) => x.key === ui.dMaterial.value);
+    if (m) setCustomConstants(m.constants); // custom starts from the last choice
+    showMaterial();
+  });
+  ui.dReset.addEventListener("click", onDesignReset);
+}

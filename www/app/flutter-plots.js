@@ -1,0 +1,72 @@
+// The four flutter plots, drawn by the core from the last solution (one plot per task).
+import { message, pf, ui } from "./state.js";
+import { probe } from "./probe.js";
+import { plotted, scheduleDraw } from "./draw-queue.js";
+import { updateHash } from "./url-state.js";
+import { units } from "./units.js";
+import { flutter, flutterError, phaseIndex, setPhaseLabel, setSpeedLabel, xAxis } from "./flutter.js";
+import { drawMap } from "./tailoring-map.js";
+
+const FLUTTER_IDS = ["flutter-frequency-plot", "flutter-damping-plot", "flutter-phase-plot", "flutter-allsigma-plot"];
+/** The mode (1-based) of the all-σ view. */
+export const allSigmaMode = () => Math.max(1, Number(ui.allSigmaMode.value) || 1);
+
+/** A new solution: the all-σ view's mode list (its labels), keeping the chosen mode. */
+export function setAllSigmaModes(sol) {
+  const keep = ui.allSigmaMode.value || String(sol.onset?.mode ?? 1);
+  ui.allSigmaMode.replaceChildren(...sol.labels.map((l, i) => new Option(`mode ${i + 1} (${l})`, String(i + 1))));
+  ui.allSigmaMode.value = Number(keep) <= sol.labels.length ? keep : "1";
+  ui.allSigmaMode.disabled = false;
+}
+
+/** Draw flutter plot `k` (0 frequency, 1 damping, 2 damping against σ, 3 one mode at every σ) from the last solution. */
+export function drawFlutterPlot(k) {
+  const sol = flutter.solution, ids = FLUTTER_IDS;
+  if (!sol) {
+    if (flutter.message) pf.draw_message(ids[k], ...flutter.message);
+    return;
+  }
+  const phase = phaseIndex(), speed = Number(ui.speed.value), x = xAxis();
+  try {
+    if (k === 0) pf.draw_flutter_frequency(ids[0], sol, phase, x, speed, units);
+    if (k === 1) pf.draw_flutter_damping(ids[1], sol, phase, x, speed, units);
+    if (k === 2) pf.draw_damping_vs_phase(ids[2], sol, speed, phase, units);
+    if (k === 3) pf.draw_damping_all_phases(ids[3], sol, allSigmaMode(), x, speed, units);
+  } catch (e) {
+    flutterError(`Drawing the flutter plots failed: ${message(e)}`);
+  }
+  if (k === 0) {
+    const nums = [];
+    for (const ph of sol.phases) for (const sp of ph.speeds) for (const r of sp.roots) nums.push(r.p[0], r.p[1], r.frequency_hz);
+    for (const id of ids) plotted(id, nums);
+  }
+}
+
+/** Draw the three flutter plots from the last solution, one per task; `then` after the last. */
+export function scheduleFlutterDraw(then) {
+  let t = 0;
+  const one = (k) => () => {
+    const t0 = performance.now();
+    drawFlutterPlot(k);
+    t += performance.now() - t0;
+    if (k === 3) {
+      probe.flutter.drawCount += 1;
+      probe.flutter.lastDrawMs = t;
+      then?.(t);
+    }
+  };
+  for (let k = 0; k < 4; k++) scheduleDraw(`flutter${k}`, one(k));
+}
+
+/** Phase slider, speed slider, abscissa: redraw from the last solution (no recompute). */
+export function redrawFlutter(what) {
+  scheduleFlutterDraw((t) => {
+    if (what === "phase") probe.flutter.phaseRedrawMs = t;
+    if (what === "speed") probe.flutter.speedRedrawMs = t;
+  });
+  if (what === "phase") scheduleDraw("map", drawMap);
+  updateHash();
+}
+
+export function onPhaseInput() { setPhaseLabel(); redrawFlutter("phase"); }
+export function onSpeedInput() { setSpeedLabel(); redrawFlutter("speed"); }

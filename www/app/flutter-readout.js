@@ -1,0 +1,75 @@
+// The flutter read-outs: onset and unstable bands, p-k warnings, the validity check.
+import { ui } from "./state.js";
+import { probe } from "./probe.js";
+import { fmtFreq, fmtRotor } from "./units.js";
+import { flutter } from "./flutter.js";
+
+/** The choices in force, for the read-out (from the solution: the core names them). */
+function modelText(sol) {
+  if (!sol.model) return "";
+  const pitch = sol.model.aero_pitch === "elastic_twist" ? "δ = elastic twist" : "δ = section rotation";
+  return ` Model: ${pitch}; ${sol.model.air}.`;
+}
+
+export function showOnset() {
+  const sol = flutter.solution, o = sol.onset;
+  const line = flutter.info.line, first = line[0], last = line[line.length - 1];
+  if (!o) {
+    const range = flutter.info.rotating
+      ? `M ${first.mach.toFixed(2)} … ${last.mach.toFixed(2)}, ${fmtRotor(first.rpm).replace(/ (rpm|rad\/s)$/, "")} … ${fmtRotor(last.rpm)}`
+      : `${first.speed_m_s.toFixed(0)} … ${last.speed_m_s.toFixed(0)} m/s`;
+    ui.flutterOnset.textContent = `No flutter in the range (${range}) at Λ_F = ${sol.fiber_deg}°.` + modelText(sol);
+    ui.flutterOnset.className = "onset";
+    return;
+  }
+  const b = Math.max(1, flutter.info.blades);
+  const n = Math.round(o.sigma_deg * b / 360) % b;
+  const label = sol.labels[o.mode - 1] ?? "?";
+  const parts = [`M ${o.mach.toFixed(3)}`];
+  if (flutter.info.rotating) parts.push(fmtRotor(o.rpm));
+  parts.push(`V ${o.speed_m_s.toFixed(1)} m/s`, fmtFreq(o.frequency_hz), `mode ${o.mode} (${label})`);
+  if (b > 1) parts.push(`σ = ${o.sigma_deg.toFixed(1).replace(/\.0$/, "")}° (n = ${n})`);
+  ui.flutterOnset.textContent = `Flutter onset at Λ_F = ${sol.fiber_deg}°: ` + parts.join(" · ") +
+    (o.at_range_start ? " — already unstable at the start of the line" : "") + bandsText(sol) + modelText(sol);
+  ui.flutterOnset.className = "onset unstable";
+}
+
+/** Every unstable band of the solution (the core's `bands`), in flight Mach along the line. */
+function bandsText(sol) {
+  const bands = sol.bands ?? [];
+  if (bands.length === 0) return "";
+  const b = Math.max(1, flutter.info.blades);
+  const one = (x) => `${x.label}${b > 1 ? ` σ ${x.sigma_deg.toFixed(1).replace(/\.0$/, "")}°` : ""} M ${x.from.mach.toFixed(3)}–` +
+    (x.to.at_line_end ? `${x.to.mach.toFixed(3)} (line end)` : x.to.mach.toFixed(3));
+  return `. Unstable bands (${bands.length}): ` + bands.map(one).join("; ");
+}
+
+export function showWarnings() {
+  const w = flutter.solution.warnings;
+  ui.flutterWarnings.hidden = w.length === 0;
+  ui.flutterWarningsSummary.textContent = `${w.length} p-k warning${w.length === 1 ? "" : "s"} (non-converged roots, resonances)`;
+  ui.flutterWarningsList.replaceChildren(...w.slice(0, 200).map((t) => { const li = document.createElement("li"); li.textContent = t; return li; }));
+  if (w.length > 200) { const li = document.createElement("li"); li.textContent = `… and ${w.length - 200} more`; ui.flutterWarningsList.append(li); }
+}
+
+/** The core's validity check of the solution (subsonic effective Mach, moderate deflections, small twist). */
+export function showValidity() {
+  const v = flutter.solution.validity;
+  if (!v) { ui.validity.hidden = true; probe.flutter.validityWarnings = 0; return; }
+  const summary = `Validity along the line: largest effective Mach M₀cos Λ ${v.max_effective_mach.toFixed(3)}, ` +
+    `largest steady deflection ${(100 * v.max_tip_deflection_ratio).toFixed(2)} % of the blade length, ` +
+    `largest steady elastic twist ${v.max_steady_twist_deg.toFixed(2)}°.`;
+  ui.validity.replaceChildren();
+  const p = document.createElement("p");
+  p.textContent = summary;
+  ui.validity.append(p);
+  if (v.warnings.length) {
+    const ul = document.createElement("ul");
+    for (const w of v.warnings) { const li = document.createElement("li"); li.textContent = "Outside the model's range: " + w; ul.append(li); }
+    ui.validity.append(ul);
+  }
+  ui.validity.className = v.warnings.length ? "validity out" : "validity";
+  ui.validity.setAttribute("role", v.warnings.length ? "alert" : "status");
+  ui.validity.hidden = false;
+  probe.flutter.validityWarnings = v.warnings.length;
+}

@@ -1,0 +1,254 @@
+// Flutter along the operating line: the flutter workers compute (set-up, p-k solutions, tailoring
+// map rows), this module schedules their jobs (a waiting solve first, then the next map row) and
+// keeps the last solution; the phase and operating-point sliders.
+import { FLUTTER_WORKERS, MAP_FIBERS, state, ui } from "./state.js";
+import { probe } from "./probe.js";
+import { busy } from "./page.js";
+import { flutterPool } from "./workers.js";
+import { scheduleDraw } from "./draw-queue.js";
+import { radio } from "./url-state.js";
+import { fmtRotor } from "./units.js";
+import { scheduleFlutterDraw, setAllSigmaModes } from "./flutter-plots.js";
+import { showOnset, showValidity, showWarnings } from "./flutter-readout.js";
+import { drawMap } from "./tailoring-map.js";
+
+export const flutter = {
+  worker: null, token: 0, info: null, ready: false, solution: null, sigmas: [],
+  inFlight: null,    // {kind: "solve"|"row", seq, fiber, sent} of the job the worker is running
+  pending: null,     // the newest fibre sweep asked for meanwhile (older ones are dropped)
+  seq: 0, requested: null, tableStart: 0, autoAxis: false, message: null,
+  map: { rows: [], next: 0, start: 0 },
+};
+
+export function startFlutterWorker() {
+  flutter.worker = flutterPool(FLUTTER_WORKERS, onWorkerMessage, flutterError);
+}
+
+export function flutterError(text) {
+  ui.flutterError.textContent = text;
+  ui.flutterError.hidden = false;
+  probe.flutter.error = text;
+  console.warn("flutter:", text); // shown in the page, so a warning and not console.error
+}
+
+/** No solution to show: a note on the three flutter canvases (kept for redraws after a resize). */
+function flutterMessage(title, text) {
+  flutter.solution = null;
+  flutter.message = [title, text];
+  scheduleFlutterDraw();
+}
+
+/** The case changed: a new table in the worker; plots wait for it. */
+export function flutterLoad(source, info) {
+  const token = ++flutter.token;
+  Object.assign(flutter, { info, ready: false, solution: null, inFlight: null, pending: null, requested: null, sigmas: [] });
+  flutter.map = { rows: [], next: 0, start: 0 };
+  Object.assign(probe.flutter, { ready: false, progress: 0, tableMs: null, fiberDeg: null, onset: null, warnings: 0, error: null });
+  Object.assign(probe.map, { rows: 0, done: false, rowMs: null, totalMs: null });
+  ui.flutterError.hidden = true;
+  const b = Math.max(1, info.blades);
+  ui.phase.max = String(b);          // n = 0 … B−1, and B = "least stable"
+  const r = state.restore;
+  let ph = b > 1 ? b : 0;
+  if (r?.phase === "least") ph = b; else if (r?.phase != null && r.phase >= 0 && r.phase < b) ph = r.phase;
+  ui.phase.value = String(b > 1 ? ph : 0); // one blade or a wing: σ = 0 only
+  ui.phase.disabled = true;
+  ui.speed.max = String(Math.max(0, info.line.length - 1));
+  ui.speed.value = r?.speed != null && r.speed >= 0 && r.speed < info.line.length ? String(Math.round(r.speed)) : ui.speed.max;
+  ui.speed.disabled = true;
+  setPhaseLabel();
+  setSpeedLabel();
+  // A wing does not rotate: the rpm abscissa does not apply.
+  const rpmRadio = document.querySelector("input[name=x-axis][value=rpm]");
+  rpmRadio.disabled = !info.rotating;
+  if (!info.rotating) { document.querySelector("input[name=x-axis][value=speed]").checked = true; flutter.autoAxis = true; }
+  else if (flutter.autoAxis) { document.querySelector("input[name=x-axis][value=mach]").checked = true; flutter.autoAxis = false; }
+  ui.flutterProgressBox.hidden = false;
+  ui.flutterProgress.value = 0;
+  ui.flutterProgressText.textContent = `Setting up ${info.line.length} operating points…`;
+  ui.flutterOnset.textContent = "Flutter onset: waiting for the first solution…";
+  ui.flutterOnset.className = "onset na";
+  ui.flutterWarnings.hidden = true;
+  ui.validity.hidden = true;
+  ui.mapProgress.value = 0;
+  ui.mapProgressText.textContent = info.rotating && info.has_material ? "Waiting for the first flutter solution…" :
+    "The tailoring map needs a propeller case with a material (fibre sweep).";
+  probe.flutter.note = null;
+  if (!info.aerodynamics) { noAerodynamics(); return; }
+  flutter.tableStart = performance.now();
+  busy("table", "setting up the flutter workers");
+  flutterMessage("Setting up the flutter solution…",
+    "Smith's cascade coefficients are solved in the flutter workers (one per core, each a share of the interblade phases) as the p-k iterations ask for them; the first solve takes a few seconds, and later solves near the same fibre angle reuse what the workers solved meanwhile.");
+  scheduleDraw("map", drawMap);
+  flutter.worker.postMessage({ type: "load", token, source });
+}
+
+/** A structural benchmark (the blade starts at the axis, `uniform-beam`): a neutral note, no set-up. */
+function noAerodynamics() {
+  const text = "This case is a structural benchmark with no aerodynamic model (its blade starts at the rotation axis, " +
+    "where the momentum theory and the strips do not apply), so there is no flutter solution: see its natural frequencies and Campbell diagram below.";
+  ui.flutterProgressBox.hidden = true;
+  ui.flutterOnset.textContent = "Flutter: does not apply — a structural benchmark without aerodynamics.";
+  ui.flutterOnset.className = "onset na";
+  ui.speedValue.textContent = "–";
+  ui.speed.setAttribute("aria-valuetext", "operating point: does not apply");
+  ui.mapProgressText.textContent = "No tailoring map: the case has no aerodynamic model.";
+  probe.flutter.note = text;
+  flutterMessage("No aerodynamics in this case", text);
+  scheduleDraw("map", drawMap);
+}
+
+function onWorkerMessage(m) {
+  if (m.token !== flutter.token) return; // an older case
+  switch (m.type) {
+    case "progress": {
+      ui.flutterProgress.value = m.progress;
+      probe.flutter.progress = m.progress;
+      const n = flutter.info.line.length, done = Math.round(m.progress * n);
+      ui.flutterProgressText.textContent = `Setting up: ${done} of ${n} operating points (${(m.ms / 1000).toFixed(1)} s)…`;
+      busy("table", `flutter set-up ${Math.round(100 * m.progress)} %`);
+      break;
+    }
+    case "ready":
+      busy("table", null);
+      flutter.ready = true;
+      flutter.sigmas = m.sigmas;
+      probe.flutter.tableMs = m.tableMs;
+      probe.flutter.ready = true;
+      ui.flutterProgress.value = 1;
+      ui.flutterProgressText.textContent = `${flutter.info.line.length} operating points × ${m.sigmas.length} phases set up in ${(m.tableMs / 1000).toFixed(2)} s${m.reused ? " (aerodynamics kept from the previous case)" : ""}.`;
+      ui.phase.disabled = flutter.info.blades <= 1;
+      ui.speed.disabled = false;
+      setPhaseLabel();
+      flutter.map.start = performance.now();
+      requestSolve(state.fiber, true);
+      break;
+    case "solution": {
+      const sent = flutter.inFlight;
+      flutter.inFlight = null;
+      probe.flutter.lastSolveMs = m.ms;
+      if (flutter.pending != null) {          // the slider moved on: this result is stale
+        probe.flutter.droppedCount += 1;
+        pumpFlutter();
+        break;
+      }
+      flutter.solution = m.solution;
+      flutter.message = null;
+      setAllSigmaModes(m.solution);
+      probe.flutter.onset = m.solution.onset;
+      probe.flutter.warnings = m.solution.warnings.length;
+      ui.flutterError.hidden = true;
+      showOnset();
+      showWarnings();
+      showValidity();
+      scheduleFlutterDraw(() => {
+        probe.flutter.fiberDeg = m.fiber;
+        probe.flutter.solveCount += 1;
+        if (sent) probe.flutter.lastRoundTripMs = performance.now() - sent.sent;
+      });
+      ui.flutterProgressText.textContent = ui.flutterProgressText.textContent.replace(/ · solv.*$/, "") +
+        ` · solve at Λ_F = ${m.fiber}°: ${m.ms.toFixed(0)} ms`;
+      pumpFlutter();
+      break;
+    }
+    case "rowResult": {
+      flutter.inFlight = null;
+      flutter.map.rows.push(m.row);
+      probe.map.rows = flutter.map.rows.length;
+      probe.map.rowMs = m.ms;
+      const n = MAP_FIBERS.length, done = flutter.map.rows.length;
+      ui.mapProgress.value = done / n;
+      ui.mapProgressText.textContent = `Tailoring map: ${done} of ${n} fibre angles (one p-k solve each, ${m.ms.toFixed(0)} ms)` + (done === n ? "." : "…");
+      if (done === n) {
+        probe.map.done = true;
+        probe.map.totalMs = performance.now() - flutter.map.start;
+        busy("map", null);
+        ui.mapProgressText.textContent += ` Done in ${(probe.map.totalMs / 1000).toFixed(1)} s.`;
+      } else busy("map", `tailoring map ${done}/${n}`);
+      scheduleDraw("map", drawMap);
+      pumpFlutter();
+      break;
+    }
+    case "error":
+      if (m.stage === "row") {
+        flutter.inFlight = null;
+        flutter.map.next = MAP_FIBERS.length; // stop the map
+        busy("map", null);
+        ui.mapProgressText.textContent = `Tailoring map stopped: ${m.message}`;
+        pumpFlutter();
+        break;
+      }
+      if (m.stage === "solve") flutter.inFlight = null;
+      busy("table", null);
+      flutterError(`Flutter ${m.stage === "table" ? "set-up" : m.stage} failed: ${m.message}`);
+      ui.flutterOnset.textContent = "Flutter onset: not available (see the message below).";
+      ui.flutterOnset.className = "onset na";
+      if (m.stage !== "solve") { ui.flutterProgressBox.hidden = true; ui.mapProgressText.textContent = "No tailoring map: " + m.message; }
+      flutterMessage(m.stage === "solve" ? "No flutter solution at this fibre sweep" : "No flutter solution for this case", m.message);
+      if (m.stage === "solve") pumpFlutter();
+      break;
+  }
+}
+
+/** Send the next job: a waiting solve first, else the next tailoring-map row. */
+function pumpFlutter() {
+  if (!flutter.ready || flutter.inFlight) return;
+  if (flutter.pending != null) {
+    const fiber = flutter.pending;
+    flutter.pending = null;
+    const seq = ++flutter.seq;
+    flutter.inFlight = { kind: "solve", seq, fiber, sent: performance.now() };
+    flutter.requested = fiber;
+    flutter.worker.postMessage({ type: "solve", token: flutter.token, seq, fiber });
+    ui.flutterProgressText.textContent = ui.flutterProgressText.textContent.replace(/ · solv.*$/, "") + ` · solving at Λ_F = ${fiber}°…`;
+    return;
+  }
+  const map = flutter.map;
+  if (flutter.solution && flutter.info.rotating && state.info?.has_material && map.next < MAP_FIBERS.length) {
+    const fiber = MAP_FIBERS[map.next++];
+    const seq = ++flutter.seq;
+    flutter.inFlight = { kind: "row", seq, fiber, sent: performance.now() };
+    flutter.worker.postMessage({ type: "row", token: flutter.token, seq, fiber });
+  }
+}
+
+/** Ask for the solution at `fiber`: at most one job runs; only the newest waiting fibre is kept. */
+export function requestSolve(fiber, force = false) {
+  if (!flutter.ready) return;
+  if (flutter.inFlight?.kind === "solve" && flutter.inFlight.fiber === fiber && !force) { flutter.pending = null; return; }
+  if (!force && !flutter.inFlight && fiber === flutter.requested && flutter.solution) return;
+  flutter.pending = fiber;
+  if (flutter.inFlight) {
+    ui.flutterProgressText.textContent = ui.flutterProgressText.textContent.replace(/ · solv.*$/, "") +
+      ` · solving at Λ_F = ${flutter.inFlight.fiber}°, then ${fiber}°…`;
+  }
+  pumpFlutter();
+}
+
+/** Phase index for the plots: n, or −1 for "least stable". */
+export function phaseIndex() {
+  const v = Number(ui.phase.value), b = Number(ui.phase.max);
+  return v >= b ? -1 : v;
+}
+
+export function setPhaseLabel() {
+  const n = phaseIndex(), b = Math.max(1, flutter.info?.blades ?? 1);
+  const text = n < 0 ? "least stable" : `${(360 * n / b).toFixed(1).replace(/\.0$/, "")}° (n = ${n})`;
+  ui.phaseValue.textContent = text;
+  ui.phase.setAttribute("aria-valuetext", n < 0 ? "interblade phase: least stable" : `interblade phase ${text.replace("°", " degrees")}`);
+  probe.flutter.phase = n;
+}
+
+export function setSpeedLabel() {
+  const p = flutter.info?.line[Number(ui.speed.value)];
+  if (!p) { ui.speedValue.textContent = "–"; return; }
+  const parts = [`M ${p.mach.toFixed(3)}`];
+  if (flutter.info.rotating) parts.push(fmtRotor(p.rpm));
+  parts.push(`${p.speed_m_s.toFixed(1)} m/s`);
+  ui.speedValue.textContent = parts.join(" · ");
+  ui.speed.setAttribute("aria-valuetext", `operating point: flight Mach ${p.mach.toFixed(3)}, ${flutter.info.rotating ? fmtRotor(p.rpm) + ", " : ""}${p.speed_m_s.toFixed(1)} metres per second`);
+}
+
+export function xAxis() {
+  return radio("x-axis") || "mach";
+}

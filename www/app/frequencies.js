@@ -1,0 +1,79 @@
+// Natural frequencies: the fibre sweep and the Campbell diagram (or the modes at rest), computed in
+// the studies worker and drawn by the core.
+import { CAMPBELL_STEPS, FIBER_FROM, FIBER_STEP, FIBER_TO, pf, state, ui } from "./state.js";
+import { probe } from "./probe.js";
+import { busy, showError, updateStatus } from "./page.js";
+import { chan } from "./workers.js";
+import { plotted } from "./draw-queue.js";
+import { units } from "./units.js";
+
+export async function computeSweep() {
+  state.sweep = null;
+  state.timing.sweep = null;
+  if (!state.info.has_material) return true;
+  busy("sweep", "fibre sweep…");
+  const r = await chan.sweep("fiber_sweep", [state.source, FIBER_FROM, FIBER_TO, FIBER_STEP, state.rpm]);
+  busy("sweep", null);
+  if (!r) return false;
+  if (r.error) { showError(r.error, "Computation failed"); return false; }
+  state.sweep = r.result;
+  state.timing.sweep = probe.sweepComputeMs = probe.lastComputeMs = r.ms;
+  probe.computeCount += 1;
+  return true;
+}
+
+export async function computeCampbell(steps = CAMPBELL_STEPS) {
+  const fiber = state.fiber;
+  state.campbellWant = steps;
+  const r = state.info.rotating
+    ? await chan.campbell("campbell", [state.source, fiber, state.campbellRpmMax, steps])
+    : await chan.campbell("modes_at", [state.source, fiber, 0]);
+  if (!r) return false;
+  if (r.error) { showError(r.error, "Computation failed"); return false; }
+  state.campbellSteps = steps;
+  if (state.info.rotating) { state.campbell = r.result; state.modes = null; } else { state.modes = r.result; state.campbell = null; }
+  state.timing.campbell = probe.campbellComputeMs = probe.lastComputeMs = r.ms;
+  probe.computeCount += 1;
+  return true;
+}
+
+// ---- draw (wasm draw calls) ---------------------------------------------------------------------
+
+function timedDraw(fn) {
+  const t0 = performance.now();
+  fn();
+  state.timing.draw = probe.drawMs = performance.now() - t0;
+  probe.drawCount += 1;
+  updateStatus();
+}
+
+export function drawFiber() {
+  timedDraw(() => {
+    if (state.sweep) {
+      pf.draw_fiber_sweep(ui.fiberPlot.id, state.sweep, state.fiber, units);
+      plotted(ui.fiberPlot.id, state.sweep.points.flatMap((p) => [p.fiber_deg, ...p.frequencies_hz]));
+    } else if (state.info) {
+      pf.draw_message(ui.fiberPlot.id, "Fibre sweep does not apply",
+        `The case “${state.info.name}” gives its section properties directly (no blade.material), ` +
+        "so its stiffness does not depend on a fibre angle. Choose the sr3 preset for fibre tailoring.");
+    }
+    probe.fiberDrawCount += 1;
+  });
+}
+
+/** The rotor speed marked in the Campbell diagram, at which its modes are named: that of the fibre plot and the mode shapes. */
+export const campbellMarker = () => (state.info?.has_material ? state.rpm : NaN);
+
+export function drawCampbell() {
+  timedDraw(() => {
+    if (state.campbell) {
+      pf.draw_campbell(ui.campbellPlot.id, state.campbell, campbellMarker(), units);
+      plotted(ui.campbellPlot.id, [...state.campbell.rpm, ...state.campbell.frequencies_hz.flat()]);
+    } else if (state.modes) {
+      pf.draw_modes(ui.campbellPlot.id, state.modes, "Natural frequencies at rest (fixed wing: no Campbell diagram)", units);
+      plotted(ui.campbellPlot.id, state.modes.modes.map((m) => m.frequency_hz));
+    }
+    probe.campbellSpeeds = state.campbell ? state.campbell.rpm.length : null;
+    probe.campbellDrawCount += 1;
+  });
+}

@@ -1,0 +1,87 @@
+// Hover read-outs and clicks on the plots (the plot area of a canvas from `plot_coords`).
+import { message, pf, ui } from "./state.js";
+import { probe } from "./probe.js";
+import { unitLabels, units } from "./units.js";
+import { flutter, flutterError, phaseIndex, xAxis } from "./flutter.js";
+import { allSigmaMode, onPhaseInput, onSpeedInput } from "./flutter-plots.js";
+import { mapCell } from "./tailoring-map.js";
+import { FLUTTER_VIEW } from "./exports.js";
+
+/** Plot coordinates of a mouse event on canvas `c` (null outside its plot area). */
+export function plotPoint(c, e) {
+  let k;
+  try { k = pf.plot_coords(c.id); } catch { k = []; }
+  if (k.length !== 8) return null;
+  const rect = c.getBoundingClientRect();
+  const px = (e.clientX - rect.left) * c.width / rect.width, py = (e.clientY - rect.top) * c.height / rect.height;
+  const [l, r, t, b, x0, x1, y0, y1] = k;
+  if (px < l || px > r || py < t || py > b) return null;
+  return { x: x0 + (px - l) / (r - l) * (x1 - x0), y: y1 - (py - t) / (b - t) * (y1 - y0), pxPerX: (r - l) / (x1 - x0), pxPerY: (b - t) / (y1 - y0) };
+}
+
+/** The core's reading of a pointer on a flutter plot: the nearest drawn point and operating point (`flutter_nearest`). */
+function flutterPointer(c, pt) {
+  const sol = flutter.solution;
+  if (!sol || !FLUTTER_VIEW[c.id] || !pt) return null;
+  try {
+    return pf.flutter_nearest(sol, { view: FLUTTER_VIEW[c.id], phase: phaseIndex(), mode: allSigmaMode(), x_axis: xAxis(),
+      speed_index: Number(ui.speed.value), x: pt.x, y: pt.y, px_per_x: pt.pxPerX, px_per_y: pt.pxPerY }, units);
+  } catch (e) { flutterError(`Reading the plot failed: ${message(e)}`); return null; }
+}
+
+/** A click on a flutter plot: the operating point nearest the abscissa (the σ plot: the nearest σ). */
+export function flutterClick(c, e) {
+  const a = flutterPointer(c, plotPoint(c, e));
+  if (!a) return;
+  if (c.id === "flutter-phase-plot") {
+    const b = Math.max(1, flutter.info?.blades ?? 1);
+    if (ui.phase.disabled || !a.nearest) return;
+    ui.phase.value = String(Math.round(a.nearest.sigma_deg * b / 360) % b);
+    onPhaseInput();
+    return;
+  }
+  if (a.speed_index_at == null || ui.speed.disabled) return;
+  ui.speed.value = String(a.speed_index_at);
+  onSpeedInput();
+}
+
+/** Hover text of a flutter plot: the nearest curve's mode, σ, abscissa and value. */
+function flutterHoverText(c, pt) {
+  const a = flutterPointer(c, pt), n = a?.nearest;
+  if (!n) return null;
+  probe.lastNearest = { id: c.id, ...n };
+  const L = unitLabels, f = (v) => (Math.abs(v) >= 100 ? v.toFixed(0) : Math.abs(v) >= 1 ? v.toFixed(2) : v.toPrecision(3));
+  const p = flutter.info.line[n.speed_index];
+  const where = c.id === "flutter-phase-plot" ? `at M ${p.mach.toFixed(3)}`
+    : xAxis() === "mach" ? `M ${n.x.toFixed(3)}` : xAxis() === "speed" ? `V ${n.x.toFixed(1)} m/s` : `${f(n.x)} ${L.rotor}`;
+  const sym = c.id === "flutter-frequency-plot" ? L.frequency_symbol : L.damping_symbol;
+  const b = Math.max(1, flutter.info.blades);
+  return `mode ${n.mode} (${n.label})${b > 1 ? ` · σ ${n.sigma_deg.toFixed(1).replace(/\.0$/, "")}°` : ""} · ${where} · ${sym} ${f(n.value)}${n.converged ? "" : " (not converged)"}` +
+    (c.id === "flutter-phase-plot" ? " · click: set σ" : " · click: set the operating point");
+}
+export function hover(c, e) {
+  const pt = plotPoint(c, e);
+  if (!pt) { ui.tooltip.hidden = true; return; }
+  const { x, y } = pt;
+  const f = (v) => (Math.abs(v) >= 100 ? v.toFixed(0) : Math.abs(v) >= 1 ? v.toFixed(2) : v.toPrecision(3));
+  let text;
+  if (c.id === "tailoring-plot") {
+    const { fib, j, row } = mapCell(x, y);
+    if (fib == null || !row || row.sigma_deg[j] == null) { text = fib == null ? "" : `Λ_F = ${fib}°: pending`; }
+    else { const m = row.onset_mach[j]; text = `Λ_F = ${fib}°, σ = ${row.sigma_deg[j]}°: ${m == null ? "no flutter in the range" : `onset M ${m.toFixed(3)} (mode ${row.onset_mode?.[j]})`} · click: set Λ_F and σ`; }
+  } else if (FLUTTER_VIEW[c.id] && flutter.solution) {
+    text = flutterHoverText(c, pt);
+  } else {
+    const L = unitLabels, rotor = L.rotor_symbol;
+    const xl = { "fiber-plot": "Λ_F [deg]", "campbell-plot": rotor, "flutter-phase-plot": "σ [deg]", "section-plot": "σ [deg]" }[c.id] ??
+      (xAxis() === "mach" ? "M" : xAxis() === "speed" ? "V [m/s]" : rotor);
+    const yl = c.id === "section-plot" ? "coefficient" : c.id === "flutter-damping-plot" || c.id === "flutter-phase-plot" ? L.damping_symbol : L.frequency_symbol;
+    text = `${xl} ${f(x)} · ${yl} ${f(y)}`;
+  }
+  if (!text) { ui.tooltip.hidden = true; return; }
+  ui.tooltip.textContent = text;
+  ui.tooltip.hidden = false;
+  ui.tooltip.style.left = `${e.pageX + 12}px`;
+  ui.tooltip.style.top = `${e.pageY + 12}px`;
+  probe.lastHover = text;
+}

@@ -1,0 +1,44 @@
+// The Model panel: the aerodynamic pitch and the air (docs/method/strip-theory.md, atmosphere.md).
+// The core applies the choices (`apply_model`, Case::with_model).
+import { state, ui } from "./state.js";
+import { loadCase } from "./case.js";
+
+/** The panel's choices as the core's ModelSetting. */
+function panelModel() {
+  const kind = ui.mAir.value;
+  const air = kind === "altitude" ? { kind, altitude_m: Number(ui.mAltitude.value) }
+    : kind === "wind_tunnel" ? { kind, total_pressure_pa: Number(ui.mP0.value), total_temperature_k: Number(ui.mT0.value) }
+    : { kind: "fixed", air_density: Number(ui.mRho.value), speed_of_sound: Number(ui.mA.value) };
+  return { aero_pitch: ui.mPitch.value, air };
+}
+
+function showModelFields() {
+  ui.mFixed.hidden = ui.mAir.value !== "fixed";
+  ui.mAlt.hidden = ui.mAir.value !== "altitude";
+  ui.mTunnel.hidden = ui.mAir.value !== "wind_tunnel";
+}
+
+/** Show the loaded case's own choices; choices the user made in the panel stay as they are typed. */
+export function setModelPanel(info) {
+  // A fixed wing flies in fixed air: only ρ and a apply.
+  for (const o of ui.mAir.options) o.disabled = !info.rotating && o.value !== "fixed";
+  if (!state.model) showModel(info.model);
+}
+
+/** Put a ModelSetting into the panel's controls. */
+export function showModel(m) {
+  const a = m.air;
+  ui.mPitch.value = m.aero_pitch;
+  if (!a) return; // the case's own air
+  ui.mAir.value = a.kind;
+  if (a.kind === "fixed") { ui.mRho.value = String(a.air_density); ui.mA.value = String(a.speed_of_sound); }
+  if (a.kind === "altitude") ui.mAltitude.value = String(a.altitude_m);
+  if (a.kind === "wind_tunnel") { ui.mP0.value = String(a.total_pressure_pa); ui.mT0.value = String(a.total_temperature_k); }
+  showModelFields();
+}
+
+export function onModelChange() {
+  showModelFields();
+  state.model = panelModel();
+  loadCase(state.base);
+}

@@ -1,0 +1,60 @@
+// Page-wide read-outs: the error box, the status line, the busy indicator in the header line, and
+// canvas sizing.
+import { CAMPBELL_STEPS, PRESETS, message, state, ui } from "./state.js";
+import { probe } from "./probe.js";
+
+export function showError(e, context) {
+  const text = (context ? context + ": " : "") + message(e);
+  ui.error.textContent = text;
+  ui.error.hidden = false;
+  probe.lastError = text;
+  probe.errorCount += 1;
+}
+
+export function clearError() {
+  ui.error.hidden = true;
+  ui.error.textContent = "";
+  ui.caseError.hidden = true;
+}
+
+/** A round axis limit at or above x (display only). */
+export function niceCeil(x) {
+  if (!(x > 0)) return 1;
+  const p = Math.pow(10, Math.floor(Math.log10(x)));
+  for (const m of [1, 1.2, 1.5, 2, 2.5, 3, 4, 5, 6, 8, 10]) if (m * p >= x * 0.999) return m * p;
+  return 10 * p;
+}
+
+export function sizeCanvas(c) {
+  const dpr = Math.min(window.devicePixelRatio || 1, 3);
+  const w = Math.max(1, Math.round(c.clientWidth * dpr));
+  const h = Math.max(1, Math.round(c.clientHeight * dpr));
+  if (c.width !== w || c.height !== h) { c.width = w; c.height = h; }
+}
+
+export function caseLabel() {
+  const name = state.info?.name || "custom";
+  return PRESETS.includes(state.base) ? name : `${name} (custom case)`;
+}
+
+export function updateStatus() {
+  const t = state.timing, parts = [`Case ${caseLabel()}`];
+  const ms = (x) => (x == null ? "–" : `${x.toFixed(1)} ms`);
+  if (state.info?.has_material) parts.push(`fibre sweep (${state.sweep?.points.length ?? 0} points): ${ms(t.sweep)}`);
+  if (state.info?.rotating) {
+    const preview = state.campbellSteps < CAMPBELL_STEPS ? ", preview" : "";
+    parts.push(`Campbell (${state.campbell?.rpm.length ?? 0} speeds${preview}): ${ms(t.campbell)}`);
+  } else parts.push(`modes at rest: ${ms(t.campbell)}`);
+  parts.push(`draw: ${ms(t.draw)} (computed in a Web Worker)`);
+  ui.status.textContent = parts.join(" · ");
+}
+
+// ---- busy indicator ------------------------------------------------------------------------------
+
+const busyJobs = new Map();
+export function busy(key, text) {
+  if (text) busyJobs.set(key, text); else busyJobs.delete(key);
+  const list = [...busyJobs.values()];
+  ui.busy.hidden = list.length === 0;
+  ui.busyText.textContent = list.join(" · ");
+}

@@ -1,0 +1,26 @@
+// The test probe `window.__propflutter`: timings, counters and the last plotted numbers, read by
+// the browser test (tests/browser/page.test.mjs). Its functions are added in www/main.js.
+import { MAP_FIBERS } from "./state.js";
+
+// State read by the browser test (tests/browser/page.test.mjs).
+export const probe = (window.__propflutter = {
+  ready: false, busy: false, preset: null, fiberDeg: null,
+  lastComputeMs: null, sweepComputeMs: null, campbellComputeMs: null, drawMs: null,
+  drawCount: 0, fiberDrawCount: 0, campbellDrawCount: 0, computeCount: 0, campbellSpeeds: null,
+  lastError: null, errorCount: 0, longestDrawMs: 0, drawTimes: {}, lastDrawTimes: {},
+  // Flutter (worker): table build and solve times [ms] as measured in the worker, the round trip
+  // slider move → solution drawn, and the redraw after a phase-slider move (no recompute).
+  flutter: {
+    ready: false, progress: 0, tableMs: null, lastSolveMs: null, lastRoundTripMs: null, lastDrawMs: null,
+    phaseRedrawMs: null, speedRedrawMs: null, solveCount: 0, droppedCount: 0, drawCount: 0,
+    fiberDeg: null, phase: null, onset: null, warnings: 0, error: null, validityWarnings: 0,
+    note: null, // the neutral note of a case without aerodynamics (no flutter set-up)
+  },
+  map: { rows: 0, of: MAP_FIBERS.length, done: false, rowMs: null, totalMs: null, drawCount: 0 },
+  shapes: { fiberDeg: null, drawCount: 0, ms: null, couplings: null, frames: 0 },
+  teaching: { liftMs: null, sectionMs: null, liftDrawCount: 0, sectionDrawCount: 0, error: null },
+  supersededCount: 0,
+  /** The numbers of the last data drawn on each canvas (for the NaN check of the browser test). */
+  plotted: {},
+  cascadeBench: null,
+});

@@ -1,0 +1,47 @@
+// Mode shapes (paper Fig. 14) and their animation.
+import { MODE_COUNT, pf, state, ui } from "./state.js";
+import { probe } from "./probe.js";
+import { chan } from "./workers.js";
+import { drawQueue, plotted, scheduleDraw } from "./draw-queue.js";
+import { fmtRotor, units } from "./units.js";
+
+export async function computeShapes() {
+  if (!state.info) return;
+  const fiber = state.fiber, rpm = state.rpm;
+  const r = await chan.shapes("mode_shapes", [state.source, fiber, rpm, MODE_COUNT]);
+  if (!r) return;
+  if (r.error) { ui.shapesNote.textContent = `Mode shapes: ${r.error}`; return; }
+  state.shapes = r.result;
+  probe.shapes.ms = r.ms;
+  ui.shapesNote.textContent = `Mode shapes at Λ_F = ${r.result.fiber_deg}°, ${fmtRotor(r.result.rpm)}: computed in ${r.ms.toFixed(0)} ms. Coupling: ` +
+    r.result.modes.map((m, i) => `mode ${i + 1} (${m.label}) ${m.coupling.toExponential(2)}`).join(", ") + ".";
+  scheduleDraw("shapes", () => { drawShapes(anim.on ? anim.scale : 1); probe.shapes.fiberDeg = fiber; });
+}
+
+export function drawShapes(scale) {
+  if (!state.shapes) return;
+  pf.draw_mode_shapes(ui.shapesPlot.id, state.shapes, scale, units);
+  plotted(ui.shapesPlot.id, [...state.shapes.radius, ...state.shapes.modes.flatMap((m) => [...m.lead, ...m.flap, ...m.torsion, ...m.elongation, m.coupling])]);
+  probe.shapes.couplings = state.shapes.modes.map((m) => m.coupling);
+  probe.shapes.drawCount += 1;
+}
+
+// Animation: the shapes scaled by sin ωt (ω slowed down to one cycle per 1.6 s for the eye), drawn
+// on the main thread at most every 40 ms.
+export const anim = { on: false, frame: 0, last: 0, scale: 1 };
+function animate(t) {
+  anim.frame = 0;
+  if (!anim.on) return;
+  if (t - anim.last >= 40 && state.shapes && !drawQueue.size) {
+    anim.last = t;
+    anim.scale = Math.sin(2 * Math.PI * t / 1600);
+    drawShapes(anim.scale);
+    probe.shapes.frames += 1;
+  }
+  anim.frame = requestAnimationFrame(animate);
+}
+export function setAnimation(on) {
+  anim.on = on;
+  if (on && !anim.frame) anim.frame = requestAnimationFrame(animate);
+  if (!on) { if (anim.frame) cancelAnimationFrame(anim.frame); anim.frame = 0; anim.scale = 1; scheduleDraw("shapes", () => drawShapes(1)); }
+}

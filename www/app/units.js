@@ -1,0 +1,79 @@
+// Display units (rotor speed, frequency, damping): the core converts and writes the unit texts
+// (`unit_labels`, `rotor_text`, …); the page passes `units` with every drawing call.
+import { $, pf, state, ui } from "./state.js";
+import { probe } from "./probe.js";
+import { niceCeil, showError } from "./page.js";
+import { scheduleDraw } from "./draw-queue.js";
+import { drawCampbell, drawFiber } from "./frequencies.js";
+import { radio, updateHash } from "./url-state.js";
+import { flutter, setSpeedLabel } from "./flutter.js";
+import { scheduleFlutterDraw } from "./flutter-plots.js";
+import { showOnset } from "./flutter-readout.js";
+import { drawShapes } from "./shapes.js";
+
+/** Captions that name units: rebuilt from the core's unit texts (`unit_labels`) whenever the units change. */
+const CAPTIONS = {
+  "fiber-caption": (L) => `Natural frequencies [${L.frequency}] of the modes against fibre sweep [deg] (paper Fig. 5); the vertical line marks the slider value.`,
+  "campbell-caption": (L) => state.info && !state.info.rotating
+    ? `A fixed wing does not rotate: its natural frequencies [${L.frequency}] at rest, by mode number.`
+    : `Campbell diagram at the slider's fibre sweep: frequencies [${L.frequency}] against rotor speed [${L.rotor}], with engine-order lines ${L.engine_order} (1P, 2P, …).`,
+  "flutter-frequency-caption": (L) => `Frequencies ${L.frequency_of_root} of the modes along the operating line (paper Figs. 7, 10, 12); a grey × marks a p-k root that did not converge (see the warnings).`,
+  "flutter-damping-caption": (L) => `${L.damping_caption}; the red dot marks the flutter onset (Figs. 8, 11, 13); a grey × marks a p-k root that did not converge.`,
+  "flutter-allsigma-caption": (L) => `${L.damping_caption} of the chosen mode against the abscissa, one curve per interblade phase σ (paper Figs. 12–13); the red dot marks the mode's onset. Its CSV is the mode's V-g/V-f table (flight speed, damping, frequency per σ).`,
+  "flutter-phase-caption": (L) => `${L.damping_caption} against interblade phase σ [deg] at the chosen operating point (Fig. 9); red rings mark unstable roots, a grey × a p-k root that did not converge.`,
+  "rpm-label": (L) => `Rotor speed of fibre plot and mode shapes [${L.rotor}]`,
+};
+
+// ---- units ----------------------------------------------------------------------------------------------
+
+export const units = { rotor: "rpm", freq: "hz", damp: "re_p" };
+export function applyUnits() {
+  units.rotor = radio("u-rotor") || "rpm";
+  units.freq = radio("u-freq") || "hz";
+  units.damp = radio("u-damp") || "re_p";
+  try { unitLabels = pf.unit_labels(units); } catch (e) { showError(e, "Units"); }
+  const rl = document.querySelector("input[name=x-axis][value=rpm]")?.parentElement;
+  if (rl) rl.lastChild.textContent = " " + unitLabels.rotor_symbol;
+  updateCaptions();
+  showRpmBox();
+}
+/** The core's unit texts of the units in force (`unit_labels`). */
+export let unitLabels = null;
+export function updateCaptions() {
+  if (!unitLabels) return;
+  for (const [id, text] of Object.entries(CAPTIONS)) { const el = $(id); if (el) el.textContent = text(unitLabels); }
+}
+/** The rotor-speed box in the display unit (the state keeps rpm; the core converts). */
+export function showRpmBox() {
+  if (!unitLabels || !state.info) return;
+  const shown = pf.rotor_display(state.rpm, units), top = pf.rotor_display(state.info.rpm_max, units);
+  ui.rpm.value = String(units.rotor === "rpm" ? Math.round(shown) : Number(shown.toFixed(1)));
+  ui.rpm.step = String(niceCeil(top / 50) || 1);
+  ui.rpm.setAttribute("aria-valuetext", fmtRotor(state.rpm));
+  showRpmNote();
+}
+
+/** Warn when the rotor speed of the fibre plot lies off the case's operating line (rpm_min … rpm_max). */
+export function showRpmNote() {
+  const note = $("rpm-note"), info = state.info;
+  const off = info && info.rotating && info.has_material && info.aerodynamics !== false
+    ? (state.rpm > info.rpm_max + 0.5 ? "above" : state.rpm < info.rpm_min - 0.5 ? "below" : null) : null;
+  probe.rpmOffLine = off;
+  note.hidden = !off;
+  note.className = off ? "note rpm-note out" : "note rpm-note";
+  note.textContent = off ? `Off the operating line: ${fmtRotor(state.rpm)} is ${off} its ${fmtRotor(off === "above" ? info.rpm_max : info.rpm_min)} ` +
+    `(the line runs ${fmtRotor(info.rpm_min).replace(/ (rpm|rad\/s)$/, "")} … ${fmtRotor(info.rpm_max)}); the fibre plot and the mode shapes are at a speed the propeller does not fly.` : "";
+}
+export const fmtRotor = (rpm) => pf.rotor_text(rpm, units);
+export const fmtFreq = (hz) => pf.frequency_text(hz, units);
+
+export function onUnitsChange() {
+  applyUnits();
+  if (flutter.solution) { showOnset(); }
+  setSpeedLabel();
+  scheduleFlutterDraw();
+  scheduleDraw("shapes", () => drawShapes(1));
+  scheduleDraw("fiber", drawFiber);
+  scheduleDraw("campbell", drawCampbell);
+  updateHash();
+}

@@ -1,0 +1,120 @@
+// The workers (www/worker.js, module workers): the studies worker with its coalescing channels, and
+// the flutter pool that splits each solve and map row by interblade phase over one worker per core.
+import { pf } from "./state.js";
+import { probe } from "./probe.js";
+import { showError } from "./page.js";
+
+const WORKER_URL = new URL("../worker.js", import.meta.url);
+const calls = new Map(); // id → resolve
+let callId = 0;
+let studiesWorker = null;
+
+export function startStudiesWorker() {
+  studiesWorker = new Worker(WORKER_URL, { type: "module" });
+  studiesWorker.onmessage = (e) => {
+    const m = e.data, done = calls.get(m.id);
+    if (!done) return;
+    calls.delete(m.id);
+    done(m.type === "result" ? { result: m.result, ms: m.ms } : { error: m.message });
+  };
+  studiesWorker.onerror = (e) => {
+    const text = `the compute worker failed: ${e.message || "script error"}`;
+    for (const done of calls.values()) done({ error: text });
+    calls.clear();
+    showError(text);
+    e.preventDefault();
+  };
+}
+
+/** Call the wasm function `fn` in the studies worker: resolves to {result, ms} or {error}. */
+export function call(fn, args) {
+  return new Promise((resolve) => {
+    const id = ++callId;
+    calls.set(id, resolve);
+    studiesWorker.postMessage({ type: "call", id, fn, args });
+  });
+}
+
+/**
+ * A coalescing channel: at most one call in flight; while it runs only the newest request waits.
+ * A superseded request (or the reply to one) resolves to null and is dropped by the caller.
+ */
+function channel() {
+  const ch = { busy: false, next: null, gen: 0 };
+  const pump = () => {
+    if (ch.busy || !ch.next) return;
+    const job = ch.next;
+    ch.next = null;
+    ch.busy = true;
+    call(job.fn, job.args).then((r) => {
+      ch.busy = false;
+      if (job.gen === ch.gen) job.resolve(r); else { probe.supersededCount += 1; job.resolve(null); }
+      pump();
+    });
+  };
+  return (fn, args) => new Promise((resolve) => {
+    const gen = ++ch.gen;
+    if (ch.next) { probe.supersededCount += 1; ch.next.resolve(null); }
+    ch.next = { fn, args, resolve, gen };
+    pump();
+  });
+}
+export const chan = { info: channel(), sweep: channel(), campbell: channel(), shapes: channel(), lift: channel(), section: channel() };
+
+/**
+ * The flutter workers as one: every solve and map row is split by interblade phase over the
+ * workers (each holds its own wasm FlutterSession) and the parts are joined by the core
+ * (`merge_flutter_solutions`, `merge_tailoring_rows`) before `onWorkerMessage` sees them; a worker
+ * that fails reports to `onFailure` (a text).
+ */
+export function flutterPool(n, onWorkerMessage, onFailure) {
+  const workers = Array.from({ length: n }, () => {
+    const w = new Worker(WORKER_URL, { type: "module" });
+    w.onmessage = (e) => collect(e.data);
+    w.onerror = (e) => { onFailure(`a flutter worker failed: ${e.message || "script error"}`); e.preventDefault(); };
+    return w;
+  });
+  const jobs = new Map(); // key → {parts, waiting, ms}
+  let phases = null;      // phase indices per worker (set when the workers are ready)
+  const key = (m) => `${m.type === "ready" ? "load" : m.type === "rowResult" ? "row" : m.type === "solution" ? "solve" : m.type}:${m.token}:${m.seq ?? ""}`;
+  function collect(m) {
+    if (m.type === "progress") { onWorkerMessage(m); return; }
+    if (m.type === "error") {
+      const k = `${m.stage === "row" ? "row" : m.stage === "solve" ? "solve" : "load"}:${m.token}:${m.seq ?? ""}`;
+      if (jobs.has(k)) { jobs.delete(k); onWorkerMessage(m); }
+      return;
+    }
+    const k = key(m), job = jobs.get(k);
+    if (!job) return;
+    job.parts.push(m);
+    job.ms = Math.max(job.ms, m.ms ?? m.tableMs ?? 0);
+    if (job.parts.length < job.expected) return;
+    jobs.delete(k);
+    const first = job.parts[0];
+    try {
+      if (m.type === "ready") {
+        const b = first.sigmas.length;
+        phases = workers.map((_, w) => Array.from({ length: b }, (_, i) => i).filter((i) => i % workers.length === w));
+        onWorkerMessage({ ...first, tableMs: job.ms });
+      } else if (m.type === "solution") {
+        onWorkerMessage({ ...first, ms: job.ms, solution: pf.merge_flutter_solutions(job.parts.map((p) => p.solution)) });
+      } else if (m.type === "rowResult") {
+        onWorkerMessage({ ...first, ms: job.ms, row: pf.merge_tailoring_rows(job.parts.map((p) => p.row)) });
+      }
+    } catch (e) {
+      onWorkerMessage({ type: "error", token: first.token, seq: first.seq, stage: m.type === "rowResult" ? "row" : "solve", message: String(e?.message ?? e) });
+    }
+  }
+  return {
+    count: n,
+    postMessage(msg) {
+      const split = (msg.type === "solve" || msg.type === "row") && phases;
+      // A worker without a share (more workers than phases) gets no message.
+      const targets = workers.map((w, i) => [w, split ? { ...msg, phases: phases[i] } : msg]).filter(([, m]) => !m.phases || m.phases.length > 0);
+      if (msg.type === "solve" || msg.type === "row" || msg.type === "load") {
+        jobs.set(`${msg.type}:${msg.token}:${msg.seq ?? ""}`, { parts: [], ms: 0, expected: targets.length });
+      }
+      for (const [w, m] of targets) w.postMessage(m);
+    },
+  };
+}
