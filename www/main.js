@@ -38,7 +38,7 @@ import { fillMaterialList, wireDesignForm } from "./app/design-form.js";
 import { onUnitsChange } from "./app/units.js";
 import { flutter, startFlutterWorker } from "./app/flutter.js";
 import { drawFlutterPlot, onPhaseInput, onSpeedInput, redrawFlutter } from "./app/flutter-plots.js";
-import { mapClick } from "./app/tailoring-map.js";
+import { addMapOverlay, mapClick } from "./app/tailoring-map.js";
 import { setAnimation } from "./app/shapes.js";
 import { wireTeaching } from "./app/teaching.js";
 import { addPlotTools, bundle, csvOf, wireExports } from "./app/exports.js";
@@ -93,6 +93,7 @@ async function main() {
 
   ALL_CANVASES().forEach(sizeCanvas);
   addPlotTools();
+  addMapOverlay();
   setTitleReserve();
   startStudiesWorker();
   startFlutterWorker();

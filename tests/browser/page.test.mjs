@@ -231,6 +231,22 @@ test("tailoring map: computed row by row in the worker with a moving progress ba
   assert.equal(await page.locator("#fiber").inputValue(), "40");
   assert.equal(await page.locator("#phase").inputValue(), "2");
   await page.waitForFunction((n) => window.__propflutter.flutter.solveCount > n && window.__propflutter.flutter.fiberDeg === 40, solves, { timeout: 60_000 });
+  // The cursor (that cell's frame) is on the transparent canvas stacked over the map, the map's size and place.
+  await page.waitForFunction(() => window.__propflutter.idle());
+  await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => setTimeout(r, 0))));
+  const cursor = await page.evaluate(([i, j]) => {
+    const c = document.getElementById("tailoring-plot"), o = c.parentElement.querySelector("canvas.map-cursor");
+    const a = c.getBoundingClientRect(), b = o.getBoundingClientRect();
+    const [l, r, t, bt, x0, x1, y0, y1] = window.__propflutter.plotCoords("tailoring-plot");
+    const px = (x) => Math.round(l + (x - x0) / (x1 - x0) * (r - l)), y = Math.round(t + (y1 - j) / (y1 - y0) * (bt - t));
+    const alpha = (x) => o.getContext("2d").getImageData(x, y, 1, 1).data[3];
+    return { place: [a.x - b.x, a.y - b.y, a.width - b.width, a.height - b.height], size: [o.width - c.width, o.height - c.height],
+      edge: alpha(px(i - 0.5)), centre: alpha(px(i)), events: getComputedStyle(o).pointerEvents };
+  }, [13, 2]);
+  assert.ok(cursor.place.every((d) => Math.abs(d) < 0.5), `the cursor canvas is not over the map (${cursor.place})`);
+  assert.deepEqual(cursor.size, [0, 0], "the cursor canvas has not the map's pixel size");
+  assert.ok(cursor.edge > 0 && cursor.centre === 0, `no cursor frame around the clicked cell (edge alpha ${cursor.edge}, centre ${cursor.centre})`);
+  assert.equal(cursor.events, "none", "the cursor canvas takes the pointer");
   await setInput("phase", 8, ["input"]);
   console.log(`tailoring map: ${m.rows} fibre angles × 8 σ in ${ms(m.totalMs)} (last row ${ms(m.rowMs)}), progress seen at ${[...seen].join(", ")} rows`);
 });
@@ -792,6 +808,11 @@ test("dragging any slider never blocks the main thread for 50 ms or more (longta
     worst = Math.max(worst, longest);
     report.push(`${id}: ${lt.length} long tasks, longest ${longest.toFixed(0)} ms`);
     assert.ok(after.drawCount + after.flutter.drawCount + after.teaching.liftDrawCount > before.drawCount + before.flutter.drawCount + before.teaching.liftDrawCount, `dragging ${id} redrew nothing`);
+    // The fibre and phase sliders move the map's cursor (an overlay) and never redraw the map itself.
+    if ((id === "fiber" || id === "phase") && before.map.done) {
+      assert.equal(after.map.drawCount, before.map.drawCount, `dragging ${id} redrew the tailoring map`);
+      assert.ok(after.map.cursorDrawCount > before.map.cursorDrawCount, `dragging ${id} did not move the map's cursor`);
+    }
     assert.ok(longest < 50, `dragging #${id}: a main-thread task of ${longest.toFixed(0)} ms`);
   }
   const p = await probe();

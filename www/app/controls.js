@@ -8,7 +8,7 @@ import { updateHash } from "./url-state.js";
 import { fmtRotor, showRpmNote, units } from "./units.js";
 import { requestSolve } from "./flutter.js";
 import { scheduleFlutterDraw } from "./flutter-plots.js";
-import { drawMap } from "./tailoring-map.js";
+import { drawMap, requestMapCursor } from "./tailoring-map.js";
 import { computeShapes, drawShapes } from "./shapes.js";
 import { drawLift, drawSection } from "./teaching.js";
 
@@ -39,7 +39,7 @@ async function updateFiber(steps) {
   state.campbellWant = steps;
   requestSolve(v);                         // the flutter solution, in the flutter worker
   scheduleDraw("fiber", drawFiber);        // the fibre curve does not change: only its marker moves
-  scheduleDraw("map", drawMap);
+  requestMapCursor();                      // the map does not change: only its cursor moves
   computeShapes();
   updateHash();
   const ok = await computeCampbell(steps); // the Campbell diagram depends on the fibre sweep
@@ -74,7 +74,7 @@ export function applyPresentation() {
   const f = ui.big.checked ? PRESENTATION : 1;
   pf.set_presentation(f);
   document.documentElement.classList.toggle("big", f > 1);
-  probe.presentation = f;
+  state.presentation = probe.presentation = f;
 }
 /** Narrow screens show the PNG/CSV buttons above each canvas (style.css), so titles need not clear them. */
 const PHONE = window.matchMedia("(max-width: 600px)");

@@ -6,7 +6,7 @@ import { campbellMarker, drawCampbell, drawFiber } from "./frequencies.js";
 import { fmtRotor, unitLabels, units } from "./units.js";
 import { flutter, phaseIndex, xAxis } from "./flutter.js";
 import { allSigmaMode, drawFlutterPlot } from "./flutter-plots.js";
-import { drawMap } from "./tailoring-map.js";
+import { drawMap, drawMapForExport } from "./tailoring-map.js";
 import { anim, drawShapes } from "./shapes.js";
 import { drawLift, drawSection, teaching } from "./teaching.js";
 import { hover } from "./hover.js";
@@ -155,6 +155,8 @@ const REDRAW = {
   "flutter-allsigma-plot": () => drawFlutterPlot(3),
   "tailoring-plot": () => drawMap(), "shapes-plot": () => drawShapes(anim.on ? anim.scale : 1), "lift-deficiency-plot": () => drawLift(), "section-plot": () => drawSection(),
 };
+/** What a PNG export draws where it differs from the screen's drawing: the map with its cursor (on screen an overlay). */
+const PNG_DRAW = { "tailoring-plot": () => drawMapForExport() };
 /** PNG exports are drawn at (at least) twice the on-screen CSS size, for slides. */
 const PNG_SCALE = 2;
 /** The PNG of canvas `c` at PNG_SCALE: drawn once at that size, snapshot, then drawn back. */
@@ -163,7 +165,7 @@ function pngOf(c) {
     const scale = Math.max(PNG_SCALE, window.devicePixelRatio || 1);
     c.width = Math.round(c.clientWidth * scale);
     c.height = Math.round(c.clientHeight * scale);
-    try { REDRAW[c.id](); } catch (e) { showError(e, "PNG export"); }
+    try { (PNG_DRAW[c.id] ?? REDRAW[c.id])(); } catch (e) { showError(e, "PNG export"); }
     c.toBlob((b) => resolve(b), "image/png"); // the bitmap is copied now (the encoding follows)
     sizeCanvas(c);
     try { REDRAW[c.id](); } catch (e) { showError(e, "Redraw"); }

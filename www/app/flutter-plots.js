@@ -5,7 +5,7 @@ import { plotted, scheduleDraw } from "./draw-queue.js";
 import { updateHash } from "./url-state.js";
 import { units } from "./units.js";
 import { flutter, flutterError, phaseIndex, setPhaseLabel, setSpeedLabel, xAxis } from "./flutter.js";
-import { drawMap } from "./tailoring-map.js";
+import { requestMapCursor } from "./tailoring-map.js";
 
 const FLUTTER_IDS = ["flutter-frequency-plot", "flutter-damping-plot", "flutter-phase-plot", "flutter-allsigma-plot"];
 /** The mode (1-based) of the all-σ view. */
@@ -64,7 +64,7 @@ export function redrawFlutter(what) {
     if (what === "phase") probe.flutter.phaseRedrawMs = t;
     if (what === "speed") probe.flutter.speedRedrawMs = t;
   });
-  if (what === "phase") scheduleDraw("map", drawMap);
+  if (what === "phase") requestMapCursor(); // the map does not change: only its cursor moves
   updateHash();
 }
 

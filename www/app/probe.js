@@ -16,7 +16,7 @@ export const probe = (window.__propflutter = {
     fiberDeg: null, phase: null, onset: null, warnings: 0, error: null, validityWarnings: 0,
     note: null, // the neutral note of a case without aerodynamics (no flutter set-up)
   },
-  map: { rows: 0, of: MAP_FIBERS.length, done: false, rowMs: null, totalMs: null, drawCount: 0 },
+  map: { rows: 0, of: MAP_FIBERS.length, done: false, rowMs: null, totalMs: null, drawCount: 0, cursorDrawCount: 0 },
   shapes: { fiberDeg: null, drawCount: 0, ms: null, couplings: null, frames: 0 },
   teaching: { liftMs: null, sectionMs: null, liftDrawCount: 0, sectionDrawCount: 0, error: null },
   supersededCount: 0,

@@ -67,6 +67,7 @@ export const state = {
   restore: null, // settings from the URL, applied when the case is loaded
   caseLink: null, // an edited case, compressed for the link (null for a preset)
   designBase: null, // the case (preset name or JSON) the Design form's factors apply to, once a what-if is applied
+  presentation: 1, // the projector mode's factor on the plots' texts, lines and margins (`set_presentation`)
 };
 
 export const message = (e) => (e instanceof Error ? e.message : String(e));
