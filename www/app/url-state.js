@@ -2,7 +2,7 @@
 // written at most every 150 ms and read back on load and on `hashchange`.
 import { PRESETS, message, state, ui } from "./state.js";
 import { showError } from "./page.js";
-import { applyPresentation } from "./controls.js";
+import { applyPresentation, onResize } from "./controls.js";
 import { applyUnits } from "./units.js";
 import { phaseIndex, xAxis } from "./flutter.js";
 
@@ -116,6 +116,7 @@ function modelFromHash(p, num) {
     : kind === "fixed" ? { kind, air_density: num("rho") ?? 1.225, speed_of_sound: num("a") ?? 340.3 } : null; // null: the case's own
   return { aero_pitch: pitch === "elastic_twist" ? "elastic_twist" : "section_rotation", air };
 }
+
 /** Settings of the URL that do not depend on the case (units, abscissa, teaching panel). */
 export function applyGlobalRestore(h) {
   if (h.rotor) setRadio("u-rotor", h.rotor);
@@ -129,6 +130,9 @@ export function applyGlobalRestore(h) {
   if (h.parts && [...ui.secParts.options].some((o) => o.value === h.parts)) ui.secParts.value = h.parts;
   ui.animate.checked = h.anim;
   ui.big.checked = h.big;
+  const was = state.presentation;
   applyPresentation();
+  // The projector mode widens the plots: size the canvases again (and redraw what is shown).
+  if (state.presentation !== was) onResize();
   applyUnits();
 }
