@@ -3,7 +3,8 @@
 // "flutter" worker per core (up to four) that holds the wasm FlutterSession of the current case,
 // solves the p-k problem (its share of the phases) for each fibre sweep asked for, solves the
 // coefficient panels those solves wanted while idle, and computes the tailoring map one row per
-// message (its share of the phases). No physics here and no drawing (plotters needs the DOM): the page draws the posted results on the main thread.
+// message (its share of the phases). No physics here and no drawing (plotters needs the DOM):
+// the page draws the posted results on the main thread.
 //
 // Messages in:  {type: "call", id, fn, args}         call pf[fn](...args) (an exported wasm function)
 //               {type: "load", token, source}        start a new flutter table (drops the old session)
