@@ -1091,7 +1091,9 @@ test("an invalid case shows the core's message in the error box, not an exceptio
   assert.equal(line, expected);
   // The old plots are marked stale, visibly, on every canvas.
   assert.equal((await probe()).stale, true);
-  assert.equal(await page.locator(".stale-badge:visible").count(), await page.locator("figure canvas").count());
+  // (one badge per plot: the plots are the role=img canvases; the map's cursor overlay is none)
+  assert.equal(await page.locator("figure canvas[role=img]").count(), 10);
+  assert.equal(await page.locator(".stale-badge:visible").count(), await page.locator("figure canvas[role=img]").count());
   assert.equal(await page.locator("figure:has(#flutter-damping-plot) .stale-badge").textContent(), "stale: showing the last valid case");
   // A missing comma (after the non-ASCII description): the core's line and column, selected in the editor.
   const lines = JSON.stringify({ ...bad, blade: { ...bad.blade, stations: bad.blade.stations.map((s) => ({ ...s, chord: 0.11 })) } }, null, 2).split("\n");
