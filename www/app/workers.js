@@ -90,19 +90,23 @@ export function flutterPool(n, onWorkerMessage, onFailure) {
     job.ms = Math.max(job.ms, m.ms ?? m.tableMs ?? 0);
     if (job.parts.length < job.expected) return;
     jobs.delete(k);
-    const first = job.parts[0];
+    // The join in its own task, after the one that received the last part (each a shorter main-thread task).
+    setTimeout(() => join(m.type, job), 0);
+  }
+  function join(type, { parts, ms }) {
+    const first = parts[0];
     try {
-      if (m.type === "ready") {
+      if (type === "ready") {
         const b = first.sigmas.length;
         phases = workers.map((_, w) => Array.from({ length: b }, (_, i) => i).filter((i) => i % workers.length === w));
-        onWorkerMessage({ ...first, tableMs: job.ms });
-      } else if (m.type === "solution") {
-        onWorkerMessage({ ...first, ms: job.ms, solution: pf.merge_flutter_solutions(job.parts.map((p) => p.solution)) });
-      } else if (m.type === "rowResult") {
-        onWorkerMessage({ ...first, ms: job.ms, row: pf.merge_tailoring_rows(job.parts.map((p) => p.row)) });
+        onWorkerMessage({ ...first, tableMs: ms });
+      } else if (type === "solution") {
+        onWorkerMessage({ ...first, ms, solution: pf.merge_flutter_solutions(parts.map((p) => p.solution)) });
+      } else if (type === "rowResult") {
+        onWorkerMessage({ ...first, ms, row: pf.merge_tailoring_rows(parts.map((p) => p.row)) });
       }
     } catch (e) {
-      onWorkerMessage({ type: "error", token: first.token, seq: first.seq, stage: m.type === "rowResult" ? "row" : "solve", message: String(e?.message ?? e) });
+      onWorkerMessage({ type: "error", token: first.token, seq: first.seq, stage: type === "rowResult" ? "row" : "solve", message: String(e?.message ?? e) });
     }
   }
   return {
