@@ -16,7 +16,6 @@ export function setFiberLabel(v) {
   ui.fiberValue.textContent = `${v}°`;
   ui.fiber.setAttribute("aria-valuetext", `fibre sweep ${v} degrees`);
 }
-// ---- events -------------------------------------------------------------------------------------
 
 // While dragging (`input`) a coarse Campbell preview; on release or a key press (`change`, which
 // follows its `input` synchronously) the full resolution. The worker calls are coalesced.

@@ -37,7 +37,7 @@ export async function computeCampbell(steps = CAMPBELL_STEPS) {
   return true;
 }
 
-// ---- draw (wasm draw calls) ---------------------------------------------------------------------
+// ---- drawing (wasm draw calls) ---------------------------------------------------------------
 
 function timedDraw(fn) {
   const t0 = performance.now();

@@ -24,8 +24,6 @@ const CAPTIONS = {
   "rpm-label": (L) => `Rotor speed of fibre plot and mode shapes [${L.rotor}]`,
 };
 
-// ---- units ----------------------------------------------------------------------------------------------
-
 export const units = { rotor: "rpm", freq: "hz", damp: "re_p" };
 export function applyUnits() {
   units.rotor = radio("u-rotor") || "rpm";
