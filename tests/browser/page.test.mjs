@@ -7,7 +7,7 @@
 import { test, before, after } from "node:test";
 import assert from "node:assert/strict";
 import { createServer } from "node:http";
-import { readFile, mkdir, stat, mkdtemp, rm } from "node:fs/promises";
+import { readFile, readdir, mkdir, stat, mkdtemp, rm } from "node:fs/promises";
 import { execFileSync } from "node:child_process";
 import { fileURLToPath, pathToFileURL } from "node:url";
 import os from "node:os";
@@ -231,6 +231,22 @@ test("tailoring map: computed row by row in the worker with a moving progress ba
   assert.equal(await page.locator("#fiber").inputValue(), "40");
   assert.equal(await page.locator("#phase").inputValue(), "2");
   await page.waitForFunction((n) => window.__propflutter.flutter.solveCount > n && window.__propflutter.flutter.fiberDeg === 40, solves, { timeout: 60_000 });
+  // The cursor (that cell's frame) is on the transparent canvas stacked over the map, the map's size and place.
+  await page.waitForFunction(() => window.__propflutter.idle());
+  await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => setTimeout(r, 0))));
+  const cursor = await page.evaluate(([i, j]) => {
+    const c = document.getElementById("tailoring-plot"), o = c.parentElement.querySelector("canvas.map-cursor");
+    const a = c.getBoundingClientRect(), b = o.getBoundingClientRect();
+    const [l, r, t, bt, x0, x1, y0, y1] = window.__propflutter.plotCoords("tailoring-plot");
+    const px = (x) => Math.round(l + (x - x0) / (x1 - x0) * (r - l)), y = Math.round(t + (y1 - j) / (y1 - y0) * (bt - t));
+    const alpha = (x) => o.getContext("2d").getImageData(x, y, 1, 1).data[3];
+    return { place: [a.x - b.x, a.y - b.y, a.width - b.width, a.height - b.height], size: [o.width - c.width, o.height - c.height],
+      edge: alpha(px(i - 0.5)), centre: alpha(px(i)), events: getComputedStyle(o).pointerEvents };
+  }, [13, 2]);
+  assert.ok(cursor.place.every((d) => Math.abs(d) < 0.5), `the cursor canvas is not over the map (${cursor.place})`);
+  assert.deepEqual(cursor.size, [0, 0], "the cursor canvas has not the map's pixel size");
+  assert.ok(cursor.edge > 0 && cursor.centre === 0, `no cursor frame around the clicked cell (edge alpha ${cursor.edge}, centre ${cursor.centre})`);
+  assert.equal(cursor.events, "none", "the cursor canvas takes the pointer");
   await setInput("phase", 8, ["input"]);
   console.log(`tailoring map: ${m.rows} fibre angles × 8 σ in ${ms(m.totalMs)} (last row ${ms(m.rowMs)}), progress seen at ${[...seen].join(", ")} rows`);
 });
@@ -792,6 +808,11 @@ test("dragging any slider never blocks the main thread for 50 ms or more (longta
     worst = Math.max(worst, longest);
     report.push(`${id}: ${lt.length} long tasks, longest ${longest.toFixed(0)} ms`);
     assert.ok(after.drawCount + after.flutter.drawCount + after.teaching.liftDrawCount > before.drawCount + before.flutter.drawCount + before.teaching.liftDrawCount, `dragging ${id} redrew nothing`);
+    // The fibre and phase sliders move the map's cursor (an overlay) and never redraw the map itself.
+    if ((id === "fiber" || id === "phase") && before.map.done) {
+      assert.equal(after.map.drawCount, before.map.drawCount, `dragging ${id} redrew the tailoring map`);
+      assert.ok(after.map.cursorDrawCount > before.map.cursorDrawCount, `dragging ${id} did not move the map's cursor`);
+    }
     assert.ok(longest < 50, `dragging #${id}: a main-thread task of ${longest.toFixed(0)} ms`);
   }
   const p = await probe();
@@ -1070,7 +1091,9 @@ test("an invalid case shows the core's message in the error box, not an exceptio
   assert.equal(line, expected);
   // The old plots are marked stale, visibly, on every canvas.
   assert.equal((await probe()).stale, true);
-  assert.equal(await page.locator(".stale-badge:visible").count(), await page.locator("figure canvas").count());
+  // (one badge per plot: the plots are the role=img canvases; the map's cursor overlay is none)
+  assert.equal(await page.locator("figure canvas[role=img]").count(), 10);
+  assert.equal(await page.locator(".stale-badge:visible").count(), await page.locator("figure canvas[role=img]").count());
   assert.equal(await page.locator("figure:has(#flutter-damping-plot) .stale-badge").textContent(), "stale: showing the last valid case");
   // A missing comma (after the non-ASCII description): the core's line and column, selected in the editor.
   const lines = JSON.stringify({ ...bad, blade: { ...bad.blade, stations: bad.blade.stations.map((s) => ({ ...s, chord: 0.11 })) } }, null, 2).split("\n");
@@ -1268,6 +1291,10 @@ test("deployment: the build-site.sh folder works from a sub-path; a missing modu
   execFileSync("bash", [path.join(root, "scripts", "build-site.sh"), "--no-build", dir], { stdio: "pipe" });
   for (const f of ["index.html", "README.md", "www/main.js", "www/worker.js", "www/style.css", "www/pkg/propflutter.js", "www/pkg/propflutter_bg.wasm",
     "presets/sr3.json", "presets/goland.json", "presets/uniform-beam.json"]) assert.ok((await stat(path.join(dir, f))).size > 0, `${f} missing in the site folder`);
+  // Every ES module of the page (www/app/*.js) is in the site.
+  const modules = (await readdir(path.join(root, "www", "app"))).filter((f) => f.endsWith(".js"));
+  assert.ok(modules.length > 10, `www/app holds ${modules.length} modules`);
+  for (const f of modules) assert.ok((await stat(path.join(dir, "www", "app", f))).size > 0, `www/app/${f} missing in the site folder`);
   const site = await serveRoot(dir, "/deep/sub/path/");
   const base = `http://127.0.0.1:${site.address().port}/deep/sub/path/`;
   try {
