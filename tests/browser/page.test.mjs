@@ -717,6 +717,14 @@ test("exports: PNG and CSV of a plot, JSON and CSV bundles, the case file", asyn
   const css = await page.evaluate(() => { const c = document.getElementById("flutter-damping-plot"); return [c.clientWidth, c.clientHeight, c.width]; });
   assert.deepEqual([head.readUInt32BE(16), head.readUInt32BE(20)], [2 * css[0], 2 * css[1]]);
   assert.equal(css[2], Math.round(css[0] * await page.evaluate(() => devicePixelRatio)), "the canvas was not drawn back at screen size");
+  // SVG: the same figure drawn again by the core as a vector document, with the plot's texts.
+  const svg = await got(() => page.locator("#flutter-damping-plot").locator("xpath=..").locator("button[data-export=svg]").click());
+  assert.equal(svg.name, `sr3-flutter-damping-plot-LF${fiber}-least-stable.svg`);
+  assert.match(svg.text, /^<svg[^>]* width="\d+" height="\d+"/);
+  const texts = await page.evaluate(() => window.__propflutter.plotTexts("flutter-damping-plot"));
+  for (const t of texts.slice(0, 3)) assert.ok(svg.text.includes(t.replace(/&/g, "&amp;").replace(/</g, "&lt;").replace(/>/g, "&gt;")), `“${t}” is not in the SVG`);
+  const svgs = await page.evaluate(() => [...document.querySelectorAll("button[data-export=svg]")].length);
+  assert.equal(svgs, 10, "one SVG button per plot");
   /** '#' comment lines and the table of a CSV. */
   const parse = (text) => { const lines = text.trimEnd().split("\n"); return { meta: lines.filter((l) => l.startsWith("#")), table: lines.filter((l) => !l.startsWith("#")) }; };
   /** At most 6 significant digits in every number of a table. */
@@ -1229,7 +1237,7 @@ test("design what-if form: units and ranges, the core applies the edit, the JSON
   // Every field shows its unit and the range the core accepts.
   const labels = await page.locator("#design-form > label").allTextContents();
   for (const l of labels.filter((x) => !/^Material/.test(x))) assert.match(l, /\[(–|deg)\]/, `no unit in “${l}”`);
-  assert.match(await page.locator("#d-mach-max-range").textContent(), /≤ 0\.\d{3} \(M₀cos Λ < 1 at every station\)/);
+  assert.match(await page.locator("#d-mach-max-range").textContent(), /< 1 \(solved whole up to 0\.\d{3}: M₀cos Λ < 1 at every station\)/);
   assert.match(await page.locator("#d-thick-range").textContent(), /≤ \d+\.\d\d \(t\/c ≤ 0\.5\)/);
   assert.match(await page.locator("#d-sweep-range").textContent(), /< \d+\.\d\d \(\|Λ\| < 80°\)/);
   assert.equal(await page.locator("#d-mach-max").inputValue(), String(orig.operating.mach_max));
@@ -1238,14 +1246,28 @@ test("design what-if form: units and ranges, the core applies the edit, the JSON
   assert.equal(await page.locator("#d-material option").count(), 6);
   assert.equal(await page.locator("#d-material").inputValue(), "graphite_epoxy");
   assert.match(await page.locator("#d-material-source").textContent(), /Yamane & Friedmann/);
-  // A Mach beyond the core's range: the error names the field, the field is marked, nothing loads.
-  const limit = Number((await page.locator("#d-mach-max-range").textContent()).match(/≤ (0\.\d+)/)[1]);
-  await page.locator("#d-mach-max").fill(String(Math.min(0.99, limit + 0.02)));
+  // A Mach beyond the subsonic limit: the case loads, the page says at once that the line is cut
+  // at its last subsonic point (naming operating.mach_max), and the operating line ends below the limit.
+  const limit = Number((await page.locator("#d-mach-max-range").textContent()).match(/up to (0\.\d+)/)[1]);
+  await page.locator("#d-mach-max").fill(String(Math.min(0.99, limit + 0.04)));
+  await page.locator("#d-apply").click();
+  await page.locator("#line-cut").waitFor({ state: "visible", timeout: 60_000 });
+  const cutText = await page.locator("#line-cut").textContent();
+  const cut = cutText.match(/operating\.mach_max: .*M₀cos Λ = 1\.\d{3} ≥ 1.*solved up to M (0\.\d{4}), (\d+) of its (\d+) points/);
+  assert.ok(cut, `the cut is not named: “${cutText}”`);
+  assert.ok(Number(cut[1]) <= limit + 1e-3 && Number(cut[2]) < Number(cut[3]), `the cut line ends at M ${cut[1]} (${cut[2]} of ${cut[3]} points), the limit is ${limit}`);
+  console.log(`design form: mach_max ${Math.min(0.99, limit + 0.04).toFixed(3)} beyond the subsonic limit ${limit}: ${cutText.slice(0, 240)}`);
+  await page.locator("#d-reset").click();
+  await settled("sr3");
+  assert.equal(await page.locator("#line-cut").isHidden(), true);
+  // A Mach the core refuses (not subsonic): the error names the field, the field is marked, nothing loads.
+  await page.locator("#design summary").evaluate((s) => { if (!s.parentElement.open) s.click(); });
+  await page.locator("#d-mach-max").fill("1");
   await page.locator("#d-apply").click();
   await page.locator("#design-error").waitFor({ state: "visible" });
   assert.match(await page.locator("#design-error").textContent(), /^Flight Mach, top of the line \(operating\.mach_max\): /);
   assert.equal(await page.locator("#d-mach-max").getAttribute("aria-invalid"), "true");
-  assert.equal((await probe()).preset, "sr3");
+  assert.equal(await page.locator("#line-cut").isHidden(), true);
   // A valid what-if: glass/epoxy, chord × 1.1, three fewer blades … written into the case.
   await page.locator("#d-mach-max").fill(String(orig.operating.mach_max));
   await page.selectOption("#d-material", "glass_epoxy");

@@ -41,6 +41,10 @@ export async function loadCase(base) {
   state.info = info;
   setModelPanel(info);
   setDesignForm(info);
+  // A line leaving the subsonic theory: said at once (the core's words, naming operating.mach_max).
+  const cut = document.getElementById("line-cut");
+  cut.hidden = !info.line_cut;
+  cut.textContent = info.line_cut ? `Line cut at its last subsonic point: ${info.line_cut}` : "";
   // An edited case goes into the link, compressed (the URL is written once it is ready).
   state.caseLink = null;
   showLinkNote();

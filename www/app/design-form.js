@@ -49,8 +49,9 @@ export function setDesignForm(info) {
   ui.dSweep.max = d.sweep_scale_max == null ? "" : String(Math.floor(d.sweep_scale_max * 100) / 100);
   $("d-sweep-range").textContent = d.sweep_scale_max == null ? "≥ 0 (no swept station)" : `0 … < ${(Math.floor(d.sweep_scale_max * 100) / 100).toFixed(2)} (|Λ| < 80°)`;
   const top = d.mach_max_limit;
-  if (top != null) ui.dMachMax.max = String(top);
-  $("d-mach-max-range").textContent = top == null ? "does not apply (fixed wing)" : `≥ the start, ≤ ${top.toFixed(3)} (M₀cos Λ < 1 at every station)`;
+  if (top != null) ui.dMachMax.max = "0.999";
+  $("d-mach-max-range").textContent = top == null ? "does not apply (fixed wing)"
+    : `≥ the start, < 1 (solved whole up to ${top.toFixed(3)}: M₀cos Λ < 1 at every station)`;
   ui.dMaterial.disabled = !d.material;
   if (d.material) {
     ui.dMaterial.value = d.material_key ?? CUSTOM;

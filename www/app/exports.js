@@ -80,7 +80,7 @@ function exportOf(id) {
       const mode = allSigmaMode(), t = pf.mode_vg_table(sol, mode, units);
       return {
         name: file(`LF${tag(sol.fiber_deg)}`, `mode${mode}`),
-        text: csv([...head, `fibre sweep Λ_F: ${sol.fiber_deg} deg`, `V-g/V-f table of mode ${mode} (${sol.labels[mode - 1]}) at every interblade phase σ`,
+        text: csv([...head, `fibre sweep Λ_F: ${sol.fiber_deg} deg`, `V-g/V-f table of mode ${mode} (${pf.flutter_mode_names(sol, Number(ui.speed.value))[mode - 1]}) at every interblade phase σ (named at the marked operating point)`,
           `units: Mach –, rotor speed ${L.rotor}, flight speed m/s, σ deg, ${L.damping_caption}, frequency ${L.frequency_of_root}`], t.columns, t.rows),
       };
     }
@@ -191,7 +191,16 @@ export function addPlotTools() {
       if (t == null) { showError("nothing to export yet", `CSV of ${name}`); return; }
       download(t.name, new Blob([t.text], { type: "text/csv" }));
     });
-    bar.append(png, cs);
+    const svg = document.createElement("button");
+    svg.type = "button"; svg.textContent = "SVG"; svg.dataset.export = "svg";
+    svg.setAttribute("aria-label", `Download ${name} as SVG (vector${c.id === "tailoring-plot" ? ", without the cursor" : ""})`);
+    svg.addEventListener("click", () => {
+      let text;
+      try { text = pf.plot_svg(c.id); } catch (e) { showError(e, `SVG of ${name}`); return; }
+      const name_ = exportOf(c.id)?.name.replace(/\.csv$/, ".svg") ?? `${caseName()}-${c.id}.svg`;
+      download(name_, new Blob([text], { type: "image/svg+xml" }));
+    });
+    bar.append(png, svg, cs);
     c.parentElement.insertBefore(bar, c);
     const stale = document.createElement("span");
     stale.className = "stale-badge";

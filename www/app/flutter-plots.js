@@ -11,11 +11,14 @@ const FLUTTER_IDS = ["flutter-frequency-plot", "flutter-damping-plot", "flutter-
 /** The mode (1-based) of the all-σ view. */
 export const allSigmaMode = () => Math.max(1, Number(ui.allSigmaMode.value) || 1);
 
-/** A new solution: the all-σ view's mode list (its labels), keeping the chosen mode. */
+/** A new solution or operating point: the all-σ view's mode list, each mode named as the plots
+ * name it at the marked operating point (the core's `flutter_mode_names`), keeping the chosen mode. */
 export function setAllSigmaModes(sol) {
   const keep = ui.allSigmaMode.value || String(sol.onset?.mode ?? 1);
-  ui.allSigmaMode.replaceChildren(...sol.labels.map((l, i) => new Option(`mode ${i + 1} (${l})`, String(i + 1))));
-  ui.allSigmaMode.value = Number(keep) <= sol.labels.length ? keep : "1";
+  let names = sol.labels;
+  try { names = pf.flutter_mode_names(sol, Number(ui.speed.value)); } catch (e) { flutterError(`Naming the modes failed: ${message(e)}`); }
+  ui.allSigmaMode.replaceChildren(...names.map((l, i) => new Option(`mode ${i + 1} (${l})`, String(i + 1))));
+  ui.allSigmaMode.value = Number(keep) <= names.length ? keep : "1";
   ui.allSigmaMode.disabled = false;
 }
 
@@ -69,4 +72,8 @@ export function redrawFlutter(what) {
 }
 
 export function onPhaseInput() { setPhaseLabel(); redrawFlutter("phase"); }
-export function onSpeedInput() { setSpeedLabel(); redrawFlutter("speed"); }
+export function onSpeedInput() {
+  setSpeedLabel();
+  if (flutter.solution) setAllSigmaModes(flutter.solution);
+  redrawFlutter("speed");
+}

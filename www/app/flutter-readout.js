@@ -1,5 +1,5 @@
 // The flutter read-outs: onset and unstable bands, p-k warnings, the validity check.
-import { ui } from "./state.js";
+import { pf, ui } from "./state.js";
 import { probe } from "./probe.js";
 import { fmtFreq, fmtRotor } from "./units.js";
 import { flutter } from "./flutter.js";
@@ -24,13 +24,14 @@ export function showOnset() {
   }
   const b = Math.max(1, flutter.info.blades);
   const n = Math.round(o.sigma_deg * b / 360) % b;
-  const label = sol.labels[o.mode - 1] ?? "?";
+  let label = sol.labels[o.mode - 1] ?? "?";
+  try { label = pf.flutter_mode_name_at(sol, o.mode, o.mach); } catch { /* the first point's name */ }
   const parts = [`M ${o.mach.toFixed(3)}`];
   if (flutter.info.rotating) parts.push(fmtRotor(o.rpm));
   parts.push(`V ${o.speed_m_s.toFixed(1)} m/s`, fmtFreq(o.frequency_hz), `mode ${o.mode} (${label})`);
   if (b > 1) parts.push(`σ = ${o.sigma_deg.toFixed(1).replace(/\.0$/, "")}° (n = ${n})`);
   ui.flutterOnset.textContent = `Flutter onset at Λ_F = ${sol.fiber_deg}°: ` + parts.join(" · ") +
-    (o.at_range_start ? " — already unstable at the start of the line" : "") + bandsText(sol) + modelText(sol);
+    (o.at_range_start ? " — already unstable at the start of the line" : "") + bandsText(sol) + "." + modelText(sol);
   ui.flutterOnset.className = "onset unstable";
 }
 
