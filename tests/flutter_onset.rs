@@ -104,3 +104,30 @@ fn the_onset_is_located_to_1e_4_in_flight_mach() {
     assert!((below.p[1] / (o.frequency_rad_s) - 1.0).abs() < 0.01, "not the onset's root: {} vs {} rad/s", below.p[1], o.frequency_rad_s);
     assert!(g(below.p) < 0.0 && g(above.p) > 0.0);
 }
+
+/// Nor on the fibre angle solved before it: a session's next line starts its steady states from
+/// the previous line's, so its p-k iterations start a little differently. At SR-3 Λ_F = 70°,
+/// σ = 45° the 1F root at M 0.5375 sits next to an acoustic cut-on, where the secant iteration
+/// alone failed after a solve at 60° (and the band M 0.524–0.539 was lost) but not on a fresh
+/// line; the bracketed search on f(ω) = Im p − ω (`pk.rs`) makes both the same fixed point.
+/// Every σ's onset and every root's convergence must agree, fresh and after 60°.
+#[test]
+fn the_onset_does_not_depend_on_the_fibre_angle_solved_before() {
+    let problem = preset("sr3").unwrap().to_problem().unwrap();
+    let fresh = FlutterSession::new(&problem).unwrap().solve(70.0).unwrap();
+    let session = FlutterSession::new(&problem).unwrap();
+    session.solve(60.0).unwrap();
+    let after = session.solve(70.0).unwrap();
+    for (a, b) in fresh.phases.iter().zip(&after.phases) {
+        match (a.onset, b.onset) {
+            (Some(x), Some(y)) => assert!((x.mach - y.mach).abs() <= 1e-4, "σ {}°: M {} fresh, {} after 60°", a.sigma_deg, x.mach, y.mach),
+            (None, None) => {}
+            (x, y) => panic!("σ {}°: onset {:?} fresh, {:?} after 60°", a.sigma_deg, x.map(|o| o.mach), y.map(|o| o.mach)),
+        }
+    }
+    let s45 = &fresh.phases[1];
+    assert_eq!(s45.sigma_deg, 45.0);
+    assert!(s45.onset.is_some_and(|o| (o.mach - 0.5237).abs() < 1e-3), "the σ 45° band: {:?}", s45.onset.map(|o| o.mach));
+    let unconverged = |s: &FlutterSolution| s.phases.iter().flat_map(|p| &p.speeds).flat_map(|v| &v.roots).filter(|r| !r.converged).count();
+    assert_eq!(unconverged(&fresh), unconverged(&after));
+}

@@ -225,5 +225,93 @@ pub fn pk_root_seeded(
             break;
         }
     }
-    last
+    match last {
+        Some(root) if !root.converged => Some(bracketed_root(k, d, aero, &root, reference, s).unwrap_or(root)),
+        other => other,
+    }
+}
+
+/// Where the iteration failed (next to an acoustic cut-on f(ω) = Im p(ω) − ω has a square-root
+/// cusp and the secant steps can cycle): the fixed point bracketed by a sign change of f found
+/// stepping out from the last iterate (±0.2 % … ±10 %), then located by Illinois regula falsi to
+/// the same tolerance; each evaluation follows the root best correlated with `reference`. None
+/// when no sign change is found or f jumps across it (a root switch, not a fixed point).
+fn bracketed_root(
+    k: &DMatrix<f64>,
+    d: &DMatrix<f64>,
+    aero: &dyn Fn(f64) -> DMatrix<Complex64>,
+    failed: &PkRoot,
+    reference: &DVector<Complex64>,
+    s: &PkSettings,
+) -> Option<PkRoot> {
+    let m = k.nrows();
+    let mut evaluations = 0;
+    let mut eval = |omega: f64| -> Option<(f64, Complex64, DVector<Complex64>)> {
+        evaluations += 1;
+        let a = aero(omega);
+        let w = omega.abs().max(1e-9);
+        let st = state_matrix(k, d, &a, omega);
+        let kp = DMatrix::from_fn(m, m, |i, j| k[(i, j)] + a[(i, j)].re);
+        let dp = DMatrix::from_fn(m, m, |i, j| Complex64::new(d[(i, j)] + a[(i, j)].im / w, 0.0));
+        let mut candidates: Vec<Complex64> = eigenvalues_upper(&st)?.into_iter().filter(|p| p.im > 0.0).collect();
+        candidates.sort_by(|a, b| (a.im - omega).abs().total_cmp(&(b.im - omega).abs()));
+        candidates.truncate(3);
+        let (_, p, v) = candidates
+            .into_iter()
+            .filter_map(|p| quadratic_eigenvector(&kp, &dp, p).map(|v| (correlation(reference, &v), p, v)))
+            .max_by(|x, y| x.0.total_cmp(&y.0))?;
+        Some((p.im - omega, p, v))
+    };
+    let centre = failed.p.im.abs().max(1e-6);
+    let (f0, p0, v0) = eval(centre)?;
+    if f0.abs() <= s.tolerance * centre {
+        return Some(PkRoot { p: p0, vector: v0, converged: true, iterations: failed.iterations + evaluations, slope: failed.slope });
+    }
+    // Step out on both sides until f changes sign between two neighbouring samples.
+    let mut bracket = None;
+    let (mut lo_prev, mut hi_prev) = ((centre, f0), (centre, f0));
+    for delta in [0.002, 0.005, 0.01, 0.02, 0.05, 0.1] {
+        let lo = centre * (1.0 - delta);
+        let (fl, _, _) = eval(lo)?;
+        if fl.signum() != lo_prev.1.signum() {
+            bracket = Some(((lo, fl), lo_prev));
+            break;
+        }
+        lo_prev = (lo, fl);
+        let hi = centre * (1.0 + delta);
+        let (fh, _, _) = eval(hi)?;
+        if fh.signum() != hi_prev.1.signum() {
+            bracket = Some((hi_prev, (hi, fh)));
+            break;
+        }
+        hi_prev = (hi, fh);
+    }
+    let ((mut a, mut fa), (mut b, mut fb)) = bracket?;
+    // Illinois: halve the retained end's value when the same end is kept twice.
+    let mut side = 0i8;
+    for _ in 0..60 {
+        let c = (a * fb - b * fa) / (fb - fa);
+        let (fc, p, v) = eval(c)?;
+        if fc.abs() <= s.tolerance * c.abs() {
+            let slope = (fb - fa) / (b - a);
+            return Some(PkRoot { p, vector: v, converged: true, iterations: failed.iterations + evaluations, slope: slope.is_finite().then_some(slope) });
+        }
+        if (b - a).abs() <= s.tolerance * c.abs() {
+            return None; // f changes sign without a zero: the followed root switched
+        }
+        if fc.signum() == fa.signum() {
+            (a, fa) = (c, fc);
+            if side == -1 {
+                fb *= 0.5;
+            }
+            side = -1;
+        } else {
+            (b, fb) = (c, fc);
+            if side == 1 {
+                fa *= 0.5;
+            }
+            side = 1;
+        }
+    }
+    None
 }
