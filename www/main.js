@@ -33,7 +33,7 @@ import { drawIdle, scheduleDraw } from "./app/draw-queue.js";
 import { loadCase } from "./app/case.js";
 import { onBigChange, onFiberChange, onFiberInput, onResize, onRpmChange, setTitleReserve } from "./app/controls.js";
 import { applyGlobalRestore, readHash, sourceOfHash, updateHash } from "./app/url-state.js";
-import { onModelChange, showModel } from "./app/model-panel.js";
+import { showModel, wireModelPanel } from "./app/model-panel.js";
 import { fillMaterialList, wireDesignForm } from "./app/design-form.js";
 import { onUnitsChange } from "./app/units.js";
 import { flutter, startFlutterWorker } from "./app/flutter.js";
@@ -102,8 +102,8 @@ async function main() {
   if (ui.animate.checked) setAnimation(true);
 
   ui.preset.addEventListener("change", () => { if (ui.preset.value) { state.model = null; state.designBase = null; loadCase(ui.preset.value); } });
-  wireDesignForm();
-  for (const el of [ui.mPitch, ui.mAir, ui.mRho, ui.mA, ui.mAltitude, ui.mP0, ui.mT0]) el.addEventListener("change", onModelChange);
+  wireDesignForm(loadCase);
+  wireModelPanel(loadCase);
   ui.fiber.addEventListener("input", onFiberInput);
   ui.fiber.addEventListener("change", onFiberChange);
   ui.rpm.addEventListener("change", onRpmChange);

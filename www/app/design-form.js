@@ -1,9 +1,9 @@
 // The design what-if form: the core applies the edit (`apply_design`, Case::with_design), as it
-// does the Model panel's choices.
+// does the Model panel's choices; the edited case loads through the `loadCase` that www/main.js
+// passes to `wireDesignForm` (case.js sits above this module).
 import { $, PRESETS, pf, state, ui } from "./state.js";
 import { probe } from "./probe.js";
 import { call } from "./workers.js";
-import { loadCase } from "./case.js";
 
 /** The form's number inputs: id → [key of the core's DesignEdit, what the field is called]. */
 const DESIGN_FIELDS = {
@@ -13,6 +13,8 @@ const DESIGN_FIELDS = {
 };
 const CUSTOM = "custom";
 let materials = [];
+/** case.js `loadCase`, set by `wireDesignForm`. @type {(base: string) => Promise<boolean>} */
+let loadCase = async () => false;
 const shortNum = (v) => String(Number(Number(v).toPrecision(6)));
 
 export function fillMaterialList() {
@@ -143,8 +145,12 @@ async function onDesignReset() {
   if (await loadCase(base)) ui.preset.value = PRESETS.includes(base) ? base : "";
 }
 
-/** The form's controls: the material choice, Apply and Back. */
-export function wireDesignForm() {
+/**
+ * The form's controls: the material choice, Apply and Back.
+ * @param {(base: string) => Promise<boolean>} load  case.js `loadCase` (passed in by www/main.js)
+ */
+export function wireDesignForm(load) {
+  loadCase = load;
   ui.designForm.addEventListener("submit", onDesignApply);
   ui.dMaterial.addEventListener("change", () => {
     const m = materials.find((x) => x.key === ui.dMaterial.value);

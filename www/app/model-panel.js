@@ -1,7 +1,7 @@
 // The Model panel: the aerodynamic pitch and the air (docs/method/strip-theory.md, atmosphere.md).
-// The core applies the choices (`apply_model`, Case::with_model).
+// The core applies the choices (`apply_model`, Case::with_model). A change reloads the case through
+// the `loadCase` that www/main.js passes to `wireModelPanel` (case.js sits above this module).
 import { state, ui } from "./state.js";
-import { loadCase } from "./case.js";
 
 /** The panel's choices as the core's ModelSetting. */
 function panelModel() {
@@ -37,8 +37,15 @@ export function showModel(m) {
   showModelFields();
 }
 
-export function onModelChange() {
-  showModelFields();
-  state.model = panelModel();
-  loadCase(state.base);
+/**
+ * The panel's controls: a change of the pitch model or the air reloads the case with the new choices.
+ * @param {(base: string) => Promise<boolean>} loadCase  case.js `loadCase` (passed in by www/main.js)
+ */
+export function wireModelPanel(loadCase) {
+  const onModelChange = () => {
+    showModelFields();
+    state.model = panelModel();
+    loadCase(state.base);
+  };
+  for (const el of [ui.mPitch, ui.mAir, ui.mRho, ui.mA, ui.mAltitude, ui.mP0, ui.mT0]) el.addEventListener("change", onModelChange);
 }
