@@ -1,13 +1,14 @@
-// The fibre slider, the rotor-speed box, the projector mode and resizing.
+// The fibre slider, the rotor-speed box, the unit choices, the projector mode and resizing.
 import { ALL_CANVASES, CAMPBELL_STEPS, CAMPBELL_STEPS_DRAG, pf, state, ui } from "./state.js";
 import { probe } from "./probe.js";
 import { caseLabel, clearError, showError, sizeCanvas } from "./page.js";
 import { drawsSettled, scheduleDraw } from "./draw-queue.js";
 import { computeCampbell, computeSweep, drawCampbell, drawFiber } from "./frequencies.js";
 import { updateHash } from "./url-state.js";
-import { fmtRotor, showRpmNote, units } from "./units.js";
-import { requestSolve } from "./flutter.js";
+import { applyUnits, fmtRotor, showRpmNote, units } from "./units.js";
+import { flutter, requestSolve, setSpeedLabel } from "./flutter.js";
 import { scheduleFlutterDraw } from "./flutter-plots.js";
+import { showOnset } from "./flutter-readout.js";
 import { drawMap, requestMapCursor } from "./tailoring-map.js";
 import { computeShapes, drawShapes } from "./shapes.js";
 import { drawLift, drawSection } from "./teaching.js";
@@ -65,6 +66,18 @@ export async function onRpmChange() {
   await drawsSettled();
   probe.busy = false;
   if (ok) clearError();
+}
+
+/** A unit radio changed: the captions, read-outs and every plot that shows a unit, in the new units. */
+export function onUnitsChange() {
+  applyUnits();
+  if (flutter.solution) { showOnset(); }
+  setSpeedLabel();
+  scheduleFlutterDraw();
+  scheduleDraw("shapes", () => drawShapes(1));
+  scheduleDraw("fiber", drawFiber);
+  scheduleDraw("campbell", drawCampbell);
+  updateHash();
 }
 
 /** The projector mode's factor on the plots' texts, lines and margins (`set_presentation`). */

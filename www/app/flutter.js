@@ -1,12 +1,11 @@
 // Flutter along the operating line: the flutter workers compute (set-up, p-k solutions, tailoring
 // map rows), this module schedules their jobs (a waiting solve first, then the next map row) and
 // keeps the last solution; the phase and operating-point sliders.
-import { FLUTTER_WORKERS, MAP_FIBERS, state, ui } from "./state.js";
+import { FLUTTER_WORKERS, MAP_FIBERS, radio, state, ui } from "./state.js";
 import { probe } from "./probe.js";
 import { busy } from "./page.js";
 import { flutterPool } from "./workers.js";
 import { scheduleDraw } from "./draw-queue.js";
-import { radio } from "./url-state.js";
 import { fmtRotor } from "./units.js";
 import { scheduleFlutterDraw, setAllSigmaModes } from "./flutter-plots.js";
 import { showOnset, showValidity, showWarnings } from "./flutter-readout.js";

@@ -1,5 +1,6 @@
 // The shared state of the page: the wasm module once loaded (`pf`), the page's constants, its
-// elements (`ui`) and what is loaded (`state`). Imports nothing, so every module can import it.
+// elements (`ui`; `$` and `radio` read them) and what is loaded (`state`). Imports nothing, so every
+// module can import it.
 
 /** The wasm module www/pkg/propflutter.js once loaded (`setWasm`). */
 export let pf = null;
@@ -22,6 +23,8 @@ export const FLUTTER_WORKERS = Math.max(1, Math.min(navigator.hardwareConcurrenc
 export const MODE_COUNT = 4;
 
 export const $ = (id) => document.getElementById(id);
+/** The value of the checked radio button of group `name` (undefined if none). */
+export const radio = (name) => document.querySelector(`input[name=${name}]:checked`)?.value;
 export const ui = {
   preset: $("preset"), fiber: $("fiber"), fiberValue: $("fiber-value"), fiberNote: $("fiber-note"),
   rpm: $("rpm"), description: $("description"), error: $("error"), status: $("status"),

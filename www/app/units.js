@@ -1,15 +1,8 @@
 // Display units (rotor speed, frequency, damping): the core converts and writes the unit texts
 // (`unit_labels`, `rotor_text`, …); the page passes `units` with every drawing call.
-import { $, pf, state, ui } from "./state.js";
+import { $, pf, radio, state, ui } from "./state.js";
 import { probe } from "./probe.js";
 import { niceCeil, showError } from "./page.js";
-import { scheduleDraw } from "./draw-queue.js";
-import { drawCampbell, drawFiber } from "./frequencies.js";
-import { radio, updateHash } from "./url-state.js";
-import { flutter, setSpeedLabel } from "./flutter.js";
-import { scheduleFlutterDraw } from "./flutter-plots.js";
-import { showOnset } from "./flutter-readout.js";
-import { drawShapes } from "./shapes.js";
 
 /** Captions that name units: rebuilt from the core's unit texts (`unit_labels`) whenever the units change. */
 const CAPTIONS = {
@@ -64,14 +57,3 @@ export function showRpmNote() {
 }
 export const fmtRotor = (rpm) => pf.rotor_text(rpm, units);
 export const fmtFreq = (hz) => pf.frequency_text(hz, units);
-
-export function onUnitsChange() {
-  applyUnits();
-  if (flutter.solution) { showOnset(); }
-  setSpeedLabel();
-  scheduleFlutterDraw();
-  scheduleDraw("shapes", () => drawShapes(1));
-  scheduleDraw("fiber", drawFiber);
-  scheduleDraw("campbell", drawCampbell);
-  updateHash();
-}

@@ -1,12 +1,11 @@
 // The view in the URL hash (preset or compressed edited case, sliders, units, teaching panel, …),
 // written at most every 150 ms and read back on load and on `hashchange`.
-import { PRESETS, message, state, ui } from "./state.js";
+import { PRESETS, message, radio, state, ui } from "./state.js";
 import { showError } from "./page.js";
 import { applyPresentation, onResize } from "./controls.js";
 import { applyUnits } from "./units.js";
 import { phaseIndex, xAxis } from "./flutter.js";
 
-export const radio = (name) => document.querySelector(`input[name=${name}]:checked`)?.value;
 const setRadio = (name, v) => { const r = document.querySelector(`input[name=${name}][value="${CSS.escape(v)}"]`); if (r && !r.disabled) r.checked = true; };
 
 // Written at most every 150 ms (browsers throttle history.replaceState when a slider calls it at 60 Hz).
