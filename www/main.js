@@ -35,7 +35,8 @@ import { onBigChange, onFiberChange, onFiberInput, onResize, onRpmChange, onUnit
 import { applyGlobalRestore, readHash, sourceOfHash, updateHash } from "./app/url-state.js";
 import { showModel, wireModelPanel } from "./app/model-panel.js";
 import { fillMaterialList, wireDesignForm } from "./app/design-form.js";
-import { flutter, startFlutterWorker } from "./app/flutter.js";
+import { flutter } from "./app/flutter-state.js";
+import { startFlutterWorker } from "./app/flutter.js";
 import { drawFlutterPlot, onPhaseInput, onSpeedInput, redrawFlutter } from "./app/flutter-plots.js";
 import { addMapOverlay, mapClick } from "./app/tailoring-map.js";
 import { setAnimation } from "./app/shapes.js";

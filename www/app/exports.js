@@ -4,7 +4,7 @@ import { $, ALL_CANVASES, FIBER_FROM, FIBER_STEP, FIBER_TO, MAP_FIBERS, PRESETS,
 import { caseLabel, showError, sizeCanvas } from "./page.js";
 import { campbellMarker, drawCampbell, drawFiber } from "./frequencies.js";
 import { fmtRotor, unitLabels, units } from "./units.js";
-import { flutter, phaseIndex, xAxis } from "./flutter.js";
+import { flutter, phaseIndex, xAxis } from "./flutter-state.js";
 import { allSigmaMode, drawFlutterPlot } from "./flutter-plots.js";
 import { drawMap, drawMapForExport } from "./tailoring-map.js";
 import { anim, drawShapes } from "./shapes.js";

@@ -4,7 +4,7 @@ import { probe } from "./probe.js";
 import { plotted, scheduleDraw } from "./draw-queue.js";
 import { updateHash } from "./url-state.js";
 import { units } from "./units.js";
-import { flutter, flutterError, phaseIndex, setPhaseLabel, setSpeedLabel, xAxis } from "./flutter.js";
+import { flutter, flutterError, phaseIndex, setPhaseLabel, setSpeedLabel, xAxis } from "./flutter-state.js";
 import { requestMapCursor } from "./tailoring-map.js";
 
 const FLUTTER_IDS = ["flutter-frequency-plot", "flutter-damping-plot", "flutter-phase-plot", "flutter-allsigma-plot"];

@@ -2,7 +2,7 @@
 import { pf, ui } from "./state.js";
 import { probe } from "./probe.js";
 import { fmtFreq, fmtRotor } from "./units.js";
-import { flutter } from "./flutter.js";
+import { flutter } from "./flutter-state.js";
 
 /** The choices in force, for the read-out (from the solution: the core names them). */
 function modelText(sol) {

@@ -1,33 +1,18 @@
 // Flutter along the operating line: the flutter workers compute (set-up, p-k solutions, tailoring
-// map rows), this module schedules their jobs (a waiting solve first, then the next map row) and
-// keeps the last solution; the phase and operating-point sliders.
-import { FLUTTER_WORKERS, MAP_FIBERS, radio, state, ui } from "./state.js";
+// map rows), this module schedules their jobs (a waiting solve first, then the next map row), puts
+// each result into flutter-state.js and has the plots and read-outs show it.
+import { FLUTTER_WORKERS, MAP_FIBERS, state, ui } from "./state.js";
 import { probe } from "./probe.js";
 import { busy } from "./page.js";
 import { flutterPool } from "./workers.js";
 import { scheduleDraw } from "./draw-queue.js";
-import { fmtRotor } from "./units.js";
+import { flutter, flutterError, setPhaseLabel, setSpeedLabel } from "./flutter-state.js";
 import { scheduleFlutterDraw, setAllSigmaModes } from "./flutter-plots.js";
 import { showOnset, showValidity, showWarnings } from "./flutter-readout.js";
 import { drawMap } from "./tailoring-map.js";
 
-export const flutter = {
-  worker: null, token: 0, info: null, ready: false, solution: null, sigmas: [],
-  inFlight: null,    // {kind: "solve"|"row", seq, fiber, sent} of the job the worker is running
-  pending: null,     // the newest fibre sweep asked for meanwhile (older ones are dropped)
-  seq: 0, requested: null, tableStart: 0, autoAxis: false, message: null,
-  map: { rows: [], next: 0, start: 0 },
-};
-
 export function startFlutterWorker() {
   flutter.worker = flutterPool(FLUTTER_WORKERS, onWorkerMessage, flutterError);
-}
-
-export function flutterError(text) {
-  ui.flutterError.textContent = text;
-  ui.flutterError.hidden = false;
-  probe.flutter.error = text;
-  console.warn("flutter:", text); // shown in the page, so a warning and not console.error
 }
 
 /** No solution to show: a note on the three flutter canvases (kept for redraws after a resize). */
@@ -222,32 +207,4 @@ export function requestSolve(fiber, force = false) {
       ` · solving at Λ_F = ${flutter.inFlight.fiber}°, then ${fiber}°…`;
   }
   pumpFlutter();
-}
-
-/** Phase index for the plots: n, or −1 for "least stable". */
-export function phaseIndex() {
-  const v = Number(ui.phase.value), b = Number(ui.phase.max);
-  return v >= b ? -1 : v;
-}
-
-export function setPhaseLabel() {
-  const n = phaseIndex(), b = Math.max(1, flutter.info?.blades ?? 1);
-  const text = n < 0 ? "least stable" : `${(360 * n / b).toFixed(1).replace(/\.0$/, "")}° (n = ${n})`;
-  ui.phaseValue.textContent = text;
-  ui.phase.setAttribute("aria-valuetext", n < 0 ? "interblade phase: least stable" : `interblade phase ${text.replace("°", " degrees")}`);
-  probe.flutter.phase = n;
-}
-
-export function setSpeedLabel() {
-  const p = flutter.info?.line[Number(ui.speed.value)];
-  if (!p) { ui.speedValue.textContent = "–"; return; }
-  const parts = [`M ${p.mach.toFixed(3)}`];
-  if (flutter.info.rotating) parts.push(fmtRotor(p.rpm));
-  parts.push(`${p.speed_m_s.toFixed(1)} m/s`);
-  ui.speedValue.textContent = parts.join(" · ");
-  ui.speed.setAttribute("aria-valuetext", `operating point: flight Mach ${p.mach.toFixed(3)}, ${flutter.info.rotating ? fmtRotor(p.rpm) + ", " : ""}${p.speed_m_s.toFixed(1)} metres per second`);
-}
-
-export function xAxis() {
-  return radio("x-axis") || "mach";
 }

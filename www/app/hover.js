@@ -2,7 +2,7 @@
 import { message, pf, ui } from "./state.js";
 import { probe } from "./probe.js";
 import { unitLabels, units } from "./units.js";
-import { flutter, flutterError, phaseIndex, xAxis } from "./flutter.js";
+import { flutter, flutterError, phaseIndex, xAxis } from "./flutter-state.js";
 import { allSigmaMode, onPhaseInput, onSpeedInput } from "./flutter-plots.js";
 import { mapCell } from "./tailoring-map.js";
 import { FLUTTER_VIEW } from "./exports.js";

@@ -6,7 +6,7 @@ import { MAP_FIBERS, pf, state, ui } from "./state.js";
 import { probe } from "./probe.js";
 import { plotted } from "./draw-queue.js";
 import { onFiberChange } from "./controls.js";
-import { flutter, phaseIndex } from "./flutter.js";
+import { flutter, phaseIndex } from "./flutter-state.js";
 import { onPhaseInput } from "./flutter-plots.js";
 import { plotPoint } from "./hover.js";
 

@@ -4,7 +4,7 @@ import { PRESETS, message, radio, state, ui } from "./state.js";
 import { showError } from "./page.js";
 import { applyPresentation, onResize } from "./controls.js";
 import { applyUnits } from "./units.js";
-import { phaseIndex, xAxis } from "./flutter.js";
+import { phaseIndex, xAxis } from "./flutter-state.js";
 
 const setRadio = (name, v) => { const r = document.querySelector(`input[name=${name}][value="${CSS.escape(v)}"]`); if (r && !r.disabled) r.checked = true; };
 

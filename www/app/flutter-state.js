@@ -1,0 +1,51 @@
+// The flutter state: the last solution and what the flutter jobs need to know (flutter.js fills
+// it), flutter errors shown under the plots, and the reading of the phase and operating-point
+// sliders and of the abscissa choice.
+import { radio, ui } from "./state.js";
+import { probe } from "./probe.js";
+import { fmtRotor } from "./units.js";
+
+/** The flutter jobs' state and the last solution: flutter.js writes it; the plots, read-outs, map, hover and exports read it. */
+export const flutter = {
+  worker: null, token: 0, info: null, ready: false, solution: null, sigmas: [],
+  inFlight: null,    // {kind: "solve"|"row", seq, fiber, sent} of the job the worker is running
+  pending: null,     // the newest fibre sweep asked for meanwhile (older ones are dropped)
+  seq: 0, requested: null, tableStart: 0, autoAxis: false, message: null,
+  map: { rows: [], next: 0, start: 0 },
+};
+
+/** A flutter failure, shown under the flutter plots (and in the probe). */
+export function flutterError(text) {
+  ui.flutterError.textContent = text;
+  ui.flutterError.hidden = false;
+  probe.flutter.error = text;
+  console.warn("flutter:", text); // shown in the page, so a warning and not console.error
+}
+
+/** Phase index for the plots: n, or −1 for "least stable". */
+export function phaseIndex() {
+  const v = Number(ui.phase.value), b = Number(ui.phase.max);
+  return v >= b ? -1 : v;
+}
+
+export function setPhaseLabel() {
+  const n = phaseIndex(), b = Math.max(1, flutter.info?.blades ?? 1);
+  const text = n < 0 ? "least stable" : `${(360 * n / b).toFixed(1).replace(/\.0$/, "")}° (n = ${n})`;
+  ui.phaseValue.textContent = text;
+  ui.phase.setAttribute("aria-valuetext", n < 0 ? "interblade phase: least stable" : `interblade phase ${text.replace("°", " degrees")}`);
+  probe.flutter.phase = n;
+}
+
+export function setSpeedLabel() {
+  const p = flutter.info?.line[Number(ui.speed.value)];
+  if (!p) { ui.speedValue.textContent = "–"; return; }
+  const parts = [`M ${p.mach.toFixed(3)}`];
+  if (flutter.info.rotating) parts.push(fmtRotor(p.rpm));
+  parts.push(`${p.speed_m_s.toFixed(1)} m/s`);
+  ui.speedValue.textContent = parts.join(" · ");
+  ui.speed.setAttribute("aria-valuetext", `operating point: flight Mach ${p.mach.toFixed(3)}, ${flutter.info.rotating ? fmtRotor(p.rpm) + ", " : ""}${p.speed_m_s.toFixed(1)} metres per second`);
+}
+
+export function xAxis() {
+  return radio("x-axis") || "mach";
+}
