@@ -57,7 +57,8 @@ async function cascadeBench(n = 200) {
 /** Load the case a link asks for (at start and on `hashchange`). */
 async function restoreFromHash() {
   const h = readHash();
-  applyGlobalRestore(h);
+  // The projector mode widens the plots: size the canvases again (and redraw what is shown).
+  if (applyGlobalRestore(h)) onResize();
   state.restore = h;
   state.model = h.model;
   if (h.model) showModel(h.model);

@@ -1,7 +1,7 @@
 // The fibre slider, the rotor-speed box, the unit choices, the projector mode and resizing.
 import { ALL_CANVASES, CAMPBELL_STEPS, CAMPBELL_STEPS_DRAG, pf, state, ui } from "./state.js";
 import { probe } from "./probe.js";
-import { caseLabel, clearError, showError, sizeCanvas } from "./page.js";
+import { applyPresentation, caseLabel, clearError, showError, sizeCanvas } from "./page.js";
 import { drawsSettled, scheduleDraw } from "./draw-queue.js";
 import { computeCampbell, computeSweep, drawCampbell, drawFiber } from "./frequencies.js";
 import { updateHash } from "./url-state.js";
@@ -81,14 +81,6 @@ export function onUnitsChange() {
   updateHash();
 }
 
-/** The projector mode's factor on the plots' texts, lines and margins (`set_presentation`). */
-const PRESENTATION = 1.5;
-export function applyPresentation() {
-  const f = ui.big.checked ? PRESENTATION : 1;
-  pf.set_presentation(f);
-  document.documentElement.classList.toggle("big", f > 1);
-  state.presentation = probe.presentation = f;
-}
 /** Narrow screens show the PNG/CSV buttons above each canvas (style.css), so titles need not clear them. */
 const PHONE = window.matchMedia("(max-width: 600px)");
 export function setTitleReserve() {

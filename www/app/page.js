@@ -1,6 +1,6 @@
-// Page-wide read-outs: the error box, the status line, the busy indicator in the header line, and
-// canvas sizing.
-import { CAMPBELL_STEPS, PRESETS, message, state, ui } from "./state.js";
+// Page-wide read-outs: the error box, the status line, the busy indicator in the header line; canvas
+// sizing and the projector mode (the core's `set_presentation`).
+import { CAMPBELL_STEPS, PRESETS, message, pf, state, ui } from "./state.js";
 import { probe } from "./probe.js";
 
 export function showError(e, context) {
@@ -30,6 +30,16 @@ export function sizeCanvas(c) {
   const w = Math.max(1, Math.round(c.clientWidth * dpr));
   const h = Math.max(1, Math.round(c.clientHeight * dpr));
   if (c.width !== w || c.height !== h) { c.width = w; c.height = h; }
+}
+
+/** The projector mode's factor on the plots' texts, lines and margins (`set_presentation`). */
+const PRESENTATION = 1.5;
+/** Apply the projector-mode box (`ui.big`); the caller sizes the canvases again if the factor changed. */
+export function applyPresentation() {
+  const f = ui.big.checked ? PRESENTATION : 1;
+  pf.set_presentation(f);
+  document.documentElement.classList.toggle("big", f > 1);
+  state.presentation = probe.presentation = f;
 }
 
 export function caseLabel() {

@@ -1,8 +1,7 @@
 // The view in the URL hash (preset or compressed edited case, sliders, units, teaching panel, …),
 // written at most every 150 ms and read back on load and on `hashchange`.
 import { PRESETS, message, radio, state, ui } from "./state.js";
-import { showError } from "./page.js";
-import { applyPresentation, onResize } from "./controls.js";
+import { applyPresentation, showError } from "./page.js";
 import { applyUnits } from "./units.js";
 import { phaseIndex, xAxis } from "./flutter-state.js";
 
@@ -116,7 +115,11 @@ function modelFromHash(p, num) {
   return { aero_pitch: pitch === "elastic_twist" ? "elastic_twist" : "section_rotation", air };
 }
 
-/** Settings of the URL that do not depend on the case (units, abscissa, teaching panel). */
+/**
+ * Settings of the URL that do not depend on the case (units, abscissa, teaching panel, projector mode).
+ * @returns {boolean} whether the projector mode changed: the plots are wider, so the caller sizes the
+ *   canvases again and redraws what is shown (controls.js `onResize`)
+ */
 export function applyGlobalRestore(h) {
   if (h.rotor) setRadio("u-rotor", h.rotor);
   if (h.freq) setRadio("u-freq", h.freq);
@@ -131,7 +134,6 @@ export function applyGlobalRestore(h) {
   ui.big.checked = h.big;
   const was = state.presentation;
   applyPresentation();
-  // The projector mode widens the plots: size the canvases again (and redraw what is shown).
-  if (state.presentation !== was) onResize();
   applyUnits();
+  return state.presentation !== was;
 }
