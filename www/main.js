@@ -38,11 +38,11 @@ import { fillMaterialList, wireDesignForm } from "./app/design-form.js";
 import { flutter } from "./app/flutter-state.js";
 import { startFlutterWorker } from "./app/flutter.js";
 import { drawFlutterPlot, onPhaseInput, onSpeedInput, redrawFlutter } from "./app/flutter-plots.js";
-import { addMapOverlay, mapClick } from "./app/tailoring-map.js";
+import { addMapOverlay } from "./app/tailoring-map.js";
 import { setAnimation } from "./app/shapes.js";
 import { wireTeaching } from "./app/teaching.js";
 import { addPlotTools, bundle, csvOf, wireExports } from "./app/exports.js";
-import { flutterClick } from "./app/hover.js";
+import { flutterClick, mapClick } from "./app/hover.js";
 
 /** Time `n` cascade coefficient sets in the studies worker after a warm-up: µs per set. */
 async function cascadeBench(n = 200) {

@@ -31,8 +31,6 @@ const caseName = () => (state.info?.name || "case").replace(/[^\w.-]+/g, "_");
 const tag = (v, digits = 0) => (v < 0 ? "m" : "") + Math.abs(v).toFixed(digits);
 const sigmaTag = () => (phaseIndex() < 0 || (flutter.info?.blades ?? 1) <= 1 ? "least-stable" : `sigma${tag(flutter.sigmas[phaseIndex()] ?? 0)}`);
 const FLUTTER_TABLE = { "flutter-frequency-plot": "frequency", "flutter-damping-plot": "damping", "flutter-phase-plot": "phase" };
-/** The flutter view names of `flutter_nearest`, by canvas. */
-export const FLUTTER_VIEW = { "flutter-frequency-plot": "frequency", "flutter-damping-plot": "damping", "flutter-phase-plot": "phase", "flutter-allsigma-plot": "all" };
 
 /** The CSV of what canvas `id` draws, with its file name: {name, text}, or null if it shows nothing. */
 function exportOf(id) {

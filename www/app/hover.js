@@ -1,11 +1,15 @@
-// Hover read-outs and clicks on the plots (the plot area of a canvas from `plot_coords`).
-import { message, pf, ui } from "./state.js";
+// Hover read-outs and clicks on the plots (the plot area of a canvas from `plot_coords`): a click on
+// a flutter plot sets the operating point or σ, one on the tailoring map the fibre and phase sliders.
+import { message, pf, state, ui } from "./state.js";
 import { probe } from "./probe.js";
 import { unitLabels, units } from "./units.js";
 import { flutter, flutterError, phaseIndex, xAxis } from "./flutter-state.js";
 import { allSigmaMode, onPhaseInput, onSpeedInput } from "./flutter-plots.js";
 import { mapCell } from "./tailoring-map.js";
-import { FLUTTER_VIEW } from "./exports.js";
+import { onFiberChange } from "./controls.js";
+
+/** The flutter view names of `flutter_nearest`, by canvas. */
+const FLUTTER_VIEW = { "flutter-frequency-plot": "frequency", "flutter-damping-plot": "damping", "flutter-phase-plot": "phase", "flutter-allsigma-plot": "all" };
 
 /** Plot coordinates of a mouse event on canvas `c` (null outside its plot area). */
 export function plotPoint(c, e) {
@@ -43,6 +47,17 @@ export function flutterClick(c, e) {
   if (a.speed_index_at == null || ui.speed.disabled) return;
   ui.speed.value = String(a.speed_index_at);
   onSpeedInput();
+}
+
+/** A click on the tailoring map sets the fibre slider and the phase slider to that cell. */
+export function mapClick(e) {
+  const p = plotPoint(ui.mapPlot, e);
+  if (!p || !state.info?.has_material) return;
+  const { fib, j } = mapCell(p.x, p.y);
+  if (fib == null || j == null) return;
+  if (!ui.phase.disabled) { ui.phase.value = String(j); onPhaseInput(); }
+  ui.fiber.value = String(fib);
+  onFiberChange();
 }
 
 /** Hover text of a flutter plot: the nearest curve's mode, σ, abscissa and value. */

@@ -1,14 +1,11 @@
 // The tailoring map: its data drawn by the core when it changes (a row arrives, a new case, a
 // resize), the cursor (the sliders' cell) on a transparent overlay canvas with the canvas 2D API,
 // so that a fibre or phase slider move never redraws the map (plotters' text layout costs reflows);
-// hover and clicks on a cell.
+// the cell at a point of the plot (`mapCell`, for hover.js's read-out and clicks).
 import { MAP_FIBERS, pf, state, ui } from "./state.js";
 import { probe } from "./probe.js";
 import { plotted } from "./draw-queue.js";
-import { onFiberChange } from "./controls.js";
 import { flutter, phaseIndex } from "./flutter-state.js";
-import { onPhaseInput } from "./flutter-plots.js";
-import { plotPoint } from "./hover.js";
 
 /** The map as last drawn by the core: whether it shows cells, and the canvas size, pixel scale and σ count then. */
 const drawn = { cells: false, width: 0, height: 0, scale: 1, sigmas: 0 };
@@ -106,15 +103,4 @@ export function mapCell(x, y) {
   const i = Math.round(x), j = Math.round(y), fib = MAP_FIBERS[i];
   const ns = flutter.sigmas.length || flutter.info?.blades || 0;
   return { fib, j: j >= 0 && j < ns ? j : null, row: flutter.map.rows.find((q) => q.fiber_deg === fib) };
-}
-
-/** A click on the tailoring map sets the fibre slider and the phase slider to that cell. */
-export function mapClick(e) {
-  const p = plotPoint(ui.mapPlot, e);
-  if (!p || !state.info?.has_material) return;
-  const { fib, j } = mapCell(p.x, p.y);
-  if (fib == null || j == null) return;
-  if (!ui.phase.disabled) { ui.phase.value = String(j); onPhaseInput(); }
-  ui.fiber.value = String(fib);
-  onFiberChange();
 }
