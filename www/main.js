@@ -42,7 +42,7 @@ import { addMapOverlay } from "./app/tailoring-map.js";
 import { setAnimation } from "./app/shapes.js";
 import { wireTeaching } from "./app/teaching.js";
 import { addPlotTools, bundle, csvOf, wireExports } from "./app/exports.js";
-import { flutterClick, mapClick } from "./app/hover.js";
+import { flutterClick, mapClick, wireHover } from "./app/hover.js";
 
 /** Time `n` cascade coefficient sets in the studies worker after a warm-up: µs per set. */
 async function cascadeBench(n = 200) {
@@ -94,6 +94,7 @@ async function main() {
 
   ALL_CANVASES().forEach(sizeCanvas);
   addPlotTools();
+  wireHover();
   addMapOverlay();
   setTitleReserve();
   startStudiesWorker();

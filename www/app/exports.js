@@ -1,5 +1,5 @@
-// Exports: PNG and CSV of every plot, the JSON and CSV bundles, the case file at the slider's
-// fibre sweep.
+// Exports: PNG, SVG and CSV of every plot (the tool bar and the stale badge above each canvas), the
+// JSON and CSV bundles, the case file at the slider's fibre sweep.
 import { $, ALL_CANVASES, FIBER_FROM, FIBER_STEP, FIBER_TO, MAP_FIBERS, PRESETS, pf, state, ui } from "./state.js";
 import { caseLabel, showError, sizeCanvas } from "./page.js";
 import { campbellMarker, drawCampbell, drawFiber } from "./frequencies.js";
@@ -9,7 +9,6 @@ import { allSigmaMode, drawFlutterPlot } from "./flutter-plots.js";
 import { drawMap, drawMapForExport } from "./tailoring-map.js";
 import { anim, drawShapes } from "./shapes.js";
 import { drawLift, drawSection, teaching } from "./teaching.js";
-import { hover } from "./hover.js";
 
 function download(name, blob) {
   const a = document.createElement("a");
@@ -206,8 +205,6 @@ export function addPlotTools() {
     stale.setAttribute("role", "status");
     stale.textContent = "stale: showing the last valid case";
     c.parentElement.insertBefore(stale, c);
-    c.addEventListener("mousemove", (e) => hover(c, e));
-    c.addEventListener("mouseleave", () => { ui.tooltip.hidden = true; });
   }
 }
 

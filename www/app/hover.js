@@ -1,6 +1,6 @@
 // Hover read-outs and clicks on the plots (the plot area of a canvas from `plot_coords`): a click on
 // a flutter plot sets the operating point or σ, one on the tailoring map the fibre and phase sliders.
-import { message, pf, state, ui } from "./state.js";
+import { ALL_CANVASES, message, pf, state, ui } from "./state.js";
 import { probe } from "./probe.js";
 import { unitLabels, units } from "./units.js";
 import { flutter, flutterError, phaseIndex, xAxis } from "./flutter-state.js";
@@ -99,4 +99,12 @@ export function hover(c, e) {
   ui.tooltip.style.left = `${e.pageX + 12}px`;
   ui.tooltip.style.top = `${e.pageY + 12}px`;
   probe.lastHover = text;
+}
+
+/** Hover read-outs on every canvas: the tooltip follows the pointer and hides when it leaves. */
+export function wireHover() {
+  for (const c of ALL_CANVASES()) {
+    c.addEventListener("mousemove", (e) => hover(c, e));
+    c.addEventListener("mouseleave", () => { ui.tooltip.hidden = true; });
+  }
 }
