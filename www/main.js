@@ -9,19 +9,27 @@
 //
 //   app/state.js        the wasm module (`pf`), constants, the page's elements, what is loaded
 //   app/probe.js        the test probe window.__propflutter (its functions are added below)
-//   app/page.js         error box, status line, busy indicator, canvas sizing
+//   app/page.js         error box, status line, busy indicator, canvas sizing, projector mode
 //   app/workers.js      the studies worker and its coalescing channels, the flutter worker pool
 //   app/draw-queue.js   one plot per task, each from its newest data
-//   app/case.js         loading a case; app/case-errors.js: a rejected case next to the editor
-//   app/controls.js     fibre slider, rotor-speed box, projector mode, resizing
 //   app/units.js        display units and the captions that name them
+//   app/case-errors.js  a rejected case next to the editor
+//   app/flutter-state.js  the last flutter solution, the phase and operating-point sliders' reading
 //   app/url-state.js    the view in the URL hash
 //   app/model-panel.js, app/design-form.js   the Model panel and the design what-if form
 //   app/frequencies.js  fibre sweep and Campbell diagram
-//   app/flutter.js      flutter jobs and the last solution; app/flutter-plots.js, app/flutter-readout.js
-//   app/tailoring-map.js  the map, its cursor on an overlay canvas, clicks on a cell
 //   app/shapes.js       mode shapes and their animation; app/teaching.js: the cascade teaching panel
-//   app/exports.js      PNG/CSV of every plot, JSON and CSV bundles; app/hover.js: hover read-outs
+//   app/tailoring-map.js  the map and its cursor on an overlay canvas
+//   app/flutter-plots.js, app/flutter-readout.js   the flutter plots and read-outs
+//   app/flutter.js      the flutter jobs (set-up, solves, map rows)
+//   app/exports.js      PNG/SVG/CSV of every plot, JSON and CSV bundles
+//   app/controls.js     fibre slider, rotor-speed box, unit choices, projector mode, resizing
+//   app/hover.js        hover read-outs and clicks on the plots
+//   app/case.js         loading a case
+//
+// Listed from the bottom up: a module imports only modules listed above it (README "Architecture"),
+// so there is no import circle. Where a lower module must call an upper one, this module passes the
+// function in: `loadCase` to the Model panel and the design form.
 //
 // The wasm module is imported dynamically in main(), so that a missing www/pkg (it is built, not
 // checked in) shows what to do (index.html's `__propflutterLoadFailed`) instead of a page that waits.

@@ -1,4 +1,5 @@
-// The four flutter plots, drawn by the core from the last solution (one plot per task).
+// The four flutter plots, drawn by the core from the last solution (one plot per task); the phase and
+// operating-point sliders and the abscissa redraw them (no recompute), a phase move the map's cursor too.
 import { message, pf, ui } from "./state.js";
 import { probe } from "./probe.js";
 import { plotted, scheduleDraw } from "./draw-queue.js";
