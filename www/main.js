@@ -9,19 +9,27 @@
 //
 //   app/state.js        the wasm module (`pf`), constants, the page's elements, what is loaded
 //   app/probe.js        the test probe window.__propflutter (its functions are added below)
-//   app/page.js         error box, status line, busy indicator, canvas sizing
+//   app/page.js         error box, status line, busy indicator, canvas sizing, projector mode
 //   app/workers.js      the studies worker and its coalescing channels, the flutter worker pool
 //   app/draw-queue.js   one plot per task, each from its newest data
-//   app/case.js         loading a case; app/case-errors.js: a rejected case next to the editor
-//   app/controls.js     fibre slider, rotor-speed box, projector mode, resizing
 //   app/units.js        display units and the captions that name them
+//   app/case-errors.js  a rejected case next to the editor
+//   app/flutter-state.js  the last flutter solution, the phase and operating-point sliders' reading
 //   app/url-state.js    the view in the URL hash
 //   app/model-panel.js, app/design-form.js   the Model panel and the design what-if form
 //   app/frequencies.js  fibre sweep and Campbell diagram
-//   app/flutter.js      flutter jobs and the last solution; app/flutter-plots.js, app/flutter-readout.js
-//   app/tailoring-map.js  the map, its cursor on an overlay canvas, clicks on a cell
 //   app/shapes.js       mode shapes and their animation; app/teaching.js: the cascade teaching panel
-//   app/exports.js      PNG/CSV of every plot, JSON and CSV bundles; app/hover.js: hover read-outs
+//   app/tailoring-map.js  the map and its cursor on an overlay canvas
+//   app/flutter-plots.js, app/flutter-readout.js   the flutter plots and read-outs
+//   app/flutter.js      the flutter jobs (set-up, solves, map rows)
+//   app/exports.js      PNG/SVG/CSV of every plot, JSON and CSV bundles
+//   app/controls.js     fibre slider, rotor-speed box, unit choices, projector mode, resizing
+//   app/hover.js        hover read-outs and clicks on the plots
+//   app/case.js         loading a case
+//
+// Listed from the bottom up: a module imports only modules listed above it (README "Architecture"),
+// so there is no import circle. Where a lower module must call an upper one, this module passes the
+// function in: `loadCase` to the Model panel and the design form.
 //
 // The wasm module is imported dynamically in main(), so that a missing www/pkg (it is built, not
 // checked in) shows what to do (index.html's `__propflutterLoadFailed`) instead of a page that waits.
@@ -31,18 +39,18 @@ import { showError, sizeCanvas } from "./app/page.js";
 import { call, startStudiesWorker } from "./app/workers.js";
 import { drawIdle, scheduleDraw } from "./app/draw-queue.js";
 import { loadCase } from "./app/case.js";
-import { onBigChange, onFiberChange, onFiberInput, onResize, onRpmChange, setTitleReserve } from "./app/controls.js";
+import { onBigChange, onFiberChange, onFiberInput, onResize, onRpmChange, onUnitsChange, setTitleReserve } from "./app/controls.js";
 import { applyGlobalRestore, readHash, sourceOfHash, updateHash } from "./app/url-state.js";
-import { onModelChange, showModel } from "./app/model-panel.js";
+import { showModel, wireModelPanel } from "./app/model-panel.js";
 import { fillMaterialList, wireDesignForm } from "./app/design-form.js";
-import { onUnitsChange } from "./app/units.js";
-import { flutter, startFlutterWorker } from "./app/flutter.js";
+import { flutter } from "./app/flutter-state.js";
+import { startFlutterWorker } from "./app/flutter.js";
 import { drawFlutterPlot, onPhaseInput, onSpeedInput, redrawFlutter } from "./app/flutter-plots.js";
-import { addMapOverlay, mapClick } from "./app/tailoring-map.js";
+import { addMapOverlay } from "./app/tailoring-map.js";
 import { setAnimation } from "./app/shapes.js";
 import { wireTeaching } from "./app/teaching.js";
 import { addPlotTools, bundle, csvOf, wireExports } from "./app/exports.js";
-import { flutterClick } from "./app/hover.js";
+import { flutterClick, mapClick, wireHover } from "./app/hover.js";
 
 /** Time `n` cascade coefficient sets in the studies worker after a warm-up: µs per set. */
 async function cascadeBench(n = 200) {
@@ -57,7 +65,8 @@ async function cascadeBench(n = 200) {
 /** Load the case a link asks for (at start and on `hashchange`). */
 async function restoreFromHash() {
   const h = readHash();
-  applyGlobalRestore(h);
+  // The projector mode widens the plots: size the canvases again (and redraw what is shown).
+  if (applyGlobalRestore(h)) onResize();
   state.restore = h;
   state.model = h.model;
   if (h.model) showModel(h.model);
@@ -93,6 +102,7 @@ async function main() {
 
   ALL_CANVASES().forEach(sizeCanvas);
   addPlotTools();
+  wireHover();
   addMapOverlay();
   setTitleReserve();
   startStudiesWorker();
@@ -102,8 +112,8 @@ async function main() {
   if (ui.animate.checked) setAnimation(true);
 
   ui.preset.addEventListener("change", () => { if (ui.preset.value) { state.model = null; state.designBase = null; loadCase(ui.preset.value); } });
-  wireDesignForm();
-  for (const el of [ui.mPitch, ui.mAir, ui.mRho, ui.mA, ui.mAltitude, ui.mP0, ui.mT0]) el.addEventListener("change", onModelChange);
+  wireDesignForm(loadCase);
+  wireModelPanel(loadCase);
   ui.fiber.addEventListener("input", onFiberInput);
   ui.fiber.addEventListener("change", onFiberChange);
   ui.rpm.addEventListener("change", onRpmChange);

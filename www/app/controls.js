@@ -1,13 +1,15 @@
-// The fibre slider, the rotor-speed box, the projector mode and resizing.
+// The fibre slider, the rotor-speed box, the unit choices, the projector mode and resizing.
 import { ALL_CANVASES, CAMPBELL_STEPS, CAMPBELL_STEPS_DRAG, pf, state, ui } from "./state.js";
 import { probe } from "./probe.js";
-import { caseLabel, clearError, showError, sizeCanvas } from "./page.js";
+import { applyPresentation, caseLabel, clearError, showError, sizeCanvas } from "./page.js";
 import { drawsSettled, scheduleDraw } from "./draw-queue.js";
 import { computeCampbell, computeSweep, drawCampbell, drawFiber } from "./frequencies.js";
 import { updateHash } from "./url-state.js";
-import { fmtRotor, showRpmNote, units } from "./units.js";
+import { applyUnits, fmtRotor, showRpmNote, units } from "./units.js";
+import { flutter, setSpeedLabel } from "./flutter-state.js";
 import { requestSolve } from "./flutter.js";
 import { scheduleFlutterDraw } from "./flutter-plots.js";
+import { showOnset } from "./flutter-readout.js";
 import { drawMap, requestMapCursor } from "./tailoring-map.js";
 import { computeShapes, drawShapes } from "./shapes.js";
 import { drawLift, drawSection } from "./teaching.js";
@@ -67,14 +69,18 @@ export async function onRpmChange() {
   if (ok) clearError();
 }
 
-/** The projector mode's factor on the plots' texts, lines and margins (`set_presentation`). */
-const PRESENTATION = 1.5;
-export function applyPresentation() {
-  const f = ui.big.checked ? PRESENTATION : 1;
-  pf.set_presentation(f);
-  document.documentElement.classList.toggle("big", f > 1);
-  state.presentation = probe.presentation = f;
+/** A unit radio changed: the captions, read-outs and every plot that shows a unit, in the new units. */
+export function onUnitsChange() {
+  applyUnits();
+  if (flutter.solution) { showOnset(); }
+  setSpeedLabel();
+  scheduleFlutterDraw();
+  scheduleDraw("shapes", () => drawShapes(1));
+  scheduleDraw("fiber", drawFiber);
+  scheduleDraw("campbell", drawCampbell);
+  updateHash();
 }
+
 /** Narrow screens show the PNG/CSV buttons above each canvas (style.css), so titles need not clear them. */
 const PHONE = window.matchMedia("(max-width: 600px)");
 export function setTitleReserve() {

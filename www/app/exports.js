@@ -1,15 +1,14 @@
-// Exports: PNG and CSV of every plot, the JSON and CSV bundles, the case file at the slider's
-// fibre sweep.
+// Exports: PNG, SVG and CSV of every plot (the tool bar and the stale badge above each canvas), the
+// JSON and CSV bundles, the case file at the slider's fibre sweep.
 import { $, ALL_CANVASES, FIBER_FROM, FIBER_STEP, FIBER_TO, MAP_FIBERS, PRESETS, pf, state, ui } from "./state.js";
 import { caseLabel, showError, sizeCanvas } from "./page.js";
 import { campbellMarker, drawCampbell, drawFiber } from "./frequencies.js";
 import { fmtRotor, unitLabels, units } from "./units.js";
-import { flutter, phaseIndex, xAxis } from "./flutter.js";
+import { flutter, phaseIndex, xAxis } from "./flutter-state.js";
 import { allSigmaMode, drawFlutterPlot } from "./flutter-plots.js";
 import { drawMap, drawMapForExport } from "./tailoring-map.js";
 import { anim, drawShapes } from "./shapes.js";
 import { drawLift, drawSection, teaching } from "./teaching.js";
-import { hover } from "./hover.js";
 
 function download(name, blob) {
   const a = document.createElement("a");
@@ -31,8 +30,6 @@ const caseName = () => (state.info?.name || "case").replace(/[^\w.-]+/g, "_");
 const tag = (v, digits = 0) => (v < 0 ? "m" : "") + Math.abs(v).toFixed(digits);
 const sigmaTag = () => (phaseIndex() < 0 || (flutter.info?.blades ?? 1) <= 1 ? "least-stable" : `sigma${tag(flutter.sigmas[phaseIndex()] ?? 0)}`);
 const FLUTTER_TABLE = { "flutter-frequency-plot": "frequency", "flutter-damping-plot": "damping", "flutter-phase-plot": "phase" };
-/** The flutter view names of `flutter_nearest`, by canvas. */
-export const FLUTTER_VIEW = { "flutter-frequency-plot": "frequency", "flutter-damping-plot": "damping", "flutter-phase-plot": "phase", "flutter-allsigma-plot": "all" };
 
 /** The CSV of what canvas `id` draws, with its file name: {name, text}, or null if it shows nothing. */
 function exportOf(id) {
@@ -208,8 +205,6 @@ export function addPlotTools() {
     stale.setAttribute("role", "status");
     stale.textContent = "stale: showing the last valid case";
     c.parentElement.insertBefore(stale, c);
-    c.addEventListener("mousemove", (e) => hover(c, e));
-    c.addEventListener("mouseleave", () => { ui.tooltip.hidden = true; });
   }
 }
 

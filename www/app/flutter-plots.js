@@ -1,10 +1,11 @@
-// The four flutter plots, drawn by the core from the last solution (one plot per task).
+// The four flutter plots, drawn by the core from the last solution (one plot per task); the phase and
+// operating-point sliders and the abscissa redraw them (no recompute), a phase move the map's cursor too.
 import { message, pf, ui } from "./state.js";
 import { probe } from "./probe.js";
 import { plotted, scheduleDraw } from "./draw-queue.js";
 import { updateHash } from "./url-state.js";
 import { units } from "./units.js";
-import { flutter, flutterError, phaseIndex, setPhaseLabel, setSpeedLabel, xAxis } from "./flutter.js";
+import { flutter, flutterError, phaseIndex, setPhaseLabel, setSpeedLabel, xAxis } from "./flutter-state.js";
 import { requestMapCursor } from "./tailoring-map.js";
 
 const FLUTTER_IDS = ["flutter-frequency-plot", "flutter-damping-plot", "flutter-phase-plot", "flutter-allsigma-plot"];
