@@ -116,7 +116,11 @@ impl Labels {
 
     /// The box of `text` in `style` anchored at `at` by `pos`.
     fn bounds<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, text: &str, style: &TextStyle, at: (i32, i32), pos: Pos) -> R<Rect> {
-        let (w, h) = text_size(area, text, style)?;
+        Ok(Self::box_at(text_size(area, text, style)?, at, pos))
+    }
+
+    /// The box of size (`w`, `h`) anchored at `at` by `pos`.
+    fn box_at((w, h): (i32, i32), at: (i32, i32), pos: Pos) -> Rect {
         let left = match pos.h_pos {
             HPos::Left => at.0,
             HPos::Right => at.0 - w,
@@ -127,7 +131,7 @@ impl Labels {
             VPos::Bottom => at.1 - h,
             VPos::Center => at.1 - h / 2,
         };
-        Ok(Rect { left, top, right: left + w, bottom: top + h })
+        Rect { left, top, right: left + w, bottom: top + h }
     }
 
     fn clash(&self, r: &Rect) -> i64 {
@@ -146,9 +150,10 @@ impl Labels {
         let mut best: Option<Spot> = None;
         let mut size = note.size;
         loop {
-            let style = font(size, sheet.s, &note.color);
+            // Measured once per size: the box only moves between the candidates.
+            let measured = text_size(&sheet.root, note.text, &font(size, sheet.s, &note.color))?;
             for (k, &(at, pos)) in candidates.iter().enumerate() {
-                let r = Self::bounds(&sheet.root, note.text, &style, at, pos)?;
+                let r = Self::box_at(measured, at, pos);
                 // Slid sideways into `within` (keeping its height), when it sticks out.
                 let shift = if r.left < within.left { within.left - r.left } else if r.right > within.right { (within.right - r.right).max(within.left - r.left) } else { 0 };
                 for (r, at) in [(r, at), (Rect { left: r.left + shift, right: r.right + shift, ..r }, (at.0 + shift, at.1))] {
