@@ -1274,8 +1274,13 @@ test("design what-if form: units and ranges, the core applies the edit, the JSON
   assert.match(await page.locator("#d-material-source").textContent(), /Tsai & Hahn/);
   await page.locator("#d-chord").fill("1.1");
   await page.locator("#d-blades").fill(String(orig.blade.blades - 2));
+  const { solveCount: solves0, drawCount: draws0 } = (await probe()).flutter;
+  const edited0 = Date.now();
   await page.locator("#d-apply").click();
   await settled("custom");
+  // Issue 9's figure "an edited case → first flutter plot" (a new geometry: strips and the solve anew; reported, not asserted).
+  await page.waitForFunction(([n, d]) => window.__propflutter.flutter.solveCount > n && window.__propflutter.flutter.drawCount > d, [solves0, draws0], { timeout: 120_000 });
+  console.log(`flutter timing: edited case (chord × 1.1, glass/epoxy, B − 2) → first flutter plot ${Date.now() - edited0} ms`);
   assert.ok(await page.locator("#design-error").isHidden());
   let c = JSON.parse(await page.locator("#case-json").inputValue());
   assert.ok(Math.abs(c.blade.stations[0].chord - 1.1 * orig.blade.stations[0].chord) < 1e-9);
