@@ -187,7 +187,6 @@ pub fn pk_root_seeded(
     let mut update = FrequencyUpdate { previous: None, slope: slope0 };
     for it in 1..=s.max_iterations {
         let a = aero(omega);
-        let w = omega.abs().max(1e-9);
         let st = state_matrix(k, d, &a, omega);
         if let Some((p0, x0)) = state.take() {
             if let Some((p, x)) = refine_eigenpair(&st, p0, &x0).filter(|(p, _)| p.im > 0.0) {
@@ -205,17 +204,7 @@ pub fn pk_root_seeded(
                 continue;
             }
         }
-        let kp = DMatrix::from_fn(m, m, |i, j| k[(i, j)] + a[(i, j)].re);
-        let dp = DMatrix::from_fn(m, m, |i, j| Complex64::new(d[(i, j)] + a[(i, j)].im / w, 0.0));
-        // Eigenvectors only for the roots nearest in frequency (the followed root is among them).
-        let mut candidates: Vec<Complex64> = eigenvalues_upper(&st)?.into_iter().filter(|p| p.im > 0.0).collect();
-        candidates.sort_by(|a, b| (a.im - omega).abs().total_cmp(&(b.im - omega).abs()));
-        candidates.truncate(3);
-        let best = candidates
-            .into_iter()
-            .filter_map(|p| quadratic_eigenvector(&kp, &dp, p).map(|v| (correlation(reference, &v), p, v)))
-            .max_by(|x, y| x.0.total_cmp(&y.0))?;
-        let (_, p, v) = best;
+        let (p, v) = followed_root(k, d, &a, &st, omega, reference)?;
         state = Some((p, DVector::from_fn(2 * m, |i, _| if i < m { v[i] } else { v[i - m] * p })));
         let new = p.im;
         let done = (new - omega).abs() <= s.tolerance * omega.max(1e-6);
@@ -231,6 +220,24 @@ pub fn pk_root_seeded(
     }
 }
 
+/// The root of the state matrix `st` (at trial frequency ω, modal aerodynamic matrix `a`) that
+/// continues `reference`: of the three roots nearest ω in frequency, the one whose displacement
+/// eigenvector correlates best with it (eigenvectors only for those three).
+fn followed_root(k: &DMatrix<f64>, d: &DMatrix<f64>, a: &DMatrix<Complex64>, st: &DMatrix<f64>, omega: f64, reference: &DVector<Complex64>) -> Option<(Complex64, DVector<Complex64>)> {
+    let m = k.nrows();
+    let w = omega.abs().max(1e-9);
+    let kp = DMatrix::from_fn(m, m, |i, j| k[(i, j)] + a[(i, j)].re);
+    let dp = DMatrix::from_fn(m, m, |i, j| Complex64::new(d[(i, j)] + a[(i, j)].im / w, 0.0));
+    let mut candidates: Vec<Complex64> = eigenvalues_upper(st)?.into_iter().filter(|p| p.im > 0.0).collect();
+    candidates.sort_by(|a, b| (a.im - omega).abs().total_cmp(&(b.im - omega).abs()));
+    candidates.truncate(3);
+    let (_, p, v) = candidates
+        .into_iter()
+        .filter_map(|p| quadratic_eigenvector(&kp, &dp, p).map(|v| (correlation(reference, &v), p, v)))
+        .max_by(|x, y| x.0.total_cmp(&y.0))?;
+    Some((p, v))
+}
+
 /// Where the iteration failed (next to an acoustic cut-on f(ω) = Im p(ω) − ω has a square-root
 /// cusp and the secant steps can cycle): the fixed point bracketed by a sign change of f found
 /// stepping out from the last iterate (±0.2 % … ±10 %), then located by Illinois regula falsi to
@@ -244,22 +251,11 @@ fn bracketed_root(
     reference: &DVector<Complex64>,
     s: &PkSettings,
 ) -> Option<PkRoot> {
-    let m = k.nrows();
     let mut evaluations = 0;
     let mut eval = |omega: f64| -> Option<(f64, Complex64, DVector<Complex64>)> {
         evaluations += 1;
         let a = aero(omega);
-        let w = omega.abs().max(1e-9);
-        let st = state_matrix(k, d, &a, omega);
-        let kp = DMatrix::from_fn(m, m, |i, j| k[(i, j)] + a[(i, j)].re);
-        let dp = DMatrix::from_fn(m, m, |i, j| Complex64::new(d[(i, j)] + a[(i, j)].im / w, 0.0));
-        let mut candidates: Vec<Complex64> = eigenvalues_upper(&st)?.into_iter().filter(|p| p.im > 0.0).collect();
-        candidates.sort_by(|a, b| (a.im - omega).abs().total_cmp(&(b.im - omega).abs()));
-        candidates.truncate(3);
-        let (_, p, v) = candidates
-            .into_iter()
-            .filter_map(|p| quadratic_eigenvector(&kp, &dp, p).map(|v| (correlation(reference, &v), p, v)))
-            .max_by(|x, y| x.0.total_cmp(&y.0))?;
+        let (p, v) = followed_root(k, d, &a, &state_matrix(k, d, &a, omega), omega, reference)?;
         Some((p.im - omega, p, v))
     };
     let centre = failed.p.im.abs().max(1e-6);
