@@ -6,7 +6,7 @@ pub mod reproduction;
 
 use crate::problem::Problem;
 use crate::error::{Error, Result};
-use crate::structure::tracking::{ModeTracker, TRACKING_SPARE};
+use crate::structure::tracking::{labels_nearest, ModeTracker, TRACKING_SPARE};
 use crate::structure::{continue_equilibrium, linearise, natural_modes, BladeModel, Equilibrium, LinearSystem, Mode, NewtonSettings};
 use serde::{Deserialize, Serialize};
 
@@ -71,27 +71,15 @@ impl FiberSweep {
     /// The names of the tracked curves at the computed fibre angle nearest `fiber_deg` (the
     /// page names modes at the slider's angle); `labels` where `labels_at` is missing.
     pub fn labels_near(&self, fiber_deg: f64) -> Vec<String> {
-        nearest_labels(&self.labels, &self.labels_at, self.points.iter().map(|p| p.fiber_deg), fiber_deg)
+        labels_nearest(&self.labels, &self.labels_at, self.points.iter().map(|p| p.fiber_deg), fiber_deg)
     }
 }
 
 impl Campbell {
     /// The names of the tracked curves at the computed rotor speed nearest `rpm`.
     pub fn labels_near(&self, rpm: f64) -> Vec<String> {
-        nearest_labels(&self.labels, &self.labels_at, self.rpm.iter().copied(), rpm)
+        labels_nearest(&self.labels, &self.labels_at, self.rpm.iter().copied(), rpm)
     }
-}
-
-fn nearest_labels(first: &[String], at: &[Vec<String>], xs: impl Iterator<Item = f64>, x: f64) -> Vec<String> {
-    if !x.is_finite() {
-        return first.to_vec();
-    }
-    xs.enumerate()
-        .min_by(|a, b| (a.1 - x).abs().total_cmp(&(b.1 - x).abs()))
-        .and_then(|(i, _)| at.get(i))
-        .filter(|l| l.len() == first.len())
-        .cloned()
-        .unwrap_or_else(|| first.to_vec())
 }
 
 /// Rotor speed in rad/s from rpm, rejecting non-finite or negative values.

@@ -10,6 +10,7 @@ use super::pk::{self, pk_root_seeded, PkSettings};
 use super::solution::{self, phase_onset, Band, FlutterSolution, PhaseSolution, Root, SolveStats, SpeedRoots};
 use crate::error::{Error, Result};
 use crate::problem::Problem;
+use crate::structure::tracking::labels_nearest;
 use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
 
@@ -149,12 +150,5 @@ fn solve_phase(problem: &Problem, line: &ModalLine, db: &AeroDatabase, si: usize
 
 /// The name of tracked mode `r` at the grid point nearest flight Mach `mach` (`ModalLine::labels_at`).
 fn name_near(line: &ModalLine, r: usize, mach: f64, db: &AeroDatabase) -> String {
-    db.points
-        .iter()
-        .enumerate()
-        .min_by(|a, b| (a.1.point.mach - mach).abs().total_cmp(&(b.1.point.mach - mach).abs()))
-        .and_then(|(i, _)| line.labels_at.get(i))
-        .and_then(|l| l.get(r))
-        .unwrap_or(&line.labels[r])
-        .clone()
+    labels_nearest(&line.labels, &line.labels_at, db.points.iter().map(|p| p.point.mach), mach)[r].clone()
 }

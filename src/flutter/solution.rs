@@ -5,6 +5,7 @@ use super::aero_table::AeroDatabase;
 use super::modal::ModalPoint;
 use crate::coupling::pitch::PitchModel;
 use crate::atmosphere::Atmosphere;
+use crate::structure::tracking::labels_nearest;
 use serde::{Deserialize, Serialize};
 
 /// One p-k root as reported.
@@ -214,9 +215,8 @@ impl FlutterSolution {
     /// The name of tracked mode `mode` (1-based, as `Onset::mode`) at the speed nearest flight
     /// Mach `mach`: what an onset or a band at that Mach is called.
     pub fn label_near_mach(&self, mode: usize, mach: f64) -> String {
-        let speeds = self.phases.first().map(|p| p.speeds.as_slice()).unwrap_or(&[]);
-        let i = speeds.iter().enumerate().min_by(|a, b| (a.1.mach - mach).abs().total_cmp(&(b.1.mach - mach).abs())).map_or(0, |(i, _)| i);
-        self.labels_near_speed(i).get(mode.saturating_sub(1)).cloned().unwrap_or_default()
+        let machs = self.phases.first().into_iter().flat_map(|p| p.speeds.iter().map(|s| s.mach));
+        labels_nearest(&self.labels, &self.labels_at, machs, mach).get(mode.saturating_sub(1)).cloned().unwrap_or_default()
     }
 }
 

@@ -80,3 +80,18 @@ impl ModeTracker {
         order
     }
 }
+
+/// The names of followed modes at the sweep point nearest `x`: `at[i]` holds their names at the
+/// point of abscissa `xs[i]` (fibre angle, rotor speed, flight Mach); `first` (the first point's)
+/// where `x` is not finite or no entry of the right length is there.
+pub fn labels_nearest(first: &[String], at: &[Vec<String>], xs: impl Iterator<Item = f64>, x: f64) -> Vec<String> {
+    if !x.is_finite() {
+        return first.to_vec();
+    }
+    xs.enumerate()
+        .min_by(|a, b| (a.1 - x).abs().total_cmp(&(b.1 - x).abs()))
+        .and_then(|(i, _)| at.get(i))
+        .filter(|l| l.len() == first.len())
+        .cloned()
+        .unwrap_or_else(|| first.to_vec())
+}
