@@ -209,7 +209,7 @@ impl FlutterSolution {
 impl FlutterSolution {
     /// The names of the tracked modes at speed index `i` (the first point's where unknown).
     pub fn labels_near_speed(&self, i: usize) -> Vec<String> {
-        self.labels_at.get(i).filter(|l| l.len() == self.labels.len()).cloned().unwrap_or_else(|| self.labels.clone())
+        names_at_speed(&self.labels, &self.labels_at, i)
     }
 
     /// The name of tracked mode `mode` (1-based, as `Onset::mode`) at the speed nearest flight
@@ -218,6 +218,12 @@ impl FlutterSolution {
         let machs = self.phases.first().into_iter().flat_map(|p| p.speeds.iter().map(|s| s.mach));
         labels_nearest(&self.labels, &self.labels_at, machs, mach).get(mode.saturating_sub(1)).cloned().unwrap_or_default()
     }
+}
+
+/// The names of the tracked modes at speed index `i` of `labels_at` (`labels`, the first point's,
+/// where there is no entry of that length): `FlutterSolution::labels_near_speed` on its fields.
+pub fn names_at_speed(labels: &[String], labels_at: &[Vec<String>], i: usize) -> Vec<String> {
+    labels_at.get(i).filter(|l| l.len() == labels.len()).cloned().unwrap_or_else(|| labels.to_vec())
 }
 
 impl TailoringRow {

@@ -191,7 +191,11 @@ pub fn damping_all_phases<DB: DrawingBackend>(sheet: &Sheet<DB>, sol: &Solution,
 
 /// The speed index whose mode names a flutter figure shows: the marked operating point, or the
 /// line's last point when none is marked (`speed_index` < 0 or out of range).
-pub fn marked_speed(sol: &Solution, speed_index: i32) -> usize {
-    let n = sol.phases.first().map_or(0, |p| p.speeds.len());
+pub(crate) fn marked_speed(sol: &Solution, speed_index: i32) -> usize {
+    marked_index(speed_index, sol.phases.first().map_or(0, |p| p.speeds.len()))
+}
+
+/// `marked_speed` on a line of `n` speeds.
+pub fn marked_index(speed_index: i32, n: usize) -> usize {
     usize::try_from(speed_index).ok().filter(|&i| i < n).unwrap_or(n.saturating_sub(1))
 }

@@ -29,7 +29,7 @@ mod tests;
 
 pub use figure::Figure;
 pub use hover::{nearest, speed_index_at, FlutterView, Nearest};
-pub use flutter::marked_speed;
+pub use flutter::marked_index;
 pub use roots::{Quantity, XAxis};
 pub use tables::{damping_vs_phase_table, flutter_vs_speed_table, mode_vg_table};
 pub use units::{Damping, Units};
