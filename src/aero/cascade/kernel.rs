@@ -15,12 +15,12 @@
 //! first neglected term, and the mirror pair (−Δ) reuses the polylogarithms (μ → conj μ).
 //! Checked against a brute-force mode sum (±30 000 modes) to 2e−13 relative.
 //!
-//! Cost (`matrix`): the explicit modes use the product form e^{iκz_i}·A e^{−iκz_j}, with the sine
-//! and cosine of Re κ z shared by the up- and downstream waves of a cut-off pair (κ_u = conj κ_d);
-//! z = e^μ and Li_p(z) of the model tails do not depend on σ (μ = ±2πiq/(s/c)) and are kept per
-//! blade row (M, λ, ξ, s/c, N) in a per-thread cache, so a σ sweep computes them once. Every
-//! value is computed with the same floating-point operations as the plain formulas (results are
-//! bit-identical to the uncached evaluation).
+//! Cost (`matrix`): the explicit modes use the product form e^{iκz_i}·A e^{−iκz_j}; the phase
+//! e^{i Re κ z} of the cut-off pairs (κ_u = conj κ_d) is a running product over the modes (Re κ
+//! is linear in β_r), and the real exponentials e^{±Im κ z} are reciprocals. z = e^μ and Li_p(z) of
+//! the model tails depend on neither σ nor λ (μ = ±2πiq/(s/c)) and are kept per blade row
+//! (M, ξ, s/c, N) in a per-thread cache, so every σ and trial frequency of a strip shares them.
+//! The cached values are computed with the same floating-point operations as the plain formulas.
 //! Accuracy caveat: with many explicit modes (R ≳ 100, i.e. large k·(s/c) at high M) the
 //! subtraction of the first R model terms from the closed-form sum loses digits (the matrix and
 //! pointwise `value` then differ by up to ~1e−8 at R ≈ 300 and ~1e−3 at R ≈ 1500).
@@ -330,7 +330,7 @@ impl CascadeKernel {
 
     /// `matrix` at the points of a σ-independent collocation context (same M and λ). The
     /// polylogarithms of the model tails are σ-independent and kept in a small per-thread cache
-    /// keyed by (M, λ, ξ, s/c, N), so consecutive σ of one blade row share them (identical results).
+    /// keyed by (M, ξ, s/c, N), so every σ and frequency of one blade row shares them (identical results).
     pub fn matrix_in(&self, col: &Collocation) -> Vec<C> {
         debug_assert!(col.lambda == self.flow.lambda && col.mach == self.flow.mach);
         let n2 = col.zc.len() * col.zv.len();
@@ -361,32 +361,63 @@ impl CascadeKernel {
         // explicit modes, product form e^{iκz_i}·A e^{−iκz_j}
         let mut ec = vec![[ZERO; 2]; nc];
         let mut ev = vec![[ZERO; 2]; nv];
-        for m in &self.modes {
+        // Re κ of a cut-off wave is linear in β (waves.rs: κ = D cos ξ + β sin ξ with Φ real),
+        // a(β) = M²λ cos²ξ/B_C² + β sin ξ (1 + M² cos²ξ/B_C²), and β_{∓n} = β₀ ± 2πn/(s/c): so
+        // e^{i a z} of mode ∓n is e^{i a₀ z}·(e^{i Δa z})^{±n}, a running product instead of a sine
+        // and cosine per mode and point.
+        let fl = &self.flow;
+        let cos2 = fl.mach * fl.mach * fl.cos_xi * fl.cos_xi / fl.bc2;
+        let a_slope = fl.sin_xi * (1.0 + cos2);
+        let a0 = fl.lambda * cos2 + a_slope * fl.beta_r(0);
+        let da = a_slope * 2.0 * PI / fl.spacing;
+        let phasors = |zs: &[f64]| -> (Vec<C>, Vec<C>) {
+            zs.iter().map(|&z| (C::from_polar(1.0, a0 * z), C::from_polar(1.0, da * z))).unzip()
+        };
+        let (base_c, step_c) = phasors(zc);
+        let (base_v, step_v) = phasors(zv);
+        // [mode −n, mode +n] at the current n
+        let mut run_c: Vec<[C; 2]> = base_c.iter().map(|&b| [b; 2]).collect();
+        let mut run_v: Vec<[C; 2]> = base_v.iter().map(|&b| [b; 2]).collect();
+        for (idx, m) in self.modes.iter().enumerate() {
+            if idx % 2 == 1 {
+                for (r, s) in run_c.iter_mut().zip(&step_c).chain(run_v.iter_mut().zip(&step_v)) {
+                    *r = [r[0] * s, r[1] * s.conj()];
+                }
+            }
             if m.skip {
                 continue;
             }
+            // index 0: r = 0; 2n−1: r = −n; 2n: r = +n
+            let which = if idx == 0 { 0 } else { 1 - idx % 2 };
             let (ku, kd) = (m.w.kappa_u, m.w.kappa_d);
             if ku.re == kd.re && ku.im == -kd.im && kd.im.abs() < PRODUCT_LIMIT {
                 // cut-off pair (or κ real): κ_u = conj κ_d, so e^{iκz} = e^{∓Im κ_d z}·e^{i Re κ_d z}
-                // shares the sine and cosine (and the real exponential, by its reciprocal)
-                let (a, b) = (kd.re, kd.im);
+                // shares the phase (and the real exponential, by its reciprocal)
+                debug_assert!({
+                    let n = idx.div_ceil(2) as f64;
+                    let a = if which == 0 { a0 + n * da } else { a0 - n * da };
+                    (kd.re - a).abs() <= 1e-9 * (1.0 + kd.re.abs())
+                });
+                let b = kd.im;
                 let real = b == 0.0;
-                for (e, &z) in ec.iter_mut().zip(zc) {
-                    let (sn, cs) = (a * z).sin_cos();
+                for ((e, &z), ph) in ec.iter_mut().zip(zc).zip(&run_c) {
+                    let ph = ph[which];
                     if real {
-                        *e = [C::new(cs, sn); 2];
+                        *e = [ph; 2];
                     } else {
-                        let (x, y) = ((-b * z).exp(), (b * z).exp());
-                        *e = [C::new(y * cs, y * sn), C::new(x * cs, x * sn)];
+                        let y = (b * z).exp();
+                        let x = 1.0 / y;
+                        *e = [ph * y, ph * x];
                     }
                 }
-                for (e, &z) in ev.iter_mut().zip(zv) {
-                    let (sn, cs) = (a * z).sin_cos();
+                for ((e, &z), ph) in ev.iter_mut().zip(zv).zip(&run_v) {
+                    let ph = ph[which].conj();
                     if real {
-                        *e = [m.w.a_u * C::new(cs, -sn), m.w.a_d * C::new(cs, -sn)];
+                        *e = [m.w.a_u * ph, m.w.a_d * ph];
                     } else {
-                        let (x, y) = ((b * z).exp(), (-b * z).exp());
-                        *e = [m.w.a_u * C::new(y * cs, -(y * sn)), m.w.a_d * C::new(x * cs, -(x * sn))];
+                        let x = (b * z).exp();
+                        let y = 1.0 / x;
+                        *e = [m.w.a_u * (ph * y), m.w.a_d * (ph * x)];
                     }
                 }
             } else if ku.im.abs() < PRODUCT_LIMIT && kd.im.abs() < PRODUCT_LIMIT {
@@ -510,7 +541,7 @@ fn head_sum<const M: usize>(g: &[C; NP], z: C, inv_n: &[f64]) -> C {
 /// with identical results; a σ needing a higher order recomputes that entry.
 #[derive(Default)]
 struct TailCache {
-    key: [u64; 6],
+    key: [u64; 5],
     /// index 2·pair + sign
     z: Vec<C>,
     has_z: Vec<bool>,
@@ -519,16 +550,20 @@ struct TailCache {
     li_np: Vec<u8>,
 }
 
-/// Blade rows (M, λ, ξ, s/c, N) whose model-tail polylogarithms are kept per thread.
-const TAIL_CACHE_SLOTS: usize = 4;
+/// Blade rows (M, ξ, s/c, N) whose model-tail polylogarithms are kept per thread: at least the
+/// loaded strips of one operating point, which a p-k iteration visits in turn at every trial
+/// frequency of every mode.
+const TAIL_CACHE_SLOTS: usize = 16;
 
 thread_local! {
     static TAIL_CACHE: std::cell::RefCell<Vec<TailCache>> = const { std::cell::RefCell::new(Vec::new()) };
 }
 
 impl TailCache {
-    fn key_of(f: &Flow, pairs: usize) -> [u64; 6] {
-        [f.mach.to_bits(), f.lambda.to_bits(), f.sin_xi.to_bits(), f.cos_xi.to_bits(), f.spacing.to_bits(), pairs as u64]
+    /// μ = ±2πi q_over Δ/(s/c) depends on M, ξ, s/c and the pair, not on λ or σ (`tail_setup`):
+    /// every trial frequency and phase of a strip shares the polylogarithms.
+    fn key_of(f: &Flow, pairs: usize) -> [u64; 5] {
+        [f.mach.to_bits(), f.sin_xi.to_bits(), f.cos_xi.to_bits(), f.spacing.to_bits(), pairs as u64]
     }
 
     /// Empty the cache (keeping its buffers) for a new blade row.
