@@ -129,6 +129,42 @@ impl LogMultiplier {
         }
         1.0 + m * m * (j0(y) * ph - 1.0) - C::i() * m * j1(y) * ph - m * x * integral
     }
+
+    /// `f1` at every x of `xs`. Where the quadrature is needed, the integral is
+    /// ∫₀¹ e^{iau} J₁(Mau) du = G(|a|)/|a| (conjugated for a < 0: J₁ is odd),
+    /// G(A) = ∫₀^A e^{it} J₁(Mt) dt, accumulated once along the sorted |a| in pieces of at most
+    /// 3/(1+M) (the integrand's phase rate is at most 1 + M) with Gauss–Legendre rules of
+    /// 2.5(1+M)h + 5 points: the pairs share one pass instead of each taking 1.5|a|_max + 16 nodes.
+    pub fn f1_many(&self, xs: &[f64]) -> Vec<C> {
+        let m = self.mach;
+        let quadrature = |x: f64| m != 0.0 && (1.0 + m) * (x / self.b2).abs() > 6.0 && !self.gx.is_empty();
+        let mut out: Vec<C> = xs.iter().map(|&x| if quadrature(x) { C::new(0.0, 0.0) } else { self.f1(x) }).collect();
+        let mut far: Vec<(f64, usize)> = xs.iter().enumerate().filter(|&(_, &x)| quadrature(x)).map(|(k, &x)| ((x / self.b2).abs(), k)).collect();
+        far.sort_by(|p, q| p.0.total_cmp(&q.0));
+        let rate = 1.0 + m;
+        let h_max = 3.0 / rate;
+        let (mut at, mut g) = (0.0f64, C::new(0.0, 0.0));
+        for (a_abs, k) in far {
+            while at < a_abs {
+                let h = (a_abs - at).min(h_max);
+                let n = ((2.5 * rate * h).ceil() as usize + 5).min(16);
+                let mut piece = C::new(0.0, 0.0);
+                for &(u, w) in crate::quadrature::gauss_legendre_cached(n).iter() {
+                    let t = at + h * u;
+                    piece += w * C::from_polar(1.0, t) * j1(m * t);
+                }
+                g += h * piece;
+                at = if at + h < a_abs { at + h } else { a_abs };
+            }
+            let x = xs[k];
+            let a = x / self.b2;
+            let (y, ph) = (m * a, C::from_polar(1.0, a));
+            let g_a = if a < 0.0 { g.conj() } else { g };
+            // −M x ∫₀¹… = −M B² G(|a|) for a > 0 and −M B² conj G(|a|) for a < 0 (x = aB²)
+            out[k] = 1.0 + m * m * (j0(y) * ph - 1.0) - C::i() * m * j1(y) * ph - m * self.b2 * g_a;
+        }
+        out
+    }
 }
 
 /// Everything of the collocation scheme (§4) that depends only on (M, λ, N), not on the
@@ -232,22 +268,20 @@ impl Collocation {
         let mut delta = vec![0.0; n * n];
         let mut corr = vec![C::new(0.0, 0.0); n * n];
         let mut wake = vec![C::new(0.0, 0.0); n * n];
-        for ii in 0..n {
-            for jj in 0..n {
-                let idx = ii * n + jj;
-                let d = zc[ii] - zv[jj];
-                delta[idx] = d;
-                if t.partner[idx].is_some() {
-                    continue;
-                }
-                let series: f64 = t.ce[ii * nm..(ii + 1) * nm].iter().zip(&t.cp[jj * nm..(jj + 1) * nm]).map(|(x, y)| x * y).sum();
-                let bracket = (4.0 * d.abs()).ln() + 2.0 * series;
-                let ph = C::from_polar(1.0, -lambda * d);
-                let mult = i * lambda / (2.0 * PI * b) * ph * lm.f1(lambda * d);
-                corr[idx] = mult * bracket;
-                if d > 0.0 {
-                    wake[idx] = ph;
-                }
+        let own: Vec<usize> = (0..n * n).filter(|&idx| t.partner[idx].is_none()).collect();
+        for (idx, d) in delta.iter_mut().enumerate() {
+            *d = zc[idx / n] - zv[idx % n];
+        }
+        let f1 = lm.f1_many(&own.iter().map(|&idx| lambda * delta[idx]).collect::<Vec<_>>());
+        for (&idx, f1) in own.iter().zip(f1) {
+            let (ii, jj, d) = (idx / n, idx % n, delta[idx]);
+            let series: f64 = t.ce[ii * nm..(ii + 1) * nm].iter().zip(&t.cp[jj * nm..(jj + 1) * nm]).map(|(x, y)| x * y).sum();
+            let bracket = (4.0 * d.abs()).ln() + 2.0 * series;
+            let ph = C::from_polar(1.0, -lambda * d);
+            let mult = i * lambda / (2.0 * PI * b) * ph * f1;
+            corr[idx] = mult * bracket;
+            if d > 0.0 {
+                wake[idx] = ph;
             }
         }
         for (idx, p) in t.partner.iter().enumerate() {
@@ -395,6 +429,21 @@ mod tests {
                 }
                 let q = 1.0 + m * m * (j0(y) * ph - 1.0) - C::i() * m * j1(y) * ph - m * x * integral;
                 assert!((lm.f1(x) - q).norm() < 1e-12, "M={m} x={x}: {} vs {q}", lm.f1(x));
+            }
+        }
+    }
+
+    /// The shared pass of `f1_many` equals `f1` (one [0, 1] Gauss rule per x), both signs of x,
+    /// from the series range to |a| = 100.
+    #[test]
+    fn f1_many_equals_f1() {
+        for &(m, lambda) in &[(0.5, 4.0), (0.7, 10.0), (0.87, 30.0), (0.3, 70.0)] {
+            let lm = LogMultiplier::new(m, lambda);
+            let xs: Vec<f64> = (0..41).map(|k| lambda * (k as f64 / 20.0 - 1.0) * 0.999).collect();
+            let many = lm.f1_many(&xs);
+            for (&x, f) in xs.iter().zip(&many) {
+                let one = lm.f1(x);
+                assert!((f - one).norm() <= 1e-12 * one.norm().max(1.0), "M {m} λ {lambda} x {x}: {f} vs {one}");
             }
         }
     }
