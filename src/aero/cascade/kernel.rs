@@ -234,7 +234,9 @@ impl CascadeKernel {
         let z = mu.exp();
         let mut li = [ZERO; NP];
         polylogs(&self.table, mu, z, &mut li[..np]);
-        self.tail_eval(delta, si, side, np, pre, z, &li)
+        let mut head = [ZERO; NP];
+        head_sums(z, np, 0, self.r, C::new(1.0, 0.0), &self.inv_n, &mut head);
+        self.tail_eval(delta, si, side, np, pre, &li, &head)
     }
 
     /// Model order np, μ (z = e^μ) and the exponent `pre` of e^{iσq/s} of the model tail at Δ,
@@ -257,37 +259,23 @@ impl CascadeKernel {
         Some((np, mu, pre))
     }
 
-    /// The model tail given z = e^μ and Li_p(z), p < np (`tail_setup`).
+    /// The model tail given Li_p(z) and the head sums H_p(z; R) of the first R model terms,
+    /// p < np (`tail_setup`, `head_sums`): e^{pre + iΔδκ₀} Σ_p g_p(Δ) (Li_p(z) − H_p(z; R)).
     #[allow(clippy::too_many_arguments)]
-    fn tail_eval(&self, delta: f64, si: usize, side: usize, np: usize, pre: C, z: C, li: &[C; NP]) -> C {
+    fn tail_eval(&self, delta: f64, si: usize, side: usize, np: usize, pre: C, li: &[C; NP], head: &[C; NP]) -> C {
         let i = C::i();
         // g_p = Taylor coefficients of A(x)·exp(iΔ δκ(x)); the factor e^{iΔδκ₀} is applied at the end
         let f0 = i * delta * self.dk[si][side][0];
         let hh = &self.h[si][side];
-        let mut g = [ZERO; NP];
+        let mut total = ZERO;
         for p in 0..np {
             let mut acc = hh[p][p];
             for m in (0..p).rev() {
                 acc = acc * delta + hh[p][m];
             }
-            g[p] = acc;
+            total += acc * (li[p] - head[p]);
         }
-        let mut total = ZERO;
-        for p in 0..np {
-            total += g[p] * li[p];
-        }
-        // subtract the explicitly handled first R model terms
-        let head = match np {
-            2 => head_sum::<2>(&g, z, &self.inv_n),
-            3 => head_sum::<3>(&g, z, &self.inv_n),
-            4 => head_sum::<4>(&g, z, &self.inv_n),
-            5 => head_sum::<5>(&g, z, &self.inv_n),
-            6 => head_sum::<6>(&g, z, &self.inv_n),
-            7 => head_sum::<7>(&g, z, &self.inv_n),
-            8 => head_sum::<8>(&g, z, &self.inv_n),
-            _ => head_sum::<NP>(&g, z, &self.inv_n),
-        };
-        (pre + f0).exp() * (total - head)
+        (pre + f0).exp() * total
     }
 
     /// Kernel value K(Δ) (no log correction), Δ ≠ 0.
@@ -463,20 +451,12 @@ impl CascadeKernel {
                         continue;
                     };
                     np_of[idx][si] = np;
-                    let z = cache.z(idx, si, mu);
-                    let t = match partner[idx] {
-                        Some(q) if side == 0 && np_of[q][si] >= np => {
-                            let mut li = cache.li(q, si, mu.conj(), np, &self.table);
-                            for x in li.iter_mut() {
-                                *x = x.conj();
-                            }
-                            self.tail_eval(d, si, side, np, pre, z, &li)
-                        }
-                        _ => {
-                            let li = cache.li(idx, si, mu, np, &self.table);
-                            self.tail_eval(d, si, side, np, pre, z, &li)
-                        }
+                    let head = cache.head(idx, si, mu, np, self.r, &self.inv_n);
+                    let li = match partner[idx] {
+                        Some(q) if side == 0 && np_of[q][si] >= np => cache.li(q, si, mu.conj(), np, &self.table).map(|x| x.conj()),
+                        _ => cache.li(idx, si, mu, np, &self.table),
                     };
+                    let t = self.tail_eval(d, si, side, np, pre, &li, &head);
                     tail += t;
                 }
                 let mut k = (out[idx] + tail) * inv_s;
@@ -507,31 +487,20 @@ fn cauchy_trig() -> &'static [(f64, f64); CAUCHY_POINTS] {
 /// terms of the Kummer model, subtracted from its closed-form sum (§3.3). Four n at a time
 /// (independent Horner chains), with the same operations and summation order as the plain loop.
 #[inline(always)]
-fn head_sum<const M: usize>(g: &[C; NP], z: C, inv_n: &[f64]) -> C {
-    let mut zn = C::new(1.0, 0.0);
-    let mut head = ZERO;
-    let mut chunks = inv_n.chunks_exact(4);
-    for x in &mut chunks {
-        let mut poly = [g[M - 1]; 4];
-        for p in (0..M - 1).rev() {
-            for q in 0..4 {
-                poly[q] = poly[q] * x[q] + g[p];
-            }
-        }
-        for pq in poly {
-            zn *= z;
-            head += zn * pq;
-        }
-    }
-    for &x in chunks.remainder() {
+/// Adds the terms n = from+1 ..= to of the head sums H_p(z; R) = Σ_{n=1}^{R} zⁿ n^{−p} (p < np:
+/// the first R terms of Li_p(z), which the explicit modes already hold) to `h`, given
+/// `start` = z^from; returns z^to.
+fn head_sums(z: C, np: usize, from: usize, to: usize, start: C, inv_n: &[f64], h: &mut [C; NP]) -> C {
+    let mut zn = start;
+    for &x in &inv_n[from..to] {
         zn *= z;
-        let mut poly = g[M - 1];
-        for p in (0..M - 1).rev() {
-            poly = poly * x + g[p];
+        let mut t = zn;
+        for hp in h.iter_mut().take(np) {
+            *hp += t;
+            t *= x;
         }
-        head += zn * poly;
     }
-    head
+    zn
 }
 
 /// σ-independent part of the model tails of §3.3 for one (M, λ, ξ, s/c) and point set:
@@ -548,6 +517,11 @@ struct TailCache {
     li: Vec<[C; NP]>,
     /// orders held in `li` (0: none)
     li_np: Vec<u8>,
+    /// head sums H_p(z; R) (`head_sums`), their orders (0: none), R and z^R
+    head: Vec<[C; NP]>,
+    head_np: Vec<u8>,
+    head_r: Vec<usize>,
+    head_zr: Vec<C>,
 }
 
 /// Blade rows (M, ξ, s/c, N) whose model-tail polylogarithms are kept per thread: at least the
@@ -575,6 +549,33 @@ impl TailCache {
         self.has_z.resize(2 * pairs, false);
         self.li_np.clear();
         self.li_np.resize(2 * pairs, 0);
+        self.head.resize(2 * pairs, [ZERO; NP]);
+        self.head_r.resize(2 * pairs, 0);
+        self.head_zr.resize(2 * pairs, ZERO);
+        self.head_np.clear();
+        self.head_np.resize(2 * pairs, 0);
+    }
+
+    /// H_p(z; r), p < np (at least), of pair `idx`, sign `si`: kept, and extended term by term
+    /// when a kernel with more explicit modes asks (R grows with λ; recomputed when it shrinks).
+    fn head(&mut self, idx: usize, si: usize, mu: C, np: usize, r: usize, inv_n: &[f64]) -> [C; NP] {
+        let e = 2 * idx + si;
+        let z = self.z(idx, si, mu);
+        let held = self.head_np[e] as usize;
+        if held >= np && self.head_r[e] == r {
+            return self.head[e];
+        }
+        let (from, start) = if held >= np && self.head_r[e] < r {
+            (self.head_r[e], self.head_zr[e])
+        } else {
+            self.head[e] = [ZERO; NP];
+            self.head_np[e] = held.max(np) as u8;
+            (0, C::new(1.0, 0.0))
+        };
+        let n = self.head_np[e] as usize;
+        self.head_zr[e] = head_sums(z, n, from, r, start, inv_n, &mut self.head[e]);
+        self.head_r[e] = r;
+        self.head[e]
     }
 
     /// z = e^μ of pair `idx`, sign `si` (μ as given by `tail_setup`, σ-independent).
