@@ -65,6 +65,28 @@ fn time_phases(label: &str, p: &CascadeParams, reps: usize) {
     println!("{label:<52} min {lo:>8.1} µs  median {med:>8.1} µs per set");
 }
 
+/// µs per set in the p-k loop's pattern: one blade row (M, ξ, s/c, σ fixed), a new reduced
+/// frequency every call, spread over [k_lo, k_hi] (the σ- and λ-independent tail work is shared,
+/// the (M, k) collocation context is new each call).
+fn time_pk_pattern(label: &str, p: &CascadeParams, k_lo: f64, k_hi: f64, reps: usize) {
+    let mut acc = 0.0;
+    let batches: Vec<f64> = (0..BATCHES)
+        .map(|b| {
+            let t = Instant::now();
+            for j in 0..reps {
+                let mut q = p.clone();
+                let u = ((j * 7919 + b * 13) % reps) as f64 / reps as f64;
+                q.reduced_frequency = k_lo * (k_hi / k_lo).powf(u) * (1.0 + 1e-9 * b as f64);
+                acc += cascade_coefficients(black_box(&q)).unwrap().coefficients.l_h.re;
+            }
+            t.elapsed().as_secs_f64() * 1e6 / reps as f64
+        })
+        .collect();
+    black_box(acc);
+    let (lo, med) = min_median(batches);
+    println!("{label:<52} min {lo:>8.1} µs  median {med:>8.1} µs per set");
+}
+
 /// Split of one cascade set into kernel set-up, kernel matrix and log correction + solve (minimum of batches).
 fn breakdown(m: f64, k: f64, xi_deg: f64, s: f64, sig_deg: f64, n: usize, reps: usize) {
     let flow = Flow::new(m, k, xi_deg.to_radians(), s, sig_deg.to_radians());
@@ -117,6 +139,8 @@ fn main() {
     time("cascade M=0.85 k=2 xi=60 s/c=2 sigma=-90 N=8", &cascade(0.85, 2.0, 60.0, 2.0, -90.0, 8), 200);
     time_phases("phases x8: M=0.7 k=0.5 xi=45 s/c=1 N=8", &cascade(0.7, 0.5, 45.0, 1.0, 0.0, 8), 60);
     time_phases("phases x8: M=0.85 k=2 xi=60 s/c=2 N=8", &cascade(0.85, 2.0, 60.0, 2.0, 0.0, 8), 25);
+    time_pk_pattern("p-k pattern: M=0.7 xi=45 s/c=1.2 sigma=90 N=8, k 0.2-2", &cascade(0.7, 0.5, 45.0, 1.2, 90.0, 8), 0.2, 2.0, 400);
+    time_pk_pattern("p-k pattern: M=0.5 xi=60 s/c=2.5 sigma=-45 N=8, k 0.5-8", &cascade(0.5, 0.5, 60.0, 2.5, -45.0, 8), 0.5, 8.0, 200);
     time("cascade M=0.7 k=0.5 xi=45 s/c=200 sigma=0", &cascade(0.7, 0.5, 45.0, 200.0, 0.0, 12), 10);
     breakdown(0.7, 0.5, 45.0, 1.0, 60.0, 12, 500);
     breakdown(0.0, 0.5, 0.0, 1.0, 90.0, 12, 500);
