@@ -169,6 +169,9 @@ test("flutter: the workers set up the line, then the first solution is drawn", {
   const warningsShown = await page.locator("#flutter-warnings").isVisible();
   assert.equal(warningsShown, f.warnings > 0);
   if (f.warnings > 0) assert.equal(await page.locator("#flutter-warnings-list li").count(), Math.min(f.warnings, 201));
+  await page.waitForFunction(() => window.__propflutter.flutter.firstDrawAt !== null, null, { timeout: 30_000 });
+  const firstDrawAt = await page.evaluate(() => window.__propflutter.flutter.firstDrawAt);
+  console.log(`flutter timing: navigation → first flutter plots drawn, cold (nothing cached) ${ms(firstDrawAt)}`);
   console.log(`flutter timing (headless Chromium, ${await page.evaluate(() => navigator.hardwareConcurrency)} cores, one flutter worker each): set-up ${ms(f.tableMs)}, first solve ${ms(f.lastSolveMs)}, ` +
     `draw of the three plots ${ms(f.lastDrawMs)}; onset: ${onset}; ${f.warnings} p-k warnings`);
 });

@@ -56,6 +56,7 @@ export function scheduleFlutterDraw(then) {
     if (k === 3) {
       probe.flutter.drawCount += 1;
       probe.flutter.lastDrawMs = t;
+      if (flutter.solution) probe.flutter.firstDrawAt ??= performance.now();
       then?.(t);
     }
   };

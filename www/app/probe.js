@@ -15,6 +15,8 @@ export const probe = (window.__propflutter = {
     phaseRedrawMs: null, speedRedrawMs: null, solveCount: 0, droppedCount: 0, drawCount: 0,
     fiberDeg: null, phase: null, onset: null, warnings: 0, error: null, validityWarnings: 0,
     note: null, // the neutral note of a case without aerodynamics (no flutter set-up)
+    // performance.now() (ms since navigation start) when the first flutter plots were all drawn
+    firstDrawAt: null,
   },
   map: { rows: 0, of: MAP_FIBERS.length, done: false, rowMs: null, totalMs: null, drawCount: 0, cursorDrawCount: 0 },
   shapes: { fiberDeg: null, drawCount: 0, ms: null, couplings: null, frames: 0 },
