@@ -364,14 +364,16 @@ pub fn solve(kraw: Vec<C>, mach: f64, lambda: f64, n: usize) -> Result<Coefficie
 fn lu_solve(a: &mut [C], b: &mut [C], n: usize, nrhs: usize) -> Result<()> {
     for col in 0..n {
         let mut piv = col;
-        let mut best = a[col * n + col].norm();
+        // |a|² orders the pivots as |a| does, without a hypot per entry
+        let mut best = a[col * n + col].norm_sqr();
         for r in col + 1..n {
-            let v = a[r * n + col].norm();
+            let v = a[r * n + col].norm_sqr();
             if v > best {
                 best = v;
                 piv = r;
             }
         }
+        let best = best.sqrt();
         if best.is_nan() || best <= 1e-300 || !best.is_finite() {
             return Err(Error::not_converged("cascade collocation", "singular kernel matrix"));
         }

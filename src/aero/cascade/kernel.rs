@@ -156,7 +156,7 @@ impl CascadeKernel {
                         rho *= 0.5;
                         continue 'retry;
                     }
-                    let sq = (1.0 + u).sqrt();
+                    let sq = sqrt_right_half(1.0 + u);
                     let phi = sgn * b * beta * sq;
                     let w = f.waves(beta, phi);
                     let beta_u = -c_u - c_uu * inv_beta;
@@ -470,6 +470,14 @@ impl CascadeKernel {
     }
 }
 
+/// Principal √w for Re w > 0 (here w = 1 + u, |u| ≤ 1/2) without the polar form:
+/// t = √((|w| + Re w)/2), √w = t + i Im w/(2t).
+fn sqrt_right_half(w: C) -> C {
+    debug_assert!(w.re > 0.0);
+    let t = (0.5 * ((w.re * w.re + w.im * w.im).sqrt() + w.re)).sqrt();
+    C::new(t, w.im / (2.0 * t))
+}
+
 /// (cos θ, sin θ) of the Cauchy-integral samples θ = 2πm/24 (computed once).
 fn cauchy_trig() -> &'static [(f64, f64); CAUCHY_POINTS] {
     static T: std::sync::OnceLock<[(f64, f64); CAUCHY_POINTS]> = std::sync::OnceLock::new();
@@ -622,6 +630,15 @@ mod tests {
         }
         k
     }
+    #[test]
+    fn sqrt_right_half_equals_principal_root() {
+        for k in 0..200 {
+            let u = C::from_polar(0.5 * (k % 10) as f64 / 9.0, 0.1 * k as f64);
+            let (a, b) = (sqrt_right_half(1.0 + u), (1.0 + u).sqrt());
+            assert!((a - b).norm() <= 4e-16 * b.norm(), "{u}: {a} vs {b}");
+        }
+    }
+
     #[test]
     fn kummer_equals_brute_force() {
         let mut worst = 0.0f64;
