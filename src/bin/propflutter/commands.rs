@@ -320,6 +320,29 @@ pub fn run(args: &[String]) -> Result<String, Error> {
                 session.solve(fiber + 2.0 * i as f64)?;
                 moves.push(ms(t));
             }
+            // The tailoring map of the goal, 37 fibre angles −90…90° × all σ, in a fresh
+            // session (nothing solved before).
+            let t = std::time::Instant::now();
+            let map_session = propflutter::FlutterSession::new(&problem)?;
+            for i in 0..37 {
+                map_session.tailoring_row(-90.0 + 5.0 * i as f64)?;
+            }
+            let map_ms = ms(t);
+            // The whole command-line process of a one-off solve (`flutter --all-phases`), as a user runs it.
+            let mut process = Vec::new();
+            if let Ok(exe) = std::env::current_exe() {
+                for _ in 0..repeat.min(3) {
+                    let t = std::time::Instant::now();
+                    let status = std::process::Command::new(&exe)
+                        .args(["flutter", "--all-phases", "--fiber-deg", &fiber.to_string()])
+                        .args(o.case_args())
+                        .stdout(std::process::Stdio::null())
+                        .status();
+                    if status.is_ok_and(|s| s.success()) {
+                        process.push(ms(t));
+                    }
+                }
+            }
             let roots: usize = first.phases.iter().map(|p| p.speeds.iter().map(|s| s.roots.len()).sum::<usize>()).sum();
             Ok(json(&serde_json::json!({
                 "case": case.name,
@@ -339,6 +362,8 @@ pub fn run(args: &[String]) -> Result<String, Error> {
                 "pk_ms_median": median(&mut pk),
                 "probes_per_solve": probes,
                 "fibre_move_2deg_ms_median": median(&mut moves),
+                "tailoring_map_37_angles_ms": map_ms,
+                "cli_process_all_phases_ms_median": (!process.is_empty()).then(|| median(&mut process)),
                 "panels_after_moves": session.db.evaluated().0,
                 "repeat": repeat,
             })))

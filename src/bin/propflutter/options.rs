@@ -75,6 +75,10 @@ impl Options {
             (None, name) => preset(name.map(String::as_str).unwrap_or("sr3")),
         }
     }
+    /// The `--case`/`--preset` arguments as given (to run another command on the same case).
+    pub fn case_args(&self) -> Vec<String> {
+        ["case", "preset"].iter().filter_map(|k| self.values.get(*k).map(|v| [format!("--{k}"), v.clone()])).flatten().collect()
+    }
     /// The case converted (and validated) into what the analyses take.
     pub fn problem(&self) -> Result<Problem, Error> {
         self.case()?.to_problem()
