@@ -3,7 +3,7 @@
 //! stiffness follows the thin-section scaling laws, and every listed material is a valid lamina
 //! whose isotropic entries have G = E/2(1 + ν).
 
-use propflutter::{material_library, naca16_integrals, preset, DesignEdit, Error, Orthotropic};
+use propflutter::{material_library, naca16_integrals, preset, DesignEdit, Error, FlutterSession, Orthotropic};
 
 #[test]
 fn edits_change_what_they_say() {
@@ -32,6 +32,23 @@ fn edits_change_what_they_say() {
     assert!(cut.as_deref().is_some_and(|c| c.starts_with("operating.mach_max: ")), "{cut:?}");
     let straight = base.with_design(&DesignEdit { mach_max: Some(0.6), ..straight }).unwrap();
     assert!(straight.blade.stations.iter().all(|s| s.sweep_deg == 0.0));
+}
+
+/// The page's form sends every field: an edit of the material alone (factors 1, the case's own
+/// operating values) leaves the geometry and line bit for bit, so the solved aerodynamics are kept.
+#[test]
+fn a_material_only_edit_keeps_the_aerodynamics() {
+    let base = preset("sr3").unwrap();
+    let glass = material_library().into_iter().find(|m| m.key == "glass_epoxy").unwrap().constants;
+    let blades = base.blade.blades;
+    let d = DesignEdit { chord_scale: Some(1.0), thickness_scale: Some(1.0), sweep_scale: Some(1.0), blades: Some(blades), material: Some(glass), ..Default::default() };
+    let edited = base.with_design(&d).unwrap();
+    assert_eq!(edited.blade.stations, base.blade.stations);
+    assert_ne!(edited.blade.material, base.blade.material);
+    let session = FlutterSession::new(&base.to_problem().unwrap()).unwrap();
+    assert!(session.reuse_for(&edited.to_problem().unwrap()).is_some(), "a material-only edit rebuilt the aerodynamics");
+    let swept = base.with_design(&DesignEdit { sweep_scale: Some(1.1), ..d }).unwrap();
+    assert!(session.reuse_for(&swept.to_problem().unwrap()).is_none(), "a new sweep needs new aerodynamics");
 }
 
 #[test]

@@ -24,7 +24,9 @@ impl Case {
             if let Some(f) = d.thickness_scale {
                 s.thickness_ratio *= f;
             }
-            if let Some(f) = d.sweep_scale {
+            // A factor of 1 leaves the sweep bit for bit (tan/atan would round it, and a case that
+            // differs in the last bit loses its solved aerodynamics: `aero_key`).
+            if let Some(f) = d.sweep_scale.filter(|&f| f != 1.0) {
                 s.sweep_deg = (s.sweep_deg.to_radians().tan() * f).atan().to_degrees();
             }
         }

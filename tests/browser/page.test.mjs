@@ -1260,6 +1260,7 @@ test("design what-if form: units and ranges, the core applies the edit, the JSON
   assert.ok(cut, `the cut is not named: “${cutText}”`);
   assert.ok(Number(cut[1]) <= limit + 1e-3 && Number(cut[2]) < Number(cut[3]), `the cut line ends at M ${cut[1]} (${cut[2]} of ${cut[3]} points), the limit is ${limit}`);
   console.log(`design form: mach_max ${Math.min(0.99, limit + 0.04).toFixed(3)} beyond the subsonic limit ${limit}: ${cutText.slice(0, 240)}`);
+  await settled("custom"); // the cut line is shown early in the load: let the load finish before going back
   await page.locator("#d-reset").click();
   await settled("sr3");
   assert.equal(await page.locator("#line-cut").isHidden(), true);
@@ -1271,8 +1272,19 @@ test("design what-if form: units and ranges, the core applies the edit, the JSON
   assert.match(await page.locator("#design-error").textContent(), /^Flight Mach, top of the line \(operating\.mach_max\): /);
   assert.equal(await page.locator("#d-mach-max").getAttribute("aria-invalid"), "true");
   assert.equal(await page.locator("#line-cut").isHidden(), true);
-  // A valid what-if: glass/epoxy, chord × 1.1, three fewer blades … written into the case.
+  // Issue 9's figure "edit of the material only → no aerodynamic rebuild": the workers keep the
+  // strips and every solved panel (reported, not asserted beyond the kept aerodynamics).
   await page.locator("#d-mach-max").fill(String(orig.operating.mach_max));
+  await page.selectOption("#d-material", "glass_epoxy");
+  const m0 = (await probe()).flutter;
+  const material0 = Date.now();
+  await page.locator("#d-apply").click();
+  await settled("custom");
+  await page.waitForFunction(([n, d]) => window.__propflutter.flutter.solveCount > n && window.__propflutter.flutter.drawCount > d, [m0.solveCount, m0.drawCount], { timeout: 120_000 });
+  const keptText = await page.locator("#flutter-progress-text").textContent();
+  assert.match(keptText, /aerodynamics kept from the previous case/);
+  console.log(`flutter timing: material-only edit (glass/epoxy) → first flutter plot ${Date.now() - material0} ms; ${keptText}`);
+  // A valid what-if: glass/epoxy, chord × 1.1, three fewer blades … written into the case.
   await page.selectOption("#d-material", "glass_epoxy");
   assert.match(await page.locator("#d-material-source").textContent(), /Tsai & Hahn/);
   await page.locator("#d-chord").fill("1.1");

@@ -43,7 +43,9 @@ export function setDesignForm(info) {
   ui.dBlades.value = String(d.blades);
   for (const [el, v] of [[ui.dJ, d.advance_ratio], [ui.dPitch, d.pitch_075_deg], [ui.dMachMin, d.mach_min], [ui.dMachMax, d.mach_max]]) {
     el.disabled = !d.propeller;
-    el.value = v == null ? "" : shortNum(v);
+    // every digit (String round-trips): an untouched field gives the case its own value back, so an
+    // edit of the material alone keeps the solved aerodynamics
+    el.value = v == null ? "" : String(v);
   }
   ui.dThick.disabled = d.thickness_scale_max == null;
   ui.dThick.max = d.thickness_scale_max == null ? "" : String(Math.floor(d.thickness_scale_max * 100) / 100);
