@@ -491,13 +491,10 @@ fn cauchy_trig() -> &'static [(f64, f64); CAUCHY_POINTS] {
     })
 }
 
-/// Σ_{n=1}^{R} zⁿ Σ_{p<M} g_p n^{−p} (Horner in x = 1/n, `inv_n[n − 1]` = 1/n): the first R
-/// terms of the Kummer model, subtracted from its closed-form sum (§3.3). Four n at a time
-/// (independent Horner chains), with the same operations and summation order as the plain loop.
-#[inline(always)]
-/// Adds the terms n = from+1 ..= to of the head sums H_p(z; R) = Σ_{n=1}^{R} zⁿ n^{−p} (p < np:
-/// the first R terms of Li_p(z), which the explicit modes already hold) to `h`, given
-/// `start` = z^from; returns z^to.
+/// Adds the terms n = from+1 ..= to of the head sums H_p(z; R) = Σ_{n=1}^{R} zⁿ n^{−p}, p < np,
+/// to `h`, given `start` = z^from; returns z^to. H_p is the part of the Kummer model's
+/// closed-form sum Li_p(z) that the R explicit modes already hold (§3.3), so the tail is
+/// Σ_p g_p (Li_p − H_p).
 fn head_sums(z: C, np: usize, from: usize, to: usize, start: C, inv_n: &[f64], h: &mut [C; NP]) -> C {
     let mut zn = start;
     for &x in &inv_n[from..to] {
