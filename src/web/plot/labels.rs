@@ -7,39 +7,8 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-/// The size [backing px] of `text` in `style`. In the browser plotters measures a text by adding
-/// a span to the page and reading its size, which lays the whole page out again (milliseconds);
-/// the labels here, measured at every candidate place, use a canvas's `measureText` instead
-/// (the same font; the height is the span's, the font's normal line height).
-#[cfg(target_arch = "wasm32")]
-fn text_size<DB: DrawingBackend>(_area: &DrawingArea<DB, Shift>, text: &str, style: &TextStyle) -> R<(i32, i32)> {
-    use wasm_bindgen::JsCast;
-    thread_local! {
-        static CONTEXT: Option<web_sys::CanvasRenderingContext2d> = web_sys::window()
-            .and_then(|w| w.document())
-            .and_then(|d| d.create_element("canvas").ok())
-            .and_then(|c| c.dyn_into::<web_sys::HtmlCanvasElement>().ok())
-            .and_then(|c| c.get_context("2d").ok().flatten())
-            .and_then(|c| c.dyn_into().ok());
-    }
-    let size = style.font.get_size();
-    let width = CONTEXT.with(|c| {
-        let c = c.as_ref()?;
-        c.set_font(&format!("{}px {}", size, style.font.get_name()));
-        c.measure_text(text).ok().map(|m| m.width())
-    });
-    match width {
-        Some(w) => Ok((w.ceil() as i32, (size * LINE_HEIGHT).round() as i32)),
-        None => Err("no canvas to measure a label on".to_string()),
-    }
-}
-
-/// The normal line height of the page's sans-serif font, in font sizes.
-#[cfg(target_arch = "wasm32")]
-const LINE_HEIGHT: f64 = 1.17;
-
-/// The size [backing px] of `text` in `style` (plotters' estimate).
-#[cfg(not(target_arch = "wasm32"))]
+/// The size [backing px] of `text` in `style` (the backend's estimate: in the browser the canvas's
+/// measureText, `web::canvas`).
 fn text_size<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, text: &str, style: &TextStyle) -> R<(i32, i32)> {
     let (w, h) = area.estimate_text_size(text, style).map_err(de)?;
     Ok((w as i32, h as i32))
