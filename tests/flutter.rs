@@ -2,7 +2,7 @@
 //! with the number of modes, independence of the σ ordering, the panel interpolant against exact
 //! aerodynamics on whole p-k solutions.
 
-use propflutter::{default_settings, interblade_phases, modal_line, pk_line, preset, AeroEvaluation, Case, FlutterSession, Operating};
+use propflutter::{default_settings, interblade_phases, modal_line, pk_line, preset, AeroEvaluation, Case, FlutterSession, FlutterSolution, Operating};
 
 #[test]
 fn goland_wing_flutters_at_137_m_s_and_70_rad_s() {
@@ -84,6 +84,30 @@ fn results_do_not_depend_on_the_order_of_the_phases() {
         }
     }
     assert_eq!(fw.onset.map(|o| o.speed_m_s), bw.onset.map(|o| o.speed_m_s));
+}
+
+/// The page's map rows solve one phase at a time at one fibre angle (the session keeps that
+/// angle's structure): the parts, joined, are the solution of all phases at once; an edit of the
+/// session's problem is not answered from the kept structure.
+#[test]
+fn phases_solved_in_turns_join_to_the_whole_solution() {
+    let problem = small_sr3().to_problem().unwrap();
+    let session = FlutterSession::new(&problem).unwrap();
+    let whole = FlutterSession::new(&problem).unwrap().solve(20.0).unwrap();
+    let parts: Vec<_> = (0..whole.phases.len()).map(|i| session.solve_phases(20.0, &[i], AeroEvaluation::Cached).unwrap()).collect();
+    let joined = FlutterSolution::merge(parts).unwrap();
+    for (a, b) in whole.phases.iter().zip(&joined.phases) {
+        for (sa, sb) in a.speeds.iter().zip(&b.speeds) {
+            for (ra, rb) in sa.roots.iter().zip(&sb.roots) {
+                assert_eq!(ra.p, rb.p, "σ {} at {} m/s", a.sigma_deg, sa.speed_m_s);
+            }
+        }
+    }
+    assert_eq!(whole.onset.map(|o| o.mach), joined.onset.map(|o| o.mach));
+    let mut edited = session.clone();
+    edited.solve_phases(20.0, &[0], AeroEvaluation::Cached).unwrap();
+    edited.problem.settings.modes = 4;
+    assert_eq!(edited.solve_phases(20.0, &[0], AeroEvaluation::Cached).unwrap().phases[0].speeds[0].roots.len(), 4);
 }
 
 #[test]

@@ -10,7 +10,8 @@
 //               {type: "load", token, source}        start a new flutter table (drops the old session)
 //               {type: "solve", token, seq, fiber, phases?}  flutter solution at fibre sweep `fiber` [deg]
 //                                                    (for the phase indices `phases` only, if given)
-//               {type: "row", token, seq, fiber, phases?}    one row of the tailoring map at `fiber` [deg]
+//               {type: "row", token, seq, fiber, phases?}    one row of the tailoring map at `fiber` [deg],
+//                                                    one phase at a time (other messages run between)
 //               {type: "call", id, fn: "memory_bytes"} the byte size of this worker's wasm memory
 // Messages out: {type: "result", id, fn, result, ms} / {type: "callError", id, fn, message}
 //               {type: "progress", token, progress, ms}
@@ -121,9 +122,34 @@ self.onmessage = async (e) => {
     });
     fillWhileIdle(m.token);
   } else if (m.type === "row") {
-    withSession(m, "row", (t0) => {
-      const row = m.phases ? session.tailoring_row_phases(m.fiber, Uint32Array.from(m.phases)) : session.tailoring_row(m.fiber);
-      self.postMessage({ type: "rowResult", token: m.token, seq: m.seq, fiber: m.fiber, row, ms: performance.now() - t0 });
-    });
+    rowInTurns(m);
   }
 };
+
+// A map row one interblade phase at a time (the structure is built once per fibre angle, in the
+// core), letting the messages that came meanwhile run between the phases: a solve or a new case
+// waits for one phase (about a quarter of a second), not for the whole row.
+async function rowInTurns(m) {
+  const stale = () => m.token !== token || !session;
+  if (stale()) {
+    self.postMessage({ type: "error", token: m.token, seq: m.seq, stage: "row", message: "no flutter table for this case (yet)" });
+    return;
+  }
+  const t0 = performance.now();
+  const phases = m.phases ?? Array.from(session.sigmas_deg(), (_, i) => i);
+  const parts = [];
+  try {
+    for (const ph of phases) {
+      await yieldToMessages();
+      if (stale()) {
+        self.postMessage({ type: "error", token: m.token, seq: m.seq, stage: "row", message: "superseded by a new case" });
+        return;
+      }
+      parts.push(session.tailoring_row_phases(m.fiber, Uint32Array.from([ph])));
+    }
+    const row = parts.length === 1 ? parts[0] : pf.merge_tailoring_rows(parts);
+    self.postMessage({ type: "rowResult", token: m.token, seq: m.seq, fiber: m.fiber, row, ms: performance.now() - t0 });
+  } catch (e) {
+    self.postMessage({ type: "error", token: m.token, seq: m.seq, stage: "row", message: text(e) });
+  }
+}

@@ -18,11 +18,15 @@ pub struct FlutterSession {
     pub db: AeroDatabase,
     /// Steady states of the last solve's line (the next solve's Newton starts).
     last_line: std::sync::Mutex<Option<Vec<crate::structure::Equilibrium>>>,
+    /// The last modal line with its fibre angle and problem (`problem` is public and may be
+    /// edited): a front end that solves the phases of one fibre angle in turns (the page's map
+    /// rows) builds the structure once.
+    last_modal: std::sync::Mutex<Option<(f64, Problem, std::sync::Arc<ModalLine>)>>,
 }
 
 impl Clone for FlutterSession {
     fn clone(&self) -> Self {
-        FlutterSession { problem: self.problem.clone(), db: self.db.clone(), last_line: std::sync::Mutex::new(self.previous_line()) }
+        FlutterSession { problem: self.problem.clone(), db: self.db.clone(), last_line: std::sync::Mutex::new(self.previous_line()), last_modal: Default::default() }
     }
 }
 
@@ -31,7 +35,7 @@ impl FlutterSession {
     pub fn new(problem: &Problem) -> Result<FlutterSession> {
         let sigmas = interblade_phases(problem.blades);
         let db = aero_database(problem, default_settings(problem), &sigmas)?;
-        Ok(FlutterSession { problem: problem.clone(), db, last_line: Default::default() })
+        Ok(FlutterSession { problem: problem.clone(), db, last_line: Default::default(), last_modal: Default::default() })
     }
 
     /// As `new` with explicit aerodynamic switches (an isolated airfoil needs only σ = 0).
@@ -46,7 +50,7 @@ impl FlutterSession {
             return Err(Error::input("sigma", "at least one interblade phase is needed"));
         }
         let db = aero_database(problem, settings, sigmas)?;
-        Ok(FlutterSession { problem: problem.clone(), db, last_line: Default::default() })
+        Ok(FlutterSession { problem: problem.clone(), db, last_line: Default::default(), last_modal: Default::default() })
     }
 
     /// The session of `problem` reusing this one's strips and solved panels when the aerodynamics
@@ -54,7 +58,7 @@ impl FlutterSession {
     /// [`aero_table::aero_key`]); `None` when they do.
     pub fn reuse_for(&self, problem: &Problem) -> Option<FlutterSession> {
         (aero_table::aero_key(problem) == aero_table::aero_key(&self.problem))
-            .then(|| FlutterSession { problem: problem.clone(), db: self.db.clone(), last_line: Default::default() })
+            .then(|| FlutterSession { problem: problem.clone(), db: self.db.clone(), last_line: Default::default(), last_modal: Default::default() })
     }
 
     /// Flutter solution at `fiber_deg` for all phases (solved panels where there are, Smith's
@@ -81,8 +85,24 @@ impl FlutterSession {
         if let Some(&bad) = phases.iter().find(|&&i| i >= self.db.sigmas.len()) {
             return Err(Error::input("phases", format!("phase index {bad} out of range (0 … {})", self.db.sigmas.len() - 1)));
         }
-        let line = self.modal_line(fiber_deg)?;
+        let line = self.modal_line_at(fiber_deg)?;
         pk_line_with(&self.problem, &line, &self.db, phases, fiber_deg, evaluation)
+    }
+
+    /// The modal line at `fiber_deg`: the last one when it is of the same angle, else `modal_line`.
+    fn modal_line_at(&self, fiber_deg: f64) -> Result<std::sync::Arc<ModalLine>> {
+        if let Ok(last) = self.last_modal.lock() {
+            if let Some((f, problem, line)) = last.as_ref() {
+                if f.to_bits() == fiber_deg.to_bits() && *problem == self.problem {
+                    return Ok(line.clone());
+                }
+            }
+        }
+        let line = std::sync::Arc::new(self.modal_line(fiber_deg)?);
+        if let Ok(mut last) = self.last_modal.lock() {
+            *last = Some((fiber_deg, self.problem.clone(), line.clone()));
+        }
+        Ok(line)
     }
 
     /// The modal line at `fiber_deg`, warm-started from the previous one.

@@ -3,7 +3,7 @@
 import { PRESETS, message, state, ui } from "./state.js";
 import { probe } from "./probe.js";
 import { busy, caseLabel, clearError, niceCeil } from "./page.js";
-import { call, chan } from "./workers.js";
+import { call, callHere } from "./workers.js";
 import { drawsSettled, scheduleDraw } from "./draw-queue.js";
 import { computeCampbell, computeSweep, drawCampbell, drawFiber } from "./frequencies.js";
 import { setStale, showCaseError } from "./case-errors.js";
@@ -24,11 +24,11 @@ export async function loadCase(base) {
   // The Model panel's choices are applied by the core (Case::with_model), never here.
   let source = base;
   if (state.model) {
-    const m = await call("apply_model", [base, state.model]);
+    const m = await callHere("apply_model", [base, state.model]);
     if (m.error) { busy("case", null); showCaseError(m.error); return false; }
     source = m.result;
   }
-  const r = await chan.info("case_info", [source]);
+  const r = await callHere("case_info", [source]);
   busy("case", null);
   if (!r) return false;
   if (r.error) { showCaseError(r.error); return false; }
@@ -82,7 +82,7 @@ export async function loadCase(base) {
   showRpmBox();
   state.campbellRpmMax = niceCeil(info.rpm_max * 1.05);
 
-  call("case_json", [source]).then((j) => { if (token === loadToken) ui.caseJson.value = j.error ? source : j.result; });
+  callHere("case_json", [source]).then((j) => { if (token === loadToken) ui.caseJson.value = j.error ? source : j.result; });
   flutterLoad(source, info);     // the flutter workers set up the line meanwhile
   const strips = info.rotating && info.aerodynamics ? await call("section_radii", [source]) : null;
   if (token !== loadToken) return false;

@@ -3,7 +3,7 @@
 // passes to `wireDesignForm` (case.js sits above this module).
 import { $, PRESETS, pf, state, ui } from "./state.js";
 import { probe } from "./probe.js";
-import { call } from "./workers.js";
+import { callHere } from "./workers.js";
 
 /** The form's number inputs: id → [key of the core's DesignEdit, what the field is called]. */
 const DESIGN_FIELDS = {
@@ -125,7 +125,7 @@ async function onDesignApply(e) {
   const { edit, error } = designEdit();
   if (error) { designError(error.id, error.text); return; }
   const base = state.designBase ?? state.base;
-  const r = await call("apply_design", [base, edit]);
+  const r = await callHere("apply_design", [base, edit]);
   if (r.error) {
     const m = r.error.match(/invalid input `([^`]+)`: ([\s\S]*)/);
     const id = m ? designFieldOf(m[1]) : null;

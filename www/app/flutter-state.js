@@ -8,7 +8,8 @@ import { fmtRotor } from "./units.js";
 /** The flutter jobs' state and the last solution: flutter.js writes it; the plots, read-outs, map, hover and exports read it. */
 export const flutter = {
   worker: null, token: 0, info: null, ready: false, solution: null, sigmas: [],
-  inFlight: null,    // {kind: "solve"|"row", seq, fiber, sent} of the job the worker is running
+  inFlight: null,    // {kind: "solve", seq, fiber, sent} of the solve the workers are running
+  rowInFlight: null, // {kind: "row", seq, fiber, sent} of the map row (the workers run a solve between its phases)
   pending: null,     // the newest fibre sweep asked for meanwhile (older ones are dropped)
   seq: 0, requested: null, tableStart: 0, autoAxis: false, message: null,
   map: { rows: [], next: 0, start: 0 },

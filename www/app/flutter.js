@@ -25,7 +25,7 @@ function flutterMessage(title, text) {
 /** The case changed: a new table in the worker; plots wait for it. */
 export function flutterLoad(source, info) {
   const token = ++flutter.token;
-  Object.assign(flutter, { info, ready: false, solution: null, inFlight: null, pending: null, requested: null, sigmas: [] });
+  Object.assign(flutter, { info, ready: false, solution: null, inFlight: null, rowInFlight: null, pending: null, requested: null, sigmas: [] });
   flutter.map = { rows: [], next: 0, start: 0 };
   Object.assign(probe.flutter, { ready: false, progress: 0, tableMs: null, fiberDeg: null, onset: null, warnings: 0, error: null });
   Object.assign(probe.map, { rows: 0, done: false, rowMs: null, totalMs: null });
@@ -136,7 +136,7 @@ function onWorkerMessage(m) {
       break;
     }
     case "rowResult": {
-      flutter.inFlight = null;
+      flutter.rowInFlight = null;
       flutter.map.rows.push(m.row);
       probe.map.rows = flutter.map.rows.length;
       probe.map.rowMs = m.ms;
@@ -155,7 +155,7 @@ function onWorkerMessage(m) {
     }
     case "error":
       if (m.stage === "row") {
-        flutter.inFlight = null;
+        flutter.rowInFlight = null;
         flutter.map.next = MAP_FIBERS.length; // stop the map
         busy("map", null);
         ui.mapProgressText.textContent = `Tailoring map stopped: ${m.message}`;
@@ -174,7 +174,8 @@ function onWorkerMessage(m) {
   }
 }
 
-/** Send the next job: a waiting solve first, else the next tailoring-map row. */
+/** Send the next job: a waiting solve first (even while a map row runs: the workers take it between
+ * the row's phases), else, with nothing in flight, the next tailoring-map row. */
 function pumpFlutter() {
   if (!flutter.ready || flutter.inFlight) return;
   if (flutter.pending != null) {
@@ -188,15 +189,15 @@ function pumpFlutter() {
     return;
   }
   const map = flutter.map;
-  if (flutter.solution && flutter.info.rotating && state.info?.has_material && map.next < MAP_FIBERS.length) {
+  if (!flutter.rowInFlight && flutter.solution && flutter.info.rotating && state.info?.has_material && map.next < MAP_FIBERS.length) {
     const fiber = MAP_FIBERS[map.next++];
     const seq = ++flutter.seq;
-    flutter.inFlight = { kind: "row", seq, fiber, sent: performance.now() };
+    flutter.rowInFlight = { kind: "row", seq, fiber, sent: performance.now() };
     flutter.worker.postMessage({ type: "row", token: flutter.token, seq, fiber });
   }
 }
 
-/** Ask for the solution at `fiber`: at most one job runs; only the newest waiting fibre is kept. */
+/** Ask for the solution at `fiber`: at most one solve runs; only the newest waiting fibre is kept. */
 export function requestSolve(fiber, force = false) {
   if (!flutter.ready) return;
   if (flutter.inFlight?.kind === "solve" && flutter.inFlight.fiber === fiber && !force) { flutter.pending = null; return; }

@@ -35,6 +35,19 @@ export function call(fn, args) {
   });
 }
 
+/** Call the wasm function `fn` on the page's own module, as `call` answers: for the quick case
+ * operations (reading, editing, printing a case: well under 10 ms), which would otherwise wait in the
+ * studies worker behind a fibre sweep or a Campbell diagram of the previous case. */
+export function callHere(fn, args) {
+  const t0 = performance.now();
+  try {
+    const result = pf[fn](...args);
+    return Promise.resolve({ result, ms: performance.now() - t0 });
+  } catch (e) {
+    return Promise.resolve({ error: e instanceof Error ? e.message : String(e) });
+  }
+}
+
 /**
  * A coalescing channel: at most one call in flight; while it runs only the newest request waits.
  * A superseded request (or the reply to one) resolves to null and is dropped by the caller.
@@ -59,7 +72,7 @@ function channel() {
     pump();
   });
 }
-export const chan = { info: channel(), sweep: channel(), campbell: channel(), shapes: channel(), lift: channel(), section: channel() };
+export const chan = { sweep: channel(), campbell: channel(), shapes: channel(), lift: channel(), section: channel() };
 
 /**
  * The flutter workers as one: every solve and map row is split by interblade phase over the
