@@ -177,6 +177,25 @@ fn from_js<T: for<'de> Deserialize<'de>>(value: JsValue, what: &str) -> Result<T
     serde_wasm_bindgen::from_value(value).map_err(|e| JsError::new(&format!("{what}: {e}")))
 }
 
+thread_local! {
+    /// The last posted flutter solution (the page's object) and what it reads as: the page redraws
+    /// its four flutter plots from the same object at every slider move until a new solution
+    /// arrives, and reading its 1 200 roots took about 1.7 ms per plot.
+    static SOLUTION: std::cell::RefCell<Option<(JsValue, std::rc::Rc<Solution>)>> = const { std::cell::RefCell::new(None) };
+}
+
+/// The flutter solution of the page's object `value`, read once per object (`SOLUTION`; the page
+/// does not change a posted solution, it replaces it).
+fn solution_of(value: JsValue) -> Result<std::rc::Rc<Solution>, JsError> {
+    let kept = SOLUTION.with(|k| k.borrow().as_ref().filter(|(js, _)| js_sys::Object::is(js, &value)).map(|(_, sol)| sol.clone()));
+    if let Some(sol) = kept {
+        return Ok(sol);
+    }
+    let sol = std::rc::Rc::new(from_js::<Solution>(value.clone(), "flutter solution")?);
+    SOLUTION.with(|k| *k.borrow_mut() = Some((value, sol.clone())));
+    Ok(sol)
+}
+
 /// `CaseInfo` of `source` (also validates it: a bad case throws with the offending key named).
 #[wasm_bindgen]
 pub fn case_info(source: &str) -> Result<JsValue, JsError> {
@@ -411,7 +430,7 @@ fn phase_choice(sol: &Solution, phase: i32) -> Result<Option<usize>, JsError> {
 /// phase index `phase` (negative: least stable σ), with the operating point `speed_index` marked.
 #[wasm_bindgen]
 pub fn draw_flutter_frequency(canvas_id: &str, solution: JsValue, phase: i32, x_axis_name: &str, speed_index: i32, units: JsValue) -> Result<(), JsError> {
-    let sol: Solution = from_js(solution, "flutter solution")?;
+    let sol = solution_of(solution)?;
     let choice = phase_choice(&sol, phase)?;
     let figure = Figure::FlutterVsSpeed { solution: sol, choice, x: x_axis(x_axis_name)?, speed_index, quantity: plot::Quantity::Frequency, units: units_of(units)? };
     canvas::draw(canvas_id, figure).map_err(err)
@@ -421,7 +440,7 @@ pub fn draw_flutter_frequency(canvas_id: &str, solution: JsValue, phase: i32, x_
 /// line and the flutter point.
 #[wasm_bindgen]
 pub fn draw_flutter_damping(canvas_id: &str, solution: JsValue, phase: i32, x_axis_name: &str, speed_index: i32, units: JsValue) -> Result<(), JsError> {
-    let sol: Solution = from_js(solution, "flutter solution")?;
+    let sol = solution_of(solution)?;
     let choice = phase_choice(&sol, phase)?;
     let figure = Figure::FlutterVsSpeed { solution: sol, choice, x: x_axis(x_axis_name)?, speed_index, quantity: plot::Quantity::Damping, units: units_of(units)? };
     canvas::draw(canvas_id, figure).map_err(err)
@@ -431,7 +450,7 @@ pub fn draw_flutter_damping(canvas_id: &str, solution: JsValue, phase: i32, x_ax
 /// negative: least stable) is marked.
 #[wasm_bindgen]
 pub fn draw_damping_vs_phase(canvas_id: &str, solution: JsValue, speed_index: u32, phase: i32, units: JsValue) -> Result<(), JsError> {
-    let sol: Solution = from_js(solution, "flutter solution")?;
+    let sol = solution_of(solution)?;
     let choice = phase_choice(&sol, phase)?;
     let figure = Figure::DampingVsPhase { solution: sol, speed_index: speed_index as usize, choice, units: units_of(units)? };
     canvas::draw(canvas_id, figure).map_err(err)
@@ -442,7 +461,7 @@ pub fn draw_damping_vs_phase(canvas_id: &str, solution: JsValue, speed_index: u3
 /// least stable σ) or "phase" (damping against σ at operating point `speed_index`).
 #[wasm_bindgen]
 pub fn flutter_table(solution: JsValue, plot: &str, phase: i32, speed_index: u32, units: JsValue) -> Result<JsValue, JsError> {
-    let sol: Solution = from_js(solution, "flutter solution")?;
+    let sol = solution_of(solution)?;
     let choice = phase_choice(&sol, phase)?;
     let u = units_of(units)?;
     let t = match plot {
@@ -458,7 +477,7 @@ pub fn flutter_table(solution: JsValue, plot: &str, phase: i32, speed_index: u32
 /// Figs. 12–13), the operating point `speed_index` marked.
 #[wasm_bindgen]
 pub fn draw_damping_all_phases(canvas_id: &str, solution: JsValue, mode: u32, x_axis_name: &str, speed_index: i32, units: JsValue) -> Result<(), JsError> {
-    let sol: Solution = from_js(solution, "flutter solution")?;
+    let sol = solution_of(solution)?;
     let r = (mode as usize).checked_sub(1).ok_or_else(|| JsError::new("mode numbers start at 1"))?;
     let figure = Figure::DampingAllPhases { solution: sol, mode: r, x: x_axis(x_axis_name)?, speed_index, units: units_of(units)? };
     canvas::draw(canvas_id, figure).map_err(err)
@@ -487,7 +506,7 @@ struct NamedModes {
 /// flutter plots' onset label gives it (`FlutterSolution::label_near_mach`).
 #[wasm_bindgen]
 pub fn flutter_mode_name_at(solution: JsValue, mode: u32, mach: f64) -> Result<String, JsError> {
-    let sol: Solution = from_js(solution, "flutter solution")?;
+    let sol = solution_of(solution)?;
     Ok(sol.label_near_mach(mode as usize, mach))
 }
 
@@ -495,7 +514,7 @@ pub fn flutter_mode_name_at(solution: JsValue, mode: u32, mach: f64) -> Result<S
 /// damping and frequency in the display `units` (`{columns, rows}`).
 #[wasm_bindgen]
 pub fn mode_vg_table(solution: JsValue, mode: u32, units: JsValue) -> Result<JsValue, JsError> {
-    let sol: Solution = from_js(solution, "flutter solution")?;
+    let sol = solution_of(solution)?;
     let r = (mode as usize).checked_sub(1).filter(|r| *r < sol.labels.len()).ok_or_else(|| JsError::new(&format!("mode {mode} out of range")))?;
     to_js(&plot::mode_vg_table(&sol, r, units_of(units)?))
 }
@@ -524,7 +543,7 @@ struct PointerQuery {
 /// the operating point nearest its abscissa (for a click).
 #[wasm_bindgen]
 pub fn flutter_nearest(solution: JsValue, query: JsValue, units: JsValue) -> Result<JsValue, JsError> {
-    let sol: Solution = from_js(solution, "flutter solution")?;
+    let sol = solution_of(solution)?;
     let q: PointerQuery = from_js(query, "pointer query")?;
     let u = units_of(units)?;
     let choice = phase_choice(&sol, q.phase)?;

@@ -20,11 +20,11 @@ pub enum Figure {
     /// A plot that does not apply.
     Message { title: String, text: String },
     /// Frequency or damping against the operating line at σ `choice` (None: least stable).
-    FlutterVsSpeed { solution: FlutterSolution, choice: Option<usize>, x: XAxis, speed_index: i32, quantity: Quantity, units: Units },
+    FlutterVsSpeed { solution: std::rc::Rc<FlutterSolution>, choice: Option<usize>, x: XAxis, speed_index: i32, quantity: Quantity, units: Units },
     /// Damping against σ at operating point `speed_index`.
-    DampingVsPhase { solution: FlutterSolution, speed_index: usize, choice: Option<usize>, units: Units },
+    DampingVsPhase { solution: std::rc::Rc<FlutterSolution>, speed_index: usize, choice: Option<usize>, units: Units },
     /// Damping of mode `mode` (0-based) at every σ.
-    DampingAllPhases { solution: FlutterSolution, mode: usize, x: XAxis, speed_index: i32, units: Units },
+    DampingAllPhases { solution: std::rc::Rc<FlutterSolution>, mode: usize, x: XAxis, speed_index: i32, units: Units },
     /// C′(k) of the isolated airfoil.
     LiftDeficiency { data: LiftDeficiency, log_k: bool, highlight_mach: f64 },
     /// The cascade coefficients of one section against σ.

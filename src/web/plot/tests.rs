@@ -42,7 +42,7 @@ fn solution() -> FlutterSolution {
 
 #[test]
 fn the_flutter_figure_draws_into_svg_with_its_title_and_axis_titles() {
-    let figure = Figure::FlutterVsSpeed { solution: solution(), choice: None, x: XAxis::Mach, speed_index: 1, quantity: Quantity::Damping, units: Units::default() };
+    let figure = Figure::FlutterVsSpeed { solution: solution().into(), choice: None, x: XAxis::Mach, speed_index: 1, quantity: Quantity::Damping, units: Units::default() };
     let svg = figure.svg(640, 360, 1.0).unwrap();
     assert!(svg.starts_with("<svg"), "{}", &svg[..80.min(svg.len())]);
     for text in ["Damping at least stable σ, Λ_F = 30°", "Flight Mach number M [–]", "Damping Re p [1/s]", "Re p &gt; 0: unstable", "flutter M 0.600", "1F", "1T"] {
@@ -52,7 +52,7 @@ fn the_flutter_figure_draws_into_svg_with_its_title_and_axis_titles() {
 
 #[test]
 fn the_phase_figure_and_a_message_draw_into_svg() {
-    let svg = Figure::DampingVsPhase { solution: solution(), speed_index: 2, choice: None, units: Units::default() }.svg(390, 300, 2.0).unwrap();
+    let svg = Figure::DampingVsPhase { solution: solution().into(), speed_index: 2, choice: None, units: Units::default() }.svg(390, 300, 2.0).unwrap();
     assert!(svg.contains("Damping vs σ at M 0.700"), "no title");
     assert!(svg.contains("least stable σ = 90.0°"), "no marked phase");
     let svg = Figure::Message { title: "Nothing here".into(), text: "A plot that does not apply.".into() }.svg(300, 200, 1.0).unwrap();
