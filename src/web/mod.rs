@@ -485,21 +485,12 @@ pub fn draw_damping_all_phases(canvas_id: &str, solution: JsValue, mode: u32, x_
 
 /// The names of the tracked modes at speed index `speed_index` (the marked operating point; the
 /// line's last point when out of range), as the flutter plots name their curves
-/// (`FlutterSolution::labels_near_speed`), for the page's mode list and read-outs.
-/// Called on every move of the operating-point slider, so only the names are read from the
-/// posted solution (`NamedModes`), not its 1 200 roots.
+/// (`FlutterSolution::labels_near_speed`), for the page's mode list and read-outs. Called on every
+/// move of the operating-point slider: the solution is read once per object (`solution_of`).
 #[wasm_bindgen]
 pub fn flutter_mode_names(solution: JsValue, speed_index: i32) -> Result<Vec<String>, JsError> {
-    let n: NamedModes = from_js(solution, "flutter solution")?;
-    Ok(crate::flutter::solution::names_at_speed(&n.labels, &n.labels_at, plot::marked_index(speed_index, n.labels_at.len())))
-}
-
-/// The mode names of a posted flutter solution (its other fields are skipped).
-#[derive(Deserialize)]
-struct NamedModes {
-    labels: Vec<String>,
-    #[serde(default)]
-    labels_at: Vec<Vec<String>>,
+    let sol = solution_of(solution)?;
+    Ok(crate::flutter::solution::names_at_speed(&sol.labels, &sol.labels_at, plot::marked_index(speed_index, sol.labels_at.len())))
 }
 
 /// The name of mode `mode` (1-based) at flight Mach `mach` (an onset's or a band's), as the
