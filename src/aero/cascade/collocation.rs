@@ -16,7 +16,6 @@
 
 use crate::aero::coefficients::Coefficients;
 use crate::aero::bessel::{j0, j1};
-use super::isolated::gauss_legendre01;
 use crate::error::{Error, Result};
 use num_complex::Complex64;
 use std::f64::consts::PI;
@@ -43,8 +42,9 @@ pub struct LogMultiplier {
     mach: f64,
     b2: f64,
     phi: Vec<C>,
-    gx: Vec<f64>,
-    gw: Vec<f64>,
+    /// Order of the [0, 1] Gauss–Legendre rule of `f1` beyond the series range (0: λ keeps every
+    /// |a| in the series range); the rule is the cached one, taken when a value needs it.
+    nodes: usize,
 }
 
 const F1_TERMS: usize = 48;
@@ -53,7 +53,7 @@ impl LogMultiplier {
     pub fn new(mach: f64, lambda: f64) -> Self {
         let b2 = 1.0 - mach * mach;
         if mach == 0.0 {
-            return LogMultiplier { mach, b2, phi: vec![], gx: vec![], gw: vec![] };
+            return LogMultiplier { mach, b2, phi: vec![], nodes: 0 };
         }
         // Taylor coefficients of J0(Ma), J1(Ma) and e^{ia}; |φ_n| ≲ (1+M)ⁿ/n!, so the series is
         // truncated where ((1+M)|a|_max)ⁿ/n! < 1e−17 (|a| ≤ λ/B² since |Δ| ≤ 1; series used up to (1+M)|a| = 6)
@@ -100,12 +100,19 @@ impl LogMultiplier {
         for k in 1..=n {
             phi[k] = mach * mach * p0[k] - C::i() * mach * p1[k] - mach * b2 * p1[k - 1] / k as f64;
         }
-        let (gx, gw) = if (1.0 + mach) * amax > 6.0 {
-            gauss_legendre01(((amax * 1.5).ceil() as usize + 16).min(400))
-        } else {
-            (vec![], vec![])
-        };
-        LogMultiplier { mach, b2, phi, gx, gw }
+        let nodes = if (1.0 + mach) * amax > 6.0 { ((amax * 1.5).ceil() as usize + 16).min(400) } else { 0 };
+        LogMultiplier { mach, b2, phi, nodes }
+    }
+
+    /// Whether F₁(x) is beyond the series range (and so needs the integral), a = x/B².
+    fn needs_quadrature(&self, x: f64) -> bool {
+        self.mach != 0.0 && self.nodes > 0 && (1.0 + self.mach) * (x / self.b2).abs() > 6.0
+    }
+
+    /// F₁ given its integral term M x ∫₀¹ e^{iau} J₁(Mau) du, a = x/B².
+    fn with_integral(&self, a: f64, integral_term: C) -> C {
+        let (m, y, ph) = (self.mach, self.mach * a, C::from_polar(1.0, a));
+        1.0 + m * m * (j0(y) * ph - 1.0) - C::i() * m * j1(y) * ph - integral_term
     }
 
     pub fn f1(&self, x: f64) -> C {
@@ -114,7 +121,7 @@ impl LogMultiplier {
             return C::new(1.0, 0.0);
         }
         let a = x / self.b2;
-        if (1.0 + m) * a.abs() <= 6.0 || self.gx.is_empty() {
+        if !self.needs_quadrature(x) {
             let mut s = C::new(0.0, 0.0);
             for c in self.phi.iter().rev() {
                 s = s * a + c;
@@ -122,12 +129,11 @@ impl LogMultiplier {
             return s;
         }
         let y = m * a;
-        let ph = C::from_polar(1.0, a);
         let mut integral = C::new(0.0, 0.0);
-        for (u, w) in self.gx.iter().zip(&self.gw) {
+        for &(u, w) in crate::quadrature::gauss_legendre_cached(self.nodes).iter() {
             integral += w * C::from_polar(1.0, a * u) * j1(y * u);
         }
-        1.0 + m * m * (j0(y) * ph - 1.0) - C::i() * m * j1(y) * ph - m * x * integral
+        self.with_integral(a, m * x * integral)
     }
 
     /// `f1` at every x of `xs`. Where the quadrature is needed, the integral is
@@ -137,9 +143,8 @@ impl LogMultiplier {
     /// 2.5(1+M)h + 5 points: the pairs share one pass instead of each taking 1.5|a|_max + 16 nodes.
     pub fn f1_many(&self, xs: &[f64]) -> Vec<C> {
         let m = self.mach;
-        let quadrature = |x: f64| m != 0.0 && (1.0 + m) * (x / self.b2).abs() > 6.0 && !self.gx.is_empty();
-        let mut out: Vec<C> = xs.iter().map(|&x| if quadrature(x) { C::new(0.0, 0.0) } else { self.f1(x) }).collect();
-        let mut far: Vec<(f64, usize)> = xs.iter().enumerate().filter(|&(_, &x)| quadrature(x)).map(|(k, &x)| ((x / self.b2).abs(), k)).collect();
+        let mut out: Vec<C> = xs.iter().map(|&x| if self.needs_quadrature(x) { C::new(0.0, 0.0) } else { self.f1(x) }).collect();
+        let mut far: Vec<(f64, usize)> = xs.iter().enumerate().filter(|&(_, &x)| self.needs_quadrature(x)).map(|(k, &x)| ((x / self.b2).abs(), k)).collect();
         far.sort_by(|p, q| p.0.total_cmp(&q.0));
         let rate = 1.0 + m;
         let h_max = 3.0 / rate;
@@ -156,12 +161,10 @@ impl LogMultiplier {
                 g += h * piece;
                 at = if at + h < a_abs { at + h } else { a_abs };
             }
-            let x = xs[k];
-            let a = x / self.b2;
-            let (y, ph) = (m * a, C::from_polar(1.0, a));
+            let a = xs[k] / self.b2;
             let g_a = if a < 0.0 { g.conj() } else { g };
-            // −M x ∫₀¹… = −M B² G(|a|) for a > 0 and −M B² conj G(|a|) for a < 0 (x = aB²)
-            out[k] = 1.0 + m * m * (j0(y) * ph - 1.0) - C::i() * m * j1(y) * ph - m * self.b2 * g_a;
+            // M x ∫₀¹… = M B² G(|a|) for a > 0 and M B² conj G(|a|) for a < 0 (x = aB²)
+            out[k] = self.with_integral(a, m * self.b2 * g_a);
         }
         out
     }
@@ -416,6 +419,7 @@ fn lu_solve(a: &mut [C], b: &mut [C], n: usize, nrhs: usize) -> Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::aero::cascade::isolated::gauss_legendre01;
     #[test]
     fn f1_series_matches_quadrature() {
         for &m in &[0.3, 0.7, 0.9] {
