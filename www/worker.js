@@ -58,11 +58,15 @@ async function fillWhileIdle(tok) {
   }
 }
 
+/** Whether `m` is for the current case's session; if not, the page is told so (`message`). */
+function current(m, stage, message = "no flutter table for this case (yet)") {
+  if (m.token === token && session) return true;
+  self.postMessage({ type: "error", token: m.token, seq: m.seq, stage, message });
+  return false;
+}
+
 function withSession(m, stage, fn) {
-  if (m.token !== token || !session) {
-    self.postMessage({ type: "error", token: m.token, seq: m.seq, stage, message: "no flutter table for this case (yet)" });
-    return;
-  }
+  if (!current(m, stage)) return;
   const t0 = performance.now();
   try {
     fn(t0);
@@ -130,21 +134,14 @@ self.onmessage = async (e) => {
 // core), letting the messages that came meanwhile run between the phases: a solve or a new case
 // waits for one phase (about a quarter of a second), not for the whole row.
 async function rowInTurns(m) {
-  const stale = () => m.token !== token || !session;
-  if (stale()) {
-    self.postMessage({ type: "error", token: m.token, seq: m.seq, stage: "row", message: "no flutter table for this case (yet)" });
-    return;
-  }
+  if (!current(m, "row")) return;
   const t0 = performance.now();
   const phases = m.phases ?? Array.from(session.sigmas_deg(), (_, i) => i);
   const parts = [];
   try {
     for (const ph of phases) {
       await yieldToMessages();
-      if (stale()) {
-        self.postMessage({ type: "error", token: m.token, seq: m.seq, stage: "row", message: "superseded by a new case" });
-        return;
-      }
+      if (!current(m, "row", "superseded by a new case")) return;
       parts.push(session.tailoring_row_phases(m.fiber, Uint32Array.from([ph])));
     }
     const row = parts.length === 1 ? parts[0] : pf.merge_tailoring_rows(parts);

@@ -379,7 +379,9 @@ impl WebFlutterSession {
         to_js(&s.solve_phases(fiber_deg, &phases, crate::flutter::AeroEvaluation::Cached).map_err(err)?)
     }
 
-    /// As `tailoring_row` for the phase indices `phases` only (`merge_tailoring_rows` joins them).
+    /// One row of the tailoring map at fibre sweep `fiber_deg` [deg] for the phase indices `phases`:
+    /// the onset flight Mach per σ (`null`: no flutter in the range); `merge_tailoring_rows` joins
+    /// the parts (the page's workers solve a row one phase at a time).
     pub fn tailoring_row_phases(&self, fiber_deg: f64, phases: Vec<usize>) -> Result<JsValue, JsError> {
         let s = &self.session;
         let sol = s.solve_phases(fiber_deg, &phases, crate::flutter::AeroEvaluation::Cached).map_err(err)?;
@@ -621,16 +623,6 @@ pub fn draw_section_vs_phase(canvas_id: &str, data: JsValue, parts: &str) -> Res
 }
 
 // ---- mode shapes, tailoring map, display units, hover mapping, cascade benchmark ---------------------
-
-#[wasm_bindgen(js_class = FlutterSession)]
-impl WebFlutterSession {
-    /// One row of the tailoring map (`FlutterSession::tailoring_row`): the onset flight Mach per σ
-    /// at fibre sweep `fiber_deg` [deg] (`null`: no flutter in the range).
-    pub fn tailoring_row(&self, fiber_deg: f64) -> Result<JsValue, JsError> {
-        let s = &self.session;
-        to_js(&s.tailoring_row(fiber_deg).map_err(err)?)
-    }
-}
 
 /// `studies::mode_shapes`: the first `count` mode shapes at fibre sweep `fiber_deg` and `rpm`.
 #[wasm_bindgen]
