@@ -16,17 +16,23 @@ use crate::problem::Problem;
 pub struct FlutterSession {
     pub problem: Problem,
     pub db: AeroDatabase,
-    /// Steady states of the last solve's line (the next solve's Newton starts).
-    last_line: std::sync::Mutex<Option<Vec<crate::structure::Equilibrium>>>,
-    /// The last modal line with its fibre angle and problem (`problem` is public and may be
-    /// edited): a front end that solves the phases of one fibre angle in turns (the page's map
-    /// rows) builds the structure once.
-    last_modal: std::sync::Mutex<Option<(f64, Problem, std::sync::Arc<ModalLine>)>>,
+    /// The last modal line with its fibre angle and problem: its steady states start the next
+    /// line's Newton solutions, and a front end that solves the phases of one fibre angle in turns
+    /// (the page's map rows) gets it again instead of a new one (`problem` is public and may be
+    /// edited, so it is part of the key).
+    last: std::sync::Mutex<Option<LastLine>>,
+}
+
+#[derive(Debug, Clone)]
+struct LastLine {
+    fiber_deg: f64,
+    problem: Problem,
+    line: std::sync::Arc<ModalLine>,
 }
 
 impl Clone for FlutterSession {
     fn clone(&self) -> Self {
-        FlutterSession { problem: self.problem.clone(), db: self.db.clone(), last_line: std::sync::Mutex::new(self.previous_line()), last_modal: Default::default() }
+        FlutterSession { problem: self.problem.clone(), db: self.db.clone(), last: std::sync::Mutex::new(self.last_line()) }
     }
 }
 
@@ -35,7 +41,7 @@ impl FlutterSession {
     pub fn new(problem: &Problem) -> Result<FlutterSession> {
         let sigmas = interblade_phases(problem.blades);
         let db = aero_database(problem, default_settings(problem), &sigmas)?;
-        Ok(FlutterSession { problem: problem.clone(), db, last_line: Default::default(), last_modal: Default::default() })
+        Ok(FlutterSession { problem: problem.clone(), db, last: Default::default() })
     }
 
     /// As `new` with explicit aerodynamic switches (an isolated airfoil needs only σ = 0).
@@ -50,7 +56,7 @@ impl FlutterSession {
             return Err(Error::input("sigma", "at least one interblade phase is needed"));
         }
         let db = aero_database(problem, settings, sigmas)?;
-        Ok(FlutterSession { problem: problem.clone(), db, last_line: Default::default(), last_modal: Default::default() })
+        Ok(FlutterSession { problem: problem.clone(), db, last: Default::default() })
     }
 
     /// The session of `problem` reusing this one's strips and solved panels when the aerodynamics
@@ -58,7 +64,7 @@ impl FlutterSession {
     /// [`aero_table::aero_key`]); `None` when they do.
     pub fn reuse_for(&self, problem: &Problem) -> Option<FlutterSession> {
         (aero_table::aero_key(problem) == aero_table::aero_key(&self.problem))
-            .then(|| FlutterSession { problem: problem.clone(), db: self.db.clone(), last_line: Default::default(), last_modal: Default::default() })
+            .then(|| FlutterSession { problem: problem.clone(), db: self.db.clone(), last: Default::default() })
     }
 
     /// Flutter solution at `fiber_deg` for all phases (solved panels where there are, Smith's
@@ -89,34 +95,26 @@ impl FlutterSession {
         pk_line_with(&self.problem, &line, &self.db, phases, fiber_deg, evaluation)
     }
 
-    /// The modal line at `fiber_deg`: the last one when it is of the same angle, else `modal_line`.
+    /// The modal line at `fiber_deg`: the last one when it is of the same angle and problem, else `modal_line`.
     fn modal_line_at(&self, fiber_deg: f64) -> Result<std::sync::Arc<ModalLine>> {
-        if let Ok(last) = self.last_modal.lock() {
-            if let Some((f, problem, line)) = last.as_ref() {
-                if f.to_bits() == fiber_deg.to_bits() && *problem == self.problem {
-                    return Ok(line.clone());
-                }
-            }
+        match self.last_line() {
+            Some(last) if last.fiber_deg.to_bits() == fiber_deg.to_bits() && last.problem == self.problem => Ok(last.line),
+            _ => self.modal_line(fiber_deg),
         }
-        let line = std::sync::Arc::new(self.modal_line(fiber_deg)?);
-        if let Ok(mut last) = self.last_modal.lock() {
-            *last = Some((fiber_deg, self.problem.clone(), line.clone()));
+    }
+
+    /// The modal line at `fiber_deg`, warm-started from the previous one's steady states.
+    pub fn modal_line(&self, fiber_deg: f64) -> Result<std::sync::Arc<ModalLine>> {
+        let previous = self.last_line().map(|l| l.line.equilibria());
+        let line = std::sync::Arc::new(modal::modal_line_from(&self.problem, fiber_deg, &self.db, previous.as_deref())?);
+        if let Ok(mut last) = self.last.lock() {
+            *last = Some(LastLine { fiber_deg, problem: self.problem.clone(), line: line.clone() });
         }
         Ok(line)
     }
 
-    /// The modal line at `fiber_deg`, warm-started from the previous one.
-    pub fn modal_line(&self, fiber_deg: f64) -> Result<ModalLine> {
-        let previous = self.previous_line();
-        let line = modal::modal_line_from(&self.problem, fiber_deg, &self.db, previous.as_deref())?;
-        if let Ok(mut last) = self.last_line.lock() {
-            *last = Some(line.equilibria());
-        }
-        Ok(line)
-    }
-
-    fn previous_line(&self) -> Option<Vec<crate::structure::Equilibrium>> {
-        self.last_line.lock().ok().and_then(|l| l.clone())
+    fn last_line(&self) -> Option<LastLine> {
+        self.last.lock().ok().and_then(|l| l.clone())
     }
 
     /// Solve up to `limit` of the panels earlier solves wanted (the work to do when the user
