@@ -12,12 +12,17 @@ use num_complex::Complex64;
 pub struct PkSettings {
     /// Relative tolerance on ω between iterations.
     pub tolerance: f64,
+    /// Secant iterations before a root still moving is handed to the bracketing search
+    /// (`bracketed_root`). On the SR-3 line 98.8 % of the roots converge within 8; most of the
+    /// rest cycle next to an acoustic cut-on and never converge by secant steps, so a longer
+    /// run only delays the bracketing (16 instead of 60: 4–7 % fewer aerodynamic evaluations
+    /// per solve, the converged roots unchanged to within the tolerance).
     pub max_iterations: usize,
 }
 
 impl Default for PkSettings {
     fn default() -> Self {
-        PkSettings { tolerance: 1e-6, max_iterations: 60 }
+        PkSettings { tolerance: 1e-6, max_iterations: 16 }
     }
 }
 
