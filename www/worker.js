@@ -9,7 +9,9 @@
 // Messages in:  {type: "call", id, fn, args}         call pf[fn](...args) (an exported wasm function)
 //               {type: "load", token, source}        start a new flutter table (drops the old session)
 //               {type: "solve", token, seq, fiber, phases?}  flutter solution at fibre sweep `fiber` [deg]
-//                                                    (for the phase indices `phases` only, if given)
+//                                                    (for the phase indices `phases` only, if given),
+//                                                    one phase at a time: a newer solve or case
+//                                                    supersedes it between two phases (no reply)
 //               {type: "row", token, seq, fiber, phases?}    one row of the tailoring map at `fiber` [deg],
 //                                                    one phase at a time (other messages run between)
 //               {type: "call", id, fn: "memory_bytes"} the byte size of this worker's wasm memory
@@ -41,8 +43,12 @@ function build(tok, source) {
   self.postMessage({ type: "ready", token: tok, tableMs: performance.now() - t0, sigmas: Array.from(session.sigmas_deg()) });
 }
 
+// The solve in progress ({m, done, finish}: `done` resolves when it ends or is superseded).
+let solving = null;
+
 // Idle time: solve the coefficient panels the last solves wanted, a few at a time so that a new
-// message waits at most one chunk; later solves near the same fibre angle then interpolate.
+// message waits at most one chunk; later solves near the same fibre angle then interpolate. A
+// solve stops it (and starts it again when it ends).
 let filling = false;
 async function fillWhileIdle(tok) {
   if (filling) return;
@@ -50,7 +56,7 @@ async function fillWhileIdle(tok) {
   try {
     for (;;) {
       await yieldToMessages();
-      if (tok !== token || !session) break;
+      if (tok !== token || !session || solving) break;
       if (session.fill_panels(4) === 0) break;
     }
   } finally {
@@ -63,16 +69,6 @@ function current(m, stage, message = "no flutter table for this case (yet)") {
   if (m.token === token && session) return true;
   self.postMessage({ type: "error", token: m.token, seq: m.seq, stage, message });
   return false;
-}
-
-function withSession(m, stage, fn) {
-  if (!current(m, stage)) return;
-  const t0 = performance.now();
-  try {
-    fn(t0);
-  } catch (e) {
-    self.postMessage({ type: "error", token: m.token, seq: m.seq, stage, message: text(e) });
-  }
 }
 
 async function call(m) {
@@ -120,15 +116,43 @@ self.onmessage = async (e) => {
     }
     build(m.token, m.source);
   } else if (m.type === "solve") {
-    withSession(m, "solve", (t0) => {
-      const solution = m.phases ? session.solve_phases(m.fiber, Uint32Array.from(m.phases)) : session.solve(m.fiber);
-      self.postMessage({ type: "solution", token: m.token, seq: m.seq, fiber: m.fiber, solution, ms: performance.now() - t0 });
-    });
-    fillWhileIdle(m.token);
+    solveInTurns(m);
   } else if (m.type === "row") {
     rowInTurns(m);
   }
 };
+
+// A solve one interblade phase at a time (the core keeps the phases solved and builds the structure
+// once per fibre angle), taking the messages that came meanwhile before each phase: a newer solve
+// (the slider moved on) or a new case supersedes this one, which then ends without a reply. A burst
+// of slider messages is thus solved once, for the newest angle.
+async function solveInTurns(m) {
+  if (!current(m, "solve")) return;
+  solving?.finish();
+  let finish;
+  const me = { m, done: new Promise((r) => { finish = r; }), finish: () => finish() };
+  solving = me;
+  const t0 = performance.now();
+  const phases = m.phases ?? Array.from(session.sigmas_deg(), (_, i) => i);
+  try {
+    session.discard_solution();
+    for (const ph of phases) {
+      await yieldToMessages();
+      if (solving !== me || m.token !== token) return; // superseded: the page no longer waits for it
+      session.solve_phase(m.fiber, ph);
+    }
+    const solution = session.take_solution();
+    self.postMessage({ type: "solution", token: m.token, seq: m.seq, fiber: m.fiber, solution, ms: performance.now() - t0 });
+  } catch (e) {
+    if (solving === me) self.postMessage({ type: "error", token: m.token, seq: m.seq, stage: "solve", message: text(e) });
+  } finally {
+    if (solving === me) {
+      solving = null;
+      me.finish();
+      fillWhileIdle(m.token);
+    }
+  }
+}
 
 // A map row one interblade phase at a time (the structure is built once per fibre angle, in the
 // core), letting the messages that came meanwhile run between the phases: a solve or a new case
@@ -141,6 +165,7 @@ async function rowInTurns(m) {
   try {
     for (const ph of phases) {
       await yieldToMessages();
+      while (solving) await solving.done; // a solve goes first
       if (!current(m, "row", "superseded by a new case")) return;
       parts.push(session.tailoring_row_phases(m.fiber, Uint32Array.from([ph])));
     }

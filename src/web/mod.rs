@@ -330,6 +330,8 @@ pub fn draw_message(canvas_id: &str, title: &str, message: &str) -> Result<(), J
 #[wasm_bindgen(js_name = FlutterSession)]
 pub struct WebFlutterSession {
     session: crate::flutter::FlutterSession,
+    /// The phases solved so far of the solve in turns (`solve_phase`), joined by `take_solution`.
+    parts: std::cell::RefCell<Vec<Solution>>,
 }
 
 #[wasm_bindgen(js_class = FlutterSession)]
@@ -339,7 +341,7 @@ impl WebFlutterSession {
     #[wasm_bindgen(constructor)]
     pub fn new(source: &str) -> Result<WebFlutterSession, JsError> {
         let session = crate::flutter::FlutterSession::new(&load_problem(source)?).map_err(err)?;
-        Ok(WebFlutterSession { session })
+        Ok(WebFlutterSession { session, parts: Default::default() })
     }
 
     /// Switch to the case `source`, keeping the strips and every solved panel when its
@@ -352,6 +354,7 @@ impl WebFlutterSession {
             None => (crate::flutter::FlutterSession::new(&c).map_err(err)?, false),
         };
         self.session = session;
+        self.parts.borrow_mut().clear();
         Ok(kept)
     }
 
@@ -377,6 +380,33 @@ impl WebFlutterSession {
     pub fn solve_phases(&self, fiber_deg: f64, phases: Vec<usize>) -> Result<JsValue, JsError> {
         let s = &self.session;
         to_js(&s.solve_phases(fiber_deg, &phases, crate::flutter::AeroEvaluation::Cached).map_err(err)?)
+    }
+
+    /// A solve one interblade phase per call, so that the worker can take other messages between
+    /// the phases (a newer fibre angle or case supersedes the solve): `solve_phase` solves phase
+    /// index `phase` at `fiber_deg` [deg] and keeps it (the structure is built once per angle),
+    /// `take_solution` joins the kept phases (`FlutterSolution::merge`, identical to
+    /// `solve_phases` of them all) and forgets them. A solve started at another angle drops the
+    /// phases kept from the last one.
+    pub fn solve_phase(&self, fiber_deg: f64, phase: usize) -> Result<(), JsError> {
+        let part = self.session.solve_phases(fiber_deg, &[phase], crate::flutter::AeroEvaluation::Cached).map_err(err)?;
+        let mut parts = self.parts.borrow_mut();
+        if parts.first().is_some_and(|p| p.fiber_deg.to_bits() != fiber_deg.to_bits()) {
+            parts.clear();
+        }
+        parts.push(part);
+        Ok(())
+    }
+
+    /// The solution of the phases kept by `solve_phase` since the last call (see there).
+    pub fn take_solution(&self) -> Result<JsValue, JsError> {
+        let parts = std::mem::take(&mut *self.parts.borrow_mut());
+        to_js(&crate::flutter::FlutterSolution::merge(parts).ok_or_else(|| JsError::new("no phase solved yet"))?)
+    }
+
+    /// Forget the phases kept by `solve_phase` (a superseded solve).
+    pub fn discard_solution(&self) {
+        self.parts.borrow_mut().clear();
     }
 
     /// One row of the tailoring map at fibre sweep `fiber_deg` [deg] for the phase indices `phases`:

@@ -272,7 +272,8 @@ test("flutter: a fibre-slider move re-solves in the worker and redraws the frequ
 
 test("flutter: while a solve runs only the newest fibre value is kept", async () => {
   const before = await flutterProbe();
-  // Three releases in one go: the first is solved, the second is superseded by the third before it is sent.
+  // Three releases in one go: each supersedes the solve sent before it (the workers drop those at
+  // their next phase), so only the third is solved and drawn.
   await page.evaluate(() => {
     const s = document.getElementById("fiber");
     for (const v of [14, 15, 16]) { s.value = String(v); s.dispatchEvent(new Event("input", { bubbles: true })); s.dispatchEvent(new Event("change", { bubbles: true })); }
@@ -283,6 +284,19 @@ test("flutter: while a solve runs only the newest fibre value is kept", async ()
   assert.equal(after.solveCount - before.solveCount, 1, "stale solutions were drawn");
   assert.ok(after.droppedCount > before.droppedCount, "the superseded result was not dropped");
   assert.equal(after.fiberDeg, 16);
+  // Issue 9: the slider moved on while a solve runs (reported, not asserted): the newest angle waits
+  // for the workers' current phase, not for the whole solve of the old angle.
+  const release = (v) => page.evaluate((x) => {
+    const s = document.getElementById("fiber");
+    s.value = String(x); s.dispatchEvent(new Event("input", { bubbles: true })); s.dispatchEvent(new Event("change", { bubbles: true }));
+  }, v);
+  await release(18);
+  await page.waitForTimeout(300);
+  const moved = Date.now();
+  await release(20);
+  await page.waitForFunction(() => window.__propflutter.flutter.fiberDeg === 20, null, { timeout: 30_000 });
+  const last = await flutterProbe();
+  console.log(`flutter timing: slider moved on 300 ms into a solve (18° → 20°) → 20° drawn ${Date.now() - moved} ms (its solve ${ms(last.lastSolveMs)})`);
 });
 
 test("flutter: the phase slider, the speed selector and the abscissa redraw without a new solve", async () => {

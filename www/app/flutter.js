@@ -108,14 +108,10 @@ function onWorkerMessage(m) {
       requestSolve(state.fiber, true);
       break;
     case "solution": {
+      if (m.seq !== flutter.inFlight?.seq) break; // a superseded solve that finished anyway
       const sent = flutter.inFlight;
       flutter.inFlight = null;
       probe.flutter.lastSolveMs = m.ms;
-      if (flutter.pending != null) {          // the slider moved on: this result is stale
-        probe.flutter.droppedCount += 1;
-        pumpFlutter();
-        break;
-      }
       flutter.solution = m.solution;
       flutter.message = null;
       setAllSigmaModes(m.solution);
@@ -162,7 +158,10 @@ function onWorkerMessage(m) {
         pumpFlutter();
         break;
       }
-      if (m.stage === "solve") flutter.inFlight = null;
+      if (m.stage === "solve") {
+        if (m.seq !== flutter.inFlight?.seq) break; // a superseded solve
+        flutter.inFlight = null;
+      }
       busy("table", null);
       flutterError(`Flutter ${m.stage === "table" ? "set-up" : m.stage} failed: ${m.message}`);
       ui.flutterOnset.textContent = "Flutter onset: not available (see the message below).";
@@ -174,11 +173,14 @@ function onWorkerMessage(m) {
   }
 }
 
-/** Send the next job: a waiting solve first (even while a map row runs: the workers take it between
- * the row's phases), else, with nothing in flight, the next tailoring-map row. */
+/** Send the next job: a waiting solve first, even while a map row runs (the workers take it between
+ * the row's phases) and in place of a solve in flight (its result would be stale: the workers drop
+ * it at their next phase, so the newest angle waits for one phase, not for a whole solve); else,
+ * with nothing in flight, the next tailoring-map row. */
 function pumpFlutter() {
-  if (!flutter.ready || flutter.inFlight) return;
+  if (!flutter.ready) return;
   if (flutter.pending != null) {
+    if (flutter.inFlight) probe.flutter.droppedCount += 1;
     const fiber = flutter.pending;
     flutter.pending = null;
     const seq = ++flutter.seq;
@@ -189,7 +191,7 @@ function pumpFlutter() {
     return;
   }
   const map = flutter.map;
-  if (!flutter.rowInFlight && flutter.solution && flutter.info.rotating && state.info?.has_material && map.next < MAP_FIBERS.length) {
+  if (!flutter.inFlight && !flutter.rowInFlight && flutter.solution && flutter.info.rotating && state.info?.has_material && map.next < MAP_FIBERS.length) {
     const fiber = MAP_FIBERS[map.next++];
     const seq = ++flutter.seq;
     flutter.rowInFlight = { kind: "row", seq, fiber, sent: performance.now() };
@@ -197,15 +199,11 @@ function pumpFlutter() {
   }
 }
 
-/** Ask for the solution at `fiber`: at most one solve runs; only the newest waiting fibre is kept. */
+/** Ask for the solution at `fiber`: it replaces a solve in flight at another angle. */
 export function requestSolve(fiber, force = false) {
   if (!flutter.ready) return;
   if (flutter.inFlight?.kind === "solve" && flutter.inFlight.fiber === fiber && !force) { flutter.pending = null; return; }
   if (!force && !flutter.inFlight && fiber === flutter.requested && flutter.solution) return;
   flutter.pending = fiber;
-  if (flutter.inFlight) {
-    ui.flutterProgressText.textContent = ui.flutterProgressText.textContent.replace(/ · solv.*$/, "") +
-      ` · solving at Λ_F = ${flutter.inFlight.fiber}°, then ${fiber}°…`;
-  }
   pumpFlutter();
 }

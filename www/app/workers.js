@@ -128,6 +128,8 @@ export function flutterPool(n, onWorkerMessage, onFailure) {
       const split = (msg.type === "solve" || msg.type === "row") && phases;
       // A worker without a share (more workers than phases) gets no message.
       const targets = workers.map((w, i) => [w, split ? { ...msg, phases: phases[i] } : msg]).filter(([, m]) => !m.phases || m.phases.length > 0);
+      // A new solve supersedes the one in flight (the workers drop it between two phases).
+      if (msg.type === "solve") for (const k of jobs.keys()) if (k.startsWith("solve:")) jobs.delete(k);
       if (msg.type === "solve" || msg.type === "row" || msg.type === "load") {
         jobs.set(`${msg.type}:${msg.token}:${msg.seq ?? ""}`, { parts: [], ms: 0, expected: targets.length });
       }
