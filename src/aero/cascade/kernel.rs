@@ -236,7 +236,7 @@ impl CascadeKernel {
         polylogs(&self.table, mu, z, &mut li[..np]);
         let mut head = [ZERO; NP];
         head_sums(z, np, 0, self.r, C::new(1.0, 0.0), &self.inv_n, &mut head);
-        self.tail_eval(delta, si, side, np, pre, &li, &head)
+        self.tail_eval(delta, si, side, np, pre, &li, false, &head)
     }
 
     /// Model order np, μ (z = e^μ) and the exponent `pre` of e^{iσq/s} of the model tail at Δ,
@@ -259,10 +259,11 @@ impl CascadeKernel {
         Some((np, mu, pre))
     }
 
-    /// The model tail given Li_p(z) and the head sums H_p(z; R) of the first R model terms,
-    /// p < np (`tail_setup`, `head_sums`): e^{pre + iΔδκ₀} Σ_p g_p(Δ) (Li_p(z) − H_p(z; R)).
+    /// The model tail given Li_p(z) (conjugated first with `conj`: the mirror pair's) and the head
+    /// sums H_p(z; R) of the first R model terms, p < np (`tail_setup`, `head_sums`):
+    /// e^{pre + iΔδκ₀} Σ_p g_p(Δ) (Li_p(z) − H_p(z; R)).
     #[allow(clippy::too_many_arguments)]
-    fn tail_eval(&self, delta: f64, si: usize, side: usize, np: usize, pre: C, li: &[C; NP], head: &[C; NP]) -> C {
+    fn tail_eval(&self, delta: f64, si: usize, side: usize, np: usize, pre: C, li: &[C; NP], conj: bool, head: &[C; NP]) -> C {
         let i = C::i();
         // g_p = Taylor coefficients of A(x)·exp(iΔ δκ(x)); the factor e^{iΔδκ₀} is applied at the end
         let f0 = i * delta * self.dk[si][side][0];
@@ -273,7 +274,8 @@ impl CascadeKernel {
             for m in (0..p).rev() {
                 acc = acc * delta + hh[p][m];
             }
-            total += acc * (li[p] - head[p]);
+            let l = if conj { li[p].conj() } else { li[p] };
+            total += acc * (l - head[p]);
         }
         (pre + f0).exp() * total
     }
@@ -451,12 +453,13 @@ impl CascadeKernel {
                         continue;
                     };
                     np_of[idx][si] = np;
-                    let head = cache.head(idx, si, mu, np, self.r, &self.inv_n);
-                    let li = match partner[idx] {
-                        Some(q) if side == 0 && np_of[q][si] >= np => cache.li(q, si, mu.conj(), np, &self.table).map(|x| x.conj()),
-                        _ => cache.li(idx, si, mu, np, &self.table),
+                    // entries of the cache (filled here), read in place
+                    let he = cache.head(idx, si, mu, np, self.r, &self.inv_n);
+                    let (le, conj) = match partner[idx] {
+                        Some(q) if side == 0 && np_of[q][si] >= np => (cache.li(q, si, mu.conj(), np, &self.table), true),
+                        _ => (cache.li(idx, si, mu, np, &self.table), false),
                     };
-                    let t = self.tail_eval(d, si, side, np, pre, &li, &head);
+                    let t = self.tail_eval(d, si, side, np, pre, &cache.li[le], conj, &cache.head[he]);
                     tail += t;
                 }
                 let mut k = (out[idx] + tail) * inv_s;
@@ -563,12 +566,13 @@ impl TailCache {
 
     /// H_p(z; r), p < np (at least), of pair `idx`, sign `si`: kept, and extended term by term
     /// when a kernel with more explicit modes asks (R grows with λ; recomputed when it shrinks).
-    fn head(&mut self, idx: usize, si: usize, mu: C, np: usize, r: usize, inv_n: &[f64]) -> [C; NP] {
+    /// Returns the index of its entry in `head`.
+    fn head(&mut self, idx: usize, si: usize, mu: C, np: usize, r: usize, inv_n: &[f64]) -> usize {
         let e = 2 * idx + si;
         let z = self.z(idx, si, mu);
         let held = self.head_np[e] as usize;
         if held >= np && self.head_r[e] == r {
-            return self.head[e];
+            return e;
         }
         let (from, start) = if held >= np && self.head_r[e] < r {
             (self.head_r[e], self.head_zr[e])
@@ -580,7 +584,7 @@ impl TailCache {
         let n = self.head_np[e] as usize;
         self.head_zr[e] = head_sums(z, n, from, r, start, inv_n, &mut self.head[e]);
         self.head_r[e] = r;
-        self.head[e]
+        e
     }
 
     /// z = e^μ of pair `idx`, sign `si` (μ as given by `tail_setup`, σ-independent).
@@ -593,15 +597,15 @@ impl TailCache {
         self.z[e]
     }
 
-    /// Li_p(e^μ), p < np (at least), of pair `idx`, sign `si`.
-    fn li(&mut self, idx: usize, si: usize, mu: C, np: usize, table: &PolylogTable) -> [C; NP] {
+    /// Li_p(e^μ), p < np (at least), of pair `idx`, sign `si`: the index of its entry in `li`.
+    fn li(&mut self, idx: usize, si: usize, mu: C, np: usize, table: &PolylogTable) -> usize {
         let e = 2 * idx + si;
         if (self.li_np[e] as usize) < np {
             let z = self.z(idx, si, mu);
             polylogs(table, mu, z, &mut self.li[e][..np]);
             self.li_np[e] = np as u8;
         }
-        self.li[e]
+        e
     }
 }
 
