@@ -41,7 +41,10 @@ pub fn points(n: usize) -> (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>) {
 pub struct LogMultiplier {
     mach: f64,
     b2: f64,
-    phi: Vec<C>,
+    /// Taylor coefficients φ_0 … φ_{F1_TERMS} of F₁ in a (they depend on M alone: `taylor_of`)
+    phi: std::rc::Rc<[C]>,
+    /// the series' last order used at this λ
+    terms: usize,
     /// Order of the [0, 1] Gauss–Legendre rule of `f1` beyond the series range (0: λ keeps every
     /// |a| in the series range); the rule is the cached one, taken when a value needs it.
     nodes: usize,
@@ -49,25 +52,27 @@ pub struct LogMultiplier {
 
 const F1_TERMS: usize = 48;
 
-impl LogMultiplier {
-    pub fn new(mach: f64, lambda: f64) -> Self {
+/// Mach numbers whose Taylor coefficients of F₁ are kept per thread (`taylor_of`): at least the
+/// loaded strips of an operating point, which the p-k iteration visits at every trial frequency.
+const TAYLOR_SLOTS: usize = 16;
+
+thread_local! {
+    static TAYLOR: std::cell::RefCell<Vec<(u64, std::rc::Rc<[C]>)>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
+/// φ_n, n = 0 … F1_TERMS, of F₁ = Σ φ_n aⁿ at Mach `mach` > 0, from the series of J₀(Ma), J₁(Ma)
+/// and e^{ia} (each φ_n is a finite sum over orders ≤ n, so the first terms are the same for any
+/// truncation): computed once per Mach and thread and shared by every λ.
+fn taylor_of(mach: f64) -> std::rc::Rc<[C]> {
+    TAYLOR.with(|c| {
+        let mut v = c.borrow_mut();
+        if let Some(pos) = v.iter().position(|e| e.0 == mach.to_bits()) {
+            let e = v.remove(pos);
+            v.push(e.clone());
+            return e.1;
+        }
+        let n = F1_TERMS;
         let b2 = 1.0 - mach * mach;
-        if mach == 0.0 {
-            return LogMultiplier { mach, b2, phi: vec![], nodes: 0 };
-        }
-        // Taylor coefficients of J0(Ma), J1(Ma) and e^{ia}; |φ_n| ≲ (1+M)ⁿ/n!, so the series is
-        // truncated where ((1+M)|a|_max)ⁿ/n! < 1e−17 (|a| ≤ λ/B² since |Δ| ≤ 1; series used up to (1+M)|a| = 6)
-        let amax = lambda / b2;
-        let xe = ((1.0 + mach) * amax).min(6.0);
-        let mut n = 8;
-        let mut term = 1.0;
-        for j in 1..=F1_TERMS {
-            term *= xe / j as f64;
-            n = j;
-            if term < 1e-17 && j >= 8 {
-                break;
-            }
-        }
         let h = 0.5 * mach;
         let mut j0c = vec![0.0; n + 2];
         let mut j1c = vec![0.0; n + 2];
@@ -100,8 +105,36 @@ impl LogMultiplier {
         for k in 1..=n {
             phi[k] = mach * mach * p0[k] - C::i() * mach * p1[k] - mach * b2 * p1[k - 1] / k as f64;
         }
+        let phi: std::rc::Rc<[C]> = phi.into();
+        if v.len() >= TAYLOR_SLOTS {
+            v.remove(0);
+        }
+        v.push((mach.to_bits(), phi.clone()));
+        phi
+    })
+}
+
+impl LogMultiplier {
+    pub fn new(mach: f64, lambda: f64) -> Self {
+        let b2 = 1.0 - mach * mach;
+        if mach == 0.0 {
+            return LogMultiplier { mach, b2, phi: std::rc::Rc::new([]), terms: 0, nodes: 0 };
+        }
+        // |φ_n| ≲ (1+M)ⁿ/n!, so the series is truncated where ((1+M)|a|_max)ⁿ/n! < 1e−17
+        // (|a| ≤ λ/B² since |Δ| ≤ 1; series used up to (1+M)|a| = 6)
+        let amax = lambda / b2;
+        let xe = ((1.0 + mach) * amax).min(6.0);
+        let mut n = 8;
+        let mut term = 1.0;
+        for j in 1..=F1_TERMS {
+            term *= xe / j as f64;
+            n = j;
+            if term < 1e-17 && j >= 8 {
+                break;
+            }
+        }
         let nodes = if (1.0 + mach) * amax > 6.0 { ((amax * 1.5).ceil() as usize + 16).min(400) } else { 0 };
-        LogMultiplier { mach, b2, phi, nodes }
+        LogMultiplier { mach, b2, phi: taylor_of(mach), terms: n, nodes }
     }
 
     /// Whether F₁(x) is beyond the series range (and so needs the integral), a = x/B².
@@ -123,7 +156,7 @@ impl LogMultiplier {
         let a = x / self.b2;
         if !self.needs_quadrature(x) {
             let mut s = C::new(0.0, 0.0);
-            for c in self.phi.iter().rev() {
+            for c in self.phi[..=self.terms].iter().rev() {
                 s = s * a + c;
             }
             return s;
@@ -225,14 +258,14 @@ thread_local! {
     static CACHE: std::cell::RefCell<Vec<std::sync::Arc<Collocation>>> = const { std::cell::RefCell::new(Vec::new()) };
 }
 
-/// What of §4 depends on N alone: the points, cos(mε_i)/m and cos(mψ_j) (m = 1..N−1) of the
-/// log-correction series, and the mirror pairs. Built once per N and thread (`point_tables`).
+/// What of §4 depends on N alone: the points, the bracket ln(4|Δ_ij|) + 2Σ_{m=1}^{N−1} cos mε_i cos mψ_j/m
+/// of the log correction (row-major, the pairs with a mirror left at zero), and the mirror pairs.
+/// Built once per N and thread (`point_tables`).
 struct PointTables {
     n: usize,
     zv: Vec<f64>,
     zc: Vec<f64>,
-    ce: Vec<f64>,
-    cp: Vec<f64>,
+    bracket: Vec<f64>,
     partner: Vec<Option<usize>>,
 }
 
@@ -250,7 +283,18 @@ fn point_tables(n: usize) -> std::rc::Rc<PointTables> {
         let ce: Vec<f64> = (0..n).flat_map(|ii| (1..n).map(|m| (m as f64 * eps[ii]).cos() / m as f64).collect::<Vec<_>>()).collect();
         let cp: Vec<f64> = (0..n).flat_map(|jj| (1..n).map(|m| (m as f64 * psi[jj]).cos()).collect::<Vec<_>>()).collect();
         let partner = mirror_partners(&zc, &zv);
-        let t = std::rc::Rc::new(PointTables { n, zv, zc, ce, cp, partner });
+        let nm = n - 1;
+        let bracket = (0..n * n)
+            .map(|idx| {
+                if partner[idx].is_some() {
+                    return 0.0;
+                }
+                let (ii, jj) = (idx / n, idx % n);
+                let series: f64 = ce[ii * nm..(ii + 1) * nm].iter().zip(&cp[jj * nm..(jj + 1) * nm]).map(|(x, y)| x * y).sum();
+                (4.0 * (zc[ii] - zv[jj]).abs()).ln() + 2.0 * series
+            })
+            .collect();
+        let t = std::rc::Rc::new(PointTables { n, zv, zc, bracket, partner });
         v.push(t.clone());
         t
     })
@@ -267,7 +311,6 @@ impl Collocation {
         let b = (1.0 - mach * mach).sqrt();
         let lm = LogMultiplier::new(mach, lambda);
         let i = C::i();
-        let nm = n - 1;
         let mut delta = vec![0.0; n * n];
         let mut corr = vec![C::new(0.0, 0.0); n * n];
         let mut wake = vec![C::new(0.0, 0.0); n * n];
@@ -277,12 +320,10 @@ impl Collocation {
         }
         let f1 = lm.f1_many(&own.iter().map(|&idx| lambda * delta[idx]).collect::<Vec<_>>());
         for (&idx, f1) in own.iter().zip(f1) {
-            let (ii, jj, d) = (idx / n, idx % n, delta[idx]);
-            let series: f64 = t.ce[ii * nm..(ii + 1) * nm].iter().zip(&t.cp[jj * nm..(jj + 1) * nm]).map(|(x, y)| x * y).sum();
-            let bracket = (4.0 * d.abs()).ln() + 2.0 * series;
+            let d = delta[idx];
             let ph = C::from_polar(1.0, -lambda * d);
             let mult = i * lambda / (2.0 * PI * b) * ph * f1;
-            corr[idx] = mult * bracket;
+            corr[idx] = mult * t.bracket[idx];
             if d > 0.0 {
                 wake[idx] = ph;
             }
