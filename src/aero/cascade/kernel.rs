@@ -348,6 +348,15 @@ impl CascadeKernel {
         let (nc, nv) = (zc.len(), zv.len());
         let i = C::i();
         let mut out = vec![ZERO; nc * nv];
+        // per row, the number j0 of leading Δ > 0 pairs when the rest are Δ ≤ 0 (ascending vortex
+        // points, as the sets of §4 are)
+        let split: Vec<Option<usize>> = delta
+            .chunks(nv)
+            .map(|dr| {
+                let j0 = dr.iter().take_while(|&&d| d > 0.0).count();
+                dr[j0..].iter().all(|&d| d <= 0.0).then_some(j0)
+            })
+            .collect();
         // explicit modes, product form e^{iκz_i}·A e^{−iκz_j}
         let mut ec = vec![[ZERO; 2]; nc];
         let mut ev = vec![[ZERO; 2]; nv];
@@ -428,10 +437,25 @@ impl CascadeKernel {
             }
             for ii in 0..nc {
                 let row = &mut out[ii * nv..(ii + 1) * nv];
-                let dr = &delta[ii * nv..(ii + 1) * nv];
-                for jj in 0..nv {
-                    let side = (dr[jj] > 0.0) as usize;
-                    row[jj] += ec[ii][side] * ev[jj][side];
+                match split[ii] {
+                    // downstream (Δ > 0) pairs first, then upstream: two loops without a select
+                    Some(j0) => {
+                        let (down, up) = row.split_at_mut(j0);
+                        let (e_down, e_up) = (ec[ii][1], ec[ii][0]);
+                        for (o, v) in down.iter_mut().zip(&ev[..j0]) {
+                            *o += e_down * v[1];
+                        }
+                        for (o, v) in up.iter_mut().zip(&ev[j0..]) {
+                            *o += e_up * v[0];
+                        }
+                    }
+                    None => {
+                        let dr = &delta[ii * nv..(ii + 1) * nv];
+                        for jj in 0..nv {
+                            let side = (dr[jj] > 0.0) as usize;
+                            row[jj] += ec[ii][side] * ev[jj][side];
+                        }
+                    }
                 }
             }
         }
