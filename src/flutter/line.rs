@@ -71,8 +71,14 @@ fn solve_phase(problem: &Problem, line: &ModalLine, db: &AeroDatabase, si: usize
     let mut prev_slope: Vec<Option<f64>> = vec![None; m];
     for (i, (mp, pa)) in line.points.iter().zip(&db.points).enumerate() {
         let failure = std::cell::RefCell::new(None);
+        // the last evaluation's section matrices, kept with the root (`LineSample::sections`)
+        let sections = std::cell::RefCell::new(Vec::new());
         let aero = |w: f64| match pa.section_matrices(db, si, w, evaluation) {
-            Ok(q) => mp.rows.modal_matrix(&q),
+            Ok(q) => {
+                let a = mp.rows.modal_matrix(&q);
+                sections.replace(q);
+                a
+            }
             Err(e) => {
                 failure.replace(Some(e));
                 DMatrix::zeros(m, m)
@@ -119,7 +125,8 @@ fn solve_phase(problem: &Problem, line: &ModalLine, db: &AeroDatabase, si: usize
                 _ => None,
             };
             prev_slope[r] = if root.converged { root.slope } else { None };
-            grid[r].push(root.converged.then(|| LineSample { point: pa.point, p: root.p, vector: root.vector.clone(), slope: root.slope, strips: strips.clone(), rows: mp.rows.clone() }));
+            let last_sections: std::sync::Arc<[_]> = sections.take().into();
+            grid[r].push(root.converged.then(|| LineSample { point: pa.point, p: root.p, vector: root.vector.clone(), slope: root.slope, strips: strips.clone(), rows: mp.rows.clone(), sections: last_sections }));
             roots.push(Root {
                 mode: r + 1,
                 label: line.labels_at.get(i).and_then(|l| l.get(r)).unwrap_or(&labels[r]).clone(),

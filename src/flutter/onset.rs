@@ -11,13 +11,13 @@
 //!   points (the coefficients have a square-root branch point there), or where g has a local
 //!   maximum on the grid, and both only while the mode is lightly damped (within reach of zero: [`CUT_ON_REACH`], [`NEAR_ZERO_DAMPING`]).
 
-use super::aero_table::{point_aero, strip_coefficients, AeroDatabase, AeroEvaluation};
+use super::aero_table::{point_aero, AeroDatabase, AeroEvaluation};
 use super::modal::{modal_point_near, ModalLine};
 use super::operating::{point_at_mach, OperatingPoint};
 use super::pk::{pk_root_seeded, PkRoot, PkSettings};
 use super::solution::BandEdge;
 use crate::aero::cascade::waves::wrap_pi;
-use crate::coupling::strip::{AeroSettings, ModalStripRows, Strip};
+use crate::coupling::strip::{ModalStripRows, Strip};
 use crate::problem::Problem;
 use crate::units::{growth, is_unstable};
 use nalgebra::{DVector, SMatrix};
@@ -48,16 +48,18 @@ pub struct LineSample {
     /// The modal strip rows (for the share of one strip in the aerodynamic forces,
     /// [`LineSample::strip_scale`]).
     pub rows: std::sync::Arc<ModalStripRows>,
+    /// The strips' section matrices of the root's last aerodynamic evaluation (at the converged
+    /// frequency, to the p-k tolerance), for [`LineSample::strip_scale`].
+    pub sections: std::sync::Arc<[SMatrix<Complex64, 2, 2>]>,
 }
 
 impl LineSample {
     /// |vᴴ a_j v|/(2ω|v|²) with a_j the modal aerodynamic matrix of node strip `j` alone: the
     /// size of the shift of p that strip's air causes. Near an acoustic cut-on the strip's
     /// coefficients change by about their own size, so a hidden band needs g within a few of these.
-    pub fn strip_scale(&self, j: usize, sigma: f64, settings: &AeroSettings) -> f64 {
-        let s = &self.strips[j];
-        let Ok(c) = strip_coefficients(s, s.reduced_frequency(self.p.im), sigma, settings) else { return f64::INFINITY };
-        let q: Vec<SMatrix<Complex64, 2, 2>> = (0..self.strips.len()).map(|i| if i == j { s.section_matrix(&c, settings) } else { SMatrix::zeros() }).collect();
+    pub fn strip_scale(&self, j: usize) -> f64 {
+        let Some(&qj) = self.sections.get(j) else { return f64::INFINITY };
+        let q: Vec<SMatrix<Complex64, 2, 2>> = (0..self.sections.len()).map(|i| if i == j { qj } else { SMatrix::zeros() }).collect();
         let a = self.rows.modal_matrix(&q);
         let v = &self.vector;
         v.dotc(&(a * v)).norm() / (2.0 * self.p.im.abs().max(1e-9) * v.norm_squared().max(1e-300))
@@ -116,8 +118,13 @@ impl PhaseLine<'_> {
         let pa = point_aero(self.problem, &self.db.layout, point, self.db.settings, &self.db.sigmas).map_err(|e| e.to_string())?;
         let mp = modal_point_near(self.problem, &self.line.model, &pa, &self.line.points[base]).map_err(|e| e.to_string())?;
         let failure = std::cell::RefCell::new(None);
+        let sections = std::cell::RefCell::new(Vec::new());
         let aero = |w: f64| match pa.section_matrices(self.db, self.sigma_index, w, AeroEvaluation::Exact) {
-            Ok(q) => mp.rows.modal_matrix(&q),
+            Ok(q) => {
+                let a = mp.rows.modal_matrix(&q);
+                sections.replace(q);
+                a
+            }
             Err(e) => {
                 failure.replace(Some(e.to_string()));
                 nalgebra::DMatrix::zeros(mp.omega.len(), mp.omega.len())
@@ -129,7 +136,7 @@ impl PhaseLine<'_> {
         }
         match root {
             Some(rt) if rt.converged => {
-                Ok(LineSample { point, p: rt.p, vector: rt.vector, slope: rt.slope, strips: pa.strips.into(), rows: mp.rows })
+                Ok(LineSample { point, p: rt.p, vector: rt.vector, slope: rt.slope, strips: pa.strips.into(), rows: mp.rows, sections: sections.take().into() })
             }
             _ => Err(format!("p-k root of mode {} did not converge at flight Mach {mach:.4}", r + 1)),
         }
@@ -163,8 +170,7 @@ impl PhaseLine<'_> {
             }
             for target in cut_on_crossings(a, b, self.sigma(), &self.db.settings) {
                 let j = target.0;
-                let (sigma, settings) = (self.sigma(), &self.db.settings);
-                if a.g().max(b.g()) > -CUT_ON_REACH * a.strip_scale(j, sigma, settings).max(b.strip_scale(j, sigma, settings)) {
+                if a.g().max(b.g()) > -CUT_ON_REACH * a.strip_scale(j).max(b.strip_scale(j)) {
                     extra.extend(self.locate_cut_on(target, a, b, &mut |m| run(m, &mut probes, &mut warnings)));
                 }
             }
