@@ -13,7 +13,8 @@
 //! form. Only the first R = max(8, ⌈12/radius⌉) exact-minus-model terms are summed (8 for the
 //! usual blade-row parameters); the model order is chosen per (i, j) pair from the decay of the
 //! first neglected term, and the mirror pair (−Δ) reuses the polylogarithms (μ → conj μ).
-//! Checked against a brute-force mode sum (±30 000 modes) to 2e−13 relative.
+//! Checked against a brute-force mode sum (±30 000 modes) to 3e−12 relative (16 Cauchy samples;
+//! 24 give 2e−13 at 4–7 % more cost per set).
 //!
 //! Cost (`matrix`): the explicit modes use the product form e^{iκz_i}·A e^{−iκz_j}; the phase
 //! e^{i Re κ z} of the cut-off pairs (κ_u = conj κ_d) is a running product over the modes (Re κ
@@ -37,8 +38,9 @@ use std::f64::consts::PI;
 /// Order P of the Kummer model (terms g_p n^{−p}, p = 0..=P).
 const ORDER: usize = 8;
 const NP: usize = ORDER + 1;
-/// Samples of the Cauchy integral for the Taylor coefficients.
-const CAUCHY_POINTS: usize = 24;
+/// Samples of the Cauchy integral for the Taylor coefficients (on a circle of a quarter of the
+/// radius of analyticity: aliasing error about 4^−16 of g_p).
+const CAUCHY_POINTS: usize = 16;
 /// Largest number of explicitly summed modes per side.
 const R_MAX: usize = 20_000;
 /// Product form e^{iκz_i}·e^{−iκz_j} is used while |Im κ| stays below this.
@@ -145,7 +147,7 @@ impl CascadeKernel {
             dk = [[[ZERO; NP]; 2]; 2];
             for (si, sgn) in [1.0f64, -1.0].iter().enumerate() {
                 for &(cth, sth) in trig.iter() {
-                    // x = ρ e^{iθ}, θ = 2πm/24
+                    // x = ρ e^{iθ}, θ = 2πm/16
                     let x = C::new(rho * cth, rho * sth);
                     let inv_beta = s * x / (sig * x + sgn * 2.0 * PI);
                     let beta = 1.0 / inv_beta;
@@ -505,7 +507,7 @@ fn sqrt_right_half(w: C) -> C {
     C::new(t, w.im / (2.0 * t))
 }
 
-/// (cos θ, sin θ) of the Cauchy-integral samples θ = 2πm/24 (computed once).
+/// (cos θ, sin θ) of the Cauchy-integral samples θ = 2πm/16 (computed once).
 fn cauchy_trig() -> &'static [(f64, f64); CAUCHY_POINTS] {
     static T: std::sync::OnceLock<[(f64, f64); CAUCHY_POINTS]> = std::sync::OnceLock::new();
     T.get_or_init(|| {
