@@ -39,8 +39,33 @@ fn interpolant_matches_direct_evaluation_at_real_pk_queries() {
             }
         }
     }
-    // Besides the converged roots, three points inside every panel the p-k iterations touched.
-    let mut inside = 0;
+    let settings = session.db.settings;
+    let (mut worst, mut worst_at, mut over) = (0.0f64, (0, 0, 0, 0.0), 0usize);
+    let mut errors = Vec::with_capacity(2 * queries.len());
+    let mut check = |queries: &[(usize, usize, usize, f64)]| {
+        for &(i, si, j, k) in queries {
+            let pa = &session.db.points[i];
+            let (s, sigma) = (&pa.strips[j], session.db.sigmas[si]);
+            if settings.tip_loss && s.tip_loss <= 0.0 {
+                continue;
+            }
+            let exact = strip_coefficients(s, k, sigma, &settings).unwrap();
+            let approx = pa.models[si][j].coefficients(k, s, sigma, &settings).unwrap();
+            let e = scaled_error(&approx, &exact);
+            errors.push(e);
+            if e > worst {
+                worst = e;
+                worst_at = (i, si, j, k);
+            }
+            if e > BOUND {
+                over += 1;
+            }
+        }
+    };
+    // The converged roots (solving, on first use, every panel they fall in) …
+    check(&queries);
+    // … and three points inside every panel they touched.
+    let mut inside = Vec::new();
     for (i, pa) in session.db.points.iter().enumerate() {
         for (si, models) in pa.models.iter().enumerate() {
             for (j, m) in models.iter().enumerate() {
@@ -48,40 +73,21 @@ fn interpolant_matches_direct_evaluation_at_real_pk_queries() {
                     if m.has_panel(p) {
                         let (a, b) = (m.breaks[p], m.breaks[p + 1]);
                         for t in [0.013, 0.47, 0.991] {
-                            queries.push((i, si, j, a + t * (b - a)));
-                            inside += 1;
+                            inside.push((i, si, j, a + t * (b - a)));
                         }
                     }
                 }
             }
         }
     }
-    let settings = session.db.settings;
-    let (mut worst, mut worst_at, mut over) = (0.0f64, (0, 0, 0, 0.0), 0usize);
-    let mut errors = Vec::with_capacity(queries.len());
-    for &(i, si, j, k) in &queries {
-        let pa = &session.db.points[i];
-        let (s, sigma) = (&pa.strips[j], session.db.sigmas[si]);
-        if settings.tip_loss && s.tip_loss <= 0.0 {
-            continue;
-        }
-        let exact = strip_coefficients(s, k, sigma, &settings).unwrap();
-        let approx = pa.models[si][j].coefficients(k, s, sigma, &settings).unwrap();
-        let e = scaled_error(&approx, &exact);
-        errors.push(e);
-        if e > worst {
-            worst = e;
-            worst_at = (i, si, j, k);
-        }
-        if e > BOUND {
-            over += 1;
-        }
-    }
+    check(&inside);
+    assert!(!inside.is_empty(), "no panel was touched");
     errors.sort_by(f64::total_cmp);
-    let k_max = queries.iter().map(|q| q.3).fold(0.0, f64::max);
+    let k_max = queries.iter().chain(&inside).map(|q| q.3).fold(0.0, f64::max);
     eprintln!(
-        "interpolant vs direct: {} queries ({inside} inside touched panels), k up to {k_max:.2}; median {:.1e}, 99th percentile {:.1e}, worst {worst:.2e} at (point, σ, strip, k) = {worst_at:?}; {over} over the bound {BOUND:e}",
+        "interpolant vs direct: {} queries ({} inside touched panels), k up to {k_max:.2}; median {:.1e}, 99th percentile {:.1e}, worst {worst:.2e} at (point, σ, strip, k) = {worst_at:?}; {over} over the bound {BOUND:e}",
         errors.len(),
+        inside.len(),
         errors[errors.len() / 2],
         errors[errors.len() * 99 / 100],
     );

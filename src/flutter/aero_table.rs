@@ -10,8 +10,8 @@
 //! * on a panel [a, b] the coefficients are interpolated in θ ∈ [0, π], k = a + (b − a)(1 − cos θ)/2,
 //!   at [`PANEL_NODES`] Chebyshev nodes (barycentric form). A square-root branch point
 //!   √(k − a) = √(b − a) sin(θ/2) at either end is analytic in θ, so convergence stays spectral;
-//! * a panel whose Chebyshev tail is not small is halved until it is (next to a resonance the
-//!   cusp can be steep: a graded set of leaves resolves it), see [`Panel`];
+//! * a panel whose Chebyshev tail is not small is halved in θ until it is (next to a resonance
+//!   the cusp can be steep: a graded set of leaves resolves it), see [`Panel`];
 //! * a panel is evaluated the first time a query falls in it (lazily, thread-safe) and kept;
 //!   nothing is clamped: k outside [`K_MIN`, `K_MAX`] is evaluated directly, and where the
 //!   theory itself has no answer the error is returned.
@@ -138,21 +138,31 @@ pub const TAIL_TOLERANCE: f64 = 1e-4;
 /// evaluated directly (next to a resonance whose cusp no polynomial resolves).
 const NARROWEST_LEAF: f64 = 1e-2;
 
-/// One leaf of a panel: the interval [a, b] and the coefficients at its Chebyshev nodes, or
-/// `None` where the coefficients are evaluated directly.
+/// One leaf of a panel: the interval [a, b] of k, the interval [t0, t1] of the panel variable
+/// t that it covers, and the coefficients at its Chebyshev nodes in t, or `None` where the
+/// coefficients are evaluated directly.
 #[derive(Debug, Clone)]
 pub struct Leaf {
     pub a: f64,
     pub b: f64,
+    pub t0: f64,
+    pub t1: f64,
     pub values: Option<Box<[Coefficients; PANEL_NODES]>>,
 }
 
-/// A panel, split adaptively into leaves on which the interpolant's Chebyshev tail
+/// A panel [a, b], split adaptively into leaves on which the interpolant's Chebyshev tail
 /// |c_{n−2}| + |c_{n−1}| of every coefficient is below [`TAIL_TOLERANCE`] times
-/// max(|c|, 0.1 · max|c′|) over the leaf's nodes: a leaf that fails is halved.
+/// max(|c|, 0.1 · max|c′|) over the leaf's nodes: a leaf that fails is halved in the panel
+/// variable t (not in k), so that a leaf at a branch end keeps the panel's √ variable and a pole
+/// of the coefficients next to that end (docs/method/aero-interpolation.md §2) moves away
+/// from the leaf twice as fast in its own units as it would under halving in k.
 #[derive(Debug, Clone)]
 pub struct Panel {
+    pub a: f64,
+    pub b: f64,
     pub leaves: Vec<Leaf>,
+    /// Node sets solved for the panel, the halved ones included.
+    pub node_sets: usize,
 }
 
 /// A panel, or why it could not be computed.
@@ -179,38 +189,45 @@ fn tail_small(values: &[Coefficients; PANEL_NODES]) -> bool {
     })
 }
 
-/// The coefficients at the Chebyshev nodes of [a, b].
-fn leaf_values(a: f64, b: f64, s: &Strip, sigma: f64, settings: &AeroSettings) -> Result<Box<[Coefficients; PANEL_NODES]>> {
+/// t of the Chebyshev node x_j of the leaf [t0, t1].
+fn leaf_node(t0: f64, t1: f64, x: f64) -> f64 {
+    t0 + 0.5 * (t1 - t0) * (1.0 + x)
+}
+
+/// The coefficients at the Chebyshev nodes of the leaf [t0, t1] of the panel [a, b].
+fn leaf_values(a: f64, b: f64, t0: f64, t1: f64, s: &Strip, sigma: f64, settings: &AeroSettings) -> Result<Box<[Coefficients; PANEL_NODES]>> {
     let mut out = Box::new([ZERO_COEFFICIENTS; PANEL_NODES]);
-    for (o, &t) in out.iter_mut().zip(chebyshev().0.iter()) {
-        *o = strip_coefficients(s, panel_wavenumber(a, b, t), sigma, settings)?;
+    for (o, &x) in out.iter_mut().zip(chebyshev().0.iter()) {
+        *o = strip_coefficients(s, panel_wavenumber(a, b, leaf_node(t0, t1, x)), sigma, settings)?;
     }
     Ok(out)
 }
 
-/// Solve [a, b] into leaves (depth-first, ascending).
-fn solve_leaves(a: f64, b: f64, s: &Strip, sigma: f64, settings: &AeroSettings, out: &mut Vec<Leaf>) -> Result<()> {
-    if b - a <= NARROWEST_LEAF * b {
-        out.push(Leaf { a, b, values: None });
-        return Ok(());
+/// Solve the part [t0, t1] of the panel [a, b] into leaves (depth-first, ascending); returns the
+/// node sets solved.
+#[allow(clippy::too_many_arguments)]
+fn solve_leaves(a: f64, b: f64, t0: f64, t1: f64, s: &Strip, sigma: f64, settings: &AeroSettings, out: &mut Vec<Leaf>) -> Result<usize> {
+    let (ka, kb) = (if t0 == -1.0 { a } else { panel_wavenumber(a, b, t0) }, if t1 == 1.0 { b } else { panel_wavenumber(a, b, t1) });
+    if kb - ka <= NARROWEST_LEAF * kb {
+        out.push(Leaf { a: ka, b: kb, t0, t1, values: None });
+        return Ok(0);
     }
-    let values = leaf_values(a, b, s, sigma, settings)?;
+    let values = leaf_values(a, b, t0, t1, s, sigma, settings)?;
     if tail_small(&values) {
-        out.push(Leaf { a, b, values: Some(values) });
-        return Ok(());
+        out.push(Leaf { a: ka, b: kb, t0, t1, values: Some(values) });
+        return Ok(1);
     }
-    let mid = 0.5 * (a + b);
-    solve_leaves(a, mid, s, sigma, settings, out)?;
-    solve_leaves(mid, b, s, sigma, settings, out)
+    let mid = 0.5 * (t0 + t1);
+    Ok(1 + solve_leaves(a, b, t0, mid, s, sigma, settings, out)? + solve_leaves(a, b, mid, t1, s, sigma, settings, out)?)
 }
 
-/// Barycentric interpolation on a leaf at `k`.
-fn interpolate_leaf(a: f64, b: f64, values: &[Coefficients; PANEL_NODES], k: f64) -> Coefficients {
-    let t = panel_variable(a, b, k);
+/// Barycentric interpolation on a leaf of the panel [a, b] at `k`.
+fn interpolate_leaf(a: f64, b: f64, leaf: &Leaf, values: &[Coefficients; PANEL_NODES], k: f64) -> Coefficients {
+    let x = (2.0 * panel_variable(a, b, k) - leaf.t0 - leaf.t1) / (leaf.t1 - leaf.t0);
     let (nodes, weights) = chebyshev();
     let (mut num, mut den) = ([Complex64::new(0.0, 0.0); 4], 0.0);
     for j in 0..PANEL_NODES {
-        let d = t - nodes[j];
+        let d = x - nodes[j];
         if d == 0.0 {
             return values[j];
         }
@@ -274,8 +291,9 @@ impl StripModel {
     /// Solve panel `p` into its leaves (no caching).
     pub fn solve_panel(&self, p: usize, s: &Strip, sigma: f64, settings: &AeroSettings) -> PanelValues {
         let mut leaves = Vec::new();
-        solve_leaves(self.breaks[p], self.breaks[p + 1], s, sigma, settings, &mut leaves)?;
-        Ok(Panel { leaves })
+        let (a, b) = (self.breaks[p], self.breaks[p + 1]);
+        let node_sets = solve_leaves(a, b, -1.0, 1.0, s, sigma, settings, &mut leaves)?;
+        Ok(Panel { a, b, leaves, node_sets })
     }
 
     /// Panel `p` if it has been evaluated.
@@ -291,6 +309,11 @@ impl StripModel {
     /// Number of evaluated panels and of their leaves.
     pub fn evaluated(&self) -> (usize, usize) {
         self.panels.iter().filter_map(|c| c.get()).fold((0, 0), |(n, l), p| (n + 1, l + p.as_ref().map_or(0, |p| p.leaves.len())))
+    }
+
+    /// Node sets solved for the evaluated panels, the halved leaves included ([`Panel::node_sets`]).
+    pub fn node_sets(&self) -> usize {
+        self.panels.iter().filter_map(|c| c.get()).map(|p| p.as_ref().map_or(0, |p| p.node_sets)).sum()
     }
 
     /// Interpolated coefficients at `k` (the panel is solved on first use); direct evaluation
@@ -328,7 +351,7 @@ impl StripModel {
         let i = panel.leaves.partition_point(|l| l.b < k).min(panel.leaves.len() - 1);
         let leaf = &panel.leaves[i];
         match &leaf.values {
-            Some(v) => Ok(interpolate_leaf(leaf.a, leaf.b, v, k)),
+            Some(v) => Ok(interpolate_leaf(panel.a, panel.b, leaf, v, k)),
             None => strip_coefficients(s, k, sigma, settings),
         }
     }
@@ -483,6 +506,11 @@ impl PointAero {
     pub fn evaluated(&self) -> (usize, usize) {
         self.models.iter().flatten().map(|m| m.evaluated()).fold((0, 0), |a, b| (a.0 + b.0, a.1 + b.1))
     }
+
+    /// Node sets solved over all phases and strips ([`StripModel::node_sets`]).
+    pub fn node_sets(&self) -> usize {
+        self.models.iter().flatten().map(|m| m.node_sets()).sum()
+    }
 }
 
 /// A panel by its place: operating point, σ index, strip, panel.
@@ -522,5 +550,11 @@ impl AeroDatabase {
     /// cascade solutions).
     pub fn evaluated(&self) -> (usize, usize) {
         self.points.iter().map(|p| p.evaluated()).fold((0, 0), |a, b| (a.0 + b.0, a.1 + b.1))
+    }
+
+    /// Node sets solved for the evaluated panels, over the whole line ([`Panel::node_sets`]):
+    /// each is [`PANEL_NODES`] cascade solutions.
+    pub fn node_sets(&self) -> usize {
+        self.points.iter().map(|p| p.node_sets()).sum()
     }
 }

@@ -297,6 +297,7 @@ pub fn run(args: &[String]) -> Result<String, Error> {
             session.fill_wanted_panels(usize::MAX);
             let fill_ms = ms(t);
             let (panels_first, leaves_first) = session.db.evaluated();
+            let node_sets_first = session.db.node_sets();
             // The same fibre angle again (every panel cached), split into structure and p-k.
             let (mut times, mut structure, mut pk) = (Vec::new(), Vec::new(), Vec::new());
             let all: Vec<usize> = (0..session.db.sigmas.len()).collect();
@@ -355,7 +356,7 @@ pub fn run(args: &[String]) -> Result<String, Error> {
                 "fill_panels_ms": fill_ms,
                 "panels_filled": panels_first,
                 "leaves_filled": leaves_first,
-                "cascade_solutions_filled": leaves_first * propflutter::PANEL_NODES,
+                "cascade_solutions_filled": node_sets_first * propflutter::PANEL_NODES,
                 "solve_ms_min": times.iter().copied().fold(f64::INFINITY, f64::min),
                 "solve_ms_median": median(&mut times),
                 "structure_ms_median": median(&mut structure),
