@@ -62,7 +62,7 @@ export function flutterLoad(source, info) {
   flutter.tableStart = performance.now();
   busy("table", "setting up the flutter workers");
   flutterMessage("Setting up the flutter solution…",
-    "Smith's cascade coefficients are solved in the flutter workers (one per core, each a share of the interblade phases) as the p-k iterations ask for them; the first solve takes a few seconds, and later solves near the same fibre angle reuse what the workers solved meanwhile.");
+    "Smith's cascade coefficients are solved in the flutter workers (one per core, each a share of the interblade phases) as the p-k iterations ask for them; the first solve takes one to two seconds, and later solves near the same fibre angle reuse what the workers solved meanwhile.");
   scheduleDraw("map", drawMap);
   flutter.worker.postMessage({ type: "load", token, source });
 }
