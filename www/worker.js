@@ -46,21 +46,30 @@ function build(tok, source) {
 // The solve in progress ({m, done, finish}: `done` resolves when it ends or is superseded).
 let solving = null;
 
-// Idle time: solve the coefficient panels the last solves wanted, a few at a time so that a new
-// message waits at most one chunk; later solves near the same fibre angle then interpolate. A
-// solve stops it (and starts it again when it ends).
+// Idle time: solve the coefficient panels the slider's solves wanted (map rows want none), in
+// slices of about 50 ms so that a new message waits at most one slice; later solves near the same
+// fibre angle then interpolate. A solve stops it (and starts it again when it ends); map rows wait
+// for it (`fillEnded`), so that the panels near the slider's angle come first.
+const FILL_SLICE_MS = 50;
 let filling = false;
+let fillEnded = Promise.resolve();
 async function fillWhileIdle(tok) {
   if (filling) return;
   filling = true;
+  let ended;
+  fillEnded = new Promise((r) => { ended = r; });
   try {
     for (;;) {
       await yieldToMessages();
       if (tok !== token || !session || solving) break;
-      if (session.fill_panels(4) === 0) break;
+      const t0 = performance.now();
+      let left;
+      do left = session.fill_panels(4); while (left > 0 && performance.now() - t0 < FILL_SLICE_MS);
+      if (left === 0) break;
     }
   } finally {
     filling = false;
+    ended();
   }
 }
 
@@ -165,7 +174,7 @@ async function rowInTurns(m) {
   try {
     for (const ph of phases) {
       await yieldToMessages();
-      while (solving) await solving.done; // a solve goes first
+      while (solving || filling) await (solving ? solving.done : fillEnded); // a solve and the slider's panels go first
       if (!current(m, "row", "superseded by a new case")) return;
       parts.push(session.tailoring_row_phases(m.fiber, Uint32Array.from([ph])));
     }

@@ -331,8 +331,9 @@ impl StripModel {
         Self::look_up(panel, k, s, sigma, settings)
     }
 
-    /// As [`StripModel::coefficients`] where the panel of `k` is already solved; None otherwise.
-    pub fn cached_coefficients(&self, k: f64, s: &Strip, sigma: f64, settings: &AeroSettings) -> Option<Result<Coefficients>> {
+    /// As [`StripModel::coefficients`] where the panel of `k` is already solved; None otherwise,
+    /// and then, with `want`, the panel is marked as wanted (`wanted_panels`).
+    pub fn cached_coefficients(&self, k: f64, s: &Strip, sigma: f64, settings: &AeroSettings, want: bool) -> Option<Result<Coefficients>> {
         if (settings.tip_loss && s.tip_loss <= 0.0) || (settings.isolated && settings.incompressible) {
             return Some(self.coefficients(k, s, sigma, settings));
         }
@@ -340,7 +341,9 @@ impl StripModel {
         match self.panel(p) {
             Some(panel) => Some(Self::look_up(panel, k, s, sigma, settings)),
             None => {
-                self.wanted[p].store(true, Ordering::Relaxed);
+                if want {
+                    self.wanted[p].store(true, Ordering::Relaxed);
+                }
                 None
             }
         }
@@ -464,16 +467,20 @@ pub fn strips_at(problem: &Problem, layout: &StripLayout, p: &OperatingPoint) ->
     }
 }
 
-/// How the p-k loop obtains the strip coefficients at a trial frequency. All three agree with
+/// How the p-k loop obtains the strip coefficients at a trial frequency. All of them agree with
 /// Smith's theory within the interpolant's bound (tests/aero_interpolation.rs).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum AeroEvaluation {
     /// The panel interpolant, each panel solved the first time a query falls in it: an
-    /// investment that pays for itself over many solves of one line (a tailoring map).
+    /// investment that pays for itself over many solves near one fibre angle (tests, studies).
     Table,
     /// The interpolant where its panel is already solved, Smith's theory solved directly
-    /// elsewhere (never more work than `Exact`; the default).
+    /// elsewhere (never more work than `Exact`; the default); the panels missed are marked as
+    /// wanted, for a later solve near the same fibre angle (`FlutterSession::fill_wanted_panels`).
     Cached,
+    /// As `Cached`, marking no panel: for one-off solves (a tailoring-map row), whose panels
+    /// no later solve is likely to ask for.
+    CachedOnce,
     /// Smith's theory solved afresh at every trial frequency: the reference.
     Exact,
 }
@@ -491,7 +498,7 @@ impl PointAero {
                 let k = s.reduced_frequency(w);
                 let c = match evaluation {
                     AeroEvaluation::Table => model.coefficients(k, s, sigma, &db.settings)?,
-                    AeroEvaluation::Cached => match model.cached_coefficients(k, s, sigma, &db.settings) {
+                    AeroEvaluation::Cached | AeroEvaluation::CachedOnce => match model.cached_coefficients(k, s, sigma, &db.settings, evaluation == AeroEvaluation::Cached) {
                         Some(c) => c?,
                         None => strip_coefficients(s, k, sigma, &db.settings)?,
                     },

@@ -127,10 +127,11 @@ impl FlutterSession {
         wanted.len() - n
     }
 
-    /// Tailoring-map row at `fiber_deg` (one full solve); a front end calls it per fibre angle to
-    /// build the map progressively.
+    /// Tailoring-map row at `fiber_deg` (one full solve, which marks no panel as wanted:
+    /// [`AeroEvaluation::CachedOnce`]); a front end calls it per fibre angle to build the map
+    /// progressively.
     pub fn tailoring_row(&self, fiber_deg: f64) -> Result<TailoringRow> {
-        Ok(TailoringRow::of(&self.solve(fiber_deg)?))
+        Ok(TailoringRow::of(&self.solve_with(fiber_deg, AeroEvaluation::CachedOnce)?))
     }
 
     /// The operating points of the line.
