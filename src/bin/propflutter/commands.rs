@@ -321,6 +321,11 @@ pub fn run(args: &[String]) -> Result<String, Error> {
                 session.solve(fiber + 2.0 * i as f64)?;
                 moves.push(ms(t));
             }
+            // A 20° move back from the start angle: the panels of the first solve serve most of it
+            // (a panel spans an octave of k), as on the page after its idle filling.
+            let t = std::time::Instant::now();
+            session.solve(fiber - 20.0)?;
+            let move_20_ms = ms(t);
             // The tailoring map of the goal, 37 fibre angles −90…90° × all σ, in a fresh
             // session (nothing solved before).
             let t = std::time::Instant::now();
@@ -363,6 +368,7 @@ pub fn run(args: &[String]) -> Result<String, Error> {
                 "pk_ms_median": median(&mut pk),
                 "probes_per_solve": probes,
                 "fibre_move_2deg_ms_median": median(&mut moves),
+                "fibre_move_20deg_back_ms": move_20_ms,
                 "tailoring_map_37_angles_ms": map_ms,
                 "cli_process_all_phases_ms_median": (!process.is_empty()).then(|| median(&mut process)),
                 "panels_after_moves": session.db.evaluated().0,
