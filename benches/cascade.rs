@@ -9,7 +9,18 @@ use std::time::Instant;
 
 const BATCHES: usize = 7;
 
-fn min_median(mut v: Vec<f64>) -> (f64, f64) {
+/// (minimum, median) over `BATCHES` batches of µs per set: each batch makes `reps` calls
+/// `call(batch, j)`, each solving `sets_per_call` coefficient sets.
+fn per_set_batches(reps: usize, sets_per_call: usize, mut call: impl FnMut(usize, usize)) -> (f64, f64) {
+    let mut v: Vec<f64> = (0..BATCHES)
+        .map(|b| {
+            let t = Instant::now();
+            for j in 0..reps {
+                call(b, j);
+            }
+            t.elapsed().as_secs_f64() * 1e6 / (reps * sets_per_call) as f64
+        })
+        .collect();
     v.sort_by(|a, b| a.total_cmp(b));
     (v[0], v[v.len() / 2])
 }
@@ -21,22 +32,15 @@ fn time(label: &str, p: &CascadeParams, reps: usize) {
     let _ = cascade_coefficients(p).unwrap(); // warm-up
     let mut acc = 0.0;
     let mut run = |vary_row: bool| {
-        let batches: Vec<f64> = (0..BATCHES)
-            .map(|_| {
-                let t = Instant::now();
-                for j in 0..reps {
-                    let mut q = p.clone();
-                    if vary_row {
-                        q.stagger += 1e-9 * j as f64;
-                    } else {
-                        q.interblade_phase += 1e-9 * j as f64; // defeat any constant folding
-                    }
-                    acc += cascade_coefficients(black_box(&q)).unwrap().coefficients.l_h.re;
-                }
-                t.elapsed().as_secs_f64() * 1e6 / reps as f64
-            })
-            .collect();
-        min_median(batches)
+        per_set_batches(reps, 1, |_, j| {
+            let mut q = p.clone();
+            if vary_row {
+                q.stagger += 1e-9 * j as f64;
+            } else {
+                q.interblade_phase += 1e-9 * j as f64; // defeat any constant folding
+            }
+            acc += cascade_coefficients(black_box(&q)).unwrap().coefficients.l_h.re;
+        })
     };
     let (lo, med) = run(false);
     let (lo_r, med_r) = run(true);
@@ -49,19 +53,12 @@ fn time_phases(label: &str, p: &CascadeParams, reps: usize) {
     let sigmas: Vec<f64> = (0..8).map(|j| (-180.0 + 45.0 * j as f64 + 7.0f64).to_radians()).collect();
     let _ = cascade_coefficients_phases(p, &sigmas).unwrap();
     let mut acc = 0.0;
-    let batches: Vec<f64> = (0..BATCHES)
-        .map(|_| {
-            let t = Instant::now();
-            for j in 0..reps {
-                let mut q = p.clone();
-                q.stagger += 1e-9 * j as f64; // a new blade row each call (no cache carry-over)
-                acc += cascade_coefficients_phases(black_box(&q), &sigmas).unwrap()[3].coefficients.l_h.re;
-            }
-            t.elapsed().as_secs_f64() * 1e6 / (reps * sigmas.len()) as f64
-        })
-        .collect();
+    let (lo, med) = per_set_batches(reps, sigmas.len(), |_, j| {
+        let mut q = p.clone();
+        q.stagger += 1e-9 * j as f64; // a new blade row each call (no cache carry-over)
+        acc += cascade_coefficients_phases(black_box(&q), &sigmas).unwrap()[3].coefficients.l_h.re;
+    });
     black_box(acc);
-    let (lo, med) = min_median(batches);
     println!("{label:<52} min {lo:>8.1} µs  median {med:>8.1} µs per set");
 }
 
@@ -70,20 +67,13 @@ fn time_phases(label: &str, p: &CascadeParams, reps: usize) {
 /// the (M, k) collocation context is new each call).
 fn time_pk_pattern(label: &str, p: &CascadeParams, k_lo: f64, k_hi: f64, reps: usize) {
     let mut acc = 0.0;
-    let batches: Vec<f64> = (0..BATCHES)
-        .map(|b| {
-            let t = Instant::now();
-            for j in 0..reps {
-                let mut q = p.clone();
-                let u = ((j * 7919 + b * 13) % reps) as f64 / reps as f64;
-                q.reduced_frequency = k_lo * (k_hi / k_lo).powf(u) * (1.0 + 1e-9 * b as f64);
-                acc += cascade_coefficients(black_box(&q)).unwrap().coefficients.l_h.re;
-            }
-            t.elapsed().as_secs_f64() * 1e6 / reps as f64
-        })
-        .collect();
+    let (lo, med) = per_set_batches(reps, 1, |b, j| {
+        let mut q = p.clone();
+        let u = ((j * 7919 + b * 13) % reps) as f64 / reps as f64;
+        q.reduced_frequency = k_lo * (k_hi / k_lo).powf(u) * (1.0 + 1e-9 * b as f64);
+        acc += cascade_coefficients(black_box(&q)).unwrap().coefficients.l_h.re;
+    });
     black_box(acc);
-    let (lo, med) = min_median(batches);
     println!("{label:<52} min {lo:>8.1} µs  median {med:>8.1} µs per set");
 }
 
@@ -93,17 +83,7 @@ fn breakdown(m: f64, k: f64, xi_deg: f64, s: f64, sig_deg: f64, n: usize, reps: 
     let (_, _, zv, zc) = points(n);
     let ker = CascadeKernel::new(flow).unwrap();
     let kraw = ker.matrix(&zc, &zv);
-    let best = |f: &dyn Fn()| {
-        (0..BATCHES)
-            .map(|_| {
-                let t = Instant::now();
-                for _ in 0..reps {
-                    f();
-                }
-                t.elapsed().as_secs_f64() * 1e6 / reps as f64
-            })
-            .fold(f64::INFINITY, f64::min)
-    };
+    let best = |f: &dyn Fn()| per_set_batches(reps, 1, |_, _| f()).0;
     let t_new = best(&|| {
         black_box(CascadeKernel::new(black_box(flow)).unwrap());
     });
