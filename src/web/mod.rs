@@ -325,8 +325,9 @@ pub fn draw_message(canvas_id: &str, title: &str, message: &str) -> Result<(), J
 // ---- flutter (run in the page's Web Worker, www/worker.js) ---------------------------------------
 
 /// The flutter problem of one case, held by a worker: set up in the constructor (the operating
-/// line and its strips), then `solve(fiber_deg)` gives the p-k solution along the line for every
-/// σ (`solve_phases` for a share of them), and `fill_panels` uses idle time.
+/// line and its strips), then `solve_phase(fiber_deg, phase)` per interblade phase and
+/// `take_solution()` give the p-k solution along the line for those phases, and `fill_panels`
+/// uses idle time.
 #[wasm_bindgen(js_name = FlutterSession)]
 pub struct WebFlutterSession {
     session: crate::flutter::FlutterSession,
@@ -370,31 +371,14 @@ impl WebFlutterSession {
         interblade_phases(self.session.problem.blades).iter().map(|s| s.to_degrees()).collect()
     }
 
-    /// The flutter solution (`FlutterSolution`) at fibre sweep `fiber_deg` [deg] as a plain object.
-    pub fn solve(&self, fiber_deg: f64) -> Result<JsValue, JsError> {
-        let s = &self.session;
-        to_js(&s.solve(fiber_deg).map_err(err)?)
-    }
-
-    /// As `solve` for the phase indices `phases` only (one worker's share; `merge_flutter_solutions` joins them).
-    pub fn solve_phases(&self, fiber_deg: f64, phases: Vec<usize>) -> Result<JsValue, JsError> {
-        let s = &self.session;
-        to_js(&s.solve_phases(fiber_deg, &phases, crate::flutter::AeroEvaluation::Cached).map_err(err)?)
-    }
-
     /// A solve one interblade phase per call, so that the worker can take other messages between
     /// the phases (a newer fibre angle or case supersedes the solve): `solve_phase` solves phase
     /// index `phase` at `fiber_deg` [deg] and keeps it (the structure is built once per angle),
     /// `take_solution` joins the kept phases (`FlutterSolution::merge`, identical to
-    /// `solve_phases` of them all) and forgets them. A solve started at another angle drops the
-    /// phases kept from the last one.
+    /// a solve of them all) and forgets them; `discard_solution` starts a solve afresh.
     pub fn solve_phase(&self, fiber_deg: f64, phase: usize) -> Result<(), JsError> {
         let part = self.session.solve_phases(fiber_deg, &[phase], crate::flutter::AeroEvaluation::Cached).map_err(err)?;
-        let mut parts = self.parts.borrow_mut();
-        if parts.first().is_some_and(|p| p.fiber_deg.to_bits() != fiber_deg.to_bits()) {
-            parts.clear();
-        }
-        parts.push(part);
+        self.parts.borrow_mut().push(part);
         Ok(())
     }
 
