@@ -86,6 +86,6 @@ pub use problem::{AnalysisSettings, OperatingLine, Problem};
 pub use flutter::aero_table::{default_settings, interblade_phases, resonance_wavenumbers, strip_coefficients, strips_at, StripModel, K_MAX, K_MIN, PANEL_NODES};
 pub use flutter::operating::{operating_line, point_at_mach, OperatingPoint};
 pub use flutter::{
-    modal_line, pk_line, pk_line_with, AeroEvaluation, Band, BandEdge, FlutterSession, FlutterSolution, LeastStable, ModalLine, ModalPoint, Onset, PhaseSolution, Root, SolveStats, SpeedRoots,
+    modal_line, pk_line, pk_line_with, AeroEvaluation, Band, BandEdge, FlutterSession, FlutterSolution, LeastStable, ModalLine, ModalPoint, Onset, PhaseSolution, Root, SolveStats, SpeedRoots, StagedSolve,
     TailoringRow, Validity,
 };

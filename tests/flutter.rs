@@ -110,6 +110,43 @@ fn phases_solved_in_turns_join_to_the_whole_solution() {
     assert_eq!(edited.solve_phases(20.0, &[0], AeroEvaluation::Cached).unwrap().phases[0].speeds[0].roots.len(), 4);
 }
 
+/// The page's workers solve in stages (the grid roots of each phase, the curves, then the bands
+/// phase by phase): the staged solution is the direct one bit for bit, and the curves are its
+/// roots with the onset pending (no onset and no bands: not "no flutter").
+#[test]
+fn a_solve_in_stages_is_the_direct_solve_and_its_curves_are_its_roots() {
+    let problem = small_sr3().to_problem().unwrap();
+    let phases = [1usize, 3, 5, 7];
+    let direct = FlutterSession::new(&problem).unwrap().solve_phases(20.0, &phases, AeroEvaluation::Cached).unwrap();
+    let session = FlutterSession::new(&problem).unwrap();
+    let mut staged = session.staged(20.0).unwrap();
+    for &ph in &phases {
+        staged.solve_grid(&session, ph).unwrap();
+    }
+    assert!(staged.solve_grid(&session, 8).is_err(), "phase index 8 of 8 accepted");
+    let curves = staged.curves(&session).unwrap();
+    let mut located = 0;
+    while staged.locate_next(&session) {
+        located += 1;
+    }
+    assert_eq!(located, phases.len());
+    let solution = staged.solution(&session).unwrap();
+    assert_eq!(serde_json::to_string(&solution).unwrap(), serde_json::to_string(&direct).unwrap());
+    assert!(curves.onset_pending && !solution.onset_pending);
+    assert!(curves.onset.is_none() && curves.bands.is_empty() && curves.phases.iter().all(|p| p.onset.is_none()));
+    assert!(!solution.bands.is_empty(), "the check needs a solution with bands");
+    assert!(serde_json::to_string(&curves).unwrap().contains("\"onset_pending\":true"));
+    assert!(!serde_json::to_string(&solution).unwrap().contains("onset_pending"));
+    assert_eq!(curves.phases.len(), solution.phases.len());
+    for (a, b) in curves.phases.iter().zip(&solution.phases) {
+        assert_eq!(a.sigma_deg, b.sigma_deg);
+        assert_eq!(serde_json::to_string(&a.speeds).unwrap(), serde_json::to_string(&b.speeds).unwrap());
+    }
+    assert_eq!(serde_json::to_string(&curves.least_stable).unwrap(), serde_json::to_string(&solution.least_stable).unwrap());
+    let merged = FlutterSolution::merge(vec![curves.clone(), solution.clone()]).unwrap();
+    assert!(merged.onset_pending, "a merge with a pending part is pending");
+}
+
 #[test]
 fn sr3_modes_beyond_six_move_the_boundary_by_less_than_one_percent() {
     let case = small_sr3();

@@ -10,14 +10,16 @@
 //               {type: "load", token, source}        start a new flutter table (drops the old session)
 //               {type: "solve", token, seq, fiber, phases?}  flutter solution at fibre sweep `fiber` [deg]
 //                                                    (for the phase indices `phases` only, if given),
-//                                                    one phase at a time: a newer solve or case
-//                                                    supersedes it between two phases (no reply)
+//                                                    one phase at a time, the curves first: a newer
+//                                                    solve or case supersedes it between two phases
+//                                                    (no further reply)
 //               {type: "row", token, seq, fiber, phases?}    one row of the tailoring map at `fiber` [deg],
 //                                                    one phase at a time (other messages run between)
 //               {type: "call", id, fn: "memory_bytes"} the byte size of this worker's wasm memory
 // Messages out: {type: "result", id, fn, result, ms} / {type: "callError", id, fn, message}
 //               {type: "progress", token, progress, ms}
 //               {type: "ready", token, tableMs, sigmas}
+//               {type: "curves", token, seq, fiber, solution, ms}  the grid roots of a solve (onset_pending)
 //               {type: "solution", token, seq, fiber, solution, ms}
 //               {type: "rowResult", token, seq, fiber, row, ms}
 //               {type: "error", token, seq, stage, message}
@@ -131,8 +133,10 @@ self.onmessage = async (e) => {
   }
 };
 
-// A solve one interblade phase at a time (the core keeps the phases solved and builds the structure
-// once per fibre angle), taking the messages that came meanwhile before each phase: a newer solve
+// A solve in two stages, each one interblade phase at a time (the core keeps the phases solved and
+// builds the structure once per fibre angle): the grid roots of every phase, posted as "curves"
+// (the page draws them while the onset is located), then the crossings and bands phase by phase,
+// posted as "solution". Before each phase it takes the messages that came meanwhile: a newer solve
 // (the slider moved on) or a new case supersedes this one, which then ends without a reply. A burst
 // of slider messages is thus solved once, for the newest angle.
 async function solveInTurns(m) {
@@ -143,13 +147,19 @@ async function solveInTurns(m) {
   solving = me;
   const t0 = performance.now();
   const phases = m.phases ?? Array.from(session.sigmas_deg(), (_, i) => i);
+  const superseded = () => solving !== me || m.token !== token; // the page no longer waits for it
   try {
     session.discard_solution();
     for (const ph of phases) {
       await yieldToMessages();
-      if (solving !== me || m.token !== token) return; // superseded: the page no longer waits for it
-      session.solve_phase(m.fiber, ph);
+      if (superseded()) return;
+      session.solve_grid_phase(m.fiber, ph);
     }
+    self.postMessage({ type: "curves", token: m.token, seq: m.seq, fiber: m.fiber, solution: session.take_curves(), ms: performance.now() - t0 });
+    do {
+      await yieldToMessages();
+      if (superseded()) return;
+    } while (session.locate_next_phase());
     const solution = session.take_solution();
     self.postMessage({ type: "solution", token: m.token, seq: m.seq, fiber: m.fiber, solution, ms: performance.now() - t0 });
   } catch (e) {

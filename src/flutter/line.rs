@@ -21,15 +21,20 @@ pub fn pk_line(problem: &Problem, line: &ModalLine, db: &AeroDatabase, sigma_ind
 
 /// As [`pk_line`] with a choice of aerodynamic evaluation.
 pub fn pk_line_with(problem: &Problem, line: &ModalLine, db: &AeroDatabase, sigma_indices: &[usize], fiber_deg: f64, evaluation: AeroEvaluation) -> Result<FlutterSolution> {
-    let solve = |k: usize| solve_phase(problem, line, db, sigma_indices[k], evaluation);
+    let solve = |k: usize| phase_grid(line, db, sigma_indices[k], evaluation).map(|g| phase_bands(problem, line, db, g));
     // The phases are independent: natively they share the cores.
     let results = parallel_map(sigma_indices.len(), &solve);
-    let mut phases = Vec::with_capacity(results.len());
+    let outputs = results.into_iter().collect::<Result<Vec<_>>>()?;
+    Ok(solution_of(problem, line, db, fiber_deg, outputs))
+}
+
+/// The solution of the phases `outputs` (in any order: `assemble` sorts the bands, a merge the phases).
+pub fn solution_of(problem: &Problem, line: &ModalLine, db: &AeroDatabase, fiber_deg: f64, outputs: Vec<PhaseOutput>) -> FlutterSolution {
+    let mut phases = Vec::with_capacity(outputs.len());
     let mut bands = Vec::new();
     let mut warnings = Vec::new();
     let mut probes = 0;
-    for r in results {
-        let out = r?;
+    for out in outputs {
         phases.push(out.phase);
         bands.extend(out.bands);
         warnings.extend(out.warnings);
@@ -42,20 +47,42 @@ pub fn pk_line_with(problem: &Problem, line: &ModalLine, db: &AeroDatabase, sigm
     if let Some(cut) = problem.line_cut() {
         sol.validity.warnings.insert(0, cut);
     }
-    Ok(sol)
+    sol
+}
+
+/// The roots of one phase on the grid of the line, before its crossings and bands are located
+/// ([`phase_bands`]): what the page draws first.
+#[derive(Debug, Clone)]
+pub struct PhaseGrid {
+    phase: PhaseSolution,
+    sigma_index: usize,
+    /// samples[r][i]: the converged root of mode r at grid point i
+    samples: Vec<Vec<Option<LineSample>>>,
+    warnings: Vec<String>,
 }
 
 /// The p-k solution of one phase with its bands.
-struct PhaseOutput {
+#[derive(Debug, Clone)]
+pub struct PhaseOutput {
     phase: PhaseSolution,
     bands: Vec<Band>,
     warnings: Vec<String>,
     probes: usize,
 }
 
-/// p-k for every speed and mode at the phase `si` of the database, then the crossings and bands
-/// of each mode on the continuous line.
-fn solve_phase(problem: &Problem, line: &ModalLine, db: &AeroDatabase, si: usize, evaluation: AeroEvaluation) -> Result<PhaseOutput> {
+/// The grid roots `grids` as a solution whose crossings and bands are not located yet
+/// (`onset_pending`; no onset, no bands): the curves a front end can draw while
+/// [`phase_bands`] runs.
+pub fn grid_solution(problem: &Problem, line: &ModalLine, db: &AeroDatabase, fiber_deg: f64, grids: &[PhaseGrid]) -> FlutterSolution {
+    let outputs = grids.iter().map(|g| PhaseOutput { phase: g.phase.clone(), bands: Vec::new(), warnings: g.warnings.clone(), probes: 0 }).collect();
+    let mut sol = solution_of(problem, line, db, fiber_deg, outputs);
+    sol.onset_pending = true;
+    sol
+}
+
+/// p-k for every speed and mode at the phase `si` of the database (docs/method/flutter.md §1–2);
+/// [`phase_bands`] then locates the crossings and bands of each mode on the continuous line.
+pub fn phase_grid(line: &ModalLine, db: &AeroDatabase, si: usize, evaluation: AeroEvaluation) -> Result<PhaseGrid> {
     let settings = PkSettings::default();
     let labels = &line.labels;
     let m = labels.len();
@@ -139,20 +166,28 @@ fn solve_phase(problem: &Problem, line: &ModalLine, db: &AeroDatabase, si: usize
         }
         speeds.push(SpeedRoots { speed_m_s: pa.point.speed_m_s, mach: pa.point.mach, rpm: pa.point.rpm, atmosphere: pa.point.atmosphere, roots });
     }
-    let probe_line = PhaseLine { problem, line, db, sigma_index: si };
+    let phase = PhaseSolution { sigma_deg, nodal_diameter: si % blades.max(1), speeds, onset: None };
+    Ok(PhaseGrid { phase, sigma_index: si, samples: grid, warnings })
+}
+
+/// The crossings and unstable bands of every mode of one phase's grid roots on the continuous
+/// line (docs/method/flutter.md §3), and the phase's onset.
+pub fn phase_bands(problem: &Problem, line: &ModalLine, db: &AeroDatabase, grid: PhaseGrid) -> PhaseOutput {
+    let PhaseGrid { mut phase, sigma_index, samples, mut warnings } = grid;
+    let probe_line = PhaseLine { problem, line, db, sigma_index };
     let mut bands = Vec::new();
     let mut probes = 0;
-    for (r, samples) in grid.iter().enumerate() {
+    for (r, samples) in samples.iter().enumerate() {
         let found = probe_line.bands(r, samples);
         probes += found.probes;
         warnings.extend(found.warnings);
         bands.extend(found.bands.into_iter().map(|(from, to)| {
             let label = name_near(line, r, from.mach, db);
-            Band { mode: r + 1, label, sigma_deg, from, to }
+            Band { mode: r + 1, label, sigma_deg: phase.sigma_deg, from, to }
         }));
     }
-    let onset = phase_onset(&bands);
-    Ok(PhaseOutput { phase: PhaseSolution { sigma_deg, nodal_diameter: si % blades.max(1), speeds, onset }, bands, warnings, probes })
+    phase.onset = phase_onset(&bands);
+    PhaseOutput { phase, bands, warnings, probes }
 }
 
 /// The name of tracked mode `r` at the grid point nearest flight Mach `mach` (`ModalLine::labels_at`).

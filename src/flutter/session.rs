@@ -1,7 +1,7 @@
 //! A flutter problem set up once and solved at many fibre angles (the page's session).
 
 use super::aero_table::{self, aero_database, default_settings, interblade_phases, AeroDatabase, AeroEvaluation};
-use super::line::pk_line_with;
+use super::line::{grid_solution, phase_bands, phase_grid, pk_line_with, solution_of, PhaseGrid, PhaseOutput};
 use super::modal::{self, ModalLine};
 use super::operating::OperatingPoint;
 use super::solution::{FlutterSolution, TailoringRow};
@@ -95,6 +95,11 @@ impl FlutterSession {
         pk_line_with(&self.problem, &line, &self.db, phases, fiber_deg, evaluation)
     }
 
+    /// A solve of `fiber_deg` in stages ([`StagedSolve`]), its structure built now.
+    pub fn staged(&self, fiber_deg: f64) -> Result<StagedSolve> {
+        Ok(StagedSolve { fiber_deg, line: self.modal_line_at(fiber_deg)?, grids: Vec::new(), located: Vec::new() })
+    }
+
     /// The modal line at `fiber_deg`: the last one when it is of the same angle and problem, else `modal_line`.
     fn modal_line_at(&self, fiber_deg: f64) -> Result<std::sync::Arc<ModalLine>> {
         match self.last_line() {
@@ -137,5 +142,53 @@ impl FlutterSession {
     /// The operating points of the line.
     pub fn points(&self) -> Vec<OperatingPoint> {
         self.db.points.iter().map(|p| p.point).collect()
+    }
+}
+
+/// A solve at one fibre angle in stages, for a front end that draws the curves before the onset
+/// is located and takes other work between the stages (the page's workers): the grid roots phase
+/// by phase (`solve_grid`), the curves of those (`curves`: an `onset_pending` solution), then the
+/// crossings and bands phase by phase (`locate_next`) and the solution (`solution`). The stages
+/// are those of [`FlutterSession::solve_phases`], on the same structure, so the solution is the
+/// same, bit for bit, with [`AeroEvaluation::Cached`].
+#[derive(Debug)]
+pub struct StagedSolve {
+    pub fiber_deg: f64,
+    line: std::sync::Arc<ModalLine>,
+    grids: Vec<PhaseGrid>,
+    located: Vec<PhaseOutput>,
+}
+
+impl StagedSolve {
+    /// The grid roots of phase index `phase` (each phase once).
+    pub fn solve_grid(&mut self, session: &FlutterSession, phase: usize) -> Result<()> {
+        if phase >= session.db.sigmas.len() {
+            return Err(Error::input("phase", format!("phase index {phase} out of range (0 … {})", session.db.sigmas.len() - 1)));
+        }
+        let grid = phase_grid(&self.line, &session.db, phase, AeroEvaluation::Cached)?;
+        self.grids.push(grid);
+        Ok(())
+    }
+
+    /// The grid roots of the phases not located yet, as a solution with its onset pending (called
+    /// after the grids and before `locate_next`, it has every phase).
+    pub fn curves(&self, session: &FlutterSession) -> Option<FlutterSolution> {
+        (!self.grids.is_empty()).then(|| grid_solution(&session.problem, &self.line, &session.db, self.fiber_deg, &self.grids))
+    }
+
+    /// Locate the crossings and bands of the next phase whose grid is solved; false when none is left.
+    pub fn locate_next(&mut self, session: &FlutterSession) -> bool {
+        if self.grids.is_empty() {
+            return false;
+        }
+        let grid = self.grids.remove(0);
+        self.located.push(phase_bands(&session.problem, &self.line, &session.db, grid));
+        true
+    }
+
+    /// The solution of the phases solved (their bands located now where they are not yet).
+    pub fn solution(mut self, session: &FlutterSession) -> Option<FlutterSolution> {
+        while self.locate_next(session) {}
+        (!self.located.is_empty()).then(|| solution_of(&session.problem, &self.line, &session.db, self.fiber_deg, self.located))
     }
 }

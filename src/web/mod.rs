@@ -331,8 +331,8 @@ pub fn draw_message(canvas_id: &str, title: &str, message: &str) -> Result<(), J
 #[wasm_bindgen(js_name = FlutterSession)]
 pub struct WebFlutterSession {
     session: crate::flutter::FlutterSession,
-    /// The phases solved so far of the solve in turns (`solve_phase`), joined by `take_solution`.
-    parts: std::cell::RefCell<Vec<Solution>>,
+    /// The solve in stages of the worker (`solve_grid_phase`), ended by `take_solution`.
+    staged: std::cell::RefCell<Option<crate::flutter::StagedSolve>>,
 }
 
 #[wasm_bindgen(js_class = FlutterSession)]
@@ -342,7 +342,7 @@ impl WebFlutterSession {
     #[wasm_bindgen(constructor)]
     pub fn new(source: &str) -> Result<WebFlutterSession, JsError> {
         let session = crate::flutter::FlutterSession::new(&load_problem(source)?).map_err(err)?;
-        Ok(WebFlutterSession { session, parts: Default::default() })
+        Ok(WebFlutterSession { session, staged: Default::default() })
     }
 
     /// Switch to the case `source`, keeping the strips and every solved panel when its
@@ -355,7 +355,7 @@ impl WebFlutterSession {
             None => (crate::flutter::FlutterSession::new(&c).map_err(err)?, false),
         };
         self.session = session;
-        self.parts.borrow_mut().clear();
+        self.staged.borrow_mut().take();
         Ok(kept)
     }
 
@@ -371,26 +371,42 @@ impl WebFlutterSession {
         interblade_phases(self.session.problem.blades).iter().map(|s| s.to_degrees()).collect()
     }
 
-    /// A solve one interblade phase per call, so that the worker can take other messages between
-    /// the phases (a newer fibre angle or case supersedes the solve): `solve_phase` solves phase
-    /// index `phase` at `fiber_deg` [deg] and keeps it (the structure is built once per angle),
-    /// `take_solution` joins the kept phases (`FlutterSolution::merge`, identical to
-    /// a solve of them all) and forgets them; `discard_solution` starts a solve afresh.
-    pub fn solve_phase(&self, fiber_deg: f64, phase: usize) -> Result<(), JsError> {
-        let part = self.session.solve_phases(fiber_deg, &[phase], crate::flutter::AeroEvaluation::Cached).map_err(err)?;
-        self.parts.borrow_mut().push(part);
-        Ok(())
+    /// A solve in stages (`flutter::StagedSolve`), one interblade phase per call, so that the
+    /// worker can take other messages between the calls (a newer fibre angle or case supersedes
+    /// the solve) and the page can draw the curves before the onset is located:
+    /// `solve_grid_phase` solves the grid roots of phase index `phase` at `fiber_deg` [deg] (the
+    /// structure is built once per angle), `take_curves` gives those roots as a solution whose
+    /// `onset_pending` is set, `locate_next_phase` locates the next phase's crossings and bands
+    /// (false when none is left), and `take_solution` gives the solution (the same as a solve of
+    /// those phases at once) and forgets the solve; `discard_solution` starts afresh.
+    pub fn solve_grid_phase(&self, fiber_deg: f64, phase: usize) -> Result<(), JsError> {
+        let mut staged = self.staged.borrow_mut();
+        if staged.as_ref().is_none_or(|s| s.fiber_deg.to_bits() != fiber_deg.to_bits()) {
+            *staged = Some(self.session.staged(fiber_deg).map_err(err)?);
+        }
+        staged.as_mut().map_or(Ok(()), |s| s.solve_grid(&self.session, phase)).map_err(err)
     }
 
-    /// The solution of the phases kept by `solve_phase` since the last call (see there).
+    /// The grid roots solved so far (see `solve_grid_phase`), the onset pending.
+    pub fn take_curves(&self) -> Result<JsValue, JsError> {
+        let staged = self.staged.borrow();
+        to_js(&staged.as_ref().and_then(|s| s.curves(&self.session)).ok_or_else(|| JsError::new("no phase solved yet"))?)
+    }
+
+    /// Locate the crossings and bands of the next solved phase (see `solve_grid_phase`).
+    pub fn locate_next_phase(&self) -> bool {
+        self.staged.borrow_mut().as_mut().is_some_and(|s| s.locate_next(&self.session))
+    }
+
+    /// The solution of the phases solved since the last call (see `solve_grid_phase`).
     pub fn take_solution(&self) -> Result<JsValue, JsError> {
-        let parts = std::mem::take(&mut *self.parts.borrow_mut());
-        to_js(&crate::flutter::FlutterSolution::merge(parts).ok_or_else(|| JsError::new("no phase solved yet"))?)
+        let staged = self.staged.borrow_mut().take();
+        to_js(&staged.and_then(|s| s.solution(&self.session)).ok_or_else(|| JsError::new("no phase solved yet"))?)
     }
 
-    /// Forget the phases kept by `solve_phase` (a superseded solve).
+    /// Forget the solve in stages (a superseded solve).
     pub fn discard_solution(&self) {
-        self.parts.borrow_mut().clear();
+        self.staged.borrow_mut().take();
     }
 
     /// One row of the tailoring map at fibre sweep `fiber_deg` [deg] for the phase indices `phases`:

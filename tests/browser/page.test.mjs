@@ -171,7 +171,9 @@ test("flutter: the workers set up the line, then the first solution is drawn", {
   if (f.warnings > 0) assert.equal(await page.locator("#flutter-warnings-list li").count(), Math.min(f.warnings, 201));
   await page.waitForFunction(() => window.__propflutter.flutter.firstDrawAt !== null, null, { timeout: 30_000 });
   const firstDrawAt = await page.evaluate(() => window.__propflutter.flutter.firstDrawAt);
-  console.log(`flutter timing: navigation → first flutter plots drawn, cold (nothing cached) ${ms(firstDrawAt)}`);
+  const firstCurvesAt = await page.evaluate(() => window.__propflutter.flutter.firstCurvesAt);
+  console.log(`flutter timing: navigation → first flutter plots drawn, cold (nothing cached) ${ms(firstDrawAt)}` +
+    (firstCurvesAt === null ? "" : `; their curves (grid roots, the onset pending) ${ms(firstCurvesAt)}`));
   console.log(`flutter timing (headless Chromium, ${await page.evaluate(() => navigator.hardwareConcurrency)} cores, one flutter worker each): set-up ${ms(f.tableMs)}, first solve ${ms(f.lastSolveMs)}, ` +
     `draw of the three plots ${ms(f.lastDrawMs)}; onset: ${onset}; ${f.warnings} p-k warnings`);
 });
@@ -266,8 +268,11 @@ test("flutter: a fibre-slider move re-solves in the worker and redraws the frequ
   assert.notEqual(img1["flutter-frequency-plot"], img0["flutter-frequency-plot"], "frequency plot did not redraw");
   assert.notEqual(img1["flutter-damping-plot"], img0["flutter-damping-plot"], "damping plot did not redraw");
   assert.match(await page.locator("#flutter-onset").textContent(), new RegExp(`Λ_F = ${v}°`));
+  // The curves (the grid roots) are drawn before the onset is located, once per solve.
+  assert.equal(after.curvesCount - before.curvesCount, 1, "the solve's curves were not drawn first (or twice)");
   console.log(`flutter timing: full SR-3 solve after a fibre-slider move ${ms(after.lastSolveMs)} (in the worker), ` +
-    `slider move → plots drawn ${ms(after.lastRoundTripMs)}, draw ${ms(after.lastDrawMs)}`);
+    `slider move → plots drawn ${ms(after.lastRoundTripMs)}, draw ${ms(after.lastDrawMs)}; ` +
+    `slider move → curves drawn (grid roots, the onset pending) ${ms(after.lastCurvesRoundTripMs)} (the grid stage ${ms(after.lastCurvesSolveMs)} in the worker)`);
 });
 
 test("flutter: while a solve runs only the newest fibre value is kept", async () => {

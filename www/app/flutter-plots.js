@@ -46,17 +46,21 @@ export function drawFlutterPlot(k) {
   }
 }
 
-/** Draw the three flutter plots from the last solution, one per task; `then` after the last. */
-export function scheduleFlutterDraw(then) {
+/** Draw the flutter plots from the last solution, one per task; `then` after the last. The
+ * curves of a solve whose onset is still located (`curves`) are not counted as a drawing of a
+ * solution (`drawCount`, `firstDrawAt`): the probe keeps their meaning. */
+export function scheduleFlutterDraw(then, { curves = false } = {}) {
   let t = 0;
   const one = (k) => () => {
     const t0 = performance.now();
     drawFlutterPlot(k);
     t += performance.now() - t0;
     if (k === 3) {
-      probe.flutter.drawCount += 1;
-      probe.flutter.lastDrawMs = t;
-      if (flutter.solution) probe.flutter.firstDrawAt ??= performance.now();
+      if (!curves) {
+        probe.flutter.drawCount += 1;
+        probe.flutter.lastDrawMs = t;
+        if (flutter.solution && !flutter.solution.onset_pending) probe.flutter.firstDrawAt ??= performance.now();
+      }
       then?.(t);
     }
   };

@@ -14,6 +14,11 @@ function modelText(sol) {
 export function showOnset() {
   const sol = flutter.solution, o = sol.onset;
   const line = flutter.info.line, first = line[0], last = line[line.length - 1];
+  if (sol.onset_pending) {
+    ui.flutterOnset.textContent = `Flutter onset at Λ_F = ${sol.fiber_deg}°: locating the crossings between the ${line.length} operating points… (the curves are drawn).`;
+    ui.flutterOnset.className = "onset na";
+    return;
+  }
   if (!o) {
     const range = flutter.info.rotating
       ? `M ${first.mach.toFixed(2)} … ${last.mach.toFixed(2)}, ${fmtRotor(first.rpm).replace(/ (rpm|rad\/s)$/, "")} … ${fmtRotor(last.rpm)}`

@@ -107,6 +107,25 @@ function onWorkerMessage(m) {
       flutter.map.start = performance.now();
       requestSolve(state.fiber, true);
       break;
+    case "curves": {
+      // The solve's grid roots: drawn now, the onset and bands follow in its "solution".
+      if (m.seq !== flutter.inFlight?.seq) break; // a superseded solve
+      const sent = flutter.inFlight;
+      flutter.solution = m.solution;
+      flutter.message = null;
+      setAllSigmaModes(m.solution);
+      ui.flutterError.hidden = true;
+      showOnset();
+      showWarnings();
+      showValidity();
+      scheduleFlutterDraw(() => {
+        probe.flutter.curvesCount += 1;
+        probe.flutter.lastCurvesRoundTripMs = performance.now() - sent.sent;
+        probe.flutter.lastCurvesSolveMs = m.ms;
+        probe.flutter.firstCurvesAt ??= performance.now();
+      }, { curves: true });
+      break;
+    }
     case "solution": {
       if (m.seq !== flutter.inFlight?.seq) break; // a superseded solve that finished anyway
       const sent = flutter.inFlight;

@@ -17,6 +17,10 @@ export const probe = (window.__propflutter = {
     note: null, // the neutral note of a case without aerodynamics (no flutter set-up)
     // performance.now() (ms since navigation start) when the first flutter plots were all drawn
     firstDrawAt: null,
+    // The curves of a solve (its grid roots), drawn before its onset is located: how many were
+    // drawn, the round trip slider move → curves drawn, the grid stage in the worker, and when the
+    // first were drawn.
+    curvesCount: 0, lastCurvesRoundTripMs: null, lastCurvesSolveMs: null, firstCurvesAt: null,
   },
   map: { rows: 0, of: MAP_FIBERS.length, done: false, rowMs: null, totalMs: null, drawCount: 0, cursorDrawCount: 0 },
   shapes: { fiberDeg: null, drawCount: 0, ms: null, couplings: null, frames: 0 },

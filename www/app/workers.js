@@ -76,7 +76,8 @@ export const chan = { sweep: channel(), campbell: channel(), shapes: channel(), 
 
 /**
  * The flutter workers as one: every solve and map row is split by interblade phase over the
- * workers (each holds its own wasm FlutterSession) and the parts are joined by the core
+ * workers (each holds its own wasm FlutterSession) and the parts (of a solve: its curves, then its
+ * solution) are joined by the core
  * (`merge_flutter_solutions`, `merge_tailoring_rows`) before `onWorkerMessage` sees them; a worker
  * that fails reports to `onFailure` (a text).
  */
@@ -94,6 +95,7 @@ export function flutterPool(n, onWorkerMessage, onFailure) {
     if (m.type === "progress") { onWorkerMessage(m); return; }
     if (m.type === "error") {
       const k = `${m.stage === "row" ? "row" : m.stage === "solve" ? "solve" : "load"}:${m.token}:${m.seq ?? ""}`;
+      if (m.stage === "solve") jobs.delete(`curves:${m.token}:${m.seq ?? ""}`);
       if (jobs.has(k)) { jobs.delete(k); onWorkerMessage(m); }
       return;
     }
@@ -113,7 +115,7 @@ export function flutterPool(n, onWorkerMessage, onFailure) {
         const b = first.sigmas.length;
         phases = workers.map((_, w) => Array.from({ length: b }, (_, i) => i).filter((i) => i % workers.length === w));
         onWorkerMessage({ ...first, tableMs: ms });
-      } else if (type === "solution") {
+      } else if (type === "solution" || type === "curves") {
         onWorkerMessage({ ...first, ms, solution: pf.merge_flutter_solutions(parts.map((p) => p.solution)) });
       } else if (type === "rowResult") {
         onWorkerMessage({ ...first, ms, row: pf.merge_tailoring_rows(parts.map((p) => p.row)) });
@@ -129,10 +131,12 @@ export function flutterPool(n, onWorkerMessage, onFailure) {
       // A worker without a share (more workers than phases) gets no message.
       const targets = workers.map((w, i) => [w, split ? { ...msg, phases: phases[i] } : msg]).filter(([, m]) => !m.phases || m.phases.length > 0);
       // A new solve supersedes the one in flight (the workers drop it between two phases).
-      if (msg.type === "solve") for (const k of jobs.keys()) if (k.startsWith("solve:")) jobs.delete(k);
+      if (msg.type === "solve") for (const k of jobs.keys()) if (k.startsWith("solve:") || k.startsWith("curves:")) jobs.delete(k);
       if (msg.type === "solve" || msg.type === "row" || msg.type === "load") {
         jobs.set(`${msg.type}:${msg.token}:${msg.seq ?? ""}`, { parts: [], ms: 0, expected: targets.length });
       }
+      // A solve's grid roots come first (the curves, its onset pending), from every worker too.
+      if (msg.type === "solve") jobs.set(`curves:${msg.token}:${msg.seq ?? ""}`, { parts: [], ms: 0, expected: targets.length });
       for (const [w, m] of targets) w.postMessage(m);
     },
   };
