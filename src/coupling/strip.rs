@@ -360,3 +360,36 @@ impl ModalStripRows {
         a
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{default_settings, isolated_incompressible, preset, wing_strips};
+
+    /// The modal matrix summed over the Gauss points is the structural-DOF matrix of Eq. (23)
+    /// projected on the modes, a = Φᵀ A Φ, for section matrices that differ from strip to strip
+    /// and for the single-strip matrices of the onset's reach test.
+    #[test]
+    fn modal_matrix_is_the_projected_aero_matrix() {
+        let case = preset("goland").unwrap();
+        let model = BladeModel::from_case(&case, 0.0).unwrap();
+        let strips = wing_strips(&model.strip_layout(), 120.0, 340.3, 1.225);
+        let settings = default_settings(&case.to_problem().unwrap());
+        let q: Vec<_> = strips.iter().enumerate().map(|(j, s)| s.section_matrix(&isolated_incompressible(0.1 + 0.07 * j as f64), &settings)).collect();
+        let n = model.ndof();
+        let modes = DMatrix::from_fn(n, 3, |i, c| ((i * (c + 2)) as f64 * 0.37).sin() + 0.1 * c as f64);
+        let rows = modal_strip_rows(&model, &strips, &modes, PitchModel::default());
+        let projected = |q: &[SMatrix<Complex64, 2, 2>]| {
+            let phi = modes.map(|v| Complex64::new(v, 0.0));
+            phi.transpose() * aero_matrix(&model, &strips, q, PitchModel::default()) * phi
+        };
+        let close = |a: &DMatrix<Complex64>, b: &DMatrix<Complex64>| (a - b).norm() <= 1e-12 * b.norm();
+        let (a, b) = (rows.modal_matrix(&q), projected(&q));
+        assert!(b.norm() > 0.0 && close(&a, &b), "{a} vs {b}");
+        for j in [0, strips.len() / 2, strips.len() - 1] {
+            let one: Vec<_> = (0..q.len()).map(|i| if i == j { q[j] } else { SMatrix::zeros() }).collect();
+            let (a, b) = (rows.modal_matrix(&one), projected(&one));
+            assert!(b.norm() > 0.0 && close(&a, &b), "strip {j}: {a} vs {b}");
+        }
+    }
+}
