@@ -147,6 +147,33 @@ fn a_solve_in_stages_is_the_direct_solve_and_its_curves_are_its_roots() {
     assert!(merged.onset_pending, "a merge with a pending part is pending");
 }
 
+/// The idle filling solves the panels the slider's solves wanted (`Cached`) before those the map
+/// rows wanted (`CachedLater`), whatever the order of the solves; within a priority in database
+/// order.
+#[test]
+fn the_slider_s_panels_are_filled_before_the_map_rows_panels() {
+    use std::collections::HashSet;
+    let problem = small_sr3().to_problem().unwrap();
+    let slider_only = FlutterSession::new(&problem).unwrap();
+    slider_only.solve(30.0).unwrap();
+    let now: HashSet<_> = slider_only.db.wanted_panels().into_iter().collect();
+    let map_only = FlutterSession::new(&problem).unwrap();
+    map_only.tailoring_row(-60.0).unwrap();
+    let later: HashSet<_> = map_only.db.wanted_panels().into_iter().collect();
+    let session = FlutterSession::new(&problem).unwrap();
+    session.tailoring_row(-60.0).unwrap();
+    session.solve(30.0).unwrap();
+    let wanted = session.db.wanted_panels();
+    assert!(!now.is_empty() && !later.is_subset(&now), "the check needs map panels the slider does not want");
+    let (first, rest) = wanted.split_at(now.len());
+    assert_eq!(first.iter().copied().collect::<HashSet<_>>(), now, "the slider's panels are not first");
+    assert_eq!(rest.iter().copied().collect::<HashSet<_>>(), later.difference(&now).copied().collect::<HashSet<_>>());
+    assert_eq!(wanted.len(), now.union(&later).count(), "a panel listed twice");
+    // Filling the first `now.len()` leaves exactly the map rows' own panels wanted.
+    assert_eq!(session.fill_wanted_panels(now.len()), rest.len());
+    assert_eq!(session.db.wanted_panels().into_iter().collect::<HashSet<_>>(), later.difference(&now).copied().collect::<HashSet<_>>());
+}
+
 #[test]
 fn sr3_modes_beyond_six_move_the_boundary_by_less_than_one_percent() {
     let case = small_sr3();

@@ -48,10 +48,11 @@ function build(tok, source) {
 // The solve in progress ({m, done, finish}: `done` resolves when it ends or is superseded).
 let solving = null;
 
-// Idle time: solve the coefficient panels the slider's solves wanted (map rows want none), in
-// slices of about 50 ms so that a new message waits at most one slice; later solves near the same
-// fibre angle then interpolate. A solve stops it (and starts it again when it ends); map rows wait
-// for it (`fillEnded`), so that the panels near the slider's angle come first.
+// Idle time: solve the coefficient panels the solves wanted, the slider's before the map rows' (the
+// core orders them), in slices of about 50 ms so that a new message waits at most one slice; later
+// solves then interpolate. A solve stops it (and starts it again when it ends); map rows wait for
+// it (`fillEnded`) and start it again after each phase, so the panels near the slider's angle come
+// first and each row's panels are solved before the next row (which they partly serve).
 const FILL_SLICE_MS = 50;
 let filling = false;
 let fillEnded = Promise.resolve();
@@ -187,6 +188,7 @@ async function rowInTurns(m) {
       while (solving || filling) await (solving ? solving.done : fillEnded); // a solve and the slider's panels go first
       if (!current(m, "row", "superseded by a new case")) return;
       parts.push(session.tailoring_row_phases(m.fiber, Uint32Array.from([ph])));
+      fillWhileIdle(m.token);
     }
     const row = parts.length === 1 ? parts[0] : pf.merge_tailoring_rows(parts);
     self.postMessage({ type: "rowResult", token: m.token, seq: m.seq, fiber: m.fiber, row, ms: performance.now() - t0 });

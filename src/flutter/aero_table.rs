@@ -30,7 +30,7 @@ use crate::atmosphere::AirModel;
 use nalgebra::SMatrix;
 use num_complex::Complex64;
 use std::f64::consts::PI;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicU8, Ordering};
 use std::sync::OnceLock;
 
 /// Lowest k of the panels; below it the coefficients are evaluated directly.
@@ -240,14 +240,20 @@ fn interpolate_leaf(a: f64, b: f64, leaf: &Leaf, values: &[Coefficients; PANEL_N
     Coefficients { l_h: num[0] / den, l_delta: num[1] / den, m_h: num[2] / den, m_delta: num[3] / den }
 }
 
+/// Priority of a panel wanted by a tailoring-map row (`AeroEvaluation::CachedLater`).
+pub const WANTED_LATER: u8 = 1;
+/// Priority of a panel wanted by the slider's solves (`AeroEvaluation::Cached`): solved first.
+pub const WANTED_NOW: u8 = 2;
+
 /// The interpolant of one strip at one σ.
 #[derive(Debug)]
 pub struct StripModel {
     /// Panel breakpoints, ascending, from `K_MIN` to `K_MAX`.
     pub breaks: Vec<f64>,
     panels: Vec<OnceLock<PanelValues>>,
-    /// Panels a `Cached` query wanted but did not find (to be solved when there is time).
-    wanted: Vec<AtomicBool>,
+    /// Panels a query wanted but did not find (to be solved when there is time), by priority:
+    /// 0 not wanted, [`WANTED_LATER`] by a map row, [`WANTED_NOW`] by the slider's solves.
+    wanted: Vec<AtomicU8>,
 }
 
 impl Clone for StripModel {
@@ -255,7 +261,7 @@ impl Clone for StripModel {
         StripModel {
             breaks: self.breaks.clone(),
             panels: self.panels.clone(),
-            wanted: self.wanted.iter().map(|w| AtomicBool::new(w.load(Ordering::Relaxed))).collect(),
+            wanted: self.wanted.iter().map(|w| AtomicU8::new(w.load(Ordering::Relaxed))).collect(),
         }
     }
 }
@@ -264,13 +270,13 @@ impl StripModel {
     pub fn new(s: &Strip, sigma: f64, settings: &AeroSettings) -> StripModel {
         let breaks = panel_breaks(s, sigma, settings);
         let panels = (0..breaks.len() - 1).map(|_| OnceLock::new()).collect();
-        let wanted = (0..breaks.len() - 1).map(|_| AtomicBool::new(false)).collect();
+        let wanted = (0..breaks.len() - 1).map(|_| AtomicU8::new(0)).collect();
         StripModel { breaks, panels, wanted }
     }
 
-    /// Panels wanted by a `Cached` query and not solved yet.
-    pub fn wanted_panels(&self) -> Vec<usize> {
-        (0..self.panels.len()).filter(|&p| self.wanted[p].load(Ordering::Relaxed) && !self.has_panel(p)).collect()
+    /// Panels wanted and not solved yet, with their priority ([`WANTED_NOW`], [`WANTED_LATER`]).
+    pub fn wanted_panels(&self) -> Vec<(usize, u8)> {
+        (0..self.panels.len()).map(|p| (p, self.wanted[p].load(Ordering::Relaxed))).filter(|&(p, w)| w > 0 && !self.has_panel(p)).collect()
     }
 
     /// Solve panel `p` here and keep it.
@@ -332,8 +338,9 @@ impl StripModel {
     }
 
     /// As [`StripModel::coefficients`] where the panel of `k` is already solved; None otherwise,
-    /// and then, with `want`, the panel is marked as wanted (`wanted_panels`).
-    pub fn cached_coefficients(&self, k: f64, s: &Strip, sigma: f64, settings: &AeroSettings, want: bool) -> Option<Result<Coefficients>> {
+    /// and then the panel is marked as wanted with priority `want` (0: not marked; a mark is only
+    /// ever raised; `wanted_panels`).
+    pub fn cached_coefficients(&self, k: f64, s: &Strip, sigma: f64, settings: &AeroSettings, want: u8) -> Option<Result<Coefficients>> {
         if (settings.tip_loss && s.tip_loss <= 0.0) || (settings.isolated && settings.incompressible) {
             return Some(self.coefficients(k, s, sigma, settings));
         }
@@ -341,8 +348,8 @@ impl StripModel {
         match self.panel(p) {
             Some(panel) => Some(Self::look_up(panel, k, s, sigma, settings)),
             None => {
-                if want {
-                    self.wanted[p].store(true, Ordering::Relaxed);
+                if want > 0 {
+                    self.wanted[p].fetch_max(want, Ordering::Relaxed);
                 }
                 None
             }
@@ -478,9 +485,10 @@ pub enum AeroEvaluation {
     /// elsewhere (never more work than `Exact`; the default); the panels missed are marked as
     /// wanted, for a later solve near the same fibre angle (`FlutterSession::fill_wanted_panels`).
     Cached,
-    /// As `Cached`, marking no panel: for one-off solves (a tailoring-map row), whose panels
-    /// no later solve is likely to ask for.
-    CachedOnce,
+    /// As `Cached`, the panels missed marked as wanted after those of `Cached` solves: for a
+    /// tailoring-map row, whose panels serve the slider's later moves anywhere on the range, but
+    /// after the panels near the slider's own angle.
+    CachedLater,
     /// Smith's theory solved afresh at every trial frequency: the reference.
     Exact,
 }
@@ -498,7 +506,7 @@ impl PointAero {
                 let k = s.reduced_frequency(w);
                 let c = match evaluation {
                     AeroEvaluation::Table => model.coefficients(k, s, sigma, &db.settings)?,
-                    AeroEvaluation::Cached | AeroEvaluation::CachedOnce => match model.cached_coefficients(k, s, sigma, &db.settings, evaluation == AeroEvaluation::Cached) {
+                    AeroEvaluation::Cached | AeroEvaluation::CachedLater => match model.cached_coefficients(k, s, sigma, &db.settings, if evaluation == AeroEvaluation::Cached { WANTED_NOW } else { WANTED_LATER }) {
                         Some(c) => c?,
                         None => strip_coefficients(s, k, sigma, &db.settings)?,
                     },
@@ -530,17 +538,18 @@ pub struct PanelKey {
 }
 
 impl AeroDatabase {
-    /// Every panel a `Cached` solve wanted and did not find.
+    /// Every panel a solve wanted and did not find, those of `Cached` solves (the slider's) first.
     pub fn wanted_panels(&self) -> Vec<PanelKey> {
         let mut out = Vec::new();
         for (point, pa) in self.points.iter().enumerate() {
             for (sigma, models) in pa.models.iter().enumerate() {
                 for (strip, m) in models.iter().enumerate() {
-                    out.extend(m.wanted_panels().into_iter().map(|panel| PanelKey { point, sigma, strip, panel }));
+                    out.extend(m.wanted_panels().into_iter().map(|(panel, w)| (w, PanelKey { point, sigma, strip, panel })));
                 }
             }
         }
-        out
+        out.sort_by_key(|&(w, _)| std::cmp::Reverse(w)); // stable: database order within a priority
+        out.into_iter().map(|(_, key)| key).collect()
     }
 
     /// Solve the panels `keys` (natively on all cores) and keep them.

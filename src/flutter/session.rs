@@ -122,9 +122,9 @@ impl FlutterSession {
         self.last.lock().ok().and_then(|l| l.clone())
     }
 
-    /// Solve up to `limit` of the panels earlier solves wanted (the work to do when the user
-    /// is idle: later solves near the same fibre angle then interpolate); returns how many are
-    /// left.
+    /// Solve up to `limit` of the panels earlier solves wanted, the slider's (`Cached`) before the
+    /// map rows' (`CachedLater`): the work to do when the user is idle, so that later solves
+    /// interpolate; returns how many are left.
     pub fn fill_wanted_panels(&self, limit: usize) -> usize {
         let wanted = self.db.wanted_panels();
         let n = wanted.len().min(limit);
@@ -132,11 +132,11 @@ impl FlutterSession {
         wanted.len() - n
     }
 
-    /// Tailoring-map row at `fiber_deg` (one full solve, which marks no panel as wanted:
-    /// [`AeroEvaluation::CachedOnce`]); a front end calls it per fibre angle to build the map
-    /// progressively.
+    /// Tailoring-map row at `fiber_deg` (one full solve, which marks the panels it misses as
+    /// wanted after the slider's: [`AeroEvaluation::CachedLater`]); a front end calls it per fibre
+    /// angle to build the map progressively.
     pub fn tailoring_row(&self, fiber_deg: f64) -> Result<TailoringRow> {
-        Ok(TailoringRow::of(&self.solve_with(fiber_deg, AeroEvaluation::CachedOnce)?))
+        Ok(TailoringRow::of(&self.solve_with(fiber_deg, AeroEvaluation::CachedLater)?))
     }
 
     /// The operating points of the line.

@@ -411,11 +411,12 @@ impl WebFlutterSession {
 
     /// One row of the tailoring map at fibre sweep `fiber_deg` [deg] for the phase indices `phases`:
     /// the onset flight Mach per σ (`null`: no flutter in the range); `merge_tailoring_rows` joins
-    /// the parts (the page's workers solve a row one phase at a time). A row marks no panel as
-    /// wanted (`AeroEvaluation::CachedOnce`): the idle filling serves the slider's solves.
+    /// the parts (the page's workers solve a row one phase at a time). A row marks the panels it
+    /// misses as wanted after the slider's (`AeroEvaluation::CachedLater`): the idle filling solves
+    /// them once the slider's are solved, and later moves anywhere on the range interpolate.
     pub fn tailoring_row_phases(&self, fiber_deg: f64, phases: Vec<usize>) -> Result<JsValue, JsError> {
         let s = &self.session;
-        let sol = s.solve_phases(fiber_deg, &phases, crate::flutter::AeroEvaluation::CachedOnce).map_err(err)?;
+        let sol = s.solve_phases(fiber_deg, &phases, crate::flutter::AeroEvaluation::CachedLater).map_err(err)?;
         to_js(&crate::flutter::TailoringRow::of(&sol))
     }
 }

@@ -1,18 +1,26 @@
 // The drawing queue: plotters draws on the main thread, one plot per task, each plot from its newest
-// data only, so that no slider move blocks the page.
+// data only, so that no slider move blocks the page. Urgent plots (the flutter plots, which a
+// fibre move waits for) go before the others, in the order they were asked for.
 import { probe } from "./probe.js";
 import { showError } from "./page.js";
 
-export const drawQueue = new Map(); // key → fn (the newest drawing of that plot)
+export const drawQueue = new Map(); // key → {fn, urgent} (the newest drawing of that plot)
+// The next plot runs in a task of its own posted on a message channel: a chain of setTimeout(0)
+// is clamped to 4 ms per step after five, and the input events still come between two tasks.
 let drawTimer = 0;
-export function scheduleDraw(key, fn) {
+const tasks = new MessageChannel();
+tasks.port1.onmessage = () => runDraw();
+const nextTask = () => { drawTimer = 1; tasks.port2.postMessage(0); };
+export function scheduleDraw(key, fn, urgent = false) {
   drawQueue.delete(key);
-  drawQueue.set(key, fn);
-  if (!drawTimer) drawTimer = setTimeout(runDraw, 0);
+  drawQueue.set(key, { fn, urgent });
+  if (!drawTimer) nextTask();
 }
 function runDraw() {
   drawTimer = 0;
-  const [key, fn] = drawQueue.entries().next().value ?? [];
+  let next = null;
+  for (const entry of drawQueue) if (entry[1].urgent) { next = entry; break; }
+  const [key, { fn } = {}] = next ?? drawQueue.entries().next().value ?? [];
   if (!key) return;
   drawQueue.delete(key);
   const t0 = performance.now();
@@ -21,7 +29,7 @@ function runDraw() {
   probe.longestDrawMs = Math.max(probe.longestDrawMs, t);
   probe.drawTimes[key] = Math.max(probe.drawTimes[key] ?? 0, t);
   probe.lastDrawTimes[key] = t;
-  if (drawQueue.size) drawTimer = setTimeout(runDraw, 0);
+  if (drawQueue.size) nextTask();
 }
 /** Resolve once every queued drawing has run. */
 export const drawsSettled = () => new Promise((resolve) => {

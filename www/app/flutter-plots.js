@@ -64,7 +64,7 @@ export function scheduleFlutterDraw(then, { curves = false } = {}) {
       then?.(t);
     }
   };
-  for (let k = 0; k < 4; k++) scheduleDraw(`flutter${k}`, one(k));
+  for (let k = 0; k < 4; k++) scheduleDraw(`flutter${k}`, one(k), true);
 }
 
 /** Phase slider, speed slider, abscissa: redraw from the last solution (no recompute). */
