@@ -517,6 +517,14 @@ impl PointAero {
             .collect()
     }
 
+    /// Node section matrices at circular frequency `omega` and phase σ = `sigma` [rad] from Smith's
+    /// theory solved afresh, without the panels (a probe between the grid points has none, so its
+    /// `PointAero` is set up with no phase).
+    pub fn exact_section_matrices(&self, sigma: f64, omega: f64, settings: &AeroSettings) -> Result<Vec<SMatrix<Complex64, 2, 2>>> {
+        let w = omega.abs().max(1e-9);
+        self.strips.iter().map(|s| Ok(s.section_matrix(&strip_coefficients(s, s.reduced_frequency(w), sigma, settings)?, settings))).collect()
+    }
+
     /// Number of evaluated panels and leaves over all phases and strips.
     pub fn evaluated(&self) -> (usize, usize) {
         self.models.iter().flatten().map(|m| m.evaluated()).fold((0, 0), |a, b| (a.0 + b.0, a.1 + b.1))

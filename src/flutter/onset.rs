@@ -11,7 +11,7 @@
 //!   points (the coefficients have a square-root branch point there), or where g has a local
 //!   maximum on the grid, and both only while the mode is lightly damped (within reach of zero: [`CUT_ON_REACH`], [`NEAR_ZERO_DAMPING`]).
 
-use super::aero_table::{point_aero, AeroDatabase, AeroEvaluation};
+use super::aero_table::{point_aero, AeroDatabase};
 use super::modal::{modal_point_near, ModalLine};
 use super::operating::{point_at_mach, OperatingPoint};
 use super::pk::{pk_root_seeded, PkRoot, PkSettings};
@@ -115,11 +115,11 @@ impl PhaseLine<'_> {
             _ => near.p.im,
         };
         let point = point_at_mach(self.problem, mach);
-        let pa = point_aero(self.problem, &self.db.layout, point, self.db.settings, &self.db.sigmas).map_err(|e| e.to_string())?;
+        let pa = point_aero(self.problem, &self.db.layout, point, self.db.settings, &[]).map_err(|e| e.to_string())?;
         let mp = modal_point_near(self.problem, &self.line.model, &pa, &self.line.points[base]).map_err(|e| e.to_string())?;
         let failure = std::cell::RefCell::new(None);
         let sections = std::cell::RefCell::new(Vec::new());
-        let aero = |w: f64| match pa.section_matrices(self.db, self.sigma_index, w, AeroEvaluation::Exact) {
+        let aero = |w: f64| match pa.exact_section_matrices(self.sigma(), w, &self.db.settings) {
             Ok(q) => {
                 let a = mp.rows.modal_matrix(&q);
                 sections.replace(q);
