@@ -111,7 +111,7 @@ fn phases_solved_in_turns_join_to_the_whole_solution() {
 }
 
 /// The page's workers solve in stages (the grid roots of each phase, the curves, then the bands
-/// phase by phase): the staged solution is the direct one bit for bit, and the curves are its
+/// mode by mode): the staged solution is the direct one bit for bit, and the curves are its
 /// roots with the onset pending (no onset and no bands: not "no flutter").
 #[test]
 fn a_solve_in_stages_is_the_direct_solve_and_its_curves_are_its_roots() {
@@ -129,7 +129,7 @@ fn a_solve_in_stages_is_the_direct_solve_and_its_curves_are_its_roots() {
     while staged.locate_next(&session) {
         located += 1;
     }
-    assert_eq!(located, phases.len());
+    assert_eq!(located, phases.len() * curves.labels.len(), "one call per phase and mode");
     let solution = staged.solution(&session).unwrap();
     assert_eq!(serde_json::to_string(&solution).unwrap(), serde_json::to_string(&direct).unwrap());
     assert!(curves.onset_pending && !solution.onset_pending);

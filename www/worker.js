@@ -13,6 +13,8 @@
 //                                                    one phase at a time, the curves first: a newer
 //                                                    solve or case supersedes it between two phases
 //                                                    (no further reply)
+//               {type: "presolve", token, seq, fiber, phases?}  solve at `fiber` [deg] ahead, for a later
+//                                                    move there (idle work; any solve supersedes it)
 //               {type: "row", token, seq, fiber, phases?}    one row of the tailoring map at `fiber` [deg],
 //                                                    one phase at a time (other messages run between)
 //               {type: "call", id, fn: "memory_bytes"} the byte size of this worker's wasm memory
@@ -20,7 +22,8 @@
 //               {type: "progress", token, progress, ms}
 //               {type: "ready", token, tableMs, sigmas}
 //               {type: "curves", token, seq, fiber, solution, ms}  the grid roots of a solve (onset_pending)
-//               {type: "solution", token, seq, fiber, solution, ms}
+//               {type: "solution", token, seq, fiber, solution, ms, presolved?}  (presolved: solved ahead)
+//               {type: "presolved", token, seq, fiber, solution, ms}  (the solution kept)
 //               {type: "rowResult", token, seq, fiber, row, ms}
 //               {type: "error", token, seq, stage, message}
 import init, * as pf from "./pkg/propflutter.js";
@@ -128,7 +131,10 @@ self.onmessage = async (e) => {
     }
     build(m.token, m.source);
   } else if (m.type === "solve") {
+    solveEpoch += 1;
     solveInTurns(m);
+  } else if (m.type === "presolve") {
+    presolve(m);
   } else if (m.type === "row") {
     rowInTurns(m);
   }
@@ -136,12 +142,14 @@ self.onmessage = async (e) => {
 
 // A solve in two stages, each one interblade phase at a time (the core keeps the phases solved and
 // builds the structure once per fibre angle): the grid roots of every phase, posted as "curves"
-// (the page draws them while the onset is located), then the crossings and bands phase by phase,
-// posted as "solution". Before each phase it takes the messages that came meanwhile: a newer solve
+// (the page draws them while the onset is located), then the crossings and bands mode by mode,
+// posted as "solution". Before each phase or mode it takes the messages that came meanwhile: a newer solve
 // (the slider moved on) or a new case supersedes this one, which then ends without a reply. A burst
-// of slider messages is thus solved once, for the newest angle.
-async function solveInTurns(m) {
-  if (!current(m, "solve")) return;
+// of slider messages is thus solved once, for the newest angle. An angle solved ahead (`presolve`)
+// is answered at once. With `keep` (a presolve) nothing is posted but "presolved": the solution is
+// kept for a later move to its angle.
+async function solveInTurns(m, keep = false) {
+  if (!current(m, keep ? "presolve" : "solve")) return;
   solving?.finish();
   let finish;
   const me = { m, done: new Promise((r) => { finish = r; }), finish: () => finish() };
@@ -151,20 +159,31 @@ async function solveInTurns(m) {
   const superseded = () => solving !== me || m.token !== token; // the page no longer waits for it
   try {
     session.discard_solution();
+    const ahead = keep ? null : session.presolved_solution(m.fiber);
+    if (ahead) {
+      self.postMessage({ type: "solution", token: m.token, seq: m.seq, fiber: m.fiber, solution: ahead, ms: performance.now() - t0, presolved: true });
+      return;
+    }
     for (const ph of phases) {
       await yieldToMessages();
       if (superseded()) return;
       session.solve_grid_phase(m.fiber, ph);
     }
-    self.postMessage({ type: "curves", token: m.token, seq: m.seq, fiber: m.fiber, solution: session.take_curves(), ms: performance.now() - t0 });
+    if (!keep) self.postMessage({ type: "curves", token: m.token, seq: m.seq, fiber: m.fiber, solution: session.take_curves(), ms: performance.now() - t0 });
     do {
       await yieldToMessages();
       if (superseded()) return;
-    } while (session.locate_next_phase());
+    } while (session.locate_next());
+    if (keep) {
+      session.keep_solution();
+      const solution = session.presolved_solution(m.fiber);
+      self.postMessage({ type: "presolved", token: m.token, seq: m.seq, fiber: m.fiber, solution, ms: performance.now() - t0 });
+      return;
+    }
     const solution = session.take_solution();
     self.postMessage({ type: "solution", token: m.token, seq: m.seq, fiber: m.fiber, solution, ms: performance.now() - t0 });
   } catch (e) {
-    if (solving === me) self.postMessage({ type: "error", token: m.token, seq: m.seq, stage: "solve", message: text(e) });
+    if (solving === me) self.postMessage({ type: "error", token: m.token, seq: m.seq, stage: keep ? "presolve" : "solve", message: text(e) });
   } finally {
     if (solving === me) {
       solving = null;
@@ -172,6 +191,21 @@ async function solveInTurns(m) {
       fillWhileIdle(m.token);
     }
   }
+}
+
+// Solves that came since a presolve was asked for (a presolve waits for the panel filling, and
+// any solve of the slider's supersedes it).
+let solveEpoch = 0;
+
+// A solution solved ahead at `m.fiber` while the user is idle (the page asks for the angles next to
+// the slider's once the map is done), after the panels wanted so far are solved.
+async function presolve(m) {
+  if (!current(m, "presolve")) return;
+  const epoch = solveEpoch;
+  await yieldToMessages();
+  while (filling || solving) await (solving ? solving.done : fillEnded);
+  if (epoch !== solveEpoch || m.token !== token) return; // the slider moved meanwhile: the page asks again
+  await solveInTurns(m, true);
 }
 
 // A map row one interblade phase at a time (the structure is built once per fibre angle, in the

@@ -59,6 +59,10 @@ pub struct PhaseGrid {
     /// samples[r][i]: the converged root of mode r at grid point i
     samples: Vec<Vec<Option<LineSample>>>,
     warnings: Vec<String>,
+    /// The bands of the modes located so far ([`locate_next_mode`]), their probes, how many.
+    bands: Vec<Band>,
+    probes: usize,
+    modes_located: usize,
 }
 
 /// The p-k solution of one phase with its bands.
@@ -167,27 +171,42 @@ pub fn phase_grid(line: &ModalLine, db: &AeroDatabase, si: usize, evaluation: Ae
         speeds.push(SpeedRoots { speed_m_s: pa.point.speed_m_s, mach: pa.point.mach, rpm: pa.point.rpm, atmosphere: pa.point.atmosphere, roots });
     }
     let phase = PhaseSolution { sigma_deg, nodal_diameter: si % blades.max(1), speeds, onset: None };
-    Ok(PhaseGrid { phase, sigma_index: si, samples: grid, warnings })
+    Ok(PhaseGrid { phase, sigma_index: si, samples: grid, warnings, bands: Vec::new(), probes: 0, modes_located: 0 })
 }
 
 /// The crossings and unstable bands of every mode of one phase's grid roots on the continuous
 /// line (docs/method/flutter.md §3), and the phase's onset.
-pub fn phase_bands(problem: &Problem, line: &ModalLine, db: &AeroDatabase, grid: PhaseGrid) -> PhaseOutput {
-    let PhaseGrid { mut phase, sigma_index, samples, mut warnings } = grid;
-    let probe_line = PhaseLine { problem, line, db, sigma_index };
-    let mut bands = Vec::new();
-    let mut probes = 0;
-    for (r, samples) in samples.iter().enumerate() {
-        let found = probe_line.bands(r, samples);
-        probes += found.probes;
-        warnings.extend(found.warnings);
-        bands.extend(found.bands.into_iter().map(|(from, to)| {
-            let label = name_near(line, r, from.mach, db);
-            Band { mode: r + 1, label, sigma_deg: phase.sigma_deg, from, to }
-        }));
+pub fn phase_bands(problem: &Problem, line: &ModalLine, db: &AeroDatabase, mut grid: PhaseGrid) -> PhaseOutput {
+    while locate_next_mode(problem, line, db, &mut grid) {}
+    grid.into_output()
+}
+
+/// Locate the crossings and bands of the next mode of `grid` (the modes in order, as
+/// [`phase_bands`] does); false when every mode is located.
+pub fn locate_next_mode(problem: &Problem, line: &ModalLine, db: &AeroDatabase, grid: &mut PhaseGrid) -> bool {
+    let r = grid.modes_located;
+    let Some(samples) = grid.samples.get(r) else { return false };
+    let found = PhaseLine { problem, line, db, sigma_index: grid.sigma_index }.bands(r, samples);
+    grid.probes += found.probes;
+    grid.warnings.extend(found.warnings);
+    let sigma_deg = grid.phase.sigma_deg;
+    grid.bands.extend(found.bands.into_iter().map(|(from, to)| Band { mode: r + 1, label: name_near(line, r, from.mach, db), sigma_deg, from, to }));
+    grid.modes_located += 1;
+    true
+}
+
+impl PhaseGrid {
+    /// Whether the bands of every mode are located.
+    pub fn located(&self) -> bool {
+        self.modes_located >= self.samples.len()
     }
-    phase.onset = phase_onset(&bands);
-    PhaseOutput { phase, bands, warnings, probes }
+
+    /// The phase's solution with the bands located so far, and its onset.
+    pub fn into_output(self) -> PhaseOutput {
+        let PhaseGrid { mut phase, warnings, bands, probes, .. } = self;
+        phase.onset = phase_onset(&bands);
+        PhaseOutput { phase, bands, warnings, probes }
+    }
 }
 
 /// The name of tracked mode `r` at the grid point nearest flight Mach `mach` (`ModalLine::labels_at`).

@@ -1,7 +1,7 @@
 //! A flutter problem set up once and solved at many fibre angles (the page's session).
 
 use super::aero_table::{self, aero_database, default_settings, interblade_phases, AeroDatabase, AeroEvaluation};
-use super::line::{grid_solution, phase_bands, phase_grid, pk_line_with, solution_of, PhaseGrid, PhaseOutput};
+use super::line::{grid_solution, locate_next_mode, phase_grid, pk_line_with, solution_of, PhaseGrid, PhaseOutput};
 use super::modal::{self, ModalLine};
 use super::operating::OperatingPoint;
 use super::solution::{FlutterSolution, TailoringRow};
@@ -148,7 +148,7 @@ impl FlutterSession {
 /// A solve at one fibre angle in stages, for a front end that draws the curves before the onset
 /// is located and takes other work between the stages (the page's workers): the grid roots phase
 /// by phase (`solve_grid`), the curves of those (`curves`: an `onset_pending` solution), then the
-/// crossings and bands phase by phase (`locate_next`) and the solution (`solution`). The stages
+/// crossings and bands mode by mode (`locate_next`) and the solution (`solution`). The stages
 /// are those of [`FlutterSession::solve_phases`], on the same structure, so the solution is the
 /// same, bit for bit, with [`AeroEvaluation::Cached`].
 #[derive(Debug)]
@@ -176,13 +176,15 @@ impl StagedSolve {
         (!self.grids.is_empty()).then(|| grid_solution(&session.problem, &self.line, &session.db, self.fiber_deg, &self.grids))
     }
 
-    /// Locate the crossings and bands of the next phase whose grid is solved; false when none is left.
+    /// Locate the crossings and bands of the next mode of the first phase whose grid is solved (a
+    /// mode per call keeps a front end's turns short); false when none is left.
     pub fn locate_next(&mut self, session: &FlutterSession) -> bool {
-        if self.grids.is_empty() {
-            return false;
+        let Some(grid) = self.grids.first_mut() else { return false };
+        locate_next_mode(&session.problem, &self.line, &session.db, grid);
+        if grid.located() {
+            let grid = self.grids.remove(0);
+            self.located.push(grid.into_output());
         }
-        let grid = self.grids.remove(0);
-        self.located.push(phase_bands(&session.problem, &self.line, &session.db, grid));
         true
     }
 

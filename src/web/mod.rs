@@ -331,9 +331,15 @@ pub fn draw_message(canvas_id: &str, title: &str, message: &str) -> Result<(), J
 #[wasm_bindgen(js_name = FlutterSession)]
 pub struct WebFlutterSession {
     session: crate::flutter::FlutterSession,
-    /// The solve in stages of the worker (`solve_grid_phase`), ended by `take_solution`.
+    /// The solve in stages of the worker (`solve_grid_phase`), ended by `take_solution` or `keep_solution`.
     staged: std::cell::RefCell<Option<crate::flutter::StagedSolve>>,
+    /// Solutions solved ahead, while the user is idle, at fibre angles the slider may move to
+    /// (`keep_solution`), by angle [deg]: the newest [`PRESOLVED_MAX`].
+    presolved: std::cell::RefCell<Vec<(f64, Solution)>>,
 }
+
+/// Most solutions a worker keeps solved ahead: one per degree of the fibre slider (−90 … 90°).
+const PRESOLVED_MAX: usize = 181;
 
 #[wasm_bindgen(js_class = FlutterSession)]
 impl WebFlutterSession {
@@ -342,7 +348,7 @@ impl WebFlutterSession {
     #[wasm_bindgen(constructor)]
     pub fn new(source: &str) -> Result<WebFlutterSession, JsError> {
         let session = crate::flutter::FlutterSession::new(&load_problem(source)?).map_err(err)?;
-        Ok(WebFlutterSession { session, staged: Default::default() })
+        Ok(WebFlutterSession { session, staged: Default::default(), presolved: Default::default() })
     }
 
     /// Switch to the case `source`, keeping the strips and every solved panel when its
@@ -356,6 +362,7 @@ impl WebFlutterSession {
         };
         self.session = session;
         self.staged.borrow_mut().take();
+        self.presolved.borrow_mut().clear(); // solved for the old case
         Ok(kept)
     }
 
@@ -376,7 +383,7 @@ impl WebFlutterSession {
     /// the solve) and the page can draw the curves before the onset is located:
     /// `solve_grid_phase` solves the grid roots of phase index `phase` at `fiber_deg` [deg] (the
     /// structure is built once per angle), `take_curves` gives those roots as a solution whose
-    /// `onset_pending` is set, `locate_next_phase` locates the next phase's crossings and bands
+    /// `onset_pending` is set, `locate_next` locates the crossings and bands of the next mode
     /// (false when none is left), and `take_solution` gives the solution (the same as a solve of
     /// those phases at once) and forgets the solve; `discard_solution` starts afresh.
     pub fn solve_grid_phase(&self, fiber_deg: f64, phase: usize) -> Result<(), JsError> {
@@ -393,20 +400,39 @@ impl WebFlutterSession {
         to_js(&staged.as_ref().and_then(|s| s.curves(&self.session)).ok_or_else(|| JsError::new("no phase solved yet"))?)
     }
 
-    /// Locate the crossings and bands of the next solved phase (see `solve_grid_phase`).
-    pub fn locate_next_phase(&self) -> bool {
+    /// Locate the crossings and bands of the next mode of the solved phases (see `solve_grid_phase`).
+    pub fn locate_next(&self) -> bool {
         self.staged.borrow_mut().as_mut().is_some_and(|s| s.locate_next(&self.session))
     }
 
-    /// The solution of the phases solved since the last call (see `solve_grid_phase`).
+    /// The solution of the phases solved since the last call (see `solve_grid_phase`), also kept
+    /// for a later move back to its angle (`presolved_solution`).
     pub fn take_solution(&self) -> Result<JsValue, JsError> {
-        let staged = self.staged.borrow_mut().take();
-        to_js(&staged.and_then(|s| s.solution(&self.session)).ok_or_else(|| JsError::new("no phase solved yet"))?)
+        let (fiber, sol) = self.end_solve()?;
+        let out = to_js(&sol);
+        self.keep(fiber, sol);
+        out
     }
 
     /// Forget the solve in stages (a superseded solve).
     pub fn discard_solution(&self) {
         self.staged.borrow_mut().take();
+    }
+
+    /// End the solve in stages as `take_solution` does, but keep its solution for a later move of
+    /// the slider to its fibre angle (`presolved_solution`) instead of returning it.
+    pub fn keep_solution(&self) -> Result<(), JsError> {
+        let (fiber, sol) = self.end_solve()?;
+        self.keep(fiber, sol);
+        Ok(())
+    }
+
+    /// The solution kept by `keep_solution` at fibre sweep `fiber_deg` [deg], or `null`.
+    pub fn presolved_solution(&self, fiber_deg: f64) -> Result<JsValue, JsError> {
+        match self.presolved.borrow().iter().find(|(f, _)| f.to_bits() == fiber_deg.to_bits()) {
+            Some((_, sol)) => to_js(sol),
+            None => Ok(JsValue::NULL),
+        }
     }
 
     /// One row of the tailoring map at fibre sweep `fiber_deg` [deg] for the phase indices `phases`:
@@ -418,6 +444,26 @@ impl WebFlutterSession {
         let s = &self.session;
         let sol = s.solve_phases(fiber_deg, &phases, crate::flutter::AeroEvaluation::CachedLater).map_err(err)?;
         to_js(&crate::flutter::TailoringRow::of(&sol))
+    }
+}
+
+impl WebFlutterSession {
+    /// The fibre angle and solution of the solve in stages, which ends.
+    fn end_solve(&self) -> Result<(f64, Solution), JsError> {
+        let staged = self.staged.borrow_mut().take().ok_or_else(|| JsError::new("no phase solved yet"))?;
+        let fiber = staged.fiber_deg;
+        Ok((fiber, staged.solution(&self.session).ok_or_else(|| JsError::new("no phase solved yet"))?))
+    }
+
+    /// Keep `sol` as the solution at `fiber` [deg] (replacing one there; the oldest goes beyond
+    /// [`PRESOLVED_MAX`]).
+    fn keep(&self, fiber: f64, sol: Solution) {
+        let mut kept = self.presolved.borrow_mut();
+        kept.retain(|(f, _)| f.to_bits() != fiber.to_bits());
+        if kept.len() >= PRESOLVED_MAX {
+            kept.remove(0);
+        }
+        kept.push((fiber, sol));
     }
 }
 

@@ -279,29 +279,61 @@ test("flutter: while a solve runs only the newest fibre value is kept", async ()
   const before = await flutterProbe();
   // Three releases in one go: each supersedes the solve sent before it (the workers drop those at
   // their next phase), so only the third is solved and drawn.
-  await page.evaluate(() => {
+  // Angles the workers have not solved yet (they solve the slider's neighbours ahead while idle).
+  const solved = new Set(before.presolved);
+  const base = [14, 24, 44, 54, 64, -14, -34, -54].find((b) => [0, 1, 2, 4, 6].every((d) => !solved.has(b + d)));
+  assert.ok(base !== undefined, `no free angles among ${[...solved]}`);
+  await page.evaluate((b) => {
     const s = document.getElementById("fiber");
-    for (const v of [14, 15, 16]) { s.value = String(v); s.dispatchEvent(new Event("input", { bubbles: true })); s.dispatchEvent(new Event("change", { bubbles: true })); }
-  });
-  await page.waitForFunction(() => window.__propflutter.flutter.fiberDeg === 16, null, { timeout: 30_000 });
+    for (const v of [b, b + 1, b + 2]) { s.value = String(v); s.dispatchEvent(new Event("input", { bubbles: true })); s.dispatchEvent(new Event("change", { bubbles: true })); }
+  }, base);
+  await page.waitForFunction((v) => window.__propflutter.flutter.fiberDeg === v, base + 2, { timeout: 30_000 });
   await page.waitForTimeout(300);
   const after = await flutterProbe();
   assert.equal(after.solveCount - before.solveCount, 1, "stale solutions were drawn");
   assert.ok(after.droppedCount > before.droppedCount, "the superseded result was not dropped");
-  assert.equal(after.fiberDeg, 16);
+  assert.equal(after.fiberDeg, base + 2);
   // Issue 9: the slider moved on while a solve runs (reported, not asserted): the newest angle waits
   // for the workers' current phase, not for the whole solve of the old angle.
   const release = (v) => page.evaluate((x) => {
     const s = document.getElementById("fiber");
     s.value = String(x); s.dispatchEvent(new Event("input", { bubbles: true })); s.dispatchEvent(new Event("change", { bubbles: true }));
   }, v);
-  await release(18);
+  await release(base + 4);
   await page.waitForTimeout(300);
   const moved = Date.now();
-  await release(20);
-  await page.waitForFunction(() => window.__propflutter.flutter.fiberDeg === 20, null, { timeout: 30_000 });
+  await release(base + 6);
+  await page.waitForFunction((v) => window.__propflutter.flutter.fiberDeg === v, base + 6, { timeout: 30_000 });
   const last = await flutterProbe();
-  console.log(`flutter timing: slider moved on 300 ms into a solve (18° → 20°) → 20° drawn ${Date.now() - moved} ms (its solve ${ms(last.lastSolveMs)})`);
+  console.log(`flutter timing: slider moved on 300 ms into a solve (${base + 4}° → ${base + 6}°) → ${base + 6}° drawn ${Date.now() - moved} ms (its solve ${ms(last.lastSolveMs)})`);
+});
+
+test("flutter: a move back, or to an angle solved ahead while idle, is drawn from memory with the same solution", { timeout: 120_000 }, async () => {
+  // Back to an angle solved before: the page keeps it, the same solution is drawn without a solve.
+  const a = await flutterProbe();
+  const from = a.fiberDeg, back = a.presolved.includes(from - 2) ? from + 1 : from - 1;
+  await setInput("fiber", back);
+  await page.waitForFunction((n) => window.__propflutter.flutter.solveCount > n, a.solveCount, { timeout: 30_000 });
+  const b = await flutterProbe();
+  await setInput("fiber", from);
+  await page.waitForFunction((n) => window.__propflutter.flutter.solveCount > n, b.solveCount, { timeout: 30_000 });
+  const c = await flutterProbe();
+  assert.equal(c.fiberDeg, from);
+  assert.ok(c.lastFromPresolved, "the move back was solved again");
+  assert.deepEqual(c.onset, a.onset, "the solution drawn from memory is not the one solved there");
+  assert.match(await page.locator("#flutter-onset").textContent(), new RegExp(`Λ_F = ${from}°`));
+  // Idle: the workers solve the slider's neighbours ahead; a move to one is drawn from memory.
+  await page.waitForFunction((f) => window.__propflutter.flutter.kept.includes(f + 3), from, { timeout: 90_000, polling: 250 });
+  const img0 = await images(FLUTTER_PLOTS);
+  await setInput("fiber", from + 3);
+  await page.waitForFunction((n) => window.__propflutter.flutter.solveCount > n, c.solveCount, { timeout: 30_000 });
+  const d = await flutterProbe();
+  assert.equal(d.fiberDeg, from + 3);
+  assert.ok(d.lastFromPresolved, "an angle solved ahead was solved again");
+  assert.match(await page.locator("#flutter-onset").textContent(), new RegExp(`Λ_F = ${from + 3}°`));
+  assert.notEqual((await images(FLUTTER_PLOTS))["flutter-damping-plot"], img0["flutter-damping-plot"], "damping plot did not redraw");
+  console.log(`flutter timing: slider move to an angle solved ahead (${from}° → ${from + 3}°) → plots drawn ${ms(d.lastRoundTripMs)}; ` +
+    `move back (${back}° → ${from}°) ${ms(c.lastRoundTripMs)}; solved by the workers so far: ${d.presolved.length} angles, kept on the page ${d.kept.length}`);
 });
 
 test("flutter: the phase slider, the speed selector and the abscissa redraw without a new solve", async () => {

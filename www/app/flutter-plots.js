@@ -1,4 +1,4 @@
-// The four flutter plots, drawn by the core from the last solution (one plot per task); the phase and
+// The four flutter plots, drawn by the core from the last solution (in one task); the phase and
 // operating-point sliders and the abscissa redraw them (no recompute), a phase move the map's cursor too.
 import { message, pf, ui } from "./state.js";
 import { probe } from "./probe.js";
@@ -46,7 +46,7 @@ export function drawFlutterPlot(k) {
   }
 }
 
-/** Draw the flutter plots from the last solution, one per task; `then` after the last. The
+/** Draw the flutter plots from the last solution, in one task; `then` after the last. The
  * curves of a solve whose onset is still located (`curves`) are not counted as a drawing of a
  * solution (`drawCount`, `firstDrawAt`): the probe keeps their meaning. */
 export function scheduleFlutterDraw(then, { curves = false } = {}) {
@@ -64,7 +64,8 @@ export function scheduleFlutterDraw(then, { curves = false } = {}) {
       then?.(t);
     }
   };
-  for (let k = 0; k < 4; k++) scheduleDraw(`flutter${k}`, one(k), true);
+  // One task for the four (1–12 ms in all): between separate tasks the page renders a frame each time.
+  scheduleDraw("flutter", () => { for (let k = 0; k < 4; k++) one(k)(); }, true);
 }
 
 /** Phase slider, speed slider, abscissa: redraw from the last solution (no recompute). */

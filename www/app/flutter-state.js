@@ -11,6 +11,12 @@ export const flutter = {
   inFlight: null,    // {kind: "solve", seq, fiber, sent} of the solve the workers are running
   rowInFlight: null, // {kind: "row", seq, fiber, sent} of the map row (the workers run a solve between its phases)
   pending: null,     // the newest fibre sweep asked for meanwhile (older ones are dropped)
+  presolveInFlight: null, // {kind: "presolve", seq, fiber} of the angle the workers solve ahead
+  presolved: new Set(),   // the angles solved ahead (a move there is drawn without a solve)
+  presolveFailed: new Set(),
+  presolveWaiting: false, // a presolve waits for the page's drawing to end
+  kept: new Map(),        // fibre angle → solution kept on the page (flutter.js, PAGE_KEPT nearest the slider)
+  pendingShown: false,    // the pending solve's angle is already drawn (from `kept`)
   seq: 0, requested: null, tableStart: 0, autoAxis: false, message: null,
   map: { rows: [], next: 0, start: 0 },
 };

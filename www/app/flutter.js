@@ -5,7 +5,7 @@ import { FLUTTER_WORKERS, MAP_FIBERS, state, ui } from "./state.js";
 import { probe } from "./probe.js";
 import { busy } from "./page.js";
 import { flutterPool } from "./workers.js";
-import { scheduleDraw } from "./draw-queue.js";
+import { drawIdle, drawsSettled, scheduleDraw } from "./draw-queue.js";
 import { flutter, flutterError, setPhaseLabel, setSpeedLabel } from "./flutter-state.js";
 import { scheduleFlutterDraw, setAllSigmaModes } from "./flutter-plots.js";
 import { showOnset, showValidity, showWarnings } from "./flutter-readout.js";
@@ -25,9 +25,10 @@ function flutterMessage(title, text) {
 /** The case changed: a new table in the worker; plots wait for it. */
 export function flutterLoad(source, info) {
   const token = ++flutter.token;
-  Object.assign(flutter, { info, ready: false, solution: null, inFlight: null, rowInFlight: null, pending: null, requested: null, sigmas: [] });
+  Object.assign(flutter, { info, ready: false, solution: null, inFlight: null, rowInFlight: null, pending: null, requested: null, sigmas: [],
+    presolveInFlight: null, presolved: new Set(), presolveFailed: new Set(), kept: new Map(), pendingShown: false });
   flutter.map = { rows: [], next: 0, start: 0 };
-  Object.assign(probe.flutter, { ready: false, progress: 0, tableMs: null, fiberDeg: null, onset: null, warnings: 0, error: null });
+  Object.assign(probe.flutter, { ready: false, progress: 0, tableMs: null, fiberDeg: null, onset: null, warnings: 0, error: null, presolved: [], kept: [] });
   Object.assign(probe.map, { rows: 0, done: false, rowMs: null, totalMs: null });
   ui.flutterError.hidden = true;
   const b = Math.max(1, info.blades);
@@ -109,7 +110,7 @@ function onWorkerMessage(m) {
       break;
     case "curves": {
       // The solve's grid roots: drawn now, the onset and bands follow in its "solution".
-      if (m.seq !== flutter.inFlight?.seq) break; // a superseded solve
+      if (m.seq !== flutter.inFlight?.seq || flutter.inFlight.shown) break; // superseded, or already drawn whole
       const sent = flutter.inFlight;
       flutter.solution = m.solution;
       flutter.message = null;
@@ -126,27 +127,19 @@ function onWorkerMessage(m) {
       }, { curves: true });
       break;
     }
+    case "presolved": {
+      if (m.seq !== flutter.presolveInFlight?.seq) break; // superseded by a solve
+      flutter.presolveInFlight = null;
+      markSolved(m.fiber, m.solution);
+      pumpFlutter();
+      break;
+    }
     case "solution": {
       if (m.seq !== flutter.inFlight?.seq) break; // a superseded solve that finished anyway
       const sent = flutter.inFlight;
       flutter.inFlight = null;
-      probe.flutter.lastSolveMs = m.ms;
-      flutter.solution = m.solution;
-      flutter.message = null;
-      setAllSigmaModes(m.solution);
-      probe.flutter.onset = m.solution.onset;
-      probe.flutter.warnings = m.solution.warnings.length;
-      ui.flutterError.hidden = true;
-      showOnset();
-      showWarnings();
-      showValidity();
-      scheduleFlutterDraw(() => {
-        probe.flutter.fiberDeg = m.fiber;
-        probe.flutter.solveCount += 1;
-        if (sent) probe.flutter.lastRoundTripMs = performance.now() - sent.sent;
-      });
-      ui.flutterProgressText.textContent = ui.flutterProgressText.textContent.replace(/ · solv.*$/, "") +
-        ` · solve at Λ_F = ${m.fiber}°: ${m.ms.toFixed(0)} ms`;
+      markSolved(m.fiber, m.solution);
+      if (!sent.shown) showSolution(m.solution, m.fiber, m.ms, m.presolved, sent.sent);
       pumpFlutter();
       break;
     }
@@ -169,6 +162,14 @@ function onWorkerMessage(m) {
       break;
     }
     case "error":
+      if (m.stage === "presolve") { // idle work only: that angle is solved when the slider goes there
+        if (m.seq === flutter.presolveInFlight?.seq) {
+          flutter.presolveFailed.add(flutter.presolveInFlight.fiber);
+          flutter.presolveInFlight = null;
+          pumpFlutter();
+        }
+        break;
+      }
       if (m.stage === "row") {
         flutter.rowInFlight = null;
         flutter.map.next = MAP_FIBERS.length; // stop the map
@@ -192,6 +193,45 @@ function onWorkerMessage(m) {
   }
 }
 
+/** Show the solution at `fiber` (solved in `ms`; `presolved`: solved ahead) and draw it; the round
+ * trip counts from `sent`. */
+function showSolution(solution, fiber, ms, presolved, sent) {
+  probe.flutter.lastSolveMs = ms;
+  probe.flutter.lastFromPresolved = !!presolved;
+  flutter.solution = solution;
+  flutter.message = null;
+  setAllSigmaModes(solution);
+  probe.flutter.onset = solution.onset;
+  probe.flutter.warnings = solution.warnings.length;
+  ui.flutterError.hidden = true;
+  showOnset();
+  showWarnings();
+  showValidity();
+  scheduleFlutterDraw(() => {
+    probe.flutter.fiberDeg = fiber;
+    probe.flutter.solveCount += 1;
+    probe.flutter.lastRoundTripMs = performance.now() - sent;
+  });
+  ui.flutterProgressText.textContent = ui.flutterProgressText.textContent.replace(/ · solv.*$/, "") +
+    (presolved ? ` · Λ_F = ${fiber}°: solved ahead` : ` · solve at Λ_F = ${fiber}°: ${ms.toFixed(0)} ms`);
+}
+
+/** Solutions kept on the page for the slider's angles nearest its current one: a move there is
+ * drawn without asking the workers (which keep every angle they solved, at most one per degree). */
+const PAGE_KEPT = 11;
+
+/** The workers hold the solution at `fiber` now; the page keeps it too while it is among the
+ * PAGE_KEPT nearest the slider. */
+function markSolved(fiber, solution) {
+  flutter.presolved.add(fiber);
+  probe.flutter.presolved = [...flutter.presolved].sort((a, b) => a - b);
+  if (!solution) return;
+  flutter.kept.set(fiber, solution);
+  const far = [...flutter.kept.keys()].sort((a, b) => Math.abs(b - state.fiber) - Math.abs(a - state.fiber));
+  for (const f of far.slice(0, Math.max(0, flutter.kept.size - PAGE_KEPT))) flutter.kept.delete(f);
+  probe.flutter.kept = [...flutter.kept.keys()].sort((a, b) => a - b);
+}
+
 /** Send the next job: a waiting solve first, even while a map row runs (the workers take it between
  * the row's phases) and in place of a solve in flight (its result would be stale: the workers drop
  * it at their next phase, so the newest angle waits for one phase, not for a whole solve); else,
@@ -203,7 +243,9 @@ function pumpFlutter() {
     const fiber = flutter.pending;
     flutter.pending = null;
     const seq = ++flutter.seq;
-    flutter.inFlight = { kind: "solve", seq, fiber, sent: performance.now() };
+    flutter.inFlight = { kind: "solve", seq, fiber, sent: performance.now(), shown: flutter.pendingShown };
+    flutter.pendingShown = false;
+    flutter.presolveInFlight = null; // the workers drop it for this solve
     flutter.requested = fiber;
     flutter.worker.postMessage({ type: "solve", token: flutter.token, seq, fiber });
     ui.flutterProgressText.textContent = ui.flutterProgressText.textContent.replace(/ · solv.*$/, "") + ` · solving at Λ_F = ${fiber}°…`;
@@ -215,14 +257,53 @@ function pumpFlutter() {
     const seq = ++flutter.seq;
     flutter.rowInFlight = { kind: "row", seq, fiber, sent: performance.now() };
     flutter.worker.postMessage({ type: "row", token: flutter.token, seq, fiber });
+    return;
+  }
+  const fiber = !flutter.inFlight && !flutter.rowInFlight && !flutter.presolveInFlight && flutter.solution && map.next >= MAP_FIBERS.length ? nextPresolve() : null;
+  if (fiber != null && !drawIdle()) {
+    // Not while the page draws: the workers would take the cores from the drawing.
+    if (!flutter.presolveWaiting) {
+      flutter.presolveWaiting = true;
+      drawsSettled().then(() => { flutter.presolveWaiting = false; pumpFlutter(); });
+    }
+  } else if (fiber != null) {
+    const seq = ++flutter.seq;
+    flutter.presolveInFlight = { kind: "presolve", seq, fiber };
+    flutter.worker.postMessage({ type: "presolve", token: flutter.token, seq, fiber });
   }
 }
 
-/** Ask for the solution at `fiber`: it replaces a solve in flight at another angle. */
+/** The next fibre angle to solve ahead while the user is idle (after the map): the slider's
+ * positions nearest its current one first, each at most once per case; null when none is left
+ * (or the case has no fibre angle). A move to a solved angle is then drawn without a solve. */
+function nextPresolve() {
+  if (!flutter.info.rotating || !state.info?.has_material) return null;
+  const lo = Number(ui.fiber.min), hi = Number(ui.fiber.max), step = Number(ui.fiber.step) || 1;
+  const at = Math.round(state.fiber / step) * step;
+  for (let d = 0; d <= hi - lo; d += step) {
+    for (const v of d === 0 ? [at] : [at + d, at - d]) {
+      if (v >= lo && v <= hi && !flutter.presolved.has(v) && !flutter.presolveFailed.has(v)) return v;
+    }
+  }
+  return null;
+}
+
+/** Ask for the solution at `fiber`: it replaces a solve in flight at another angle. A solution the
+ * page keeps is drawn at once (a solve in flight is then replaced by one the workers answer from
+ * memory, so that they stop it). */
 export function requestSolve(fiber, force = false) {
   if (!flutter.ready) return;
   if (flutter.inFlight?.kind === "solve" && flutter.inFlight.fiber === fiber && !force) { flutter.pending = null; return; }
   if (!force && !flutter.inFlight && fiber === flutter.requested && flutter.solution) return;
+  const kept = force ? null : flutter.kept.get(fiber);
+  if (kept) {
+    flutter.requested = fiber;
+    flutter.pending = null;
+    showSolution(kept, fiber, 0, true, performance.now());
+    if (flutter.inFlight) { flutter.pending = fiber; flutter.pendingShown = true; pumpFlutter(); }
+    return;
+  }
   flutter.pending = fiber;
+  flutter.pendingShown = false;
   pumpFlutter();
 }

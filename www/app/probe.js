@@ -21,6 +21,9 @@ export const probe = (window.__propflutter = {
     // drawn, the round trip slider move → curves drawn, the grid stage in the worker, and when the
     // first were drawn.
     curvesCount: 0, lastCurvesRoundTripMs: null, lastCurvesSolveMs: null, firstCurvesAt: null,
+    // The fibre angles the workers hold solved (ahead while idle, or asked for), those the page
+    // keeps too (drawn without the workers), and whether the last solution drawn was one of them.
+    presolved: [], kept: [], lastFromPresolved: false,
   },
   map: { rows: 0, of: MAP_FIBERS.length, done: false, rowMs: null, totalMs: null, drawCount: 0, cursorDrawCount: 0 },
   shapes: { fiberDeg: null, drawCount: 0, ms: null, couplings: null, frames: 0 },

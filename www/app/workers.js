@@ -90,11 +90,11 @@ export function flutterPool(n, onWorkerMessage, onFailure) {
   });
   const jobs = new Map(); // key → {parts, waiting, ms}
   let phases = null;      // phase indices per worker (set when the workers are ready)
-  const key = (m) => `${m.type === "ready" ? "load" : m.type === "rowResult" ? "row" : m.type === "solution" ? "solve" : m.type}:${m.token}:${m.seq ?? ""}`;
+  const key = (m) => `${m.type === "ready" ? "load" : m.type === "rowResult" ? "row" : m.type === "solution" ? "solve" : m.type === "presolved" ? "presolve" : m.type}:${m.token}:${m.seq ?? ""}`;
   function collect(m) {
     if (m.type === "progress") { onWorkerMessage(m); return; }
     if (m.type === "error") {
-      const k = `${m.stage === "row" ? "row" : m.stage === "solve" ? "solve" : "load"}:${m.token}:${m.seq ?? ""}`;
+      const k = `${["row", "solve", "presolve"].includes(m.stage) ? m.stage : "load"}:${m.token}:${m.seq ?? ""}`;
       if (m.stage === "solve") jobs.delete(`curves:${m.token}:${m.seq ?? ""}`);
       if (jobs.has(k)) { jobs.delete(k); onWorkerMessage(m); }
       return;
@@ -116,6 +116,9 @@ export function flutterPool(n, onWorkerMessage, onFailure) {
         phases = workers.map((_, w) => Array.from({ length: b }, (_, i) => i).filter((i) => i % workers.length === w));
         onWorkerMessage({ ...first, tableMs: ms });
       } else if (type === "solution" || type === "curves") {
+        const presolved = parts.every((p) => p.presolved); // every part solved ahead
+        onWorkerMessage({ ...first, ms, presolved, solution: pf.merge_flutter_solutions(parts.map((p) => p.solution)) });
+      } else if (type === "presolved") {
         onWorkerMessage({ ...first, ms, solution: pf.merge_flutter_solutions(parts.map((p) => p.solution)) });
       } else if (type === "rowResult") {
         onWorkerMessage({ ...first, ms, row: pf.merge_tailoring_rows(parts.map((p) => p.row)) });
@@ -127,12 +130,12 @@ export function flutterPool(n, onWorkerMessage, onFailure) {
   return {
     count: n,
     postMessage(msg) {
-      const split = (msg.type === "solve" || msg.type === "row") && phases;
+      const split = (msg.type === "solve" || msg.type === "presolve" || msg.type === "row") && phases;
       // A worker without a share (more workers than phases) gets no message.
       const targets = workers.map((w, i) => [w, split ? { ...msg, phases: phases[i] } : msg]).filter(([, m]) => !m.phases || m.phases.length > 0);
-      // A new solve supersedes the one in flight (the workers drop it between two phases).
-      if (msg.type === "solve") for (const k of jobs.keys()) if (k.startsWith("solve:") || k.startsWith("curves:")) jobs.delete(k);
-      if (msg.type === "solve" || msg.type === "row" || msg.type === "load") {
+      // A new solve supersedes the one in flight and any presolve (the workers drop them).
+      if (msg.type === "solve") for (const k of jobs.keys()) if (/^(solve|curves|presolve):/.test(k)) jobs.delete(k);
+      if (msg.type === "solve" || msg.type === "presolve" || msg.type === "row" || msg.type === "load") {
         jobs.set(`${msg.type}:${msg.token}:${msg.seq ?? ""}`, { parts: [], ms: 0, expected: targets.length });
       }
       // A solve's grid roots come first (the curves, its onset pending), from every worker too.
