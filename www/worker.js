@@ -225,6 +225,7 @@ async function rowInTurns(m) {
       fillWhileIdle(m.token);
     }
     const row = parts.length === 1 ? parts[0] : pf.merge_tailoring_rows(parts);
+    session.keep_row(m.fiber); // a later move of the slider to this angle is answered from memory
     self.postMessage({ type: "rowResult", token: m.token, seq: m.seq, fiber: m.fiber, row, ms: performance.now() - t0 });
   } catch (e) {
     self.postMessage({ type: "error", token: m.token, seq: m.seq, stage: "row", message: text(e) });

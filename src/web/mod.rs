@@ -336,6 +336,8 @@ pub struct WebFlutterSession {
     /// Solutions solved ahead, while the user is idle, at fibre angles the slider may move to
     /// (`keep_solution`), by angle [deg]: the newest [`PRESOLVED_MAX`].
     presolved: std::cell::RefCell<Vec<(f64, Solution)>>,
+    /// The phases of the map row in progress (`tailoring_row_phases`), kept by `keep_row`.
+    row_parts: std::cell::RefCell<Vec<Solution>>,
 }
 
 /// Most solutions a worker keeps solved ahead: one per degree of the fibre slider (−90 … 90°).
@@ -348,7 +350,7 @@ impl WebFlutterSession {
     #[wasm_bindgen(constructor)]
     pub fn new(source: &str) -> Result<WebFlutterSession, JsError> {
         let session = crate::flutter::FlutterSession::new(&load_problem(source)?).map_err(err)?;
-        Ok(WebFlutterSession { session, staged: Default::default(), presolved: Default::default() })
+        Ok(WebFlutterSession { session, staged: Default::default(), presolved: Default::default(), row_parts: Default::default() })
     }
 
     /// Switch to the case `source`, keeping the strips and every solved panel when its
@@ -363,6 +365,7 @@ impl WebFlutterSession {
         self.session = session;
         self.staged.borrow_mut().take();
         self.presolved.borrow_mut().clear(); // solved for the old case
+        self.row_parts.borrow_mut().clear();
         Ok(kept)
     }
 
@@ -440,10 +443,26 @@ impl WebFlutterSession {
     /// the parts (the page's workers solve a row one phase at a time). A row marks the panels it
     /// misses as wanted after the slider's (`AeroEvaluation::CachedLater`): the idle filling solves
     /// them once the slider's are solved, and later moves anywhere on the range interpolate.
+    /// The row's solutions are kept until `keep_row`.
     pub fn tailoring_row_phases(&self, fiber_deg: f64, phases: Vec<usize>) -> Result<JsValue, JsError> {
         let s = &self.session;
         let sol = s.solve_phases(fiber_deg, &phases, crate::flutter::AeroEvaluation::CachedLater).map_err(err)?;
-        to_js(&crate::flutter::TailoringRow::of(&sol))
+        let row = to_js(&crate::flutter::TailoringRow::of(&sol));
+        let mut parts = self.row_parts.borrow_mut();
+        parts.retain(|p| p.fiber_deg.to_bits() == fiber_deg.to_bits());
+        parts.push(sol);
+        row
+    }
+
+    /// Keep the solution of the map row at `fiber_deg` [deg] (its phases solved by
+    /// `tailoring_row_phases`, joined) for a later move of the slider there (`presolved_solution`).
+    pub fn keep_row(&self, fiber_deg: f64) {
+        let parts = std::mem::take(&mut *self.row_parts.borrow_mut());
+        if parts.iter().all(|p| p.fiber_deg.to_bits() == fiber_deg.to_bits()) {
+            if let Some(sol) = crate::flutter::FlutterSolution::merge(parts) {
+                self.keep(fiber_deg, sol);
+            }
+        }
     }
 }
 

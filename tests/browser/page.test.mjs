@@ -259,7 +259,10 @@ test("tailoring map: computed row by row in the worker with a moving progress ba
 test("flutter: a fibre-slider move re-solves in the worker and redraws the frequency and damping plots", async () => {
   const before = await flutterProbe();
   const img0 = await images(FLUTTER_PLOTS);
-  const v = Number(await page.locator("#fiber").inputValue()) === 10 ? 12 : 10;
+  // An angle the workers have not solved (the map rows' angles, every 10°, and the slider's
+  // neighbours solved ahead are drawn from memory: the next test).
+  const v = [12, 11, 13, 14, 16, 17, 18, 19].find((x) => !before.presolved.includes(x) && x !== before.fiberDeg);
+  assert.ok(v !== undefined, `no unsolved angle among 11 … 19: ${before.presolved}`);
   await setInput("fiber", v);
   await page.waitForFunction((n) => window.__propflutter.flutter.solveCount > n, before.solveCount, { timeout: 30_000 });
   const after = await flutterProbe();
@@ -271,7 +274,7 @@ test("flutter: a fibre-slider move re-solves in the worker and redraws the frequ
   // The curves (the grid roots) are drawn before the onset is located, once per solve.
   assert.equal(after.curvesCount - before.curvesCount, 1, "the solve's curves were not drawn first (or twice)");
   console.log(`flutter timing: full SR-3 solve after a fibre-slider move ${ms(after.lastSolveMs)} (in the worker), ` +
-    `slider move → plots drawn ${ms(after.lastRoundTripMs)}, draw ${ms(after.lastDrawMs)}; ` +
+    `slider move (${before.fiberDeg}° → ${v}°) → plots drawn ${ms(after.lastRoundTripMs)}, draw ${ms(after.lastDrawMs)}; ` +
     `slider move → curves drawn (grid roots, the onset pending) ${ms(after.lastCurvesRoundTripMs)} (the grid stage ${ms(after.lastCurvesSolveMs)} in the worker)`);
 });
 
@@ -281,7 +284,7 @@ test("flutter: while a solve runs only the newest fibre value is kept", async ()
   // their next phase), so only the third is solved and drawn.
   // Angles the workers have not solved yet (they solve the slider's neighbours ahead while idle).
   const solved = new Set(before.presolved);
-  const base = [14, 24, 44, 54, 64, -14, -34, -54].find((b) => [0, 1, 2, 4, 6].every((d) => !solved.has(b + d)));
+  const base = [11, 21, 41, 51, 61, -19, -39, -59, -79].find((b) => [0, 1, 2, 4, 6].every((d) => !solved.has(b + d)));
   assert.ok(base !== undefined, `no free angles among ${[...solved]}`);
   await page.evaluate((b) => {
     const s = document.getElementById("fiber");
@@ -323,16 +326,18 @@ test("flutter: a move back, or to an angle solved ahead while idle, is drawn fro
   assert.deepEqual(c.onset, a.onset, "the solution drawn from memory is not the one solved there");
   assert.match(await page.locator("#flutter-onset").textContent(), new RegExp(`Λ_F = ${from}°`));
   // Idle: the workers solve the slider's neighbours ahead; a move to one is drawn from memory.
-  await page.waitForFunction((f) => window.__propflutter.flutter.kept.includes(f + 3), from, { timeout: 90_000, polling: 250 });
+  const aheadOf = ([f, b]) => window.__propflutter.flutter.kept.find((x) => Math.abs(x - f) >= 2 && x !== b) ?? null;
+  const to = await (await page.waitForFunction(aheadOf, [from, back], { timeout: 90_000, polling: 250 })).jsonValue();
   const img0 = await images(FLUTTER_PLOTS);
-  await setInput("fiber", from + 3);
+  await setInput("fiber", to);
   await page.waitForFunction((n) => window.__propflutter.flutter.solveCount > n, c.solveCount, { timeout: 30_000 });
   const d = await flutterProbe();
-  assert.equal(d.fiberDeg, from + 3);
+  assert.equal(d.fiberDeg, to);
   assert.ok(d.lastFromPresolved, "an angle solved ahead was solved again");
-  assert.match(await page.locator("#flutter-onset").textContent(), new RegExp(`Λ_F = ${from + 3}°`));
+  assert.match(await page.locator("#flutter-onset").textContent(), new RegExp(`Λ_F = ${to}°`));
+  assert.match(await page.locator("#flutter-progress-text").textContent(), new RegExp(`set up in [\\d.]+ s[^·]*· solved ahead at Λ_F = ${to}°$`));
   assert.notEqual((await images(FLUTTER_PLOTS))["flutter-damping-plot"], img0["flutter-damping-plot"], "damping plot did not redraw");
-  console.log(`flutter timing: slider move to an angle solved ahead (${from}° → ${from + 3}°) → plots drawn ${ms(d.lastRoundTripMs)}; ` +
+  console.log(`flutter timing: slider move to an angle solved ahead (${from}° → ${to}°) → plots drawn ${ms(d.lastRoundTripMs)}; ` +
     `move back (${back}° → ${from}°) ${ms(c.lastRoundTripMs)}; solved by the workers so far: ${d.presolved.length} angles, kept on the page ${d.kept.length}`);
 });
 

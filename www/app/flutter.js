@@ -145,6 +145,7 @@ function onWorkerMessage(m) {
     }
     case "rowResult": {
       flutter.rowInFlight = null;
+      markSolved(m.fiber, null); // the workers keep the row's solution
       flutter.map.rows.push(m.row);
       probe.map.rows = flutter.map.rows.length;
       probe.map.rowMs = m.ms;
@@ -213,7 +214,7 @@ function showSolution(solution, fiber, ms, presolved, sent) {
     probe.flutter.lastRoundTripMs = performance.now() - sent;
   });
   ui.flutterProgressText.textContent = ui.flutterProgressText.textContent.replace(/ · solv.*$/, "") +
-    (presolved ? ` · Λ_F = ${fiber}°: solved ahead` : ` · solve at Λ_F = ${fiber}°: ${ms.toFixed(0)} ms`);
+    (presolved ? ` · solved ahead at Λ_F = ${fiber}°` : ` · solve at Λ_F = ${fiber}°: ${ms.toFixed(0)} ms`); // " · solv…" is replaced next time
 }
 
 /** Solutions kept on the page for the slider's angles nearest its current one: a move there is
@@ -234,8 +235,9 @@ function markSolved(fiber, solution) {
 
 /** Send the next job: a waiting solve first, even while a map row runs (the workers take it between
  * the row's phases) and in place of a solve in flight (its result would be stale: the workers drop
- * it at their next phase, so the newest angle waits for one phase, not for a whole solve); else,
- * with nothing in flight, the next tailoring-map row. */
+ * it at their next turn, so the newest angle waits for one turn, not for a whole solve); else, with
+ * nothing in flight, idle work: the slider's angles within PRESOLVE_BEFORE_MAP degrees solved
+ * ahead, the next tailoring-map row, and once the map is done the other angles. */
 function pumpFlutter() {
   if (!flutter.ready) return;
   if (flutter.pending != null) {
@@ -252,35 +254,40 @@ function pumpFlutter() {
     return;
   }
   const map = flutter.map;
-  if (!flutter.inFlight && !flutter.rowInFlight && flutter.solution && flutter.info.rotating && state.info?.has_material && map.next < MAP_FIBERS.length) {
-    const fiber = MAP_FIBERS[map.next++];
-    const seq = ++flutter.seq;
-    flutter.rowInFlight = { kind: "row", seq, fiber, sent: performance.now() };
-    flutter.worker.postMessage({ type: "row", token: flutter.token, seq, fiber });
-    return;
-  }
-  const fiber = !flutter.inFlight && !flutter.rowInFlight && !flutter.presolveInFlight && flutter.solution && map.next >= MAP_FIBERS.length ? nextPresolve() : null;
-  if (fiber != null && !drawIdle()) {
+  if (flutter.inFlight || flutter.rowInFlight || flutter.presolveInFlight || !flutter.solution) return;
+  const mapLeft = flutter.info.rotating && state.info?.has_material && map.next < MAP_FIBERS.length;
+  // Idle work: the slider's nearest angles solved ahead, then the map's rows, then the other angles.
+  const ahead = nextPresolve(mapLeft ? PRESOLVE_BEFORE_MAP : Infinity);
+  if (ahead != null && !drawIdle()) {
     // Not while the page draws: the workers would take the cores from the drawing.
     if (!flutter.presolveWaiting) {
       flutter.presolveWaiting = true;
       drawsSettled().then(() => { flutter.presolveWaiting = false; pumpFlutter(); });
     }
-  } else if (fiber != null) {
+  } else if (ahead != null) {
     const seq = ++flutter.seq;
-    flutter.presolveInFlight = { kind: "presolve", seq, fiber };
-    flutter.worker.postMessage({ type: "presolve", token: flutter.token, seq, fiber });
+    flutter.presolveInFlight = { kind: "presolve", seq, fiber: ahead };
+    flutter.worker.postMessage({ type: "presolve", token: flutter.token, seq, fiber: ahead });
+  } else if (mapLeft) {
+    const fiber = MAP_FIBERS[map.next++];
+    const seq = ++flutter.seq;
+    flutter.rowInFlight = { kind: "row", seq, fiber, sent: performance.now() };
+    flutter.worker.postMessage({ type: "row", token: flutter.token, seq, fiber });
   }
 }
 
-/** The next fibre angle to solve ahead while the user is idle (after the map): the slider's
- * positions nearest its current one first, each at most once per case; null when none is left
- * (or the case has no fibre angle). A move to a solved angle is then drawn without a solve. */
-function nextPresolve() {
+/** The slider's angles within this many degrees of its current one are solved ahead before the
+ * tailoring map's rows (the others after them). */
+const PRESOLVE_BEFORE_MAP = 3;
+
+/** The next fibre angle to solve ahead while the user is idle, within `reach` degrees of the
+ * slider's: its positions nearest the current one first, each at most once per case; null when
+ * none is left (or the case has no fibre angle). A move to a solved angle is drawn without a solve. */
+function nextPresolve(reach) {
   if (!flutter.info.rotating || !state.info?.has_material) return null;
   const lo = Number(ui.fiber.min), hi = Number(ui.fiber.max), step = Number(ui.fiber.step) || 1;
   const at = Math.round(state.fiber / step) * step;
-  for (let d = 0; d <= hi - lo; d += step) {
+  for (let d = 0; d <= Math.min(hi - lo, reach); d += step) {
     for (const v of d === 0 ? [at] : [at + d, at - d]) {
       if (v >= lo && v <= hi && !flutter.presolved.has(v) && !flutter.presolveFailed.has(v)) return v;
     }
