@@ -314,6 +314,21 @@ pub fn run(args: &[String]) -> Result<String, Error> {
                 structure.push(t1);
                 pk.push(total - t1);
             }
+            // The curves of a solve (the page draws them first): structure and the grid roots of
+            // every phase, one phase after the other (a page worker solves its share so), then
+            // the crossings and bands.
+            let (mut curves, mut located) = (Vec::new(), Vec::new());
+            for i in 0..repeat {
+                let f = fiber + (repeat + i) as f64 * 1e-9;
+                let t = std::time::Instant::now();
+                let mut staged = session.staged(f)?;
+                for phase in 0..session.db.sigmas.len() {
+                    staged.solve_grid(&session, phase)?;
+                }
+                curves.push(ms(t));
+                while staged.locate_next(&session) {}
+                located.push(ms(t));
+            }
             // Slider moves: 2° steps from the start angle (new panels only where the modes move).
             let mut moves = Vec::new();
             for i in 1..=repeat {
@@ -367,6 +382,8 @@ pub fn run(args: &[String]) -> Result<String, Error> {
                 "structure_ms_median": median(&mut structure),
                 "pk_ms_median": median(&mut pk),
                 "probes_per_solve": probes,
+                "curves_one_core_ms_median": median(&mut curves),
+                "curves_and_bands_one_core_ms_median": median(&mut located),
                 "fibre_move_2deg_ms_median": median(&mut moves),
                 "fibre_move_20deg_back_ms": move_20_ms,
                 "tailoring_map_37_angles_ms": map_ms,
