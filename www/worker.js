@@ -197,8 +197,8 @@ async function solveInTurns(m, keep = false) {
 // any solve of the slider's supersedes it).
 let solveEpoch = 0;
 
-// A solution solved ahead at `m.fiber` while the user is idle (the page asks for the angles next to
-// the slider's once the map is done), after the panels wanted so far are solved.
+// A solution solved ahead at `m.fiber` while the user is idle (the page asks for the slider's
+// nearest angles when it has nothing else to send), after the panels wanted so far are solved.
 async function presolve(m) {
   if (!current(m, "presolve")) return;
   const epoch = solveEpoch;
