@@ -121,7 +121,10 @@ async function main() {
   ui.speed.addEventListener("input", onSpeedInput);
   ui.mapPlot.addEventListener("click", mapClick);
   for (const c of [ui.freqPlot, ui.dampPlot, ui.phasePlot, ui.allSigmaPlot]) c.addEventListener("click", (e) => flutterClick(c, e));
-  ui.allSigmaMode.addEventListener("change", () => scheduleDraw("flutter3", () => drawFlutterPlot(3)));
+  ui.allSigmaMode.addEventListener("change", () => {
+    ui.allSigmaMode.dataset.provisional = "0"; // the user's choice, kept over later solutions
+    scheduleDraw("flutter3", () => drawFlutterPlot(3));
+  });
   for (const r of document.querySelectorAll("input[name=x-axis]")) r.addEventListener("change", () => { flutter.autoAxis = false; redrawFlutter("x"); });
   for (const r of document.querySelectorAll("input[name=u-rotor], input[name=u-freq], input[name=u-damp]")) r.addEventListener("change", onUnitsChange);
   ui.animate.addEventListener("change", () => { setAnimation(ui.animate.checked); updateHash(); });

@@ -335,8 +335,23 @@ test("flutter: a move back, or to an angle solved ahead while idle, is drawn fro
   assert.equal(d.fiberDeg, to);
   assert.ok(d.lastFromPresolved, "an angle solved ahead was solved again");
   assert.match(await page.locator("#flutter-onset").textContent(), new RegExp(`Λ_F = ${to}°`));
-  assert.match(await page.locator("#flutter-progress-text").textContent(), new RegExp(`set up in [\\d.]+ s[^·]*· solved ahead at Λ_F = ${to}°$`));
+  assert.match(await page.locator("#flutter-progress-text").textContent(), new RegExp(`set up in [\\d.]+ s[^·]*· from memory: Λ_F = ${to}° \\(solved ahead or before\\)$`));
   assert.notEqual((await images(FLUTTER_PLOTS))["flutter-damping-plot"], img0["flutter-damping-plot"], "damping plot did not redraw");
+  // A move to an angle not solved yet and at once on to a kept one: the kept one is drawn, and the
+  // progress line does not keep saying that the first is being solved.
+  const e0 = await flutterProbe();
+  const fresh = [-89, -87, -83, -77, -71, -63].find((x) => !e0.presolved.includes(x));
+  const keptAngle = e0.kept.find((x) => x !== to);
+  if (fresh !== undefined && keptAngle !== undefined) {
+    await page.evaluate(([a, b]) => {
+      const s = document.getElementById("fiber");
+      for (const v of [a, b]) { s.value = String(v); s.dispatchEvent(new Event("input", { bubbles: true })); s.dispatchEvent(new Event("change", { bubbles: true })); }
+    }, [fresh, keptAngle]);
+    await page.waitForFunction((n) => window.__propflutter.flutter.solveCount > n, e0.solveCount, { timeout: 30_000 });
+    await page.waitForTimeout(1500);
+    assert.equal((await flutterProbe()).fiberDeg, keptAngle);
+    assert.match(await page.locator("#flutter-progress-text").textContent(), new RegExp(`· from memory: Λ_F = ${keptAngle}° \\(solved ahead or before\\)$`));
+  }
   console.log(`flutter timing: slider move to an angle solved ahead (${from}° → ${to}°) → plots drawn ${ms(d.lastRoundTripMs)}; ` +
     `move back (${back}° → ${from}°) ${ms(c.lastRoundTripMs)}; solved by the workers so far: ${d.presolved.length} angles, kept on the page ${d.kept.length}`);
 });
@@ -1106,6 +1121,8 @@ test("goland: fibre slider disabled with a note, plots redrawn", async () => {
   assert.ok(await page.locator("input[name=x-axis][value=rpm]").isDisabled());
   assert.ok(await page.locator("input[name=x-axis][value=speed]").isChecked());
   assert.match(await page.locator("#flutter-onset").textContent(), /^(Flutter onset at Λ_F = 0°: M \d\.\d{3} · V \d+\.\d m\/s · \d+\.\d Hz · mode \d|No flutter in the range)/);
+  // The all-σ view opens on the onset's mode (mode 2 here), though the curves came first.
+  if (f.onset) assert.equal(await page.locator("#allsigma-mode").inputValue(), String(f.onset.mode), "the all-σ view is not on the onset's mode");
   console.log(`goland flutter: table ${ms(f.tableMs)}, solve ${ms(f.lastSolveMs)}; ${await page.locator("#flutter-onset").textContent()}`);
   await page.screenshot({ path: path.join(here, "page-goland.png") });
 });

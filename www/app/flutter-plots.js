@@ -15,7 +15,10 @@ export const allSigmaMode = () => Math.max(1, Number(ui.allSigmaMode.value) || 1
 /** A new solution or operating point: the all-σ view's mode list, each mode named as the plots
  * name it at the marked operating point (the core's `flutter_mode_names`), keeping the chosen mode. */
 export function setAllSigmaModes(sol) {
-  const keep = ui.allSigmaMode.value || String(sol.onset?.mode ?? 1);
+  // A mode chosen while the onset was being located (the curves first) was not the onset's.
+  const provisional = ui.allSigmaMode.dataset.provisional === "1";
+  const keep = (!provisional && ui.allSigmaMode.value) || String(sol.onset?.mode ?? 1);
+  ui.allSigmaMode.dataset.provisional = sol.onset_pending && (provisional || !ui.allSigmaMode.value) ? "1" : "0";
   let names = sol.labels;
   try { names = pf.flutter_mode_names(sol, Number(ui.speed.value)); } catch (e) { flutterError(`Naming the modes failed: ${message(e)}`); }
   ui.allSigmaMode.replaceChildren(...names.map((l, i) => new Option(`mode ${i + 1} (${l})`, String(i + 1))));

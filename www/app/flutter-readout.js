@@ -15,10 +15,13 @@ export function showOnset() {
   const sol = flutter.solution, o = sol.onset;
   const line = flutter.info.line, first = line[0], last = line[line.length - 1];
   if (sol.onset_pending) {
+    // Keep the read-out's height meanwhile, so that the plots below do not jump up and back.
+    ui.flutterOnset.style.minHeight = `${ui.flutterOnset.offsetHeight}px`;
     ui.flutterOnset.textContent = `Flutter onset at Λ_F = ${sol.fiber_deg}°: locating the crossings between the ${line.length} operating points… (the curves are drawn).`;
     ui.flutterOnset.className = "onset na";
     return;
   }
+  ui.flutterOnset.style.minHeight = "";
   if (!o) {
     const range = flutter.info.rotating
       ? `M ${first.mach.toFixed(2)} … ${last.mach.toFixed(2)}, ${fmtRotor(first.rpm).replace(/ (rpm|rad\/s)$/, "")} … ${fmtRotor(last.rpm)}`

@@ -101,7 +101,7 @@ function onWorkerMessage(m) {
       probe.flutter.tableMs = m.tableMs;
       probe.flutter.ready = true;
       ui.flutterProgress.value = 1;
-      ui.flutterProgressText.textContent = `${flutter.info.line.length} operating points × ${m.sigmas.length} phases set up in ${(m.tableMs / 1000).toFixed(2)} s${m.reused ? " (aerodynamics kept from the previous case)" : ""}.`;
+      ui.flutterProgressText.textContent = `${flutter.info.line.length} operating points × ${m.sigmas.length} phase${m.sigmas.length === 1 ? "" : "s"} set up in ${(m.tableMs / 1000).toFixed(2)} s${m.reused ? " (aerodynamics kept from the previous case)" : ""}.`;
       ui.phase.disabled = flutter.info.blades <= 1;
       ui.speed.disabled = false;
       setPhaseLabel();
@@ -140,6 +140,10 @@ function onWorkerMessage(m) {
       flutter.inFlight = null;
       markSolved(m.fiber, m.solution);
       if (!sent.shown) showSolution(m.solution, m.fiber, m.ms, m.presolved, sent.sent);
+      if (flutter.map.next === 0 && flutter.info.rotating && state.info?.has_material) {
+        ui.mapProgressText.textContent = "Tailoring map: starts once the workers have solved the coefficient panels the first solve wanted " +
+          "(10–20 s here; the slider's moves then interpolate) and the angles next to the slider's…";
+      }
       pumpFlutter();
       break;
     }
@@ -213,8 +217,12 @@ function showSolution(solution, fiber, ms, presolved, sent) {
     probe.flutter.solveCount += 1;
     probe.flutter.lastRoundTripMs = performance.now() - sent;
   });
-  ui.flutterProgressText.textContent = ui.flutterProgressText.textContent.replace(/ · solv.*$/, "") +
-    (presolved ? ` · solved ahead at Λ_F = ${fiber}°` : ` · solve at Λ_F = ${fiber}°: ${ms.toFixed(0)} ms`); // " · solv…" is replaced next time
+  setSolveNote(presolved ? `from memory: Λ_F = ${fiber}° (solved ahead or before)` : `solve at Λ_F = ${fiber}°: ${ms.toFixed(0)} ms`);
+}
+
+/** The progress line's note on the last solve, after the set-up text (it replaces the one before). */
+function setSolveNote(text) {
+  ui.flutterProgressText.textContent = ui.flutterProgressText.textContent.replace(/ · (solv|from memory).*$/, "") + ` · ${text}`;
 }
 
 /** Solutions kept on the page for the slider's angles nearest its current one: a move there is
@@ -250,7 +258,7 @@ function pumpFlutter() {
     flutter.presolveInFlight = null; // the workers drop it for this solve
     flutter.requested = fiber;
     flutter.worker.postMessage({ type: "solve", token: flutter.token, seq, fiber });
-    ui.flutterProgressText.textContent = ui.flutterProgressText.textContent.replace(/ · solv.*$/, "") + ` · solving at Λ_F = ${fiber}°…`;
+    if (!flutter.inFlight.shown) setSolveNote(`solving at Λ_F = ${fiber}°…`); // a shown angle keeps its note
     return;
   }
   const map = flutter.map;

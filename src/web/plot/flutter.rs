@@ -177,12 +177,14 @@ pub fn damping_all_phases<DB: DrawingBackend>(sheet: &Sheet<DB>, sol: &Solution,
     let ends = root_curves(&mut chart, &curves, &labels, width, 2.2, s)?;
     placed.end_labels(sheet, ends, 11.0, Rect::of_plot(&chart))?;
     take_roots(&mut placed, &chart, &curves, 2.2, s);
-    // The onset of this mode over all σ: the first zero crossing of its curves.
-    let onset = sol.phases.iter().filter_map(|ph| ph.onset.filter(|o| o.mode == r + 1)).min_by(|a, b| a.speed_m_s.total_cmp(&b.speed_m_s));
-    if let Some(o) = onset {
+    // The onset of this mode over all σ: the lowest-Mach start of its unstable bands (a phase's
+    // own onset may be another mode's, which starts lower).
+    let onset = sol.bands.iter().filter(|b| b.mode == r + 1).min_by(|a, b| a.from.mach.total_cmp(&b.from.mach));
+    if let Some(b) = onset {
+        let o = &b.from;
         let xv = x_of(x, o.speed_m_s, o.mach, o.rpm, u);
         chart.draw_series([Circle::new((xv, 0.0), px(6.0, s), MARKER.filled())]).map_err(de)?;
-        let text = format!("onset σ {:.0}°, M {:.3}", o.sigma_deg, o.mach);
+        let text = format!("onset σ {:.0}°, M {:.3}", b.sigma_deg, o.mach);
         sheet.note(&text);
         onset_label(sheet, &chart, &mut placed, (xv, 0.0), &text, xv > x0 + 0.55 * (x1 - x0))?;
     }

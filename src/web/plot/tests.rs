@@ -85,3 +85,23 @@ fn a_note_goes_to_the_first_free_place_and_end_labels_stay_apart_below_the_butto
     sheet.finish().unwrap();
     assert!(out.contains("0F") && out.contains("2F"));
 }
+
+/// The all-σ view marks the mode's own onset, the lowest start of its bands, even where each
+/// phase's onset is another mode's (it starts lower: mode 2 at σ 90°, M 0.6, in `solution`).
+#[test]
+fn the_all_phase_figure_marks_the_mode_s_own_onset() {
+    use crate::flutter::{Band, BandEdge};
+    let mut sol = solution();
+    let edge = |mach: f64, at_line_end: bool| BandEdge { mach, speed_m_s: 340.0 * mach, rpm: 6000.0 + 5000.0 * (mach - 0.5), frequency_hz: 80.0, at_line_end };
+    sol.bands = vec![
+        Band { mode: 2, label: "1T".into(), sigma_deg: 90.0, from: edge(0.6, false), to: edge(0.7, true) },
+        Band { mode: 1, label: "1F".into(), sigma_deg: 180.0, from: edge(0.65, false), to: edge(0.7, true) },
+        Band { mode: 1, label: "1F".into(), sigma_deg: 270.0, from: edge(0.68, false), to: edge(0.7, true) },
+    ];
+    let sol = std::rc::Rc::new(sol);
+    let svg = |mode| Figure::DampingAllPhases { solution: sol.clone(), mode, x: XAxis::Mach, speed_index: 1, units: Units::default() }.svg(640, 360, 1.0).unwrap();
+    let first = svg(0);
+    assert!(first.contains("onset σ 180°, M 0.650"), "mode 1's own onset is not marked");
+    assert!(svg(1).contains("onset σ 90°, M 0.600"));
+    assert!(!first.contains("M 0.600"), "mode 2's onset marked on mode 1");
+}
