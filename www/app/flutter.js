@@ -275,7 +275,8 @@ function pumpFlutter() {
   } else if (ahead != null) {
     const seq = ++flutter.seq;
     flutter.presolveInFlight = { kind: "presolve", seq, fiber: ahead };
-    flutter.worker.postMessage({ type: "presolve", token: flutter.token, seq, fiber: ahead });
+    const beforeFill = Math.abs(ahead - state.fiber) <= PRESOLVE_BEFORE_FILL;
+    flutter.worker.postMessage({ type: "presolve", token: flutter.token, seq, fiber: ahead, beforeFill });
   } else if (mapLeft) {
     const fiber = MAP_FIBERS[map.next++];
     const seq = ++flutter.seq;
@@ -285,8 +286,9 @@ function pumpFlutter() {
 }
 
 /** The slider's angles within this many degrees of its current one are solved ahead before the
- * tailoring map's rows (the others after them). */
-const PRESOLVE_BEFORE_MAP = 3;
+ * tailoring map's rows (the others after them), and those within PRESOLVE_BEFORE_FILL even before
+ * the panels the last solve wanted (the first thing a user does is nudge the slider). */
+const PRESOLVE_BEFORE_MAP = 3, PRESOLVE_BEFORE_FILL = 1;
 
 /** The next fibre angle to solve ahead while the user is idle, within `reach` degrees of the
  * slider's: its positions nearest the current one first, each at most once per case; null when
