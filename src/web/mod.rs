@@ -325,9 +325,9 @@ pub fn draw_message(canvas_id: &str, title: &str, message: &str) -> Result<(), J
 // ---- flutter (run in the page's Web Worker, www/worker.js) ---------------------------------------
 
 /// The flutter problem of one case, held by a worker: set up in the constructor (the operating
-/// line and its strips), then `solve_phase(fiber_deg, phase)` per interblade phase and
-/// `take_solution()` give the p-k solution along the line for those phases, and `fill_panels`
-/// uses idle time.
+/// line and its strips), then a solve in stages for its interblade phases (`solve_grid_phase`,
+/// `take_curves`, `locate_next`, `take_solution`), solutions kept for later moves of the slider
+/// (`keep_solution`, `keep_row`, `presolved_solution`), and idle work (`fill_panels`).
 #[wasm_bindgen(js_name = FlutterSession)]
 pub struct WebFlutterSession {
     session: crate::flutter::FlutterSession,
@@ -430,7 +430,8 @@ impl WebFlutterSession {
         Ok(())
     }
 
-    /// The solution kept by `keep_solution` at fibre sweep `fiber_deg` [deg], or `null`.
+    /// The solution kept at fibre sweep `fiber_deg` [deg] (by `take_solution`, `keep_solution` or
+    /// `keep_row`), or `null`.
     pub fn presolved_solution(&self, fiber_deg: f64) -> Result<JsValue, JsError> {
         match self.presolved.borrow().iter().find(|(f, _)| f.to_bits() == fiber_deg.to_bits()) {
             Some((_, sol)) => to_js(sol),
