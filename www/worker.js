@@ -13,10 +13,8 @@
 //                                                    one phase at a time, the curves first: a newer
 //                                                    solve or case supersedes it between two phases
 //                                                    (no further reply)
-//               {type: "presolve", token, seq, fiber, beforeFill?, phases?}  solve at `fiber` [deg] ahead,
-//                                                    for a later move there (idle work; any solve
-//                                                    supersedes it; after the panel filling unless
-//                                                    `beforeFill`)
+//               {type: "presolve", token, seq, fiber, phases?}  solve at `fiber` [deg] ahead, for a later
+//                                                    move there (idle work; any solve supersedes it)
 //               {type: "row", token, seq, fiber, phases?}    one row of the tailoring map at `fiber` [deg],
 //                                                    one phase at a time (other messages run between)
 //               {type: "call", id, fn: "memory_bytes"} the byte size of this worker's wasm memory
@@ -200,14 +198,12 @@ async function solveInTurns(m, keep = false) {
 let solveEpoch = 0;
 
 // A solution solved ahead at `m.fiber` while the user is idle (the page asks for the slider's
-// nearest angles when it has nothing else to send), after the panels wanted so far are solved
-// (except `beforeFill`: the slider's next positions, wanted sooner than the panels).
+// nearest angles when it has nothing else to send), after the panels wanted so far are solved.
 async function presolve(m) {
   if (!current(m, "presolve")) return;
   const epoch = solveEpoch;
   await yieldToMessages();
-  // `beforeFill` (the slider's next positions): only a solve goes first; the filling pauses for it.
-  while ((filling && !m.beforeFill) || solving) await (solving ? solving.done : fillEnded);
+  while (filling || solving) await (solving ? solving.done : fillEnded);
   if (epoch !== solveEpoch || m.token !== token) return; // the slider moved meanwhile: the page asks again
   await solveInTurns(m, true);
 }

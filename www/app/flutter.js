@@ -275,8 +275,7 @@ function pumpFlutter() {
   } else if (ahead != null) {
     const seq = ++flutter.seq;
     flutter.presolveInFlight = { kind: "presolve", seq, fiber: ahead };
-    const beforeFill = Math.abs(ahead - state.fiber) <= PRESOLVE_BEFORE_FILL;
-    flutter.worker.postMessage({ type: "presolve", token: flutter.token, seq, fiber: ahead, beforeFill });
+    flutter.worker.postMessage({ type: "presolve", token: flutter.token, seq, fiber: ahead });
   } else if (mapLeft) {
     const fiber = MAP_FIBERS[map.next++];
     const seq = ++flutter.seq;
@@ -286,9 +285,8 @@ function pumpFlutter() {
 }
 
 /** The slider's angles within this many degrees of its current one are solved ahead before the
- * tailoring map's rows (the others after them), and those within PRESOLVE_BEFORE_FILL even before
- * the panels the last solve wanted (the first thing a user does is nudge the slider). */
-const PRESOLVE_BEFORE_MAP = 3, PRESOLVE_BEFORE_FILL = 1;
+ * tailoring map's rows (the others after them). */
+const PRESOLVE_BEFORE_MAP = 3;
 
 /** The next fibre angle to solve ahead while the user is idle, within `reach` degrees of the
  * slider's: its positions nearest the current one first, each at most once per case; null when
