@@ -4,14 +4,14 @@
 
 use super::aero_table::{AeroDatabase, AeroEvaluation};
 use super::modal::ModalLine;
-use super::onset::{LineSample, PhaseLine};
+use super::onset::{LineSample, PhaseLine, RecordedAero};
 use super::parallel::parallel_map;
 use super::pk::{self, pk_root_seeded, PkSettings};
 use super::solution::{self, phase_onset, Band, FlutterSolution, PhaseSolution, Root, SolveStats, SpeedRoots};
 use crate::error::{Error, Result};
 use crate::problem::Problem;
 use crate::structure::tracking::labels_nearest;
-use nalgebra::{DMatrix, DVector};
+use nalgebra::DVector;
 use num_complex::Complex64;
 
 /// p-k over all speeds and the phases `sigma_indices` of the database ([`AeroEvaluation::Cached`]).
@@ -101,20 +101,8 @@ pub fn phase_grid(line: &ModalLine, db: &AeroDatabase, si: usize, evaluation: Ae
     let mut prev_omega: Vec<Option<[f64; 2]>> = vec![None; m];
     let mut prev_slope: Vec<Option<f64>> = vec![None; m];
     for (i, (mp, pa)) in line.points.iter().zip(&db.points).enumerate() {
-        let failure = std::cell::RefCell::new(None);
-        // the last evaluation's section matrices, kept with the root (`LineSample::sections`)
-        let sections = std::cell::RefCell::new(Vec::new());
-        let aero = |w: f64| match pa.section_matrices(db, si, w, evaluation) {
-            Ok(q) => {
-                let a = mp.rows.modal_matrix(&q);
-                sections.replace(q);
-                a
-            }
-            Err(e) => {
-                failure.replace(Some(e));
-                DMatrix::zeros(m, m)
-            }
-        };
+        let recorded = RecordedAero::default();
+        let aero = |w: f64| recorded.modal(pa.section_matrices(db, si, w, evaluation), &mp.rows, m);
         let mut roots = Vec::with_capacity(m);
         let strips: std::sync::Arc<[crate::coupling::strip::Strip]> = pa.strips.clone().into();
         for r in 0..m {
@@ -137,7 +125,7 @@ pub fn phase_grid(line: &ModalLine, db: &AeroDatabase, si: usize, evaluation: Ae
                 ));
                 pk::PkRoot { p: Complex64::new(0.0, start), vector: refs[r].clone(), converged: false, iterations: 0, slope: None }
             });
-            if let Some(e) = failure.take() {
+            if let Some(e) = recorded.failure.take() {
                 warnings.push(format!("mode {} at σ = {sigma_deg:.1}°, {:.1} m/s: aerodynamics failed: {e}", r + 1, pa.point.speed_m_s));
                 root.converged = false;
             } else if !root.converged {
@@ -156,7 +144,7 @@ pub fn phase_grid(line: &ModalLine, db: &AeroDatabase, si: usize, evaluation: Ae
                 _ => None,
             };
             prev_slope[r] = if root.converged { root.slope } else { None };
-            let last_sections: std::sync::Arc<[_]> = sections.take().into();
+            let last_sections: std::sync::Arc<[_]> = recorded.sections.take().into();
             grid[r].push(root.converged.then(|| LineSample { point: pa.point, p: root.p, vector: root.vector.clone(), slope: root.slope, strips: strips.clone(), rows: mp.rows.clone(), sections: last_sections }));
             roots.push(Root {
                 mode: r + 1,

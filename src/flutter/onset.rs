@@ -20,7 +20,7 @@ use crate::aero::cascade::waves::wrap_pi;
 use crate::coupling::strip::{ModalStripRows, Strip};
 use crate::problem::Problem;
 use crate::units::{growth, is_unstable};
-use nalgebra::{DVector, SMatrix};
+use nalgebra::{DMatrix, DVector, SMatrix};
 use num_complex::Complex64;
 use std::f64::consts::PI;
 
@@ -63,6 +63,31 @@ impl LineSample {
         let a = self.rows.modal_matrix(&q);
         let v = &self.vector;
         v.dotc(&(a * v)).norm() / (2.0 * self.p.im.abs().max(1e-9) * v.norm_squared().max(1e-300))
+    }
+}
+
+/// The modal aerodynamic matrix a p-k loop asks for at one point, from node section matrices `q`
+/// (`ModalStripRows::modal_matrix`), keeping the last evaluation's section matrices (for
+/// [`LineSample::sections`]) and the last failure (an m×m zero matrix then; the caller reports it).
+#[derive(Default)]
+pub(crate) struct RecordedAero {
+    pub sections: std::cell::RefCell<Vec<SMatrix<Complex64, 2, 2>>>,
+    pub failure: std::cell::RefCell<Option<crate::error::Error>>,
+}
+
+impl RecordedAero {
+    pub fn modal(&self, q: crate::error::Result<Vec<SMatrix<Complex64, 2, 2>>>, rows: &ModalStripRows, m: usize) -> DMatrix<Complex64> {
+        match q {
+            Ok(q) => {
+                let a = rows.modal_matrix(&q);
+                self.sections.replace(q);
+                a
+            }
+            Err(e) => {
+                self.failure.replace(Some(e));
+                DMatrix::zeros(m, m)
+            }
+        }
     }
 }
 
@@ -117,26 +142,15 @@ impl PhaseLine<'_> {
         let point = point_at_mach(self.problem, mach);
         let pa = point_aero(self.problem, &self.db.layout, point, self.db.settings, &[]).map_err(|e| e.to_string())?;
         let mp = modal_point_near(self.problem, &self.line.model, &pa, &self.line.points[base]).map_err(|e| e.to_string())?;
-        let failure = std::cell::RefCell::new(None);
-        let sections = std::cell::RefCell::new(Vec::new());
-        let aero = |w: f64| match pa.exact_section_matrices(self.sigma(), w, &self.db.settings) {
-            Ok(q) => {
-                let a = mp.rows.modal_matrix(&q);
-                sections.replace(q);
-                a
-            }
-            Err(e) => {
-                failure.replace(Some(e.to_string()));
-                nalgebra::DMatrix::zeros(mp.omega.len(), mp.omega.len())
-            }
-        };
+        let recorded = RecordedAero::default();
+        let aero = |w: f64| recorded.modal(pa.exact_section_matrices(self.sigma(), w, &self.db.settings), &mp.rows, mp.omega.len());
         let root: Option<PkRoot> = pk_root_seeded(&mp.stiffness, &mp.damping, &aero, omega0, near.slope, &near.vector, &PkSettings::default());
-        if let Some(e) = failure.take() {
-            return Err(e);
+        if let Some(e) = recorded.failure.take() {
+            return Err(e.to_string());
         }
         match root {
             Some(rt) if rt.converged => {
-                Ok(LineSample { point, p: rt.p, vector: rt.vector, slope: rt.slope, strips: pa.strips.into(), rows: mp.rows, sections: sections.take().into() })
+                Ok(LineSample { point, p: rt.p, vector: rt.vector, slope: rt.slope, strips: pa.strips.into(), rows: mp.rows, sections: recorded.sections.take().into() })
             }
             _ => Err(format!("p-k root of mode {} did not converge at flight Mach {mach:.4}", r + 1)),
         }
