@@ -146,8 +146,8 @@ self.onmessage = async (e) => {
 // posted as "solution". Before each phase or mode it takes the messages that came meanwhile: a newer solve
 // (the slider moved on) or a new case supersedes this one, which then ends without a reply. A burst
 // of slider messages is thus solved once, for the newest angle. An angle solved ahead (`presolve`)
-// is answered at once. With `keep` (a presolve) nothing is posted but "presolved": the solution is
-// kept for a later move to its angle.
+// is answered at once. With `keep` (a presolve) no curves are posted and the solution comes as
+// "presolved": the page keeps it for a later move to its angle.
 async function solveInTurns(m, keep = false) {
   if (!current(m, keep ? "presolve" : "solve")) return;
   solving?.finish();
@@ -174,14 +174,8 @@ async function solveInTurns(m, keep = false) {
       await yieldToMessages();
       if (superseded()) return;
     } while (session.locate_next());
-    if (keep) {
-      session.keep_solution();
-      const solution = session.presolved_solution(m.fiber);
-      self.postMessage({ type: "presolved", token: m.token, seq: m.seq, fiber: m.fiber, solution, ms: performance.now() - t0 });
-      return;
-    }
-    const solution = session.take_solution();
-    self.postMessage({ type: "solution", token: m.token, seq: m.seq, fiber: m.fiber, solution, ms: performance.now() - t0 });
+    const solution = session.take_solution(); // the core keeps it too, for a later move here
+    self.postMessage({ type: keep ? "presolved" : "solution", token: m.token, seq: m.seq, fiber: m.fiber, solution, ms: performance.now() - t0 });
   } catch (e) {
     if (solving === me) self.postMessage({ type: "error", token: m.token, seq: m.seq, stage: keep ? "presolve" : "solve", message: text(e) });
   } finally {

@@ -327,14 +327,14 @@ pub fn draw_message(canvas_id: &str, title: &str, message: &str) -> Result<(), J
 /// The flutter problem of one case, held by a worker: set up in the constructor (the operating
 /// line and its strips), then a solve in stages for its interblade phases (`solve_grid_phase`,
 /// `take_curves`, `locate_next`, `take_solution`), solutions kept for later moves of the slider
-/// (`keep_solution`, `keep_row`, `presolved_solution`), and idle work (`fill_panels`).
+/// (`take_solution` and `keep_row` keep them, `presolved_solution`), and idle work (`fill_panels`).
 #[wasm_bindgen(js_name = FlutterSession)]
 pub struct WebFlutterSession {
     session: crate::flutter::FlutterSession,
-    /// The solve in stages of the worker (`solve_grid_phase`), ended by `take_solution` or `keep_solution`.
+    /// The solve in stages of the worker (`solve_grid_phase`), ended by `take_solution`.
     staged: std::cell::RefCell<Option<crate::flutter::StagedSolve>>,
     /// Solutions solved ahead, while the user is idle, at fibre angles the slider may move to
-    /// (`keep_solution`), by angle [deg]: the newest [`PRESOLVED_MAX`].
+    /// (`take_solution`, `keep_row`), by angle [deg]: the newest [`PRESOLVED_MAX`].
     presolved: std::cell::RefCell<Vec<(f64, Solution)>>,
     /// The phases of the map row in progress (`tailoring_row_phases`), kept by `keep_row`.
     row_parts: std::cell::RefCell<Vec<Solution>>,
@@ -422,16 +422,8 @@ impl WebFlutterSession {
         self.staged.borrow_mut().take();
     }
 
-    /// End the solve in stages as `take_solution` does, but keep its solution for a later move of
-    /// the slider to its fibre angle (`presolved_solution`) instead of returning it.
-    pub fn keep_solution(&self) -> Result<(), JsError> {
-        let (fiber, sol) = self.end_solve()?;
-        self.keep(fiber, sol);
-        Ok(())
-    }
-
-    /// The solution kept at fibre sweep `fiber_deg` [deg] (by `take_solution`, `keep_solution` or
-    /// `keep_row`), or `null`.
+    /// The solution kept at fibre sweep `fiber_deg` [deg] (by `take_solution` or `keep_row`), or
+    /// `null`.
     pub fn presolved_solution(&self, fiber_deg: f64) -> Result<JsValue, JsError> {
         match self.presolved.borrow().iter().find(|(f, _)| f.to_bits() == fiber_deg.to_bits()) {
             Some((_, sol)) => to_js(sol),

@@ -112,13 +112,7 @@ function onWorkerMessage(m) {
       // The solve's grid roots: drawn now, the onset and bands follow in its "solution".
       if (m.seq !== flutter.inFlight?.seq || flutter.inFlight.shown) break; // superseded, or already drawn whole
       const sent = flutter.inFlight;
-      flutter.solution = m.solution;
-      flutter.message = null;
-      setAllSigmaModes(m.solution);
-      ui.flutterError.hidden = true;
-      showOnset();
-      showWarnings();
-      showValidity();
+      present(m.solution);
       scheduleFlutterDraw(() => {
         probe.flutter.curvesCount += 1;
         probe.flutter.lastCurvesRoundTripMs = performance.now() - sent.sent;
@@ -198,20 +192,26 @@ function onWorkerMessage(m) {
   }
 }
 
+/** Make `solution` (whole, or a solve's curves) the one shown: the mode list and the read-outs
+ * (the caller schedules the drawing). */
+function present(solution) {
+  flutter.solution = solution;
+  flutter.message = null;
+  setAllSigmaModes(solution);
+  ui.flutterError.hidden = true;
+  showOnset();
+  showWarnings();
+  showValidity();
+}
+
 /** Show the solution at `fiber` (solved in `ms`; `presolved`: solved ahead) and draw it; the round
  * trip counts from `sent`. */
 function showSolution(solution, fiber, ms, presolved, sent) {
   probe.flutter.lastSolveMs = ms;
   probe.flutter.lastFromPresolved = !!presolved;
-  flutter.solution = solution;
-  flutter.message = null;
-  setAllSigmaModes(solution);
   probe.flutter.onset = solution.onset;
   probe.flutter.warnings = solution.warnings.length;
-  ui.flutterError.hidden = true;
-  showOnset();
-  showWarnings();
-  showValidity();
+  present(solution);
   scheduleFlutterDraw(() => {
     probe.flutter.fiberDeg = fiber;
     probe.flutter.solveCount += 1;

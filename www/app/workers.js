@@ -90,7 +90,9 @@ export function flutterPool(n, onWorkerMessage, onFailure) {
   });
   const jobs = new Map(); // key → {parts, waiting, ms}
   let phases = null;      // phase indices per worker (set when the workers are ready)
-  const key = (m) => `${m.type === "ready" ? "load" : m.type === "rowResult" ? "row" : m.type === "solution" ? "solve" : m.type === "presolved" ? "presolve" : m.type}:${m.token}:${m.seq ?? ""}`;
+  // The job a reply belongs to, by its type (a solve's "curves" are a job of their own).
+  const JOB = { ready: "load", rowResult: "row", solution: "solve", presolved: "presolve" };
+  const key = (m) => `${JOB[m.type] ?? m.type}:${m.token}:${m.seq ?? ""}`;
   function collect(m) {
     if (m.type === "progress") { onWorkerMessage(m); return; }
     if (m.type === "error") {
