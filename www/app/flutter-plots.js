@@ -49,28 +49,29 @@ export function drawFlutterPlot(k) {
   }
 }
 
+let waitingDraws = []; // the requests since the last drawing ({then, curves})
+
 /** Draw the flutter plots from the last solution, in one task; `then` after the last. The
  * curves of a solve whose onset is still located (`curves`) are not counted as a drawing of a
- * solution (`drawCount`, `firstDrawAt`): the probe keeps their meaning. */
+ * solution (`drawCount`, `firstDrawAt`): the probe keeps their meaning. A newer request replaces
+ * the queued drawing but not the older request's `then`: every one runs after the drawing. */
 export function scheduleFlutterDraw(then, { curves = false } = {}) {
-  let t = 0;
-  const one = (k) => () => {
-    const t0 = performance.now();
-    drawFlutterPlot(k);
-    t += performance.now() - t0;
-    if (k === 3) {
-      if (!curves) {
-        probe.flutter.drawCount += 1;
-        probe.flutter.lastDrawMs = t;
-        if (flutter.solution && !flutter.solution.onset_pending) probe.flutter.firstDrawAt ??= performance.now();
-      }
-      then?.(t);
-    }
-  };
+  waitingDraws.push({ then, curves });
   // One task for the four (1–12 ms in all): between separate tasks the page renders a frame each time.
-  scheduleDraw("flutter", () => { for (let k = 0; k < 4; k++) one(k)(); }, true);
+  scheduleDraw("flutter", () => {
+    const t0 = performance.now();
+    for (let k = 0; k < 4; k++) drawFlutterPlot(k);
+    const t = performance.now() - t0;
+    const done = waitingDraws;
+    waitingDraws = [];
+    if (done.some((w) => !w.curves)) {
+      probe.flutter.drawCount += 1;
+      probe.flutter.lastDrawMs = t;
+      if (flutter.solution && !flutter.solution.onset_pending) probe.flutter.firstDrawAt ??= performance.now();
+    }
+    for (const w of done) w.then?.(t);
+  }, true);
 }
-
 /** Phase slider, speed slider, abscissa: redraw from the last solution (no recompute). */
 export function redrawFlutter(what) {
   scheduleFlutterDraw((t) => {
