@@ -1350,25 +1350,28 @@ test("design what-if form: units and ranges, the core applies the edit, the JSON
   await page.locator("#d-mach-max").fill(String(orig.operating.mach_max));
   await page.selectOption("#d-material", "glass_epoxy");
   const m0 = (await probe()).flutter;
-  const material0 = Date.now();
+  // From the click to the solution drawn, on the page's clock (the page computes its other panels
+  // after the flutter solution, so the load settles later).
+  const pageNow = () => page.evaluate(() => performance.now());
+  const material0 = await pageNow();
   await page.locator("#d-apply").click();
   await settled("custom");
   await page.waitForFunction(([n, d]) => window.__propflutter.flutter.solveCount > n && window.__propflutter.flutter.drawCount > d, [m0.solveCount, m0.drawCount], { timeout: 120_000 });
   const keptText = await page.locator("#flutter-progress-text").textContent();
   assert.match(keptText, /aerodynamics kept from the previous case/);
-  console.log(`flutter timing: material-only edit (glass/epoxy) → first flutter plot ${Date.now() - material0} ms; ${keptText}`);
+  console.log(`flutter timing: material-only edit (glass/epoxy) → first flutter plot ${((await probe()).flutter.solveDrawnAt - material0).toFixed(0)} ms; ${keptText}`);
   // A valid what-if: glass/epoxy, chord × 1.1, three fewer blades … written into the case.
   await page.selectOption("#d-material", "glass_epoxy");
   assert.match(await page.locator("#d-material-source").textContent(), /Tsai & Hahn/);
   await page.locator("#d-chord").fill("1.1");
   await page.locator("#d-blades").fill(String(orig.blade.blades - 2));
   const { solveCount: solves0, drawCount: draws0 } = (await probe()).flutter;
-  const edited0 = Date.now();
+  const edited0 = await pageNow();
   await page.locator("#d-apply").click();
   await settled("custom");
   // Issue 9's figure "an edited case → first flutter plot" (a new geometry: strips and the solve anew; reported, not asserted).
   await page.waitForFunction(([n, d]) => window.__propflutter.flutter.solveCount > n && window.__propflutter.flutter.drawCount > d, [solves0, draws0], { timeout: 120_000 });
-  console.log(`flutter timing: edited case (chord × 1.1, glass/epoxy, B − 2) → first flutter plot ${Date.now() - edited0} ms`);
+  console.log(`flutter timing: edited case (chord × 1.1, glass/epoxy, B − 2) → first flutter plot ${((await probe()).flutter.solveDrawnAt - edited0).toFixed(0)} ms`);
   assert.ok(await page.locator("#design-error").isHidden());
   let c = JSON.parse(await page.locator("#case-json").inputValue());
   assert.ok(Math.abs(c.blade.stations[0].chord - 1.1 * orig.blade.stations[0].chord) < 1e-9);

@@ -12,7 +12,7 @@ import { encodeCase, showLinkNote, updateHash } from "./url-state.js";
 import { setModelPanel } from "./model-panel.js";
 import { setDesignForm } from "./design-form.js";
 import { showRpmBox, updateCaptions } from "./units.js";
-import { flutterLoad } from "./flutter.js";
+import { firstFlutterResult, flutterLoad } from "./flutter.js";
 import { computeShapes } from "./shapes.js";
 import { computeTeaching, teachingCase } from "./teaching.js";
 
@@ -83,11 +83,14 @@ export async function loadCase(base) {
   state.campbellRpmMax = niceCeil(info.rpm_max * 1.05);
 
   callHere("case_json", [source]).then((j) => { if (token === loadToken) ui.caseJson.value = j.error ? source : j.result; });
-  flutterLoad(source, info);     // the flutter workers set up the line meanwhile
+  flutterLoad(source, info);     // the flutter workers set up the line and solve meanwhile
+  ui.status.textContent = `Case ${caseLabel()} · computing…`;
+  // The flutter plots at the top first: the other panels are computed once its first solution is shown.
+  await firstFlutterResult();
+  if (token !== loadToken) return false;
   const strips = info.rotating && info.aerodynamics ? await call("section_radii", [source]) : null;
   if (token !== loadToken) return false;
   teachingCase(info, strips?.result);
-  ui.status.textContent = `Case ${caseLabel()} · computing…`;
   busy("load", "natural frequencies…");
   const [okSweep, okCampbell] = await Promise.all([computeSweep(), computeCampbell()]);
   busy("load", null);

@@ -12,7 +12,16 @@ import { showOnset, showValidity, showWarnings } from "./flutter-readout.js";
 import { drawMap } from "./tailoring-map.js";
 
 export function startFlutterWorker() {
-  flutter.worker = flutterPool(FLUTTER_WORKERS, onWorkerMessage, flutterError);
+  flutter.worker = flutterPool(FLUTTER_WORKERS, onWorkerMessage, (text) => { flutterError(text); firstResult.resolve(); });
+}
+
+// The case's first flutter result on screen: its first solution, a failure, or no aerodynamics.
+let firstResult = { promise: Promise.resolve(), resolve() {} };
+/** Resolves when the current case's first flutter result is on screen, or after `capMs`: the page
+ * computes its other panels then, so that the flutter workers have both cores until the plots at
+ * the top of the page are drawn (SR-3, cold, browser: the first solution 2.41 → 2.20 s). */
+export function firstFlutterResult(capMs = 3000) {
+  return Promise.race([firstResult.promise, new Promise((r) => setTimeout(r, capMs))]);
 }
 
 /** No solution to show: a note on the three flutter canvases (kept for redraws after a resize). */
@@ -25,6 +34,9 @@ function flutterMessage(title, text) {
 /** The case changed: a new table in the worker; plots wait for it. */
 export function flutterLoad(source, info) {
   const token = ++flutter.token;
+  firstResult.resolve(); // a load that waits for the older case goes on (and stops, superseded)
+  let resolve;
+  firstResult = { promise: new Promise((r) => { resolve = r; }), resolve: () => resolve() };
   Object.assign(flutter, { info, ready: false, solution: null, inFlight: null, rowInFlight: null, pending: null, requested: null, sigmas: [],
     presolveInFlight: null, presolved: new Set(), presolveFailed: new Set(), kept: new Map(), pendingShown: false });
   flutter.map = { rows: [], next: 0, start: 0 };
@@ -80,6 +92,7 @@ function noAerodynamics() {
   ui.mapProgressText.textContent = "No tailoring map: the case has no aerodynamic model.";
   probe.flutter.note = text;
   flutterMessage("No aerodynamics in this case", text);
+  firstResult.resolve();
   scheduleDraw("map", drawMap);
 }
 
@@ -188,6 +201,7 @@ function onWorkerMessage(m) {
       if (m.stage !== "solve") { ui.flutterProgressBox.hidden = true; ui.mapProgressText.textContent = "No tailoring map: " + m.message; }
       flutterMessage(m.stage === "solve" ? "No flutter solution at this fibre sweep" : "No flutter solution for this case", m.message);
       if (m.stage === "solve") pumpFlutter();
+      firstResult.resolve();
       break;
   }
 }
@@ -215,7 +229,9 @@ function showSolution(solution, fiber, ms, presolved, sent) {
   scheduleFlutterDraw(() => {
     probe.flutter.fiberDeg = fiber;
     probe.flutter.solveCount += 1;
+    probe.flutter.solveDrawnAt = performance.now();
     probe.flutter.lastRoundTripMs = performance.now() - sent;
+    firstResult.resolve();
   });
   setSolveNote(presolved ? `from memory: Λ_F = ${fiber}° (solved ahead or before)` : `solve at Λ_F = ${fiber}°: ${ms.toFixed(0)} ms`);
 }

@@ -15,8 +15,9 @@ export const probe = (window.__propflutter = {
     phaseRedrawMs: null, speedRedrawMs: null, solveCount: 0, droppedCount: 0, drawCount: 0,
     fiberDeg: null, phase: null, onset: null, warnings: 0, error: null, validityWarnings: 0,
     note: null, // the neutral note of a case without aerodynamics (no flutter set-up)
-    // performance.now() (ms since navigation start) when the first flutter plots were all drawn
-    firstDrawAt: null,
+    // performance.now() (ms since navigation start) when the first flutter plots were all drawn, and
+    // when the last solve was (`solveCount`)
+    firstDrawAt: null, solveDrawnAt: null,
     // The curves of a solve (its grid roots), drawn before its onset is located: how many were
     // drawn, the round trip slider move → curves drawn, the grid stage in the worker, and when the
     // first were drawn.
