@@ -43,6 +43,7 @@ export function flutterLoad(source, info) {
   Object.assign(probe.flutter, { ready: false, progress: 0, tableMs: null, fiberDeg: null, onset: null, warnings: 0, error: null, presolved: [], kept: [] });
   Object.assign(probe.map, { rows: 0, done: false, rowMs: null, totalMs: null });
   ui.flutterError.hidden = true;
+  ui.allSigmaMode.dataset.provisional = "1"; // a new case's all-σ view opens on its onset's mode
   const b = Math.max(1, info.blades);
   ui.phase.max = String(b);          // n = 0 … B−1, and B = "least stable"
   const r = state.restore;
