@@ -1101,6 +1101,15 @@ test("resizing to a laptop and a narrow window redraws crisp canvases", async ()
   await page.setViewportSize({ width: 1280, height: 720 });
 });
 
+test("a fibre move made while a case loads is solved and drawn when the load ends", async () => {
+  await page.selectOption("#preset", "sr3");
+  await page.waitForFunction(() => window.__propflutter.busy === true, null, { timeout: 10_000 });
+  const v = Number(await page.locator("#fiber").inputValue()) === 21 ? 22 : 21;
+  await setInput("fiber", v);
+  await page.waitForFunction((v) => { const f = window.__propflutter; return !f.busy && f.fiberDeg === v && f.flutter.fiberDeg === v && f.shapes.fiberDeg === v; }, v, { timeout: 60_000 });
+  assert.equal(Number(await page.locator("#fiber").inputValue()), v);
+});
+
 test("goland: fibre slider disabled with a note, plots redrawn", async () => {
   const before = await probe();
   await page.selectOption("#preset", "goland");

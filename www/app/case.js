@@ -7,7 +7,7 @@ import { call, callHere } from "./workers.js";
 import { drawsSettled, scheduleDraw } from "./draw-queue.js";
 import { computeCampbell, computeSweep, drawCampbell, drawFiber } from "./frequencies.js";
 import { setStale, showCaseError } from "./case-errors.js";
-import { setFiberLabel } from "./controls.js";
+import { onFiberChange, setFiberLabel } from "./controls.js";
 import { encodeCase, showLinkNote, updateHash } from "./url-state.js";
 import { setModelPanel } from "./model-panel.js";
 import { setDesignForm } from "./design-form.js";
@@ -104,6 +104,8 @@ export async function loadCase(base) {
   probe.fiberDeg = state.fiber;
   probe.busy = false;
   state.restore = null;
+  // A fibre move made during the load was not acted on (the load computes at `state.fiber`): now it is.
+  if (info.has_material && Number(ui.fiber.value) !== state.fiber) onFiberChange();
   updateHash();
   return true;
 }
