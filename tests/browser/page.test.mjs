@@ -1129,7 +1129,10 @@ test("goland: fibre slider disabled with a note, plots redrawn", async () => {
   assert.ok(await page.locator("#phase").isDisabled());
   assert.ok(await page.locator("input[name=x-axis][value=rpm]").isDisabled());
   assert.ok(await page.locator("input[name=x-axis][value=speed]").isChecked());
-  assert.match(await page.locator("#flutter-onset").textContent(), /^(Flutter onset at Λ_F = 0°: M \d\.\d{3} · V \d+\.\d m\/s · \d+\.\d Hz · mode \d|No flutter in the range)/);
+  assert.match(await page.locator("#flutter-onset").textContent(), /^(Flutter onset: M \d\.\d{3} · V \d+\.\d m\/s · \d+\.\d Hz · mode \d|No flutter in the range \([^)]*\)\.)/, "a case without a material names no fibre sweep");
+  assert.doesNotMatch(await page.locator("#flutter-progress-text").textContent(), /Λ_F/, "a case without a material names no fibre sweep");
+  await page.waitForFunction(() => /^Mode shapes.*computed in/.test(document.getElementById("shapes-note").textContent), null, { timeout: 30_000 });
+  assert.match(await page.locator("#shapes-note").textContent(), /^Mode shapes: computed in/, "the wing has neither a fibre sweep nor a rotor speed");
   // The all-σ view opens on the onset's mode (mode 2 here), though the curves came first.
   if (f.onset) assert.equal(await page.locator("#allsigma-mode").inputValue(), String(f.onset.mode), "the all-σ view is not on the onset's mode");
   console.log(`goland flutter: table ${ms(f.tableMs)}, solve ${ms(f.lastSolveMs)}; ${await page.locator("#flutter-onset").textContent()}`);

@@ -14,10 +14,12 @@ function modelText(sol) {
 export function showOnset() {
   const sol = flutter.solution, o = sol.onset;
   const line = flutter.info.line, first = line[0], last = line[line.length - 1];
+  // The fibre sweep only where the case has a material (a case of section properties has none).
+  const at = flutter.info.has_material ? ` at Λ_F = ${sol.fiber_deg}°` : "";
   if (sol.onset_pending) {
     // Keep the read-out's height meanwhile, so that the plots below do not jump up and back.
     ui.flutterOnset.style.minHeight = `${ui.flutterOnset.offsetHeight}px`;
-    ui.flutterOnset.textContent = `Flutter onset at Λ_F = ${sol.fiber_deg}°: locating the crossings between the ${line.length} operating points… (the curves are drawn).`;
+    ui.flutterOnset.textContent = `Flutter onset${at}: locating the crossings between the ${line.length} operating points… (the curves are drawn).`;
     ui.flutterOnset.className = "onset na";
     return;
   }
@@ -26,7 +28,7 @@ export function showOnset() {
     const range = flutter.info.rotating
       ? `M ${first.mach.toFixed(2)} … ${last.mach.toFixed(2)}, ${fmtRotor(first.rpm).replace(/ (rpm|rad\/s)$/, "")} … ${fmtRotor(last.rpm)}`
       : `${first.speed_m_s.toFixed(0)} … ${last.speed_m_s.toFixed(0)} m/s`;
-    ui.flutterOnset.textContent = `No flutter in the range (${range}) at Λ_F = ${sol.fiber_deg}°.` + modelText(sol);
+    ui.flutterOnset.textContent = `No flutter in the range (${range})${at}.` + modelText(sol);
     ui.flutterOnset.className = "onset";
     return;
   }
@@ -38,7 +40,7 @@ export function showOnset() {
   if (flutter.info.rotating) parts.push(fmtRotor(o.rpm));
   parts.push(`V ${o.speed_m_s.toFixed(1)} m/s`, fmtFreq(o.frequency_hz), `mode ${o.mode} (${label})`);
   if (b > 1) parts.push(`σ = ${o.sigma_deg.toFixed(1).replace(/\.0$/, "")}° (n = ${n})`);
-  ui.flutterOnset.textContent = `Flutter onset at Λ_F = ${sol.fiber_deg}°: ` + parts.join(" · ") +
+  ui.flutterOnset.textContent = `Flutter onset${at}: ` + parts.join(" · ") +
     (o.at_range_start ? " — already unstable at the start of the line" : "") + bandsText(sol) + "." + modelText(sol);
   ui.flutterOnset.className = "onset unstable";
 }

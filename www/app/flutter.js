@@ -234,8 +234,11 @@ function showSolution(solution, fiber, ms, presolved, sent) {
     probe.flutter.lastRoundTripMs = performance.now() - sent;
     firstResult.resolve();
   });
-  setSolveNote(presolved ? `from memory: Λ_F = ${fiber}° (solved ahead or before)` : `solve at Λ_F = ${fiber}°: ${ms.toFixed(0)} ms`);
+  setSolveNote(presolved ? `from memory: Λ_F = ${fiber}° (solved ahead or before)` : `solve${atFiber(fiber)}: ${ms.toFixed(0)} ms`);
 }
+
+/** " at Λ_F = …°" where the case has a material (a case of section properties has no fibre sweep). */
+const atFiber = (fiber) => (flutter.info?.has_material ? ` at Λ_F = ${fiber}°` : "");
 
 /** The progress line's note on the last solve, after the set-up text (it replaces the one before). */
 function setSolveNote(text) {
@@ -275,7 +278,7 @@ function pumpFlutter() {
     flutter.presolveInFlight = null; // the workers drop it for this solve
     flutter.requested = fiber;
     flutter.worker.postMessage({ type: "solve", token: flutter.token, seq, fiber });
-    if (!flutter.inFlight.shown) setSolveNote(`solving at Λ_F = ${fiber}°…`); // a shown angle keeps its note
+    if (!flutter.inFlight.shown) setSolveNote(`solving${atFiber(fiber)}…`); // a shown angle keeps its note
     return;
   }
   const map = flutter.map;

@@ -13,7 +13,9 @@ export async function computeShapes() {
   if (r.error) { ui.shapesNote.textContent = `Mode shapes: ${r.error}`; return; }
   state.shapes = r.result;
   probe.shapes.ms = r.ms;
-  ui.shapesNote.textContent = `Mode shapes at Λ_F = ${r.result.fiber_deg}°, ${fmtRotor(r.result.rpm)}: computed in ${r.ms.toFixed(0)} ms. Coupling: ` +
+  // The fibre sweep and rotor speed where the case has them (not a wing of section properties).
+  const at = [state.info.has_material ? `Λ_F = ${r.result.fiber_deg}°` : "", state.info.rotating ? fmtRotor(r.result.rpm) : ""].filter(Boolean).join(", ");
+  ui.shapesNote.textContent = `Mode shapes${at ? ` at ${at}` : ""}: computed in ${r.ms.toFixed(0)} ms. Coupling: ` +
     r.result.modes.map((m, i) => `mode ${i + 1} (${m.label}) ${m.coupling.toExponential(2)}`).join(", ") + ".";
   scheduleDraw("shapes", () => { drawShapes(anim.on ? anim.scale : 1); probe.shapes.fiberDeg = fiber; });
 }
