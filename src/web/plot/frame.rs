@@ -91,8 +91,9 @@ impl<'t> Frame<'t> {
             .y_label_area_size(px(self.y_area, s))
             .build_cartesian_2d(x, y)
             .map_err(de)?;
+        let (fx, fy) = (|v: &f64| tick_text(fx(v)), |v: &f64| tick_text(fy(v)));
         let mut mesh = chart.configure_mesh();
-        mesh.x_desc(self.x_desc).y_desc(self.y_desc).house_style(self.label_size, s).x_labels(self.x_labels).y_labels(self.y_labels).x_label_formatter(fx).y_label_formatter(fy);
+        mesh.x_desc(self.x_desc).y_desc(self.y_desc).house_style(self.label_size, s).x_labels(self.x_labels).y_labels(self.y_labels).x_label_formatter(&fx).y_label_formatter(&fy);
         if !self.x_mesh {
             mesh.disable_x_mesh();
         }
@@ -104,5 +105,14 @@ impl<'t> Frame<'t> {
             sheet.remember(&chart);
         }
         Ok(chart)
+    }
+}
+
+/// A tick label without the sign of a value that rounds to zero ("−0.00" → "0.00": a tick a
+/// hair below zero, such as −1e−17 in damping-ratio units, is zero at the label's precision).
+pub fn tick_text(label: String) -> String {
+    match label.strip_prefix('-') {
+        Some(rest) if rest.chars().all(|c| c == '0' || c == '.') => rest.to_string(),
+        _ => label,
     }
 }

@@ -105,3 +105,14 @@ fn the_all_phase_figure_marks_the_mode_s_own_onset() {
     assert!(svg(1).contains("onset σ 90°, M 0.600"));
     assert!(!first.contains("M 0.600"), "mode 2's onset marked on mode 1");
 }
+
+#[test]
+fn a_tick_that_rounds_to_zero_has_no_sign() {
+    use super::frame::tick_text;
+    for (v, d) in [(-1e-17, 2usize), (-0.004, 2), (-0.4, 0), (-0.0, 1)] {
+        assert_eq!(tick_text(format!("{v:.d$}")), format!("{:.d$}", 0.0), "{v} at {d} decimals");
+    }
+    for (v, d, s) in [(-0.005, 3usize, "-0.005"), (-1.0, 0, "-1"), (-10.0, 1, "-10.0"), (0.5, 1, "0.5")] {
+        assert_eq!(tick_text(format!("{v:.d$}")), s);
+    }
+}
