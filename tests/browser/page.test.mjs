@@ -426,6 +426,15 @@ test("reading the plots: hover names the nearest curve, a click sets the operati
   const tip = await page.locator("#tooltip").textContent();
   assert.ok(tip.startsWith(`mode ${top.mode} (${top.label}) · σ ${String(top.sigma)}°`), tip);
   assert.match(tip, /· M \d\.\d{3} · Re p \[1\/s\] -?[\d.]+/);
+  // Under a still pointer the read-out follows a new solution (here a fibre move, and back).
+  const fiber0 = Number(await page.locator("#fiber").inputValue());
+  for (const v of [fiber0 + 10, fiber0]) {
+    await setInput("fiber", v);
+    await page.waitForFunction((v) => window.__propflutter.flutter.fiberDeg === v && window.__propflutter.idle(), v, { timeout: 60_000 });
+    const t = await page.locator("#tooltip").textContent();
+    if (v !== fiber0) assert.notEqual(t, tip, "the read-out kept the old solution's value");
+    else assert.equal(t, tip, "the read-out of the same solution changed");
+  }
   // A click moves the operating point to the nearest speed (no solve).
   const before = await flutterProbe();
   const line = await page.evaluate(() => { const t = window.__propflutter.csvOf("flutter-frequency-plot").split("\n").filter((l) => l && !l.startsWith("#")); return [...new Set(t.slice(1).map((l) => Number(l.split(",")[0])))]; });

@@ -25,12 +25,17 @@ function runDraw() {
   drawQueue.delete(key);
   const t0 = performance.now();
   try { fn(); } catch (e) { showError(e, `Drawing ${key} failed`); }
+  for (const f of drawnListeners) f(key);
   const t = performance.now() - t0;
   probe.longestDrawMs = Math.max(probe.longestDrawMs, t);
   probe.drawTimes[key] = Math.max(probe.drawTimes[key] ?? 0, t);
   probe.lastDrawTimes[key] = t;
   if (drawQueue.size) nextTask();
 }
+const drawnListeners = [];
+/** Call `f(key)` after each drawing (the hover read-out follows a plot redrawn under a still pointer). */
+export function onDrawn(f) { drawnListeners.push(f); }
+
 /** Resolve once every queued drawing has run. */
 export const drawsSettled = () => new Promise((resolve) => {
   const check = () => (drawQueue.size || drawTimer ? setTimeout(check, 5) : resolve());

@@ -7,6 +7,7 @@ import { flutter, flutterError, phaseIndex, xAxis } from "./flutter-state.js";
 import { allSigmaMode, onPhaseInput, onSpeedInput } from "./flutter-plots.js";
 import { mapCell } from "./tailoring-map.js";
 import { onFiberChange } from "./controls.js";
+import { onDrawn } from "./draw-queue.js";
 
 /** The flutter view names of `flutter_nearest`, by canvas. */
 const FLUTTER_VIEW = { "flutter-frequency-plot": "frequency", "flutter-damping-plot": "damping", "flutter-phase-plot": "phase", "flutter-allsigma-plot": "all" };
@@ -101,10 +102,20 @@ export function hover(c, e) {
   probe.lastHover = text;
 }
 
+// The pointer over a canvas (its last position), for a read-out of a plot redrawn under it.
+let pointer = null;
+/** The drawings whose read-out can change under a still pointer: a new solution (a slider move
+ * drawn from memory, a solve that came in) or a new map row. */
+const READ_AGAIN = { flutter: Object.keys(FLUTTER_VIEW), flutter3: ["flutter-allsigma-plot"], map: ["tailoring-plot"] };
+
 /** Hover read-outs on every canvas: the tooltip follows the pointer and hides when it leaves. */
 export function wireHover() {
   for (const c of ALL_CANVASES()) {
-    c.addEventListener("mousemove", (e) => hover(c, e));
-    c.addEventListener("mouseleave", () => { ui.tooltip.hidden = true; });
+    c.addEventListener("mousemove", (e) => {
+      pointer = { c, e: { clientX: e.clientX, clientY: e.clientY, pageX: e.pageX, pageY: e.pageY } };
+      hover(c, e);
+    });
+    c.addEventListener("mouseleave", () => { pointer = null; ui.tooltip.hidden = true; });
   }
+  onDrawn((key) => { if (pointer && !ui.tooltip.hidden && READ_AGAIN[key]?.includes(pointer.c.id)) hover(pointer.c, pointer.e); });
 }
