@@ -120,6 +120,10 @@ function onWorkerMessage(m) {
       ui.speed.disabled = false;
       setPhaseLabel();
       flutter.map.start = performance.now();
+      if (!flutter.solution) {
+        flutterMessage(`Solving the flutter problem${atFiber(state.fiber)}…`,
+          "The p-k roots of every mode at every interblade phase along the operating line, with Smith's cascade coefficients solved as the iterations ask for them: the frequency and damping curves come first, then the onset and the unstable bands.");
+      }
       requestSolve(state.fiber, true);
       break;
     case "curves": {
