@@ -108,9 +108,8 @@ async function main() {
   startStudiesWorker();
   startFlutterWorker();
 
-  await restoreFromHash();
-  if (ui.animate.checked) setAnimation(true);
-
+  // The controls work from the start: the first load waits for its flutter solution (a few
+  // seconds), and a choice made meanwhile (a preset, a unit, a what-if) must not be lost.
   ui.preset.addEventListener("change", () => { if (ui.preset.value) { state.model = null; state.designBase = null; loadCase(ui.preset.value); } });
   wireDesignForm(loadCase);
   wireModelPanel(loadCase);
@@ -152,6 +151,9 @@ async function main() {
   /** True when no drawing is queued (the browser test waits for it before screenshots). */
   probe.idle = drawIdle;
   probe.bundle = bundle;
+
+  await restoreFromHash();
+  if (ui.animate.checked) setAnimation(true);
   probe.ready = true;
   document.body.dataset.ready = "true";
 }

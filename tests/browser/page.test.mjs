@@ -783,6 +783,26 @@ test("the URL keeps the view: a link reproduces it", async () => {
   await page.waitForFunction((n) => window.__propflutter.computeCount > n && !window.__propflutter.busy, cc2);
 });
 
+test("the first load: the panels below say they wait for the flutter solution, and a unit chosen meanwhile counts", async () => {
+  const p3 = await browser.newPage({ viewport: { width: 1280, height: 720 } });
+  const errs = [];
+  p3.on("pageerror", (e) => errs.push(String(e)));
+  await p3.goto(url);
+  const texts = (id) => p3.evaluate((id) => window.__propflutter.plotTexts(id).join(" "), id);
+  // While the flutter solution is computed (about 2 s here), the fibre plot says what it waits for.
+  await p3.waitForFunction(() => { const f = window.__propflutter; return f?.plotTexts && (/^Waiting for the flutter solution/.test(f.plotTexts("fiber-plot").join(" ")) || f.flutter.firstDrawAt !== null); }, null, { timeout: 30_000 });
+  const early = await p3.evaluate(() => window.__propflutter.flutter.firstDrawAt === null);
+  assert.ok(early, "the flutter solution came before the waiting note could be seen");
+  assert.match(await texts("campbell-plot"), /^Waiting for the flutter solution/);
+  await p3.locator("input[name=u-freq][value='rad/s']").check();
+  await p3.waitForFunction(() => { const f = window.__propflutter; return f.ready && !f.busy && f.flutter.firstDrawAt !== null && f.idle(); }, null, { timeout: 60_000 });
+  assert.match(await texts("fiber-plot"), /rad\/s/, "the unit chosen during the load was lost");
+  assert.match(await texts("flutter-frequency-plot"), /rad\/s/);
+  assert.match(await p3.locator("#status").textContent(), /fibre sweep \(\d+ points\): \d+\.\d ms/);
+  await p3.close();
+  assert.deepEqual(errs, []);
+});
+
 test("exports: PNG and CSV of a plot, JSON and CSV bundles, the case file", async () => {
   const got = async (click) => {
     const [d] = await Promise.all([page.waitForEvent("download"), click()]);
@@ -1170,6 +1190,10 @@ test("uniform-beam: slider disabled, Campbell diagram drawn", async () => {
   assert.ok(await page.locator("#flutter-progress-box").isHidden());
   assert.match(await page.evaluate(() => window.__propflutter.plotTexts("flutter-damping-plot").join(" ")), /^No aerodynamics in this case/);
   assert.equal((await probe()).lastError, null, "a flutter failure must not use the page's error box");
+  // Nor a cascade section: a neutral note in the teaching panel, its inputs disabled.
+  await page.waitForFunction(() => /^Cascade coefficients do not apply/.test(window.__propflutter.plotTexts("section-plot").join(" ")), null, { timeout: 30_000 });
+  assert.ok(await page.locator("#teaching-error").isHidden(), "a red teaching-panel error for uniform-beam");
+  assert.ok(await page.locator("#sec-mach").isDisabled());
   await page.screenshot({ path: path.join(here, "page-uniform-beam.png") });
 });
 

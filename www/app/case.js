@@ -1,25 +1,26 @@
 // Loading a case (a preset name or case JSON text): the core reads it (`case_info`), then every
 // panel is reset and recomputed.
-import { PRESETS, message, state, ui } from "./state.js";
+import { PRESETS, message, pf, state, ui } from "./state.js";
 import { probe } from "./probe.js";
 import { busy, caseLabel, clearError, niceCeil } from "./page.js";
 import { call, callHere } from "./workers.js";
 import { drawsSettled, scheduleDraw } from "./draw-queue.js";
 import { computeCampbell, computeSweep, drawCampbell, drawFiber } from "./frequencies.js";
 import { setStale, showCaseError } from "./case-errors.js";
-import { onFiberChange, setFiberLabel } from "./controls.js";
+import { onFiberChange, onRpmChange, setFiberLabel } from "./controls.js";
 import { encodeCase, showLinkNote, updateHash } from "./url-state.js";
 import { setModelPanel } from "./model-panel.js";
 import { setDesignForm } from "./design-form.js";
-import { showRpmBox, updateCaptions } from "./units.js";
+import { showRpmBox, units, updateCaptions } from "./units.js";
 import { firstFlutterResult, flutterLoad } from "./flutter.js";
-import { computeShapes } from "./shapes.js";
-import { computeTeaching, teachingCase } from "./teaching.js";
+import { computeShapes, drawShapes } from "./shapes.js";
+import { computeTeaching, drawLift, drawSection, teachingCase } from "./teaching.js";
 
 let loadToken = 0;
 
 export async function loadCase(base) {
   const token = ++loadToken;
+  state.panelsWaiting = false; // set again by this load once its case is read
   busy("case", "reading the case…");
   // The Model panel's choices are applied by the core (Case::with_model), never here.
   let source = base;
@@ -84,10 +85,17 @@ export async function loadCase(base) {
 
   callHere("case_json", [source]).then((j) => { if (token === loadToken) ui.caseJson.value = j.error ? source : j.result; });
   flutterLoad(source, info);     // the flutter workers set up the line and solve meanwhile
-  ui.status.textContent = `Case ${caseLabel()} · computing…`;
-  // The flutter plots at the top first: the other panels are computed once its first solution is shown.
+  // The flutter plots at the top first: the other panels are computed once its first solution is
+  // shown, and say so meanwhile (not the last case's plots and texts).
+  state.panelsWaiting = true;
+  ui.status.textContent = `Case ${caseLabel()} · the natural frequencies and the cascade panel follow the flutter solution…`;
+  ui.shapesNote.textContent = "";
+  document.getElementById("section-readout").textContent = "";
+  for (const [key, draw] of [["fiber", drawFiber], ["campbell", drawCampbell], ["shapes", () => drawShapes(1)], ["lift", drawLift], ["section", drawSection]]) scheduleDraw(key, draw);
   await firstFlutterResult();
   if (token !== loadToken) return false;
+  state.panelsWaiting = false;
+  ui.status.textContent = `Case ${caseLabel()} · computing…`;
   const strips = info.rotating && info.aerodynamics ? await call("section_radii", [source]) : null;
   if (token !== loadToken) return false;
   teachingCase(info, strips?.result);
@@ -104,8 +112,10 @@ export async function loadCase(base) {
   probe.fiberDeg = state.fiber;
   probe.busy = false;
   state.restore = null;
-  // A fibre move made during the load was not acted on (the load computes at `state.fiber`): now it is.
+  // A fibre move or a rotor speed typed during the load was not acted on (the load computes at
+  // `state.fiber` and `state.rpm`): now it is (the box shows whole rpm or tenths of rad/s).
   if (info.has_material && Number(ui.fiber.value) !== state.fiber) onFiberChange();
+  if (info.has_material && info.rotating && Math.abs(pf.rotor_to_rpm(Number(ui.rpm.value), units) - state.rpm) > 1) onRpmChange();
   updateHash();
   return true;
 }

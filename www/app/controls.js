@@ -11,7 +11,7 @@ import { requestSolve } from "./flutter.js";
 import { scheduleFlutterDraw } from "./flutter-plots.js";
 import { showOnset } from "./flutter-readout.js";
 import { drawMap, requestMapCursor } from "./tailoring-map.js";
-import { computeShapes, drawShapes } from "./shapes.js";
+import { computeShapes, drawShapes, showShapesNote } from "./shapes.js";
 import { drawLift, drawSection } from "./teaching.js";
 
 export function setFiberLabel(v) {
@@ -74,6 +74,7 @@ export function onUnitsChange() {
   applyUnits();
   if (flutter.solution) { showOnset(); }
   setSpeedLabel();
+  showShapesNote();
   scheduleFlutterDraw();
   scheduleDraw("shapes", () => drawShapes(1));
   scheduleDraw("fiber", drawFiber);

@@ -42,6 +42,16 @@ export function applyPresentation() {
   state.presentation = probe.presentation = f;
 }
 
+/** The panels below the flutter plots while a case load waits for its first flutter solution
+ * (`state.panelsWaiting`): a note in place of the last case's plot. True if drawn. */
+export function drawWaiting(canvasId) {
+  if (!state.panelsWaiting) return false;
+  pf.draw_message(canvasId, "Waiting for the flutter solution",
+    `The natural frequencies, mode shapes and cascade coefficients of “${state.info?.name ?? "the case"}” are computed once the flutter plots above are drawn, ` +
+    "so that the flutter workers have both cores first (about two seconds on a first visit).");
+  return true;
+}
+
 export function caseLabel() {
   const name = state.info?.name || "custom";
   return PRESETS.includes(state.base) ? name : `${name} (custom case)`;

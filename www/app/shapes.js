@@ -1,6 +1,7 @@
 // Mode shapes (paper Fig. 14) and their animation.
 import { MODE_COUNT, pf, state, ui } from "./state.js";
 import { probe } from "./probe.js";
+import { drawWaiting } from "./page.js";
 import { chan } from "./workers.js";
 import { drawQueue, plotted, scheduleDraw } from "./draw-queue.js";
 import { fmtRotor, units } from "./units.js";
@@ -12,16 +13,25 @@ export async function computeShapes() {
   if (!r) return;
   if (r.error) { ui.shapesNote.textContent = `Mode shapes: ${r.error}`; return; }
   state.shapes = r.result;
-  probe.shapes.ms = r.ms;
-  // The fibre sweep and rotor speed where the case has them (not a wing of section properties).
-  const at = [state.info.has_material ? `Λ_F = ${r.result.fiber_deg}°` : "", state.info.rotating ? fmtRotor(r.result.rpm) : ""].filter(Boolean).join(", ");
-  ui.shapesNote.textContent = `Mode shapes${at ? ` at ${at}` : ""}: computed in ${r.ms.toFixed(0)} ms. Coupling: ` +
-    r.result.modes.map((m, i) => `mode ${i + 1} (${m.label}) ${m.coupling.toExponential(2)}`).join(", ") + ".";
+  probe.shapes.ms = shapesMs = r.ms;
+  showShapesNote();
   scheduleDraw("shapes", () => { drawShapes(anim.on ? anim.scale : 1); probe.shapes.fiberDeg = fiber; });
 }
 
+let shapesMs = 0; // the worker's time for the shapes shown
+
+/** The note under the mode shapes, in the rotor-speed unit shown (written again when it changes). */
+export function showShapesNote() {
+  const r = state.shapes;
+  if (!r || !state.info) return;
+  // The fibre sweep and rotor speed where the case has them (not a wing of section properties).
+  const at = [state.info.has_material ? `Λ_F = ${r.fiber_deg}°` : "", state.info.rotating ? fmtRotor(r.rpm) : ""].filter(Boolean).join(", ");
+  ui.shapesNote.textContent = `Mode shapes${at ? ` at ${at}` : ""}: computed in ${shapesMs.toFixed(0)} ms. Coupling: ` +
+    r.modes.map((m, i) => `mode ${i + 1} (${m.label}) ${m.coupling.toExponential(2)}`).join(", ") + ".";
+}
+
 export function drawShapes(scale) {
-  if (!state.shapes) return;
+  if (drawWaiting(ui.shapesPlot.id) || !state.shapes) return;
   pf.draw_mode_shapes(ui.shapesPlot.id, state.shapes, scale, units);
   plotted(ui.shapesPlot.id, [...state.shapes.radius, ...state.shapes.modes.flatMap((m) => [...m.lead, ...m.flap, ...m.torsion, ...m.elongation, m.coupling])]);
   probe.shapes.couplings = state.shapes.modes.map((m) => m.coupling);

@@ -68,6 +68,7 @@ export const state = {
   fiber: 0, rpm: 0, campbellRpmMax: 0, campbellSteps: CAMPBELL_STEPS, campbellWant: CAMPBELL_STEPS,
   timing: { sweep: null, campbell: null, draw: null },
   restore: null, // settings from the URL, applied when the case is loaded
+  panelsWaiting: false, // a case load's other panels wait for its first flutter solution (case.js)
   caseLink: null, // an edited case, compressed for the link (null for a preset)
   designBase: null, // the case (preset name or JSON) the Design form's factors apply to, once a what-if is applied
   presentation: 1, // the projector mode's factor on the plots' texts, lines and margins (`set_presentation`)

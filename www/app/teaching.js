@@ -2,6 +2,7 @@
 // against interblade phase.
 import { $, message, pf, state, ui } from "./state.js";
 import { probe } from "./probe.js";
+import { drawWaiting } from "./page.js";
 import { chan } from "./workers.js";
 import { plotted, scheduleDraw } from "./draw-queue.js";
 import { updateHash } from "./url-state.js";
@@ -43,7 +44,7 @@ export function teachingCase(info, stripRadii) {
   ui.secRadius.selectedIndex = want != null && want >= 0 && want < radii.length ? want : best;
   const last = info.line[info.line.length - 1];
   if (last && state.restore?.secm == null) ui.secMach.value = last.mach.toFixed(2);
-  for (const el of [ui.secRadius, ui.secMach, ui.secK, ui.secParts]) el.disabled = !info.rotating;
+  for (const el of [ui.secRadius, ui.secMach, ui.secK, ui.secParts]) el.disabled = !(info.rotating && info.aerodynamics);
 }
 
 export function computeTeaching() {
@@ -67,7 +68,7 @@ async function computeLift() {
 }
 
 async function computeSection() {
-  if (!state.info?.rotating) { teaching.section = null; scheduleDraw("section", drawSection); return; }
+  if (!state.info?.rotating || !state.info.aerodynamics) { teaching.section = null; $("section-readout").textContent = ""; scheduleDraw("section", drawSection); return; }
   const mach = Number(ui.secMach.value), k = Number(ui.secK.value), radius = Number(ui.secRadius.value);
   const r = await chan.section("section_vs_phase", [state.source, mach, radius, k, SECTION_POINTS]);
   if (!r) return;
@@ -91,7 +92,7 @@ async function computeSection() {
 }
 
 export function drawLift() {
-  if (!teaching.lift) return;
+  if (drawWaiting(ui.liftPlot.id) || !teaching.lift) return;
   try {
     pf.draw_lift_deficiency(ui.liftPlot.id, teaching.lift, ui.ldLog.checked, teaching.liftMach);
     plotted(ui.liftPlot.id, [...teaching.lift.k, ...teaching.lift.c_prime.flat(2)]);
@@ -100,6 +101,7 @@ export function drawLift() {
 }
 
 export function drawSection() {
+  if (drawWaiting(ui.sectionPlot.id)) return;
   try {
     if (teaching.section) {
       pf.draw_section_vs_phase(ui.sectionPlot.id, teaching.section, ui.secParts.value);
@@ -108,6 +110,9 @@ export function drawSection() {
     } else if (state.info && !state.info.rotating) {
       pf.draw_message(ui.sectionPlot.id, "Cascade coefficients do not apply",
         `The case “${state.info.name}” is a fixed wing: there is no cascade of blades, so no interblade phase.`);
+    } else if (state.info && !state.info.aerodynamics) {
+      pf.draw_message(ui.sectionPlot.id, "Cascade coefficients do not apply",
+        `The case “${state.info.name}” is a structural benchmark without aerodynamics (its blade starts at the rotation axis, where the momentum theory and the strips do not apply).`);
     } else {
       pf.draw_message(ui.sectionPlot.id, "Cascade coefficients", "Not available (see the message above).");
     }
