@@ -72,6 +72,7 @@ export function flutterLoad(source, info) {
   ui.mapProgressText.textContent = info.rotating && info.has_material ? "Waiting for the first flutter solution…" :
     "The tailoring map needs a propeller case with a material (fibre sweep).";
   probe.flutter.note = null;
+  busy("solve", null); // an older case's solve
   if (!info.aerodynamics) { noAerodynamics(); return; }
   flutter.tableStart = performance.now();
   busy("table", "setting up the flutter workers");
@@ -150,6 +151,7 @@ function onWorkerMessage(m) {
       if (m.seq !== flutter.inFlight?.seq) break; // a superseded solve that finished anyway
       const sent = flutter.inFlight;
       flutter.inFlight = null;
+      busy("solve", null);
       markSolved(m.fiber, m.solution);
       if (!sent.shown) showSolution(m.solution, m.fiber, m.ms, m.presolved, sent.sent);
       if (flutter.map.next === 0 && flutter.info.rotating && state.info?.has_material) {
@@ -198,6 +200,7 @@ function onWorkerMessage(m) {
       if (m.stage === "solve") {
         if (m.seq !== flutter.inFlight?.seq) break; // a superseded solve
         flutter.inFlight = null;
+        busy("solve", null);
       }
       busy("table", null);
       flutterError(`Flutter ${m.stage === "table" ? "set-up" : m.stage} failed: ${m.message}`);
@@ -282,6 +285,7 @@ function pumpFlutter() {
     flutter.presolveInFlight = null; // the workers drop it for this solve
     flutter.requested = fiber;
     flutter.worker.postMessage({ type: "solve", token: flutter.token, seq, fiber });
+    busy("solve", `flutter solve${atFiber(fiber)}`);
     if (!flutter.inFlight.shown) setSolveNote(`solving${atFiber(fiber)}…`); // a shown angle keeps its note
     return;
   }
