@@ -25,11 +25,11 @@ function runDraw() {
   drawQueue.delete(key);
   const t0 = performance.now();
   try { fn(); } catch (e) { showError(e, `Drawing ${key} failed`); }
-  for (const f of drawnListeners) f(key);
   const t = performance.now() - t0;
   probe.longestDrawMs = Math.max(probe.longestDrawMs, t);
   probe.drawTimes[key] = Math.max(probe.drawTimes[key] ?? 0, t);
   probe.lastDrawTimes[key] = t;
+  for (const f of drawnListeners) f(key);
   if (drawQueue.size) nextTask();
 }
 const drawnListeners = [];

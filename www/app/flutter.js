@@ -76,8 +76,8 @@ export function flutterLoad(source, info) {
   if (!info.aerodynamics) { noAerodynamics(); return; }
   flutter.tableStart = performance.now();
   busy("table", "setting up the flutter workers");
-  flutterMessage("Setting up the flutter solution…",
-    "Smith's cascade coefficients are solved in the flutter workers (one per core, each a share of the interblade phases) as the p-k iterations ask for them; the first solve takes one to two seconds, and later solves near the same fibre angle reuse what the workers solved meanwhile.");
+  flutterMessage(`Solving the flutter problem${atFiber(state.fiber)}…`,
+    "The flutter workers (one per core, each a share of the interblade phases) set up the operating line and solve the p-k roots of every mode, with Smith's cascade coefficients solved as the iterations ask for them: the frequency and damping curves come first (about two seconds on a first visit), then the onset and the unstable bands. Later solves near the same fibre angle reuse what the workers solved meanwhile.");
   scheduleDraw("map", drawMap);
   flutter.worker.postMessage({ type: "load", token, source });
 }
@@ -121,10 +121,6 @@ function onWorkerMessage(m) {
       ui.speed.disabled = false;
       setPhaseLabel();
       flutter.map.start = performance.now();
-      if (!flutter.solution) {
-        flutterMessage(`Solving the flutter problem${atFiber(state.fiber)}…`,
-          "The p-k roots of every mode at every interblade phase along the operating line, with Smith's cascade coefficients solved as the iterations ask for them: the frequency and damping curves come first, then the onset and the unstable bands.");
-      }
       requestSolve(state.fiber, true);
       break;
     case "curves": {
