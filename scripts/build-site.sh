@@ -45,7 +45,7 @@ mkdir -p "$OUT/www/pkg" "$OUT/www/app" "$OUT/presets"
 cp "$ROOT/index.html" "$ROOT/README.md" "$OUT/"
 cp "$ROOT/www/main.js" "$ROOT/www/worker.js" "$ROOT/www/style.css" "$OUT/www/"
 cp "$ROOT/www/app/"*.js "$OUT/www/app/"
-cp "$WASM_OUT/propflutter.js" "$WASM_OUT/propflutter_bg.wasm" "$OUT/www/pkg/"
+cp "$WASM_OUT/propflutter.js" "$WASM_OUT/propflutter_bg.wasm" "$WASM_OUT/build-id.txt" "$OUT/www/pkg/"
 cp "$ROOT/presets/"*.json "$OUT/presets/"
 echo "propflutter static site, written by scripts/build-site.sh" > "$OUT/.propflutter-site"
 

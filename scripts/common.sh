@@ -72,6 +72,9 @@ build_wasm() {
   cargo build --profile wasm --lib --target wasm32-unknown-unknown || return 1
   wasm-bindgen --target web --no-typescript --out-dir "$WASM_OUT" \
     "$TARGET_DIR/wasm32-unknown-unknown/wasm/propflutter.wasm" || return 1
+  # The build's id for the solutions the page keeps across visits (www/app/storage.js): another
+  # build never reads them.
+  sha256sum "$WASM_OUT/propflutter_bg.wasm" | cut -c1-32 > "$WASM_OUT/build-id.txt" || return 1
   # No wasm-opt on purpose: Debian's binaryen 108 corrupts wasm-bindgen output
   # (docs/method/toolchain.md §1.3); npm binaryen@132 works but saves only about a quarter.
   echo "www/pkg/propflutter_bg.wasm: $(stat -c %s "$WASM_OUT/propflutter_bg.wasm") bytes" \

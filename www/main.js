@@ -9,6 +9,7 @@
 //
 //   app/state.js        the wasm module (`pf`), constants, the page's elements, what is loaded
 //   app/probe.js        the test probe window.__propflutter (its functions are added below)
+//   app/storage.js      the flutter solutions kept across visits (IndexedDB, per build and case)
 //   app/page.js         error box, status line, busy indicator, canvas sizing, projector mode
 //   app/workers.js      the studies worker and its coalescing channels, the flutter worker pool
 //   app/draw-queue.js   one plot per task, each from its newest data

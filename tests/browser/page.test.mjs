@@ -803,6 +803,37 @@ test("the first load: the panels below say they wait for the flutter solution, a
   assert.deepEqual(errs, []);
 });
 
+test("a reload draws the slider's angle from the earlier visit at once, then the workers' same solution; other builds' entries are dropped", async () => {
+  const p5 = await browser.newPage({ viewport: { width: 1280, height: 720 } });
+  const errs = [];
+  p5.on("pageerror", (e) => errs.push(String(e)));
+  await p5.goto(url);
+  await p5.waitForFunction(() => window.__propflutter?.ready && !window.__propflutter.busy && window.__propflutter.flutter.firstDrawAt !== null, null, { timeout: 60_000 });
+  const first = await p5.evaluate(() => ({ fiber: window.__propflutter.flutter.fiberDeg, onset: window.__propflutter.flutter.onset, at: window.__propflutter.flutter.firstDrawAt }));
+  assert.equal((await p5.evaluate(() => window.__propflutter.flutter.fromStorage)), false, "a first visit has nothing stored");
+  // An entry of another build, which the page must never read.
+  await p5.evaluate(() => new Promise((ok, fail) => {
+    const r = indexedDB.open("propflutter", 1);
+    r.onsuccess = () => { const tx = r.result.transaction("solutions", "readwrite"); tx.objectStore("solutions").put({ fiber: 0, solution: null, at: 0 }, "0000000000000000|other|0"); tx.oncomplete = ok; tx.onerror = () => fail(tx.error); };
+    r.onerror = () => fail(r.error);
+  }));
+  await p5.waitForTimeout(500); // the first solution's entry is written
+  await p5.reload();
+  await p5.waitForFunction(() => window.__propflutter?.flutter?.fromStorage === true && window.__propflutter.flutter.firstDrawAt !== null, null, { timeout: 30_000 });
+  const stored = await p5.evaluate(() => ({ fiber: window.__propflutter.flutter.fiberDeg, onset: window.__propflutter.flutter.onset, at: window.__propflutter.flutter.firstDrawAt, note: document.getElementById("flutter-progress-text").textContent }));
+  assert.equal(stored.fiber, first.fiber);
+  assert.deepEqual(stored.onset, first.onset);
+  console.log(`flutter timing: reload → the slider's angle drawn from the earlier visit ${stored.at.toFixed(0)} ms after navigation (the first visit: ${first.at.toFixed(0)} ms)`);
+  // The workers' own solution follows, and is the same.
+  await p5.waitForFunction(() => window.__propflutter.flutter.fromStorage === false && window.__propflutter.flutter.solveCount > 0, null, { timeout: 60_000 });
+  assert.deepEqual(await p5.evaluate(() => window.__propflutter.flutter.onset), first.onset);
+  const keys = await p5.evaluate(() => new Promise((ok) => { const r = indexedDB.open("propflutter", 1); r.onsuccess = () => { const q = r.result.transaction("solutions").objectStore("solutions").getAllKeys(); q.onsuccess = () => ok(q.result.map(String)); }; }));
+  assert.ok(!keys.some((k) => k.startsWith("0000000000000000|")), "an entry of another build was kept");
+  assert.ok(keys.length >= 1 && keys.length <= 60, `${keys.length} entries`);
+  await p5.close();
+  assert.deepEqual(errs, []);
+});
+
 test("exports: PNG and CSV of a plot, JSON and CSV bundles, the case file", async () => {
   const got = async (click) => {
     const [d] = await Promise.all([page.waitForEvent("download"), click()]);

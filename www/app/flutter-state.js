@@ -15,7 +15,8 @@ export const flutter = {
   presolved: new Set(),   // the angles solved ahead (a move there is drawn without a solve)
   presolveFailed: new Set(),
   presolveWaiting: false, // a presolve waits for the page's drawing to end
-  kept: new Map(),        // fibre angle → solution kept on the page (flutter.js, PAGE_KEPT nearest the slider)
+  kept: new Map(),        // fibre angle → solution kept on the page (flutter.js, PAGE_KEPT nearest the slider; storage.js keeps them for a later visit)
+  storedShown: null,      // the angle of the solution shown from an earlier visit, until the workers' own
   pendingShown: false,    // the pending solve's angle is already drawn (from `kept`)
   seq: 0, requested: null, tableStart: 0, autoAxis: false, message: null,
   map: { rows: [], next: 0, start: 0 },

@@ -10,6 +10,7 @@ import { flutter, flutterError, setPhaseLabel, setSpeedLabel } from "./flutter-s
 import { scheduleFlutterDraw, setAllSigmaModes } from "./flutter-plots.js";
 import { showOnset, showValidity, showWarnings } from "./flutter-readout.js";
 import { drawMap } from "./tailoring-map.js";
+import { storeSolution, storedSolutions } from "./storage.js";
 
 export function startFlutterWorker() {
   flutter.worker = flutterPool(FLUTTER_WORKERS, onWorkerMessage, (text) => { flutterError(text); firstResult.resolve(); });
@@ -37,10 +38,10 @@ export function flutterLoad(source, info) {
   firstResult.resolve(); // a load that waits for the older case goes on (and stops, superseded)
   let resolve;
   firstResult = { promise: new Promise((r) => { resolve = r; }), resolve: () => resolve() };
-  Object.assign(flutter, { info, ready: false, solution: null, inFlight: null, rowInFlight: null, pending: null, requested: null, sigmas: [],
-    presolveInFlight: null, presolved: new Set(), presolveFailed: new Set(), kept: new Map(), pendingShown: false });
+  Object.assign(flutter, { info, source, ready: false, solution: null, inFlight: null, rowInFlight: null, pending: null, requested: null, sigmas: [],
+    presolveInFlight: null, presolved: new Set(), presolveFailed: new Set(), kept: new Map(), pendingShown: false, storedShown: null });
   flutter.map = { rows: [], next: 0, start: 0 };
-  Object.assign(probe.flutter, { ready: false, progress: 0, tableMs: null, fiberDeg: null, onset: null, warnings: 0, error: null, presolved: [], kept: [] });
+  Object.assign(probe.flutter, { ready: false, progress: 0, tableMs: null, fiberDeg: null, onset: null, warnings: 0, error: null, presolved: [], kept: [], fromStorage: false });
   Object.assign(probe.map, { rows: 0, done: false, rowMs: null, totalMs: null });
   ui.flutterError.hidden = true;
   ui.allSigmaMode.dataset.provisional = "1"; // a new case's all-σ view opens on its onset's mode
@@ -80,6 +81,25 @@ export function flutterLoad(source, info) {
     "The flutter workers (one per core, each a share of the interblade phases) set up the operating line and solve the p-k roots of every mode, with Smith's cascade coefficients solved as the iterations ask for them: the frequency and damping curves come first (about two seconds on a first visit), then the onset and the unstable bands. Later solves near the same fibre angle reuse what the workers solved meanwhile.");
   scheduleDraw("map", drawMap);
   flutter.worker.postMessage({ type: "load", token, source });
+  // The solutions of an earlier visit (storage.js): the slider's angle drawn at once, while the
+  // workers solve it again; the others kept on the page for moves there.
+  storedSolutions(source).then((stored) => {
+    if (token !== flutter.token || stored.size === 0) return;
+    for (const [f, sol] of stored) if (!flutter.kept.has(f)) flutter.kept.set(f, sol);
+    probe.flutter.kept = [...flutter.kept.keys()].sort((a, b) => a - b);
+    const sol = flutter.kept.get(state.fiber);
+    if (sol && !flutter.solution) showStored(sol, state.fiber);
+  });
+}
+
+/** A solution kept from an earlier visit at the slider's angle `fiber`, shown until the workers' own. */
+function showStored(solution, fiber) {
+  flutter.storedShown = fiber;
+  probe.flutter.fromStorage = true;
+  probe.flutter.onset = solution.onset;
+  present(solution);
+  scheduleFlutterDraw(() => { probe.flutter.fiberDeg = fiber; firstResult.resolve(); });
+  setSolveNote(`from an earlier visit: Λ_F = ${fiber}° (the workers solve it again)`);
 }
 
 /** A structural benchmark (the blade starts at the axis, `uniform-beam`): a neutral note, no set-up. */
@@ -125,7 +145,7 @@ function onWorkerMessage(m) {
       break;
     case "curves": {
       // The solve's grid roots: drawn now, the onset and bands follow in its "solution".
-      if (m.seq !== flutter.inFlight?.seq || flutter.inFlight.shown) break; // superseded, or already drawn whole
+      if (m.seq !== flutter.inFlight?.seq || flutter.inFlight.shown || flutter.storedShown === m.fiber) break; // superseded, or already drawn whole
       const sent = flutter.inFlight;
       present(m.solution);
       scheduleFlutterDraw(() => {
@@ -225,6 +245,8 @@ function present(solution) {
 /** Show the solution at `fiber` (solved in `ms`; `presolved`: solved ahead) and draw it; the round
  * trip counts from `sent`. */
 function showSolution(solution, fiber, ms, presolved, sent) {
+  flutter.storedShown = null;
+  probe.flutter.fromStorage = false;
   probe.flutter.lastSolveMs = ms;
   probe.flutter.lastFromPresolved = !!presolved;
   probe.flutter.onset = solution.onset;
@@ -245,7 +267,7 @@ const atFiber = (fiber) => (flutter.info?.has_material ? ` at Λ_F = ${fiber}°`
 
 /** The progress line's note on the last solve, after the set-up text (it replaces the one before). */
 function setSolveNote(text) {
-  ui.flutterProgressText.textContent = ui.flutterProgressText.textContent.replace(/ · (solv|from memory).*$/, "") + ` · ${text}`;
+  ui.flutterProgressText.textContent = ui.flutterProgressText.textContent.replace(/ · (solv|from ).*$/, "") + ` · ${text}`;
 }
 
 /** Solutions kept on the page for the slider's angles nearest its current one: a move there is
@@ -260,8 +282,10 @@ function markSolved(fiber, solution) {
   if (!solution) return;
   flutter.kept.set(fiber, solution);
   const far = [...flutter.kept.keys()].sort((a, b) => Math.abs(b - state.fiber) - Math.abs(a - state.fiber));
-  for (const f of far.slice(0, Math.max(0, flutter.kept.size - PAGE_KEPT))) flutter.kept.delete(f);
+  const dropped = far.slice(0, Math.max(0, flutter.kept.size - PAGE_KEPT));
+  for (const f of dropped) flutter.kept.delete(f);
   probe.flutter.kept = [...flutter.kept.keys()].sort((a, b) => a - b);
+  if (flutter.kept.has(fiber)) storeSolution(flutter.source, fiber, solution, dropped); // for a later visit
 }
 
 /** Send the next job: a waiting solve first, even while a map row runs (the workers take it between

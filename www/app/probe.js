@@ -25,6 +25,8 @@ export const probe = (window.__propflutter = {
     // The fibre angles the workers hold solved (ahead while idle, or asked for), those the page
     // keeps too (drawn without the workers), and whether the last solution drawn was one of them.
     presolved: [], kept: [], lastFromPresolved: false,
+    // Whether the solution drawn last came from an earlier visit (storage.js).
+    fromStorage: false,
   },
   map: { rows: 0, of: MAP_FIBERS.length, done: false, rowMs: null, totalMs: null, drawCount: 0, cursorDrawCount: 0 },
   shapes: { fiberDeg: null, drawCount: 0, ms: null, couplings: null, frames: 0 },

@@ -1,0 +1,71 @@
+// Flutter solutions kept across visits (IndexedDB): those the page keeps for the slider's nearest
+// angles (flutter.js, `kept`), per build of the wasm module and per case, so that a reload draws
+// the slider's angle at once while the workers solve it again. Best effort: without IndexedDB or
+// the build's id (www/pkg/build-id.txt, the wasm file's SHA-256, written with it by the build)
+// nothing is kept, and a failure only writes a console warning. A solution of another build is
+// never read: the store drops every entry of other builds when it opens.
+const DB_NAME = "propflutter", STORE = "solutions";
+/** At most this many solutions in all (the oldest go first): about 0.3 MB each for SR-3. */
+const MAX_KEPT = 60;
+
+const warn = (what, e) => console.warn(`stored solutions: ${what}: ${e instanceof Error ? e.message : String(e)}`);
+
+const buildId = fetch(new URL("../pkg/build-id.txt", import.meta.url), { cache: "no-store" })
+  .then((r) => (r.ok ? r.text() : null))
+  .then((t) => (t && /^[0-9a-f]{16,64}$/.test(t.trim()) ? t.trim() : null))
+  .catch(() => null);
+
+const request = (r) => new Promise((ok, fail) => { r.onsuccess = () => ok(r.result); r.onerror = () => fail(r.error); });
+
+let opened = null;
+/** The database, with the other builds' entries dropped; null where there is none. */
+function database() {
+  opened ??= (async () => {
+    const build = await buildId;
+    if (!build || !globalThis.indexedDB || !globalThis.crypto?.subtle) return null;
+    const open = indexedDB.open(DB_NAME, 1);
+    open.onupgradeneeded = () => open.result.createObjectStore(STORE);
+    const db = await request(open);
+    const store = db.transaction(STORE, "readwrite").objectStore(STORE);
+    for (const key of await request(store.getAllKeys())) if (!String(key).startsWith(`${build}|`)) store.delete(key);
+    return { db, build };
+  })().catch((e) => { warn("not available", e); return null; });
+  return opened;
+}
+
+/** The key prefix of `source` (preset name or case JSON with the model choices applied). */
+async function prefix(build, source) {
+  const h = new Uint8Array(await crypto.subtle.digest("SHA-256", new TextEncoder().encode(source)));
+  return `${build}|${[...h.slice(0, 12)].map((b) => b.toString(16).padStart(2, "0")).join("")}|`;
+}
+
+/** The solutions kept for `source`: fibre angle [deg] → solution (empty where none). */
+export async function storedSolutions(source) {
+  const out = new Map();
+  try {
+    const s = await database();
+    if (!s) return out;
+    const p = await prefix(s.build, source);
+    const store = s.db.transaction(STORE, "readonly").objectStore(STORE);
+    for (const v of await request(store.getAll(IDBKeyRange.bound(p, `${p}\uffff`)))) out.set(v.fiber, v.solution);
+  } catch (e) { warn("reading", e); }
+  return out;
+}
+
+/** Keep `solution` at fibre angle `fiber` of `source`, and forget `dropped` angles of it. */
+export async function storeSolution(source, fiber, solution, dropped = []) {
+  try {
+    const s = await database();
+    if (!s) return;
+    const p = await prefix(s.build, source);
+    const store = s.db.transaction(STORE, "readwrite").objectStore(STORE);
+    store.put({ fiber, solution, at: Date.now() }, `${p}${fiber}`);
+    for (const f of dropped) store.delete(`${p}${f}`);
+    const keys = await request(store.getAllKeys());
+    if (keys.length > MAX_KEPT) {
+      const all = await request(store.getAll());
+      const order = keys.map((k, i) => [k, all[i].at]).sort((a, b) => a[1] - b[1]);
+      for (const [k] of order.slice(0, keys.length - MAX_KEPT)) store.delete(k);
+    }
+  } catch (e) { warn("writing", e); }
+}
