@@ -10,7 +10,8 @@ const MAX_KEPT = 60;
 
 const warn = (what, e) => console.warn(`stored solutions: ${what}: ${e instanceof Error ? e.message : String(e)}`);
 
-const buildId = fetch(new URL("../pkg/build-id.txt", import.meta.url), { cache: "no-store" })
+/** The build's id, or null. */
+const buildId = () => fetch(new URL("../pkg/build-id.txt", import.meta.url), { cache: "no-store" })
   .then((r) => (r.ok ? r.text() : null))
   .then((t) => (t && /^[0-9a-f]{16,64}$/.test(t.trim()) ? t.trim() : null))
   .catch(() => null);
@@ -21,7 +22,7 @@ let opened = null;
 /** The database, with the other builds' entries dropped; null where there is none. */
 function database() {
   opened ??= (async () => {
-    const build = await buildId;
+    const build = await buildId();
     if (!build || !globalThis.indexedDB || !globalThis.crypto?.subtle) return null;
     const open = indexedDB.open(DB_NAME, 1);
     open.onupgradeneeded = () => open.result.createObjectStore(STORE);
