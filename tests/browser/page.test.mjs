@@ -789,13 +789,18 @@ test("the first load: the panels below say they wait for the flutter solution, a
   p3.on("pageerror", (e) => errs.push(String(e)));
   await p3.goto(url);
   const texts = (id) => p3.evaluate((id) => window.__propflutter.plotTexts(id).join(" "), id);
-  // While the flutter solution is computed (about 2 s here), the fibre plot says what it waits for.
-  await p3.waitForFunction(() => { const f = window.__propflutter; return f?.plotTexts && (/^Waiting for the flutter solution/.test(f.plotTexts("fiber-plot").join(" ")) || f.flutter.firstDrawAt !== null); }, null, { timeout: 30_000 });
+  // While the flutter solution is computed (about 2 s here), the panels below say what they wait for.
+  const waitingNote = (id) => document.getElementById(id).closest("figure").getAttribute("data-waiting") ?? "";
+  await p3.waitForFunction(() => {
+    const p = window.__propflutter, w = document.getElementById("fiber-plot").closest("figure").getAttribute("data-waiting") ?? "";
+    return p?.flutter && (w.startsWith("Waiting for the flutter solution") || p.flutter.firstDrawAt !== null);
+  }, null, { timeout: 30_000 });
   const early = await p3.evaluate(() => window.__propflutter.flutter.firstDrawAt === null);
   assert.ok(early, "the flutter solution came before the waiting note could be seen");
-  assert.match(await texts("campbell-plot"), /^Waiting for the flutter solution/);
+  assert.match(await p3.evaluate(waitingNote, "campbell-plot"), /^Waiting for the flutter solution: the natural frequencies/);
   await p3.locator("input[name=u-freq][value='rad/s']").check();
   await p3.waitForFunction(() => { const f = window.__propflutter; return f.ready && !f.busy && f.flutter.firstDrawAt !== null && f.idle(); }, null, { timeout: 60_000 });
+  assert.equal(await p3.evaluate(waitingNote, "fiber-plot"), "", "the waiting note stayed");
   assert.match(await texts("fiber-plot"), /rad\/s/, "the unit chosen during the load was lost");
   assert.match(await texts("flutter-frequency-plot"), /rad\/s/);
   assert.match(await p3.locator("#status").textContent(), /fibre sweep \(\d+ points\): \d+\.\d ms/);
@@ -823,6 +828,12 @@ test("a reload draws the slider's angle from the earlier visit at once, then the
   const stored = await p5.evaluate(() => ({ fiber: window.__propflutter.flutter.fiberDeg, onset: window.__propflutter.flutter.onset, at: window.__propflutter.flutter.firstDrawAt, note: document.getElementById("flutter-progress-text").textContent }));
   assert.equal(stored.fiber, first.fiber);
   assert.deepEqual(stored.onset, first.onset);
+  assert.match(stored.note, /· kept from before at Λ_F = \d+° \(the workers solve it again\)$/);
+  // The workers' set-up rewrites the progress line: the note stays while the stored solution is shown.
+  await p5.waitForFunction(() => window.__propflutter.flutter.ready || !window.__propflutter.flutter.fromStorage, null, { timeout: 30_000 });
+  if (await p5.evaluate(() => window.__propflutter.flutter.fromStorage)) {
+    assert.match(await p5.locator("#flutter-progress-text").textContent(), /· kept from before at Λ_F/);
+  }
   console.log(`flutter timing: reload → the slider's angle drawn from the earlier visit ${stored.at.toFixed(0)} ms after navigation (the first visit: ${first.at.toFixed(0)} ms)`);
   // The workers' own solution follows, and is the same.
   await p5.waitForFunction(() => window.__propflutter.flutter.fromStorage === false && window.__propflutter.flutter.solveCount > 0, null, { timeout: 60_000 });
@@ -830,6 +841,17 @@ test("a reload draws the slider's angle from the earlier visit at once, then the
   const keys = await p5.evaluate(() => new Promise((ok) => { const r = indexedDB.open("propflutter", 1); r.onsuccess = () => { const q = r.result.transaction("solutions").objectStore("solutions").getAllKeys(); q.onsuccess = () => ok(q.result.map(String)); }; }));
   assert.ok(!keys.some((k) => k.startsWith("0000000000000000|")), "an entry of another build was kept");
   assert.ok(keys.length >= 1 && keys.length <= 60, `${keys.length} entries`);
+  // A what-if is found again after a reload (the link's case, read back, is the case applied).
+  await p5.locator("#design summary").click();
+  await p5.selectOption("#d-material", "glass_epoxy");
+  const n0 = await p5.evaluate(() => window.__propflutter.flutter.solveCount);
+  await p5.locator("#d-apply").click();
+  await p5.waitForFunction((n) => { const f = window.__propflutter; return f.preset === "custom" && !f.busy && f.flutter.solveCount > n && /&case=/.test(location.hash); }, n0, { timeout: 60_000 });
+  const whatIf = await p5.evaluate(() => window.__propflutter.flutter.onset);
+  await p5.waitForTimeout(500);
+  await p5.reload();
+  await p5.waitForFunction(() => window.__propflutter?.flutter?.fromStorage === true, null, { timeout: 30_000 });
+  assert.deepEqual(await p5.evaluate(() => window.__propflutter.flutter.onset), whatIf);
   await p5.close();
   assert.deepEqual(errs, []);
 });

@@ -2,7 +2,7 @@
 // panel is reset and recomputed.
 import { PRESETS, message, pf, state, ui } from "./state.js";
 import { probe } from "./probe.js";
-import { busy, caseLabel, clearError, niceCeil } from "./page.js";
+import { busy, caseLabel, clearError, niceCeil, setPanelsWaiting } from "./page.js";
 import { call, callHere } from "./workers.js";
 import { drawsSettled, scheduleDraw } from "./draw-queue.js";
 import { computeCampbell, computeSweep, drawCampbell, drawFiber } from "./frequencies.js";
@@ -13,14 +13,14 @@ import { setModelPanel } from "./model-panel.js";
 import { setDesignForm } from "./design-form.js";
 import { showRpmBox, units, updateCaptions } from "./units.js";
 import { firstFlutterResult, flutterLoad } from "./flutter.js";
-import { computeShapes, drawShapes } from "./shapes.js";
-import { computeTeaching, drawLift, drawSection, teachingCase } from "./teaching.js";
+import { computeShapes } from "./shapes.js";
+import { computeTeaching, teachingCase } from "./teaching.js";
 
 let loadToken = 0;
 
 export async function loadCase(base) {
   const token = ++loadToken;
-  state.panelsWaiting = false; // set again by this load once its case is read
+  setPanelsWaiting(false); // set again by this load once its case is read
   busy("case", "reading the case…");
   // The Model panel's choices are applied by the core (Case::with_model), never here.
   let source = base;
@@ -87,14 +87,13 @@ export async function loadCase(base) {
   flutterLoad(source, info);     // the flutter workers set up the line and solve meanwhile
   // The flutter plots at the top first: the other panels are computed once its first solution is
   // shown, and say so meanwhile (not the last case's plots and texts).
-  state.panelsWaiting = true;
+  setPanelsWaiting(true);
   ui.status.textContent = `Case ${caseLabel()} · the natural frequencies and the cascade panel follow the flutter solution…`;
   ui.shapesNote.textContent = "";
   document.getElementById("section-readout").textContent = "";
-  for (const [key, draw] of [["fiber", drawFiber], ["campbell", drawCampbell], ["shapes", () => drawShapes(1)], ["lift", drawLift], ["section", drawSection]]) scheduleDraw(key, draw);
   await firstFlutterResult();
   if (token !== loadToken) return false;
-  state.panelsWaiting = false;
+  setPanelsWaiting(false);
   ui.status.textContent = `Case ${caseLabel()} · computing…`;
   const strips = info.rotating && info.aerodynamics ? await call("section_radii", [source]) : null;
   if (token !== loadToken) return false;

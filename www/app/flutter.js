@@ -1,7 +1,7 @@
 // Flutter along the operating line: the flutter workers compute (set-up, p-k solutions, tailoring
 // map rows), this module schedules their jobs (a waiting solve first, then the next map row), puts
 // each result into flutter-state.js and has the plots and read-outs show it.
-import { FLUTTER_WORKERS, MAP_FIBERS, state, ui } from "./state.js";
+import { FLUTTER_WORKERS, MAP_FIBERS, pf, state, ui } from "./state.js";
 import { probe } from "./probe.js";
 import { busy } from "./page.js";
 import { flutterPool } from "./workers.js";
@@ -38,7 +38,7 @@ export function flutterLoad(source, info) {
   firstResult.resolve(); // a load that waits for the older case goes on (and stops, superseded)
   let resolve;
   firstResult = { promise: new Promise((r) => { resolve = r; }), resolve: () => resolve() };
-  Object.assign(flutter, { info, source, ready: false, solution: null, inFlight: null, rowInFlight: null, pending: null, requested: null, sigmas: [],
+  Object.assign(flutter, { info, storeKey: storeKeyOf(source), ready: false, solution: null, inFlight: null, rowInFlight: null, pending: null, requested: null, sigmas: [],
     presolveInFlight: null, presolved: new Set(), presolveFailed: new Set(), kept: new Map(), pendingShown: false, storedShown: null });
   flutter.map = { rows: [], next: 0, start: 0 };
   Object.assign(probe.flutter, { ready: false, progress: 0, tableMs: null, fiberDeg: null, onset: null, warnings: 0, error: null, presolved: [], kept: [], fromStorage: false });
@@ -83,7 +83,7 @@ export function flutterLoad(source, info) {
   flutter.worker.postMessage({ type: "load", token, source });
   // The solutions of an earlier visit (storage.js): the slider's angle drawn at once, while the
   // workers solve it again; the others kept on the page for moves there.
-  storedSolutions(source).then((stored) => {
+  storedSolutions(flutter.storeKey).then((stored) => {
     if (token !== flutter.token || stored.size === 0) return;
     for (const [f, sol] of stored) if (!flutter.kept.has(f)) flutter.kept.set(f, sol);
     probe.flutter.kept = [...flutter.kept.keys()].sort((a, b) => a - b);
@@ -92,15 +92,22 @@ export function flutterLoad(source, info) {
   });
 }
 
-/** A solution kept from an earlier visit at the slider's angle `fiber`, shown until the workers' own. */
+/** The case as the stored solutions know it: the core's own JSON of `source` (a link's case, read
+ * back from its compressed text, and the what-if it came from are then one case). */
+function storeKeyOf(source) {
+  try { return pf.case_json(source); } catch { return source; }
+}
+
+/** A solution kept from before (storage.js) at the slider's angle `fiber`, shown until the workers' own. */
 function showStored(solution, fiber) {
   flutter.storedShown = fiber;
   probe.flutter.fromStorage = true;
   probe.flutter.onset = solution.onset;
   present(solution);
   scheduleFlutterDraw(() => { probe.flutter.fiberDeg = fiber; firstResult.resolve(); });
-  setSolveNote(`from an earlier visit: Λ_F = ${fiber}° (the workers solve it again)`);
+  setSolveNote(storedNote(fiber));
 }
+const storedNote = (fiber) => `kept from before${atFiber(fiber)} (the workers solve it again)`;
 
 /** A structural benchmark (the blade starts at the axis, `uniform-beam`): a neutral note, no set-up. */
 function noAerodynamics() {
@@ -126,6 +133,7 @@ function onWorkerMessage(m) {
       probe.flutter.progress = m.progress;
       const n = flutter.info.line.length, done = Math.round(m.progress * n);
       ui.flutterProgressText.textContent = `Setting up: ${done} of ${n} operating points (${(m.ms / 1000).toFixed(1)} s)…`;
+      if (flutter.storedShown != null) setSolveNote(storedNote(flutter.storedShown)); // the line was written anew
       busy("table", `flutter set-up ${Math.round(100 * m.progress)} %`);
       break;
     }
@@ -141,6 +149,7 @@ function onWorkerMessage(m) {
       ui.speed.disabled = false;
       setPhaseLabel();
       flutter.map.start = performance.now();
+      if (flutter.storedShown != null) setSolveNote(storedNote(flutter.storedShown)); // the line was written anew
       requestSolve(state.fiber, true);
       break;
     case "curves": {
@@ -267,7 +276,7 @@ const atFiber = (fiber) => (flutter.info?.has_material ? ` at Λ_F = ${fiber}°`
 
 /** The progress line's note on the last solve, after the set-up text (it replaces the one before). */
 function setSolveNote(text) {
-  ui.flutterProgressText.textContent = ui.flutterProgressText.textContent.replace(/ · (solv|from ).*$/, "") + ` · ${text}`;
+  ui.flutterProgressText.textContent = ui.flutterProgressText.textContent.replace(/ · (solv|from |kept from).*$/, "") + ` · ${text}`;
 }
 
 /** Solutions kept on the page for the slider's angles nearest its current one: a move there is
@@ -285,7 +294,7 @@ function markSolved(fiber, solution) {
   const dropped = far.slice(0, Math.max(0, flutter.kept.size - PAGE_KEPT));
   for (const f of dropped) flutter.kept.delete(f);
   probe.flutter.kept = [...flutter.kept.keys()].sort((a, b) => a - b);
-  if (flutter.kept.has(fiber)) storeSolution(flutter.source, fiber, solution, dropped); // for a later visit
+  if (flutter.kept.has(fiber)) storeSolution(flutter.storeKey, fiber, solution, dropped); // for a later visit
 }
 
 /** Send the next job: a waiting solve first, even while a map row runs (the workers take it between
@@ -306,7 +315,7 @@ function pumpFlutter() {
     flutter.requested = fiber;
     flutter.worker.postMessage({ type: "solve", token: flutter.token, seq, fiber });
     busy("solve", `flutter solve${atFiber(fiber)}`);
-    if (!flutter.inFlight.shown) setSolveNote(`solving${atFiber(fiber)}…`); // a shown angle keeps its note
+    if (!flutter.inFlight.shown && flutter.storedShown !== fiber) setSolveNote(`solving${atFiber(fiber)}…`); // a shown angle keeps its note
     return;
   }
   const map = flutter.map;

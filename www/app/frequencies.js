@@ -2,7 +2,7 @@
 // the studies worker and drawn by the core.
 import { CAMPBELL_STEPS, FIBER_FROM, FIBER_STEP, FIBER_TO, pf, state, ui } from "./state.js";
 import { probe } from "./probe.js";
-import { busy, drawWaiting, showError, updateStatus } from "./page.js";
+import { busy, panelsWaiting, showError, updateStatus } from "./page.js";
 import { chan } from "./workers.js";
 import { plotted } from "./draw-queue.js";
 import { units } from "./units.js";
@@ -48,7 +48,7 @@ function timedDraw(fn) {
 }
 
 export function drawFiber() {
-  if (drawWaiting(ui.fiberPlot.id)) return;
+  if (panelsWaiting()) return;
   timedDraw(() => {
     if (state.sweep) {
       pf.draw_fiber_sweep(ui.fiberPlot.id, state.sweep, state.fiber, units);
@@ -66,7 +66,7 @@ export function drawFiber() {
 export const campbellMarker = () => (state.info?.has_material ? state.rpm : NaN);
 
 export function drawCampbell() {
-  if (drawWaiting(ui.campbellPlot.id)) return;
+  if (panelsWaiting()) return;
   timedDraw(() => {
     if (state.campbell) {
       pf.draw_campbell(ui.campbellPlot.id, state.campbell, campbellMarker(), units);

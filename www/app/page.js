@@ -43,14 +43,19 @@ export function applyPresentation() {
 }
 
 /** The panels below the flutter plots while a case load waits for its first flutter solution
- * (`state.panelsWaiting`): a note in place of the last case's plot. True if drawn. */
-export function drawWaiting(canvasId) {
-  if (!state.panelsWaiting) return false;
-  pf.draw_message(canvasId, "Waiting for the flutter solution",
-    `The natural frequencies, mode shapes and cascade coefficients of “${state.info?.name ?? "the case"}” are computed once the flutter plots above are drawn, ` +
-    "so that the flutter workers have both cores first (about two seconds on a first visit).");
-  return true;
+ * (case.js): a note over each (style.css `figure.waiting`, no drawing: the flutter workers have the
+ * cores), and their plots not drawn meanwhile (`panelsWaiting`: the last case's data are gone). */
+export function setPanelsWaiting(on) {
+  state.panelsWaiting = on;
+  const text = `Waiting for the flutter solution: the natural frequencies, mode shapes and cascade coefficients of “${state.info?.name ?? "the case"}” ` +
+    "are computed once the flutter plots above are drawn, so that the flutter workers have both cores first.";
+  for (const c of [ui.fiberPlot, ui.campbellPlot, ui.shapesPlot, ui.liftPlot, ui.sectionPlot]) {
+    const fig = c.closest("figure");
+    fig?.classList.toggle("waiting", on);
+    if (on) fig?.setAttribute("data-waiting", text); else fig?.removeAttribute("data-waiting");
+  }
 }
+export const panelsWaiting = () => state.panelsWaiting;
 
 export function caseLabel() {
   const name = state.info?.name || "custom";

@@ -1,7 +1,7 @@
 // Mode shapes (paper Fig. 14) and their animation.
 import { MODE_COUNT, pf, state, ui } from "./state.js";
 import { probe } from "./probe.js";
-import { drawWaiting } from "./page.js";
+import { panelsWaiting } from "./page.js";
 import { chan } from "./workers.js";
 import { drawQueue, plotted, scheduleDraw } from "./draw-queue.js";
 import { fmtRotor, units } from "./units.js";
@@ -31,7 +31,7 @@ export function showShapesNote() {
 }
 
 export function drawShapes(scale) {
-  if (drawWaiting(ui.shapesPlot.id) || !state.shapes) return;
+  if (panelsWaiting() || !state.shapes) return;
   pf.draw_mode_shapes(ui.shapesPlot.id, state.shapes, scale, units);
   plotted(ui.shapesPlot.id, [...state.shapes.radius, ...state.shapes.modes.flatMap((m) => [...m.lead, ...m.flap, ...m.torsion, ...m.elongation, m.coupling])]);
   probe.shapes.couplings = state.shapes.modes.map((m) => m.coupling);

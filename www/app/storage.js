@@ -7,6 +7,8 @@
 const DB_NAME = "propflutter", STORE = "solutions";
 /** At most this many solutions in all (the oldest go first): about 0.3 MB each for SR-3. */
 const MAX_KEPT = 60;
+/** The page's use of a solution; raised when that changes, so that older entries are not read. */
+const SCHEMA = 1;
 
 const warn = (what, e) => console.warn(`stored solutions: ${what}: ${e instanceof Error ? e.message : String(e)}`);
 
@@ -22,8 +24,9 @@ let opened = null;
 /** The database, with the other builds' entries dropped; null where there is none. */
 function database() {
   opened ??= (async () => {
-    const build = await buildId();
-    if (!build || !globalThis.indexedDB || !globalThis.crypto?.subtle) return null;
+    const id = await buildId();
+    if (!id || !globalThis.indexedDB || !globalThis.crypto?.subtle) return null;
+    const build = `${id}-${SCHEMA}`;
     const open = indexedDB.open(DB_NAME, 1);
     open.onupgradeneeded = () => open.result.createObjectStore(STORE);
     const db = await request(open);
@@ -34,31 +37,31 @@ function database() {
   return opened;
 }
 
-/** The key prefix of `source` (preset name or case JSON with the model choices applied). */
-async function prefix(build, source) {
-  const h = new Uint8Array(await crypto.subtle.digest("SHA-256", new TextEncoder().encode(source)));
+/** The key prefix of the case `key` (flutter.js: the core's JSON of the case, model choices applied). */
+async function prefix(build, key) {
+  const h = new Uint8Array(await crypto.subtle.digest("SHA-256", new TextEncoder().encode(key)));
   return `${build}|${[...h.slice(0, 12)].map((b) => b.toString(16).padStart(2, "0")).join("")}|`;
 }
 
-/** The solutions kept for `source`: fibre angle [deg] → solution (empty where none). */
-export async function storedSolutions(source) {
+/** The solutions kept for the case `key`: fibre angle [deg] → solution (empty where none). */
+export async function storedSolutions(key) {
   const out = new Map();
   try {
     const s = await database();
     if (!s) return out;
-    const p = await prefix(s.build, source);
+    const p = await prefix(s.build, key);
     const store = s.db.transaction(STORE, "readonly").objectStore(STORE);
     for (const v of await request(store.getAll(IDBKeyRange.bound(p, `${p}\uffff`)))) out.set(v.fiber, v.solution);
   } catch (e) { warn("reading", e); }
   return out;
 }
 
-/** Keep `solution` at fibre angle `fiber` of `source`, and forget `dropped` angles of it. */
-export async function storeSolution(source, fiber, solution, dropped = []) {
+/** Keep `solution` at fibre angle `fiber` of the case `key`, and forget `dropped` angles of it. */
+export async function storeSolution(key, fiber, solution, dropped = []) {
   try {
     const s = await database();
     if (!s) return;
-    const p = await prefix(s.build, source);
+    const p = await prefix(s.build, key);
     const store = s.db.transaction(STORE, "readwrite").objectStore(STORE);
     store.put({ fiber, solution, at: Date.now() }, `${p}${fiber}`);
     for (const f of dropped) store.delete(`${p}${f}`);

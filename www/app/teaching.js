@@ -2,7 +2,7 @@
 // against interblade phase.
 import { $, message, pf, state, ui } from "./state.js";
 import { probe } from "./probe.js";
-import { drawWaiting } from "./page.js";
+import { panelsWaiting } from "./page.js";
 import { chan } from "./workers.js";
 import { plotted, scheduleDraw } from "./draw-queue.js";
 import { updateHash } from "./url-state.js";
@@ -92,7 +92,7 @@ async function computeSection() {
 }
 
 export function drawLift() {
-  if (drawWaiting(ui.liftPlot.id) || !teaching.lift) return;
+  if (panelsWaiting() || !teaching.lift) return;
   try {
     pf.draw_lift_deficiency(ui.liftPlot.id, teaching.lift, ui.ldLog.checked, teaching.liftMach);
     plotted(ui.liftPlot.id, [...teaching.lift.k, ...teaching.lift.c_prime.flat(2)]);
@@ -101,7 +101,7 @@ export function drawLift() {
 }
 
 export function drawSection() {
-  if (drawWaiting(ui.sectionPlot.id)) return;
+  if (panelsWaiting()) return;
   try {
     if (teaching.section) {
       pf.draw_section_vs_phase(ui.sectionPlot.id, teaching.section, ui.secParts.value);
