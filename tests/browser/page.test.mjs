@@ -818,7 +818,7 @@ test("a reload draws the slider's angle from the earlier visit at once, then the
   assert.equal((await p5.evaluate(() => window.__propflutter.flutter.fromStorage)), false, "a first visit has nothing stored");
   // An entry of another build, which the page must never read.
   await p5.evaluate(() => new Promise((ok, fail) => {
-    const r = indexedDB.open("propflutter", 1);
+    const r = indexedDB.open("propflutter", 2);
     r.onsuccess = () => { const tx = r.result.transaction("solutions", "readwrite"); tx.objectStore("solutions").put({ fiber: 0, solution: null, at: 0 }, "0000000000000000|other|0"); tx.oncomplete = ok; tx.onerror = () => fail(tx.error); };
     r.onerror = () => fail(r.error);
   }));
@@ -838,7 +838,7 @@ test("a reload draws the slider's angle from the earlier visit at once, then the
   // The workers' own solution follows, and is the same.
   await p5.waitForFunction(() => window.__propflutter.flutter.fromStorage === false && window.__propflutter.flutter.solveCount > 0, null, { timeout: 60_000 });
   assert.deepEqual(await p5.evaluate(() => window.__propflutter.flutter.onset), first.onset);
-  const keys = await p5.evaluate(() => new Promise((ok) => { const r = indexedDB.open("propflutter", 1); r.onsuccess = () => { const q = r.result.transaction("solutions").objectStore("solutions").getAllKeys(); q.onsuccess = () => ok(q.result.map(String)); }; }));
+  const keys = await p5.evaluate(() => new Promise((ok) => { const r = indexedDB.open("propflutter", 2); r.onsuccess = () => { const q = r.result.transaction("solutions").objectStore("solutions").getAllKeys(); q.onsuccess = () => ok(q.result.map(String)); }; }));
   assert.ok(!keys.some((k) => k.startsWith("0000000000000000|")), "an entry of another build was kept");
   assert.ok(keys.length >= 1 && keys.length <= 60, `${keys.length} entries`);
   // A what-if is found again after a reload (the link's case, read back, is the case applied).

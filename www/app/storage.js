@@ -27,8 +27,12 @@ function database() {
     const id = await buildId();
     if (!id || !globalThis.indexedDB || !globalThis.crypto?.subtle) return null;
     const build = `${id}-${SCHEMA}`;
-    const open = indexedDB.open(DB_NAME, 1);
-    open.onupgradeneeded = () => open.result.createObjectStore(STORE);
+    const open = indexedDB.open(DB_NAME, 2);
+    open.onupgradeneeded = () => {
+      const d = open.result;
+      if (d.objectStoreNames.contains(STORE)) d.deleteObjectStore(STORE);
+      d.createObjectStore(STORE).createIndex("at", "at"); // the oldest found without reading a solution
+    };
     const db = await request(open);
     const store = db.transaction(STORE, "readwrite").objectStore(STORE);
     for (const key of await request(store.getAllKeys())) if (!String(key).startsWith(`${build}|`)) store.delete(key);
@@ -65,11 +69,21 @@ export async function storeSolution(key, fiber, solution, dropped = []) {
     const store = s.db.transaction(STORE, "readwrite").objectStore(STORE);
     store.put({ fiber, solution, at: Date.now() }, `${p}${fiber}`);
     for (const f of dropped) store.delete(`${p}${f}`);
-    const keys = await request(store.getAllKeys());
-    if (keys.length > MAX_KEPT) {
-      const all = await request(store.getAll());
-      const order = keys.map((k, i) => [k, all[i].at]).sort((a, b) => a[1] - b[1]);
-      for (const [k] of order.slice(0, keys.length - MAX_KEPT)) store.delete(k);
+    // Beyond MAX_KEPT the oldest go, found by the index on `at` (keys only: reading the solutions
+    // back would take the main thread tens of milliseconds).
+    let excess = (await request(store.count())) - MAX_KEPT;
+    if (excess > 0) {
+      const cursor = store.index("at").openKeyCursor();
+      await new Promise((ok, fail) => {
+        cursor.onsuccess = () => {
+          const c = cursor.result;
+          if (!c || excess <= 0) return ok();
+          store.delete(c.primaryKey);
+          excess -= 1;
+          c.continue();
+        };
+        cursor.onerror = () => fail(cursor.error);
+      });
     }
   } catch (e) { warn("writing", e); }
 }
