@@ -1447,6 +1447,9 @@ test("design what-if form: units and ranges, the core applies the edit, the JSON
   // strips and every solved panel (reported, not asserted beyond the kept aerodynamics).
   await page.locator("#d-mach-max").fill(String(orig.operating.mach_max));
   await page.selectOption("#d-material", "glass_epoxy");
+  // The reset's own solve drawn (a reload of sr3 shows its stored solution first, before its solve
+  // ends): the edit's figure is then the edit's alone, not a wait behind that solve's turn.
+  await page.waitForFunction(() => !window.__propflutter.flutter.fromStorage, null, { timeout: 60_000 });
   const m0 = (await probe()).flutter;
   // From the click to the solution drawn, on the page's clock (the page computes its other panels
   // after the flutter solution, so the load settles later).

@@ -119,7 +119,9 @@ export function flutterPool(n, onWorkerMessage, onFailure) {
         onWorkerMessage({ ...first, tableMs: ms });
       } else if (type === "solution" || type === "curves") {
         const presolved = parts.every((p) => p.presolved); // every part solved ahead
-        onWorkerMessage({ ...first, ms, presolved, solution: pf.merge_flutter_solutions(parts.map((p) => p.solution)) });
+        const solution = pf.merge_flutter_solutions(parts.map((p) => p.solution));
+        // Shown in a task of its own: the join and the read-outs (mode names) each take 20–30 ms.
+        setTimeout(() => onWorkerMessage({ ...first, ms, presolved, solution }), 0);
       } else if (type === "presolved") {
         onWorkerMessage({ ...first, ms, solution: pf.merge_flutter_solutions(parts.map((p) => p.solution)) });
       } else if (type === "rowResult") {
