@@ -2,7 +2,7 @@
 import { pf, ui } from "./state.js";
 import { probe } from "./probe.js";
 import { fmtFreq, fmtRotor } from "./units.js";
-import { flutter } from "./flutter-state.js";
+import { atFiber, flutter } from "./flutter-state.js";
 
 /** The choices in force, for the read-out (from the solution: the core names them). */
 function modelText(sol) {
@@ -14,8 +14,7 @@ function modelText(sol) {
 export function showOnset() {
   const sol = flutter.solution, o = sol.onset;
   const line = flutter.info.line, first = line[0], last = line[line.length - 1];
-  // The fibre sweep only where the case has a material (a case of section properties has none).
-  const at = flutter.info.has_material ? ` at Λ_F = ${sol.fiber_deg}°` : "";
+  const at = atFiber(sol.fiber_deg);
   if (sol.onset_pending) {
     // Keep the read-out's height meanwhile, so that the plots below do not jump up and back.
     ui.flutterOnset.style.minHeight = `${ui.flutterOnset.offsetHeight}px`;

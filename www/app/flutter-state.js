@@ -22,6 +22,9 @@ export const flutter = {
   map: { rows: [], next: 0, start: 0 },
 };
 
+/** " at Λ_F = …°" where the case has a material (a case of section properties has no fibre sweep). */
+export const atFiber = (fiber) => (flutter.info?.has_material ? ` at Λ_F = ${fiber}°` : "");
+
 /** A flutter failure, shown under the flutter plots (and in the probe). */
 export function flutterError(text) {
   ui.flutterError.textContent = text;

@@ -6,7 +6,7 @@ import { probe } from "./probe.js";
 import { busy } from "./page.js";
 import { flutterPool } from "./workers.js";
 import { drawIdle, drawsSettled, scheduleDraw } from "./draw-queue.js";
-import { flutter, flutterError, setPhaseLabel, setSpeedLabel } from "./flutter-state.js";
+import { atFiber, flutter, flutterError, setPhaseLabel, setSpeedLabel } from "./flutter-state.js";
 import { scheduleFlutterDraw, setAllSigmaModes } from "./flutter-plots.js";
 import { showOnset, showValidity, showWarnings } from "./flutter-readout.js";
 import { drawMap } from "./tailoring-map.js";
@@ -64,7 +64,7 @@ export function flutterLoad(source, info) {
   else if (flutter.autoAxis) { document.querySelector("input[name=x-axis][value=mach]").checked = true; flutter.autoAxis = false; }
   ui.flutterProgressBox.hidden = false;
   ui.flutterProgress.value = 0;
-  ui.flutterProgressText.textContent = `Setting up ${info.line.length} operating points…`;
+  setProgressLine(`Setting up ${info.line.length} operating points…`);
   ui.flutterOnset.textContent = "Flutter onset: waiting for the first solution…";
   ui.flutterOnset.className = "onset na";
   ui.flutterWarnings.hidden = true;
@@ -132,8 +132,7 @@ function onWorkerMessage(m) {
       ui.flutterProgress.value = m.progress;
       probe.flutter.progress = m.progress;
       const n = flutter.info.line.length, done = Math.round(m.progress * n);
-      ui.flutterProgressText.textContent = `Setting up: ${done} of ${n} operating points (${(m.ms / 1000).toFixed(1)} s)…`;
-      if (flutter.storedShown != null) setSolveNote(storedNote(flutter.storedShown)); // the line was written anew
+      setProgressLine(`Setting up: ${done} of ${n} operating points (${(m.ms / 1000).toFixed(1)} s)…`);
       busy("table", `flutter set-up ${Math.round(100 * m.progress)} %`);
       break;
     }
@@ -144,12 +143,11 @@ function onWorkerMessage(m) {
       probe.flutter.tableMs = m.tableMs;
       probe.flutter.ready = true;
       ui.flutterProgress.value = 1;
-      ui.flutterProgressText.textContent = `${flutter.info.line.length} operating points × ${m.sigmas.length} phase${m.sigmas.length === 1 ? "" : "s"} set up in ${(m.tableMs / 1000).toFixed(2)} s${m.reused ? " (aerodynamics kept from the previous case)" : ""}.`;
+      setProgressLine(`${flutter.info.line.length} operating points × ${m.sigmas.length} phase${m.sigmas.length === 1 ? "" : "s"} set up in ${(m.tableMs / 1000).toFixed(2)} s${m.reused ? " (aerodynamics kept from the previous case)" : ""}.`);
       ui.phase.disabled = flutter.info.blades <= 1;
       ui.speed.disabled = false;
       setPhaseLabel();
       flutter.map.start = performance.now();
-      if (flutter.storedShown != null) setSolveNote(storedNote(flutter.storedShown)); // the line was written anew
       requestSolve(state.fiber, true);
       break;
     case "curves": {
@@ -271,8 +269,11 @@ function showSolution(solution, fiber, ms, presolved, sent) {
   setSolveNote(presolved ? `from memory: Λ_F = ${fiber}° (solved ahead or before)` : `solve${atFiber(fiber)}: ${ms.toFixed(0)} ms`);
 }
 
-/** " at Λ_F = …°" where the case has a material (a case of section properties has no fibre sweep). */
-const atFiber = (fiber) => (flutter.info?.has_material ? ` at Λ_F = ${fiber}°` : "");
+/** The progress line's set-up text, keeping the note of a stored solution on screen. */
+function setProgressLine(text) {
+  ui.flutterProgressText.textContent = text;
+  if (flutter.storedShown != null) setSolveNote(storedNote(flutter.storedShown));
+}
 
 /** The progress line's note on the last solve, after the set-up text (it replaces the one before). */
 function setSolveNote(text) {

@@ -41,10 +41,15 @@ function database() {
   return opened;
 }
 
-/** The key prefix of the case `key` (flutter.js: the core's JSON of the case, model choices applied). */
+/** The key prefix of the case `key` (flutter.js: the core's JSON of the case, model choices applied),
+ * hashed once per case (every solution the page keeps is stored under it). */
+let lastPrefix = { key: null, value: null };
 async function prefix(build, key) {
-  const h = new Uint8Array(await crypto.subtle.digest("SHA-256", new TextEncoder().encode(key)));
-  return `${build}|${[...h.slice(0, 12)].map((b) => b.toString(16).padStart(2, "0")).join("")}|`;
+  if (lastPrefix.key !== key) {
+    const h = new Uint8Array(await crypto.subtle.digest("SHA-256", new TextEncoder().encode(key)));
+    lastPrefix = { key, value: `${build}|${[...h.slice(0, 12)].map((b) => b.toString(16).padStart(2, "0")).join("")}|` };
+  }
+  return lastPrefix.value;
 }
 
 /** The solutions kept for the case `key`: fibre angle [deg] → solution (empty where none). */
