@@ -51,6 +51,23 @@ fn a_material_only_edit_keeps_the_aerodynamics() {
     assert!(session.reuse_for(&swept.to_problem().unwrap()).is_none(), "a new sweep needs new aerodynamics");
 }
 
+/// After a what-if the description says what was changed: the preset's own text names its blades
+/// and material, which the edit may have replaced. A field sent unchanged is not named.
+#[test]
+fn the_description_names_the_what_if() {
+    let base = preset("sr3").unwrap();
+    let glass = material_library().into_iter().find(|m| m.key == "glass_epoxy").unwrap();
+    let d = DesignEdit { chord_scale: Some(1.1), thickness_scale: Some(1.0), blades: Some(6), advance_ratio: Some(3.2), material: Some(glass.constants), ..Default::default() };
+    let c = base.with_design(&d).unwrap();
+    let what_if = c.description.strip_prefix(base.description.trim_end()).expect("the case's own text first");
+    assert_eq!(what_if, format!(" What-if on this case: chord ×1.1, 6 blades (not 8), J 3.2 (not 3), material {}.", glass.name));
+    let custom = propflutter::Orthotropic { e_l: 100e9, ..glass.constants };
+    let c = base.with_design(&DesignEdit { material: Some(custom), ..Default::default() }).unwrap();
+    assert!(c.description.ends_with("What-if on this case: custom material (E_L 100 GPa, E_T 8.27 GPa, G_LT 4.14 GPa, ρ 1800 kg/m³)."), "{}", c.description);
+    let same = DesignEdit { chord_scale: Some(1.0), blades: Some(8), material: base.blade.material, ..Default::default() };
+    assert_eq!(base.with_design(&same).unwrap().description, base.description);
+}
+
 #[test]
 fn bad_edits_are_named() {
     let base = preset("sr3").unwrap();

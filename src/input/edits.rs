@@ -50,7 +50,40 @@ impl Case {
             return Err(Error::input("operating.kind", "J, β₀.₇₅ and the Mach range apply to propeller lines; this case is a fixed wing"));
         }
         c.validate()?;
+        let changes = self.design_changes(d);
+        if !changes.is_empty() {
+            c.description = format!("{} What-if on this case: {}.", c.description.trim_end(), changes.join(", "));
+        }
         Ok(c)
+    }
+
+    /// What the edit `d` changes, in the words of the Design form (empty when it changes nothing:
+    /// the form sends every field), so that the description no longer names the case's own
+    /// blades or material after a what-if.
+    fn design_changes(&self, d: &DesignEdit) -> Vec<String> {
+        let mut out = Vec::new();
+        for (name, factor) in [("chord", d.chord_scale), ("thickness", d.thickness_scale), ("tan Λ (sweep)", d.sweep_scale)] {
+            if let Some(f) = factor.filter(|&f| f != 1.0) {
+                out.push(format!("{name} ×{f}"));
+            }
+        }
+        if let Some(b) = d.blades.filter(|&b| b != self.blade.blades) {
+            out.push(format!("{b} blades (not {})", self.blade.blades));
+        }
+        if let Operating::Propeller { advance_ratio, pitch_075_deg, mach_min, mach_max, .. } = &self.operating {
+            for (name, new, old) in [("J", d.advance_ratio, advance_ratio), ("β₀.₇₅ [deg]", d.pitch_075_deg, pitch_075_deg), ("flight Mach from", d.mach_min, mach_min), ("flight Mach to", d.mach_max, mach_max)] {
+                if let Some(v) = new.filter(|v| v != old) {
+                    out.push(format!("{name} {v} (not {old})"));
+                }
+            }
+        }
+        if let Some(m) = d.material.filter(|m| Some(*m) != self.blade.material) {
+            out.push(match crate::material::material_library().iter().find(|n| n.constants == m) {
+                Some(n) => format!("material {}", n.name),
+                None => format!("custom material (E_L {} GPa, E_T {} GPa, G_LT {} GPa, ρ {} kg/m³)", m.e_l / 1e9, m.e_t / 1e9, m.g_lt / 1e9, m.density),
+            });
+        }
+        out
     }
 
     /// The case's modelling choices (pitch model and air).
