@@ -39,7 +39,7 @@ import { probe } from "./app/probe.js";
 import { showError, sizeCanvas } from "./app/page.js";
 import { call, startStudiesWorker } from "./app/workers.js";
 import { drawIdle, scheduleDraw } from "./app/draw-queue.js";
-import { loadCase } from "./app/case.js";
+import { loadCase, loadUnnamedCase } from "./app/case.js";
 import { onBigChange, onFiberChange, onFiberInput, onResize, onRpmChange, onUnitsChange, setTitleReserve } from "./app/controls.js";
 import { applyGlobalRestore, readHash, sourceOfHash, updateHash } from "./app/url-state.js";
 import { showModel, wireModelPanel } from "./app/model-panel.js";
@@ -80,7 +80,7 @@ async function restoreFromHash() {
 async function loadEditedCase() {
   state.model = null;
   state.designBase = null;
-  if (await loadCase(ui.caseJson.value)) ui.preset.value = "";
+  await loadUnnamedCase(ui.caseJson.value);
 }
 
 let wasmExports = null;
@@ -112,7 +112,7 @@ async function main() {
   // The controls work from the start: the first load waits for its flutter solution (a few
   // seconds), and a choice made meanwhile (a preset, a unit, a what-if) must not be lost.
   ui.preset.addEventListener("change", () => { if (ui.preset.value) { state.model = null; state.designBase = null; loadCase(ui.preset.value); } });
-  wireDesignForm(loadCase);
+  wireDesignForm(loadCase, loadUnnamedCase);
   wireModelPanel(loadCase);
   ui.fiber.addEventListener("input", onFiberInput);
   ui.fiber.addEventListener("change", onFiberChange);

@@ -1243,6 +1243,12 @@ test("uniform-beam: slider disabled, Campbell diagram drawn", async () => {
   assert.ok(await page.locator("#flutter-progress-box").isHidden());
   assert.match(await page.evaluate(() => window.__propflutter.plotTexts("flutter-damping-plot").join(" ")), /^No aerodynamics in this case/);
   assert.equal((await probe()).lastError, null, "a flutter failure must not use the page's error box");
+  // A CSV of the blank plot: a note beside its buttons, not the page's error box, and no file.
+  const tools = page.locator("#flutter-damping-plot").locator("xpath=..").locator(".plot-tools");
+  await tools.locator('button[data-export="csv"]').click();
+  assert.equal(await tools.locator(".tool-note").textContent(), "no data in this plot yet");
+  assert.ok(await page.locator("#error").isHidden());
+  assert.equal((await probe()).lastError, null);
   // Nor a cascade section: a neutral note in the teaching panel, its inputs disabled.
   await page.waitForFunction(() => /^Cascade coefficients do not apply/.test(window.__propflutter.plotTexts("section-plot").join(" ")), null, { timeout: 30_000 });
   assert.ok(await page.locator("#teaching-error").isHidden(), "a red teaching-panel error for uniform-beam");
@@ -1456,7 +1462,10 @@ test("design what-if form: units and ranges, the core applies the edit, the JSON
   const pageNow = () => page.evaluate(() => performance.now());
   const material0 = await pageNow();
   await page.locator("#d-apply").click();
+  // The selector leaves the preset when the edit is applied, not when its load ends.
+  await page.waitForFunction(() => document.getElementById("preset").value === "" && window.__propflutter.preset === "sr3", null, { timeout: 10_000 });
   await settled("custom");
+  assert.match(await page.locator("#description").textContent(), /stand-in.* What-if on this case: material E-glass\/epoxy\.$/i);
   await page.waitForFunction(([n, d]) => window.__propflutter.flutter.solveCount > n && window.__propflutter.flutter.drawCount > d, [m0.solveCount, m0.drawCount], { timeout: 120_000 });
   const keptText = await page.locator("#flutter-progress-text").textContent();
   assert.match(keptText, /aerodynamics kept from the previous case/);
@@ -1479,6 +1488,8 @@ test("design what-if form: units and ranges, the core applies the edit, the JSON
   assert.equal(c.blade.material.e_l, 38.6e9);
   assert.equal(c.blade.blades, orig.blade.blades - 2);
   assert.equal(await page.locator("#preset").inputValue(), "");
+  // The description keeps the preset's text (8 blades, graphite/epoxy) and says what the what-if changed.
+  assert.match(await page.locator("#description").textContent(), new RegExp(` What-if on this case: chord ×1\\.1, ${orig.blade.blades - 2} blades \\(not ${orig.blade.blades}\\), material E-glass/epoxy\\.$`));
   assert.equal(await page.locator("#d-material").inputValue(), "glass_epoxy");
   assert.equal(await page.locator("#d-chord").inputValue(), "1.1", "the factor did not stay as typed");
   // The factors apply to the case before the first what-if: 1.2 is 1.2 × the original, not 1.2 × 1.1.

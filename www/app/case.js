@@ -117,4 +117,17 @@ export async function loadCase(base) {
   if (info.has_material && info.rotating && Math.abs(pf.rotor_to_rpm(Number(ui.rpm.value), units) - state.rpm) > 1) onRpmChange();
   updateHash();
   return true;
+}/**
+ * Load a case that is no preset (a what-if, or the editor's JSON): the case selector leaves the
+ * preset at once, not when the load ends about a second later, and goes back to it if the case
+ * does not load (unless another choice came meanwhile).
+ */
+export async function loadUnnamedCase(source) {
+  const shown = ui.preset.value;
+  ui.preset.value = "";
+  const loaded = await loadCase(source);
+  if (!loaded && ui.preset.value === "") ui.preset.value = shown;
+  return loaded;
 }
+
+

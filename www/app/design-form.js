@@ -15,6 +15,8 @@ const CUSTOM = "custom";
 let materials = [];
 /** case.js `loadCase`, set by `wireDesignForm`. @type {(base: string) => Promise<boolean>} */
 let loadCase = async () => false;
+/** case.js `loadUnnamedCase` (a what-if is no preset), set by `wireDesignForm`. */
+let loadUnnamedCase = async () => false;
 const shortNum = (v) => String(Number(Number(v).toPrecision(6)));
 
 export function fillMaterialList() {
@@ -136,7 +138,7 @@ async function onDesignApply(e) {
   state.designBase = base;
   probe.designError = null;
   ui.caseJson.value = r.result;
-  if (await loadCase(r.result)) { ui.preset.value = ""; probe.designApplied = (probe.designApplied ?? 0) + 1; }
+  if (await loadUnnamedCase(r.result)) probe.designApplied = (probe.designApplied ?? 0) + 1;
 }
 
 /** Back to the case the factors apply to. */
@@ -150,9 +152,11 @@ async function onDesignReset() {
 /**
  * The form's controls: the material choice, Apply and Back.
  * @param {(base: string) => Promise<boolean>} load  case.js `loadCase` (passed in by www/main.js)
+ * @param {(source: string) => Promise<boolean>} loadUnnamed  case.js `loadUnnamedCase`
  */
-export function wireDesignForm(load) {
+export function wireDesignForm(load, loadUnnamed) {
   loadCase = load;
+  loadUnnamedCase = loadUnnamed;
   ui.designForm.addEventListener("submit", onDesignApply);
   ui.dMaterial.addEventListener("change", () => {
     const m = materials.find((x) => x.key === ui.dMaterial.value);

@@ -169,6 +169,13 @@ function pngOf(c) {
   });
 }
 
+/** A short note in a plot's tool bar, cleared after a few seconds. */
+function showToolNote(note, text) {
+  note.textContent = text;
+  clearTimeout(note.clearTimer);
+  note.clearTimer = setTimeout(() => { note.textContent = ""; }, 4000);
+}
+
 export function addPlotTools() {
   for (const c of ALL_CANVASES()) {
     const bar = document.createElement("div");
@@ -185,9 +192,13 @@ export function addPlotTools() {
     cs.type = "button"; cs.textContent = "CSV"; cs.dataset.export = "csv"; cs.setAttribute("aria-label", `Download the data of ${name} as CSV`);
     cs.addEventListener("click", () => {
       const t = exportOf(c.id);
-      if (t == null) { showError("nothing to export yet", `CSV of ${name}`); return; }
+      if (t == null) { showToolNote(note, "no data in this plot yet"); return; }
       download(t.name, new Blob([t.text], { type: "text/csv" }));
     });
+    // Said beside the buttons, not in the page's error box: an empty plot is no error.
+    const note = document.createElement("span");
+    note.className = "tool-note";
+    note.setAttribute("role", "status");
     const svg = document.createElement("button");
     svg.type = "button"; svg.textContent = "SVG"; svg.dataset.export = "svg";
     svg.setAttribute("aria-label", `Download ${name} as SVG (vector${c.id === "tailoring-plot" ? ", without the cursor" : ""})`);
@@ -197,7 +208,7 @@ export function addPlotTools() {
       const name_ = exportOf(c.id)?.name.replace(/\.csv$/, ".svg") ?? `${caseName()}-${c.id}.svg`;
       download(name_, new Blob([text], { type: "image/svg+xml" }));
     });
-    bar.append(png, svg, cs);
+    bar.append(note, png, svg, cs);
     c.parentElement.insertBefore(bar, c);
     const stale = document.createElement("span");
     stale.className = "stale-badge";
