@@ -194,6 +194,15 @@ fn bad_or_contradictory_keys_are_named() {
     let mut v = with_tunnel(base.clone());
     v["operating"]["wind_tunnel"]["total_temperature"] = serde_json::json!(288.0);
     rejected_with(&v, "operating.wind_tunnel.total_temperature");
+    // A density no flight or tunnel reaches is named at once (99 kg/m³ failed the equilibrium after
+    // seconds); 20 kg/m³ and the vacuum limit of the tests are accepted.
+    let mut v = base.clone();
+    v["operating"]["air_density"] = serde_json::json!(99.0);
+    assert!(rejected_with(&v, "operating.air_density").contains("at most 20 kg/m³"));
+    for ok in [20.0, 1e-12] {
+        v["operating"]["air_density"] = serde_json::json!(ok);
+        assert!(Case::from_json(&v.to_string()).is_ok(), "ρ = {ok} refused");
+    }
     let mut v = base.clone();
     v["analysis"]["aero_pitch"] = serde_json::json!("twist");
     assert!(rejected_with(&v, "analysis.aero_pitch").contains("elastic_twist"));

@@ -94,7 +94,7 @@ impl Case {
                     return Err(Error::input("operating.speed_max", "must not be below speed_min"));
                 }
                 check_speeds(*speeds)?;
-                require_positive("operating.air_density", *air_density)?;
+                check_air_density(*air_density)?;
                 require_positive("operating.speed_of_sound", *speed_of_sound)?;
                 if speed_max / speed_of_sound >= 1.0 {
                     return Err(Error::input("operating.speed_max", "must be subsonic (below speed_of_sound)"));
@@ -142,7 +142,7 @@ impl Case {
                 (Some(_), None) => return Err(Error::input("operating.speed_of_sound", "is missing: give it with air_density")),
                 (None, Some(_)) => return Err(Error::input("operating.air_density", "is missing: give it with speed_of_sound")),
                 (Some(rho), Some(a)) => {
-                    require_positive("operating.air_density", *rho)?;
+                    check_air_density(*rho)?;
                     require_positive("operating.speed_of_sound", *a)?;
                 }
             }
@@ -155,6 +155,19 @@ impl Case {
     fn check_effective_mach(&self) -> Result<()> {
         self.problem_unchecked().check_subsonic()
     }
+}
+
+/// Largest fixed air density [kg/m³]: 20 atm at 15 °C (24 kg/m³) is beyond any flight or
+/// pressurised-tunnel condition; a density far above it made the steady equilibrium fail after
+/// seconds of solving (99 kg/m³ on SR-3) instead of naming the field.
+pub const MAX_AIR_DENSITY: f64 = 20.0;
+
+fn check_air_density(rho: f64) -> Result<()> {
+    require_positive("operating.air_density", rho)?;
+    if rho > MAX_AIR_DENSITY {
+        return Err(Error::input("operating.air_density", format!("{rho} kg/m³ is not the air of a flight or wind-tunnel condition (at most {MAX_AIR_DENSITY} kg/m³; sea level is 1.225)")));
+    }
+    Ok(())
 }
 
 fn check_speeds(n: usize) -> Result<()> {
