@@ -1400,7 +1400,22 @@ test("model panel: the pitch model and the air re-solve live, the read-out names
   await page.selectOption("#m-air", "altitude");
   await page.locator("#m-altitude").fill("30000");
   await page.locator("#m-altitude").dispatchEvent("change");
-  await page.waitForFunction(() => /operating\.altitude_m/.test(document.getElementById("case-error").textContent + document.getElementById("error").textContent), null, { timeout: 30_000 });
+  // It is said in the panel, beside the field (not in the case editor, whose file holds the case's own air).
+  await page.waitForFunction(() => /^altitude \[m\] \(operating\.altitude_m\): must lie in 0 … \d+ m/.test(document.getElementById("model-error").textContent), null, { timeout: 30_000 });
+  assert.equal(await page.locator("#m-altitude").getAttribute("aria-invalid"), "true");
+  assert.ok(await page.locator("#case-error").isHidden(), "a Model-panel value reported in the case editor");
+  // A value refused while the case shown is still loading leaves that load to finish its panels.
+  await page.selectOption("#m-air", "fixed");
+  await page.waitForFunction(() => window.__propflutter.busy, null, { timeout: 10_000 });
+  await page.locator("#m-rho").fill("99");
+  await page.locator("#m-rho").dispatchEvent("change");
+  await page.waitForFunction(() => /^ρ \[kg\/m³\] \(operating\.air_density\): 99 kg\/m³ is not the air/.test(document.getElementById("model-error").textContent), null, { timeout: 30_000 });
+  assert.equal(await page.locator("#m-rho").getAttribute("aria-invalid"), "true");
+  await page.waitForFunction(() => !window.__propflutter.busy && /Campbell \(\d+ speeds\): \d+\.\d ms/.test(document.getElementById("status").textContent), null, { timeout: 60_000 });
+  await page.locator("#m-rho").fill("1.225");
+  await page.locator("#m-rho").dispatchEvent("change");
+  await page.waitForFunction(() => document.getElementById("model-error").hidden, null, { timeout: 30_000 });
+  assert.equal(await page.locator("#m-rho").getAttribute("aria-invalid"), null);
   // Choosing a preset drops the panel's overrides.
   await page.selectOption("#preset", "sr3");
   await solvedWith(/Model: δ = section rotation; fixed air/);

@@ -9,32 +9,41 @@ import { computeCampbell, computeSweep, drawCampbell, drawFiber } from "./freque
 import { setStale, showCaseError } from "./case-errors.js";
 import { onFiberChange, onRpmChange, setFiberLabel } from "./controls.js";
 import { encodeCase, showLinkNote, updateHash } from "./url-state.js";
-import { setModelPanel } from "./model-panel.js";
+import { setModelPanel, showModelError } from "./model-panel.js";
 import { setDesignForm } from "./design-form.js";
 import { showRpmBox, units, updateCaptions } from "./units.js";
 import { firstFlutterResult, flutterLoad } from "./flutter.js";
 import { computeShapes } from "./shapes.js";
 import { computeTeaching, teachingCase } from "./teaching.js";
 
+/** The newest case asked for, and the newest accepted: a refused case leaves the load of the case
+ * shown (perhaps still computing its panels) to go on. */
+let requestToken = 0;
 let loadToken = 0;
 
 export async function loadCase(base) {
-  const token = ++loadToken;
-  setPanelsWaiting(false); // set again by this load once its case is read
+  const request = ++requestToken;
   busy("case", "reading the case…");
   // The Model panel's choices are applied by the core (Case::with_model), never here.
   let source = base;
   if (state.model) {
     const m = await callHere("apply_model", [base, state.model]);
-    if (m.error) { busy("case", null); showCaseError(m.error); return false; }
+    if (m.error) {
+      busy("case", null);
+      if (request === requestToken) { showModelError(message(m.error)); if (state.info) setStale(true); }
+      return false;
+    }
     source = m.result;
   }
   const r = await callHere("case_info", [source]);
   busy("case", null);
   if (!r) return false;
-  if (r.error) { showCaseError(r.error); return false; }
+  if (r.error) { if (request === requestToken) showCaseError(r.error); return false; }
   const info = r.result;
-  if (token !== loadToken) return false;
+  if (request !== requestToken) return false;
+  const token = ++loadToken;
+  setPanelsWaiting(false); // set again below, once the flutter workers have the case
+  showModelError(null);
   clearError();
   setStale(false);
   state.base = base;

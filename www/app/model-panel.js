@@ -37,6 +37,30 @@ export function showModel(m) {
   showModelFields();
 }
 
+/** The panel's field of each key the core names (`Case::with_model`, `Case::validate`). */
+const MODEL_FIELDS = {
+  "operating.air_density": "m-rho", "operating.speed_of_sound": "m-a", "operating.altitude_m": "m-altitude",
+  "operating.wind_tunnel.total_pressure_pa": "m-p0", "operating.wind_tunnel.total_temperature_k": "m-t0",
+};
+
+/**
+ * A choice the core refused, said in the panel beside its field (the field marked), not in the
+ * case editor: the case file holds the case's own value, not the one typed. The case shown stays.
+ * @param {string|null} text  the core's message, or null to clear
+ */
+export function showModelError(text) {
+  for (const id of Object.values(MODEL_FIELDS)) document.getElementById(id).removeAttribute("aria-invalid");
+  ui.modelError.hidden = text == null;
+  ui.modelError.textContent = text ?? "";
+  if (text == null) return;
+  const m = text.match(/invalid input `([^`]+)`: ([\s\S]*)/);
+  const el = m && MODEL_FIELDS[m[1]] && document.getElementById(MODEL_FIELDS[m[1]]);
+  if (el) {
+    el.setAttribute("aria-invalid", "true");
+    ui.modelError.textContent = `${el.closest("label").textContent.trim()} (${m[1]}): ${m[2]}`;
+  }
+}
+
 /**
  * The panel's controls: a change of the pitch model or the air reloads the case with the new choices.
  * @param {(base: string) => Promise<boolean>} loadCase  case.js `loadCase` (passed in by www/main.js)

@@ -39,7 +39,7 @@ export const ui = {
   flutterOnset: $("flutter-onset"), flutterError: $("flutter-error"),
   flutterWarnings: $("flutter-warnings"), flutterWarningsSummary: $("flutter-warnings-summary"), flutterWarningsList: $("flutter-warnings-list"),
   validity: $("validity"),
-  modelPanel: $("model-panel"), mPitch: $("m-pitch"), mAir: $("m-air"), mRho: $("m-rho"), mA: $("m-a"), mAltitude: $("m-altitude"),
+  modelPanel: $("model-panel"), modelError: $("model-error"), mPitch: $("m-pitch"), mAir: $("m-air"), mRho: $("m-rho"), mA: $("m-a"), mAltitude: $("m-altitude"),
   mP0: $("m-p0"), mT0: $("m-t0"), mFixed: $("m-fixed"), mAlt: $("m-alt"), mTunnel: $("m-tunnel"),
   freqPlot: $("flutter-frequency-plot"), dampPlot: $("flutter-damping-plot"), phasePlot: $("flutter-phase-plot"),
   allSigmaPlot: $("flutter-allsigma-plot"), allSigmaMode: $("allsigma-mode"),
