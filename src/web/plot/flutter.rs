@@ -127,8 +127,12 @@ pub fn flutter_vs_speed<DB: DrawingBackend>(sheet: &Sheet<DB>, sol: &Solution, c
         zero_line(sheet, &mut chart, &mut placed, x0, x1, u)?;
     }
     operating_point(&mut chart, sol, x, speed_index, u, (y0, y1), s)?;
-    // Curves named as their modes are at the marked operating point (the last without one).
-    let names = sol.labels_near_speed(marked_speed(sol, speed_index));
+    // Curves named as their modes are at the line's top, where their end labels are: a move of the
+    // operating point leaves their names and colours (a name's colour) as they are.
+    let names = sol.labels_near_speed(marked_speed(sol, -1));
+    for n in &names {
+        sheet.note(format!("curve {n}")); // for the browser test, as the structural figures note theirs
+    }
     let ends = root_curves(&mut chart, &curves, &names, width, 2.2, s)?;
     placed.end_labels(sheet, ends, 12.0, Rect::of_plot(&chart))?;
     take_roots(&mut placed, &chart, &curves, 2.2, s);
@@ -161,7 +165,7 @@ pub fn damping_all_phases<DB: DrawingBackend>(sheet: &Sheet<DB>, sol: &Solution,
     let ys: Vec<f64> = curves.iter().flatten().map(|p| p.1).filter(|v| v.is_finite()).collect();
     let (y0, y1, dy) = damping_range(&ys);
     let dxd = x_decimals(x, x1 - x0);
-    let label = &sol.labels_near_speed(marked_speed(sol, speed_index))[r];
+    let label = &sol.labels_near_speed(marked_speed(sol, -1))[r];
     let title = format!("Mode {} ({label}) at every σ, Λ_F = {:.0}°", r + 1, sol.fiber_deg);
     sheet.note(&title);
     sheet.note(x_desc(x, u));

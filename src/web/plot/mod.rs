@@ -56,8 +56,9 @@ pub(crate) const ORDER_TEXT: RGBColor = RGBColor(0x55, 0x55, 0x55);
 pub(crate) const ZERO: RGBColor = RGBColor(0x40, 0x40, 0x40);
 /// The selected operating point or phase.
 pub(crate) const SELECTED: RGBColor = RGBColor(0x70, 0x70, 0x70);
-/// Okabe–Ito based palette (colour-blind safe, all readable on white).
-pub(crate) const PALETTE: [RGBColor; 8] = [
+/// Okabe–Ito based palette (colour-blind safe, all readable on white), with a purple and an olive
+/// for the ninth and tenth names (3T came out in 2T's blue).
+pub(crate) const PALETTE: [RGBColor; 10] = [
     RGBColor(0x00, 0x72, 0xb2),
     RGBColor(0xd5, 0x5e, 0x00),
     RGBColor(0x00, 0x9e, 0x73),
@@ -66,12 +67,14 @@ pub(crate) const PALETTE: [RGBColor; 8] = [
     RGBColor(0x56, 0xb4, 0xe9),
     RGBColor(0x44, 0x44, 0x44),
     RGBColor(0x8c, 0x56, 0x4b),
+    RGBColor(0x6a, 0x3d, 0x9a),
+    RGBColor(0x80, 0x80, 0x1a),
 ];
 const FONT: &str = "sans-serif";
 
 /// One colour per mode name in every plot (fibre sweep, Campbell, modes at rest, flutter): the
 /// common names in order of their usual appearance; other names by curve index.
-const NAMED: [&str; 8] = ["1F", "2F", "1L", "1T", "3F", "2T", "4F", "2L"];
+const NAMED: [&str; 10] = ["1F", "2F", "1L", "1T", "3F", "2T", "4F", "2L", "3T", "5F"];
 pub(crate) fn label_color(label: &str, index: usize) -> RGBColor {
     NAMED.iter().position(|l| *l == label).map_or(PALETTE[index % PALETTE.len()], |i| PALETTE[i])
 }

@@ -50,6 +50,24 @@ fn the_flutter_figure_draws_into_svg_with_its_title_and_axis_titles() {
     }
 }
 
+/// Where two modes exchange character along the line, the curves keep the names they have at the
+/// line's top (their end labels) wherever the operating point is marked.
+#[test]
+fn the_curves_are_named_at_the_top_of_the_line_wherever_the_operating_point_is() {
+    let mut sol = solution();
+    sol.labels_at = vec![vec!["1F".into(), "1T".into()], vec!["1F".into(), "1T".into()], vec!["2F".into(), "1T".into()]];
+    let svgs: Vec<String> = [0, 1, 2]
+        .iter()
+        .map(|&speed_index| Figure::FlutterVsSpeed { solution: sol.clone().into(), choice: None, x: XAxis::Mach, speed_index, quantity: Quantity::Frequency, units: Units::default() }.svg(640, 360, 1.0).unwrap())
+        .collect();
+    let names = |svg: &str| ["1F", "2F", "1T"].map(|n| svg.contains(&format!(">\n{n}\n</text>")));
+    for svg in &svgs {
+        assert_eq!(names(svg), [false, true, true], "the curves are not named as at the top");
+    }
+    let all = Figure::DampingAllPhases { solution: sol.into(), mode: 0, x: XAxis::Mach, speed_index: 0, units: Units::default() }.svg(640, 360, 1.0).unwrap();
+    assert!(all.contains("Mode 1 (2F) at every σ"), "the all-σ title is not named as at the top");
+}
+
 #[test]
 fn the_phase_figure_and_a_message_draw_into_svg() {
     let svg = Figure::DampingVsPhase { solution: solution().into(), speed_index: 2, choice: None, units: Units::default() }.svg(390, 300, 2.0).unwrap();
