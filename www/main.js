@@ -124,6 +124,7 @@ async function main() {
   ui.allSigmaMode.addEventListener("change", () => {
     ui.allSigmaMode.dataset.provisional = "0"; // the user's choice, kept over later solutions
     scheduleDraw("flutter3", () => drawFlutterPlot(3));
+    updateHash();
   });
   for (const r of document.querySelectorAll("input[name=x-axis]")) r.addEventListener("change", () => { flutter.autoAxis = false; redrawFlutter("x"); });
   for (const r of document.querySelectorAll("input[name=u-rotor], input[name=u-freq], input[name=u-damp]")) r.addEventListener("change", onUnitsChange);

@@ -57,6 +57,8 @@ pub struct CaseInfo {
     pub blades: usize,
     /// Radii of the blade's stations [m] (the teaching panel's section selector).
     pub station_radii_m: Vec<f64>,
+    /// Tip radius R [m] (`blade.tip_radius`; the last station may lie inboard of it), for r/R.
+    pub tip_radius_m: f64,
     /// The operating line: the points of the flutter solution.
     pub line: Vec<LinePoint>,
     /// The modelling choices of the case (the Model panel).
@@ -217,6 +219,7 @@ pub fn case_info(source: &str) -> Result<JsValue, JsError> {
         model: c.model_setting(),
         blades: c.blade.blades,
         station_radii_m: c.blade.stations.iter().map(|st| st.radius).collect(),
+        tip_radius_m: c.blade.tip_radius,
         line: line.iter().map(|p| LinePoint { speed_m_s: p.speed_m_s, mach: p.mach, rpm: p.rpm }).collect(),
         aerodynamics: c.has_aerodynamics(),
         design: design_info(&c),

@@ -381,10 +381,16 @@ test("flutter: the phase slider, the speed selector and the abscissa redraw with
   // Speed selector: the σ plot changes to another operating point.
   p = await flutterProbe();
   const img2 = await images(FLUTTER_PLOTS);
+  // The curves keep their names (those at the line's top) when only the operating point moves.
+  const names = () => page.evaluate(() => [window.__propflutter.plotTexts("flutter-frequency-plot").filter((t) => t.startsWith("curve ")),
+    [...document.getElementById("allsigma-mode").options].map((o) => o.text)]);
+  const names0 = await names();
   await setInput("speed", 10, ["input"]);
   await page.waitForFunction((n) => window.__propflutter.flutter.drawCount > n, p.drawCount);
   const img3 = await images(FLUTTER_PLOTS);
   assert.notEqual(img3["flutter-phase-plot"], img2["flutter-phase-plot"], "damping against σ did not change with the speed");
+  assert.deepEqual(await names(), names0, "a curve was renamed by a move of the operating point");
+  assert.ok(names0[0].length >= 6, `curve labels: ${names0[0]}`);
   assert.match(await page.locator("#speed-value").textContent(), /^M \d\.\d{3} · \d+ rpm · \d+\.\d m\/s$/);
   // Abscissa rpm.
   p = await flutterProbe();
@@ -474,6 +480,9 @@ test("teaching panel: C′(k) and the section coefficients against σ are drawn 
   const img0 = await images(TEACHING_PLOTS);
   for (const id of TEACHING_PLOTS) assert.notEqual(img0[id], await blankOf(id), `${id} is blank`);
   assert.ok((await page.locator("#sec-radius option").count()) >= 2, "no stations in the radius selector");
+  // r/R against the blade's tip radius (the last station lies inboard of it): the tip strip is 1.00.
+  const rr = (await page.locator("#sec-radius option").allTextContents()).map((t) => Number(t.match(/\(r\/R (\d\.\d\d)\)$/)[1]));
+  assert.equal(Math.max(...rr), 1, `r/R of the strips: ${rr}`);
   await setInput("ld-mach", 0.7, ["input"]);
   await page.waitForFunction((n) => window.__propflutter.teaching.liftDrawCount > n, t0.liftDrawCount);
   assert.equal(await page.locator("#ld-mach-value").textContent(), "0.70");
@@ -743,12 +752,14 @@ test("the URL keeps the view: a link reproduces it", async () => {
   await page.locator("input[name=x-axis][value=speed]").check();
   await page.locator("input[name=u-damp][value=ratio]").check();
   await setInput("ld-mach", 0.3, ["input"]);
+  await page.waitForFunction(() => window.__propflutter.flutter.fiberDeg === 33 && !document.getElementById("allsigma-mode").disabled, null, { timeout: 60_000 });
+  await page.selectOption("#allsigma-mode", "3");
   const rpm0 = await page.locator("#rpm").inputValue();
   const cc = (await probe()).computeCount;
   await page.locator("#rpm").fill("7000");
   await page.locator("#rpm").dispatchEvent("change");
   await page.waitForFunction((n) => window.__propflutter.computeCount > n && !window.__propflutter.busy, cc);
-  await page.waitForFunction(() => /fiber=33/.test(location.hash) && /ldm=0\.3/.test(location.hash) && /rpm=7000/.test(location.hash));
+  await page.waitForFunction(() => /fiber=33/.test(location.hash) && /ldm=0\.3/.test(location.hash) && /rpm=7000/.test(location.hash) && /mode=3/.test(location.hash));
   const link = page.url();
   assert.match(link, /preset=sr3/);
   assert.match(link, /phase=3/);
@@ -764,9 +775,9 @@ test("the URL keeps the view: a link reproduces it", async () => {
     fiber: document.getElementById("fiber").value, phase: document.getElementById("phase").value, speed: document.getElementById("speed").value,
     x: document.querySelector("input[name=x-axis]:checked").value, damp: document.querySelector("input[name=u-damp]:checked").value,
     ldm: document.getElementById("ld-mach").value, fiberLabel: document.getElementById("fiber-value").textContent, hash: location.hash,
-    rpm: document.getElementById("rpm").value,
+    rpm: document.getElementById("rpm").value, mode: document.getElementById("allsigma-mode").value,
   }));
-  assert.deepEqual([v.fiber, v.phase, v.speed, v.x, v.damp, v.ldm, v.fiberLabel, v.rpm], ["33", "3", "12", "speed", "ratio", "0.3", "33°", "7000"]);
+  assert.deepEqual([v.fiber, v.phase, v.speed, v.x, v.damp, v.ldm, v.fiberLabel, v.rpm, v.mode], ["33", "3", "12", "speed", "ratio", "0.3", "33°", "7000", "3"]);
   assert.equal("#" + link.split("#")[1], v.hash, "the restored page writes the same URL");
   await p2.close();
   assert.deepEqual(errs, []);
@@ -1165,6 +1176,19 @@ test("changing the rotor speed of the fibre plot recomputes the fibre sweep", as
     assert.equal((await probe()).rpmOffLine, off);
     assert.equal(await page.locator("#rpm-note").isVisible(), off != null);
   }
+  // A speed the core refuses, and an emptied box: said, and the box, the plot and the link keep the last speed.
+  const href = await page.evaluate(() => location.href);
+  for (const [v, said] of [["1e9", /rpm/], ["", /rotor speed: enter a non-negative number/]]) {
+    await page.locator("#rpm").fill(v);
+    await page.locator("#rpm").dispatchEvent("change");
+    await page.waitForFunction((re) => new RegExp(re).test(document.getElementById("error").textContent) && !window.__propflutter.busy, said.source, { timeout: 30_000 });
+    assert.equal(await page.locator("#rpm").inputValue(), String(top));
+    assert.equal((await probe()).rpmOffLine, null);
+    assert.equal(await page.evaluate(() => location.href), href);
+    assert.ok(!(await page.evaluate(() => window.__propflutter.plotTexts("fiber-plot").join(" "))).includes("does not apply"));
+  }
+  await page.locator("#rpm").dispatchEvent("change"); // the box's own speed again: the error goes
+  await page.waitForFunction(() => document.getElementById("error").hidden && !window.__propflutter.busy, null, { timeout: 30_000 });
 });
 
 test("resizing to a laptop and a narrow window redraws crisp canvases", async () => {
@@ -1241,6 +1265,10 @@ test("uniform-beam: slider disabled, Campbell diagram drawn", async () => {
   assert.equal(await page.locator("#speed-value").textContent(), "–");
   assert.ok(await page.locator("#validity").isHidden());
   assert.ok(await page.locator("#flutter-progress-box").isHidden());
+  // No control left over from sr3: the all-σ mode list (sr3's modes) and the Model panel (no air here).
+  assert.ok(await page.locator("#allsigma-mode").isDisabled());
+  assert.deepEqual(await page.locator("#allsigma-mode option").allTextContents(), ["–"]);
+  for (const id of ["#m-pitch", "#m-air", "#m-rho"]) assert.ok(await page.locator(id).isDisabled(), `${id} enabled for uniform-beam`);
   assert.match(await page.evaluate(() => window.__propflutter.plotTexts("flutter-damping-plot").join(" ")), /^No aerodynamics in this case/);
   assert.equal((await probe()).lastError, null, "a flutter failure must not use the page's error box");
   // A CSV of the blank plot: a note beside its buttons, not the page's error box, and no file.
@@ -1404,6 +1432,11 @@ test("model panel: the pitch model and the air re-solve live, the read-out names
   await page.waitForFunction(() => /^altitude \[m\] \(operating\.altitude_m\): must lie in 0 … \d+ m/.test(document.getElementById("model-error").textContent), null, { timeout: 30_000 });
   assert.equal(await page.locator("#m-altitude").getAttribute("aria-invalid"), "true");
   assert.ok(await page.locator("#case-error").isHidden(), "a Model-panel value reported in the case editor");
+  // An emptied field is no value (it was read as 0 m).
+  await page.locator("#m-altitude").fill("");
+  await page.locator("#m-altitude").dispatchEvent("change");
+  assert.equal(await page.locator("#model-error").textContent(), "altitude [m]: enter a number");
+  assert.equal(await page.locator("#m-altitude").getAttribute("aria-invalid"), "true");
   // A value refused while the case shown is still loading leaves that load to finish its panels.
   await page.selectOption("#m-air", "fixed");
   await page.waitForFunction(() => window.__propflutter.busy, null, { timeout: 10_000 });

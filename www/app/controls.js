@@ -1,11 +1,11 @@
 // The fibre slider, the rotor-speed box, the unit choices, the projector mode and resizing.
 import { ALL_CANVASES, CAMPBELL_STEPS, CAMPBELL_STEPS_DRAG, pf, state, ui } from "./state.js";
 import { probe } from "./probe.js";
-import { applyPresentation, caseLabel, clearError, showError, sizeCanvas } from "./page.js";
+import { applyPresentation, caseLabel, clearError, showError, sizeCanvas, updateStatus } from "./page.js";
 import { drawsSettled, scheduleDraw } from "./draw-queue.js";
 import { computeCampbell, computeSweep, drawCampbell, drawFiber } from "./frequencies.js";
 import { updateHash } from "./url-state.js";
-import { applyUnits, fmtRotor, showRpmNote, units } from "./units.js";
+import { applyUnits, fmtRotor, showRpmBox, showRpmNote, units } from "./units.js";
 import { flutter, setSpeedLabel } from "./flutter-state.js";
 import { requestSolve } from "./flutter.js";
 import { scheduleFlutterDraw } from "./flutter-plots.js";
@@ -53,17 +53,23 @@ function clearErrorIfFiber() { if (probe.lastError && /Computation failed/.test(
 
 export async function onRpmChange() {
   const shown = Number(ui.rpm.value);
-  if (!Number.isFinite(shown) || shown < 0) { showError(`rotor speed must be a non-negative number, got “${ui.rpm.value}”`, "Input"); return; }
+  // An emptied box is no speed (Number("") is 0).
+  if (ui.rpm.value.trim() === "" || !Number.isFinite(shown) || shown < 0) {
+    showError(`rotor speed: enter a non-negative number${ui.rpm.value.trim() ? `, not “${ui.rpm.value}”` : ""}`, "Input");
+    showRpmBox(); // the speed in force
+    return;
+  }
   if (probe.busy) return;
-  const v = pf.rotor_to_rpm(shown, units);
+  const v = pf.rotor_to_rpm(shown, units), previous = state.rpm;
   state.rpm = v;
   showRpmNote();
   probe.busy = true;
-  updateHash();
   ui.status.textContent = `Case ${caseLabel()} · computing the fibre sweep at ${fmtRotor(v)}…`;
   const ok = await computeSweep();
-  if (ok) { scheduleDraw("fiber", drawFiber); scheduleDraw("campbell", drawCampbell); }
-  computeShapes();
+  // A speed the core refuses (its message is shown): the plots, the box and the link keep the last one.
+  if (!ok) { state.rpm = previous; showRpmBox(); updateStatus(); }
+  updateHash();
+  if (ok) { scheduleDraw("fiber", drawFiber); scheduleDraw("campbell", drawCampbell); computeShapes(); }
   await drawsSettled();
   probe.busy = false;
   if (ok) clearError();

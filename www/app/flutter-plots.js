@@ -1,6 +1,6 @@
 // The four flutter plots, drawn by the core from the last solution (in one task); the phase and
 // operating-point sliders and the abscissa redraw them (no recompute), a phase move the map's cursor too.
-import { message, pf, ui } from "./state.js";
+import { message, pf, state, ui } from "./state.js";
 import { probe } from "./probe.js";
 import { plotted, scheduleDraw } from "./draw-queue.js";
 import { updateHash } from "./url-state.js";
@@ -12,15 +12,17 @@ const FLUTTER_IDS = ["flutter-frequency-plot", "flutter-damping-plot", "flutter-
 /** The mode (1-based) of the all-σ view. */
 export const allSigmaMode = () => Math.max(1, Number(ui.allSigmaMode.value) || 1);
 
-/** A new solution or operating point: the all-σ view's mode list, each mode named as the plots
- * name it at the marked operating point (the core's `flutter_mode_names`), keeping the chosen mode. */
+/** A new solution: the all-σ view's mode list, each mode named as the plots name its curve, at the
+ * line's top (the core's `flutter_mode_names` at speed −1), keeping the chosen mode. */
 export function setAllSigmaModes(sol) {
   // A mode chosen while the onset was being located (the curves first) was not the onset's.
   const provisional = ui.allSigmaMode.dataset.provisional === "1";
-  const keep = (!provisional && ui.allSigmaMode.value) || String(sol.onset?.mode ?? 1);
-  ui.allSigmaMode.dataset.provisional = sol.onset_pending && (provisional || !ui.allSigmaMode.value) ? "1" : "0";
+  // A link's mode (`mode=`) counts as the user's choice.
+  const linked = state.restore?.mode != null ? String(state.restore.mode) : "";
+  const keep = (!provisional && ui.allSigmaMode.value) || linked || String(sol.onset?.mode ?? 1);
+  ui.allSigmaMode.dataset.provisional = !linked && sol.onset_pending && (provisional || !ui.allSigmaMode.value) ? "1" : "0";
   let names = sol.labels;
-  try { names = pf.flutter_mode_names(sol, Number(ui.speed.value)); } catch (e) { flutterError(`Naming the modes failed: ${message(e)}`); }
+  try { names = pf.flutter_mode_names(sol, -1); } catch (e) { flutterError(`Naming the modes failed: ${message(e)}`); }
   ui.allSigmaMode.replaceChildren(...names.map((l, i) => new Option(`mode ${i + 1} (${l})`, String(i + 1))));
   ui.allSigmaMode.value = Number(keep) <= names.length ? keep : "1";
   ui.allSigmaMode.disabled = false;
@@ -85,6 +87,5 @@ export function redrawFlutter(what) {
 export function onPhaseInput() { setPhaseLabel(); redrawFlutter("phase"); }
 export function onSpeedInput() {
   setSpeedLabel();
-  if (flutter.solution) setAllSigmaModes(flutter.solution);
   redrawFlutter("speed");
 }

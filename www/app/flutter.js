@@ -45,6 +45,9 @@ export function flutterLoad(source, info) {
   Object.assign(probe.map, { rows: 0, done: false, rowMs: null, totalMs: null });
   ui.flutterError.hidden = true;
   ui.allSigmaMode.dataset.provisional = "1"; // a new case's all-σ view opens on its onset's mode
+  // Not the last case's modes: the list is the new solution's (setAllSigmaModes).
+  ui.allSigmaMode.replaceChildren(new Option("–", ""));
+  ui.allSigmaMode.disabled = true;
   const b = Math.max(1, info.blades);
   ui.phase.max = String(b);          // n = 0 … B−1, and B = "least stable"
   const r = state.restore;

@@ -7,10 +7,9 @@ import { chan } from "./workers.js";
 import { plotted } from "./draw-queue.js";
 import { units } from "./units.js";
 
+/** The fibre sweep at `state.rpm`; when the core refuses it, the last sweep stays (the error is shown). */
 export async function computeSweep() {
-  state.sweep = null;
-  state.timing.sweep = null;
-  if (!state.info.has_material) return true;
+  if (!state.info.has_material) { state.sweep = null; state.timing.sweep = null; return true; }
   busy("sweep", "fibre sweep…");
   const r = await chan.sweep("fiber_sweep", [state.source, FIBER_FROM, FIBER_TO, FIBER_STEP, state.rpm]);
   busy("sweep", null);
@@ -53,6 +52,8 @@ export function drawFiber() {
     if (state.sweep) {
       pf.draw_fiber_sweep(ui.fiberPlot.id, state.sweep, state.fiber, units);
       plotted(ui.fiberPlot.id, state.sweep.points.flatMap((p) => [p.fiber_deg, ...p.frequencies_hz]));
+    } else if (state.info?.has_material) {
+      pf.draw_message(ui.fiberPlot.id, "Fibre sweep not computed", "The fibre sweep of this case failed: its error is shown at the top of the page.");
     } else if (state.info) {
       pf.draw_message(ui.fiberPlot.id, "Fibre sweep does not apply",
         `The case “${state.info.name}” gives its section properties directly (no blade.material), ` +

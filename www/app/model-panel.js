@@ -3,6 +3,8 @@
 // the `loadCase` that www/main.js passes to `wireModelPanel` (case.js sits above this module).
 import { state, ui } from "./state.js";
 
+const MODEL_CONTROLS = () => [ui.mPitch, ui.mAir, ui.mRho, ui.mA, ui.mAltitude, ui.mP0, ui.mT0];
+
 /** The panel's choices as the core's ModelSetting. */
 function panelModel() {
   const kind = ui.mAir.value;
@@ -22,6 +24,8 @@ function showModelFields() {
 export function setModelPanel(info) {
   // A fixed wing flies in fixed air: only ρ and a apply.
   for (const o of ui.mAir.options) o.disabled = !info.rotating && o.value !== "fixed";
+  // A case without aerodynamics (uniform-beam) has no pitch model or air to choose.
+  for (const el of MODEL_CONTROLS()) el.disabled = !info.aerodynamics;
   if (!state.model) showModel(info.model);
 }
 
@@ -46,19 +50,20 @@ const MODEL_FIELDS = {
 /**
  * A choice the core refused, said in the panel beside its field (the field marked), not in the
  * case editor: the case file holds the case's own value, not the one typed. The case shown stays.
- * @param {string|null} text  the core's message, or null to clear
+ * @param {string|null} text  the core's message (naming its key), or null to clear
+ * @param {HTMLElement|null} field  the field, when the page found the fault itself
  */
-export function showModelError(text) {
+export function showModelError(text, field = null) {
   for (const id of Object.values(MODEL_FIELDS)) document.getElementById(id).removeAttribute("aria-invalid");
   ui.modelError.hidden = text == null;
   ui.modelError.textContent = text ?? "";
   if (text == null) return;
   const m = text.match(/invalid input `([^`]+)`: ([\s\S]*)/);
-  const el = m && MODEL_FIELDS[m[1]] && document.getElementById(MODEL_FIELDS[m[1]]);
-  if (el) {
-    el.setAttribute("aria-invalid", "true");
-    ui.modelError.textContent = `${el.closest("label").textContent.trim()} (${m[1]}): ${m[2]}`;
-  }
+  const el = field ?? (m && MODEL_FIELDS[m[1]] && document.getElementById(MODEL_FIELDS[m[1]]));
+  if (!el) return;
+  el.setAttribute("aria-invalid", "true");
+  const label = el.closest("label").textContent.trim();
+  ui.modelError.textContent = m ? `${label} (${m[1]}): ${m[2]}` : `${label}: ${text}`;
 }
 
 /**
@@ -68,8 +73,12 @@ export function showModelError(text) {
 export function wireModelPanel(loadCase) {
   const onModelChange = () => {
     showModelFields();
+    // An emptied field is no value (Number("") is 0: "ISA at 0 m").
+    const fields = { fixed: [ui.mRho, ui.mA], altitude: [ui.mAltitude], wind_tunnel: [ui.mP0, ui.mT0] }[ui.mAir.value] ?? [];
+    const empty = fields.find((el) => el.value.trim() === "");
+    if (empty) { showModelError("enter a number", empty); return; }
     state.model = panelModel();
     loadCase(state.base);
   };
-  for (const el of [ui.mPitch, ui.mAir, ui.mRho, ui.mA, ui.mAltitude, ui.mP0, ui.mT0]) el.addEventListener("change", onModelChange);
+  for (const el of MODEL_CONTROLS()) el.addEventListener("change", onModelChange);
 }

@@ -14,6 +14,7 @@ export function showError(e, context) {
 export function clearError() {
   ui.error.hidden = true;
   ui.error.textContent = "";
+  probe.lastError = null; // the error shown (errorCount keeps the history)
   ui.caseError.hidden = true;
 }
 

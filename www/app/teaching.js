@@ -33,8 +33,7 @@ function teachingStatus() {
 export function teachingCase(info, stripRadii) {
   ui.secRadius.replaceChildren();
   const radii = stripRadii?.length ? stripRadii : info.station_radii_m;
-  const stations = info.station_radii_m;
-  const tip = stations.length ? stations[stations.length - 1] : 1;
+  const tip = info.tip_radius_m;
   let best = 0;
   radii.forEach((r, i) => {
     ui.secRadius.add(new Option(`r = ${r.toFixed(3)} m (r/R ${(r / tip).toFixed(2)})`, String(r)));

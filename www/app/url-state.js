@@ -30,6 +30,7 @@ function writeHash() {
   if (state.info?.has_material && state.info.rotating) p.set("rpm", String(Number(state.rpm.toFixed(1))));
   p.set("phase", phaseIndex() < 0 ? "least" : String(phaseIndex()));
   p.set("speed", ui.speed.value);
+  if (ui.allSigmaMode.value && ui.allSigmaMode.dataset.provisional !== "1") p.set("mode", ui.allSigmaMode.value);
   p.set("x", xAxis());
   p.set("rotor", radio("u-rotor")); p.set("freq", radio("u-freq")); p.set("damp", radio("u-damp"));
   p.set("ldm", ui.ldMach.value); p.set("ldlog", ui.ldLog.checked ? "1" : "0");
@@ -93,6 +94,7 @@ export function readHash() {
     fiber: fiber != null ? Math.max(-90, Math.min(90, Math.round(fiber))) : null,
     phase: p.get("phase") === "least" ? "least" : num("phase"),
     speed: num("speed"),
+    mode: num("mode") != null && num("mode") >= 1 ? Math.round(num("mode")) : null,
     x: ["mach", "rpm", "speed"].includes(p.get("x")) ? p.get("x") : null,
     rotor: p.get("rotor"), freq: p.get("freq"), damp: p.get("damp"),
     ldm: num("ldm"), ldlog: p.get("ldlog"), sec: num("sec"), secm: num("secm") != null ? p.get("secm") : null,
