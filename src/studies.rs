@@ -247,6 +247,16 @@ pub fn section_vs_phase(problem: &Problem, mach: f64, radius: f64, k: f64, point
         return Err(Error::input("operating.kind", "the cascade panel needs a propeller case"));
     }
     crate::error::require_positive("mach", mach)?;
+    // The section's inflow comes from the momentum solution of the whole blade, which needs every
+    // station subsonic: said in terms of the flight Mach asked for, not of a station the panel
+    // does not list.
+    if let Some((_, r, m_eff)) = problem.supersonic_station(mach) {
+        let limit = problem.subsonic_mach_limit().map_or(String::new(), |l| format!(" (at most {:.3} here)", (l * 1000.0).floor() / 1000.0));
+        return Err(Error::input(
+            "mach",
+            format!("at flight Mach {mach} the blade is supersonic at r = {r:.3} m (M₀cos Λ = {m_eff:.3} ≥ 1), and this section's inflow comes from the whole blade's momentum solution: choose a lower flight Mach{limit}"),
+        ));
+    }
     let p = crate::flutter::operating::point_at_mach(problem, mach);
     let (strips, _) = crate::flutter::aero_table::strips_at(problem, &layout, &p)?;
     let strip = strips

@@ -83,6 +83,11 @@ fn bad_edits_are_named() {
     named(DesignEdit { mach_max: Some(1.0), ..Default::default() }, "operating.mach_max");
     named(DesignEdit { mach_min: Some(0.96), mach_max: Some(0.97), ..Default::default() }, "operating.mach_min");
     named(DesignEdit { blades: Some(0), ..Default::default() }, "blade.blades");
+    // A start raised above the top (the form sends the top unchanged) names the start; a top
+    // lowered below the start names the top.
+    named(DesignEdit { mach_min: Some(0.9), mach_max: Some(0.8), ..Default::default() }, "operating.mach_min");
+    named(DesignEdit { mach_min: Some(0.1), mach_max: Some(0.05), ..Default::default() }, "operating.mach_max");
+    named(DesignEdit { pitch_075_deg: Some(90.0), ..Default::default() }, "operating.pitch_075_deg");
     let wing = preset("goland").unwrap();
     assert!(matches!(wing.with_design(&DesignEdit { advance_ratio: Some(3.0), ..Default::default() }), Err(Error::Input { ref field, .. }) if field == "operating.kind"));
 }

@@ -169,6 +169,17 @@ fn entry_points_reject_nonsense_arguments() {
     if let Err(e) = r {
         assert!(e.to_string().contains("Mach"), "{e}");
     }
+    // The cascade panel above the blade's subsonic limit names the flight Mach asked for and the
+    // limit, not only a station the panel does not list.
+    let limit = problem.subsonic_mach_limit().unwrap();
+    match studies::section_vs_phase(&problem, 0.95, 0.3, 0.5, 16) {
+        Err(propflutter::Error::Input { field, message }) => {
+            assert_eq!(field, "mach");
+            assert!(message.starts_with("at flight Mach 0.95 the blade is supersonic at r = ") && message.ends_with(&format!("(at most {:.3} here)", (limit * 1000.0).floor() / 1000.0)), "{message}");
+        }
+        other => panic!("{other:?}"),
+    }
+    assert!(studies::section_vs_phase(&problem, limit - 0.01, 0.3, 0.5, 16).is_ok());
     // A phase exactly at an acoustic resonance gives finite values and says so.
     let phases = propflutter::resonance_phases(0.7, 0.5, 45f64.to_radians(), 1.0);
     for s in phases {

@@ -43,6 +43,7 @@ pub fn solution_of(problem: &Problem, line: &ModalLine, db: &AeroDatabase, fiber
     let (panels, leaves) = db.evaluated();
     let mut sol = FlutterSolution::assemble(fiber_deg, line.labels.clone(), phases, bands, warnings, solution::validity(&line.points, db), SolveStats { probes, panels, leaves });
     sol.model = solution::ModelChoices::of(problem);
+    sol.no_fiber = !problem.fiber_applies();
     // A line cut at its last subsonic point says so first among the range warnings.
     if let Some(cut) = problem.line_cut() {
         sol.validity.warnings.insert(0, cut);

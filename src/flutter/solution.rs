@@ -135,6 +135,10 @@ pub struct FlutterSolution {
     /// The modelling choices in force.
     #[serde(default)]
     pub model: ModelChoices,
+    /// True when the blade gives its section properties directly (no material: the Goland wing),
+    /// so that `fiber_deg` names nothing and the figures do not state it.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub no_fiber: bool,
     /// True for the grid roots alone, drawn while the crossings and bands are located: `onset`
     /// and `bands` are empty then, not "no flutter" (`flutter::line::grid_solution`).
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
@@ -186,7 +190,7 @@ impl FlutterSolution {
         let onset = phase_onset(&bands);
         let atmosphere = phases.first().and_then(|p| p.speeds.last()).map(|s| s.atmosphere).unwrap_or_default();
         let labels_at = (0..speeds).map(|i| (0..labels.len()).map(|r| phases[0].speeds[i].roots.get(r).map_or_else(|| labels[r].clone(), |x| x.label.clone())).collect()).collect();
-        FlutterSolution { fiber_deg, labels, labels_at, phases, least_stable, onset, bands, warnings, validity, stats, atmosphere, model: ModelChoices::default(), onset_pending: false }
+        FlutterSolution { fiber_deg, labels, labels_at, phases, least_stable, onset, bands, warnings, validity, stats, atmosphere, model: ModelChoices::default(), no_fiber: false, onset_pending: false }
     }
 
     /// Join solutions of the same line and fibre angle computed for disjoint sets of phases
@@ -207,6 +211,7 @@ impl FlutterSolution {
         phases.sort_by(|a, b| a.sigma_deg.total_cmp(&b.sigma_deg));
         let mut sol = FlutterSolution::assemble(first.fiber_deg, first.labels, phases, bands, warnings, first.validity, stats);
         sol.model = first.model;
+        sol.no_fiber = first.no_fiber;
         sol.onset_pending = onset_pending;
         Some(sol)
     }

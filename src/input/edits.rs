@@ -46,6 +46,11 @@ impl Case {
             set(pitch_075_deg, d.pitch_075_deg);
             set(mach_min, d.mach_min);
             set(mach_max, d.mach_max);
+            // A start raised above the top is the start's fault (validate names mach_max).
+            let start_moved = matches!(&self.operating, Operating::Propeller { mach_min: m0, .. } if *m0 != *mach_min);
+            if start_moved && *mach_min > *mach_max {
+                return Err(Error::input("operating.mach_min", format!("must not be above the top of the line, mach_max = {mach_max}")));
+            }
         } else if d.advance_ratio.or(d.pitch_075_deg).or(d.mach_min).or(d.mach_max).is_some() {
             return Err(Error::input("operating.kind", "J, β₀.₇₅ and the Mach range apply to propeller lines; this case is a fixed wing"));
         }

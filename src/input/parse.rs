@@ -17,7 +17,7 @@ impl Case {
             let message = e.into_inner().to_string();
             let field = if path == "." { "case".to_string() } else { path };
             let field = if field == "operating" { locate_in_operating(text, &message).unwrap_or(field) } else { field };
-            Error::input(field, message)
+            Error::input(field, plain_types(&message))
         })?;
         case.validate()?;
         Ok(case)
@@ -38,6 +38,24 @@ fn syntax_error(text: &str, e: &serde_json::Error) -> Error {
         column = before.len() - before.rfind('\n').map_or(0, |i| i + 1) + 1;
     }
     Error::input("case", format!("JSON syntax: {what} at line {line} column {column}"))
+}
+
+/// serde's messages name Rust types ("invalid type: string \"eight\", expected usize"): said in
+/// the words of the case file instead.
+fn plain_types(message: &str) -> String {
+    let mut out = message.to_string();
+    for (rust, plain) in [
+        ("expected usize", "expected a whole number ≥ 0"),
+        ("expected u32", "expected a whole number ≥ 0"),
+        ("expected u64", "expected a whole number ≥ 0"),
+        ("expected i32", "expected a whole number"),
+        ("expected i64", "expected a whole number"),
+        ("expected f64", "expected a number"),
+        ("expected f32", "expected a number"),
+    ] {
+        out = out.replace(rust, plain);
+    }
+    out
 }
 
 /// The key inside `operating` that a serde error names only by its message: `operating` is an
@@ -92,6 +110,14 @@ mod tests {
         w["operating"]["mach_max"] = serde_json::json!("fast");
         match Case::from_json(&w.to_string()).unwrap_err() {
             Error::Input { field, .. } => assert_eq!(field, "operating.mach_max"),
+            e => panic!("{e}"),
+        }
+        // In the case file's words, not Rust's types.
+        let mut b = v.clone();
+        b["blade"]["stations"][3]["chord"] = serde_json::json!(0.05);
+        b["blade"]["blades"] = serde_json::json!("eight");
+        match Case::from_json(&b.to_string()).unwrap_err() {
+            Error::Input { field, message } => assert!(field == "blade.blades" && message.starts_with("invalid type: string \"eight\", expected a whole number ≥ 0 at line 1"), "{field}: {message}"),
             e => panic!("{e}"),
         }
         w["operating"]["mach_max"] = serde_json::json!(0.8);

@@ -276,6 +276,6 @@ impl Case {
 
     /// Whether the blade is built of a material whose fibre angle can be changed.
     pub fn has_material(&self) -> bool {
-        self.blade.material.is_some() && self.blade.stations.iter().any(|s| s.section.is_none())
+        self.problem_unchecked().fiber_applies()
     }
 }

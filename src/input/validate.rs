@@ -73,7 +73,7 @@ impl Case {
                 require_positive("operating.advance_ratio", *advance_ratio)?;
                 require_finite("operating.pitch_075_deg", *pitch_075_deg)?;
                 if pitch_075_deg.abs() >= 90.0 {
-                    return Err(Error::input("operating.pitch_075_deg", "must lie within ±90°"));
+                    return Err(Error::input("operating.pitch_075_deg", "must lie strictly between −90° and 90°"));
                 }
                 require_positive("operating.mach_min", *mach_min)?;
                 require_positive("operating.mach_max", *mach_max)?;

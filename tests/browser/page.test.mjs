@@ -1237,6 +1237,9 @@ test("goland: fibre slider disabled with a note, plots redrawn", async () => {
   assert.ok(await page.locator("input[name=x-axis][value=speed]").isChecked());
   assert.match(await page.locator("#flutter-onset").textContent(), /^(Flutter onset: M \d\.\d{3} · V \d+\.\d m\/s · \d+\.\d Hz · mode \d|No flutter in the range \([^)]*\)\.)/, "a case without a material names no fibre sweep");
   assert.doesNotMatch(await page.locator("#flutter-progress-text").textContent(), /Λ_F/, "a case without a material names no fibre sweep");
+  for (const id of ["flutter-frequency-plot", "flutter-damping-plot", "flutter-allsigma-plot"]) {
+    assert.doesNotMatch((await page.evaluate((c) => window.__propflutter.plotTexts(c), id)).join(" "), /Λ_F/, `${id} names a fibre sweep for goland`);
+  }
   await page.waitForFunction(() => /^Mode shapes.*computed in/.test(document.getElementById("shapes-note").textContent), null, { timeout: 30_000 });
   assert.match(await page.locator("#shapes-note").textContent(), /^Mode shapes: computed in/, "the wing has neither a fibre sweep nor a rotor speed");
   // The all-σ view opens on the onset's mode (mode 2 here), though the curves came first.
@@ -1470,6 +1473,9 @@ test("design what-if form: units and ranges, the core applies the edit, the JSON
   assert.match(await page.locator("#d-sweep-range").textContent(), /< \d+\.\d\d \(\|Λ\| < 80°\)/);
   assert.equal(await page.locator("#d-mach-max").inputValue(), String(orig.operating.mach_max));
   assert.equal(await page.locator("#d-blades").inputValue(), String(orig.blade.blades));
+  // Every field's input on one line: a label with a subscript (β₀.₇₅) does not wrap onto three.
+  const tops = await page.evaluate(() => ["d-chord", "d-blades", "d-j", "d-pitch"].map((id) => document.getElementById(id).getBoundingClientRect().top));
+  assert.ok(Math.max(...tops) - Math.min(...tops) <= 2, `the design inputs sit at ${tops.map((t) => t.toFixed(0))} px`);
   // The material list: five materials with their sources, and custom constants.
   assert.equal(await page.locator("#d-material option").count(), 6);
   assert.equal(await page.locator("#d-material").inputValue(), "graphite_epoxy");

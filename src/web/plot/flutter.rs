@@ -115,7 +115,7 @@ pub fn flutter_vs_speed<DB: DrawingBackend>(sheet: &Sheet<DB>, sol: &Solution, c
         Quantity::Frequency => ("Frequencies", u.frequency_desc()),
         Quantity::Damping => ("Damping", u.damping_desc()),
     };
-    let title = format!("{what} at {}, Λ_F = {:.0}°", phase_text(sol, choice), sol.fiber_deg);
+    let title = format!("{what} at {}{}", phase_text(sol, choice), fiber_text(sol));
     sheet.note(&title);
     sheet.note(x_desc(x, u));
     sheet.note(y_title);
@@ -166,7 +166,7 @@ pub fn damping_all_phases<DB: DrawingBackend>(sheet: &Sheet<DB>, sol: &Solution,
     let (y0, y1, dy) = damping_range(&ys);
     let dxd = x_decimals(x, x1 - x0);
     let label = &sol.labels_near_speed(marked_speed(sol, -1))[r];
-    let title = format!("Mode {} ({label}) at every σ, Λ_F = {:.0}°", r + 1, sol.fiber_deg);
+    let title = format!("Mode {} ({label}) at every σ{}", r + 1, fiber_text(sol));
     sheet.note(&title);
     sheet.note(x_desc(x, u));
     sheet.note(u.damping_desc());
@@ -193,6 +193,15 @@ pub fn damping_all_phases<DB: DrawingBackend>(sheet: &Sheet<DB>, sol: &Solution,
         onset_label(sheet, &chart, &mut placed, (xv, 0.0), &text, xv > x0 + 0.55 * (x1 - x0))?;
     }
     Ok(())
+}
+
+/// ", Λ_F = 30°" for a title, nothing for a blade without a fibre sweep (the Goland wing).
+fn fiber_text(sol: &Solution) -> String {
+    if sol.no_fiber {
+        String::new()
+    } else {
+        format!(", Λ_F = {:.0}°", sol.fiber_deg)
+    }
 }
 
 /// The speed index whose mode names a flutter figure shows: the marked operating point, or the

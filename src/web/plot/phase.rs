@@ -39,7 +39,7 @@ pub fn damping_vs_phase<DB: DrawingBackend>(sheet: &Sheet<DB>, sol: &Solution, s
     if nph < 2 {
         return message(
             sheet,
-            "Damping against interblade phase",
+            "Damping vs σ", // short, as the solved plot's title: clear of the PNG/CSV buttons
             "One blade (or a fixed wing) has a single phase σ = 0: there is no cascade, so the damping does not depend on σ.",
         );
     }

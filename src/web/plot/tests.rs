@@ -68,6 +68,19 @@ fn the_curves_are_named_at_the_top_of_the_line_wherever_the_operating_point_is()
     assert!(all.contains("Mode 1 (2F) at every σ"), "the all-σ title is not named as at the top");
 }
 
+/// A blade without a fibre sweep (the Goland wing) is not titled "Λ_F = 0°".
+#[test]
+fn a_solution_without_a_fibre_sweep_does_not_name_one() {
+    let mut sol = solution();
+    sol.no_fiber = true;
+    for quantity in [Quantity::Frequency, Quantity::Damping] {
+        let svg = Figure::FlutterVsSpeed { solution: sol.clone().into(), choice: None, x: XAxis::Mach, speed_index: 1, quantity, units: Units::default() }.svg(640, 360, 1.0).unwrap();
+        assert!(svg.contains("at least stable σ") && !svg.contains("Λ_F"), "a fibre sweep named");
+    }
+    let svg = Figure::DampingAllPhases { solution: sol.into(), mode: 0, x: XAxis::Mach, speed_index: 0, units: Units::default() }.svg(640, 360, 1.0).unwrap();
+    assert!(svg.contains("Mode 1 (1F) at every σ") && !svg.contains("Λ_F"));
+}
+
 #[test]
 fn the_phase_figure_and_a_message_draw_into_svg() {
     let svg = Figure::DampingVsPhase { solution: solution().into(), speed_index: 2, choice: None, units: Units::default() }.svg(390, 300, 2.0).unwrap();
