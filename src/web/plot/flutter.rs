@@ -5,7 +5,7 @@
 
 use super::frame::Frame;
 use super::labels::{End, Labels, Note, Rect};
-use super::roots::{mode_curve, onset_text, phase_text, x_decimals, x_desc, x_of, Quantity, XAxis};
+use super::roots::{band_edges, mode_curve, onset_text, phase_text, x_decimals, x_desc, x_of, Quantity, XAxis};
 use super::{de, decimals, label_color, px, stroke, x_range, y_limit, Chart, Sheet, Units, MARKER, MUTED, R, SELECTED, ZERO};
 use crate::flutter::FlutterSolution as Solution;
 use plotters::prelude::*;
@@ -14,14 +14,16 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 /// A curve of p-k roots: (x, y, converged) per point.
 pub(crate) type RootCurve = Vec<(f64, f64, bool)>;
 
-/// Curves of p-k roots, one per label: a line through the finite points, a dot (radius `dot`) at a
+/// Curves of p-k roots, one per label: a line through the finite points (and through curve r's
+/// `edges[r]`, points located between them without a marker), a dot (radius `dot`) at a
 /// converged root, a grey cross at one that did not converge; returns the curves' end points for
 /// their labels.
-pub(crate) fn root_curves<DB: DrawingBackend>(chart: &mut Chart<'_, DB>, curves: &[RootCurve], labels: &[String], width: u32, dot: f64, s: f64) -> R<Vec<End>> {
+pub(crate) fn root_curves<DB: DrawingBackend>(chart: &mut Chart<'_, DB>, curves: &[RootCurve], edges: &[Vec<(f64, f64)>], labels: &[String], width: u32, dot: f64, s: f64) -> R<Vec<End>> {
     let mut ends = Vec::new();
     for (r, curve) in curves.iter().enumerate() {
         let color = label_color(labels.get(r).map_or("", String::as_str), r);
-        let end = super::draw_curve(chart, curve.iter().map(|p| (p.0, p.1)), color.stroke_width(width), None)?;
+        let line = through_edges(curve, edges.get(r).map_or(&[], Vec::as_slice));
+        let end = super::draw_curve(chart, line.into_iter(), color.stroke_width(width), None)?;
         let finite = |p: &&(f64, f64, bool)| p.0.is_finite() && p.1.is_finite();
         chart.draw_series(curve.iter().filter(finite).filter(|p| p.2).map(|&(xv, yv, _)| Circle::new((xv, yv), px(dot, s), color.filled()))).map_err(de)?;
         // A p-k root that did not converge: a grey cross, so that it is not read as the red ring
@@ -34,6 +36,21 @@ pub(crate) fn root_curves<DB: DrawingBackend>(chart: &mut Chart<'_, DB>, curves:
         }
     }
     Ok(ends)
+}
+
+/// The points of `curve` with `edges` inserted in order of the abscissa (which grows along the
+/// line), so that the line runs through each band edge and its onset dot.
+pub(super) fn through_edges(curve: &RootCurve, edges: &[(f64, f64)]) -> Vec<(f64, f64)> {
+    let mut line: Vec<(f64, f64)> = curve.iter().map(|p| (p.0, p.1)).collect();
+    for &(xe, ye) in edges {
+        let at = line.partition_point(|p| p.0 < xe);
+        // Not across a gap (a root missing on either side): the edge would bridge it.
+        let inside = at > 0 && at < line.len() && line[at - 1].1.is_finite() && line[at].1.is_finite();
+        if inside {
+            line.insert(at, (xe, ye));
+        }
+    }
+    line
 }
 
 /// The damping axis's zero line and, at the bottom left of the plot, which sign is unstable
@@ -133,7 +150,9 @@ pub fn flutter_vs_speed<DB: DrawingBackend>(sheet: &Sheet<DB>, sol: &Solution, c
     for n in &names {
         sheet.note(format!("curve {n}")); // for the browser test, as the structural figures note theirs
     }
-    let ends = root_curves(&mut chart, &curves, &names, width, 2.2, s)?;
+    // The bands' edges between the grid points (a band can lie wholly between two of them).
+    let edges: Vec<Vec<(f64, f64)>> = (0..sol.labels.len()).map(|r| band_edges(sol, choice, r, x, q, u)).collect();
+    let ends = root_curves(&mut chart, &curves, &edges, &names, width, 2.2, s)?;
     placed.end_labels(sheet, ends, 12.0, Rect::of_plot(&chart))?;
     take_roots(&mut placed, &chart, &curves, 2.2, s);
     if let Some(o) = onset {
@@ -178,7 +197,8 @@ pub fn damping_all_phases<DB: DrawingBackend>(sheet: &Sheet<DB>, sol: &Solution,
     zero_line(sheet, &mut chart, &mut placed, x0, x1, u)?;
     operating_point(&mut chart, sol, x, speed_index, u, (y0, y1), s)?;
     let labels: Vec<String> = sol.phases.iter().map(|ph| format!("σ {:.0}°", ph.sigma_deg)).collect();
-    let ends = root_curves(&mut chart, &curves, &labels, width, 2.2, s)?;
+    let edges: Vec<Vec<(f64, f64)>> = (0..sol.phases.len()).map(|n| band_edges(sol, Some(n), r, x, Quantity::Damping, u)).collect();
+    let ends = root_curves(&mut chart, &curves, &edges, &labels, width, 2.2, s)?;
     placed.end_labels(sheet, ends, 11.0, Rect::of_plot(&chart))?;
     take_roots(&mut placed, &chart, &curves, 2.2, s);
     // The onset of this mode over all σ: the lowest-Mach start of its unstable bands (a phase's

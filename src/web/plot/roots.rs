@@ -4,6 +4,7 @@
 
 use super::Units;
 use super::decimals;
+use crate::flutter::solution::BandEdge;
 use crate::flutter::{FlutterSolution as Solution, Onset as SolutionOnset, Root as SolutionRoot};
 
 /// The abscissa of the flutter plots.
@@ -91,6 +92,34 @@ pub(crate) fn mode_curve(sol: &Solution, choice: Option<usize>, r: usize, x: XAx
         .collect()
 }
 
+/// The located band edges of mode `r` (0-based) as points of its curve at σ `choice`: (abscissa,
+/// 0) for the damping (g = 0 there: Re p = 1e-7|p|), (abscissa, frequency) for the frequency.
+/// For the least stable σ (`None`) only the mode's first band start over all σ, where the
+/// envelope first reaches zero (below it no σ of the mode is unstable). Edges at the line's ends
+/// are grid points already.
+pub(crate) fn band_edges(sol: &Solution, choice: Option<usize>, r: usize, x: XAxis, q: Quantity, u: Units) -> Vec<(f64, f64)> {
+    let of_mode = sol.bands.iter().filter(|b| b.mode == r + 1);
+    let edges: Vec<&BandEdge> = match choice {
+        Some(n) => {
+            let Some(sigma) = sol.phases.get(n).map(|p| p.sigma_deg) else { return Vec::new() };
+            of_mode.filter(|b| b.sigma_deg == sigma).flat_map(|b| [&b.from, &b.to]).collect()
+        }
+        None => of_mode.map(|b| &b.from).min_by(|a, b| a.mach.total_cmp(&b.mach)).into_iter().collect(),
+    };
+    let mut points: Vec<(f64, f64)> = edges
+        .into_iter()
+        .filter(|e| !e.at_line_end)
+        .map(|e| {
+            let y = match q {
+                Quantity::Frequency => u.frequency(e.frequency_hz),
+                Quantity::Damping => 0.0,
+            };
+            (x_of(x, e.speed_m_s, e.mach, e.rpm, u), y)
+        })
+        .collect();
+    points.sort_by(|a, b| a.0.total_cmp(&b.0));
+    points
+}
 
 /// The σ a flutter figure is drawn at, for its title.
 pub(crate) fn phase_text(sol: &Solution, choice: Option<usize>) -> String {

@@ -81,6 +81,30 @@ fn a_solution_without_a_fibre_sweep_does_not_name_one() {
     assert!(svg.contains("Mode 1 (1F) at every σ") && !svg.contains("Λ_F"));
 }
 
+/// A band found between two grid points (both stable) is drawn: its σ's damping curve runs
+/// through its edges at zero, where the onset dot sits; the least-stable curve through the
+/// mode's first band start only; another σ's curve as before.
+#[test]
+fn a_band_between_two_grid_points_is_drawn_through_its_edges() {
+    use super::flutter::through_edges;
+    use super::roots::{band_edges, mode_curve};
+    use crate::flutter::solution::{Band, BandEdge};
+    let mut sol = solution();
+    let edge = |mach: f64| BandEdge { mach, speed_m_s: 340.0 * mach, rpm: 6000.0 + 5000.0 * (mach - 0.5), frequency_hz: 80.0, at_line_end: false };
+    sol.bands.push(Band { mode: 1, label: "1F".into(), sigma_deg: 180.0, from: edge(0.52), to: edge(0.55) });
+    let u = Units::default();
+    let edges = band_edges(&sol, Some(2), 0, XAxis::Mach, Quantity::Damping, u);
+    assert_eq!(edges, vec![(0.52, 0.0), (0.55, 0.0)]);
+    let line = through_edges(&mode_curve(&sol, Some(2), 0, XAxis::Mach, Quantity::Damping, u), &edges);
+    let xs: Vec<f64> = line.iter().map(|p| (p.0 * 100.0).round() / 100.0).collect();
+    assert_eq!(xs, vec![0.5, 0.52, 0.55, 0.6, 0.7]);
+    assert_eq!((line[1].1, line[2].1), (0.0, 0.0));
+    assert_eq!(band_edges(&sol, None, 0, XAxis::Mach, Quantity::Damping, u), vec![(0.52, 0.0)]);
+    assert_eq!(band_edges(&sol, Some(2), 0, XAxis::Mach, Quantity::Frequency, u), vec![(0.52, 80.0), (0.55, 80.0)]);
+    assert!(band_edges(&sol, Some(1), 0, XAxis::Mach, Quantity::Damping, u).is_empty());
+    assert!(band_edges(&sol, Some(2), 1, XAxis::Mach, Quantity::Damping, u).is_empty());
+}
+
 #[test]
 fn the_phase_figure_and_a_message_draw_into_svg() {
     let svg = Figure::DampingVsPhase { solution: solution().into(), speed_index: 2, choice: None, units: Units::default() }.svg(390, 300, 2.0).unwrap();
