@@ -232,6 +232,7 @@ test("tailoring map: computed row by row in the worker with a moving progress ba
     return [rect.left + k * (l + (i - x0) / (x1 - x0) * (r - l)), rect.top + k * (t + (y1 - j) / (y1 - y0) * (b - t))];
   }, [13, 2]);
   const solves = (await flutterProbe()).solveCount;
+  const mapTop = () => page.evaluate(() => document.getElementById("tailoring-plot").getBoundingClientRect().top);
   await page.mouse.click(cx, cy);
   assert.equal(await page.locator("#fiber").inputValue(), "40");
   assert.equal(await page.locator("#phase").inputValue(), "2");
@@ -252,6 +253,17 @@ test("tailoring map: computed row by row in the worker with a moving progress ba
   assert.deepEqual(cursor.size, [0, 0], "the cursor canvas has not the map's pixel size");
   assert.ok(cursor.edge > 0 && cursor.centre === 0, `no cursor frame around the clicked cell (edge alpha ${cursor.edge}, centre ${cursor.centre})`);
   assert.equal(cursor.events, "none", "the cursor canvas takes the pointer");
+  // The map stays under the pointer while the texts above it change with the new solution (from
+  // 40° to −70° the onset read-out, the validity box and the warnings grow: the map moved 48 px).
+  const [cx2, cy2] = await page.evaluate(([i, j]) => {
+    const c = document.getElementById("tailoring-plot"), [l, r, t, b, x0, x1, y0, y1] = window.__propflutter.plotCoords("tailoring-plot");
+    const rect = c.getBoundingClientRect(), k = rect.width / c.width;
+    return [rect.left + k * (l + (i - x0) / (x1 - x0) * (r - l)), rect.top + k * (t + (y1 - j) / (y1 - y0) * (b - t))];
+  }, [2, 2]);
+  const top0 = await mapTop(), solves2 = (await flutterProbe()).solveCount;
+  await page.mouse.click(cx2, cy2);
+  await page.waitForFunction((n) => window.__propflutter.flutter.solveCount > n && window.__propflutter.flutter.fiberDeg === -70 && window.__propflutter.idle(), solves2, { timeout: 60_000 });
+  assert.ok(Math.abs((await mapTop()) - top0) < 2, `the map moved from ${top0} to ${await mapTop()} px after the click`);
   await setInput("phase", 8, ["input"]);
   console.log(`tailoring map: ${m.rows} fibre angles × 8 σ in ${ms(m.totalMs)} (last row ${ms(m.rowMs)}), progress seen at ${[...seen].join(", ")} rows`);
 });
@@ -779,6 +791,12 @@ test("the URL keeps the view: a link reproduces it", async () => {
   }));
   assert.deepEqual([v.fiber, v.phase, v.speed, v.x, v.damp, v.ldm, v.fiberLabel, v.rpm, v.mode], ["33", "3", "12", "speed", "ratio", "0.3", "33°", "7000", "3"]);
   assert.equal("#" + link.split("#")[1], v.hash, "the restored page writes the same URL");
+  // A link the page cannot follow whole says what it did instead.
+  await p2.goto(link.split("#")[0] + "#preset=foo&fiber=200");
+  await p2.reload();
+  await p2.waitForFunction(() => window.__propflutter?.ready === true && !window.__propflutter.busy, null, { timeout: 60_000 });
+  assert.equal(await p2.locator("#fiber").inputValue(), "90");
+  assert.match(await p2.locator("#link-note").textContent(), /^The link was read as far as it could be: its case “foo” is not a preset \(sr3, .*\): showing sr3; its fibre sweep 200° is outside −90 … 90°: shown at 90°\.$/);
   await p2.close();
   assert.deepEqual(errs, []);
   // Back to the defaults for the later tests.

@@ -57,7 +57,7 @@ export async function loadCase(base) {
   cut.textContent = info.line_cut ? `Line cut at its last subsonic point: ${info.line_cut}` : "";
   // An edited case goes into the link, compressed (the URL is written once it is ready).
   state.caseLink = null;
-  showLinkNote();
+  showLinkNote(state.restore?.notes?.length ? `The link was read as far as it could be: ${state.restore.notes.join("; ")}.` : null);
   if (!PRESETS.includes(base)) {
     encodeCase(base).then((l) => { if (token === loadToken) { state.caseLink = l; updateHash(); } },
       (e) => { if (token === loadToken) showLinkNote(`The link cannot hold this case (${message(e)}): download the case file to share it.`); });

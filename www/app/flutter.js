@@ -182,7 +182,7 @@ function onWorkerMessage(m) {
       if (!sent.shown) showSolution(m.solution, m.fiber, m.ms, m.presolved, sent.sent);
       if (flutter.map.next === 0 && flutter.info.rotating && state.info?.has_material) {
         ui.mapProgressText.textContent = "Tailoring map: starts once the workers have solved the coefficient panels the first solve wanted " +
-          "(10–20 s here; the slider's moves then interpolate) and the angles next to the slider's…";
+          "(10–20 s here; the slider's moves then interpolate) and the fibre angles next to the slider.";
       }
       pumpFlutter();
       break;

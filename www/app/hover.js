@@ -58,8 +58,28 @@ export function mapClick(e) {
   if (fib == null || j == null) return;
   if (!ui.phase.disabled) { ui.phase.value = String(j); onPhaseInput(); }
   ui.fiber.value = String(fib);
+  keepInPlace(ui.mapPlot, 5000);
   onFiberChange();
 }
+
+/**
+ * Keep `el` where it is on the screen for `ms` while the texts above it (the onset read-out, the
+ * validity and warnings boxes) change height with the new solution: the map moved under the
+ * pointer after a click, and its hover read-out named the cell it had left.
+ */
+function keepInPlace(el, ms) {
+  const top = el.getBoundingClientRect().top;
+  const watch = new ResizeObserver(() => {
+    const moved = el.getBoundingClientRect().top - top;
+    if (Math.abs(moved) >= 1) window.scrollBy(0, moved);
+  });
+  watch.observe(document.body);
+  // Until the user scrolls: their own scroll is not undone.
+  const stop = () => { watch.disconnect(); for (const ev of USER_SCROLL) window.removeEventListener(ev, stop); };
+  for (const ev of USER_SCROLL) window.addEventListener(ev, stop, { passive: true });
+  setTimeout(stop, ms);
+}
+const USER_SCROLL = ["wheel", "touchstart", "keydown", "mousedown"];
 
 /** Hover text of a flutter plot: the nearest curve's mode, σ, abscissa and value. */
 function flutterHoverText(c, pt) {

@@ -89,7 +89,13 @@ export function readHash() {
   const num = (k) => (p.get(k) != null && p.get(k) !== "" && Number.isFinite(Number(p.get(k))) ? Number(p.get(k)) : null);
   const preset = p.get("preset");
   const fiber = num("fiber");
+  // What the link asks for that the page cannot show, said when it loads (case.js shows `notes`).
+  const notes = [];
+  if (preset != null && !PRESETS.includes(preset)) notes.push(`its case “${preset}” is not a preset (${PRESETS.join(", ")}): showing ${PRESETS[0]}`);
+  if (p.get("fiber") != null && fiber == null) notes.push(`its fibre sweep “${p.get("fiber")}” is not a number`);
+  else if (fiber != null && Math.abs(fiber) > 90) notes.push(`its fibre sweep ${fiber}° is outside −90 … 90°: shown at ${Math.sign(fiber) * 90}°`);
   return {
+    notes,
     preset: PRESETS.includes(preset) ? preset : PRESETS[0],
     fiber: fiber != null ? Math.max(-90, Math.min(90, Math.round(fiber))) : null,
     phase: p.get("phase") === "least" ? "least" : num("phase"),
