@@ -123,6 +123,7 @@ async function main() {
   for (const c of [ui.freqPlot, ui.dampPlot, ui.phasePlot, ui.allSigmaPlot]) c.addEventListener("click", (e) => flutterClick(c, e));
   ui.allSigmaMode.addEventListener("change", () => {
     ui.allSigmaMode.dataset.provisional = "0"; // the user's choice, kept over later solutions
+    ui.allSigmaMode.dataset.chosen = "1"; // and written into the link
     scheduleDraw("flutter3", () => drawFlutterPlot(3));
     updateHash();
   });

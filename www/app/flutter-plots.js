@@ -21,6 +21,7 @@ export function setAllSigmaModes(sol) {
   const linked = state.restore?.mode != null ? String(state.restore.mode) : "";
   const keep = (!provisional && ui.allSigmaMode.value) || linked || String(sol.onset?.mode ?? 1);
   ui.allSigmaMode.dataset.provisional = !linked && sol.onset_pending && (provisional || !ui.allSigmaMode.value) ? "1" : "0";
+  if (linked) ui.allSigmaMode.dataset.chosen = "1";
   let names = sol.labels;
   try { names = pf.flutter_mode_names(sol, -1); } catch (e) { flutterError(`Naming the modes failed: ${message(e)}`); }
   ui.allSigmaMode.replaceChildren(...names.map((l, i) => new Option(`mode ${i + 1} (${l})`, String(i + 1))));

@@ -45,6 +45,7 @@ export function flutterLoad(source, info) {
   Object.assign(probe.map, { rows: 0, done: false, rowMs: null, totalMs: null });
   ui.flutterError.hidden = true;
   ui.allSigmaMode.dataset.provisional = "1"; // a new case's all-σ view opens on its onset's mode
+  delete ui.allSigmaMode.dataset.chosen;
   // Not the last case's modes: the list is the new solution's (setAllSigmaModes).
   ui.allSigmaMode.replaceChildren(new Option("–", ""));
   ui.allSigmaMode.disabled = true;

@@ -30,7 +30,7 @@ function writeHash() {
   if (state.info?.has_material && state.info.rotating) p.set("rpm", String(Number(state.rpm.toFixed(1))));
   p.set("phase", phaseIndex() < 0 ? "least" : String(phaseIndex()));
   p.set("speed", ui.speed.value);
-  if (ui.allSigmaMode.value && ui.allSigmaMode.dataset.provisional !== "1") p.set("mode", ui.allSigmaMode.value);
+  if (ui.allSigmaMode.value && ui.allSigmaMode.dataset.chosen === "1") p.set("mode", ui.allSigmaMode.value); // not the onset's, which follows the case
   p.set("x", xAxis());
   p.set("rotor", radio("u-rotor")); p.set("freq", radio("u-freq")); p.set("damp", radio("u-damp"));
   p.set("ldm", ui.ldMach.value); p.set("ldlog", ui.ldLog.checked ? "1" : "0");
