@@ -288,6 +288,28 @@ pub fn fiber_sweep_labels(sweep: JsValue, fiber_deg: f64) -> Result<Vec<String>,
     Ok(s.labels_near(fiber_deg))
 }
 
+/// The fibre plot's CSV table in the display `units` (`{columns, rows}`), the modes named at
+/// `fiber_deg` as the plot names them.
+#[wasm_bindgen]
+pub fn fiber_sweep_table(sweep: JsValue, fiber_deg: f64, units: JsValue) -> Result<JsValue, JsError> {
+    let s: FiberSweep = from_js(sweep, "fiber sweep data")?;
+    to_js(&plot::fiber_sweep_table(&s, fiber_deg, units_of(units)?))
+}
+
+/// The Campbell diagram's CSV table in the display `units`, the modes named at `rpm`.
+#[wasm_bindgen]
+pub fn campbell_table(campbell: JsValue, rpm: f64, units: JsValue) -> Result<JsValue, JsError> {
+    let c: Campbell = from_js(campbell, "Campbell data")?;
+    to_js(&plot::campbell_table(&c, rpm, units_of(units)?))
+}
+
+/// The natural frequencies at rest (a `modes_at` result) as a CSV table in the display `units`.
+#[wasm_bindgen]
+pub fn modes_table(modes: JsValue, units: JsValue) -> Result<JsValue, JsError> {
+    let m: studies::ModesReport = from_js(modes, "modes data")?;
+    to_js(&plot::modes_table(&m, units_of(units)?))
+}
+
 /// The names of a `campbell` result's curves at the computed rotor speed nearest `rpm`.
 #[wasm_bindgen]
 pub fn campbell_labels(campbell: JsValue, rpm: f64) -> Result<Vec<String>, JsError> {

@@ -721,6 +721,14 @@ test("units: rad/s, damping ratio and hover read-outs", async () => {
   assert.match(await texts("flutter-frequency-plot"), /Frequency ω \[rad\/s\]/);
   if ((await flutterProbe()).onset) assert.match(await texts("flutter-damping-plot"), /flutter M \d\.\d{3}, \d+ rad\/s/);
   assert.match(await texts("campbell-plot"), /Rotor speed Ω \[rad\/s\].*Frequency ω \[rad\/s\]/);
+  // The structural figures' CSVs follow the units too (they stayed in Hz and rpm).
+  const exp = await page.evaluate(() => ["fiber-plot", "campbell-plot", "shapes-plot"].map((id) => window.__propflutter.csvOf(id)));
+  const firstRow = (t) => t.split("\n").find((l) => l && !l.startsWith("#"));
+  assert.match(firstRow(exp[0]), /^fiber_deg(,mode\d+_\w+_rad_s)+$/);
+  assert.match(exp[0], /# units: fibre sweep deg, frequencies rad\/s/);
+  assert.match(firstRow(exp[1]), /^rotor_speed_rad_s(,mode\d+_\w+_rad_s)+$/);
+  assert.match(exp[2], /# rotor speed: \d+\.\d rad\/s/);
+  for (const t of exp) assert.doesNotMatch(t, /Hz|rpm|_hz/, "a structural CSV in Hz or rpm");
   // The V-g convention: g = 2 Re p/|p|, positive unstable.
   let fd = (await flutterProbe()).drawCount;
   await page.locator("input[name=u-damp][value=g]").check();
@@ -921,7 +929,7 @@ test("exports: PNG and CSV of a plot, JSON and CSV bundles, the case file", asyn
   assert.ok(c.text.startsWith("# propflutter "), "the CSV does not start with its '#' header");
   assert.ok(t.meta.includes("# case: sr3") && t.meta.includes(`# fibre sweep Λ_F: ${fiber} deg`), t.meta.join("\n"));
   assert.ok(t.meta.some((l) => /^# units: rotor speed rpm, frequencies Hz/.test(l)));
-  assert.match(t.table[0], /^rpm,mode1_/);
+  assert.match(t.table[0], /^rotor_speed_rpm,mode1_/); // named as the flutter CSVs name the rotor speed
   assert.ok(sixDigits(t.table), "more than 6 significant digits in the Campbell CSV");
   // The three flutter CSVs: each what its plot draws.
   const rpmTop = Number(await page.locator("#rpm").inputValue());

@@ -28,6 +28,8 @@ const csv = (meta, header, rows) => meta.map((l) => `# ${l}\n`).join("") + [head
 const caseName = () => (state.info?.name || "case").replace(/[^\w.-]+/g, "_");
 /** A number for a file name (no signs or dots that a file system or a mail tool would mangle). */
 const tag = (v, digits = 0) => (v < 0 ? "m" : "") + Math.abs(v).toFixed(digits);
+/** A rotor speed in a file name, in the display unit (`8754rpm`, `916.7rad_s`). */
+const rotorTag = (rpm) => (units.rotor === "rpm" ? `${tag(rpm)}rpm` : `${tag(pf.rotor_display(rpm, units), 1)}rad_s`);
 const sigmaTag = () => (phaseIndex() < 0 || (flutter.info?.blades ?? 1) <= 1 ? "least-stable" : `sigma${tag(flutter.sigmas[phaseIndex()] ?? 0)}`);
 const FLUTTER_TABLE = { "flutter-frequency-plot": "frequency", "flutter-damping-plot": "damping", "flutter-phase-plot": "phase" };
 
@@ -38,24 +40,29 @@ function exportOf(id) {
   const head = [`propflutter ${pf.version()}: ${what}`, `case: ${caseLabel()}`];
   const file = (...parts) => [caseName(), id, ...parts].join("-") + ".csv";
   switch (id) {
+    // The structural figures' tables come from the core in the display units, as the flutter plots'.
     case "fiber-plot": {
       const s = state.sweep; if (!s) return null;
+      const t = pf.fiber_sweep_table(s, state.fiber, units);
       return {
-        name: file(`${tag(s.rpm)}rpm`),
-        text: csv([...head, `rotor speed: ${s.rpm} rpm`, `fibre sweep Λ_F: ${FIBER_FROM} … ${FIBER_TO} deg in ${FIBER_STEP} deg steps (slider at ${state.fiber} deg)`,
-          "units: fibre sweep deg, frequencies Hz"],
-        ["fiber_deg", ...pf.fiber_sweep_labels(s, state.fiber).map((l, i) => `mode${i + 1}_${l}_hz`)], s.points.map((p) => [p.fiber_deg, ...p.frequencies_hz])),
+        name: file(rotorTag(s.rpm)),
+        text: csv([...head, `rotor speed: ${fmtRotor(s.rpm)}`, `fibre sweep Λ_F: ${FIBER_FROM} … ${FIBER_TO} deg in ${FIBER_STEP} deg steps (slider at ${state.fiber} deg)`,
+          `units: fibre sweep deg, frequencies ${L.frequency}`], t.columns, t.rows),
       };
     }
     case "campbell-plot": {
       const c = state.campbell;
-      if (c) return {
-        name: file(`LF${tag(c.fiber_deg)}`),
-        text: csv([...head, `fibre sweep Λ_F: ${c.fiber_deg} deg`, "units: rotor speed rpm, frequencies Hz (engine order nP: f = n·rpm/60)"],
-          ["rpm", ...pf.campbell_labels(c, campbellMarker()).map((l, i) => `mode${i + 1}_${l}_hz`)], c.rpm.map((r, i) => [r, ...c.frequencies_hz.map((f) => f[i])])),
-      };
+      if (c) {
+        const t = pf.campbell_table(c, campbellMarker(), units);
+        const order = ` (engine order nP: ${L.engine_order})`;
+        return {
+          name: file(`LF${tag(c.fiber_deg)}`),
+          text: csv([...head, `fibre sweep Λ_F: ${c.fiber_deg} deg`, `units: rotor speed ${L.rotor}, frequencies ${L.frequency}${order}`], t.columns, t.rows),
+        };
+      }
       const m = state.modes; if (!m) return null;
-      return { name: file("at-rest"), text: csv([...head, "natural frequencies at rest", "units: frequency Hz"], ["mode", "label", "frequency_hz"], m.modes.map((x) => [x.index, x.label, x.frequency_hz])) };
+      const t = pf.modes_table(m, units);
+      return { name: file("at-rest"), text: csv([...head, "natural frequencies at rest", `units: frequency ${L.frequency}`], t.columns, t.rows) };
     }
     case "flutter-frequency-plot": case "flutter-damping-plot": case "flutter-phase-plot": {
       if (!sol) return null;
@@ -67,7 +74,7 @@ function exportOf(id) {
         (kind === "frequency" ? `frequency ${L.frequency_of_root}` : L.damping_caption);
       if (kind === "phase") {
         meta.push(`operating point: M ${p.mach.toFixed(4)}, ${flutter.info.rotating ? fmtRotor(p.rpm) + ", " : ""}${p.speed_m_s.toFixed(2)} m/s`, unitsLine);
-        return { name: file(`LF${tag(sol.fiber_deg)}`, `M${tag(p.mach, 3)}`, ...(flutter.info.rotating ? [`${tag(p.rpm)}rpm`] : [])), text: csv(meta, t.columns, t.rows) };
+        return { name: file(`LF${tag(sol.fiber_deg)}`, `M${tag(p.mach, 3)}`, ...(flutter.info.rotating ? [rotorTag(p.rpm)] : [])), text: csv(meta, t.columns, t.rows) };
       }
       meta.push(`interblade phase σ: ${phaseIndex() < 0 ? "least stable (per mode and speed the σ of largest Re p, column sigma_deg)" : `${flutter.sigmas[phaseIndex()]} deg (n = ${phaseIndex()})`}`, unitsLine);
       return { name: file(`LF${tag(sol.fiber_deg)}`, sigmaTag()), text: csv(meta, t.columns, t.rows) };
@@ -97,9 +104,9 @@ function exportOf(id) {
       const header = ["radius_m"], cols = [];
       d.modes.forEach((m, i) => { for (const c of ["lead", "flap", "torsion", "elongation"]) { header.push(`mode${i + 1}_${m.label}_${c}`); cols.push(m[c]); } });
       return {
-        name: file(`LF${tag(d.fiber_deg)}`, `${tag(d.rpm)}rpm`),
-        text: csv([...head, `fibre sweep Λ_F: ${d.fiber_deg} deg`, `rotor speed: ${d.rpm} rpm`,
-          `frequency_hz: ${d.modes.map((m, i) => `mode${i + 1} ${csvCell(m.frequency_hz)}`).join(", ")}`,
+        name: file(`LF${tag(d.fiber_deg)}`, rotorTag(d.rpm)),
+        text: csv([...head, `fibre sweep Λ_F: ${d.fiber_deg} deg`, `rotor speed: ${fmtRotor(d.rpm)}`,
+          `frequencies: ${d.modes.map((m, i) => `mode${i + 1} ${pf.frequency_text(m.frequency_hz, units)}`).join(", ")}`,
           `coupling: ${d.modes.map((m, i) => `mode${i + 1} ${csvCell(m.coupling)}`).join(", ")}`,
           "units: radius m; lead v, flap w, torsion φ·c/2 and elongation u normalised by the largest of them"],
         header, d.radius.map((r, j) => [r, ...cols.map((c) => c[j])])),

@@ -31,7 +31,7 @@ pub use figure::Figure;
 pub use hover::{nearest, speed_index_at, FlutterView, Nearest};
 pub use flutter::marked_index;
 pub use roots::{Quantity, XAxis};
-pub use tables::{damping_vs_phase_table, flutter_vs_speed_table, mode_vg_table};
+pub use tables::{campbell_table, damping_vs_phase_table, fiber_sweep_table, flutter_vs_speed_table, mode_vg_table, modes_table};
 pub use units::{Damping, Units};
 
 use plotters::coord::types::RangedCoordf64;

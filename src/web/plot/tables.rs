@@ -94,3 +94,33 @@ pub fn mode_vg_table(sol: &Solution, r: usize, u: Units) -> Table {
     Table { columns, rows }
 }
 
+
+/// The suffix of a frequency column in these units (`mode3_1T_hz`, `mode3_1T_rad_s`).
+fn frequency_suffix(u: Units) -> &'static str {
+    u.frequency_column().trim_start_matches("frequency_")
+}
+
+/// The numbers of the fibre-sweep figure in the display units: one row per fibre angle, one
+/// column per tracked mode, named as the figure names it at `fiber_deg` (the slider's angle).
+pub fn fiber_sweep_table(s: &crate::studies::FiberSweep, fiber_deg: f64, u: Units) -> Table {
+    let mut columns = vec!["fiber_deg".to_string()];
+    columns.extend(s.labels_near(fiber_deg).iter().enumerate().map(|(i, l)| format!("mode{}_{l}_{}", i + 1, frequency_suffix(u))));
+    let rows = s.points.iter().map(|p| std::iter::once(num(p.fiber_deg)).chain(p.frequencies_hz.iter().map(|&f| num(u.frequency(f)))).collect()).collect();
+    Table { columns, rows }
+}
+
+/// The numbers of the Campbell diagram in the display units: one row per rotor speed, the modes
+/// named as at rotor speed `rpm` (the marked one).
+pub fn campbell_table(c: &crate::studies::Campbell, rpm: f64, u: Units) -> Table {
+    let mut columns = vec![u.rotor_column().to_string()];
+    columns.extend(c.labels_near(rpm).iter().enumerate().map(|(i, l)| format!("mode{}_{l}_{}", i + 1, frequency_suffix(u))));
+    let rows = c.rpm.iter().enumerate().map(|(j, &r)| std::iter::once(num(u.rotor(r))).chain(c.frequencies_hz.iter().map(|f| num(f.get(j).map_or(f64::NAN, |&v| u.frequency(v))))).collect()).collect();
+    Table { columns, rows }
+}
+
+/// The natural frequencies at rest (a fixed wing's figure instead of a Campbell diagram).
+pub fn modes_table(m: &crate::studies::ModesReport, u: Units) -> Table {
+    let columns = ["mode", "label", u.frequency_column()].map(String::from).to_vec();
+    let rows = m.modes.iter().map(|x| vec![x.index.into(), x.label.clone().into(), num(u.frequency(x.frequency_hz))]).collect();
+    Table { columns, rows }
+}

@@ -171,3 +171,22 @@ fn a_tick_that_rounds_to_zero_has_no_sign() {
         assert_eq!(tick_text(format!("{v:.d$}")), s);
     }
 }
+
+/// The structural figures' CSV tables are in the display units, as the flutter plots' are.
+#[test]
+fn the_structural_tables_follow_the_units() {
+    use super::tables::{campbell_table, fiber_sweep_table};
+    use crate::studies::{Campbell, FiberPoint, FiberSweep};
+    let sweep = FiberSweep { rpm: 6000.0, labels: vec!["1F".into()], points: vec![FiberPoint { fiber_deg: 0.0, frequencies_hz: vec![50.0] }], labels_at: Vec::new() };
+    let campbell = Campbell { fiber_deg: 0.0, labels: vec!["1F".into()], rpm: vec![0.0, 6000.0], frequencies_hz: vec![vec![40.0, 50.0]], labels_at: Vec::new() };
+    let hz = Units::default();
+    let rad = Units { rotor_rad_s: true, frequency_rad_s: true, ..Units::default() };
+    let t = fiber_sweep_table(&sweep, 0.0, hz);
+    assert_eq!((t.columns.clone(), t.rows[0][1].as_f64()), (vec!["fiber_deg".to_string(), "mode1_1F_hz".into()], Some(50.0)));
+    let t = fiber_sweep_table(&sweep, 0.0, rad);
+    assert_eq!(t.columns[1], "mode1_1F_rad_s");
+    assert!((t.rows[0][1].as_f64().unwrap() - 100.0 * std::f64::consts::PI).abs() < 1e-9);
+    let t = campbell_table(&campbell, 6000.0, rad);
+    assert_eq!(t.columns, vec!["rotor_speed_rad_s".to_string(), "mode1_1F_rad_s".into()]);
+    assert!((t.rows[1][0].as_f64().unwrap() - 200.0 * std::f64::consts::PI).abs() < 1e-9, "6000 rpm = 200π rad/s");
+}
