@@ -78,13 +78,13 @@ impl Problem {
         self.pitch_075_deg.to_radians()
     }
 
-    /// Whether the blade rotates (a propeller line) or not (a wing).
     /// Whether the blade is built of a material whose fibre sweep can be changed (some station
     /// without direct section properties); `Case::has_material` asks this.
     pub fn fiber_applies(&self) -> bool {
         self.construction.material.is_some() && self.geometry.stations.iter().any(|s| s.section.is_none())
     }
 
+    /// Whether the blade rotates (a propeller line) or not (a wing).
     pub fn is_rotating(&self) -> bool {
         matches!(self.line, OperatingLine::Propeller { .. })
     }

@@ -126,7 +126,9 @@ export async function loadCase(base) {
   if (info.has_material && info.rotating && Math.abs(pf.rotor_to_rpm(Number(ui.rpm.value), units) - state.rpm) > 1) onRpmChange();
   updateHash();
   return true;
-}/**
+}
+
+/**
  * Load a case that is no preset (a what-if, or the editor's JSON): the case selector leaves the
  * preset at once, not when the load ends about a second later, and goes back to it if the case
  * does not load (unless another choice came meanwhile).
@@ -138,5 +140,3 @@ export async function loadUnnamedCase(source) {
   if (!loaded && ui.preset.value === "") ui.preset.value = shown;
   return loaded;
 }
-
-
