@@ -124,7 +124,7 @@ async function main() {
   ui.allSigmaMode.addEventListener("change", () => {
     ui.allSigmaMode.dataset.provisional = "0"; // the user's choice, kept over later solutions
     ui.allSigmaMode.dataset.chosen = "1"; // and written into the link
-    scheduleDraw("flutter3", () => drawFlutterPlot(3));
+    scheduleDraw("allsigma", () => drawFlutterPlot(3));
     updateHash();
   });
   for (const r of document.querySelectorAll("input[name=x-axis]")) r.addEventListener("change", () => { flutter.autoAxis = false; redrawFlutter("x"); });

@@ -2,7 +2,7 @@
 // operating-point sliders and the abscissa redraw them (no recompute), a phase move the map's cursor too.
 import { message, pf, state, ui } from "./state.js";
 import { probe } from "./probe.js";
-import { plotted, scheduleDraw } from "./draw-queue.js";
+import { drawQueue, plotted, scheduleDraw } from "./draw-queue.js";
 import { updateHash } from "./url-state.js";
 import { units } from "./units.js";
 import { flutter, flutterError, phaseIndex, setPhaseLabel, setSpeedLabel, xAxis } from "./flutter-state.js";
@@ -54,27 +54,34 @@ export function drawFlutterPlot(k) {
 
 let waitingDraws = []; // the requests since the last drawing ({then, curves})
 
-/** Draw the flutter plots from the last solution, in one task; `then` after the last. The
- * curves of a solve whose onset is still located (`curves`) are not counted as a drawing of a
- * solution (`drawCount`, `firstDrawAt`): the probe keeps their meaning. A newer request replaces
- * the queued drawing but not the older request's `then`: every one runs after the drawing. */
+/** Draw the flutter plots from the last solution, one plot per task (four in one task took up to
+ * 53 ms of the main thread while the workers had both cores), each from the newest solution;
+ * `then` after the last. The curves of a solve whose onset is still located (`curves`) are not
+ * counted as a drawing of a solution (`drawCount`, `firstDrawAt`): the probe keeps their meaning.
+ * A newer request replaces the queued drawings but not the older request's `then`: every one runs
+ * after the drawing. */
+let batchMs = 0;
 export function scheduleFlutterDraw(then, { curves = false } = {}) {
   waitingDraws.push({ then, curves });
-  // One task for the four (1–12 ms in all): between separate tasks the page renders a frame each time.
-  scheduleDraw("flutter", () => {
-    const t0 = performance.now();
-    for (let k = 0; k < 4; k++) drawFlutterPlot(k);
-    const t = performance.now() - t0;
-    const done = waitingDraws;
-    waitingDraws = [];
-    if (done.some((w) => !w.curves)) {
-      probe.flutter.drawCount += 1;
-      probe.flutter.lastDrawMs = t;
-      if (flutter.solution && !flutter.solution.onset_pending) probe.flutter.firstDrawAt ??= performance.now();
-    }
-    for (const w of done) w.then?.(t);
-  }, true);
+  for (let k = 0; k < 4; k++) {
+    scheduleDraw(`flutter${k}`, () => {
+      const t0 = performance.now();
+      drawFlutterPlot(k);
+      batchMs += performance.now() - t0;
+      if (FLUTTER_KEYS.some((key) => drawQueue.has(key))) return; // the batch's last drawing ends it
+      const t = batchMs, done = waitingDraws;
+      batchMs = 0;
+      waitingDraws = [];
+      if (done.some((w) => !w.curves)) {
+        probe.flutter.drawCount += 1;
+        probe.flutter.lastDrawMs = t;
+        if (flutter.solution && !flutter.solution.onset_pending) probe.flutter.firstDrawAt ??= performance.now();
+      }
+      for (const w of done) w.then?.(t);
+    }, true);
+  }
 }
+const FLUTTER_KEYS = [0, 1, 2, 3].map((k) => `flutter${k}`);
 /** Phase slider, speed slider, abscissa: redraw from the last solution (no recompute). */
 export function redrawFlutter(what) {
   scheduleFlutterDraw((t) => {

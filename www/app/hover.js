@@ -126,7 +126,10 @@ export function hover(c, e) {
 let pointer = null;
 /** The drawings whose read-out can change under a still pointer: a new solution (a slider move
  * drawn from memory, a solve that came in) or a new map row. */
-const READ_AGAIN = { flutter: Object.keys(FLUTTER_VIEW), flutter3: ["flutter-allsigma-plot"], map: ["tailoring-plot"] };
+const READ_AGAIN = {
+  ...Object.fromEntries(Object.keys(FLUTTER_VIEW).map((id, k) => [`flutter${k}`, [id]])), // flutter-plots.js, one plot per task
+  allsigma: ["flutter-allsigma-plot"], map: ["tailoring-plot"],
+};
 
 /** Hover read-outs on every canvas: the tooltip follows the pointer and hides when it leaves. */
 export function wireHover() {
