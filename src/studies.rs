@@ -88,7 +88,7 @@ pub fn omega_from_rpm(rpm: f64) -> Result<f64> {
         return Err(Error::input("rpm", format!("must be a finite, non-negative rotor speed, got {rpm}")));
     }
     if rpm > 1.0e6 {
-        return Err(Error::input("rpm", format!("{rpm} rpm is beyond any rotor; expected below 10⁶")));
+        return Err(Error::input("rpm", format!("{rpm:.0} rpm ({:.0} rad/s) is beyond any rotor; expected below 10⁶ rpm", crate::units::rpm_to_rad_s(rpm))));
     }
     Ok(crate::units::rpm_to_rad_s(rpm))
 }

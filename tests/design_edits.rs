@@ -90,6 +90,9 @@ fn bad_edits_are_named() {
     named(DesignEdit { pitch_075_deg: Some(90.0), ..Default::default() }, "operating.pitch_075_deg");
     let wing = preset("goland").unwrap();
     assert!(matches!(wing.with_design(&DesignEdit { advance_ratio: Some(3.0), ..Default::default() }), Err(Error::Input { ref field, .. }) if field == "operating.kind"));
+    // A fixed wing is one blade (four would repeat its one phase four times); its own count passes.
+    assert!(matches!(wing.with_design(&DesignEdit { blades: Some(4), ..Default::default() }), Err(Error::Input { ref field, .. }) if field == "blade.blades"));
+    assert!(wing.with_design(&DesignEdit { blades: Some(wing.blade.blades), ..Default::default() }).is_ok());
 }
 
 #[test]

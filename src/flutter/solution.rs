@@ -113,8 +113,8 @@ pub struct FlutterSolution {
     /// Name of each tracked mode at the line's first point.
     pub labels: Vec<String>,
     /// `labels_at[i][r]`: the name of tracked mode r at speed i, its own label there (each root's
-    /// `label`); the flutter figures name a curve as at the line's top, where its end label is,
-    /// and the σ plot at its operating point (`labels_near_speed`).
+    /// `label`); the flutter figures name a curve as at the line's top, where its end label is
+    /// (`labels_near_speed`).
     #[serde(default)]
     pub labels_at: Vec<Vec<String>>,
     pub phases: Vec<PhaseSolution>,

@@ -30,7 +30,11 @@ impl Case {
                 s.sweep_deg = (s.sweep_deg.to_radians().tan() * f).atan().to_degrees();
             }
         }
-        if let Some(b) = d.blades {
+        if let Some(b) = d.blades.filter(|&b| b != self.blade.blades) {
+            // A fixed wing is one blade: more would only repeat its one phase (σ = 0) B times.
+            if !self.is_rotating() {
+                return Err(Error::input("blade.blades", "a fixed wing has one blade: the blade count applies to propeller lines"));
+            }
             c.blade.blades = b;
         }
         if let Some(m) = d.material {

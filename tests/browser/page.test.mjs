@@ -531,6 +531,9 @@ test("teaching panel: the Mach inputs, M_eff and stagger explained; selector and
   await page.locator("#sec-k").fill("-1");
   await page.locator("#teaching-error").waitFor({ state: "visible", timeout: 30_000 });
   assert.match(await page.locator("#teaching-error").textContent(), new RegExp(`^Section coefficients at section 3 of ${n}, r = ${r} m .*: invalid input \`k\``));
+  // An emptied box is no value (it was read as k = 0).
+  await page.locator("#sec-k").fill("");
+  await page.waitForFunction(() => document.getElementById("teaching-error").textContent === "Section coefficients: k: enter a number", null, { timeout: 30_000 });
   await page.locator("#sec-k").fill("0.2");
   await page.locator("#sec-mach").fill("0.8");
   await page.locator("#teaching-error").waitFor({ state: "hidden", timeout: 30_000 });
@@ -1246,6 +1249,7 @@ test("goland: fibre slider disabled with a note, plots redrawn", async () => {
   const before = await probe();
   await page.selectOption("#preset", "goland");
   await page.waitForFunction(() => window.__propflutter.preset === "goland" && !window.__propflutter.busy);
+  assert.ok(await page.locator("#d-blades").isDisabled(), "a blade count for a fixed wing");
   const after = await probe();
   assert.ok(after.drawCount > before.drawCount);
   assert.ok(await page.locator("#fiber").isDisabled());
@@ -1303,7 +1307,7 @@ test("uniform-beam: slider disabled, Campbell diagram drawn", async () => {
   // A CSV of the blank plot: a note beside its buttons, not the page's error box, and no file.
   const tools = page.locator("#flutter-damping-plot").locator("xpath=..").locator(".plot-tools");
   await tools.locator('button[data-export="csv"]').click();
-  assert.equal(await tools.locator(".tool-note").textContent(), "no data in this plot yet");
+  assert.equal(await tools.locator(".tool-note").textContent(), "this plot has no data");
   assert.ok(await page.locator("#error").isHidden());
   assert.equal((await probe()).lastError, null);
   // Nor a cascade section: a neutral note in the teaching panel, its inputs disabled.
@@ -1529,6 +1533,10 @@ test("design what-if form: units and ranges, the core applies the edit, the JSON
   assert.match(await page.locator("#design-error").textContent(), /^Flight Mach, top of the line \(operating\.mach_max\): /);
   assert.equal(await page.locator("#d-mach-max").getAttribute("aria-invalid"), "true");
   assert.equal(await page.locator("#line-cut").isHidden(), true);
+  // "Back" with no what-if applied (this one was refused): the fields of the case shown, the error gone.
+  await page.locator("#d-reset").click();
+  assert.ok(await page.locator("#design-error").isHidden());
+  assert.equal(await page.locator("#d-mach-max").inputValue(), String(orig.operating.mach_max));
   // Issue 9's figure "edit of the material only → no aerodynamic rebuild": the workers keep the
   // strips and every solved panel (reported, not asserted beyond the kept aerodynamics).
   await page.locator("#d-mach-max").fill(String(orig.operating.mach_max));

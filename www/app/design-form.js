@@ -43,6 +43,7 @@ export function setDesignForm(info) {
   for (const id of Object.keys(DESIGN_FIELDS)) $(id).removeAttribute("aria-invalid");
   if (!state.designBase) for (const el of [ui.dChord, ui.dThick, ui.dSweep]) el.value = "1";
   ui.dBlades.value = String(d.blades);
+  ui.dBlades.disabled = !d.propeller; // a fixed wing is one blade
   for (const [el, v] of [[ui.dJ, d.advance_ratio], [ui.dPitch, d.pitch_075_deg], [ui.dMachMin, d.mach_min], [ui.dMachMax, d.mach_max]]) {
     el.disabled = !d.propeller;
     // every digit (String round-trips): an untouched field gives the case its own value back, so an
@@ -144,7 +145,8 @@ async function onDesignApply(e) {
 /** Back to the case the factors apply to. */
 async function onDesignReset() {
   const base = state.designBase;
-  if (base == null) return;
+  // No what-if applied (one refused, say): the fields go back to the case shown, the error goes.
+  if (base == null) { if (state.info) setDesignForm(state.info); return; }
   state.designBase = null;
   if (await loadCase(base)) ui.preset.value = PRESETS.includes(base) ? base : "";
 }

@@ -199,7 +199,7 @@ export function addPlotTools() {
     cs.type = "button"; cs.textContent = "CSV"; cs.dataset.export = "csv"; cs.setAttribute("aria-label", `Download the data of ${name} as CSV`);
     cs.addEventListener("click", () => {
       const t = exportOf(c.id);
-      if (t == null) { showToolNote(note, "no data in this plot yet"); return; }
+      if (t == null) { showToolNote(note, "this plot has no data"); return; }
       download(t.name, new Blob([t.text], { type: "text/csv" }));
     });
     // Said beside the buttons, not in the page's error box: an empty plot is no error.

@@ -68,6 +68,9 @@ async function computeLift() {
 
 async function computeSection() {
   if (!state.info?.rotating || !state.info.aerodynamics) { teaching.section = null; $("section-readout").textContent = ""; scheduleDraw("section", drawSection); return; }
+  // An emptied box is no value (Number("") is 0: "k must be positive, got 0").
+  const empty = [[ui.secMach, "flight Mach"], [ui.secK, "k"]].find(([el]) => el.value.trim() === "");
+  if (empty) { teaching.section = null; teachingError(`Section coefficients: ${empty[1]}: enter a number`); return; }
   const mach = Number(ui.secMach.value), k = Number(ui.secK.value), radius = Number(ui.secRadius.value);
   const r = await chan.section("section_vs_phase", [state.source, mach, radius, k, SECTION_POINTS]);
   if (!r) return;

@@ -64,8 +64,11 @@ fn the_curves_are_named_at_the_top_of_the_line_wherever_the_operating_point_is()
     for svg in &svgs {
         assert_eq!(names(svg), [false, true, true], "the curves are not named as at the top");
     }
-    let all = Figure::DampingAllPhases { solution: sol.into(), mode: 0, x: XAxis::Mach, speed_index: 0, units: Units::default() }.svg(640, 360, 1.0).unwrap();
+    let all = Figure::DampingAllPhases { solution: sol.clone().into(), mode: 0, x: XAxis::Mach, speed_index: 0, units: Units::default() }.svg(640, 360, 1.0).unwrap();
     assert!(all.contains("Mode 1 (2F) at every σ"), "the all-σ title is not named as at the top");
+    // The σ plot at the first point names its curves as the other flutter figures do.
+    let phase = Figure::DampingVsPhase { solution: sol.into(), speed_index: 0, choice: None, units: Units::default() }.svg(640, 360, 1.0).unwrap();
+    assert_eq!(names(&phase), [false, true, true], "the σ plot names its curves otherwise");
 }
 
 /// A blade without a fibre sweep (the Goland wing) is not titled "Λ_F = 0°".
