@@ -219,9 +219,16 @@ impl FlutterSolution {
 }
 
 impl FlutterSolution {
-    /// The names of the tracked modes at speed index `i` (the first point's where unknown).
+    /// The names of the tracked modes at speed index `i` (`labels`, the first point's, where
+    /// `labels_at` has no entry of that length).
     pub fn labels_near_speed(&self, i: usize) -> Vec<String> {
-        names_at_speed(&self.labels, &self.labels_at, i)
+        self.labels_at.get(i).filter(|l| l.len() == self.labels.len()).cloned().unwrap_or_else(|| self.labels.clone())
+    }
+
+    /// The names of the tracked modes as the flutter figures and the page name their curves: as the
+    /// modes are at the line's top, where the curves' end labels are, whatever point is marked.
+    pub fn curve_names(&self) -> Vec<String> {
+        self.labels_near_speed(self.labels_at.len().saturating_sub(1))
     }
 
     /// The name of tracked mode `mode` (1-based, as `Onset::mode`) at the speed nearest flight
@@ -232,11 +239,6 @@ impl FlutterSolution {
     }
 }
 
-/// The names of the tracked modes at speed index `i` of `labels_at` (`labels`, the first point's,
-/// where there is no entry of that length): `FlutterSolution::labels_near_speed` on its fields.
-pub fn names_at_speed(labels: &[String], labels_at: &[Vec<String>], i: usize) -> Vec<String> {
-    labels_at.get(i).filter(|l| l.len() == labels.len()).cloned().unwrap_or_else(|| labels.to_vec())
-}
 
 impl TailoringRow {
     /// The row of a solution.

@@ -600,14 +600,11 @@ pub fn draw_damping_all_phases(canvas_id: &str, solution: JsValue, mode: u32, x_
     canvas::draw(canvas_id, figure).map_err(err)
 }
 
-/// The names of the tracked modes at speed index `speed_index` (the marked operating point; the
-/// line's last point when out of range), as the flutter plots name their curves
-/// (`FlutterSolution::labels_near_speed`), for the page's mode list and read-outs. Called on every
-/// move of the operating-point slider: the solution is read once per object (`solution_of`).
+/// The names of the tracked modes as the flutter plots name their curves
+/// (`FlutterSolution::curve_names`), for the page's all-σ mode list and its CSV.
 #[wasm_bindgen]
-pub fn flutter_mode_names(solution: JsValue, speed_index: i32) -> Result<Vec<String>, JsError> {
-    let sol = solution_of(solution)?;
-    Ok(crate::flutter::solution::names_at_speed(&sol.labels, &sol.labels_at, plot::marked_index(speed_index, sol.labels_at.len())))
+pub fn flutter_curve_names(solution: JsValue) -> Result<Vec<String>, JsError> {
+    Ok(solution_of(solution)?.curve_names())
 }
 
 /// The name of mode `mode` (1-based) at flight Mach `mach` (an onset's or a band's), as the

@@ -144,9 +144,8 @@ pub fn flutter_vs_speed<DB: DrawingBackend>(sheet: &Sheet<DB>, sol: &Solution, c
         zero_line(sheet, &mut chart, &mut placed, x0, x1, u)?;
     }
     operating_point(&mut chart, sol, x, speed_index, u, (y0, y1), s)?;
-    // Curves named as their modes are at the line's top, where their end labels are: a move of the
-    // operating point leaves their names and colours (a name's colour) as they are.
-    let names = sol.labels_near_speed(marked_speed(sol, -1));
+    // A move of the operating point leaves the curves' names and colours (a name's colour) as they are.
+    let names = sol.curve_names();
     for n in &names {
         sheet.note(format!("curve {n}")); // for the browser test, as the structural figures note theirs
     }
@@ -184,7 +183,7 @@ pub fn damping_all_phases<DB: DrawingBackend>(sheet: &Sheet<DB>, sol: &Solution,
     let ys: Vec<f64> = curves.iter().flatten().map(|p| p.1).filter(|v| v.is_finite()).collect();
     let (y0, y1, dy) = damping_range(&ys);
     let dxd = x_decimals(x, x1 - x0);
-    let label = &sol.labels_near_speed(marked_speed(sol, -1))[r];
+    let label = &sol.curve_names()[r];
     let title = format!("Mode {} ({label}) at every σ{}", r + 1, fiber_text(sol));
     sheet.note(&title);
     sheet.note(x_desc(x, u));
@@ -222,15 +221,4 @@ fn fiber_text(sol: &Solution) -> String {
     } else {
         format!(", Λ_F = {:.0}°", sol.fiber_deg)
     }
-}
-
-/// The speed index whose mode names a flutter figure shows: the marked operating point, or the
-/// line's last point when none is marked (`speed_index` < 0 or out of range).
-pub(crate) fn marked_speed(sol: &Solution, speed_index: i32) -> usize {
-    marked_index(speed_index, sol.phases.first().map_or(0, |p| p.speeds.len()))
-}
-
-/// `marked_speed` on a line of `n` speeds.
-pub fn marked_index(speed_index: i32, n: usize) -> usize {
-    usize::try_from(speed_index).ok().filter(|&i| i < n).unwrap_or(n.saturating_sub(1))
 }

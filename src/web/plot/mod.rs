@@ -29,7 +29,6 @@ mod tests;
 
 pub use figure::Figure;
 pub use hover::{nearest, speed_index_at, FlutterView, Nearest};
-pub use flutter::marked_index;
 pub use roots::{Quantity, XAxis};
 pub use tables::{campbell_table, damping_vs_phase_table, fiber_sweep_table, flutter_vs_speed_table, mode_vg_table, modes_table};
 pub use units::{Damping, Units};

@@ -88,9 +88,9 @@ pub fn damping_vs_phase<DB: DrawingBackend>(sheet: &Sheet<DB>, sol: &Solution, s
     if let Some((m, _)) = &marked {
         chart.draw_series(DashedLineSeries::new([(*m, y0), (*m, y1)], px(5.0, s), px(4.0, s), SELECTED.stroke_width(stroke(1.0, s)))).map_err(de)?;
     }
-    // Named as the other flutter figures name the curves (at the line's top): one name and one
-    // colour per tracked mode in all four.
-    let ends = root_curves(&mut chart, &curves, &[], &sol.labels_near_speed(super::flutter::marked_index(-1, sol.labels_at.len())), width, 3.0, s)?;
+    // Named as the other flutter figures name the curves: one name and one colour per tracked mode
+    // in all four.
+    let ends = root_curves(&mut chart, &curves, &[], &sol.curve_names(), width, 3.0, s)?;
     placed.end_labels(sheet, ends, 12.0, plot)?;
     // The roots and their rings (radius 6.5) are not to be covered by the marked phase's label.
     take_roots(&mut placed, &chart, &curves, 5.5, s);
