@@ -1,5 +1,5 @@
 // The fibre slider, the rotor-speed box, the unit choices, the projector mode and resizing.
-import { ALL_CANVASES, CAMPBELL_STEPS, CAMPBELL_STEPS_DRAG, pf, state, ui } from "./state.js";
+import { ALL_CANVASES, CAMPBELL_STEPS, CAMPBELL_STEPS_DRAG, numberIn, pf, state, ui } from "./state.js";
 import { probe } from "./probe.js";
 import { applyPresentation, caseLabel, clearError, showError, sizeCanvas, updateStatus } from "./page.js";
 import { drawsSettled, scheduleDraw } from "./draw-queue.js";
@@ -52,9 +52,8 @@ async function updateFiber(steps) {
 function clearErrorIfFiber() { if (probe.lastError && /Computation failed/.test(ui.error.textContent)) clearError(); }
 
 export async function onRpmChange() {
-  const shown = Number(ui.rpm.value);
-  // An emptied box is no speed (Number("") is 0).
-  if (ui.rpm.value.trim() === "" || !Number.isFinite(shown) || shown < 0) {
+  const shown = numberIn(ui.rpm);
+  if (!Number.isFinite(shown) || shown < 0) {
     showError(`rotor speed: enter a non-negative number${ui.rpm.value.trim() ? `, not “${ui.rpm.value}”` : ""}`, "Input");
     showRpmBox(); // the speed in force
     return;

@@ -1,7 +1,7 @@
 // The design what-if form: the core applies the edit (`apply_design`, Case::with_design), as it
 // does the Model panel's choices; the edited case loads through the `loadCase` that www/main.js
 // passes to `wireDesignForm` (case.js sits above this module).
-import { $, PRESETS, pf, state, ui } from "./state.js";
+import { $, PRESETS, numberIn, pf, state, ui } from "./state.js";
 import { probe } from "./probe.js";
 import { callHere } from "./workers.js";
 
@@ -73,7 +73,7 @@ function designEdit() {
   for (const [id, [key, name]] of Object.entries(DESIGN_FIELDS)) {
     const el = $(id);
     if (el.disabled) continue;
-    const v = el.value.trim() === "" ? NaN : Number(el.value);
+    const v = numberIn(el);
     if (!Number.isFinite(v)) return { error: { id, text: `${name}: enter a number (got “${el.value}”)` } };
     if (key === "blades" && !(Number.isInteger(v) && v >= 1)) return { error: { id, text: `${name}: must be a whole number ≥ 1 (got ${el.value})` } };
     edit[key] = v;
@@ -84,7 +84,7 @@ function designEdit() {
     else {
       const c = {};
       for (const el of ui.dCustom.querySelectorAll("input")) {
-        const v = el.value.trim() === "" ? NaN : Number(el.value) * Number(el.dataset.scale || 1);
+        const v = numberIn(el) * Number(el.dataset.scale || 1);
         if (!Number.isFinite(v)) return { error: { id: el.id, text: `Material ${el.dataset.key}: enter a number (got “${el.value}”)` } };
         c[el.dataset.key] = v;
       }

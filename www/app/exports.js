@@ -84,7 +84,7 @@ function exportOf(id) {
       const mode = allSigmaMode(), t = pf.mode_vg_table(sol, mode, units);
       return {
         name: file(`LF${tag(sol.fiber_deg)}`, `mode${mode}`),
-        text: csv([...head, `fibre sweep Λ_F: ${sol.fiber_deg} deg`, `V-g/V-f table of mode ${mode} (${pf.flutter_mode_names(sol, -1)[mode - 1]}) at every interblade phase σ (named as at the top of the line, as its curves)`,
+        text: csv([...head, `fibre sweep Λ_F: ${sol.fiber_deg} deg`, `V-g/V-f table of mode ${mode} (${pf.flutter_curve_names(sol)[mode - 1]}) at every interblade phase σ (named as at the top of the line, as its curves)`,
           `units: Mach –, rotor speed ${L.rotor}, flight speed m/s, σ deg, ${L.damping_caption}, frequency ${L.frequency_of_root}`], t.columns, t.rows),
       };
     }

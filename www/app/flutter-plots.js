@@ -9,11 +9,15 @@ import { flutter, flutterError, phaseIndex, setPhaseLabel, setSpeedLabel, xAxis 
 import { requestMapCursor } from "./tailoring-map.js";
 
 const FLUTTER_IDS = ["flutter-frequency-plot", "flutter-damping-plot", "flutter-phase-plot", "flutter-allsigma-plot"];
+/** The draw-queue key of each flutter plot (drawn one per task), by canvas id (hover.js reads again
+ * the plot under a still pointer when its key is drawn). */
+export const FLUTTER_DRAW_KEYS = Object.fromEntries(FLUTTER_IDS.map((id, k) => [id, `flutter${k}`]));
+const FLUTTER_KEYS = Object.values(FLUTTER_DRAW_KEYS);
 /** The mode (1-based) of the all-σ view. */
 export const allSigmaMode = () => Math.max(1, Number(ui.allSigmaMode.value) || 1);
 
 /** A new solution: the all-σ view's mode list, each mode named as the plots name its curve, at the
- * line's top (the core's `flutter_mode_names` at speed −1), keeping the chosen mode. */
+ * line's top (the core's `flutter_curve_names`), keeping the chosen mode. */
 export function setAllSigmaModes(sol) {
   // A mode chosen while the onset was being located (the curves first) was not the onset's.
   const provisional = ui.allSigmaMode.dataset.provisional === "1";
@@ -23,7 +27,7 @@ export function setAllSigmaModes(sol) {
   ui.allSigmaMode.dataset.provisional = !linked && sol.onset_pending && (provisional || !ui.allSigmaMode.value) ? "1" : "0";
   if (linked) ui.allSigmaMode.dataset.chosen = "1";
   let names = sol.labels;
-  try { names = pf.flutter_mode_names(sol, -1); } catch (e) { flutterError(`Naming the modes failed: ${message(e)}`); }
+  try { names = pf.flutter_curve_names(sol); } catch (e) { flutterError(`Naming the modes failed: ${message(e)}`); }
   ui.allSigmaMode.replaceChildren(...names.map((l, i) => new Option(`mode ${i + 1} (${l})`, String(i + 1))));
   ui.allSigmaMode.value = Number(keep) <= names.length ? keep : "1";
   ui.allSigmaMode.disabled = false;
@@ -63,8 +67,8 @@ let waitingDraws = []; // the requests since the last drawing ({then, curves})
 let batchMs = 0;
 export function scheduleFlutterDraw(then, { curves = false } = {}) {
   waitingDraws.push({ then, curves });
-  for (let k = 0; k < 4; k++) {
-    scheduleDraw(`flutter${k}`, () => {
+  FLUTTER_KEYS.forEach((key, k) => {
+    scheduleDraw(key, () => {
       const t0 = performance.now();
       drawFlutterPlot(k);
       batchMs += performance.now() - t0;
@@ -79,9 +83,8 @@ export function scheduleFlutterDraw(then, { curves = false } = {}) {
       }
       for (const w of done) w.then?.(t);
     }, true);
-  }
+  });
 }
-const FLUTTER_KEYS = [0, 1, 2, 3].map((k) => `flutter${k}`);
 /** Phase slider, speed slider, abscissa: redraw from the last solution (no recompute). */
 export function redrawFlutter(what) {
   scheduleFlutterDraw((t) => {

@@ -4,7 +4,7 @@ import { ALL_CANVASES, message, pf, state, ui } from "./state.js";
 import { probe } from "./probe.js";
 import { unitLabels, units } from "./units.js";
 import { flutter, flutterError, phaseIndex, xAxis } from "./flutter-state.js";
-import { allSigmaMode, onPhaseInput, onSpeedInput } from "./flutter-plots.js";
+import { FLUTTER_DRAW_KEYS, allSigmaMode, onPhaseInput, onSpeedInput } from "./flutter-plots.js";
 import { mapCell } from "./tailoring-map.js";
 import { onFiberChange } from "./controls.js";
 import { onDrawn } from "./draw-queue.js";
@@ -124,11 +124,11 @@ export function hover(c, e) {
 
 // The pointer over a canvas (its last position), for a read-out of a plot redrawn under it.
 let pointer = null;
-/** The drawings whose read-out can change under a still pointer: a new solution (a slider move
- * drawn from memory, a solve that came in) or a new map row. */
+/** The canvas of each drawing whose read-out can change under a still pointer: a new solution (a
+ * slider move drawn from memory, a solve that came in), the all-σ mode, or a new map row. */
 const READ_AGAIN = {
-  ...Object.fromEntries(Object.keys(FLUTTER_VIEW).map((id, k) => [`flutter${k}`, [id]])), // flutter-plots.js, one plot per task
-  allsigma: ["flutter-allsigma-plot"], map: ["tailoring-plot"],
+  ...Object.fromEntries(Object.entries(FLUTTER_DRAW_KEYS).map(([id, key]) => [key, id])),
+  allsigma: "flutter-allsigma-plot", map: "tailoring-plot",
 };
 
 /** Hover read-outs on every canvas: the tooltip follows the pointer and hides when it leaves. */
@@ -140,5 +140,5 @@ export function wireHover() {
     });
     c.addEventListener("mouseleave", () => { pointer = null; ui.tooltip.hidden = true; });
   }
-  onDrawn((key) => { if (pointer && !ui.tooltip.hidden && READ_AGAIN[key]?.includes(pointer.c.id)) hover(pointer.c, pointer.e); });
+  onDrawn((key) => { if (pointer && !ui.tooltip.hidden && READ_AGAIN[key] === pointer.c.id) hover(pointer.c, pointer.e); });
 }

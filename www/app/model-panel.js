@@ -1,7 +1,7 @@
 // The Model panel: the aerodynamic pitch and the air (docs/method/strip-theory.md, atmosphere.md).
 // The core applies the choices (`apply_model`, Case::with_model). A change reloads the case through
 // the `loadCase` that www/main.js passes to `wireModelPanel` (case.js sits above this module).
-import { state, ui } from "./state.js";
+import { numberIn, state, ui } from "./state.js";
 
 const MODEL_CONTROLS = () => [ui.mPitch, ui.mAir, ui.mRho, ui.mA, ui.mAltitude, ui.mP0, ui.mT0];
 
@@ -73,9 +73,8 @@ export function showModelError(text, field = null) {
 export function wireModelPanel(loadCase) {
   const onModelChange = () => {
     showModelFields();
-    // An emptied field is no value (Number("") is 0: "ISA at 0 m").
     const fields = { fixed: [ui.mRho, ui.mA], altitude: [ui.mAltitude], wind_tunnel: [ui.mP0, ui.mT0] }[ui.mAir.value] ?? [];
-    const empty = fields.find((el) => el.value.trim() === "");
+    const empty = fields.find((el) => Number.isNaN(numberIn(el)));
     if (empty) { showModelError("enter a number", empty); return; }
     state.model = panelModel();
     loadCase(state.base);

@@ -25,6 +25,8 @@ export const MODE_COUNT = 4;
 export const $ = (id) => document.getElementById(id);
 /** The value of the checked radio button of group `name` (undefined if none). */
 export const radio = (name) => document.querySelector(`input[name=${name}]:checked`)?.value;
+/** The number in input `el`; NaN for an emptied box (Number("") is 0, which read “ISA at 0 m”). */
+export const numberIn = (el) => (el.value.trim() === "" ? NaN : Number(el.value));
 export const ui = {
   preset: $("preset"), fiber: $("fiber"), fiberValue: $("fiber-value"), fiberNote: $("fiber-note"),
   rpm: $("rpm"), description: $("description"), error: $("error"), status: $("status"),

@@ -1,6 +1,6 @@
 // The teaching panel: the lift-deficiency function C′(k) and one section's cascade coefficients
 // against interblade phase.
-import { $, message, pf, state, ui } from "./state.js";
+import { $, message, numberIn, pf, state, ui } from "./state.js";
 import { probe } from "./probe.js";
 import { panelsWaiting } from "./page.js";
 import { chan } from "./workers.js";
@@ -68,10 +68,9 @@ async function computeLift() {
 
 async function computeSection() {
   if (!state.info?.rotating || !state.info.aerodynamics) { teaching.section = null; $("section-readout").textContent = ""; scheduleDraw("section", drawSection); return; }
-  // An emptied box is no value (Number("") is 0: "k must be positive, got 0").
-  const empty = [[ui.secMach, "flight Mach"], [ui.secK, "k"]].find(([el]) => el.value.trim() === "");
+  const mach = numberIn(ui.secMach), k = numberIn(ui.secK), radius = Number(ui.secRadius.value);
+  const empty = [[mach, "flight Mach"], [k, "k"]].find(([v]) => Number.isNaN(v));
   if (empty) { teaching.section = null; teachingError(`Section coefficients: ${empty[1]}: enter a number`); return; }
-  const mach = Number(ui.secMach.value), k = Number(ui.secK.value), radius = Number(ui.secRadius.value);
   const r = await chan.section("section_vs_phase", [state.source, mach, radius, k, SECTION_POINTS]);
   if (!r) return;
   const opt = ui.secRadius.selectedOptions[0];
