@@ -126,7 +126,10 @@ pub fn validate_tunnel(total_pressure_pa: f64, total_temperature_k: f64) -> Resu
     require_positive("operating.wind_tunnel.total_pressure_pa", total_pressure_pa)?;
     require_positive("operating.wind_tunnel.total_temperature_k", total_temperature_k)?;
     if total_temperature_k > 1000.0 {
-        return Err(Error::input("operating.wind_tunnel.total_temperature_k", format!("{total_temperature_k} K is not an air tunnel's stagnation temperature (expected below 1000 K)")));
+        return Err(Error::input(
+            "operating.wind_tunnel.total_temperature_k",
+            format!("{total_temperature_k} K is not an air tunnel's stagnation temperature (expected below 1000 K)"),
+        ));
     }
     Ok(())
 }

@@ -30,14 +30,14 @@ pub(crate) mod structure;
 pub mod studies;
 pub(crate) mod units;
 
-#[cfg(target_arch = "wasm32")]
-pub mod web;
 /// The page's figures (`src/web/plot/`) compiled natively for their unit tests, which draw them
 /// into SVG; the page's API around them is wasm-only, so much of it is unused here.
 #[cfg(all(test, not(target_arch = "wasm32")))]
 #[allow(dead_code, unused_imports)]
 #[path = "web/plot/mod.rs"]
 mod plot;
+#[cfg(target_arch = "wasm32")]
+pub mod web;
 
 // The public API, by layer (bottom up). Everything a front end or an integration test names is
 // listed here, so that files can move inside the crate without breaking them.
@@ -48,7 +48,10 @@ pub use units::{damping_ratio, growth, is_unstable, rad_s_to_hz, rad_s_to_rpm, r
 
 // Material, air, sections.
 pub use atmosphere::{isa, isentropic_static, AirModel, Atmosphere, GasState, HEAT_RATIO};
-pub use material::{beam_q, bond_rotation, fibre_direction_cosines, material_library, rotated_compliance, rotated_stiffness, stiffness, NamedMaterial, Orthotropic};
+pub use material::{
+    beam_q, bond_rotation, fibre_direction_cosines, material_library, rotated_compliance, rotated_stiffness, stiffness, NamedMaterial,
+    Orthotropic,
+};
 pub use section::{material_section, naca16_integrals, DirectSection, SectionIntegrals, SectionProperties, EXT, FLAP, LAG, TWIST};
 
 // The blade and its finite-element model.
@@ -58,8 +61,8 @@ pub use structure::modes::{take_lanczos_stats, ModeContent};
 pub use structure::shape::{PHI1, PHI2, PHIM, W1X, W2, W2X};
 pub use structure::tracking::mac;
 pub use structure::{
-    continue_equilibrium, continue_equilibrium_from, line_guess, linearise, natural_modes, natural_modes_from, natural_modes_full, predict_state, solve_equilibrium, BladeModel,
-    Element, Equilibrium, GaussPoint, LinearSystem, Mode, NewtonSettings,
+    continue_equilibrium, continue_equilibrium_from, line_guess, linearise, natural_modes, natural_modes_from, natural_modes_full,
+    predict_state, solve_equilibrium, BladeModel, Element, Equilibrium, GaussPoint, LinearSystem, Mode, NewtonSettings,
 };
 
 // Aerodynamic theory: momentum theory, Smith's cascade theory and its isolated limits.
@@ -67,8 +70,8 @@ pub use aero::cascade::collocation::{points as collocation_points, solve as solv
 pub use aero::cascade::kernel::CascadeKernel;
 pub use aero::cascade::waves::Flow;
 pub use aero::cascade::{
-    c_prime_curve, cascade_coefficients, cascade_coefficients_phases, cascade_report, isolated_collocation, kernel, resonance_phases, CascadeContext, CascadeParams, CascadeResult,
-    Coefficients, COLLOCATION_POINTS,
+    c_prime_curve, cascade_coefficients, cascade_coefficients_phases, cascade_report, isolated_collocation, kernel, resonance_phases,
+    CascadeContext, CascadeParams, CascadeResult, Coefficients, COLLOCATION_POINTS,
 };
 pub use aero::momentum::{solve as solve_momentum, MomentumInput, MomentumSolution, MomentumStation, DEFAULT_LIFT_SLOPE};
 pub use aero::theodorsen::{isolated_incompressible, theodorsen};
@@ -79,13 +82,18 @@ pub use coupling::steady::steady_load_vector;
 pub use coupling::strip::{aero_matrix, heave_pitch_rows, propeller_strips, wing_strips, AeroSettings, Strip};
 
 // The case file, and the domain problem it converts into.
-pub use input::{momentum_input, preset, strip_layout, AirSetting, Analysis, Blade, Case, DesignEdit, ModelSetting, Operating, Station, WindTunnel, PRESET_NAMES};
+pub use input::{
+    momentum_input, preset, strip_layout, AirSetting, Analysis, Blade, Case, DesignEdit, ModelSetting, Operating, Station, WindTunnel,
+    PRESET_NAMES,
+};
 pub use problem::{AnalysisSettings, OperatingLine, Problem};
 
 // Flutter along the operating line.
-pub use flutter::aero_table::{default_settings, interblade_phases, resonance_wavenumbers, strip_coefficients, strips_at, StripModel, K_MAX, K_MIN, PANEL_NODES};
+pub use flutter::aero_table::{
+    default_settings, interblade_phases, resonance_wavenumbers, strip_coefficients, strips_at, StripModel, K_MAX, K_MIN, PANEL_NODES,
+};
 pub use flutter::operating::{operating_line, point_at_mach, OperatingPoint};
 pub use flutter::{
-    modal_line, pk_line, pk_line_with, AeroEvaluation, Band, BandEdge, FlutterSession, FlutterSolution, LeastStable, ModalLine, ModalPoint, Onset, PhaseSolution, Root, SolveStats, SpeedRoots, StagedSolve,
-    TailoringRow, Validity,
+    modal_line, pk_line, pk_line_with, AeroEvaluation, Band, BandEdge, FlutterSession, FlutterSolution, LeastStable, ModalLine, ModalPoint,
+    Onset, PhaseSolution, Root, SolveStats, SpeedRoots, StagedSolve, TailoringRow, Validity,
 };

@@ -21,9 +21,24 @@ pub struct NamedMaterial {
 /// metals, each with its source.
 pub fn material_library() -> [NamedMaterial; 5] {
     [
-        NamedMaterial { key: "graphite_epoxy", name: "graphite/epoxy (the paper)", constants: Orthotropic::graphite_epoxy(), source: "Yamane & Friedmann, AIAA 90-1160, Results" },
-        NamedMaterial { key: "glass_epoxy", name: "E-glass/epoxy", constants: Orthotropic::glass_epoxy(), source: "Tsai & Hahn 1980, Table 1.7 (Scotchply 1002)" },
-        NamedMaterial { key: "aramid_epoxy", name: "aramid/epoxy (Kevlar 49)", constants: Orthotropic::aramid_epoxy(), source: "Tsai & Hahn 1980, Table 1.7" },
+        NamedMaterial {
+            key: "graphite_epoxy",
+            name: "graphite/epoxy (the paper)",
+            constants: Orthotropic::graphite_epoxy(),
+            source: "Yamane & Friedmann, AIAA 90-1160, Results",
+        },
+        NamedMaterial {
+            key: "glass_epoxy",
+            name: "E-glass/epoxy",
+            constants: Orthotropic::glass_epoxy(),
+            source: "Tsai & Hahn 1980, Table 1.7 (Scotchply 1002)",
+        },
+        NamedMaterial {
+            key: "aramid_epoxy",
+            name: "aramid/epoxy (Kevlar 49)",
+            constants: Orthotropic::aramid_epoxy(),
+            source: "Tsai & Hahn 1980, Table 1.7",
+        },
         NamedMaterial { key: "aluminium", name: "aluminium 7075-T6", constants: Orthotropic::aluminium(), source: "MIL-HDBK-5J" },
         NamedMaterial { key: "titanium", name: "titanium Ti-6Al-4V", constants: Orthotropic::titanium(), source: "MIL-HDBK-5J" },
     ]

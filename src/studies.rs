@@ -4,8 +4,8 @@
 
 pub mod reproduction;
 
-use crate::problem::Problem;
 use crate::error::{Error, Result};
+use crate::problem::Problem;
 use crate::structure::tracking::{labels_nearest, ModeTracker, TRACKING_SPARE};
 use crate::structure::{continue_equilibrium, linearise, natural_modes, BladeModel, Equilibrium, LinearSystem, Mode, NewtonSettings};
 use serde::{Deserialize, Serialize};
@@ -88,7 +88,10 @@ pub fn omega_from_rpm(rpm: f64) -> Result<f64> {
         return Err(Error::input("rpm", format!("must be a finite, non-negative rotor speed, got {rpm}")));
     }
     if rpm > 1.0e6 {
-        return Err(Error::input("rpm", format!("{rpm:.0} rpm ({:.0} rad/s) is beyond any rotor; expected below 10⁶ rpm", crate::units::rpm_to_rad_s(rpm))));
+        return Err(Error::input(
+            "rpm",
+            format!("{rpm:.0} rpm ({:.0} rad/s) is beyond any rotor; expected below 10⁶ rpm", crate::units::rpm_to_rad_s(rpm)),
+        ));
     }
     Ok(crate::units::rpm_to_rad_s(rpm))
 }
@@ -251,7 +254,8 @@ pub fn section_vs_phase(problem: &Problem, mach: f64, radius: f64, k: f64, point
     // station subsonic: said in terms of the flight Mach asked for, not of a station the panel
     // does not list.
     if let Some((_, r, m_eff)) = problem.supersonic_station(mach) {
-        let limit = problem.subsonic_mach_limit().map_or(String::new(), |l| format!(" (at most {:.3} here)", (l * 1000.0).floor() / 1000.0));
+        let limit =
+            problem.subsonic_mach_limit().map_or(String::new(), |l| format!(" (at most {:.3} here)", (l * 1000.0).floor() / 1000.0));
         return Err(Error::input(
             "mach",
             format!("at flight Mach {mach} the blade is supersonic at r = {r:.3} m (M₀cos Λ = {m_eff:.3} ≥ 1), and this section's inflow comes from the whole blade's momentum solution: choose a lower flight Mach{limit}"),

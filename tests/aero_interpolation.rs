@@ -7,7 +7,7 @@
 //! relative to the coefficient itself, with a floor at a tenth of the largest coefficient of
 //! the set (a coefficient passing through zero carries no weight in the section forces).
 
-use propflutter::{preset, resonance_wavenumbers, strip_coefficients, Coefficients, FlutterSession, K_MAX, K_MIN, StripModel};
+use propflutter::{preset, resonance_wavenumbers, strip_coefficients, Coefficients, FlutterSession, StripModel, K_MAX, K_MIN};
 
 fn parts(c: &Coefficients) -> [num_complex::Complex64; 4] {
     [c.l_h, c.l_delta, c.m_h, c.m_delta]
@@ -148,7 +148,10 @@ fn panel_next_to_a_resonance_converges() {
     let mut worst = 0.0f64;
     for t in [1e-6, 1e-4, 0.01, 0.2, 0.5, 0.8, 0.999] {
         let k = a + t * (b - a);
-        let e = scaled_error(&m.coefficients(k, s, sigma, &session.db.settings).unwrap(), &strip_coefficients(s, k, sigma, &session.db.settings).unwrap());
+        let e = scaled_error(
+            &m.coefficients(k, s, sigma, &session.db.settings).unwrap(),
+            &strip_coefficients(s, k, sigma, &session.db.settings).unwrap(),
+        );
         worst = worst.max(e);
     }
     eprintln!("panel [{a:.4}, {b:.4}] after the resonance at k = {k_res:.4}: worst scaled error {worst:.2e}");

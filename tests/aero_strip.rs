@@ -4,8 +4,8 @@
 use nalgebra::DVector;
 use num_complex::Complex64;
 use propflutter::{
-    aero_matrix, dof_kind, gather, heave_pitch_rows, isolated_incompressible, preset, propeller_strips, solve_momentum, steady_load_vector, wing_strips, BladeModel,
-    DofKind,
+    aero_matrix, dof_kind, gather, heave_pitch_rows, isolated_incompressible, preset, propeller_strips, solve_momentum, steady_load_vector,
+    wing_strips, BladeModel, DofKind,
 };
 
 /// Global vector of a uniform nodal pattern: `value(kind)` at every DOF of that kind.

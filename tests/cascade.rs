@@ -4,8 +4,8 @@
 
 use num_complex::Complex64 as C;
 use propflutter::{
-    c_prime_curve, cascade_coefficients, cascade_coefficients_phases, cascade_report, isolated_collocation, isolated_incompressible, kernel, resonance_phases, theodorsen,
-    CascadeContext, CascadeParams, CascadeResult, Coefficients, COLLOCATION_POINTS, Error, Flow,
+    c_prime_curve, cascade_coefficients, cascade_coefficients_phases, cascade_report, isolated_collocation, isolated_incompressible,
+    kernel, resonance_phases, theodorsen, CascadeContext, CascadeParams, CascadeResult, Coefficients, Error, Flow, COLLOCATION_POINTS,
 };
 
 const fn c(re: f64, im: f64) -> C {
@@ -262,7 +262,9 @@ fn t5b_nastran_comparison_cases_smith_column() {
 fn t6_steady_prandtl_glauert() {
     let k = 1e-10; // steady limit; the residual is O(k) (9.5e-9 at k = 1e-9)
     let mut worst = 0.0f64;
-    for &(m, xi_deg, s, sig_deg) in &[(0.5f64, 30.0f64, 1.0, 60.0), (0.8, 60.0, 1.0, 120.0), (0.7, -20.0, 0.8, -90.0), (0.3, 0.0, 1.5, 180.0)] {
+    for &(m, xi_deg, s, sig_deg) in
+        &[(0.5f64, 30.0f64, 1.0, 60.0), (0.8, 60.0, 1.0, 120.0), (0.7, -20.0, 0.8, -90.0), (0.3, 0.0, 1.5, 180.0)]
+    {
         let xi = xi_deg.to_radians();
         let b = (1.0 - m * m).sqrt();
         let bc = (1.0 - m * m * xi.cos().powi(2)).sqrt();
@@ -302,11 +304,8 @@ fn t7_symmetries() {
 
 #[test]
 fn t8_resonance_phases_and_cut_on() {
-    let cases = [
-        (1.0, 45.0f64, 0.7, 0.5, -29.407, 107.257),
-        (1.0, 60.0, 0.8, 0.2, -11.393, 81.963),
-        (1.0, 30.0, 0.5, 0.5, -24.881, 43.980),
-    ];
+    let cases =
+        [(1.0, 45.0f64, 0.7, 0.5, -29.407, 107.257), (1.0, 60.0, 0.8, 0.2, -11.393, 81.963), (1.0, 30.0, 0.5, 0.5, -24.881, 43.980)];
     for (s, xi, m, k, lo, hi) in cases {
         let ph: Vec<f64> = resonance_phases(m, k, xi.to_radians(), s).iter().map(|x| x.to_degrees()).collect();
         assert_eq!(ph.len(), 2);
@@ -331,10 +330,12 @@ fn t8_resonance_phases_and_cut_on() {
     for &sig in &[-170.0f64, -45.0, 10.0, 100.0] {
         let r = cascade(m, k, xi, s, sig, 8);
         let sr = sig.to_radians();
-        let expected: Vec<i64> = (-20..=20).filter(|&rr| {
-            let x = sr - 2.0 * std::f64::consts::PI * rr as f64;
-            x > slo && x < shi
-        }).collect();
+        let expected: Vec<i64> = (-20..=20)
+            .filter(|&rr| {
+                let x = sr - 2.0 * std::f64::consts::PI * rr as f64;
+                x > slo && x < shi
+            })
+            .collect();
         assert!(expected.len() >= 2, "test case should have several cut-on modes");
         assert_eq!(r.resonance.cut_on_modes, expected, "σ={sig}");
     }
@@ -365,7 +366,8 @@ fn t8_at_resonance_finite_and_flagged() {
     // so quadrupling ε doubles the distance; a wrong f₀ would break the ratio
     for (m, k, xi, s) in [(0.7, 0.5, 45f64.to_radians(), 1.0), (0.5, 0.5, 30f64.to_radians(), 1.0), (0.8, 0.2, 60f64.to_radians(), 1.0)] {
         for ph in resonance_phases(m, k, xi, s) {
-            let base = CascadeParams { mach: m, reduced_frequency: k, interblade_phase: ph, stagger: xi, spacing: s, isolated: false, points: 12 };
+            let base =
+                CascadeParams { mach: m, reduced_frequency: k, interblade_phase: ph, stagger: xi, spacing: s, isolated: false, points: 12 };
             let f0 = cascade_coefficients(&base).unwrap();
             assert!(f0.resonance.near_resonance);
             for side in [-1.0, 1.0] {
@@ -495,7 +497,8 @@ fn large_spacing_approaches_isolated_on_sigma_average() {
 
 #[test]
 fn bad_inputs_name_the_field() {
-    let ok = CascadeParams { mach: 0.5, reduced_frequency: 0.5, interblade_phase: 1.0, stagger: 0.5, spacing: 1.0, isolated: false, points: 12 };
+    let ok =
+        CascadeParams { mach: 0.5, reduced_frequency: 0.5, interblade_phase: 1.0, stagger: 0.5, spacing: 1.0, isolated: false, points: 12 };
     assert!(cascade_coefficients(&ok).is_ok());
     let cases: Vec<(CascadeParams, &str)> = vec![
         (CascadeParams { mach: f64::NAN, ..ok.clone() }, "mach"),
@@ -530,7 +533,15 @@ fn bad_inputs_name_the_field() {
 
 #[test]
 fn report_json_shape() {
-    let p = CascadeParams { mach: 0.7, reduced_frequency: 0.5, interblade_phase: 0.0, stagger: 45f64.to_radians(), spacing: 1.0, isolated: false, points: 12 };
+    let p = CascadeParams {
+        mach: 0.7,
+        reduced_frequency: 0.5,
+        interblade_phase: 0.0,
+        stagger: 45f64.to_radians(),
+        spacing: 1.0,
+        isolated: false,
+        points: 12,
+    };
     let v = cascade_report(&p).unwrap();
     let r = cascade_coefficients(&p).unwrap();
     assert_eq!(v["l_h"][0].as_f64().unwrap(), r.coefficients.l_h.re);
@@ -649,15 +660,13 @@ fn batch_and_context_equal_single_evaluations() {
         for ph in resonance_phases(m, k, xi, s) {
             sigmas.extend([ph, ph + 5e-10, ph - 5e-10, ph + 1e-6]);
         }
-        let base = CascadeParams { mach: m, reduced_frequency: k, interblade_phase: 0.0, stagger: xi, spacing: s, isolated: false, points: n };
+        let base =
+            CascadeParams { mach: m, reduced_frequency: k, interblade_phase: 0.0, stagger: xi, spacing: s, isolated: false, points: n };
         let batch = cascade_coefficients_phases(&base, &sigmas).unwrap();
         let ctx = CascadeContext::new(m, k, n).unwrap();
         let single: Vec<CascadeResult> = std::thread::scope(|sc| {
             sc.spawn(|| {
-                sigmas
-                    .iter()
-                    .map(|&sg| cascade_coefficients(&CascadeParams { interblade_phase: sg, ..base.clone() }).unwrap())
-                    .collect()
+                sigmas.iter().map(|&sg| cascade_coefficients(&CascadeParams { interblade_phase: sg, ..base.clone() }).unwrap()).collect()
             })
             .join()
             .unwrap()
@@ -720,7 +729,15 @@ fn collocation_count_study_high_reduced_frequency() {
             for &xi in &staggers {
                 for &s in &spacings {
                     let sig_r: Vec<f64> = sigmas.iter().map(|d: &f64| d.to_radians()).collect();
-                    let base = CascadeParams { mach: m, reduced_frequency: k, interblade_phase: 0.0, stagger: f64::to_radians(xi), spacing: s, isolated: false, points: 24 };
+                    let base = CascadeParams {
+                        mach: m,
+                        reduced_frequency: k,
+                        interblade_phase: 0.0,
+                        stagger: f64::to_radians(xi),
+                        spacing: s,
+                        isolated: false,
+                        points: 24,
+                    };
                     let reference = cascade_coefficients_phases(&base, &sig_r).unwrap();
                     for (e, &n) in errs.iter_mut().zip(&ns) {
                         let r = cascade_coefficients_phases(&CascadeParams { points: n, ..base.clone() }, &sig_r).unwrap();

@@ -8,7 +8,15 @@ use propflutter::{material_library, naca16_integrals, preset, DesignEdit, Error,
 #[test]
 fn edits_change_what_they_say() {
     let base = preset("sr3").unwrap();
-    let d = DesignEdit { chord_scale: Some(1.2), thickness_scale: Some(0.8), sweep_scale: Some(0.5), blades: Some(6), advance_ratio: Some(3.2), mach_max: Some(0.75), ..Default::default() };
+    let d = DesignEdit {
+        chord_scale: Some(1.2),
+        thickness_scale: Some(0.8),
+        sweep_scale: Some(0.5),
+        blades: Some(6),
+        advance_ratio: Some(3.2),
+        mach_max: Some(0.75),
+        ..Default::default()
+    };
     let c = base.with_design(&d).unwrap();
     for (a, b) in base.blade.stations.iter().zip(&c.blade.stations) {
         assert!((b.chord - 1.2 * a.chord).abs() < 1e-15);
@@ -41,7 +49,14 @@ fn a_material_only_edit_keeps_the_aerodynamics() {
     let base = preset("sr3").unwrap();
     let glass = material_library().into_iter().find(|m| m.key == "glass_epoxy").unwrap().constants;
     let blades = base.blade.blades;
-    let d = DesignEdit { chord_scale: Some(1.0), thickness_scale: Some(1.0), sweep_scale: Some(1.0), blades: Some(blades), material: Some(glass), ..Default::default() };
+    let d = DesignEdit {
+        chord_scale: Some(1.0),
+        thickness_scale: Some(1.0),
+        sweep_scale: Some(1.0),
+        blades: Some(blades),
+        material: Some(glass),
+        ..Default::default()
+    };
     let edited = base.with_design(&d).unwrap();
     assert_eq!(edited.blade.stations, base.blade.stations);
     assert_ne!(edited.blade.material, base.blade.material);
@@ -57,13 +72,24 @@ fn a_material_only_edit_keeps_the_aerodynamics() {
 fn the_description_names_the_what_if() {
     let base = preset("sr3").unwrap();
     let glass = material_library().into_iter().find(|m| m.key == "glass_epoxy").unwrap();
-    let d = DesignEdit { chord_scale: Some(1.1), thickness_scale: Some(1.0), blades: Some(6), advance_ratio: Some(3.2), material: Some(glass.constants), ..Default::default() };
+    let d = DesignEdit {
+        chord_scale: Some(1.1),
+        thickness_scale: Some(1.0),
+        blades: Some(6),
+        advance_ratio: Some(3.2),
+        material: Some(glass.constants),
+        ..Default::default()
+    };
     let c = base.with_design(&d).unwrap();
     let what_if = c.description.strip_prefix(base.description.trim_end()).expect("the case's own text first");
     assert_eq!(what_if, format!(" What-if on this case: chord ×1.1, 6 blades (not 8), J 3.2 (not 3), material {}.", glass.name));
     let custom = propflutter::Orthotropic { e_l: 100e9, ..glass.constants };
     let c = base.with_design(&DesignEdit { material: Some(custom), ..Default::default() }).unwrap();
-    assert!(c.description.ends_with("What-if on this case: custom material (E_L 100 GPa, E_T 8.27 GPa, G_LT 4.14 GPa, ρ 1800 kg/m³)."), "{}", c.description);
+    assert!(
+        c.description.ends_with("What-if on this case: custom material (E_L 100 GPa, E_T 8.27 GPa, G_LT 4.14 GPa, ρ 1800 kg/m³)."),
+        "{}",
+        c.description
+    );
     let same = DesignEdit { chord_scale: Some(1.0), blades: Some(8), material: base.blade.material, ..Default::default() };
     assert_eq!(base.with_design(&same).unwrap().description, base.description);
 }
@@ -89,9 +115,13 @@ fn bad_edits_are_named() {
     named(DesignEdit { mach_min: Some(0.1), mach_max: Some(0.05), ..Default::default() }, "operating.mach_max");
     named(DesignEdit { pitch_075_deg: Some(90.0), ..Default::default() }, "operating.pitch_075_deg");
     let wing = preset("goland").unwrap();
-    assert!(matches!(wing.with_design(&DesignEdit { advance_ratio: Some(3.0), ..Default::default() }), Err(Error::Input { ref field, .. }) if field == "operating.kind"));
+    assert!(
+        matches!(wing.with_design(&DesignEdit { advance_ratio: Some(3.0), ..Default::default() }), Err(Error::Input { ref field, .. }) if field == "operating.kind")
+    );
     // A fixed wing is one blade (four would repeat its one phase four times); its own count passes.
-    assert!(matches!(wing.with_design(&DesignEdit { blades: Some(4), ..Default::default() }), Err(Error::Input { ref field, .. }) if field == "blade.blades"));
+    assert!(
+        matches!(wing.with_design(&DesignEdit { blades: Some(4), ..Default::default() }), Err(Error::Input { ref field, .. }) if field == "blade.blades")
+    );
     assert!(wing.with_design(&DesignEdit { blades: Some(wing.blade.blades), ..Default::default() }).is_ok());
 }
 

@@ -2,7 +2,9 @@
 //! with the number of modes, independence of the σ ordering, the panel interpolant against exact
 //! aerodynamics on whole p-k solutions.
 
-use propflutter::{default_settings, interblade_phases, modal_line, pk_line, preset, AeroEvaluation, Case, FlutterSession, FlutterSolution, Operating};
+use propflutter::{
+    default_settings, interblade_phases, modal_line, pk_line, preset, AeroEvaluation, Case, FlutterSession, FlutterSolution, Operating,
+};
 
 #[test]
 fn goland_wing_flutters_at_137_m_s_and_70_rad_s() {
@@ -11,7 +13,15 @@ fn goland_wing_flutters_at_137_m_s_and_70_rad_s() {
     let sol = FlutterSession::new(&case.to_problem().unwrap()).unwrap().solve(0.0).unwrap();
     let onset = sol.onset.expect("Goland must flutter in 20 … 200 m/s");
     let (ev, ew) = ((onset.speed_m_s / 136.95 - 1.0).abs(), (onset.frequency_rad_s / 70.02 - 1.0).abs());
-    eprintln!("Goland: {:.2} m/s ({:.2e}), {:.2} rad/s ({:.2e}), mode {} ({})", onset.speed_m_s, ev, onset.frequency_rad_s, ew, onset.mode, sol.labels[onset.mode - 1]);
+    eprintln!(
+        "Goland: {:.2} m/s ({:.2e}), {:.2} rad/s ({:.2e}), mode {} ({})",
+        onset.speed_m_s,
+        ev,
+        onset.frequency_rad_s,
+        ew,
+        onset.mode,
+        sol.labels[onset.mode - 1]
+    );
     assert!(ev < 0.02, "flutter speed {}", onset.speed_m_s);
     assert!(ew < 0.03, "flutter frequency {}", onset.frequency_rad_s);
     assert!(!onset.at_range_start);

@@ -40,7 +40,13 @@ fn interpolated_and_exact_aerodynamics_give_the_same_onset_on_sr3() {
     for fiber in [0.0, 15.0, 30.0, 45.0, 60.0] {
         let table = session.solve_with(fiber, AeroEvaluation::Table).unwrap();
         let exact = session.solve_exact(fiber).unwrap();
-        eprintln!("Λ_F = {fiber:>4}°: interpolated {} | exact {} | {} bands, {} probes", describe(&table), describe(&exact), table.bands.len(), table.stats.probes);
+        eprintln!(
+            "Λ_F = {fiber:>4}°: interpolated {} | exact {} | {} bands, {} probes",
+            describe(&table),
+            describe(&exact),
+            table.bands.len(),
+            table.stats.probes
+        );
         assert_same_onset(&table, &exact, 0.005, &format!("Λ_F = {fiber}°"));
         if let (Some(x), Some(y)) = (table.onset, exact.onset) {
             worst = worst.max((x.mach - y.mach).abs());
@@ -51,7 +57,10 @@ fn interpolated_and_exact_aerodynamics_give_the_same_onset_on_sr3() {
 
 #[test]
 fn the_onset_does_not_depend_on_the_grid_of_speeds() {
-    let (coarse, fine) = (FlutterSession::new(&sr3_with_speeds(25).to_problem().unwrap()).unwrap(), FlutterSession::new(&sr3_with_speeds(37).to_problem().unwrap()).unwrap());
+    let (coarse, fine) = (
+        FlutterSession::new(&sr3_with_speeds(25).to_problem().unwrap()).unwrap(),
+        FlutterSession::new(&sr3_with_speeds(37).to_problem().unwrap()).unwrap(),
+    );
     let mut worst = 0.0f64;
     for fiber in [0.0, 15.0, 30.0, 45.0, 60.0] {
         let (a, b) = (coarse.solve(fiber).unwrap(), fine.solve(fiber).unwrap());
@@ -67,7 +76,10 @@ fn the_onset_does_not_depend_on_the_grid_of_speeds() {
 #[test]
 fn a_band_narrower_than_the_grid_spacing_is_found() {
     // At Λ_F = 30° the first band (σ = 90°, 1F) is about 0.018 wide in Mach; 13 points are 0.058 apart.
-    let (coarse, fine) = (FlutterSession::new(&sr3_with_speeds(13).to_problem().unwrap()).unwrap(), FlutterSession::new(&sr3_with_speeds(37).to_problem().unwrap()).unwrap());
+    let (coarse, fine) = (
+        FlutterSession::new(&sr3_with_speeds(13).to_problem().unwrap()).unwrap(),
+        FlutterSession::new(&sr3_with_speeds(37).to_problem().unwrap()).unwrap(),
+    );
     let (a, b) = (coarse.solve(30.0).unwrap(), fine.solve(30.0).unwrap());
     let first = |s: &FlutterSolution| s.bands.first().cloned().expect("a band");
     let (x, y) = (first(&a), first(&b));
@@ -94,7 +106,8 @@ fn the_onset_is_located_to_1e_4_in_flight_mach() {
         *mach_max = o.mach + 1e-4;
     }
     let problem = case.to_problem().unwrap();
-    let probe = FlutterSession::with_phases(&problem, default_settings(&problem), &[o.sigma_deg.to_radians()]).unwrap().solve(30.0).unwrap();
+    let probe =
+        FlutterSession::with_phases(&problem, default_settings(&problem), &[o.sigma_deg.to_radians()]).unwrap().solve(30.0).unwrap();
     let r = probe.labels.iter().position(|l| l == label).expect("the onset mode at the probe line");
     let speeds = &probe.phases[0].speeds;
     let (below, above) = (&speeds[0].roots[r], &speeds[1].roots[r]);

@@ -1,7 +1,10 @@
 //! Material and section oracles: the beam [Q] table (docs/method/beam-model.md §3.3), NACA 16 section
 //! integrals (§2.2), the thin-section closed forms (§3.4).
 
-use propflutter::{beam_q, bond_rotation, fibre_direction_cosines, material_section, naca16_integrals, rotated_stiffness, stiffness, EXT, FLAP, LAG, Orthotropic, TWIST};
+use propflutter::{
+    beam_q, bond_rotation, fibre_direction_cosines, material_section, naca16_integrals, rotated_stiffness, stiffness, Orthotropic, EXT,
+    FLAP, LAG, TWIST,
+};
 
 /// docs/method/beam-model.md §3.3: Λ [deg], Q11, Q16, Q66, Q55 [GPa].
 const Q_TABLE: [(f64, f64, f64, f64, f64); 10] = [

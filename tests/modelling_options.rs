@@ -4,23 +4,23 @@
 //! strip pitch, and bad or contradictory keys rejected with the key named.
 
 use propflutter::{
-    heave_pitch_rows, isa, isentropic_static, preset, wing_strips, BladeModel, Case, Error, HEAT_RATIO, Operating, PHI1, PHI2, PHIM, PitchModel, W1X, W2, W2X,
+    heave_pitch_rows, isa, isentropic_static, preset, wing_strips, BladeModel, Case, Error, Operating, PitchModel, HEAT_RATIO, PHI1, PHI2,
+    PHIM, W1X, W2, W2X,
 };
 
 /// ICAO standard atmosphere (Doc 7488, geopotential altitude; the same values as the
 /// U.S. Standard Atmosphere 1976 below 20 km): H [m], T [K], p [Pa], ρ [kg/m³], a [m/s], as printed
 /// (5 significant digits, so the tolerance is 5e-5 relative; 10 668 m is 35 000 ft).
-const ISA_TABLE: [(f64, f64, f64, f64, f64); 3] = [
-    (0.0, 288.15, 101_325.0, 1.2250, 340.29),
-    (5_000.0, 255.65, 54_020.0, 0.73612, 320.53),
-    (10_668.0, 218.81, 23_842.0, 0.37960, 296.54),
-];
+const ISA_TABLE: [(f64, f64, f64, f64, f64); 3] =
+    [(0.0, 288.15, 101_325.0, 1.2250, 340.29), (5_000.0, 255.65, 54_020.0, 0.73612, 320.53), (10_668.0, 218.81, 23_842.0, 0.37960, 296.54)];
 
 #[test]
 fn isa_matches_the_standard_table() {
     for (h, t, p, rho, a) in ISA_TABLE {
         let s = isa(h).unwrap();
-        for (name, got, want) in [("T", s.temperature_k, t), ("p", s.pressure_pa, p), ("ρ", s.density_kg_m3, rho), ("a", s.speed_of_sound_m_s, a)] {
+        for (name, got, want) in
+            [("T", s.temperature_k, t), ("p", s.pressure_pa, p), ("ρ", s.density_kg_m3, rho), ("a", s.speed_of_sound_m_s, a)]
+        {
             let rel = (got / want - 1.0).abs();
             assert!(rel < 5e-5, "ISA {h} m {name}: {got} vs table {want} ({rel:.1e})");
         }
@@ -35,7 +35,8 @@ fn isa_matches_the_standard_table() {
 }
 
 /// Isentropic flow table (NACA Report 1135): M, p/p₀, ρ/ρ₀, T/T₀ to 4 digits.
-const ISENTROPIC_TABLE: [(f64, f64, f64, f64); 3] = [(0.3, 0.9395, 0.9564, 0.9823), (0.5, 0.8430, 0.8852, 0.9524), (0.8, 0.6560, 0.7400, 0.8865)];
+const ISENTROPIC_TABLE: [(f64, f64, f64, f64); 3] =
+    [(0.3, 0.9395, 0.9564, 0.9823), (0.5, 0.8430, 0.8852, 0.9524), (0.8, 0.6560, 0.7400, 0.8865)];
 
 #[test]
 fn tunnel_air_follows_the_isentropic_relations() {
@@ -92,7 +93,8 @@ fn flutter_result_reports_the_air_at_the_top_point_and_per_point() {
     v["analysis"]["modes"] = serde_json::json!(2);
     let case = Case::from_json(&v.to_string()).unwrap();
     let problem = case.to_problem().unwrap();
-    let session = propflutter::FlutterSession::with_phases(&problem, propflutter::default_settings(&problem), &[std::f64::consts::PI]).unwrap();
+    let session =
+        propflutter::FlutterSession::with_phases(&problem, propflutter::default_settings(&problem), &[std::f64::consts::PI]).unwrap();
     let sol = session.solve(30.0).unwrap();
     let json: serde_json::Value = serde_json::to_value(&sol).unwrap();
     let top = isentropic_static(101_325.0, 288.15, 0.4);
@@ -238,15 +240,21 @@ fn a_line_leaving_the_subsonic_theory_is_solved_up_to_its_last_subsonic_point() 
     let cut = problem.line_cut().expect("the cut is reported when the case loads");
     assert!(cut.starts_with("operating.mach_max: ") && cut.contains("M₀cos Λ"), "{cut}");
     let o = &v["operating"];
-    let (j, a, m0, m1, n) = (o["advance_ratio"].as_f64().unwrap(), o["speed_of_sound"].as_f64().unwrap(), o["mach_min"].as_f64().unwrap(), 0.95, 12);
+    let (j, a, m0, m1, n) =
+        (o["advance_ratio"].as_f64().unwrap(), o["speed_of_sound"].as_f64().unwrap(), o["mach_min"].as_f64().unwrap(), 0.95, 12);
     let tip = v["blade"]["tip_radius"].as_f64().unwrap();
     let max_effective = |m: f64| {
         let speed = m * a;
         let omega = std::f64::consts::PI * speed / (j * tip);
-        v["blade"]["stations"].as_array().unwrap().iter().map(|s| {
-            let (r, sweep) = (s["radius"].as_f64().unwrap(), s["sweep_deg"].as_f64().unwrap());
-            (speed * speed + (omega * r).powi(2)).sqrt() * sweep.to_radians().cos() / a
-        }).fold(0.0f64, f64::max)
+        v["blade"]["stations"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|s| {
+                let (r, sweep) = (s["radius"].as_f64().unwrap(), s["sweep_deg"].as_f64().unwrap());
+                (speed * speed + (omega * r).powi(2)).sqrt() * sweep.to_radians().cos() / a
+            })
+            .fold(0.0f64, f64::max)
     };
     let grid: Vec<f64> = (0..n).map(|i| m0 + (m1 - m0) * i as f64 / (n - 1) as f64).collect();
     let line = propflutter::operating_line(&problem);

@@ -1,19 +1,14 @@
 //! Glauert momentum theory with Prandtl's tip loss (src/aero/momentum.rs), each test against an
 //! independent check with a stated tolerance.
 
-use propflutter::{momentum_input, preset, solve_momentum as solve, DEFAULT_LIFT_SLOPE, Error, MomentumInput, MomentumStation};
+use propflutter::{momentum_input, preset, solve_momentum as solve, Error, MomentumInput, MomentumStation, DEFAULT_LIFT_SLOPE};
 use std::f64::consts::PI;
 
 fn one_station(blades: usize, radius: f64, chord: f64, beta_deg: f64, sweep_deg: f64, tip_loss: bool) -> MomentumInput {
     MomentumInput {
         blades,
         tip_radius: 0.311,
-        stations: vec![MomentumStation {
-            radius,
-            chord,
-            blade_angle: beta_deg.to_radians(),
-            sweep: sweep_deg.to_radians(),
-        }],
+        stations: vec![MomentumStation { radius, chord, blade_angle: beta_deg.to_radians(), sweep: sweep_deg.to_radians() }],
         flight_speed: 200.0,
         omega: 800.0,
         air_density: 1.225,
@@ -167,7 +162,10 @@ fn momentum_balance() {
             assert!(rel(eta, (1.0 - s.b) / (1.0 + s.a)) <= 1e-12);
         }
         let (et, eq) = (rel(t_mom, sol.thrust), rel(q_mom, sol.torque));
-        eprintln!("{name}: T = {:.2} N, momentum rel err {et:.2e}; Q = {:.3} N m, rel err {eq:.2e}; worst Eq. 11 rel residual {worst_eq11:.2e}", sol.thrust, sol.torque);
+        eprintln!(
+            "{name}: T = {:.2} N, momentum rel err {et:.2e}; Q = {:.3} N m, rel err {eq:.2e}; worst Eq. 11 rel residual {worst_eq11:.2e}",
+            sol.thrust, sol.torque
+        );
         assert!(et <= 1e-6 && eq <= 1e-6);
         assert!(worst_eq11 <= 1e-9);
     }
@@ -221,7 +219,18 @@ fn sr3_operating_line() {
         assert_eq!(sol.stations.len(), 15);
         let mut worst_newton: f64 = 0.0;
         for (s, st) in sol.stations.iter().zip(&inp.stations) {
-            for x in [s.a, s.b, s.f, s.c_l, s.inflow_angle, s.relative_speed, s.helical_mach, s.lift_per_length, s.thrust_per_length, s.tangential_force_per_length] {
+            for x in [
+                s.a,
+                s.b,
+                s.f,
+                s.c_l,
+                s.inflow_angle,
+                s.relative_speed,
+                s.helical_mach,
+                s.lift_per_length,
+                s.thrust_per_length,
+                s.tangential_force_per_length,
+            ] {
                 assert!(x.is_finite());
             }
             assert!(s.a > 0.0 && s.b > 0.0 && s.b < 1.0, "r = {}: a = {}, b = {}", s.radius, s.a, s.b);
@@ -248,7 +257,11 @@ fn sr3_operating_line() {
             "SR-3 M = {mach}: V = {:.1} m/s, Ω = {:.1} rad/s; T = {:.1} N, Q = {:.2} N m, P = {:.1} kW, η = {eta:.4}; \
              a {amin:.4}…{amax:.4}, b {bmin:.4}…{bmax:.4}, F {fmin:.4}…{fmax:.4}, M0 {mmin:.3}…{mmax:.3}; \
              max iterations {iters}; |Δa|,|Δb| vs Newton ≤ {worst_newton:.2e}",
-            inp.flight_speed, inp.omega, sol.thrust, sol.torque, sol.power / 1e3
+            inp.flight_speed,
+            inp.omega,
+            sol.thrust,
+            sol.torque,
+            sol.power / 1e3
         );
         assert!(sol.thrust > 0.0 && sol.power > 0.0);
         // drag-free momentum theory: 0 < η < 1 (induced losses only)

@@ -22,9 +22,5 @@ fn readme_table_is_the_study_output() {
     let start = begin + readme[begin..].find('\n').unwrap() + 1;
     let end = readme.find("<!-- paper-study:end -->").unwrap();
     let in_readme = &readme[start..end];
-    assert_eq!(
-        in_readme.trim(),
-        generated.trim(),
-        "the README table differs from `propflutter paper --markdown`: regenerate it"
-    );
+    assert_eq!(in_readme.trim(), generated.trim(), "the README table differs from `propflutter paper --markdown`: regenerate it");
 }

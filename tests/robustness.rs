@@ -157,7 +157,10 @@ fn entry_points_reject_nonsense_arguments() {
         if let Ok(r) = no_panic("cascade k", || cascade_coefficients(&p)) {
             assert!(r.coefficients.l_h.norm().is_finite());
         }
-        assert!(no_panic("momentum", || propflutter::momentum_input(&case, x).and_then(|i| solve_momentum(&i))).is_err() || (x > 0.0 && x < 1.0));
+        assert!(
+            no_panic("momentum", || propflutter::momentum_input(&case, x).and_then(|i| solve_momentum(&i))).is_err()
+                || (x > 0.0 && x < 1.0)
+        );
     }
     // Mach ≥ 1 in the cascade and along the line.
     assert!(cascade_coefficients(&CascadeParams { mach: 1.0, ..Default::default() }).is_err());
@@ -175,7 +178,11 @@ fn entry_points_reject_nonsense_arguments() {
     match studies::section_vs_phase(&problem, 0.95, 0.3, 0.5, 16) {
         Err(propflutter::Error::Input { field, message }) => {
             assert_eq!(field, "mach");
-            assert!(message.starts_with("at flight Mach 0.95 the blade is supersonic at r = ") && message.ends_with(&format!("(at most {:.3} here)", (limit * 1000.0).floor() / 1000.0)), "{message}");
+            assert!(
+                message.starts_with("at flight Mach 0.95 the blade is supersonic at r = ")
+                    && message.ends_with(&format!("(at most {:.3} here)", (limit * 1000.0).floor() / 1000.0)),
+                "{message}"
+            );
         }
         other => panic!("{other:?}"),
     }
@@ -183,7 +190,16 @@ fn entry_points_reject_nonsense_arguments() {
     // A phase exactly at an acoustic resonance gives finite values and says so.
     let phases = propflutter::resonance_phases(0.7, 0.5, 45f64.to_radians(), 1.0);
     for s in phases {
-        let r = cascade_coefficients(&CascadeParams { mach: 0.7, reduced_frequency: 0.5, interblade_phase: s, stagger: 45f64.to_radians(), spacing: 1.0, isolated: false, points: 12 }).unwrap();
+        let r = cascade_coefficients(&CascadeParams {
+            mach: 0.7,
+            reduced_frequency: 0.5,
+            interblade_phase: s,
+            stagger: 45f64.to_radians(),
+            spacing: 1.0,
+            isolated: false,
+            points: 12,
+        })
+        .unwrap();
         let c = r.coefficients;
         assert!([c.l_h, c.l_delta, c.m_h, c.m_delta].iter().all(|z| z.re.is_finite() && z.im.is_finite()));
         assert!(r.resonance.near_resonance);

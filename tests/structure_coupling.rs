@@ -2,8 +2,10 @@
 //! coefficient (§4.7), matrix identities (M, K symmetric, M positive definite, G skew), and the
 //! SR-3 stand-in's response to fibre sweep (paper Fig. 5).
 
-use propflutter::{dof_kind, linearise, natural_modes, preset, solve_equilibrium, studies, BladeModel, Case, DirectSection, DofKind, NewtonSettings};
 use nalgebra::DVector;
+use propflutter::{
+    dof_kind, linearise, natural_modes, preset, solve_equilibrium, studies, BladeModel, Case, DirectSection, DofKind, NewtonSettings,
+};
 
 fn direct_beam(elements: usize, section: DirectSection, pitch_deg: f64) -> Case {
     let mut c = preset("uniform-beam").unwrap();
@@ -125,7 +127,12 @@ fn sr3_first_flap_follows_fibre_sweep() {
     let range = (fmax - fmin) / fmax;
     eprintln!(
         "SR-3 1F at rest: {:.1} Hz at 0°, max {:.1} Hz at {}°, min {:.1} Hz; +{:.1} % from 0°, range {:.1} % of max",
-        f[0], fmax, sweep.points[imax].fiber_deg, fmin, 100.0 * change_from_baseline, 100.0 * range
+        f[0],
+        fmax,
+        sweep.points[imax].fiber_deg,
+        fmin,
+        100.0 * change_from_baseline,
+        100.0 * range
     );
     assert!((15.0..=30.0).contains(&sweep.points[imax].fiber_deg));
     assert!(change_from_baseline >= 0.40 || range >= 0.40);

@@ -4,8 +4,8 @@
 
 use nalgebra::DVector;
 use propflutter::{
-    continue_equilibrium, continue_equilibrium_from, line_guess, operating_line, potential_gradient, predict_state, preset, steady_load_vector, strips_at, BladeModel,
-    Equilibrium, NewtonSettings,
+    continue_equilibrium, continue_equilibrium_from, line_guess, operating_line, potential_gradient, predict_state, preset,
+    steady_load_vector, strips_at, BladeModel, Equilibrium, NewtonSettings,
 };
 
 /// A guess for point i from the states solved so far.
@@ -48,7 +48,12 @@ fn predictors_reach_the_same_states_in_fewer_iterations() {
     let along = line(30.0, &|i, path| predict_state(path, operating_line(&sr3)[i].omega));
     let previous = line(29.0, &|i, path| predict_state(path, operating_line(&sr3)[i].omega));
     let across = line(30.0, &|i, path| line_guess(path, Some(&previous), previous[i].omega));
-    eprintln!("Newton iterations per line: cold {}, along the line {}, from the previous fibre angle {}", iterations(&cold), iterations(&along), iterations(&across));
+    eprintln!(
+        "Newton iterations per line: cold {}, along the line {}, from the previous fibre angle {}",
+        iterations(&cold),
+        iterations(&along),
+        iterations(&across)
+    );
     assert!(iterations(&along) < iterations(&cold));
     assert!(iterations(&across) < iterations(&along));
     // The same states to within the Newton tolerance (relative residual 1e-9).
@@ -81,7 +86,13 @@ fn unusable_or_poor_guesses_fall_back_to_the_continuation() {
 
 #[test]
 fn predict_state_is_the_lagrange_polynomial_in_omega() {
-    let state = |omega: f64| Equilibrium { omega, q: DVector::from_vec(vec![1.0 + omega * omega, 2.0 * omega]), iterations: 0, residual: 0.0, loads: None };
+    let state = |omega: f64| Equilibrium {
+        omega,
+        q: DVector::from_vec(vec![1.0 + omega * omega, 2.0 * omega]),
+        iterations: 0,
+        residual: 0.0,
+        loads: None,
+    };
     let path = vec![state(1.0), state(2.0), state(4.0)];
     // Quadratic through three states: exact for q(Ω) quadratic.
     let q = predict_state(&path, 5.0).unwrap();

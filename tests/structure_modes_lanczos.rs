@@ -4,8 +4,8 @@
 
 use nalgebra::DVector;
 use propflutter::{
-    linearise, mac, natural_modes, natural_modes_from, natural_modes_full, preset, solve_equilibrium, take_lanczos_stats, BladeModel, Case, LinearSystem, Mode,
-    NewtonSettings,
+    linearise, mac, natural_modes, natural_modes_from, natural_modes_full, preset, solve_equilibrium, take_lanczos_stats, BladeModel, Case,
+    LinearSystem, Mode, NewtonSettings,
 };
 
 fn system(case: &Case, fiber: f64, omega: f64) -> LinearSystem {
@@ -31,7 +31,12 @@ fn assert_same(sys: &LinearSystem, full: &[Mode], fast: &[Mode], tol: f64, what:
         assert!(1.0 - mc <= 1e-9, "{what} mode {i}: 1 − MAC = {:.2e}", 1.0 - mc);
         assert!(a.shape.dot(&b.shape) > 0.0, "{what} mode {i}: sign");
         assert_eq!(a.label, b.label, "{what} mode {i}");
-        for (ca, cb) in [(a.content.lead, b.content.lead), (a.content.flap, b.content.flap), (a.content.torsion, b.content.torsion), (a.content.extension, b.content.extension)] {
+        for (ca, cb) in [
+            (a.content.lead, b.content.lead),
+            (a.content.flap, b.content.flap),
+            (a.content.torsion, b.content.torsion),
+            (a.content.extension, b.content.extension),
+        ] {
             assert!((ca - cb).abs() <= 1e-8, "{what} mode {i}: content {ca} vs {cb}");
         }
         let kx = &sys.stiffness * &b.shape;

@@ -3,8 +3,8 @@
 //! The strips come from `strips_at` (no aerodynamic tables), so it also runs under callgrind.
 
 use propflutter::{
-    continue_equilibrium, continue_equilibrium_from, line_guess, linearise, natural_modes, operating_line, predict_state, preset, steady_load_vector, strips_at,
-    BladeModel, Case, Equilibrium, MomentumSolution, NewtonSettings, OperatingPoint, Strip,
+    continue_equilibrium, continue_equilibrium_from, line_guess, linearise, natural_modes, operating_line, predict_state, preset,
+    steady_load_vector, strips_at, BladeModel, Case, Equilibrium, MomentumSolution, NewtonSettings, OperatingPoint, Strip,
 };
 use std::time::Instant;
 
@@ -130,7 +130,13 @@ fn equilibrium_warm_starts() {
         let (_, _, prev) = warm_line(&case, 30.0 - step, &l, &quad);
         let (ms, its, _) = warm_line(&case, 30.0, &l, &|i, _| Some(prev[i].q.clone()));
         eprintln!("fibre step {step}°: previous fibre, same point: {its} iterations, {ms:.2} ms");
-        let (ms, its, _) = warm_line(&case, 30.0, &l, &|i, eqs| if i == 0 { Some(prev[0].q.clone()) } else { Some(&prev[i].q + (&eqs[i - 1].q - &prev[i - 1].q)) });
+        let (ms, its, _) = warm_line(&case, 30.0, &l, &|i, eqs| {
+            if i == 0 {
+                Some(prev[0].q.clone())
+            } else {
+                Some(&prev[i].q + (&eqs[i - 1].q - &prev[i - 1].q))
+            }
+        });
         eprintln!("fibre step {step}°: previous fibre + change at the previous point: {its} iterations, {ms:.2} ms");
         let (ms, its, _) = warm_line(&case, 30.0, &l, &|i, eqs| line_guess(eqs, Some(&prev), l[i].0.omega));
         eprintln!("fibre step {step}°: line predictor + its error at the previous fibre: {its} iterations, {ms:.2} ms");
@@ -168,7 +174,9 @@ fn fibre_move_single_thread() {
         for (p, strips, mom) in &l {
             let loads = mom.as_ref().map(|s| steady_load_vector(&model, strips, s));
             let g = line_guess(&eqs, Some(&previous), p.omega);
-            eqs.push(continue_equilibrium_from(&model, eqs.last(), g.as_ref(), p.omega, loads.as_ref(), &NewtonSettings::default()).unwrap());
+            eqs.push(
+                continue_equilibrium_from(&model, eqs.last(), g.as_ref(), p.omega, loads.as_ref(), &NewtonSettings::default()).unwrap(),
+            );
         }
         for e in &eqs {
             natural_modes(&linearise(&model, e), count).unwrap();

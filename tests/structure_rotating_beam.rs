@@ -88,10 +88,8 @@ fn southwell_coefficients() {
 fn converges_with_element_count() {
     // The error of the second flap frequency at Ω̄ = 6 falls as elements are added.
     let reference = 26.8091;
-    let errs: Vec<f64> = [2usize, 4, 8, 16]
-        .iter()
-        .map(|&n| (kind(&modes(&uniform(n, 0.0), 6.0, 14), 'F')[1] - reference).abs() / reference)
-        .collect();
+    let errs: Vec<f64> =
+        [2usize, 4, 8, 16].iter().map(|&n| (kind(&modes(&uniform(n, 0.0), 6.0, 14), 'F')[1] - reference).abs() / reference).collect();
     eprintln!("2F error at Ω̄ = 6 for 2, 4, 8, 16 elements: {errs:?}");
     for w in errs.windows(2) {
         assert!(w[1] < w[0], "not converging: {errs:?}");

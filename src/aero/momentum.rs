@@ -394,10 +394,7 @@ impl Station<'_> {
                 side = 1;
             }
         }
-        Err(self.fail(format!(
-            "inflow-angle bracket still {:.3e} rad wide after {MAX_ITERATIONS} iterations",
-            hi - lo
-        )))
+        Err(self.fail(format!("inflow-angle bracket still {:.3e} rad wide after {MAX_ITERATIONS} iterations", hi - lo)))
     }
 }
 
@@ -474,4 +471,3 @@ pub fn solve(input: &MomentumInput) -> Result<MomentumSolution> {
     }
     Ok(MomentumSolution { stations: out, thrust, torque, power })
 }
-

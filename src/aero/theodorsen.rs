@@ -1,8 +1,8 @@
 //! Theodorsen's function and the isolated incompressible flat-plate coefficients
 //! (docs/method/cascade-theory.md §7, §9.1, §9.2).
 
-use super::coefficients::Coefficients;
 use super::bessel::{j0, j1, y0, y1};
+use super::coefficients::Coefficients;
 use num_complex::Complex64;
 use std::f64::consts::PI;
 

@@ -2,8 +2,8 @@
 //! momentum theory (Eq. 11) acting normal to the resultant velocity at the quarter chord, as
 //! consistent nodal loads on the elastic axis.
 
-use crate::aero::momentum::MomentumSolution;
 use super::strip::{interpolate_directions, station_value, strip_weight, Strip, TipBehaviour};
+use crate::aero::momentum::MomentumSolution;
 use crate::structure::assembly::distributed_load;
 use crate::structure::model::BladeModel;
 use nalgebra::{DVector, Vector3};

@@ -97,9 +97,7 @@ impl Strip {
             points: s.points,
         };
         let r = cascade_coefficients(&p).map_err(|e| match e {
-            Error::Input { field, message } => {
-                Error::input(format!("strip r = {:.4} m: {field}", self.radius), message)
-            }
+            Error::Input { field, message } => Error::input(format!("strip r = {:.4} m: {field}", self.radius), message),
             other => other,
         })?;
         Ok((r.coefficients, r.resonance.near_resonance))
@@ -124,7 +122,12 @@ pub enum TipBehaviour {
 }
 
 /// A quantity of the momentum solution at radius r, interpolated linearly between stations.
-pub fn station_value(solution: &MomentumSolution, r: f64, f: impl Fn(&super::momentum::StationSolution) -> f64, outside: TipBehaviour) -> f64 {
+pub fn station_value(
+    solution: &MomentumSolution,
+    r: f64,
+    f: impl Fn(&super::momentum::StationSolution) -> f64,
+    outside: TipBehaviour,
+) -> f64 {
     let st = &solution.stations;
     let Some(last) = st.last() else { return 0.0 };
     if r <= st[0].radius {
@@ -157,7 +160,13 @@ fn chord_direction(pretwist: f64) -> Vector3<f64> {
 /// Strips of a propeller on the node radii of `layout` from the steady momentum solution
 /// (W, inflow angle, F interpolated in radius), with the layout's aerodynamic sections (chord,
 /// sweep, pretwist, elastic axis).
-pub fn propeller_strips(layout: &StripLayout, blades: usize, solution: &MomentumSolution, speed_of_sound: f64, air_density: f64) -> Vec<Strip> {
+pub fn propeller_strips(
+    layout: &StripLayout,
+    blades: usize,
+    solution: &MomentumSolution,
+    speed_of_sound: f64,
+    air_density: f64,
+) -> Vec<Strip> {
     let (e_y, e_z) = hub_axes(layout);
     layout
         .node_radius
@@ -279,7 +288,13 @@ fn strip_points(model: &BladeModel, strips: &[Strip], pitch: PitchModel) -> Vec<
         for g in &el.gauss {
             let w = strip_weight(model, k, g);
             let s = interpolate_directions(&strips[k], &strips[k + 1], w);
-            out.push(StripPoint { element: k, weight_to_next: w, span: g.weight * el.sweep.cos(), rows: heave_pitch_rows(el, g, &s, pitch) * t_el, dofs });
+            out.push(StripPoint {
+                element: k,
+                weight_to_next: w,
+                span: g.weight * el.sweep.cos(),
+                rows: heave_pitch_rows(el, g, &s, pitch) * t_el,
+                dofs,
+            });
         }
     }
     out
@@ -375,7 +390,8 @@ mod tests {
         let model = BladeModel::from_case(&case, 0.0).unwrap();
         let strips = wing_strips(&model.strip_layout(), 120.0, 340.3, 1.225);
         let settings = default_settings(&case.to_problem().unwrap());
-        let q: Vec<_> = strips.iter().enumerate().map(|(j, s)| s.section_matrix(&isolated_incompressible(0.1 + 0.07 * j as f64), &settings)).collect();
+        let q: Vec<_> =
+            strips.iter().enumerate().map(|(j, s)| s.section_matrix(&isolated_incompressible(0.1 + 0.07 * j as f64), &settings)).collect();
         let n = model.ndof();
         let modes = DMatrix::from_fn(n, 3, |i, c| ((i * (c + 2)) as f64 * 0.37).sin() + 0.1 * c as f64);
         let rows = modal_strip_rows(&model, &strips, &modes, PitchModel::default());

@@ -22,11 +22,11 @@
 use super::operating::{operating_line, OperatingPoint};
 use crate::aero::cascade::Coefficients;
 use crate::aero::momentum::{self, MomentumSolution};
+use crate::atmosphere::AirModel;
+use crate::blade::{BladeGeometry, StripLayout};
 use crate::coupling::strip::{propeller_strips, wing_strips, AeroSettings, Strip};
 use crate::error::{Error, Result};
-use crate::blade::{BladeGeometry, StripLayout};
 use crate::problem::{OperatingLine, Problem};
-use crate::atmosphere::AirModel;
 use nalgebra::SMatrix;
 use num_complex::Complex64;
 use std::f64::consts::PI;
@@ -42,8 +42,12 @@ pub const PANELS_PER_OCTAVE: f64 = 1.0;
 /// Chebyshev nodes per panel.
 pub const PANEL_NODES: usize = 12;
 
-const ZERO_COEFFICIENTS: Coefficients =
-    Coefficients { l_h: Complex64 { re: 0.0, im: 0.0 }, l_delta: Complex64 { re: 0.0, im: 0.0 }, m_h: Complex64 { re: 0.0, im: 0.0 }, m_delta: Complex64 { re: 0.0, im: 0.0 } };
+const ZERO_COEFFICIENTS: Coefficients = Coefficients {
+    l_h: Complex64 { re: 0.0, im: 0.0 },
+    l_delta: Complex64 { re: 0.0, im: 0.0 },
+    m_h: Complex64 { re: 0.0, im: 0.0 },
+    m_delta: Complex64 { re: 0.0, im: 0.0 },
+};
 
 /// The 2-D coefficients of strip `s` at reduced frequency `k` and phase `sigma` [rad], solved
 /// afresh (Smith's theory, or the closed form for the isolated incompressible airfoil); zero on a
@@ -96,7 +100,9 @@ fn panel_breaks(s: &Strip, sigma: f64, settings: &AeroSettings) -> Vec<f64> {
     if !settings.isolated && !settings.incompressible {
         let res = resonance_wavenumbers(s.effective_mach(), s.stagger, s.spacing, sigma, K_MIN, K_MAX);
         // A grid break closer to a resonance than 10 % of its panel is dropped (no sliver panels).
-        breaks.retain(|&b| res.iter().all(|&r| (r - b).abs() > 0.1 * b * (2f64.powf(1.0 / PANELS_PER_OCTAVE) - 1.0)) || b == K_MIN || b == K_MAX);
+        breaks.retain(|&b| {
+            res.iter().all(|&r| (r - b).abs() > 0.1 * b * (2f64.powf(1.0 / PANELS_PER_OCTAVE) - 1.0)) || b == K_MIN || b == K_MAX
+        });
         breaks.extend(res);
         breaks.sort_by(|a, b| a.total_cmp(b));
         breaks.dedup_by(|a, b| (*a - *b).abs() <= 1e-12 * b.abs());
@@ -195,7 +201,15 @@ fn leaf_node(t0: f64, t1: f64, x: f64) -> f64 {
 }
 
 /// The coefficients at the Chebyshev nodes of the leaf [t0, t1] of the panel [a, b].
-fn leaf_values(a: f64, b: f64, t0: f64, t1: f64, s: &Strip, sigma: f64, settings: &AeroSettings) -> Result<Box<[Coefficients; PANEL_NODES]>> {
+fn leaf_values(
+    a: f64,
+    b: f64,
+    t0: f64,
+    t1: f64,
+    s: &Strip,
+    sigma: f64,
+    settings: &AeroSettings,
+) -> Result<Box<[Coefficients; PANEL_NODES]>> {
     let mut out = Box::new([ZERO_COEFFICIENTS; PANEL_NODES]);
     for (o, &x) in out.iter_mut().zip(chebyshev().0.iter()) {
         *o = strip_coefficients(s, panel_wavenumber(a, b, leaf_node(t0, t1, x)), sigma, settings)?;
@@ -398,7 +412,9 @@ pub fn interblade_phases(blades: usize) -> Vec<f64> {
 pub fn default_settings(problem: &Problem) -> AeroSettings {
     match problem.line {
         OperatingLine::Propeller { .. } => AeroSettings::default(),
-        OperatingLine::Wing { .. } => AeroSettings { isolated: true, tip_loss: false, incompressible: true, points: crate::aero::cascade::COLLOCATION_POINTS },
+        OperatingLine::Wing { .. } => {
+            AeroSettings { isolated: true, tip_loss: false, incompressible: true, points: crate::aero::cascade::COLLOCATION_POINTS }
+        }
     }
 }
 
@@ -470,7 +486,9 @@ pub fn strips_at(problem: &Problem, layout: &StripLayout, p: &OperatingPoint) ->
             }
             Ok((strips, Some(sol)))
         }
-        OperatingLine::Wing { .. } => Ok((wing_strips(layout, p.speed_m_s, p.atmosphere.speed_of_sound_m_s, p.atmosphere.density_kg_m3), None)),
+        OperatingLine::Wing { .. } => {
+            Ok((wing_strips(layout, p.speed_m_s, p.atmosphere.speed_of_sound_m_s, p.atmosphere.density_kg_m3), None))
+        }
     }
 }
 
@@ -496,7 +514,13 @@ pub enum AeroEvaluation {
 impl PointAero {
     /// Node section matrices Q (ρW²F cos Λ included) at circular frequency `omega` for phase
     /// index `sigma_index`, from the interpolant or solved afresh.
-    pub fn section_matrices(&self, db: &AeroDatabase, sigma_index: usize, omega: f64, evaluation: AeroEvaluation) -> Result<Vec<SMatrix<Complex64, 2, 2>>> {
+    pub fn section_matrices(
+        &self,
+        db: &AeroDatabase,
+        sigma_index: usize,
+        omega: f64,
+        evaluation: AeroEvaluation,
+    ) -> Result<Vec<SMatrix<Complex64, 2, 2>>> {
         let sigma = db.sigmas[sigma_index];
         let w = omega.abs().max(1e-9);
         self.strips
@@ -506,7 +530,13 @@ impl PointAero {
                 let k = s.reduced_frequency(w);
                 let c = match evaluation {
                     AeroEvaluation::Table => model.coefficients(k, s, sigma, &db.settings)?,
-                    AeroEvaluation::Cached | AeroEvaluation::CachedLater => match model.cached_coefficients(k, s, sigma, &db.settings, if evaluation == AeroEvaluation::Cached { WANTED_NOW } else { WANTED_LATER }) {
+                    AeroEvaluation::Cached | AeroEvaluation::CachedLater => match model.cached_coefficients(
+                        k,
+                        s,
+                        sigma,
+                        &db.settings,
+                        if evaluation == AeroEvaluation::Cached { WANTED_NOW } else { WANTED_LATER },
+                    ) {
                         Some(c) => c?,
                         None => strip_coefficients(s, k, sigma, &db.settings)?,
                     },
@@ -522,7 +552,10 @@ impl PointAero {
     /// `PointAero` is set up with no phase).
     pub fn exact_section_matrices(&self, sigma: f64, omega: f64, settings: &AeroSettings) -> Result<Vec<SMatrix<Complex64, 2, 2>>> {
         let w = omega.abs().max(1e-9);
-        self.strips.iter().map(|s| Ok(s.section_matrix(&strip_coefficients(s, s.reduced_frequency(w), sigma, settings)?, settings))).collect()
+        self.strips
+            .iter()
+            .map(|s| Ok(s.section_matrix(&strip_coefficients(s, s.reduced_frequency(w), sigma, settings)?, settings)))
+            .collect()
     }
 
     /// Number of evaluated panels and leaves over all phases and strips.

@@ -20,7 +20,14 @@ pub fn pk_line(problem: &Problem, line: &ModalLine, db: &AeroDatabase, sigma_ind
 }
 
 /// As [`pk_line`] with a choice of aerodynamic evaluation.
-pub fn pk_line_with(problem: &Problem, line: &ModalLine, db: &AeroDatabase, sigma_indices: &[usize], fiber_deg: f64, evaluation: AeroEvaluation) -> Result<FlutterSolution> {
+pub fn pk_line_with(
+    problem: &Problem,
+    line: &ModalLine,
+    db: &AeroDatabase,
+    sigma_indices: &[usize],
+    fiber_deg: f64,
+    evaluation: AeroEvaluation,
+) -> Result<FlutterSolution> {
     let solve = |k: usize| phase_grid(line, db, sigma_indices[k], evaluation).map(|g| phase_bands(problem, line, db, g));
     // The phases are independent: natively they share the cores.
     let results = parallel_map(sigma_indices.len(), &solve);
@@ -41,7 +48,15 @@ pub fn solution_of(problem: &Problem, line: &ModalLine, db: &AeroDatabase, fiber
         probes += out.probes;
     }
     let (panels, leaves) = db.evaluated();
-    let mut sol = FlutterSolution::assemble(fiber_deg, line.labels.clone(), phases, bands, warnings, solution::validity(&line.points, db), SolveStats { probes, panels, leaves });
+    let mut sol = FlutterSolution::assemble(
+        fiber_deg,
+        line.labels.clone(),
+        phases,
+        bands,
+        warnings,
+        solution::validity(&line.points, db),
+        SolveStats { probes, panels, leaves },
+    );
     sol.model = solution::ModelChoices::of(problem);
     sol.no_fiber = !problem.fiber_applies();
     // A line cut at its last subsonic point says so first among the range warnings.
@@ -79,7 +94,8 @@ pub struct PhaseOutput {
 /// (`onset_pending`; no onset, no bands): the curves a front end can draw while
 /// [`phase_bands`] runs.
 pub fn grid_solution(problem: &Problem, line: &ModalLine, db: &AeroDatabase, fiber_deg: f64, grids: &[PhaseGrid]) -> FlutterSolution {
-    let outputs = grids.iter().map(|g| PhaseOutput { phase: g.phase.clone(), bands: Vec::new(), warnings: g.warnings.clone(), probes: 0 }).collect();
+    let outputs =
+        grids.iter().map(|g| PhaseOutput { phase: g.phase.clone(), bands: Vec::new(), warnings: g.warnings.clone(), probes: 0 }).collect();
     let mut sol = solution_of(problem, line, db, fiber_deg, outputs);
     sol.onset_pending = true;
     sol
@@ -98,7 +114,8 @@ pub fn phase_grid(line: &ModalLine, db: &AeroDatabase, si: usize, evaluation: Ae
     let mut speeds = Vec::with_capacity(line.points.len());
     // grid[r][i]: the converged root of mode r at grid point i
     let mut grid: Vec<Vec<Option<LineSample>>> = vec![Vec::with_capacity(line.points.len()); m];
-    let mut refs: Vec<DVector<Complex64>> = (0..m).map(|r| DVector::from_fn(m, |i, _| Complex64::new(if i == r { 1.0 } else { 0.0 }, 0.0))).collect();
+    let mut refs: Vec<DVector<Complex64>> =
+        (0..m).map(|r| DVector::from_fn(m, |i, _| Complex64::new(if i == r { 1.0 } else { 0.0 }, 0.0))).collect();
     let mut prev_omega: Vec<Option<[f64; 2]>> = vec![None; m];
     let mut prev_slope: Vec<Option<f64>> = vec![None; m];
     for (i, (mp, pa)) in line.points.iter().zip(&db.points).enumerate() {
@@ -118,14 +135,15 @@ pub fn phase_grid(line: &ModalLine, db: &AeroDatabase, si: usize, evaluation: Ae
                 Some([w1, _]) if i >= 1 => w1 / line.points[i - 1].omega[r] * mp.omega[r],
                 _ => mp.omega[r],
             };
-            let mut root = pk_root_seeded(&mp.stiffness, &mp.damping, &aero, start, prev_slope[r], &refs[r], &settings).unwrap_or_else(|| {
-                warnings.push(format!(
-                    "p-k eigen-solution failed (Schur iteration cap) for mode {} at σ = {sigma_deg:.1}°, {:.1} m/s",
-                    r + 1,
-                    pa.point.speed_m_s
-                ));
-                pk::PkRoot { p: Complex64::new(0.0, start), vector: refs[r].clone(), converged: false, iterations: 0, slope: None }
-            });
+            let mut root =
+                pk_root_seeded(&mp.stiffness, &mp.damping, &aero, start, prev_slope[r], &refs[r], &settings).unwrap_or_else(|| {
+                    warnings.push(format!(
+                        "p-k eigen-solution failed (Schur iteration cap) for mode {} at σ = {sigma_deg:.1}°, {:.1} m/s",
+                        r + 1,
+                        pa.point.speed_m_s
+                    ));
+                    pk::PkRoot { p: Complex64::new(0.0, start), vector: refs[r].clone(), converged: false, iterations: 0, slope: None }
+                });
             if let Some(e) = recorded.failure.take() {
                 warnings.push(format!("mode {} at σ = {sigma_deg:.1}°, {:.1} m/s: aerodynamics failed: {e}", r + 1, pa.point.speed_m_s));
                 root.converged = false;
@@ -146,7 +164,15 @@ pub fn phase_grid(line: &ModalLine, db: &AeroDatabase, si: usize, evaluation: Ae
             };
             prev_slope[r] = if root.converged { root.slope } else { None };
             let last_sections: std::sync::Arc<[_]> = recorded.sections.take().into();
-            grid[r].push(root.converged.then(|| LineSample { point: pa.point, p: root.p, vector: root.vector.clone(), slope: root.slope, strips: strips.clone(), rows: mp.rows.clone(), sections: last_sections }));
+            grid[r].push(root.converged.then(|| LineSample {
+                point: pa.point,
+                p: root.p,
+                vector: root.vector.clone(),
+                slope: root.slope,
+                strips: strips.clone(),
+                rows: mp.rows.clone(),
+                sections: last_sections,
+            }));
             roots.push(Root {
                 mode: r + 1,
                 label: line.labels_at.get(i).and_then(|l| l.get(r)).unwrap_or(&labels[r]).clone(),
@@ -157,7 +183,13 @@ pub fn phase_grid(line: &ModalLine, db: &AeroDatabase, si: usize, evaluation: Ae
                 iterations: root.iterations,
             });
         }
-        speeds.push(SpeedRoots { speed_m_s: pa.point.speed_m_s, mach: pa.point.mach, rpm: pa.point.rpm, atmosphere: pa.point.atmosphere, roots });
+        speeds.push(SpeedRoots {
+            speed_m_s: pa.point.speed_m_s,
+            mach: pa.point.mach,
+            rpm: pa.point.rpm,
+            atmosphere: pa.point.atmosphere,
+            roots,
+        });
     }
     let phase = PhaseSolution { sigma_deg, nodal_diameter: si % blades.max(1), speeds, onset: None };
     Ok(PhaseGrid { phase, sigma_index: si, samples: grid, warnings, bands: Vec::new(), probes: 0, modes_located: 0 })
@@ -179,7 +211,13 @@ pub fn locate_next_mode(problem: &Problem, line: &ModalLine, db: &AeroDatabase, 
     grid.probes += found.probes;
     grid.warnings.extend(found.warnings);
     let sigma_deg = grid.phase.sigma_deg;
-    grid.bands.extend(found.bands.into_iter().map(|(from, to)| Band { mode: r + 1, label: name_near(line, r, from.mach, db), sigma_deg, from, to }));
+    grid.bands.extend(found.bands.into_iter().map(|(from, to)| Band {
+        mode: r + 1,
+        label: name_near(line, r, from.mach, db),
+        sigma_deg,
+        from,
+        to,
+    }));
     grid.modes_located += 1;
     true
 }

@@ -24,4 +24,6 @@ pub use aero_table::AeroEvaluation;
 pub use line::{pk_line, pk_line_with};
 pub use modal::{modal_line, ModalLine, ModalPoint};
 pub use session::{FlutterSession, StagedSolve};
-pub use solution::{Band, BandEdge, FlutterSolution, LeastStable, Onset, PhaseSolution, Root, SolveStats, SpeedRoots, TailoringRow, Validity};
+pub use solution::{
+    Band, BandEdge, FlutterSolution, LeastStable, Onset, PhaseSolution, Root, SolveStats, SpeedRoots, TailoringRow, Validity,
+};

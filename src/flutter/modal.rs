@@ -7,11 +7,13 @@ use super::operating::OperatingPoint;
 use super::parallel::parallel_map;
 use crate::coupling::steady::steady_load_vector;
 use crate::coupling::strip::{modal_strip_rows, ModalStripRows};
-use crate::problem::Problem;
 use crate::error::{Error, Result};
+use crate::problem::Problem;
 use crate::structure::modes::ModeContent;
 use crate::structure::tracking::{track, ModeTracker, TRACKING_SPARE};
-use crate::structure::{continue_equilibrium_from, line_guess, linearise, natural_modes, BladeModel, Equilibrium, LinearSystem, Mode, NewtonSettings};
+use crate::structure::{
+    continue_equilibrium_from, line_guess, linearise, natural_modes, BladeModel, Equilibrium, LinearSystem, Mode, NewtonSettings,
+};
 use nalgebra::{DMatrix, DVector};
 
 /// The modal system of Eq. (24) at one operating point.
@@ -109,16 +111,29 @@ fn shape_columns(shapes: &DMatrix<f64>) -> Vec<DVector<f64>> {
 /// Steady state at the point `pa` (centrifugal and steady aerodynamic loads), continued from `start`.
 fn equilibrium_at(model: &BladeModel, start: Option<&Equilibrium>, guess: Option<&DVector<f64>>, pa: &PointAero) -> Result<Equilibrium> {
     let loads = pa.momentum.as_ref().map(|sol| steady_load_vector(model, &pa.strips, sol));
-    continue_equilibrium_from(model, start, guess, pa.point.omega, loads.as_ref(), &NewtonSettings::default()).map_err(|e| at_point(e, &pa.point))
+    continue_equilibrium_from(model, start, guess, pa.point.omega, loads.as_ref(), &NewtonSettings::default())
+        .map_err(|e| at_point(e, &pa.point))
 }
 
 /// The modal reduction of Eq. (24) on the modes `order` of `modes`.
-fn reduce(problem: &Problem, model: &BladeModel, pa: &PointAero, eq: Equilibrium, sys: &LinearSystem, modes: &[Mode], order: &[usize]) -> Result<ModalPoint> {
+fn reduce(
+    problem: &Problem,
+    model: &BladeModel,
+    pa: &PointAero,
+    eq: Equilibrium,
+    sys: &LinearSystem,
+    modes: &[Mode],
+    order: &[usize],
+) -> Result<ModalPoint> {
     let m = order.len();
     if let Some(bad) = order.iter().map(|&j| modes[j].omega).find(|w| *w <= 0.0) {
         return Err(Error::not_converged(
             "flutter analysis",
-            format!("the blade is statically unstable at {:.1} rpm (ω² = {:.3e} < 0): divergence before flutter", pa.point.rpm, bad * bad.abs()),
+            format!(
+                "the blade is statically unstable at {:.1} rpm (ω² = {:.3e} < 0): divergence before flutter",
+                pa.point.rpm,
+                bad * bad.abs()
+            ),
         ));
     }
     let n = model.ndof();
@@ -160,7 +175,9 @@ fn steady_extremes(model: &BladeModel, q: &DVector<f64>) -> (f64, f64) {
 /// A solver failure located on the line.
 pub(crate) fn at_point(e: Error, p: &OperatingPoint) -> Error {
     match e {
-        Error::NotConverged { solver, message } => Error::not_converged(solver, format!("{message} (at flight Mach {:.3}, {:.0} rpm)", p.mach, p.rpm)),
+        Error::NotConverged { solver, message } => {
+            Error::not_converged(solver, format!("{message} (at flight Mach {:.3}, {:.0} rpm)", p.mach, p.rpm))
+        }
         other => other,
     }
 }

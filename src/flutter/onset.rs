@@ -144,14 +144,21 @@ impl PhaseLine<'_> {
         let mp = modal_point_near(self.problem, &self.line.model, &pa, &self.line.points[base]).map_err(|e| e.to_string())?;
         let recorded = RecordedAero::default();
         let aero = |w: f64| recorded.modal(pa.exact_section_matrices(self.sigma(), w, &self.db.settings), &mp.rows, mp.omega.len());
-        let root: Option<PkRoot> = pk_root_seeded(&mp.stiffness, &mp.damping, &aero, omega0, near.slope, &near.vector, &PkSettings::default());
+        let root: Option<PkRoot> =
+            pk_root_seeded(&mp.stiffness, &mp.damping, &aero, omega0, near.slope, &near.vector, &PkSettings::default());
         if let Some(e) = recorded.failure.take() {
             return Err(e.to_string());
         }
         match root {
-            Some(rt) if rt.converged => {
-                Ok(LineSample { point, p: rt.p, vector: rt.vector, slope: rt.slope, strips: pa.strips.into(), rows: mp.rows, sections: recorded.sections.take().into() })
-            }
+            Some(rt) if rt.converged => Ok(LineSample {
+                point,
+                p: rt.p,
+                vector: rt.vector,
+                slope: rt.slope,
+                strips: pa.strips.into(),
+                rows: mp.rows,
+                sections: recorded.sections.take().into(),
+            }),
             _ => Err(format!("p-k root of mode {} did not converge at flight Mach {mach:.4}", r + 1)),
         }
     }
@@ -274,9 +281,17 @@ impl PhaseLine<'_> {
     /// Probes around the flight Mach where strip `target.0`'s acoustic family `target.1` crosses
     /// the integer `target.2` (a cut-on or cut-off at the mode's frequency): regula falsi on the
     /// resonance coordinate, a few probes, all returned as samples.
-    fn locate_cut_on(&self, target: (usize, usize, f64), a: &LineSample, b: &LineSample, run: &mut dyn FnMut(f64) -> Option<LineSample>) -> Vec<LineSample> {
+    fn locate_cut_on(
+        &self,
+        target: (usize, usize, f64),
+        a: &LineSample,
+        b: &LineSample,
+        run: &mut dyn FnMut(f64) -> Option<LineSample>,
+    ) -> Vec<LineSample> {
         let (j, fam, n) = target;
-        let h = |s: &LineSample| resonance_coordinates(&s.strips[j], self.sigma(), s.strips[j].reduced_frequency(s.p.im)).map_or(0.0, |c| c[fam] - n);
+        let h = |s: &LineSample| {
+            resonance_coordinates(&s.strips[j], self.sigma(), s.strips[j].reduced_frequency(s.p.im)).map_or(0.0, |c| c[fam] - n)
+        };
         let (mut lo, mut hi) = ((a.mach(), h(a)), (b.mach(), h(b)));
         let mut out = Vec::new();
         for _ in 0..2 {
@@ -327,7 +342,12 @@ pub fn resonance_coordinates(s: &Strip, sigma: f64, k: f64) -> Option<[f64; 2]> 
 
 /// The (strip, family, integer) of every cut-on or cut-off of a loaded strip at the mode's
 /// frequency between samples `a` and `b`.
-fn cut_on_crossings(a: &LineSample, b: &LineSample, sigma: f64, settings: &crate::coupling::strip::AeroSettings) -> Vec<(usize, usize, f64)> {
+fn cut_on_crossings(
+    a: &LineSample,
+    b: &LineSample,
+    sigma: f64,
+    settings: &crate::coupling::strip::AeroSettings,
+) -> Vec<(usize, usize, f64)> {
     if settings.isolated || settings.incompressible {
         return vec![];
     }
@@ -336,7 +356,10 @@ fn cut_on_crossings(a: &LineSample, b: &LineSample, sigma: f64, settings: &crate
         if settings.tip_loss && (sa.tip_loss <= 0.0 || sb.tip_loss <= 0.0) {
             continue;
         }
-        let (Some(ra), Some(rb)) = (resonance_coordinates(sa, sigma, sa.reduced_frequency(a.p.im)), resonance_coordinates(sb, sigma, sb.reduced_frequency(b.p.im))) else {
+        let (Some(ra), Some(rb)) = (
+            resonance_coordinates(sa, sigma, sa.reduced_frequency(a.p.im)),
+            resonance_coordinates(sb, sigma, sb.reduced_frequency(b.p.im)),
+        ) else {
             continue;
         };
         for fam in 0..2 {
@@ -349,4 +372,3 @@ fn cut_on_crossings(a: &LineSample, b: &LineSample, sigma: f64, settings: &crate
     }
     out
 }
-

@@ -228,7 +228,14 @@ pub fn pk_root_seeded(
 /// The root of the state matrix `st` (at trial frequency ω, modal aerodynamic matrix `a`) that
 /// continues `reference`: of the three roots nearest ω in frequency, the one whose displacement
 /// eigenvector correlates best with it (eigenvectors only for those three).
-fn followed_root(k: &DMatrix<f64>, d: &DMatrix<f64>, a: &DMatrix<Complex64>, st: &DMatrix<f64>, omega: f64, reference: &DVector<Complex64>) -> Option<(Complex64, DVector<Complex64>)> {
+fn followed_root(
+    k: &DMatrix<f64>,
+    d: &DMatrix<f64>,
+    a: &DMatrix<Complex64>,
+    st: &DMatrix<f64>,
+    omega: f64,
+    reference: &DVector<Complex64>,
+) -> Option<(Complex64, DVector<Complex64>)> {
     let m = k.nrows();
     let w = omega.abs().max(1e-9);
     let kp = DMatrix::from_fn(m, m, |i, j| k[(i, j)] + a[(i, j)].re);
@@ -295,7 +302,13 @@ fn bracketed_root(
         let (fc, p, v) = eval(c)?;
         if fc.abs() <= s.tolerance * c.abs() {
             let slope = (fb - fa) / (b - a);
-            return Some(PkRoot { p, vector: v, converged: true, iterations: failed.iterations + evaluations, slope: slope.is_finite().then_some(slope) });
+            return Some(PkRoot {
+                p,
+                vector: v,
+                converged: true,
+                iterations: failed.iterations + evaluations,
+                slope: slope.is_finite().then_some(slope),
+            });
         }
         if (b - a).abs() <= s.tolerance * c.abs() {
             return None; // f changes sign without a zero: the followed root switched

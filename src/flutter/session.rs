@@ -63,8 +63,11 @@ impl FlutterSession {
     /// do not depend on what changed (a new material, fibre angle or analysis setting:
     /// [`aero_table::aero_key`]); `None` when they do.
     pub fn reuse_for(&self, problem: &Problem) -> Option<FlutterSession> {
-        (aero_table::aero_key(problem) == aero_table::aero_key(&self.problem))
-            .then(|| FlutterSession { problem: problem.clone(), db: self.db.clone(), last: Default::default() })
+        (aero_table::aero_key(problem) == aero_table::aero_key(&self.problem)).then(|| FlutterSession {
+            problem: problem.clone(),
+            db: self.db.clone(),
+            last: Default::default(),
+        })
     }
 
     /// Flutter solution at `fiber_deg` for all phases (solved panels where there are, Smith's

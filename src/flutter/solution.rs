@@ -3,8 +3,8 @@
 
 use super::aero_table::AeroDatabase;
 use super::modal::ModalPoint;
-use crate::coupling::pitch::PitchModel;
 use crate::atmosphere::Atmosphere;
+use crate::coupling::pitch::PitchModel;
 use crate::structure::tracking::labels_nearest;
 use serde::{Deserialize, Serialize};
 
@@ -177,7 +177,8 @@ impl FlutterSolution {
         let speeds = phases.first().map_or(0, |p| p.speeds.len());
         let least_stable = (0..speeds)
             .map(|i| {
-                let mut best = LeastStable { speed_m_s: phases[0].speeds[i].speed_m_s, sigma_deg: 0.0, mode: 1, real_part: f64::NEG_INFINITY };
+                let mut best =
+                    LeastStable { speed_m_s: phases[0].speeds[i].speed_m_s, sigma_deg: 0.0, mode: 1, real_part: f64::NEG_INFINITY };
                 for ph in &phases {
                     for r in &ph.speeds[i].roots {
                         if r.p[0] > best.real_part {
@@ -190,8 +191,27 @@ impl FlutterSolution {
             .collect();
         let onset = phase_onset(&bands);
         let atmosphere = phases.first().and_then(|p| p.speeds.last()).map(|s| s.atmosphere).unwrap_or_default();
-        let labels_at = (0..speeds).map(|i| (0..labels.len()).map(|r| phases[0].speeds[i].roots.get(r).map_or_else(|| labels[r].clone(), |x| x.label.clone())).collect()).collect();
-        FlutterSolution { fiber_deg, labels, labels_at, phases, least_stable, onset, bands, warnings, validity, stats, atmosphere, model: ModelChoices::default(), no_fiber: false, onset_pending: false }
+        let labels_at = (0..speeds)
+            .map(|i| {
+                (0..labels.len()).map(|r| phases[0].speeds[i].roots.get(r).map_or_else(|| labels[r].clone(), |x| x.label.clone())).collect()
+            })
+            .collect();
+        FlutterSolution {
+            fiber_deg,
+            labels,
+            labels_at,
+            phases,
+            least_stable,
+            onset,
+            bands,
+            warnings,
+            validity,
+            stats,
+            atmosphere,
+            model: ModelChoices::default(),
+            no_fiber: false,
+            onset_pending: false,
+        }
     }
 
     /// Join solutions of the same line and fibre angle computed for disjoint sets of phases
@@ -238,7 +258,6 @@ impl FlutterSolution {
         labels_nearest(&self.labels, &self.labels_at, machs, mach).get(mode.saturating_sub(1)).cloned().unwrap_or_default()
     }
 }
-
 
 impl TailoringRow {
     /// The row of a solution.
@@ -294,11 +313,8 @@ pub struct Validity {
 const VALIDITY_LIMITS: (f64, f64, f64) = (0.9, 0.1, 10.0);
 
 pub(crate) fn validity(modal: &[ModalPoint], db: &AeroDatabase) -> Validity {
-    let max_effective_mach = db
-        .points
-        .iter()
-        .flat_map(|p| p.strips.iter().filter(|s| s.tip_loss > 0.0).map(|s| s.effective_mach()))
-        .fold(0.0f64, f64::max);
+    let max_effective_mach =
+        db.points.iter().flat_map(|p| p.strips.iter().filter(|s| s.tip_loss > 0.0).map(|s| s.effective_mach())).fold(0.0f64, f64::max);
     let max_tip_deflection_ratio = modal.iter().map(|m| m.deflection_ratio).fold(0.0f64, f64::max);
     let max_steady_twist_deg = modal.iter().map(|m| m.steady_twist_deg).fold(0.0f64, f64::max);
     let (lm, ld, lt) = VALIDITY_LIMITS;
@@ -307,7 +323,10 @@ pub(crate) fn validity(modal: &[ModalPoint], db: &AeroDatabase) -> Validity {
         warnings.push(format!("effective Mach M₀cos Λ reaches {max_effective_mach:.2}: close to the subsonic limit of the cascade theory"));
     }
     if max_tip_deflection_ratio > ld {
-        warnings.push(format!("steady deflection reaches {:.0} % of the blade length: beyond moderate deflections", 100.0 * max_tip_deflection_ratio));
+        warnings.push(format!(
+            "steady deflection reaches {:.0} % of the blade length: beyond moderate deflections",
+            100.0 * max_tip_deflection_ratio
+        ));
     }
     if max_steady_twist_deg > lt {
         warnings.push(format!("steady elastic twist reaches {max_steady_twist_deg:.1}°: beyond small twist"));

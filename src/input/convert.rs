@@ -67,7 +67,12 @@ impl Case {
             blades: self.blade.blades,
             pitch_075_deg,
             elements: a.elements,
-            settings: AnalysisSettings { modes: a.modes, coriolis: a.coriolis, structural_damping: a.structural_damping, aero_pitch: a.aero_pitch },
+            settings: AnalysisSettings {
+                modes: a.modes,
+                coriolis: a.coriolis,
+                structural_damping: a.structural_damping,
+                aero_pitch: a.aero_pitch,
+            },
             line,
             air: self.air_model(),
         }

@@ -13,7 +13,10 @@ impl Case {
         for (name, factor) in [("chord_scale", d.chord_scale), ("thickness_scale", d.thickness_scale), ("sweep_scale", d.sweep_scale)] {
             if let Some(f) = factor {
                 if !f.is_finite() || f < 0.0 || (f == 0.0 && name != "sweep_scale") {
-                    return Err(Error::input(name, format!("must be a {} factor, got {f}", if name == "sweep_scale" { "non-negative" } else { "positive" })));
+                    return Err(Error::input(
+                        name,
+                        format!("must be a {} factor, got {f}", if name == "sweep_scale" { "non-negative" } else { "positive" }),
+                    ));
                 }
             }
         }
@@ -80,7 +83,12 @@ impl Case {
             out.push(format!("{b} blades (not {})", self.blade.blades));
         }
         if let Operating::Propeller { advance_ratio, pitch_075_deg, mach_min, mach_max, .. } = &self.operating {
-            for (name, new, old) in [("J", d.advance_ratio, advance_ratio), ("β₀.₇₅ [deg]", d.pitch_075_deg, pitch_075_deg), ("flight Mach from", d.mach_min, mach_min), ("flight Mach to", d.mach_max, mach_max)] {
+            for (name, new, old) in [
+                ("J", d.advance_ratio, advance_ratio),
+                ("β₀.₇₅ [deg]", d.pitch_075_deg, pitch_075_deg),
+                ("flight Mach from", d.mach_min, mach_min),
+                ("flight Mach to", d.mach_max, mach_max),
+            ] {
                 if let Some(v) = new.filter(|v| v != old) {
                     out.push(format!("{name} {v} (not {old})"));
                 }
@@ -89,7 +97,13 @@ impl Case {
         if let Some(m) = d.material.filter(|m| Some(*m) != self.blade.material) {
             out.push(match crate::material::material_library().iter().find(|n| n.constants == m) {
                 Some(n) => format!("material {}", n.name),
-                None => format!("custom material (E_L {} GPa, E_T {} GPa, G_LT {} GPa, ρ {} kg/m³)", m.e_l / 1e9, m.e_t / 1e9, m.g_lt / 1e9, m.density),
+                None => format!(
+                    "custom material (E_L {} GPa, E_T {} GPa, G_LT {} GPa, ρ {} kg/m³)",
+                    m.e_l / 1e9,
+                    m.e_t / 1e9,
+                    m.g_lt / 1e9,
+                    m.density
+                ),
             });
         }
         out
@@ -133,7 +147,10 @@ impl Case {
                 (*air_density, *speed_of_sound) = (rho, a);
             }
             (Operating::Wing { .. }, _) => {
-                return Err(Error::input("operating.kind", "a fixed wing flies in fixed air; altitude and wind tunnel apply to propeller lines"))
+                return Err(Error::input(
+                    "operating.kind",
+                    "a fixed wing flies in fixed air; altitude and wind tunnel apply to propeller lines",
+                ))
             }
         }
         c.validate()?;

@@ -22,7 +22,6 @@ impl Case {
         case.validate()?;
         Ok(case)
     }
-
 }
 
 /// A JSON syntax error, at the place a reader would fix it: the parser notices a missing comma at
@@ -117,7 +116,10 @@ mod tests {
         b["blade"]["stations"][3]["chord"] = serde_json::json!(0.05);
         b["blade"]["blades"] = serde_json::json!("eight");
         match Case::from_json(&b.to_string()).unwrap_err() {
-            Error::Input { field, message } => assert!(field == "blade.blades" && message.starts_with("invalid type: string \"eight\", expected a whole number ≥ 0 at line 1"), "{field}: {message}"),
+            Error::Input { field, message } => assert!(
+                field == "blade.blades" && message.starts_with("invalid type: string \"eight\", expected a whole number ≥ 0 at line 1"),
+                "{field}: {message}"
+            ),
             e => panic!("{e}"),
         }
         w["operating"]["mach_max"] = serde_json::json!(0.8);

@@ -12,12 +12,7 @@ pub fn preset(name: &str) -> Result<Case> {
         "sr3" => include_str!("../../presets/sr3.json"),
         "uniform-beam" => include_str!("../../presets/uniform-beam.json"),
         "goland" => include_str!("../../presets/goland.json"),
-        _ => {
-            return Err(Error::input(
-                "preset",
-                format!("unknown preset `{name}`; choose one of {}", PRESET_NAMES.join(", ")),
-            ))
-        }
+        _ => return Err(Error::input("preset", format!("unknown preset `{name}`; choose one of {}", PRESET_NAMES.join(", ")))),
     };
     Case::from_json(text)
 }

@@ -122,11 +122,12 @@ impl Case {
             return Ok(());
         };
         let fixed = air_density.is_some() || speed_of_sound.is_some();
-        let given: Vec<&str> = [(fixed, "air_density/speed_of_sound"), (altitude_m.is_some(), "altitude_m"), (wind_tunnel.is_some(), "wind_tunnel")]
-            .iter()
-            .filter(|g| g.0)
-            .map(|g| g.1)
-            .collect();
+        let given: Vec<&str> =
+            [(fixed, "air_density/speed_of_sound"), (altitude_m.is_some(), "altitude_m"), (wind_tunnel.is_some(), "wind_tunnel")]
+                .iter()
+                .filter(|g| g.0)
+                .map(|g| g.1)
+                .collect();
         if given.len() > 1 {
             let key = if altitude_m.is_some() { "operating.altitude_m" } else { "operating.wind_tunnel" };
             return Err(Error::input(key, format!("contradicts {}: give only one description of the air", given.join(" and "))));
@@ -165,7 +166,12 @@ pub const MAX_AIR_DENSITY: f64 = 20.0;
 fn check_air_density(rho: f64) -> Result<()> {
     require_positive("operating.air_density", rho)?;
     if rho > MAX_AIR_DENSITY {
-        return Err(Error::input("operating.air_density", format!("{rho} kg/m³ is not the air of a flight or wind-tunnel condition (at most {MAX_AIR_DENSITY} kg/m³; sea level is 1.225)")));
+        return Err(Error::input(
+            "operating.air_density",
+            format!(
+                "{rho} kg/m³ is not the air of a flight or wind-tunnel condition (at most {MAX_AIR_DENSITY} kg/m³; sea level is 1.225)"
+            ),
+        ));
     }
     Ok(())
 }

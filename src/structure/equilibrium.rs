@@ -214,7 +214,8 @@ pub fn predict_state(path: &[Equilibrium], omega: f64) -> Option<DVector<f64>> {
 pub fn line_guess(path: &[Equilibrium], previous_line: Option<&[Equilibrium]>, omega: f64) -> Option<DVector<f64>> {
     let i = path.len();
     let n = path.first().map(|e| e.q.len());
-    let prev = previous_line.filter(|p| p.len() > i && (p[i].omega - omega).abs() <= 1e-12 * omega.abs() && n.is_none_or(|n| p[i].q.len() == n));
+    let prev =
+        previous_line.filter(|p| p.len() > i && (p[i].omega - omega).abs() <= 1e-12 * omega.abs() && n.is_none_or(|n| p[i].q.len() == n));
     match prev {
         Some(p) => match (predict_state(path, omega), predict_state(&p[..i], omega)) {
             (Some(now), Some(then)) => Some(now + (&p[i].q - then)),
@@ -249,7 +250,10 @@ fn newton(
             None => kt.lu().solve(&(-&r)),
         };
         let step = step.ok_or_else(|| {
-            Error::not_converged("steady equilibrium (Newton–Raphson)", "singular tangent stiffness: the blade has lost its stiffness (divergence or buckling)")
+            Error::not_converged(
+                "steady equilibrium (Newton–Raphson)",
+                "singular tangent stiffness: the blade has lost its stiffness (divergence or buckling)",
+            )
         })?;
         // Line search (paper Fig. 3): keep the least residual among the J points. In the quadratic
         // convergence region the full step wins anyway: accept it at once when it cuts the

@@ -12,6 +12,8 @@ pub mod modes;
 pub mod shape;
 pub mod tracking;
 
-pub use equilibrium::{continue_equilibrium, continue_equilibrium_from, line_guess, predict_state, solve_equilibrium, Equilibrium, NewtonSettings};
+pub use equilibrium::{
+    continue_equilibrium, continue_equilibrium_from, line_guess, predict_state, solve_equilibrium, Equilibrium, NewtonSettings,
+};
 pub use model::{BladeModel, Element, GaussPoint};
 pub use modes::{linearise, natural_modes, natural_modes_from, natural_modes_full, LinearSystem, Mode};

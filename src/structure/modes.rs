@@ -73,18 +73,11 @@ pub fn natural_modes(sys: &LinearSystem, count: usize) -> Result<Vec<Mode>> {
 /// symmetric QR algorithm (docs/method/toolchain.md §3), the lowest `count` kept. O(n³).
 pub fn natural_modes_full(sys: &LinearSystem, count: usize) -> Result<Vec<Mode>> {
     let n = sys.mass.nrows();
-    let chol = sys
-        .mass
-        .clone()
-        .cholesky()
-        .ok_or_else(|| Error::not_converged("modal analysis", "the mass matrix is not positive definite"))?;
+    let chol =
+        sys.mass.clone().cholesky().ok_or_else(|| Error::not_converged("modal analysis", "the mass matrix is not positive definite"))?;
     let l = chol.l();
-    let x = l
-        .solve_lower_triangular(&sys.stiffness)
-        .ok_or_else(|| Error::not_converged("modal analysis", "singular mass factor"))?;
-    let a = l
-        .solve_lower_triangular(&x.transpose())
-        .ok_or_else(|| Error::not_converged("modal analysis", "singular mass factor"))?;
+    let x = l.solve_lower_triangular(&sys.stiffness).ok_or_else(|| Error::not_converged("modal analysis", "singular mass factor"))?;
+    let a = l.solve_lower_triangular(&x.transpose()).ok_or_else(|| Error::not_converged("modal analysis", "singular mass factor"))?;
     let a = (&a + a.transpose()) * 0.5;
     if a.iter().any(|v| !v.is_finite()) {
         return Err(Error::not_converged("modal analysis", "the stiffness matrix holds non-finite entries"));
@@ -426,7 +419,12 @@ fn mode_content_band(m: &DMatrix<f64>, b: usize, shape: &DVector<f64>) -> ModeCo
         e[gj] += acc * sj;
     }
     let total: f64 = e.iter().map(|v| v.max(0.0)).sum::<f64>().max(1e-300);
-    ModeContent { lead: e[0].max(0.0) / total, flap: e[1].max(0.0) / total, torsion: e[2].max(0.0) / total, extension: e[3].max(0.0) / total }
+    ModeContent {
+        lead: e[0].max(0.0) / total,
+        flap: e[1].max(0.0) / total,
+        torsion: e[2].max(0.0) / total,
+        extension: e[3].max(0.0) / total,
+    }
 }
 
 fn group(k: DofKind) -> usize {

@@ -31,7 +31,10 @@ pub fn hermite(xi: f64, l: f64) -> ([f64; 4], [f64; 4], [f64; 4]) {
 /// Quadratic Lagrange functions L₁ = (1−ξ)(1−2ξ), L_m = 4ξ(1−ξ), L₂ = ξ(2ξ−1) and their s-derivatives.
 pub fn quadratic(xi: f64, l: f64) -> ([f64; 3], [f64; 3]) {
     let x = xi;
-    ([(1.0 - x) * (1.0 - 2.0 * x), 4.0 * x * (1.0 - x), x * (2.0 * x - 1.0)], [(4.0 * x - 3.0) / l, (4.0 - 8.0 * x) / l, (4.0 * x - 1.0) / l])
+    (
+        [(1.0 - x) * (1.0 - 2.0 * x), 4.0 * x * (1.0 - x), x * (2.0 * x - 1.0)],
+        [(4.0 * x - 3.0) / l, (4.0 - 8.0 * x) / l, (4.0 * x - 1.0) / l],
+    )
 }
 
 /// Rows of the field interpolation at one point: each row maps the 14 element DOFs to one field.
@@ -126,7 +129,12 @@ mod tests {
                 }
             }
         }
-        let r = [[36.0, 3.0 * l, -36.0, 3.0 * l], [3.0 * l, 4.0 * l * l, -3.0 * l, -l * l], [-36.0, -3.0 * l, 36.0, -3.0 * l], [3.0 * l, -l * l, -3.0 * l, 4.0 * l * l]];
+        let r = [
+            [36.0, 3.0 * l, -36.0, 3.0 * l],
+            [3.0 * l, 4.0 * l * l, -3.0 * l, -l * l],
+            [-36.0, -3.0 * l, 36.0, -3.0 * l],
+            [3.0 * l, -l * l, -3.0 * l, 4.0 * l * l],
+        ];
         for i in 0..4 {
             for j in 0..4 {
                 assert!((g[i][j] - r[i][j] / (30.0 * l)).abs() < 1e-12);

@@ -4,11 +4,11 @@
 //! flies in (docs/method/strip-theory.md "Pitch", docs/method/atmosphere.md). Nothing is tuned:
 //! each row is the problem with only those two choices changed.
 
-use crate::coupling::pitch::PitchModel;
 use crate::atmosphere::{isa, AirModel, Atmosphere};
-use crate::problem::Problem;
+use crate::coupling::pitch::PitchModel;
 use crate::error::{Error, Result};
 use crate::flutter::FlutterSession;
+use crate::problem::Problem;
 use serde::{Deserialize, Serialize};
 
 /// The fibre sweeps of the paper's flutter results [deg].
@@ -128,7 +128,8 @@ pub fn paper_study(problem: &Problem) -> Result<Vec<ReproductionRow>> {
 /// The study as the Markdown table of the README section.
 pub fn markdown(rows: &[ReproductionRow]) -> String {
     let head: Vec<String> = FIBER_DEG.iter().map(|f| format!("Λ_F = {f:.0}°")).collect();
-    let mut s = format!("| pitch model | air | {} | agrees with the paper |\n|---|---|{}---|\n", head.join(" | "), "---|".repeat(FIBER_DEG.len()));
+    let mut s =
+        format!("| pitch model | air | {} | agrees with the paper |\n|---|---|{}---|\n", head.join(" | "), "---|".repeat(FIBER_DEG.len()));
     let paper: Vec<String> = PAPER_MODES.iter().map(|m| m.map_or("none".to_string(), |m| format!("mode {m}"))).collect();
     s += &format!("| *paper* | *SR-3* | {} | |\n", paper.iter().map(|p| format!("*{p}*")).collect::<Vec<_>>().join(" | "));
     for r in rows {

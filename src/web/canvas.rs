@@ -56,16 +56,36 @@ impl DrawingBackend for MeasuringCanvas {
     fn draw_line<S: BackendStyle>(&mut self, from: BackendCoord, to: BackendCoord, style: &S) -> Result<(), DrawingErrorKind<CanvasError>> {
         self.inner.draw_line(from, to, style)
     }
-    fn draw_rect<S: BackendStyle>(&mut self, upper_left: BackendCoord, bottom_right: BackendCoord, style: &S, fill: bool) -> Result<(), DrawingErrorKind<CanvasError>> {
+    fn draw_rect<S: BackendStyle>(
+        &mut self,
+        upper_left: BackendCoord,
+        bottom_right: BackendCoord,
+        style: &S,
+        fill: bool,
+    ) -> Result<(), DrawingErrorKind<CanvasError>> {
         self.inner.draw_rect(upper_left, bottom_right, style, fill)
     }
-    fn draw_path<S: BackendStyle, I: IntoIterator<Item = BackendCoord>>(&mut self, path: I, style: &S) -> Result<(), DrawingErrorKind<CanvasError>> {
+    fn draw_path<S: BackendStyle, I: IntoIterator<Item = BackendCoord>>(
+        &mut self,
+        path: I,
+        style: &S,
+    ) -> Result<(), DrawingErrorKind<CanvasError>> {
         self.inner.draw_path(path, style)
     }
-    fn draw_circle<S: BackendStyle>(&mut self, center: BackendCoord, radius: u32, style: &S, fill: bool) -> Result<(), DrawingErrorKind<CanvasError>> {
+    fn draw_circle<S: BackendStyle>(
+        &mut self,
+        center: BackendCoord,
+        radius: u32,
+        style: &S,
+        fill: bool,
+    ) -> Result<(), DrawingErrorKind<CanvasError>> {
         self.inner.draw_circle(center, radius, style, fill)
     }
-    fn fill_polygon<S: BackendStyle, I: IntoIterator<Item = BackendCoord>>(&mut self, vert: I, style: &S) -> Result<(), DrawingErrorKind<CanvasError>> {
+    fn fill_polygon<S: BackendStyle, I: IntoIterator<Item = BackendCoord>>(
+        &mut self,
+        vert: I,
+        style: &S,
+    ) -> Result<(), DrawingErrorKind<CanvasError>> {
         self.inner.fill_polygon(vert, style)
     }
     fn draw_text<S: BackendTextStyle>(&mut self, text: &str, style: &S, pos: BackendCoord) -> Result<(), DrawingErrorKind<CanvasError>> {
@@ -100,7 +120,8 @@ pub fn draw(id: &str, figure: Figure) -> R<()> {
     let canvas = element(id)?;
     let css_width = canvas.client_width();
     let ratio = if css_width > 0 { canvas.width() as f64 / css_width as f64 } else { 1.0 };
-    let context: CanvasRenderingContext2d = canvas.get_context("2d").ok().flatten().and_then(|c| c.dyn_into().ok()).ok_or_else(|| format!("#{id}: no 2d context"))?;
+    let context: CanvasRenderingContext2d =
+        canvas.get_context("2d").ok().flatten().and_then(|c| c.dyn_into().ok()).ok_or_else(|| format!("#{id}: no 2d context"))?;
     let inner = CanvasBackend::with_canvas_object(canvas).ok_or_else(|| format!("#{id}: no 2d context"))?;
     let backend = MeasuringCanvas { inner, context };
     let sheet = Sheet::new(backend.into_drawing_area(), ratio, plot::title_reserve())?;
@@ -121,5 +142,6 @@ pub fn svg(id: &str) -> R<String> {
         (w, h) if w > 0 && h > 0 => (w as u32, h as u32),
         _ => (canvas.width(), canvas.height()),
     };
-    LAST.with(|m| m.borrow().get(id).map(|f| f.svg(w, h, 1.0))).unwrap_or_else(|| Err(format!("nothing has been drawn on canvas #{id} yet")))
+    LAST.with(|m| m.borrow().get(id).map(|f| f.svg(w, h, 1.0)))
+        .unwrap_or_else(|| Err(format!("nothing has been drawn on canvas #{id} yet")))
 }

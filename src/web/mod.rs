@@ -11,10 +11,10 @@
 mod canvas;
 mod plot;
 
-use crate::input::{self, Case};
-use crate::problem::Problem;
 use crate::flutter::aero_table::interblade_phases;
 use crate::flutter::operating::operating_line;
+use crate::input::{self, Case};
+use crate::problem::Problem;
 use crate::studies::{self, Campbell, FiberSweep, ModesReport};
 use plot::{Figure, XAxis};
 use serde::{Deserialize, Serialize};
@@ -108,7 +108,8 @@ fn design_info(c: &Case) -> DesignInfo {
         _ => (None, None, None, None),
     };
     let material = c.blade.material;
-    let material_key = material.and_then(|m| crate::material::material_library().iter().find(|n| n.constants == m).map(|n| n.key.to_string()));
+    let material_key =
+        material.and_then(|m| crate::material::material_library().iter().find(|n| n.constants == m).map(|n| n.key.to_string()));
     let tc = c.blade.stations.iter().filter(|s| s.section.is_none()).map(|s| s.thickness_ratio).fold(0.0_f64, f64::max);
     let tan = c.blade.stations.iter().map(|s| s.sweep_deg.to_radians().tan().abs()).fold(0.0_f64, f64::max);
     let mach_max_limit = c.to_problem().ok().and_then(|p| p.subsonic_mach_limit()).map(|m| (m * 1000.0).floor() / 1000.0);
@@ -546,20 +547,48 @@ fn phase_choice(sol: &Solution, phase: i32) -> Result<Option<usize>, JsError> {
 /// Draw the frequencies [Hz] of the flutter solution against Mach/rpm/speed (`x_axis`), for the
 /// phase index `phase` (negative: least stable σ), with the operating point `speed_index` marked.
 #[wasm_bindgen]
-pub fn draw_flutter_frequency(canvas_id: &str, solution: JsValue, phase: i32, x_axis_name: &str, speed_index: i32, units: JsValue) -> Result<(), JsError> {
+pub fn draw_flutter_frequency(
+    canvas_id: &str,
+    solution: JsValue,
+    phase: i32,
+    x_axis_name: &str,
+    speed_index: i32,
+    units: JsValue,
+) -> Result<(), JsError> {
     let sol = solution_of(solution)?;
     let choice = phase_choice(&sol, phase)?;
-    let figure = Figure::FlutterVsSpeed { solution: sol, choice, x: x_axis(x_axis_name)?, speed_index, quantity: plot::Quantity::Frequency, units: units_of(units)? };
+    let figure = Figure::FlutterVsSpeed {
+        solution: sol,
+        choice,
+        x: x_axis(x_axis_name)?,
+        speed_index,
+        quantity: plot::Quantity::Frequency,
+        units: units_of(units)?,
+    };
     canvas::draw(canvas_id, figure).map_err(err)
 }
 
 /// Draw the damping (in the display convention of `units`) against Mach/rpm/speed with the zero
 /// line and the flutter point.
 #[wasm_bindgen]
-pub fn draw_flutter_damping(canvas_id: &str, solution: JsValue, phase: i32, x_axis_name: &str, speed_index: i32, units: JsValue) -> Result<(), JsError> {
+pub fn draw_flutter_damping(
+    canvas_id: &str,
+    solution: JsValue,
+    phase: i32,
+    x_axis_name: &str,
+    speed_index: i32,
+    units: JsValue,
+) -> Result<(), JsError> {
     let sol = solution_of(solution)?;
     let choice = phase_choice(&sol, phase)?;
-    let figure = Figure::FlutterVsSpeed { solution: sol, choice, x: x_axis(x_axis_name)?, speed_index, quantity: plot::Quantity::Damping, units: units_of(units)? };
+    let figure = Figure::FlutterVsSpeed {
+        solution: sol,
+        choice,
+        x: x_axis(x_axis_name)?,
+        speed_index,
+        quantity: plot::Quantity::Damping,
+        units: units_of(units)?,
+    };
     canvas::draw(canvas_id, figure).map_err(err)
 }
 
@@ -593,7 +622,14 @@ pub fn flutter_table(solution: JsValue, plot: &str, phase: i32, speed_index: u32
 /// Draw the damping of mode `mode` (1-based) against Mach/rpm/speed with one curve per σ (paper
 /// Figs. 12–13), the operating point `speed_index` marked.
 #[wasm_bindgen]
-pub fn draw_damping_all_phases(canvas_id: &str, solution: JsValue, mode: u32, x_axis_name: &str, speed_index: i32, units: JsValue) -> Result<(), JsError> {
+pub fn draw_damping_all_phases(
+    canvas_id: &str,
+    solution: JsValue,
+    mode: u32,
+    x_axis_name: &str,
+    speed_index: i32,
+    units: JsValue,
+) -> Result<(), JsError> {
     let sol = solution_of(solution)?;
     let r = (mode as usize).checked_sub(1).ok_or_else(|| JsError::new("mode numbers start at 1"))?;
     let figure = Figure::DampingAllPhases { solution: sol, mode: r, x: x_axis(x_axis_name)?, speed_index, units: units_of(units)? };
@@ -620,7 +656,10 @@ pub fn flutter_mode_name_at(solution: JsValue, mode: u32, mach: f64) -> Result<S
 #[wasm_bindgen]
 pub fn mode_vg_table(solution: JsValue, mode: u32, units: JsValue) -> Result<JsValue, JsError> {
     let sol = solution_of(solution)?;
-    let r = (mode as usize).checked_sub(1).filter(|r| *r < sol.labels.len()).ok_or_else(|| JsError::new(&format!("mode {mode} out of range")))?;
+    let r = (mode as usize)
+        .checked_sub(1)
+        .filter(|r| *r < sol.labels.len())
+        .ok_or_else(|| JsError::new(&format!("mode {mode} out of range")))?;
     to_js(&plot::mode_vg_table(&sol, r, units_of(units)?))
 }
 

@@ -14,8 +14,8 @@
 
 #![allow(clippy::needless_range_loop)] // index loops mirror the formulas' subscripts
 
-use crate::aero::coefficients::Coefficients;
 use crate::aero::bessel::{j0, j1};
+use crate::aero::coefficients::Coefficients;
 use crate::error::{Error, Result};
 use num_complex::Complex64;
 use std::f64::consts::PI;
@@ -95,9 +95,7 @@ fn taylor_of(mach: f64) -> std::rc::Rc<[C]> {
             ec[l] = t;
             t *= C::i() / (l + 1) as f64;
         }
-        let conv = |a: &[f64]| -> Vec<C> {
-            (0..n + 1).map(|k| (0..=k).map(|j| a[j] * ec[k - j]).sum()).collect()
-        };
+        let conv = |a: &[f64]| -> Vec<C> { (0..n + 1).map(|k| (0..=k).map(|j| a[j] * ec[k - j]).sum()).collect() };
         let p0 = conv(&j0c);
         let p1 = conv(&j1c);
         let mut phi = vec![C::new(0.0, 0.0); n + 1];
@@ -177,7 +175,8 @@ impl LogMultiplier {
     pub fn f1_many(&self, xs: &[f64]) -> Vec<C> {
         let m = self.mach;
         let mut out: Vec<C> = xs.iter().map(|&x| if self.needs_quadrature(x) { C::new(0.0, 0.0) } else { self.f1(x) }).collect();
-        let mut far: Vec<(f64, usize)> = xs.iter().enumerate().filter(|&(_, &x)| self.needs_quadrature(x)).map(|(k, &x)| ((x / self.b2).abs(), k)).collect();
+        let mut far: Vec<(f64, usize)> =
+            xs.iter().enumerate().filter(|&(_, &x)| self.needs_quadrature(x)).map(|(k, &x)| ((x / self.b2).abs(), k)).collect();
         far.sort_by(|p, q| p.0.total_cmp(&q.0));
         let rate = 1.0 + m;
         let h_max = 3.0 / rate;

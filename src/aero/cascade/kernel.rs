@@ -109,11 +109,7 @@ impl CascadeKernel {
         let mut modes = Vec::with_capacity(2 * r + 1);
         let mut push = |beta: f64| {
             let skip = f.mach == 0.0 && beta.abs() < 1e-13;
-            let w = if skip {
-                Waves { a_u: ZERO, kappa_u: ZERO, a_d: ZERO, kappa_d: ZERO }
-            } else {
-                f.waves_real(beta)
-            };
+            let w = if skip { Waves { a_u: ZERO, kappa_u: ZERO, a_d: ZERO, kappa_d: ZERO } } else { f.waves_real(beta) };
             modes.push(Mode { beta, w, skip });
         };
         push(f.beta_r(0));
@@ -124,18 +120,13 @@ impl CascadeKernel {
         for m in &modes {
             for z in [m.w.a_u, m.w.a_d, m.w.kappa_u, m.w.kappa_d] {
                 if !(z.re.is_finite() && z.im.is_finite()) {
-                    return Err(Error::Resonance {
-                        message: format!("cascade wave with β = {} is exactly at cut-off (E = 0)", m.beta),
-                    });
+                    return Err(Error::Resonance { message: format!("cascade wave with β = {} is exactly at cut-off (E = 0)", m.beta) });
                 }
             }
         }
         // Cauchy integrals for the Taylor coefficients
         let mut rho = (0.25 * x_sing).min(0.5);
-        let q_over = [
-            [C::new(sn, -cs * b) / bc2, C::new(sn, cs * b) / bc2],
-            [C::new(sn, cs * b) / bc2, C::new(sn, -cs * b) / bc2],
-        ];
+        let q_over = [[C::new(sn, -cs * b) / bc2, C::new(sn, cs * b) / bc2], [C::new(sn, cs * b) / bc2, C::new(sn, -cs * b) / bc2]];
         let c_u = 2.0 * m2 * lam * sn / (b * b);
         let c_uu = m2 * lam * lam / (b * b);
         let dk0 = m2 * lam * cs * cs / bc2;
@@ -371,9 +362,8 @@ impl CascadeKernel {
         let a_slope = fl.sin_xi * (1.0 + cos2);
         let a0 = fl.lambda * cos2 + a_slope * fl.beta_r(0);
         let da = a_slope * 2.0 * PI / fl.spacing;
-        let phasors = |zs: &[f64]| -> (Vec<C>, Vec<C>) {
-            zs.iter().map(|&z| (C::from_polar(1.0, a0 * z), C::from_polar(1.0, da * z))).unzip()
-        };
+        let phasors =
+            |zs: &[f64]| -> (Vec<C>, Vec<C>) { zs.iter().map(|&z| (C::from_polar(1.0, a0 * z), C::from_polar(1.0, da * z))).unzip() };
         let (base_c, step_c) = phasors(zc);
         let (base_v, step_v) = phasors(zv);
         // [mode −n, mode +n] at the current n

@@ -18,14 +18,14 @@ pub mod waves;
 
 pub use super::coefficients::Coefficients;
 use super::theodorsen::isolated_incompressible;
+use crate::error::{Error, Result};
 use collocation::{points, solve, Collocation};
 use isolated::{IncompressibleKernel, PossioKernel};
 use kernel::CascadeKernel;
-use waves::{resonance_pair, wrap_pi, Flow};
-use crate::error::{Error, Result};
 use num_complex::Complex64;
 use std::f64::consts::PI;
 use std::sync::Arc;
+use waves::{resonance_pair, wrap_pi, Flow};
 
 /// The collocation count N of Smith's theory used wherever none is asked for: the flutter solution
 /// (`AeroSettings::default`, the wing's settings), the teaching panel (`studies::section_vs_phase`,

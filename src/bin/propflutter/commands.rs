@@ -2,9 +2,9 @@
 
 use crate::options::Options;
 use crate::output::{json, Table};
+use propflutter::studies;
 use propflutter::Error;
 use propflutter::PRESET_NAMES;
-use propflutter::studies;
 
 const USAGE: &str = "propflutter — aeroelastic tailoring calculator for composite propfan blades
 

@@ -39,10 +39,7 @@ impl Options {
     pub fn number(&self, key: &str) -> Result<Option<f64>, Error> {
         match self.values.get(key) {
             None => Ok(None),
-            Some(v) => v
-                .parse::<f64>()
-                .map(Some)
-                .map_err(|_| Error::input(format!("--{key}"), format!("`{v}` is not a number"))),
+            Some(v) => v.parse::<f64>().map(Some).map_err(|_| Error::input(format!("--{key}"), format!("`{v}` is not a number"))),
         }
     }
     pub fn required(&self, key: &str) -> Result<f64, Error> {
@@ -51,10 +48,7 @@ impl Options {
     pub fn count(&self, key: &str) -> Result<Option<usize>, Error> {
         match self.values.get(key) {
             None => Ok(None),
-            Some(v) => v
-                .parse::<usize>()
-                .map(Some)
-                .map_err(|_| Error::input(format!("--{key}"), format!("`{v}` is not a whole number"))),
+            Some(v) => v.parse::<usize>().map(Some).map_err(|_| Error::input(format!("--{key}"), format!("`{v}` is not a whole number"))),
         }
     }
     pub fn check_known(&self, known: &[&str]) -> Result<(), Error> {
@@ -84,4 +78,3 @@ impl Options {
         self.case()?.to_problem()
     }
 }
-

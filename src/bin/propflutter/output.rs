@@ -43,4 +43,3 @@ pub fn write_output(w: &mut impl Write, out: &str) -> ExitCode {
         }
     }
 }
-

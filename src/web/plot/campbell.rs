@@ -67,7 +67,9 @@ pub fn campbell<DB: DrawingBackend>(sheet: &Sheet<DB>, c: &Campbell, marker_rpm:
     }
     // Modes named at the rotor speed of the fibre plot and the mode shapes (`marker_rpm`; NaN: at rest).
     let labels = c.labels_near(marker_rpm);
-    let ends = mode_curves(sheet, &mut chart, &labels, Some(2.5), |k| c.frequencies_hz.get(k).map_or(Vec::new(), |f| c.rpm.iter().copied().zip(f.iter().copied()).collect()))?;
+    let ends = mode_curves(sheet, &mut chart, &labels, Some(2.5), |k| {
+        c.frequencies_hz.get(k).map_or(Vec::new(), |f| c.rpm.iter().copied().zip(f.iter().copied()).collect())
+    })?;
     if marked {
         chart.draw_series(LineSeries::new([(marker_rpm, 0.0), (marker_rpm, ymax)], MARKER.stroke_width(thin))).map_err(de)?;
     }

@@ -29,7 +29,9 @@ pub fn fiber_sweep<DB: DrawingBackend>(sheet: &Sheet<DB>, sw: &FiberSweep, marke
     let mut chart = frame.build(sheet, &sheet.root, x0..x1, 0.0..ymax, &|v| format!("{v:.0}"), &|v| format!("{v:.d$}"))?;
     // Modes named at the slider's fibre angle (the mode shapes' names there).
     let labels = sw.labels_near(marker_deg);
-    let ends = mode_curves(sheet, &mut chart, &labels, None, |k| sw.points.iter().map(|p| (p.fiber_deg, p.frequencies_hz.get(k).copied().unwrap_or(f64::NAN))).collect())?;
+    let ends = mode_curves(sheet, &mut chart, &labels, None, |k| {
+        sw.points.iter().map(|p| (p.fiber_deg, p.frequencies_hz.get(k).copied().unwrap_or(f64::NAN))).collect()
+    })?;
     let plot = Rect::of_plot(&chart);
     let mut placed = Labels::new(sheet);
     if marker_deg.is_finite() {

@@ -20,7 +20,14 @@ pub enum Figure {
     /// A plot that does not apply.
     Message { title: String, text: String },
     /// Frequency or damping against the operating line at σ `choice` (None: least stable).
-    FlutterVsSpeed { solution: std::rc::Rc<FlutterSolution>, choice: Option<usize>, x: XAxis, speed_index: i32, quantity: Quantity, units: Units },
+    FlutterVsSpeed {
+        solution: std::rc::Rc<FlutterSolution>,
+        choice: Option<usize>,
+        x: XAxis,
+        speed_index: i32,
+        quantity: Quantity,
+        units: Units,
+    },
     /// Damping against σ at operating point `speed_index`.
     DampingVsPhase { solution: std::rc::Rc<FlutterSolution>, speed_index: usize, choice: Option<usize>, units: Units },
     /// Damping of mode `mode` (0-based) at every σ.
@@ -43,9 +50,15 @@ impl Figure {
             Figure::Campbell { campbell, marker_rpm, units } => campbell::campbell(sheet, campbell, *marker_rpm, *units),
             Figure::Modes { report, title, units } => modes::modes(sheet, report, title, *units),
             Figure::Message { title, text } => message::message(sheet, title, text),
-            Figure::FlutterVsSpeed { solution, choice, x, speed_index, quantity, units } => flutter::flutter_vs_speed(sheet, solution, *choice, *x, *speed_index, *quantity, *units),
-            Figure::DampingVsPhase { solution, speed_index, choice, units } => phase::damping_vs_phase(sheet, solution, *speed_index, *choice, *units),
-            Figure::DampingAllPhases { solution, mode, x, speed_index, units } => flutter::damping_all_phases(sheet, solution, *mode, *x, *speed_index, *units),
+            Figure::FlutterVsSpeed { solution, choice, x, speed_index, quantity, units } => {
+                flutter::flutter_vs_speed(sheet, solution, *choice, *x, *speed_index, *quantity, *units)
+            }
+            Figure::DampingVsPhase { solution, speed_index, choice, units } => {
+                phase::damping_vs_phase(sheet, solution, *speed_index, *choice, *units)
+            }
+            Figure::DampingAllPhases { solution, mode, x, speed_index, units } => {
+                flutter::damping_all_phases(sheet, solution, *mode, *x, *speed_index, *units)
+            }
             Figure::LiftDeficiency { data, log_k, highlight_mach } => teaching::lift_deficiency(sheet, data, *log_k, *highlight_mach),
             Figure::SectionVsPhase { data, parts } => teaching::section_vs_phase(sheet, data, parts),
             Figure::ModeShapes { data, scale, units } => mode_shapes::mode_shapes(sheet, data, *scale, *units),
@@ -58,7 +71,10 @@ impl Figure {
     pub fn svg(&self, width: u32, height: u32, pixel_ratio: f64) -> R<String> {
         let mut out = String::new();
         {
-            let root = plotters::prelude::IntoDrawingArea::into_drawing_area(plotters::prelude::SVGBackend::with_string(&mut out, (width.max(1), height.max(1))));
+            let root = plotters::prelude::IntoDrawingArea::into_drawing_area(plotters::prelude::SVGBackend::with_string(
+                &mut out,
+                (width.max(1), height.max(1)),
+            ));
             let sheet = Sheet::new(root, pixel_ratio, 0.0)?;
             self.draw(&sheet)?;
             sheet.finish()?;

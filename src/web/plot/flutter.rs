@@ -18,18 +18,34 @@ pub(crate) type RootCurve = Vec<(f64, f64, bool)>;
 /// `edges[r]`, points located between them without a marker), a dot (radius `dot`) at a
 /// converged root, a grey cross at one that did not converge; returns the curves' end points for
 /// their labels.
-pub(crate) fn root_curves<DB: DrawingBackend>(chart: &mut Chart<'_, DB>, curves: &[RootCurve], edges: &[Vec<(f64, f64)>], labels: &[String], width: u32, dot: f64, s: f64) -> R<Vec<End>> {
+pub(crate) fn root_curves<DB: DrawingBackend>(
+    chart: &mut Chart<'_, DB>,
+    curves: &[RootCurve],
+    edges: &[Vec<(f64, f64)>],
+    labels: &[String],
+    width: u32,
+    dot: f64,
+    s: f64,
+) -> R<Vec<End>> {
     let mut ends = Vec::new();
     for (r, curve) in curves.iter().enumerate() {
         let color = label_color(labels.get(r).map_or("", String::as_str), r);
         let line = through_edges(curve, edges.get(r).map_or(&[], Vec::as_slice));
         let end = super::draw_curve(chart, line.into_iter(), color.stroke_width(width), None)?;
         let finite = |p: &&(f64, f64, bool)| p.0.is_finite() && p.1.is_finite();
-        chart.draw_series(curve.iter().filter(finite).filter(|p| p.2).map(|&(xv, yv, _)| Circle::new((xv, yv), px(dot, s), color.filled()))).map_err(de)?;
+        chart
+            .draw_series(curve.iter().filter(finite).filter(|p| p.2).map(|&(xv, yv, _)| Circle::new((xv, yv), px(dot, s), color.filled())))
+            .map_err(de)?;
         // A p-k root that did not converge: a grey cross, so that it is not read as the red ring
         // of an unstable root.
         chart
-            .draw_series(curve.iter().filter(finite).filter(|p| !p.2).map(|&(xv, yv, _)| Cross::new((xv, yv), px(4.5, s), MUTED.stroke_width(width))))
+            .draw_series(
+                curve
+                    .iter()
+                    .filter(finite)
+                    .filter(|p| !p.2)
+                    .map(|&(xv, yv, _)| Cross::new((xv, yv), px(4.5, s), MUTED.stroke_width(width))),
+            )
             .map_err(de)?;
         if let Some((px_, py_)) = end {
             ends.push((px_, py_, labels.get(r).cloned().unwrap_or_default(), color));
@@ -55,7 +71,14 @@ pub(super) fn through_edges(curve: &RootCurve, edges: &[(f64, f64)]) -> Vec<(f64
 
 /// The damping axis's zero line and, at the bottom left of the plot, which sign is unstable
 /// (its box taken).
-pub(crate) fn zero_line<DB: DrawingBackend>(sheet: &Sheet<DB>, chart: &mut Chart<'_, DB>, placed: &mut Labels, x0: f64, x1: f64, u: Units) -> R<()> {
+pub(crate) fn zero_line<DB: DrawingBackend>(
+    sheet: &Sheet<DB>,
+    chart: &mut Chart<'_, DB>,
+    placed: &mut Labels,
+    x0: f64,
+    x1: f64,
+    u: Units,
+) -> R<()> {
     let s = sheet.s;
     chart.draw_series(LineSeries::new([(x0, 0.0), (x1, 0.0)], ZERO.stroke_width(stroke(2.0, s)))).map_err(de)?;
     let text = u.labels().damping_unstable;
@@ -74,17 +97,34 @@ pub(crate) fn take_roots<DB: DrawingBackend>(placed: &mut Labels, chart: &Chart<
 }
 
 /// The selected operating point `speed_index` (negative: none) as a dashed vertical line.
-pub(crate) fn operating_point<DB: DrawingBackend>(chart: &mut Chart<'_, DB>, sol: &Solution, x: XAxis, speed_index: i32, u: Units, (y0, y1): (f64, f64), s: f64) -> R<()> {
+pub(crate) fn operating_point<DB: DrawingBackend>(
+    chart: &mut Chart<'_, DB>,
+    sol: &Solution,
+    x: XAxis,
+    speed_index: i32,
+    u: Units,
+    (y0, y1): (f64, f64),
+    s: f64,
+) -> R<()> {
     if let Some(sp) = sol.phases.first().and_then(|ph| usize::try_from(speed_index).ok().and_then(|i| ph.speeds.get(i))) {
         let xv = x_of(x, sp.speed_m_s, sp.mach, sp.rpm, u);
-        chart.draw_series(DashedLineSeries::new([(xv, y0), (xv, y1)], px(5.0, s), px(4.0, s), SELECTED.stroke_width(stroke(1.0, s)))).map_err(de)?;
+        chart
+            .draw_series(DashedLineSeries::new([(xv, y0), (xv, y1)], px(5.0, s), px(4.0, s), SELECTED.stroke_width(stroke(1.0, s))))
+            .map_err(de)?;
     }
     Ok(())
 }
 
 /// The onset's label next to its dot at (`xv`, `yv`): above it on the side away from the nearer
 /// edge, else above on the other side, else below, wherever the plot has room and no other label is.
-pub(crate) fn onset_label<DB: DrawingBackend>(sheet: &Sheet<DB>, chart: &Chart<'_, DB>, placed: &mut Labels, (xv, yv): (f64, f64), text: &str, right: bool) -> R<()> {
+pub(crate) fn onset_label<DB: DrawingBackend>(
+    sheet: &Sheet<DB>,
+    chart: &Chart<'_, DB>,
+    placed: &mut Labels,
+    (xv, yv): (f64, f64),
+    text: &str,
+    right: bool,
+) -> R<()> {
     let s = sheet.s;
     let (mx, my) = chart.backend_coord(&(xv, yv));
     let (dx, dy) = (px(10.0, s), px(8.0, s));
@@ -110,7 +150,15 @@ pub(crate) fn damping_range(ys: &[f64]) -> (f64, f64, usize) {
 /// Frequency or damping of every mode against Mach/rpm/speed (paper Figs. 7–13) at σ `choice`
 /// (None: least stable), operating point `speed_index` marked by a vertical line, flutter onset
 /// marked by a red dot and labelled.
-pub fn flutter_vs_speed<DB: DrawingBackend>(sheet: &Sheet<DB>, sol: &Solution, choice: Option<usize>, x: XAxis, speed_index: i32, q: Quantity, u: Units) -> R<()> {
+pub fn flutter_vs_speed<DB: DrawingBackend>(
+    sheet: &Sheet<DB>,
+    sol: &Solution,
+    choice: Option<usize>,
+    x: XAxis,
+    speed_index: i32,
+    q: Quantity,
+    u: Units,
+) -> R<()> {
     let s = sheet.s;
     let curves: Vec<RootCurve> = (0..sol.labels.len()).map(|r| mode_curve(sol, choice, r, x, q, u)).collect();
     let (x0, x1) = x_range(curves.iter().flatten().map(|p| p.0));
@@ -161,7 +209,10 @@ pub fn flutter_vs_speed<DB: DrawingBackend>(sheet: &Sheet<DB>, sol: &Solution, c
             Quantity::Damping => 0.0,
         };
         chart
-            .draw_series([Circle::new((xv, yv), px(6.0, s), MARKER.filled()), Circle::new((xv, yv), px(9.0, s), MARKER.stroke_width(width))])
+            .draw_series([
+                Circle::new((xv, yv), px(6.0, s), MARKER.filled()),
+                Circle::new((xv, yv), px(9.0, s), MARKER.stroke_width(width)),
+            ])
             .map_err(de)?;
         let text = onset_text(sol, &o, u);
         sheet.note(&text);

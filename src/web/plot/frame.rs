@@ -65,12 +65,29 @@ impl<'t> Frame<'t> {
 
     /// The frame of the flutter and teaching figures: 15 pt title, 12 pt ticks.
     pub fn compact(title: &'t str, x_desc: &'t str, y_desc: &'t str) -> Self {
-        Frame { title_size: 15.0, label_size: 12.0, x_labels: 7, y_labels: 7, margins: [6.0, 8.0, 6.0, 44.0], x_area: 42.0, y_area: 58.0, ..Frame::large(title, x_desc, y_desc) }
+        Frame {
+            title_size: 15.0,
+            label_size: 12.0,
+            x_labels: 7,
+            y_labels: 7,
+            margins: [6.0, 8.0, 6.0, 44.0],
+            x_area: 42.0,
+            y_area: 58.0,
+            ..Frame::large(title, x_desc, y_desc)
+        }
     }
 
     /// Build the chart on `area` of `sheet` over `x` × `y`, draw its mesh and, for `hover`,
     /// record its plot area.
-    pub fn build<'a, DB, X, Y>(&self, sheet: &Sheet<DB>, area: &'a DrawingArea<DB, Shift>, x: X, y: Y, fx: Ticks<'_>, fy: Ticks<'_>) -> R<Framed<'a, DB, X, Y>>
+    pub fn build<'a, DB, X, Y>(
+        &self,
+        sheet: &Sheet<DB>,
+        area: &'a DrawingArea<DB, Shift>,
+        x: X,
+        y: Y,
+        fx: Ticks<'_>,
+        fy: Ticks<'_>,
+    ) -> R<Framed<'a, DB, X, Y>>
     where
         DB: DrawingBackend,
         X: AsRangedCoord<Value = f64>,
@@ -93,7 +110,13 @@ impl<'t> Frame<'t> {
             .map_err(de)?;
         let (fx, fy) = (|v: &f64| tick_text(fx(v)), |v: &f64| tick_text(fy(v)));
         let mut mesh = chart.configure_mesh();
-        mesh.x_desc(self.x_desc).y_desc(self.y_desc).house_style(self.label_size, s).x_labels(self.x_labels).y_labels(self.y_labels).x_label_formatter(&fx).y_label_formatter(&fy);
+        mesh.x_desc(self.x_desc)
+            .y_desc(self.y_desc)
+            .house_style(self.label_size, s)
+            .x_labels(self.x_labels)
+            .y_labels(self.y_labels)
+            .x_label_formatter(&fx)
+            .y_label_formatter(&fy);
         if !self.x_mesh {
             mesh.disable_x_mesh();
         }

@@ -35,7 +35,14 @@ pub struct Nearest {
 type ViewPoint = (f64, f64, f64, usize, bool);
 
 /// The curves of flutter view `view` as drawn (display units): (mode index, points).
-fn view_curves(sol: &Solution, view: FlutterView, choice: Option<usize>, x: XAxis, speed_index: usize, u: Units) -> Vec<(usize, Vec<ViewPoint>)> {
+fn view_curves(
+    sol: &Solution,
+    view: FlutterView,
+    choice: Option<usize>,
+    x: XAxis,
+    speed_index: usize,
+    u: Units,
+) -> Vec<(usize, Vec<ViewPoint>)> {
     let Some(first) = sol.phases.first() else { return Vec::new() };
     let line = |pick_root: &dyn Fn(usize) -> Option<(SolutionRoot, f64)>, q: Quantity| -> Vec<ViewPoint> {
         first
@@ -83,7 +90,16 @@ fn view_curves(sol: &Solution, view: FlutterView, choice: Option<usize>, x: XAxi
 /// pixels (`px_per_x`, `px_per_y`): the curve is chosen by its distance to the pointer (segments
 /// between drawn points), the point reported is the nearer end of that segment.
 #[allow(clippy::too_many_arguments)] // the page's hover query, flattened by the caller
-pub fn nearest(sol: &Solution, view: FlutterView, choice: Option<usize>, x: XAxis, speed_index: usize, u: Units, at: (f64, f64), px_per: (f64, f64)) -> Option<Nearest> {
+pub fn nearest(
+    sol: &Solution,
+    view: FlutterView,
+    choice: Option<usize>,
+    x: XAxis,
+    speed_index: usize,
+    u: Units,
+    at: (f64, f64),
+    px_per: (f64, f64),
+) -> Option<Nearest> {
     let (ax, ay) = (at.0 * px_per.0, at.1 * px_per.1);
     let mut best: Option<(f64, usize, ViewPoint)> = None;
     let mut consider = |d: f64, r: usize, p: ViewPoint| {
@@ -131,4 +147,3 @@ pub fn speed_index_at(sol: &Solution, x: XAxis, u: Units, at_x: f64) -> Option<u
         .min_by(|a, b| a.1.total_cmp(&b.1))
         .map(|p| p.0)
 }
-

@@ -113,7 +113,13 @@ impl Labels {
     /// the same with the box slid sideways into `within`, then at smaller sizes (down to 9 pt);
     /// if none is clear, where it overlaps least (the earlier on a tie). The box is taken.
     /// Returns the candidate's index and the box.
-    pub fn place<DB: DrawingBackend>(&mut self, sheet: &Sheet<DB>, note: &Note, candidates: &[((i32, i32), Pos)], within: Rect) -> R<(usize, Rect)> {
+    pub fn place<DB: DrawingBackend>(
+        &mut self,
+        sheet: &Sheet<DB>,
+        note: &Note,
+        candidates: &[((i32, i32), Pos)],
+        within: Rect,
+    ) -> R<(usize, Rect)> {
         // ((overlap with labels and outside `within`, with points), candidate, box, anchor point, anchor, size)
         struct Spot((i64, i64), usize, Rect, (i32, i32), Pos, f64);
         let mut best: Option<Spot> = None;
@@ -124,7 +130,13 @@ impl Labels {
             for (k, &(at, pos)) in candidates.iter().enumerate() {
                 let r = Self::box_at(measured, at, pos);
                 // Slid sideways into `within` (keeping its height), when it sticks out.
-                let shift = if r.left < within.left { within.left - r.left } else if r.right > within.right { (within.right - r.right).max(within.left - r.left) } else { 0 };
+                let shift = if r.left < within.left {
+                    within.left - r.left
+                } else if r.right > within.right {
+                    (within.right - r.right).max(within.left - r.left)
+                } else {
+                    0
+                };
                 for (r, at) in [(r, at), (Rect { left: r.left + shift, right: r.right + shift, ..r }, (at.0 + shift, at.1))] {
                     // Outside `within` counts as overlapping all that is outside.
                     let out = (r.right - r.left) as i64 * (r.bottom - r.top) as i64 - r.overlap(&within);
@@ -171,7 +183,8 @@ impl Labels {
         let column = Rect { left: column_left, top: 0, right: sheet.root.dim_in_pixel().0 as i32, bottom: plot.bottom };
         let top = self.taken.iter().filter(|t| t.overlap(&column) > 0).map(|t| t.bottom).fold(plot.top, i32::max) + half;
         let n = ends.len() as i32;
-        let bottom = if top + (n - 1).max(0) * gap <= plot.bottom - half { plot.bottom - half } else { sheet.root.dim_in_pixel().1 as i32 - half };
+        let bottom =
+            if top + (n - 1).max(0) * gap <= plot.bottom - half { plot.bottom - half } else { sheet.root.dim_in_pixel().1 as i32 - half };
         ends.sort_by_key(|e| e.1);
         for i in 0..ends.len() {
             let floor = if i == 0 { top } else { ends[i - 1].1 + gap };

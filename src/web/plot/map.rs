@@ -9,8 +9,13 @@ use plotters::prelude::*;
 
 /// Colour of onset Mach fraction t ∈ [0, 1] (0: early flutter, dark red; 1: late, pale yellow).
 fn heat(t: f64) -> RGBColor {
-    const STOPS: [(f64, (u8, u8, u8)); 5] =
-        [(0.0, (0x67, 0x00, 0x1f)), (0.25, (0xb2, 0x18, 0x2b)), (0.5, (0xe0, 0x6c, 0x3c)), (0.75, (0xf4, 0xb6, 0x5a)), (1.0, (0xfc, 0xf0, 0xb0))];
+    const STOPS: [(f64, (u8, u8, u8)); 5] = [
+        (0.0, (0x67, 0x00, 0x1f)),
+        (0.25, (0xb2, 0x18, 0x2b)),
+        (0.5, (0xe0, 0x6c, 0x3c)),
+        (0.75, (0xf4, 0xb6, 0x5a)),
+        (1.0, (0xfc, 0xf0, 0xb0)),
+    ];
     let t = if t.is_finite() { t.clamp(0.0, 1.0) } else { 0.0 };
     for w in STOPS.windows(2) {
         let ((a, ca), (b, cb)) = (w[0], w[1]);
@@ -23,9 +28,7 @@ fn heat(t: f64) -> RGBColor {
     RGBColor(0xfc, 0xf0, 0xb0)
 }
 
-
 const NO_FLUTTER: RGBColor = RGBColor(0x2b, 0x6c, 0xb0);
-
 
 /// The colour scale of the tailoring map: the range of the onsets computed so far (at least 0.01
 /// wide, centred on a single value), or `mach_min … mach_max` before any onset is known.
@@ -41,7 +44,6 @@ fn map_scale(rows: &[TailoringRow], mach_min: f64, mach_max: f64) -> (f64, f64) 
     }
     (lo, hi)
 }
-
 
 /// What the map shows: the rows computed so far, the columns `fibers` [deg] and rows `sigmas`
 /// [deg], the Mach range of the line (the colour scale until an onset is known), and the setting
@@ -76,11 +78,19 @@ pub fn tailoring_map<DB: DrawingBackend>(sheet: &Sheet<DB>, map: &TailoringMap) 
     let every = if (main.dim_in_pixel().0 as f64 / s - 70.0) / nf as f64 >= 30.0 { 1 } else { 2 };
     let fx = |v: &f64| {
         let i = v.round();
-        if (v - i).abs() < 1e-6 && i >= 0.0 && (i as usize) < fibers.len() && (i as usize).is_multiple_of(every) { format!("{:.0}", fibers[i as usize]) } else { String::new() }
+        if (v - i).abs() < 1e-6 && i >= 0.0 && (i as usize) < fibers.len() && (i as usize).is_multiple_of(every) {
+            format!("{:.0}", fibers[i as usize])
+        } else {
+            String::new()
+        }
     };
     let fy = |v: &f64| {
         let i = v.round();
-        if (v - i).abs() < 1e-6 && i >= 0.0 && (i as usize) < sigmas.len() { format!("{:.0}", sigmas[i as usize]) } else { String::new() }
+        if (v - i).abs() < 1e-6 && i >= 0.0 && (i as usize) < sigmas.len() {
+            format!("{:.0}", sigmas[i as usize])
+        } else {
+            String::new()
+        }
     };
     let frame = Frame {
         title_min: 10.0,
@@ -100,10 +110,14 @@ pub fn tailoring_map<DB: DrawingBackend>(sheet: &Sheet<DB>, map: &TailoringMap) 
             let (x0, x1, y0, y1) = (i as f64 - 0.5, i as f64 + 0.5, j as f64 - 0.5, j as f64 + 0.5);
             match row.map(|r| r.onset_mach.get(j).copied().flatten()) {
                 None => {
-                    chart.draw_series(std::iter::once(Rectangle::new([(x0, y0), (x1, y1)], RGBColor(0xf4, 0xf4, 0xf4).filled()))).map_err(de)?;
+                    chart
+                        .draw_series(std::iter::once(Rectangle::new([(x0, y0), (x1, y1)], RGBColor(0xf4, 0xf4, 0xf4).filled())))
+                        .map_err(de)?;
                 }
                 Some(Some(m)) => {
-                    chart.draw_series(std::iter::once(Rectangle::new([(x0, y0), (x1, y1)], heat((m - mach_min) / span).filled()))).map_err(de)?;
+                    chart
+                        .draw_series(std::iter::once(Rectangle::new([(x0, y0), (x1, y1)], heat((m - mach_min) / span).filled())))
+                        .map_err(de)?;
                 }
                 Some(None) => {
                     chart.draw_series(std::iter::once(Rectangle::new([(x0, y0), (x1, y1)], WHITE.filled()))).map_err(de)?;
@@ -128,7 +142,9 @@ pub fn tailoring_map<DB: DrawingBackend>(sheet: &Sheet<DB>, map: &TailoringMap) 
                 (-0.5, ns as f64 - 0.5)
             };
             let w = (3.0 * s).round().max(1.0) as u32;
-            chart.draw_series(std::iter::once(Rectangle::new([(i as f64 - 0.5, ya), (i as f64 + 0.5, yb)], INK.stroke_width(w)))).map_err(de)?;
+            chart
+                .draw_series(std::iter::once(Rectangle::new([(i as f64 - 0.5, ya), (i as f64 + 0.5, yb)], INK.stroke_width(w))))
+                .map_err(de)?;
         }
     }
     // Colour bar and legend.
@@ -149,12 +165,14 @@ pub fn tailoring_map<DB: DrawingBackend>(sheet: &Sheet<DB>, map: &TailoringMap) 
     for k in 0..=4 {
         let t = k as f64 / 4.0;
         let y = bottom - ((bottom - top) as f64 * t) as i32;
-        bar.draw(&Text::new(format!("{:.dm$}", mach_min + t * span), (x1 + px(6.0, s), y - px(6.0, s)), font(11.0, s, &INK))).map_err(de)?;
+        bar.draw(&Text::new(format!("{:.dm$}", mach_min + t * span), (x1 + px(6.0, s), y - px(6.0, s)), font(11.0, s, &INK)))
+            .map_err(de)?;
     }
     let ly = bottom + px(18.0, s);
     bar.draw(&Circle::new((x0 + px(6.0, s), ly + px(6.0, s)), px(3.0, s), NO_FLUTTER.filled())).map_err(de)?;
     bar.draw(&Text::new("no flutter", (x0 + px(16.0, s), ly), font(11.0, s, &INK))).map_err(de)?;
-    bar.draw(&Rectangle::new([(x0, ly + px(20.0, s)), (x0 + px(12.0, s), ly + px(32.0, s))], RGBColor(0xf4, 0xf4, 0xf4).filled())).map_err(de)?;
+    bar.draw(&Rectangle::new([(x0, ly + px(20.0, s)), (x0 + px(12.0, s), ly + px(32.0, s))], RGBColor(0xf4, 0xf4, 0xf4).filled()))
+        .map_err(de)?;
     bar.draw(&Text::new("pending", (x0 + px(16.0, s), ly + px(20.0, s)), font(11.0, s, &INK))).map_err(de)?;
     bar.draw(&Rectangle::new([(x0, ly + px(40.0, s)), (x0 + px(12.0, s), ly + px(52.0, s))], INK.stroke_width(2))).map_err(de)?;
     bar.draw(&Text::new("setting", (x0 + px(16.0, s), ly + px(40.0, s)), font(11.0, s, &INK))).map_err(de)?;

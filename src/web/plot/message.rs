@@ -10,7 +10,8 @@ pub fn message<DB: DrawingBackend>(sheet: &Sheet<DB>, title: &str, text: &str) -
     sheet.note(title);
     sheet.note(text);
     let (w, h) = root.dim_in_pixel();
-    root.draw(&Text::new(title.to_string(), (w as i32 / 2, px(14.0, s)), font(16.0, s, &INK).pos(Pos::new(HPos::Center, VPos::Top)))).map_err(de)?;
+    root.draw(&Text::new(title.to_string(), (w as i32 / 2, px(14.0, s)), font(16.0, s, &INK).pos(Pos::new(HPos::Center, VPos::Top))))
+        .map_err(de)?;
     let per_line = ((w as f64 / s - 40.0) / 7.5).max(20.0) as usize;
     let mut lines: Vec<String> = Vec::new();
     let mut line = String::new();

@@ -125,7 +125,8 @@ impl<DB: DrawingBackend> Sheet<DB> {
         let ratio = pixel_ratio.clamp(0.5, 4.0);
         // The projector mode scales every text, line width and margin by the same factor.
         let s = ratio * PRESENTATION.with(|p| p.get());
-        let (reserve, tools_height) = if tools_css > 0.0 { (tools_css * ratio + 4.0 * s, TOOLS_CSS_HEIGHT * ratio) } else { (4.0 * s, 0.0) };
+        let (reserve, tools_height) =
+            if tools_css > 0.0 { (tools_css * ratio + 4.0 * s, TOOLS_CSS_HEIGHT * ratio) } else { (4.0 * s, 0.0) };
         Ok(Sheet { root, s, reserve, tools_height, record: RefCell::new(Record::default()) })
     }
 
@@ -142,7 +143,8 @@ impl<DB: DrawingBackend> Sheet<DB> {
     {
         let (px_, py_) = chart.plotting_area().get_pixel_range();
         let (xr, yr) = (chart.x_range(), chart.y_range());
-        self.record.borrow_mut().coords = Some([px_.start as f64, px_.end as f64, py_.start as f64, py_.end as f64, xr.start, xr.end, yr.start, yr.end]);
+        self.record.borrow_mut().coords =
+            Some([px_.start as f64, px_.end as f64, py_.start as f64, py_.end as f64, xr.start, xr.end, yr.start, yr.end]);
     }
 
     /// Finish the drawing: present it and hand back what it recorded.
@@ -322,7 +324,13 @@ where
 /// noted as "curve …" for the browser test) in the mode's colour, `points(k)` giving curve k;
 /// with `dot`, dots of that radius on coarse curves (at most 30 points between gaps). Returns the
 /// curves' ends for their labels.
-pub(crate) fn mode_curves<DB: DrawingBackend>(sheet: &Sheet<DB>, chart: &mut Chart<'_, DB>, labels: &[String], dot: Option<f64>, points: impl Fn(usize) -> Vec<(f64, f64)>) -> R<Vec<labels::End>> {
+pub(crate) fn mode_curves<DB: DrawingBackend>(
+    sheet: &Sheet<DB>,
+    chart: &mut Chart<'_, DB>,
+    labels: &[String],
+    dot: Option<f64>,
+    points: impl Fn(usize) -> Vec<(f64, f64)>,
+) -> R<Vec<labels::End>> {
     let s = sheet.s;
     for label in labels {
         sheet.note(format!("curve {label}"));

@@ -17,7 +17,9 @@ pub fn mode_shapes<DB: DrawingBackend>(sheet: &Sheet<DB>, d: &ModeShapes, scale:
     let mut x = px(12.0, s);
     for (k, n) in names.iter().enumerate() {
         let c = SHAPE_COLORS[k];
-        legend.draw(&PathElement::new(vec![(x, px(14.0, s)), (x + px(22.0, s), px(14.0, s))], c.stroke_width(px(3.0, s) as u32))).map_err(de)?;
+        legend
+            .draw(&PathElement::new(vec![(x, px(14.0, s)), (x + px(22.0, s), px(14.0, s))], c.stroke_width(px(3.0, s) as u32)))
+            .map_err(de)?;
         legend.draw(&Text::new(*n, (x + px(26.0, s), px(6.0, s)), font(13.0, s, &INK))).map_err(de)?;
         x += px(40.0, s) + legend.estimate_text_size(n, &font(13.0, s, &INK)).map_err(de)?.0 as i32;
     }

@@ -15,7 +15,14 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 /// Vertical grid lines and tick labels at the phases `keys` [deg] (plotters' own ticks would be at
 /// round numbers, not at the multiples of 360°/B); a label that would run into the one before it
 /// (a narrow plot, large text) is left out.
-pub(crate) fn phase_ticks<DB, X, Y>(sheet: &Sheet<DB>, chart: &ChartContext<'_, DB, Cartesian2d<X, Y>>, placed: &mut Labels, keys: &[f64], y0: f64, y1: f64) -> R<()>
+pub(crate) fn phase_ticks<DB, X, Y>(
+    sheet: &Sheet<DB>,
+    chart: &ChartContext<'_, DB, Cartesian2d<X, Y>>,
+    placed: &mut Labels,
+    keys: &[f64],
+    y0: f64,
+    y1: f64,
+) -> R<()>
 where
     DB: DrawingBackend,
     X: Ranged<ValueType = f64>,
@@ -27,14 +34,25 @@ where
         area.draw(&PathElement::new(vec![(k, y0), (k, y1)], GRID_BOLD.stroke_width(stroke(1.0, s)))).map_err(de)?;
         let (x, y) = chart.backend_coord(&(k, y0));
         let label = if (k - k.round()).abs() < 0.05 { format!("{k:.0}") } else { format!("{k:.1}") };
-        placed.place_if_clear(sheet, &Note { text: &label, size: 12.0, color: INK }, (x, y + px(6.0, s)), Pos::new(HPos::Center, VPos::Top))?;
+        placed.place_if_clear(
+            sheet,
+            &Note { text: &label, size: 12.0, color: INK },
+            (x, y + px(6.0, s)),
+            Pos::new(HPos::Center, VPos::Top),
+        )?;
     }
     Ok(())
 }
 
 /// Damping of every mode against σ [deg] at operating point `speed_index`; σ = 360° repeats σ = 0
 /// (the phase is periodic). `choice` (None: the least stable σ at this speed) is marked.
-pub fn damping_vs_phase<DB: DrawingBackend>(sheet: &Sheet<DB>, sol: &Solution, speed_index: usize, choice: Option<usize>, u: Units) -> R<()> {
+pub fn damping_vs_phase<DB: DrawingBackend>(
+    sheet: &Sheet<DB>,
+    sol: &Solution,
+    speed_index: usize,
+    choice: Option<usize>,
+    u: Units,
+) -> R<()> {
     let nph = sol.phases.len();
     if nph < 2 {
         return message(
@@ -44,8 +62,11 @@ pub fn damping_vs_phase<DB: DrawingBackend>(sheet: &Sheet<DB>, sol: &Solution, s
         );
     }
     let s = sheet.s;
-    let sp = sol.phases.first().and_then(|ph| ph.speeds.get(speed_index)).ok_or_else(|| format!("speed index {speed_index} out of range"))?;
-    let at = |j: usize, r: usize| sol.phases[j].speeds.get(speed_index).and_then(|v| v.roots.get(r)).map(|root| (u.damping(root), root.converged));
+    let sp =
+        sol.phases.first().and_then(|ph| ph.speeds.get(speed_index)).ok_or_else(|| format!("speed index {speed_index} out of range"))?;
+    let at = |j: usize, r: usize| {
+        sol.phases[j].speeds.get(speed_index).and_then(|v| v.roots.get(r)).map(|root| (u.damping(root), root.converged))
+    };
     let mut curves: Vec<RootCurve> = Vec::new();
     for r in 0..sol.labels.len() {
         let mut c: RootCurve = (0..nph).filter_map(|j| at(j, r).map(|(y, ok)| (sol.phases[j].sigma_deg, y, ok))).collect();
@@ -86,7 +107,9 @@ pub fn damping_vs_phase<DB: DrawingBackend>(sheet: &Sheet<DB>, sol: &Solution, s
             .map(|(j, _)| (sol.phases[j].sigma_deg, format!("least stable σ = {:.1}°", sol.phases[j].sigma_deg))),
     };
     if let Some((m, _)) = &marked {
-        chart.draw_series(DashedLineSeries::new([(*m, y0), (*m, y1)], px(5.0, s), px(4.0, s), SELECTED.stroke_width(stroke(1.0, s)))).map_err(de)?;
+        chart
+            .draw_series(DashedLineSeries::new([(*m, y0), (*m, y1)], px(5.0, s), px(4.0, s), SELECTED.stroke_width(stroke(1.0, s))))
+            .map_err(de)?;
     }
     // Named as the other flutter figures name the curves: one name and one colour per tracked mode
     // in all four.
@@ -108,7 +131,10 @@ pub fn damping_vs_phase<DB: DrawingBackend>(sheet: &Sheet<DB>, sol: &Solution, s
     }
     // Unstable roots at this speed (the core's test): ring them.
     let rings = sol.phases.iter().flat_map(|ph| {
-        ph.speeds.get(speed_index).into_iter().flat_map(move |v| v.roots.iter().filter(|r| unstable(r)).map(move |r| (ph.sigma_deg, u.damping(r))))
+        ph.speeds
+            .get(speed_index)
+            .into_iter()
+            .flat_map(move |v| v.roots.iter().filter(|r| unstable(r)).map(move |r| (ph.sigma_deg, u.damping(r))))
     });
     chart.draw_series(rings.map(|(xv, yv)| Circle::new((xv, yv), px(6.5, s), MARKER.stroke_width(width)))).map_err(de)?;
     Ok(())

@@ -2,8 +2,8 @@
 //! abscissa (Mach, rotor speed, flight speed), the σ choice (one phase or the least stable), the
 //! quantity (frequency or damping), and the texts naming them.
 
-use super::Units;
 use super::decimals;
+use super::Units;
 use crate::flutter::solution::BandEdge;
 use crate::flutter::{FlutterSolution as Solution, Onset as SolutionOnset, Root as SolutionRoot};
 
@@ -137,4 +137,3 @@ pub(crate) fn onset_text(sol: &Solution, o: &SolutionOnset, u: Units) -> String 
     let label = sol.label_near_mach(o.mode, o.mach);
     format!("flutter M {:.3}, {}, {label}, σ {:.0}°", o.mach, u.frequency_text(o.frequency_hz), o.sigma_deg)
 }
-

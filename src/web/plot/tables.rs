@@ -26,11 +26,13 @@ pub fn flutter_vs_speed_table(sol: &Solution, choice: Option<usize>, q: Quantity
         columns.push(u.rotor_column().to_string());
     }
     columns.extend(["speed_m_s", "mode", "label", "sigma_deg"].map(String::from));
-    columns.push(match q {
-        Quantity::Frequency => u.frequency_column(),
-        Quantity::Damping => u.damping_column(),
-    }
-    .to_string());
+    columns.push(
+        match q {
+            Quantity::Frequency => u.frequency_column(),
+            Quantity::Damping => u.damping_column(),
+        }
+        .to_string(),
+    );
     columns.push("converged".to_string());
     let mut rows = Vec::new();
     if let Some(first) = sol.phases.first() {
@@ -61,7 +63,14 @@ pub fn damping_vs_phase_table(sol: &Solution, speed_index: usize, u: Units) -> T
         let Some(sp) = ph.speeds.get(speed_index) else { continue };
         for (r, root) in sp.roots.iter().enumerate() {
             let d = u.damping(root);
-            rows.push(vec![num(ph.sigma_deg), (r + 1).into(), root.label.clone().into(), num(d), unstable(root).into(), root.converged.into()]);
+            rows.push(vec![
+                num(ph.sigma_deg),
+                (r + 1).into(),
+                root.label.clone().into(),
+                num(d),
+                unstable(root).into(),
+                root.converged.into(),
+            ]);
         }
     }
     Table { columns, rows }
@@ -87,13 +96,18 @@ pub fn mode_vg_table(sol: &Solution, r: usize, u: Units) -> Table {
             if rotating {
                 row.push(num(u.rotor(sp.rpm)));
             }
-            row.extend([num(sp.speed_m_s), num(ph.sigma_deg), num(u.damping(root)), num(u.frequency(root.frequency_hz)), root.converged.into()]);
+            row.extend([
+                num(sp.speed_m_s),
+                num(ph.sigma_deg),
+                num(u.damping(root)),
+                num(u.frequency(root.frequency_hz)),
+                root.converged.into(),
+            ]);
             rows.push(row);
         }
     }
     Table { columns, rows }
 }
-
 
 /// The suffix of a frequency column in these units (`mode3_1T_hz`, `mode3_1T_rad_s`).
 fn frequency_suffix(u: Units) -> &'static str {
@@ -105,7 +119,11 @@ fn frequency_suffix(u: Units) -> &'static str {
 pub fn fiber_sweep_table(s: &crate::studies::FiberSweep, fiber_deg: f64, u: Units) -> Table {
     let mut columns = vec!["fiber_deg".to_string()];
     columns.extend(s.labels_near(fiber_deg).iter().enumerate().map(|(i, l)| format!("mode{}_{l}_{}", i + 1, frequency_suffix(u))));
-    let rows = s.points.iter().map(|p| std::iter::once(num(p.fiber_deg)).chain(p.frequencies_hz.iter().map(|&f| num(u.frequency(f)))).collect()).collect();
+    let rows = s
+        .points
+        .iter()
+        .map(|p| std::iter::once(num(p.fiber_deg)).chain(p.frequencies_hz.iter().map(|&f| num(u.frequency(f)))).collect())
+        .collect();
     Table { columns, rows }
 }
 
@@ -114,7 +132,16 @@ pub fn fiber_sweep_table(s: &crate::studies::FiberSweep, fiber_deg: f64, u: Unit
 pub fn campbell_table(c: &crate::studies::Campbell, rpm: f64, u: Units) -> Table {
     let mut columns = vec![u.rotor_column().to_string()];
     columns.extend(c.labels_near(rpm).iter().enumerate().map(|(i, l)| format!("mode{}_{l}_{}", i + 1, frequency_suffix(u))));
-    let rows = c.rpm.iter().enumerate().map(|(j, &r)| std::iter::once(num(u.rotor(r))).chain(c.frequencies_hz.iter().map(|f| num(f.get(j).map_or(f64::NAN, |&v| u.frequency(v))))).collect()).collect();
+    let rows = c
+        .rpm
+        .iter()
+        .enumerate()
+        .map(|(j, &r)| {
+            std::iter::once(num(u.rotor(r)))
+                .chain(c.frequencies_hz.iter().map(|f| num(f.get(j).map_or(f64::NAN, |&v| u.frequency(v)))))
+                .collect()
+        })
+        .collect();
     Table { columns, rows }
 }
 

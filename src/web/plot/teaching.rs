@@ -11,7 +11,13 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 /// The curves of C′(k): Re (solid) and Im (dashed) per Mach, the highlighted one in colour and
 /// bold, the others grey (all in colour when none is highlighted); returns the Re curves' ends.
-fn lift_curves<DB, X, Y>(chart: &mut ChartContext<'_, DB, Cartesian2d<X, Y>>, d: &LiftDeficiency, highlight_mach: f64, (k0, k1): (f64, f64), s: f64) -> R<Vec<End>>
+fn lift_curves<DB, X, Y>(
+    chart: &mut ChartContext<'_, DB, Cartesian2d<X, Y>>,
+    d: &LiftDeficiency,
+    highlight_mach: f64,
+    (k0, k1): (f64, f64),
+    s: f64,
+) -> R<Vec<End>>
 where
     DB: DrawingBackend,
     X: Ranged<ValueType = f64>,
@@ -48,7 +54,8 @@ pub fn lift_deficiency<DB: DrawingBackend>(sheet: &Sheet<DB>, d: &LiftDeficiency
     let (y0, y1) = (lo - 0.05 * span, hi + 0.08 * span);
     let fy = |v: &f64| format!("{v:.1}");
     let title = "Lift deficiency C′(k) of the isolated airfoil";
-    let mut frame = Frame { x_labels: 10, y_labels: 8, hover: false, ..Frame::compact(title, "Reduced frequency k = ωb/V [–]", "C′(k) [–]") };
+    let mut frame =
+        Frame { x_labels: 10, y_labels: 8, hover: false, ..Frame::compact(title, "Reduced frequency k = ωb/V [–]", "C′(k) [–]") };
     frame.margins[3] = 56.0;
     frame.y_area = 52.0;
     let mut placed = Labels::new(sheet);
@@ -80,7 +87,8 @@ pub fn lift_deficiency<DB: DrawingBackend>(sheet: &Sheet<DB>, d: &LiftDeficiency
 /// "m_delta"); acoustic resonances as red dashed lines.
 pub fn section_vs_phase<DB: DrawingBackend>(sheet: &Sheet<DB>, d: &SectionVsPhase, parts: &str) -> R<()> {
     let s = sheet.s;
-    let named: [(&str, &str, &Vec<[f64; 2]>); 4] = [("l_h", "L_h", &d.l_h), ("l_delta", "L_δ", &d.l_delta), ("m_h", "M_h", &d.m_h), ("m_delta", "M_δ", &d.m_delta)];
+    let named: [(&str, &str, &Vec<[f64; 2]>); 4] =
+        [("l_h", "L_h", &d.l_h), ("l_delta", "L_δ", &d.l_delta), ("m_h", "M_h", &d.m_h), ("m_delta", "M_δ", &d.m_delta)];
     // (label, values, dashed)
     let mut curves: Vec<(String, Vec<f64>, bool)> = Vec::new();
     if parts == "abs" {
@@ -115,7 +123,8 @@ pub fn section_vs_phase<DB: DrawingBackend>(sheet: &Sheet<DB>, d: &SectionVsPhas
     sheet.note(&title);
     let keys: Vec<f64> = (0..=8).map(|j| -180.0 + 45.0 * j as f64).collect();
     let y_desc = if parts == "abs" { "|coefficient| [–]" } else { "coefficient [–]" };
-    let mut frame = Frame { title_size: 14.0, x_labels: 0, y_labels: 8, x_mesh: false, ..Frame::compact(&title, "Interblade phase σ [deg]", y_desc) };
+    let mut frame =
+        Frame { title_size: 14.0, x_labels: 0, y_labels: 8, x_mesh: false, ..Frame::compact(&title, "Interblade phase σ [deg]", y_desc) };
     frame.margins[3] = 56.0;
     let mut chart = frame.build(sheet, &sheet.root, -180.0..180.0, y0..y1, &|v| format!("{v:.0}"), &|v| format!("{v:.dy$}"))?;
     let mut placed = Labels::new(sheet);

@@ -27,25 +27,56 @@ fn solution() -> FlutterSolution {
                 .map(|i| {
                     let mach = 0.5 + 0.1 * i as f64;
                     let second = if n == 1 { -2.0 + 2.0 * i as f64 } else { -3.0 };
-                    SpeedRoots { speed_m_s: 340.0 * mach, mach, rpm: 6000.0 + 500.0 * i as f64, atmosphere: Default::default(), roots: vec![root(1, -5.0, 80.0), root(2, second, 200.0 - 10.0 * i as f64)] }
+                    SpeedRoots {
+                        speed_m_s: 340.0 * mach,
+                        mach,
+                        rpm: 6000.0 + 500.0 * i as f64,
+                        atmosphere: Default::default(),
+                        roots: vec![root(1, -5.0, 80.0), root(2, second, 200.0 - 10.0 * i as f64)],
+                    }
                 })
                 .collect();
-            let onset = (n == 1).then_some(Onset { speed_m_s: 204.0, mach: 0.6, rpm: 6500.0, frequency_rad_s: 1200.0, frequency_hz: 190.0, mode: 2, sigma_deg: 90.0, at_range_start: false });
+            let onset = (n == 1).then_some(Onset {
+                speed_m_s: 204.0,
+                mach: 0.6,
+                rpm: 6500.0,
+                frequency_rad_s: 1200.0,
+                frequency_hz: 190.0,
+                mode: 2,
+                sigma_deg: 90.0,
+                at_range_start: false,
+            });
             PhaseSolution { sigma_deg: sigma, nodal_diameter: n, speeds, onset }
         })
         .collect();
     let validity = Validity { max_effective_mach: 0.8, max_tip_deflection_ratio: 0.01, max_steady_twist_deg: 1.0, warnings: Vec::new() };
-    let mut sol = FlutterSolution::assemble(30.0, vec!["1F".into(), "1T".into()], phases, Vec::new(), Vec::new(), validity, Default::default());
+    let mut sol =
+        FlutterSolution::assemble(30.0, vec!["1F".into(), "1T".into()], phases, Vec::new(), Vec::new(), validity, Default::default());
     sol.onset = sol.phases[1].onset;
     sol
 }
 
 #[test]
 fn the_flutter_figure_draws_into_svg_with_its_title_and_axis_titles() {
-    let figure = Figure::FlutterVsSpeed { solution: solution().into(), choice: None, x: XAxis::Mach, speed_index: 1, quantity: Quantity::Damping, units: Units::default() };
+    let figure = Figure::FlutterVsSpeed {
+        solution: solution().into(),
+        choice: None,
+        x: XAxis::Mach,
+        speed_index: 1,
+        quantity: Quantity::Damping,
+        units: Units::default(),
+    };
     let svg = figure.svg(640, 360, 1.0).unwrap();
     assert!(svg.starts_with("<svg"), "{}", &svg[..80.min(svg.len())]);
-    for text in ["Damping at least stable σ, Λ_F = 30°", "Flight Mach number M [–]", "Damping Re p [1/s]", "Re p &gt; 0: unstable", "flutter M 0.600", "1F", "1T"] {
+    for text in [
+        "Damping at least stable σ, Λ_F = 30°",
+        "Flight Mach number M [–]",
+        "Damping Re p [1/s]",
+        "Re p &gt; 0: unstable",
+        "flutter M 0.600",
+        "1F",
+        "1T",
+    ] {
         assert!(svg.contains(text), "no “{text}” in the SVG");
     }
 }
@@ -58,16 +89,30 @@ fn the_curves_are_named_at_the_top_of_the_line_wherever_the_operating_point_is()
     sol.labels_at = vec![vec!["1F".into(), "1T".into()], vec!["1F".into(), "1T".into()], vec!["2F".into(), "1T".into()]];
     let svgs: Vec<String> = [0, 1, 2]
         .iter()
-        .map(|&speed_index| Figure::FlutterVsSpeed { solution: sol.clone().into(), choice: None, x: XAxis::Mach, speed_index, quantity: Quantity::Frequency, units: Units::default() }.svg(640, 360, 1.0).unwrap())
+        .map(|&speed_index| {
+            Figure::FlutterVsSpeed {
+                solution: sol.clone().into(),
+                choice: None,
+                x: XAxis::Mach,
+                speed_index,
+                quantity: Quantity::Frequency,
+                units: Units::default(),
+            }
+            .svg(640, 360, 1.0)
+            .unwrap()
+        })
         .collect();
     let names = |svg: &str| ["1F", "2F", "1T"].map(|n| svg.contains(&format!(">\n{n}\n</text>")));
     for svg in &svgs {
         assert_eq!(names(svg), [false, true, true], "the curves are not named as at the top");
     }
-    let all = Figure::DampingAllPhases { solution: sol.clone().into(), mode: 0, x: XAxis::Mach, speed_index: 0, units: Units::default() }.svg(640, 360, 1.0).unwrap();
+    let all = Figure::DampingAllPhases { solution: sol.clone().into(), mode: 0, x: XAxis::Mach, speed_index: 0, units: Units::default() }
+        .svg(640, 360, 1.0)
+        .unwrap();
     assert!(all.contains("Mode 1 (2F) at every σ"), "the all-σ title is not named as at the top");
     // The σ plot at the first point names its curves as the other flutter figures do.
-    let phase = Figure::DampingVsPhase { solution: sol.into(), speed_index: 0, choice: None, units: Units::default() }.svg(640, 360, 1.0).unwrap();
+    let phase =
+        Figure::DampingVsPhase { solution: sol.into(), speed_index: 0, choice: None, units: Units::default() }.svg(640, 360, 1.0).unwrap();
     assert_eq!(names(&phase), [false, true, true], "the σ plot names its curves otherwise");
 }
 
@@ -77,10 +122,21 @@ fn a_solution_without_a_fibre_sweep_does_not_name_one() {
     let mut sol = solution();
     sol.no_fiber = true;
     for quantity in [Quantity::Frequency, Quantity::Damping] {
-        let svg = Figure::FlutterVsSpeed { solution: sol.clone().into(), choice: None, x: XAxis::Mach, speed_index: 1, quantity, units: Units::default() }.svg(640, 360, 1.0).unwrap();
+        let svg = Figure::FlutterVsSpeed {
+            solution: sol.clone().into(),
+            choice: None,
+            x: XAxis::Mach,
+            speed_index: 1,
+            quantity,
+            units: Units::default(),
+        }
+        .svg(640, 360, 1.0)
+        .unwrap();
         assert!(svg.contains("at least stable σ") && !svg.contains("Λ_F"), "a fibre sweep named");
     }
-    let svg = Figure::DampingAllPhases { solution: sol.into(), mode: 0, x: XAxis::Mach, speed_index: 0, units: Units::default() }.svg(640, 360, 1.0).unwrap();
+    let svg = Figure::DampingAllPhases { solution: sol.into(), mode: 0, x: XAxis::Mach, speed_index: 0, units: Units::default() }
+        .svg(640, 360, 1.0)
+        .unwrap();
     assert!(svg.contains("Mode 1 (1F) at every σ") && !svg.contains("Λ_F"));
 }
 
@@ -93,7 +149,8 @@ fn a_band_between_two_grid_points_is_drawn_through_its_edges() {
     use super::roots::{band_edges, mode_curve};
     use crate::flutter::solution::{Band, BandEdge};
     let mut sol = solution();
-    let edge = |mach: f64| BandEdge { mach, speed_m_s: 340.0 * mach, rpm: 6000.0 + 5000.0 * (mach - 0.5), frequency_hz: 80.0, at_line_end: false };
+    let edge =
+        |mach: f64| BandEdge { mach, speed_m_s: 340.0 * mach, rpm: 6000.0 + 5000.0 * (mach - 0.5), frequency_hz: 80.0, at_line_end: false };
     sol.bands.push(Band { mode: 1, label: "1F".into(), sigma_deg: 180.0, from: edge(0.52), to: edge(0.55) });
     let u = Units::default();
     let edges = band_edges(&sol, Some(2), 0, XAxis::Mach, Quantity::Damping, u);
@@ -110,7 +167,9 @@ fn a_band_between_two_grid_points_is_drawn_through_its_edges() {
 
 #[test]
 fn the_phase_figure_and_a_message_draw_into_svg() {
-    let svg = Figure::DampingVsPhase { solution: solution().into(), speed_index: 2, choice: None, units: Units::default() }.svg(390, 300, 2.0).unwrap();
+    let svg = Figure::DampingVsPhase { solution: solution().into(), speed_index: 2, choice: None, units: Units::default() }
+        .svg(390, 300, 2.0)
+        .unwrap();
     assert!(svg.contains("Damping vs σ at M 0.700"), "no title");
     assert!(svg.contains("least stable σ = 90.0°"), "no marked phase");
     let svg = Figure::Message { title: "Nothing here".into(), text: "A plot that does not apply.".into() }.svg(300, 200, 1.0).unwrap();
@@ -150,14 +209,24 @@ fn a_note_goes_to_the_first_free_place_and_end_labels_stay_apart_below_the_butto
 fn the_all_phase_figure_marks_the_mode_s_own_onset() {
     use crate::flutter::{Band, BandEdge};
     let mut sol = solution();
-    let edge = |mach: f64, at_line_end: bool| BandEdge { mach, speed_m_s: 340.0 * mach, rpm: 6000.0 + 5000.0 * (mach - 0.5), frequency_hz: 80.0, at_line_end };
+    let edge = |mach: f64, at_line_end: bool| BandEdge {
+        mach,
+        speed_m_s: 340.0 * mach,
+        rpm: 6000.0 + 5000.0 * (mach - 0.5),
+        frequency_hz: 80.0,
+        at_line_end,
+    };
     sol.bands = vec![
         Band { mode: 2, label: "1T".into(), sigma_deg: 90.0, from: edge(0.6, false), to: edge(0.7, true) },
         Band { mode: 1, label: "1F".into(), sigma_deg: 180.0, from: edge(0.65, false), to: edge(0.7, true) },
         Band { mode: 1, label: "1F".into(), sigma_deg: 270.0, from: edge(0.68, false), to: edge(0.7, true) },
     ];
     let sol = std::rc::Rc::new(sol);
-    let svg = |mode| Figure::DampingAllPhases { solution: sol.clone(), mode, x: XAxis::Mach, speed_index: 1, units: Units::default() }.svg(640, 360, 1.0).unwrap();
+    let svg = |mode| {
+        Figure::DampingAllPhases { solution: sol.clone(), mode, x: XAxis::Mach, speed_index: 1, units: Units::default() }
+            .svg(640, 360, 1.0)
+            .unwrap()
+    };
     let first = svg(0);
     assert!(first.contains("onset σ 180°, M 0.650"), "mode 1's own onset is not marked");
     assert!(svg(1).contains("onset σ 90°, M 0.600"));
@@ -180,8 +249,19 @@ fn a_tick_that_rounds_to_zero_has_no_sign() {
 fn the_structural_tables_follow_the_units() {
     use super::tables::{campbell_table, fiber_sweep_table};
     use crate::studies::{Campbell, FiberPoint, FiberSweep};
-    let sweep = FiberSweep { rpm: 6000.0, labels: vec!["1F".into()], points: vec![FiberPoint { fiber_deg: 0.0, frequencies_hz: vec![50.0] }], labels_at: Vec::new() };
-    let campbell = Campbell { fiber_deg: 0.0, labels: vec!["1F".into()], rpm: vec![0.0, 6000.0], frequencies_hz: vec![vec![40.0, 50.0]], labels_at: Vec::new() };
+    let sweep = FiberSweep {
+        rpm: 6000.0,
+        labels: vec!["1F".into()],
+        points: vec![FiberPoint { fiber_deg: 0.0, frequencies_hz: vec![50.0] }],
+        labels_at: Vec::new(),
+    };
+    let campbell = Campbell {
+        fiber_deg: 0.0,
+        labels: vec!["1F".into()],
+        rpm: vec![0.0, 6000.0],
+        frequencies_hz: vec![vec![40.0, 50.0]],
+        labels_at: Vec::new(),
+    };
     let hz = Units::default();
     let rad = Units { rotor_rad_s: true, frequency_rad_s: true, ..Units::default() };
     let t = fiber_sweep_table(&sweep, 0.0, hz);

@@ -153,7 +153,9 @@ impl Units {
         };
         let (damping_axis, damping_symbol, damping_caption, damping_unstable) = match self.damping {
             Damping::ReP => ("Damping Re p [1/s]", "Re p [1/s]", "Damping Re p [1/s] (Re p > 0: unstable)", "Re p > 0: unstable"),
-            Damping::Ratio => ("Damping ratio ζ = −Re p/|p| [–]", "ζ", "Damping ratio ζ = −Re p/|p| [–] (ζ < 0: unstable)", "ζ < 0: unstable"),
+            Damping::Ratio => {
+                ("Damping ratio ζ = −Re p/|p| [–]", "ζ", "Damping ratio ζ = −Re p/|p| [–] (ζ < 0: unstable)", "ζ < 0: unstable")
+            }
             Damping::G => (
                 "Damping g = 2 Re p/|p| [–]",
                 "g",
