@@ -47,6 +47,13 @@ pub struct AnalysisSettings {
     pub structural_damping: f64,
     /// What the aerodynamic pitch δ of a strip is.
     pub aero_pitch: PitchModel,
+    /// The damping ratio of the margin level (MIL-A-8870C: g = 0.03, ζ = 0.015): a band that this
+    /// much structural damping removes is marginal, and the onset at this damping is reported.
+    pub margin_damping: f64,
+    /// Prandtl's tip-loss factor F on the unsteady loads (docs/method/strip-theory.md).
+    pub tip_loss: bool,
+    /// Collocation points N of Smith's theory (docs/method/cascade-theory.md §4).
+    pub collocation_points: usize,
 }
 
 /// The operating line swept by the flutter analysis.

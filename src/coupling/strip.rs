@@ -35,7 +35,7 @@ pub struct AeroSettings {
 
 impl Default for AeroSettings {
     fn default() -> Self {
-        AeroSettings { isolated: false, tip_loss: true, incompressible: false, points: 8 }
+        AeroSettings { isolated: false, tip_loss: true, incompressible: false, points: crate::aero::cascade::COLLOCATION_POINTS }
     }
 }
 

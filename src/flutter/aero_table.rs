@@ -407,14 +407,16 @@ pub fn interblade_phases(blades: usize) -> Vec<f64> {
     (0..blades.max(1)).map(|n| 2.0 * std::f64::consts::PI * n as f64 / blades.max(1) as f64).collect()
 }
 
-/// Aerodynamic model of the problem: a propeller line uses the cascade (or isolated) theory with
-/// tip loss; a wing uses the isolated incompressible airfoil without tip loss.
+/// Aerodynamic model of the problem: a propeller line uses the cascade theory with the case's
+/// tip-loss choice and collocation count (`analysis.tip_loss`, `analysis.collocation_points`); a
+/// wing uses the isolated incompressible airfoil without tip loss.
 pub fn default_settings(problem: &Problem) -> AeroSettings {
+    let points = problem.settings.collocation_points;
     match problem.line {
-        OperatingLine::Propeller { .. } => AeroSettings::default(),
-        OperatingLine::Wing { .. } => {
-            AeroSettings { isolated: true, tip_loss: false, incompressible: true, points: crate::aero::cascade::COLLOCATION_POINTS }
+        OperatingLine::Propeller { .. } => {
+            AeroSettings { isolated: false, tip_loss: problem.settings.tip_loss, incompressible: false, points }
         }
+        OperatingLine::Wing { .. } => AeroSettings { isolated: true, tip_loss: false, incompressible: true, points },
     }
 }
 
@@ -430,6 +432,7 @@ pub struct AeroKey {
     elements: usize,
     line: OperatingLine,
     air: AirModel,
+    settings: AeroSettings,
 }
 
 /// The [`AeroKey`] of `problem`.
@@ -441,6 +444,7 @@ pub fn aero_key(problem: &Problem) -> AeroKey {
         elements: problem.elements,
         line: problem.line,
         air: problem.air,
+        settings: default_settings(problem),
     }
 }
 

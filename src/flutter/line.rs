@@ -7,7 +7,7 @@ use super::modal::ModalLine;
 use super::onset::{LineSample, PhaseLine, RecordedAero};
 use super::parallel::parallel_map;
 use super::pk::{self, pk_root_seeded, PkSettings};
-use super::solution::{self, phase_onset, Band, FlutterSolution, PhaseSolution, Root, SolveStats, SpeedRoots};
+use super::solution::{self, phase_onset, Band, Completeness, FlutterSolution, NonUnique, PhaseSolution, Root, SolveStats, SpeedRoots};
 use crate::error::{Error, Result};
 use crate::problem::Problem;
 use crate::structure::tracking::labels_nearest;
@@ -41,11 +41,23 @@ pub fn solution_of(problem: &Problem, line: &ModalLine, db: &AeroDatabase, fiber
     let mut bands = Vec::new();
     let mut warnings = Vec::new();
     let mut probes = 0;
+    let mut completeness = Completeness::default();
+    let mut least: Option<solution::LeastDamping> = None;
     for out in outputs {
+        if let Some((damping_ratio, mach, mode)) = out.least_damping {
+            if least.as_ref().is_none_or(|l| damping_ratio < l.damping_ratio) {
+                least = Some(solution::LeastDamping { damping_ratio, mach, mode, sigma_deg: out.phase.sigma_deg });
+            }
+        }
         phases.push(out.phase);
         bands.extend(out.bands);
         warnings.extend(out.warnings);
         probes += out.probes;
+        completeness.join(out.completeness);
+    }
+    let margin_shift = problem.settings.margin_damping - problem.settings.structural_damping;
+    for b in &mut bands {
+        b.marginal = b.least_damping_ratio + margin_shift > 0.0;
     }
     let (panels, leaves) = db.evaluated();
     let mut sol = FlutterSolution::assemble(
@@ -56,9 +68,11 @@ pub fn solution_of(problem: &Problem, line: &ModalLine, db: &AeroDatabase, fiber
         warnings,
         solution::validity(&line.points, db),
         SolveStats { probes, panels, leaves },
+        completeness,
     );
     sol.model = solution::ModelChoices::of(problem);
     sol.no_fiber = !problem.fiber_applies();
+    sol.least_damping = least;
     // A line cut at its last subsonic point says so first among the range warnings.
     if let Some(cut) = problem.line_cut() {
         sol.validity.warnings.insert(0, cut);
@@ -79,6 +93,10 @@ pub struct PhaseGrid {
     bands: Vec<Band>,
     probes: usize,
     modes_located: usize,
+    /// What the searches of the modes located so far could not determine.
+    completeness: Completeness,
+    /// The least damping ratio over every sample of the searches so far: (ζ, flight Mach, mode).
+    least_damping: Option<(f64, f64, usize)>,
 }
 
 /// The p-k solution of one phase with its bands.
@@ -88,14 +106,25 @@ pub struct PhaseOutput {
     bands: Vec<Band>,
     warnings: Vec<String>,
     probes: usize,
+    completeness: Completeness,
+    least_damping: Option<(f64, f64, usize)>,
 }
 
 /// The grid roots `grids` as a solution whose crossings and bands are not located yet
 /// (`onset_pending`; no onset, no bands): the curves a front end can draw while
 /// [`phase_bands`] runs.
 pub fn grid_solution(problem: &Problem, line: &ModalLine, db: &AeroDatabase, fiber_deg: f64, grids: &[PhaseGrid]) -> FlutterSolution {
-    let outputs =
-        grids.iter().map(|g| PhaseOutput { phase: g.phase.clone(), bands: Vec::new(), warnings: g.warnings.clone(), probes: 0 }).collect();
+    let outputs = grids
+        .iter()
+        .map(|g| PhaseOutput {
+            phase: g.phase.clone(),
+            bands: Vec::new(),
+            warnings: g.warnings.clone(),
+            probes: 0,
+            completeness: g.completeness.clone(),
+            least_damping: None,
+        })
+        .collect();
     let mut sol = solution_of(problem, line, db, fiber_deg, outputs);
     sol.onset_pending = true;
     sol
@@ -168,6 +197,7 @@ pub fn phase_grid(line: &ModalLine, db: &AeroDatabase, si: usize, evaluation: Ae
                 point: pa.point,
                 p: root.p,
                 vector: root.vector.clone(),
+                structural_omega: mp.omega[r],
                 slope: root.slope,
                 strips: strips.clone(),
                 rows: mp.rows.clone(),
@@ -191,8 +221,21 @@ pub fn phase_grid(line: &ModalLine, db: &AeroDatabase, si: usize, evaluation: Ae
             roots,
         });
     }
-    let phase = PhaseSolution { sigma_deg, nodal_diameter: si % blades.max(1), speeds, onset: None };
-    Ok(PhaseGrid { phase, sigma_index: si, samples: grid, warnings, bands: Vec::new(), probes: 0, modes_located: 0 })
+    let roots = speeds.iter().map(|s| s.roots.len()).sum();
+    let unconverged_roots = speeds.iter().flat_map(|s| &s.roots).filter(|r| !r.converged).count();
+    let phase = PhaseSolution { sigma_deg, nodal_diameter: si % blades.max(1), speeds, onset: None, incomplete: false };
+    let completeness = Completeness { roots, unconverged_roots, ..Default::default() };
+    Ok(PhaseGrid {
+        phase,
+        sigma_index: si,
+        samples: grid,
+        warnings,
+        bands: Vec::new(),
+        probes: 0,
+        modes_located: 0,
+        completeness,
+        least_damping: None,
+    })
 }
 
 /// The crossings and unstable bands of every mode of one phase's grid roots on the continuous
@@ -211,13 +254,32 @@ pub fn locate_next_mode(problem: &Problem, line: &ModalLine, db: &AeroDatabase, 
     grid.probes += found.probes;
     grid.warnings.extend(found.warnings);
     let sigma_deg = grid.phase.sigma_deg;
-    grid.bands.extend(found.bands.into_iter().map(|(from, to)| Band {
+    grid.bands.extend(found.bands.into_iter().map(|b| Band {
         mode: r + 1,
-        label: name_near(line, r, from.mach, db),
+        label: name_near(line, r, b.from.mach, db),
         sigma_deg,
-        from,
-        to,
+        width_mach: b.to.mach - b.from.mach,
+        from: b.from,
+        to: b.to,
+        peak_growth: b.peak_growth,
+        least_damping_ratio: b.least_damping_ratio,
+        marginal: false,
+        non_unique: b.non_unique,
     }));
+    let c = &mut grid.completeness;
+    c.non_unique.extend(found.non_unique.iter().map(|&mach| NonUnique { mode: r + 1, sigma_deg, mach }));
+    if let Some(why) = found.incomplete {
+        c.incomplete.push(why);
+        grid.phase.incomplete = true;
+    }
+    if let Some(m) = found.first_unknown_mach {
+        c.first_unknown_mach = Some(c.first_unknown_mach.map_or(m, |x: f64| x.min(m)));
+    }
+    if let Some((zeta, mach)) = found.least_damping {
+        if grid.least_damping.is_none_or(|(z, _, _)| zeta < z) {
+            grid.least_damping = Some((zeta, mach, r + 1));
+        }
+    }
     grid.modes_located += 1;
     true
 }
@@ -230,9 +292,9 @@ impl PhaseGrid {
 
     /// The phase's solution with the bands located so far, and its onset.
     pub fn into_output(self) -> PhaseOutput {
-        let PhaseGrid { mut phase, warnings, bands, probes, .. } = self;
+        let PhaseGrid { mut phase, warnings, bands, probes, completeness, least_damping, .. } = self;
         phase.onset = phase_onset(&bands);
-        PhaseOutput { phase, bands, warnings, probes }
+        PhaseOutput { phase, bands, warnings, probes, completeness, least_damping }
     }
 }
 

@@ -49,6 +49,8 @@ pub struct ModalLine {
     /// (`structure::modes`), as the studies name their curves (`studies::FiberSweep::labels_at`).
     pub labels_at: Vec<Vec<String>>,
     pub points: Vec<ModalPoint>,
+    /// The probe points between the grid points solved so far on this line (`onset`).
+    pub probes: super::onset::ProbePoints,
 }
 
 /// The modal line at fibre sweep `fiber_deg` over the operating points of `db`, modes tracked
@@ -90,7 +92,7 @@ pub fn modal_line_from(problem: &Problem, fiber_deg: f64, db: &AeroDatabase, pre
         labels_at.push(order.iter().map(|&j| modes[j].label.clone()).collect());
         points.push(reduce(problem, &model, pa, eq, &sys, &modes, &order)?);
     }
-    Ok(ModalLine { model, labels: tracker.labels, labels_at, points })
+    Ok(ModalLine { model, labels: tracker.labels, labels_at, points, probes: Default::default() })
 }
 
 /// The modal system at an operating point between the grid points: the equilibrium continued
@@ -151,6 +153,20 @@ fn reduce(
 }
 
 impl ModalLine {
+    /// The same line with every mode's structural damping ratio `to` instead of `from` (the
+    /// 2ζω_r of Eq. (24)'s modal damping): what [`modal_line`] gives at that damping, without the
+    /// structure solved again. Its probe points are its own.
+    pub fn with_structural_damping(&self, from: f64, to: f64) -> ModalLine {
+        let mut line = self.clone();
+        line.probes = Default::default();
+        for p in &mut line.points {
+            for (r, w) in p.omega.iter().enumerate() {
+                p.damping[(r, r)] += 2.0 * (to - from) * w;
+            }
+        }
+        line
+    }
+
     /// The steady states of the line (the warm start of the next fibre angle's line).
     pub fn equilibria(&self) -> Vec<Equilibrium> {
         self.points.iter().map(|p| p.equilibrium.clone()).collect()

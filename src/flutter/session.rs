@@ -4,9 +4,17 @@ use super::aero_table::{self, aero_database, default_settings, interblade_phases
 use super::line::{grid_solution, locate_next_mode, phase_grid, pk_line_with, solution_of, PhaseGrid, PhaseOutput};
 use super::modal::{self, ModalLine};
 use super::operating::OperatingPoint;
-use super::solution::{FlutterSolution, TailoringRow};
+use super::solution::{FlutterSolution, Margins, RequiredDamping, TailoringRow, Verdict};
+
 use crate::error::{Error, Result};
 use crate::problem::Problem;
+
+/// The required damping is verified at its estimate raised by this fraction and [`REQUIRED_DAMPING_FLOOR`]
+/// (the estimate is a first-order V-g reading; the verification needs the line just free of flutter).
+const REQUIRED_DAMPING_ALLOWANCE: f64 = 0.05;
+const REQUIRED_DAMPING_FLOOR: f64 = 1e-4;
+/// Verification solves at most.
+const REQUIRED_DAMPING_SOLVES: usize = 4;
 
 /// A flutter problem set up once: the fibre-independent aerodynamics (strips and the
 /// coefficient panels, solved as they are wanted) are kept; `solve(fiber_deg)` redoes the
@@ -96,6 +104,62 @@ impl FlutterSession {
         }
         let line = self.modal_line_at(fiber_deg)?;
         pk_line_with(&self.problem, &line, &self.db, phases, fiber_deg, evaluation)
+    }
+
+    /// As [`FlutterSession::solve`], with the solution's margins ([`Margins`]): the onset with the
+    /// structural damping at the margin level, the speed margins, and the structural damping the
+    /// line needs, each from a solve on the same structure with the damping changed.
+    pub fn solve_with_margins(&self, fiber_deg: f64, evaluation: AeroEvaluation) -> Result<FlutterSolution> {
+        let mut sol = self.solve_with(fiber_deg, evaluation)?;
+        sol.margins = Some(self.margins(fiber_deg, &sol, evaluation)?);
+        Ok(sol)
+    }
+
+    /// The margins of `sol`, the solution at `fiber_deg` with the case's damping (docs/method/flutter.md §4).
+    pub fn margins(&self, fiber_deg: f64, sol: &FlutterSolution, evaluation: AeroEvaluation) -> Result<Margins> {
+        let line = self.modal_line_at(fiber_deg)?;
+        let own = self.problem.settings.structural_damping;
+        let margin = self.problem.settings.margin_damping;
+        let all: Vec<usize> = (0..self.db.sigmas.len()).collect();
+        let solve_at = |zeta: f64| -> Result<FlutterSolution> {
+            let mut problem = self.problem.clone();
+            problem.settings.structural_damping = zeta;
+            let shifted = line.with_structural_damping(own, zeta);
+            pk_line_with(&problem, &shifted, &self.db, &all, fiber_deg, evaluation)
+        };
+        let at_margin = if margin == own { sol.clone() } else { solve_at(margin)? };
+        let top_speed_m_s = self.db.points.last().map_or(0.0, |p| p.point.speed_m_s);
+        let speed_margin = |s: &FlutterSolution| s.onset.map(|o| o.speed_m_s / top_speed_m_s - 1.0);
+        // The V-g reading: the damping that lifts the least damping ratio to zero, then verified.
+        let estimate = sol.least_damping.map_or(0.0, |l| (own - l.damping_ratio).max(0.0));
+        let mut required = RequiredDamping { estimate, damping_ratio: None, g: None, solves: 0 };
+        let mut zeta = estimate * (1.0 + REQUIRED_DAMPING_ALLOWANCE) + REQUIRED_DAMPING_FLOOR;
+        for _ in 0..REQUIRED_DAMPING_SOLVES {
+            let check = if zeta == margin { at_margin.clone() } else { solve_at(zeta)? };
+            required.solves += 1;
+            match check.verdict {
+                Verdict::NoFlutter => {
+                    required.damping_ratio = Some(zeta);
+                    required.g = Some(2.0 * zeta);
+                    break;
+                }
+                Verdict::Flutter | Verdict::FlutterPossiblyEarlier => {
+                    let short = check.least_damping.map_or(0.0, |l| -l.damping_ratio).max(0.0);
+                    zeta += short * (1.0 + REQUIRED_DAMPING_ALLOWANCE) + REQUIRED_DAMPING_FLOOR;
+                }
+                Verdict::Incomplete | Verdict::Pending => break,
+            }
+        }
+        Ok(Margins {
+            damping_ratio: margin,
+            g: 2.0 * margin,
+            verdict: at_margin.verdict,
+            onset: at_margin.onset,
+            top_speed_m_s,
+            speed_margin: speed_margin(sol),
+            speed_margin_at_margin_damping: speed_margin(&at_margin),
+            required_damping: required,
+        })
     }
 
     /// A solve of `fiber_deg` in stages ([`StagedSolve`]), its structure built now.

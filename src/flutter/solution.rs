@@ -73,6 +73,65 @@ pub struct Band {
     pub sigma_deg: f64,
     pub from: BandEdge,
     pub to: BandEdge,
+    /// Largest growth rate Re p [1/s] over the band's samples (grid roots and probes).
+    #[serde(default)]
+    pub peak_growth: f64,
+    /// Least damping ratio ζ = −Re p/|p| over those samples (negative in a band); g = 2ζ in the
+    /// V-g convention.
+    #[serde(default)]
+    pub least_damping_ratio: f64,
+    /// Width of the band in flight Mach.
+    #[serde(default)]
+    pub width_mach: f64,
+    /// Removed by the margin damping: ζ_least + (ζ_margin − ζ_s) > 0, the structural damping
+    /// raised to the margin level shifts the damping ratio by about ζ_margin − ζ_s (docs/method/flutter.md §4).
+    #[serde(default)]
+    pub marginal: bool,
+    /// Several p-k fixed points of the mode coexist in the band or at its edges (next to an
+    /// acoustic cut-on); the band is that of the least stable one.
+    #[serde(default)]
+    pub non_unique: bool,
+}
+
+/// Where several p-k fixed points of one mode coexist at one flight Mach (the least stable decides).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct NonUnique {
+    pub mode: usize,
+    pub sigma_deg: f64,
+    pub mach: f64,
+}
+
+/// What a solution could not determine. A solution is complete when every grid root converged and
+/// every search along the line covered the whole line.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct Completeness {
+    /// Grid roots (all modes and σ) and how many of them did not converge.
+    pub roots: usize,
+    pub unconverged_roots: usize,
+    /// The lowest flight Mach at which the search of some mode and σ found no converged root, if any.
+    pub first_unknown_mach: Option<f64>,
+    /// Searches (mode, σ) that could not cover the whole line, and why.
+    pub incomplete: Vec<String>,
+    /// Where several fixed points coexist.
+    pub non_unique: Vec<NonUnique>,
+}
+
+/// The verdict of a solution, as every front end states it first.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Verdict {
+    /// An onset, and the line below it fully resolved.
+    Flutter,
+    /// An onset, but below it some roots did not converge or a search stopped short: flutter may
+    /// begin earlier.
+    FlutterPossiblyEarlier,
+    /// No flutter up to the line's top, every root converged and the whole line resolved.
+    NoFlutter,
+    /// No onset found, but the solution is incomplete: not a "no flutter".
+    Incomplete,
+    /// Only the grid roots so far: the bands are being located.
+    #[default]
+    Pending,
 }
 
 /// Everything for one interblade phase.
@@ -83,6 +142,9 @@ pub struct PhaseSolution {
     pub nodal_diameter: usize,
     pub speeds: Vec<SpeedRoots>,
     pub onset: Option<Onset>,
+    /// A search of this phase could not cover the whole line (its `None` onset is not a "no flutter").
+    #[serde(default)]
+    pub incomplete: bool,
 }
 
 /// The least stable σ at one speed.
@@ -144,6 +206,65 @@ pub struct FlutterSolution {
     /// and `bands` are empty then, not "no flutter" (`flutter::line::grid_solution`).
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub onset_pending: bool,
+    /// What the solution could not determine.
+    #[serde(default)]
+    pub completeness: Completeness,
+    /// The verdict: flutter, no flutter, or why neither can be said.
+    #[serde(default)]
+    pub verdict: Verdict,
+    /// The least damping ratio over every sample of the searches (grid roots and probes).
+    #[serde(default)]
+    pub least_damping: Option<LeastDamping>,
+    /// The margins against the usual requirements, when solved ([`crate::FlutterSession::solve_with_margins`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub margins: Option<Margins>,
+}
+
+/// A solution's margins against the usual requirements (MIL-A-8870C: structural damping g = 0.03
+/// assumed, a flutter speed 15 % above the limit speed; docs/method/flutter.md §4).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Margins {
+    /// The margin level: damping ratio ζ_m (`analysis.margin_damping`) and g_m = 2ζ_m.
+    pub damping_ratio: f64,
+    pub g: f64,
+    /// The verdict and onset with every mode's structural damping at the margin level (a solve of
+    /// its own, on the same structure).
+    pub verdict: Verdict,
+    pub onset: Option<Onset>,
+    /// The line's top flight speed [m/s], which the speed margins refer to.
+    pub top_speed_m_s: f64,
+    /// (V_f − V_top)/V_top of the onset at the case's damping, and at the margin level (negative:
+    /// flutter inside the operating range; `None`: no onset on the line, the margin is then at
+    /// least 0 and extending `operating.mach_max` tells how much more).
+    pub speed_margin: Option<f64>,
+    pub speed_margin_at_margin_damping: Option<f64>,
+    /// The structural damping that makes the whole line free of flutter.
+    pub required_damping: RequiredDamping,
+}
+
+/// The structural damping ratio every mode needs for the line to be free of flutter (the classical
+/// V-g reading): estimated as ζ_s − ζ_least from the least damping ratio along the line, then
+/// verified by solves at that damping.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RequiredDamping {
+    /// ζ_s − ζ_least, at least 0.
+    pub estimate: f64,
+    /// A damping ratio at which a solve found no flutter on the whole, completely solved line (and
+    /// g = 2ζ); `None` when no verified value was found within the solves spent.
+    pub damping_ratio: Option<f64>,
+    pub g: Option<f64>,
+    /// Solves spent on the verification.
+    pub solves: usize,
+}
+
+/// The least damping ratio found along the line, where and of which root.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct LeastDamping {
+    /// ζ = −Re p/|p|, structural damping included.
+    pub damping_ratio: f64,
+    pub mach: f64,
+    pub mode: usize,
+    pub sigma_deg: f64,
 }
 
 /// The modelling choices a solution was computed with (named in every read-out).
@@ -164,6 +285,7 @@ impl ModelChoices {
 impl FlutterSolution {
     /// The solution from its phases and bands: bands by starting Mach, the least stable σ per
     /// speed, the onset as the first band start.
+    #[allow(clippy::too_many_arguments)]
     pub fn assemble(
         fiber_deg: f64,
         labels: Vec<String>,
@@ -172,6 +294,7 @@ impl FlutterSolution {
         warnings: Vec<String>,
         validity: Validity,
         stats: SolveStats,
+        completeness: Completeness,
     ) -> FlutterSolution {
         bands.sort_by(|a, b| a.from.mach.total_cmp(&b.from.mach).then(a.sigma_deg.total_cmp(&b.sigma_deg)));
         let speeds = phases.first().map_or(0, |p| p.speeds.len());
@@ -196,7 +319,7 @@ impl FlutterSolution {
                 (0..labels.len()).map(|r| phases[0].speeds[i].roots.get(r).map_or_else(|| labels[r].clone(), |x| x.label.clone())).collect()
             })
             .collect();
-        FlutterSolution {
+        let mut sol = FlutterSolution {
             fiber_deg,
             labels,
             labels_at,
@@ -211,6 +334,34 @@ impl FlutterSolution {
             model: ModelChoices::default(),
             no_fiber: false,
             onset_pending: false,
+            completeness,
+            verdict: Verdict::Pending,
+            least_damping: None,
+            margins: None,
+        };
+        sol.verdict = sol.judge();
+        sol
+    }
+
+    /// The verdict of the bands and the completeness ([`Verdict`]).
+    pub fn judge(&self) -> Verdict {
+        if self.onset_pending {
+            return Verdict::Pending;
+        }
+        let c = &self.completeness;
+        let search_short = !c.incomplete.is_empty();
+        match self.onset {
+            Some(o) => {
+                let below = c.first_unknown_mach.is_some_and(|m| m < o.mach);
+                // A search stopped short may have missed an earlier band anywhere on its line.
+                if below || search_short {
+                    Verdict::FlutterPossiblyEarlier
+                } else {
+                    Verdict::Flutter
+                }
+            }
+            None if search_short || c.unconverged_roots > 0 || c.first_unknown_mach.is_some() => Verdict::Incomplete,
+            None => Verdict::NoFlutter,
         }
     }
 
@@ -220,7 +371,9 @@ impl FlutterSolution {
         let first = parts.first()?.clone();
         let (mut phases, mut bands, mut warnings) = (Vec::new(), Vec::new(), Vec::new());
         let mut stats = SolveStats::default();
+        let mut completeness = Completeness::default();
         let onset_pending = parts.iter().any(|p| p.onset_pending);
+        let least = parts.iter().filter_map(|p| p.least_damping).min_by(|a, b| a.damping_ratio.total_cmp(&b.damping_ratio));
         for p in parts {
             phases.extend(p.phases);
             bands.extend(p.bands);
@@ -228,13 +381,32 @@ impl FlutterSolution {
             stats.probes += p.stats.probes;
             stats.panels += p.stats.panels;
             stats.leaves += p.stats.leaves;
+            completeness.join(p.completeness);
         }
         phases.sort_by(|a, b| a.sigma_deg.total_cmp(&b.sigma_deg));
-        let mut sol = FlutterSolution::assemble(first.fiber_deg, first.labels, phases, bands, warnings, first.validity, stats);
+        let mut sol =
+            FlutterSolution::assemble(first.fiber_deg, first.labels, phases, bands, warnings, first.validity, stats, completeness);
         sol.model = first.model;
         sol.no_fiber = first.no_fiber;
         sol.onset_pending = onset_pending;
+        sol.least_damping = least;
+        sol.verdict = sol.judge();
         Some(sol)
+    }
+}
+
+impl Completeness {
+    /// Add the completeness of another set of phases.
+    pub fn join(&mut self, other: Completeness) {
+        self.roots += other.roots;
+        self.unconverged_roots += other.unconverged_roots;
+        self.first_unknown_mach = match (self.first_unknown_mach, other.first_unknown_mach) {
+            (Some(a), Some(b)) => Some(a.min(b)),
+            (a, b) => a.or(b),
+        };
+        self.incomplete.extend(other.incomplete);
+        self.non_unique.extend(other.non_unique);
+        self.non_unique.sort_by(|a, b| a.mach.total_cmp(&b.mach).then(a.sigma_deg.total_cmp(&b.sigma_deg)).then(a.mode.cmp(&b.mode)));
     }
 }
 

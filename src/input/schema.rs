@@ -191,6 +191,17 @@ pub struct Analysis {
     /// (`section_rotation`, the default) or the elastic twist alone (`elastic_twist`).
     #[serde(default)]
     pub aero_pitch: PitchModel,
+    /// Damping ratio of the margin level (default 0.015, g = 0.03: MIL-A-8870C): a band that
+    /// structural damping at this level removes is reported as marginal, and the onset at this
+    /// damping is reported beside the case's own.
+    #[serde(default = "default_margin_damping")]
+    pub margin_damping: f64,
+    /// Prandtl's tip-loss factor F on the unsteady aerodynamic loads (default true).
+    #[serde(default = "yes")]
+    pub tip_loss: bool,
+    /// Collocation points N of Smith's cascade theory (default 8; 4 … 24).
+    #[serde(default = "default_collocation_points")]
+    pub collocation_points: usize,
 }
 
 impl Default for Analysis {
@@ -201,8 +212,18 @@ impl Default for Analysis {
             coriolis: true,
             structural_damping: 0.0,
             aero_pitch: PitchModel::default(),
+            margin_damping: default_margin_damping(),
+            tip_loss: true,
+            collocation_points: default_collocation_points(),
         }
     }
+}
+
+fn default_margin_damping() -> f64 {
+    0.015
+}
+fn default_collocation_points() -> usize {
+    crate::aero::cascade::COLLOCATION_POINTS
 }
 
 fn one() -> usize {

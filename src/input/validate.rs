@@ -112,6 +112,13 @@ impl Case {
         if !(0.0..1.0).contains(&a.structural_damping) {
             return Err(Error::input("analysis.structural_damping", "must lie in [0, 1)"));
         }
+        require_finite("analysis.margin_damping", a.margin_damping)?;
+        if !(0.0..0.5).contains(&a.margin_damping) {
+            return Err(Error::input("analysis.margin_damping", format!("must lie in [0, 0.5), got {}", a.margin_damping)));
+        }
+        if !(4..=24).contains(&a.collocation_points) {
+            return Err(Error::input("analysis.collocation_points", format!("must lie in 4 … 24, got {}", a.collocation_points)));
+        }
         Ok(())
     }
 

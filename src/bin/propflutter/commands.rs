@@ -167,14 +167,14 @@ pub fn run(args: &[String]) -> Result<String, Error> {
         }
         "flutter" => {
             o.check_known(&["fiber-deg", "sigma-deg"])?;
-            let problem = o.problem()?;
+            let mut problem = o.problem()?;
+            if o.flag("--no-tip-loss") {
+                problem.settings.tip_loss = false;
+            }
             let fiber = o.number("fiber-deg")?.unwrap_or(problem.construction.fiber_deg);
             let mut settings = propflutter::default_settings(&problem);
             if o.flag("--isolated") {
                 settings.isolated = true;
-            }
-            if o.flag("--no-tip-loss") {
-                settings.tip_loss = false;
             }
             let sigma = o.number("sigma-deg")?;
             if sigma.is_some() && o.flag("--all-phases") {
@@ -189,7 +189,8 @@ pub fn run(args: &[String]) -> Result<String, Error> {
                 None => propflutter::interblade_phases(problem.blades),
             };
             let session = propflutter::FlutterSession::with_phases(&problem, settings, &sigmas)?;
-            let sol = if o.flag("--exact-aero") { session.solve_exact(fiber)? } else { session.solve(fiber)? };
+            let evaluation = if o.flag("--exact-aero") { propflutter::AeroEvaluation::Exact } else { propflutter::AeroEvaluation::Cached };
+            let sol = if o.flag("--no-margins") { session.solve_with(fiber, evaluation)? } else { session.solve_with_margins(fiber, evaluation)? };
             if csv {
                 let mut t = Table::new(["sigma_deg", "speed_m_s", "mach", "rpm", "mode", "label", "re_p", "im_p", "frequency_hz", "damping_ratio", "converged"]);
                 for ph in &sol.phases {

@@ -4,7 +4,7 @@ use super::labels::{Labels, Note, Rect};
 use super::roots::{Quantity, XAxis};
 use super::{Figure, Sheet, Units, INK};
 use crate::flutter::solution::{PhaseSolution, Root, SpeedRoots, Validity};
-use crate::flutter::{FlutterSolution, Onset};
+use crate::flutter::{Band, BandEdge, FlutterSolution, Onset};
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
@@ -46,12 +46,20 @@ fn solution() -> FlutterSolution {
                 sigma_deg: 90.0,
                 at_range_start: false,
             });
-            PhaseSolution { sigma_deg: sigma, nodal_diameter: n, speeds, onset }
+            PhaseSolution { sigma_deg: sigma, nodal_diameter: n, speeds, onset, incomplete: false }
         })
         .collect();
     let validity = Validity { max_effective_mach: 0.8, max_tip_deflection_ratio: 0.01, max_steady_twist_deg: 1.0, warnings: Vec::new() };
-    let mut sol =
-        FlutterSolution::assemble(30.0, vec!["1F".into(), "1T".into()], phases, Vec::new(), Vec::new(), validity, Default::default());
+    let mut sol = FlutterSolution::assemble(
+        30.0,
+        vec!["1F".into(), "1T".into()],
+        phases,
+        Vec::new(),
+        Vec::new(),
+        validity,
+        Default::default(),
+        Default::default(),
+    );
     sol.onset = sol.phases[1].onset;
     sol
 }
@@ -147,11 +155,11 @@ fn a_solution_without_a_fibre_sweep_does_not_name_one() {
 fn a_band_between_two_grid_points_is_drawn_through_its_edges() {
     use super::flutter::through_edges;
     use super::roots::{band_edges, mode_curve};
-    use crate::flutter::solution::{Band, BandEdge};
+    use crate::flutter::solution::BandEdge;
     let mut sol = solution();
     let edge =
         |mach: f64| BandEdge { mach, speed_m_s: 340.0 * mach, rpm: 6000.0 + 5000.0 * (mach - 0.5), frequency_hz: 80.0, at_line_end: false };
-    sol.bands.push(Band { mode: 1, label: "1F".into(), sigma_deg: 180.0, from: edge(0.52), to: edge(0.55) });
+    sol.bands.push(band(1, "1F", 180.0, edge(0.52), edge(0.55)));
     let u = Units::default();
     let edges = band_edges(&sol, Some(2), 0, XAxis::Mach, Quantity::Damping, u);
     assert_eq!(edges, vec![(0.52, 0.0), (0.55, 0.0)]);
@@ -207,7 +215,6 @@ fn a_note_goes_to_the_first_free_place_and_end_labels_stay_apart_below_the_butto
 /// phase's onset is another mode's (it starts lower: mode 2 at σ 90°, M 0.6, in `solution`).
 #[test]
 fn the_all_phase_figure_marks_the_mode_s_own_onset() {
-    use crate::flutter::{Band, BandEdge};
     let mut sol = solution();
     let edge = |mach: f64, at_line_end: bool| BandEdge {
         mach,
@@ -217,9 +224,9 @@ fn the_all_phase_figure_marks_the_mode_s_own_onset() {
         at_line_end,
     };
     sol.bands = vec![
-        Band { mode: 2, label: "1T".into(), sigma_deg: 90.0, from: edge(0.6, false), to: edge(0.7, true) },
-        Band { mode: 1, label: "1F".into(), sigma_deg: 180.0, from: edge(0.65, false), to: edge(0.7, true) },
-        Band { mode: 1, label: "1F".into(), sigma_deg: 270.0, from: edge(0.68, false), to: edge(0.7, true) },
+        band(2, "1T", 90.0, edge(0.6, false), edge(0.7, true)),
+        band(1, "1F", 180.0, edge(0.65, false), edge(0.7, true)),
+        band(1, "1F", 270.0, edge(0.68, false), edge(0.7, true)),
     ];
     let sol = std::rc::Rc::new(sol);
     let svg = |mode| {
@@ -272,4 +279,20 @@ fn the_structural_tables_follow_the_units() {
     let t = campbell_table(&campbell, 6000.0, rad);
     assert_eq!(t.columns, vec!["rotor_speed_rad_s".to_string(), "mode1_1F_rad_s".into()]);
     assert!((t.rows[1][0].as_f64().unwrap() - 200.0 * std::f64::consts::PI).abs() < 1e-9, "6000 rpm = 200π rad/s");
+}
+
+/// A band with its edges and no margin data.
+fn band(mode: usize, label: &str, sigma_deg: f64, from: BandEdge, to: BandEdge) -> Band {
+    Band {
+        mode,
+        label: label.into(),
+        sigma_deg,
+        from,
+        to,
+        peak_growth: 0.0,
+        least_damping_ratio: 0.0,
+        width_mach: to.mach - from.mach,
+        marginal: false,
+        non_unique: false,
+    }
 }
