@@ -49,10 +49,13 @@ pub use units::{damping_ratio, growth, is_unstable, rad_s_to_hz, rad_s_to_rpm, r
 // Material, air, sections.
 pub use atmosphere::{isa, isentropic_static, AirModel, Atmosphere, GasState, HEAT_RATIO};
 pub use material::{
-    beam_q, bond_rotation, fibre_direction_cosines, material_library, rotated_compliance, rotated_stiffness, stiffness, NamedMaterial,
-    Orthotropic,
+    abd, beam_q, bond_rotation, fibre_direction_cosines, material_library, narrow_strip_stiffness, narrow_strip_stiffness_free_shear,
+    ply_stiffness, rotated_compliance, rotated_stiffness, stiffness, NamedMaterial, Orthotropic,
 };
-pub use section::{material_section, naca16_integrals, DirectSection, SectionIntegrals, SectionProperties, EXT, FLAP, LAG, TWIST};
+pub use section::{
+    chord_points, laminate_section, material_section, material_section_on, naca16_integrals, section_integrals, Airfoil, DirectSection,
+    SectionIntegrals, SectionPly, SectionProperties, EXT, FLAP, LAG, TWIST,
+};
 
 // The blade and its finite-element model.
 pub use blade::{AeroSection, BladeGeometry, BladeStation, Construction, StripLayout};

@@ -1,11 +1,12 @@
-//! Orthotropic lamina → rotated 3-D stiffness → the beam's condensed 3×3 [Q].
+//! Orthotropic lamina → rotated 3-D stiffness → the beam's condensed 3×3 [Q]; and for laminates the
+//! ply's plane-stress Q̄, the ABD matrix and its narrow-strip reduction.
 //!
-//! Paper Eq. (3)–(4); docs/method/beam-model.md §3.3. Voigt order (11, 22, 33, 23, 13, 12) with engineering
+//! Paper Eq. (3)–(4); docs/method/beam-model.md §3.3; laminates: docs/method/laminates.md §2. Voigt order (11, 22, 33, 23, 13, 12) with engineering
 //! shear strains. In beam axes the indices are 1 = x (span), 2 = η (chord, towards the leading
 //! edge), 3 = ζ (normal), so Voigt 5 = xζ and 6 = xη, as in the paper's Eq. (3).
 
 use crate::error::{require_positive, Error, Result};
-use nalgebra::{Matrix3, Matrix6};
+use nalgebra::{Matrix2, Matrix3, Matrix6};
 use serde::{Deserialize, Serialize};
 
 /// One entry of the material list the page offers (README "Materials").
@@ -217,6 +218,67 @@ pub fn beam_q(m: &Orthotropic, in_plane: f64, out_of_plane: f64) -> Option<Matri
 pub fn rotated_compliance(m: &Orthotropic, in_plane: f64, out_of_plane: f64) -> Option<Matrix6<f64>> {
     let a = fibre_direction_cosines(in_plane, out_of_plane);
     rotated_stiffness(m, &a).and_then(|c| c.try_inverse())
+}
+
+/// Plane-stress stiffness Q̄ of one ply in plate axes (x along the beam, y = η, Voigt order xx, yy,
+/// xy) for a fibre turned `fibre_towards_le` [rad] in the section plane towards +η
+/// (docs/method/laminates.md §2.1): σ_ζζ = τ_ηζ = τ_xζ = 0 through the ply, so
+/// Q̄ = (S′_PP)⁻¹ with P = Voigt {1, 2, 6} = {xx, ηη, xη} of the rotated compliance S′. For a
+/// transversely isotropic lamina this is the textbook Q̄(θ) (Q₁₁ = E_L/Δ, Q₁₂ = ν_LT E_T/Δ,
+/// Q₂₂ = E_T/Δ, Q₆₆ = G_LT, Δ = 1 − ν_LT²E_T/E_L, rotated), with the angle sign of §3.3 of
+/// docs/method/beam-model.md: Q̄₁₆ > 0 for a fibre turned towards the leading edge.
+pub fn ply_stiffness(m: &Orthotropic, fibre_towards_le: f64) -> Option<Matrix3<f64>> {
+    let s = rotated_compliance(m, fibre_towards_le, 0.0)?;
+    let idx = [0usize, 1, 5];
+    Matrix3::from_fn(|i, j| s[(idx[i], idx[j])]).try_inverse()
+}
+
+/// The laminate stiffness per unit width [A B; B D] on (ε⁰_x, ε⁰_y, γ⁰_xy, κ_x, κ_y, κ_xy) of
+/// classical lamination theory (docs/method/laminates.md §2.2):
+/// A = Σ Q̄ₖ(zₖ − zₖ₋₁), B = ½ Σ Q̄ₖ(zₖ² − zₖ₋₁²), D = ⅓ Σ Q̄ₖ(zₖ³ − zₖ₋₁³).
+/// `plies` are (Q̄ₖ, thickness of ply k) listed from z = −h/2 upwards, h their total.
+pub fn abd(plies: &[(Matrix3<f64>, f64)]) -> Matrix6<f64> {
+    let h: f64 = plies.iter().map(|p| p.1).sum();
+    let mut k = Matrix6::zeros();
+    let mut z0 = -0.5 * h;
+    for (q, t) in plies {
+        let z1 = z0 + t;
+        let (a, b, d) = (z1 - z0, 0.5 * (z1 * z1 - z0 * z0), (z1.powi(3) - z0.powi(3)) / 3.0);
+        for i in 0..3 {
+            for j in 0..3 {
+                k[(i, j)] += q[(i, j)] * a;
+                k[(i, j + 3)] += q[(i, j)] * b;
+                k[(i + 3, j)] += q[(i, j)] * b;
+                k[(i + 3, j + 3)] += q[(i, j)] * d;
+            }
+        }
+        z0 = z1;
+    }
+    k
+}
+
+/// The narrow-strip beam stiffness per unit width on (ε⁰_x, κ_x, κ_xy), with the strip free to
+/// strain chordwise (N_y = M_y = 0) and its mid-surface held against in-plane shear (γ⁰_xy = 0,
+/// the Euler–Bernoulli beam's: N_xy is a reaction). From the ABD matrix with γ⁰_xy removed,
+/// ε⁰_y and κ_y condensed: K̃ = K_rr − K_rf K_ff⁻¹ K_fr, r = (ε⁰_x, κ_x, κ_xy), f = (ε⁰_y, κ_y)
+/// (docs/method/laminates.md §2.3). For one homogeneous ply of thickness h it is h·Q̃₁₁,
+/// (h³/12)(Q̃₁₁, Q̃₁₆, Q̃₆₆): the condensed [Q] of paper Eq. 4 with the thin-section reduction.
+pub fn narrow_strip_stiffness(abd: &Matrix6<f64>) -> Option<Matrix3<f64>> {
+    let (kept, free) = ([0usize, 3, 5], [1usize, 4]);
+    let k_ff = Matrix2::from_fn(|i, j| abd[(free[i], free[j])]).try_inverse()?;
+    let k_fr = nalgebra::Matrix2x3::from_fn(|i, j| abd[(free[i], kept[j])]);
+    let k_rr = Matrix3::from_fn(|i, j| abd[(kept[i], kept[j])]);
+    Some(k_rr - k_fr.transpose() * k_ff * k_fr)
+}
+
+/// The narrow-strip stiffness with the mid-surface free to shear as well (N_y = N_xy = M_y = 0):
+/// invert the ABD matrix, keep the (N_x, M_x, M_xy) block of the compliance, invert it back
+/// (docs/method/laminates.md §2.3). It differs from [`narrow_strip_stiffness`] only through A₁₆,
+/// A₂₆ and the B matrix (unbalanced or unsymmetric layups); the beam takes the restrained one.
+pub fn narrow_strip_stiffness_free_shear(abd: &Matrix6<f64>) -> Option<Matrix3<f64>> {
+    let c = abd.try_inverse()?;
+    let idx = [0usize, 3, 5];
+    Matrix3::from_fn(|i, j| c[(idx[i], idx[j])]).try_inverse()
 }
 
 #[cfg(test)]

@@ -1,11 +1,13 @@
-//! Cross-sections: the NACA 16 thickness form, thin-section integrals, the shear centre and the
-//! section stiffness of a homogeneous anisotropic section; or properties given directly.
+//! Cross-sections: the NACA 16 and flat-plate thickness forms, thin-section integrals, the shear
+//! centre and the section stiffness of a homogeneous anisotropic section or of a laminate; or
+//! properties given directly.
 //!
-//! Paper Eq. (5)–(6); docs/method/beam-model.md §2 (NACA 16, section integrals), §3.4 (section stiffness).
+//! Paper Eq. (5)–(6); docs/method/beam-model.md §2 (NACA 16, section integrals), §3.4 (section stiffness);
+//! docs/method/laminates.md §3 (laminated sections).
 //! Section axes: η along the chord, positive towards the leading edge; ζ normal to the chord.
 //! All properties refer to the elastic axis (shear centre).
 
-use crate::material::{beam_q, rotated_compliance, Orthotropic};
+use crate::material::{abd, beam_q, narrow_strip_stiffness, ply_stiffness, rotated_compliance, Orthotropic};
 use crate::quadrature::gauss_legendre_cached;
 use nalgebra::Matrix4;
 use serde::{Deserialize, Serialize};
@@ -57,21 +59,67 @@ pub struct SectionIntegrals {
     pub tau4: f64,
 }
 
+/// The thickness forms of the structural section (case file `blade.airfoil`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Airfoil {
+    /// NACA 16 series (docs/method/beam-model.md §2.1).
+    #[default]
+    Naca16,
+    /// A flat plate of constant thickness t·c (a rectangular strip; docs/method/laminates.md §3).
+    Rectangular,
+}
+
+impl Airfoil {
+    /// The thickness forms by their case-file names.
+    pub const ALL: [(&'static str, Airfoil); 2] = [("naca16", Airfoil::Naca16), ("rectangular", Airfoil::Rectangular)];
+
+    /// The thickness form named `key` in a case file (`"naca16"`, `"rectangular"`).
+    pub fn from_key(key: &str) -> Option<Airfoil> {
+        Airfoil::ALL.iter().find(|(k, _)| *k == key).map(|(_, a)| *a)
+    }
+
+    /// Half-thickness τ/c at x = x/c for thickness ratio t.
+    pub fn half_thickness(self, x: f64, t: f64) -> f64 {
+        match self {
+            Airfoil::Naca16 => naca16_half_thickness(x, t),
+            Airfoil::Rectangular => 0.5 * t,
+        }
+    }
+}
+
+/// Chordwise quadrature points (x [m] aft of the leading edge, weight dx [m], half-thickness τ [m])
+/// that integrate the section's integrands exactly: for NACA 16, Gauss–Legendre in u = √(x/c),
+/// which makes each branch of the form a polynomial (24 points per branch); for the flat plate,
+/// 4 Gauss–Legendre points in x (the integrands are polynomials of degree ≤ 4 in x).
+pub fn chord_points(airfoil: Airfoil, chord: f64, t: f64) -> Vec<(f64, f64, f64)> {
+    match airfoil {
+        Airfoil::Naca16 => {
+            let rule = gauss_legendre_cached(24);
+            let u_split = 0.5f64.sqrt();
+            let mut pts = Vec::with_capacity(48);
+            for (lo, hi) in [(0.0, u_split), (u_split, 1.0)] {
+                for &(s, w) in rule.iter() {
+                    let u = lo + (hi - lo) * s;
+                    let x = u * u;
+                    let dx = 2.0 * u * (hi - lo) * w * chord;
+                    pts.push((x * chord, dx, naca16_half_thickness(x, t) * chord));
+                }
+            }
+            pts
+        }
+        Airfoil::Rectangular => gauss_legendre_cached(4).iter().map(|&(s, w)| (s * chord, w * chord, 0.5 * t * chord)).collect(),
+    }
+}
+
 /// Section integrals by Gauss–Legendre quadrature in u = √(x/c), which makes the NACA 16 form a
 /// polynomial on each branch so that 24 points per branch integrate it exactly.
 pub fn naca16_integrals(chord: f64, t: f64, x_ref: f64) -> SectionIntegrals {
-    let rule = gauss_legendre_cached(24);
-    let u_split = 0.5f64.sqrt();
-    // Sample points (x [m], weight dx [m], τ [m]).
-    let mut pts = Vec::with_capacity(48);
-    for (lo, hi) in [(0.0, u_split), (u_split, 1.0)] {
-        for &(s, w) in rule.iter() {
-            let u = lo + (hi - lo) * s;
-            let x = u * u;
-            let dx = 2.0 * u * (hi - lo) * w * chord;
-            pts.push((x * chord, dx, naca16_half_thickness(x, t) * chord));
-        }
-    }
+    section_integrals(Airfoil::Naca16, chord, t, x_ref)
+}
+
+/// Section integrals of the thickness form `airfoil` ([`chord_points`]), η from `x_ref`.
+pub fn section_integrals(airfoil: Airfoil, chord: f64, t: f64, x_ref: f64) -> SectionIntegrals {
+    let pts = chord_points(airfoil, chord, t);
     let integrate = |f: &dyn Fn(f64, f64) -> f64| pts.iter().map(|&(x, dx, tau)| f(x, tau) * dx).sum::<f64>();
     let area = integrate(&|_, tau| 2.0 * tau);
     let centroid = integrate(&|x, tau| 2.0 * tau * x) / area;
@@ -158,13 +206,26 @@ pub fn material_section(
     fibre_out_of_plane: f64,
     pretwist_rate: f64,
 ) -> Option<SectionProperties> {
+    material_section_on(Airfoil::Naca16, material, chord, thickness_ratio, fibre_towards_le, fibre_out_of_plane, pretwist_rate)
+}
+
+/// [`material_section`] on the thickness form `airfoil`.
+pub fn material_section_on(
+    airfoil: Airfoil,
+    material: &Orthotropic,
+    chord: f64,
+    thickness_ratio: f64,
+    fibre_towards_le: f64,
+    fibre_out_of_plane: f64,
+    pretwist_rate: f64,
+) -> Option<SectionProperties> {
     let q = beam_q(material, fibre_towards_le, fibre_out_of_plane)?;
     let s = rotated_compliance(material, fibre_towards_le, fibre_out_of_plane)?;
     let (q11, q16, q66) = thin_section_q(&q);
     // First pass about the leading edge to find the centroid and the shear centre (Eq. 6).
-    let about_le = naca16_integrals(chord, thickness_ratio, 0.0);
+    let about_le = section_integrals(airfoil, chord, thickness_ratio, 0.0);
     let x_sc = about_le.centroid + shear_centre_offset(&about_le, &s);
-    let g = naca16_integrals(chord, thickness_ratio, x_sc);
+    let g = section_integrals(airfoil, chord, thickness_ratio, x_sc);
     let tp = pretwist_rate;
     let i_polar = g.i_lag + g.i_flap;
     let mut k = Matrix4::zeros();
@@ -185,6 +246,115 @@ pub fn material_section(
         lag_inertia: rho * g.i_lag,
         flap_inertia: rho * g.i_flap,
         tension_radius_sq: i_polar / g.area,
+        elastic_axis: x_sc / chord,
+    })
+}
+
+/// One ply of a laminated section: its lamina, its fibre angle [rad] relative to the element axis,
+/// positive towards +η (the leading edge, as [`material_section`]'s `fibre_towards_le`), and its
+/// share of the local thickness.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SectionPly {
+    pub material: Orthotropic,
+    pub fibre_towards_le: f64,
+    pub fraction: f64,
+}
+
+/// Section of a laminated solid blade (docs/method/laminates.md §3): the plies fill the local
+/// thickness 2τ(x) in the listed order from ζ = −τ to ζ = +τ, each its `fraction` of it (the
+/// fractions are normalised by their sum). At every chordwise position the narrow-strip stiffness
+/// of classical lamination theory ([`narrow_strip_stiffness`]) gives, per unit chord, K̃ on
+/// (ε⁰, κ_x, κ_xy) = (e − ηκ_ζ + η²θ′φ′, −κ_η, −2φ′), scaling as h, h², h³ for h = 2τ; the ζ²θ′φ′
+/// part of the axial strain (outside the plate's kinematics) takes each ply's own condensed Q̃
+/// (∫Q̃₁₁ζ², ∫Q̃₁₁ζ³, ∫Q̃₁₆ζ³, ∫Q̃₁₁ζ⁴). Integrated over the chord about the shear centre, with
+/// Hₙ[m] = ∫hⁿηᵐ dx:
+///
+/// EA = K̃₁₁H₁[0], K_e,lag = −K̃₁₁H₁[1], EI_lag = K̃₁₁H₁[2], K_e,flap = −K̃₁₂H₂[0],
+/// K_flap,lag = K̃₁₂H₂[1], EI_flap = K̃₂₂H₃[0], K_ft = 2K̃₂₃H₃[0] − θ′K̃₁₂H₂[2] − θ′E₁₁H₄,
+/// K_eφ = θ′(K̃₁₁H₁[2] + D₁₁H₃[0]) − 2K̃₁₃H₂[0], K_φ,lag = −θ′(K̃₁₁H₁[3] + D₁₁H₃[1]) + 2K̃₁₃H₂[1],
+/// GJ = 4K̃₃₃H₃[0] + θ′²(K̃₁₁H₁[4] + 2D₁₁H₃[2] + F₁₁H₅) − 4θ′(K̃₁₃H₂[2] + E₁₆H₄),
+///
+/// (K̃ of the unit-thickness laminate; D₁₁ = ∫Q̃₁₁ẑ², E = ∫Q̃ẑ³, F₁₁ = ∫Q̃₁₁ẑ⁴ over ẑ ∈ [−½, ½]). For a
+/// single material these are the closed forms of [`material_section`]. The shear centre is paper
+/// Eq. (6) with the plies' S₁₃/S₅₅ and (S₃₆ + S₄₅)/S₅₅ averaged with the ζ² weight; mass and
+/// inertias are the plies' ρ weighted with 1 (m, ∫ρη²) and ζ² (∫ρζ²). `None` for a degenerate ply
+/// or laminate.
+pub fn laminate_section(
+    airfoil: Airfoil,
+    plies: &[SectionPly],
+    chord: f64,
+    thickness_ratio: f64,
+    pretwist_rate: f64,
+) -> Option<SectionProperties> {
+    let total: f64 = plies.iter().map(|p| p.fraction).sum();
+    if plies.is_empty() || total.is_nan() || total <= 0.0 {
+        return None;
+    }
+    // Through the unit thickness ẑ ∈ [−½, ½].
+    let mut layers = Vec::with_capacity(plies.len());
+    let (mut d11, mut e11, mut e16, mut f11) = (0.0, 0.0, 0.0, 0.0);
+    let (mut density, mut density_z2, mut s13_s55, mut s3645_s55) = (0.0, 0.0, 0.0, 0.0);
+    let mut z0 = -0.5;
+    for p in plies {
+        let t = p.fraction / total;
+        let z1 = z0 + t;
+        let q = ply_stiffness(&p.material, p.fibre_towards_le)?;
+        let s = rotated_compliance(&p.material, p.fibre_towards_le, 0.0)?;
+        // The ply's own Q̃ under σ_ηη = 0 (paper Eq. 4 with the thin-section reduction).
+        let q11 = q[(0, 0)] - q[(0, 1)] * q[(1, 0)] / q[(1, 1)];
+        let q16 = q[(0, 2)] - q[(0, 1)] * q[(1, 2)] / q[(1, 1)];
+        let (m2, m3, m4) = ((z1.powi(3) - z0.powi(3)) / 3.0, (z1.powi(4) - z0.powi(4)) / 4.0, (z1.powi(5) - z0.powi(5)) / 5.0);
+        d11 += q11 * m2;
+        e11 += q11 * m3;
+        e16 += q16 * m3;
+        f11 += q11 * m4;
+        density += p.material.density * t;
+        // ζ² weight, normalised: ∫ẑ² = 1/12.
+        let w = 12.0 * m2;
+        density_z2 += p.material.density * w;
+        s13_s55 += w * s[(0, 2)] / s[(4, 4)];
+        s3645_s55 += w * (s[(2, 5)] + s[(3, 4)]) / s[(4, 4)];
+        layers.push((q, t));
+        z0 = z1;
+    }
+    let k = narrow_strip_stiffness(&abd(&layers))?;
+    let about_le = section_integrals(airfoil, chord, thickness_ratio, 0.0);
+    let x_sc = about_le.centroid + ((1.0 - 4.0 * s13_s55) * about_le.tau3_x - 0.75 * s3645_s55 * about_le.tau4) / about_le.tau3;
+    // Hₙ[m] = ∫hⁿηᵐ dx about the shear centre.
+    let (mut h1, mut h2, mut h3, mut h4, mut h5) = ([0.0; 5], [0.0; 3], [0.0; 3], 0.0, 0.0);
+    for (x, dx, tau) in chord_points(airfoil, chord, thickness_ratio) {
+        let (h, eta) = (2.0 * tau, x_sc - x);
+        for (m, v) in h1.iter_mut().enumerate() {
+            *v += h * eta.powi(m as i32) * dx;
+        }
+        for m in 0..3 {
+            h2[m] += h * h * eta.powi(m as i32) * dx;
+            h3[m] += h.powi(3) * eta.powi(m as i32) * dx;
+        }
+        h4 += h.powi(4) * dx;
+        h5 += h.powi(5) * dx;
+    }
+    let tp = pretwist_rate;
+    let (k11, k12, k13, k22, k23, k33) = (k[(0, 0)], k[(0, 1)], k[(0, 2)], k[(1, 1)], k[(1, 2)], k[(2, 2)]);
+    let mut st = Matrix4::zeros();
+    st[(EXT, EXT)] = k11 * h1[0];
+    st[(EXT, TWIST)] = tp * (k11 * h1[2] + d11 * h3[0]) - 2.0 * k13 * h2[0];
+    st[(EXT, FLAP)] = -k12 * h2[0];
+    st[(EXT, LAG)] = -k11 * h1[1];
+    st[(TWIST, TWIST)] = 4.0 * k33 * h3[0] + tp * tp * (k11 * h1[4] + 2.0 * d11 * h3[2] + f11 * h5) - 4.0 * tp * (k13 * h2[2] + e16 * h4);
+    st[(TWIST, FLAP)] = 2.0 * k23 * h3[0] - tp * (k12 * h2[2] + e11 * h4);
+    st[(TWIST, LAG)] = -tp * (k11 * h1[3] + d11 * h3[1]) + 2.0 * k13 * h2[1];
+    st[(FLAP, FLAP)] = k22 * h3[0];
+    st[(FLAP, LAG)] = k12 * h2[1];
+    st[(LAG, LAG)] = k11 * h1[2];
+    symmetrise_upper(&mut st);
+    Some(SectionProperties {
+        stiffness: st,
+        mass_per_length: density * h1[0],
+        mass_offset: x_sc - about_le.centroid,
+        lag_inertia: density * h1[2],
+        flap_inertia: density_z2 * h3[0] / 12.0,
+        tension_radius_sq: (k11 * h1[2] + d11 * h3[0]) / (k11 * h1[0]),
         elastic_axis: x_sc / chord,
     })
 }
