@@ -1,14 +1,15 @@
 //! Blade geometry and construction as the model sees them: the spanwise stations interpolated
 //! linearly in radius (chord, t/c, pretwist, sweep, the mid-chord line's offset, the elastic axis
 //! of the section), the element layout's node radii and the [`StripLayout`] the aerodynamic strips
-//! are built on, and what the blade is built of (one material and its fibre sweep, or section
-//! properties given per station).
+//! are built on, and what the blade is built of (one material and its fibre sweep, a laminate of
+//! plies, or section properties given per station).
 //!
 //! The case file (the `input` layer) converts into these types in `input/convert.rs`; nothing here
 //! knows the file format. The fibre sweep Λ_F has one home, [`Construction::fiber_deg`].
 
+use crate::error::{Error, Result};
 use crate::material::Orthotropic;
-use crate::section::{naca16_integrals, DirectSection};
+use crate::section::{laminate_section, material_section_on, section_integrals, Airfoil, DirectSection, SectionPly, SectionProperties};
 
 /// One spanwise station (angles in degrees, as measured on the drawing).
 #[derive(Debug, Clone, PartialEq)]
@@ -36,17 +37,124 @@ pub struct BladeGeometry {
     pub tip_radius: f64,
     /// Stations, radii strictly increasing (at least two).
     pub stations: Vec<BladeStation>,
+    /// Thickness form of the structural sections (the aerodynamics take flat plates).
+    pub airfoil: Airfoil,
 }
 
-/// What the blade is built of: one unidirectional material at fibre sweep `fiber_deg`, or (no
-/// material) the stations' direct section properties.
+/// What the blade is built of: one unidirectional material at fibre sweep `fiber_deg`, a laminate
+/// whose plies (all or some) the fibre sweep rotates, or (neither) the stations' direct section
+/// properties.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Construction {
+    /// The lamina of a unidirectional blade (with a laminate: its plies' default, already applied).
     pub material: Option<Orthotropic>,
+    /// The plies through the thickness, if the blade is laminated (docs/method/laminates.md).
+    pub laminate: Option<Laminate>,
     /// Fibre sweep Λ_F [deg] from the pitch-change axis in the blade plane, positive swept back.
     pub fiber_deg: f64,
     /// Out-of-plane fibre angle [deg] (rotation about the chord).
     pub fiber_out_of_plane_deg: f64,
+}
+
+/// A laminate: the whole stack from the ζ = −τ face to the ζ = +τ face, each ply a share of the
+/// local section thickness (docs/method/laminates.md §1).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Laminate {
+    pub plies: Vec<Ply>,
+}
+
+/// One ply of a [`Laminate`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Ply {
+    pub material: Orthotropic,
+    /// Ply angle θ [deg] in the blade plane from the pitch-change axis, positive swept back
+    /// (the sense of Λ_F).
+    pub angle_deg: f64,
+    /// Share of the local section thickness (the plies' shares sum to 1).
+    pub fraction: f64,
+    /// Whether the fibre sweep Λ_F turns this ply (its sweep is then θ + Λ_F).
+    pub rotates: bool,
+}
+
+impl Laminate {
+    /// Whether every ply is the same material at the same angle, turned alike: one material at
+    /// every fibre sweep.
+    pub fn is_homogeneous(&self) -> bool {
+        self.plies.windows(2).all(|w| w[0].material == w[1].material && w[0].angle_deg == w[1].angle_deg && w[0].rotates == w[1].rotates)
+    }
+}
+
+impl Ply {
+    /// The ply's fibre sweep [deg] from the pitch-change axis at fibre sweep Λ_F = `fiber_deg`.
+    pub fn sweep_deg(&self, fiber_deg: f64) -> f64 {
+        if self.rotates {
+            fiber_deg + self.angle_deg
+        } else {
+            self.angle_deg
+        }
+    }
+}
+
+impl Construction {
+    /// Whether the fibre sweep changes anything: a material, or a laminate with a ply it turns.
+    pub fn fiber_turns_plies(&self) -> bool {
+        match &self.laminate {
+            Some(l) => l.plies.iter().any(|p| p.rotates),
+            None => self.material.is_some(),
+        }
+    }
+
+    /// The section of an element swept by `element_sweep` [rad], chord `chord` [m] and thickness
+    /// ratio `thickness_ratio` normal to its axis, pretwist rate `pretwist_rate` [rad/m] along it
+    /// (docs/method/beam-model.md §3.4; laminates: docs/method/laminates.md §3). A fibre swept by
+    /// Λ from the pitch-change axis has the angle −(Λ − Λ_e) towards the leading edge. A laminate
+    /// whose plies are all one material at one angle is that material (the closed forms, bit for
+    /// bit the unidirectional blade).
+    pub fn section(
+        &self,
+        airfoil: Airfoil,
+        chord: f64,
+        thickness_ratio: f64,
+        element_sweep: f64,
+        pretwist_rate: f64,
+    ) -> Result<SectionProperties> {
+        let towards_le = |sweep_deg: f64| {
+            let fibre_back = sweep_deg.to_radians() - element_sweep;
+            -fibre_back
+        };
+        let out_of_plane = self.fiber_out_of_plane_deg.to_radians();
+        let Some(laminate) = &self.laminate else {
+            let material = self.material.as_ref().ok_or_else(|| Error::input("blade.material", "missing"))?;
+            return material_section_on(airfoil, material, chord, thickness_ratio, towards_le(self.fiber_deg), out_of_plane, pretwist_rate)
+                .ok_or_else(|| Error::input("blade.material", "the lamina constants give a singular stiffness"));
+        };
+        let plies: Vec<SectionPly> = laminate
+            .plies
+            .iter()
+            .map(|p| SectionPly { material: p.material, fibre_towards_le: towards_le(p.sweep_deg(self.fiber_deg)), fraction: p.fraction })
+            .collect();
+        let first = plies.first().ok_or_else(|| Error::input("blade.laminate.plies", "needs at least one ply"))?;
+        if plies.iter().all(|p| p.material == first.material && p.fibre_towards_le == first.fibre_towards_le) {
+            return material_section_on(
+                airfoil,
+                &first.material,
+                chord,
+                thickness_ratio,
+                first.fibre_towards_le,
+                out_of_plane,
+                pretwist_rate,
+            )
+            .ok_or_else(|| Error::input("blade.laminate.plies[0].material", "the lamina constants give a singular stiffness"));
+        }
+        if out_of_plane != 0.0 {
+            return Err(Error::input(
+                "blade.fiber_out_of_plane_deg",
+                "applies to a single material, not to a laminate of plies at several angles",
+            ));
+        }
+        laminate_section(airfoil, &plies, chord, thickness_ratio, pretwist_rate)
+            .ok_or_else(|| Error::input("blade.laminate", "the plies give a singular laminate stiffness"))
+    }
 }
 
 /// The blade's geometry on the nodes of its element layout, at blade angle `pitch_075`: what the
@@ -154,13 +262,13 @@ impl BladeGeometry {
     }
 
     /// Elastic-axis position as a chord fraction from the leading edge: the given value of direct
-    /// sections, or the τ³-weighted centroid of the NACA 16 form (the material-independent part of
+    /// sections, or the τ³-weighted centroid of the thickness form (the material-independent part of
     /// Eq. 6); the fibre-dependent part of Eq. 6 enters as the section's mass offset.
     pub fn elastic_axis(&self, r: f64) -> f64 {
         match self.direct(r) {
             Some(d) => d.elastic_axis,
             None => {
-                let g = naca16_integrals(1.0, self.thickness_ratio(r).max(1e-6), 0.0);
+                let g = section_integrals(self.airfoil, 1.0, self.thickness_ratio(r).max(1e-6), 0.0);
                 g.centroid + g.tau3_x / g.tau3
             }
         }

@@ -58,7 +58,7 @@ pub use section::{
 };
 
 // The blade and its finite-element model.
-pub use blade::{AeroSection, BladeGeometry, BladeStation, Construction, StripLayout};
+pub use blade::{AeroSection, BladeGeometry, BladeStation, Construction, Laminate, Ply, StripLayout};
 pub use structure::assembly::{dof_kind, gather, potential_gradient, DofKind};
 pub use structure::modes::{take_lanczos_stats, ModeContent};
 pub use structure::shape::{PHI1, PHI2, PHIM, W1X, W2, W2X};
@@ -86,8 +86,8 @@ pub use coupling::strip::{aero_matrix, heave_pitch_rows, propeller_strips, wing_
 
 // The case file, and the domain problem it converts into.
 pub use input::{
-    momentum_input, preset, strip_layout, AirSetting, Analysis, Blade, Case, DesignEdit, ModelSetting, Operating, Station, WindTunnel,
-    PRESET_NAMES,
+    momentum_input, preset, strip_layout, AirSetting, Analysis, Blade, Case, DesignEdit, LaminateSpec, ModelSetting, Operating,
+    PlyMaterial, PlyRotation, PlySpec, Station, Symmetry, WindTunnel, PRESET_NAMES,
 };
 pub use problem::{AnalysisSettings, OperatingLine, Problem};
 

@@ -78,10 +78,11 @@ impl Problem {
         self.pitch_075_deg.to_radians()
     }
 
-    /// Whether the blade is built of a material whose fibre sweep can be changed (some station
-    /// without direct section properties); `Case::has_material` asks this.
+    /// Whether the blade is built of a material or laminate whose fibre sweep can be changed (some
+    /// station without direct section properties, a laminate with a ply the sweep turns);
+    /// `Case::has_material` asks this.
     pub fn fiber_applies(&self) -> bool {
-        self.construction.material.is_some() && self.geometry.stations.iter().any(|s| s.section.is_none())
+        self.construction.fiber_turns_plies() && self.geometry.stations.iter().any(|s| s.section.is_none())
     }
 
     /// Whether the blade rotates (a propeller line) or not (a wing).

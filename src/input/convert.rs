@@ -3,17 +3,20 @@
 //! strips' layout, the finite-element model (`structure`) and the momentum-theory input (`aero`).
 //! Nothing below this layer reads the case file.
 
-use super::schema::{Case, Operating};
+use super::schema::{Case, LaminateSpec, Operating, PlyMaterial, PlyRotation, Symmetry};
 use crate::aero::momentum::MomentumInput;
-use crate::blade::{BladeGeometry, BladeStation, Construction, StripLayout};
+use crate::blade::{BladeGeometry, BladeStation, Construction, Laminate, Ply, StripLayout};
 use crate::error::{Error, Result};
+use crate::material::{material_library, Orthotropic};
 use crate::problem::{AnalysisSettings, OperatingLine, Problem};
+use crate::section::Airfoil;
 use crate::structure::BladeModel;
 
 /// The blade's planform and stations.
 fn blade_geometry(case: &Case) -> BladeGeometry {
     let b = &case.blade;
     BladeGeometry {
+        airfoil: Airfoil::from_key(&b.airfoil).unwrap_or_default(),
         root_radius: b.root_radius,
         tip_radius: b.tip_radius,
         stations: b
@@ -35,7 +38,47 @@ fn blade_geometry(case: &Case) -> BladeGeometry {
 /// another angle takes `Problem::construction_at`).
 fn construction(case: &Case) -> Construction {
     let b = &case.blade;
-    Construction { material: b.material, fiber_deg: b.fiber_deg, fiber_out_of_plane_deg: b.fiber_out_of_plane_deg }
+    Construction {
+        material: b.material,
+        laminate: b.laminate.as_ref().and_then(|l| laminate(l, b.material)),
+        fiber_deg: b.fiber_deg,
+        fiber_out_of_plane_deg: b.fiber_out_of_plane_deg,
+    }
+}
+
+/// The whole stack of `spec` (docs/method/laminates.md §1): the listed plies `repeat` times, then
+/// their mirror image (angles negated when antisymmetric); each listed ply's fraction (or an equal
+/// share) split evenly among its copies; materials resolved from the material list or
+/// `default_material`. `None` if a material cannot be resolved (`Case::validate` names it).
+fn laminate(spec: &LaminateSpec, default_material: Option<Orthotropic>) -> Option<Laminate> {
+    let library = material_library();
+    let copies = spec.repeat * if spec.symmetry == Symmetry::None { 1 } else { 2 };
+    let equal = 1.0 / spec.plies.len() as f64;
+    let listed = spec
+        .plies
+        .iter()
+        .enumerate()
+        .map(|(i, p)| {
+            let material = match &p.material {
+                Some(PlyMaterial::Named(key)) => library.iter().find(|m| m.key == key).map(|m| m.constants),
+                Some(PlyMaterial::Constants(m)) => Some(*m),
+                None => default_material,
+            }?;
+            let rotates = match &spec.rotate {
+                PlyRotation::Word(w) => w == "all",
+                PlyRotation::Plies(list) => list.contains(&i),
+            };
+            Some(Ply { material, angle_deg: p.angle_deg, fraction: p.fraction.unwrap_or(equal) / copies as f64, rotates })
+        })
+        .collect::<Option<Vec<Ply>>>()?;
+    let mut plies: Vec<Ply> = (0..spec.repeat).flat_map(|_| listed.iter().copied()).collect();
+    if spec.symmetry != Symmetry::None {
+        let negate = spec.symmetry == Symmetry::Antisymmetric;
+        let mirror: Vec<Ply> =
+            plies.iter().rev().map(|p| Ply { angle_deg: if negate { -p.angle_deg } else { p.angle_deg }, ..*p }).collect();
+        plies.extend(mirror);
+    }
+    Some(Laminate { plies })
 }
 
 impl Case {

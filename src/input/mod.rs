@@ -15,4 +15,7 @@ mod validate;
 
 pub use convert::{momentum_input, strip_layout};
 pub use presets::{preset, PRESET_NAMES};
-pub use schema::{AirSetting, Analysis, Blade, Case, DesignEdit, ModelSetting, Operating, Station, WindTunnel};
+pub use schema::{
+    AirSetting, Analysis, Blade, Case, DesignEdit, LaminateSpec, ModelSetting, Operating, PlyMaterial, PlyRotation, PlySpec, Station,
+    Symmetry, WindTunnel,
+};

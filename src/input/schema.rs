@@ -36,21 +36,124 @@ pub struct Blade {
     pub tip_radius: f64,
     /// Root cut-off radius [m]: the clamped root of the beam (paper Eq. 8).
     pub root_radius: f64,
-    /// Airfoil family of the thickness form. Only `"naca16"` is implemented.
+    /// Thickness form of the structural sections: `"naca16"` (default) or `"rectangular"` (a flat
+    /// plate of constant thickness t·c).
     #[serde(default = "naca16")]
     pub airfoil: String,
     /// Spanwise stations, radii increasing; blade properties are interpolated linearly between them.
     pub stations: Vec<Station>,
-    /// Lamina constants, for blades built of one unidirectional material (homogeneous anisotropy).
-    /// Either `material` or every station's `section` must be given.
+    /// Lamina constants, for blades built of one unidirectional material (homogeneous anisotropy),
+    /// and the default material of a laminate's plies. Either `material`, `laminate` or every
+    /// station's `section` must be given.
     #[serde(default)]
     pub material: Option<Orthotropic>,
+    /// The plies through the thickness of a laminated blade (docs/method/laminates.md §1).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub laminate: Option<LaminateSpec>,
     /// Fibre sweep Λ_F [deg] measured from the pitch-change axis in the blade plane, positive swept back.
     #[serde(default)]
     pub fiber_deg: f64,
     /// Out-of-plane fibre angle [deg] (rotation about the chord), positive tip-fibre towards +ζ.
     #[serde(default)]
     pub fiber_out_of_plane_deg: f64,
+}
+
+/// A laminate as the case file gives it (docs/method/laminates.md §1): the listed plies, from the
+/// ζ = −τ face inwards, repeated `repeat` times, then (with `symmetry`) mirrored about the
+/// mid-plane. Each listed ply's `fraction` is its share of the thickness together with all its
+/// copies; without fractions the listed plies share the thickness equally.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LaminateSpec {
+    pub plies: Vec<PlySpec>,
+    /// How many times the listed sequence is stacked (the n of [45/0]ₙₛ). Default 1.
+    #[serde(default = "one")]
+    pub repeat: usize,
+    /// `"none"` (default: the list is the whole stack), `"symmetric"` (the list is the half from
+    /// the ζ = −τ face to the mid-plane, mirrored) or `"antisymmetric"` (mirrored with the angles
+    /// negated).
+    #[serde(default)]
+    pub symmetry: Symmetry,
+    /// Which plies the fibre sweep Λ_F turns: `"all"` (default), `"none"`, or a list of indices into
+    /// `plies` (each listed ply with all its copies).
+    #[serde(default)]
+    pub rotate: PlyRotation,
+}
+
+/// One listed ply.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PlySpec {
+    /// Ply angle θ [deg] in the blade plane from the pitch-change axis, positive swept back (the
+    /// sense of `fiber_deg`); a turned ply's fibre sweep is θ + Λ_F.
+    pub angle_deg: f64,
+    /// Share of the local section thickness (with its copies); all plies give one or none does.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fraction: Option<f64>,
+    /// The ply's material: a key of the material list (`"glass_epoxy"`) or the lamina constants;
+    /// default `blade.material`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub material: Option<PlyMaterial>,
+}
+
+/// A ply's material: a name from `material::material_library` or the lamina constants.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(untagged)]
+pub enum PlyMaterial {
+    Named(String),
+    Constants(Orthotropic),
+}
+
+// By hand rather than `untagged`, whose error ("did not match any variant") names no field.
+impl<'de> Deserialize<'de> for PlyMaterial {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        use serde::de::Error as _;
+        match serde_json::Value::deserialize(d)? {
+            serde_json::Value::String(name) => Ok(PlyMaterial::Named(name)),
+            v @ serde_json::Value::Object(_) => serde_json::from_value(v).map(PlyMaterial::Constants).map_err(D::Error::custom),
+            v => Err(D::Error::custom(format!(
+                "expected a name from the material list or the lamina constants {{density, e_l, e_t, g_lt, nu_lt, nu_tt}}, got {v}"
+            ))),
+        }
+    }
+}
+
+/// Mirror of the listed plies about the mid-plane.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Symmetry {
+    #[default]
+    None,
+    Symmetric,
+    Antisymmetric,
+}
+
+/// The plies the fibre sweep turns: `"all"`, `"none"` or listed plies by index.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize)]
+#[serde(untagged)]
+pub enum PlyRotation {
+    Word(String),
+    Plies(Vec<usize>),
+}
+
+impl<'de> Deserialize<'de> for PlyRotation {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        use serde::de::Error as _;
+        let expected = "expected \"all\", \"none\" or a list of ply indices";
+        match serde_json::Value::deserialize(d)? {
+            serde_json::Value::String(word) => Ok(PlyRotation::Word(word)),
+            v @ serde_json::Value::Array(_) => {
+                serde_json::from_value(v).map(PlyRotation::Plies).map_err(|_| D::Error::custom(format!("{expected} (whole numbers ≥ 0)")))
+            }
+            v => Err(D::Error::custom(format!("{expected}, got {v}"))),
+        }
+    }
+}
+
+impl Default for PlyRotation {
+    fn default() -> Self {
+        PlyRotation::Word("all".into())
+    }
 }
 
 /// One spanwise station.

@@ -1,8 +1,10 @@
 //! Physical-range checks of a case. Each error names the key in the case file.
 
-use super::schema::{Case, DirectSection, Operating};
+use super::schema::{Case, DirectSection, LaminateSpec, Operating, PlyMaterial, PlyRotation};
 use crate::atmosphere::{isa, validate_tunnel};
 use crate::error::{require_finite, require_positive, Error, Result};
+use crate::material::material_library;
+use crate::section::Airfoil;
 
 impl Case {
     /// Physical-range checks. Each error names the key in the case file.
@@ -16,8 +18,9 @@ impl Case {
         if b.root_radius < 0.0 || b.root_radius >= b.tip_radius {
             return Err(Error::input("blade.root_radius", "must lie in [0, tip_radius)"));
         }
-        if b.airfoil != "naca16" {
-            return Err(Error::input("blade.airfoil", format!("unknown airfoil `{}`; only `naca16` is implemented", b.airfoil)));
+        if Airfoil::from_key(&b.airfoil).is_none() {
+            let names: Vec<&str> = Airfoil::ALL.iter().map(|a| a.0).collect();
+            return Err(Error::input("blade.airfoil", format!("unknown airfoil `{}`; choose one of {}", b.airfoil, names.join(", "))));
         }
         require_finite("blade.fiber_deg", b.fiber_deg)?;
         require_finite("blade.fiber_out_of_plane_deg", b.fiber_out_of_plane_deg)?;
@@ -39,12 +42,18 @@ impl Case {
                 return Err(Error::input(format!("{p}.sweep_deg"), "must lie within ±80°"));
             }
             match &s.section {
+                Some(_) if b.laminate.is_some() => {
+                    return Err(Error::input(
+                        format!("{p}.section"),
+                        "a laminated blade takes its sections from blade.laminate: remove this section or the laminate",
+                    ));
+                }
                 Some(d) => d.validate(&format!("{p}.section"))?,
                 None => {
-                    if b.material.is_none() {
+                    if b.material.is_none() && b.laminate.is_none() {
                         return Err(Error::input(
                             format!("{p}.section"),
-                            "no section properties and no blade.material to compute them from",
+                            "no section properties and no blade.material or blade.laminate to compute them from",
                         ));
                     }
                     require_positive(&format!("{p}.thickness_ratio"), s.thickness_ratio)?;
@@ -67,6 +76,15 @@ impl Case {
         }
         if let Some(m) = &b.material {
             m.validate("blade.material")?;
+        }
+        if let Some(l) = &b.laminate {
+            l.validate("blade.laminate", b.material.is_some())?;
+            if b.fiber_out_of_plane_deg != 0.0 && !self.problem_unchecked().construction.laminate.is_some_and(|l| l.is_homogeneous()) {
+                return Err(Error::input(
+                    "blade.fiber_out_of_plane_deg",
+                    "applies to a single material, not to a laminate of plies at several angles or of several materials",
+                ));
+            }
         }
         match &self.operating {
             Operating::Propeller { advance_ratio, pitch_075_deg, mach_min, mach_max, speeds, .. } => {
@@ -182,6 +200,92 @@ fn check_speeds(n: usize) -> Result<()> {
     }
     Ok(())
 }
+
+/// Largest `blade.laminate.repeat` and number of listed plies (a blade is a few dozen plies thick).
+const MAX_REPEAT: usize = 100;
+const MAX_PLIES: usize = 200;
+
+impl LaminateSpec {
+    /// The plies, their fractions and materials, the repeat count and the turned plies; `p` is
+    /// the key prefix, `default_material` whether `blade.material` is given.
+    fn validate(&self, p: &str, default_material: bool) -> Result<()> {
+        let n = self.plies.len();
+        if n == 0 {
+            return Err(Error::input(format!("{p}.plies"), "needs at least one ply"));
+        }
+        if n > MAX_PLIES {
+            return Err(Error::input(format!("{p}.plies"), format!("at most {MAX_PLIES} listed plies (use repeat), got {n}")));
+        }
+        if !(1..=MAX_REPEAT).contains(&self.repeat) {
+            return Err(Error::input(format!("{p}.repeat"), format!("must lie in 1 … {MAX_REPEAT}, got {}", self.repeat)));
+        }
+        let given = self.plies.iter().filter(|ply| ply.fraction.is_some()).count();
+        let library = material_library();
+        for (i, ply) in self.plies.iter().enumerate() {
+            let q = format!("{p}.plies[{i}]");
+            require_finite(&format!("{q}.angle_deg"), ply.angle_deg)?;
+            match ply.fraction {
+                Some(f) => {
+                    require_positive(&format!("{q}.fraction"), f)?;
+                }
+                None if given > 0 => {
+                    return Err(Error::input(
+                        format!("{q}.fraction"),
+                        "is missing: give a fraction for every ply, or for none (equal plies)",
+                    ));
+                }
+                None => {}
+            }
+            match &ply.material {
+                Some(PlyMaterial::Named(name)) if !library.iter().any(|m| m.key == name) => {
+                    let keys: Vec<&str> = library.iter().map(|m| m.key).collect();
+                    return Err(Error::input(
+                        format!("{q}.material"),
+                        format!("unknown material `{name}`; choose one of {}", keys.join(", ")),
+                    ));
+                }
+                Some(PlyMaterial::Named(_)) => {}
+                Some(PlyMaterial::Constants(m)) => m.validate(&format!("{q}.material"))?,
+                None if !default_material => {
+                    return Err(Error::input(format!("{q}.material"), "no material: give one here or blade.material"));
+                }
+                None => {}
+            }
+        }
+        if given > 0 {
+            let sum: f64 = self.plies.iter().filter_map(|ply| ply.fraction).sum();
+            if (sum - 1.0).abs() > FRACTION_TOLERANCE {
+                return Err(Error::input(format!("{p}.plies"), format!("the plies' fractions sum to {sum}; they must sum to 1")));
+            }
+        }
+        match &self.rotate {
+            PlyRotation::Word(w) if w == "all" || w == "none" => {}
+            PlyRotation::Word(w) => {
+                return Err(Error::input(
+                    format!("{p}.rotate"),
+                    format!("unknown `{w}`; expected \"all\", \"none\" or a list of ply indices"),
+                ));
+            }
+            PlyRotation::Plies(list) => {
+                for (j, &k) in list.iter().enumerate() {
+                    if k >= n {
+                        return Err(Error::input(
+                            format!("{p}.rotate[{j}]"),
+                            format!("ply {k} is not listed: the plies are 0 … {}", n - 1),
+                        ));
+                    }
+                    if list[..j].contains(&k) {
+                        return Err(Error::input(format!("{p}.rotate[{j}]"), format!("ply {k} is listed twice")));
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// How far the ply fractions may sum from 1 (fractions written to six digits).
+pub const FRACTION_TOLERANCE: f64 = 1e-6;
 
 impl DirectSection {
     fn validate(&self, p: &str) -> Result<()> {

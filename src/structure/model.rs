@@ -10,9 +10,9 @@
 
 use super::shape::{field_rows, FieldRows};
 use crate::blade::{AeroSection, BladeGeometry, Construction, StripLayout};
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::quadrature::gauss_legendre_unit;
-use crate::section::{direct_section, material_section, SectionProperties};
+use crate::section::{direct_section, SectionProperties};
 use nalgebra::{Matrix3, Matrix6, Vector3};
 
 /// Gauss points per element (the section integrals vary along the span).
@@ -99,19 +99,9 @@ impl BladeModel {
                 let section = match geometry.direct(r) {
                     Some(ds) => direct_section(&ds, chord),
                     None => {
-                        let material = construction.material.as_ref().ok_or_else(|| Error::input("blade.material", "missing"))?;
                         let thickness = geometry.thickness_ratio(r) * chord;
                         let chord_normal = chord * sweep.cos();
-                        let fibre_back = construction.fiber_deg.to_radians() - sweep;
-                        material_section(
-                            material,
-                            chord_normal,
-                            thickness / chord_normal,
-                            -fibre_back,
-                            construction.fiber_out_of_plane_deg.to_radians(),
-                            pretwist_rate,
-                        )
-                        .ok_or_else(|| Error::input("blade.material", "the lamina constants give a singular stiffness"))?
+                        construction.section(geometry.airfoil, chord_normal, thickness / chord_normal, sweep, pretwist_rate)?
                     }
                 };
                 gauss.push(GaussPoint {
