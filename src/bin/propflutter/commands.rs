@@ -27,7 +27,7 @@ COMMANDS
   presets                                               list the shipped presets
   case                                                  print the case as JSON
 
-Presets: sr3 (default), uniform-beam, goland. Angles in degrees, rotor speed in rpm.
+Presets: sr3 (default), uniform-beam, goland, sr3-laminate (the SR-3 stand-in as a [45/-45/0/0]s laminate). Angles in degrees, rotor speed in rpm.
 Output: JSON on stdout; --csv for tables. Errors on stderr, exit status 1.";
 
 pub fn run(args: &[String]) -> Result<String, Error> {
