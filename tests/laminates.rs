@@ -176,7 +176,7 @@ fn minguet_dugundji_other_strips_as_the_note_reports() {
     }
 }
 
-/// Textbook CLT (Jones, *Mechanics of Composite Materials*, §2.6, §4.2), written out here
+/// Textbook CLT (Jones, *Mechanics of Composite Materials*, Ch. 2 and 4), written out here
 /// independently of the library: Q̄(θ) for a ply at θ towards +y, and D = ⅓ΣQ̄ₖ(zₖ³ − zₖ₋₁³).
 fn textbook_qbar(m: &Orthotropic, theta_deg: f64) -> [[f64; 3]; 3] {
     let nu21 = m.nu_lt * m.e_t / m.e_l;
