@@ -4,6 +4,7 @@ use super::aero_table::{self, aero_database, default_settings, interblade_phases
 use super::line::{grid_solution, locate_next_mode, phase_grid, pk_line_with, solution_of, PhaseGrid, PhaseOutput};
 use super::modal::{self, ModalLine};
 use super::operating::OperatingPoint;
+use super::parallel::parallel_map;
 use super::solution::{FlutterSolution, TailoringRow};
 use crate::error::{Error, Result};
 use crate::problem::Problem;
@@ -80,6 +81,16 @@ impl FlutterSession {
     /// the independent check on the interpolant.
     pub fn solve_exact(&self, fiber_deg: f64) -> Result<FlutterSolution> {
         self.solve_with(fiber_deg, AeroEvaluation::Exact)
+    }
+
+    /// The grid roots alone at `fiber_deg`, every phase, with Smith's theory solved at every
+    /// trial frequency (docs/method/flutter.md §2): no probes, no crossings located (`onset`
+    /// and `bands` empty, `onset_pending`). The reference a dense grid is checked against.
+    pub fn grid_roots_exact(&self, fiber_deg: f64) -> Result<FlutterSolution> {
+        let line = self.modal_line_at(fiber_deg)?;
+        let grids = parallel_map(self.db.sigmas.len(), &|k| phase_grid(&line, &self.db, k, AeroEvaluation::Exact));
+        let grids = grids.into_iter().collect::<Result<Vec<_>>>()?;
+        Ok(grid_solution(&self.problem, &line, &self.db, fiber_deg, &grids))
     }
 
     /// Flutter solution at `fiber_deg` with the chosen aerodynamic evaluation.
