@@ -120,6 +120,10 @@ struct Scan {
     last_mach: f64,
     /// The first unstable grid root (lowest Mach; at that Mach, the largest g).
     first: Option<At>,
+    /// Every curve (σ, mode) unstable somewhere: its first unstable root and the converged root
+    /// of the dense point before it (`None` at the line's start or after an unconverged root),
+    /// by Mach.
+    curves: Vec<(At, Option<At>)>,
     unconverged: Vec<At>,
     /// The biggest jumps of Re p, biggest first: of all curves, and of those near the stability
     /// boundary (damping ratio −Re p/|p| below 2 % at either end), where a jump can move M_d.
@@ -153,6 +157,7 @@ fn scan_of(sol: &FlutterSolution) -> Scan {
     let mut first: Option<(At, f64)> = None;
     let mut unconverged = Vec::new();
     let mut jumps = Vec::new();
+    let mut curves = Vec::new();
     for phase in &sol.phases {
         let modes = phase.speeds[0].roots.len();
         for r in 0..modes {
@@ -162,6 +167,10 @@ fn scan_of(sol: &FlutterSolution) -> Scan {
                 .map(|s| At { mach: s.mach, sigma_deg: phase.sigma_deg, mode: s.roots[r].mode, p: s.roots[r].p })
                 .collect();
             let converged: Vec<bool> = phase.speeds.iter().map(|s| s.roots[r].converged).collect();
+            let first_here = (0..curve.len()).find(|&i| converged[i] && g_of(curve[i].p) > 0.0);
+            if let Some(i) = first_here {
+                curves.push((curve[i], i.checked_sub(1).filter(|&j| converged[j]).map(|j| curve[j])));
+            }
             for (a, &ok) in curve.iter().zip(&converged) {
                 if !ok {
                     unconverged.push(*a);
@@ -192,8 +201,18 @@ fn scan_of(sol: &FlutterSolution) -> Scan {
     let neutral_jumps: Vec<Jump> = jumps.iter().filter(|j| near(&j.from) || near(&j.to)).take(3).copied().collect();
     jumps.truncate(3);
     unconverged.sort_by(|a, b| a.mach.total_cmp(&b.mach));
+    curves.sort_by(|a: &(At, Option<At>), b| a.0.mach.total_cmp(&b.0.mach));
     let last_mach = sol.phases[0].speeds.last().map_or(f64::NAN, |s| s.mach);
-    Scan { points: sol.phases[0].speeds.len(), last_mach, first: first.map(|f| f.0), unconverged, jumps, neutral_jumps, seconds: 0.0 }
+    Scan {
+        points: sol.phases[0].speeds.len(),
+        last_mach,
+        first: first.map(|f| f.0),
+        curves,
+        unconverged,
+        jumps,
+        neutral_jumps,
+        seconds: 0.0,
+    }
 }
 
 /// The lower bound (check 2): the onset's mode at its σ, on a line of that σ alone from the
@@ -305,6 +324,19 @@ fn report(c: &Checked) -> String {
         c.seconds,
         s.seconds
     );
+    for (a, before) in &s.curves {
+        let before = before.map_or("—".into(), |b| format!("{:+.3} at M {:.4}", b.p[0], b.mach));
+        let _ = write!(
+            out,
+            "\n    scan: σ {:>3.0}° mode {} unstable from M {:.4} (Re p {:+.3}; before: {before})",
+            a.sigma_deg, a.mode, a.mach, a.p[0]
+        );
+    }
+    if let Some(o) = c.onset {
+        if !s.curves.iter().any(|(a, _)| a.mode == o.mode && a.sigma_deg == o.sigma_deg) {
+            let _ = write!(out, "\n    scan: the onset's σ {:.0}° mode {} is stable at every dense point", o.sigma_deg, o.mode);
+        }
+    }
     if !s.unconverged.is_empty() {
         let list: Vec<String> =
             s.unconverged.iter().take(12).map(|u| format!("M {:.4} σ {:.0}° mode {}", u.mach, u.sigma_deg, u.mode)).collect();
