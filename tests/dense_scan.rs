@@ -145,12 +145,41 @@ impl Scan {
 
 /// The oracle: the case's line on `points` points, grid roots with exact aerodynamics.
 fn dense_scan(key: Key, points: usize) -> Scan {
+    dense_scan_with_roots(key, points).0
+}
+
+/// As [`dense_scan`], with the grid roots.
+fn dense_scan_with_roots(key: Key, points: usize) -> (Scan, FlutterSolution) {
     let t = Instant::now();
     let problem = sr3(key, Some(points), None).to_problem().unwrap();
     let sol = FlutterSession::new(&problem).unwrap().grid_roots_exact(key.fiber_deg).unwrap();
     let mut scan = scan_of(&sol);
     scan.seconds = t.elapsed().as_secs_f64();
-    scan
+    (scan, sol)
+}
+
+/// The roots of `coarse` and of `fine` (twice as dense: its even points are `coarse`'s) at the
+/// common points, both converged, whose p differ by more than 1e-3 |p|: the continuation reached
+/// another p-k branch on the finer line. Biggest difference first.
+fn branch_differences(coarse: &FlutterSolution, fine: &FlutterSolution) -> Vec<(At, At, f64)> {
+    let mut out = Vec::new();
+    for (a, b) in coarse.phases.iter().zip(&fine.phases) {
+        assert_eq!(a.sigma_deg, b.sigma_deg);
+        for (i, sa) in a.speeds.iter().enumerate() {
+            let sb = &b.speeds[2 * i];
+            assert!((sa.mach - sb.mach).abs() < 1e-9, "not a common point: M {} vs {}", sa.mach, sb.mach);
+            for (ra, rb) in sa.roots.iter().zip(&sb.roots) {
+                let (pa, pb) = (Complex64::new(ra.p[0], ra.p[1]), Complex64::new(rb.p[0], rb.p[1]));
+                let d = (pa - pb).norm() / pa.norm();
+                if ra.converged && rb.converged && d > 1e-3 {
+                    let at = |p: [f64; 2]| At { mach: sa.mach, sigma_deg: a.sigma_deg, mode: ra.mode, p };
+                    out.push((at(ra.p), at(rb.p), d));
+                }
+            }
+        }
+    }
+    out.sort_by(|x, y| y.2.total_cmp(&x.2));
+    out
 }
 
 fn scan_of(sol: &FlutterSolution) -> Scan {
@@ -415,7 +444,8 @@ fn matrix_damping_0_02() {
 }
 
 /// The oracle's own resolution: 141 and 281 points give M_d within one 141-point step
-/// (the first crossing lies in (M_d − h, M_d] on each line, when both follow the same branches).
+/// (the first crossing lies in (M_d − h, M_d] on each line, when both follow the same branches);
+/// the roots at the common points that differ (another branch reached) are printed.
 #[test]
 #[ignore = "two cases at 141 and 281 points; run with --ignored"]
 fn the_oracle_resolves_the_onset_to_its_grid_step() {
@@ -423,12 +453,20 @@ fn the_oracle_resolves_the_onset_to_its_grid_step() {
     for key in [Key { fiber_deg: 30.0, elements: 12, damping: 0.005 }, Key { fiber_deg: 45.0, elements: 36, damping: 0.0 }] {
         let (lo, hi) = mach_range(&sr3(key, None, None));
         let h = (hi - lo) / (DENSE - 1) as f64;
-        let (a, b) = (dense_scan(key, DENSE), dense_scan(key, 2 * DENSE - 1));
+        let ((a, coarse), (b, fine)) = (dense_scan_with_roots(key, DENSE), dense_scan_with_roots(key, 2 * DENSE - 1));
         let show = |s: &Scan| match s.first {
             Some(f) => format!("M_d {:.4} (mode {} σ {:.0}°) [{} pts, {:.0} s]", f.mach, f.mode, f.sigma_deg, s.points, s.seconds),
             None => format!("no flutter [{} pts, {:.0} s]", s.points, s.seconds),
         };
         eprintln!("{key}: {} | {}", show(&a), show(&b));
+        let differ = branch_differences(&coarse, &fine);
+        eprintln!("    {} converged roots at the common points differ by more than 1e-3 |p|", differ.len());
+        for (x, y, d) in differ.iter().take(8) {
+            eprintln!(
+                "    σ {:>3.0}° mode {} M {:.4}: p {:+.3}{:+.1}i (141) vs {:+.3}{:+.1}i (281), |Δp|/|p| {d:.2e}",
+                x.sigma_deg, x.mode, x.mach, x.p[0], x.p[1], y.p[0], y.p[1]
+            );
+        }
         match (a.first, b.first) {
             (Some(x), Some(y)) if (x.mach - y.mach).abs() <= h + 1e-9 => {}
             (None, None) => {}
