@@ -33,6 +33,8 @@
 //!   the p-k root and Smith's theory with the solver. It checks the search for crossings between
 //!   grid points (`onset.rs`), which it does not use, not the physics.
 //!
+//! `DENSE_SCAN_DUMP=<dir>` writes each scan's grid roots there as JSON (a `FlutterSolution`).
+//!
 //! Tiers: two cases in the default run (Λ_F 30°, 12 elements, ζ_s 0.005; Λ_F 45°, 36 elements,
 //! ζ_s 0), the whole matrix Λ_F 0/15/30/45/60° × 12/24/36 elements × ζ_s 0/0.005/0.015/0.02
 //! behind `#[ignore]`, one test per damping value, each printing its table and failing at the end
@@ -112,6 +114,18 @@ struct Jump {
     excess: f64,
 }
 
+/// A curve (σ, mode) of the scan that is unstable somewhere.
+#[derive(Debug, Clone, Copy)]
+struct Unstable {
+    /// Its first unstable root.
+    first: At,
+    /// The converged root of the dense point before (`None` at the line's start or after an
+    /// unconverged root).
+    before: Option<At>,
+    /// Its biggest jump of Re p up to the first unstable root: how smoothly it got there.
+    worst: Option<Jump>,
+}
+
 /// The dense scan of one case.
 #[derive(Debug, Clone)]
 struct Scan {
@@ -120,10 +134,8 @@ struct Scan {
     last_mach: f64,
     /// The first unstable grid root (lowest Mach; at that Mach, the largest g).
     first: Option<At>,
-    /// Every curve (σ, mode) unstable somewhere: its first unstable root and the converged root
-    /// of the dense point before it (`None` at the line's start or after an unconverged root),
-    /// by Mach.
-    curves: Vec<(At, Option<At>)>,
+    /// Every curve (σ, mode) unstable somewhere, by the Mach of its first unstable root.
+    curves: Vec<Unstable>,
     unconverged: Vec<At>,
     /// The biggest jumps of Re p, biggest first: of all curves, and of those near the stability
     /// boundary (damping ratio −Re p/|p| below 2 % at either end), where a jump can move M_d.
@@ -155,6 +167,11 @@ fn dense_scan_with_roots(key: Key, points: usize) -> (Scan, FlutterSolution) {
     let sol = FlutterSession::new(&problem).unwrap().grid_roots_exact(key.fiber_deg).unwrap();
     let mut scan = scan_of(&sol);
     scan.seconds = t.elapsed().as_secs_f64();
+    // The raw grid roots, for a look at the curves without solving again.
+    if let Some(dir) = std::env::var_os("DENSE_SCAN_DUMP") {
+        let name = format!("sr3_fibre{}_n{}_damping{}_{}pts.json", key.fiber_deg, key.elements, key.damping, points);
+        std::fs::write(std::path::Path::new(&dir).join(name), serde_json::to_string(&sol).unwrap()).unwrap();
+    }
     (scan, sol)
 }
 
@@ -196,10 +213,6 @@ fn scan_of(sol: &FlutterSolution) -> Scan {
                 .map(|s| At { mach: s.mach, sigma_deg: phase.sigma_deg, mode: s.roots[r].mode, p: s.roots[r].p })
                 .collect();
             let converged: Vec<bool> = phase.speeds.iter().map(|s| s.roots[r].converged).collect();
-            let first_here = (0..curve.len()).find(|&i| converged[i] && g_of(curve[i].p) > 0.0);
-            if let Some(i) = first_here {
-                curves.push((curve[i], i.checked_sub(1).filter(|&j| converged[j]).map(|j| curve[j])));
-            }
             for (a, &ok) in curve.iter().zip(&converged) {
                 if !ok {
                     unconverged.push(*a);
@@ -216,13 +229,22 @@ fn scan_of(sol: &FlutterSolution) -> Scan {
             }
             // Δ_i = Re p_{i+1} − Re p_i, compared with the changes on either side.
             let delta = |i: usize| (converged[i] && converged[i + 1]).then(|| curve[i + 1].p[0] - curve[i].p[0]);
+            let mut here = Vec::new();
             for i in 0..curve.len() - 1 {
                 let Some(d) = delta(i) else { continue };
                 let side: Vec<f64> =
                     [i.checked_sub(1), Some(i + 1).filter(|&j| j + 1 < curve.len())].into_iter().flatten().filter_map(delta).collect();
                 let expected = if side.is_empty() { 0.0 } else { side.iter().sum::<f64>() / side.len() as f64 };
-                jumps.push(Jump { from: curve[i], to: curve[i + 1], excess: (d - expected).abs() });
+                here.push((i, Jump { from: curve[i], to: curve[i + 1], excess: (d - expected).abs() }));
             }
+            if let Some(i) = (0..curve.len()).find(|&i| converged[i] && g_of(curve[i].p) > 0.0) {
+                curves.push(Unstable {
+                    first: curve[i],
+                    before: i.checked_sub(1).filter(|&j| converged[j]).map(|j| curve[j]),
+                    worst: here.iter().filter(|(j, _)| *j < i).map(|(_, jump)| *jump).max_by(|a, b| a.excess.total_cmp(&b.excess)),
+                });
+            }
+            jumps.extend(here.into_iter().map(|(_, jump)| jump));
         }
     }
     jumps.sort_by(|a, b| b.excess.total_cmp(&a.excess));
@@ -230,7 +252,7 @@ fn scan_of(sol: &FlutterSolution) -> Scan {
     let neutral_jumps: Vec<Jump> = jumps.iter().filter(|j| near(&j.from) || near(&j.to)).take(3).copied().collect();
     jumps.truncate(3);
     unconverged.sort_by(|a, b| a.mach.total_cmp(&b.mach));
-    curves.sort_by(|a: &(At, Option<At>), b| a.0.mach.total_cmp(&b.0.mach));
+    curves.sort_by(|a, b| a.first.mach.total_cmp(&b.first.mach));
     let last_mach = sol.phases[0].speeds.last().map_or(f64::NAN, |s| s.mach);
     Scan {
         points: sol.phases[0].speeds.len(),
@@ -353,16 +375,20 @@ fn report(c: &Checked) -> String {
         c.seconds,
         s.seconds
     );
-    for (a, before) in &s.curves {
-        let before = before.map_or("—".into(), |b| format!("{:+.3} at M {:.4}", b.p[0], b.mach));
+    for u in &s.curves {
+        let a = u.first;
+        let before = u.before.map_or("—".into(), |b| format!("{:+.3} at M {:.4}", b.p[0], b.mach));
+        let worst = u.worst.map_or("—".into(), |j| {
+            format!("{:+.3}→{:+.3} at M {:.4}→{:.4}, excess {:.3}", j.from.p[0], j.to.p[0], j.from.mach, j.to.mach, j.excess)
+        });
         let _ = write!(
             out,
-            "\n    scan: σ {:>3.0}° mode {} unstable from M {:.4} (Re p {:+.3}; before: {before})",
+            "\n    scan: σ {:>3.0}° mode {} unstable from M {:.4} (Re p {:+.3}; before: {before}; biggest jump before: {worst})",
             a.sigma_deg, a.mode, a.mach, a.p[0]
         );
     }
     if let Some(o) = c.onset {
-        if !s.curves.iter().any(|(a, _)| a.mode == o.mode && a.sigma_deg == o.sigma_deg) {
+        if !s.curves.iter().any(|u| u.first.mode == o.mode && u.first.sigma_deg == o.sigma_deg) {
             let _ = write!(out, "\n    scan: the onset's σ {:.0}° mode {} is stable at every dense point", o.sigma_deg, o.mode);
         }
     }
