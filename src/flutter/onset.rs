@@ -211,6 +211,8 @@ struct Station {
     peak: bool,
     /// Probed to split an interval suspected of a jump between branches: that interval's |Δω/ω|.
     jump_parent: Option<f64>,
+    /// A probe between the grid points (its `deviation` is against the chord it split).
+    probed: bool,
 }
 
 impl Station {
@@ -342,6 +344,7 @@ impl PhaseLine<'_> {
                 cross_seeded: false,
                 peak: false,
                 jump_parent: None,
+                probed: false,
             })
             .collect();
         // How far each grid sample is from the chord of its neighbours, and the local maxima.
@@ -449,7 +452,7 @@ impl Search<'_, '_> {
         if let Some(w) = self.within_reach(a, b) {
             return Some(w);
         }
-        if self.jumps(i) {
+        if self.jumps_within_reach(i) {
             return Some("jump");
         }
         None
@@ -461,7 +464,15 @@ impl Search<'_, '_> {
     fn within_reach(&self, a: &Station, b: &Station) -> Option<&'static str> {
         let (Some(sa), Some(sb)) = (a.best(), b.best()) else { return None };
         let top = sa.g().max(sb.g());
-        if top > -2.0 * a.deviation.max(b.deviation) {
+        // The curve's deviation from its chord where it was last measured: at the probe that made
+        // this interval (older ends measured it on a wider chord), or on the grid.
+        let deviation = match (a.probed, b.probed) {
+            (false, false) => a.deviation.max(b.deviation),
+            (true, false) => a.deviation,
+            (false, true) => b.deviation,
+            (true, true) => a.deviation.min(b.deviation),
+        };
+        if top > -2.0 * deviation {
             return Some("deviation");
         }
         if (a.peak && damping_ratio(sa.p) < NEAR_ZERO_DAMPING) || (b.peak && damping_ratio(sb.p) < NEAR_ZERO_DAMPING) {
@@ -536,14 +547,28 @@ impl Search<'_, '_> {
     fn bisect(&mut self, i: usize) -> bool {
         let (a, b) = (self.stations[i].clone(), self.stations[i + 1].clone());
         let mach = 0.5 * (a.mach + b.mach);
-        let seeds: Vec<&LineSample> = a.best().into_iter().chain(b.best()).collect();
-        let Some(found) = self.probe(mach, &seeds) else { return false };
+        // Both ends seed the probe where the ends may lie on different branches (a sign change or
+        // a jump); elsewhere the less stable end does, and the other only if that fails.
+        let (sa, sb) = (a.best(), b.best());
+        let both = match (sa, sb) {
+            (Some(x), Some(y)) => (x.g() > 0.0) != (y.g() > 0.0) || self.jumps(i),
+            _ => true,
+        };
+        let mut seeds: Vec<&LineSample> = sa.into_iter().chain(sb).collect();
+        if !both && seeds.len() == 2 && seeds[1].g() > seeds[0].g() {
+            seeds.swap(0, 1);
+        }
+        let Some(mut found) = self.probe(mach, if both { &seeds } else { &seeds[..1] }) else { return false };
+        if found.is_empty() && !both && seeds.len() == 2 {
+            let Some(again) = self.probe(mach, &seeds[1..]) else { return false };
+            found = again;
+        }
         let chord = match (a.g(), b.g()) {
             (Some(ga), Some(gb)) => 0.5 * (ga + gb),
             _ => 0.0,
         };
         let jump_parent = self.jumps(i).then(|| self.omega_step(i).map(|(d, _)| d)).flatten();
-        let mut st = Station { mach, branches: Vec::new(), deviation: 0.0, cross_seeded: false, peak: false, jump_parent };
+        let mut st = Station { mach, branches: Vec::new(), deviation: 0.0, cross_seeded: false, peak: false, jump_parent, probed: true };
         st.merge(found);
         // Kept even without a root: the line there is then reported as not covered.
         st.deviation = st.g().map_or(0.0, |g| (g - chord).abs());
@@ -559,7 +584,16 @@ impl Search<'_, '_> {
         if a.cross_seeded && b.cross_seeded {
             return false;
         }
-        (sa.g() > 0.0) != (sb.g() > 0.0) || self.jumps(i)
+        (sa.g() > 0.0) != (sb.g() > 0.0) || self.jumps_within_reach(i)
+    }
+
+    /// A jump ([`Search::jumps`]) from which zero is within reach: the other branch may lie as far
+    /// again from the samples as the change they show.
+    fn jumps_within_reach(&self, i: usize) -> bool {
+        let (a, b) = (&self.stations[i], &self.stations[i + 1]);
+        let (Some(sa), Some(sb)) = (a.best(), b.best()) else { return false };
+        let reach = 2.0 * (sb.g() - sa.g()).abs() + 2.0 * a.deviation.max(b.deviation);
+        sa.g().max(sb.g()) > -reach && self.jumps(i)
     }
 
     /// Solve each end of stations `i`, `i + 1` again from the other end's roots; true when a new
@@ -612,7 +646,7 @@ impl Search<'_, '_> {
             let c = c.clamp(lo.mach + 0.1 * width.min(MACH_TOLERANCE), hi.mach - 0.1 * width.min(MACH_TOLERANCE));
             let seeds: Vec<&LineSample> = lo.branches.iter().take(2).chain(hi.branches.iter().take(2)).collect();
             let Some(found) = self.probe(c, &seeds) else { break };
-            let mut st = Station { mach: c, branches: Vec::new(), deviation: 0.0, cross_seeded: true, peak: false, jump_parent: None };
+            let mut st = Station { mach: c, branches: Vec::new(), deviation: 0.0, cross_seeded: true, peak: false, jump_parent: None, probed: true };
             st.merge(found);
             let Some(gc) = st.g() else {
                 inserted.push(st);

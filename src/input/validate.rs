@@ -6,12 +6,22 @@ use crate::error::{require_finite, require_positive, Error, Result};
 use crate::material::material_library;
 use crate::section::Airfoil;
 
+/// Most blades of a case: a propfan has 2–12, and every interblade phase is a solve.
+pub const MAX_BLADES: usize = 40;
+/// The gap-to-chord ratios s/c at the stations of a propeller the cascade theory is used for.
+pub const GAP_TO_CHORD: (f64, f64) = (0.1, 20.0);
+/// Most modes kept in the flutter analysis (the p-k method solves each at every σ and speed; the
+/// higher modes reach reduced frequencies where Smith's theory is not converged: README "Limitations").
+pub const MAX_MODES: usize = 12;
+/// Most beam elements (each node is an aerodynamic strip).
+pub const MAX_ELEMENTS: usize = 100;
+
 impl Case {
     /// Physical-range checks. Each error names the key in the case file.
     pub fn validate(&self) -> Result<()> {
         let b = &self.blade;
-        if b.blades == 0 {
-            return Err(Error::input("blade.blades", "must be at least 1"));
+        if b.blades == 0 || b.blades > MAX_BLADES {
+            return Err(Error::input("blade.blades", format!("must lie in 1 … {MAX_BLADES} (each of the B interblade phases is a solve of its own), got {}", b.blades)));
         }
         require_positive("blade.tip_radius", b.tip_radius)?;
         require_finite("blade.root_radius", b.root_radius)?;
@@ -60,6 +70,23 @@ impl Case {
                     if s.thickness_ratio > 0.5 {
                         return Err(Error::input(format!("{p}.thickness_ratio"), "must not exceed 0.5 for a thin-section model"));
                     }
+                }
+            }
+        }
+        if self.is_rotating() && self.has_aerodynamics() {
+            for (i, s) in b.stations.iter().enumerate() {
+                // The cascade kernel's mode sum grows with s/c (docs/method/cascade-theory.md §3):
+                // beyond the validated range a strip is an isolated airfoil, not a cascade.
+                let gap = 2.0 * std::f64::consts::PI * s.radius / (b.blades as f64 * s.chord);
+                if !(GAP_TO_CHORD.0..=GAP_TO_CHORD.1).contains(&gap) {
+                    return Err(Error::input(
+                        format!("blade.stations[{i}].chord"),
+                        format!(
+                            "gives a gap-to-chord ratio s/c = 2πr/(Bc) = {} at r = {} m with {} blades, outside the cascade theory's validated range {} … {}",
+                            if (0.01..1e4).contains(&gap) { format!("{gap:.3}") } else { format!("{gap:.2e}") },
+                            s.radius, b.blades, GAP_TO_CHORD.0, GAP_TO_CHORD.1
+                        ),
+                    ));
                 }
             }
         }
@@ -120,11 +147,12 @@ impl Case {
             }
         }
         let a = &self.analysis;
-        if a.elements == 0 || a.elements > 200 {
-            return Err(Error::input("analysis.elements", format!("must lie in 1 … 200, got {}", a.elements)));
+        if a.elements == 0 || a.elements > MAX_ELEMENTS {
+            return Err(Error::input("analysis.elements", format!("must lie in 1 … {MAX_ELEMENTS}, got {}", a.elements)));
         }
-        if a.modes == 0 || a.modes > 8 * a.elements {
-            return Err(Error::input("analysis.modes", format!("must lie in 1 … 8·elements = {}, got {}", 8 * a.elements, a.modes)));
+        let most = MAX_MODES.min(8 * a.elements);
+        if a.modes == 0 || a.modes > most {
+            return Err(Error::input("analysis.modes", format!("must lie in 1 … {most}, got {}", a.modes)));
         }
         require_finite("analysis.structural_damping", a.structural_damping)?;
         if !(0.0..1.0).contains(&a.structural_damping) {

@@ -10,7 +10,7 @@ pub struct Options {
     flags: Vec<String>,
 }
 
-const FLAGS: [&str; 7] = ["--csv", "--isolated", "--help", "--all-phases", "--no-tip-loss", "--exact-aero", "--markdown"];
+const FLAGS: [&str; 8] = ["--csv", "--isolated", "--help", "--all-phases", "--no-tip-loss", "--exact-aero", "--markdown", "--no-margins"];
 
 impl Options {
     pub fn parse(args: &[String]) -> Result<Options, Error> {
