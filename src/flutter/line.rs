@@ -4,7 +4,7 @@
 
 use super::aero_table::{AeroDatabase, AeroEvaluation};
 use super::modal::ModalLine;
-use super::onset::{LineSample, PhaseLine, RecordedAero};
+use super::onset::{LineSample, PhaseLine, ProbeCounts, RecordedAero};
 use super::parallel::parallel_map;
 use super::pk::{self, pk_root_seeded, PkSettings};
 use super::solution::{self, phase_onset, Band, Completeness, FlutterSolution, NonUnique, PhaseSolution, Root, SolveStats, SpeedRoots};
@@ -41,6 +41,7 @@ pub fn solution_of(problem: &Problem, line: &ModalLine, db: &AeroDatabase, fiber
     let mut bands = Vec::new();
     let mut warnings = Vec::new();
     let mut probes = 0;
+    let mut probe_counts = ProbeCounts::default();
     let mut completeness = Completeness::default();
     let mut least: Option<solution::LeastDamping> = None;
     for out in outputs {
@@ -53,6 +54,7 @@ pub fn solution_of(problem: &Problem, line: &ModalLine, db: &AeroDatabase, fiber
         bands.extend(out.bands);
         warnings.extend(out.warnings);
         probes += out.probes;
+        probe_counts.add(&out.probe_counts);
         completeness.join(out.completeness);
     }
     let margin_shift = problem.settings.margin_damping - problem.settings.structural_damping;
@@ -67,7 +69,7 @@ pub fn solution_of(problem: &Problem, line: &ModalLine, db: &AeroDatabase, fiber
         bands,
         warnings,
         solution::validity(&line.points, db),
-        SolveStats { probes, panels, leaves },
+        SolveStats { probes, probe_counts, panels, leaves },
         completeness,
     );
     sol.model = solution::ModelChoices::of(problem);
@@ -92,6 +94,7 @@ pub struct PhaseGrid {
     /// The bands of the modes located so far ([`locate_next_mode`]), their probes, how many.
     bands: Vec<Band>,
     probes: usize,
+    probe_counts: ProbeCounts,
     modes_located: usize,
     /// What the searches of the modes located so far could not determine.
     completeness: Completeness,
@@ -106,6 +109,7 @@ pub struct PhaseOutput {
     bands: Vec<Band>,
     warnings: Vec<String>,
     probes: usize,
+    probe_counts: ProbeCounts,
     completeness: Completeness,
     least_damping: Option<(f64, f64, usize)>,
 }
@@ -121,6 +125,7 @@ pub fn grid_solution(problem: &Problem, line: &ModalLine, db: &AeroDatabase, fib
             bands: Vec::new(),
             warnings: g.warnings.clone(),
             probes: 0,
+            probe_counts: ProbeCounts::default(),
             completeness: g.completeness.clone(),
             least_damping: None,
         })
@@ -232,6 +237,7 @@ pub fn phase_grid(line: &ModalLine, db: &AeroDatabase, si: usize, evaluation: Ae
         warnings,
         bands: Vec::new(),
         probes: 0,
+        probe_counts: ProbeCounts::default(),
         modes_located: 0,
         completeness,
         least_damping: None,
@@ -252,6 +258,7 @@ pub fn locate_next_mode(problem: &Problem, line: &ModalLine, db: &AeroDatabase, 
     let Some(samples) = grid.samples.get(r) else { return false };
     let found = PhaseLine { problem, line, db, sigma_index: grid.sigma_index }.bands(r, samples);
     grid.probes += found.probes;
+    grid.probe_counts.add(&found.counts);
     grid.warnings.extend(found.warnings);
     let sigma_deg = grid.phase.sigma_deg;
     grid.bands.extend(found.bands.into_iter().map(|b| Band {
@@ -292,9 +299,9 @@ impl PhaseGrid {
 
     /// The phase's solution with the bands located so far, and its onset.
     pub fn into_output(self) -> PhaseOutput {
-        let PhaseGrid { mut phase, warnings, bands, probes, completeness, least_damping, .. } = self;
+        let PhaseGrid { mut phase, warnings, bands, probes, probe_counts, completeness, least_damping, .. } = self;
         phase.onset = phase_onset(&bands);
-        PhaseOutput { phase, bands, warnings, probes, completeness, least_damping }
+        PhaseOutput { phase, bands, warnings, probes, probe_counts, completeness, least_damping }
     }
 }
 

@@ -195,6 +195,8 @@ pub struct ModeBands {
     pub least_damping: Option<(f64, f64)>,
     /// The lowest flight Mach at which no root of the mode converged (after the retries), if any.
     pub first_unknown_mach: Option<f64>,
+    /// The probes by purpose.
+    pub counts: ProbeCounts,
 }
 
 /// A sampled flight Mach of one mode's search: the distinct fixed points found there, least stable first.
@@ -251,7 +253,71 @@ struct Search<'p, 'a> {
     exhausted: bool,
     /// Typical |Δω/ω| per unit flight Mach of the mode on the grid (for the jump test).
     omega_rate: f64,
-    why: &'static str,
+    /// What the next probe is for, and the probes spent by purpose.
+    reason: ProbeReason,
+    counts: ProbeCounts,
+}
+
+/// What a probe is spent on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum ProbeReason {
+    /// A grid point whose root did not converge, solved again from its neighbours.
+    Retry,
+    /// Bisecting an interval whose ends differ in stability.
+    SignChange,
+    /// Bisecting a stable interval with a loaded strip's cut-on within reach.
+    CutOn,
+    /// Bisecting a stable interval whose curve deviates from its chords by its distance to zero.
+    Deviation,
+    /// Bisecting next to a lightly damped local maximum of the grid.
+    Peak,
+    /// Bisecting an interval whose root may jump between branches.
+    Jump,
+    /// Solving the ends of a finest interval from each other's roots.
+    CrossSeed,
+    /// Locating a sign change.
+    Crossing,
+}
+
+/// The probes of a solve by purpose (`SolveStats::probe_counts`).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct ProbeCounts {
+    pub retries: usize,
+    pub sign_changes: usize,
+    pub cut_ons: usize,
+    pub deviations: usize,
+    pub peaks: usize,
+    pub jumps: usize,
+    pub cross_seeds: usize,
+    pub crossings: usize,
+}
+
+impl ProbeCounts {
+    fn count(&mut self, reason: ProbeReason) {
+        let slot = match reason {
+            ProbeReason::Retry => &mut self.retries,
+            ProbeReason::SignChange => &mut self.sign_changes,
+            ProbeReason::CutOn => &mut self.cut_ons,
+            ProbeReason::Deviation => &mut self.deviations,
+            ProbeReason::Peak => &mut self.peaks,
+            ProbeReason::Jump => &mut self.jumps,
+            ProbeReason::CrossSeed => &mut self.cross_seeds,
+            ProbeReason::Crossing => &mut self.crossings,
+        };
+        *slot += 1;
+    }
+
+    /// Add another solve's counts.
+    pub fn add(&mut self, o: &ProbeCounts) {
+        self.retries += o.retries;
+        self.sign_changes += o.sign_changes;
+        self.cut_ons += o.cut_ons;
+        self.deviations += o.deviations;
+        self.peaks += o.peaks;
+        self.jumps += o.jumps;
+        self.cross_seeds += o.cross_seeds;
+        self.crossings += o.crossings;
+    }
 }
 
 impl PhaseLine<'_> {
@@ -356,8 +422,18 @@ impl PhaseLine<'_> {
             }
         }
         let omega_rate = typical_omega_rate(&stations);
-        let mut search =
-            Search { phase: self, r, stations, probes: 0, budget: 0, warnings: Vec::new(), exhausted: false, omega_rate, why: "" };
+        let mut search = Search {
+            phase: self,
+            r,
+            stations,
+            probes: 0,
+            budget: 0,
+            warnings: Vec::new(),
+            exhausted: false,
+            omega_rate,
+            reason: ProbeReason::Retry,
+            counts: ProbeCounts::default(),
+        };
         let targets = (0..search.stations.len().saturating_sub(1)).filter(|&i| search.wants_refinement(i)).count();
         search.budget = probe_budget(targets);
         search.retry_unconverged();
@@ -389,14 +465,12 @@ impl Search<'_, '_> {
 
     /// Probe at `mach` from `seeds`, counting it against the budget; None when the budget is spent.
     fn probe(&mut self, mach: f64, seeds: &[&LineSample]) -> Option<Vec<LineSample>> {
-        if std::env::var("PF_DEBUG").is_ok() {
-            eprintln!("PROBE {} sigma {:.0} mode {} mach {:.5} seeds {}", self.why, self.sigma_deg(), self.r + 1, mach, seeds.len());
-        }
         if self.probes >= self.budget {
             self.exhausted = true;
             return None;
         }
         self.probes += 1;
+        self.counts.count(self.reason);
         let (found, failures) = self.phase.probe(self.r, mach, seeds);
         if found.is_empty() {
             for e in failures {
@@ -421,7 +495,7 @@ impl Search<'_, '_> {
             if seeds.is_empty() {
                 continue;
             }
-            self.why = "retry";
+            self.reason = ProbeReason::Retry;
             let mach = self.stations[i].mach;
             if let Some(found) = self.probe(mach, &seeds) {
                 self.stations[i].merge(found);
@@ -436,7 +510,7 @@ impl Search<'_, '_> {
         self.refinement_reason(i).is_some()
     }
 
-    fn refinement_reason(&self, i: usize) -> Option<&'static str> {
+    fn refinement_reason(&self, i: usize) -> Option<ProbeReason> {
         let (a, b) = (&self.stations[i], &self.stations[i + 1]);
         let (Some(sa), Some(sb)) = (a.best(), b.best()) else { return None };
         if b.mach - a.mach <= MACH_RESOLUTION {
@@ -444,7 +518,7 @@ impl Search<'_, '_> {
         }
         let (ga, gb) = (sa.g(), sb.g());
         if (ga > 0.0) != (gb > 0.0) {
-            return Some("sign");
+            return Some(ProbeReason::SignChange);
         }
         if ga > 0.0 {
             return None; // inside a band
@@ -453,7 +527,7 @@ impl Search<'_, '_> {
             return Some(w);
         }
         if self.jumps_within_reach(i) {
-            return Some("jump");
+            return Some(ProbeReason::Jump);
         }
         None
     }
@@ -461,27 +535,32 @@ impl Search<'_, '_> {
     /// Whether the stable interval between stations `a` and `b` could hold a band: the curve's
     /// deviation from its chords near there, a cut-on of a loaded strip within reach, or a lightly
     /// damped local maximum of the grid at an end.
-    fn within_reach(&self, a: &Station, b: &Station) -> Option<&'static str> {
+    fn within_reach(&self, a: &Station, b: &Station) -> Option<ProbeReason> {
         let (Some(sa), Some(sb)) = (a.best(), b.best()) else { return None };
         let top = sa.g().max(sb.g());
-        // The curve's deviation from its chord where it was last measured: at the probe that made
-        // this interval (older ends measured it on a wider chord), or on the grid.
-        let deviation = match (a.probed, b.probed) {
+        // The curve could leave its chord by about twice its deviation from the chord where that
+        // was last measured: at the probe that made this interval (older ends measured it on a
+        // wider chord). A grid sample's deviation is measured on the chord of its neighbours, twice
+        // as long, which for a smooth curve is four times the deviation within one interval.
+        let reach = match (a.probed, b.probed) {
             (false, false) => a.deviation.max(b.deviation),
-            (true, false) => a.deviation,
-            (false, true) => b.deviation,
-            (true, true) => a.deviation.min(b.deviation),
+            (true, false) => 2.0 * a.deviation,
+            (false, true) => 2.0 * b.deviation,
+            (true, true) => 2.0 * a.deviation.min(b.deviation),
         };
-        if top > -2.0 * deviation {
-            return Some("deviation");
+        if top > -reach {
+            return Some(ProbeReason::Deviation);
         }
-        if (a.peak && damping_ratio(sa.p) < NEAR_ZERO_DAMPING) || (b.peak && damping_ratio(sb.p) < NEAR_ZERO_DAMPING) {
-            return Some("peak");
+        // A lightly damped grid maximum: its two grid intervals are probed once (then the other
+        // rules take over).
+        let grid_interval = !a.probed && !b.probed;
+        if grid_interval && ((a.peak && damping_ratio(sa.p) < NEAR_ZERO_DAMPING) || (b.peak && damping_ratio(sb.p) < NEAR_ZERO_DAMPING)) {
+            return Some(ProbeReason::Peak);
         }
         cut_on_crossings(sa, sb, self.phase.sigma(), &self.phase.db.settings)
             .into_iter()
             .any(|(j, _, _)| top > -CUT_ON_REACH * sa.strip_scale(j).max(sb.strip_scale(j)))
-            .then_some("cuton")
+            .then_some(ProbeReason::CutOn)
     }
 
     /// |Δω/ω| of the root between stations `i` and `i + 1`, and the step in flight Mach.
@@ -522,7 +601,7 @@ impl Search<'_, '_> {
                     return;
                 }
                 if let Some(w) = self.refinement_reason(i) {
-                    self.why = w;
+                    self.reason = w;
                     if !self.bisect(i) {
                         return;
                     }
@@ -530,7 +609,7 @@ impl Search<'_, '_> {
                     continue; // the same i, now the left half
                 }
                 if self.wants_cross_seeding(i) {
-                    self.why = "cross";
+                    self.reason = ProbeReason::CrossSeed;
                     changed |= self.cross_seed(i);
                 }
                 i += 1;
@@ -592,7 +671,7 @@ impl Search<'_, '_> {
     fn jumps_within_reach(&self, i: usize) -> bool {
         let (a, b) = (&self.stations[i], &self.stations[i + 1]);
         let (Some(sa), Some(sb)) = (a.best(), b.best()) else { return false };
-        let reach = 2.0 * (sb.g() - sa.g()).abs() + 2.0 * a.deviation.max(b.deviation);
+        let reach = (sb.g() - sa.g()).abs() + a.deviation.max(b.deviation);
         sa.g().max(sb.g()) > -reach && self.jumps(i)
     }
 
@@ -620,7 +699,7 @@ impl Search<'_, '_> {
             if let (Some(ga), Some(gb)) = (a.g(), b.g()) {
                 if (ga > 0.0) != (gb > 0.0) && b.mach - a.mach > MACH_TOLERANCE {
                     let (a, b) = (a.clone(), b.clone());
-                    self.why = "crossing";
+                    self.reason = ProbeReason::Crossing;
                     let inserted = self.crossing(i, a, b);
                     i += inserted;
                 }
@@ -646,7 +725,8 @@ impl Search<'_, '_> {
             let c = c.clamp(lo.mach + 0.1 * width.min(MACH_TOLERANCE), hi.mach - 0.1 * width.min(MACH_TOLERANCE));
             let seeds: Vec<&LineSample> = lo.branches.iter().take(2).chain(hi.branches.iter().take(2)).collect();
             let Some(found) = self.probe(c, &seeds) else { break };
-            let mut st = Station { mach: c, branches: Vec::new(), deviation: 0.0, cross_seeded: true, peak: false, jump_parent: None, probed: true };
+            let mut st =
+                Station { mach: c, branches: Vec::new(), deviation: 0.0, cross_seeded: true, peak: false, jump_parent: None, probed: true };
             st.merge(found);
             let Some(gc) = st.g() else {
                 inserted.push(st);
@@ -681,7 +761,7 @@ impl Search<'_, '_> {
     /// start) to a down-crossing (or the line's end); an edge between two stations closer than
     /// [`MACH_TOLERANCE`] is placed at the stable one's side by linear interpolation of g.
     fn finish(self) -> ModeBands {
-        let Search { stations, probes, mut warnings, exhausted, r, phase, .. } = self;
+        let Search { stations, probes, mut warnings, exhausted, r, phase, counts, .. } = self;
         let known: Vec<&Station> = stations.iter().filter(|s| s.best().is_some()).collect();
         let edge = |s: &LineSample, at_line_end: bool| BandEdge {
             mach: s.mach(),
@@ -754,7 +834,7 @@ impl Search<'_, '_> {
         if let Some(why) = &incomplete {
             warnings.push(why.clone());
         }
-        ModeBands { bands, probes, warnings, non_unique, incomplete, least_damping, first_unknown_mach: unknown.first().copied() }
+        ModeBands { bands, probes, warnings, non_unique, incomplete, least_damping, first_unknown_mach: unknown.first().copied(), counts }
     }
 }
 

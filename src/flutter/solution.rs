@@ -162,6 +162,9 @@ pub struct LeastStable {
 pub struct SolveStats {
     /// Operating points solved between the grid points to locate crossings and bands.
     pub probes: usize,
+    /// The probes by purpose (docs/method/flutter.md §3).
+    #[serde(default)]
+    pub probe_counts: super::onset::ProbeCounts,
     /// Coefficient panels evaluated so far on the line (cumulative over the session), and their
     /// leaves (each leaf is one set of Chebyshev nodes).
     pub panels: usize,
@@ -379,6 +382,7 @@ impl FlutterSolution {
             bands.extend(p.bands);
             warnings.extend(p.warnings);
             stats.probes += p.stats.probes;
+            stats.probe_counts.add(&p.stats.probe_counts);
             stats.panels += p.stats.panels;
             stats.leaves += p.stats.leaves;
             completeness.join(p.completeness);

@@ -21,7 +21,10 @@ impl Case {
     pub fn validate(&self) -> Result<()> {
         let b = &self.blade;
         if b.blades == 0 || b.blades > MAX_BLADES {
-            return Err(Error::input("blade.blades", format!("must lie in 1 … {MAX_BLADES} (each of the B interblade phases is a solve of its own), got {}", b.blades)));
+            return Err(Error::input(
+                "blade.blades",
+                format!("must lie in 1 … {MAX_BLADES} (each of the B interblade phases is a solve of its own), got {}", b.blades),
+            ));
         }
         require_positive("blade.tip_radius", b.tip_radius)?;
         require_finite("blade.root_radius", b.root_radius)?;
