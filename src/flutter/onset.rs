@@ -666,8 +666,8 @@ impl Search<'_, '_> {
         (sa.g() > 0.0) != (sb.g() > 0.0) || self.jumps_within_reach(i)
     }
 
-    /// A jump ([`Search::jumps`]) from which zero is within reach: the other branch may lie as far
-    /// again from the samples as the change they show.
+    /// A jump ([`Search::jumps`]) from which zero is within reach: another branch may lie as far
+    /// from the samples as the change they show, plus the curve's deviation there.
     fn jumps_within_reach(&self, i: usize) -> bool {
         let (a, b) = (&self.stations[i], &self.stations[i + 1]);
         let (Some(sa), Some(sb)) = (a.best(), b.best()) else { return false };
