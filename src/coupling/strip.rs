@@ -87,6 +87,8 @@ impl Strip {
         if s.isolated && mach == 0.0 {
             return Ok((isolated_incompressible(k), false));
         }
+        // Past k = HIGH_K the case's collocation count is far from converged: the best measured one.
+        let points = if k > crate::aero::cascade::HIGH_K { s.points.max(crate::aero::cascade::HIGH_K_POINTS) } else { s.points };
         let p = CascadeParams {
             mach,
             reduced_frequency: k,
@@ -94,7 +96,7 @@ impl Strip {
             stagger: self.stagger,
             spacing: self.spacing,
             isolated: s.isolated,
-            points: s.points,
+            points,
         };
         let r = cascade_coefficients(&p).map_err(|e| match e {
             Error::Input { field, message } => Error::input(format!("strip r = {:.4} m: {field}", self.radius), message),

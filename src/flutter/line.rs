@@ -198,7 +198,7 @@ pub fn phase_grid(line: &ModalLine, db: &AeroDatabase, si: usize, evaluation: Ae
             };
             prev_slope[r] = if root.converged { root.slope } else { None };
             let last_sections: std::sync::Arc<[_]> = recorded.sections.take().into();
-            grid[r].push(root.converged.then(|| LineSample {
+            let sample = root.converged.then(|| LineSample {
                 point: pa.point,
                 p: root.p,
                 vector: root.vector.clone(),
@@ -207,7 +207,9 @@ pub fn phase_grid(line: &ModalLine, db: &AeroDatabase, si: usize, evaluation: Ae
                 strips: strips.clone(),
                 rows: mp.rows.clone(),
                 sections: last_sections,
-            }));
+            });
+            let high_k_share = sample.as_ref().map_or(0.0, |s| s.high_k_share(crate::aero::cascade::HIGH_K));
+            grid[r].push(sample);
             roots.push(Root {
                 mode: r + 1,
                 label: line.labels_at.get(i).and_then(|l| l.get(r)).unwrap_or(&labels[r]).clone(),
@@ -216,6 +218,7 @@ pub fn phase_grid(line: &ModalLine, db: &AeroDatabase, si: usize, evaluation: Ae
                 damping_ratio: crate::units::damping_ratio(root.p),
                 converged: root.converged,
                 iterations: root.iterations,
+                high_k_share,
             });
         }
         speeds.push(SpeedRoots {
@@ -228,8 +231,9 @@ pub fn phase_grid(line: &ModalLine, db: &AeroDatabase, si: usize, evaluation: Ae
     }
     let roots = speeds.iter().map(|s| s.roots.len()).sum();
     let unconverged_roots = speeds.iter().flat_map(|s| &s.roots).filter(|r| !r.converged).count();
+    let high_k_roots = speeds.iter().flat_map(|s| &s.roots).filter(|r| r.converged && r.high_k_share > solution::HIGH_K_SHARE).count();
     let phase = PhaseSolution { sigma_deg, nodal_diameter: si % blades.max(1), speeds, onset: None, incomplete: false };
-    let completeness = Completeness { roots, unconverged_roots, ..Default::default() };
+    let completeness = Completeness { roots, unconverged_roots, high_k_roots, ..Default::default() };
     Ok(PhaseGrid {
         phase,
         sigma_index: si,

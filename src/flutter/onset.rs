@@ -101,6 +101,27 @@ impl LineSample {
         v.dotc(&(a * v)).norm() / (2.0 * self.p.im.abs().max(1e-9) * v.norm_squared().max(1e-300))
     }
 
+    /// The share of Σ_j [`LineSample::strip_scale`] from the strips whose local reduced
+    /// frequency exceeds `k_limit`.
+    pub fn high_k_share(&self, k_limit: f64) -> f64 {
+        let (mut high, mut all) = (0.0, 0.0);
+        for (j, s) in self.strips.iter().enumerate() {
+            let scale = self.strip_scale(j);
+            if !scale.is_finite() {
+                continue;
+            }
+            all += scale;
+            if s.reduced_frequency(self.p.im.abs()) > k_limit {
+                high += scale;
+            }
+        }
+        if all > 0.0 {
+            high / all
+        } else {
+            0.0
+        }
+    }
+
     fn g(&self) -> f64 {
         growth(self.p)
     }

@@ -22,6 +22,13 @@ pub struct Root {
     pub converged: bool,
     /// p-k iterations used.
     pub iterations: usize,
+    /// The share of the root's aerodynamic forces (Σ_j of the strips' shifts of p,
+    /// `onset::LineSample::strip_scale`) from strips whose local reduced frequency k = ωc/(2W) is
+    /// above [`crate::aero::cascade::HIGH_K`], where Smith's theory is not converged in its
+    /// collocation count (README "Limitations"): above [`HIGH_K_SHARE`] the root's aerodynamic
+    /// damping is not reliable.
+    #[serde(default)]
+    pub high_k_share: f64,
 }
 
 /// All modes at one speed for one σ.
@@ -108,6 +115,11 @@ pub struct Completeness {
     /// Grid roots (all modes and σ) and how many of them did not converge.
     pub roots: usize,
     pub unconverged_roots: usize,
+    /// Converged roots with more than [`HIGH_K_SHARE`] of their aerodynamic forces from strips
+    /// above `aero::cascade::HIGH_K` ([`Root::high_k_share`]): kept, their aerodynamic damping
+    /// not reliable.
+    #[serde(default)]
+    pub high_k_roots: usize,
     /// The lowest flight Mach at which the search of some mode and σ found no converged root, if any.
     pub first_unknown_mach: Option<f64>,
     /// Searches (mode, σ) that could not cover the whole line, and why.
@@ -115,6 +127,10 @@ pub struct Completeness {
     /// Where several fixed points coexist.
     pub non_unique: Vec<NonUnique>,
 }
+
+/// A root with more than this share of its aerodynamic forces from strips past
+/// `aero::cascade::HIGH_K` is counted in [`Completeness::high_k_roots`].
+pub const HIGH_K_SHARE: f64 = 0.1;
 
 /// The verdict of a solution, as every front end states it first.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -277,11 +293,30 @@ pub struct ModelChoices {
     pub aero_pitch: PitchModel,
     /// The air model in words ("ISA at 10668 m, ρ = …").
     pub air: String,
+    /// `analysis.tip_loss`: Prandtl's factor on the unsteady loads.
+    #[serde(default)]
+    pub tip_loss: bool,
+    /// `analysis.structural_damping` ζ_s and `analysis.margin_damping` ζ_m.
+    #[serde(default)]
+    pub structural_damping: f64,
+    #[serde(default)]
+    pub margin_damping: f64,
+    /// `analysis.collocation_points` (below `aero::cascade::HIGH_K`).
+    #[serde(default)]
+    pub collocation_points: usize,
 }
 
 impl ModelChoices {
     pub fn of(problem: &crate::problem::Problem) -> ModelChoices {
-        ModelChoices { aero_pitch: problem.settings.aero_pitch, air: problem.air.describe() }
+        let s = &problem.settings;
+        ModelChoices {
+            aero_pitch: s.aero_pitch,
+            air: problem.air.describe(),
+            tip_loss: s.tip_loss,
+            structural_damping: s.structural_damping,
+            margin_damping: s.margin_damping,
+            collocation_points: s.collocation_points,
+        }
     }
 }
 
@@ -404,6 +439,7 @@ impl Completeness {
     pub fn join(&mut self, other: Completeness) {
         self.roots += other.roots;
         self.unconverged_roots += other.unconverged_roots;
+        self.high_k_roots += other.high_k_roots;
         self.first_unknown_mach = match (self.first_unknown_mach, other.first_unknown_mach) {
             (Some(a), Some(b)) => Some(a.min(b)),
             (a, b) => a.or(b),

@@ -38,12 +38,25 @@ use waves::{resonance_pair, wrap_pi, Flow};
 /// it, and the flutter modes sit at k ≈ 0.2–0.5, where N = 8 is good to 2e-5.
 pub const COLLOCATION_POINTS: usize = 8;
 
+/// The largest reduced frequency accepted. The discretisation is converged far below it (N = 24
+/// to about 1e-2 at k = 2, not at all at k ≥ 4: README "Limitations"); the higher modes of a blade
+/// reach it on the inboard strips at low speed, and their roots are kept and flagged
+/// (`flutter::Root::max_reduced_frequency`), not dropped.
+pub const MAX_REDUCED_FREQUENCY: f64 = 60.0;
+
+/// Above this reduced frequency a strip's coefficients are computed with at least
+/// [`HIGH_K_POINTS`] collocation points (tests/cascade.rs, collocation-count study: at k = 2 N = 8
+/// deviates from N = 24 by 5e-2, N = 12 by 1e-2).
+pub const HIGH_K: f64 = 2.0;
+/// Collocation points used above [`HIGH_K`], the most the study compares against.
+pub const HIGH_K_POINTS: usize = 24;
+
 /// Inputs of one cascade (or isolated-airfoil) evaluation.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CascadeParams {
     /// Relative Mach number along the chord, 0 ≤ M < 1 (accepted up to 0.99).
     pub mach: f64,
-    /// k = ωc/(2W) > 0 (accepted up to 20).
+    /// k = ωc/(2W) > 0 (accepted up to [`MAX_REDUCED_FREQUENCY`]).
     pub reduced_frequency: f64,
     /// Interblade phase σ [rad] (any real; periodic).
     pub interblade_phase: f64,
@@ -114,8 +127,8 @@ fn validate(p: &CascadeParams) -> Result<()> {
     if !k.is_finite() || k <= 0.0 {
         return Err(Error::input("k", format!("reduced frequency must be finite and > 0, got {k}")));
     }
-    if k > 20.0 {
-        return Err(Error::input("k", format!("reduced frequency {k} is above the supported limit 20")));
+    if k > MAX_REDUCED_FREQUENCY {
+        return Err(Error::input("k", format!("reduced frequency {k} is above the supported limit {MAX_REDUCED_FREQUENCY}")));
     }
     if p.points < 2 || p.points > 64 {
         return Err(Error::input("points", format!("collocation points must be between 2 and 64, got {}", p.points)));

@@ -19,6 +19,7 @@ fn solution() -> FlutterSolution {
         damping_ratio: 0.0,
         converged: true,
         iterations: 3,
+        high_k_share: 0.0,
     };
     let phases = (0..4)
         .map(|n| {
