@@ -25,6 +25,7 @@ pub(crate) mod input;
 pub(crate) mod material;
 pub(crate) mod problem;
 pub(crate) mod quadrature;
+pub(crate) mod rational;
 pub(crate) mod section;
 pub(crate) mod structure;
 pub mod studies;
@@ -92,6 +93,7 @@ pub use problem::{AnalysisSettings, OperatingLine, Problem};
 pub use flutter::aero_table::{
     default_settings, interblade_phases, resonance_wavenumbers, strip_coefficients, strips_at, StripModel, K_MAX, K_MIN, PANEL_NODES,
 };
+pub use flutter::approximant::StripApproximant;
 pub use flutter::operating::{operating_line, point_at_mach, OperatingPoint};
 pub use flutter::{
     modal_line, pk_line, pk_line_with, AeroEvaluation, Band, BandEdge, FlutterSession, FlutterSolution, LeastStable, ModalLine, ModalPoint,

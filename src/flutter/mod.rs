@@ -11,6 +11,7 @@
 //! `session` (set up once, solved per fibre angle).
 
 pub mod aero_table;
+pub(crate) mod approximant;
 pub(crate) mod line;
 pub(crate) mod modal;
 pub(crate) mod onset;
