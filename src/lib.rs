@@ -93,8 +93,9 @@ pub use input::{
 pub use problem::{AnalysisSettings, OperatingLine, Problem};
 
 // Flutter along the operating line.
-pub use flutter::aero_table::{
-    default_settings, interblade_phases, resonance_wavenumbers, strip_coefficients, strips_at, StripModel, K_MAX, K_MIN, PANEL_NODES,
+pub use flutter::aero_line::{
+    default_settings, interblade_phases, resonance_wavenumbers, strip_coefficients, strips_at, FrequencyRange, SlotKey,
+    APPROXIMANT_TOLERANCE,
 };
 pub use flutter::approximant::StripApproximant;
 pub use flutter::operating::{operating_line, point_at_mach, OperatingPoint};

@@ -262,7 +262,7 @@ pub fn section_vs_phase(problem: &Problem, mach: f64, radius: f64, k: f64, point
         ));
     }
     let p = crate::flutter::operating::point_at_mach(problem, mach);
-    let (strips, _) = crate::flutter::aero_table::strips_at(problem, &layout, &p)?;
+    let (strips, _) = crate::flutter::aero_line::strips_at(problem, &layout, &p)?;
     let strip = strips
         .iter()
         .min_by(|a, b| (a.radius - radius).abs().total_cmp(&(b.radius - radius).abs()))

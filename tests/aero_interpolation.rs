@@ -1,4 +1,4 @@
-//! The panel interpolant of the strip coefficients (src/flutter/aero_table.rs,
+//! The panel interpolant of the strip coefficients (src/flutter/aero_line.rs,
 //! docs/method/aero-interpolation.md) against Smith's theory solved directly, at the queries of
 //! real p-k runs: SR-3 at several fibre angles, all σ, the whole operating line (M 0.1 … 0.8).
 //!

@@ -104,7 +104,7 @@ fn phases_solved_in_turns_join_to_the_whole_solution() {
     let problem = small_sr3().to_problem().unwrap();
     let session = FlutterSession::new(&problem).unwrap();
     let whole = FlutterSession::new(&problem).unwrap().solve(20.0).unwrap();
-    let parts: Vec<_> = (0..whole.phases.len()).map(|i| session.solve_phases(20.0, &[i], AeroEvaluation::Cached).unwrap()).collect();
+    let parts: Vec<_> = (0..whole.phases.len()).map(|i| session.solve_phases(20.0, &[i], AeroEvaluation::Approximant).unwrap()).collect();
     let joined = FlutterSolution::merge(parts).unwrap();
     for (a, b) in whole.phases.iter().zip(&joined.phases) {
         for (sa, sb) in a.speeds.iter().zip(&b.speeds) {
@@ -115,9 +115,9 @@ fn phases_solved_in_turns_join_to_the_whole_solution() {
     }
     assert_eq!(whole.onset.map(|o| o.mach), joined.onset.map(|o| o.mach));
     let mut edited = session.clone();
-    edited.solve_phases(20.0, &[0], AeroEvaluation::Cached).unwrap();
+    edited.solve_phases(20.0, &[0], AeroEvaluation::Approximant).unwrap();
     edited.problem.settings.modes = 4;
-    assert_eq!(edited.solve_phases(20.0, &[0], AeroEvaluation::Cached).unwrap().phases[0].speeds[0].roots.len(), 4);
+    assert_eq!(edited.solve_phases(20.0, &[0], AeroEvaluation::Approximant).unwrap().phases[0].speeds[0].roots.len(), 4);
 }
 
 /// The page's workers solve in stages (the grid roots of each phase, the curves, then the bands
@@ -127,7 +127,7 @@ fn phases_solved_in_turns_join_to_the_whole_solution() {
 fn a_solve_in_stages_is_the_direct_solve_and_its_curves_are_its_roots() {
     let problem = small_sr3().to_problem().unwrap();
     let phases = [1usize, 3, 5, 7];
-    let direct = FlutterSession::new(&problem).unwrap().solve_phases(20.0, &phases, AeroEvaluation::Cached).unwrap();
+    let direct = FlutterSession::new(&problem).unwrap().solve_phases(20.0, &phases, AeroEvaluation::Approximant).unwrap();
     let session = FlutterSession::new(&problem).unwrap();
     let mut staged = session.staged(20.0).unwrap();
     for &ph in &phases {
@@ -157,33 +157,6 @@ fn a_solve_in_stages_is_the_direct_solve_and_its_curves_are_its_roots() {
     assert!(merged.onset_pending, "a merge with a pending part is pending");
 }
 
-/// The idle filling solves the panels the slider's solves wanted (`Cached`) before those the map
-/// rows wanted (`CachedLater`), whatever the order of the solves; within a priority in database
-/// order.
-#[test]
-fn the_slider_s_panels_are_filled_before_the_map_rows_panels() {
-    use std::collections::HashSet;
-    let problem = small_sr3().to_problem().unwrap();
-    let slider_only = FlutterSession::new(&problem).unwrap();
-    slider_only.solve(30.0).unwrap();
-    let now: HashSet<_> = slider_only.db.wanted_panels().into_iter().collect();
-    let map_only = FlutterSession::new(&problem).unwrap();
-    map_only.tailoring_row(-60.0).unwrap();
-    let later: HashSet<_> = map_only.db.wanted_panels().into_iter().collect();
-    let session = FlutterSession::new(&problem).unwrap();
-    session.tailoring_row(-60.0).unwrap();
-    session.solve(30.0).unwrap();
-    let wanted = session.db.wanted_panels();
-    assert!(!now.is_empty() && !later.is_subset(&now), "the check needs map panels the slider does not want");
-    let (first, rest) = wanted.split_at(now.len());
-    assert_eq!(first.iter().copied().collect::<HashSet<_>>(), now, "the slider's panels are not first");
-    assert_eq!(rest.iter().copied().collect::<HashSet<_>>(), later.difference(&now).copied().collect::<HashSet<_>>());
-    assert_eq!(wanted.len(), now.union(&later).count(), "a panel listed twice");
-    // Filling the first `now.len()` leaves exactly the map rows' own panels wanted.
-    assert_eq!(session.fill_wanted_panels(now.len()), rest.len());
-    assert_eq!(session.db.wanted_panels().into_iter().collect::<HashSet<_>>(), later.difference(&now).copied().collect::<HashSet<_>>());
-}
-
 #[test]
 fn sr3_modes_beyond_six_move_the_boundary_by_less_than_one_percent() {
     let case = small_sr3();
@@ -209,13 +182,13 @@ fn sr3_modes_beyond_six_move_the_boundary_by_less_than_one_percent() {
 
 #[test]
 fn interpolated_aerodynamics_agree_with_exact_evaluation_for_every_mode() {
-    // The whole p-k solution with the panel interpolant (every panel solved as the loop asks)
-    // against Smith's theory solved at every trial frequency: every converged root of every mode,
-    // k up to ~17 on the inboard strips at low speed.
+    // The whole p-k solution with the approximants (each built as the loop asks) against Smith's
+    // theory solved at every trial frequency: every converged root of every mode, k up to ~17 on
+    // the inboard strips at low speed.
     let problem = small_sr3().to_problem().unwrap();
     let sig = interblade_phases(8);
     let session = FlutterSession::with_phases(&problem, default_settings(&problem), &[sig[2], sig[4], sig[6]]).unwrap();
-    let (table, exact) = (session.solve_with(15.0, AeroEvaluation::Table).unwrap(), session.solve_exact(15.0).unwrap());
+    let (table, exact) = (session.solve_with(15.0, AeroEvaluation::Build).unwrap(), session.solve_exact(15.0).unwrap());
     let mut d = Vec::new();
     for (pt, pe) in table.phases.iter().zip(&exact.phases) {
         for (st, se) in pt.speeds.iter().zip(&pe.speeds) {
@@ -227,7 +200,7 @@ fn interpolated_aerodynamics_agree_with_exact_evaluation_for_every_mode() {
         }
     }
     let (re_max, im_max) = d.iter().fold((0.0f64, 0.0f64), |a, b| (a.0.max(b.0), a.1.max(b.1)));
-    eprintln!("interpolant vs exact: {} roots, max |ΔRe p|/ω {re_max:.1e}, max |Δω|/ω {im_max:.1e}", d.len());
+    eprintln!("approximants vs exact: {} roots, max |ΔRe p|/ω {re_max:.1e}, max |Δω|/ω {im_max:.1e}", d.len());
     assert!(d.len() >= 80);
     assert!(re_max < 1e-4 && im_max < 1e-4, "{re_max:e} {im_max:e}");
     assert_eq!(table.bands.len(), exact.bands.len());
@@ -244,8 +217,8 @@ fn phases_solved_in_parts_and_merged_equal_the_whole_solution() {
     let session = FlutterSession::new(&case.to_problem().unwrap()).unwrap();
     let whole = session.solve(20.0).unwrap();
     let parts = vec![
-        session.solve_phases(20.0, &[0, 2, 4, 6], AeroEvaluation::Cached).unwrap(),
-        session.solve_phases(20.0, &[1, 3, 5, 7], AeroEvaluation::Cached).unwrap(),
+        session.solve_phases(20.0, &[0, 2, 4, 6], AeroEvaluation::Approximant).unwrap(),
+        session.solve_phases(20.0, &[1, 3, 5, 7], AeroEvaluation::Approximant).unwrap(),
     ];
     let merged = propflutter::FlutterSolution::merge(parts).unwrap();
     assert_eq!(merged.phases.len(), whole.phases.len());
@@ -269,7 +242,7 @@ fn phases_solved_in_parts_and_merged_equal_the_whole_solution() {
 fn a_material_edit_keeps_the_aerodynamics() {
     let case = small_sr3();
     let session = FlutterSession::new(&case.to_problem().unwrap()).unwrap();
-    session.solve_with(0.0, AeroEvaluation::Table).unwrap();
+    session.build_all_approximants().unwrap();
     let mut edited = case.clone();
     if let Some(m) = edited.blade.material.as_mut() {
         m.density *= 1.1;
@@ -277,7 +250,8 @@ fn a_material_edit_keeps_the_aerodynamics() {
     edited.blade.fiber_deg = 30.0;
     edited.analysis.modes = 5;
     let reused = session.reuse_for(&edited.to_problem().unwrap()).expect("material, fibre and mode edits keep the aerodynamics");
-    assert_eq!(reused.db.evaluated(), session.db.evaluated());
+    assert_eq!(reused.db.built(), session.db.built());
+    assert_eq!(reused.db.built().0, reused.db.built().1, "every approximant kept");
     // the reused session solves the edited case exactly as a fresh one does
     let (a, b) = (reused.solve(10.0).unwrap(), FlutterSession::new(&edited.to_problem().unwrap()).unwrap().solve(10.0).unwrap());
     assert_eq!(a.labels.len(), 5);

@@ -38,7 +38,7 @@ fn interpolated_and_exact_aerodynamics_give_the_same_onset_on_sr3() {
     let session = FlutterSession::new(&case.to_problem().unwrap()).unwrap();
     let mut worst = 0.0f64;
     for fiber in [0.0, 15.0, 30.0, 45.0, 60.0] {
-        let table = session.solve_with(fiber, AeroEvaluation::Table).unwrap();
+        let table = session.solve_with(fiber, AeroEvaluation::Build).unwrap();
         let exact = session.solve_exact(fiber).unwrap();
         eprintln!(
             "Λ_F = {fiber:>4}°: interpolated {} | exact {} | {} bands, {} probes",

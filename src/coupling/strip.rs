@@ -16,7 +16,7 @@ use crate::blade::{AeroSection, StripLayout};
 use crate::error::{Error, Result};
 use crate::structure::model::{BladeModel, Element, GaussPoint};
 use crate::structure::shape::{F_PHI, F_U, F_V, F_VX, F_W, F_WX};
-use nalgebra::{DMatrix, SMatrix, Vector3};
+use nalgebra::{DMatrix, DVector, SMatrix, Vector3};
 use num_complex::Complex64;
 
 /// Switches of the unsteady aerodynamic model.
@@ -358,6 +358,27 @@ pub fn modal_strip_rows(model: &BladeModel, strips: &[Strip], modes: &DMatrix<f6
 }
 
 impl ModalStripRows {
+    /// vᴴ a_j v for every node strip j, a_j the modal aerodynamic matrix of strip j's section
+    /// matrix alone: with u_p = Φ_p v at each Gauss point, vᴴ a v = −Σ_p dr_p ū_pᵀ Q_p u_p and
+    /// Q_p = (1 − w_p) Q_k + w_p Q_{k+1}, so strip j's share collects the points next to it, each
+    /// with its interpolation weight (one pass over the points for all strips).
+    pub fn strip_shares(&self, q_node: &[SMatrix<Complex64, 2, 2>], v: &DVector<Complex64>) -> Vec<Complex64> {
+        let mut out = vec![Complex64::new(0.0, 0.0); q_node.len()];
+        for (k, w, dr, phi) in &self.points {
+            let u0: Complex64 = (0..phi.ncols()).map(|c| v[c] * phi[(0, c)]).sum();
+            let u1: Complex64 = (0..phi.ncols()).map(|c| v[c] * phi[(1, c)]).sum();
+            for (j, weight) in [(*k, 1.0 - *w), (*k + 1, *w)] {
+                let Some(q) = q_node.get(j) else { continue };
+                if weight == 0.0 {
+                    continue;
+                }
+                let quad = u0.conj() * (q[(0, 0)] * u0 + q[(0, 1)] * u1) + u1.conj() * (q[(1, 0)] * u0 + q[(1, 1)] * u1);
+                out[j] -= quad * (weight * *dr);
+            }
+        }
+        out
+    }
+
     /// Modal aerodynamic matrix a = −Σ w Φ_gᵀ Q_g Φ_g (m×m) for node section matrices `q_node`.
     pub fn modal_matrix(&self, q_node: &[SMatrix<Complex64, 2, 2>]) -> DMatrix<Complex64> {
         let m = self.points.first().map_or(0, |p| p.3.ncols());
@@ -404,10 +425,15 @@ mod tests {
         let close = |a: &DMatrix<Complex64>, b: &DMatrix<Complex64>| (a - b).norm() <= 1e-12 * b.norm();
         let (a, b) = (rows.modal_matrix(&q), projected(&q));
         assert!(b.norm() > 0.0 && close(&a, &b), "{a} vs {b}");
+        let v = DVector::from_fn(3, |i, _| Complex64::new(0.3 + i as f64, 0.7 - 0.2 * i as f64));
+        let shares = rows.strip_shares(&q, &v);
         for j in [0, strips.len() / 2, strips.len() - 1] {
             let one: Vec<_> = (0..q.len()).map(|i| if i == j { q[j] } else { SMatrix::zeros() }).collect();
             let (a, b) = (rows.modal_matrix(&one), projected(&one));
             assert!(b.norm() > 0.0 && close(&a, &b), "strip {j}: {a} vs {b}");
+            // One strip's share vᴴ a_j v, from the one pass over the points.
+            let direct = v.dotc(&(&a * &v));
+            assert!((shares[j] - direct).norm() <= 1e-12 * direct.norm().max(1e-300), "strip {j}: {} vs {direct}", shares[j]);
         }
     }
 }

@@ -70,7 +70,7 @@
 //! matrices, the poles) costs about half as many instructions as the exact sets it is fitted to
 //! (callgrind, one SR-3 approximant of 84 sets: 17.6 and 33.9 million).
 
-use super::aero_table::{resonance_phase_rates, resonance_wavenumbers, strip_coefficients};
+use super::aero_line::{resonance_phase_rates, resonance_wavenumbers, strip_coefficients};
 use crate::aero::cascade::Coefficients;
 use crate::aero::cascade::RESONANCE_TOLERANCE;
 use crate::coupling::strip::{AeroSettings, Strip};

@@ -2,7 +2,7 @@
 //! at every speed (`pk`), modes followed by their eigenvectors, then the crossings and unstable
 //! bands of each mode on the continuous line (`onset`); the phases share the cores.
 
-use super::aero_table::{AeroDatabase, AeroEvaluation};
+use super::aero_line::{AeroDatabase, AeroEvaluation};
 use super::modal::ModalLine;
 use super::onset::{LineSample, PhaseLine, ProbeCounts, RecordedAero};
 use super::parallel::parallel_map;
@@ -14,9 +14,9 @@ use crate::structure::tracking::labels_nearest;
 use nalgebra::DVector;
 use num_complex::Complex64;
 
-/// p-k over all speeds and the phases `sigma_indices` of the database ([`AeroEvaluation::Cached`]).
+/// p-k over all speeds and the phases `sigma_indices` of the database ([`AeroEvaluation::Approximant`]).
 pub fn pk_line(problem: &Problem, line: &ModalLine, db: &AeroDatabase, sigma_indices: &[usize], fiber_deg: f64) -> Result<FlutterSolution> {
-    pk_line_with(problem, line, db, sigma_indices, fiber_deg, AeroEvaluation::Cached)
+    pk_line_with(problem, line, db, sigma_indices, fiber_deg, AeroEvaluation::Approximant)
 }
 
 /// As [`pk_line`] with a choice of aerodynamic evaluation.
@@ -61,7 +61,7 @@ pub fn solution_of(problem: &Problem, line: &ModalLine, db: &AeroDatabase, fiber
     for b in &mut bands {
         b.marginal = b.least_damping_ratio + margin_shift > 0.0;
     }
-    let (panels, leaves) = db.evaluated();
+    let (approximants, slots) = db.built();
     let mut sol = FlutterSolution::assemble(
         fiber_deg,
         line.labels.clone(),
@@ -69,7 +69,7 @@ pub fn solution_of(problem: &Problem, line: &ModalLine, db: &AeroDatabase, fiber
         bands,
         warnings,
         solution::validity(&line.points, db),
-        SolveStats { probes, probe_counts, panels, leaves },
+        SolveStats { probes, probe_counts, approximants, slots },
         completeness,
     );
     sol.model = solution::ModelChoices::of(problem);
@@ -207,6 +207,7 @@ pub fn phase_grid(line: &ModalLine, db: &AeroDatabase, si: usize, evaluation: Ae
                 strips: strips.clone(),
                 rows: mp.rows.clone(),
                 sections: last_sections,
+                scales: Default::default(),
             });
             let high_k_share = sample.as_ref().map_or(0.0, |s| s.high_k_share(crate::aero::cascade::HIGH_K));
             grid[r].push(sample);

@@ -1,16 +1,15 @@
 //! Flutter along the operating line (paper Eq. 20–25, Results; docs/method/flutter.md): at each
 //! speed the modal system of Eq. (24) (`modal`), then the p-k method (`pk`) per mode for every
-//! interblade phase σ = 2πn/B with the strip coefficients from the panel interpolant
-//! (`aero_table`), modes tracked along the speed, and the crossings and unstable bands located on
-//! the continuous line between the grid points (`onset`).
-
+//! interblade phase σ = 2πn/B with the strip coefficients from their rational approximants
+//! (`aero_line`, `approximant`), modes tracked along the speed, and the crossings and unstable
+//! bands located on the continuous line between the grid points (`onset`).
 //!
-//! By stage: `operating` (the line), `aero_table` (strips and coefficient panels), `modal` (the
+//! By stage: `operating` (the line), `aero_line` (strips and coefficient approximants), `modal` (the
 //! structure along the line), `pk` (one root), `line` (every root along the line, per phase),
 //! `onset` (crossings and bands), `solution` (the result types and the validity check),
 //! `session` (set up once, solved per fibre angle).
 
-pub mod aero_table;
+pub mod aero_line;
 pub(crate) mod approximant;
 pub(crate) mod line;
 pub(crate) mod modal;
@@ -21,7 +20,7 @@ pub mod pk;
 pub(crate) mod session;
 pub(crate) mod solution;
 
-pub use aero_table::AeroEvaluation;
+pub use aero_line::AeroEvaluation;
 pub use line::{pk_line, pk_line_with};
 pub use modal::{modal_line, ModalLine, ModalPoint};
 pub use session::{FlutterSession, StagedSolve};

@@ -2,7 +2,7 @@
 //! steady equilibrium under centrifugal and steady aerodynamic loads, the linearisation, the
 //! first m undamped modes, tracked along the line by MAC, and the modal reduction of Eq. (24).
 
-use super::aero_table::{AeroDatabase, PointAero};
+use super::aero_line::{AeroDatabase, FrequencyRange, PointAero};
 use super::operating::OperatingPoint;
 use super::parallel::parallel_map;
 use crate::coupling::steady::steady_load_vector;
@@ -93,6 +93,40 @@ pub fn modal_line_from(problem: &Problem, fiber_deg: f64, db: &AeroDatabase, pre
         points.push(reduce(problem, &model, pa, eq, &sys, &modes, &order)?);
     }
     Ok(ModalLine { model, labels: tracker.labels, labels_at, points, probes: Default::default() })
+}
+
+/// The frequencies the p-k roots of `problem`'s line can visit (the approximants' range,
+/// `aero_line::FrequencyRange`): the lowest and highest natural frequency of the modes kept over
+/// the fibre range (−90 … 90° in 15° steps when a fibre angle applies), at the line's first and
+/// last points, each about its steady state under centrifugal and steady aerodynamic loads.
+pub fn frequency_range(problem: &Problem, db: &AeroDatabase) -> Result<FrequencyRange> {
+    let fibres: Vec<f64> =
+        if problem.fiber_applies() { (0..=12).map(|i| -90.0 + 15.0 * i as f64).collect() } else { vec![problem.construction.fiber_deg] };
+    let (Some(first), Some(last)) = (db.points.first(), db.points.last()) else {
+        return Err(Error::input("operating.speeds", "the line has no points"));
+    };
+    let m = problem.settings.modes;
+    // [lowest, highest] at the first and at the last point, for one fibre angle.
+    let one = |i: usize| -> Result<[[f64; 2]; 2]> {
+        let model = problem.blade_model(fibres[i])?;
+        let mut out = [[f64::INFINITY, 0.0]; 2];
+        for (end, pa) in out.iter_mut().zip([first, last]) {
+            let eq = equilibrium_at(&model, None, None, pa)?;
+            let modes = natural_modes(&linearise(&model, &eq), m).map_err(|e| at_point(e, &pa.point))?;
+            for md in modes.iter().filter(|md| md.omega > 0.0) {
+                end[0] = end[0].min(md.omega);
+                end[1] = end[1].max(md.omega);
+            }
+        }
+        Ok(out)
+    };
+    let bounds = parallel_map(fibres.len(), &one).into_iter().collect::<Result<Vec<_>>>()?;
+    let lowest = [0, 1].map(|e| bounds.iter().map(|b| b[e][0]).fold(f64::INFINITY, f64::min));
+    let highest = [0, 1].map(|e| bounds.iter().map(|b| b[e][1]).fold(0.0, f64::max));
+    if !(lowest.iter().all(|w| w.is_finite()) && highest.iter().all(|w| *w > 0.0)) {
+        return Err(Error::not_converged("frequency range", "no positive natural frequency on the line"));
+    }
+    Ok(FrequencyRange { rotor: [first.point.omega, last.point.omega], lowest, highest })
 }
 
 /// The modal system at an operating point between the grid points: the equilibrium continued

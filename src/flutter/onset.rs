@@ -24,7 +24,7 @@
 //! a search that reaches the cap, or a stretch of the line with no converged root, is reported as
 //! incomplete, so that an incomplete "no flutter" is never shown as one.
 
-use super::aero_table::{point_aero, AeroDatabase, PointAero};
+use super::aero_line::{point_aero, AeroDatabase, PointAero};
 use super::modal::{modal_point_near, ModalLine, ModalPoint};
 use super::operating::{point_at_mach, OperatingPoint};
 use super::pk::{pk_root_seeded, PkRoot, PkSettings};
@@ -47,6 +47,10 @@ pub const MACH_RESOLUTION: f64 = 0.005;
 /// A cut-on of strip j between two samples is refined while g is within this many of the strip's
 /// aerodynamic scales ([`LineSample::strip_scale`]) of zero at either end.
 pub const CUT_ON_REACH: f64 = 1.0;
+/// A grid interval is refined while max(g) is within this many times its ends' deviation from the
+/// chords of their neighbours of zero (SR-3 45°, 24 elements, ζ_s 0.005: the σ = 135° band sits
+/// between two grid points with g = −24 and −21 1/s and deviations of 21).
+pub const GRID_DEVIATION_REACH: f64 = 1.5;
 /// A sample with a damping ratio below this is refined around.
 pub const NEAR_ZERO_DAMPING: f64 = 0.01;
 /// Two converged fixed points of one mode at one Mach are distinct branches when their p differ by
@@ -87,6 +91,8 @@ pub struct LineSample {
     /// The strips' section matrices of the root's last aerodynamic evaluation (at the converged
     /// frequency, to the p-k tolerance), for [`LineSample::strip_scale`].
     pub sections: Arc<[SMatrix<Complex64, 2, 2>]>,
+    /// [`LineSample::strip_scale`] of every strip, once asked for.
+    pub scales: std::sync::OnceLock<Arc<[f64]>>,
 }
 
 impl LineSample {
@@ -94,19 +100,23 @@ impl LineSample {
     /// size of the shift of p that strip's air causes. Near an acoustic cut-on the strip's
     /// coefficients change by about their own size, so a hidden band needs g within a few of these.
     pub fn strip_scale(&self, j: usize) -> f64 {
-        let Some(&qj) = self.sections.get(j) else { return f64::INFINITY };
-        let q: Vec<SMatrix<Complex64, 2, 2>> = (0..self.sections.len()).map(|i| if i == j { qj } else { SMatrix::zeros() }).collect();
-        let a = self.rows.modal_matrix(&q);
-        let v = &self.vector;
-        v.dotc(&(a * v)).norm() / (2.0 * self.p.im.abs().max(1e-9) * v.norm_squared().max(1e-300))
+        self.strip_scales().get(j).copied().unwrap_or(f64::INFINITY)
+    }
+
+    /// [`LineSample::strip_scale`] of every strip (computed once per sample).
+    fn strip_scales(&self) -> &[f64] {
+        self.scales.get_or_init(|| {
+            let v = &self.vector;
+            let norm = 2.0 * self.p.im.abs().max(1e-9) * v.norm_squared().max(1e-300);
+            self.rows.strip_shares(&self.sections, v).iter().map(|s| s.norm() / norm).collect()
+        })
     }
 
     /// The share of Σ_j [`LineSample::strip_scale`] from the strips whose local reduced
     /// frequency exceeds `k_limit`.
     pub fn high_k_share(&self, k_limit: f64) -> f64 {
         let (mut high, mut all) = (0.0, 0.0);
-        for (j, s) in self.strips.iter().enumerate() {
-            let scale = self.strip_scale(j);
+        for (s, &scale) in self.strips.iter().zip(self.strip_scales()) {
             if !scale.is_finite() {
                 continue;
             }
@@ -407,6 +417,7 @@ impl PhaseLine<'_> {
                         strips: pp.strips.clone(),
                         rows: mp.rows.clone(),
                         sections: recorded.sections.take().into(),
+                        scales: Default::default(),
                     };
                     if found.iter().all(|f| f.distinct_from(&s)) {
                         found.push(s);
@@ -562,9 +573,10 @@ impl Search<'_, '_> {
         // The curve could leave its chord by about twice its deviation from the chord where that
         // was last measured: at the probe that made this interval (older ends measured it on a
         // wider chord). A grid sample's deviation is measured on the chord of its neighbours, twice
-        // as long, which for a smooth curve is four times the deviation within one interval.
+        // as long, which for a smooth curve is four times the deviation within one interval, and
+        // for a cusp between the points about as large ([`GRID_DEVIATION_REACH`]).
         let reach = match (a.probed, b.probed) {
-            (false, false) => a.deviation.max(b.deviation),
+            (false, false) => GRID_DEVIATION_REACH * a.deviation.max(b.deviation),
             (true, false) => 2.0 * a.deviation,
             (false, true) => 2.0 * b.deviation,
             (true, true) => 2.0 * a.deviation.min(b.deviation),
@@ -647,22 +659,11 @@ impl Search<'_, '_> {
     fn bisect(&mut self, i: usize) -> bool {
         let (a, b) = (self.stations[i].clone(), self.stations[i + 1].clone());
         let mach = 0.5 * (a.mach + b.mach);
-        // Both ends seed the probe where the ends may lie on different branches (a sign change or
-        // a jump); elsewhere the less stable end does, and the other only if that fails.
-        let (sa, sb) = (a.best(), b.best());
-        let both = match (sa, sb) {
-            (Some(x), Some(y)) => (x.g() > 0.0) != (y.g() > 0.0) || self.jumps(i),
-            _ => true,
-        };
-        let mut seeds: Vec<&LineSample> = sa.into_iter().chain(sb).collect();
-        if !both && seeds.len() == 2 && seeds[1].g() > seeds[0].g() {
-            seeds.swap(0, 1);
-        }
-        let Some(mut found) = self.probe(mach, if both { &seeds } else { &seeds[..1] }) else { return false };
-        if found.is_empty() && !both && seeds.len() == 2 {
-            let Some(again) = self.probe(mach, &seeds[1..]) else { return false };
-            found = again;
-        }
+        // Both ends seed the probe: continued from one side a root can reach a stable branch
+        // where the other side's reaches an unstable one (SR-3 45°, 24 elements, ζ_s 0.005: the
+        // σ = 135° band at M 0.752–0.763 is seen only from below).
+        let seeds: Vec<&LineSample> = a.best().into_iter().chain(b.best()).collect();
+        let Some(found) = self.probe(mach, &seeds) else { return false };
         let chord = match (a.g(), b.g()) {
             (Some(ga), Some(gb)) => 0.5 * (ga + gb),
             _ => 0.0,
@@ -882,7 +883,7 @@ fn interpolate_sample(a: &LineSample, b: &LineSample, ga: f64, gb: f64) -> LineS
 /// k, d± = (s/c)M(M sin ξ ∓ B_C)/B²: an acoustic wave of the cascade cuts on or off where ρ± is
 /// an integer (docs/method/aero-interpolation.md §2). None at M = 0.
 pub fn resonance_coordinates(s: &Strip, sigma: f64, k: f64) -> Option<[f64; 2]> {
-    let per_k = super::aero_table::resonance_phase_rates(s.effective_mach(), s.stagger, s.spacing)?;
+    let per_k = super::aero_line::resonance_phase_rates(s.effective_mach(), s.stagger, s.spacing)?;
     let sig = wrap_pi(sigma);
     Some(per_k.map(|d| (sig - k * d) / (2.0 * PI)))
 }

@@ -1,6 +1,6 @@
 //! A flutter problem set up once and solved at many fibre angles (the page's session).
 
-use super::aero_table::{self, aero_database, default_settings, interblade_phases, AeroDatabase, AeroEvaluation};
+use super::aero_line::{self, aero_database, default_settings, interblade_phases, AeroDatabase, AeroEvaluation, FrequencyRange, SlotKey};
 use super::line::{grid_solution, locate_next_mode, phase_grid, pk_line_with, solution_of, PhaseGrid, PhaseOutput};
 use super::modal::{self, ModalLine};
 use super::operating::OperatingPoint;
@@ -17,9 +17,9 @@ const REQUIRED_DAMPING_FLOOR: f64 = 1e-4;
 const REQUIRED_DAMPING_SOLVES: usize = 4;
 
 /// A flutter problem set up once: the fibre-independent aerodynamics (strips and the
-/// coefficient panels, solved as they are wanted) are kept; `solve(fiber_deg)` redoes the
-/// structure (warm-started from the previous solve's steady states) and the p-k loop, using
-/// every panel solved so far and Smith's theory directly elsewhere.
+/// approximants of their coefficients, built when asked for) are kept; `solve(fiber_deg)` redoes
+/// the structure (warm-started from the previous solve's steady states) and the p-k loop, using
+/// the approximants built so far and Smith's theory directly elsewhere.
 #[derive(Debug)]
 pub struct FlutterSession {
     pub problem: Problem,
@@ -67,25 +67,25 @@ impl FlutterSession {
         Ok(FlutterSession { problem: problem.clone(), db, last: Default::default() })
     }
 
-    /// The session of `problem` reusing this one's strips and solved panels when the aerodynamics
+    /// The session of `problem` reusing this one's strips and approximants when the aerodynamics
     /// do not depend on what changed (a new material, fibre angle or analysis setting:
-    /// [`aero_table::aero_key`]); `None` when they do.
+    /// [`aero_line::aero_key`]); `None` when they do.
     pub fn reuse_for(&self, problem: &Problem) -> Option<FlutterSession> {
-        (aero_table::aero_key(problem) == aero_table::aero_key(&self.problem)).then(|| FlutterSession {
+        (aero_line::aero_key(problem) == aero_line::aero_key(&self.problem)).then(|| FlutterSession {
             problem: problem.clone(),
             db: self.db.clone(),
             last: Default::default(),
         })
     }
 
-    /// Flutter solution at `fiber_deg` for all phases (solved panels where there are, Smith's
-    /// theory directly elsewhere: see [`AeroEvaluation::Cached`]).
+    /// Flutter solution at `fiber_deg` for all phases (the approximants where built, Smith's
+    /// theory directly elsewhere: see [`AeroEvaluation::Approximant`]).
     pub fn solve(&self, fiber_deg: f64) -> Result<FlutterSolution> {
-        self.solve_with(fiber_deg, AeroEvaluation::Cached)
+        self.solve_with(fiber_deg, AeroEvaluation::Approximant)
     }
 
-    /// As `solve`, with Smith's theory solved at every trial frequency instead of interpolated:
-    /// the independent check on the interpolant.
+    /// As `solve`, with Smith's theory solved at every trial frequency: the independent check on
+    /// the approximants.
     pub fn solve_exact(&self, fiber_deg: f64) -> Result<FlutterSolution> {
         self.solve_with(fiber_deg, AeroEvaluation::Exact)
     }
@@ -199,21 +199,32 @@ impl FlutterSession {
         self.last.lock().ok().and_then(|l| l.clone())
     }
 
-    /// Solve up to `limit` of the panels earlier solves wanted, the slider's (`Cached`) before the
-    /// map rows' (`CachedLater`): the work to do when the user is idle, so that later solves
-    /// interpolate; returns how many are left.
-    pub fn fill_wanted_panels(&self, limit: usize) -> usize {
-        let wanted = self.db.wanted_panels();
-        let n = wanted.len().min(limit);
-        self.db.fill_panels(&wanted[..n]);
-        wanted.len() - n
+    /// The frequency range of the approximants, computed on first use (`modal::frequency_range`).
+    pub fn frequency_range(&self) -> Result<FrequencyRange> {
+        if let Some(r) = self.db.frequency_range() {
+            return Ok(r);
+        }
+        let r = modal::frequency_range(&self.problem, &self.db)?;
+        self.db.set_frequency_range(r);
+        Ok(r)
     }
 
-    /// Tailoring-map row at `fiber_deg` (one full solve, which marks the panels it misses as
-    /// wanted after the slider's: [`AeroEvaluation::CachedLater`]); a front end calls it per fibre
-    /// angle to build the map progressively.
+    /// Build the approximants of the slots `keys` (every slot: [`AeroDatabase::slots`]) that are
+    /// still empty, natively on all cores; later solves evaluate them instead of Smith's theory.
+    pub fn build_approximants(&self, keys: &[SlotKey]) -> Result<()> {
+        self.frequency_range()?;
+        self.db.build_approximants(keys)
+    }
+
+    /// Build every approximant of the line.
+    pub fn build_all_approximants(&self) -> Result<()> {
+        self.build_approximants(&self.db.slots())
+    }
+
+    /// Tailoring-map row at `fiber_deg` (one full solve); a front end calls it per fibre angle to
+    /// build the map progressively.
     pub fn tailoring_row(&self, fiber_deg: f64) -> Result<TailoringRow> {
-        Ok(TailoringRow::of(&self.solve_with(fiber_deg, AeroEvaluation::CachedLater)?))
+        Ok(TailoringRow::of(&self.solve(fiber_deg)?))
     }
 
     /// The operating points of the line.
@@ -227,7 +238,7 @@ impl FlutterSession {
 /// by phase (`solve_grid`), the curves of those (`curves`: an `onset_pending` solution), then the
 /// crossings and bands mode by mode (`locate_next`) and the solution (`solution`). The stages
 /// are those of [`FlutterSession::solve_phases`], on the same structure, so the solution is the
-/// same, bit for bit, with [`AeroEvaluation::Cached`].
+/// same, bit for bit, with [`AeroEvaluation::Approximant`].
 #[derive(Debug)]
 pub struct StagedSolve {
     pub fiber_deg: f64,
@@ -242,7 +253,7 @@ impl StagedSolve {
         if phase >= session.db.sigmas.len() {
             return Err(Error::input("phase", format!("phase index {phase} out of range (0 … {})", session.db.sigmas.len() - 1)));
         }
-        let grid = phase_grid(&self.line, &session.db, phase, AeroEvaluation::Cached)?;
+        let grid = phase_grid(&self.line, &session.db, phase, AeroEvaluation::Approximant)?;
         self.grids.push(grid);
         Ok(())
     }

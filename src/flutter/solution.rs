@@ -1,7 +1,7 @@
 //! The result types of the flutter solution (what the CLI prints and the page plots), and the
 //! validity check of the model along the line.
 
-use super::aero_table::AeroDatabase;
+use super::aero_line::AeroDatabase;
 use super::modal::ModalPoint;
 use crate::atmosphere::Atmosphere;
 use crate::coupling::pitch::PitchModel;
@@ -181,10 +181,12 @@ pub struct SolveStats {
     /// The probes by purpose (docs/method/flutter.md §3).
     #[serde(default)]
     pub probe_counts: super::onset::ProbeCounts,
-    /// Coefficient panels evaluated so far on the line (cumulative over the session), and their
-    /// leaves (each leaf is one set of Chebyshev nodes).
-    pub panels: usize,
-    pub leaves: usize,
+    /// Approximant slots of the line filled when the solve ran (`aero_line`), of how many: with
+    /// every slot filled the grid roots need no exact coefficient set.
+    #[serde(default)]
+    pub approximants: usize,
+    #[serde(default)]
+    pub slots: usize,
 }
 
 /// The full flutter solution at one fibre sweep.
@@ -418,8 +420,8 @@ impl FlutterSolution {
             warnings.extend(p.warnings);
             stats.probes += p.stats.probes;
             stats.probe_counts.add(&p.stats.probe_counts);
-            stats.panels += p.stats.panels;
-            stats.leaves += p.stats.leaves;
+            stats.approximants = stats.approximants.max(p.stats.approximants);
+            stats.slots = stats.slots.max(p.stats.slots);
             completeness.join(p.completeness);
         }
         phases.sort_by(|a, b| a.sigma_deg.total_cmp(&b.sigma_deg));

@@ -11,7 +11,7 @@
 mod canvas;
 mod plot;
 
-use crate::flutter::aero_table::interblade_phases;
+use crate::flutter::aero_line::interblade_phases;
 use crate::flutter::operating::operating_line;
 use crate::input::{self, Case};
 use crate::problem::Problem;
@@ -353,7 +353,9 @@ pub fn draw_message(canvas_id: &str, title: &str, message: &str) -> Result<(), J
 /// The flutter problem of one case, held by a worker: set up in the constructor (the operating
 /// line and its strips), then a solve in stages for its interblade phases (`solve_grid_phase`,
 /// `take_curves`, `locate_next`, `take_solution`), solutions kept for later moves of the slider
-/// (`take_solution` and `keep_row` keep them, `presolved_solution`), and idle work (`fill_panels`).
+/// (`take_solution` and `keep_row` keep them, `presolved_solution`), and the approximants of the
+/// aerodynamics, each worker building a share and installing the others' (`build_approximants`,
+/// `install_approximants`).
 #[wasm_bindgen(js_name = FlutterSession)]
 pub struct WebFlutterSession {
     session: crate::flutter::FlutterSession,
@@ -372,14 +374,14 @@ const PRESOLVED_MAX: usize = 181;
 #[wasm_bindgen(js_class = FlutterSession)]
 impl WebFlutterSession {
     /// Set up the flutter problem of `source` (preset name or case JSON): the operating line and
-    /// its strips; the coefficient panels are solved as solves want them (`fill_panels`).
+    /// its strips; the approximants are built when asked for (`build_approximants`).
     #[wasm_bindgen(constructor)]
     pub fn new(source: &str) -> Result<WebFlutterSession, JsError> {
         let session = crate::flutter::FlutterSession::new(&load_problem(source)?).map_err(err)?;
         Ok(WebFlutterSession { session, staged: Default::default(), presolved: Default::default(), row_parts: Default::default() })
     }
 
-    /// Switch to the case `source`, keeping the strips and every solved panel when its
+    /// Switch to the case `source`, keeping the strips and every approximant when its
     /// aerodynamics are those of the current case (material, fibre angle or mode count edited);
     /// returns whether they were kept (otherwise the session is set up afresh).
     pub fn replace_case(&mut self, source: &str) -> Result<bool, JsError> {
@@ -395,11 +397,47 @@ impl WebFlutterSession {
         Ok(kept)
     }
 
-    /// Solve up to `limit` of the coefficient panels earlier solves wanted (idle-time work: later
-    /// solves near the same fibre angle interpolate instead of solving Smith's theory); returns
-    /// how many are still wanted.
-    pub fn fill_panels(&self, limit: usize) -> usize {
-        self.session.fill_wanted_panels(limit)
+    /// The number of approximant slots of the line (points × σ × strips, `aero_line::SlotKey`).
+    pub fn approximant_slots(&self) -> usize {
+        self.session.db.slots().len()
+    }
+
+    /// How many of them are filled.
+    pub fn approximants_built(&self) -> usize {
+        self.session.db.built().0
+    }
+
+    /// Build the approximants of the slots `indices` (into the slot list) and return them packed
+    /// for the other workers (`install_approximants`): [n, then per slot its index, the length of
+    /// its flat form and the flat form (`StripApproximant::to_flat`)].
+    pub fn build_approximants(&self, indices: Vec<usize>) -> Result<Vec<f64>, JsError> {
+        let all = self.session.db.slots();
+        let keys: Vec<_> = indices.iter().filter_map(|&i| all.get(i).copied()).collect();
+        self.session.build_approximants(&keys).map_err(err)?;
+        let mut out = vec![keys.len() as f64];
+        for (&i, &key) in indices.iter().zip(&keys) {
+            let flat = self.session.db.slot_flat(key).unwrap_or_default();
+            out.push(i as f64);
+            out.push(flat.len() as f64);
+            out.extend(flat);
+        }
+        Ok(out)
+    }
+
+    /// Install approximants packed by another worker's `build_approximants`; returns how many.
+    pub fn install_approximants(&self, packed: Vec<f64>) -> Result<usize, JsError> {
+        let all = self.session.db.slots();
+        let bad = || JsError::new("approximants: malformed package");
+        let n = *packed.first().ok_or_else(bad)? as usize;
+        let mut at = 1;
+        for _ in 0..n {
+            let (i, len) = (*packed.get(at).ok_or_else(bad)? as usize, *packed.get(at + 1).ok_or_else(bad)? as usize);
+            let flat = packed.get(at + 2..at + 2 + len).ok_or_else(bad)?;
+            let key = *all.get(i).ok_or_else(bad)?;
+            self.session.db.install_flat(key, flat).map_err(err)?;
+            at += 2 + len;
+        }
+        Ok(n)
     }
 
     /// Interblade phases σ [deg] of the solution (σ = 360°·n/B).
@@ -459,13 +497,11 @@ impl WebFlutterSession {
 
     /// One row of the tailoring map at fibre sweep `fiber_deg` [deg] for the phase indices `phases`:
     /// the onset flight Mach per σ (`null`: no flutter in the range); `merge_tailoring_rows` joins
-    /// the parts (the page's workers solve a row one phase at a time). A row marks the panels it
-    /// misses as wanted after the slider's (`AeroEvaluation::CachedLater`): the idle filling solves
-    /// them once the slider's are solved, and later moves anywhere on the range interpolate.
-    /// The row's solutions are kept until `keep_row`.
+    /// the parts (the page's workers solve a row one phase at a time). The row's solutions are
+    /// kept until `keep_row`.
     pub fn tailoring_row_phases(&self, fiber_deg: f64, phases: Vec<usize>) -> Result<JsValue, JsError> {
         let s = &self.session;
-        let sol = s.solve_phases(fiber_deg, &phases, crate::flutter::AeroEvaluation::CachedLater).map_err(err)?;
+        let sol = s.solve_phases(fiber_deg, &phases, crate::flutter::AeroEvaluation::Approximant).map_err(err)?;
         let row = to_js(&crate::flutter::TailoringRow::of(&sol));
         let mut parts = self.row_parts.borrow_mut();
         parts.retain(|p| p.fiber_deg.to_bits() == fiber_deg.to_bits());
@@ -749,7 +785,7 @@ pub fn section_radii(source: &str) -> Result<Vec<f64>, JsError> {
     }
     let p = c.to_problem().map_err(err)?;
     let Some(top) = operating_line(&p).pop() else { return Ok(Vec::new()) };
-    let (strips, _) = crate::flutter::aero_table::strips_at(&p, &p.strip_layout(), &top).map_err(err)?;
+    let (strips, _) = crate::flutter::aero_line::strips_at(&p, &p.strip_layout(), &top).map_err(err)?;
     Ok(strips.iter().map(|s| s.radius).collect())
 }
 

@@ -189,7 +189,7 @@ pub fn run(args: &[String]) -> Result<String, Error> {
                 None => propflutter::interblade_phases(problem.blades),
             };
             let session = propflutter::FlutterSession::with_phases(&problem, settings, &sigmas)?;
-            let evaluation = if o.flag("--exact-aero") { propflutter::AeroEvaluation::Exact } else { propflutter::AeroEvaluation::Cached };
+            let evaluation = if o.flag("--exact-aero") { propflutter::AeroEvaluation::Exact } else { propflutter::AeroEvaluation::Approximant };
             let sol = if o.flag("--no-margins") { session.solve_with(fiber, evaluation)? } else { session.solve_with_margins(fiber, evaluation)? };
             if csv {
                 let mut t = Table::new(["sigma_deg", "speed_m_s", "mach", "rpm", "mode", "label", "re_p", "im_p", "frequency_hz", "damping_ratio", "converged"]);
@@ -261,6 +261,10 @@ pub fn run(args: &[String]) -> Result<String, Error> {
             }
             let session = propflutter::FlutterSession::new(&problem)?;
             let n = ((to - from) / step + 1e-9).floor() as usize + 1;
+            // Over more than a few angles the approximants (one build for every angle) pay for themselves.
+            if n > 2 {
+                session.build_all_approximants()?;
+            }
             let mut rows = Vec::with_capacity(n);
             for i in 0..n {
                 rows.push(session.tailoring_row(from + step * i as f64)?);
@@ -290,64 +294,41 @@ pub fn run(args: &[String]) -> Result<String, Error> {
             let t = std::time::Instant::now();
             let session = propflutter::FlutterSession::new(&problem)?;
             let setup_ms = ms(t);
+            // A one-off solve before any approximant: Smith's theory at every trial frequency.
             let t = std::time::Instant::now();
             let first = session.solve(fiber)?;
             let first_solve_ms = ms(t);
-            // Fill the panels the first solve wanted (what the page does while the user is idle).
+            // The approximants of every (point, σ, strip), for every fibre angle at once.
             let t = std::time::Instant::now();
-            session.fill_wanted_panels(usize::MAX);
-            let fill_ms = ms(t);
-            let (panels_first, leaves_first) = session.db.evaluated();
-            let node_sets_first = session.db.node_sets();
-            // The same fibre angle again (every panel cached), split into structure and p-k.
-            let (mut times, mut structure, mut pk) = (Vec::new(), Vec::new(), Vec::new());
-            let all: Vec<usize> = (0..session.db.sigmas.len()).collect();
+            session.frequency_range()?;
+            let range_ms = ms(t);
+            let t = std::time::Instant::now();
+            session.build_all_approximants()?;
+            let build_ms = ms(t);
+            let (approximants, slots) = session.db.built();
+            let approximant_sets = session.db.approximant_sets();
+            // A move to a new angle once they are built, split into structure, the grid roots (the
+            // curves) and the crossings and bands; each angle new, so the structure is solved.
+            let (mut structure, mut curves, mut whole) = (Vec::new(), Vec::new(), Vec::new());
             let mut probes = 0;
             for i in 0..repeat {
-                let f = fiber + i as f64 * 1e-9;
-                let t = std::time::Instant::now();
-                let line = session.modal_line(f)?;
-                let t1 = ms(t);
-                let sol = propflutter::pk_line_with(&session.problem, &line, &session.db, &all, f, propflutter::AeroEvaluation::Cached)?;
-                let total = ms(t);
-                probes = sol.stats.probes;
-                times.push(total);
-                structure.push(t1);
-                pk.push(total - t1);
-            }
-            // The curves of a solve (the page draws them first): structure and the grid roots of
-            // every phase, one phase after the other (a page worker solves its share so), then
-            // the crossings and bands.
-            let (mut curves, mut located) = (Vec::new(), Vec::new());
-            for i in 0..repeat {
-                let f = fiber + (repeat + i) as f64 * 1e-9;
+                let f = fiber + 3.0 * (i + 1) as f64;
                 let t = std::time::Instant::now();
                 let mut staged = session.staged(f)?;
+                structure.push(ms(t));
                 for phase in 0..session.db.sigmas.len() {
                     staged.solve_grid(&session, phase)?;
                 }
                 curves.push(ms(t));
-                while staged.locate_next(&session) {}
-                located.push(ms(t));
+                let sol = staged.solution(&session).ok_or_else(|| Error::input("bench", "no phases solved"))?;
+                whole.push(ms(t));
+                probes = sol.stats.probes;
             }
-            // Slider moves: 2° steps from the start angle (new panels only where the modes move).
-            let mut moves = Vec::new();
-            for i in 1..=repeat {
-                let t = std::time::Instant::now();
-                session.solve(fiber + 2.0 * i as f64)?;
-                moves.push(ms(t));
-            }
-            // A 20° move back from the start angle: the panels of the first solve serve most of it
-            // (a panel spans an octave of k), as on the page after its idle filling.
+            // The tailoring map of the goal, 37 fibre angles −90…90° × all σ, on the
+            // approximants built above.
             let t = std::time::Instant::now();
-            session.solve(fiber - 20.0)?;
-            let move_20_ms = ms(t);
-            // The tailoring map of the goal, 37 fibre angles −90…90° × all σ, in a fresh
-            // session (nothing solved before).
-            let t = std::time::Instant::now();
-            let map_session = propflutter::FlutterSession::new(&problem)?;
             for i in 0..37 {
-                map_session.tailoring_row(-90.0 + 5.0 * i as f64)?;
+                session.tailoring_row(-90.0 + 5.0 * i as f64)?;
             }
             let map_ms = ms(t);
             // The whole command-line process of a one-off solve (`flutter --all-phases`), as a user runs it.
@@ -356,7 +337,7 @@ pub fn run(args: &[String]) -> Result<String, Error> {
                 for _ in 0..repeat.min(3) {
                     let t = std::time::Instant::now();
                     let status = std::process::Command::new(&exe)
-                        .args(["flutter", "--all-phases", "--fiber-deg", &fiber.to_string()])
+                        .args(["flutter", "--all-phases", "--no-margins", "--fiber-deg", &fiber.to_string()])
                         .args(o.case_args())
                         .stdout(std::process::Stdio::null())
                         .status();
@@ -365,6 +346,25 @@ pub fn run(args: &[String]) -> Result<String, Error> {
                     }
                 }
             }
+            // One exact coefficient set (N = 8, an SR-3-like strip), as the p-k loop asks for it.
+            let set_us = {
+                let p = propflutter::CascadeParams {
+                    mach: 0.7,
+                    reduced_frequency: 0.5,
+                    interblade_phase: 1.0,
+                    stagger: 0.8,
+                    spacing: 1.2,
+                    isolated: false,
+                    points: propflutter::COLLOCATION_POINTS,
+                };
+                let n = 2000;
+                let t = std::time::Instant::now();
+                for j in 0..n {
+                    let q = propflutter::CascadeParams { reduced_frequency: 0.5 + 1e-4 * j as f64, ..p.clone() };
+                    std::hint::black_box(propflutter::cascade_coefficients(&q)?);
+                }
+                ms(t) * 1e3 / n as f64
+            };
             let roots: usize = first.phases.iter().map(|p| p.speeds.iter().map(|s| s.roots.len()).sum::<usize>()).sum();
             Ok(json(&serde_json::json!({
                 "case": case.name,
@@ -373,23 +373,20 @@ pub fn run(args: &[String]) -> Result<String, Error> {
                 "phases": session.db.sigmas.len(),
                 "roots_per_solve": roots,
                 "setup_ms": setup_ms,
-                "first_solve_ms": first_solve_ms,
-                "fill_panels_ms": fill_ms,
-                "panels_filled": panels_first,
-                "leaves_filled": leaves_first,
-                "cascade_solutions_filled": node_sets_first * propflutter::PANEL_NODES,
-                "solve_ms_min": times.iter().copied().fold(f64::INFINITY, f64::min),
-                "solve_ms_median": median(&mut times),
-                "structure_ms_median": median(&mut structure),
-                "pk_ms_median": median(&mut pk),
+                "first_solve_exact_ms": first_solve_ms,
+                "frequency_range_ms": range_ms,
+                "approximants_build_ms": build_ms,
+                "approximants": approximants,
+                "approximant_slots": slots,
+                "approximant_exact_sets": approximant_sets,
+                "move_structure_ms_median": median(&mut structure),
+                "move_curves_ms_median": median(&mut curves),
+                "move_whole_solution_ms_median": median(&mut whole),
                 "probes_per_solve": probes,
-                "curves_one_core_ms_median": median(&mut curves),
-                "curves_and_bands_one_core_ms_median": median(&mut located),
-                "fibre_move_2deg_ms_median": median(&mut moves),
-                "fibre_move_20deg_back_ms": move_20_ms,
                 "tailoring_map_37_angles_ms": map_ms,
                 "cli_process_all_phases_ms_median": (!process.is_empty()).then(|| median(&mut process)),
-                "panels_after_moves": session.db.evaluated().0,
+                "cascade_set_us": set_us,
+                "threads": std::thread::available_parallelism().map_or(1, |n| n.get()),
                 "repeat": repeat,
             })))
         }
