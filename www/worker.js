@@ -1,13 +1,17 @@
 // propflutter compute worker. The page starts these (www/app/workers.js): a "studies" worker for the
 // quick studies (fibre sweep, Campbell, teaching panel, mode shapes, cascade benchmark) and one
 // "flutter" worker per core (up to four) that holds the wasm FlutterSession of the current case,
-// solves the p-k problem (its share of the phases) for each fibre sweep asked for, solves the
-// coefficient panels those solves wanted while idle, and computes the tailoring map one row per
-// message (its share of the phases). No physics here and no drawing (plotters needs the DOM):
-// the page draws the posted results on the main thread.
+// solves the p-k problem (its share of the phases) for each fibre sweep asked for, builds its share
+// of the aerodynamic approximants while idle (posting them, for the page to pass to the other
+// workers), and computes the tailoring map one row per message (its share of the phases). No
+// physics here and no drawing (plotters needs the DOM): the page draws the posted results on the
+// main thread.
 //
 // Messages in:  {type: "call", id, fn, args}         call pf[fn](...args) (an exported wasm function)
-//               {type: "load", token, source}        start a new flutter table (drops the old session)
+//               {type: "load", token, source, share, shares}  start a new flutter session (drops the old
+//                                                    one); this worker builds the approximant slots
+//                                                    i with i % shares == share
+//               {type: "install", token, packed}     another worker's approximants (Float64Array)
 //               {type: "solve", token, seq, fiber, phases?}  flutter solution at fibre sweep `fiber` [deg]
 //                                                    (for the phase indices `phases` only, if given),
 //                                                    one phase at a time, the curves first: a newer
@@ -20,7 +24,9 @@
 //               {type: "call", id, fn: "memory_bytes"} the byte size of this worker's wasm memory
 // Messages out: {type: "result", id, fn, result, ms} / {type: "callError", id, fn, message}
 //               {type: "progress", token, progress, ms}
-//               {type: "ready", token, tableMs, sigmas}
+//               {type: "ready", token, setupMs, sigmas}
+//               {type: "approximants", token, packed, built, total, ms}  a batch of this worker's share
+//               {type: "aeroReady", token, ms}      every approximant slot of the line filled here
 //               {type: "curves", token, seq, fiber, solution, ms}  the grid roots of a solve (onset_pending)
 //               {type: "solution", token, seq, fiber, solution, ms, presolved?}  (presolved: solved ahead)
 //               {type: "presolved", token, seq, fiber, solution, ms}  (the solution kept)
@@ -32,6 +38,7 @@ const loaded = init();
 const FlutterSession = pf.FlutterSession;
 let token = 0;        // the current case
 let session = null;   // FlutterSession of `token`
+let share = { index: 0, count: 1, next: 0, started: 0, done: false, readyPosted: false }; // this worker's approximant slots
 
 const yieldToMessages = () => new Promise((resolve) => setTimeout(resolve, 0));
 const text = (e) => (e instanceof Error ? e.message : String(e));
@@ -41,46 +48,66 @@ function build(tok, source) {
   try {
     session = new FlutterSession(source);
   } catch (e) {
-    self.postMessage({ type: "error", token: tok, stage: "table", message: text(e) });
+    self.postMessage({ type: "error", token: tok, stage: "setup", message: text(e) });
     return;
   }
   self.postMessage({ type: "progress", token: tok, progress: 1, ms: performance.now() - t0 });
-  self.postMessage({ type: "ready", token: tok, tableMs: performance.now() - t0, sigmas: Array.from(session.sigmas_deg()) });
+  self.postMessage({ type: "ready", token: tok, setupMs: performance.now() - t0, sigmas: Array.from(session.sigmas_deg()) });
 }
 
 // The solve in progress ({m, done, finish}: `done` resolves when it ends or is superseded).
 let solving = null;
 
-// Idle time: solve the coefficient panels the solves wanted, the slider's before the map rows' (the
-// core orders them), in slices of about 50 ms so that a new message waits at most one slice; later
-// solves then interpolate. A solve stops it (and starts it again when it ends); map rows wait for
-// it (`fillEnded`) and start it again after each phase, so the panels near the slider's angle come
-// first and each row's panels are solved before the next row (which they partly serve).
-const FILL_SLICE_MS = 50;
-let filling = false;
-let fillEnded = Promise.resolve();
-async function fillWhileIdle(tok) {
-  if (filling) return;
-  filling = true;
+// Idle time: build this worker's share of the approximants (slots i with i % count == index), in
+// batches of about 50 ms so that a new message waits at most one batch, and post each batch for
+// the page to pass to the other workers. Solves use them as they come (Smith's theory elsewhere);
+// a solve stops the building (and starts it again when it ends); map rows wait for it.
+const BUILD_SLICE_MS = 50;
+let building = false;
+let buildEnded = Promise.resolve();
+async function buildWhileIdle(tok) {
+  if (building || share.done) return;
+  building = true;
   let ended;
-  fillEnded = new Promise((r) => { ended = r; });
+  buildEnded = new Promise((r) => { ended = r; });
   try {
+    const total = session.approximant_slots();
+    share.started ||= performance.now();
+    let per = 4; // slots per batch, adapted to the slice (the first batch measures)
     for (;;) {
       await yieldToMessages();
       if (tok !== token || !session || solving) break;
       const t0 = performance.now();
-      let left;
-      do left = session.fill_panels(4); while (left > 0 && performance.now() - t0 < FILL_SLICE_MS);
-      if (left === 0) break;
+      const batch = [];
+      while (share.next < total && batch.length < per) {
+        if (share.next % share.count === share.index) batch.push(share.next);
+        share.next += 1;
+      }
+      if (batch.length === 0) { share.done = true; break; }
+      const packed = session.build_approximants(Uint32Array.from(batch));
+      const ms = performance.now() - t0;
+      per = Math.max(1, Math.min(64, Math.round(per * BUILD_SLICE_MS / Math.max(ms, 1))));
+      self.postMessage({ type: "approximants", token: tok, packed, built: session.approximants_built(), total, ms: performance.now() - share.started }, [packed.buffer]);
+      postAeroReady(tok);
     }
+  } catch (e) {
+    share.done = true; // the solves stay exact where no approximant was built
+    self.postMessage({ type: "error", token: tok, stage: "approximants", message: text(e) });
   } finally {
-    filling = false;
+    building = false;
     ended();
   }
 }
 
+/** Tell the page once when every approximant slot of the line is filled here. */
+function postAeroReady(tok) {
+  if (share.readyPosted || !session || session.approximants_built() < session.approximant_slots()) return;
+  share.readyPosted = true;
+  self.postMessage({ type: "aeroReady", token: tok, ms: performance.now() - (share.started || performance.now()) });
+}
+
 /** Whether `m` is for the current case's session; if not, the page is told so (`message`). */
-function current(m, stage, message = "no flutter table for this case (yet)") {
+function current(m, stage, message = "no flutter session for this case (yet)") {
   if (m.token === token && session) return true;
   self.postMessage({ type: "error", token: m.token, seq: m.seq, stage, message });
   return false;
@@ -114,15 +141,25 @@ self.onmessage = async (e) => {
   }
   if (m.type === "call") {
     call(m);
+  } else if (m.type === "install") {
+    if (m.token !== token || !session) return;
+    try {
+      session.install_approximants(m.packed);
+      postAeroReady(m.token);
+    } catch (e) {
+      self.postMessage({ type: "error", token: m.token, stage: "approximants", message: text(e) });
+    }
   } else if (m.type === "load") {
     token = m.token;
+    share = { index: m.share ?? 0, count: m.shares ?? 1, next: 0, started: 0, done: false, readyPosted: false };
     // An edit that leaves the aerodynamics alone (material, fibre angle, mode count) keeps the
-    // strips and every solved panel.
+    // strips and every approximant.
     if (session) {
       const t0 = performance.now();
       try {
         if (session.replace_case(m.source)) {
-          self.postMessage({ type: "ready", token: m.token, tableMs: performance.now() - t0, sigmas: Array.from(session.sigmas_deg()), reused: true });
+          self.postMessage({ type: "ready", token: m.token, setupMs: performance.now() - t0, sigmas: Array.from(session.sigmas_deg()), reused: true });
+          if (session.approximants_built() >= session.approximant_slots()) { share.done = true; postAeroReady(m.token); }
           return;
         }
       } catch (e) { /* a case the core rejects: build() reports it */ }
@@ -182,22 +219,22 @@ async function solveInTurns(m, keep = false) {
     if (solving === me) {
       solving = null;
       me.finish();
-      fillWhileIdle(m.token);
+      buildWhileIdle(m.token);
     }
   }
 }
 
-// Solves that came since a presolve was asked for (a presolve waits for the panel filling, and
-// any solve of the slider's supersedes it).
+// Solves that came since a presolve was asked for (a presolve waits for the building, and any
+// solve of the slider's supersedes it).
 let solveEpoch = 0;
 
 // A solution solved ahead at `m.fiber` while the user is idle (the page asks for the slider's
-// nearest angles when it has nothing else to send), after the panels wanted so far are solved.
+// nearest angles when it has nothing else to send), after this worker's approximants are built.
 async function presolve(m) {
   if (!current(m, "presolve")) return;
   const epoch = solveEpoch;
   await yieldToMessages();
-  while (filling || solving) await (solving ? solving.done : fillEnded);
+  while (building || solving) await (solving ? solving.done : buildEnded);
   if (epoch !== solveEpoch || m.token !== token) return; // the slider moved meanwhile: the page asks again
   await solveInTurns(m, true);
 }
@@ -213,10 +250,9 @@ async function rowInTurns(m) {
   try {
     for (const ph of phases) {
       await yieldToMessages();
-      while (solving || filling) await (solving ? solving.done : fillEnded); // a solve and the slider's panels go first
+      while (solving || building) await (solving ? solving.done : buildEnded); // a solve and the approximants go first
       if (!current(m, "row", "superseded by a new case")) return;
       parts.push(session.tailoring_row_phases(m.fiber, Uint32Array.from([ph])));
-      fillWhileIdle(m.token);
     }
     const row = parts.length === 1 ? parts[0] : pf.merge_tailoring_rows(parts);
     session.keep_row(m.fiber); // a later move of the slider to this angle is answered from memory

@@ -83,7 +83,6 @@ pub fn resonance_phase_rates(mach: f64, stagger: f64, spacing: f64) -> Option<[f
     crate::aero::cascade::waves::resonance_pair(mach, 2.0, stagger, spacing).map(|(a, b)| [a, b])
 }
 
-
 /// The circular frequencies [rad/s] the p-k roots of a line can visit: the lowest and the highest
 /// natural frequency of the modes kept over the fibre range, at the line's first and last points
 /// (rotor speeds `rotor` [rad/s]), widened by [`FrequencyRange::MARGIN`] for the aerodynamic
@@ -396,6 +395,12 @@ impl AeroDatabase {
         let value = if flat.is_empty() { None } else { Some(Arc::new(StripApproximant::from_flat(flat)?)) };
         let _ = slot.0.set(value);
         Ok(())
+    }
+
+    /// The approximant's coefficients of slot `key` at `k` (`None`: no approximant there, or `k`
+    /// outside it: the p-k loop solves Smith's theory then).
+    pub fn approximant_coefficients(&self, key: SlotKey, k: f64) -> Option<Coefficients> {
+        self.points.get(key.point)?.slots.get(key.sigma)?.get(key.strip)?.get()?.coefficients(k)
     }
 
     /// Exact coefficient sets spent on the approximants built so far.

@@ -179,10 +179,13 @@ pub(crate) struct ProbePoint {
     strips: Arc<[Strip]>,
 }
 
+/// A probe point, or why it could not be set up.
+type ProbeResult = Arc<std::result::Result<ProbePoint, String>>;
+
 /// The probe points of one modal line, by flight Mach (shared by the phases solved on the line).
 #[derive(Default, Clone)]
 pub struct ProbePoints {
-    points: Arc<Mutex<HashMap<u64, Arc<std::result::Result<ProbePoint, String>>>>>,
+    points: Arc<Mutex<HashMap<u64, ProbeResult>>>,
 }
 
 impl std::fmt::Debug for ProbePoints {
@@ -364,7 +367,7 @@ impl PhaseLine<'_> {
 
     /// The probe point at flight Mach `mach` (its structure continued from the grid point below),
     /// computed once per modal line.
-    fn probe_point(&self, mach: f64) -> Arc<std::result::Result<ProbePoint, String>> {
+    fn probe_point(&self, mach: f64) -> ProbeResult {
         let key = mach.to_bits();
         if let Some(p) = self.line.probes.points.lock().ok().and_then(|m| m.get(&key).cloned()) {
             return p;

@@ -38,10 +38,10 @@ export function flutterLoad(source, info) {
   firstResult.resolve(); // a load that waits for the older case goes on (and stops, superseded)
   let resolve;
   firstResult = { promise: new Promise((r) => { resolve = r; }), resolve: () => resolve() };
-  Object.assign(flutter, { info, storeKey: storeKeyOf(source), ready: false, solution: null, inFlight: null, rowInFlight: null, pending: null, requested: null, sigmas: [],
+  Object.assign(flutter, { info, storeKey: storeKeyOf(source), ready: false, live: false, solution: null, inFlight: null, rowInFlight: null, pending: null, requested: null, sigmas: [],
     presolveInFlight: null, presolved: new Set(), presolveFailed: new Set(), kept: new Map(), pendingShown: false, storedShown: null });
   flutter.map = { rows: [], next: 0, start: 0 };
-  Object.assign(probe.flutter, { ready: false, progress: 0, tableMs: null, fiberDeg: null, onset: null, warnings: 0, error: null, presolved: [], kept: [], fromStorage: false });
+  Object.assign(probe.flutter, { ready: false, aeroProgress: 0, aeroReadyAt: null, aeroReadyMs: null, progress: 0, setupMs: null, fiberDeg: null, onset: null, warnings: 0, error: null, presolved: [], kept: [], fromStorage: false });
   Object.assign(probe.map, { rows: 0, done: false, rowMs: null, totalMs: null });
   ui.flutterError.hidden = true;
   ui.allSigmaMode.dataset.provisional = "1"; // a new case's all-σ view opens on its onset's mode
@@ -68,6 +68,7 @@ export function flutterLoad(source, info) {
   else if (flutter.autoAxis) { document.querySelector("input[name=x-axis][value=mach]").checked = true; flutter.autoAxis = false; }
   ui.flutterProgressBox.hidden = false;
   ui.flutterProgress.value = 0;
+  setAeroNote("");
   setProgressLine(`Setting up ${info.line.length} operating points…`);
   ui.flutterOnset.textContent = "Flutter onset: waiting for the first solution…";
   ui.flutterOnset.className = "onset na";
@@ -81,8 +82,8 @@ export function flutterLoad(source, info) {
   if (!info.aerodynamics) { noAerodynamics(); return; }
   flutter.tableStart = performance.now();
   busy("table", "setting up the flutter workers");
-  flutterMessage(`Solving the flutter problem${atFiber(state.fiber)}…`,
-    "The flutter workers (one per core, each a share of the interblade phases) set up the operating line and solve the p-k roots of every mode, with Smith's cascade coefficients solved as the iterations ask for them: the frequency and damping curves come first (about two seconds on a first visit), then the onset and the unstable bands. Later solves near the same fibre angle reuse what the workers solved meanwhile.");
+  flutterMessage(`Solving${atFiber(state.fiber)}…`,
+    "The frequency and damping curves come first, then the flutter onset and the unstable bands. After the first solution the aerodynamics are prepared for every fibre angle, and then every move of the slider is drawn at once.");
   scheduleDraw("map", drawMap);
   flutter.worker.postMessage({ type: "load", token, source });
   // The solutions of an earlier visit (storage.js): the slider's angle drawn at once, while the
@@ -144,10 +145,10 @@ function onWorkerMessage(m) {
       busy("table", null);
       flutter.ready = true;
       flutter.sigmas = m.sigmas;
-      probe.flutter.tableMs = m.tableMs;
+      probe.flutter.setupMs = m.setupMs;
       probe.flutter.ready = true;
       ui.flutterProgress.value = 1;
-      setProgressLine(`${flutter.info.line.length} operating points × ${m.sigmas.length} phase${m.sigmas.length === 1 ? "" : "s"} set up in ${(m.tableMs / 1000).toFixed(2)} s${m.reused ? " (aerodynamics kept from the previous case)" : ""}.`);
+      setProgressLine(`${flutter.info.line.length} operating points × ${m.sigmas.length} phase${m.sigmas.length === 1 ? "" : "s"} set up in ${(m.setupMs / 1000).toFixed(2)} s${m.reused ? " (aerodynamics kept from the previous case)" : ""}.`);
       ui.phase.disabled = flutter.info.blades <= 1;
       ui.speed.disabled = false;
       setPhaseLabel();
@@ -167,6 +168,21 @@ function onWorkerMessage(m) {
       }, { curves: true });
       break;
     }
+    case "aeroProgress": {
+      const pct = Math.round(100 * m.built / Math.max(1, m.total));
+      probe.flutter.aeroProgress = m.built / Math.max(1, m.total);
+      if (!flutter.live) busy("aero", `preparing the aerodynamics for every fibre angle ${pct} %`);
+      break;
+    }
+    case "aeroReady": {
+      flutter.live = true;
+      probe.flutter.aeroReadyAt = performance.now();
+      probe.flutter.aeroReadyMs = m.ms;
+      busy("aero", null);
+      setAeroNote(`live: the aerodynamics of every fibre angle ready (${(m.ms / 1000).toFixed(1)} s)`);
+      pumpFlutter();
+      break;
+    }
     case "presolved": {
       if (m.seq !== flutter.presolveInFlight?.seq) break; // superseded by a solve
       flutter.presolveInFlight = null;
@@ -182,8 +198,7 @@ function onWorkerMessage(m) {
       markSolved(m.fiber, m.solution);
       if (!sent.shown) showSolution(m.solution, m.fiber, m.ms, m.presolved, sent.sent);
       if (flutter.map.next === 0 && flutter.info.rotating && state.info?.has_material) {
-        ui.mapProgressText.textContent = "Tailoring map: starts once the workers have solved the coefficient panels the first solve wanted " +
-          "(10–20 s here; the slider's moves then interpolate) and the fibre angles next to the slider.";
+        ui.mapProgressText.textContent = "Tailoring map: starts once the aerodynamics are ready for every fibre angle.";
       }
       pumpFlutter();
       break;
@@ -208,6 +223,11 @@ function onWorkerMessage(m) {
       break;
     }
     case "error":
+      if (m.stage === "approximants") { // the solves stay exact: slower, not wrong
+        busy("aero", null);
+        setAeroNote(`aerodynamics solved directly (the approximants failed: ${m.message})`);
+        break;
+      }
       if (m.stage === "presolve") { // idle work only: that angle is solved when the slider goes there
         if (m.seq === flutter.presolveInFlight?.seq) {
           flutter.presolveFailed.add(flutter.presolveInFlight.fiber);
@@ -230,7 +250,7 @@ function onWorkerMessage(m) {
         busy("solve", null);
       }
       busy("table", null);
-      flutterError(`Flutter ${m.stage === "table" ? "set-up" : m.stage} failed: ${m.message}`);
+      flutterError(`Flutter ${m.stage === "setup" ? "set-up" : m.stage} failed: ${m.message}`);
       ui.flutterOnset.textContent = "Flutter onset: not available (see the message below).";
       ui.flutterOnset.className = "onset na";
       if (m.stage !== "solve") { ui.flutterProgressBox.hidden = true; ui.mapProgressText.textContent = "No tailoring map: " + m.message; }
@@ -277,6 +297,13 @@ function showSolution(solution, fiber, ms, presolved, sent) {
 function setProgressLine(text) {
   ui.flutterProgressText.textContent = text;
   if (flutter.storedShown != null) setSolveNote(storedNote(flutter.storedShown));
+}
+
+/** The aerodynamics' state (preparing, live), kept on the progress line's second part. */
+function setAeroNote(text) {
+  flutter.aeroNote = text;
+  ui.flutterAeroState.textContent = text;
+  ui.flutterAeroState.dataset.live = flutter.live ? "1" : "0";
 }
 
 /** The progress line's note on the last solve, after the set-up text (it replaces the one before). */

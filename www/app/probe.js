@@ -11,7 +11,7 @@ export const probe = (window.__propflutter = {
   // Flutter (worker): table build and solve times [ms] as measured in the worker, the round trip
   // slider move → solution drawn, and the redraw after a phase-slider move (no recompute).
   flutter: {
-    ready: false, progress: 0, tableMs: null, lastSolveMs: null, lastRoundTripMs: null, lastDrawMs: null,
+    ready: false, progress: 0, setupMs: null, lastSolveMs: null, lastRoundTripMs: null, lastDrawMs: null,
     phaseRedrawMs: null, speedRedrawMs: null, solveCount: 0, droppedCount: 0, drawCount: 0,
     fiberDeg: null, phase: null, onset: null, warnings: 0, error: null, validityWarnings: 0,
     note: null, // the neutral note of a case without aerodynamics (no flutter set-up)

@@ -37,7 +37,7 @@ export const ui = {
   busy: $("busy"), busyText: $("busy-text"),
   // flutter
   phase: $("phase"), phaseValue: $("phase-value"), speed: $("speed"), speedValue: $("speed-value"),
-  flutterProgressBox: $("flutter-progress-box"), flutterProgress: $("flutter-progress"), flutterProgressText: $("flutter-progress-text"),
+  flutterProgressBox: $("flutter-progress-box"), flutterProgress: $("flutter-progress"), flutterProgressText: $("flutter-progress-text"), flutterAeroState: $("flutter-aero-state"),
   flutterOnset: $("flutter-onset"), flutterError: $("flutter-error"),
   flutterWarnings: $("flutter-warnings"), flutterWarningsSummary: $("flutter-warnings-summary"), flutterWarningsList: $("flutter-warnings-list"),
   validity: $("validity"),

@@ -82,9 +82,9 @@ export const chan = { sweep: channel(), campbell: channel(), shapes: channel(), 
  * that fails reports to `onFailure` (a text).
  */
 export function flutterPool(n, onWorkerMessage, onFailure) {
-  const workers = Array.from({ length: n }, () => {
+  const workers = Array.from({ length: n }, (_, i) => {
     const w = new Worker(WORKER_URL, { type: "module" });
-    w.onmessage = (e) => collect(e.data);
+    w.onmessage = (e) => collect(e.data, i);
     w.onerror = (e) => { onFailure(`a flutter worker failed: ${e.message || "script error"}`); e.preventDefault(); };
     return w;
   });
@@ -93,8 +93,22 @@ export function flutterPool(n, onWorkerMessage, onFailure) {
   // The job a reply belongs to, by its type (a solve's "curves" are a job of their own).
   const JOB = { ready: "load", rowResult: "row", solution: "solve", presolved: "presolve" };
   const key = (m) => `${JOB[m.type] ?? m.type}:${m.token}:${m.seq ?? ""}`;
-  function collect(m) {
+  // Workers of the current case that have every approximant (the aerodynamics are live when all have).
+  let aeroReady = new Set(), aeroToken = null;
+  function collect(m, from) {
     if (m.type === "progress") { onWorkerMessage(m); return; }
+    if (m.type === "approximants") {
+      // A batch of one worker's share: the others install it.
+      workers.forEach((w, j) => { if (j !== from) w.postMessage({ type: "install", token: m.token, packed: m.packed }); });
+      onWorkerMessage({ type: "aeroProgress", token: m.token, built: m.built, total: m.total, ms: m.ms });
+      return;
+    }
+    if (m.type === "aeroReady") {
+      if (m.token !== aeroToken) return;
+      aeroReady.add(from);
+      if (aeroReady.size === workers.length) onWorkerMessage({ type: "aeroReady", token: m.token, ms: m.ms });
+      return;
+    }
     if (m.type === "error") {
       const k = `${["row", "solve", "presolve"].includes(m.stage) ? m.stage : "load"}:${m.token}:${m.seq ?? ""}`;
       if (m.stage === "solve") jobs.delete(`curves:${m.token}:${m.seq ?? ""}`);
@@ -104,7 +118,7 @@ export function flutterPool(n, onWorkerMessage, onFailure) {
     const k = key(m), job = jobs.get(k);
     if (!job) return;
     job.parts.push(m);
-    job.ms = Math.max(job.ms, m.ms ?? m.tableMs ?? 0);
+    job.ms = Math.max(job.ms, m.ms ?? m.setupMs ?? 0);
     if (job.parts.length < job.expected) return;
     jobs.delete(k);
     // The join in its own task, after the one that received the last part (each a shorter main-thread task).
@@ -116,7 +130,7 @@ export function flutterPool(n, onWorkerMessage, onFailure) {
       if (type === "ready") {
         const b = first.sigmas.length;
         phases = workers.map((_, w) => Array.from({ length: b }, (_, i) => i).filter((i) => i % workers.length === w));
-        onWorkerMessage({ ...first, tableMs: ms });
+        onWorkerMessage({ ...first, setupMs: ms });
       } else if (type === "solution" || type === "curves") {
         const presolved = parts.every((p) => p.presolved); // every part solved ahead
         const solution = pf.merge_flutter_solutions(parts.map((p) => p.solution));
@@ -135,8 +149,12 @@ export function flutterPool(n, onWorkerMessage, onFailure) {
     count: n,
     postMessage(msg) {
       const split = (msg.type === "solve" || msg.type === "presolve" || msg.type === "row") && phases;
-      // A worker without a share (more workers than phases) gets no message.
-      const targets = workers.map((w, i) => [w, split ? { ...msg, phases: phases[i] } : msg]).filter(([, m]) => !m.phases || m.phases.length > 0);
+      if (msg.type === "load") { aeroReady = new Set(); aeroToken = msg.token; }
+      // Each worker builds its share of the approximants; a worker without phases (more workers
+      // than phases) gets no message of a solve.
+      const targets = workers
+        .map((w, i) => [w, split ? { ...msg, phases: phases[i] } : msg.type === "load" ? { ...msg, share: i, shares: workers.length } : msg])
+        .filter(([, m]) => !m.phases || m.phases.length > 0);
       // A new solve supersedes the one in flight and any presolve (the workers drop them).
       if (msg.type === "solve") for (const k of jobs.keys()) if (/^(solve|curves|presolve):/.test(k)) jobs.delete(k);
       if (msg.type === "solve" || msg.type === "presolve" || msg.type === "row" || msg.type === "load") {
