@@ -29,7 +29,7 @@ record() { STAGES+=("$1"); RESULT["$1"]="$2"; }
 
 # 1. Native tests.
 say "Native tests: cargo test --release"
-if cargo test --release 2>&1 | tee "$TMP/cargo-test.log"; then
+if cargo test --release --no-fail-fast 2>&1 | tee "$TMP/cargo-test.log"; then
   record "native tests (cargo test --release)" ok
 else
   record "native tests (cargo test --release)" FAILED

@@ -98,12 +98,31 @@ impl Orthotropic {
         Orthotropic { density, e_l: e, e_t: e, g_lt: e / (2.0 * (1.0 + nu)), nu_lt: nu, nu_tt: nu }
     }
 
-    /// Reject constants that give no positive-definite compliance (field names as in the case file).
+    /// Reject constants that give no positive-definite compliance, or lie outside the range of
+    /// structural materials ([`DENSITY_RANGE`], [`MODULUS_RANGE`]: a lamina of 1 kg/m³ makes
+    /// every natural frequency, and with it every reduced frequency, tens of times too high, and
+    /// its p-k roots do not converge). Field names as in the case file.
     pub fn validate(&self, prefix: &str) -> Result<()> {
         require_positive(&format!("{prefix}.density"), self.density)?;
         require_positive(&format!("{prefix}.e_l"), self.e_l)?;
         require_positive(&format!("{prefix}.e_t"), self.e_t)?;
         require_positive(&format!("{prefix}.g_lt"), self.g_lt)?;
+        let (lo, hi) = DENSITY_RANGE;
+        if !(lo..=hi).contains(&self.density) {
+            return Err(Error::input(
+                format!("{prefix}.density"),
+                format!("must lie in {lo} … {hi} kg/m³ (structural materials), got {} kg/m³", self.density),
+            ));
+        }
+        let (lo, hi) = MODULUS_RANGE;
+        for (name, e) in [("e_l", self.e_l), ("e_t", self.e_t), ("g_lt", self.g_lt)] {
+            if !(lo..=hi).contains(&e) {
+                return Err(Error::input(
+                    format!("{prefix}.{name}"),
+                    format!("must lie in {} … {} GPa (structural materials), got {} Pa = {} GPa", lo / 1e9, hi / 1e9, e, e / 1e9),
+                ));
+            }
+        }
         for (name, nu) in [("nu_lt", self.nu_lt), ("nu_tt", self.nu_tt)] {
             if !nu.is_finite() {
                 return Err(Error::input(format!("{prefix}.{name}"), format!("must be finite, got {nu}")));
@@ -127,6 +146,11 @@ impl Orthotropic {
         self.e_t / (2.0 * (1.0 + self.nu_tt))
     }
 }
+
+/// Densities [kg/m³] a lamina may have: from balsa-like cores to tungsten alloys.
+pub const DENSITY_RANGE: (f64, f64) = (100.0, 25_000.0);
+/// Moduli E_L, E_T, G_LT [Pa] a lamina may have: 0.1 GPa (soft polymers) to 1 500 GPa (above diamond).
+pub const MODULUS_RANGE: (f64, f64) = (1e8, 1.5e12);
 
 /// Compliance S in material axes (docs/method/beam-model.md §3.3):
 /// S₁₁ = 1/E_L, S₂₂ = S₃₃ = 1/E_T, S₁₂ = S₁₃ = −ν_LT/E_L, S₂₃ = −ν_TT/E_T, S₄₄ = 1/G_TT, S₅₅ = S₆₆ = 1/G_LT.

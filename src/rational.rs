@@ -7,7 +7,9 @@
 //! * **Barycentric form** ([`Barycentric`]). With support points x_j (real), weights w_j and values
 //!   f_j ∈ ℂ^q,
 //!
-//!       r(x) = N(x)/D(x),   N(x) = Σ_j w_j f_j/(x − x_j),   D(x) = Σ_j w_j/(x − x_j),
+//!   ```text
+//!   r(x) = N(x)/D(x),   N(x) = Σ_j w_j f_j/(x − x_j),   D(x) = Σ_j w_j/(x − x_j),
+//!   ```
 //!
 //!   so r(x_j) = f_j wherever w_j ≠ 0. Differentiating N − rD ≡ 0 gives
 //!   r′ = (N′ − rD′)/D = −Σ_j w_j (f_j − r)/(x − x_j)² / D (the first form is evaluated, in the
@@ -19,7 +21,9 @@
 //! * **Weights** ([`support_weights`]). For the sample points x_i not in the support set, the stacked
 //!   Loewner matrix has the rows (i, c), c = 1 … q, and the columns j of the support:
 //!
-//!       A_(i,c),j = (F_ic − f_jc) / (s_ic (x_i − x_j)),
+//!   ```text
+//!   A_(i,c),j = (F_ic − f_jc) / (s_ic (x_i − x_j)),
+//!   ```
 //!
 //!   s_ic the scale of the error norm at that sample (the error measured is
 //!   max_c |F_ic − r_c(x_i)|/s_ic). The weights are the right singular vector of the smallest
@@ -33,7 +37,9 @@
 //! * **Poles** ([`Barycentric::poles`]). The zeros of D are the eigenvalues, other than 0, of the
 //!   m × m matrix
 //!
-//!       P = diag(x_j − c) − e ((x − c)∘w)ᵀ / Σ_j w_j,
+//!   ```text
+//!   P = diag(x_j − c) − e ((x − c)∘w)ᵀ / Σ_j w_j,
+//!   ```
 //!
 //!   shifted by c (det(λ − P) = λ Π_j(λ − x_j + c) D(λ + c) / Σ_j w_j, the standard form of the
 //!   arrowhead pencil [[0, wᵀ], [e, diag(x)]] − λ diag(0, 1, …, 1) of the AAA paper: eliminating

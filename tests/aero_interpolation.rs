@@ -53,8 +53,9 @@ fn queries_of(session: &FlutterSession, sol: &FlutterSolution, out: &mut Vec<(Sl
     }
 }
 
-/// The errors at `queries` where an approximant answers, and how many it left to the exact theory.
-fn errors_at(session: &FlutterSession, queries: &[(SlotKey, f64)]) -> (Vec<f64>, usize) {
+/// The errors at `queries` where an approximant answers (with the query), and how many it left to
+/// the exact theory.
+fn errors_at(session: &FlutterSession, queries: &[(SlotKey, f64)]) -> (Vec<(f64, SlotKey, f64)>, usize) {
     let settings = session.db.settings;
     let (mut errors, mut exact_left) = (Vec::with_capacity(queries.len()), 0);
     for &(key, k) in queries {
@@ -68,9 +69,9 @@ fn errors_at(session: &FlutterSession, queries: &[(SlotKey, f64)]) -> (Vec<f64>,
             continue;
         };
         let exact = strip_coefficients(s, k, session.db.sigmas[key.sigma], &settings).unwrap();
-        errors.push(scaled_error(&approx, &exact));
+        errors.push((scaled_error(&approx, &exact), key, k));
     }
-    errors.sort_by(f64::total_cmp);
+    errors.sort_by(|a, b| a.0.total_cmp(&b.0));
     (errors, exact_left)
 }
 
@@ -83,7 +84,21 @@ fn check_queries(fibres: &[f64]) {
     }
     let (errors, exact_left) = errors_at(session, &queries);
     let n = errors.len();
-    let (median, p99, worst) = (errors[n / 2], errors[(99 * n) / 100], errors[n - 1]);
+    let (median, p99, worst) = (errors[n / 2].0, errors[(99 * n) / 100].0, errors[n - 1].0);
+    for &(e, key, k) in errors.iter().rev().take(5) {
+        let s = &session.db.points[key.point].strips[key.strip];
+        let sigma = session.db.sigmas[key.sigma];
+        let near = resonance_wavenumbers(s.effective_mach(), s.stagger, s.spacing, sigma, 0.0, 2.0 * k + 1.0)
+            .into_iter()
+            .map(|r| r - k)
+            .min_by(|a, b| a.abs().total_cmp(&b.abs()));
+        eprintln!(
+            "  error {e:.2e} at point {}, σ {:.0}°, strip {}, k {k:.6}; nearest resonance k − {near:?}",
+            key.point,
+            sigma.to_degrees(),
+            key.strip
+        );
+    }
     eprintln!(
         "approximants at {} real p-k queries ({} fibre angles; {exact_left} above k = 20 or outside the range, solved exactly): median {median:.1e}, 99th percentile {p99:.1e}, worst {worst:.1e}",
         n,

@@ -212,7 +212,8 @@ fn strips_without_an_approximant() {
 #[test]
 fn errors_of_the_theory_name_the_strip() {
     let (strips, settings) = sr3_strips(0);
-    let err = StripApproximant::build(&strips[2], 0.3, &settings, 5.0, 25.0, TOL).unwrap_err().to_string();
+    // A range past the theory's limit (k = 60, `aero::cascade::MAX_REDUCED_FREQUENCY`): a sample there fails.
+    let err = StripApproximant::build(&strips[2], 0.3, &settings, 55.0, 90.0, TOL).unwrap_err().to_string();
     assert!(err.contains("strip r = ") && err.contains("above the supported limit"), "{err}");
     assert!(StripApproximant::build(&strips[2], 0.3, &settings, 2.0, 1.0, TOL).is_err());
     assert!(StripApproximant::build(&strips[2], 0.3, &settings, 0.0, 1.0, TOL).is_err());

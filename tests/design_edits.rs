@@ -102,6 +102,16 @@ fn bad_edits_are_named() {
         other => panic!("expected an error naming {key}, got {other:?}"),
     };
     named(DesignEdit { chord_scale: Some(0.0), ..Default::default() }, "chord_scale");
+    // Plausibility ranges: a 50-fold chord is another blade (its p-k roots did not converge).
+    named(DesignEdit { chord_scale: Some(50.0), ..Default::default() }, "chord_scale");
+    named(DesignEdit { chord_scale: Some(0.19), ..Default::default() }, "chord_scale");
+    named(DesignEdit { thickness_scale: Some(0.1), ..Default::default() }, "thickness_scale");
+    assert!(base.with_design(&DesignEdit { chord_scale: Some(5.0), ..Default::default() }).is_ok());
+    // A lamina of 1 kg/m³ (1 194 of 1 200 p-k roots unconverged, minutes per solve) or of 10 kPa is no
+    // structural material.
+    let gr = propflutter::Orthotropic::graphite_epoxy();
+    named(DesignEdit { material: Some(propflutter::Orthotropic { density: 1.0, ..gr }), ..Default::default() }, "blade.material.density");
+    named(DesignEdit { material: Some(propflutter::Orthotropic { e_t: 1e4, ..gr }), ..Default::default() }, "blade.material.e_t");
     named(DesignEdit { thickness_scale: Some(f64::NAN), ..Default::default() }, "thickness_scale");
     named(DesignEdit { sweep_scale: Some(-1.0), ..Default::default() }, "sweep_scale");
     // Results outside the model's range name the case key.

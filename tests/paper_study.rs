@@ -1,5 +1,5 @@
-//! The README's paper-reproduction table is the output of `propflutter paper --markdown`
-//! (README "Reproducing the paper"): regenerate it and compare, so the table cannot go stale.
+//! The paper-reproduction table of docs/validation.md is the output of `propflutter paper --markdown`
+//! ("Reproducing the paper" there): regenerate it and compare, so the table cannot go stale.
 
 use propflutter::preset;
 use propflutter::studies::reproduction::{markdown, paper_study, PAPER_MODES};
@@ -17,10 +17,14 @@ fn readme_table_is_the_study_output() {
         }
     }
     let generated = markdown(&rows);
-    let readme = include_str!("../README.md");
-    let begin = readme.find("<!-- paper-study:begin").expect("README has the paper-study markers");
+    let readme = include_str!("../docs/validation.md");
+    let begin = readme.find("<!-- paper-study:begin").expect("docs/validation.md has the paper-study markers");
     let start = begin + readme[begin..].find('\n').unwrap() + 1;
     let end = readme.find("<!-- paper-study:end -->").unwrap();
     let in_readme = &readme[start..end];
-    assert_eq!(in_readme.trim(), generated.trim(), "the README table differs from `propflutter paper --markdown`: regenerate it");
+    assert_eq!(
+        in_readme.trim(),
+        generated.trim(),
+        "the table of docs/validation.md differs from `propflutter paper --markdown`: regenerate it"
+    );
 }

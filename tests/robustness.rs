@@ -213,10 +213,13 @@ fn extreme_discretisations() {
     case.analysis.modes = 4;
     let r = studies::modes_at(&case.to_problem().unwrap(), 30.0, 6000.0).unwrap();
     assert!(finite_modes(&r));
-    case.analysis.elements = 150;
+    // The most elements a case may have (src/input/validate.rs MAX_ELEMENTS), and one more named.
+    case.analysis.elements = 100;
     case.analysis.modes = 6;
     let r = studies::modes_at(&case.to_problem().unwrap(), 30.0, 0.0).unwrap();
     assert!(finite_modes(&r));
+    case.analysis.elements = 101;
+    assert!(case.validate().unwrap_err().to_string().contains("analysis.elements"));
     case.analysis.elements = 0;
     assert!(case.validate().is_err());
     case.analysis.elements = 1000;

@@ -5,7 +5,8 @@
 //!
 //! * **Intervals.** [k_lo, k_hi] is cut at the acoustic resonance wavenumbers k_{r,±} inside it
 //!   (`resonance_wavenumbers`, docs/method/aero-interpolation.md §2): the coefficients have a
-//!   square-root branch point at each, so no interval contains one in its interior.
+//!   square-root branch point at each, so no interval contains one in its interior. It is cut at
+//!   `aero::cascade::HIGH_K` too, where the collocation count of the exact theory steps up.
 //! * **The θ-variable** of the panels (aero-interpolation.md §3): on an interval [a, b],
 //!   k = a + (b − a)(1 − cos θ)/2 with θ = π(1 + t)/2, t ∈ [−1, 1], so that
 //!   √(k − a) = √(b − a) sin(θ/2) and √(b − k) = √(b − a) cos(θ/2) are analytic in t. An end that
@@ -17,7 +18,9 @@
 //!   support points chosen greedily where the error is largest, in the norm of
 //!   aero-interpolation.md §4 scaled by `tol`:
 //!
-//!       |c_approx − c_exact| ≤ tol · max(|c_exact|, 0.1 · max_{c′} |c′_exact|)   for each c.
+//!   ```text
+//!   |c_approx − c_exact| ≤ tol · max(|c_exact|, 0.1 · max_{c′} |c′_exact|)   for each c.
+//!   ```
 //!
 //!   The samples are fitted to [`FIT_FRACTION`] · tol. The coefficients are a rational function
 //!   of √E with a pole close to the real axis next to each resonance (aero-interpolation.md §2):
@@ -72,7 +75,7 @@
 
 use super::aero_line::{resonance_phase_rates, resonance_wavenumbers, strip_coefficients};
 use crate::aero::cascade::Coefficients;
-use crate::aero::cascade::RESONANCE_TOLERANCE;
+use crate::aero::cascade::{HIGH_K, HIGH_K_POINTS, RESONANCE_TOLERANCE};
 use crate::coupling::strip::{AeroSettings, Strip};
 use crate::error::{Error, Result};
 use crate::rational::{self, Barycentric, Samples};
@@ -487,11 +490,17 @@ impl StripApproximant {
         if settings.isolated && settings.incompressible {
             return Ok(empty(Model::ClosedForm));
         }
-        let resonances = if settings.isolated || settings.incompressible {
+        let mut resonances = if settings.isolated || settings.incompressible {
             Vec::new()
         } else {
             resonance_wavenumbers(strip.effective_mach(), strip.stagger, strip.spacing, sigma, k_lo, k_hi)
         };
+        // The exact theory steps at HIGH_K, where the collocation count rises to HIGH_K_POINTS
+        // (`Strip::coefficients`): an interval end there too, or the fit smooths the step
+        // (errors of 1e-5 just below k = 2 on SR-3).
+        if settings.points < HIGH_K_POINTS && k_lo < HIGH_K && HIGH_K < k_hi {
+            resonances.push(HIGH_K);
+        }
         // The exact theory's window at a resonance (|Δσ| < RESONANCE_TOLERANCE, where it returns
         // the limit) in k: Δσ = (dσ_res/dk) Δk, with a factor 10 to spare.
         let margin = resonance_phase_rates(strip.effective_mach(), strip.stagger, strip.spacing)

@@ -481,26 +481,33 @@ impl TailoringRow {
             sigma_deg: sol.phases.iter().map(|p| p.sigma_deg).collect(),
             onset_mach: sol.phases.iter().map(|p| p.onset.map(|o| o.mach)).collect(),
             onset_mode: sol.phases.iter().map(|p| p.onset.map(|o| o.mode)).collect(),
+            unresolved: sol.phases.iter().map(phase_unresolved).collect(),
         }
     }
 
     /// Join rows of one fibre angle computed for disjoint sets of phases (ascending σ).
     pub fn merge(parts: Vec<TailoringRow>) -> Option<TailoringRow> {
         let fiber_deg = parts.first()?.fiber_deg;
-        let mut cells: Vec<(f64, Option<f64>, Option<usize>)> =
-            parts.iter().flat_map(|r| r.sigma_deg.iter().zip(&r.onset_mach).zip(&r.onset_mode).map(|((s, m), n)| (*s, *m, *n))).collect();
+        let mut cells: Vec<(f64, Option<f64>, Option<usize>, bool)> = parts
+            .iter()
+            .flat_map(|r| {
+                (0..r.sigma_deg.len())
+                    .map(|j| (r.sigma_deg[j], r.onset_mach[j], r.onset_mode[j], r.unresolved.get(j).copied().unwrap_or(false)))
+            })
+            .collect();
         cells.sort_by(|a, b| a.0.total_cmp(&b.0));
         Some(TailoringRow {
             fiber_deg,
             sigma_deg: cells.iter().map(|c| c.0).collect(),
             onset_mach: cells.iter().map(|c| c.1).collect(),
             onset_mode: cells.iter().map(|c| c.2).collect(),
+            unresolved: cells.iter().map(|c| c.3).collect(),
         })
     }
 }
 
 /// One row of the tailoring map: the flutter-onset flight Mach number per interblade phase at one
-/// fibre sweep (`None`: no flutter in the range for that σ).
+/// fibre sweep (`None`: no onset found for that σ; a "no flutter" only where `unresolved` is false).
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct TailoringRow {
     pub fiber_deg: f64,
@@ -508,6 +515,17 @@ pub struct TailoringRow {
     pub onset_mach: Vec<Option<f64>>,
     /// Mode number of each onset.
     pub onset_mode: Vec<Option<usize>>,
+    /// Per σ: a search stopped short or a grid root below the onset (the line's top without one)
+    /// did not converge, so the cell's onset may be earlier, or its "no flutter" is not known.
+    #[serde(default)]
+    pub unresolved: Vec<bool>,
+}
+
+/// Whether phase `p` leaves its onset (or its "no flutter") open: a search stopped short, or an
+/// unconverged grid root at or below the onset's Mach.
+fn phase_unresolved(p: &PhaseSolution) -> bool {
+    let top = p.onset.map_or(f64::INFINITY, |o| o.mach);
+    p.incomplete || p.speeds.iter().any(|s| s.mach <= top && s.roots.iter().any(|r| !r.converged))
 }
 
 /// Where the solution stands against the model's validity range: subsonic effective Mach of the

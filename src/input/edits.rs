@@ -5,6 +5,12 @@
 use super::schema::{AirSetting, Case, DesignEdit, ModelSetting, Operating, WindTunnel};
 use crate::error::{require_finite, Error, Result};
 
+/// The design form's chord factor: 0.2 … 5 (beyond, the strips leave the gap-to-chord range the
+/// cascade theory is used in, and the blade is another blade).
+pub const CHORD_SCALE_RANGE: (f64, f64) = (0.2, 5.0);
+/// The lower bound of the thickness factor (its upper bound is t/c ≤ 0.5 at every station).
+pub const THICKNESS_SCALE_RANGE: (f64, f64) = (0.2, f64::INFINITY);
+
 impl Case {
     /// The same case with the design edit `d` applied and validated (errors name the case key, or
     /// the edit's own field for a bad factor).
@@ -18,6 +24,15 @@ impl Case {
                         format!("must be a {} factor, got {f}", if name == "sweep_scale" { "non-negative" } else { "positive" }),
                     ));
                 }
+            }
+        }
+        // Plausibility: a what-if of the same blade (README "Case files"), not another blade.
+        for (name, factor, (lo, hi)) in
+            [("chord_scale", d.chord_scale, CHORD_SCALE_RANGE), ("thickness_scale", d.thickness_scale, THICKNESS_SCALE_RANGE)]
+        {
+            if let Some(f) = factor.filter(|f| !(lo..=hi).contains(f)) {
+                let range = if hi.is_finite() { format!("lie in {lo} … {hi}") } else { format!("be at least {lo}") };
+                return Err(Error::input(name, format!("must {range} (a what-if of the same blade), got {f}")));
             }
         }
         for s in &mut c.blade.stations {
@@ -122,13 +137,24 @@ impl Case {
                 AirSetting::Fixed { air_density: a.density_kg_m3, speed_of_sound: a.speed_of_sound_m_s }
             }
         };
-        ModelSetting { aero_pitch: self.analysis.aero_pitch, air: Some(air) }
+        ModelSetting {
+            aero_pitch: self.analysis.aero_pitch,
+            air: Some(air),
+            structural_damping: Some(self.analysis.structural_damping),
+            tip_loss: Some(self.analysis.tip_loss),
+        }
     }
 
     /// The same case with the modelling choices `m` (validated; a wing takes only fixed air).
     pub fn with_model(&self, m: &ModelSetting) -> Result<Case> {
         let mut c = self.clone();
         c.analysis.aero_pitch = m.aero_pitch;
+        if let Some(z) = m.structural_damping {
+            c.analysis.structural_damping = z;
+        }
+        if let Some(t) = m.tip_loss {
+            c.analysis.tip_loss = t;
+        }
         let Some(air) = m.air else {
             c.validate()?;
             return Ok(c);

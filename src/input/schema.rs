@@ -252,6 +252,12 @@ pub struct ModelSetting {
     /// `None` keeps the case's own air.
     #[serde(default)]
     pub air: Option<AirSetting>,
+    /// `analysis.structural_damping` ζ_s; `None` keeps the case's.
+    #[serde(default)]
+    pub structural_damping: Option<f64>,
+    /// `analysis.tip_loss`; `None` keeps the case's.
+    #[serde(default)]
+    pub tip_loss: Option<bool>,
 }
 
 /// The design what-ifs of the page's form (README "Case files"): factors on the geometry of

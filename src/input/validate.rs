@@ -76,7 +76,8 @@ impl Case {
                 }
             }
         }
-        if self.is_rotating() && self.has_aerodynamics() {
+        // One blade is an isolated airfoil: no cascade, no gap.
+        if self.is_rotating() && self.has_aerodynamics() && b.blades > 1 {
             for (i, s) in b.stations.iter().enumerate() {
                 // The cascade kernel's mode sum grows with s/c (docs/method/cascade-theory.md §3):
                 // beyond the validated range a strip is an isolated airfoil, not a cascade.

@@ -52,7 +52,7 @@ export function setDesignForm(info) {
   }
   ui.dThick.disabled = d.thickness_scale_max == null;
   ui.dThick.max = d.thickness_scale_max == null ? "" : String(Math.floor(d.thickness_scale_max * 100) / 100);
-  $("d-thick-range").textContent = d.thickness_scale_max == null ? "no station built of the material" : `> 0, ≤ ${(Math.floor(d.thickness_scale_max * 100) / 100).toFixed(2)} (t/c ≤ 0.5)`;
+  $("d-thick-range").textContent = d.thickness_scale_max == null ? "no station built of the material" : `0.2 … ${(Math.floor(d.thickness_scale_max * 100) / 100).toFixed(2)} (t/c ≤ 0.5)`;
   ui.dSweep.max = d.sweep_scale_max == null ? "" : String(Math.floor(d.sweep_scale_max * 100) / 100);
   $("d-sweep-range").textContent = d.sweep_scale_max == null ? "≥ 0 (no swept station)" : `0 … < ${(Math.floor(d.sweep_scale_max * 100) / 100).toFixed(2)} (|Λ| < 80°)`;
   const top = d.mach_max_limit;

@@ -90,13 +90,13 @@ function exportOf(id) {
     }
     case "tailoring-plot": {
       const rows = [];
-      for (const r of flutter.map.rows) r.sigma_deg.forEach((s, j) => rows.push([r.fiber_deg, s, r.onset_mach[j], r.onset_mode?.[j]]));
+      for (const r of flutter.map.rows) r.sigma_deg.forEach((s, j) => rows.push([r.fiber_deg, s, r.onset_mach[j], r.onset_mode?.[j], r.unresolved?.[j] ? 1 : 0]));
       if (!rows.length) return null;
       return {
         name: file(),
         text: csv([...head, `fibre sweep Λ_F: ${MAP_FIBERS[0]} … ${MAP_FIBERS[MAP_FIBERS.length - 1]} deg in ${MAP_FIBERS[1] - MAP_FIBERS[0]} deg steps (${flutter.map.rows.length} of ${MAP_FIBERS.length} computed)`,
-          "units: fibre sweep deg, σ deg, onset flight Mach – (empty: no flutter up to the top of the line)"],
-        ["fiber_deg", "sigma_deg", "onset_mach", "onset_mode"], rows),
+          "units: fibre sweep deg, σ deg, onset flight Mach – (empty: no onset up to the top of the line; a \"no flutter\" only where unresolved is 0)"],
+        ["fiber_deg", "sigma_deg", "onset_mach", "onset_mode", "unresolved"], rows),
       };
     }
     case "shapes-plot": {

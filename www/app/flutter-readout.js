@@ -8,7 +8,9 @@ import { atFiber, flutter } from "./flutter-state.js";
 function modelText(sol) {
   if (!sol.model) return "";
   const pitch = sol.model.aero_pitch === "elastic_twist" ? "δ = elastic twist" : "δ = section rotation";
-  return ` Model: ${pitch}; ${sol.model.air}.`;
+  const m = sol.model;
+  const damping = m.structural_damping != null ? `; structural damping ζ_s ${(100 * m.structural_damping).toFixed(1)} %` : "";
+  return ` Model: ${pitch}; ${m.air}${damping}${m.tip_loss === false ? "; no tip loss" : ""}.`;
 }
 
 export function showOnset() {
@@ -16,6 +18,7 @@ export function showOnset() {
   const line = flutter.info.line, first = line[0], last = line[line.length - 1];
   const at = atFiber(sol.fiber_deg);
   if (sol.onset_pending) {
+    probe.flutter.verdict = "pending";
     // Keep the read-out's height meanwhile, so that the plots below do not jump up and back.
     ui.flutterOnset.style.minHeight = `${ui.flutterOnset.offsetHeight}px`;
     ui.flutterOnset.textContent = `Flutter onset${at}: locating the crossings between the ${line.length} operating points… (the curves are drawn).`;
@@ -23,11 +26,20 @@ export function showOnset() {
     return;
   }
   ui.flutterOnset.style.minHeight = "";
+  const verdict = sol.verdict ?? (o ? "flutter" : "no_flutter");
+  probe.flutter.verdict = verdict;
   if (!o) {
     const range = flutter.info.rotating
       ? `M ${first.mach.toFixed(2)} … ${last.mach.toFixed(2)}, ${fmtRotor(first.rpm).replace(/ (rpm|rad\/s)$/, "")} … ${fmtRotor(last.rpm)}`
       : `${first.speed_m_s.toFixed(0)} … ${last.speed_m_s.toFixed(0)} m/s`;
-    ui.flutterOnset.textContent = `No flutter in the range (${range})${at}.` + modelText(sol);
+    if (verdict === "incomplete") {
+      // Never a green "no flutter" for an answer the solver did not get.
+      ui.flutterOnset.textContent = `No verdict${at}: no onset found in the range (${range}), but the solution is incomplete — ` +
+        openText(sol) + ". This is not a “no flutter”." + modelText(sol);
+      ui.flutterOnset.className = "onset unknown";
+      return;
+    }
+    ui.flutterOnset.textContent = `No flutter in the range (${range})${at}.` + leastText(sol) + modelText(sol);
     ui.flutterOnset.className = "onset";
     return;
   }
@@ -39,9 +51,30 @@ export function showOnset() {
   if (flutter.info.rotating) parts.push(fmtRotor(o.rpm));
   parts.push(`V ${o.speed_m_s.toFixed(1)} m/s`, fmtFreq(o.frequency_hz), `mode ${o.mode} (${label})`);
   if (b > 1) parts.push(`σ = ${o.sigma_deg.toFixed(1).replace(/\.0$/, "")}° (n = ${n})`);
+  const earlier = verdict === "flutter_possibly_earlier" ? ` — flutter may begin earlier: ${openText(sol)}` : "";
   ui.flutterOnset.textContent = `Flutter onset${at}: ` + parts.join(" · ") +
-    (o.at_range_start ? " — already unstable at the start of the line" : "") + bandsText(sol) + "." + modelText(sol);
+    (o.at_range_start ? " — already unstable at the start of the line" : "") + earlier + bandsText(sol) + "." + modelText(sol);
   ui.flutterOnset.className = "onset unstable";
+}
+
+/** What the solver left open (the core's `completeness`), in a few words. */
+function openText(sol) {
+  const c = sol.completeness ?? {};
+  const out = [];
+  if (c.unconverged_roots > 0) {
+    out.push(`${c.unconverged_roots} of ${c.roots} p-k roots did not converge` +
+      (c.first_unknown_mach != null ? ` (the first at M ${c.first_unknown_mach.toFixed(3)})` : ""));
+  }
+  if (c.incomplete?.length) out.push(`${c.incomplete.length} search${c.incomplete.length === 1 ? "" : "es"} stopped short (${c.incomplete[0]}${c.incomplete.length > 1 ? "; …" : ""})`);
+  return out.length ? out.join("; ") : "some roots are not resolved";
+}
+
+/** The least damping ratio along the line (structural damping included), when no band is unstable. */
+function leastText(sol) {
+  const l = sol.least_damping;
+  if (!l) return "";
+  const b = Math.max(1, flutter.info.blades);
+  return ` Least damping ratio ${(100 * l.damping_ratio).toFixed(2)} % (mode ${l.mode}${b > 1 ? `, σ ${l.sigma_deg.toFixed(0)}°` : ""}, M ${l.mach.toFixed(3)}).`;
 }
 
 /** Every unstable band of the solution (the core's `bands`), in flight Mach along the line. */
@@ -50,8 +83,10 @@ function bandsText(sol) {
   if (bands.length === 0) return "";
   const b = Math.max(1, flutter.info.blades);
   const one = (x) => `${x.label}${b > 1 ? ` σ ${x.sigma_deg.toFixed(1).replace(/\.0$/, "")}°` : ""} M ${x.from.mach.toFixed(3)}–` +
-    (x.to.at_line_end ? `${x.to.mach.toFixed(3)} (line end)` : x.to.mach.toFixed(3));
-  return `. Unstable bands (${bands.length}): ` + bands.map(one).join("; ");
+    (x.to.at_line_end ? `${x.to.mach.toFixed(3)} (line end)` : x.to.mach.toFixed(3)) +
+    (x.least_damping_ratio != null ? ` (ζ ${(100 * x.least_damping_ratio).toFixed(1)} %${x.marginal ? ", marginal" : ""}${x.non_unique ? ", non-unique" : ""})` : "");
+  const marginal = bands.filter((x) => x.marginal).length;
+  return `. Unstable bands (${bands.length}${marginal ? `, ${marginal} marginal: stable at the margin damping ζ_m ${(100 * (sol.model?.margin_damping ?? 0)).toFixed(1)} %` : ""}): ` + bands.map(one).join("; ");
 }
 
 export function showWarnings() {
@@ -73,13 +108,16 @@ export function showValidity() {
   const p = document.createElement("p");
   p.textContent = summary;
   ui.validity.append(p);
-  if (v.warnings.length) {
+  const sol = flutter.solution;
+  const open = sol.verdict === "incomplete" || sol.verdict === "flutter_possibly_earlier";
+  if (v.warnings.length || open) {
     const ul = document.createElement("ul");
     for (const w of v.warnings) { const li = document.createElement("li"); li.textContent = "Outside the model's range: " + w; ul.append(li); }
+    if (open) { const li = document.createElement("li"); li.textContent = "Not resolved: " + openText(sol) + "."; ul.append(li); }
     ui.validity.append(ul);
   }
-  ui.validity.className = v.warnings.length ? "validity out" : "validity";
-  ui.validity.setAttribute("role", v.warnings.length ? "alert" : "status");
+  ui.validity.className = v.warnings.length ? "validity out" : open ? "validity open" : "validity";
+  ui.validity.setAttribute("role", v.warnings.length || open ? "alert" : "status");
   ui.validity.hidden = false;
   probe.flutter.validityWarnings = v.warnings.length;
 }

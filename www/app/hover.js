@@ -104,7 +104,10 @@ export function hover(c, e) {
   if (c.id === "tailoring-plot") {
     const { fib, j, row } = mapCell(x, y);
     if (fib == null || !row || row.sigma_deg[j] == null) { text = fib == null ? "" : `Λ_F = ${fib}°: pending`; }
-    else { const m = row.onset_mach[j]; text = `Λ_F = ${fib}°, σ = ${row.sigma_deg[j]}°: ${m == null ? "no flutter in the range" : `onset M ${m.toFixed(3)} (mode ${row.onset_mode?.[j]})`} · click: set Λ_F and σ`; }
+    else { const m = row.onset_mach[j], open = row.unresolved?.[j];
+      const what = m == null ? (open ? "not resolved (roots not converged or the search stopped short): no verdict" : "no flutter in the range")
+        : `onset M ${m.toFixed(3)} (mode ${row.onset_mode?.[j]})${open ? ", possibly earlier (not resolved below)" : ""}`;
+      text = `Λ_F = ${fib}°, σ = ${row.sigma_deg[j]}°: ${what} · click: set Λ_F and σ`; }
   } else if (FLUTTER_VIEW[c.id] && flutter.solution) {
     text = flutterHoverText(c, pt);
   } else {

@@ -1,9 +1,10 @@
-// The Model panel: the aerodynamic pitch and the air (docs/method/strip-theory.md, atmosphere.md).
+// The Model panel: the aerodynamic pitch, the air, the structural damping and the tip loss
+// (docs/method/strip-theory.md, atmosphere.md, flutter.md §4).
 // The core applies the choices (`apply_model`, Case::with_model). A change reloads the case through
 // the `loadCase` that www/main.js passes to `wireModelPanel` (case.js sits above this module).
 import { numberIn, state, ui } from "./state.js";
 
-const MODEL_CONTROLS = () => [ui.mPitch, ui.mAir, ui.mRho, ui.mA, ui.mAltitude, ui.mP0, ui.mT0];
+const MODEL_CONTROLS = () => [ui.mPitch, ui.mAir, ui.mRho, ui.mA, ui.mAltitude, ui.mP0, ui.mT0, ui.mZeta, ui.mTipLoss];
 
 /** The panel's choices as the core's ModelSetting. */
 function panelModel() {
@@ -11,7 +12,12 @@ function panelModel() {
   const air = kind === "altitude" ? { kind, altitude_m: Number(ui.mAltitude.value) }
     : kind === "wind_tunnel" ? { kind, total_pressure_pa: Number(ui.mP0.value), total_temperature_k: Number(ui.mT0.value) }
     : { kind: "fixed", air_density: Number(ui.mRho.value), speed_of_sound: Number(ui.mA.value) };
-  return { aero_pitch: ui.mPitch.value, air };
+  return { aero_pitch: ui.mPitch.value, air, structural_damping: Number(ui.mZeta.value) / 100, tip_loss: ui.mTipLoss.checked };
+}
+
+function showDampingG() {
+  const z = Number(ui.mZeta.value) / 100;
+  ui.mZetaG.textContent = Number.isFinite(z) ? `g = ${(2 * z).toFixed(3)}` : "";
 }
 
 function showModelFields() {
@@ -33,6 +39,9 @@ export function setModelPanel(info) {
 export function showModel(m) {
   const a = m.air;
   ui.mPitch.value = m.aero_pitch;
+  if (m.structural_damping != null) ui.mZeta.value = String(Math.round(m.structural_damping * 1e4) / 100);
+  if (m.tip_loss != null) ui.mTipLoss.checked = m.tip_loss;
+  showDampingG();
   if (!a) return; // the case's own air
   ui.mAir.value = a.kind;
   if (a.kind === "fixed") { ui.mRho.value = String(a.air_density); ui.mA.value = String(a.speed_of_sound); }
@@ -45,6 +54,7 @@ export function showModel(m) {
 const MODEL_FIELDS = {
   "operating.air_density": "m-rho", "operating.speed_of_sound": "m-a", "operating.altitude_m": "m-altitude",
   "operating.wind_tunnel.total_pressure_pa": "m-p0", "operating.wind_tunnel.total_temperature_k": "m-t0",
+  "analysis.structural_damping": "m-zeta",
 };
 
 /**
@@ -73,7 +83,8 @@ export function showModelError(text, field = null) {
 export function wireModelPanel(loadCase) {
   const onModelChange = () => {
     showModelFields();
-    const fields = { fixed: [ui.mRho, ui.mA], altitude: [ui.mAltitude], wind_tunnel: [ui.mP0, ui.mT0] }[ui.mAir.value] ?? [];
+    showDampingG();
+    const fields = [...({ fixed: [ui.mRho, ui.mA], altitude: [ui.mAltitude], wind_tunnel: [ui.mP0, ui.mT0] }[ui.mAir.value] ?? []), ui.mZeta];
     const empty = fields.find((el) => Number.isNaN(numberIn(el)));
     if (empty) { showModelError("enter a number", empty); return; }
     state.model = panelModel();

@@ -13,7 +13,7 @@ export const probe = (window.__propflutter = {
   flutter: {
     ready: false, progress: 0, setupMs: null, lastSolveMs: null, lastRoundTripMs: null, lastDrawMs: null,
     phaseRedrawMs: null, speedRedrawMs: null, solveCount: 0, droppedCount: 0, drawCount: 0,
-    fiberDeg: null, phase: null, onset: null, warnings: 0, error: null, validityWarnings: 0,
+    fiberDeg: null, phase: null, onset: null, verdict: null, warnings: 0, error: null, validityWarnings: 0,
     note: null, // the neutral note of a case without aerodynamics (no flutter set-up)
     // performance.now() (ms since navigation start) when the first flutter plots were all drawn, and
     // when the last solve was (`solveCount`)

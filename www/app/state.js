@@ -42,7 +42,7 @@ export const ui = {
   flutterWarnings: $("flutter-warnings"), flutterWarningsSummary: $("flutter-warnings-summary"), flutterWarningsList: $("flutter-warnings-list"),
   validity: $("validity"),
   modelPanel: $("model-panel"), modelError: $("model-error"), mPitch: $("m-pitch"), mAir: $("m-air"), mRho: $("m-rho"), mA: $("m-a"), mAltitude: $("m-altitude"),
-  mP0: $("m-p0"), mT0: $("m-t0"), mFixed: $("m-fixed"), mAlt: $("m-alt"), mTunnel: $("m-tunnel"),
+  mP0: $("m-p0"), mT0: $("m-t0"), mZeta: $("m-zeta"), mZetaG: $("m-zeta-g"), mTipLoss: $("m-tip-loss"), mFixed: $("m-fixed"), mAlt: $("m-alt"), mTunnel: $("m-tunnel"),
   freqPlot: $("flutter-frequency-plot"), dampPlot: $("flutter-damping-plot"), phasePlot: $("flutter-phase-plot"),
   allSigmaPlot: $("flutter-allsigma-plot"), allSigmaMode: $("allsigma-mode"),
   // tailoring map, mode shapes

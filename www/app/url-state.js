@@ -25,6 +25,8 @@ function writeHash() {
     if (!a) { /* the case's own air */ } else if (a.kind === "fixed") { p.set("rho", String(a.air_density)); p.set("a", String(a.speed_of_sound)); }
     if (a.kind === "altitude") p.set("alt", String(a.altitude_m));
     if (a.kind === "wind_tunnel") { p.set("p0", String(a.total_pressure_pa)); p.set("t0", String(a.total_temperature_k)); }
+    if (state.model.structural_damping != null) p.set("zeta", String(state.model.structural_damping));
+    if (state.model.tip_loss === false) p.set("tiploss", "0");
   }
   if (state.info?.has_material) p.set("fiber", String(state.fiber));
   if (state.info?.has_material && state.info.rotating) p.set("rpm", String(Number(state.rpm.toFixed(1))));
@@ -113,14 +115,15 @@ export function readHash() {
   };
 }
 
-/** The Model panel's choices in the URL (`pitch`, `air` and its values), or null. */
+/** The Model panel's choices in the URL (`pitch`, `air` and its values, `zeta`, `tiploss`), or null. */
 function modelFromHash(p, num) {
   const pitch = p.get("pitch"), kind = p.get("air");
   if (!pitch && !kind) return null;
+  const zeta = num("zeta"), tipLoss = p.get("tiploss") === "0" ? false : null;
   const air = kind === "altitude" ? { kind, altitude_m: num("alt") ?? 10668 }
     : kind === "wind_tunnel" ? { kind, total_pressure_pa: num("p0") ?? 101325, total_temperature_k: num("t0") ?? 288.15 }
     : kind === "fixed" ? { kind, air_density: num("rho") ?? 1.225, speed_of_sound: num("a") ?? 340.3 } : null; // null: the case's own
-  return { aero_pitch: pitch === "elastic_twist" ? "elastic_twist" : "section_rotation", air };
+  return { aero_pitch: pitch === "elastic_twist" ? "elastic_twist" : "section_rotation", air, structural_damping: zeta ?? null, tip_loss: tipLoss };
 }
 
 /**

@@ -18,12 +18,12 @@ COMMANDS
   momentum     --mach M                                 steady momentum theory per station
   lift-deficiency [--machs 0,0.5,0.7,0.8] [--k-min A] [--k-max B] [--points N]
                                                         C′(k) of the isolated airfoil (Fig. 2)
-  flutter      [--fiber-deg X] [--sigma-deg S | --all-phases] [--isolated] [--no-tip-loss] [--exact-aero]
+  flutter      [--fiber-deg X] [--sigma-deg S | --all-phases] [--isolated] [--no-tip-loss] [--exact-aero] [--no-margins]
                                                         p-k flutter along the operating line
-  bench        [--repeat N]                             time the aerodynamic tables and the full flutter solve
+  bench        [--repeat N] [--fiber-deg X]             time the set-up, the approximants, solves, the map, the CLI
   mode-shapes  [--fiber-deg X] [--rpm R] [--count N]    lead, flap, torsion, elongation along the span (Fig. 14)
   tailoring    --from A --to B --step S                 flutter-onset Mach over fibre sweep and σ
-  paper        [--markdown]                             onset at Λ_F = 0…60° for each pitch model × air (README table)
+  paper        [--markdown]                             onset at Λ_F = 0…60° for each pitch model × air (docs/validation.md)
   presets                                               list the shipped presets
   case                                                  print the case as JSON
 

@@ -1,6 +1,8 @@
 //! The tailoring map: flutter-onset flight Mach over fibre sweep Λ_F (columns) and interblade
-//! phase σ (rows) as coloured cells, "no flutter" as blue dots, pending cells grey, the current
-//! setting outlined; a colour bar with its legend at the right.
+//! phase σ (rows) as coloured cells, "no flutter" as blue dots, pending cells grey, cells the
+//! search left open (`TailoringRow::unresolved`: not converged or stopped short) marked "?" on
+//! amber, never as "no flutter"; the current setting outlined; a colour bar with its legend at
+//! the right.
 
 use super::frame::Frame;
 use super::{de, font, px, Sheet, INK, R};
@@ -29,6 +31,8 @@ fn heat(t: f64) -> RGBColor {
 }
 
 const NO_FLUTTER: RGBColor = RGBColor(0x2b, 0x6c, 0xb0);
+/// Background of a cell whose search is unresolved and has no onset.
+const UNRESOLVED: RGBColor = RGBColor(0xf6, 0xc3, 0x4a);
 
 /// The colour scale of the tailoring map: the range of the onsets computed so far (at least 0.01
 /// wide, centred on a single value), or `mach_min … mach_max` before any onset is known.
@@ -108,6 +112,7 @@ pub fn tailoring_map<DB: DrawingBackend>(sheet: &Sheet<DB>, map: &TailoringMap) 
         let row = rows.iter().find(|r| (r.fiber_deg - f).abs() < 1e-9);
         for j in 0..ns {
             let (x0, x1, y0, y1) = (i as f64 - 0.5, i as f64 + 0.5, j as f64 - 0.5, j as f64 + 0.5);
+            let unresolved = row.is_some_and(|r| r.unresolved.get(j).copied().unwrap_or(false));
             match row.map(|r| r.onset_mach.get(j).copied().flatten()) {
                 None => {
                     chart
@@ -119,6 +124,9 @@ pub fn tailoring_map<DB: DrawingBackend>(sheet: &Sheet<DB>, map: &TailoringMap) 
                         .draw_series(std::iter::once(Rectangle::new([(x0, y0), (x1, y1)], heat((m - mach_min) / span).filled())))
                         .map_err(de)?;
                 }
+                Some(None) if unresolved => {
+                    chart.draw_series(std::iter::once(Rectangle::new([(x0, y0), (x1, y1)], UNRESOLVED.filled()))).map_err(de)?;
+                }
                 Some(None) => {
                     chart.draw_series(std::iter::once(Rectangle::new([(x0, y0), (x1, y1)], WHITE.filled()))).map_err(de)?;
                     let (cx, cy) = chart.backend_coord(&(i as f64, j as f64));
@@ -126,6 +134,18 @@ pub fn tailoring_map<DB: DrawingBackend>(sheet: &Sheet<DB>, map: &TailoringMap) 
                     main.draw(&Circle::new((cx, cy), r, NO_FLUTTER.filled())).map_err(de)?;
                 }
             }
+        }
+    }
+    // "?" on every unresolved cell, with or without an onset (it may be earlier).
+    for (i, &f) in fibers.iter().enumerate() {
+        let Some(row) = rows.iter().find(|r| (r.fiber_deg - f).abs() < 1e-9) else { continue };
+        for j in (0..ns).filter(|&j| row.unresolved.get(j).copied().unwrap_or(false)) {
+            let (cx, cy) = chart.backend_coord(&(i as f64, j as f64));
+            let style = font(11.0, s, &INK).pos(plotters::style::text_anchor::Pos::new(
+                plotters::style::text_anchor::HPos::Center,
+                plotters::style::text_anchor::VPos::Center,
+            ));
+            main.draw(&Text::new("?", (cx, cy), style)).map_err(de)?;
         }
     }
     // Cell borders.
@@ -176,5 +196,7 @@ pub fn tailoring_map<DB: DrawingBackend>(sheet: &Sheet<DB>, map: &TailoringMap) 
     bar.draw(&Text::new("pending", (x0 + px(16.0, s), ly + px(20.0, s)), font(11.0, s, &INK))).map_err(de)?;
     bar.draw(&Rectangle::new([(x0, ly + px(40.0, s)), (x0 + px(12.0, s), ly + px(52.0, s))], INK.stroke_width(2))).map_err(de)?;
     bar.draw(&Text::new("setting", (x0 + px(16.0, s), ly + px(40.0, s)), font(11.0, s, &INK))).map_err(de)?;
+    bar.draw(&Rectangle::new([(x0, ly + px(60.0, s)), (x0 + px(12.0, s), ly + px(72.0, s))], UNRESOLVED.filled())).map_err(de)?;
+    bar.draw(&Text::new("? unresolved", (x0 + px(16.0, s), ly + px(60.0, s)), font(11.0, s, &INK))).map_err(de)?;
     Ok(())
 }
