@@ -51,6 +51,10 @@ pub const CUT_ON_REACH: f64 = 1.0;
 /// chords of their neighbours of zero (SR-3 45°, 24 elements, ζ_s 0.005: the σ = 135° band sits
 /// between two grid points with g = −24 and −21 1/s and deviations of 21).
 pub const GRID_DEVIATION_REACH: f64 = 1.5;
+/// A finest interval's cut-on is probed this far in flight Mach either side of its estimated Mach.
+pub const CUT_ON_OFFSET: f64 = 2e-4;
+/// The most cut-ons of one finest interval probed so.
+const MAX_CUT_ONS_PROBED: usize = 4;
 /// A sample with a damping ratio below this is refined around.
 pub const NEAR_ZERO_DAMPING: f64 = 0.01;
 /// Two converged fixed points of one mode at one Mach are distinct branches when their p differ by
@@ -249,6 +253,8 @@ struct Station {
     jump_parent: Option<f64>,
     /// A probe between the grid points (its `deviation` is against the chord it split).
     probed: bool,
+    /// The cut-ons inside the interval that starts here were probed next to their Mach.
+    cut_on_probed: bool,
 }
 
 impl Station {
@@ -446,6 +452,7 @@ impl PhaseLine<'_> {
                 peak: false,
                 jump_parent: None,
                 probed: false,
+                cut_on_probed: false,
             })
             .collect();
         // How far each grid sample is from the chord of its neighbours, and the local maxima.
@@ -593,10 +600,82 @@ impl Search<'_, '_> {
         if grid_interval && ((a.peak && damping_ratio(sa.p) < NEAR_ZERO_DAMPING) || (b.peak && damping_ratio(sb.p) < NEAR_ZERO_DAMPING)) {
             return Some(ProbeReason::Peak);
         }
-        cut_on_crossings(sa, sb, self.phase.sigma(), &self.phase.db.settings)
+        (!self.cut_ons_within_reach(sa, sb).is_empty()).then_some(ProbeReason::CutOn)
+    }
+
+    /// The estimated flight Mach of every cut-on or cut-off of a loaded strip between samples
+    /// `sa` and `sb` from which zero is within reach ([`CUT_ON_REACH`]), ascending: each where the
+    /// strip's resonance coordinate, linear in Mach between the samples, passes its integer.
+    fn cut_ons_within_reach(&self, sa: &LineSample, sb: &LineSample) -> Vec<f64> {
+        let top = sa.g().max(sb.g());
+        let (sigma, settings) = (self.phase.sigma(), &self.phase.db.settings);
+        let mut out: Vec<f64> = cut_on_crossings(sa, sb, sigma, settings)
             .into_iter()
-            .any(|(j, _, _)| top > -CUT_ON_REACH * sa.strip_scale(j).max(sb.strip_scale(j)))
-            .then_some(ProbeReason::CutOn)
+            .filter(|&(j, _, _)| top > -CUT_ON_REACH * sa.strip_scale(j).max(sb.strip_scale(j)))
+            .filter_map(|(j, fam, n)| {
+                let ra = resonance_coordinates(&sa.strips[j], sigma, sa.strips[j].reduced_frequency(sa.p.im))?[fam];
+                let rb = resonance_coordinates(&sb.strips[j], sigma, sb.strips[j].reduced_frequency(sb.p.im))?[fam];
+                let t = ((n - ra) / (rb - ra)).clamp(0.0, 1.0);
+                Some(sa.point.mach + t * (sb.point.mach - sa.point.mach))
+            })
+            .collect();
+        out.sort_by(f64::total_cmp);
+        out.dedup_by(|a, b| (*a - *b).abs() < CUT_ON_OFFSET);
+        out
+    }
+
+    /// A finest stable interval (no longer bisected) with a cut-on within reach that has not
+    /// been probed next to its Mach: a band next to a cut-on can be narrower than
+    /// [`MACH_RESOLUTION`] (SR-3 elastic-twist pitch in the tunnel, Λ_F = 0°: σ = 45° at
+    /// M 0.4443–0.4459, found by the dense scan between two bisection probes 0.0037 apart).
+    fn wants_cut_on_probes(&self, i: usize) -> bool {
+        let (a, b) = (&self.stations[i], &self.stations[i + 1]);
+        let (Some(sa), Some(sb)) = (a.best(), b.best()) else { return false };
+        !a.cut_on_probed
+            && sa.g() < 0.0
+            && sb.g() < 0.0
+            && b.mach - a.mach > 2.0 * CUT_ON_OFFSET
+            && !self.cut_ons_within_reach(sa, sb).is_empty()
+    }
+
+    /// Probe [`CUT_ON_OFFSET`] either side of each cut-on of the interval from station `i` (at
+    /// most [`MAX_CUT_ONS_PROBED`]), each probe seeded from both ends; false when the budget is spent.
+    fn probe_cut_ons(&mut self, i: usize) -> bool {
+        let (a, b) = (self.stations[i].clone(), self.stations[i + 1].clone());
+        let (sa, sb) = (a.best().cloned().unwrap(), b.best().cloned().unwrap());
+        let lo = a.mach + 0.5 * CUT_ON_OFFSET;
+        let hi = b.mach - 0.5 * CUT_ON_OFFSET;
+        let mut machs: Vec<f64> = self
+            .cut_ons_within_reach(&sa, &sb)
+            .into_iter()
+            .take(MAX_CUT_ONS_PROBED)
+            .flat_map(|m| [m - CUT_ON_OFFSET, m + CUT_ON_OFFSET])
+            .map(|m| m.clamp(lo, hi))
+            .collect();
+        machs.sort_by(f64::total_cmp);
+        machs.dedup_by(|x, y| (*x - *y).abs() < 0.25 * CUT_ON_OFFSET);
+        let seeds: Vec<&LineSample> = vec![&sa, &sb];
+        let mut new = Vec::with_capacity(machs.len());
+        for mach in machs {
+            let Some(found) = self.probe(mach, &seeds) else { return false };
+            let mut st = Station {
+                mach,
+                branches: Vec::new(),
+                deviation: 0.0,
+                cross_seeded: false,
+                peak: false,
+                jump_parent: None,
+                probed: true,
+                cut_on_probed: true,
+            };
+            st.merge(found);
+            new.push(st);
+        }
+        self.stations[i].cut_on_probed = true;
+        for (k, st) in new.into_iter().enumerate() {
+            self.stations.insert(i + 1 + k, st);
+        }
+        true
     }
 
     /// |Δω/ω| of the root between stations `i` and `i + 1`, and the step in flight Mach.
@@ -644,6 +723,14 @@ impl Search<'_, '_> {
                     changed = true;
                     continue; // the same i, now the left half
                 }
+                if self.wants_cut_on_probes(i) {
+                    self.reason = ProbeReason::CutOn;
+                    if !self.probe_cut_ons(i) {
+                        return;
+                    }
+                    changed = true;
+                    continue;
+                }
                 if self.wants_cross_seeding(i) {
                     self.reason = ProbeReason::CrossSeed;
                     changed |= self.cross_seed(i);
@@ -672,7 +759,16 @@ impl Search<'_, '_> {
             _ => 0.0,
         };
         let jump_parent = self.jumps(i).then(|| self.omega_step(i).map(|(d, _)| d)).flatten();
-        let mut st = Station { mach, branches: Vec::new(), deviation: 0.0, cross_seeded: false, peak: false, jump_parent, probed: true };
+        let mut st = Station {
+            mach,
+            branches: Vec::new(),
+            deviation: 0.0,
+            cross_seeded: false,
+            peak: false,
+            jump_parent,
+            probed: true,
+            cut_on_probed: false,
+        };
         st.merge(found);
         // Kept even without a root: the line there is then reported as not covered.
         st.deviation = st.g().map_or(0.0, |g| (g - chord).abs());
@@ -750,8 +846,16 @@ impl Search<'_, '_> {
             let c = c.clamp(lo.mach + 0.1 * width.min(MACH_TOLERANCE), hi.mach - 0.1 * width.min(MACH_TOLERANCE));
             let seeds: Vec<&LineSample> = lo.branches.iter().take(2).chain(hi.branches.iter().take(2)).collect();
             let Some(found) = self.probe(c, &seeds) else { break };
-            let mut st =
-                Station { mach: c, branches: Vec::new(), deviation: 0.0, cross_seeded: true, peak: false, jump_parent: None, probed: true };
+            let mut st = Station {
+                mach: c,
+                branches: Vec::new(),
+                deviation: 0.0,
+                cross_seeded: true,
+                peak: false,
+                jump_parent: None,
+                probed: true,
+                cut_on_probed: true,
+            };
             st.merge(found);
             let Some(gc) = st.g() else {
                 inserted.push(st);

@@ -792,8 +792,11 @@ test("the URL keeps the view: a link reproduces it", async () => {
   const errs = [];
   p2.on("pageerror", (e) => errs.push(String(e)));
   await p2.goto(link);
-  await p2.waitForFunction(() => window.__propflutter?.ready === true && !window.__propflutter.busy, null, { timeout: 60_000 });
-  await p2.waitForTimeout(400); // the restored page has rewritten its URL by now
+  // Restored when the flutter solution at 33° is shown (the all-σ mode needs its modes) and the page has
+  // written its URL back.
+  await p2.waitForFunction(() => window.__propflutter?.ready === true && !window.__propflutter.busy &&
+    window.__propflutter.flutter.fiberDeg === 33 && !document.getElementById("allsigma-mode").disabled, null, { timeout: 180_000 });
+  await p2.waitForFunction((h) => location.hash === h, "#" + link.split("#")[1], { timeout: 30_000 }).catch(() => {});
   const v = await p2.evaluate(() => ({
     fiber: document.getElementById("fiber").value, phase: document.getElementById("phase").value, speed: document.getElementById("speed").value,
     x: document.querySelector("input[name=x-axis]:checked").value, damp: document.querySelector("input[name=u-damp]:checked").value,
@@ -1528,7 +1531,8 @@ test("design what-if form: units and ranges, the core applies the edit, the JSON
   const labels = await page.locator("#design-form > label").allTextContents();
   for (const l of labels.filter((x) => !/^Material/.test(x))) assert.match(l, /\[(–|deg)\]/, `no unit in “${l}”`);
   assert.match(await page.locator("#d-mach-max-range").textContent(), /< 1 \(solved whole up to 0\.\d{3}: M₀cos Λ < 1 at every station\)/);
-  assert.match(await page.locator("#d-thick-range").textContent(), /≤ \d+\.\d\d \(t\/c ≤ 0\.5\)/);
+  assert.match(await page.locator("#d-thick-range").textContent(), /^0\.2 … \d+\.\d\d \(t\/c ≤ 0\.5\)$/);
+  assert.equal(await page.locator("#d-chord-range").textContent(), "0.2 … 5");
   assert.match(await page.locator("#d-sweep-range").textContent(), /< \d+\.\d\d \(\|Λ\| < 80°\)/);
   assert.equal(await page.locator("#d-mach-max").inputValue(), String(orig.operating.mach_max));
   assert.equal(await page.locator("#d-blades").inputValue(), String(orig.blade.blades));
