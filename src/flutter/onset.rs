@@ -44,6 +44,10 @@ pub const MACH_TOLERANCE: f64 = 2e-5;
 /// Where the damping curve may reach zero it is sampled at least this finely in flight Mach (the
 /// step of the dense-scan oracle, tests/dense_scan.rs: a band wider than this is found).
 pub const MACH_RESOLUTION: f64 = 0.005;
+/// Where the curve bends up towards zero between two stable samples (the deviation rule) it is
+/// sampled down to this step (SR-3 at 63°: a σ = 45° band at M 0.5287–0.5294, peak growth
+/// 0.027 1/s, below a smooth maximum 0.003 before a cut-on).
+pub const FINE_RESOLUTION: f64 = 0.001;
 /// A cut-on of strip j between two samples is refined while g is within this many of the strip's
 /// aerodynamic scales ([`LineSample::strip_scale`]) of zero at either end.
 pub const CUT_ON_REACH: f64 = 1.0;
@@ -555,10 +559,16 @@ impl Search<'_, '_> {
     fn refinement_reason(&self, i: usize) -> Option<ProbeReason> {
         let (a, b) = (&self.stations[i], &self.stations[i + 1]);
         let (Some(sa), Some(sb)) = (a.best(), b.best()) else { return None };
-        if b.mach - a.mach <= MACH_RESOLUTION {
+        let width = b.mach - a.mach;
+        if width <= FINE_RESOLUTION {
             return None;
         }
         let (ga, gb) = (sa.g(), sb.g());
+        if width <= MACH_RESOLUTION {
+            // Finer only where the curve itself bends up towards zero between stable ends.
+            let stable = ga < 0.0 && gb < 0.0;
+            return (stable && self.within_reach(a, b) == Some(ProbeReason::Deviation)).then_some(ProbeReason::Deviation);
+        }
         if (ga > 0.0) != (gb > 0.0) {
             return Some(ProbeReason::SignChange);
         }
