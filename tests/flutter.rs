@@ -200,8 +200,14 @@ fn interpolated_aerodynamics_agree_with_exact_evaluation_for_every_mode() {
         }
     }
     let (re_max, im_max) = d.iter().fold((0.0f64, 0.0f64), |a, b| (a.0.max(b.0), a.1.max(b.1)));
-    eprintln!("approximants vs exact: {} roots, max |ΔRe p|/ω {re_max:.1e}, max |Δω|/ω {im_max:.1e}", d.len());
+    eprintln!(
+        "approximants vs exact: {} roots, max |ΔRe p|/ω {re_max:.1e}, max |Δω|/ω {im_max:.1e}; {} approximants used",
+        d.len(),
+        table.stats.approximants
+    );
     assert!(d.len() >= 80);
+    assert!(table.stats.approximants > 0, "the solve used no approximant: the comparison would be exact against exact");
+    assert!(re_max > 0.0 || im_max > 0.0, "identical to the last bit: the approximants were not evaluated");
     assert!(re_max < 1e-4 && im_max < 1e-4, "{re_max:e} {im_max:e}");
     assert_eq!(table.bands.len(), exact.bands.len());
     for (a, b) in table.bands.iter().zip(&exact.bands) {

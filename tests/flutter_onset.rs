@@ -39,6 +39,7 @@ fn interpolated_and_exact_aerodynamics_give_the_same_onset_on_sr3() {
     let mut worst = 0.0f64;
     for fiber in [0.0, 15.0, 30.0, 45.0, 60.0] {
         let table = session.solve_with(fiber, AeroEvaluation::Build).unwrap();
+        assert!(table.stats.approximants > 0, "Λ_F = {fiber}°: no approximant used, the comparison would be exact against exact");
         let exact = session.solve_exact(fiber).unwrap();
         eprintln!(
             "Λ_F = {fiber:>4}°: interpolated {} | exact {} | {} bands, {} probes",

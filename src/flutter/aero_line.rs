@@ -355,6 +355,9 @@ impl AeroDatabase {
         if slot.is_set() {
             return Ok(());
         }
+        if self.frequency_range().is_none() {
+            return Ok(()); // left empty: a later build with the range fills it
+        }
         let no_lift = self.settings.tip_loss && s.tip_loss <= 0.0;
         let closed_form = self.settings.isolated && self.settings.incompressible;
         let value = match self.k_range(pa, s) {

@@ -112,6 +112,9 @@ impl FlutterSession {
         if let Some(&bad) = phases.iter().find(|&&i| i >= self.db.sigmas.len()) {
             return Err(Error::input("phases", format!("phase index {bad} out of range (0 … {})", self.db.sigmas.len() - 1)));
         }
+        if evaluation == AeroEvaluation::Build {
+            self.frequency_range()?; // the approximants' k ranges
+        }
         let line = self.modal_line_at(fiber_deg)?;
         pk_line_with(&self.problem, &line, &self.db, phases, fiber_deg, evaluation)
     }
