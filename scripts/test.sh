@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
-# Run every test: native unit and validation tests (cargo test --release: src/**, tests/*.rs),
+# Run every test: the format check (cargo fmt --check, rustfmt.toml), native unit and validation tests (cargo test --release: src/**, tests/*.rs),
 # clippy on both targets (-D warnings), the wasm build, and the browser test (headless Chromium +
 # playwright-core, node --test).
-# Installs what is missing: clippy, wasm32 target, wasm-bindgen-cli (Cargo.lock version), Debian chromium and
+# Installs what is missing: rustfmt, clippy, wasm32 target, wasm-bindgen-cli (Cargo.lock version), Debian chromium and
 # chromium-driver (apt), playwright-core (npm ci in tests/browser). Exits non-zero on any failure.
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
@@ -26,6 +26,14 @@ trap 'exit 143' TERM
 declare -A RESULT=()
 STAGES=()
 record() { STAGES+=("$1"); RESULT["$1"]="$2"; }
+
+# 0. Format check (rustfmt.toml), before the native tests.
+say "Format: cargo fmt --check"
+if { cargo fmt --version >/dev/null 2>&1 || rustup component add rustfmt; } && cargo fmt --check; then
+  record "format (cargo fmt --check)" ok
+else
+  record "format (cargo fmt --check)" FAILED
+fi
 
 # 1. Native tests.
 say "Native tests: cargo test --release"
