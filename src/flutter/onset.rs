@@ -262,6 +262,19 @@ struct Station {
 }
 
 impl Station {
+    /// A station probed at `mach` between the grid points, with no root yet.
+    fn probed_at(mach: f64) -> Station {
+        Station {
+            mach,
+            branches: Vec::new(),
+            deviation: 0.0,
+            cross_seeded: false,
+            peak: false,
+            jump_parent: None,
+            probed: true,
+            cut_on_probed: false,
+        }
+    }
     fn best(&self) -> Option<&LineSample> {
         self.branches.first()
     }
@@ -668,16 +681,7 @@ impl Search<'_, '_> {
         let mut new = Vec::with_capacity(machs.len());
         for mach in machs {
             let Some(found) = self.probe(mach, &seeds) else { return false };
-            let mut st = Station {
-                mach,
-                branches: Vec::new(),
-                deviation: 0.0,
-                cross_seeded: false,
-                peak: false,
-                jump_parent: None,
-                probed: true,
-                cut_on_probed: true,
-            };
+            let mut st = Station { cut_on_probed: true, ..Station::probed_at(mach) };
             st.merge(found);
             new.push(st);
         }
@@ -769,16 +773,7 @@ impl Search<'_, '_> {
             _ => 0.0,
         };
         let jump_parent = self.jumps(i).then(|| self.omega_step(i).map(|(d, _)| d)).flatten();
-        let mut st = Station {
-            mach,
-            branches: Vec::new(),
-            deviation: 0.0,
-            cross_seeded: false,
-            peak: false,
-            jump_parent,
-            probed: true,
-            cut_on_probed: false,
-        };
+        let mut st = Station { jump_parent, ..Station::probed_at(mach) };
         st.merge(found);
         // Kept even without a root: the line there is then reported as not covered.
         st.deviation = st.g().map_or(0.0, |g| (g - chord).abs());
@@ -856,16 +851,7 @@ impl Search<'_, '_> {
             let c = c.clamp(lo.mach + 0.1 * width.min(MACH_TOLERANCE), hi.mach - 0.1 * width.min(MACH_TOLERANCE));
             let seeds: Vec<&LineSample> = lo.branches.iter().take(2).chain(hi.branches.iter().take(2)).collect();
             let Some(found) = self.probe(c, &seeds) else { break };
-            let mut st = Station {
-                mach: c,
-                branches: Vec::new(),
-                deviation: 0.0,
-                cross_seeded: true,
-                peak: false,
-                jump_parent: None,
-                probed: true,
-                cut_on_probed: true,
-            };
+            let mut st = Station { cross_seeded: true, cut_on_probed: true, ..Station::probed_at(c) };
             st.merge(found);
             let Some(gc) = st.g() else {
                 inserted.push(st);
