@@ -162,6 +162,10 @@ test("flutter: the workers set up the line, then the first solution is drawn", {
   const onset = await page.locator("#flutter-onset").textContent();
   if (f.onset) {
     assert.match(onset, /Flutter onset at Λ_F = -?\d+°: M \d\.\d{3} · \d+ rpm · V \d+\.\d m\/s · \d+\.\d Hz · mode \d \(.+\) · σ = [\d.]+° \(n = \d\)/);
+    // The bands' damping and margin flags, the speed margin and the margin damping's reading, the choices.
+    assert.match(onset, /Unstable bands \(\d+(, \d+ marginal: stable at the margin damping ζ_m 1\.5 %)?\): .*\(ζ -?\d+\.\d %/);
+    assert.match(onset, /Speed margin of the onset -?\d+ % \(MIL-A-8870C asks \+15 %\); at the margin damping ζ_m 1\.5 % \(g 0\.03\) (the first band it leaves starts at M \d\.\d{3}|it removes every band)/);
+    assert.match(onset, /structural damping ζ_s 0\.0 %/);
   } else {
     assert.match(onset, /No flutter in the range \(M [\d.]+ … [\d.]+, \d+ … \d+ rpm\)/);
   }
@@ -1489,9 +1493,22 @@ test("model panel: the pitch model and the air re-solve live, the read-out names
   await page.locator("#m-rho").dispatchEvent("change");
   await page.waitForFunction(() => document.getElementById("model-error").hidden, null, { timeout: 30_000 });
   assert.equal(await page.locator("#m-rho").getAttribute("aria-invalid"), null);
+  // Structural damping and tip loss: each re-solves; the read-out, the case and the URL name them.
+  await page.locator("#m-zeta").fill("2");
+  await page.locator("#m-zeta").dispatchEvent("change");
+  assert.equal(await page.locator("#m-zeta-g").textContent(), "g = 0.040");
+  await solvedWith(/structural damping ζ_s 2\.0 %/);
+  await urlMatches(/zeta=0\.02/);
+  assert.match(await page.locator("#case-json").inputValue(), /"structural_damping": 0\.02/);
+  await page.locator("#m-tip-loss").uncheck();
+  await solvedWith(/structural damping ζ_s 2\.0 %; no tip loss/);
+  await urlMatches(/tiploss=0/);
+  assert.match(await page.locator("#case-json").inputValue(), /"tip_loss": false/);
   // Choosing a preset drops the panel's overrides.
   await page.selectOption("#preset", "sr3");
   await solvedWith(/Model: δ = section rotation; fixed air/);
+  assert.equal(await page.locator("#m-zeta").inputValue(), "0");
+  assert.ok(await page.locator("#m-tip-loss").isChecked());
   await page.waitForFunction(() => !/pitch=/.test(location.href), null, { timeout: 5_000 });
   console.log(`model panel: elastic twist at 10 668 m: onset ${onsetAltitude ? `M ${onsetAltitude.mach?.toFixed?.(3)}` : "none"}`);
 });

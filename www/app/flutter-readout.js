@@ -53,8 +53,34 @@ export function showOnset() {
   if (b > 1) parts.push(`σ = ${o.sigma_deg.toFixed(1).replace(/\.0$/, "")}° (n = ${n})`);
   const earlier = verdict === "flutter_possibly_earlier" ? ` — flutter may begin earlier: ${openText(sol)}` : "";
   ui.flutterOnset.textContent = `Flutter onset${at}: ` + parts.join(" · ") +
-    (o.at_range_start ? " — already unstable at the start of the line" : "") + earlier + bandsText(sol) + "." + modelText(sol);
+    (o.at_range_start ? " — already unstable at the start of the line" : "") + earlier + bandsText(sol) + "." + marginText(sol) + modelText(sol);
   ui.flutterOnset.className = "onset unstable";
+}
+
+/** The speed margin of a band start: its flight speed over the top of the line's, minus one. */
+function speedMargin(edge) {
+  const line = flutter.info.line, top = line[line.length - 1].speed_m_s;
+  return `${(100 * (edge.speed_m_s / top - 1)).toFixed(0)} %`;
+}
+
+/**
+ * The margins the read-out can give without another solve (docs/method/flutter.md §4): the speed
+ * margin of the onset, and at the margin damping ζ_m the first band it does not remove (`marginal`
+ * false). Raising the damping only shrinks a band, so that band's start is the earliest the onset
+ * at ζ_m can be; `propflutter flutter` solves it.
+ */
+function marginText(sol) {
+  const bands = sol.bands ?? [];
+  if (!bands.length || !flutter.info.rotating) return "";
+  const zm = sol.model?.margin_damping ?? 0;
+  const first = bands.reduce((a, x) => (x.from.mach < a.from.mach ? x : a));
+  const kept = bands.filter((x) => !x.marginal);
+  const b = Math.max(1, flutter.info.blades);
+  const atMargin = kept.length
+    ? (() => { const k = kept.reduce((a, x) => (x.from.mach < a.from.mach ? x : a));
+      return `the first band it leaves starts at M ${k.from.mach.toFixed(3)}${b > 1 ? ` (σ ${k.sigma_deg.toFixed(0)}°)` : ""}, speed margin ${speedMargin(k.from)} at the earliest`; })()
+    : "it removes every band";
+  return ` Speed margin of the onset ${speedMargin(first.from)} (MIL-A-8870C asks +15 %); at the margin damping ζ_m ${(100 * zm).toFixed(1)} % (g ${(2 * zm).toFixed(2)}) ${atMargin} (the CLI's margins solve it).`;
 }
 
 /** What the solver left open (the core's `completeness`), in a few words. */
