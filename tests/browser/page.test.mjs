@@ -166,6 +166,7 @@ test("flutter: the workers set up the line, then the first solution is drawn", {
     assert.match(onset, /Unstable bands \(\d+(, \d+ marginal: stable at the margin damping ζ_m 1\.5 %)?\): .*\(ζ -?\d+\.\d %/);
     assert.match(onset, /Speed margin of the onset -?\d+ % \(MIL-A-8870C asks \+15 %\); at the margin damping ζ_m 1\.5 % \(g 0\.03\) (the first band it leaves starts at M \d\.\d{3}|it removes every band)/);
     assert.match(onset, /structural damping ζ_s 0\.0 %/);
+    assert.match(onset, /Structural damping for no flutter up to the top of the line: about ζ_s \d+\.\d % \(from the least damping ratio; the CLI verifies it\)\./);
   } else {
     assert.match(onset, /No flutter in the range \(M [\d.]+ … [\d.]+, \d+ … \d+ rpm\)/);
   }

@@ -80,7 +80,10 @@ function marginText(sol) {
     ? (() => { const k = kept.reduce((a, x) => (x.from.mach < a.from.mach ? x : a));
       return `the first band it leaves starts at M ${k.from.mach.toFixed(3)}${b > 1 ? ` (σ ${k.sigma_deg.toFixed(0)}°)` : ""}, speed margin ${speedMargin(k.from)} at the earliest`; })()
     : "it removes every band";
-  return ` Speed margin of the onset ${speedMargin(first.from)} (MIL-A-8870C asks +15 %); at the margin damping ζ_m ${(100 * zm).toFixed(1)} % (g ${(2 * zm).toFixed(2)}) ${atMargin} (the CLI's margins solve it).`;
+  // The V-g reading: the structural damping that lifts the least damping ratio to zero (an estimate; the CLI verifies it).
+  const l = sol.least_damping, zs = sol.model?.structural_damping ?? 0;
+  const needed = l ? ` Structural damping for no flutter up to the top of the line: about ζ_s ${(100 * Math.max(0, zs - l.damping_ratio)).toFixed(1)} % (from the least damping ratio; the CLI verifies it).` : "";
+  return ` Speed margin of the onset ${speedMargin(first.from)} (MIL-A-8870C asks +15 %); at the margin damping ζ_m ${(100 * zm).toFixed(1)} % (g ${(2 * zm).toFixed(2)}) ${atMargin} (the CLI's margins solve it).` + needed;
 }
 
 /** What the solver left open (the core's `completeness`), in a few words. */
