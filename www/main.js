@@ -124,6 +124,7 @@ async function main() {
   ui.allSigmaMode.addEventListener("change", () => {
     ui.allSigmaMode.dataset.provisional = "0"; // the user's choice, kept over later solutions
     ui.allSigmaMode.dataset.chosen = "1"; // and written into the link
+    delete ui.allSigmaMode.dataset.linked; // in place of a link's
     scheduleDraw("allsigma", () => drawFlutterPlot(3));
     updateHash();
   });

@@ -46,6 +46,9 @@ export function flutterLoad(source, info) {
   ui.flutterError.hidden = true;
   ui.allSigmaMode.dataset.provisional = "1"; // a new case's all-σ view opens on its onset's mode
   delete ui.allSigmaMode.dataset.chosen;
+  // A link's mode waits for the case's first whole solution, which may come after the load has ended.
+  if (state.restore?.mode != null) ui.allSigmaMode.dataset.linked = String(state.restore.mode);
+  else delete ui.allSigmaMode.dataset.linked;
   // Not the last case's modes: the list is the new solution's (setAllSigmaModes).
   ui.allSigmaMode.replaceChildren(new Option("–", ""));
   ui.allSigmaMode.disabled = true;
