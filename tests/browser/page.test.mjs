@@ -799,8 +799,8 @@ test("the URL keeps the view: a link reproduces it", async () => {
   await p2.goto(link);
   // Restored when the flutter solution at 33° is shown (the all-σ mode needs its modes) and the page has
   // written its URL back.
-  await p2.waitForFunction(() => window.__propflutter?.ready === true && !window.__propflutter.busy &&
-    window.__propflutter.flutter.fiberDeg === 33 && !document.getElementById("allsigma-mode").disabled, null, { timeout: 180_000 });
+  await p2.waitForFunction(() => { const f = window.__propflutter; return f?.ready === true && !f.busy && f.flutter.fiberDeg === 33 &&
+    f.flutter.verdict != null && f.flutter.verdict !== "pending" && !document.getElementById("allsigma-mode").disabled; }, null, { timeout: 180_000 });
   await p2.waitForFunction((h) => location.hash === h, "#" + link.split("#")[1], { timeout: 30_000 }).catch(() => {});
   const v = await p2.evaluate(() => ({
     fiber: document.getElementById("fiber").value, phase: document.getElementById("phase").value, speed: document.getElementById("speed").value,

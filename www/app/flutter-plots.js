@@ -23,7 +23,8 @@ export function setAllSigmaModes(sol) {
   const provisional = ui.allSigmaMode.dataset.provisional === "1";
   // A link's mode (`mode=`) counts as the user's choice (kept on the selector until a whole solution takes it).
   const linked = ui.allSigmaMode.dataset.linked ?? "";
-  if (linked && !sol.onset_pending) delete ui.allSigmaMode.dataset.linked;
+  const taken = linked !== "" && !sol.onset_pending;
+  if (taken) delete ui.allSigmaMode.dataset.linked;
   const keep = (!provisional && ui.allSigmaMode.value) || linked || String(sol.onset?.mode ?? 1);
   ui.allSigmaMode.dataset.provisional = !linked && sol.onset_pending && (provisional || !ui.allSigmaMode.value) ? "1" : "0";
   if (linked) ui.allSigmaMode.dataset.chosen = "1";
@@ -32,7 +33,7 @@ export function setAllSigmaModes(sol) {
   ui.allSigmaMode.replaceChildren(...names.map((l, i) => new Option(`mode ${i + 1} (${l})`, String(i + 1))));
   ui.allSigmaMode.value = Number(keep) <= names.length ? keep : "1";
   ui.allSigmaMode.disabled = false;
-  if (linked) updateHash(); // the link's mode back in the URL
+  if (taken) updateHash(); // the link's mode back in the URL, once
 }
 
 /** Draw flutter plot `k` (0 frequency, 1 damping, 2 damping against σ, 3 one mode at every σ) from the last solution. */
