@@ -52,8 +52,12 @@ export function showOnset() {
   parts.push(`V ${o.speed_m_s.toFixed(1)} m/s`, fmtFreq(o.frequency_hz), `mode ${o.mode} (${label})`);
   if (b > 1) parts.push(`σ = ${o.sigma_deg.toFixed(1).replace(/\.0$/, "")}° (n = ${n})`);
   const earlier = verdict === "flutter_possibly_earlier" ? ` — flutter may begin earlier: ${openText(sol)}` : "";
-  ui.flutterOnset.textContent = `Flutter onset${at}: ` + parts.join(" · ") +
-    (o.at_range_start ? " — already unstable at the start of the line" : "") + earlier + bandsText(sol) + "." + marginText(sol) + modelText(sol);
+  // The headline, then the bands, margins and choices in a smaller block of their own.
+  const details = document.createElement("span");
+  details.className = "details";
+  details.textContent = (bandsText(sol) + "." + marginText(sol) + modelText(sol)).replace(/^\. /, "").trim();
+  ui.flutterOnset.replaceChildren(`Flutter onset${at}: ` + parts.join(" · ") +
+    (o.at_range_start ? " — already unstable at the start of the line" : "") + earlier + ". ", details);
   ui.flutterOnset.className = "onset unstable";
 }
 
