@@ -33,7 +33,8 @@ use std::sync::{Arc, OnceLock};
 /// The error tolerance the approximants are built to (the norm of docs/method/aero-interpolation.md §4).
 pub const APPROXIMANT_TOLERANCE: f64 = 1e-6;
 
-const ZERO_COEFFICIENTS: Coefficients = Coefficients {
+/// All four coefficients zero: a strip without lift.
+pub(crate) const ZERO_COEFFICIENTS: Coefficients = Coefficients {
     l_h: Complex64 { re: 0.0, im: 0.0 },
     l_delta: Complex64 { re: 0.0, im: 0.0 },
     m_h: Complex64 { re: 0.0, im: 0.0 },

@@ -73,7 +73,7 @@
 //! matrices, the poles) costs about half as many instructions as the exact sets it is fitted to
 //! (callgrind, one SR-3 approximant of 84 sets: 17.6 and 33.9 million).
 
-use super::aero_line::{resonance_phase_rates, resonance_wavenumbers, strip_coefficients};
+use super::aero_line::{resonance_phase_rates, resonance_wavenumbers, strip_coefficients, ZERO_COEFFICIENTS};
 use crate::aero::cascade::Coefficients;
 use crate::aero::cascade::{HIGH_K, HIGH_K_POINTS, RESONANCE_TOLERANCE};
 use crate::coupling::strip::{AeroSettings, Strip};
@@ -100,7 +100,6 @@ pub const MAX_DEPTH: usize = 5;
 pub const MAX_SUPPORT: usize = 48;
 
 const ZERO: Complex64 = Complex64 { re: 0.0, im: 0.0 };
-const ZERO_COEFFICIENTS: Coefficients = Coefficients { l_h: ZERO, l_delta: ZERO, m_h: ZERO, m_delta: ZERO };
 
 fn parts(c: &Coefficients) -> [Complex64; 4] {
     [c.l_h, c.l_delta, c.m_h, c.m_delta]
