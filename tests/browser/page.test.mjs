@@ -75,6 +75,16 @@ const setInput = (id, value, events = ["input", "change"]) =>
     for (const e of events) el.dispatchEvent(new Event(e, { bubbles: true }));
   }, [id, value, events]);
 const ms = (x) => (x == null ? "–" : `${x.toFixed(1)} ms`);
+/** Resize the window and wait until the page has redrawn its canvases for the new width. */
+async function resizeTo(width, height) {
+  const widthChanges = await page.evaluate((w) => window.innerWidth !== w, width);
+  const before = await page.evaluate(() => window.__propflutter.drawCount);
+  await page.setViewportSize({ width, height });
+  if (widthChanges) await page.waitForFunction((n) => window.__propflutter.drawCount > n, before, { timeout: 30_000 });
+  await page.waitForFunction(() => window.__propflutter.idle(), null, { timeout: 30_000 });
+}
+/** Two animation frames: what the page did before is painted. */
+const painted = () => page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
 /** Wait until the URL (written at most every 150 ms) matches `re`. */
 const urlMatches = (re) => page.waitForFunction((src) => new RegExp(src).test(location.href), re.source, { timeout: 5_000 });
 
@@ -621,13 +631,11 @@ test("mode shapes: four modes along the span with their coupling, following the 
   assert.notEqual((await images(["shapes-plot"]))["shapes-plot"], img0, "the mode shapes did not follow the fibre sweep");
   await page.locator("#animate").check();
   const f0 = (await page.evaluate(() => window.__propflutter.shapes.frames));
-  await page.waitForTimeout(600);
-  const f1 = (await page.evaluate(() => window.__propflutter.shapes.frames));
-  assert.ok(f1 - f0 >= 3, `animation drew ${f1 - f0} frames in 0.6 s`);
+  await page.waitForFunction((n) => window.__propflutter.shapes.frames >= n + 3, f0, { timeout: 30_000 }); // the animation runs
   await urlMatches(/anim=1/);
   await page.locator("#animate").uncheck();
   sh = await page.evaluate(() => ({ ...window.__propflutter.shapes }));
-  console.log(`mode shapes: computed in ${ms(sh.ms)} (worker), couplings ${sh.couplings.map((c) => c.toExponential(2)).join(", ")}; ${f1 - f0} animation frames in 0.6 s`);
+  console.log(`mode shapes: computed in ${ms(sh.ms)} (worker), couplings ${sh.couplings.map((c) => c.toExponential(2)).join(", ")}`);
 });
 
 test("one mode, one name: the fibre plot, the Campbell diagram, the mode shapes and their CSVs name a mode alike", { timeout: 180_000 }, async () => {
@@ -870,7 +878,9 @@ test("a reload draws the slider's angle from the earlier visit at once, then the
     r.onsuccess = () => { const tx = r.result.transaction("solutions", "readwrite"); tx.objectStore("solutions").put({ fiber: 0, solution: null, at: 0 }, "0000000000000000|other|0"); tx.oncomplete = ok; tx.onerror = () => fail(tx.error); };
     r.onerror = () => fail(r.error);
   }));
-  await p5.waitForTimeout(500); // the first solution's entry is written
+  // The slider's solution is written for a later visit.
+  await p5.waitForFunction((f) => window.__propflutter.flutter.stored.some((e) => e.fiber === f), first.fiber, { timeout: 30_000 });
+  const presetKey = await p5.evaluate((f) => window.__propflutter.flutter.stored.find((e) => e.fiber === f).key, first.fiber);
   await p5.reload();
   await p5.waitForFunction(() => window.__propflutter?.flutter?.fromStorage === true && window.__propflutter.flutter.firstDrawAt !== null, null, { timeout: 30_000 });
   const stored = await p5.evaluate(() => ({ fiber: window.__propflutter.flutter.fiberDeg, onset: window.__propflutter.flutter.onset, at: window.__propflutter.flutter.firstDrawAt, note: document.getElementById("flutter-progress-text").textContent }));
@@ -896,7 +906,8 @@ test("a reload draws the slider's angle from the earlier visit at once, then the
   await p5.locator("#d-apply").click();
   await p5.waitForFunction((n) => { const f = window.__propflutter; return f.preset === "custom" && !f.busy && f.flutter.solveCount > n && /&case=/.test(location.hash); }, n0, { timeout: 60_000 });
   const whatIf = await p5.evaluate(() => window.__propflutter.flutter.onset);
-  await p5.waitForTimeout(500);
+  // The what-if's solution (another case key than the preset's) is written, and its link too.
+  await p5.waitForFunction((k) => { const f = window.__propflutter.flutter; return f.stored.some((e) => e.key !== k && e.fiber === f.fiberDeg) && !window.__propflutter.hashPending; }, presetKey, { timeout: 30_000 });
   await p5.reload();
   await p5.waitForFunction(() => window.__propflutter?.flutter?.fromStorage === true, null, { timeout: 30_000 });
   assert.deepEqual(await p5.evaluate(() => window.__propflutter.flutter.onset), whatIf);
@@ -1135,9 +1146,8 @@ test("projector and phone: large text and thick lines, titles clear the PNG/CSV 
   await page.waitForFunction(() => window.__propflutter.presentation === 1);
   await urlMatches(/^(?!.*big=1)/);
   // A phone: the buttons above the canvases, every title fitting, no horizontal scrolling.
-  await page.setViewportSize({ width: 390, height: 844 });
-  await page.waitForFunction(() => document.getElementById("fiber-plot").clientWidth < 390);
-  await page.waitForTimeout(100);
+  await resizeTo(390, 844);
+  assert.ok(await page.evaluate(() => document.getElementById("fiber-plot").clientWidth < 390));
   await titlesFit("390×844");
   const layout = await page.evaluate(() => {
     const bar = document.querySelector("#tailoring-plot").parentElement.querySelector(".plot-tools").getBoundingClientRect();
@@ -1161,11 +1171,9 @@ test("screenshots at 1280×720 and 1920×1080 (docs/screenshots)", async () => {
   await setInput("fiber", 23);
   await page.waitForFunction(() => window.__propflutter.flutter.fiberDeg === 23 && window.__propflutter.shapes.fiberDeg === 23, null, { timeout: 30_000 });
   for (const [w, h] of [[1280, 720], [1920, 1080]]) {
-    await page.setViewportSize({ width: w, height: h });
-    await page.waitForTimeout(400);
+    await resizeTo(w, h);
     await page.evaluate(() => window.scrollTo(0, 0));
-    await page.evaluate(() => new Promise((r) => setTimeout(r, 300)));
-    await page.waitForFunction(() => window.__propflutter.idle());
+    await painted();
     const file = path.join(SHOTS, `page-${w}x${h}.png`);
     await page.screenshot({ path: file });
     const size = (await stat(file)).size;
@@ -1175,8 +1183,8 @@ test("screenshots at 1280×720 and 1920×1080 (docs/screenshots)", async () => {
   }
   await page.locator("#tailoring-plot").scrollIntoViewIfNeeded();
   await page.evaluate(() => document.querySelector(".tailoring").scrollIntoView());
-  await page.waitForTimeout(200);
   await page.waitForFunction(() => window.__propflutter.idle());
+  await painted();
   await page.screenshot({ path: path.join(SHOTS, "tailoring-1920x1080.png") });
   await page.setViewportSize({ width: 1280, height: 720 });
   await page.evaluate(() => window.scrollTo(0, 0));
@@ -1218,7 +1226,9 @@ test("changing the rotor speed of the fibre plot recomputes the fibre sweep", as
     assert.equal(await page.locator("#rpm-note").isVisible(), off != null);
   }
   // A speed the core refuses, and an emptied box: said, and the box, the plot and the link keep the last speed.
+  await page.waitForFunction(() => !window.__propflutter.hashPending); // the URL shows the last speed
   const href = await page.evaluate(() => location.href);
+  assert.match(href, new RegExp(`rpm=${top}&`));
   for (const [v, said] of [["1e9", /rpm/], ["", /rotor speed: enter a non-negative number/]]) {
     await page.locator("#rpm").fill(v);
     await page.locator("#rpm").dispatchEvent("change");
@@ -1425,7 +1435,7 @@ test("validity: a line beyond the model's range is flagged with the core's warni
   await page.locator("#case-json").fill(JSON.stringify(c, null, 2));
   const before = (await flutterProbe()).solveCount;
   await page.locator("#apply-case").click();
-  await page.waitForFunction((n) => { const f = window.__propflutter.flutter; return f.error || (f.ready && f.solveCount > 0 && f.fiberDeg !== null); }, before, { timeout: 180_000, polling: 250 });
+  await page.waitForFunction((n) => { const f = window.__propflutter.flutter; return f.error || (f.ready && f.solveCount > n && f.fiberDeg !== null); }, before, { timeout: 180_000, polling: 250 });
   const f = await flutterProbe();
   if (f.error) {
     // The core may reject the line outright (effective Mach ≥ 1): its message is shown, not thrown.

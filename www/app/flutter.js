@@ -329,7 +329,11 @@ function markSolved(fiber, solution) {
   const dropped = far.slice(0, Math.max(0, flutter.kept.size - PAGE_KEPT));
   for (const f of dropped) flutter.kept.delete(f);
   probe.flutter.kept = [...flutter.kept.keys()].sort((a, b) => a - b);
-  if (flutter.kept.has(fiber)) storeSolution(flutter.storeKey, fiber, solution, dropped); // for a later visit
+  if (!flutter.kept.has(fiber)) return;
+  const key = flutter.storeKey;
+  storeSolution(key, fiber, solution, dropped).then((written) => { // for a later visit
+    if (written) probe.flutter.stored.push({ key, fiber });
+  });
 }
 
 /** Send the next job: a waiting solve first, even while a map row runs (the workers take it between

@@ -7,7 +7,9 @@ export const probe = (window.__propflutter = {
   ready: false, busy: false, preset: null, fiberDeg: null,
   lastComputeMs: null, sweepComputeMs: null, campbellComputeMs: null, drawMs: null,
   drawCount: 0, fiberDrawCount: 0, campbellDrawCount: 0, computeCount: 0, campbellSpeeds: null,
-  lastError: null, errorCount: 0, longestDrawMs: 0, drawTimes: {}, lastDrawTimes: {},
+  lastError: null, errorCount: 0,
+  // An URL write waiting out its 150 ms (url-state.js): the URL does not yet show the last change.
+  hashPending: false, longestDrawMs: 0, drawTimes: {}, lastDrawTimes: {},
   // Flutter (worker): table build and solve times [ms] as measured in the worker, the round trip
   // slider move → solution drawn, and the redraw after a phase-slider move (no recompute).
   flutter: {
@@ -25,8 +27,9 @@ export const probe = (window.__propflutter = {
     // The fibre angles the workers hold solved (ahead while idle, or asked for), those the page
     // keeps too (drawn without the workers), and whether the last solution drawn was one of them.
     presolved: [], kept: [], lastFromPresolved: false,
-    // Whether the solution drawn last came from an earlier visit (storage.js).
-    fromStorage: false,
+    // Whether the solution drawn last came from an earlier visit (storage.js), and the solutions
+    // written for a later visit (case key, fibre angle [deg]), in the order written.
+    fromStorage: false, stored: [],
   },
   map: { rows: 0, of: MAP_FIBERS.length, done: false, rowMs: null, totalMs: null, drawCount: 0, cursorDrawCount: 0 },
   shapes: { fiberDeg: null, drawCount: 0, ms: null, couplings: null, frames: 0 },

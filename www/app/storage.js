@@ -65,13 +65,16 @@ export async function storedSolutions(key) {
   return out;
 }
 
-/** Keep `solution` at fibre angle `fiber` of the case `key`, and forget `dropped` angles of it. */
+/** Keep `solution` at fibre angle `fiber` of the case `key`, and forget `dropped` angles of it;
+ *  true once the entry is written. */
 export async function storeSolution(key, fiber, solution, dropped = []) {
   try {
     const s = await database();
-    if (!s) return;
+    if (!s) return false;
     const p = await prefix(s.build, key);
-    const store = s.db.transaction(STORE, "readwrite").objectStore(STORE);
+    const tx = s.db.transaction(STORE, "readwrite");
+    const written = new Promise((ok) => { tx.oncomplete = () => ok(true); tx.onabort = () => ok(false); });
+    const store = tx.objectStore(STORE);
     store.put({ fiber, solution, at: Date.now() }, `${p}${fiber}`);
     for (const f of dropped) store.delete(`${p}${f}`);
     // Beyond MAX_KEPT the oldest go, found by the index on `at` (keys only: reading the solutions
@@ -90,5 +93,6 @@ export async function storeSolution(key, fiber, solution, dropped = []) {
         cursor.onerror = () => fail(cursor.error);
       });
     }
-  } catch (e) { warn("writing", e); }
+    return await written;
+  } catch (e) { warn("writing", e); return false; }
 }
