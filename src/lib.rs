@@ -100,6 +100,6 @@ pub use flutter::aero_line::{
 pub use flutter::approximant::StripApproximant;
 pub use flutter::operating::{operating_line, point_at_mach, OperatingPoint};
 pub use flutter::{
-    modal_line, pk_line, pk_line_with, AeroEvaluation, Band, BandEdge, FlutterSession, FlutterSolution, LeastStable, ModalLine, ModalPoint,
-    Onset, PhaseSolution, Root, SolveStats, SpeedRoots, StagedSolve, TailoringRow, Validity,
+    modal_line, pk_line, pk_line_with, AeroEvaluation, Band, BandEdge, FlutterSession, FlutterSolution, LeastStable, Margins, ModalLine,
+    ModalPoint, Onset, PhaseSolution, RequiredDamping, Root, SolveStats, SpeedRoots, StagedSolve, TailoringRow, Validity, Verdict,
 };

@@ -25,5 +25,6 @@ pub use line::{pk_line, pk_line_with};
 pub use modal::{modal_line, ModalLine, ModalPoint};
 pub use session::{FlutterSession, StagedSolve};
 pub use solution::{
-    Band, BandEdge, FlutterSolution, LeastStable, Onset, PhaseSolution, Root, SolveStats, SpeedRoots, TailoringRow, Validity,
+    Band, BandEdge, FlutterSolution, LeastStable, Margins, Onset, PhaseSolution, RequiredDamping, Root, SolveStats, SpeedRoots,
+    TailoringRow, Validity, Verdict,
 };

@@ -15,6 +15,9 @@ const REQUIRED_DAMPING_ALLOWANCE: f64 = 0.05;
 const REQUIRED_DAMPING_FLOOR: f64 = 1e-4;
 /// Verification solves at most.
 const REQUIRED_DAMPING_SOLVES: usize = 4;
+/// The least slope dζ_least/dζ_s the secant step takes (a root whose damping hardly follows the
+/// structural damping would otherwise send the next solve far beyond the need).
+const REQUIRED_DAMPING_SLOPE_MIN: f64 = 0.25;
 
 /// A flutter problem set up once: the fibre-independent aerodynamics (strips and the
 /// approximants of their coefficients, built when asked for) are kept; `solve(fiber_deg)` redoes
@@ -130,39 +133,12 @@ impl FlutterSession {
 
     /// The margins of `sol`, the solution at `fiber_deg` with the case's damping (docs/method/flutter.md §4).
     pub fn margins(&self, fiber_deg: f64, sol: &FlutterSolution, evaluation: AeroEvaluation) -> Result<Margins> {
-        let line = self.modal_line_at(fiber_deg)?;
         let own = self.problem.settings.structural_damping;
         let margin = self.problem.settings.margin_damping;
-        let all: Vec<usize> = (0..self.db.sigmas.len()).collect();
-        let solve_at = |zeta: f64| -> Result<FlutterSolution> {
-            let mut problem = self.problem.clone();
-            problem.settings.structural_damping = zeta;
-            let shifted = line.with_structural_damping(own, zeta);
-            pk_line_with(&problem, &shifted, &self.db, &all, fiber_deg, evaluation)
-        };
-        let at_margin = if margin == own { sol.clone() } else { solve_at(margin)? };
+        let at_margin = if margin == own { sol.clone() } else { self.solve_at_damping(fiber_deg, margin, evaluation)? };
         let top_speed_m_s = self.db.points.last().map_or(0.0, |p| p.point.speed_m_s);
         let speed_margin = |s: &FlutterSolution| s.onset.map(|o| o.speed_m_s / top_speed_m_s - 1.0);
-        // The V-g reading: the damping that lifts the least damping ratio to zero, then verified.
-        let estimate = sol.least_damping.map_or(0.0, |l| (own - l.damping_ratio).max(0.0));
-        let mut required = RequiredDamping { estimate, damping_ratio: None, g: None, solves: 0 };
-        let mut zeta = estimate * (1.0 + REQUIRED_DAMPING_ALLOWANCE) + REQUIRED_DAMPING_FLOOR;
-        for _ in 0..REQUIRED_DAMPING_SOLVES {
-            let check = if zeta == margin { at_margin.clone() } else { solve_at(zeta)? };
-            required.solves += 1;
-            match check.verdict {
-                Verdict::NoFlutter => {
-                    required.damping_ratio = Some(zeta);
-                    required.g = Some(2.0 * zeta);
-                    break;
-                }
-                Verdict::Flutter | Verdict::FlutterPossiblyEarlier => {
-                    let short = check.least_damping.map_or(0.0, |l| -l.damping_ratio).max(0.0);
-                    zeta += short * (1.0 + REQUIRED_DAMPING_ALLOWANCE) + REQUIRED_DAMPING_FLOOR;
-                }
-                Verdict::Incomplete | Verdict::Pending => break,
-            }
-        }
+        let required_damping = self.required_damping_given(fiber_deg, sol, Some(&at_margin), evaluation)?;
         Ok(Margins {
             damping_ratio: margin,
             g: 2.0 * margin,
@@ -171,8 +147,69 @@ impl FlutterSession {
             top_speed_m_s,
             speed_margin: speed_margin(sol),
             speed_margin_at_margin_damping: speed_margin(&at_margin),
-            required_damping: required,
+            required_damping,
         })
+    }
+
+    /// The structural damping that makes the line of `sol` (the solution at `fiber_deg` with the
+    /// case's damping) free of flutter: the V-g estimate, verified by solves at raised damping
+    /// (docs/method/flutter.md §4).
+    pub fn required_damping(&self, fiber_deg: f64, sol: &FlutterSolution, evaluation: AeroEvaluation) -> Result<RequiredDamping> {
+        self.required_damping_given(fiber_deg, sol, None, evaluation)
+    }
+
+    /// As `required_damping`, with the solution at the margin level if there is one (not solved again).
+    fn required_damping_given(
+        &self,
+        fiber_deg: f64,
+        sol: &FlutterSolution,
+        at_margin: Option<&FlutterSolution>,
+        evaluation: AeroEvaluation,
+    ) -> Result<RequiredDamping> {
+        let own = self.problem.settings.structural_damping;
+        let margin = self.problem.settings.margin_damping;
+        let estimate = sol.least_damping.map_or(0.0, |l| (own - l.damping_ratio).max(0.0));
+        let mut required = RequiredDamping { estimate, damping_ratio: None, g: None, solves: 0 };
+        let mut zeta = estimate * (1.0 + REQUIRED_DAMPING_ALLOWANCE) + REQUIRED_DAMPING_FLOOR;
+        // (ζ_s, ζ_least) of the last solve: the secant through two of them predicts where ζ_least = 0.
+        let mut last = (own, sol.least_damping.map_or(0.0, |l| l.damping_ratio));
+        for _ in 0..REQUIRED_DAMPING_SOLVES {
+            let check = match at_margin {
+                Some(m) if zeta == margin => m.clone(),
+                _ => self.solve_at_damping(fiber_deg, zeta, evaluation)?,
+            };
+            required.solves += 1;
+            match check.verdict {
+                Verdict::NoFlutter => {
+                    required.damping_ratio = Some(zeta);
+                    required.g = Some(2.0 * zeta);
+                    break;
+                }
+                Verdict::Flutter | Verdict::FlutterPossiblyEarlier => {
+                    let least = check.least_damping.map_or(0.0, |l| l.damping_ratio);
+                    let short = (-least).max(0.0);
+                    let slope = ((least - last.1) / (zeta - last.0)).clamp(REQUIRED_DAMPING_SLOPE_MIN, 1.0);
+                    last = (zeta, least);
+                    zeta = (zeta + short / slope) * (1.0 + REQUIRED_DAMPING_ALLOWANCE) + REQUIRED_DAMPING_FLOOR;
+                }
+                // No flutter found, but not every root converged: any damping above the need
+                // verifies it, so a slightly higher one is tried.
+                Verdict::Incomplete => zeta = zeta * (1.0 + REQUIRED_DAMPING_ALLOWANCE) + REQUIRED_DAMPING_FLOOR,
+                Verdict::Pending => break,
+            }
+        }
+        Ok(required)
+    }
+
+    /// A solve at `fiber_deg` with every mode's structural damping ratio `zeta` instead of the
+    /// case's, on the same structure (`ModalLine::with_structural_damping`).
+    fn solve_at_damping(&self, fiber_deg: f64, zeta: f64, evaluation: AeroEvaluation) -> Result<FlutterSolution> {
+        let line = self.modal_line_at(fiber_deg)?;
+        let mut problem = self.problem.clone();
+        problem.settings.structural_damping = zeta;
+        let shifted = line.with_structural_damping(self.problem.settings.structural_damping, zeta);
+        let all: Vec<usize> = (0..self.db.sigmas.len()).collect();
+        pk_line_with(&problem, &shifted, &self.db, &all, fiber_deg, evaluation)
     }
 
     /// A solve of `fiber_deg` in stages ([`StagedSolve`]), its structure built now.

@@ -482,6 +482,9 @@ impl TailoringRow {
             onset_mach: sol.phases.iter().map(|p| p.onset.map(|o| o.mach)).collect(),
             onset_mode: sol.phases.iter().map(|p| p.onset.map(|o| o.mode)).collect(),
             unresolved: sol.phases.iter().map(phase_unresolved).collect(),
+            least_damping_ratio: sol.least_damping.map(|l| l.damping_ratio),
+            required_damping_estimate: sol.least_damping.map(|l| (sol.model.structural_damping - l.damping_ratio).max(0.0)),
+            required_damping: sol.margins.as_ref().map(|m| m.required_damping.clone()),
         }
     }
 
@@ -496,7 +499,12 @@ impl TailoringRow {
             })
             .collect();
         cells.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let over_parts = |f: fn(&TailoringRow) -> Option<f64>, pick: fn(f64, f64) -> f64| parts.iter().filter_map(f).reduce(pick);
         Some(TailoringRow {
+            least_damping_ratio: over_parts(|r| r.least_damping_ratio, f64::min),
+            required_damping_estimate: over_parts(|r| r.required_damping_estimate, f64::max),
+            // Verified for all phases together only.
+            required_damping: None,
             fiber_deg,
             sigma_deg: cells.iter().map(|c| c.0).collect(),
             onset_mach: cells.iter().map(|c| c.1).collect(),
@@ -519,6 +527,19 @@ pub struct TailoringRow {
     /// did not converge, so the cell's onset may be earlier, or its "no flutter" is not known.
     #[serde(default)]
     pub unresolved: Vec<bool>,
+    /// The least damping ratio ζ = −Re p/|p| over every sample of the row's searches (structural
+    /// damping included), and the V-g estimate of the structural damping ratio every mode needs for
+    /// the line to be free of flutter, max(0, ζ_s − ζ_least) (docs/method/flutter.md §4; a
+    /// first-order reading, below the need where the coupled roots' damping follows ζ_s less than
+    /// one to one).
+    #[serde(default)]
+    pub least_damping_ratio: Option<f64>,
+    #[serde(default)]
+    pub required_damping_estimate: Option<f64>,
+    /// The required damping verified by solves at raised damping, when asked for
+    /// ([`crate::FlutterSession::required_damping`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub required_damping: Option<RequiredDamping>,
 }
 
 /// Whether phase `p` leaves its onset (or its "no flutter") open: a search stopped short, or an

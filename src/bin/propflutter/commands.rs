@@ -22,7 +22,9 @@ COMMANDS
                                                         p-k flutter along the operating line
   bench        [--repeat N] [--fiber-deg X]             time the set-up, the approximants, solves, the map, the CLI
   mode-shapes  [--fiber-deg X] [--rpm R] [--count N]    lead, flap, torsion, elongation along the span (Fig. 14)
-  tailoring    --from A --to B --step S                 flutter-onset Mach over fibre sweep and σ
+  tailoring    --from A --to B --step S [--verify-damping]
+                                                        flutter-onset Mach over fibre sweep and σ, and the
+                                                        structural damping each angle needs (estimated; verified)
   paper        [--markdown]                             onset at Λ_F = 0…60° for each pitch model × air (docs/validation.md)
   presets                                               list the shipped presets
   case                                                  print the case as JSON
@@ -265,15 +267,32 @@ pub fn run(args: &[String]) -> Result<String, Error> {
             if n > 2 {
                 session.build_all_approximants()?;
             }
+            let verify = o.flag("--verify-damping");
             let mut rows = Vec::with_capacity(n);
             for i in 0..n {
-                rows.push(session.tailoring_row(from + step * i as f64)?);
+                let fiber = from + step * i as f64;
+                let sol = session.solve(fiber)?;
+                let mut row = propflutter::TailoringRow::of(&sol);
+                if verify {
+                    row.required_damping = Some(session.required_damping(fiber, &sol, propflutter::AeroEvaluation::Approximant)?);
+                }
+                rows.push(row);
             }
             if csv {
                 let sig = rows.first().map(|r| r.sigma_deg.clone()).unwrap_or_default();
-                let mut t = Table::new(std::iter::once("fiber_deg".to_string()).chain(sig.iter().map(|x| format!("onset_mach_sigma_{x}"))));
+                let onsets = sig.iter().map(|x| format!("onset_mach_sigma_{x}"));
+                let open = sig.iter().map(|x| format!("unresolved_sigma_{x}"));
+                let damping = ["least_damping_ratio", "required_damping_estimate", "required_damping_verified"].map(String::from);
+                let mut t = Table::new(std::iter::once("fiber_deg".to_string()).chain(onsets).chain(open).chain(damping));
+                let opt = |x: Option<f64>| x.map(|v| v.to_string()).unwrap_or_default();
                 for r in &rows {
-                    t.row(std::iter::once(r.fiber_deg.to_string()).chain(r.onset_mach.iter().map(|m| m.map(|v| v.to_string()).unwrap_or_default())));
+                    let verified = r.required_damping.as_ref().and_then(|d| d.damping_ratio);
+                    t.row(
+                        std::iter::once(r.fiber_deg.to_string())
+                            .chain(r.onset_mach.iter().map(|m| opt(*m)))
+                            .chain(r.unresolved.iter().map(|u| u.to_string()))
+                            .chain([opt(r.least_damping_ratio), opt(r.required_damping_estimate), opt(verified)]),
+                    );
                 }
                 Ok(t.to_string())
             } else {

@@ -10,7 +10,8 @@ pub struct Options {
     flags: Vec<String>,
 }
 
-const FLAGS: [&str; 8] = ["--csv", "--isolated", "--help", "--all-phases", "--no-tip-loss", "--exact-aero", "--markdown", "--no-margins"];
+const FLAGS: [&str; 9] =
+    ["--csv", "--isolated", "--help", "--all-phases", "--no-tip-loss", "--exact-aero", "--markdown", "--no-margins", "--verify-damping"];
 
 impl Options {
     pub fn parse(args: &[String]) -> Result<Options, Error> {

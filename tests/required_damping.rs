@@ -1,0 +1,67 @@
+//! The structural damping a blade needs for no flutter up to the line's top (docs/method/flutter.md
+//! §4), against an independent path: a case written with that damping as its own
+//! `analysis.structural_damping`, set up and solved from scratch (its modal line built with the
+//! damping, not shifted from the undamped one), must find no flutter; the V-g estimate, which the
+//! page draws, must lie below the need where the coupled roots' damping follows ζ_s less than one to
+//! one, and a case at the estimate must still flutter.
+
+use propflutter::{preset, AeroEvaluation, FlutterSession, TailoringRow, Verdict};
+
+#[test]
+fn the_verified_required_damping_frees_the_line_of_flutter_and_the_estimate_does_not() {
+    let fiber = 30.0;
+    let case = preset("sr3").unwrap();
+    let session = FlutterSession::new(&case.to_problem().unwrap()).unwrap();
+    let sol = session.solve(fiber).unwrap();
+    assert_eq!(sol.verdict, Verdict::Flutter);
+    let required = session.required_damping(fiber, &sol, AeroEvaluation::Approximant).unwrap();
+    let least = sol.least_damping.unwrap().damping_ratio;
+    assert!((required.estimate - (-least)).abs() < 1e-15, "estimate {} vs −ζ_least {}", required.estimate, -least);
+    let verified = required.damping_ratio.expect("verified within the solves spent");
+    assert!(verified > required.estimate, "verified {verified} not above the estimate {}", required.estimate);
+    assert!(required.solves <= 4);
+    assert_eq!(required.g, Some(2.0 * verified));
+
+    // The row the map and the CLI report carries the same estimate.
+    let row = TailoringRow::of(&sol);
+    assert_eq!(row.least_damping_ratio, Some(least));
+    assert_eq!(row.required_damping_estimate, Some(required.estimate));
+
+    let solve_with_damping = |zeta: f64| {
+        let mut c = case.clone();
+        c.analysis.structural_damping = zeta;
+        FlutterSession::new(&c.to_problem().unwrap()).unwrap().solve(fiber).unwrap()
+    };
+    let at_need = solve_with_damping(verified);
+    assert_eq!(at_need.verdict, Verdict::NoFlutter, "ζ_s = {verified}: {:?}", at_need.onset);
+    assert!(at_need.least_damping.unwrap().damping_ratio > 0.0);
+    let at_estimate = solve_with_damping(required.estimate);
+    assert_eq!(at_estimate.verdict, Verdict::Flutter, "the estimate ζ_s = {} already frees the line", required.estimate);
+    eprintln!(
+        "SR-3 Λ_F = {fiber}°: ζ_least {least:.4}, estimate {:.4}, verified {verified:.4} in {} solves; least ζ at the need {:.2e}, at the estimate {:.2e}",
+        required.estimate,
+        required.solves,
+        at_need.least_damping.unwrap().damping_ratio,
+        at_estimate.least_damping.unwrap().damping_ratio
+    );
+}
+
+#[test]
+fn rows_of_disjoint_phases_merge_to_the_least_damping_and_the_largest_estimate() {
+    let row = |sigma: f64, least: Option<f64>| TailoringRow {
+        fiber_deg: 10.0,
+        sigma_deg: vec![sigma],
+        onset_mach: vec![None],
+        onset_mode: vec![None],
+        unresolved: vec![false],
+        least_damping_ratio: least,
+        required_damping_estimate: least.map(|z: f64| (-z).max(0.0)),
+        required_damping: None,
+    };
+    let merged = TailoringRow::merge(vec![row(90.0, Some(-0.02)), row(0.0, Some(0.01)), row(180.0, None)]).unwrap();
+    assert_eq!(merged.sigma_deg, vec![0.0, 90.0, 180.0]);
+    assert_eq!(merged.least_damping_ratio, Some(-0.02));
+    assert_eq!(merged.required_damping_estimate, Some(0.02));
+    let none = TailoringRow::merge(vec![row(0.0, None)]).unwrap();
+    assert_eq!((none.least_damping_ratio, none.required_damping_estimate), (None, None));
+}
