@@ -63,6 +63,8 @@ pub struct CaseInfo {
     pub line: Vec<LinePoint>,
     /// The modelling choices of the case (the Model panel).
     pub model: crate::input::ModelSetting,
+    /// `analysis.margin_damping` ζ_m: the margin level of the read-out and the required-damping plot.
+    pub margin_damping: f64,
     /// False for a blade that starts at the rotation axis (a station at r ≤ 0, `uniform-beam`):
     /// the momentum theory and the strips need r > 0, so the case is a structural benchmark without
     /// an aerodynamic model and the page does not set up a flutter solution.
@@ -218,6 +220,7 @@ pub fn case_info(source: &str) -> Result<JsValue, JsError> {
         rpm_max,
         modes: c.analysis.modes,
         model: c.model_setting(),
+        margin_damping: c.analysis.margin_damping,
         blades: c.blade.blades,
         station_radii_m: c.blade.stations.iter().map(|st| st.radius).collect(),
         tip_radius_m: c.blade.tip_radius,
@@ -850,6 +853,24 @@ pub fn draw_tailoring_map(
     let r: Vec<TailoringRowData> = from_js(rows, "tailoring rows")?;
     let map = plot::map::TailoringMap { rows: r, fibers, sigmas: sigmas_deg, mach_min, mach_max, marker_fiber, marker_phase };
     canvas::draw(canvas_id, Figure::TailoringMap(map)).map_err(err)
+}
+
+/// Draw the structural damping each fibre angle needs for no flutter up to the line's top, from
+/// the tailoring map's `rows` (their V-g estimates; verified values where a row has them), over
+/// the map's columns `fibers` [deg], the margin level `margin_damping` (ζ_m) dashed, the slider's
+/// fibre sweep `marker_fiber` [deg] marked (NaN: none); g when the display damping unit is g.
+#[wasm_bindgen]
+pub fn draw_required_damping(
+    canvas_id: &str,
+    rows: JsValue,
+    fibers: Vec<f64>,
+    margin_damping: f64,
+    marker_fiber: f64,
+    units: JsValue,
+) -> Result<(), JsError> {
+    let rows: Vec<TailoringRowData> = from_js(rows, "tailoring rows")?;
+    let data = plot::required_damping::RequiredDamping { rows, fibers, margin_damping, marker_fiber };
+    canvas::draw(canvas_id, Figure::RequiredDamping { data, units: units_of(units)? }).map_err(err)
 }
 
 /// The page's display units, `{rotor, freq, damp}`: rotor speed `rpm` or `rad/s`, frequency `hz`

@@ -239,6 +239,20 @@ test("tailoring map: computed row by row in the worker with a moving progress ba
   const mapTexts = await page.evaluate(() => window.__propflutter.plotTexts("tailoring-plot"));
   assert.ok(mapTexts.includes(`colour scale: onset M ${lo.toFixed(dm)} … ${hi.toFixed(dm)}`), mapTexts.join(" | "));
   assert.ok(mapTexts.includes("title fits: Flutter-onset Mach over Λ_F and σ (19 of 19 fibre angles)"), mapTexts.join(" | "));
+  // The structural damping each angle needs: the map rows' V-g estimates, max(0, ζ_s − ζ_least), drawn and in the CSV.
+  await page.waitForFunction(() => window.__propflutter.idle());
+  assert.notEqual((await images(["required-damping-plot"]))["required-damping-plot"], await blankOf("required-damping-plot"));
+  const reqTexts = await page.evaluate(() => window.__propflutter.plotTexts("required-damping-plot"));
+  assert.ok(reqTexts.includes("curve estimate: 19"), reqTexts.join(" | "));
+  assert.ok(reqTexts.some((t) => /^title fits: Structural damping for no flutter up to the line's top \(19 of 19 fibre angles\)$/.test(t)), reqTexts.join(" | "));
+  const req = (await page.evaluate(() => window.__propflutter.csvOf("required-damping-plot"))).trim().split("\n").filter((l) => !l.startsWith("#")).map((l) => l.split(","));
+  assert.deepEqual(req[0], ["fiber_deg", "least_damping_ratio", "required_damping_estimate", "required_damping_verified"]);
+  assert.equal(req.length, 1 + 19);
+  for (const [f, least, est] of req.slice(1)) {
+    assert.ok(Math.abs(Number(est) - Math.max(0, -Number(least))) < 1e-5, `Λ_F = ${f}: estimate ${est} for ζ_least ${least}`);
+  }
+  // SR-3 flutters at every angle with ζ_s = 0, so every angle needs some damping.
+  assert.ok(req.slice(1).every((r) => Number(r[2]) > 0), req.join(" | "));
   // A click on a cell sets Λ_F and σ.
   await page.locator("#tailoring-plot").scrollIntoViewIfNeeded();
   const [cx, cy] = await page.evaluate(([i, j]) => {
@@ -939,7 +953,7 @@ test("exports: PNG and CSV of a plot, JSON and CSV bundles, the case file", asyn
   const texts = await page.evaluate(() => window.__propflutter.plotTexts("flutter-damping-plot"));
   for (const t of texts.slice(0, 3)) assert.ok(svg.text.includes(t.replace(/&/g, "&amp;").replace(/</g, "&lt;").replace(/>/g, "&gt;")), `“${t}” is not in the SVG`);
   const svgs = await page.evaluate(() => [...document.querySelectorAll("button[data-export=svg]")].length);
-  assert.equal(svgs, 10, "one SVG button per plot");
+  assert.equal(svgs, 11, "one SVG button per plot");
   /** '#' comment lines and the table of a CSV. */
   const parse = (text) => { const lines = text.trimEnd().split("\n"); return { meta: lines.filter((l) => l.startsWith("#")), table: lines.filter((l) => !l.startsWith("#")) }; };
   /** At most 6 significant digits in every number of a table. */
@@ -1115,7 +1129,7 @@ test("accessible: labelled sliders with units in aria-valuetext, keyboard operat
 });
 
 test("projector and phone: large text and thick lines, titles clear the PNG/CSV buttons, 390×844 readable", { timeout: 180_000 }, async () => {
-  const CHARTS = ["fiber-plot", "campbell-plot", ...FLUTTER_PLOTS, "flutter-allsigma-plot", "tailoring-plot", ...TEACHING_PLOTS];
+  const CHARTS = ["fiber-plot", "campbell-plot", ...FLUTTER_PLOTS, "flutter-allsigma-plot", "tailoring-plot", "required-damping-plot", ...TEACHING_PLOTS];
   await page.waitForFunction(() => window.__propflutter.flutter.solveCount > 0 && window.__propflutter.map.done, null, { timeout: 170_000 });
   const drawn = async () => {
     await page.waitForFunction(() => window.__propflutter.idle());
@@ -1363,7 +1377,7 @@ test("an invalid case shows the core's message in the error box, not an exceptio
   // The old plots are marked stale, visibly, on every canvas.
   assert.equal((await probe()).stale, true);
   // (one badge per plot: the plots are the role=img canvases; the map's cursor overlay is none)
-  assert.equal(await page.locator("figure canvas[role=img]").count(), 10);
+  assert.equal(await page.locator("figure canvas[role=img]").count(), 11);
   assert.equal(await page.locator(".stale-badge:visible").count(), await page.locator("figure canvas[role=img]").count());
   assert.equal(await page.locator("figure:has(#flutter-damping-plot) .stale-badge").textContent(), "stale: showing the last valid case");
   // A missing comma (after the non-ASCII description): the core's line and column, selected in the editor.

@@ -10,7 +10,7 @@ import { flutter, setSpeedLabel } from "./flutter-state.js";
 import { requestSolve } from "./flutter.js";
 import { scheduleFlutterDraw } from "./flutter-plots.js";
 import { showOnset } from "./flutter-readout.js";
-import { drawMap, requestMapCursor } from "./tailoring-map.js";
+import { drawMap, drawRequiredDamping, requestMapCursor } from "./tailoring-map.js";
 import { computeShapes, drawShapes, showShapesNote } from "./shapes.js";
 import { drawLift, drawSection } from "./teaching.js";
 
@@ -41,6 +41,7 @@ async function updateFiber(steps) {
   requestSolve(v);                         // the flutter solution, in the flutter worker
   scheduleDraw("fiber", drawFiber);        // the fibre curve does not change: only its marker moves
   requestMapCursor();                      // the map does not change: only its cursor moves
+  scheduleDraw("required", drawRequiredDamping); // nor does the required damping: only its marker moves
   computeShapes();
   updateHash();
   const ok = await computeCampbell(steps); // the Campbell diagram depends on the fibre sweep
@@ -84,6 +85,7 @@ export function onUnitsChange() {
   scheduleDraw("shapes", () => drawShapes(1));
   scheduleDraw("fiber", drawFiber);
   scheduleDraw("campbell", drawCampbell);
+  scheduleDraw("required", drawRequiredDamping);
   updateHash();
 }
 

@@ -6,7 +6,7 @@ import { campbellMarker, drawCampbell, drawFiber } from "./frequencies.js";
 import { fmtRotor, unitLabels, units } from "./units.js";
 import { flutter, phaseIndex, xAxis } from "./flutter-state.js";
 import { allSigmaMode, drawFlutterPlot } from "./flutter-plots.js";
-import { drawMap, drawMapForExport } from "./tailoring-map.js";
+import { drawMap, drawMapForExport, drawRequiredDamping } from "./tailoring-map.js";
 import { anim, drawShapes } from "./shapes.js";
 import { drawLift, drawSection, teaching } from "./teaching.js";
 
@@ -99,6 +99,18 @@ function exportOf(id) {
         ["fiber_deg", "sigma_deg", "onset_mach", "onset_mode", "unresolved"], rows),
       };
     }
+    case "required-damping-plot": {
+      const rows = [...flutter.map.rows].sort((a, b) => a.fiber_deg - b.fiber_deg)
+        .map((r) => [r.fiber_deg, r.least_damping_ratio, r.required_damping_estimate, r.required_damping?.damping_ratio]);
+      if (!rows.length) return null;
+      return {
+        name: file(),
+        text: csv([...head, `margin level ζ_m: ${state.info?.margin_damping}`, `structural damping of the case ζ_s: ${flutter.solution?.model?.structural_damping ?? ""}`,
+          "required_damping_estimate = max(0, ζ_s − least_damping_ratio) (V-g reading, docs/method/flutter.md §4); required_damping_verified empty: not verified on the page (the CLI's tailoring --verify-damping)",
+          "units: fibre sweep deg, damping ratios – (g = 2ζ)"],
+        ["fiber_deg", "least_damping_ratio", "required_damping_estimate", "required_damping_verified"], rows),
+      };
+    }
     case "shapes-plot": {
       const d = state.shapes; if (!d) return null;
       const header = ["radius_m"], cols = [];
@@ -157,7 +169,7 @@ const REDRAW = {
   "fiber-plot": () => drawFiber(), "campbell-plot": () => drawCampbell(),
   "flutter-frequency-plot": () => drawFlutterPlot(0), "flutter-damping-plot": () => drawFlutterPlot(1), "flutter-phase-plot": () => drawFlutterPlot(2),
   "flutter-allsigma-plot": () => drawFlutterPlot(3),
-  "tailoring-plot": () => drawMap(), "shapes-plot": () => drawShapes(anim.on ? anim.scale : 1), "lift-deficiency-plot": () => drawLift(), "section-plot": () => drawSection(),
+  "tailoring-plot": () => drawMap(), "required-damping-plot": () => drawRequiredDamping(), "shapes-plot": () => drawShapes(anim.on ? anim.scale : 1), "lift-deficiency-plot": () => drawLift(), "section-plot": () => drawSection(),
 };
 /** What a PNG export draws where it differs from the screen's drawing: the map with its cursor (on screen an overlay). */
 const PNG_DRAW = { "tailoring-plot": () => drawMapForExport() };

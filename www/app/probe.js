@@ -31,7 +31,7 @@ export const probe = (window.__propflutter = {
     // written for a later visit (case key, fibre angle [deg]), in the order written.
     fromStorage: false, stored: [],
   },
-  map: { rows: 0, of: MAP_FIBERS.length, done: false, rowMs: null, totalMs: null, drawCount: 0, cursorDrawCount: 0 },
+  map: { rows: 0, of: MAP_FIBERS.length, done: false, rowMs: null, totalMs: null, drawCount: 0, cursorDrawCount: 0, requiredDrawCount: 0 },
   shapes: { fiberDeg: null, drawCount: 0, ms: null, couplings: null, frames: 0 },
   teaching: { liftMs: null, sectionMs: null, liftDrawCount: 0, sectionDrawCount: 0, error: null },
   supersededCount: 0,

@@ -46,7 +46,7 @@ export const ui = {
   freqPlot: $("flutter-frequency-plot"), dampPlot: $("flutter-damping-plot"), phasePlot: $("flutter-phase-plot"),
   allSigmaPlot: $("flutter-allsigma-plot"), allSigmaMode: $("allsigma-mode"),
   // tailoring map, mode shapes
-  mapPlot: $("tailoring-plot"), mapProgress: $("map-progress"), mapProgressText: $("map-progress-text"),
+  mapPlot: $("tailoring-plot"), requiredPlot: $("required-damping-plot"), mapProgress: $("map-progress"), mapProgressText: $("map-progress-text"),
   shapesPlot: $("shapes-plot"), animate: $("animate"), shapesNote: $("shapes-note"),
   // teaching panel
   ldMach: $("ld-mach"), ldMachValue: $("ld-mach-value"), ldLog: $("ld-log"),
@@ -59,7 +59,7 @@ export const ui = {
   big: $("big"),
   exportJson: $("export-json"), exportCsv: $("export-csv"), tooltip: $("tooltip"),
 };
-export const ALL_CANVASES = () => [ui.fiberPlot, ui.campbellPlot, ui.freqPlot, ui.dampPlot, ui.phasePlot, ui.allSigmaPlot, ui.mapPlot, ui.shapesPlot, ui.liftPlot, ui.sectionPlot];
+export const ALL_CANVASES = () => [ui.fiberPlot, ui.campbellPlot, ui.freqPlot, ui.dampPlot, ui.phasePlot, ui.allSigmaPlot, ui.mapPlot, ui.requiredPlot, ui.shapesPlot, ui.liftPlot, ui.sectionPlot];
 export const state = {
   source: "sr3", // what the workers compute: the preset name or case JSON text, with the Model panel's choices applied
   base: "sr3",   // what the user chose: preset name or case JSON text

@@ -6,6 +6,7 @@ import { MAP_FIBERS, pf, state, ui } from "./state.js";
 import { probe } from "./probe.js";
 import { plotted } from "./draw-queue.js";
 import { flutter, phaseIndex } from "./flutter-state.js";
+import { units } from "./units.js";
 
 /** The map as last drawn by the core: whether it shows cells, and the canvas size, pixel scale and σ count then. */
 const drawn = { cells: false, width: 0, height: 0, scale: 1, sigmas: 0 };
@@ -33,10 +34,24 @@ function drawMapData() {
   probe.map.drawCount += 1;
 }
 
-/** Draw the map and its cursor (the drawing queue's "map" job). */
+/** Draw the map and its cursor (the drawing queue's "map" job), and the required damping of its rows. */
 export function drawMap() {
   drawMapData();
   drawMapCursor();
+  drawRequiredDamping();
+}
+
+/** The structural damping each of the map's fibre angles needs, the slider's angle marked (the drawing queue's "required" job). */
+export function drawRequiredDamping() {
+  const c = ui.requiredPlot, info = flutter.info;
+  if (!info) return;
+  if (!(info.rotating && state.info?.has_material)) {
+    pf.draw_message(c.id, "Structural damping needed", "Needs a propeller case built of one material (the fibre sweep is the abscissa).");
+    return;
+  }
+  pf.draw_required_damping(c.id, flutter.map.rows, new Float64Array(MAP_FIBERS), state.info.margin_damping ?? 0, state.fiber, units);
+  plotted(c.id, flutter.map.rows.map((r) => r.required_damping_estimate).filter((z) => z != null));
+  probe.map.requiredDrawCount += 1;
 }
 
 /** The map with its cursor painted into it (the PNG export: what the user sees). */

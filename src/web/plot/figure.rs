@@ -2,8 +2,9 @@
 //! backend, so that the canvas a figure was drawn on can be drawn again into SVG (`plot_svg`).
 
 use super::map::TailoringMap;
+use super::required_damping::RequiredDamping;
 use super::roots::{Quantity, XAxis};
-use super::{campbell, fiber_sweep, flutter, map, message, mode_shapes, modes, phase, teaching, Sheet, Units, R};
+use super::{campbell, fiber_sweep, flutter, map, message, mode_shapes, modes, phase, required_damping, teaching, Sheet, Units, R};
 use crate::flutter::FlutterSolution;
 use crate::studies::{Campbell, FiberSweep, LiftDeficiency, ModeShapes, ModesReport, SectionVsPhase};
 use plotters::prelude::DrawingBackend;
@@ -40,6 +41,8 @@ pub enum Figure {
     ModeShapes { data: ModeShapes, scale: f64, units: Units },
     /// The tailoring map.
     TailoringMap(TailoringMap),
+    /// The structural damping needed against fibre sweep (the tailoring map's rows).
+    RequiredDamping { data: RequiredDamping, units: Units },
 }
 
 impl Figure {
@@ -63,6 +66,7 @@ impl Figure {
             Figure::SectionVsPhase { data, parts } => teaching::section_vs_phase(sheet, data, parts),
             Figure::ModeShapes { data, scale, units } => mode_shapes::mode_shapes(sheet, data, *scale, *units),
             Figure::TailoringMap(m) => map::tailoring_map(sheet, m),
+            Figure::RequiredDamping { data, units } => required_damping::required_damping(sheet, data, *units),
         }
     }
 

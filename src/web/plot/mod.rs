@@ -19,6 +19,7 @@ pub mod message;
 pub mod mode_shapes;
 pub mod modes;
 pub mod phase;
+pub mod required_damping;
 pub mod roots;
 pub mod tables;
 pub mod teaching;

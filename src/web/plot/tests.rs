@@ -297,3 +297,32 @@ fn band(mode: usize, label: &str, sigma_deg: f64, from: BandEdge, to: BandEdge) 
         non_unique: false,
     }
 }
+
+#[test]
+fn the_required_damping_figure_draws_estimates_verified_values_and_the_margin_level() {
+    use super::required_damping::RequiredDamping;
+    use crate::flutter::solution::RequiredDamping as Verified;
+    use crate::flutter::TailoringRow;
+    let row = |fiber_deg: f64, estimate: Option<f64>, verified: Option<f64>| TailoringRow {
+        fiber_deg,
+        sigma_deg: vec![0.0],
+        onset_mach: vec![None],
+        onset_mode: vec![None],
+        unresolved: vec![false],
+        least_damping_ratio: estimate.map(|z| -z),
+        required_damping_estimate: estimate,
+        required_damping: verified.map(|z| Verified { estimate: 0.0, damping_ratio: Some(z), g: Some(2.0 * z), solves: 1 }),
+    };
+    // A row without an estimate (a solve that found no root) leaves a gap, not a NaN point.
+    let rows = vec![row(-10.0, Some(0.04), None), row(0.0, None, None), row(10.0, Some(0.02), Some(0.025))];
+    let data = RequiredDamping { rows, fibers: vec![-10.0, 0.0, 10.0, 20.0], margin_damping: 0.015, marker_fiber: 0.0 };
+    let svg = Figure::RequiredDamping { data: data.clone(), units: Units::default() }.svg(640, 300, 1.0).unwrap();
+    assert!(svg.contains("Structural damping for no flutter up to the line") && svg.contains("(3 of 4 fibre angles)"), "no title");
+    assert!(svg.contains("ζ_s needed [%]"), "no axis title");
+    assert!(svg.contains("margin level ζ_s 1.5 %"), "no margin level");
+    assert!(svg.contains("verified by a solve"), "no legend of the verified dots");
+    assert!(!svg.contains("NaN"));
+    let g = Units { damping: super::Damping::G, ..Units::default() };
+    let svg = Figure::RequiredDamping { data, units: g }.svg(640, 300, 1.0).unwrap();
+    assert!(svg.contains("g needed [%]") && svg.contains("margin level g 3.0 %"), "g = 2ζ not shown");
+}
