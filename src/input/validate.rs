@@ -6,8 +6,10 @@ use crate::error::{require_finite, require_positive, Error, Result};
 use crate::material::material_library;
 use crate::section::Airfoil;
 
-/// Most blades of a case: a propfan has 2–12, and every interblade phase is a solve.
-pub const MAX_BLADES: usize = 40;
+/// Most blades of a case: a propfan has 2–12 (a counter-rotating rotor up to 13), and every
+/// interblade phase is a solve of its own (SR-3 with 40 blades takes 52 s of CPU natively,
+/// tests/degenerate_geometry.rs; with 24, about a third of that).
+pub const MAX_BLADES: usize = 24;
 /// The gap-to-chord ratios s/c at the stations of a propeller the cascade theory is used for.
 pub const GAP_TO_CHORD: (f64, f64) = (0.1, 20.0);
 /// Most modes kept in the flutter analysis (the p-k method solves each at every σ and speed; the

@@ -116,9 +116,13 @@ pub fn continue_equilibrium(
                 step *= 0.5;
                 if step < min_step {
                     return Err(match e {
-                        Error::NotConverged { solver, message } => {
-                            Error::not_converged(solver, format!("{message}; rotor-speed stepping reached its smallest step"))
-                        }
+                        Error::NotConverged { solver, message } => Error::not_converged(
+                            solver,
+                            format!(
+                                "{message}; rotor-speed stepping reached its smallest step (a blade this soft for its loads: \
+                                 check blade.stations[].thickness_ratio and chord, and the material's moduli)"
+                            ),
+                        ),
                         other => other,
                     });
                 }
