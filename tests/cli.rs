@@ -50,3 +50,24 @@ fn an_error_exits_with_status_one() {
     assert_eq!(status.code(), Some(1));
     assert!(stderr.contains("--rpm"), "stderr: {stderr}");
 }
+
+/// A flag or an option the command does not take is refused, naming it, before any work: a
+/// `--no-tip-loss` given to `tailoring` would otherwise be ignored without a word.
+#[test]
+fn a_flag_or_option_of_another_command_is_refused_by_name() {
+    for (args, named) in [
+        (&["tailoring", "--from", "0", "--to", "0", "--step", "1", "--no-tip-loss"][..], "--no-tip-loss"),
+        (&["modes", "--all-phases"][..], "--all-phases"),
+        (&["presets", "--csv"][..], "--csv"),
+        (&["case", "--verify-damping"][..], "--verify-damping"),
+        (&["momentum", "--mach", "0.5", "--fiber-deg", "3"][..], "--fiber-deg"),
+    ] {
+        let (status, stderr) = finish(spawn(args));
+        assert_eq!(status.code(), Some(1), "{args:?}: {stderr}");
+        assert!(stderr.starts_with("error: ") && stderr.contains(named), "{args:?}: {stderr}");
+        assert!(stderr.contains("is not a flag of this command") || stderr.contains("is not an option of this command"), "{stderr}");
+    }
+    // Flags a command does take still pass.
+    let (status, stderr) = finish(spawn(&["modes", "--csv"]));
+    assert!(status.success(), "{stderr}");
+}

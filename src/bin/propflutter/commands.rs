@@ -43,13 +43,16 @@ pub fn run(args: &[String]) -> Result<String, Error> {
     }
     let csv = o.flag("--csv");
     match command.as_str() {
-        "presets" => Ok(json(&PRESET_NAMES)),
+        "presets" => {
+            o.check_known(&[])?;
+            Ok(json(&PRESET_NAMES))
+        }
         "case" => {
             o.check_known(&[])?;
             Ok(o.case()?.to_json())
         }
         "modes" => {
-            o.check_known(&["fiber-deg", "rpm"])?;
+            o.check_known(&["fiber-deg", "rpm", "--csv"])?;
             let problem = o.problem()?;
             let fiber = o.number("fiber-deg")?.unwrap_or(problem.construction.fiber_deg);
             let r = studies::modes_at(&problem, fiber, o.number("rpm")?.unwrap_or(0.0))?;
@@ -64,7 +67,7 @@ pub fn run(args: &[String]) -> Result<String, Error> {
             }
         }
         "fiber-sweep" => {
-            o.check_known(&["from", "to", "step", "rpm"])?;
+            o.check_known(&["from", "to", "step", "rpm", "--csv"])?;
             let problem = o.problem()?;
             let r = studies::fiber_sweep(&problem, o.required("from")?, o.required("to")?, o.required("step")?, o.number("rpm")?.unwrap_or(0.0))?;
             if csv {
@@ -78,7 +81,7 @@ pub fn run(args: &[String]) -> Result<String, Error> {
             }
         }
         "campbell" => {
-            o.check_known(&["fiber-deg", "rpm-max", "steps"])?;
+            o.check_known(&["fiber-deg", "rpm-max", "steps", "--csv"])?;
             let problem = o.problem()?;
             let fiber = o.number("fiber-deg")?.unwrap_or(problem.construction.fiber_deg);
             let steps = o.count("steps")?.unwrap_or(20);
@@ -94,7 +97,7 @@ pub fn run(args: &[String]) -> Result<String, Error> {
             }
         }
         "cascade" => {
-            o.check_known(&["mach", "k", "sigma-deg", "stagger-deg", "spacing", "points"])?;
+            o.check_known(&["mach", "k", "sigma-deg", "stagger-deg", "spacing", "points", "--isolated", "--csv"])?;
             let isolated = o.flag("--isolated");
             let p = propflutter::CascadeParams {
                 mach: o.required("mach")?,
@@ -121,7 +124,7 @@ pub fn run(args: &[String]) -> Result<String, Error> {
             }
         }
         "momentum" => {
-            o.check_known(&["mach"])?;
+            o.check_known(&["mach", "--csv"])?;
             let input = o.problem()?.momentum_input(o.required("mach")?)?;
             let sol = propflutter::solve_momentum(&input)?;
             if csv {
@@ -148,7 +151,7 @@ pub fn run(args: &[String]) -> Result<String, Error> {
             }
         }
         "lift-deficiency" => {
-            o.check_known(&["machs", "k-min", "k-max", "points"])?;
+            o.check_known(&["machs", "k-min", "k-max", "points", "--csv"])?;
             let machs: Vec<f64> = match o.values.get("machs") {
                 None => vec![0.0, 0.5, 0.7, 0.8],
                 Some(list) => list
@@ -168,7 +171,7 @@ pub fn run(args: &[String]) -> Result<String, Error> {
             }
         }
         "flutter" => {
-            o.check_known(&["fiber-deg", "sigma-deg"])?;
+            o.check_known(&["fiber-deg", "sigma-deg", "--all-phases", "--isolated", "--no-tip-loss", "--exact-aero", "--no-margins", "--csv"])?;
             let mut problem = o.problem()?;
             if o.flag("--no-tip-loss") {
                 problem.settings.tip_loss = false;
@@ -212,7 +215,7 @@ pub fn run(args: &[String]) -> Result<String, Error> {
             }
         }
         "mode-shapes" => {
-            o.check_known(&["fiber-deg", "rpm", "count"])?;
+            o.check_known(&["fiber-deg", "rpm", "count", "--csv"])?;
             let problem = o.problem()?;
             let fiber = o.number("fiber-deg")?.unwrap_or(problem.construction.fiber_deg);
             let r = studies::mode_shapes(&problem, fiber, o.number("rpm")?.unwrap_or(0.0), o.count("count")?.unwrap_or(4))?;
@@ -230,12 +233,12 @@ pub fn run(args: &[String]) -> Result<String, Error> {
             }
         }
         "paper" => {
-            o.check_known(&[])?;
+            o.check_known(&["--markdown", "--csv"])?;
             let rows = studies::reproduction::paper_study(&o.problem()?)?;
             if o.flag("--markdown") {
                 Ok(studies::reproduction::markdown(&rows).trim_end().to_string())
             } else if csv {
-                let mut t = Table::new(["aero_pitch", "air", "fiber_deg", "mode", "label", "onset_mach", "sigma_deg", "paper_mode"]);
+                let mut t = Table::new(["aero_pitch", "air", "tip_loss", "fiber_deg", "mode", "label", "onset_mach", "sigma_deg", "paper_mode"]);
                 for r in &rows {
                     for (c, p) in r.cells.iter().zip(studies::reproduction::PAPER_MODES) {
                         let (mode, label, mach, sigma) = match &c.onset {
@@ -244,7 +247,8 @@ pub fn run(args: &[String]) -> Result<String, Error> {
                         };
                         let air = serde_json::to_value(r.air).ok().and_then(|v| v.as_str().map(String::from)).unwrap_or_default();
                         let pitch = serde_json::to_value(r.aero_pitch).ok().and_then(|v| v.as_str().map(String::from)).unwrap_or_default();
-                        t.row([pitch, air, c.fiber_deg.to_string(), mode, label, mach, sigma, p.map(|m| m.to_string()).unwrap_or_default()]);
+                        let paper = p.map(|m| m.to_string()).unwrap_or_default();
+                        t.row([pitch, air, r.tip_loss.to_string(), c.fiber_deg.to_string(), mode, label, mach, sigma, paper]);
                     }
                 }
                 Ok(t.to_string())
@@ -253,7 +257,7 @@ pub fn run(args: &[String]) -> Result<String, Error> {
             }
         }
         "tailoring" => {
-            o.check_known(&["from", "to", "step"])?;
+            o.check_known(&["from", "to", "step", "--verify-damping", "--csv"])?;
             let problem = o.problem()?;
             let (from, to, step) = (o.required("from")?, o.required("to")?, o.required("step")?);
             // Written so that a NaN fails every comparison and is rejected.

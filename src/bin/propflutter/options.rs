@@ -52,10 +52,17 @@ impl Options {
             Some(v) => v.parse::<usize>().map(Some).map_err(|_| Error::input(format!("--{key}"), format!("`{v}` is not a whole number"))),
         }
     }
+    /// Refuse an option or a flag the command does not take: `known` lists its `key`s (given as
+    /// `--key value`) and its `--flag`s (`--case`, `--preset` and `--help` go with every command).
     pub fn check_known(&self, known: &[&str]) -> Result<(), Error> {
         for k in self.values.keys() {
             if !known.contains(&k.as_str()) && k != "case" && k != "preset" {
                 return Err(Error::input(format!("--{k}"), "is not an option of this command"));
+            }
+        }
+        for f in &self.flags {
+            if !known.contains(&f.as_str()) && f != "--help" {
+                return Err(Error::input(f.clone(), "is not a flag of this command"));
             }
         }
         Ok(())
