@@ -7,7 +7,8 @@ use propflutter::studies::reproduction::{markdown, paper_study, PAPER_MODES};
 #[test]
 fn readme_table_is_the_study_output() {
     let rows = paper_study(&preset("sr3").unwrap().to_problem().unwrap()).unwrap();
-    assert_eq!(rows.len(), 6);
+    assert_eq!(rows.len(), 8);
+    assert_eq!(rows.iter().filter(|r| !r.tip_loss).count(), 2);
     for r in &rows {
         assert_eq!(r.cells.len(), PAPER_MODES.len());
         for c in &r.cells {

@@ -90,6 +90,9 @@ pub struct CellOnset {
 pub struct ReproductionRow {
     pub aero_pitch: PitchModel,
     pub air: AirChoice,
+    /// `analysis.tip_loss`: Prandtl's factor on the unsteady loads (on in the preset).
+    #[serde(default = "tip_loss_on")]
+    pub tip_loss: bool,
     pub cells: Vec<ReproductionCell>,
     /// Fibre sweeps at which the row has the paper's outcome (flutter or not, and the mode).
     pub matches: usize,
@@ -100,27 +103,34 @@ pub fn agrees(cell: &ReproductionCell, paper: Option<usize>) -> bool {
     cell.onset.as_ref().map(|o| o.mode) == paper
 }
 
-/// The whole study on `problem` (the SR-3 preset in the README): 2 pitch models × 3 airs × 5 angles.
+fn tip_loss_on() -> bool {
+    true
+}
+
+/// The whole study on `problem` (the SR-3 preset in the README): 2 pitch models × 3 airs × 5
+/// angles with the case's tip loss, then both pitch models at sea level without tip loss.
 pub fn paper_study(problem: &Problem) -> Result<Vec<ReproductionRow>> {
     let mut rows = Vec::new();
-    for pitch in [PitchModel::SectionRotation, PitchModel::ElasticTwist] {
-        for air in AirChoice::ALL {
-            let c = variant(problem, pitch, air)?;
-            let session = FlutterSession::new(&c)?;
-            let mut cells = Vec::with_capacity(FIBER_DEG.len());
-            for &fiber_deg in &FIBER_DEG {
-                let sol = session.solve(fiber_deg)?;
-                let onset = sol.onset.map(|o| CellOnset {
-                    mode: o.mode,
-                    label: sol.label_near_mach(o.mode, o.mach),
-                    mach: o.mach,
-                    sigma_deg: o.sigma_deg,
-                });
-                cells.push(ReproductionCell { fiber_deg, onset });
-            }
-            let matches = cells.iter().zip(PAPER_MODES).filter(|(c, p)| agrees(c, *p)).count();
-            rows.push(ReproductionRow { aero_pitch: pitch, air, cells, matches });
+    let pitches = [PitchModel::SectionRotation, PitchModel::ElasticTwist];
+    let with_tip_loss = pitches.iter().flat_map(|&p| AirChoice::ALL.map(|a| (p, a, problem.settings.tip_loss)));
+    let without = pitches.iter().map(|&p| (p, AirChoice::SeaLevel, false));
+    for (pitch, air, tip_loss) in with_tip_loss.chain(without) {
+        let mut c = variant(problem, pitch, air)?;
+        c.settings.tip_loss = tip_loss;
+        let session = FlutterSession::new(&c)?;
+        let mut cells = Vec::with_capacity(FIBER_DEG.len());
+        for &fiber_deg in &FIBER_DEG {
+            let sol = session.solve(fiber_deg)?;
+            let onset = sol.onset.map(|o| CellOnset {
+                mode: o.mode,
+                label: sol.label_near_mach(o.mode, o.mach),
+                mach: o.mach,
+                sigma_deg: o.sigma_deg,
+            });
+            cells.push(ReproductionCell { fiber_deg, onset });
         }
+        let matches = cells.iter().zip(PAPER_MODES).filter(|(c, p)| agrees(c, *p)).count();
+        rows.push(ReproductionRow { aero_pitch: pitch, air, tip_loss, cells, matches });
     }
     Ok(rows)
 }
@@ -153,7 +163,8 @@ pub fn markdown(rows: &[ReproductionRow]) -> String {
                 }
             })
             .collect();
-        s += &format!("| `{pitch}` | {} | {} | {}/{} |\n", r.air.label(), cells.join(" | "), r.matches, FIBER_DEG.len());
+        let air = if r.tip_loss { r.air.label().to_string() } else { format!("{}, **no tip loss**", r.air.label()) };
+        s += &format!("| `{pitch}` | {air} | {} | {}/{} |\n", cells.join(" | "), r.matches, FIBER_DEG.len());
     }
     s
 }
