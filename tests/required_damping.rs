@@ -65,3 +65,32 @@ fn rows_of_disjoint_phases_merge_to_the_least_damping_and_the_largest_estimate()
     let none = TailoringRow::merge(vec![row(0.0, None)]).unwrap();
     assert_eq!((none.least_damping_ratio, none.required_damping_estimate), (None, None));
 }
+
+/// The page solves the onset at the margin level one phase per worker message
+/// (`solve_phases_at_damping`, rows joined by `TailoringRow::merge`); the CLI solves every phase
+/// at once (`Margins::onset`). Both must give the same onset.
+#[test]
+fn the_margin_onset_solved_phase_by_phase_is_the_one_solved_at_once() {
+    let fiber = 30.0;
+    let problem = preset("sr3").unwrap().to_problem().unwrap();
+    let margin = problem.settings.margin_damping;
+    let session = FlutterSession::new(&problem).unwrap();
+    let sol = session.solve_with_margins(fiber, AeroEvaluation::Approximant).unwrap();
+    let at_once = sol.margins.unwrap().onset.expect("SR-3 at 30° flutters at the margin level");
+    let parts: Vec<TailoringRow> = (0..session.db.sigmas.len())
+        .map(|ph| TailoringRow::of(&session.solve_phases_at_damping(fiber, &[ph], margin, AeroEvaluation::Approximant).unwrap()))
+        .collect();
+    let row = TailoringRow::merge(parts).unwrap();
+    let (j, mach) = row
+        .onset_mach
+        .iter()
+        .enumerate()
+        .filter_map(|(j, m)| m.map(|m| (j, m)))
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+        .expect("an onset in the merged row");
+    assert_eq!(mach.to_bits(), at_once.mach.to_bits(), "phase by phase {mach} vs at once {}", at_once.mach);
+    assert_eq!(row.sigma_deg[j], at_once.sigma_deg);
+    assert_eq!(row.onset_mode[j], Some(at_once.mode));
+    assert!(!row.unresolved.iter().any(|&u| u));
+    eprintln!("SR-3 Λ_F = {fiber}°, ζ_m = {margin}: onset M {mach:.4}, σ {}°, mode {}", at_once.sigma_deg, at_once.mode);
+}

@@ -241,7 +241,8 @@ async function presolve(m) {
 
 // A map row one interblade phase at a time (the structure is built once per fibre angle, in the
 // core), letting the messages that came meanwhile run between the phases: a solve or a new case
-// waits for one phase (about a quarter of a second), not for the whole row.
+// waits for one phase (about a quarter of a second), not for the whole row. With `m.margin` the
+// row is solved at the margin damping ζ_m (the read-out's onset at ζ_m) and not kept.
 async function rowInTurns(m) {
   if (!current(m, "row")) return;
   const t0 = performance.now();
@@ -252,11 +253,12 @@ async function rowInTurns(m) {
       await yieldToMessages();
       while (solving || building) await (solving ? solving.done : buildEnded); // a solve and the approximants go first
       if (!current(m, "row", "superseded by a new case")) return;
-      parts.push(session.tailoring_row_phases(m.fiber, Uint32Array.from([ph])));
+      const one = Uint32Array.from([ph]);
+      parts.push(m.margin ? session.margin_row_phases(m.fiber, one) : session.tailoring_row_phases(m.fiber, one));
     }
     const row = parts.length === 1 ? parts[0] : pf.merge_tailoring_rows(parts);
-    session.keep_row(m.fiber); // a later move of the slider to this angle is answered from memory
-    self.postMessage({ type: "rowResult", token: m.token, seq: m.seq, fiber: m.fiber, row, ms: performance.now() - t0 });
+    if (!m.margin) session.keep_row(m.fiber); // a later move of the slider to this angle is answered from memory
+    self.postMessage({ type: "rowResult", token: m.token, seq: m.seq, fiber: m.fiber, row, margin: !!m.margin, ms: performance.now() - t0 });
   } catch (e) {
     self.postMessage({ type: "error", token: m.token, seq: m.seq, stage: "row", message: text(e) });
   }

@@ -204,12 +204,29 @@ impl FlutterSession {
     /// A solve at `fiber_deg` with every mode's structural damping ratio `zeta` instead of the
     /// case's, on the same structure (`ModalLine::with_structural_damping`).
     fn solve_at_damping(&self, fiber_deg: f64, zeta: f64, evaluation: AeroEvaluation) -> Result<FlutterSolution> {
+        let all: Vec<usize> = (0..self.db.sigmas.len()).collect();
+        self.solve_phases_at_damping(fiber_deg, &all, zeta, evaluation)
+    }
+
+    /// As [`FlutterSession::solve_phases`] with every mode's structural damping ratio `zeta`
+    /// instead of the case's, on the same structure: the page's workers solve the onset at the
+    /// margin level this way, a phase at a time (docs/method/flutter.md §4).
+    pub fn solve_phases_at_damping(
+        &self,
+        fiber_deg: f64,
+        phases: &[usize],
+        zeta: f64,
+        evaluation: AeroEvaluation,
+    ) -> Result<FlutterSolution> {
+        if let Some(&bad) = phases.iter().find(|&&i| i >= self.db.sigmas.len()) {
+            return Err(Error::input("phases", format!("phase index {bad} out of range (0 … {})", self.db.sigmas.len() - 1)));
+        }
+        crate::error::require_finite("structural damping", zeta)?;
         let line = self.modal_line_at(fiber_deg)?;
         let mut problem = self.problem.clone();
         problem.settings.structural_damping = zeta;
         let shifted = line.with_structural_damping(self.problem.settings.structural_damping, zeta);
-        let all: Vec<usize> = (0..self.db.sigmas.len()).collect();
-        pk_line_with(&problem, &shifted, &self.db, &all, fiber_deg, evaluation)
+        pk_line_with(&problem, &shifted, &self.db, phases, fiber_deg, evaluation)
     }
 
     /// A solve of `fiber_deg` in stages ([`StagedSolve`]), its structure built now.

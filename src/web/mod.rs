@@ -512,6 +512,17 @@ impl WebFlutterSession {
         row
     }
 
+    /// The row of the phases `phases` at fibre sweep `fiber_deg` [deg] with every mode's structural
+    /// damping at the margin level ζ_m (`analysis.margin_damping`): the onset at the margin level,
+    /// joined over the workers by `merge_tailoring_rows`. Not kept (the slider's solution is the
+    /// case's own damping).
+    pub fn margin_row_phases(&self, fiber_deg: f64, phases: Vec<usize>) -> Result<JsValue, JsError> {
+        let s = &self.session;
+        let zeta = s.problem.settings.margin_damping;
+        let sol = s.solve_phases_at_damping(fiber_deg, &phases, zeta, crate::flutter::AeroEvaluation::Approximant).map_err(err)?;
+        to_js(&crate::flutter::TailoringRow::of(&sol))
+    }
+
     /// Keep the solution of the map row at `fiber_deg` [deg] (its phases solved by
     /// `tailoring_row_phases`, joined) for a later move of the slider there (`presolved_solution`).
     pub fn keep_row(&self, fiber_deg: f64) {

@@ -223,6 +223,17 @@ test("tailoring map: computed row by row in the worker with a moving progress ba
   const m = await page.evaluate(() => ({ ...window.__propflutter.map }));
   assert.ok(m.done, "the tailoring map did not finish");
   assert.equal(m.rows, 19);
+  // The onset at the margin damping ζ_m, solved by the workers before the map (idle work): the CLI's
+  // value at 30° (docs/validation.md: M 0.7059, σ 135°; one solve of every phase at once, here one
+  // phase per message), and never before the lower bound the read-out gave until then.
+  const fp = await flutterProbe();
+  if (fp.fiberDeg === 30) {
+    assert.equal(fp.marginOnset?.fiber, 30, JSON.stringify(fp.marginOnset));
+    assert.ok(Math.abs(fp.marginOnset.mach - 0.7059) < 5e-4, `onset at ζ_m M ${fp.marginOnset.mach}`);
+    const text = await page.locator("#flutter-onset").textContent();
+    assert.match(text, /at the margin damping ζ_m 1\.5 % \(g 0\.03\) the onset is M 0\.706 \(σ 135°\), mode 1, speed margin -1[23] %\./);
+    console.log(`onset at the margin damping on the page: M ${fp.marginOnset.mach.toFixed(4)} (CLI 0.7059)`);
+  }
   assert.ok(seen.size >= 3, `the progress did not move row by row (${[...seen]})`);
   assert.equal(Number(await page.locator("#map-progress").evaluate((e) => e.value)), 1);
   assert.notEqual((await images(["tailoring-plot"]))["tailoring-plot"], await blankOf("tailoring-plot"));

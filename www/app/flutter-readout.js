@@ -67,11 +67,30 @@ function speedMargin(edge) {
   return `${(100 * (edge.speed_m_s / top - 1)).toFixed(0)} %`;
 }
 
+/** The flight speed [m/s] at flight Mach `mach` on the line (linear between its points). */
+function speedAtMach(mach) {
+  const line = flutter.info.line;
+  const i = Math.max(1, line.findIndex((p) => p.mach >= mach));
+  const a = line[i - 1], b = line[Math.min(i, line.length - 1)];
+  const t = b.mach > a.mach ? (mach - a.mach) / (b.mach - a.mach) : 0;
+  return a.speed_m_s + t * (b.speed_m_s - a.speed_m_s);
+}
+
+/** The onset at the margin damping from the workers' margin row of the shown angle (least over σ),
+ *  or null while it is being solved or could not be. */
+function marginOnset(sol) {
+  const row = flutter.margin.get(sol.fiber_deg);
+  if (!row) return null;
+  let best = null;
+  row.onset_mach.forEach((m, j) => { if (m != null && (best == null || m < best.mach)) best = { mach: m, sigma: row.sigma_deg[j], mode: row.onset_mode[j] }; });
+  return { best, open: (row.unresolved ?? []).some(Boolean) };
+}
+
 /**
- * The margins the read-out can give without another solve (docs/method/flutter.md §4): the speed
- * margin of the onset, and at the margin damping ζ_m the first band it does not remove (`marginal`
- * false). Raising the damping only shrinks a band, so that band's start is the earliest the onset
- * at ζ_m can be; `propflutter flutter` solves it.
+ * The margins of the read-out (docs/method/flutter.md §4): the speed margin of the onset, and the
+ * onset at the margin damping ζ_m, solved by the workers as idle work (`marginWanted` in
+ * flutter.js); until it is, the first band ζ_m does not remove (`marginal` false). Raising the
+ * damping only shrinks a band, so that band's start is the earliest the onset at ζ_m can be.
  */
 function marginText(sol) {
   const bands = sol.bands ?? [];
@@ -80,14 +99,28 @@ function marginText(sol) {
   const first = bands.reduce((a, x) => (x.from.mach < a.from.mach ? x : a));
   const kept = bands.filter((x) => !x.marginal);
   const b = Math.max(1, flutter.info.blades);
-  const atMargin = kept.length
+  const bound = kept.length
     ? (() => { const k = kept.reduce((a, x) => (x.from.mach < a.from.mach ? x : a));
       return `the first band it leaves starts at M ${k.from.mach.toFixed(3)}${b > 1 ? ` (σ ${k.sigma_deg.toFixed(0)}°)` : ""}, speed margin ${speedMargin(k.from)} at the earliest`; })()
     : "it removes every band";
+  const solved = zm === (sol.model?.structural_damping ?? 0) ? null : marginOnset(sol);
+  probe.flutter.marginOnset = solved ? { fiber: sol.fiber_deg, mach: solved.best?.mach ?? null, open: solved.open } : null;
+  let atMargin;
+  if (zm === (sol.model?.structural_damping ?? 0)) {
+    atMargin = "is the case's own damping: the onset above";
+  } else if (solved?.best) {
+    const o = solved.best;
+    atMargin = `the onset is M ${o.mach.toFixed(3)}${b > 1 ? ` (σ ${o.sigma.toFixed(0)}°)` : ""}, mode ${o.mode}, speed margin ${speedMargin({ speed_m_s: speedAtMach(o.mach) })}` +
+      (solved.open ? " or earlier (not every root converged there)" : "");
+  } else if (solved) {
+    atMargin = solved.open ? `no onset was found, but not every root converged there (no verdict; ${bound})` : "there is no flutter up to the top of the line";
+  } else {
+    atMargin = `${bound} (${flutter.marginFailed.has(sol.fiber_deg) ? "its solve failed" : "its onset is being solved"})`;
+  }
   // The V-g reading: the structural damping that lifts the least damping ratio to zero (an estimate; the CLI verifies it).
   const l = sol.least_damping, zs = sol.model?.structural_damping ?? 0;
   const needed = l ? ` Structural damping for no flutter up to the top of the line: about ζ_s ${(100 * Math.max(0, zs - l.damping_ratio)).toFixed(1)} % (from the least damping ratio; the CLI verifies it).` : "";
-  return ` Speed margin of the onset ${speedMargin(first.from)} (MIL-A-8870C asks +15 %); at the margin damping ζ_m ${(100 * zm).toFixed(1)} % (g ${(2 * zm).toFixed(2)}) ${atMargin} (the CLI's margins solve it).` + needed;
+  return ` Speed margin of the onset ${speedMargin(first.from)} (MIL-A-8870C asks +15 %); at the margin damping ζ_m ${(100 * zm).toFixed(1)} % (g ${(2 * zm).toFixed(2)}) ${atMargin}.` + needed;
 }
 
 /** What the solver left open (the core's `completeness`), in a few words. */

@@ -9,7 +9,9 @@ import { fmtRotor } from "./units.js";
 export const flutter = {
   worker: null, token: 0, info: null, ready: false, solution: null, sigmas: [],
   inFlight: null,    // {kind: "solve", seq, fiber, sent} of the solve the workers are running
-  rowInFlight: null, // {kind: "row", seq, fiber, sent} of the map row (the workers run a solve between its phases)
+  rowInFlight: null, // {kind: "row", seq, fiber, sent, margin} of the map row or margin row (the workers run a solve between its phases)
+  margin: new Map(),  // fibre angle → the row solved at the margin damping ζ_m (the read-out's onset at ζ_m)
+  marginFailed: new Set(),
   pending: null,     // the newest fibre sweep asked for meanwhile (older ones are dropped)
   presolveInFlight: null, // {kind: "presolve", seq, fiber} of the angle the workers solve ahead
   presolved: new Set(),   // the angles solved ahead (a move there is drawn without a solve)

@@ -39,9 +39,10 @@ export function flutterLoad(source, info) {
   let resolve;
   firstResult = { promise: new Promise((r) => { resolve = r; }), resolve: () => resolve() };
   Object.assign(flutter, { info, storeKey: storeKeyOf(source), ready: false, live: false, solution: null, inFlight: null, rowInFlight: null, pending: null, requested: null, sigmas: [],
-    presolveInFlight: null, presolved: new Set(), presolveFailed: new Set(), kept: new Map(), pendingShown: false, storedShown: null });
+    presolveInFlight: null, presolved: new Set(), presolveFailed: new Set(), kept: new Map(), pendingShown: false, storedShown: null,
+    margin: new Map(), marginFailed: new Set() });
   flutter.map = { rows: [], next: 0, start: 0 };
-  Object.assign(probe.flutter, { ready: false, aeroProgress: 0, aeroReadyAt: null, aeroReadyMs: null, progress: 0, setupMs: null, fiberDeg: null, onset: null, warnings: 0, error: null, presolved: [], kept: [], fromStorage: false });
+  Object.assign(probe.flutter, { ready: false, aeroProgress: 0, aeroReadyAt: null, aeroReadyMs: null, progress: 0, setupMs: null, fiberDeg: null, onset: null, warnings: 0, error: null, presolved: [], kept: [], fromStorage: false, marginRows: [], marginOnset: null });
   Object.assign(probe.map, { rows: 0, done: false, rowMs: null, totalMs: null });
   ui.flutterError.hidden = true;
   ui.allSigmaMode.dataset.provisional = "1"; // a new case's all-σ view opens on its onset's mode
@@ -208,6 +209,13 @@ function onWorkerMessage(m) {
     }
     case "rowResult": {
       flutter.rowInFlight = null;
+      if (m.margin) { // the onset at the margin damping, for the read-out
+        flutter.margin.set(m.fiber, m.row);
+        probe.flutter.marginRows = [...flutter.margin.keys()];
+        if (flutter.solution?.fiber_deg === m.fiber) showOnset();
+        pumpFlutter();
+        break;
+      }
       markSolved(m.fiber, null); // the workers keep the row's solution
       flutter.map.rows.push(m.row);
       probe.map.rows = flutter.map.rows.length;
@@ -237,6 +245,12 @@ function onWorkerMessage(m) {
           flutter.presolveInFlight = null;
           pumpFlutter();
         }
+        break;
+      }
+      if (m.stage === "row" && flutter.rowInFlight?.margin) { // the read-out keeps its lower bound
+        flutter.marginFailed.add(flutter.rowInFlight.fiber);
+        flutter.rowInFlight = null;
+        pumpFlutter();
         break;
       }
       if (m.stage === "row") {
@@ -360,14 +374,20 @@ function pumpFlutter() {
   const map = flutter.map;
   if (flutter.inFlight || flutter.rowInFlight || flutter.presolveInFlight || !flutter.solution) return;
   const mapLeft = flutter.info.rotating && state.info?.has_material && map.next < MAP_FIBERS.length;
-  // Idle work: the slider's nearest angles solved ahead, then the map's rows, then the other angles.
-  const ahead = nextPresolve(mapLeft ? PRESOLVE_BEFORE_MAP : Infinity);
+  // Idle work: the shown angle's onset at the margin damping, the slider's nearest angles solved
+  // ahead, then the map's rows, then the other angles.
+  const margin = marginWanted();
+  const ahead = margin ?? nextPresolve(mapLeft ? PRESOLVE_BEFORE_MAP : Infinity);
   if (ahead != null && !drawIdle()) {
     // Not while the page draws: the workers would take the cores from the drawing.
     if (!flutter.presolveWaiting) {
       flutter.presolveWaiting = true;
       drawsSettled().then(() => { flutter.presolveWaiting = false; pumpFlutter(); });
     }
+  } else if (margin != null) {
+    const seq = ++flutter.seq;
+    flutter.rowInFlight = { kind: "row", seq, fiber: margin, sent: performance.now(), margin: true };
+    flutter.worker.postMessage({ type: "row", token: flutter.token, seq, fiber: margin, margin: true });
   } else if (ahead != null) {
     const seq = ++flutter.seq;
     flutter.presolveInFlight = { kind: "presolve", seq, fiber: ahead };
@@ -378,6 +398,16 @@ function pumpFlutter() {
     flutter.rowInFlight = { kind: "row", seq, fiber, sent: performance.now() };
     flutter.worker.postMessage({ type: "row", token: flutter.token, seq, fiber });
   }
+}
+
+/** The angle of the solution shown when its onset at the margin damping ζ_m is still to be solved
+ * (not where the case's own damping is ζ_m: the solution is that onset), else null. */
+function marginWanted() {
+  const sol = flutter.solution;
+  if (!sol || !flutter.info.rotating || !sol.bands?.length) return null;
+  if ((sol.model?.margin_damping ?? 0) === (sol.model?.structural_damping ?? 0)) return null;
+  const f = sol.fiber_deg;
+  return flutter.margin.has(f) || flutter.marginFailed.has(f) ? null : f;
 }
 
 /** The slider's angles within this many degrees of its current one are solved ahead before the

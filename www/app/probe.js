@@ -30,6 +30,9 @@ export const probe = (window.__propflutter = {
     // Whether the solution drawn last came from an earlier visit (storage.js), and the solutions
     // written for a later visit (case key, fibre angle [deg]), in the order written.
     fromStorage: false, stored: [],
+    // The angles whose onset at the margin damping the workers solved, and that onset as the
+    // read-out shows it ({fiber, mach, open}; null while it is solved or where not needed).
+    marginRows: [], marginOnset: null,
   },
   map: { rows: 0, of: MAP_FIBERS.length, done: false, rowMs: null, totalMs: null, drawCount: 0, cursorDrawCount: 0, requiredDrawCount: 0 },
   shapes: { fiberDeg: null, drawCount: 0, ms: null, couplings: null, frames: 0 },
