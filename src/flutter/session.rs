@@ -112,14 +112,20 @@ impl FlutterSession {
     /// The solution for the phase indices `phases` only (a front end that spreads the phases over
     /// several workers joins the parts with [`FlutterSolution::merge`]).
     pub fn solve_phases(&self, fiber_deg: f64, phases: &[usize], evaluation: AeroEvaluation) -> Result<FlutterSolution> {
-        if let Some(&bad) = phases.iter().find(|&&i| i >= self.db.sigmas.len()) {
-            return Err(Error::input("phases", format!("phase index {bad} out of range (0 … {})", self.db.sigmas.len() - 1)));
-        }
+        self.check_phases(phases)?;
         if evaluation == AeroEvaluation::Build {
             self.frequency_range()?; // the approximants' k ranges
         }
         let line = self.modal_line_at(fiber_deg)?;
         pk_line_with(&self.problem, &line, &self.db, phases, fiber_deg, evaluation)
+    }
+
+    /// Refuse a phase index beyond the session's interblade phases.
+    fn check_phases(&self, phases: &[usize]) -> Result<()> {
+        match phases.iter().find(|&&i| i >= self.db.sigmas.len()) {
+            Some(&bad) => Err(Error::input("phases", format!("phase index {bad} out of range (0 … {})", self.db.sigmas.len() - 1))),
+            None => Ok(()),
+        }
     }
 
     /// As [`FlutterSession::solve`], with the solution's margins ([`Margins`]): the onset with the
@@ -168,7 +174,7 @@ impl FlutterSession {
     ) -> Result<RequiredDamping> {
         let own = self.problem.settings.structural_damping;
         let margin = self.problem.settings.margin_damping;
-        let estimate = sol.least_damping.map_or(0.0, |l| (own - l.damping_ratio).max(0.0));
+        let estimate = sol.required_damping_estimate().unwrap_or(0.0);
         let mut required = RequiredDamping { estimate, damping_ratio: None, g: None, solves: 0 };
         let mut zeta = estimate * (1.0 + REQUIRED_DAMPING_ALLOWANCE) + REQUIRED_DAMPING_FLOOR;
         // (ζ_s, ζ_least) of the last solve: the secant through two of them predicts where ζ_least = 0.
@@ -218,9 +224,7 @@ impl FlutterSession {
         zeta: f64,
         evaluation: AeroEvaluation,
     ) -> Result<FlutterSolution> {
-        if let Some(&bad) = phases.iter().find(|&&i| i >= self.db.sigmas.len()) {
-            return Err(Error::input("phases", format!("phase index {bad} out of range (0 … {})", self.db.sigmas.len() - 1)));
-        }
+        self.check_phases(phases)?;
         crate::error::require_finite("structural damping", zeta)?;
         let line = self.modal_line_at(fiber_deg)?;
         let mut problem = self.problem.clone();

@@ -453,6 +453,12 @@ impl Completeness {
 }
 
 impl FlutterSolution {
+    /// The V-g estimate of the structural damping ratio every mode needs for the line to be free
+    /// of flutter, max(0, ζ_s − ζ_least) (docs/method/flutter.md §4); `None` without a sample.
+    pub fn required_damping_estimate(&self) -> Option<f64> {
+        self.least_damping.map(|l| (self.model.structural_damping - l.damping_ratio).max(0.0))
+    }
+
     /// The names of the tracked modes at speed index `i` (`labels`, the first point's, where
     /// `labels_at` has no entry of that length).
     pub fn labels_near_speed(&self, i: usize) -> Vec<String> {
@@ -483,7 +489,7 @@ impl TailoringRow {
             onset_mode: sol.phases.iter().map(|p| p.onset.map(|o| o.mode)).collect(),
             unresolved: sol.phases.iter().map(phase_unresolved).collect(),
             least_damping_ratio: sol.least_damping.map(|l| l.damping_ratio),
-            required_damping_estimate: sol.least_damping.map(|l| (sol.model.structural_damping - l.damping_ratio).max(0.0)),
+            required_damping_estimate: sol.required_damping_estimate(),
             required_damping: sol.margins.as_ref().map(|m| m.required_damping.clone()),
         }
     }
