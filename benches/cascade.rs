@@ -3,10 +3,10 @@
 //! per set of an 8-σ `cascade_coefficients_phases` batch.
 //! Plain `std::time::Instant` loop; each case is timed in 7 batches and the minimum and median
 //! batch are printed (the minimum is the figure least disturbed by other load on the machine).
-use propflutter::{
-    cascade_coefficients, cascade_coefficients_phases, collocation_points as points, solve_collocation as solve, CascadeKernel,
-    CascadeParams, Flow,
-};
+use propflutter::aero::cascade::collocation::{points, solve};
+use propflutter::aero::cascade::kernel::CascadeKernel;
+use propflutter::aero::cascade::waves::Flow;
+use propflutter::aero::cascade::{cascade_coefficients, cascade_coefficients_phases, CascadeParams};
 use std::hint::black_box;
 use std::time::Instant;
 

@@ -11,9 +11,9 @@
 //! Tiers: a few fibre angles by default; the 19 angles −90 … 90° (queries and onsets against
 //! the exact theory) behind `--ignored`.
 
-use propflutter::{
-    preset, resonance_wavenumbers, strip_coefficients, AeroEvaluation, Coefficients, FlutterSession, FlutterSolution, SlotKey,
-};
+use propflutter::aero::cascade::Coefficients;
+use propflutter::flutter::aero_line::{resonance_wavenumbers, strip_coefficients, SlotKey};
+use propflutter::prelude::{preset, AeroEvaluation, FlutterSession, FlutterSolution};
 
 fn parts(c: &Coefficients) -> [num_complex::Complex64; 4] {
     [c.l_h, c.l_delta, c.m_h, c.m_delta]
@@ -166,7 +166,7 @@ fn onsets_on_the_approximants_equal_the_exact_ones_over_the_fibre_range() {
 /// E(β_r) = 0 at every resonance wavenumber (the breakpoints of the approximants' intervals).
 #[test]
 fn resonance_wavenumbers_zero_the_wave_discriminant() {
-    use propflutter::Flow;
+    use propflutter::aero::cascade::waves::Flow;
     for &(m, xi, s, sig) in &[(0.7, 45.0f64, 1.0, 60.0f64), (0.8, 60.0, 2.5, -135.0), (0.5, 30.0, 0.8, 180.0)] {
         let ks = resonance_wavenumbers(m, xi.to_radians(), s, sig.to_radians(), 1e-3, 20.0);
         assert!(!ks.is_empty());

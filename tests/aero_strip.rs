@@ -3,10 +3,13 @@
 
 use nalgebra::DVector;
 use num_complex::Complex64;
-use propflutter::{
-    aero_matrix, dof_kind, gather, heave_pitch_rows, isolated_incompressible, preset, propeller_strips, solve_momentum, steady_load_vector,
-    wing_strips, BladeModel, DofKind,
-};
+use propflutter::aero::momentum::solve as solve_momentum;
+use propflutter::aero::theodorsen::isolated_incompressible;
+use propflutter::coupling::steady::steady_load_vector;
+use propflutter::coupling::strip::{aero_matrix, heave_pitch_rows, propeller_strips, wing_strips};
+use propflutter::prelude::preset;
+use propflutter::structure::assembly::{dof_kind, gather, DofKind};
+use propflutter::structure::BladeModel;
 
 /// Global vector of a uniform nodal pattern: `value(kind)` at every DOF of that kind.
 fn uniform(model: &BladeModel, value: impl Fn(DofKind) -> f64) -> DVector<f64> {
@@ -48,7 +51,7 @@ fn wing_aero_matrix_gives_the_strip_lift() {
     let strips = wing_strips(&model.strip_layout(), v, 340.3, rho);
     let k = 0.3;
     let coeff = isolated_incompressible(k);
-    let settings = propflutter::default_settings(&case.to_problem().unwrap());
+    let settings = propflutter::flutter::aero_line::default_settings(&case.to_problem().unwrap());
     let q: Vec<_> = strips.iter().map(|s| s.section_matrix(&coeff, &settings)).collect();
     let a = aero_matrix(&model, &strips, &q, Default::default());
     let twist = uniform(&model, |k| if k == DofKind::Twist { 1.0 } else { 0.0 }).map(|x| Complex64::new(x, 0.0));
@@ -74,7 +77,7 @@ fn steady_loads_carry_the_momentum_thrust() {
     // forces) equals the blade-element thrust of momentum theory to the quadrature accuracy.
     let case = preset("sr3").unwrap();
     let model = BladeModel::from_case(&case, 30.0).unwrap();
-    let sol = solve_momentum(&propflutter::momentum_input(&case, 0.7).unwrap()).unwrap();
+    let sol = solve_momentum(&propflutter::input::momentum_input(&case, 0.7).unwrap()).unwrap();
     let strips = propeller_strips(&model.strip_layout(), 8, &sol, 340.3, 1.225);
     let f = steady_load_vector(&model, &strips, &sol);
     // Sum nodal forces per node in blade axes: node k's DOFs are in element k's frame.

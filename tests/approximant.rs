@@ -16,10 +16,12 @@
 //! 1e-7 (relative) from every resonance wavenumber on both sides.
 
 use num_complex::Complex64;
-use propflutter::{
-    default_settings, operating_line, preset, resonance_wavenumbers, strip_coefficients, strips_at, AeroSettings, Coefficients, Problem,
-    Strip, StripApproximant,
-};
+use propflutter::aero::cascade::Coefficients;
+use propflutter::coupling::strip::{AeroSettings, Strip};
+use propflutter::flutter::aero_line::{default_settings, resonance_wavenumbers, strip_coefficients, strips_at};
+use propflutter::flutter::approximant::StripApproximant;
+use propflutter::flutter::operating::operating_line;
+use propflutter::prelude::{preset, Problem};
 
 const TOL: f64 = 1e-6;
 

@@ -3,10 +3,13 @@
 //! author; printed to 6 decimals, so 1e-6 tolerances include ≤ 5e-7 rounding).
 
 use num_complex::Complex64 as C;
-use propflutter::{
-    c_prime_curve, cascade_coefficients, cascade_coefficients_phases, cascade_report, isolated_collocation, isolated_incompressible,
-    kernel, resonance_phases, theodorsen, CascadeContext, CascadeParams, CascadeResult, Coefficients, Error, Flow, COLLOCATION_POINTS,
+use propflutter::aero::cascade::waves::Flow;
+use propflutter::aero::cascade::{
+    c_prime_curve, cascade_coefficients, cascade_coefficients_phases, cascade_report, isolated_collocation, kernel, resonance_phases,
+    CascadeContext, CascadeParams, CascadeResult, Coefficients, COLLOCATION_POINTS,
 };
+use propflutter::aero::theodorsen::{isolated_incompressible, theodorsen};
+use propflutter::prelude::Error;
 
 const fn c(re: f64, im: f64) -> C {
     C::new(re, im)
@@ -792,9 +795,9 @@ fn collocation_count_study_high_reduced_frequency() {
 #[test]
 fn one_collocation_default_for_flutter_and_teaching_panel() {
     // The flutter solution, the wing's settings and the cascade's own default use one N.
-    use propflutter::AeroSettings;
+    use propflutter::coupling::strip::AeroSettings;
     assert_eq!(CascadeParams::default().points, COLLOCATION_POINTS);
     assert_eq!(AeroSettings::default().points, COLLOCATION_POINTS);
-    let wing = propflutter::preset("goland").unwrap();
-    assert_eq!(propflutter::default_settings(&wing.to_problem().unwrap()).points, COLLOCATION_POINTS);
+    let wing = propflutter::input::preset("goland").unwrap();
+    assert_eq!(propflutter::flutter::aero_line::default_settings(&wing.to_problem().unwrap()).points, COLLOCATION_POINTS);
 }

@@ -71,3 +71,47 @@ fn a_flag_or_option_of_another_command_is_refused_by_name() {
     let (status, stderr) = finish(spawn(&["modes", "--csv"]));
     assert!(status.success(), "{stderr}");
 }
+
+fn output(args: &[&str]) -> String {
+    let out = Command::new(env!("CARGO_BIN_EXE_propflutter")).args(args).output().expect("the propflutter binary starts");
+    assert!(out.status.success(), "{args:?}: {}", String::from_utf8_lossy(&out.stderr));
+    String::from_utf8(out.stdout).expect("UTF-8 output")
+}
+
+/// `--csv` writes the figure's table as the page does: `#` lines naming the tool, the case and the
+/// units, then the header the page's CSV has (`figures::tables`; the browser test compares a whole
+/// Campbell table with the page's), numbers to at most 6 significant digits.
+#[test]
+fn csv_is_the_figures_table_under_its_header_lines() {
+    let text = output(&["campbell", "--rpm-max", "9000", "--steps", "3", "--csv"]);
+    let lines: Vec<&str> = text.lines().collect();
+    assert!(lines[0].starts_with("# propflutter ") && lines.contains(&"# case: sr3"), "{text}");
+    let table: Vec<&str> = lines.iter().copied().filter(|l| !l.starts_with('#')).collect();
+    assert!(table[0].starts_with("rotor_speed_rpm,mode1_1F_hz,"), "{}", table[0]);
+    assert_eq!(table.len(), 1 + 4, "{text}");
+    for cell in table[1..].iter().flat_map(|l| l.split(',')) {
+        let digits = cell.trim_start_matches('-').replace('.', "");
+        assert!(digits.trim_start_matches('0').len() <= 6, "`{cell}` has more than 6 significant digits");
+    }
+    let shapes = output(&["mode-shapes", "--count", "2", "--csv"]);
+    assert!(
+        shapes.lines().any(|l| l.starts_with("radius_m,mode1_1F_lead,mode1_1F_flap,mode1_1F_torsion,mode1_1F_elongation,mode2_")),
+        "{shapes}"
+    );
+}
+
+/// `--svg` draws the figure of each command that has one into an SVG document with its title.
+#[test]
+fn svg_draws_the_figure() {
+    for (args, title) in [
+        (&["modes", "--svg"][..], "Natural frequencies"),
+        (&["campbell", "--rpm-max", "9000", "--steps", "2", "--svg"][..], "rpm"),
+        (&["fiber-sweep", "--from", "0", "--to", "30", "--step", "30", "--svg"][..], "Λ"),
+        (&["mode-shapes", "--count", "2", "--svg"][..], "1F"),
+        (&["lift-deficiency", "--points", "5", "--svg"][..], "C′"),
+    ] {
+        let svg = output(args);
+        assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"), "{args:?}: {}", &svg[..svg.len().min(200)]);
+        assert!(svg.contains(title), "{args:?}: no `{title}` in the SVG");
+    }
+}

@@ -103,7 +103,7 @@ fn run(name: &str, case: &Value) -> Outcome {
 
 #[test]
 fn degenerate_geometry_is_refused_with_a_named_error_or_solved_within_1_gb_and_60_s() {
-    let sr3: Value = serde_json::from_str(&propflutter::preset("sr3").unwrap().to_json()).unwrap();
+    let sr3: Value = serde_json::from_str(&propflutter::input::preset("sr3").unwrap().to_json()).unwrap();
     let n = sr3["blade"]["stations"].as_array().unwrap().len();
     let each_station = |c: &mut Value, key: &str, v: f64| {
         for s in c["blade"]["stations"].as_array_mut().unwrap() {

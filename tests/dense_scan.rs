@@ -6,7 +6,7 @@
 //! (`FlutterSession::grid_roots_exact`: no probes, no crossings located), each root continued along
 //! the line from the previous point's root (as the solver's grid stage does), with Smith's theory
 //! solved at every trial frequency. Its result M_d is the lowest grid Mach at which any converged
-//! root of any mode at any σ has growth rate g = Re p − 1e-7|p| > 0 (`propflutter::growth`). The
+//! root of any mode at any σ has growth rate g = Re p − 1e-7|p| > 0 (`propflutter::units::growth`). The
 //! first crossing of the roots it follows lies in (M_d − h, M_d], h = (mach_max − mach_min)/140
 //! (0.005 on SR-3): M_d is an upper bound on it, to the grid step.
 //!
@@ -41,7 +41,11 @@
 //! with every violating case; and the oracle's own resolution (141 vs 281 points), also ignored.
 
 use num_complex::Complex64;
-use propflutter::{default_settings, growth, preset, Case, FlutterSession, FlutterSolution, Onset, Operating};
+use propflutter::flutter::aero_line::default_settings;
+use propflutter::flutter::Onset;
+use propflutter::input::Operating;
+use propflutter::prelude::{preset, Case, FlutterSession, FlutterSolution};
+use propflutter::units::growth;
 use std::fmt::Write as _;
 use std::time::Instant;
 

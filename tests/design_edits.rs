@@ -3,7 +3,10 @@
 //! stiffness follows the thin-section scaling laws, and every listed material is a valid lamina
 //! whose isotropic entries have G = E/2(1 + ν).
 
-use propflutter::{material_library, naca16_integrals, preset, DesignEdit, Error, FlutterSession, Orthotropic};
+use propflutter::input::DesignEdit;
+use propflutter::material::{material_library, Orthotropic};
+use propflutter::prelude::{preset, Error, FlutterSession};
+use propflutter::section::naca16_integrals;
 
 #[test]
 fn edits_change_what_they_say() {
@@ -83,7 +86,7 @@ fn the_description_names_the_what_if() {
     let c = base.with_design(&d).unwrap();
     let what_if = c.description.strip_prefix(base.description.trim_end()).expect("the case's own text first");
     assert_eq!(what_if, format!(" What-if on this case: chord ×1.1, 6 blades (not 8), J 3.2 (not 3), material {}.", glass.name));
-    let custom = propflutter::Orthotropic { e_l: 100e9, ..glass.constants };
+    let custom = propflutter::material::Orthotropic { e_l: 100e9, ..glass.constants };
     let c = base.with_design(&DesignEdit { material: Some(custom), ..Default::default() }).unwrap();
     assert!(
         c.description.ends_with("What-if on this case: custom material (E_L 100 GPa, E_T 8.27 GPa, G_LT 4.14 GPa, ρ 1800 kg/m³)."),
@@ -109,9 +112,12 @@ fn bad_edits_are_named() {
     assert!(base.with_design(&DesignEdit { chord_scale: Some(5.0), ..Default::default() }).is_ok());
     // A lamina of 1 kg/m³ (1 194 of 1 200 p-k roots unconverged, minutes per solve) or of 10 kPa is no
     // structural material.
-    let gr = propflutter::Orthotropic::graphite_epoxy();
-    named(DesignEdit { material: Some(propflutter::Orthotropic { density: 1.0, ..gr }), ..Default::default() }, "blade.material.density");
-    named(DesignEdit { material: Some(propflutter::Orthotropic { e_t: 1e4, ..gr }), ..Default::default() }, "blade.material.e_t");
+    let gr = propflutter::material::Orthotropic::graphite_epoxy();
+    named(
+        DesignEdit { material: Some(propflutter::material::Orthotropic { density: 1.0, ..gr }), ..Default::default() },
+        "blade.material.density",
+    );
+    named(DesignEdit { material: Some(propflutter::material::Orthotropic { e_t: 1e4, ..gr }), ..Default::default() }, "blade.material.e_t");
     named(DesignEdit { thickness_scale: Some(f64::NAN), ..Default::default() }, "thickness_scale");
     named(DesignEdit { sweep_scale: Some(-1.0), ..Default::default() }, "sweep_scale");
     // Results outside the model's range name the case key.

@@ -2,9 +2,10 @@
 //! with the number of modes, independence of the σ ordering, the panel interpolant against exact
 //! aerodynamics on whole p-k solutions.
 
-use propflutter::{
-    default_settings, interblade_phases, modal_line, pk_line, preset, AeroEvaluation, Case, FlutterSession, FlutterSolution, Operating,
-};
+use propflutter::flutter::aero_line::{default_settings, interblade_phases};
+use propflutter::flutter::{modal_line, pk_line};
+use propflutter::input::Operating;
+use propflutter::prelude::{preset, AeroEvaluation, Case, FlutterSession, FlutterSolution};
 
 #[test]
 fn goland_wing_flutters_at_137_m_s_and_70_rad_s() {
@@ -226,7 +227,7 @@ fn phases_solved_in_parts_and_merged_equal_the_whole_solution() {
         session.solve_phases(20.0, &[0, 2, 4, 6], AeroEvaluation::Approximant).unwrap(),
         session.solve_phases(20.0, &[1, 3, 5, 7], AeroEvaluation::Approximant).unwrap(),
     ];
-    let merged = propflutter::FlutterSolution::merge(parts).unwrap();
+    let merged = propflutter::flutter::FlutterSolution::merge(parts).unwrap();
     assert_eq!(merged.phases.len(), whole.phases.len());
     for (a, b) in merged.phases.iter().zip(&whole.phases) {
         assert_eq!(a.sigma_deg, b.sigma_deg);

@@ -3,7 +3,10 @@
 //! does not depend on the grid of speeds; a crossing is located to 1e-4 in flight Mach; a band
 //! narrower than the grid spacing is found.
 
-use propflutter::{default_settings, growth, preset, AeroEvaluation, Case, FlutterSession, FlutterSolution, Operating};
+use propflutter::flutter::aero_line::default_settings;
+use propflutter::input::Operating;
+use propflutter::prelude::{preset, AeroEvaluation, Case, FlutterSession, FlutterSolution};
+use propflutter::units::growth;
 
 fn sr3_with_speeds(n: usize) -> Case {
     let mut case = preset("sr3").unwrap();

@@ -2,11 +2,11 @@
 //! for bit; the Minguet & Dugundji strips (§5); the stacking order through the D matrix; the fibre
 //! sweep turning the layup; input errors that name their key.
 
+use propflutter::material::{abd, narrow_strip_stiffness, narrow_strip_stiffness_free_shear, ply_stiffness, Orthotropic};
+use propflutter::prelude::{preset, Case, Error, FlutterSession};
+use propflutter::section::{laminate_section, material_section_on, Airfoil, SectionPly, SectionProperties, EXT, FLAP, LAG, TWIST};
+use propflutter::structure::BladeModel;
 use propflutter::studies::modes_at;
-use propflutter::{
-    abd, laminate_section, material_section_on, narrow_strip_stiffness, narrow_strip_stiffness_free_shear, ply_stiffness, preset, Airfoil,
-    BladeModel, Case, Error, FlutterSession, Orthotropic, SectionPly, SectionProperties, EXT, FLAP, LAG, TWIST,
-};
 use serde_json::{json, Value};
 
 fn sr3() -> Value {
@@ -56,7 +56,7 @@ fn one_ply_is_the_unidirectional_blade_bit_for_bit() {
         let (a, b) = (modes_at(&pm, fiber, rpm).unwrap(), modes_at(&pl, fiber, rpm).unwrap());
         assert_eq!(serde_json::to_string(&a).unwrap(), serde_json::to_string(&b).unwrap(), "modes at Λ_F = {fiber}°, {rpm} rpm");
     }
-    let flutter = |p: &propflutter::Problem| serde_json::to_string(&FlutterSession::new(p).unwrap().solve(30.0).unwrap()).unwrap();
+    let flutter = |p: &propflutter::problem::Problem| serde_json::to_string(&FlutterSession::new(p).unwrap().solve(30.0).unwrap()).unwrap();
     let (a, b) = (flutter(&pm), flutter(&pl));
     assert!(a.len() > 10_000, "the flutter solution serialises: {} bytes", a.len());
     assert_eq!(a, b, "flutter JSON at Λ_F = 30°");

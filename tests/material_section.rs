@@ -1,10 +1,8 @@
 //! Material and section oracles: the beam [Q] table (docs/method/beam-model.md §3.3), NACA 16 section
 //! integrals (§2.2), the thin-section closed forms (§3.4).
 
-use propflutter::{
-    beam_q, bond_rotation, fibre_direction_cosines, material_section, naca16_integrals, rotated_stiffness, stiffness, Orthotropic, EXT,
-    FLAP, LAG, TWIST,
-};
+use propflutter::material::{beam_q, bond_rotation, fibre_direction_cosines, rotated_stiffness, stiffness, Orthotropic};
+use propflutter::section::{material_section, naca16_integrals, EXT, FLAP, LAG, TWIST};
 
 /// docs/method/beam-model.md §3.3: Λ [deg], Q11, Q16, Q66, Q55 [GPa].
 const Q_TABLE: [(f64, f64, f64, f64, f64); 10] = [
@@ -123,7 +121,7 @@ fn thin_section_closed_forms() {
         assert!((k[(LAG, LAG)] / (q[(0, 0)] * g.i_lag) - 1.0).abs() < 1e-12);
         assert!((k[(TWIST, TWIST)] / (4.0 * q[(2, 2)] * g.i_flap) - 1.0).abs() < 1e-12);
         assert!((k[(TWIST, FLAP)] - 2.0 * q[(0, 2)] * g.i_flap).abs() < 1e-9 * k[(FLAP, FLAP)]);
-        let ex = 1.0 / propflutter::rotated_compliance(&m, deg.to_radians(), 0.0).unwrap()[(0, 0)];
+        let ex = 1.0 / propflutter::material::rotated_compliance(&m, deg.to_radians(), 0.0).unwrap()[(0, 0)];
         let free = k[(FLAP, FLAP)] - k[(TWIST, FLAP)].powi(2) / k[(TWIST, TWIST)];
         assert!((free / (ex * g.i_flap) - 1.0).abs() < 1e-9, "twist-free bound at {deg}°");
         // A fibre towards the leading edge gives K_ft > 0 (Q16 > 0).

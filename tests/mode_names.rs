@@ -2,7 +2,7 @@
 //! their points as `modes_at` names the modes there (`labels_at`, `labels_near`), so the page can
 //! name them at the slider's fibre angle and the rotor speed of the mode shapes.
 
-use propflutter::preset;
+use propflutter::prelude::preset;
 use propflutter::studies::{campbell, fiber_sweep, modes_at};
 
 /// The label `modes_at` gives the mode of frequency `f` [Hz] (None: not among its modes).
@@ -58,7 +58,8 @@ fn campbell_curves_are_named_at_the_nearest_rotor_speed() {
 /// first-point labels, an independent solve). The roots carry the name of their point.
 #[test]
 fn flutter_curves_are_named_at_every_speed_as_the_modes_there() {
-    use propflutter::{default_settings, FlutterSession};
+    use propflutter::flutter::aero_line::default_settings;
+    use propflutter::prelude::FlutterSession;
     let case = preset("sr3").unwrap();
     let sigma = [0.0];
     let problem = case.to_problem().unwrap();
@@ -78,7 +79,7 @@ fn flutter_curves_are_named_at_every_speed_as_the_modes_there() {
         v["operating"]["mach_min"] = serde_json::json!(speeds[i].mach);
         v["operating"]["mach_max"] = serde_json::json!(speeds[i].mach + 0.01);
         v["operating"]["speeds"] = serde_json::json!(2);
-        let start = propflutter::Case::from_json(&v.to_string()).unwrap().to_problem().unwrap();
+        let start = propflutter::input::Case::from_json(&v.to_string()).unwrap().to_problem().unwrap();
         let from_here = FlutterSession::with_phases(&start, default_settings(&start), &sigma).unwrap().solve(60.0).unwrap();
         let (mut a, mut b) = (full.labels_at[i].clone(), from_here.labels.clone());
         a.sort();

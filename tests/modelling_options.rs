@@ -3,10 +3,13 @@
 //! against the isentropic closed forms and table, the `elastic_twist` pitch against hand-computed
 //! strip pitch, and bad or contradictory keys rejected with the key named.
 
-use propflutter::{
-    heave_pitch_rows, isa, isentropic_static, preset, wing_strips, BladeModel, Case, Error, Operating, PitchModel, HEAT_RATIO, PHI1, PHI2,
-    PHIM, W1X, W2, W2X,
-};
+use propflutter::atmosphere::{isa, isentropic_static, HEAT_RATIO};
+use propflutter::coupling::pitch::PitchModel;
+use propflutter::coupling::strip::{heave_pitch_rows, wing_strips};
+use propflutter::input::Operating;
+use propflutter::prelude::{preset, Case, Error};
+use propflutter::structure::shape::{PHI1, PHI2, PHIM, W1X, W2, W2X};
+use propflutter::structure::BladeModel;
 
 /// ICAO standard atmosphere (Doc 7488, geopotential altitude; the same values as the
 /// U.S. Standard Atmosphere 1976 below 20 km): H [m], T [K], p [Pa], ρ [kg/m³], a [m/s], as printed
@@ -71,7 +74,7 @@ fn with_tunnel(mut v: serde_json::Value) -> serde_json::Value {
 #[test]
 fn tunnel_line_has_the_tunnel_air_at_every_point() {
     let case = Case::from_json(&with_tunnel(sr3_json()).to_string()).unwrap();
-    for p in propflutter::operating_line(&case.to_problem().unwrap()) {
+    for p in propflutter::flutter::operating::operating_line(&case.to_problem().unwrap()) {
         let s = isentropic_static(101_325.0, 288.15, p.mach);
         assert!((p.atmosphere.density_kg_m3 - s.density_kg_m3).abs() < 1e-12);
         assert!((p.speed_m_s - p.mach * s.speed_of_sound_m_s).abs() < 1e-9);
@@ -79,7 +82,7 @@ fn tunnel_line_has_the_tunnel_air_at_every_point() {
         assert!((p.omega - std::f64::consts::PI * p.speed_m_s / (3.0 * case.blade.tip_radius)).abs() < 1e-9);
     }
     // The steady momentum solution flies in the same air.
-    let input = propflutter::momentum_input(&case, 0.7).unwrap();
+    let input = propflutter::input::momentum_input(&case, 0.7).unwrap();
     let s = isentropic_static(101_325.0, 288.15, 0.7);
     assert!((input.air_density - s.density_kg_m3).abs() < 1e-12 && (input.speed_of_sound - s.speed_of_sound_m_s).abs() < 1e-12);
 }
@@ -93,8 +96,12 @@ fn flutter_result_reports_the_air_at_the_top_point_and_per_point() {
     v["analysis"]["modes"] = serde_json::json!(2);
     let case = Case::from_json(&v.to_string()).unwrap();
     let problem = case.to_problem().unwrap();
-    let session =
-        propflutter::FlutterSession::with_phases(&problem, propflutter::default_settings(&problem), &[std::f64::consts::PI]).unwrap();
+    let session = propflutter::flutter::FlutterSession::with_phases(
+        &problem,
+        propflutter::flutter::aero_line::default_settings(&problem),
+        &[std::f64::consts::PI],
+    )
+    .unwrap();
     let sol = session.solve(30.0).unwrap();
     let json: serde_json::Value = serde_json::to_value(&sol).unwrap();
     let top = isentropic_static(101_325.0, 288.15, 0.4);
@@ -257,7 +264,7 @@ fn a_line_leaving_the_subsonic_theory_is_solved_up_to_its_last_subsonic_point() 
             .fold(0.0f64, f64::max)
     };
     let grid: Vec<f64> = (0..n).map(|i| m0 + (m1 - m0) * i as f64 / (n - 1) as f64).collect();
-    let line = propflutter::operating_line(&problem);
+    let line = propflutter::flutter::operating::operating_line(&problem);
     let kept = line.len();
     assert!(kept >= 2 && kept < n, "kept {kept} of {n} points");
     for (p, m) in line.iter().zip(&grid) {
@@ -267,7 +274,9 @@ fn a_line_leaving_the_subsonic_theory_is_solved_up_to_its_last_subsonic_point() 
     assert!(max_effective(grid[kept]) >= 1.0, "dropped M {}: M₀cos Λ {}", grid[kept], max_effective(grid[kept]));
     let limit = problem.subsonic_mach_limit().unwrap();
     assert!(max_effective(limit) < 1.0 && max_effective(limit + 1e-5) >= 1.0, "limit M {limit}");
-    let session = propflutter::FlutterSession::with_phases(&problem, propflutter::default_settings(&problem), &[0.0]).unwrap();
+    let session =
+        propflutter::flutter::FlutterSession::with_phases(&problem, propflutter::flutter::aero_line::default_settings(&problem), &[0.0])
+            .unwrap();
     let sol = session.solve(30.0).unwrap();
     assert_eq!(sol.phases[0].speeds.len(), kept);
     assert_eq!(sol.validity.warnings.first(), Some(&cut));

@@ -1,7 +1,9 @@
 //! Glauert momentum theory with Prandtl's tip loss (src/aero/momentum.rs), each test against an
 //! independent check with a stated tolerance.
 
-use propflutter::{momentum_input, preset, solve_momentum as solve, Error, MomentumInput, MomentumStation, DEFAULT_LIFT_SLOPE};
+use propflutter::aero::momentum::{solve, MomentumInput, MomentumStation, DEFAULT_LIFT_SLOPE};
+use propflutter::input::momentum_input;
+use propflutter::prelude::{preset, Error};
 use std::f64::consts::PI;
 
 fn one_station(blades: usize, radius: f64, chord: f64, beta_deg: f64, sweep_deg: f64, tip_loss: bool) -> MomentumInput {

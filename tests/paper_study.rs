@@ -1,7 +1,7 @@
 //! The paper-reproduction table of docs/validation.md is the output of `propflutter paper --markdown`
 //! ("Reproducing the paper" there): regenerate it and compare, so the table cannot go stale.
 
-use propflutter::preset;
+use propflutter::prelude::preset;
 use propflutter::studies::reproduction::{markdown, paper_study, PAPER_MODES};
 
 #[test]

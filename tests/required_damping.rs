@@ -5,7 +5,8 @@
 //! page draws, must lie below the need where the coupled roots' damping follows ζ_s less than one to
 //! one, and a case at the estimate must still flutter.
 
-use propflutter::{preset, AeroEvaluation, FlutterSession, TailoringRow, Verdict};
+use propflutter::flutter::Verdict;
+use propflutter::prelude::{preset, AeroEvaluation, FlutterSession, TailoringRow};
 
 #[test]
 fn the_verified_required_damping_frees_the_line_of_flutter_and_the_estimate_does_not() {

@@ -1,7 +1,10 @@
 //! Inputs that cannot break it: random and malformed case files and arguments to every entry
 //! point give a clear error or a finite answer, never a panic and never a NaN.
 
-use propflutter::{cascade_coefficients, preset, solve_momentum, studies, CascadeParams, Case};
+use propflutter::aero::cascade::{cascade_coefficients, CascadeParams};
+use propflutter::aero::momentum::solve as solve_momentum;
+use propflutter::prelude::{preset, Case};
+use propflutter::studies;
 use serde_json::{json, Value};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
@@ -158,17 +161,17 @@ fn entry_points_reject_nonsense_arguments() {
             assert!(r.coefficients.l_h.norm().is_finite());
         }
         assert!(
-            no_panic("momentum", || propflutter::momentum_input(&case, x).and_then(|i| solve_momentum(&i))).is_err()
+            no_panic("momentum", || propflutter::input::momentum_input(&case, x).and_then(|i| solve_momentum(&i))).is_err()
                 || (x > 0.0 && x < 1.0)
         );
     }
     // Mach ≥ 1 in the cascade and along the line.
     assert!(cascade_coefficients(&CascadeParams { mach: 1.0, ..Default::default() }).is_err());
     let mut fast = case.clone();
-    if let propflutter::Operating::Propeller { mach_max, .. } = &mut fast.operating {
+    if let propflutter::input::Operating::Propeller { mach_max, .. } = &mut fast.operating {
         *mach_max = 0.99;
     }
-    let r = no_panic("flutter at M 0.99", || fast.to_problem().and_then(|p| propflutter::FlutterSession::new(&p)));
+    let r = no_panic("flutter at M 0.99", || fast.to_problem().and_then(|p| propflutter::flutter::FlutterSession::new(&p)));
     if let Err(e) = r {
         assert!(e.to_string().contains("Mach"), "{e}");
     }
@@ -176,7 +179,7 @@ fn entry_points_reject_nonsense_arguments() {
     // limit, not only a station the panel does not list.
     let limit = problem.subsonic_mach_limit().unwrap();
     match studies::section_vs_phase(&problem, 0.95, 0.3, 0.5, 16) {
-        Err(propflutter::Error::Input { field, message }) => {
+        Err(propflutter::error::Error::Input { field, message }) => {
             assert_eq!(field, "mach");
             assert!(
                 message.starts_with("at flight Mach 0.95 the blade is supersonic at r = ")
@@ -188,7 +191,7 @@ fn entry_points_reject_nonsense_arguments() {
     }
     assert!(studies::section_vs_phase(&problem, limit - 0.01, 0.3, 0.5, 16).is_ok());
     // A phase exactly at an acoustic resonance gives finite values and says so.
-    let phases = propflutter::resonance_phases(0.7, 0.5, 45f64.to_radians(), 1.0);
+    let phases = propflutter::aero::cascade::resonance_phases(0.7, 0.5, 45f64.to_radians(), 1.0);
     for s in phases {
         let r = cascade_coefficients(&CascadeParams {
             mach: 0.7,

@@ -3,16 +3,18 @@
 //! SR-3 stand-in's response to fibre sweep (paper Fig. 5).
 
 use nalgebra::DVector;
-use propflutter::{
-    dof_kind, linearise, natural_modes, preset, solve_equilibrium, studies, BladeModel, Case, DirectSection, DofKind, NewtonSettings,
-};
+use propflutter::prelude::{preset, Case};
+use propflutter::section::DirectSection;
+use propflutter::structure::assembly::{dof_kind, DofKind};
+use propflutter::structure::{linearise, natural_modes, solve_equilibrium, BladeModel, NewtonSettings};
+use propflutter::studies;
 
 fn direct_beam(elements: usize, section: DirectSection, pitch_deg: f64) -> Case {
     let mut c = preset("uniform-beam").unwrap();
     c.analysis.elements = elements;
     c.blade.stations[0].section = Some(section.clone());
     c.blade.stations[1].section = Some(section);
-    if let propflutter::Operating::Propeller { pitch_075_deg, .. } = &mut c.operating {
+    if let propflutter::input::Operating::Propeller { pitch_075_deg, .. } = &mut c.operating {
         *pitch_075_deg = pitch_deg;
     }
     c
@@ -98,7 +100,7 @@ fn matrix_identities_on_the_sr3_blade() {
         }
     }
     // Tangent is the derivative of the residual (central differences).
-    let (_, kt) = propflutter::potential_gradient(&model, &eq.q, 800.0, true);
+    let (_, kt) = propflutter::structure::assembly::potential_gradient(&model, &eq.q, 800.0, true);
     let kt = kt.unwrap();
     for j in [0usize, 5, 17, 40, 95] {
         let h = 1e-7;
@@ -106,8 +108,8 @@ fn matrix_identities_on_the_sr3_blade() {
         qp[j] += h;
         let mut qm = eq.q.clone();
         qm[j] -= h;
-        let (rp, _) = propflutter::potential_gradient(&model, &qp, 800.0, false);
-        let (rm, _) = propflutter::potential_gradient(&model, &qm, 800.0, false);
+        let (rp, _) = propflutter::structure::assembly::potential_gradient(&model, &qp, 800.0, false);
+        let (rm, _) = propflutter::structure::assembly::potential_gradient(&model, &qm, 800.0, false);
         let fd = (rp - rm) / (2.0 * h);
         assert!((&fd - kt.column(j)).norm() < 1e-5 * kt.column(j).norm(), "column {j}");
     }

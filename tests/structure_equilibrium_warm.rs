@@ -3,9 +3,13 @@
 //! iterations; a poor or unusable guess falls back to the continuation.
 
 use nalgebra::DVector;
-use propflutter::{
-    continue_equilibrium, continue_equilibrium_from, line_guess, operating_line, potential_gradient, predict_state, preset,
-    steady_load_vector, strips_at, BladeModel, Equilibrium, NewtonSettings,
+use propflutter::coupling::steady::steady_load_vector;
+use propflutter::flutter::aero_line::strips_at;
+use propflutter::flutter::operating::operating_line;
+use propflutter::prelude::preset;
+use propflutter::structure::assembly::potential_gradient;
+use propflutter::structure::{
+    continue_equilibrium, continue_equilibrium_from, line_guess, predict_state, BladeModel, Equilibrium, NewtonSettings,
 };
 
 /// A guess for point i from the states solved so far.
@@ -15,7 +19,7 @@ type Guess<'a> = &'a dyn Fn(usize, &[Equilibrium]) -> Option<DVector<f64>>;
 fn line(fiber: f64, guess: Guess) -> Vec<Equilibrium> {
     let case = preset("sr3").unwrap();
     let model = BladeModel::from_case(&case, fiber).unwrap();
-    let layout = propflutter::strip_layout(&case).unwrap();
+    let layout = propflutter::input::strip_layout(&case).unwrap();
     let mut path: Vec<Equilibrium> = Vec::new();
     let problem = case.to_problem().unwrap();
     for (i, p) in operating_line(&problem).iter().enumerate() {

@@ -3,9 +3,11 @@
 //! labels and contents; its fallbacks (coincident eigenvalues, indefinite stiffness).
 
 use nalgebra::DVector;
-use propflutter::{
-    linearise, mac, natural_modes, natural_modes_from, natural_modes_full, preset, solve_equilibrium, take_lanczos_stats, BladeModel, Case,
-    LinearSystem, Mode, NewtonSettings,
+use propflutter::prelude::{preset, Case};
+use propflutter::structure::modes::take_lanczos_stats;
+use propflutter::structure::tracking::mac;
+use propflutter::structure::{
+    linearise, natural_modes, natural_modes_from, natural_modes_full, solve_equilibrium, BladeModel, LinearSystem, Mode, NewtonSettings,
 };
 
 fn system(case: &Case, fiber: f64, omega: f64) -> LinearSystem {

@@ -2,9 +2,15 @@
 //! `cargo test --release --test structure_perf -- --ignored --nocapture`.
 //! The strips come from `strips_at` (no aerodynamic tables), so it also runs under callgrind.
 
-use propflutter::{
-    continue_equilibrium, continue_equilibrium_from, line_guess, linearise, natural_modes, operating_line, predict_state, preset,
-    steady_load_vector, strips_at, BladeModel, Case, Equilibrium, MomentumSolution, NewtonSettings, OperatingPoint, Strip,
+use propflutter::aero::momentum::MomentumSolution;
+use propflutter::coupling::steady::steady_load_vector;
+use propflutter::coupling::strip::Strip;
+use propflutter::flutter::aero_line::strips_at;
+use propflutter::flutter::operating::{operating_line, OperatingPoint};
+use propflutter::prelude::{preset, Case};
+use propflutter::structure::{
+    continue_equilibrium, continue_equilibrium_from, line_guess, linearise, natural_modes, predict_state, BladeModel, Equilibrium,
+    NewtonSettings,
 };
 use std::time::Instant;
 
@@ -43,18 +49,18 @@ fn equilibria(case: &Case, fiber: f64, line: &Line) -> (f64, usize, Vec<Equilibr
 }
 
 #[inline(never)]
-fn linearise_all(model: &BladeModel, eqs: &[Equilibrium]) -> Vec<propflutter::LinearSystem> {
+fn linearise_all(model: &BladeModel, eqs: &[Equilibrium]) -> Vec<propflutter::structure::LinearSystem> {
     eqs.iter().map(|e| linearise(model, e)).collect()
 }
 
 #[inline(never)]
-fn eigen_all(systems: &[propflutter::LinearSystem], count: usize) -> usize {
+fn eigen_all(systems: &[propflutter::structure::LinearSystem], count: usize) -> usize {
     systems.iter().map(|s| natural_modes(s, count).unwrap().len()).sum()
 }
 
 #[inline(never)]
-fn eigen_all_full(systems: &[propflutter::LinearSystem], count: usize) -> usize {
-    systems.iter().map(|s| propflutter::natural_modes_full(s, count).unwrap().len()).sum()
+fn eigen_all_full(systems: &[propflutter::structure::LinearSystem], count: usize) -> usize {
+    systems.iter().map(|s| propflutter::structure::natural_modes_full(s, count).unwrap().len()).sum()
 }
 
 #[test]
@@ -149,7 +155,7 @@ fn equilibrium_warm_starts() {
 #[test]
 #[ignore]
 fn fibre_move_single_thread() {
-    use propflutter::natural_modes_full;
+    use propflutter::structure::natural_modes_full;
     let case = preset("sr3").unwrap();
     let l = line(&case);
     let count = case.analysis.modes + 3;

@@ -1,7 +1,8 @@
 //! Rotating uniform cantilever: Wright et al. (1982) table (docs/method/beam-model.md §4.1), the lag identity
 //! ω_lag² = ω_flap² − Ω², Southwell coefficients, element convergence.
 
-use propflutter::{linearise, natural_modes, preset, solve_equilibrium, BladeModel, Case, Mode, NewtonSettings};
+use propflutter::prelude::{preset, Case};
+use propflutter::structure::{linearise, natural_modes, solve_equilibrium, BladeModel, Mode, NewtonSettings};
 
 fn uniform(elements: usize, hub: f64) -> Case {
     let mut c = preset("uniform-beam").unwrap();

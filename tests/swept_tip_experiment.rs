@@ -2,7 +2,10 @@
 //! data as in docs/method/beam-model.md §4.3). An independent, experimental check of the rotating, swept
 //! beam: the first three flap-bending frequencies at 0, 500 and 750 rpm for tip sweeps 0–45°.
 
-use propflutter::{preset, studies, Case, DirectSection, Station};
+use propflutter::input::Station;
+use propflutter::prelude::{preset, Case};
+use propflutter::section::DirectSection;
+use propflutter::studies;
 
 const INCH: f64 = 0.0254;
 const PSI: f64 = 6894.757;

@@ -402,7 +402,10 @@ impl ModalStripRows {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::{default_settings, isolated_incompressible, preset, wing_strips};
+    use crate::aero::theodorsen::isolated_incompressible;
+    use crate::coupling::strip::wing_strips;
+    use crate::flutter::aero_line::default_settings;
+    use crate::input::preset;
 
     /// The modal matrix summed over the Gauss points is the structural-DOF matrix of Eq. (23)
     /// projected on the modes, a = Φᵀ A Φ, for section matrices that differ from strip to strip

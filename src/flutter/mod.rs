@@ -10,7 +10,7 @@
 //! `session` (set up once, solved per fibre angle).
 
 pub mod aero_line;
-pub(crate) mod approximant;
+pub mod approximant;
 pub(crate) mod line;
 pub(crate) mod modal;
 pub(crate) mod onset;

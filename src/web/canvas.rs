@@ -2,7 +2,7 @@
 //! drawing recorded kept for `plot_texts` and `plot_coords`, and the last figure of each canvas
 //! kept with its arguments so that `plot_svg` can draw it again as SVG.
 
-use super::plot::{self, Figure, Sheet, R};
+use crate::figures::{self as plot, Figure, Sheet, R};
 use plotters::prelude::IntoDrawingArea;
 use plotters_backend::{BackendColor, BackendCoord, BackendStyle, BackendTextStyle, DrawingBackend, DrawingErrorKind};
 use plotters_canvas::CanvasBackend;

@@ -4,19 +4,18 @@
 //! `goland`) or the JSON text of a case file. It parses the case, calls `crate::studies`, and hands
 //! the result back through serde-wasm-bindgen (`Serializer::json_compatible()`, so maps are plain
 //! objects and `None` is `null`). The `draw_*` functions take a canvas element id plus such a
-//! result and draw it with plotters on the canvas (`canvas`, the figures in `plot/`), which keeps
+//! result and draw it with plotters on the canvas (`canvas`, the figures in `crate::figures`), which keeps
 //! it as the canvas's last figure for `plot_svg`. No physics here beyond unit conversion:
-//! errors of the core (`crate::Error`) become JS exceptions carrying the core's message.
+//! errors of the core (`crate::error::Error`) become JS exceptions carrying the core's message.
 
 mod canvas;
-mod plot;
 
+use crate::figures::{self as plot, Figure, XAxis};
 use crate::flutter::aero_line::interblade_phases;
 use crate::flutter::operating::operating_line;
 use crate::input::{self, Case};
 use crate::problem::Problem;
 use crate::studies::{self, Campbell, FiberSweep, ModesReport};
-use plot::{Figure, XAxis};
 use serde::{Deserialize, Serialize};
 use wasm_bindgen::prelude::*;
 
@@ -305,6 +304,22 @@ pub fn fiber_sweep_table(sweep: JsValue, fiber_deg: f64, units: JsValue) -> Resu
 pub fn campbell_table(campbell: JsValue, rpm: f64, units: JsValue) -> Result<JsValue, JsError> {
     let c: Campbell = from_js(campbell, "Campbell data")?;
     to_js(&plot::campbell_table(&c, rpm, units_of(units)?))
+}
+
+/// CSV text of a table (`columns`, `rows` of numbers, texts, flags or null) under `#` lines
+/// `meta`, written as the CLI writes its `--csv` (`figures::tables::csv_text`: numbers to 6
+/// significant digits).
+#[wasm_bindgen]
+pub fn csv_text(meta: Vec<String>, columns: Vec<String>, rows: JsValue) -> Result<String, JsError> {
+    let rows: Vec<Vec<serde_json::Value>> = from_js(rows, "table rows")?;
+    Ok(plot::tables::csv_text(&meta, &columns, &rows))
+}
+
+/// One CSV cell as [`csv_text`] writes it (the page's `#` lines quote numbers so).
+#[wasm_bindgen]
+pub fn csv_cell(value: JsValue) -> Result<String, JsError> {
+    let v: serde_json::Value = from_js(value, "table cell")?;
+    Ok(plot::tables::csv_cell(&v))
 }
 
 /// The natural frequencies at rest (a `modes_at` result) as a CSV table in the display `units`.

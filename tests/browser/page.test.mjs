@@ -978,8 +978,15 @@ test("exports: PNG and CSV of a plot, JSON and CSV bundles, the case file", asyn
   assert.ok(t.meta.some((l) => /^# units: rotor speed rpm, frequencies Hz/.test(l)));
   assert.match(t.table[0], /^rotor_speed_rpm,mode1_/); // named as the flutter CSVs name the rotor speed
   assert.ok(sixDigits(t.table), "more than 6 significant digits in the Campbell CSV");
-  // The three flutter CSVs: each what its plot draws.
   const rpmTop = Number(await page.locator("#rpm").inputValue());
+  // The CLI writes the same table (one writer in the core, figures::tables): `campbell --csv` on the
+  // same case, fibre sweep, speeds and marked rotor speed gives the same lines below its '#' header.
+  const cb = await page.evaluate(() => window.__propflutter.bundle().campbell);
+  const cli = path.join(root, "target", "release", "propflutter");
+  const cliCsv = execFileSync(cli, ["campbell", "--preset", "sr3", "--fiber-deg", String(cb.fiber_deg), "--rpm-max", String(cb.rpm[cb.rpm.length - 1]),
+    "--steps", String(cb.rpm.length - 1), "--rpm", String(rpmTop), "--csv"], { encoding: "utf8" });
+  assert.deepEqual(parse(cliCsv).table, t.table, "the CLI's campbell --csv differs from the page's Campbell CSV");
+  // The three flutter CSVs: each what its plot draws.
   const fq = await got(() => page.locator("#flutter-frequency-plot").locator("xpath=..").locator("button[data-export=csv]").click());
   const dm = await got(() => page.locator("#flutter-damping-plot").locator("xpath=..").locator("button[data-export=csv]").click());
   const ph = await got(() => page.locator("#flutter-phase-plot").locator("xpath=..").locator("button[data-export=csv]").click());

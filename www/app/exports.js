@@ -19,12 +19,10 @@ function download(name, blob) {
   a.remove();
   setTimeout(() => URL.revokeObjectURL(a.href), 1000);
 }
-/** A CSV cell: numbers to 6 significant digits, texts quoted when needed, empty for null or non-finite. */
-const csvCell = (v) => (v == null || (typeof v === "number" && !Number.isFinite(v)) ? "" :
-  typeof v === "number" ? String(Number(v.toPrecision(6))) :
-  typeof v === "string" && /[",\n]/.test(v) ? `"${v.replace(/"/g, '""')}"` : String(v));
-/** CSV text: '#' comment lines `meta` (settings, units), then the header row and the rows. */
-const csv = (meta, header, rows) => meta.map((l) => `# ${l}\n`).join("") + [header, ...rows].map((r) => r.map(csvCell).join(",")).join("\n") + "\n";
+/** A CSV cell as the core writes it: numbers to 6 significant digits, texts quoted when needed, empty for null. */
+const csvCell = (v) => pf.csv_cell(v ?? null);
+/** CSV text: '#' comment lines `meta` (settings, units), then the header row and the rows (the core's writer, as the CLI's `--csv`). */
+const csv = (meta, header, rows) => pf.csv_text(meta, header, rows);
 const caseName = () => (state.info?.name || "case").replace(/[^\w.-]+/g, "_");
 /** A number for a file name (no signs or dots that a file system or a mail tool would mangle). */
 const tag = (v, digits = 0) => (v < 0 ? "m" : "") + Math.abs(v).toFixed(digits);

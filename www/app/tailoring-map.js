@@ -26,7 +26,7 @@ function drawMapData() {
   const line = info.line, sig = flutter.sigmas.length ? flutter.sigmas : Array.from({ length: info.blades }, (_, n) => 360 * n / info.blades);
   pf.draw_tailoring_map(c.id, flutter.map.rows, new Float64Array(MAP_FIBERS), new Float64Array(sig),
     line[0].mach, line[line.length - 1].mach, NaN, phaseIndex());
-  // The core's pixel scale of this drawing (src/web/plot.rs `open`: backing pixels per CSS pixel, times the projector factor).
+  // The core's pixel scale of this drawing (src/figures/mod.rs `Sheet`: backing pixels per CSS pixel, times the projector factor).
   const css = c.clientWidth;
   Object.assign(drawn, { cells: true, width: c.width, height: c.height, sigmas: sig.length,
     scale: (css > 0 ? Math.min(4, Math.max(0.5, c.width / css)) : 1) * state.presentation });
@@ -87,7 +87,7 @@ function drawMapCursor() {
 
 /**
  * Stroke the cursor frame on `ctx` (a canvas of the map's size) where the core drew its marker
- * (src/web/plot.rs `tailoring_map`): the cell nearest the slider's fibre sweep, 3 px wide at the
+ * (src/figures/map.rs `tailoring_map`): the cell nearest the slider's fibre sweep, 3 px wide at the
  * core's pixel scale, placed with the chart's pixel mapping of the last map drawing (`plot_coords`).
  */
 function paintCursor(ctx) {

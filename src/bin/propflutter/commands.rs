@@ -1,10 +1,24 @@
 //! The commands: each parses its options, calls the library and formats the result.
 
 use crate::options::Options;
-use crate::output::{json, Table};
+use crate::output::{csv_text, json, svg, table};
+use propflutter::figures::tables::{
+    campbell_table, fiber_sweep_table, flutter_roots_table, lift_deficiency_table, mode_shapes_table, modes_table, required_damping_table,
+    tailoring_map_table,
+};
+use propflutter::figures::{Damping, Figure, Units};
+use propflutter::prelude::Error;
+use propflutter::prelude::PRESET_NAMES;
 use propflutter::studies;
-use propflutter::Error;
-use propflutter::PRESET_NAMES;
+use serde_json::Value;
+
+/// The CLI's display units: rpm, Hz and the damping ratio ζ.
+const UNITS: Units = Units { rotor_rad_s: false, frequency_rad_s: false, damping: Damping::Ratio };
+
+/// A number as a table cell.
+fn n(x: f64) -> Value {
+    serde_json::Number::from_f64(x).map_or(Value::Null, Value::Number)
+}
 
 const USAGE: &str = "propflutter — aeroelastic tailoring calculator for composite propfan blades
 
@@ -12,8 +26,10 @@ USAGE: propflutter <COMMAND> [--case FILE | --preset NAME] [OPTIONS] [--csv]
 
 COMMANDS
   modes        [--fiber-deg X] [--rpm R]                natural frequencies and mode labels
-  fiber-sweep  --from A --to B --step S [--rpm R]       frequencies against fibre sweep (Fig. 5)
-  campbell     --fiber-deg X --rpm-max R --steps N      frequencies against rotor speed (Fig. 6)
+  fiber-sweep  --from A --to B --step S [--rpm R] [--fiber-deg X]
+                                                        frequencies against fibre sweep (Fig. 5; modes named as at X)
+  campbell     --rpm-max R [--steps N] [--fiber-deg X] [--rpm M]
+                                                        frequencies against rotor speed (Fig. 6; modes named as at M)
   cascade      --mach M --k K --sigma-deg S --stagger-deg T --spacing P [--isolated] [--points N]
   momentum     --mach M                                 steady momentum theory per station
   lift-deficiency [--machs 0,0.5,0.7,0.8] [--k-min A] [--k-max B] [--points N]
@@ -22,7 +38,7 @@ COMMANDS
                                                         p-k flutter along the operating line
   bench        [--repeat N] [--fiber-deg X]             time the set-up, the approximants, solves, the map, the CLI
   mode-shapes  [--fiber-deg X] [--rpm R] [--count N]    lead, flap, torsion, elongation along the span (Fig. 14)
-  tailoring    --from A --to B --step S [--verify-damping]
+  tailoring    --from A --to B --step S [--verify-damping] [--damping-csv]
                                                         flutter-onset Mach over fibre sweep and σ, and the
                                                         structural damping each angle needs (estimated; verified)
   paper        [--markdown]                             onset at Λ_F = 0…60° for each pitch model × air (docs/validation.md)
@@ -30,7 +46,9 @@ COMMANDS
   case                                                  print the case as JSON
 
 Presets: sr3 (default), uniform-beam, goland, sr3-laminate (the SR-3 stand-in as a [45/-45/0/0]s laminate). Angles in degrees, rotor speed in rpm.
-Output: JSON on stdout; --csv for tables. Errors on stderr, exit status 1.";
+Output: JSON on stdout; --csv for the figure's table (the page's CSV, `#` lines first), --svg for the figure
+(modes, fiber-sweep, campbell, lift-deficiency, flutter: damping of the least stable σ, mode-shapes, tailoring: the map).
+Errors on stderr, exit status 1.";
 
 pub fn run(args: &[String]) -> Result<String, Error> {
     let Some(command) = args.first() else { return Ok(USAGE.to_string()) };
@@ -52,46 +70,58 @@ pub fn run(args: &[String]) -> Result<String, Error> {
             Ok(o.case()?.to_json())
         }
         "modes" => {
-            o.check_known(&["fiber-deg", "rpm", "--csv"])?;
-            let problem = o.problem()?;
+            o.check_known(&["fiber-deg", "rpm", "--csv", "--svg"])?;
+            let case = o.case()?;
+            let problem = case.to_problem()?;
             let fiber = o.number("fiber-deg")?.unwrap_or(problem.construction.fiber_deg);
-            let r = studies::modes_at(&problem, fiber, o.number("rpm")?.unwrap_or(0.0))?;
+            let rpm = o.number("rpm")?.unwrap_or(0.0);
+            let r = studies::modes_at(&problem, fiber, rpm)?;
+            let what = format!("Natural frequencies at Λ_F = {fiber}°, {rpm} rpm");
             if csv {
-                let mut t = Table::new(["index", "label", "frequency_hz"]);
-                for m in &r.modes {
-                    t.row([m.index.to_string(), m.label.clone(), m.frequency_hz.to_string()]);
-                }
-                Ok(t.to_string())
+                Ok(csv_text(&modes_table(&r, UNITS), &what, &case.name, &["units: frequency Hz".into()]))
+            } else if o.flag("--svg") {
+                svg(&Figure::Modes { report: r, title: what, units: UNITS })
             } else {
                 Ok(json(&r))
             }
         }
         "fiber-sweep" => {
-            o.check_known(&["from", "to", "step", "rpm", "--csv"])?;
-            let problem = o.problem()?;
-            let r = studies::fiber_sweep(&problem, o.required("from")?, o.required("to")?, o.required("step")?, o.number("rpm")?.unwrap_or(0.0))?;
+            o.check_known(&["from", "to", "step", "rpm", "fiber-deg", "--csv", "--svg"])?;
+            let case = o.case()?;
+            let problem = case.to_problem()?;
+            let (from, to, step) = (o.required("from")?, o.required("to")?, o.required("step")?);
+            let rpm = o.number("rpm")?.unwrap_or(0.0);
+            let r = studies::fiber_sweep(&problem, from, to, step, rpm)?;
+            // Modes are named as at this angle (the page's slider).
+            let marker = o.number("fiber-deg")?.unwrap_or(problem.construction.fiber_deg);
             if csv {
-                let mut t = Table::new(std::iter::once("fiber_deg".to_string()).chain(r.labels.iter().map(|l| format!("{l}_hz"))));
-                for p in &r.points {
-                    t.row(std::iter::once(&p.fiber_deg).chain(&p.frequencies_hz));
-                }
-                Ok(t.to_string())
+                let meta = [
+                    format!("rotor speed: {rpm} rpm"),
+                    format!("fibre sweep Λ_F: {from} … {to} deg in {step} deg steps (modes named as at {marker} deg)"),
+                    "units: fibre sweep deg, frequencies Hz".to_string(),
+                ];
+                Ok(csv_text(&fiber_sweep_table(&r, marker, UNITS), "natural frequencies against fibre sweep", &case.name, &meta))
+            } else if o.flag("--svg") {
+                svg(&Figure::FiberSweep { sweep: r, marker_deg: marker, units: UNITS })
             } else {
                 Ok(json(&r))
             }
         }
         "campbell" => {
-            o.check_known(&["fiber-deg", "rpm-max", "steps", "--csv"])?;
-            let problem = o.problem()?;
+            o.check_known(&["fiber-deg", "rpm-max", "steps", "rpm", "--csv", "--svg"])?;
+            let case = o.case()?;
+            let problem = case.to_problem()?;
             let fiber = o.number("fiber-deg")?.unwrap_or(problem.construction.fiber_deg);
             let steps = o.count("steps")?.unwrap_or(20);
             let r = studies::campbell(&problem, fiber, o.required("rpm-max")?, steps)?;
+            // The marked rotor speed (modes named as there): the top of the operating line, as on the page.
+            let top = propflutter::flutter::operating::operating_line(&problem).last().map_or(0.0, |p| propflutter::units::rad_s_to_rpm(p.omega).round());
+            let marker = o.number("rpm")?.unwrap_or(top);
             if csv {
-                let mut t = Table::new(std::iter::once("rpm".to_string()).chain(r.labels.iter().map(|l| format!("{l}_hz"))));
-                for (i, rpm) in r.rpm.iter().enumerate() {
-                    t.row(std::iter::once(*rpm).chain(r.frequencies_hz.iter().map(|c| c[i])));
-                }
-                Ok(t.to_string())
+                let meta = [format!("fibre sweep Λ_F: {fiber} deg"), "units: rotor speed rpm, frequencies Hz (engine order nP: f = n·rpm/60)".to_string()];
+                Ok(csv_text(&campbell_table(&r, marker, UNITS), "Campbell diagram", &case.name, &meta))
+            } else if o.flag("--svg") {
+                svg(&Figure::Campbell { campbell: r, marker_rpm: marker, units: UNITS })
             } else {
                 Ok(json(&r))
             }
@@ -99,38 +129,42 @@ pub fn run(args: &[String]) -> Result<String, Error> {
         "cascade" => {
             o.check_known(&["mach", "k", "sigma-deg", "stagger-deg", "spacing", "points", "--isolated", "--csv"])?;
             let isolated = o.flag("--isolated");
-            let p = propflutter::CascadeParams {
+            let p = propflutter::aero::cascade::CascadeParams {
                 mach: o.required("mach")?,
                 reduced_frequency: o.required("k")?,
                 interblade_phase: o.number("sigma-deg")?.unwrap_or(0.0).to_radians(),
                 stagger: o.number("stagger-deg")?.unwrap_or(0.0).to_radians(),
                 spacing: if isolated { o.number("spacing")?.unwrap_or(1.0) } else { o.required("spacing")? },
                 isolated,
-                points: o.count("points")?.unwrap_or(propflutter::COLLOCATION_POINTS),
+                points: o.count("points")?.unwrap_or(propflutter::aero::cascade::COLLOCATION_POINTS),
             };
             if !isolated {
                 o.required("sigma-deg")?;
                 o.required("stagger-deg")?;
             }
-            let report = propflutter::cascade_report(&p)?;
+            let report = propflutter::aero::cascade::cascade_report(&p)?;
             if csv {
-                let mut t = Table::new(["coefficient", "re", "im"]);
-                for k in ["l_h", "l_delta", "m_h", "m_delta", "c_prime"] {
-                    t.row([k.to_string(), report[k][0].to_string(), report[k][1].to_string()]);
-                }
-                Ok(t.to_string())
+                let rows = ["l_h", "l_delta", "m_h", "m_delta", "c_prime"]
+                    .iter()
+                    .map(|k| vec![Value::from(*k), report[*k][0].clone(), report[*k][1].clone()])
+                    .collect();
+                let meta = ["units: coefficients – (L/(ρW²c) = L_h h/c + L_δ δ, M_LE/(ρW²c²) = M_h h/c + M_δ δ)".to_string()];
+                Ok(csv_text(&table(["coefficient", "re", "im"], rows), "cascade coefficients", "", &meta))
             } else {
                 Ok(serde_json::to_string_pretty(&report).unwrap_or_default())
             }
         }
         "momentum" => {
             o.check_known(&["mach", "--csv"])?;
-            let input = o.problem()?.momentum_input(o.required("mach")?)?;
-            let sol = propflutter::solve_momentum(&input)?;
+            let case = o.case()?;
+            let mach = o.required("mach")?;
+            let input = case.to_problem()?.momentum_input(mach)?;
+            let sol = propflutter::aero::momentum::solve(&input)?;
             if csv {
-                let mut t = Table::new(["radius_m", "a", "b", "f", "c_l", "inflow_deg", "alpha_deg", "w_m_s", "helical_mach", "lift_n_m", "thrust_n_m", "tangential_n_m"]);
+                let columns = ["radius_m", "a", "b", "f", "c_l", "inflow_deg", "alpha_deg", "w_m_s", "helical_mach", "lift_n_m", "thrust_n_m", "tangential_n_m"];
+                let mut rows = Vec::new();
                 for st in &sol.stations {
-                    t.row([
+                    let cells = [
                         st.radius,
                         st.a,
                         st.b,
@@ -143,15 +177,17 @@ pub fn run(args: &[String]) -> Result<String, Error> {
                         st.lift_per_length,
                         st.thrust_per_length,
                         st.tangential_force_per_length,
-                    ]);
+                    ];
+                    rows.push(cells.into_iter().map(n).collect());
                 }
-                Ok(t.to_string())
+                let meta = [format!("flight Mach {mach}"), "units: m, –, deg, m/s, N/m".to_string()];
+                Ok(csv_text(&table(columns, rows), "steady momentum theory per station", &case.name, &meta))
             } else {
                 Ok(json(&sol))
             }
         }
         "lift-deficiency" => {
-            o.check_known(&["machs", "k-min", "k-max", "points", "--csv"])?;
+            o.check_known(&["machs", "k-min", "k-max", "points", "--csv", "--svg"])?;
             let machs: Vec<f64> = match o.values.get("machs") {
                 None => vec![0.0, 0.5, 0.7, 0.8],
                 Some(list) => list
@@ -160,24 +196,25 @@ pub fn run(args: &[String]) -> Result<String, Error> {
                     .collect::<Result<_, _>>()?,
             };
             let r = studies::lift_deficiency(&machs, o.number("k-min")?.unwrap_or(0.01), o.number("k-max")?.unwrap_or(2.0), o.count("points")?.unwrap_or(40))?;
+            let what = format!("isolated airfoil at Mach {}", r.mach.iter().map(|m| m.to_string()).collect::<Vec<_>>().join(", "));
             if csv {
-                let mut t = Table::new(std::iter::once("k".to_string()).chain(r.mach.iter().flat_map(|m| [format!("re_c_prime_m{m}"), format!("im_c_prime_m{m}")])));
-                for (i, k) in r.k.iter().enumerate() {
-                    t.row(std::iter::once(*k).chain(r.c_prime.iter().flat_map(|c| c[i])));
-                }
-                Ok(t.to_string())
+                Ok(csv_text(&lift_deficiency_table(&r), "lift deficiency C′(k)", "", &[what, "units: reduced frequency k –, C′(k) –".into()]))
+            } else if o.flag("--svg") {
+                let highlight_mach = r.mach.first().copied().unwrap_or(0.0);
+                svg(&Figure::LiftDeficiency { data: r, log_k: true, highlight_mach })
             } else {
                 Ok(json(&r))
             }
         }
         "flutter" => {
-            o.check_known(&["fiber-deg", "sigma-deg", "--all-phases", "--isolated", "--no-tip-loss", "--exact-aero", "--no-margins", "--csv"])?;
-            let mut problem = o.problem()?;
+            o.check_known(&["fiber-deg", "sigma-deg", "--all-phases", "--isolated", "--no-tip-loss", "--exact-aero", "--no-margins", "--csv", "--svg"])?;
+            let case = o.case()?;
+            let mut problem = case.to_problem()?;
             if o.flag("--no-tip-loss") {
                 problem.settings.tip_loss = false;
             }
             let fiber = o.number("fiber-deg")?.unwrap_or(problem.construction.fiber_deg);
-            let mut settings = propflutter::default_settings(&problem);
+            let mut settings = propflutter::flutter::aero_line::default_settings(&problem);
             if o.flag("--isolated") {
                 settings.isolated = true;
             }
@@ -187,47 +224,55 @@ pub fn run(args: &[String]) -> Result<String, Error> {
             }
             let sigmas = match sigma {
                 Some(deg) => {
-                    propflutter::require_finite("--sigma-deg", deg)?;
+                    propflutter::error::require_finite("--sigma-deg", deg)?;
                     vec![deg.to_radians()]
                 }
                 None if settings.isolated => vec![0.0],
-                None => propflutter::interblade_phases(problem.blades),
+                None => propflutter::flutter::aero_line::interblade_phases(problem.blades),
             };
-            let session = propflutter::FlutterSession::with_phases(&problem, settings, &sigmas)?;
-            let evaluation = if o.flag("--exact-aero") { propflutter::AeroEvaluation::Exact } else { propflutter::AeroEvaluation::Approximant };
+            let session = propflutter::flutter::FlutterSession::with_phases(&problem, settings, &sigmas)?;
+            let evaluation = if o.flag("--exact-aero") { propflutter::flutter::AeroEvaluation::Exact } else { propflutter::flutter::AeroEvaluation::Approximant };
             let sol = if o.flag("--no-margins") { session.solve_with(fiber, evaluation)? } else { session.solve_with_margins(fiber, evaluation)? };
             if csv {
-                let mut t = Table::new(["sigma_deg", "speed_m_s", "mach", "rpm", "mode", "label", "re_p", "im_p", "frequency_hz", "damping_ratio", "converged"]);
-                for ph in &sol.phases {
-                    for sp in &ph.speeds {
-                        for r in &sp.roots {
-                            let [re, im] = r.p;
-                            let (mode, label, converged) = (r.mode.to_string(), r.label.clone(), r.converged.to_string());
-                            let numbers = [ph.sigma_deg, sp.speed_m_s, sp.mach, sp.rpm].map(|x| x.to_string());
-                            let tail = [re, im, r.frequency_hz, r.damping_ratio].map(|x| x.to_string());
-                            t.row(numbers.into_iter().chain([mode, label]).chain(tail).chain([converged]));
-                        }
-                    }
-                }
-                Ok(t.to_string())
+                let meta = [
+                    format!("fibre sweep Λ_F: {fiber} deg"),
+                    "units: σ deg, Mach –, rotor speed rpm, flight speed m/s, p [1/s], frequency Im p/2π Hz, damping ratio ζ = −Re p/|p| –".to_string(),
+                ];
+                Ok(csv_text(&flutter_roots_table(&sol, UNITS), "p-k roots along the operating line", &case.name, &meta))
+            } else if o.flag("--svg") {
+                let solution = std::rc::Rc::new(sol);
+                svg(&Figure::FlutterVsSpeed {
+                    solution,
+                    choice: None,
+                    x: propflutter::figures::XAxis::Mach,
+                    speed_index: -1,
+                    quantity: propflutter::figures::Quantity::Damping,
+                    units: UNITS,
+                })
             } else {
                 Ok(json(&sol))
             }
         }
         "mode-shapes" => {
-            o.check_known(&["fiber-deg", "rpm", "count", "--csv"])?;
-            let problem = o.problem()?;
+            o.check_known(&["fiber-deg", "rpm", "count", "--csv", "--svg"])?;
+            let case = o.case()?;
+            let problem = case.to_problem()?;
             let fiber = o.number("fiber-deg")?.unwrap_or(problem.construction.fiber_deg);
-            let r = studies::mode_shapes(&problem, fiber, o.number("rpm")?.unwrap_or(0.0), o.count("count")?.unwrap_or(4))?;
+            let rpm = o.number("rpm")?.unwrap_or(0.0);
+            let r = studies::mode_shapes(&problem, fiber, rpm, o.count("count")?.unwrap_or(4))?;
             if csv {
-                let mut t = Table::new(["mode", "label", "radius_m", "lead", "flap", "torsion", "elongation"]);
-                for (i, m) in r.modes.iter().enumerate() {
-                    for (k, rad) in r.radius.iter().enumerate() {
-                        let numbers = [*rad, m.lead[k], m.flap[k], m.torsion[k], m.elongation[k]].map(|x| x.to_string());
-                        t.row([(i + 1).to_string(), m.label.clone()].into_iter().chain(numbers));
-                    }
-                }
-                Ok(t.to_string())
+                let frequencies = r.modes.iter().enumerate().map(|(i, m)| format!("mode{} {} Hz", i + 1, propflutter::figures::tables::six_digits(m.frequency_hz)));
+                let couplings = r.modes.iter().enumerate().map(|(i, m)| format!("mode{} {}", i + 1, propflutter::figures::tables::six_digits(m.coupling)));
+                let meta = [
+                    format!("fibre sweep Λ_F: {fiber} deg"),
+                    format!("rotor speed: {rpm} rpm"),
+                    format!("frequencies: {}", frequencies.collect::<Vec<_>>().join(", ")),
+                    format!("coupling: {}", couplings.collect::<Vec<_>>().join(", ")),
+                    "units: radius m; lead v, flap w, torsion φ·c/2 and elongation u normalised by the largest of them".to_string(),
+                ];
+                Ok(csv_text(&mode_shapes_table(&r), "mode shapes", &case.name, &meta))
+            } else if o.flag("--svg") {
+                svg(&Figure::ModeShapes { data: r, scale: 1.0, units: UNITS })
             } else {
                 Ok(json(&r))
             }
@@ -238,34 +283,36 @@ pub fn run(args: &[String]) -> Result<String, Error> {
             if o.flag("--markdown") {
                 Ok(studies::reproduction::markdown(&rows).trim_end().to_string())
             } else if csv {
-                let mut t = Table::new(["aero_pitch", "air", "tip_loss", "fiber_deg", "mode", "label", "onset_mach", "sigma_deg", "paper_mode"]);
+                let columns = ["aero_pitch", "air", "tip_loss", "fiber_deg", "mode", "label", "onset_mach", "sigma_deg", "paper_mode"];
+                let mut out = Vec::new();
                 for r in &rows {
                     for (c, p) in r.cells.iter().zip(studies::reproduction::PAPER_MODES) {
                         let (mode, label, mach, sigma) = match &c.onset {
-                            Some(o) => (o.mode.to_string(), o.label.clone(), format!("{:.6}", o.mach), format!("{}", o.sigma_deg)),
-                            None => Default::default(),
+                            Some(o) => (o.mode.into(), o.label.clone().into(), n(o.mach), n(o.sigma_deg)),
+                            None => (Value::Null, Value::Null, Value::Null, Value::Null),
                         };
-                        let air = serde_json::to_value(r.air).ok().and_then(|v| v.as_str().map(String::from)).unwrap_or_default();
-                        let pitch = serde_json::to_value(r.aero_pitch).ok().and_then(|v| v.as_str().map(String::from)).unwrap_or_default();
-                        let paper = p.map(|m| m.to_string()).unwrap_or_default();
-                        t.row([pitch, air, r.tip_loss.to_string(), c.fiber_deg.to_string(), mode, label, mach, sigma, paper]);
+                        let air = serde_json::to_value(r.air).unwrap_or(Value::Null);
+                        let pitch = serde_json::to_value(r.aero_pitch).unwrap_or(Value::Null);
+                        out.push(vec![pitch, air, r.tip_loss.into(), n(c.fiber_deg), mode, label, mach, sigma, p.into()]);
                     }
                 }
-                Ok(t.to_string())
+                let meta = ["units: fibre sweep deg, onset flight Mach –, σ deg".to_string()];
+                Ok(csv_text(&table(columns, out), "paper-reproduction study (docs/validation.md)", &o.case()?.name, &meta))
             } else {
                 Ok(json(&rows))
             }
         }
         "tailoring" => {
-            o.check_known(&["from", "to", "step", "--verify-damping", "--csv"])?;
-            let problem = o.problem()?;
+            o.check_known(&["from", "to", "step", "--verify-damping", "--csv", "--damping-csv", "--svg"])?;
+            let case = o.case()?;
+            let problem = case.to_problem()?;
             let (from, to, step) = (o.required("from")?, o.required("to")?, o.required("step")?);
             // Written so that a NaN fails every comparison and is rejected.
             let valid = step > 0.0 && to >= from && (to - from) / step <= 360.0;
             if !valid {
                 return Err(Error::input("--step", "need step > 0, to ≥ from and at most 361 fibre angles"));
             }
-            let session = propflutter::FlutterSession::new(&problem)?;
+            let session = propflutter::flutter::FlutterSession::new(&problem)?;
             let n = ((to - from) / step + 1e-9).floor() as usize + 1;
             // Over more than a few angles the approximants (one build for every angle) pay for themselves.
             if n > 2 {
@@ -276,29 +323,38 @@ pub fn run(args: &[String]) -> Result<String, Error> {
             for i in 0..n {
                 let fiber = from + step * i as f64;
                 let sol = session.solve(fiber)?;
-                let mut row = propflutter::TailoringRow::of(&sol);
+                let mut row = propflutter::flutter::TailoringRow::of(&sol);
                 if verify {
-                    row.required_damping = Some(session.required_damping(fiber, &sol, propflutter::AeroEvaluation::Approximant)?);
+                    row.required_damping = Some(session.required_damping(fiber, &sol, propflutter::flutter::AeroEvaluation::Approximant)?);
                 }
                 rows.push(row);
             }
             if csv {
-                let sig = rows.first().map(|r| r.sigma_deg.clone()).unwrap_or_default();
-                let onsets = sig.iter().map(|x| format!("onset_mach_sigma_{x}"));
-                let open = sig.iter().map(|x| format!("unresolved_sigma_{x}"));
-                let damping = ["least_damping_ratio", "required_damping_estimate", "required_damping_verified"].map(String::from);
-                let mut t = Table::new(std::iter::once("fiber_deg".to_string()).chain(onsets).chain(open).chain(damping));
-                let opt = |x: Option<f64>| x.map(|v| v.to_string()).unwrap_or_default();
-                for r in &rows {
-                    let verified = r.required_damping.as_ref().and_then(|d| d.damping_ratio);
-                    t.row(
-                        std::iter::once(r.fiber_deg.to_string())
-                            .chain(r.onset_mach.iter().map(|m| opt(*m)))
-                            .chain(r.unresolved.iter().map(|u| u.to_string()))
-                            .chain([opt(r.least_damping_ratio), opt(r.required_damping_estimate), opt(verified)]),
-                    );
-                }
-                Ok(t.to_string())
+                let meta = [
+                    format!("fibre sweep Λ_F: {from} … {to} deg in {step} deg steps"),
+                    "units: fibre sweep deg, σ deg, onset flight Mach – (empty: no onset up to the top of the line; a \"no flutter\" only where unresolved is 0)".to_string(),
+                ];
+                Ok(csv_text(&tailoring_map_table(&rows), "tailoring map", &case.name, &meta))
+            } else if o.flag("--damping-csv") {
+                let meta = [
+                    format!("margin level ζ_m: {}", problem.settings.margin_damping),
+                    format!("structural damping of the case ζ_s: {}", problem.settings.structural_damping),
+                    "required_damping_estimate = max(0, ζ_s − least_damping_ratio) (V-g reading, docs/method/flutter.md §4); required_damping_verified empty: not verified (--verify-damping)".to_string(),
+                    "units: fibre sweep deg, damping ratios – (g = 2ζ)".to_string(),
+                ];
+                Ok(csv_text(&required_damping_table(&rows), "structural damping needed for no flutter", &case.name, &meta))
+            } else if o.flag("--svg") {
+                let grid = problem.line.grid();
+                let map = propflutter::figures::map::TailoringMap {
+                    fibers: rows.iter().map(|r| r.fiber_deg).collect(),
+                    sigmas: rows.first().map(|r| r.sigma_deg.clone()).unwrap_or_default(),
+                    mach_min: grid.first().copied().unwrap_or(0.0),
+                    mach_max: grid.last().copied().unwrap_or(1.0),
+                    marker_fiber: f64::NAN,
+                    marker_phase: -1,
+                    rows,
+                };
+                svg(&Figure::TailoringMap(map))
             } else {
                 Ok(json(&rows))
             }
@@ -315,7 +371,7 @@ pub fn run(args: &[String]) -> Result<String, Error> {
                 v[v.len() / 2]
             };
             let t = std::time::Instant::now();
-            let session = propflutter::FlutterSession::new(&problem)?;
+            let session = propflutter::flutter::FlutterSession::new(&problem)?;
             let setup_ms = ms(t);
             // A one-off solve before any approximant: Smith's theory at every trial frequency.
             let t = std::time::Instant::now();
@@ -371,20 +427,20 @@ pub fn run(args: &[String]) -> Result<String, Error> {
             }
             // One exact coefficient set (N = 8, an SR-3-like strip), as the p-k loop asks for it.
             let set_us = {
-                let p = propflutter::CascadeParams {
+                let p = propflutter::aero::cascade::CascadeParams {
                     mach: 0.7,
                     reduced_frequency: 0.5,
                     interblade_phase: 1.0,
                     stagger: 0.8,
                     spacing: 1.2,
                     isolated: false,
-                    points: propflutter::COLLOCATION_POINTS,
+                    points: propflutter::aero::cascade::COLLOCATION_POINTS,
                 };
                 let n = 2000;
                 let t = std::time::Instant::now();
                 for j in 0..n {
-                    let q = propflutter::CascadeParams { reduced_frequency: 0.5 + 1e-4 * j as f64, ..p.clone() };
-                    std::hint::black_box(propflutter::cascade_coefficients(&q)?);
+                    let q = propflutter::aero::cascade::CascadeParams { reduced_frequency: 0.5 + 1e-4 * j as f64, ..p.clone() };
+                    std::hint::black_box(propflutter::aero::cascade::cascade_coefficients(&q)?);
                 }
                 ms(t) * 1e3 / n as f64
             };

@@ -1,7 +1,7 @@
 //! `--key value` options and `--flag`s, and the case they name (`--case FILE`, `--preset NAME`).
 
-use propflutter::Error;
-use propflutter::{preset, Case, Problem};
+use propflutter::prelude::Error;
+use propflutter::prelude::{preset, Case, Problem};
 use std::collections::HashMap;
 
 /// Parsed `--key value` options and `--flag`s.
@@ -10,8 +10,19 @@ pub struct Options {
     flags: Vec<String>,
 }
 
-const FLAGS: [&str; 9] =
-    ["--csv", "--isolated", "--help", "--all-phases", "--no-tip-loss", "--exact-aero", "--markdown", "--no-margins", "--verify-damping"];
+const FLAGS: [&str; 11] = [
+    "--csv",
+    "--svg",
+    "--damping-csv",
+    "--isolated",
+    "--help",
+    "--all-phases",
+    "--no-tip-loss",
+    "--exact-aero",
+    "--markdown",
+    "--no-margins",
+    "--verify-damping",
+];
 
 impl Options {
     pub fn parse(args: &[String]) -> Result<Options, Error> {

@@ -1,5 +1,8 @@
 //! Output: pretty JSON, CSV tables, and writing to stdout.
 
+use propflutter::figures::tables::Table;
+use propflutter::figures::Figure;
+use propflutter::prelude::Error;
 use std::io::Write;
 use std::process::ExitCode;
 
@@ -7,27 +10,29 @@ pub fn json(value: &impl serde::Serialize) -> String {
     serde_json::to_string_pretty(value).unwrap_or_else(|e| format!("{{\"error\":\"{e}\"}}"))
 }
 
-/// A CSV table: a header line and one line per row, cells joined by commas (no final newline).
-pub struct Table {
-    lines: Vec<String>,
+/// `table` as the page writes it (`figures::tables`, the same cells), under the lines
+/// `# propflutter VERSION: what`, `# case: NAME` (none for an empty `case`: a result of no case)
+/// and `meta`; no final newline ([`write_output`] adds it).
+pub fn csv_text(table: &Table, what: &str, case: &str, meta: &[String]) -> String {
+    let mut lines = vec![format!("propflutter {}: {what}", env!("CARGO_PKG_VERSION"))];
+    if !case.is_empty() {
+        lines.push(format!("case: {case}"));
+    }
+    lines.extend(meta.iter().cloned());
+    table.to_csv(&lines).trim_end_matches('\n').to_string()
 }
 
-impl Table {
-    pub fn new<S: ToString>(header: impl IntoIterator<Item = S>) -> Table {
-        let mut t = Table { lines: Vec::new() };
-        t.row(header);
-        t
-    }
-
-    pub fn row<S: ToString>(&mut self, cells: impl IntoIterator<Item = S>) {
-        self.lines.push(cells.into_iter().map(|c| c.to_string()).collect::<Vec<_>>().join(","));
-    }
+/// A table of plain numbers and texts (the CLI's own tables, written as the figures' are).
+pub fn table<S: ToString>(columns: impl IntoIterator<Item = S>, rows: Vec<Vec<serde_json::Value>>) -> Table {
+    Table { columns: columns.into_iter().map(|c| c.to_string()).collect(), rows }
 }
 
-impl std::fmt::Display for Table {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.lines.join("\n"))
-    }
+/// The size [px] of a figure written with `--svg`.
+pub const SVG_SIZE: (u32, u32) = (900, 540);
+
+/// `figure` as an SVG document (the drawing of the page's SVG export, at [`SVG_SIZE`]).
+pub fn svg(figure: &Figure) -> Result<String, Error> {
+    figure.svg(SVG_SIZE.0, SVG_SIZE.1, 1.0).map_err(|e| Error::input("--svg", format!("the figure could not be drawn: {e}")))
 }
 
 /// Writes the command's output and a final newline. A reader that closed the pipe early

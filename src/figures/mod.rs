@@ -1,5 +1,6 @@
-//! The page's figures, drawn with plotters on any `DrawingBackend`: the page's `<canvas>` elements
-//! (plotters-canvas, `super::canvas`) and SVG strings for export (`plot_svg`). One file per figure;
+//! The figures of both fronts, drawn with plotters on any `DrawingBackend`: the page's `<canvas>`
+//! elements (plotters-canvas, `web::canvas`) and SVG documents ([`Figure::svg`]: the page's SVG
+//! export, the CLI's `--svg`), with their numbers as tables ([`tables`]: both fronts' CSV). One file per figure;
 //! this file holds what they share: colours, fonts, the sheet a figure draws on (its area, scale
 //! and record), title fitting, the house mesh style, curve helpers, and the registry of the texts
 //! and plot areas drawn on each canvas (`texts`, `coords`).
