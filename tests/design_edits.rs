@@ -174,3 +174,31 @@ fn listed_materials_are_valid_laminae() {
         base.with_design(&DesignEdit { material: Some(m.constants), ..Default::default() }).unwrap();
     }
 }
+
+/// The presets say in fields what was once written into their descriptions: `stand_in` for the
+/// SR-3 stand-ins, `references` to the method notes, each naming a file of this repository and,
+/// with `§n`, a heading `n.` or `n ` in it; the descriptions themselves name no note.
+#[test]
+fn presets_keep_their_references_and_stand_in_flag_in_fields() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    for name in propflutter::prelude::PRESET_NAMES {
+        let case = propflutter::prelude::preset(name).unwrap();
+        assert_eq!(case.stand_in, name.starts_with("sr3"), "{name}: stand_in");
+        assert!(!case.description.contains("docs/") && !case.description.contains('§'), "{name}: {}", case.description);
+        assert!(!case.references.is_empty(), "{name}: no references");
+        for r in &case.references {
+            let (file, section) = r.split_once(" §").map_or((r.as_str(), None), |(f, s)| (f, Some(s)));
+            let text = std::fs::read_to_string(root.join(file)).unwrap_or_else(|e| panic!("{name}: {r}: {e}"));
+            if let Some(sec) = section {
+                let heading = |l: &str| {
+                    let l = l.trim_start_matches('#').trim_start();
+                    l.starts_with(&format!("{sec}.")) || l.starts_with(&format!("{sec} "))
+                };
+                assert!(text.lines().any(|l| l.starts_with('#') && heading(l)), "{name}: no heading §{sec} in {file}");
+            }
+        }
+        // Written back, the case keeps both fields (or leaves out a false flag and no references).
+        let again = propflutter::prelude::Case::from_json(&case.to_json()).unwrap();
+        assert_eq!(again, case, "{name}: the JSON round trip");
+    }
+}

@@ -448,7 +448,7 @@ fn laminate_input_errors_name_the_key() {
 #[test]
 fn sr3_laminate_preset() {
     let case = preset("sr3-laminate").unwrap();
-    assert!(case.has_material() && case.description.contains("STAND-IN") && case.description.contains("LAMINATE"));
+    assert!(case.has_material() && case.stand_in && case.description.contains("LAMINATE"));
     let problem = case.to_problem().unwrap();
     let a = modes_at(&problem, 0.0, 0.0).unwrap();
     let b = modes_at(&problem, 20.0, 0.0).unwrap();

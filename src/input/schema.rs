@@ -19,6 +19,13 @@ pub struct Case {
     /// Free text: where the data come from, what is a stand-in.
     #[serde(default)]
     pub description: String,
+    /// The data are a stand-in, not a published design (the page says so above the description).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub stand_in: bool,
+    /// Where the data and their checks are documented (notes of this repository, papers); the
+    /// case file keeps them, the page does not show them.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub references: Vec<String>,
     pub blade: Blade,
     pub operating: Operating,
     #[serde(default)]

@@ -41,6 +41,8 @@ pub fn preset_names() -> Vec<String> {
 pub struct CaseInfo {
     pub name: String,
     pub description: String,
+    /// The case's data are a stand-in (`stand_in` in the case file).
+    pub stand_in: bool,
     /// Built of one material, so the fibre sweep can be varied (`Case::has_material`).
     pub has_material: bool,
     /// A propeller line (true) or a fixed wing (false).
@@ -200,6 +202,16 @@ fn solution_of(value: JsValue) -> Result<std::rc::Rc<Solution>, JsError> {
     Ok(sol)
 }
 
+/// Flutter sessions created in this instance of the module: the page's main thread creates none
+/// (its solves run in the workers, each with its own instance), which the browser test checks.
+static SESSIONS_CREATED: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+
+/// How many flutter sessions this instance of the module has created ([`SESSIONS_CREATED`]).
+#[wasm_bindgen]
+pub fn sessions_created() -> usize {
+    SESSIONS_CREATED.load(std::sync::atomic::Ordering::Relaxed)
+}
+
 /// `CaseInfo` of `source` (also validates it: a bad case throws with the offending key named).
 #[wasm_bindgen]
 pub fn case_info(source: &str) -> Result<JsValue, JsError> {
@@ -211,7 +223,8 @@ pub fn case_info(source: &str) -> Result<JsValue, JsError> {
     let rpm_max = line.last().map_or(0.0, |p| p.rpm);
     to_js(&CaseInfo {
         name: c.name.clone(),
-        description: page_description(&c.description),
+        description: c.description.clone(),
+        stand_in: c.stand_in,
         has_material: c.has_material(),
         rotating: c.is_rotating(),
         fiber_deg: c.blade.fiber_deg,
@@ -228,32 +241,6 @@ pub fn case_info(source: &str) -> Result<JsValue, JsError> {
         design: design_info(&c),
         line_cut: problem.line_cut(),
     })
-}
-
-/// A case description as the page shows it: references to the repository's method notes
-/// (`docs/method/<note>.md §n`) are left out, since a visitor of the page cannot open them (the
-/// case file keeps them).
-fn page_description(d: &str) -> String {
-    const NOTE: &str = "docs/method/";
-    let mut out = String::new();
-    let mut rest = d;
-    while let Some(i) = rest.find(NOTE) {
-        out.push_str(&rest[..i]);
-        let tail = &rest[i..];
-        let Some(k) = tail.find(".md") else {
-            out.push_str(tail);
-            rest = "";
-            break;
-        };
-        let mut end = k + ".md".len();
-        if let Some(sec) = tail[end..].strip_prefix(" §") {
-            let n = sec.find(|ch: char| !(ch.is_ascii_digit() || ch == '.')).unwrap_or(sec.len());
-            end += " §".len() + sec[..n].trim_end_matches('.').len();
-        }
-        rest = &tail[end..];
-    }
-    out.push_str(rest);
-    out.replace("; )", ")").replace(" ()", "").replace("()", "").replace("(; ", "(")
 }
 
 /// The case as pretty JSON (for the page's case editor and "download case").
@@ -395,6 +382,7 @@ impl WebFlutterSession {
     /// its strips; the approximants are built when asked for (`build_approximants`).
     #[wasm_bindgen(constructor)]
     pub fn new(source: &str) -> Result<WebFlutterSession, JsError> {
+        SESSIONS_CREATED.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
         let session = crate::flutter::FlutterSession::new(&load_problem(source)?).map_err(err)?;
         Ok(WebFlutterSession { session, staged: Default::default(), presolved: Default::default(), row_parts: Default::default() })
     }

@@ -15,6 +15,10 @@ import path from "node:path";
 import { chromium } from "playwright-core";
 
 const here = path.dirname(fileURLToPath(import.meta.url));
+/** How long a wait on the page's state may take before the test fails: a bound for a page that never
+ *  gets there, not a speed check (the slowest cold solve here takes a few seconds; a machine shared with
+ *  other CPU-bound work stretches it many times). */
+const SETTLE = 180_000;
 const root = path.resolve(here, "..", "..");
 const SCREENSHOT = path.join(here, "page.png");
 // The README's screenshots are rewritten only on request (UPDATE_SCREENSHOTS=1), so that a test run
@@ -113,7 +117,7 @@ before(async () => {
   page.on("pageerror", (e) => pageErrors.push(String(e)));
   page.on("console", (m) => { if (m.type() === "error") consoleErrors.push(m.text()); });
   await page.goto(url);
-  await page.waitForFunction(() => window.__propflutter?.ready === true, null, { timeout: 60_000 });
+  await page.waitForFunction(() => window.__propflutter?.ready === true, null, { timeout: SETTLE });
 });
 
 after(async () => {
@@ -138,7 +142,7 @@ test("opens on the sr3 preset with both plots drawn", async () => {
   assert.match(status, /sr3/);
   assert.match(status, /fibre sweep \(\d+ points\): \d+\.\d ms/);
   assert.match(status, /Campbell \(\d+ speeds\): \d+\.\d ms/);
-  assert.match(await page.locator("#description").textContent(), /stand-in/i);
+  assert.match(await page.locator("#description").textContent(), /^Stand-in geometry: SR-3 STAND-IN/);
   // First load: a "start here" line, the paper and the README, no references to notes the visitor cannot open.
   assert.match(await page.locator("#start-here").textContent(), /^Start here: drag the fibre sweep/);
   assert.ok(await page.locator("#start-here").isVisible());
@@ -276,7 +280,7 @@ test("tailoring map: computed row by row in the worker with a moving progress ba
   await page.mouse.click(cx, cy);
   assert.equal(await page.locator("#fiber").inputValue(), "40");
   assert.equal(await page.locator("#phase").inputValue(), "2");
-  await page.waitForFunction((n) => window.__propflutter.flutter.solveCount > n && window.__propflutter.flutter.fiberDeg === 40, solves, { timeout: 60_000 });
+  await page.waitForFunction((n) => window.__propflutter.flutter.solveCount > n && window.__propflutter.flutter.fiberDeg === 40, solves, { timeout: SETTLE });
   // The cursor (that cell's frame) is on the transparent canvas stacked over the map, the map's size and place.
   await page.waitForFunction(() => window.__propflutter.idle());
   await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => setTimeout(r, 0))));
@@ -302,7 +306,7 @@ test("tailoring map: computed row by row in the worker with a moving progress ba
   }, [2, 2]);
   const top0 = await mapTop(), solves2 = (await flutterProbe()).solveCount;
   await page.mouse.click(cx2, cy2);
-  await page.waitForFunction((n) => window.__propflutter.flutter.solveCount > n && window.__propflutter.flutter.fiberDeg === -70 && window.__propflutter.idle(), solves2, { timeout: 60_000 });
+  await page.waitForFunction((n) => window.__propflutter.flutter.solveCount > n && window.__propflutter.flutter.fiberDeg === -70 && window.__propflutter.idle(), solves2, { timeout: SETTLE });
   assert.ok(Math.abs((await mapTop()) - top0) < 2, `the map moved from ${top0} to ${await mapTop()} px after the click`);
   await setInput("phase", 8, ["input"]);
   console.log(`tailoring map: ${m.rows} fibre angles × 8 σ in ${ms(m.totalMs)} (last row ${ms(m.rowMs)}), progress seen at ${[...seen].join(", ")} rows`);
@@ -488,7 +492,7 @@ test("reading the plots: hover names the nearest curve, a click sets the operati
   const fiber0 = Number(await page.locator("#fiber").inputValue());
   for (const v of [fiber0 + 10, fiber0]) {
     await setInput("fiber", v);
-    await page.waitForFunction((v) => window.__propflutter.flutter.fiberDeg === v && window.__propflutter.idle(), v, { timeout: 60_000 });
+    await page.waitForFunction((v) => window.__propflutter.flutter.fiberDeg === v && window.__propflutter.idle(), v, { timeout: SETTLE });
     const t = await page.locator("#tooltip").textContent();
     if (v !== fiber0) assert.notEqual(t, tip, "the read-out kept the old solution's value");
     else assert.equal(t, tip, "the read-out of the same solution changed");
@@ -553,7 +557,7 @@ test("teaching panel: C′(k) and the section coefficients against σ are drawn 
   await setInput("ld-mach", 0.5, ["input"]);
 });
 
-test("teaching panel: the Mach inputs, M_eff and stagger explained; selector and title agree; errors name the section; typing updates", { timeout: 60_000 }, async () => {
+test("teaching panel: the Mach inputs, M_eff and stagger explained; selector and title agree; errors name the section; typing updates", { timeout: SETTLE }, async () => {
   await page.locator("#teaching-title").scrollIntoViewIfNeeded();
   assert.match(await page.locator("#teaching-explain").textContent(), /Two Mach numbers\..*isolated airfoil.*flight Mach.*M_eff = M₀ cos Λ.*stagger.*s\/c/s);
   const n = await page.locator("#sec-radius option").count();
@@ -666,7 +670,7 @@ test("mode shapes: four modes along the span with their coupling, following the 
 test("one mode, one name: the fibre plot, the Campbell diagram, the mode shapes and their CSVs name a mode alike", { timeout: 180_000 }, async () => {
   // On sr3 already (choosing it again would reload the case and restart the tailoring map).
   assert.equal((await probe()).preset, "sr3");
-  await page.waitForFunction(() => !window.__propflutter.busy, null, { timeout: 60_000 });
+  await page.waitForFunction(() => !window.__propflutter.busy, null, { timeout: SETTLE });
   // The slider on a computed fibre angle, the rotor speed on a Campbell point (0 … 10 000 rpm in 24 steps).
   const rpm0 = await page.locator("#rpm").inputValue();
   await setInput("fiber", 30);
@@ -676,7 +680,7 @@ test("one mode, one name: the fibre plot, the Campbell diagram, the mode shapes 
     const f = window.__propflutter, b = f.bundle();
     return !f.busy && f.idle() && b.mode_shapes?.fiber_deg === 30 && b.mode_shapes.rpm === 8750 && b.fiber_sweep?.rpm === 8750 &&
       b.campbell?.fiber_deg === 30 && b.campbell.rpm.length === 25 && f.fiberDeg === 30;
-  }, null, { timeout: 60_000 });
+  }, null, { timeout: SETTLE });
   await page.waitForFunction(() => window.__propflutter.idle());
   const data = await page.evaluate(() => {
     const f = window.__propflutter, rows = (id) => f.csvOf(id).split("\n").filter((l) => l && !l.startsWith("#")).map((l) => l.split(","));
@@ -703,7 +707,7 @@ test("one mode, one name: the fibre plot, the Campbell diagram, the mode shapes 
   assert.ok(compared >= 6, `only ${compared} names compared`);
   // At another angle the fibre plot's names follow the slider (the curve labels drawn are those at the slider).
   await setInput("fiber", -60);
-  await page.waitForFunction(() => window.__propflutter.fiberDeg === -60 && window.__propflutter.idle() && window.__propflutter.bundle().mode_shapes?.fiber_deg === -60, null, { timeout: 60_000 });
+  await page.waitForFunction(() => window.__propflutter.fiberDeg === -60 && window.__propflutter.idle() && window.__propflutter.bundle().mode_shapes?.fiber_deg === -60, null, { timeout: SETTLE });
   const at60 = await page.evaluate(() => {
     const f = window.__propflutter, rows = f.csvOf("fiber-plot").split("\n").filter((l) => l && !l.startsWith("#")).map((l) => l.split(","));
     return { shapes: f.bundle().mode_shapes.modes.map((m) => ({ label: m.label, f: m.frequency_hz })), rows };
@@ -813,7 +817,7 @@ test("the URL keeps the view: a link reproduces it", async () => {
   await page.locator("input[name=x-axis][value=speed]").check();
   await page.locator("input[name=u-damp][value=ratio]").check();
   await setInput("ld-mach", 0.3, ["input"]);
-  await page.waitForFunction(() => window.__propflutter.flutter.fiberDeg === 33 && !document.getElementById("allsigma-mode").disabled, null, { timeout: 60_000 });
+  await page.waitForFunction(() => window.__propflutter.flutter.fiberDeg === 33 && !document.getElementById("allsigma-mode").disabled, null, { timeout: SETTLE });
   await page.selectOption("#allsigma-mode", "3");
   const rpm0 = await page.locator("#rpm").inputValue();
   const cc = (await probe()).computeCount;
@@ -846,7 +850,7 @@ test("the URL keeps the view: a link reproduces it", async () => {
   // A link the page cannot follow whole says what it did instead.
   await p2.goto(link.split("#")[0] + "#preset=foo&fiber=200");
   await p2.reload();
-  await p2.waitForFunction(() => window.__propflutter?.ready === true && !window.__propflutter.busy, null, { timeout: 60_000 });
+  await p2.waitForFunction(() => window.__propflutter?.ready === true && !window.__propflutter.busy, null, { timeout: SETTLE });
   assert.equal(await p2.locator("#fiber").inputValue(), "90");
   assert.match(await p2.locator("#link-note").textContent(), /^The link was read as far as it could be: its case “foo” is not a preset \(sr3, .*\): showing sr3; its fibre sweep 200° is outside −90 … 90°: shown at 90°\.$/);
   await p2.close();
@@ -857,7 +861,7 @@ test("the URL keeps the view: a link reproduces it", async () => {
   await setInput("phase", 8, ["input"]);
   await setInput("speed", 24, ["input"]);
   await setInput("ld-mach", 0.5, ["input"]);
-  await page.waitForFunction(() => !window.__propflutter.busy && window.__propflutter.idle(), null, { timeout: 60_000 });
+  await page.waitForFunction(() => !window.__propflutter.busy && window.__propflutter.idle(), null, { timeout: SETTLE });
   const cc2 = (await probe()).computeCount;
   await page.locator("#rpm").fill(rpm0);
   await page.locator("#rpm").dispatchEvent("change");
@@ -880,7 +884,7 @@ test("the first load: the panels below say they wait for the flutter solution, a
   assert.ok(early, "the flutter solution came before the waiting note could be seen");
   assert.match(await p3.evaluate(waitingNote, "campbell-plot"), /^Waiting for the flutter solution: the natural frequencies/);
   await p3.locator("input[name=u-freq][value='rad/s']").check();
-  await p3.waitForFunction(() => { const f = window.__propflutter; return f.ready && !f.busy && f.flutter.firstDrawAt !== null && f.idle(); }, null, { timeout: 60_000 });
+  await p3.waitForFunction(() => { const f = window.__propflutter; return f.ready && !f.busy && f.flutter.firstDrawAt !== null && f.idle(); }, null, { timeout: SETTLE });
   assert.equal(await p3.evaluate(waitingNote, "fiber-plot"), "", "the waiting note stayed");
   assert.match(await texts("fiber-plot"), /rad\/s/, "the unit chosen during the load was lost");
   assert.match(await texts("flutter-frequency-plot"), /rad\/s/);
@@ -894,7 +898,7 @@ test("a reload draws the slider's angle from the earlier visit at once, then the
   const errs = [];
   p5.on("pageerror", (e) => errs.push(String(e)));
   await p5.goto(url);
-  await p5.waitForFunction(() => window.__propflutter?.ready && !window.__propflutter.busy && window.__propflutter.flutter.firstDrawAt !== null, null, { timeout: 60_000 });
+  await p5.waitForFunction(() => window.__propflutter?.ready && !window.__propflutter.busy && window.__propflutter.flutter.firstDrawAt !== null, null, { timeout: SETTLE });
   const first = await p5.evaluate(() => ({ fiber: window.__propflutter.flutter.fiberDeg, onset: window.__propflutter.flutter.onset, at: window.__propflutter.flutter.firstDrawAt }));
   assert.equal((await p5.evaluate(() => window.__propflutter.flutter.fromStorage)), false, "a first visit has nothing stored");
   // An entry of another build, which the page must never read.
@@ -919,7 +923,7 @@ test("a reload draws the slider's angle from the earlier visit at once, then the
   }
   console.log(`flutter timing: reload → the slider's angle drawn from the earlier visit ${stored.at.toFixed(0)} ms after navigation (the first visit: ${first.at.toFixed(0)} ms)`);
   // The workers' own solution follows, and is the same.
-  await p5.waitForFunction(() => window.__propflutter.flutter.fromStorage === false && window.__propflutter.flutter.solveCount > 0, null, { timeout: 60_000 });
+  await p5.waitForFunction(() => window.__propflutter.flutter.fromStorage === false && window.__propflutter.flutter.solveCount > 0, null, { timeout: SETTLE });
   assert.deepEqual(await p5.evaluate(() => window.__propflutter.flutter.onset), first.onset);
   const keys = await p5.evaluate(() => new Promise((ok) => { const r = indexedDB.open("propflutter", 2); r.onsuccess = () => { const q = r.result.transaction("solutions").objectStore("solutions").getAllKeys(); q.onsuccess = () => ok(q.result.map(String)); }; }));
   assert.ok(!keys.some((k) => k.startsWith("0000000000000000|")), "an entry of another build was kept");
@@ -929,7 +933,7 @@ test("a reload draws the slider's angle from the earlier visit at once, then the
   await p5.selectOption("#d-material", "glass_epoxy");
   const n0 = await p5.evaluate(() => window.__propflutter.flutter.solveCount);
   await p5.locator("#d-apply").click();
-  await p5.waitForFunction((n) => { const f = window.__propflutter; return f.preset === "custom" && !f.busy && f.flutter.solveCount > n && /&case=/.test(location.hash); }, n0, { timeout: 60_000 });
+  await p5.waitForFunction((n) => { const f = window.__propflutter; return f.preset === "custom" && !f.busy && f.flutter.solveCount > n && /&case=/.test(location.hash); }, n0, { timeout: SETTLE });
   const whatIf = await p5.evaluate(() => window.__propflutter.flutter.onset);
   // The what-if's solution (another case key than the preset's) is written, and its link too.
   await p5.waitForFunction((k) => { const f = window.__propflutter.flutter; return f.stored.some((e) => e.key !== k && e.fiber === f.fiberDeg) && !window.__propflutter.hashPending; }, presetKey, { timeout: 30_000 });
@@ -1044,7 +1048,7 @@ async function dragLongTasks(id) {
   return page.evaluate(() => window.__longtasks.slice());
 }
 
-test("dragging any slider keeps the main thread free of solver work (longtask observer; the 50 ms goal logged)", { timeout: 120_000 }, async () => {
+test("dragging any slider keeps the main thread free of solver work (no flutter session there; long tasks logged against the 50 ms goal)", { timeout: 120_000 }, async () => {
   await page.evaluate(() => {
     window.__longtasks = [];
     new PerformanceObserver((l) => { for (const e of l.getEntries()) window.__longtasks.push(e.duration); }).observe({ type: "longtask" });
@@ -1068,12 +1072,12 @@ test("dragging any slider keeps the main thread free of solver work (longtask ob
       assert.equal(after.map.drawCount, before.map.drawCount, `dragging ${id} redrew the tailoring map`);
       assert.ok(after.map.cursorDrawCount > before.map.cursorDrawCount, `dragging ${id} did not move the map's cursor`);
     }
-    // The 50 ms goal is measured (logged below, and in the notes), not asserted: the workers share
-    // the cores with the main thread, so a busy machine stretches every task. What must never
-    // happen is work of a solve's size on the main thread (a solve or an approximant batch takes
-    // ≥ 0.3 s there), so that is what fails the test.
-    assert.ok(longest < 300, `dragging #${id}: a main-thread task of ${longest.toFixed(0)} ms`);
   }
+  // The task lengths are measured (logged below, and in the notes), not asserted: the workers share
+  // the cores with the main thread, so a busy machine stretches every task. What must never happen
+  // is solver work on the main thread: its instance of the module has created no flutter session
+  // (the solves run in the workers, each with its own instance).
+  assert.equal(await page.evaluate(async () => (await import("./pkg/propflutter.js")).sessions_created()), 0, "the main thread created a flutter session");
   const p = await probe();
   console.log(`main thread while dragging: ${report.join("; ")}; longest drawing task ${p.longestDrawMs.toFixed(0)} ms (${Object.entries(p.drawTimes).map(([k, v]) => `${k} ${v.toFixed(0)}`).join(", ")})`);
   console.log(`longest main-thread task while dragging: ${worst.toFixed(0)} ms`);
@@ -1096,7 +1100,7 @@ test("1000 slider moves (fibre and phase, mixed): no page error, bounded memory,
     }
   }, [from, to]);
   const settle = async () => {
-    await page.waitForFunction(() => Number(document.getElementById("fiber").value) === window.__propflutter.fiberDeg && window.__propflutter.flutter.fiberDeg === Number(document.getElementById("fiber").value), null, { timeout: 60_000 });
+    await page.waitForFunction(() => Number(document.getElementById("fiber").value) === window.__propflutter.fiberDeg && window.__propflutter.flutter.fiberDeg === Number(document.getElementById("fiber").value), null, { timeout: SETTLE });
     await page.waitForTimeout(300);
   };
   const t0 = Date.now();
@@ -1295,7 +1299,7 @@ test("a fibre move made while a case loads is solved and drawn when the load end
   await page.waitForFunction(() => window.__propflutter.busy === true, null, { timeout: 10_000 });
   const v = Number(await page.locator("#fiber").inputValue()) === 21 ? 22 : 21;
   await setInput("fiber", v);
-  await page.waitForFunction((v) => { const f = window.__propflutter; return !f.busy && f.fiberDeg === v && f.flutter.fiberDeg === v && f.shapes.fiberDeg === v; }, v, { timeout: 60_000 });
+  await page.waitForFunction((v) => { const f = window.__propflutter; return !f.busy && f.fiberDeg === v && f.flutter.fiberDeg === v && f.shapes.fiberDeg === v; }, v, { timeout: SETTLE });
   assert.equal(Number(await page.locator("#fiber").inputValue()), v);
 });
 
@@ -1313,7 +1317,7 @@ test("goland: fibre slider disabled with a note, plots redrawn", async () => {
   assert.equal(after.lastError, null);
   assert.match(await page.locator("#status").textContent(), /goland/);
   // Flutter of the wing: one phase (σ slider disabled), flight speed as abscissa.
-  await page.waitForFunction(() => window.__propflutter.flutter.fiberDeg !== null || window.__propflutter.flutter.error, null, { timeout: 60_000 });
+  await page.waitForFunction(() => window.__propflutter.flutter.fiberDeg !== null || window.__propflutter.flutter.error, null, { timeout: SETTLE });
   const f = await flutterProbe();
   assert.equal(f.error, null, `flutter error: ${f.error}`);
   assert.ok(await page.locator("#phase").isDisabled());
@@ -1432,7 +1436,7 @@ test("an invalid case shows the core's message in the error box, not an exceptio
   p2.on("pageerror", (e) => errs.push(String(e)));
   for (const go of [() => p2.goto(link), () => p2.reload()]) {
     await go();
-    await p2.waitForFunction(() => window.__propflutter?.ready === true && window.__propflutter.preset === "custom" && !window.__propflutter.busy, null, { timeout: 60_000 });
+    await p2.waitForFunction(() => window.__propflutter?.ready === true && window.__propflutter.preset === "custom" && !window.__propflutter.busy, null, { timeout: SETTLE });
     const c2 = JSON.parse(await p2.locator("#case-json").inputValue());
     assert.equal(c2.blade.stations[3].chord, 0.11, "the link did not restore the edited case");
     assert.equal(await p2.locator("#preset").inputValue(), "");
@@ -1502,7 +1506,7 @@ test("model panel: the pitch model and the air re-solve live, the read-out names
   const onsetAltitude = (await flutterProbe()).onset;
   // A reload of the link restores the choices and the same answer.
   await page.reload();
-  await page.waitForFunction(() => window.__propflutter?.ready, null, { timeout: 60_000 });
+  await page.waitForFunction(() => window.__propflutter?.ready, null, { timeout: SETTLE });
   await solvedWith(/Model: δ = elastic twist; ISA at 10668 m/);
   assert.equal(await page.locator("#m-pitch").inputValue(), "elastic_twist");
   assert.equal(await page.locator("#m-air").inputValue(), "altitude");
@@ -1531,7 +1535,7 @@ test("model panel: the pitch model and the air re-solve live, the read-out names
   await page.locator("#m-rho").dispatchEvent("change");
   await page.waitForFunction(() => /^ρ \[kg\/m³\] \(operating\.air_density\): 99 kg\/m³ is not the air/.test(document.getElementById("model-error").textContent), null, { timeout: 30_000 });
   assert.equal(await page.locator("#m-rho").getAttribute("aria-invalid"), "true");
-  await page.waitForFunction(() => !window.__propflutter.busy && /Campbell \(\d+ speeds\): \d+\.\d ms/.test(document.getElementById("status").textContent), null, { timeout: 60_000 });
+  await page.waitForFunction(() => !window.__propflutter.busy && /Campbell \(\d+ speeds\): \d+\.\d ms/.test(document.getElementById("status").textContent), null, { timeout: SETTLE });
   await page.locator("#m-rho").fill("1.225");
   await page.locator("#m-rho").dispatchEvent("change");
   await page.waitForFunction(() => document.getElementById("model-error").hidden, null, { timeout: 30_000 });
@@ -1559,7 +1563,7 @@ test("model panel: the pitch model and the air re-solve live, the read-out names
 test("a solution with unconverged roots is never shown as safe: amber read-out and validity box, the verdict named", { timeout: 200_000 }, async () => {
   // SR-3 at Λ_F = −60°: 2 of 1 200 grid roots do not converge below the onset (verdict flutter_possibly_earlier).
   await page.selectOption("#preset", "sr3");
-  await page.waitForFunction(() => window.__propflutter.preset === "sr3" && !window.__propflutter.busy, null, { timeout: 60_000 });
+  await page.waitForFunction(() => window.__propflutter.preset === "sr3" && !window.__propflutter.busy, null, { timeout: SETTLE });
   await setInput("fiber", -60);
   await page.waitForFunction(() => { const f = window.__propflutter.flutter; return f.fiberDeg === -60 && f.verdict && f.verdict !== "pending"; }, null, { timeout: 180_000 });
   const sol = await page.evaluate(() => window.__propflutter.flutter.verdict);
@@ -1582,7 +1586,7 @@ test("a solution with unconverged roots is never shown as safe: amber read-out a
 });
 
 test("design what-if form: units and ranges, the core applies the edit, the JSON view follows, errors name the field", { timeout: 200_000 }, async () => {
-  const settled = (what) => page.waitForFunction((w) => window.__propflutter.preset === w && !window.__propflutter.busy, what, { timeout: 60_000 });
+  const settled = (what) => page.waitForFunction((w) => window.__propflutter.preset === w && !window.__propflutter.busy, what, { timeout: SETTLE });
   await page.selectOption("#preset", "sr3");
   await settled("sr3");
   const orig = JSON.parse(await page.locator("#case-json").inputValue());
@@ -1608,7 +1612,7 @@ test("design what-if form: units and ranges, the core applies the edit, the JSON
   const limit = Number((await page.locator("#d-mach-max-range").textContent()).match(/up to (0\.\d+)/)[1]);
   await page.locator("#d-mach-max").fill(String(Math.min(0.99, limit + 0.04)));
   await page.locator("#d-apply").click();
-  await page.locator("#line-cut").waitFor({ state: "visible", timeout: 60_000 });
+  await page.locator("#line-cut").waitFor({ state: "visible", timeout: SETTLE });
   const cutText = await page.locator("#line-cut").textContent();
   const cut = cutText.match(/operating\.mach_max: .*M₀cos Λ = 1\.\d{3} ≥ 1.*solved up to M (0\.\d{4}), (\d+) of its (\d+) points/);
   assert.ok(cut, `the cut is not named: “${cutText}”`);
@@ -1636,7 +1640,7 @@ test("design what-if form: units and ranges, the core applies the edit, the JSON
   await page.selectOption("#d-material", "glass_epoxy");
   // The reset's own solve drawn (a reload of sr3 shows its stored solution first, before its solve
   // ends): the edit's figure is then the edit's alone, not a wait behind that solve's turn.
-  await page.waitForFunction(() => !window.__propflutter.flutter.fromStorage, null, { timeout: 60_000 });
+  await page.waitForFunction(() => !window.__propflutter.flutter.fromStorage, null, { timeout: SETTLE });
   const m0 = (await probe()).flutter;
   // From the click to the solution drawn, on the page's clock (the page computes its other panels
   // after the flutter solution, so the load settles later).
@@ -1676,7 +1680,7 @@ test("design what-if form: units and ranges, the core applies the edit, the JSON
   // The factors apply to the case before the first what-if: 1.2 is 1.2 × the original, not 1.2 × 1.1.
   await page.locator("#d-chord").fill("1.2");
   await page.locator("#d-apply").click();
-  await page.waitForFunction((n) => JSON.parse(document.getElementById("case-json").value).blade.stations[0].chord > n, 1.15 * orig.blade.stations[0].chord, { timeout: 60_000 });
+  await page.waitForFunction((n) => JSON.parse(document.getElementById("case-json").value).blade.stations[0].chord > n, 1.15 * orig.blade.stations[0].chord, { timeout: SETTLE });
   await settled("custom");
   c = JSON.parse(await page.locator("#case-json").inputValue());
   assert.ok(Math.abs(c.blade.stations[0].chord - 1.2 * orig.blade.stations[0].chord) < 1e-9);
@@ -1727,7 +1731,7 @@ test("deployment: the build-site.sh folder works from a sub-path; a missing modu
     const errs = [];
     p.on("pageerror", (e) => errs.push(String(e)));
     await p.goto(base);
-    await p.waitForFunction(() => window.__propflutter?.ready === true && window.__propflutter.preset === "sr3" && !window.__propflutter.busy, null, { timeout: 60_000 });
+    await p.waitForFunction(() => window.__propflutter?.ready === true && window.__propflutter.preset === "sr3" && !window.__propflutter.busy, null, { timeout: SETTLE });
     assert.ok(await p.locator("#load-error").isHidden());
     assert.equal(await p.evaluate(async () => (await fetch(new URL("README.md", location.href))).status), 200, "the README link of the site");
     assert.equal((await p.evaluate(() => window.__propflutter.lastError)), null);

@@ -66,7 +66,7 @@ export async function loadCase(base) {
   probe.busy = true;
 
   ui.description.innerHTML = "";
-  if (info.name === "sr3" || /stand-in/i.test(info.description)) {
+  if (info.stand_in) {
     const b = document.createElement("strong");
     b.textContent = "Stand-in geometry: ";
     ui.description.append(b);
