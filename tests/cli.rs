@@ -67,6 +67,10 @@ fn a_flag_or_option_of_another_command_is_refused_by_name() {
         assert!(stderr.starts_with("error: ") && stderr.contains(named), "{args:?}: {stderr}");
         assert!(stderr.contains("is not a flag of this command") || stderr.contains("is not an option of this command"), "{stderr}");
     }
+    // An unknown command is refused with the list of the commands.
+    let (status, stderr) = finish(spawn(&["frob"]));
+    assert_eq!(status.code(), Some(1));
+    assert!(stderr.contains("unknown command `frob`") && stderr.contains("mode-shapes"), "{stderr}");
     // Flags a command does take still pass.
     let (status, stderr) = finish(spawn(&["modes", "--csv"]));
     assert!(status.success(), "{stderr}");
@@ -114,4 +118,30 @@ fn svg_draws_the_figure() {
         assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"), "{args:?}: {}", &svg[..svg.len().min(200)]);
         assert!(svg.contains(title), "{args:?}: no `{title}` in the SVG");
     }
+}
+
+/// The command-line guide's synopsis is the usage text's, line for line (one table,
+/// `src/bin/propflutter/spec.rs`, makes both): `propflutter NAME SYNOPSIS` per command.
+#[test]
+fn the_guide_lists_the_commands_as_the_usage_text_does() {
+    let usage = output(&["--help"]);
+    let lines: Vec<&str> = usage.lines().skip_while(|l| *l != "COMMANDS").skip(1).take_while(|l| !l.is_empty()).collect();
+    let from_usage: Vec<String> = lines
+        .chunks(2)
+        .map(|pair| {
+            let (name, synopsis) = pair[0].trim_start().split_once(' ').map_or((pair[0].trim(), ""), |(n, s)| (n, s.trim()));
+            format!("{name} {synopsis}").trim_end().to_string()
+        })
+        .collect();
+    let guide = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/guide/cli.md")).unwrap();
+    let block = guide.split("```text\n").nth(1).and_then(|b| b.split("```").next()).expect("a ```text block in docs/guide/cli.md");
+    let from_guide: Vec<String> = block
+        .lines()
+        .map(|l| {
+            let rest = l.strip_prefix("propflutter ").unwrap_or(l);
+            let (name, synopsis) = rest.split_once(' ').map_or((rest, ""), |(n, s)| (n, s.trim()));
+            format!("{name} {synopsis}").trim_end().to_string()
+        })
+        .collect();
+    assert_eq!(from_guide, from_usage);
 }

@@ -2,14 +2,20 @@
 
 use crate::options::Options;
 use crate::output::{csv_text, json, svg, table};
+use crate::spec;
+use propflutter::figures::tables::six_digits;
 use propflutter::figures::tables::{
     campbell_table, fiber_sweep_table, flutter_roots_table, lift_deficiency_table, mode_shapes_table, modes_table, required_damping_table,
     tailoring_map_table,
 };
 use propflutter::figures::{Damping, Figure, Units};
+use propflutter::flutter::aero_line::{default_settings, interblade_phases};
+use propflutter::flutter::operating::operating_line;
 use propflutter::prelude::Error;
 use propflutter::prelude::PRESET_NAMES;
+use propflutter::prelude::{AeroEvaluation, FlutterSession, TailoringRow};
 use propflutter::studies;
+use propflutter::units::rad_s_to_rpm;
 use serde_json::Value;
 
 /// The CLI's display units: rpm, Hz and the damping ratio ζ.
@@ -20,57 +26,23 @@ fn n(x: f64) -> Value {
     serde_json::Number::from_f64(x).map_or(Value::Null, Value::Number)
 }
 
-const USAGE: &str = "propflutter — aeroelastic tailoring calculator for composite propfan blades
-
-USAGE: propflutter <COMMAND> [--case FILE | --preset NAME] [OPTIONS] [--csv]
-
-COMMANDS
-  modes        [--fiber-deg X] [--rpm R]                natural frequencies and mode labels
-  fiber-sweep  --from A --to B --step S [--rpm R] [--fiber-deg X]
-                                                        frequencies against fibre sweep (Fig. 5; modes named as at X)
-  campbell     --rpm-max R [--steps N] [--fiber-deg X] [--rpm M]
-                                                        frequencies against rotor speed (Fig. 6; modes named as at M)
-  cascade      --mach M --k K --sigma-deg S --stagger-deg T --spacing P [--isolated] [--points N]
-  momentum     --mach M                                 steady momentum theory per station
-  lift-deficiency [--machs 0,0.5,0.7,0.8] [--k-min A] [--k-max B] [--points N]
-                                                        C′(k) of the isolated airfoil (Fig. 2)
-  flutter      [--fiber-deg X] [--sigma-deg S | --all-phases] [--isolated] [--no-tip-loss] [--exact-aero] [--no-margins]
-                                                        p-k flutter along the operating line
-  bench        [--repeat N] [--fiber-deg X]             time the set-up, the approximants, solves, the map, the CLI
-  mode-shapes  [--fiber-deg X] [--rpm R] [--count N]    lead, flap, torsion, elongation along the span (Fig. 14)
-  tailoring    --from A --to B --step S [--verify-damping] [--damping-csv]
-                                                        flutter-onset Mach over fibre sweep and σ, and the
-                                                        structural damping each angle needs (estimated; verified)
-  paper        [--markdown]                             onset at Λ_F = 0…60° for each pitch model × air (docs/validation.md)
-  presets                                               list the shipped presets
-  case                                                  print the case as JSON
-
-Presets: sr3 (default), uniform-beam, goland, sr3-laminate (the SR-3 stand-in as a [45/-45/0/0]s laminate). Angles in degrees, rotor speed in rpm.
-Output: JSON on stdout; --csv for the figure's table (the page's CSV, `#` lines first), --svg for the figure
-(modes, fiber-sweep, campbell, lift-deficiency, flutter: damping of the least stable σ, mode-shapes, tailoring: the map).
-Errors on stderr, exit status 1.";
-
 pub fn run(args: &[String]) -> Result<String, Error> {
-    let Some(command) = args.first() else { return Ok(USAGE.to_string()) };
+    let Some(command) = args.first() else { return Ok(spec::usage()) };
     if command == "--help" || command == "help" || command == "-h" {
-        return Ok(USAGE.to_string());
+        return Ok(spec::usage());
     }
+    let names = || spec::COMMANDS.iter().map(|c| c.name).collect::<Vec<_>>().join(", ");
+    let spec = spec::find(command).ok_or_else(|| Error::input("command", format!("unknown command `{command}`; one of {}", names())))?;
     let o = Options::parse(&args[1..])?;
     if o.flag("--help") {
-        return Ok(USAGE.to_string());
+        return Ok(spec::usage());
     }
+    o.check_known(spec)?;
     let csv = o.flag("--csv");
     match command.as_str() {
-        "presets" => {
-            o.check_known(&[])?;
-            Ok(json(&PRESET_NAMES))
-        }
-        "case" => {
-            o.check_known(&[])?;
-            Ok(o.case()?.to_json())
-        }
+        "presets" => Ok(json(&PRESET_NAMES)),
+        "case" => Ok(o.case()?.to_json()),
         "modes" => {
-            o.check_known(&["fiber-deg", "rpm", "--csv", "--svg"])?;
             let case = o.case()?;
             let problem = case.to_problem()?;
             let fiber = o.number("fiber-deg")?.unwrap_or(problem.construction.fiber_deg);
@@ -86,7 +58,6 @@ pub fn run(args: &[String]) -> Result<String, Error> {
             }
         }
         "fiber-sweep" => {
-            o.check_known(&["from", "to", "step", "rpm", "fiber-deg", "--csv", "--svg"])?;
             let case = o.case()?;
             let problem = case.to_problem()?;
             let (from, to, step) = (o.required("from")?, o.required("to")?, o.required("step")?);
@@ -108,17 +79,19 @@ pub fn run(args: &[String]) -> Result<String, Error> {
             }
         }
         "campbell" => {
-            o.check_known(&["fiber-deg", "rpm-max", "steps", "rpm", "--csv", "--svg"])?;
             let case = o.case()?;
             let problem = case.to_problem()?;
             let fiber = o.number("fiber-deg")?.unwrap_or(problem.construction.fiber_deg);
             let steps = o.count("steps")?.unwrap_or(20);
             let r = studies::campbell(&problem, fiber, o.required("rpm-max")?, steps)?;
             // The marked rotor speed (modes named as there): the top of the operating line, as on the page.
-            let top = propflutter::flutter::operating::operating_line(&problem).last().map_or(0.0, |p| propflutter::units::rad_s_to_rpm(p.omega).round());
+            let top = operating_line(&problem).last().map_or(0.0, |p| rad_s_to_rpm(p.omega).round());
             let marker = o.number("rpm")?.unwrap_or(top);
             if csv {
-                let meta = [format!("fibre sweep Λ_F: {fiber} deg"), "units: rotor speed rpm, frequencies Hz (engine order nP: f = n·rpm/60)".to_string()];
+                let meta = [
+                    format!("fibre sweep Λ_F: {fiber} deg"),
+                    "units: rotor speed rpm, frequencies Hz (engine order nP: f = n·rpm/60)".to_string(),
+                ];
                 Ok(csv_text(&campbell_table(&r, marker, UNITS), "Campbell diagram", &case.name, &meta))
             } else if o.flag("--svg") {
                 svg(&Figure::Campbell { campbell: r, marker_rpm: marker, units: UNITS })
@@ -127,7 +100,6 @@ pub fn run(args: &[String]) -> Result<String, Error> {
             }
         }
         "cascade" => {
-            o.check_known(&["mach", "k", "sigma-deg", "stagger-deg", "spacing", "points", "--isolated", "--csv"])?;
             let isolated = o.flag("--isolated");
             let p = propflutter::aero::cascade::CascadeParams {
                 mach: o.required("mach")?,
@@ -155,13 +127,25 @@ pub fn run(args: &[String]) -> Result<String, Error> {
             }
         }
         "momentum" => {
-            o.check_known(&["mach", "--csv"])?;
             let case = o.case()?;
             let mach = o.required("mach")?;
             let input = case.to_problem()?.momentum_input(mach)?;
             let sol = propflutter::aero::momentum::solve(&input)?;
             if csv {
-                let columns = ["radius_m", "a", "b", "f", "c_l", "inflow_deg", "alpha_deg", "w_m_s", "helical_mach", "lift_n_m", "thrust_n_m", "tangential_n_m"];
+                let columns = [
+                    "radius_m",
+                    "a",
+                    "b",
+                    "f",
+                    "c_l",
+                    "inflow_deg",
+                    "alpha_deg",
+                    "w_m_s",
+                    "helical_mach",
+                    "lift_n_m",
+                    "thrust_n_m",
+                    "tangential_n_m",
+                ];
                 let mut rows = Vec::new();
                 for st in &sol.stations {
                     let cells = [
@@ -187,7 +171,6 @@ pub fn run(args: &[String]) -> Result<String, Error> {
             }
         }
         "lift-deficiency" => {
-            o.check_known(&["machs", "k-min", "k-max", "points", "--csv", "--svg"])?;
             let machs: Vec<f64> = match o.values.get("machs") {
                 None => vec![0.0, 0.5, 0.7, 0.8],
                 Some(list) => list
@@ -195,10 +178,20 @@ pub fn run(args: &[String]) -> Result<String, Error> {
                     .map(|m| m.trim().parse::<f64>().map_err(|_| Error::input("--machs", format!("`{m}` is not a number"))))
                     .collect::<Result<_, _>>()?,
             };
-            let r = studies::lift_deficiency(&machs, o.number("k-min")?.unwrap_or(0.01), o.number("k-max")?.unwrap_or(2.0), o.count("points")?.unwrap_or(40))?;
+            let r = studies::lift_deficiency(
+                &machs,
+                o.number("k-min")?.unwrap_or(0.01),
+                o.number("k-max")?.unwrap_or(2.0),
+                o.count("points")?.unwrap_or(40),
+            )?;
             let what = format!("isolated airfoil at Mach {}", r.mach.iter().map(|m| m.to_string()).collect::<Vec<_>>().join(", "));
             if csv {
-                Ok(csv_text(&lift_deficiency_table(&r), "lift deficiency C′(k)", "", &[what, "units: reduced frequency k –, C′(k) –".into()]))
+                Ok(csv_text(
+                    &lift_deficiency_table(&r),
+                    "lift deficiency C′(k)",
+                    "",
+                    &[what, "units: reduced frequency k –, C′(k) –".into()],
+                ))
             } else if o.flag("--svg") {
                 let highlight_mach = r.mach.first().copied().unwrap_or(0.0);
                 svg(&Figure::LiftDeficiency { data: r, log_k: true, highlight_mach })
@@ -207,14 +200,13 @@ pub fn run(args: &[String]) -> Result<String, Error> {
             }
         }
         "flutter" => {
-            o.check_known(&["fiber-deg", "sigma-deg", "--all-phases", "--isolated", "--no-tip-loss", "--exact-aero", "--no-margins", "--csv", "--svg"])?;
             let case = o.case()?;
             let mut problem = case.to_problem()?;
             if o.flag("--no-tip-loss") {
                 problem.settings.tip_loss = false;
             }
             let fiber = o.number("fiber-deg")?.unwrap_or(problem.construction.fiber_deg);
-            let mut settings = propflutter::flutter::aero_line::default_settings(&problem);
+            let mut settings = default_settings(&problem);
             if o.flag("--isolated") {
                 settings.isolated = true;
             }
@@ -228,15 +220,20 @@ pub fn run(args: &[String]) -> Result<String, Error> {
                     vec![deg.to_radians()]
                 }
                 None if settings.isolated => vec![0.0],
-                None => propflutter::flutter::aero_line::interblade_phases(problem.blades),
+                None => interblade_phases(problem.blades),
             };
-            let session = propflutter::flutter::FlutterSession::with_phases(&problem, settings, &sigmas)?;
-            let evaluation = if o.flag("--exact-aero") { propflutter::flutter::AeroEvaluation::Exact } else { propflutter::flutter::AeroEvaluation::Approximant };
-            let sol = if o.flag("--no-margins") { session.solve_with(fiber, evaluation)? } else { session.solve_with_margins(fiber, evaluation)? };
+            let session = FlutterSession::with_phases(&problem, settings, &sigmas)?;
+            let evaluation = if o.flag("--exact-aero") { AeroEvaluation::Exact } else { AeroEvaluation::Approximant };
+            let sol = if o.flag("--no-margins") {
+                session.solve_with(fiber, evaluation)?
+            } else {
+                session.solve_with_margins(fiber, evaluation)?
+            };
             if csv {
                 let meta = [
                     format!("fibre sweep Λ_F: {fiber} deg"),
-                    "units: σ deg, Mach –, rotor speed rpm, flight speed m/s, p [1/s], frequency Im p/2π Hz, damping ratio ζ = −Re p/|p| –".to_string(),
+                    "units: σ deg, Mach –, rotor speed rpm, flight speed m/s, p [1/s], frequency Im p/2π Hz, damping ratio ζ = −Re p/|p| –"
+                        .to_string(),
                 ];
                 Ok(csv_text(&flutter_roots_table(&sol, UNITS), "p-k roots along the operating line", &case.name, &meta))
             } else if o.flag("--svg") {
@@ -254,15 +251,14 @@ pub fn run(args: &[String]) -> Result<String, Error> {
             }
         }
         "mode-shapes" => {
-            o.check_known(&["fiber-deg", "rpm", "count", "--csv", "--svg"])?;
             let case = o.case()?;
             let problem = case.to_problem()?;
             let fiber = o.number("fiber-deg")?.unwrap_or(problem.construction.fiber_deg);
             let rpm = o.number("rpm")?.unwrap_or(0.0);
             let r = studies::mode_shapes(&problem, fiber, rpm, o.count("count")?.unwrap_or(4))?;
             if csv {
-                let frequencies = r.modes.iter().enumerate().map(|(i, m)| format!("mode{} {} Hz", i + 1, propflutter::figures::tables::six_digits(m.frequency_hz)));
-                let couplings = r.modes.iter().enumerate().map(|(i, m)| format!("mode{} {}", i + 1, propflutter::figures::tables::six_digits(m.coupling)));
+                let frequencies = r.modes.iter().enumerate().map(|(i, m)| format!("mode{} {} Hz", i + 1, six_digits(m.frequency_hz)));
+                let couplings = r.modes.iter().enumerate().map(|(i, m)| format!("mode{} {}", i + 1, six_digits(m.coupling)));
                 let meta = [
                     format!("fibre sweep Λ_F: {fiber} deg"),
                     format!("rotor speed: {rpm} rpm"),
@@ -278,7 +274,6 @@ pub fn run(args: &[String]) -> Result<String, Error> {
             }
         }
         "paper" => {
-            o.check_known(&["--markdown", "--csv"])?;
             let rows = studies::reproduction::paper_study(&o.problem()?)?;
             if o.flag("--markdown") {
                 Ok(studies::reproduction::markdown(&rows).trim_end().to_string())
@@ -303,7 +298,6 @@ pub fn run(args: &[String]) -> Result<String, Error> {
             }
         }
         "tailoring" => {
-            o.check_known(&["from", "to", "step", "--verify-damping", "--csv", "--damping-csv", "--svg"])?;
             let case = o.case()?;
             let problem = case.to_problem()?;
             let (from, to, step) = (o.required("from")?, o.required("to")?, o.required("step")?);
@@ -312,7 +306,7 @@ pub fn run(args: &[String]) -> Result<String, Error> {
             if !valid {
                 return Err(Error::input("--step", "need step > 0, to ≥ from and at most 361 fibre angles"));
             }
-            let session = propflutter::flutter::FlutterSession::new(&problem)?;
+            let session = FlutterSession::new(&problem)?;
             let n = ((to - from) / step + 1e-9).floor() as usize + 1;
             // Over more than a few angles the approximants (one build for every angle) pay for themselves.
             if n > 2 {
@@ -323,9 +317,9 @@ pub fn run(args: &[String]) -> Result<String, Error> {
             for i in 0..n {
                 let fiber = from + step * i as f64;
                 let sol = session.solve(fiber)?;
-                let mut row = propflutter::flutter::TailoringRow::of(&sol);
+                let mut row = TailoringRow::of(&sol);
                 if verify {
-                    row.required_damping = Some(session.required_damping(fiber, &sol, propflutter::flutter::AeroEvaluation::Approximant)?);
+                    row.required_damping = Some(session.required_damping(fiber, &sol, AeroEvaluation::Approximant)?);
                 }
                 rows.push(row);
             }
@@ -360,7 +354,6 @@ pub fn run(args: &[String]) -> Result<String, Error> {
             }
         }
         "bench" => {
-            o.check_known(&["repeat", "fiber-deg"])?;
             let case = o.case()?;
             let problem = case.to_problem()?;
             let repeat = o.count("repeat")?.unwrap_or(5).max(1);
@@ -371,7 +364,7 @@ pub fn run(args: &[String]) -> Result<String, Error> {
                 v[v.len() / 2]
             };
             let t = std::time::Instant::now();
-            let session = propflutter::flutter::FlutterSession::new(&problem)?;
+            let session = FlutterSession::new(&problem)?;
             let setup_ms = ms(t);
             // A one-off solve before any approximant: Smith's theory at every trial frequency.
             let t = std::time::Instant::now();
@@ -469,9 +462,7 @@ pub fn run(args: &[String]) -> Result<String, Error> {
                 "repeat": repeat,
             })))
         }
-        other => Err(Error::input(
-            "command",
-            format!("unknown command `{other}`; one of modes, fiber-sweep, campbell, cascade, momentum, lift-deficiency, flutter, mode-shapes, tailoring, paper, bench, presets, case"),
-        )),
+        // `spec::find` refused any other name above; a command listed there must be handled here.
+        other => Err(Error::input("command", format!("`{other}` is listed in the commands' table but not implemented"))),
     }
 }

@@ -1,9 +1,10 @@
-//! The command-line front end: parses arguments (`options`), calls the library (`commands`),
-//! prints JSON or CSV (`output`). No physics here.
+//! The command-line front end: the commands' table (`spec`), parses arguments (`options`), calls
+//! the library (`commands`), prints JSON, CSV or SVG (`output`). No physics here.
 
 mod commands;
 mod options;
 mod output;
+mod spec;
 
 use std::io::Write;
 use std::process::ExitCode;

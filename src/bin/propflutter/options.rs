@@ -10,22 +10,9 @@ pub struct Options {
     flags: Vec<String>,
 }
 
-const FLAGS: [&str; 11] = [
-    "--csv",
-    "--svg",
-    "--damping-csv",
-    "--isolated",
-    "--help",
-    "--all-phases",
-    "--no-tip-loss",
-    "--exact-aero",
-    "--markdown",
-    "--no-margins",
-    "--verify-damping",
-];
-
 impl Options {
     pub fn parse(args: &[String]) -> Result<Options, Error> {
+        let flags_known = crate::spec::all_flags();
         let mut values = HashMap::new();
         let mut flags = Vec::new();
         let mut i = 0;
@@ -34,7 +21,7 @@ impl Options {
             if !a.starts_with("--") {
                 return Err(Error::input(a.clone(), "unexpected argument (options start with --)"));
             }
-            if FLAGS.contains(&a.as_str()) {
+            if flags_known.contains(&a.as_str()) {
                 flags.push(a.clone());
                 i += 1;
                 continue;
@@ -63,16 +50,16 @@ impl Options {
             Some(v) => v.parse::<usize>().map(Some).map_err(|_| Error::input(format!("--{key}"), format!("`{v}` is not a whole number"))),
         }
     }
-    /// Refuse an option or a flag the command does not take: `known` lists its `key`s (given as
-    /// `--key value`) and its `--flag`s (`--case`, `--preset` and `--help` go with every command).
-    pub fn check_known(&self, known: &[&str]) -> Result<(), Error> {
+    /// Refuse an option or a flag the command does not take (`--case`, `--preset` and `--help` go
+    /// with every command).
+    pub fn check_known(&self, command: &crate::spec::Command) -> Result<(), Error> {
         for k in self.values.keys() {
-            if !known.contains(&k.as_str()) && k != "case" && k != "preset" {
+            if !command.options.iter().any(|o| o.name == k) && k != "case" && k != "preset" {
                 return Err(Error::input(format!("--{k}"), "is not an option of this command"));
             }
         }
         for f in &self.flags {
-            if !known.contains(&f.as_str()) && f != "--help" {
+            if !command.flags.contains(&f.as_str()) && f != "--help" {
                 return Err(Error::input(f.clone(), "is not a flag of this command"));
             }
         }
