@@ -59,11 +59,17 @@ fn leaves(v: &Value, path: Vec<String>, out: &mut Vec<Vec<String>>) {
     }
 }
 
+/// Set (or with `None` remove) the leaf at `path`; nothing if an earlier mutation removed the way
+/// there (an array element taken out shortens the array).
 fn set(v: &mut Value, path: &[String], new: Option<Value>) {
     let (last, head) = path.split_last().unwrap();
     let mut cur = v;
     for p in head {
-        cur = if cur.is_array() { &mut cur[p.parse::<usize>().unwrap()] } else { &mut cur[p.as_str()] };
+        let next = if cur.is_array() { p.parse::<usize>().ok().and_then(|i| cur.get_mut(i)) } else { cur.get_mut(p.as_str()) };
+        match next {
+            Some(n) => cur = n,
+            None => return,
+        }
     }
     match (cur, new) {
         (Value::Object(m), None) => {
@@ -75,13 +81,12 @@ fn set(v: &mut Value, path: &[String], new: Option<Value>) {
                 a.remove(i);
             }
         }
-        (c, Some(x)) => {
-            if c.is_array() {
-                c[last.parse::<usize>().unwrap()] = x;
-            } else {
-                c[last.as_str()] = x;
+        (Value::Array(a), Some(x)) => {
+            if let Some(slot) = last.parse::<usize>().ok().and_then(|i| a.get_mut(i)) {
+                *slot = x;
             }
         }
+        (c @ Value::Object(_), Some(x)) => c[last.as_str()] = x,
         _ => {}
     }
 }
@@ -97,8 +102,23 @@ fn no_panic<T>(what: &str, f: impl FnOnce() -> T) -> T {
     }
 }
 
+/// 600 mutated case files (200 per preset) in the default tier.
 #[test]
 fn mutated_case_files_never_panic() {
+    mutate_case_files(200, true);
+}
+
+/// The slow tier: 10⁵ mutated case files (`cargo test --release -- --ignored`), parsed, converted
+/// and written back (no modes; a few seconds).
+#[test]
+#[ignore = "slow tier: 10^5 cases"]
+fn mutated_case_files_never_panic_1e5() {
+    mutate_case_files(33_334, false);
+}
+
+/// Mutate 1–3 leaves of each preset `per_preset` times: every file is refused with a message or
+/// accepted, converted, written back and read back equal (and with `solve`, its modes found finite).
+fn mutate_case_files(per_preset: usize, solve: bool) {
     let mut rng = Rng(0x9E37_79B9_7F4A_7C15);
     let mut cases = 0;
     let (mut rejected, mut accepted) = (0, 0);
@@ -106,7 +126,7 @@ fn mutated_case_files_never_panic() {
         let base: Value = serde_json::from_str(&preset(name).unwrap().to_json()).unwrap();
         let mut paths = Vec::new();
         leaves(&base, Vec::new(), &mut paths);
-        for _ in 0..200 {
+        for _ in 0..per_preset {
             let mut v = base.clone();
             for _ in 0..1 + rng.below(3) {
                 let p = &paths[rng.below(paths.len())];
@@ -125,6 +145,12 @@ fn mutated_case_files_never_panic() {
                 }
                 Ok(mut case) => {
                     accepted += 1;
+                    let again = no_panic(&text, || Case::from_json(&case.to_json()));
+                    assert_eq!(again.as_ref().ok(), Some(&case), "not read back equal: {text}");
+                    if !solve {
+                        let _ = no_panic(&text, || case.to_problem());
+                        continue;
+                    }
                     case.analysis.elements = case.analysis.elements.min(16);
                     case.analysis.modes = case.analysis.modes.min(8 * case.analysis.elements);
                     let r = no_panic(&text, || case.to_problem().and_then(|p| studies::modes_at(&p, case.blade.fiber_deg, 0.0)));
@@ -135,7 +161,8 @@ fn mutated_case_files_never_panic() {
             }
         }
     }
-    eprintln!("{cases} mutated case files: {rejected} rejected with an error, {accepted} accepted and solved");
+    let done = if solve { "converted, written back and solved" } else { "converted and written back" };
+    eprintln!("{cases} mutated case files: {rejected} rejected with an error, {accepted} accepted, {done}");
     // Garbage text.
     for text in ["", "{", "null", "[]", "{\"blade\": 3}", "\u{0}", "{\"name\": \"x\"}"] {
         assert!(no_panic(text, || Case::from_json(text)).is_err());
