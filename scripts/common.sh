@@ -70,7 +70,8 @@ ensure_wasm_bindgen() {
 build_wasm() {
   say "Building the wasm module"
   cargo build --profile wasm --lib --target wasm32-unknown-unknown || return 1
-  wasm-bindgen --target web --no-typescript --out-dir "$WASM_OUT" \
+  # With its TypeScript declarations (propflutter.d.ts): the type check of www/ reads them.
+  wasm-bindgen --target web --out-dir "$WASM_OUT" \
     "$TARGET_DIR/wasm32-unknown-unknown/wasm/propflutter.wasm" || return 1
   # The build's id for the solutions the page keeps across visits (www/app/storage.js): another
   # build never reads them.
@@ -102,13 +103,20 @@ ensure_chromium() {
 ensure_browser_test_deps() {
   need node "install node (Debian: apt-get install nodejs npm)"
   need npm "install npm"
-  local dir="$ROOT/tests/browser" want have
-  want="$(node -p "require('$dir/package.json').devDependencies['playwright-core']")"
-  have="$(node -p "try { require('$dir/node_modules/playwright-core/package.json').version } catch { '' }")"
-  if [[ "$have" == "$want" ]]; then
-    echo "playwright-core $have: installed (tests/browser/node_modules)"
-  else
-    say "Installing playwright-core $want into tests/browser (found: ${have:-none})"
+  local dir="$ROOT/tests/browser" pkg want have stale=""
+  # The pinned devDependencies (playwright-core for the browser test, typescript for the type
+  # check): npm ci again when one is missing or at another version.
+  for pkg in playwright-core typescript; do
+    want="$(node -p "require('$dir/package.json').devDependencies['$pkg']")"
+    have="$(node -p "try { require('$dir/node_modules/$pkg/package.json').version } catch { '' }")"
+    if [[ "$have" == "$want" ]]; then
+      echo "$pkg $have: installed (tests/browser/node_modules)"
+    else
+      stale+=" $pkg $want (found: ${have:-none})"
+    fi
+  done
+  if [[ -n "$stale" ]]; then
+    say "Installing into tests/browser:$stale"
     # playwright-core downloads no browser; the test drives Debian's chromium.
     (cd "$dir" && npm ci --no-audit --no-fund) || return 1
   fi
