@@ -8,7 +8,10 @@
 // case) in the URL, and export what is on screen:
 //
 //   app/state.js        the wasm module (`pf`), constants, the page's elements, what is loaded
-//   app/probe.js        the test probe window.__propflutter (its functions are added below)
+//   app/protocol.js     the worker protocol: every message to and from the workers (types and
+//                       constructors) and the flutter pool's job keys; www/worker.js imports it too
+//   app/probe.js        the test probe window.__propflutter, written only by its record* functions
+//                       (its functions for the browser test are added below)
 //   app/storage.js      the flutter solutions kept across visits (IndexedDB, per build and case)
 //   app/page.js         error box, status line, busy indicator, canvas sizing, projector mode
 //   app/workers.js      the studies worker and its coalescing channels, the flutter worker pool
@@ -35,7 +38,7 @@
 // The wasm module is imported dynamically in main(), so that a missing www/pkg (it is built, not
 // checked in) shows what to do (index.html's `__propflutterLoadFailed`) instead of a page that waits.
 import { ALL_CANVASES, PRESETS, message, pf, setWasm, state, ui } from "./app/state.js";
-import { probe } from "./app/probe.js";
+import { addProbeFunctions, recordCascadeBench, recordLoadError, recordReady } from "./app/probe.js";
 import { showError, sizeCanvas } from "./app/page.js";
 import { call, startStudiesWorker } from "./app/workers.js";
 import { drawIdle, scheduleDraw } from "./app/draw-queue.js";
@@ -59,8 +62,7 @@ async function cascadeBench(n = 200) {
   for (let i = 0; i < 20; i++) await call("cascade_set", args);
   let total = 0;
   for (let i = 0; i < n; i++) { const r = await call("cascade_set", args); if (r.error) throw new Error(r.error); total += r.ms; }
-  probe.cascadeBench = { n, usPerSet: 1000 * total / n };
-  return probe.cascadeBench;
+  return recordCascadeBench(n, 1000 * total / n);
 }
 
 /** Load the case a link asks for (at start and on `hashchange`). */
@@ -90,7 +92,7 @@ async function main() {
     wasmExports = await module.default();
     setWasm(module);
   } catch (e) {
-    probe.loadError = message(e);
+    recordLoadError(message(e));
     window.__propflutterLoadFailed?.("module", message(e));
     return;
   }
@@ -144,21 +146,23 @@ async function main() {
   });
   wireExports();
 
-  probe.cascadeBenchRun = cascadeBench;
-  /** wasm memory [bytes] of the page and of the studies worker (the browser test's memory check). */
-  probe.wasmMemory = async () => ({ page: wasmExports.memory.buffer.byteLength, studies: (await call("memory_bytes", [])).result });
-  probe.csvOf = csvOf;
-  /** The texts (titles, axis titles, notes) of the last drawing on a canvas (`plot_texts`). */
-  probe.plotTexts = (id) => pf.plot_texts(id);
-  /** The plot area of a canvas for hover and clicks (`plot_coords`). */
-  probe.plotCoords = (id) => Array.from(pf.plot_coords(id));
-  /** True when no drawing is queued (the browser test waits for it before screenshots). */
-  probe.idle = drawIdle;
-  probe.bundle = bundle;
+  addProbeFunctions({
+    cascadeBenchRun: cascadeBench,
+    /** wasm memory [bytes] of the page and of the studies worker (the browser test's memory check). */
+    wasmMemory: async () => ({ page: wasmExports.memory.buffer.byteLength, studies: (await call("memory_bytes", [])).result }),
+    csvOf,
+    /** The texts (titles, axis titles, notes) of the last drawing on a canvas (`plot_texts`). */
+    plotTexts: (id) => pf.plot_texts(id),
+    /** The plot area of a canvas for hover and clicks (`plot_coords`). */
+    plotCoords: (id) => Array.from(pf.plot_coords(id)),
+    /** True when no drawing is queued (the browser test waits for it before screenshots). */
+    idle: drawIdle,
+    bundle,
+  });
 
   await restoreFromHash();
   if (ui.animate.checked) setAnimation(true);
-  probe.ready = true;
+  recordReady();
   document.body.dataset.ready = "true";
 }
 

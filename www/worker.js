@@ -7,32 +7,11 @@
 // physics here and no drawing (plotters needs the DOM): the page draws the posted results on the
 // main thread.
 //
-// Messages in:  {type: "call", id, fn, args}         call pf[fn](...args) (an exported wasm function)
-//               {type: "load", token, source, share, shares}  start a new flutter session (drops the old
-//                                                    one); this worker builds the approximant slots
-//                                                    i with i % shares == share
-//               {type: "install", token, packed}     another worker's approximants (Float64Array)
-//               {type: "solve", token, seq, fiber, phases?}  flutter solution at fibre sweep `fiber` [deg]
-//                                                    (for the phase indices `phases` only, if given),
-//                                                    one phase at a time, the curves first: a newer
-//                                                    solve or case supersedes it between two phases
-//                                                    (no further reply)
-//               {type: "presolve", token, seq, fiber, phases?}  solve at `fiber` [deg] ahead, for a later
-//                                                    move there (idle work; any solve supersedes it)
-//               {type: "row", token, seq, fiber, phases?}    one row of the tailoring map at `fiber` [deg],
-//                                                    one phase at a time (other messages run between)
-//               {type: "call", id, fn: "memory_bytes"} the byte size of this worker's wasm memory
-// Messages out: {type: "result", id, fn, result, ms} / {type: "callError", id, fn, message}
-//               {type: "progress", token, progress, ms}
-//               {type: "ready", token, setupMs, sigmas}
-//               {type: "approximants", token, packed, built, total, ms}  a batch of this worker's share
-//               {type: "aeroReady", token, ms}      every approximant slot of the line filled here
-//               {type: "curves", token, seq, fiber, solution, ms}  the grid roots of a solve (onset_pending)
-//               {type: "solution", token, seq, fiber, solution, ms, presolved?}  (presolved: solved ahead)
-//               {type: "presolved", token, seq, fiber, solution, ms}  (the solution kept)
-//               {type: "rowResult", token, seq, fiber, row, ms}
-//               {type: "error", token, seq, stage, message}
+// The messages in and out are defined in www/app/protocol.js (types and constructors).
 import init, * as pf from "./pkg/propflutter.js";
+import {
+  aeroReadyMsg, approximantsMsg, callErrorMsg, curvesMsg, errorMsg, presolvedMsg, progressMsg, readyMsg, resultMsg, rowResultMsg, solutionMsg,
+} from "./app/protocol.js";
 
 const loaded = init();
 const FlutterSession = pf.FlutterSession;
@@ -40,6 +19,9 @@ let token = 0;        // the current case
 let session = null;   // FlutterSession of `token`
 let share = { index: 0, count: 1, next: 0, started: 0, done: false, readyPosted: false }; // this worker's approximant slots
 
+/** Post a reply to the page (protocol.js).
+ * @param {import("./app/protocol.js").FromWorker} m @param {Transferable[]} [transfer] */
+const post = (m, transfer = []) => self.postMessage(m, transfer);
 const yieldToMessages = () => new Promise((resolve) => setTimeout(resolve, 0));
 const text = (e) => (e instanceof Error ? e.message : String(e));
 
@@ -48,11 +30,11 @@ function build(tok, source) {
   try {
     session = new FlutterSession(source);
   } catch (e) {
-    self.postMessage({ type: "error", token: tok, stage: "setup", message: text(e) });
+    post(errorMsg(tok, undefined, "setup", text(e)));
     return;
   }
-  self.postMessage({ type: "progress", token: tok, progress: 1, ms: performance.now() - t0 });
-  self.postMessage({ type: "ready", token: tok, setupMs: performance.now() - t0, sigmas: Array.from(session.sigmas_deg()) });
+  post(progressMsg(tok, 1, performance.now() - t0));
+  post(readyMsg(tok, performance.now() - t0, Array.from(session.sigmas_deg())));
 }
 
 // The solve in progress ({m, done, finish}: `done` resolves when it ends or is superseded).
@@ -87,12 +69,12 @@ async function buildWhileIdle(tok) {
       const packed = session.build_approximants(Uint32Array.from(batch));
       const ms = performance.now() - t0;
       per = Math.max(1, Math.min(64, Math.round(per * BUILD_SLICE_MS / Math.max(ms, 1))));
-      self.postMessage({ type: "approximants", token: tok, packed, built: session.approximants_built(), total, ms: performance.now() - share.started }, [packed.buffer]);
+      post(approximantsMsg(tok, packed, session.approximants_built(), total, performance.now() - share.started), [packed.buffer]);
       postAeroReady(tok);
     }
   } catch (e) {
     share.done = true; // the solves stay exact where no approximant was built
-    self.postMessage({ type: "error", token: tok, stage: "approximants", message: text(e) });
+    post(errorMsg(tok, undefined, "approximants", text(e)));
   } finally {
     building = false;
     ended();
@@ -103,13 +85,13 @@ async function buildWhileIdle(tok) {
 function postAeroReady(tok) {
   if (share.readyPosted || !session || session.approximants_built() < session.approximant_slots()) return;
   share.readyPosted = true;
-  self.postMessage({ type: "aeroReady", token: tok, ms: performance.now() - (share.started || performance.now()) });
+  post(aeroReadyMsg(tok, performance.now() - (share.started || performance.now())));
 }
 
 /** Whether `m` is for the current case's session; if not, the page is told so (`message`). */
 function current(m, stage, message = "no flutter session for this case (yet)") {
   if (m.token === token && session) return true;
-  self.postMessage({ type: "error", token: m.token, seq: m.seq, stage, message });
+  post(errorMsg(m.token, m.seq, stage, message));
   return false;
 }
 
@@ -117,15 +99,15 @@ async function call(m) {
   const f = pf[m.fn];
   const t0 = performance.now();
   if (m.fn === "memory_bytes") { // the size of this worker's wasm memory (the browser test's memory check)
-    self.postMessage({ type: "result", id: m.id, fn: m.fn, result: (await loaded).memory.buffer.byteLength, ms: 0 });
+    post(resultMsg(m.id, m.fn, (await loaded).memory.buffer.byteLength, 0));
     return;
   }
   try {
     if (typeof f !== "function" || m.fn === "default" || m.fn.startsWith("draw_")) throw new Error(`no wasm function ${m.fn}`);
     const result = f(...m.args);
-    self.postMessage({ type: "result", id: m.id, fn: m.fn, result, ms: performance.now() - t0 });
+    post(resultMsg(m.id, m.fn, result, performance.now() - t0));
   } catch (e) {
-    self.postMessage({ type: "callError", id: m.id, fn: m.fn, message: text(e) });
+    post(callErrorMsg(m.id, m.fn, text(e)));
   }
 }
 
@@ -135,8 +117,8 @@ self.onmessage = async (e) => {
     await loaded;
   } catch (err) {
     const message = "the WebAssembly module did not load in the worker: " + text(err);
-    if (m.type === "call") self.postMessage({ type: "callError", id: m.id, fn: m.fn, message });
-    else self.postMessage({ type: "error", token: m.token, stage: "init", message });
+    if (m.type === "call") post(callErrorMsg(m.id, m.fn, message));
+    else post(errorMsg(m.token, undefined, "init", message));
     return;
   }
   if (m.type === "call") {
@@ -147,7 +129,7 @@ self.onmessage = async (e) => {
       session.install_approximants(m.packed);
       postAeroReady(m.token);
     } catch (e) {
-      self.postMessage({ type: "error", token: m.token, stage: "approximants", message: text(e) });
+      post(errorMsg(m.token, undefined, "approximants", text(e)));
     }
   } else if (m.type === "load") {
     token = m.token;
@@ -158,7 +140,7 @@ self.onmessage = async (e) => {
       const t0 = performance.now();
       try {
         if (session.replace_case(m.source)) {
-          self.postMessage({ type: "ready", token: m.token, setupMs: performance.now() - t0, sigmas: Array.from(session.sigmas_deg()), reused: true });
+          post(readyMsg(m.token, performance.now() - t0, Array.from(session.sigmas_deg()), true));
           if (session.approximants_built() >= session.approximant_slots()) { share.done = true; postAeroReady(m.token); }
           return;
         }
@@ -198,7 +180,7 @@ async function solveInTurns(m, keep = false) {
     session.discard_solution();
     const ahead = keep ? null : session.presolved_solution(m.fiber);
     if (ahead) {
-      self.postMessage({ type: "solution", token: m.token, seq: m.seq, fiber: m.fiber, solution: ahead, ms: performance.now() - t0, presolved: true });
+      post(solutionMsg(m, ahead, performance.now() - t0, true));
       return;
     }
     for (const ph of phases) {
@@ -206,15 +188,15 @@ async function solveInTurns(m, keep = false) {
       if (superseded()) return;
       session.solve_grid_phase(m.fiber, ph);
     }
-    if (!keep) self.postMessage({ type: "curves", token: m.token, seq: m.seq, fiber: m.fiber, solution: session.take_curves(), ms: performance.now() - t0 });
+    if (!keep) post(curvesMsg(m, session.take_curves(), performance.now() - t0));
     do {
       await yieldToMessages();
       if (superseded()) return;
     } while (session.locate_next());
     const solution = session.take_solution(); // the core keeps it too, for a later move here
-    self.postMessage({ type: keep ? "presolved" : "solution", token: m.token, seq: m.seq, fiber: m.fiber, solution, ms: performance.now() - t0 });
+    post(keep ? presolvedMsg(m, solution, performance.now() - t0) : solutionMsg(m, solution, performance.now() - t0));
   } catch (e) {
-    if (solving === me) self.postMessage({ type: "error", token: m.token, seq: m.seq, stage: keep ? "presolve" : "solve", message: text(e) });
+    if (solving === me) post(errorMsg(m.token, m.seq, keep ? "presolve" : "solve", text(e)));
   } finally {
     if (solving === me) {
       solving = null;
@@ -258,8 +240,8 @@ async function rowInTurns(m) {
     }
     const row = parts.length === 1 ? parts[0] : pf.merge_tailoring_rows(parts);
     if (!m.margin) session.keep_row(m.fiber); // a later move of the slider to this angle is answered from memory
-    self.postMessage({ type: "rowResult", token: m.token, seq: m.seq, fiber: m.fiber, row, margin: !!m.margin, ms: performance.now() - t0 });
+    post(rowResultMsg(m, row, performance.now() - t0));
   } catch (e) {
-    self.postMessage({ type: "error", token: m.token, seq: m.seq, stage: "row", message: text(e) });
+    post(errorMsg(m.token, m.seq, "row", text(e)));
   }
 }

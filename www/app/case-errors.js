@@ -1,7 +1,7 @@
 // A rejected case: the core's field shown next to the editor, its line selected, the plots marked
 // stale.
 import { message, state, ui } from "./state.js";
-import { probe } from "./probe.js";
+import { recordStale, recordSyntaxAt } from "./probe.js";
 import { showError } from "./page.js";
 
 /** Tokens of a dotted path `blade.stations[3].chord` → ["blade", "stations", 3, "chord"]. */
@@ -125,13 +125,13 @@ function selectSyntaxError(msg) {
   if (at > lead) ui.caseJson.setSelectionRange(lead, at); else ui.caseJson.setSelectionRange(start, Math.max(lineEnd, start + 1));
   const lh = parseFloat(getComputedStyle(ui.caseJson).lineHeight) || 16;
   ui.caseJson.scrollTop = Math.max(0, (line - 3) * lh);
-  probe.syntaxAt = { line, column: col, offset: at };
+  recordSyntaxAt({ line, column: col, offset: at });
   return `line ${line} column ${col}`;
 }
 
 /** Mark every plot stale after a rejected case (they still show the last valid case); cleared by a good load. */
 export function setStale(on) {
-  probe.stale = on;
+  recordStale(on);
   document.body.classList.toggle("stale", on);
   for (const b of document.querySelectorAll(".stale-badge")) b.hidden = !on;
 }

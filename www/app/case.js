@@ -1,7 +1,7 @@
 // Loading a case (a preset name or case JSON text): the core reads it (`case_info`), then every
 // panel is reset and recomputed.
 import { PRESETS, message, pf, state, ui } from "./state.js";
-import { probe } from "./probe.js";
+import { recordBusy, recordCaseShown } from "./probe.js";
 import { busy, caseLabel, clearError, niceCeil, setPanelsWaiting } from "./page.js";
 import { call, callHere } from "./workers.js";
 import { drawsSettled, scheduleDraw } from "./draw-queue.js";
@@ -63,7 +63,7 @@ export async function loadCase(base) {
       (e) => { if (token === loadToken) showLinkNote(`The link cannot hold this case (${message(e)}): download the case file to share it.`); });
   }
   state.sweep = state.campbell = state.modes = state.shapes = null;
-  probe.busy = true;
+  recordBusy(true);
 
   ui.description.innerHTML = "";
   if (info.name === "sr3" || /stand-in/i.test(info.description)) {
@@ -116,9 +116,7 @@ export async function loadCase(base) {
   computeShapes();
   computeTeaching();
   await drawsSettled();
-  probe.preset = PRESETS.includes(base) ? base : "custom";
-  probe.fiberDeg = state.fiber;
-  probe.busy = false;
+  recordCaseShown(PRESETS.includes(base) ? base : "custom", state.fiber);
   state.restore = null;
   // A fibre move or a rotor speed typed during the load was not acted on (the load computes at
   // `state.fiber` and `state.rpm`): now it is (the box shows whole rpm or tenths of rad/s).

@@ -1,6 +1,6 @@
 // The fibre slider, the rotor-speed box, the unit choices, the projector mode and resizing.
 import { ALL_CANVASES, CAMPBELL_STEPS, CAMPBELL_STEPS_DRAG, numberIn, pf, state, ui } from "./state.js";
-import { probe } from "./probe.js";
+import { errorShown, isBusy, recordBusy, recordFiber } from "./probe.js";
 import { applyPresentation, caseLabel, clearError, showError, sizeCanvas, updateStatus } from "./page.js";
 import { drawsSettled, scheduleDraw } from "./draw-queue.js";
 import { computeCampbell, computeSweep, drawCampbell, drawFiber } from "./frequencies.js";
@@ -34,7 +34,7 @@ export function onFiberChange() {
 
 async function updateFiber(steps) {
   const v = Number(ui.fiber.value);
-  if (!state.info?.has_material || probe.busy) return; // a case load in progress uses the slider value
+  if (!state.info?.has_material || isBusy()) return; // a case load in progress uses the slider value
   if (v === state.fiber && steps <= state.campbellWant) return;
   state.fiber = v;
   state.campbellWant = steps;
@@ -48,9 +48,9 @@ async function updateFiber(steps) {
   if (!ok) return;
   scheduleDraw("campbell", drawCampbell);
   await drawsSettled();
-  if (state.fiber === v) { probe.fiberDeg = v; clearErrorIfFiber(); }
+  if (state.fiber === v) { recordFiber(v); clearErrorIfFiber(); }
 }
-function clearErrorIfFiber() { if (probe.lastError && /Computation failed/.test(ui.error.textContent)) clearError(); }
+function clearErrorIfFiber() { if (errorShown() && /Computation failed/.test(ui.error.textContent)) clearError(); }
 
 export async function onRpmChange() {
   const shown = numberIn(ui.rpm);
@@ -59,11 +59,11 @@ export async function onRpmChange() {
     showRpmBox(); // the speed in force
     return;
   }
-  if (probe.busy) return;
+  if (isBusy()) return;
   const v = pf.rotor_to_rpm(shown, units), previous = state.rpm;
   state.rpm = v;
   showRpmNote();
-  probe.busy = true;
+  recordBusy(true);
   ui.status.textContent = `Case ${caseLabel()} · computing the fibre sweep at ${fmtRotor(v)}…`;
   const ok = await computeSweep();
   // A speed the core refuses (its message is shown): the plots, the box and the link keep the last one.
@@ -71,7 +71,7 @@ export async function onRpmChange() {
   updateHash();
   if (ok) { scheduleDraw("fiber", drawFiber); scheduleDraw("campbell", drawCampbell); computeShapes(); }
   await drawsSettled();
-  probe.busy = false;
+  recordBusy(false);
   if (ok) clearError();
 }
 

@@ -2,7 +2,7 @@
 // does the Model panel's choices; the edited case loads through the `loadCase` that www/main.js
 // passes to `wireDesignForm` (case.js sits above this module).
 import { $, PRESETS, numberIn, pf, state, ui } from "./state.js";
-import { probe } from "./probe.js";
+import { recordDesignApplied, recordDesignError } from "./probe.js";
 import { callHere } from "./workers.js";
 
 /** The form's number inputs: id → [key of the core's DesignEdit, what the field is called]. */
@@ -111,7 +111,7 @@ function designError(id, text) {
   ui.designError.textContent = text;
   ui.designError.hidden = false;
   ui.design.open = true;
-  probe.designError = text;
+  recordDesignError(text);
   const el = id && $(id);
   if (el) {
     if (el.closest("#d-custom") && ui.dMaterial.value !== CUSTOM) { ui.dMaterial.value = CUSTOM; showMaterial(); }
@@ -137,9 +137,9 @@ async function onDesignApply(e) {
     return;
   }
   state.designBase = base;
-  probe.designError = null;
+  recordDesignError(null);
   ui.caseJson.value = r.result;
-  if (await loadUnnamedCase(r.result)) probe.designApplied = (probe.designApplied ?? 0) + 1;
+  if (await loadUnnamedCase(r.result)) recordDesignApplied();
 }
 
 /** Back to the case the factors apply to. */

@@ -1,7 +1,7 @@
 // The drawing queue: plotters draws on the main thread, one plot per task, each plot from its newest
 // data only, so that no slider move blocks the page. Urgent plots (the flutter plots, which a
 // fibre move waits for) go before the others, in the order they were asked for.
-import { probe } from "./probe.js";
+import { recordDraw, recordPlotted } from "./probe.js";
 import { showError } from "./page.js";
 
 export const drawQueue = new Map(); // key → {fn, urgent} (the newest drawing of that plot)
@@ -26,9 +26,7 @@ function runDraw() {
   const t0 = performance.now();
   try { fn(); } catch (e) { showError(e, `Drawing ${key} failed`); }
   const t = performance.now() - t0;
-  probe.longestDrawMs = Math.max(probe.longestDrawMs, t);
-  probe.drawTimes[key] = Math.max(probe.drawTimes[key] ?? 0, t);
-  probe.lastDrawTimes[key] = t;
+  recordDraw(key, t);
   for (const f of drawnListeners) f(key);
   if (drawQueue.size) nextTask();
 }
@@ -43,7 +41,7 @@ export const drawsSettled = () => new Promise((resolve) => {
 });
 
 /** Keep the numbers drawn on canvas `id` (for the finite check and the CSV export). */
-export function plotted(id, data) { probe.plotted[id] = data; }
+export function plotted(id, data) { recordPlotted(id, data); }
 
 /** True when no drawing is queued (the browser test waits for it before screenshots). */
 export const drawIdle = () => drawQueue.size === 0 && !drawTimer;

@@ -1,7 +1,7 @@
 // The four flutter plots, drawn by the core from the last solution (in one task); the phase and
 // operating-point sliders and the abscissa redraw them (no recompute), a phase move the map's cursor too.
 import { message, pf, state, ui } from "./state.js";
-import { probe } from "./probe.js";
+import { recordFlutterDraw, recordRedraw } from "./probe.js";
 import { drawQueue, plotted, scheduleDraw } from "./draw-queue.js";
 import { updateHash } from "./url-state.js";
 import { units } from "./units.js";
@@ -80,9 +80,7 @@ export function scheduleFlutterDraw(then, { curves = false } = {}) {
       batchMs = 0;
       waitingDraws = [];
       if (done.some((w) => !w.curves)) {
-        probe.flutter.drawCount += 1;
-        probe.flutter.lastDrawMs = t;
-        if (flutter.solution && !flutter.solution.onset_pending) probe.flutter.firstDrawAt ??= performance.now();
+        recordFlutterDraw(t, !!flutter.solution && !flutter.solution.onset_pending);
       }
       for (const w of done) w.then?.(t);
     }, true);
@@ -91,8 +89,7 @@ export function scheduleFlutterDraw(then, { curves = false } = {}) {
 /** Phase slider, speed slider, abscissa: redraw from the last solution (no recompute). */
 export function redrawFlutter(what) {
   scheduleFlutterDraw((t) => {
-    if (what === "phase") probe.flutter.phaseRedrawMs = t;
-    if (what === "speed") probe.flutter.speedRedrawMs = t;
+    if (what === "phase" || what === "speed") recordRedraw(what, t);
   });
   if (what === "phase") requestMapCursor(); // the map does not change: only its cursor moves
   updateHash();

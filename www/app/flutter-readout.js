@@ -1,6 +1,6 @@
 // The flutter read-outs: onset and unstable bands, p-k warnings, the validity check.
 import { pf, ui } from "./state.js";
-import { probe } from "./probe.js";
+import { recordMarginOnset, recordValidityWarnings, recordVerdict } from "./probe.js";
 import { fmtFreq, fmtRotor } from "./units.js";
 import { atFiber, flutter } from "./flutter-state.js";
 
@@ -18,7 +18,7 @@ export function showOnset() {
   const line = flutter.info.line, first = line[0], last = line[line.length - 1];
   const at = atFiber(sol.fiber_deg);
   if (sol.onset_pending) {
-    probe.flutter.verdict = "pending";
+    recordVerdict("pending");
     // Keep the read-out's height meanwhile, so that the plots below do not jump up and back.
     ui.flutterOnset.style.minHeight = `${ui.flutterOnset.offsetHeight}px`;
     ui.flutterOnset.textContent = `Flutter onset${at}: locating the crossings between the ${line.length} operating points… (the curves are drawn).`;
@@ -27,7 +27,7 @@ export function showOnset() {
   }
   ui.flutterOnset.style.minHeight = "";
   const verdict = sol.verdict ?? (o ? "flutter" : "no_flutter");
-  probe.flutter.verdict = verdict;
+  recordVerdict(verdict);
   if (!o) {
     const range = flutter.info.rotating
       ? `M ${first.mach.toFixed(2)} … ${last.mach.toFixed(2)}, ${fmtRotor(first.rpm).replace(/ (rpm|rad\/s)$/, "")} … ${fmtRotor(last.rpm)}`
@@ -104,7 +104,7 @@ function marginText(sol) {
       return `the first band it leaves starts at M ${k.from.mach.toFixed(3)}${b > 1 ? ` (σ ${k.sigma_deg.toFixed(0)}°)` : ""}, speed margin ${speedMargin(k.from)} at the earliest`; })()
     : "it removes every band";
   const solved = zm === (sol.model?.structural_damping ?? 0) ? null : marginOnset(sol);
-  probe.flutter.marginOnset = solved ? { fiber: sol.fiber_deg, mach: solved.best?.mach ?? null, open: solved.open } : null;
+  recordMarginOnset(solved ? { fiber: sol.fiber_deg, mach: solved.best?.mach ?? null, open: solved.open } : null);
   let atMargin;
   if (zm === (sol.model?.structural_damping ?? 0)) {
     atMargin = "is the case's own damping: the onset above";
@@ -166,7 +166,7 @@ export function showWarnings() {
 /** The core's validity check of the solution (subsonic effective Mach, moderate deflections, small twist). */
 export function showValidity() {
   const v = flutter.solution.validity;
-  if (!v) { ui.validity.hidden = true; probe.flutter.validityWarnings = 0; return; }
+  if (!v) { ui.validity.hidden = true; recordValidityWarnings(0); return; }
   const summary = `Validity along the line: largest effective Mach M₀cos Λ ${v.max_effective_mach.toFixed(3)}, ` +
     `largest steady deflection ${(100 * v.max_tip_deflection_ratio).toFixed(2)} % of the blade length, ` +
     `largest steady elastic twist ${v.max_steady_twist_deg.toFixed(2)}°.`;
@@ -185,5 +185,5 @@ export function showValidity() {
   ui.validity.className = v.warnings.length ? "validity out" : open ? "validity open" : "validity";
   ui.validity.setAttribute("role", v.warnings.length || open ? "alert" : "status");
   ui.validity.hidden = false;
-  probe.flutter.validityWarnings = v.warnings.length;
+  recordValidityWarnings(v.warnings.length);
 }

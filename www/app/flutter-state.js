@@ -2,7 +2,7 @@
 // it), flutter errors shown under the plots, and the reading of the phase and operating-point
 // sliders and of the abscissa choice.
 import { radio, ui } from "./state.js";
-import { probe } from "./probe.js";
+import { recordFlutterError, recordPhase } from "./probe.js";
 import { fmtRotor } from "./units.js";
 
 /** The flutter jobs' state and the last solution: flutter.js writes it; the plots, read-outs, map, hover and exports read it. */
@@ -20,7 +20,7 @@ export const flutter = {
   kept: new Map(),        // fibre angle → solution kept on the page (flutter.js, PAGE_KEPT nearest the slider; storage.js keeps them for a later visit)
   storedShown: null,      // the angle of the solution shown from an earlier visit, until the workers' own
   pendingShown: false,    // the pending solve's angle is already drawn (from `kept`)
-  seq: 0, requested: null, tableStart: 0, autoAxis: false, message: null,
+  seq: 0, requested: null, autoAxis: false, message: null,
   map: { rows: [], next: 0, start: 0 },
 };
 
@@ -31,7 +31,7 @@ export const atFiber = (fiber) => (flutter.info?.has_material ? ` at Λ_F = ${fi
 export function flutterError(text) {
   ui.flutterError.textContent = text;
   ui.flutterError.hidden = false;
-  probe.flutter.error = text;
+  recordFlutterError(text);
   console.warn("flutter:", text); // shown in the page, so a warning and not console.error
 }
 
@@ -46,7 +46,7 @@ export function setPhaseLabel() {
   const text = n < 0 ? "least stable" : `${(360 * n / b).toFixed(1).replace(/\.0$/, "")}° (n = ${n})`;
   ui.phaseValue.textContent = text;
   ui.phase.setAttribute("aria-valuetext", n < 0 ? "interblade phase: least stable" : `interblade phase ${text.replace("°", " degrees")}`);
-  probe.flutter.phase = n;
+  recordPhase(n);
 }
 
 export function setSpeedLabel() {

@@ -2,7 +2,10 @@
 // map rows), this module schedules their jobs (a waiting solve first, then the next map row), puts
 // each result into flutter-state.js and has the plots and read-outs show it.
 import { FLUTTER_WORKERS, MAP_FIBERS, pf, state, ui } from "./state.js";
-import { probe } from "./probe.js";
+import {
+  recordAeroProgress, recordAeroReady, recordCurves, recordDropped, recordFlutterLoad, recordFlutterNote, recordKept, recordMapDone, recordMapRow,
+  recordMarginRows, recordPresolved, recordSetup, recordSetupProgress, recordSolution, recordSolve, recordStored, recordStoredShown, recordStoredSolution,
+} from "./probe.js";
 import { busy } from "./page.js";
 import { flutterPool } from "./workers.js";
 import { drawIdle, drawsSettled, scheduleDraw } from "./draw-queue.js";
@@ -11,6 +14,7 @@ import { scheduleFlutterDraw, setAllSigmaModes } from "./flutter-plots.js";
 import { showOnset, showValidity, showWarnings } from "./flutter-readout.js";
 import { drawMap } from "./tailoring-map.js";
 import { storeSolution, storedSolutions } from "./storage.js";
+import { loadMsg, presolveMsg, rowMsg, solveMsg } from "./protocol.js";
 
 export function startFlutterWorker() {
   flutter.worker = flutterPool(FLUTTER_WORKERS, onWorkerMessage, (text) => { flutterError(text); firstResult.resolve(); });
@@ -32,7 +36,7 @@ function flutterMessage(title, text) {
   scheduleFlutterDraw();
 }
 
-/** The case changed: a new table in the worker; plots wait for it. */
+/** The case changed: a new flutter session in the workers; plots wait for it. */
 export function flutterLoad(source, info) {
   const token = ++flutter.token;
   firstResult.resolve(); // a load that waits for the older case goes on (and stops, superseded)
@@ -42,8 +46,7 @@ export function flutterLoad(source, info) {
     presolveInFlight: null, presolved: new Set(), presolveFailed: new Set(), kept: new Map(), pendingShown: false, storedShown: null,
     margin: new Map(), marginFailed: new Set() });
   flutter.map = { rows: [], next: 0, start: 0 };
-  Object.assign(probe.flutter, { ready: false, aeroProgress: 0, aeroReadyAt: null, aeroReadyMs: null, progress: 0, setupMs: null, fiberDeg: null, onset: null, warnings: 0, error: null, presolved: [], kept: [], fromStorage: false, marginRows: [], marginOnset: null });
-  Object.assign(probe.map, { rows: 0, done: false, rowMs: null, totalMs: null });
+  recordFlutterLoad();
   ui.flutterError.hidden = true;
   ui.allSigmaMode.dataset.provisional = "1"; // a new case's all-σ view opens on its onset's mode
   delete ui.allSigmaMode.dataset.chosen;
@@ -81,21 +84,20 @@ export function flutterLoad(source, info) {
   ui.mapProgress.value = 0;
   ui.mapProgressText.textContent = info.rotating && info.has_material ? "Waiting for the first flutter solution…" :
     "The tailoring map needs a propeller case with a material (fibre sweep).";
-  probe.flutter.note = null;
+  recordFlutterNote(null);
   busy("solve", null); // an older case's solve
   if (!info.aerodynamics) { noAerodynamics(); return; }
-  flutter.tableStart = performance.now();
-  busy("table", "setting up the flutter workers");
+  busy("setup", "setting up the flutter workers");
   flutterMessage(`Solving${atFiber(state.fiber)}…`,
     "The frequency and damping curves come first, then the flutter onset and the unstable bands. After the first solution the aerodynamics are prepared for every fibre angle, and then every move of the slider is drawn at once.");
   scheduleDraw("map", drawMap);
-  flutter.worker.postMessage({ type: "load", token, source });
+  flutter.worker.postMessage(loadMsg(token, source));
   // The solutions of an earlier visit (storage.js): the slider's angle drawn at once, while the
   // workers solve it again; the others kept on the page for moves there.
   storedSolutions(flutter.storeKey).then((stored) => {
     if (token !== flutter.token || stored.size === 0) return;
     for (const [f, sol] of stored) if (!flutter.kept.has(f)) flutter.kept.set(f, sol);
-    probe.flutter.kept = [...flutter.kept.keys()].sort((a, b) => a - b);
+    recordKept(flutter.kept.keys());
     const sol = flutter.kept.get(state.fiber);
     if (sol && !flutter.solution) showStored(sol, state.fiber);
   });
@@ -110,10 +112,9 @@ function storeKeyOf(source) {
 /** A solution kept from before (storage.js) at the slider's angle `fiber`, shown until the workers' own. */
 function showStored(solution, fiber) {
   flutter.storedShown = fiber;
-  probe.flutter.fromStorage = true;
-  probe.flutter.onset = solution.onset;
+  recordStoredSolution(solution.onset);
   present(solution);
-  scheduleFlutterDraw(() => { probe.flutter.fiberDeg = fiber; firstResult.resolve(); });
+  scheduleFlutterDraw(() => { recordStoredShown(fiber); firstResult.resolve(); });
   setSolveNote(storedNote(fiber));
 }
 const storedNote = (fiber) => `kept from before${atFiber(fiber)} (the workers solve it again)`;
@@ -128,7 +129,7 @@ function noAerodynamics() {
   ui.speedValue.textContent = "–";
   ui.speed.setAttribute("aria-valuetext", "operating point: does not apply");
   ui.mapProgressText.textContent = "No tailoring map: the case has no aerodynamic model.";
-  probe.flutter.note = text;
+  recordFlutterNote(text);
   flutterMessage("No aerodynamics in this case", text);
   firstResult.resolve();
   scheduleDraw("map", drawMap);
@@ -139,18 +140,17 @@ function onWorkerMessage(m) {
   switch (m.type) {
     case "progress": {
       ui.flutterProgress.value = m.progress;
-      probe.flutter.progress = m.progress;
+      recordSetupProgress(m.progress);
       const n = flutter.info.line.length, done = Math.round(m.progress * n);
       setProgressLine(`Setting up: ${done} of ${n} operating points (${(m.ms / 1000).toFixed(1)} s)…`);
-      busy("table", `flutter set-up ${Math.round(100 * m.progress)} %`);
+      busy("setup", `flutter set-up ${Math.round(100 * m.progress)} %`);
       break;
     }
     case "ready":
-      busy("table", null);
+      busy("setup", null);
       flutter.ready = true;
       flutter.sigmas = m.sigmas;
-      probe.flutter.setupMs = m.setupMs;
-      probe.flutter.ready = true;
+      recordSetup(m.setupMs);
       ui.flutterProgress.value = 1;
       setProgressLine(`${flutter.info.line.length} operating points × ${m.sigmas.length} phase${m.sigmas.length === 1 ? "" : "s"} set up in ${(m.setupMs / 1000).toFixed(2)} s${m.reused ? " (aerodynamics kept from the previous case)" : ""}.`);
       ui.phase.disabled = flutter.info.blades <= 1;
@@ -164,24 +164,18 @@ function onWorkerMessage(m) {
       if (m.seq !== flutter.inFlight?.seq || flutter.inFlight.shown || flutter.storedShown === m.fiber) break; // superseded, or already drawn whole
       const sent = flutter.inFlight;
       present(m.solution);
-      scheduleFlutterDraw(() => {
-        probe.flutter.curvesCount += 1;
-        probe.flutter.lastCurvesRoundTripMs = performance.now() - sent.sent;
-        probe.flutter.lastCurvesSolveMs = m.ms;
-        probe.flutter.firstCurvesAt ??= performance.now();
-      }, { curves: true });
+      scheduleFlutterDraw(() => recordCurves(performance.now() - sent.sent, m.ms), { curves: true });
       break;
     }
     case "aeroProgress": {
       const pct = Math.round(100 * m.built / Math.max(1, m.total));
-      probe.flutter.aeroProgress = m.built / Math.max(1, m.total);
+      recordAeroProgress(m.built / Math.max(1, m.total));
       if (!flutter.live) busy("aero", `preparing the aerodynamics for every fibre angle ${pct} %`);
       break;
     }
     case "aeroReady": {
       flutter.live = true;
-      probe.flutter.aeroReadyAt = performance.now();
-      probe.flutter.aeroReadyMs = m.ms;
+      recordAeroReady(m.ms);
       busy("aero", null);
       setAeroNote(`live: the aerodynamics of every fibre angle ready (${(m.ms / 1000).toFixed(1)} s)`);
       pumpFlutter();
@@ -211,23 +205,22 @@ function onWorkerMessage(m) {
       flutter.rowInFlight = null;
       if (m.margin) { // the onset at the margin damping, for the read-out
         flutter.margin.set(m.fiber, m.row);
-        probe.flutter.marginRows = [...flutter.margin.keys()];
+        recordMarginRows(flutter.margin.keys());
         if (flutter.solution?.fiber_deg === m.fiber) showOnset();
         pumpFlutter();
         break;
       }
       markSolved(m.fiber, null); // the workers keep the row's solution
       flutter.map.rows.push(m.row);
-      probe.map.rows = flutter.map.rows.length;
-      probe.map.rowMs = m.ms;
+      recordMapRow(flutter.map.rows.length, m.ms);
       const n = MAP_FIBERS.length, done = flutter.map.rows.length;
       ui.mapProgress.value = done / n;
       ui.mapProgressText.textContent = `Tailoring map: ${done} of ${n} fibre angles (one p-k solve each, ${m.ms.toFixed(0)} ms)` + (done === n ? "." : "…");
       if (done === n) {
-        probe.map.done = true;
-        probe.map.totalMs = performance.now() - flutter.map.start;
+        const totalMs = performance.now() - flutter.map.start;
+        recordMapDone(totalMs);
         busy("map", null);
-        ui.mapProgressText.textContent += ` Done in ${(probe.map.totalMs / 1000).toFixed(1)} s.`;
+        ui.mapProgressText.textContent += ` Done in ${(totalMs / 1000).toFixed(1)} s.`;
       } else busy("map", `tailoring map ${done}/${n}`);
       scheduleDraw("map", drawMap);
       pumpFlutter();
@@ -266,7 +259,7 @@ function onWorkerMessage(m) {
         flutter.inFlight = null;
         busy("solve", null);
       }
-      busy("table", null);
+      busy("setup", null);
       flutterError(`Flutter ${m.stage === "setup" ? "set-up" : m.stage} failed: ${m.message}`);
       ui.flutterOnset.textContent = "Flutter onset: not available (see the message below).";
       ui.flutterOnset.className = "onset na";
@@ -294,17 +287,10 @@ function present(solution) {
  * trip counts from `sent`. */
 function showSolution(solution, fiber, ms, presolved, sent) {
   flutter.storedShown = null;
-  probe.flutter.fromStorage = false;
-  probe.flutter.lastSolveMs = ms;
-  probe.flutter.lastFromPresolved = !!presolved;
-  probe.flutter.onset = solution.onset;
-  probe.flutter.warnings = solution.warnings.length;
+  recordSolution(ms, !!presolved, solution.onset, solution.warnings.length);
   present(solution);
   scheduleFlutterDraw(() => {
-    probe.flutter.fiberDeg = fiber;
-    probe.flutter.solveCount += 1;
-    probe.flutter.solveDrawnAt = performance.now();
-    probe.flutter.lastRoundTripMs = performance.now() - sent;
+    recordSolve(fiber, performance.now() - sent);
     firstResult.resolve();
   });
   setSolveNote(presolved ? `from memory: Λ_F = ${fiber}° (solved ahead or before)` : `solve${atFiber(fiber)}: ${ms.toFixed(0)} ms`);
@@ -336,17 +322,17 @@ const PAGE_KEPT = 11;
  * PAGE_KEPT nearest the slider. */
 function markSolved(fiber, solution) {
   flutter.presolved.add(fiber);
-  probe.flutter.presolved = [...flutter.presolved].sort((a, b) => a - b);
+  recordPresolved(flutter.presolved);
   if (!solution) return;
   flutter.kept.set(fiber, solution);
   const far = [...flutter.kept.keys()].sort((a, b) => Math.abs(b - state.fiber) - Math.abs(a - state.fiber));
   const dropped = far.slice(0, Math.max(0, flutter.kept.size - PAGE_KEPT));
   for (const f of dropped) flutter.kept.delete(f);
-  probe.flutter.kept = [...flutter.kept.keys()].sort((a, b) => a - b);
+  recordKept(flutter.kept.keys());
   if (!flutter.kept.has(fiber)) return;
   const key = flutter.storeKey;
   storeSolution(key, fiber, solution, dropped).then((written) => { // for a later visit
-    if (written) probe.flutter.stored.push({ key, fiber });
+    if (written) recordStored(key, fiber);
   });
 }
 
@@ -358,7 +344,7 @@ function markSolved(fiber, solution) {
 function pumpFlutter() {
   if (!flutter.ready) return;
   if (flutter.pending != null) {
-    if (flutter.inFlight) probe.flutter.droppedCount += 1;
+    if (flutter.inFlight) recordDropped();
     const fiber = flutter.pending;
     flutter.pending = null;
     const seq = ++flutter.seq;
@@ -366,7 +352,7 @@ function pumpFlutter() {
     flutter.pendingShown = false;
     flutter.presolveInFlight = null; // the workers drop it for this solve
     flutter.requested = fiber;
-    flutter.worker.postMessage({ type: "solve", token: flutter.token, seq, fiber });
+    flutter.worker.postMessage(solveMsg(flutter.token, seq, fiber));
     busy("solve", `flutter solve${atFiber(fiber)}`);
     if (!flutter.inFlight.shown && flutter.storedShown !== fiber) setSolveNote(`solving${atFiber(fiber)}…`); // a shown angle keeps its note
     return;
@@ -387,16 +373,16 @@ function pumpFlutter() {
   } else if (margin != null) {
     const seq = ++flutter.seq;
     flutter.rowInFlight = { kind: "row", seq, fiber: margin, sent: performance.now(), margin: true };
-    flutter.worker.postMessage({ type: "row", token: flutter.token, seq, fiber: margin, margin: true });
+    flutter.worker.postMessage(rowMsg(flutter.token, seq, margin, true));
   } else if (ahead != null) {
     const seq = ++flutter.seq;
     flutter.presolveInFlight = { kind: "presolve", seq, fiber: ahead };
-    flutter.worker.postMessage({ type: "presolve", token: flutter.token, seq, fiber: ahead });
+    flutter.worker.postMessage(presolveMsg(flutter.token, seq, ahead));
   } else if (mapLeft) {
     const fiber = MAP_FIBERS[map.next++];
     const seq = ++flutter.seq;
     flutter.rowInFlight = { kind: "row", seq, fiber, sent: performance.now() };
-    flutter.worker.postMessage({ type: "row", token: flutter.token, seq, fiber });
+    flutter.worker.postMessage(rowMsg(flutter.token, seq, fiber));
   }
 }
 

@@ -1,7 +1,7 @@
 // Natural frequencies: the fibre sweep and the Campbell diagram (or the modes at rest), computed in
 // the studies worker and drawn by the core.
 import { CAMPBELL_STEPS, FIBER_FROM, FIBER_STEP, FIBER_TO, pf, state, ui } from "./state.js";
-import { probe } from "./probe.js";
+import { recordCampbellDraw, recordCompute, recordFiberDraw, recordFrequencyDraw } from "./probe.js";
 import { busy, panelsWaiting, showError, updateStatus } from "./page.js";
 import { chan } from "./workers.js";
 import { plotted } from "./draw-queue.js";
@@ -16,8 +16,8 @@ export async function computeSweep() {
   if (!r) return false;
   if (r.error) { showError(r.error, "Computation failed"); return false; }
   state.sweep = r.result;
-  state.timing.sweep = probe.sweepComputeMs = probe.lastComputeMs = r.ms;
-  probe.computeCount += 1;
+  state.timing.sweep = r.ms;
+  recordCompute("sweep", r.ms);
   return true;
 }
 
@@ -31,8 +31,8 @@ export async function computeCampbell(steps = CAMPBELL_STEPS) {
   if (r.error) { showError(r.error, "Computation failed"); return false; }
   state.campbellSteps = steps;
   if (state.info.rotating) { state.campbell = r.result; state.modes = null; } else { state.modes = r.result; state.campbell = null; }
-  state.timing.campbell = probe.campbellComputeMs = probe.lastComputeMs = r.ms;
-  probe.computeCount += 1;
+  state.timing.campbell = r.ms;
+  recordCompute("campbell", r.ms);
   return true;
 }
 
@@ -41,8 +41,8 @@ export async function computeCampbell(steps = CAMPBELL_STEPS) {
 function timedDraw(fn) {
   const t0 = performance.now();
   fn();
-  state.timing.draw = probe.drawMs = performance.now() - t0;
-  probe.drawCount += 1;
+  state.timing.draw = performance.now() - t0;
+  recordFrequencyDraw(state.timing.draw);
   updateStatus();
 }
 
@@ -59,7 +59,7 @@ export function drawFiber() {
         `The case “${state.info.name}” gives its section properties directly (no blade.material), ` +
         "so its stiffness does not depend on a fibre angle. Choose the sr3 preset for fibre tailoring.");
     }
-    probe.fiberDrawCount += 1;
+    recordFiberDraw();
   });
 }
 
@@ -76,7 +76,6 @@ export function drawCampbell() {
       pf.draw_modes(ui.campbellPlot.id, state.modes, "Natural frequencies at rest (fixed wing: no Campbell diagram)", units);
       plotted(ui.campbellPlot.id, state.modes.modes.map((m) => m.frequency_hz));
     }
-    probe.campbellSpeeds = state.campbell ? state.campbell.rpm.length : null;
-    probe.campbellDrawCount += 1;
+    recordCampbellDraw(state.campbell ? state.campbell.rpm.length : null);
   });
 }

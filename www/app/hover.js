@@ -1,7 +1,7 @@
 // Hover read-outs and clicks on the plots (the plot area of a canvas from `plot_coords`): a click on
 // a flutter plot sets the operating point or σ, one on the tailoring map the fibre and phase sliders.
 import { ALL_CANVASES, message, pf, state, ui } from "./state.js";
-import { probe } from "./probe.js";
+import { recordHover, recordNearest } from "./probe.js";
 import { unitLabels, units } from "./units.js";
 import { flutter, flutterError, phaseIndex, xAxis } from "./flutter-state.js";
 import { FLUTTER_DRAW_KEYS, allSigmaMode, onPhaseInput, onSpeedInput } from "./flutter-plots.js";
@@ -85,7 +85,7 @@ const USER_SCROLL = ["wheel", "touchstart", "keydown", "mousedown"];
 function flutterHoverText(c, pt) {
   const a = flutterPointer(c, pt), n = a?.nearest;
   if (!n) return null;
-  probe.lastNearest = { id: c.id, ...n };
+  recordNearest({ id: c.id, ...n });
   const L = unitLabels, f = (v) => (Math.abs(v) >= 100 ? v.toFixed(0) : Math.abs(v) >= 1 ? v.toFixed(2) : v.toPrecision(3));
   const p = flutter.info.line[n.speed_index];
   const where = c.id === "flutter-phase-plot" ? `at M ${p.mach.toFixed(3)}`
@@ -122,7 +122,7 @@ export function hover(c, e) {
   ui.tooltip.hidden = false;
   ui.tooltip.style.left = `${e.pageX + 12}px`;
   ui.tooltip.style.top = `${e.pageY + 12}px`;
-  probe.lastHover = text;
+  recordHover(text);
 }
 
 // The pointer over a canvas (its last position), for a read-out of a plot redrawn under it.

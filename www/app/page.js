@@ -1,20 +1,19 @@
 // Page-wide read-outs: the error box, the status line, the busy indicator in the header line; canvas
 // sizing and the projector mode (the core's `set_presentation`).
 import { CAMPBELL_STEPS, PRESETS, message, pf, state, ui } from "./state.js";
-import { probe } from "./probe.js";
+import { recordError, recordErrorCleared, recordPresentation } from "./probe.js";
 
 export function showError(e, context) {
   const text = (context ? context + ": " : "") + message(e);
   ui.error.textContent = text;
   ui.error.hidden = false;
-  probe.lastError = text;
-  probe.errorCount += 1;
+  recordError(text);
 }
 
 export function clearError() {
   ui.error.hidden = true;
   ui.error.textContent = "";
-  probe.lastError = null; // the error shown (errorCount keeps the history)
+  recordErrorCleared(); // the error shown (errorCount keeps the history)
   ui.caseError.hidden = true;
 }
 
@@ -40,7 +39,8 @@ export function applyPresentation() {
   const f = ui.big.checked ? PRESENTATION : 1;
   pf.set_presentation(f);
   document.documentElement.classList.toggle("big", f > 1);
-  state.presentation = probe.presentation = f;
+  state.presentation = f;
+  recordPresentation(f);
 }
 
 /** The panels below the flutter plots while a case load waits for its first flutter solution

@@ -1,6 +1,6 @@
 // Mode shapes (paper Fig. 14) and their animation.
 import { MODE_COUNT, pf, state, ui } from "./state.js";
-import { probe } from "./probe.js";
+import { recordShapesDraw, recordShapesFrame, recordShapesShown, recordShapesSolve } from "./probe.js";
 import { panelsWaiting } from "./page.js";
 import { chan } from "./workers.js";
 import { drawQueue, plotted, scheduleDraw } from "./draw-queue.js";
@@ -13,9 +13,10 @@ export async function computeShapes() {
   if (!r) return;
   if (r.error) { ui.shapesNote.textContent = `Mode shapes: ${r.error}`; return; }
   state.shapes = r.result;
-  probe.shapes.ms = shapesMs = r.ms;
+  shapesMs = r.ms;
+  recordShapesSolve(r.ms);
   showShapesNote();
-  scheduleDraw("shapes", () => { drawShapes(anim.on ? anim.scale : 1); probe.shapes.fiberDeg = fiber; });
+  scheduleDraw("shapes", () => { drawShapes(anim.on ? anim.scale : 1); recordShapesShown(fiber); });
 }
 
 let shapesMs = 0; // the worker's time for the shapes shown
@@ -34,8 +35,7 @@ export function drawShapes(scale) {
   if (panelsWaiting() || !state.shapes) return;
   pf.draw_mode_shapes(ui.shapesPlot.id, state.shapes, scale, units);
   plotted(ui.shapesPlot.id, [...state.shapes.radius, ...state.shapes.modes.flatMap((m) => [...m.lead, ...m.flap, ...m.torsion, ...m.elongation, m.coupling])]);
-  probe.shapes.couplings = state.shapes.modes.map((m) => m.coupling);
-  probe.shapes.drawCount += 1;
+  recordShapesDraw(state.shapes.modes.map((m) => m.coupling));
 }
 
 // Animation: the shapes scaled by sin ωt (ω slowed down to one cycle per 1.6 s for the eye), drawn
@@ -48,7 +48,7 @@ function animate(t) {
     anim.last = t;
     anim.scale = Math.sin(2 * Math.PI * t / 1600);
     drawShapes(anim.scale);
-    probe.shapes.frames += 1;
+    recordShapesFrame();
   }
   anim.frame = requestAnimationFrame(animate);
 }

@@ -3,7 +3,7 @@
 // so that a fibre or phase slider move never redraws the map (plotters' text layout costs reflows);
 // the cell at a point of the plot (`mapCell`, for hover.js's read-out and clicks).
 import { MAP_FIBERS, pf, state, ui } from "./state.js";
-import { probe } from "./probe.js";
+import { recordMapDraw } from "./probe.js";
 import { plotted } from "./draw-queue.js";
 import { flutter, phaseIndex } from "./flutter-state.js";
 import { units } from "./units.js";
@@ -31,7 +31,7 @@ function drawMapData() {
   Object.assign(drawn, { cells: true, width: c.width, height: c.height, sigmas: sig.length,
     scale: (css > 0 ? Math.min(4, Math.max(0.5, c.width / css)) : 1) * state.presentation });
   plotted(c.id, flutter.map.rows.flatMap((r) => r.onset_mach.filter((m) => m != null)));
-  probe.map.drawCount += 1;
+  recordMapDraw("map");
 }
 
 /** Draw the map and its cursor (the drawing queue's "map" job), and the required damping of its rows. */
@@ -51,7 +51,7 @@ export function drawRequiredDamping() {
   }
   pf.draw_required_damping(c.id, flutter.map.rows, new Float64Array(MAP_FIBERS), state.info.margin_damping ?? 0, state.fiber, units);
   plotted(c.id, flutter.map.rows.map((r) => r.required_damping_estimate).filter((z) => z != null));
-  probe.map.requiredDrawCount += 1;
+  recordMapDraw("required");
 }
 
 /** The map with its cursor painted into it (the PNG export: what the user sees). */
@@ -82,7 +82,7 @@ function drawMapCursor() {
   const ctx = overlay.getContext("2d");
   ctx.clearRect(0, 0, overlay.width, overlay.height);
   paintCursor(ctx);
-  probe.map.cursorDrawCount += 1;
+  recordMapDraw("cursor");
 }
 
 /**

@@ -1,7 +1,7 @@
 // The teaching panel: the lift-deficiency function C′(k) and one section's cascade coefficients
 // against interblade phase.
 import { $, message, numberIn, pf, state, ui } from "./state.js";
-import { probe } from "./probe.js";
+import { recordTeachingDraw, recordTeachingError, recordTeachingSolve } from "./probe.js";
 import { panelsWaiting } from "./page.js";
 import { chan } from "./workers.js";
 import { plotted, scheduleDraw } from "./draw-queue.js";
@@ -16,7 +16,7 @@ export const teaching = { lift: null, liftMach: null, section: null, liftMs: nul
 function teachingError(text) {
   ui.teachingError.textContent = text;
   ui.teachingError.hidden = false;
-  probe.teaching.error = text;
+  recordTeachingError(text);
   console.warn("teaching panel:", text);
 }
 
@@ -48,7 +48,7 @@ export function teachingCase(info, stripRadii) {
 
 export function computeTeaching() {
   ui.teachingError.hidden = true;
-  probe.teaching.error = null;
+  recordTeachingError(null);
   computeLift();
   computeSection();
 }
@@ -61,7 +61,8 @@ async function computeLift() {
   if (r.error) { teaching.lift = null; teachingError(`C′(k): ${r.error}`); return; }
   teaching.lift = r.result;
   teaching.liftMach = m;
-  teaching.liftMs = probe.teaching.liftMs = r.ms;
+  teaching.liftMs = r.ms;
+  recordTeachingSolve("lift", r.ms);
   teachingStatus();
   scheduleDraw("lift", drawLift);
 }
@@ -81,9 +82,10 @@ async function computeSection() {
     $("section-readout").textContent = "";
   } else {
     teaching.section = r.result;
-    teaching.sectionMs = probe.teaching.sectionMs = r.ms;
+    teaching.sectionMs = r.ms;
+    recordTeachingSolve("section", r.ms);
     ui.teachingError.hidden = true;
-    probe.teaching.error = null;
+    recordTeachingError(null);
     const d = r.result;
     $("section-readout").textContent = `At ${station} and flight Mach ${Number(ui.secMach.value).toFixed(2)}: M_eff = ${d.effective_mach.toFixed(3)}, ` +
       `stagger ξ = ${d.stagger_deg.toFixed(1)}°, s/c = ${d.spacing.toFixed(2)}.`;
@@ -97,7 +99,7 @@ export function drawLift() {
   try {
     pf.draw_lift_deficiency(ui.liftPlot.id, teaching.lift, ui.ldLog.checked, teaching.liftMach);
     plotted(ui.liftPlot.id, [...teaching.lift.k, ...teaching.lift.c_prime.flat(2)]);
-    probe.teaching.liftDrawCount += 1;
+    recordTeachingDraw("lift");
   } catch (e) { teachingError(`Drawing C′(k): ${message(e)}`); }
 }
 
@@ -117,7 +119,7 @@ export function drawSection() {
     } else {
       pf.draw_message(ui.sectionPlot.id, "Cascade coefficients", "Not available (see the message above).");
     }
-    probe.teaching.sectionDrawCount += 1;
+    recordTeachingDraw("section");
   } catch (e) { teachingError(`Drawing the section coefficients: ${message(e)}`); }
 }
 

@@ -1,7 +1,7 @@
 // Display units (rotor speed, frequency, damping): the core converts and writes the unit texts
 // (`unit_labels`, `rotor_text`, …); the page passes `units` with every drawing call.
 import { $, pf, radio, state, ui } from "./state.js";
-import { probe } from "./probe.js";
+import { recordRpmOffLine } from "./probe.js";
 import { niceCeil, showError } from "./page.js";
 
 /** Captions that name units: rebuilt from the core's unit texts (`unit_labels`) whenever the units change. */
@@ -49,7 +49,7 @@ export function showRpmNote() {
   const note = $("rpm-note"), info = state.info;
   const off = info && info.rotating && info.has_material && info.aerodynamics !== false
     ? (state.rpm > info.rpm_max + 0.5 ? "above" : state.rpm < info.rpm_min - 0.5 ? "below" : null) : null;
-  probe.rpmOffLine = off;
+  recordRpmOffLine(off);
   note.hidden = !off;
   note.className = off ? "note rpm-note out" : "note rpm-note";
   note.textContent = off ? `Off the operating line: ${fmtRotor(state.rpm)} is ${off} its ${fmtRotor(off === "above" ? info.rpm_max : info.rpm_min)} ` +

@@ -4,15 +4,15 @@ import { PRESETS, message, radio, state, ui } from "./state.js";
 import { applyPresentation, showError } from "./page.js";
 import { applyUnits } from "./units.js";
 import { phaseIndex, xAxis } from "./flutter-state.js";
-import { probe } from "./probe.js";
+import { recordHashPending } from "./probe.js";
 
 const setRadio = (name, v) => { const r = document.querySelector(`input[name=${name}][value="${CSS.escape(v)}"]`); if (r && !r.disabled) r.checked = true; };
 
 // Written at most every 150 ms (browsers throttle history.replaceState when a slider calls it at 60 Hz).
 let hashTimer = 0;
 export function updateHash() {
-  probe.hashPending = true;
-  if (!hashTimer) hashTimer = setTimeout(() => { hashTimer = 0; probe.hashPending = false; writeHash(); }, 150);
+  recordHashPending(true);
+  if (!hashTimer) hashTimer = setTimeout(() => { hashTimer = 0; recordHashPending(false); writeHash(); }, 150);
 }
 
 function writeHash() {

@@ -1,8 +1,9 @@
 // The workers (www/worker.js, module workers): the studies worker with its coalescing channels, and
 // the flutter pool that splits each solve and map row by interblade phase over one worker per core.
 import { pf } from "./state.js";
-import { probe } from "./probe.js";
+import { recordSuperseded } from "./probe.js";
 import { showError } from "./page.js";
+import { aeroProgressMsg, aeroReadyMsg, callMsg, errorJob, errorMsg, installMsg, isSolveJob, jobKey, replyJob } from "./protocol.js";
 
 const WORKER_URL = new URL("../worker.js", import.meta.url);
 const calls = new Map(); // id → resolve
@@ -31,7 +32,7 @@ export function call(fn, args) {
   return new Promise((resolve) => {
     const id = ++callId;
     calls.set(id, resolve);
-    studiesWorker.postMessage({ type: "call", id, fn, args });
+    studiesWorker.postMessage(callMsg(id, fn, args));
   });
 }
 
@@ -61,13 +62,13 @@ function channel() {
     ch.busy = true;
     call(job.fn, job.args).then((r) => {
       ch.busy = false;
-      if (job.gen === ch.gen) job.resolve(r); else { probe.supersededCount += 1; job.resolve(null); }
+      if (job.gen === ch.gen) job.resolve(r); else { recordSuperseded(); job.resolve(null); }
       pump();
     });
   };
   return (fn, args) => new Promise((resolve) => {
     const gen = ++ch.gen;
-    if (ch.next) { probe.supersededCount += 1; ch.next.resolve(null); }
+    if (ch.next) { recordSuperseded(); ch.next.resolve(null); }
     ch.next = { fn, args, resolve, gen };
     pump();
   });
@@ -90,32 +91,29 @@ export function flutterPool(n, onWorkerMessage, onFailure) {
   });
   const jobs = new Map(); // key → {parts, waiting, ms}
   let phases = null;      // phase indices per worker (set when the workers are ready)
-  // The job a reply belongs to, by its type (a solve's "curves" are a job of their own).
-  const JOB = { ready: "load", rowResult: "row", solution: "solve", presolved: "presolve" };
-  const key = (m) => `${JOB[m.type] ?? m.type}:${m.token}:${m.seq ?? ""}`;
   // Workers of the current case that have every approximant (the aerodynamics are live when all have).
   let aeroReady = new Set(), aeroToken = null;
   function collect(m, from) {
     if (m.type === "progress") { onWorkerMessage(m); return; }
     if (m.type === "approximants") {
       // A batch of one worker's share: the others install it.
-      workers.forEach((w, j) => { if (j !== from) w.postMessage({ type: "install", token: m.token, packed: m.packed }); });
-      onWorkerMessage({ type: "aeroProgress", token: m.token, built: m.built, total: m.total, ms: m.ms });
+      workers.forEach((w, j) => { if (j !== from) w.postMessage(installMsg(m.token, m.packed)); });
+      onWorkerMessage(aeroProgressMsg(m.token, m.built, m.total, m.ms));
       return;
     }
     if (m.type === "aeroReady") {
       if (m.token !== aeroToken) return;
       aeroReady.add(from);
-      if (aeroReady.size === workers.length) onWorkerMessage({ type: "aeroReady", token: m.token, ms: m.ms });
+      if (aeroReady.size === workers.length) onWorkerMessage(aeroReadyMsg(m.token, m.ms));
       return;
     }
     if (m.type === "error") {
-      const k = `${["row", "solve", "presolve"].includes(m.stage) ? m.stage : "load"}:${m.token}:${m.seq ?? ""}`;
-      if (m.stage === "solve") jobs.delete(`curves:${m.token}:${m.seq ?? ""}`);
+      const k = jobKey(errorJob(m), m.token, m.seq);
+      if (m.stage === "solve") jobs.delete(jobKey("curves", m.token, m.seq));
       if (jobs.has(k)) { jobs.delete(k); onWorkerMessage(m); }
       return;
     }
-    const k = key(m), job = jobs.get(k);
+    const k = jobKey(replyJob(m), m.token, m.seq), job = jobs.get(k);
     if (!job) return;
     job.parts.push(m);
     job.ms = Math.max(job.ms, m.ms ?? m.setupMs ?? 0);
@@ -142,7 +140,7 @@ export function flutterPool(n, onWorkerMessage, onFailure) {
         onWorkerMessage({ ...first, ms, row: pf.merge_tailoring_rows(parts.map((p) => p.row)) });
       }
     } catch (e) {
-      onWorkerMessage({ type: "error", token: first.token, seq: first.seq, stage: type === "rowResult" ? "row" : "solve", message: String(e?.message ?? e) });
+      onWorkerMessage(errorMsg(first.token, first.seq, type === "rowResult" ? "row" : "solve", String(e?.message ?? e)));
     }
   }
   return {
@@ -156,12 +154,12 @@ export function flutterPool(n, onWorkerMessage, onFailure) {
         .map((w, i) => [w, split ? { ...msg, phases: phases[i] } : msg.type === "load" ? { ...msg, share: i, shares: workers.length } : msg])
         .filter(([, m]) => !m.phases || m.phases.length > 0);
       // A new solve supersedes the one in flight and any presolve (the workers drop them).
-      if (msg.type === "solve") for (const k of jobs.keys()) if (/^(solve|curves|presolve):/.test(k)) jobs.delete(k);
+      if (msg.type === "solve") for (const k of jobs.keys()) if (isSolveJob(k)) jobs.delete(k);
       if (msg.type === "solve" || msg.type === "presolve" || msg.type === "row" || msg.type === "load") {
-        jobs.set(`${msg.type}:${msg.token}:${msg.seq ?? ""}`, { parts: [], ms: 0, expected: targets.length });
+        jobs.set(jobKey(msg.type, msg.token, msg.type === "load" ? undefined : msg.seq), { parts: [], ms: 0, expected: targets.length });
       }
       // A solve's grid roots come first (the curves, its onset pending), from every worker too.
-      if (msg.type === "solve") jobs.set(`curves:${msg.token}:${msg.seq ?? ""}`, { parts: [], ms: 0, expected: targets.length });
+      if (msg.type === "solve") jobs.set(jobKey("curves", msg.token, msg.seq), { parts: [], ms: 0, expected: targets.length });
       for (const [w, m] of targets) w.postMessage(m);
     },
   };
