@@ -10,7 +10,7 @@
 // The messages in and out are defined in www/app/protocol.js (types and constructors).
 import init, * as pf from "./pkg/propflutter.js";
 import {
-  aeroReadyMsg, approximantsMsg, callErrorMsg, curvesMsg, errorMsg, presolvedMsg, progressMsg, readyMsg, resultMsg, rowResultMsg, solutionMsg,
+  aeroReadyMsg, approximantsMsg, callErrorMsg, curvesMsg, errorMsg, presolvedMsg, progressMsg, readyMsg, resultMsg, rowResultMsg, shareBatch, solutionMsg,
 } from "./app/protocol.js";
 
 const loaded = init();
@@ -60,11 +60,8 @@ async function buildWhileIdle(tok) {
       await yieldToMessages();
       if (tok !== token || !session || solving) break;
       const t0 = performance.now();
-      const batch = [];
-      while (share.next < total && batch.length < per) {
-        if (share.next % share.count === share.index) batch.push(share.next);
-        share.next += 1;
-      }
+      const { batch, next } = shareBatch(share, total, per);
+      share.next = next;
       if (batch.length === 0) { share.done = true; break; }
       const packed = session.build_approximants(Uint32Array.from(batch));
       const ms = performance.now() - t0;

@@ -3,6 +3,7 @@
 // fibre move waits for) go before the others, in the order they were asked for.
 import { recordDraw, recordPlotted } from "./probe.js";
 import { showError } from "./page.js";
+import { nextDrawKey } from "./queues.js";
 
 export const drawQueue = new Map(); // key → {fn, urgent} (the newest drawing of that plot)
 // The next plot runs in a task of its own posted on a message channel: a chain of setTimeout(0)
@@ -18,10 +19,9 @@ export function scheduleDraw(key, fn, urgent = false) {
 }
 function runDraw() {
   drawTimer = 0;
-  let next = null;
-  for (const entry of drawQueue) if (entry[1].urgent) { next = entry; break; }
-  const [key, { fn } = {}] = next ?? drawQueue.entries().next().value ?? [];
-  if (!key) return;
+  const key = nextDrawKey(drawQueue), entry = key === undefined ? undefined : drawQueue.get(key);
+  if (key === undefined || !entry) return;
+  const { fn } = entry;
   drawQueue.delete(key);
   const t0 = performance.now();
   try { fn(); } catch (e) { showError(e, `Drawing ${key} failed`); }

@@ -36,7 +36,7 @@ import { MAP_FIBERS } from "./state.js";
  *   teaching: {liftMs: number | null, sectionMs: number | null, liftDrawCount: number, sectionDrawCount: number, error: string | null},
  *   supersededCount: number, plotted: Record<string, unknown>, cascadeBench: {n: number, usPerSet: number} | null,
  *   loadError?: string, presentation?: number, syntaxAt?: SyntaxAt | null, stale?: boolean,
- *   designError?: string | null, designApplied?: number, lastNearest?: object, lastHover?: string | null, rpmOffLine?: boolean,
+ *   designError?: string | null, designApplied?: number, lastNearest?: object, lastHover?: string | null, rpmOffLine?: "above" | "below" | null,
  * } & Partial<ProbeFunctions>} Probe */
 
 /** The probe: read it anywhere, write it only through the functions below.
@@ -119,7 +119,7 @@ export function recordDesignError(text) { probe.designError = text; }
 export function recordDesignApplied() { probe.designApplied = (probe.designApplied ?? 0) + 1; }
 /** Whether the URL still waits for a write (url-state.js, 150 ms after a change). @param {boolean} on */
 export function recordHashPending(on) { probe.hashPending = on; }
-/** Whether the rotor speed shown is off the operating line (units.js). @param {boolean} off */
+/** Whether the rotor speed of the fibre plot lies "above" or "below" the operating line, or null (units.js). @param {"above" | "below" | null} off */
 export function recordRpmOffLine(off) { probe.rpmOffLine = off; }
 /** A request of a coalescing channel dropped for a newer one (workers.js). */
 export function recordSuperseded() { probe.supersededCount += 1; }

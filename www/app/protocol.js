@@ -134,3 +134,38 @@ export const errorJob = (m) => (m.stage === "row" || m.stage === "solve" || m.st
 /** Whether the job of `key` is a solve's (its curves or solution) or a presolve: a new solve supersedes them.
  * @param {string} key */
 export const isSolveJob = (key) => /^(solve|curves|presolve):/.test(key);
+
+// ---- the split over the flutter workers ---------------------------------------------------------
+
+/** The phase indices of each of `n` workers for `b` interblade phases: worker w solves the phases
+ * i with i % n == w (a worker may get none: more workers than phases).
+ * @param {number} b @param {number} n @returns {number[][]} */
+export const splitPhases = (b, n) => Array.from({ length: n }, (_, w) => Array.from({ length: b }, (_, i) => i).filter((i) => i % n === w));
+
+/** The message each of `n` workers gets for `msg`, as [worker index, message]: a job with `phases`
+ * (splitPhases; null before the workers are ready) gives each worker its share of the phases and
+ * none to a worker without phases; a load tells each its share of the approximants; the others go
+ * to every worker as they are.
+ * @param {FlutterMsg} msg @param {number[][] | null} phases @param {number} n
+ * @returns {[number, FlutterMsg][]} */
+export function workerMessages(msg, phases, n) {
+  const split = (msg.type === "solve" || msg.type === "presolve" || msg.type === "row") && phases;
+  return Array.from({ length: n }, (_, i) => /** @type {[number, FlutterMsg]} */ ([i,
+    split && msg.type !== "load" && msg.type !== "install" ? { ...msg, phases: phases[i] } : msg.type === "load" ? { ...msg, share: i, shares: n } : msg]))
+    .filter(([, m]) => !("phases" in m) || !m.phases || m.phases.length > 0);
+}
+
+/** The approximant slots of a worker's share (`index` of `count`: the slots i with
+ * i % count == index) in the next batch of at most `per`, from slot `next` of `total`; returns the
+ * batch and where the next one starts.
+ * @param {{index: number, count: number, next: number}} share @param {number} total @param {number} per
+ * @returns {{batch: number[], next: number}} */
+export function shareBatch(share, total, per) {
+  const batch = [];
+  let next = share.next;
+  while (next < total && batch.length < per) {
+    if (next % share.count === share.index) batch.push(next);
+    next += 1;
+  }
+  return { batch, next };
+}

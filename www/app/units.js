@@ -3,6 +3,7 @@
 import { $, pf, radio, state, ui } from "./state.js";
 import { recordRpmOffLine } from "./probe.js";
 import { niceCeil, showError } from "./page.js";
+import { offLine, rpmBoxNumber, unitsFrom } from "./display-units.js";
 
 /** Captions that name units: rebuilt from the core's unit texts (`unit_labels`) whenever the units change. */
 const CAPTIONS = {
@@ -19,9 +20,7 @@ const CAPTIONS = {
 
 export const units = { rotor: "rpm", freq: "hz", damp: "re_p" };
 export function applyUnits() {
-  units.rotor = radio("u-rotor") || "rpm";
-  units.freq = radio("u-freq") || "hz";
-  units.damp = radio("u-damp") || "re_p";
+  Object.assign(units, unitsFrom(radio));
   try { unitLabels = pf.unit_labels(units); } catch (e) { showError(e, "Units"); }
   const rl = document.querySelector("input[name=x-axis][value=rpm]")?.parentElement;
   if (rl) rl.lastChild.textContent = " " + unitLabels.rotor_symbol;
@@ -38,7 +37,7 @@ export function updateCaptions() {
 export function showRpmBox() {
   if (!unitLabels || !state.info) return;
   const shown = pf.rotor_display(state.rpm, units), top = pf.rotor_display(state.info.rpm_max, units);
-  ui.rpm.value = String(units.rotor === "rpm" ? Math.round(shown) : Number(shown.toFixed(1)));
+  ui.rpm.value = String(rpmBoxNumber(shown, units));
   ui.rpm.step = String(niceCeil(top / 50) || 1);
   ui.rpm.setAttribute("aria-valuetext", fmtRotor(state.rpm));
   showRpmNote();
@@ -47,8 +46,7 @@ export function showRpmBox() {
 /** Warn when the rotor speed of the fibre plot lies off the case's operating line (rpm_min … rpm_max). */
 export function showRpmNote() {
   const note = $("rpm-note"), info = state.info;
-  const off = info && info.rotating && info.has_material && info.aerodynamics !== false
-    ? (state.rpm > info.rpm_max + 0.5 ? "above" : state.rpm < info.rpm_min - 0.5 ? "below" : null) : null;
+  const off = offLine(info, state.rpm);
   recordRpmOffLine(off);
   note.hidden = !off;
   note.className = off ? "note rpm-note out" : "note rpm-note";

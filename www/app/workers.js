@@ -2,8 +2,9 @@
 // the flutter pool that splits each solve and map row by interblade phase over one worker per core.
 import { pf } from "./state.js";
 import { recordSuperseded } from "./probe.js";
+import { coalescing } from "./queues.js";
 import { showError } from "./page.js";
-import { aeroProgressMsg, aeroReadyMsg, callMsg, errorJob, errorMsg, installMsg, isSolveJob, jobKey, replyJob } from "./protocol.js";
+import { aeroProgressMsg, aeroReadyMsg, callMsg, errorJob, errorMsg, installMsg, isSolveJob, jobKey, replyJob, splitPhases, workerMessages } from "./protocol.js";
 
 const WORKER_URL = new URL("../worker.js", import.meta.url);
 const calls = new Map(); // id → resolve
@@ -49,30 +50,9 @@ export function callHere(fn, args) {
   }
 }
 
-/**
- * A coalescing channel: at most one call in flight; while it runs only the newest request waits.
- * A superseded request (or the reply to one) resolves to null and is dropped by the caller.
- */
-function channel() {
-  const ch = { busy: false, next: null, gen: 0 };
-  const pump = () => {
-    if (ch.busy || !ch.next) return;
-    const job = ch.next;
-    ch.next = null;
-    ch.busy = true;
-    call(job.fn, job.args).then((r) => {
-      ch.busy = false;
-      if (job.gen === ch.gen) job.resolve(r); else { recordSuperseded(); job.resolve(null); }
-      pump();
-    });
-  };
-  return (fn, args) => new Promise((resolve) => {
-    const gen = ++ch.gen;
-    if (ch.next) { recordSuperseded(); ch.next.resolve(null); }
-    ch.next = { fn, args, resolve, gen };
-    pump();
-  });
-}
+/** A coalescing channel of the studies worker (queues.js `coalescing`): at most one call in flight,
+ * only the newest request waiting; a superseded one resolves to null and is dropped by the caller. */
+const channel = () => coalescing(call, recordSuperseded);
 export const chan = { sweep: channel(), campbell: channel(), shapes: channel(), lift: channel(), section: channel() };
 
 /**
@@ -127,7 +107,7 @@ export function flutterPool(n, onWorkerMessage, onFailure) {
     try {
       if (type === "ready") {
         const b = first.sigmas.length;
-        phases = workers.map((_, w) => Array.from({ length: b }, (_, i) => i).filter((i) => i % workers.length === w));
+        phases = splitPhases(b, workers.length);
         onWorkerMessage({ ...first, setupMs: ms });
       } else if (type === "solution" || type === "curves") {
         const presolved = parts.every((p) => p.presolved); // every part solved ahead
@@ -150,9 +130,7 @@ export function flutterPool(n, onWorkerMessage, onFailure) {
       if (msg.type === "load") { aeroReady = new Set(); aeroToken = msg.token; }
       // Each worker builds its share of the approximants; a worker without phases (more workers
       // than phases) gets no message of a solve.
-      const targets = workers
-        .map((w, i) => [w, split ? { ...msg, phases: phases[i] } : msg.type === "load" ? { ...msg, share: i, shares: workers.length } : msg])
-        .filter(([, m]) => !m.phases || m.phases.length > 0);
+      const targets = workerMessages(msg, split ? phases : null, workers.length).map(([i, m]) => [workers[i], m]);
       // A new solve supersedes the one in flight and any presolve (the workers drop them).
       if (msg.type === "solve") for (const k of jobs.keys()) if (isSolveJob(k)) jobs.delete(k);
       if (msg.type === "solve" || msg.type === "presolve" || msg.type === "row" || msg.type === "load") {
