@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # Run every test: the format check (cargo fmt --check, rustfmt.toml), native unit and validation tests (cargo test --release: src/**, tests/*.rs),
-# clippy on both targets (-D warnings), the wasm build, and the browser test (headless Chromium +
-# playwright-core, node --test).
+# clippy on both targets (-D warnings), the wasm build, the JS unit tests (node --test tests/js), and the
+# browser test (headless Chromium + playwright-core, node --test).
 # Installs what is missing: rustfmt, clippy, wasm32 target, wasm-bindgen-cli (Cargo.lock version), Debian chromium and
-# chromium-driver (apt), playwright-core (npm ci in tests/browser). Exits non-zero on any failure.
+# chromium-driver (apt), playwright-core and typescript (npm ci in tests/browser). Exits non-zero on any failure.
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 
@@ -59,7 +59,18 @@ else
   record "wasm build" FAILED
 fi
 
-# 4. Browser test (needs the wasm build).
+# 4. JS unit tests: the page's pure logic (URL hash, queues, the worker protocol, display units),
+#    node only, a few seconds; after the wasm build, so that the core's unit conversions are
+#    checked too (units.test.mjs skips them when www/pkg is not built).
+say "JS unit tests: node --test tests/js"
+need node "install node (Debian: apt-get install nodejs npm)"
+if (cd "$ROOT/tests/js" && node --test --test-reporter=spec ./*.test.mjs) 2>&1 | tee "$TMP/js-unit.log"; then
+  record "JS unit tests (node --test tests/js)" ok
+else
+  record "JS unit tests (node --test tests/js)" FAILED
+fi
+
+# 5. Browser test (needs the wasm build).
 if [[ "${RESULT["wasm build"]}" == ok ]]; then
   say "Browser test"
   if ! { ensure_chromium && ensure_browser_test_deps; }; then
@@ -89,6 +100,9 @@ fi
 # Summary: the runners' own summary lines, then one line per stage.
 say "Summary"
 grep -E '^test result:' "$TMP/cargo-test.log" || true
+if [[ -f "$TMP/js-unit.log" ]]; then
+  grep -E '^ℹ (tests|pass|fail) ' "$TMP/js-unit.log" | sed 's/^/JS unit: /' || true
+fi
 if [[ -f "$TMP/browser.log" ]]; then
   grep -E '^ℹ (tests|pass|fail|cancelled|skipped|todo|duration_ms) ' "$TMP/browser.log" || true
 fi
