@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Run every test: the format check (cargo fmt --check, rustfmt.toml), native unit and validation tests (cargo test --release: src/**, tests/*.rs),
-# clippy on both targets (-D warnings), the wasm build, the JS unit tests (node --test tests/js), and the
-# browser test (headless Chromium + playwright-core, node --test).
+# clippy on both targets (-D warnings), the wasm build, the JS unit tests (node --test tests/js), the type
+# check of www/ (tsc --noEmit), and the browser test (headless Chromium + playwright-core, node --test).
 # Installs what is missing: rustfmt, clippy, wasm32 target, wasm-bindgen-cli (Cargo.lock version), Debian chromium and
 # chromium-driver (apt), playwright-core and typescript (npm ci in tests/browser). Exits non-zero on any failure.
 set -euo pipefail
@@ -70,7 +70,22 @@ else
   record "JS unit tests (node --test tests/js)" FAILED
 fi
 
-# 5. Browser test (needs the wasm build).
+# 5. Type check of www/ (tsc --noEmit, checkJs; the page and the worker), after the wasm build
+#    (its www/pkg/propflutter.d.ts types the wasm module). typescript is a pinned devDependency of
+#    tests/browser (npm ci).
+if [[ "${RESULT["wasm build"]}" == ok ]]; then
+  say "Type check: tsc -p www, tsc -p www/tsconfig.worker.json"
+  if ensure_browser_test_deps && (cd "$ROOT/tests/browser" && npx --no-install tsc -p ../../www \
+        && npx --no-install tsc -p ../../www/tsconfig.worker.json); then
+    record "type check (tsc --noEmit, www)" ok
+  else
+    record "type check (tsc --noEmit, www)" FAILED
+  fi
+else
+  record "type check (tsc --noEmit, www)" "SKIPPED (wasm build failed)"
+fi
+
+# 6. Browser test (needs the wasm build).
 if [[ "${RESULT["wasm build"]}" == ok ]]; then
   say "Browser test"
   if ! { ensure_chromium && ensure_browser_test_deps; }; then

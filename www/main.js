@@ -1,3 +1,4 @@
+// @ts-check
 // propflutter page: the entry module. It loads the wasm module, then wires the page's modules in
 // www/app/ (native ES modules, no bundler) to the controls. No physics in JavaScript: every number
 // shown comes from the Rust core. Every computation runs in a module Web Worker (www/worker.js):
@@ -40,7 +41,7 @@
 import { ALL_CANVASES, PRESETS, message, pf, setWasm, state, ui } from "./app/state.js";
 import { addProbeFunctions, recordCascadeBench, recordLoadError, recordReady } from "./app/probe.js";
 import { showError, sizeCanvas } from "./app/page.js";
-import { call, startStudiesWorker } from "./app/workers.js";
+import { call, failed, startStudiesWorker } from "./app/workers.js";
 import { drawIdle, scheduleDraw } from "./app/draw-queue.js";
 import { loadCase, loadUnnamedCase } from "./app/case.js";
 import { onBigChange, onFiberChange, onFiberInput, onResize, onRpmChange, onUnitsChange, setTitleReserve } from "./app/controls.js";
@@ -61,7 +62,7 @@ async function cascadeBench(n = 200) {
   const args = [0.7, 0.5, 60, 45, 1, 12];
   for (let i = 0; i < 20; i++) await call("cascade_set", args);
   let total = 0;
-  for (let i = 0; i < n; i++) { const r = await call("cascade_set", args); if (r.error) throw new Error(r.error); total += r.ms; }
+  for (let i = 0; i < n; i++) { const r = await call("cascade_set", args); if (failed(r)) throw new Error(r.error); total += r.ms; }
   return recordCascadeBench(n, 1000 * total / n);
 }
 
@@ -85,7 +86,11 @@ async function loadEditedCase() {
   await loadUnnamedCase(ui.caseJson.value);
 }
 
+/** The wasm instance's exports (its memory, for `wasmMemory`). @type {import("./pkg/propflutter.js").InitOutput | null} */
 let wasmExports = null;
+/** index.html's note on a page that could not start (a missing www/pkg, a file: URL).
+ * @type {Window & {__propflutterLoadFailed?: (why: string, detail?: string) => void}} */
+const page = window;
 async function main() {
   try {
     const module = await import("./pkg/propflutter.js");
@@ -93,7 +98,7 @@ async function main() {
     setWasm(module);
   } catch (e) {
     recordLoadError(message(e));
-    window.__propflutterLoadFailed?.("module", message(e));
+    page.__propflutterLoadFailed?.("module", message(e));
     return;
   }
   ui.version.textContent = `propflutter ${pf.version()}`;
@@ -149,12 +154,12 @@ async function main() {
   addProbeFunctions({
     cascadeBenchRun: cascadeBench,
     /** wasm memory [bytes] of the page and of the studies worker (the browser test's memory check). */
-    wasmMemory: async () => ({ page: wasmExports.memory.buffer.byteLength, studies: (await call("memory_bytes", [])).result }),
+    wasmMemory: async () => ({ page: /** @type {import("./pkg/propflutter.js").InitOutput} */ (wasmExports).memory.buffer.byteLength, studies: (await call("memory_bytes", [])).result }),
     csvOf,
     /** The texts (titles, axis titles, notes) of the last drawing on a canvas (`plot_texts`). */
-    plotTexts: (id) => pf.plot_texts(id),
+    plotTexts: (/** @type {string} */ id) => pf.plot_texts(id),
     /** The plot area of a canvas for hover and clicks (`plot_coords`). */
-    plotCoords: (id) => Array.from(pf.plot_coords(id)),
+    plotCoords: (/** @type {string} */ id) => Array.from(pf.plot_coords(id)),
     /** True when no drawing is queued (the browser test waits for it before screenshots). */
     idle: drawIdle,
     bundle,

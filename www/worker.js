@@ -1,3 +1,4 @@
+// @ts-check
 // propflutter compute worker. The page starts these (www/app/workers.js): a "studies" worker for the
 // quick studies (fibre sweep, Campbell, teaching panel, mode shapes, cascade benchmark) and one
 // "flutter" worker per core (up to four) that holds the wasm FlutterSession of the current case,
@@ -13,18 +14,32 @@ import {
   aeroReadyMsg, approximantsMsg, callErrorMsg, curvesMsg, errorMsg, presolvedMsg, progressMsg, readyMsg, resultMsg, rowResultMsg, shareBatch, solutionMsg,
 } from "./app/protocol.js";
 
+/** @typedef {import("./app/protocol.js").ToWorker} ToWorker */
+/** @typedef {import("./app/protocol.js").JobMsg} JobMsg */
+/** @typedef {import("./app/protocol.js").SolveMsg} SolveMsg */
+/** @typedef {import("./app/protocol.js").PresolveMsg} PresolveMsg */
+/** @typedef {import("./app/protocol.js").RowMsg} RowMsg */
+/** @typedef {import("./app/protocol.js").CallMsg} CallMsg */
+/** @typedef {import("./app/protocol.js").Stage} Stage */
+
 const loaded = init();
 const FlutterSession = pf.FlutterSession;
 let token = 0;        // the current case
+/** @type {pf.FlutterSession | null} */
 let session = null;   // FlutterSession of `token`
+/** The session of the current case, where the caller has checked that there is one (`current`). */
+const live = () => /** @type {pf.FlutterSession} */ (session);
 let share = { index: 0, count: 1, next: 0, started: 0, done: false, readyPosted: false }; // this worker's approximant slots
 
 /** Post a reply to the page (protocol.js).
  * @param {import("./app/protocol.js").FromWorker} m @param {Transferable[]} [transfer] */
 const post = (m, transfer = []) => self.postMessage(m, transfer);
+/** @returns {Promise<void>} */
 const yieldToMessages = () => new Promise((resolve) => setTimeout(resolve, 0));
+/** @param {unknown} e */
 const text = (e) => (e instanceof Error ? e.message : String(e));
 
+/** @param {number} tok @param {string} source */
 function build(tok, source) {
   const t0 = performance.now();
   try {
@@ -38,6 +53,7 @@ function build(tok, source) {
 }
 
 // The solve in progress ({m, done, finish}: `done` resolves when it ends or is superseded).
+/** @type {{m: SolveMsg | PresolveMsg, done: Promise<void>, finish: () => void} | null} */
 let solving = null;
 
 // Idle time: build this worker's share of the approximants (slots i with i % count == index), in
@@ -47,13 +63,15 @@ let solving = null;
 const BUILD_SLICE_MS = 50;
 let building = false;
 let buildEnded = Promise.resolve();
+/** @param {number} tok */
 async function buildWhileIdle(tok) {
   if (building || share.done) return;
   building = true;
-  let ended;
+  /** @type {() => void} */
+  let ended = () => {};
   buildEnded = new Promise((r) => { ended = r; });
   try {
-    const total = session.approximant_slots();
+    const total = live().approximant_slots();
     share.started ||= performance.now();
     let per = 4; // slots per batch, adapted to the slice (the first batch measures)
     for (;;) {
@@ -63,10 +81,10 @@ async function buildWhileIdle(tok) {
       const { batch, next } = shareBatch(share, total, per);
       share.next = next;
       if (batch.length === 0) { share.done = true; break; }
-      const packed = session.build_approximants(Uint32Array.from(batch));
+      const packed = live().build_approximants(Uint32Array.from(batch));
       const ms = performance.now() - t0;
       per = Math.max(1, Math.min(64, Math.round(per * BUILD_SLICE_MS / Math.max(ms, 1))));
-      post(approximantsMsg(tok, packed, session.approximants_built(), total, performance.now() - share.started), [packed.buffer]);
+      post(approximantsMsg(tok, packed, live().approximants_built(), total, performance.now() - share.started), [packed.buffer]);
       postAeroReady(tok);
     }
   } catch (e) {
@@ -78,22 +96,24 @@ async function buildWhileIdle(tok) {
   }
 }
 
-/** Tell the page once when every approximant slot of the line is filled here. */
+/** Tell the page once when every approximant slot of the line is filled here. @param {number} tok */
 function postAeroReady(tok) {
   if (share.readyPosted || !session || session.approximants_built() < session.approximant_slots()) return;
   share.readyPosted = true;
   post(aeroReadyMsg(tok, performance.now() - (share.started || performance.now())));
 }
 
-/** Whether `m` is for the current case's session; if not, the page is told so (`message`). */
+/** Whether `m` is for the current case's session; if not, the page is told so (`message`).
+ * @param {JobMsg} m @param {Stage} stage */
 function current(m, stage, message = "no flutter session for this case (yet)") {
   if (m.token === token && session) return true;
   post(errorMsg(m.token, m.seq, stage, message));
   return false;
 }
 
+/** @param {CallMsg} m */
 async function call(m) {
-  const f = pf[m.fn];
+  const f = /** @type {Record<string, unknown>} */ (/** @type {unknown} */ (pf))[m.fn];
   const t0 = performance.now();
   if (m.fn === "memory_bytes") { // the size of this worker's wasm memory (the browser test's memory check)
     post(resultMsg(m.id, m.fn, (await loaded).memory.buffer.byteLength, 0));
@@ -108,7 +128,7 @@ async function call(m) {
   }
 }
 
-self.onmessage = async (e) => {
+self.onmessage = async (/** @type {MessageEvent<ToWorker>} */ e) => {
   const m = e.data;
   try {
     await loaded;
@@ -164,18 +184,21 @@ self.onmessage = async (e) => {
 // of slider messages is thus solved once, for the newest angle. An angle solved ahead (`presolve`)
 // is answered at once. With `keep` (a presolve) no curves are posted and the solution comes as
 // "presolved": the page keeps it for a later move to its angle.
+/** @param {SolveMsg | PresolveMsg} m @param {boolean} [keep] */
 async function solveInTurns(m, keep = false) {
   if (!current(m, keep ? "presolve" : "solve")) return;
   solving?.finish();
-  let finish;
+  /** @type {() => void} */
+  let finish = () => {};
+  /** @type {{m: SolveMsg | PresolveMsg, done: Promise<void>, finish: () => void}} */
   const me = { m, done: new Promise((r) => { finish = r; }), finish: () => finish() };
   solving = me;
   const t0 = performance.now();
-  const phases = m.phases ?? Array.from(session.sigmas_deg(), (_, i) => i);
+  const phases = m.phases ?? Array.from(live().sigmas_deg(), (_, i) => i);
   const superseded = () => solving !== me || m.token !== token; // the page no longer waits for it
   try {
-    session.discard_solution();
-    const ahead = keep ? null : session.presolved_solution(m.fiber);
+    live().discard_solution();
+    const ahead = keep ? null : live().presolved_solution(m.fiber);
     if (ahead) {
       post(solutionMsg(m, ahead, performance.now() - t0, true));
       return;
@@ -183,14 +206,14 @@ async function solveInTurns(m, keep = false) {
     for (const ph of phases) {
       await yieldToMessages();
       if (superseded()) return;
-      session.solve_grid_phase(m.fiber, ph);
+      live().solve_grid_phase(m.fiber, ph);
     }
-    if (!keep) post(curvesMsg(m, session.take_curves(), performance.now() - t0));
+    if (!keep) post(curvesMsg(m, live().take_curves(), performance.now() - t0));
     do {
       await yieldToMessages();
       if (superseded()) return;
-    } while (session.locate_next());
-    const solution = session.take_solution(); // the core keeps it too, for a later move here
+    } while (live().locate_next());
+    const solution = live().take_solution(); // the core keeps it too, for a later move here
     post(keep ? presolvedMsg(m, solution, performance.now() - t0) : solutionMsg(m, solution, performance.now() - t0));
   } catch (e) {
     if (solving === me) post(errorMsg(m.token, m.seq, keep ? "presolve" : "solve", text(e)));
@@ -209,6 +232,7 @@ let solveEpoch = 0;
 
 // A solution solved ahead at `m.fiber` while the user is idle (the page asks for the slider's
 // nearest angles when it has nothing else to send), after this worker's approximants are built.
+/** @param {PresolveMsg} m */
 async function presolve(m) {
   if (!current(m, "presolve")) return;
   const epoch = solveEpoch;
@@ -222,10 +246,11 @@ async function presolve(m) {
 // core), letting the messages that came meanwhile run between the phases: a solve or a new case
 // waits for one phase (about a quarter of a second), not for the whole row. With `m.margin` the
 // row is solved at the margin damping ζ_m (the read-out's onset at ζ_m) and not kept.
+/** @param {RowMsg} m */
 async function rowInTurns(m) {
   if (!current(m, "row")) return;
   const t0 = performance.now();
-  const phases = m.phases ?? Array.from(session.sigmas_deg(), (_, i) => i);
+  const phases = m.phases ?? Array.from(live().sigmas_deg(), (_, i) => i);
   const parts = [];
   try {
     for (const ph of phases) {
@@ -233,10 +258,10 @@ async function rowInTurns(m) {
       while (solving || building) await (solving ? solving.done : buildEnded); // a solve and the approximants go first
       if (!current(m, "row", "superseded by a new case")) return;
       const one = Uint32Array.from([ph]);
-      parts.push(m.margin ? session.margin_row_phases(m.fiber, one) : session.tailoring_row_phases(m.fiber, one));
+      parts.push(m.margin ? live().margin_row_phases(m.fiber, one) : live().tailoring_row_phases(m.fiber, one));
     }
     const row = parts.length === 1 ? parts[0] : pf.merge_tailoring_rows(parts);
-    if (!m.margin) session.keep_row(m.fiber); // a later move of the slider to this angle is answered from memory
+    if (!m.margin) live().keep_row(m.fiber); // a later move of the slider to this angle is answered from memory
     post(rowResultMsg(m, row, performance.now() - t0));
   } catch (e) {
     post(errorMsg(m.token, m.seq, "row", text(e)));

@@ -1,11 +1,14 @@
+// @ts-check
 // A rejected case: the core's field shown next to the editor, its line selected, the plots marked
 // stale.
 import { message, state, ui } from "./state.js";
 import { recordStale, recordSyntaxAt } from "./probe.js";
 import { showError } from "./page.js";
 
-/** Tokens of a dotted path `blade.stations[3].chord` → ["blade", "stations", 3, "chord"]. */
+/** Tokens of a dotted path `blade.stations[3].chord` → ["blade", "stations", 3, "chord"].
+ * @param {string} field @returns {(string | number)[]} */
 function pathTokens(field) {
+  /** @type {(string | number)[]} */
   const out = [];
   for (const part of field.split(".")) {
     const m = part.match(/^([^[\]]*)((?:\[\d+\])*)$/);
@@ -19,11 +22,13 @@ function pathTokens(field) {
 /**
  * Where the path `tokens` is in the JSON `text`: [start, end] of the deepest key or element found
  * (a tiny JSON scanner; the text need not be valid JSON after the target).
+ * @param {string} text @param {(string | number)[]} tokens @returns {[number, number] | null}
  */
 function locateJsonPath(text, tokens) {
   let i = 0, best = null;
   const ws = () => { while (i < text.length && /\s/.test(text[i])) i++; };
   const str = () => { const s = i; i++; while (i < text.length && text[i] !== '"') { if (text[i] === "\\") i++; i++; } i++; return [s, i]; };
+  /** @param {number} depth @returns {void} */
   function value(depth) {
     ws();
     const c = text[i];
@@ -68,6 +73,8 @@ function locateJsonPath(text, tokens) {
   return best;
 }
 
+/** A case the core rejected (`e`): the error box, and its place in the editor where the core names one.
+ * @param {unknown} e */
 export function showCaseError(e) {
   const text = message(e);
   showError(text, "Case rejected");
@@ -108,6 +115,7 @@ export function showCaseError(e) {
  * A JSON syntax error of the core (field `case`, "JSON syntax: … at line L column C", the column in
  * UTF-8 bytes): select that place in the editor, from the start of the line's text to the column
  * (a missing comma: the value after which it is missing). Returns the "line L column C" text.
+ * @param {string} msg @returns {string | null}
  */
 function selectSyntaxError(msg) {
   const m = msg.match(/at line (\d+) column (\d+)/);
@@ -119,7 +127,7 @@ function selectSyntaxError(msg) {
   const lineEnd = text.indexOf("\n", start) < 0 ? text.length : text.indexOf("\n", start);
   const enc = new TextEncoder();
   let at = start, bytes = 0;
-  while (at < lineEnd && bytes < col - 1) { const ch = String.fromCodePoint(text.codePointAt(at)); bytes += enc.encode(ch).length; at += ch.length; }
+  while (at < lineEnd && bytes < col - 1) { const ch = String.fromCodePoint(/** @type {number} */ (text.codePointAt(at))); /* at < lineEnd: a code point */ bytes += enc.encode(ch).length; at += ch.length; }
   const lead = start + (text.slice(start, lineEnd).length - text.slice(start, lineEnd).trimStart().length);
   ui.caseJson.focus();
   if (at > lead) ui.caseJson.setSelectionRange(lead, at); else ui.caseJson.setSelectionRange(start, Math.max(lineEnd, start + 1));
@@ -129,9 +137,10 @@ function selectSyntaxError(msg) {
   return `line ${line} column ${col}`;
 }
 
-/** Mark every plot stale after a rejected case (they still show the last valid case); cleared by a good load. */
+/** Mark every plot stale after a rejected case (they still show the last valid case); cleared by a good load.
+ * @param {boolean} on */
 export function setStale(on) {
   recordStale(on);
   document.body.classList.toggle("stale", on);
-  for (const b of document.querySelectorAll(".stale-badge")) b.hidden = !on;
+  for (const b of document.querySelectorAll(".stale-badge")) /** @type {HTMLElement} */ (b).hidden = !on;
 }

@@ -1,9 +1,10 @@
+// @ts-check
 // Loading a case (a preset name or case JSON text): the core reads it (`case_info`), then every
 // panel is reset and recomputed.
-import { PRESETS, message, pf, state, ui } from "./state.js";
+import { $, PRESETS, message, pf, state, ui } from "./state.js";
 import { recordBusy, recordCaseShown } from "./probe.js";
 import { busy, caseLabel, clearError, niceCeil, setPanelsWaiting } from "./page.js";
-import { call, callHere } from "./workers.js";
+import { call, callHere, failed } from "./workers.js";
 import { drawsSettled, scheduleDraw } from "./draw-queue.js";
 import { computeCampbell, computeSweep, drawCampbell, drawFiber } from "./frequencies.js";
 import { setStale, showCaseError } from "./case-errors.js";
@@ -21,6 +22,8 @@ import { computeTeaching, teachingCase } from "./teaching.js";
 let requestToken = 0;
 let loadToken = 0;
 
+/** Load the case `base` (a preset name or case JSON) with the Model panel's choices; false if it is refused.
+ * @param {string} base @returns {Promise<boolean>} */
 export async function loadCase(base) {
   const request = ++requestToken;
   busy("case", "reading the case…");
@@ -33,13 +36,13 @@ export async function loadCase(base) {
       if (request === requestToken) { showModelError(message(m.error)); if (state.info) setStale(true); }
       return false;
     }
-    source = m.result;
+    source = /** @type {string} */ (m.result); // the case JSON with the choices applied
   }
   const r = await callHere("case_info", [source]);
   busy("case", null);
   if (!r) return false;
-  if (r.error) { if (request === requestToken) showCaseError(r.error); return false; }
-  const info = r.result;
+  if (failed(r)) { if (request === requestToken) showCaseError(r.error); return false; }
+  const info = /** @type {import("./state.js").CaseInfo} */ (r.result);
   if (request !== requestToken) return false;
   const token = ++loadToken;
   setPanelsWaiting(false); // set again below, once the flutter workers have the case
@@ -52,7 +55,7 @@ export async function loadCase(base) {
   setModelPanel(info);
   setDesignForm(info);
   // A line leaving the subsonic theory: said at once (the core's words, naming operating.mach_max).
-  const cut = document.getElementById("line-cut");
+  const cut = $("line-cut");
   cut.hidden = !info.line_cut;
   cut.textContent = info.line_cut ? `Line cut at its last subsonic point: ${info.line_cut}` : "";
   // An edited case goes into the link, compressed (the URL is written once it is ready).
@@ -92,21 +95,21 @@ export async function loadCase(base) {
   showRpmBox();
   state.campbellRpmMax = niceCeil(info.rpm_max * 1.05);
 
-  callHere("case_json", [source]).then((j) => { if (token === loadToken) ui.caseJson.value = j.error ? source : j.result; });
+  callHere("case_json", [source]).then((j) => { if (token === loadToken) ui.caseJson.value = j.error ? source : /** @type {string} */ (j.result); });
   flutterLoad(source, info);     // the flutter workers set up the line and solve meanwhile
   // The flutter plots at the top first: the other panels are computed once its first solution is
   // shown, and say so meanwhile (not the last case's plots and texts).
   setPanelsWaiting(true);
   ui.status.textContent = `Case ${caseLabel()} · the natural frequencies and the cascade panel follow the flutter solution…`;
   ui.shapesNote.textContent = "";
-  document.getElementById("section-readout").textContent = "";
+  $("section-readout").textContent = "";
   await firstFlutterResult();
   if (token !== loadToken) return false;
   setPanelsWaiting(false);
   ui.status.textContent = `Case ${caseLabel()} · computing…`;
   const strips = info.rotating && info.aerodynamics ? await call("section_radii", [source]) : null;
   if (token !== loadToken) return false;
-  teachingCase(info, strips?.result);
+  teachingCase(info, /** @type {number[] | undefined} */ (strips?.result));
   busy("load", "natural frequencies…");
   const [okSweep, okCampbell] = await Promise.all([computeSweep(), computeCampbell()]);
   busy("load", null);
@@ -130,6 +133,7 @@ export async function loadCase(base) {
  * Load a case that is no preset (a what-if, or the editor's JSON): the case selector leaves the
  * preset at once, not when the load ends about a second later, and goes back to it if the case
  * does not load (unless another choice came meanwhile).
+ * @param {string} source @returns {Promise<boolean>}
  */
 export async function loadUnnamedCase(source) {
   const shown = ui.preset.value;

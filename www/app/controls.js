@@ -1,3 +1,4 @@
+// @ts-check
 // The fibre slider, the rotor-speed box, the unit choices, the projector mode and resizing.
 import { ALL_CANVASES, CAMPBELL_STEPS, CAMPBELL_STEPS_DRAG, numberIn, pf, state, ui } from "./state.js";
 import { errorShown, isBusy, recordBusy, recordFiber } from "./probe.js";
@@ -14,6 +15,7 @@ import { drawMap, drawRequiredDamping, requestMapCursor } from "./tailoring-map.
 import { computeShapes, drawShapes, showShapesNote } from "./shapes.js";
 import { drawLift, drawSection } from "./teaching.js";
 
+/** @param {number} v the fibre sweep [deg] */
 export function setFiberLabel(v) {
   ui.fiberValue.textContent = `${v}°`;
   ui.fiber.setAttribute("aria-valuetext", `fibre sweep ${v} degrees`);
@@ -32,6 +34,7 @@ export function onFiberChange() {
   updateFiber(CAMPBELL_STEPS);
 }
 
+/** @param {number} steps the Campbell diagram's rotor-speed intervals */
 async function updateFiber(steps) {
   const v = Number(ui.fiber.value);
   if (!state.info?.has_material || isBusy()) return; // a case load in progress uses the slider value

@@ -1,23 +1,28 @@
+// @ts-check
 // The design what-if form: the core applies the edit (`apply_design`, Case::with_design), as it
 // does the Model panel's choices; the edited case loads through the `loadCase` that www/main.js
 // passes to `wireDesignForm` (case.js sits above this module).
 import { $, PRESETS, numberIn, pf, state, ui } from "./state.js";
 import { recordDesignApplied, recordDesignError } from "./probe.js";
-import { callHere } from "./workers.js";
+import { callHere, failed } from "./workers.js";
 
-/** The form's number inputs: id → [key of the core's DesignEdit, what the field is called]. */
+/** The form's number inputs: id → [key of the core's DesignEdit, what the field is called].
+ * @type {Record<string, [string, string]>} */
 const DESIGN_FIELDS = {
   "d-chord": ["chord_scale", "Chord scale"], "d-thick": ["thickness_scale", "Thickness scale"], "d-sweep": ["sweep_scale", "Sweep scale on tan Λ"],
   "d-blades": ["blades", "Blades B"], "d-j": ["advance_ratio", "Advance ratio J"], "d-pitch": ["pitch_075_deg", "Blade pitch β0.75"],
   "d-mach-min": ["mach_min", "Flight Mach, start of the line"], "d-mach-max": ["mach_max", "Flight Mach, top of the line"],
 };
 const CUSTOM = "custom";
+/** A material of the core's list (`material_list`): its lamina constants and where they come from.
+ * @typedef {{key: string, name: string, source: string, constants: Record<string, number>}} Material */
+/** @type {Material[]} */
 let materials = [];
 /** case.js `loadCase`, set by `wireDesignForm`. @type {(base: string) => Promise<boolean>} */
 let loadCase = async () => false;
-/** case.js `loadUnnamedCase` (a what-if is no preset), set by `wireDesignForm`. */
+/** case.js `loadUnnamedCase` (a what-if is no preset), set by `wireDesignForm`. @type {(source: string) => Promise<boolean>} */
 let loadUnnamedCase = async () => false;
-const shortNum = (v) => String(Number(Number(v).toPrecision(6)));
+const shortNum = (/** @type {number} */ v) => String(Number(Number(v).toPrecision(6)));
 
 export function fillMaterialList() {
   materials = pf.material_list();
@@ -32,11 +37,13 @@ function showMaterial() {
     m ? `Source: ${m.source}.` : "Lamina constants of your own.";
 }
 
+/** @param {Record<string, number>} c the lamina constants */
 function setCustomConstants(c) {
-  for (const el of ui.dCustom.querySelectorAll("input")) el.value = shortNum(c[el.dataset.key] / Number(el.dataset.scale || 1));
+  for (const el of ui.dCustom.querySelectorAll("input")) el.value = shortNum(c[String(el.dataset.key)] / Number(el.dataset.scale || 1));
 }
 
-/** Show the loaded case's values and the ranges the core accepts (CaseInfo.design). */
+/** Show the loaded case's values and the ranges the core accepts (CaseInfo.design).
+ * @param {import("./state.js").CaseInfo} info */
 export function setDesignForm(info) {
   const d = info.design;
   ui.designError.hidden = true;
@@ -67,11 +74,13 @@ export function setDesignForm(info) {
   showMaterial();
 }
 
-/** The form as the core's DesignEdit, or an error naming the field. */
+/** The form as the core's DesignEdit, or an error naming the field.
+ * @returns {{edit: Record<string, unknown>, error?: undefined} | {error: {id: string, text: string}, edit?: undefined}} */
 function designEdit() {
+  /** @type {Record<string, unknown>} */
   const edit = {};
   for (const [id, [key, name]] of Object.entries(DESIGN_FIELDS)) {
-    const el = $(id);
+    const el = /** @type {HTMLInputElement} */ ($(id));
     if (el.disabled) continue;
     const v = numberIn(el);
     if (!Number.isFinite(v)) return { error: { id, text: `${name}: enter a number (got “${el.value}”)` } };
@@ -82,11 +91,12 @@ function designEdit() {
     const m = materials.find((x) => x.key === ui.dMaterial.value);
     if (m) edit.material = { ...m.constants };
     else {
+      /** @type {Record<string, number>} */
       const c = {};
       for (const el of ui.dCustom.querySelectorAll("input")) {
         const v = numberIn(el) * Number(el.dataset.scale || 1);
         if (!Number.isFinite(v)) return { error: { id: el.id, text: `Material ${el.dataset.key}: enter a number (got “${el.value}”)` } };
-        c[el.dataset.key] = v;
+        c[String(el.dataset.key)] = v;
       }
       edit.material = c;
     }
@@ -94,7 +104,8 @@ function designEdit() {
   return { edit };
 }
 
-/** The form input a core error's key belongs to (`operating.mach_max` → the top-of-line Mach field). */
+/** The form input a core error's key belongs to (`operating.mach_max` → the top-of-line Mach field).
+ * @param {string} field @returns {string | null} */
 function designFieldOf(field) {
   const m = field.match(/^blade\.material\.(\w+)$/);
   if (m) return ui.dCustom.querySelector(`input[data-key="${m[1]}"]`)?.id ?? "d-material";
@@ -105,6 +116,7 @@ function designFieldOf(field) {
   return null;
 }
 
+/** @param {string | null} id the field at fault, if known @param {string} text */
 function designError(id, text) {
   for (const x of Object.keys(DESIGN_FIELDS)) $(x).removeAttribute("aria-invalid");
   for (const el of ui.dCustom.querySelectorAll("input")) el.removeAttribute("aria-invalid");
@@ -121,7 +133,8 @@ function designError(id, text) {
   } else delete ui.designError.dataset.input;
 }
 
-/** Apply the what-if: the core edits the case (apply_design); then it loads as after “Use this case”. */
+/** Apply the what-if: the core edits the case (apply_design); then it loads as after “Use this case”.
+ * @param {Event} [e] */
 async function onDesignApply(e) {
   e?.preventDefault();
   if (!state.info) return;
@@ -129,7 +142,7 @@ async function onDesignApply(e) {
   if (error) { designError(error.id, error.text); return; }
   const base = state.designBase ?? state.base;
   const r = await callHere("apply_design", [base, edit]);
-  if (r.error) {
+  if (failed(r)) {
     const m = r.error.match(/invalid input `([^`]+)`: ([\s\S]*)/);
     const id = m ? designFieldOf(m[1]) : null;
     const name = id && DESIGN_FIELDS[id] ? DESIGN_FIELDS[id][1] : id ? $(id).closest("label")?.textContent.trim().split(/\s{2,}|\n/)[0] : null;
@@ -138,8 +151,9 @@ async function onDesignApply(e) {
   }
   state.designBase = base;
   recordDesignError(null);
-  ui.caseJson.value = r.result;
-  if (await loadUnnamedCase(r.result)) recordDesignApplied();
+  const edited = /** @type {string} */ (r.result); // the case JSON of the what-if
+  ui.caseJson.value = edited;
+  if (await loadUnnamedCase(edited)) recordDesignApplied();
 }
 
 /** Back to the case the factors apply to. */

@@ -1,3 +1,4 @@
+// @ts-check
 // Exports: PNG, SVG and CSV of every plot (the tool bar and the stale badge above each canvas), the
 // JSON and CSV bundles, the case file at the slider's fibre sweep.
 import { $, ALL_CANVASES, FIBER_FROM, FIBER_STEP, FIBER_TO, MAP_FIBERS, PRESETS, pf, state, ui } from "./state.js";
@@ -10,6 +11,7 @@ import { drawMap, drawMapForExport, drawRequiredDamping } from "./tailoring-map.
 import { anim, drawShapes } from "./shapes.js";
 import { drawLift, drawSection, teaching } from "./teaching.js";
 
+/** Download `blob` as the file `name`. @param {string} name @param {Blob} blob */
 function download(name, blob) {
   const a = document.createElement("a");
   a.href = URL.createObjectURL(blob);
@@ -20,25 +22,27 @@ function download(name, blob) {
   setTimeout(() => URL.revokeObjectURL(a.href), 1000);
 }
 /** A CSV cell: numbers to 6 significant digits, texts quoted when needed, empty for null or non-finite. */
-const csvCell = (v) => (v == null || (typeof v === "number" && !Number.isFinite(v)) ? "" :
+const csvCell = (/** @type {unknown} */ v) => (v == null || (typeof v === "number" && !Number.isFinite(v)) ? "" :
   typeof v === "number" ? String(Number(v.toPrecision(6))) :
   typeof v === "string" && /[",\n]/.test(v) ? `"${v.replace(/"/g, '""')}"` : String(v));
 /** CSV text: '#' comment lines `meta` (settings, units), then the header row and the rows. */
-const csv = (meta, header, rows) => meta.map((l) => `# ${l}\n`).join("") + [header, ...rows].map((r) => r.map(csvCell).join(",")).join("\n") + "\n";
+const csv = (/** @type {string[]} */ meta, /** @type {unknown[]} */ header, /** @type {unknown[][]} */ rows) => meta.map((l) => `# ${l}\n`).join("") + [header, ...rows].map((r) => r.map(csvCell).join(",")).join("\n") + "\n";
 const caseName = () => (state.info?.name || "case").replace(/[^\w.-]+/g, "_");
 /** A number for a file name (no signs or dots that a file system or a mail tool would mangle). */
-const tag = (v, digits = 0) => (v < 0 ? "m" : "") + Math.abs(v).toFixed(digits);
+const tag = (/** @type {number} */ v, digits = 0) => (v < 0 ? "m" : "") + Math.abs(v).toFixed(digits);
 /** A rotor speed in a file name, in the display unit (`8754rpm`, `916.7rad_s`). */
-const rotorTag = (rpm) => (units.rotor === "rpm" ? `${tag(rpm)}rpm` : `${tag(pf.rotor_display(rpm, units), 1)}rad_s`);
+const rotorTag = (/** @type {number} */ rpm) => (units.rotor === "rpm" ? `${tag(rpm)}rpm` : `${tag(pf.rotor_display(rpm, units), 1)}rad_s`);
 const sigmaTag = () => (phaseIndex() < 0 || (flutter.info?.blades ?? 1) <= 1 ? "least-stable" : `sigma${tag(flutter.sigmas[phaseIndex()] ?? 0)}`);
+/** @type {Record<string, string>} */
 const FLUTTER_TABLE = { "flutter-frequency-plot": "frequency", "flutter-damping-plot": "damping", "flutter-phase-plot": "phase" };
 
-/** The CSV of what canvas `id` draws, with its file name: {name, text}, or null if it shows nothing. */
+/** The CSV of what canvas `id` draws, with its file name: {name, text}, or null if it shows nothing.
+ * @param {string} id @returns {{name: string, text: string} | null} */
 function exportOf(id) {
-  const sol = flutter.solution, L = unitLabels;
+  const sol = flutter.solution, L = /** @type {import("./units.js").UnitLabels} */ (unitLabels); // set when the wasm module loads
   const canvas = $(id), what = canvas?.getAttribute("aria-label") || id;
   const head = [`propflutter ${pf.version()}: ${what}`, `case: ${caseLabel()}`];
-  const file = (...parts) => [caseName(), id, ...parts].join("-") + ".csv";
+  const file = (/** @type {string[]} */ ...parts) => [caseName(), id, ...parts].join("-") + ".csv";
   switch (id) {
     // The structural figures' tables come from the core in the display units, as the flutter plots'.
     case "fiber-plot": {
@@ -89,8 +93,9 @@ function exportOf(id) {
       };
     }
     case "tailoring-plot": {
+      /** @type {unknown[][]} */
       const rows = [];
-      for (const r of flutter.map.rows) r.sigma_deg.forEach((s, j) => rows.push([r.fiber_deg, s, r.onset_mach[j], r.onset_mode?.[j], r.unresolved?.[j] ? 1 : 0]));
+      for (const r of flutter.map.rows) r.sigma_deg.forEach((/** @type {number} */ s, /** @type {number} */ j) => rows.push([r.fiber_deg, s, r.onset_mach[j], r.onset_mode?.[j], r.unresolved?.[j] ? 1 : 0]));
       if (!rows.length) return null;
       return {
         name: file(),
@@ -113,21 +118,23 @@ function exportOf(id) {
     }
     case "shapes-plot": {
       const d = state.shapes; if (!d) return null;
-      const header = ["radius_m"], cols = [];
-      d.modes.forEach((m, i) => { for (const c of ["lead", "flap", "torsion", "elongation"]) { header.push(`mode${i + 1}_${m.label}_${c}`); cols.push(m[c]); } });
+      /** @type {number[][]} */
+      const cols = [];
+      const header = ["radius_m"];
+      d.modes.forEach((/** @type {import("./shapes.js").ModeShape} */ m, /** @type {number} */ i) => { for (const c of /** @type {const} */ (["lead", "flap", "torsion", "elongation"])) { header.push(`mode${i + 1}_${m.label}_${c}`); cols.push(m[c]); } });
       return {
         name: file(`LF${tag(d.fiber_deg)}`, rotorTag(d.rpm)),
         text: csv([...head, `fibre sweep Λ_F: ${d.fiber_deg} deg`, `rotor speed: ${fmtRotor(d.rpm)}`,
-          `frequencies: ${d.modes.map((m, i) => `mode${i + 1} ${pf.frequency_text(m.frequency_hz, units)}`).join(", ")}`,
-          `coupling: ${d.modes.map((m, i) => `mode${i + 1} ${csvCell(m.coupling)}`).join(", ")}`,
+          `frequencies: ${d.modes.map((/** @type {{frequency_hz: number}} */ m, /** @type {number} */ i) => `mode${i + 1} ${pf.frequency_text(m.frequency_hz, units)}`).join(", ")}`,
+          `coupling: ${d.modes.map((/** @type {{coupling: number}} */ m, /** @type {number} */ i) => `mode${i + 1} ${csvCell(m.coupling)}`).join(", ")}`,
           "units: radius m; lead v, flap w, torsion φ·c/2 and elongation u normalised by the largest of them"],
-        header, d.radius.map((r, j) => [r, ...cols.map((c) => c[j])])),
+        header, d.radius.map((/** @type {number} */ r, /** @type {number} */ j) => [r, ...cols.map((c) => c[j])])),
       };
     }
     case "lift-deficiency-plot": {
       const d = teaching.lift; if (!d) return null;
       return {
-        name: file(`M${tag(teaching.liftMach, 2)}`),
+        name: file(`M${tag(/** @type {number} */ (teaching.liftMach), 2)}`), // set with `lift`
         text: csv([...head, `isolated airfoil at Mach ${d.mach.join(", ")}`, "units: reduced frequency k –, C′(k) –"],
           ["k", ...d.mach.flatMap((m) => [`re_c_prime_M${m}`, `im_c_prime_M${m}`])], d.k.map((k, i) => [k, ...d.c_prime.flatMap((c) => c[i])])),
       };
@@ -146,6 +153,7 @@ function exportOf(id) {
   return null;
 }
 /** CSV text of what canvas `id` draws (null if it shows nothing). */
+/** The CSV text of canvas `id` (null: no data). @param {string} id */
 export const csvOf = (id) => exportOf(id)?.text ?? null;
 
 /** The loaded case as JSON with the slider's fibre sweep (the core writes it). */
@@ -164,18 +172,21 @@ export function bundle() {
   };
 }
 
-/** Redraw canvas `id` from its data (the PNG export draws it at a higher resolution). */
+/** Redraw canvas `id` from its data (the PNG export draws it at a higher resolution).
+ * @type {Record<string, () => void>} */
 const REDRAW = {
   "fiber-plot": () => drawFiber(), "campbell-plot": () => drawCampbell(),
   "flutter-frequency-plot": () => drawFlutterPlot(0), "flutter-damping-plot": () => drawFlutterPlot(1), "flutter-phase-plot": () => drawFlutterPlot(2),
   "flutter-allsigma-plot": () => drawFlutterPlot(3),
   "tailoring-plot": () => drawMap(), "required-damping-plot": () => drawRequiredDamping(), "shapes-plot": () => drawShapes(anim.on ? anim.scale : 1), "lift-deficiency-plot": () => drawLift(), "section-plot": () => drawSection(),
 };
-/** What a PNG export draws where it differs from the screen's drawing: the map with its cursor (on screen an overlay). */
+/** What a PNG export draws where it differs from the screen's drawing: the map with its cursor (on screen an overlay).
+ * @type {Record<string, () => void>} */
 const PNG_DRAW = { "tailoring-plot": () => drawMapForExport() };
 /** PNG exports are drawn at (at least) twice the on-screen CSS size, for slides. */
 const PNG_SCALE = 2;
-/** The PNG of canvas `c` at PNG_SCALE: drawn once at that size, snapshot, then drawn back. */
+/** The PNG of canvas `c` at PNG_SCALE: drawn once at that size, snapshot, then drawn back.
+ * @param {HTMLCanvasElement} c @returns {Promise<Blob | null>} */
 function pngOf(c) {
   return new Promise((resolve) => {
     const scale = Math.max(PNG_SCALE, window.devicePixelRatio || 1);
@@ -188,7 +199,8 @@ function pngOf(c) {
   });
 }
 
-/** A short note in a plot's tool bar, cleared after a few seconds. */
+/** A short note in a plot's tool bar, cleared after a few seconds.
+ * @param {HTMLElement & {clearTimer?: number}} note @param {string} text */
 function showToolNote(note, text) {
   note.textContent = text;
   clearTimeout(note.clearTimer);
@@ -215,6 +227,7 @@ export function addPlotTools() {
       download(t.name, new Blob([t.text], { type: "text/csv" }));
     });
     // Said beside the buttons, not in the page's error box: an empty plot is no error.
+    /** @type {HTMLSpanElement & {clearTimer?: number}} */
     const note = document.createElement("span");
     note.className = "tool-note";
     note.setAttribute("role", "status");
@@ -228,13 +241,14 @@ export function addPlotTools() {
       download(name_, new Blob([text], { type: "image/svg+xml" }));
     });
     bar.append(note, png, svg, cs);
-    c.parentElement.insertBefore(bar, c);
+    const figure = /** @type {HTMLElement} */ (c.parentElement); // every canvas sits in its figure
+    figure.insertBefore(bar, c);
     const stale = document.createElement("span");
     stale.className = "stale-badge";
     stale.hidden = true;
     stale.setAttribute("role", "status");
     stale.textContent = "stale: showing the last valid case";
-    c.parentElement.insertBefore(stale, c);
+    figure.insertBefore(stale, c);
   }
 }
 

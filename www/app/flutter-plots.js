@@ -1,3 +1,4 @@
+// @ts-check
 // The four flutter plots, drawn by the core from the last solution (in one task); the phase and
 // operating-point sliders and the abscissa redraw them (no recompute), a phase move the map's cursor too.
 import { message, pf, state, ui } from "./state.js";
@@ -17,7 +18,8 @@ const FLUTTER_KEYS = Object.values(FLUTTER_DRAW_KEYS);
 export const allSigmaMode = () => Math.max(1, Number(ui.allSigmaMode.value) || 1);
 
 /** A new solution: the all-σ view's mode list, each mode named as the plots name its curve, at the
- * line's top (the core's `flutter_curve_names`), keeping the chosen mode. */
+ * line's top (the core's `flutter_curve_names`), keeping the chosen mode.
+ * @param {import("./protocol.js").FlutterSolution} sol */
 export function setAllSigmaModes(sol) {
   // A mode chosen while the onset was being located (the curves first) was not the onset's.
   const provisional = ui.allSigmaMode.dataset.provisional === "1";
@@ -28,6 +30,7 @@ export function setAllSigmaModes(sol) {
   const keep = (!provisional && ui.allSigmaMode.value) || linked || String(sol.onset?.mode ?? 1);
   ui.allSigmaMode.dataset.provisional = !linked && sol.onset_pending && (provisional || !ui.allSigmaMode.value) ? "1" : "0";
   if (linked) ui.allSigmaMode.dataset.chosen = "1";
+  /** @type {string[]} */
   let names = sol.labels;
   try { names = pf.flutter_curve_names(sol); } catch (e) { flutterError(`Naming the modes failed: ${message(e)}`); }
   ui.allSigmaMode.replaceChildren(...names.map((l, i) => new Option(`mode ${i + 1} (${l})`, String(i + 1))));
@@ -36,11 +39,12 @@ export function setAllSigmaModes(sol) {
   if (taken) updateHash(); // the link's mode back in the URL, once
 }
 
-/** Draw flutter plot `k` (0 frequency, 1 damping, 2 damping against σ, 3 one mode at every σ) from the last solution. */
+/** Draw flutter plot `k` (0 frequency, 1 damping, 2 damping against σ, 3 one mode at every σ) from the last solution.
+ * @param {0 | 1 | 2 | 3} k */
 export function drawFlutterPlot(k) {
   const sol = flutter.solution, ids = FLUTTER_IDS;
   if (!sol) {
-    if (flutter.message) pf.draw_message(ids[k], ...flutter.message);
+    if (flutter.message) pf.draw_message(ids[k], flutter.message[0], flutter.message[1]);
     return;
   }
   const phase = phaseIndex(), speed = Number(ui.speed.value), x = xAxis();
@@ -59,6 +63,8 @@ export function drawFlutterPlot(k) {
   }
 }
 
+/** @typedef {(ms: number) => void} AfterDraw */
+/** @type {{then: AfterDraw | undefined, curves: boolean}[]} */
 let waitingDraws = []; // the requests since the last drawing ({then, curves})
 
 /** Draw the flutter plots from the last solution, one plot per task (four in one task took up to
@@ -68,12 +74,13 @@ let waitingDraws = []; // the requests since the last drawing ({then, curves})
  * A newer request replaces the queued drawings but not the older request's `then`: every one runs
  * after the drawing. */
 let batchMs = 0;
+/** @param {AfterDraw} [then] called with the drawing's time [ms] @param {{curves?: boolean}} [opts] */
 export function scheduleFlutterDraw(then, { curves = false } = {}) {
   waitingDraws.push({ then, curves });
   FLUTTER_KEYS.forEach((key, k) => {
     scheduleDraw(key, () => {
       const t0 = performance.now();
-      drawFlutterPlot(k);
+      drawFlutterPlot(/** @type {0 | 1 | 2 | 3} */ (k));
       batchMs += performance.now() - t0;
       if (FLUTTER_KEYS.some((key) => drawQueue.has(key))) return; // the batch's last drawing ends it
       const t = batchMs, done = waitingDraws;
@@ -86,7 +93,8 @@ export function scheduleFlutterDraw(then, { curves = false } = {}) {
     }, true);
   });
 }
-/** Phase slider, speed slider, abscissa: redraw from the last solution (no recompute). */
+/** Phase slider, speed slider, abscissa: redraw from the last solution (no recompute).
+ * @param {"phase" | "speed" | "x"} what the control moved */
 export function redrawFlutter(what) {
   scheduleFlutterDraw((t) => {
     if (what === "phase" || what === "speed") recordRedraw(what, t);

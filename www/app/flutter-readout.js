@@ -1,10 +1,20 @@
+// @ts-check
 // The flutter read-outs: onset and unstable bands, p-k warnings, the validity check.
 import { pf, ui } from "./state.js";
 import { recordMarginOnset, recordValidityWarnings, recordVerdict } from "./probe.js";
 import { fmtFreq, fmtRotor } from "./units.js";
 import { atFiber, flutter } from "./flutter-state.js";
 
-/** The choices in force, for the read-out (from the solution: the core names them). */
+/** @typedef {import("./protocol.js").FlutterSolution} FlutterSolution */
+/** An edge of an unstable band (the core's `bands[].from`, `.to`).
+ * @typedef {{mach: number, speed_m_s: number, at_line_end?: boolean}} BandEdge */
+/** An unstable band of a solution (the core's `bands`).
+ * @typedef {{label: string, sigma_deg: number, from: BandEdge, to: BandEdge, least_damping_ratio: number | null, marginal: boolean, non_unique: boolean}} Band */
+/** @typedef {{mach: number, speed_m_s: number}} LinePoint */
+/** The least onset over σ of a margin row. @typedef {{mach: number, sigma: number, mode: number}} OnsetAt */
+
+/** The choices in force, for the read-out (from the solution: the core names them).
+ * @param {FlutterSolution} sol */
 function modelText(sol) {
   if (!sol.model) return "";
   const pitch = sol.model.aero_pitch === "elastic_twist" ? "δ = elastic twist" : "δ = section rotation";
@@ -61,16 +71,18 @@ export function showOnset() {
   ui.flutterOnset.className = "onset unstable";
 }
 
-/** The speed margin of a band start: its flight speed over the top of the line's, minus one. */
+/** The speed margin of a band start: its flight speed over the top of the line's, minus one.
+ * @param {{speed_m_s: number}} edge */
 function speedMargin(edge) {
   const line = flutter.info.line, top = line[line.length - 1].speed_m_s;
   return `${(100 * (edge.speed_m_s / top - 1)).toFixed(0)} %`;
 }
 
-/** The flight speed [m/s] at flight Mach `mach` on the line (linear between its points). */
+/** The flight speed [m/s] at flight Mach `mach` on the line (linear between its points).
+ * @param {number} mach */
 function speedAtMach(mach) {
   const line = flutter.info.line;
-  const i = Math.max(1, line.findIndex((p) => p.mach >= mach));
+  const i = Math.max(1, line.findIndex((/** @type {LinePoint} */ p) => p.mach >= mach));
   const a = line[i - 1], b = line[Math.min(i, line.length - 1)];
   const t = b.mach > a.mach ? (mach - a.mach) / (b.mach - a.mach) : 0;
   return a.speed_m_s + t * (b.speed_m_s - a.speed_m_s);
@@ -78,12 +90,14 @@ function speedAtMach(mach) {
 
 /** The onset at the margin damping from the workers' margin row of the shown angle (least over σ),
  *  or null while it is being solved or could not be. */
+/** @param {FlutterSolution} sol */
 function marginOnset(sol) {
   const row = flutter.margin.get(sol.fiber_deg);
   if (!row) return null;
+  /** @type {OnsetAt | null} */
   let best = null;
-  row.onset_mach.forEach((m, j) => { if (m != null && (best == null || m < best.mach)) best = { mach: m, sigma: row.sigma_deg[j], mode: row.onset_mode[j] }; });
-  return { best, open: (row.unresolved ?? []).some(Boolean) };
+  row.onset_mach.forEach((/** @type {number | null} */ m, /** @type {number} */ j) => { if (m != null && (best == null || m < best.mach)) best = { mach: m, sigma: row.sigma_deg[j], mode: row.onset_mode[j] }; });
+  return { best: /** @type {OnsetAt | null} */ (best), open: (row.unresolved ?? []).some(Boolean) }; // (set in the callback)
 }
 
 /**
@@ -92,7 +106,9 @@ function marginOnset(sol) {
  * flutter.js); until it is, the first band ζ_m does not remove (`marginal` false). Raising the
  * damping only shrinks a band, so that band's start is the earliest the onset at ζ_m can be.
  */
+/** @param {FlutterSolution} sol */
 function marginText(sol) {
+  /** @type {Band[]} */
   const bands = sol.bands ?? [];
   if (!bands.length || !flutter.info.rotating) return "";
   const zm = sol.model?.margin_damping ?? 0;
@@ -123,7 +139,8 @@ function marginText(sol) {
   return ` Speed margin of the onset ${speedMargin(first.from)} (MIL-A-8870C asks +15 %); at the margin damping ζ_m ${(100 * zm).toFixed(1)} % (g ${(2 * zm).toFixed(2)}) ${atMargin}.` + needed;
 }
 
-/** What the solver left open (the core's `completeness`), in a few words. */
+/** What the solver left open (the core's `completeness`), in a few words.
+ * @param {FlutterSolution} sol */
 function openText(sol) {
   const c = sol.completeness ?? {};
   const out = [];
@@ -135,7 +152,8 @@ function openText(sol) {
   return out.length ? out.join("; ") : "some roots are not resolved";
 }
 
-/** The least damping ratio along the line (structural damping included), when no band is unstable. */
+/** The least damping ratio along the line (structural damping included), when no band is unstable.
+ * @param {FlutterSolution} sol */
 function leastText(sol) {
   const l = sol.least_damping;
   if (!l) return "";
@@ -143,12 +161,14 @@ function leastText(sol) {
   return ` Least damping ratio ${(100 * l.damping_ratio).toFixed(2)} % (mode ${l.mode}${b > 1 ? `, σ ${l.sigma_deg.toFixed(0)}°` : ""}, M ${l.mach.toFixed(3)}).`;
 }
 
-/** Every unstable band of the solution (the core's `bands`), in flight Mach along the line. */
+/** Every unstable band of the solution (the core's `bands`), in flight Mach along the line.
+ * @param {FlutterSolution} sol */
 function bandsText(sol) {
+  /** @type {Band[]} */
   const bands = sol.bands ?? [];
   if (bands.length === 0) return "";
   const b = Math.max(1, flutter.info.blades);
-  const one = (x) => `${x.label}${b > 1 ? ` σ ${x.sigma_deg.toFixed(1).replace(/\.0$/, "")}°` : ""} M ${x.from.mach.toFixed(3)}–` +
+  const one = (/** @type {Band} */ x) => `${x.label}${b > 1 ? ` σ ${x.sigma_deg.toFixed(1).replace(/\.0$/, "")}°` : ""} M ${x.from.mach.toFixed(3)}–` +
     (x.to.at_line_end ? `${x.to.mach.toFixed(3)} (line end)` : x.to.mach.toFixed(3)) +
     (x.least_damping_ratio != null ? ` (ζ ${(100 * x.least_damping_ratio).toFixed(1)} %${x.marginal ? ", marginal" : ""}${x.non_unique ? ", non-unique" : ""})` : "");
   const marginal = bands.filter((x) => x.marginal).length;
@@ -159,7 +179,7 @@ export function showWarnings() {
   const w = flutter.solution.warnings;
   ui.flutterWarnings.hidden = w.length === 0;
   ui.flutterWarningsSummary.textContent = `${w.length} p-k warning${w.length === 1 ? "" : "s"} (non-converged roots, resonances)`;
-  ui.flutterWarningsList.replaceChildren(...w.slice(0, 200).map((t) => { const li = document.createElement("li"); li.textContent = t; return li; }));
+  ui.flutterWarningsList.replaceChildren(...w.slice(0, 200).map((/** @type {string} */ t) => { const li = document.createElement("li"); li.textContent = t; return li; }));
   if (w.length > 200) { const li = document.createElement("li"); li.textContent = `… and ${w.length - 200} more`; ui.flutterWarningsList.append(li); }
 }
 

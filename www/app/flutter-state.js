@@ -1,3 +1,4 @@
+// @ts-check
 // The flutter state: the last solution and what the flutter jobs need to know (flutter.js fills
 // it), flutter errors shown under the plots, and the reading of the phase and operating-point
 // sliders and of the abscissa choice.
@@ -5,9 +6,33 @@ import { radio, ui } from "./state.js";
 import { recordFlutterError, recordPhase } from "./probe.js";
 import { fmtRotor } from "./units.js";
 
-/** The flutter jobs' state and the last solution: flutter.js writes it; the plots, read-outs, map, hover and exports read it. */
+/** @typedef {import("./protocol.js").FlutterSolution} FlutterSolution */
+/** @typedef {import("./protocol.js").MapRow} MapRow */
+/** @typedef {import("./protocol.js").FlutterMsg} FlutterMsg */
+/** @typedef {import("./state.js").CaseInfo} CaseInfo */
+/** The flutter worker pool as one worker (workers.js `flutterPool`).
+ * @typedef {{count: number, postMessage: (msg: FlutterMsg) => void}} FlutterPool */
+/** A solve the workers run (`shown`: its angle is drawn already, from the page's solutions).
+ * @typedef {{kind: "solve", seq: number, fiber: number, sent: number, shown: boolean}} SolveInFlight */
+/** A map row or (with `margin`) a margin row the workers run.
+ * @typedef {{kind: "row", seq: number, fiber: number, sent: number, margin?: boolean}} RowInFlight */
+/** @typedef {{kind: "presolve", seq: number, fiber: number}} PresolveInFlight */
+/**
+ * @typedef {{
+ *   worker: FlutterPool | null, token: number, info: CaseInfo | null, ready: boolean, live: boolean,
+ *   solution: FlutterSolution | null, sigmas: number[], storeKey: string, aeroNote: string,
+ *   inFlight: SolveInFlight | null, rowInFlight: RowInFlight | null, margin: Map<number, MapRow>, marginFailed: Set<number>,
+ *   pending: number | null, presolveInFlight: PresolveInFlight | null, presolved: Set<number>, presolveFailed: Set<number>,
+ *   presolveWaiting: boolean, kept: Map<number, FlutterSolution>, storedShown: number | null, pendingShown: boolean,
+ *   seq: number, requested: number | null, autoAxis: boolean, message: [string, string] | null,
+ *   map: {rows: MapRow[], next: number, start: number},
+ * }} FlutterState
+ */
+
+/** The flutter jobs' state and the last solution: flutter.js writes it; the plots, read-outs, map, hover and exports read it.
+ * @type {FlutterState} */
 export const flutter = {
-  worker: null, token: 0, info: null, ready: false, solution: null, sigmas: [],
+  worker: null, token: 0, info: null, ready: false, live: false, solution: null, sigmas: [], storeKey: "", aeroNote: "",
   inFlight: null,    // {kind: "solve", seq, fiber, sent} of the solve the workers are running
   rowInFlight: null, // {kind: "row", seq, fiber, sent, margin} of the map row or margin row (the workers run a solve between its phases)
   margin: new Map(),  // fibre angle → the row solved at the margin damping ζ_m (the read-out's onset at ζ_m)
@@ -25,9 +50,10 @@ export const flutter = {
 };
 
 /** " at Λ_F = …°" where the case has a material (a case of section properties has no fibre sweep). */
-export const atFiber = (fiber) => (flutter.info?.has_material ? ` at Λ_F = ${fiber}°` : "");
+export const atFiber = (/** @type {number} */ fiber) => (flutter.info?.has_material ? ` at Λ_F = ${fiber}°` : "");
 
-/** A flutter failure, shown under the flutter plots (and in the probe). */
+/** A flutter failure, shown under the flutter plots (and in the probe).
+ * @param {string} text */
 export function flutterError(text) {
   ui.flutterError.textContent = text;
   ui.flutterError.hidden = false;

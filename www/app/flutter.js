@@ -1,3 +1,4 @@
+// @ts-check
 // Flutter along the operating line: the flutter workers compute (set-up, p-k solutions, tailoring
 // map rows), this module schedules their jobs (a waiting solve first, then the next map row), puts
 // each result into flutter-state.js and has the plots and read-outs show it.
@@ -16,6 +17,14 @@ import { drawMap } from "./tailoring-map.js";
 import { storeSolution, storedSolutions } from "./storage.js";
 import { loadMsg, presolveMsg, rowMsg, solveMsg } from "./protocol.js";
 
+/** @typedef {import("./protocol.js").FlutterSolution} FlutterSolution */
+/** @typedef {import("./protocol.js").PoolMsg} PoolMsg */
+/** @typedef {import("./protocol.js").FlutterMsg} FlutterMsg */
+/** @typedef {import("./state.js").CaseInfo} CaseInfo */
+
+/** Send `msg` to the flutter workers (the pool is started before the first case loads). @param {FlutterMsg} msg */
+const toWorkers = (msg) => /** @type {import("./flutter-state.js").FlutterPool} */ (flutter.worker).postMessage(msg);
+
 export function startFlutterWorker() {
   flutter.worker = flutterPool(FLUTTER_WORKERS, onWorkerMessage, (text) => { flutterError(text); firstResult.resolve(); });
 }
@@ -29,18 +38,21 @@ export function firstFlutterResult(capMs = 3000) {
   return Promise.race([firstResult.promise, new Promise((r) => setTimeout(r, capMs))]);
 }
 
-/** No solution to show: a note on the three flutter canvases (kept for redraws after a resize). */
+/** No solution to show: a note on the three flutter canvases (kept for redraws after a resize).
+ * @param {string} title @param {string} text */
 function flutterMessage(title, text) {
   flutter.solution = null;
   flutter.message = [title, text];
   scheduleFlutterDraw();
 }
 
-/** The case changed: a new flutter session in the workers; plots wait for it. */
+/** The case changed: a new flutter session in the workers; plots wait for it.
+ * @param {string} source the case (preset name or JSON, the Model panel's choices applied) @param {CaseInfo} info */
 export function flutterLoad(source, info) {
   const token = ++flutter.token;
   firstResult.resolve(); // a load that waits for the older case goes on (and stops, superseded)
-  let resolve;
+  /** @type {() => void} */
+  let resolve = () => {};
   firstResult = { promise: new Promise((r) => { resolve = r; }), resolve: () => resolve() };
   Object.assign(flutter, { info, storeKey: storeKeyOf(source), ready: false, live: false, solution: null, inFlight: null, rowInFlight: null, pending: null, requested: null, sigmas: [],
     presolveInFlight: null, presolved: new Set(), presolveFailed: new Set(), kept: new Map(), pendingShown: false, storedShown: null,
@@ -69,10 +81,12 @@ export function flutterLoad(source, info) {
   setPhaseLabel();
   setSpeedLabel();
   // A wing does not rotate: the rpm abscissa does not apply.
-  const rpmRadio = document.querySelector("input[name=x-axis][value=rpm]");
+  /** @param {string} v the abscissa radio button of `v` (index.html has the three) */
+  const axisRadio = (v) => /** @type {HTMLInputElement} */ (document.querySelector(`input[name=x-axis][value=${v}]`));
+  const rpmRadio = axisRadio("rpm");
   rpmRadio.disabled = !info.rotating;
-  if (!info.rotating) { document.querySelector("input[name=x-axis][value=speed]").checked = true; flutter.autoAxis = true; }
-  else if (flutter.autoAxis) { document.querySelector("input[name=x-axis][value=mach]").checked = true; flutter.autoAxis = false; }
+  if (!info.rotating) { axisRadio("speed").checked = true; flutter.autoAxis = true; }
+  else if (flutter.autoAxis) { axisRadio("mach").checked = true; flutter.autoAxis = false; }
   ui.flutterProgressBox.hidden = false;
   ui.flutterProgress.value = 0;
   setAeroNote("");
@@ -91,7 +105,7 @@ export function flutterLoad(source, info) {
   flutterMessage(`Solving${atFiber(state.fiber)}…`,
     "The frequency and damping curves come first, then the flutter onset and the unstable bands. After the first solution the aerodynamics are prepared for every fibre angle, and then every move of the slider is drawn at once.");
   scheduleDraw("map", drawMap);
-  flutter.worker.postMessage(loadMsg(token, source));
+  toWorkers(loadMsg(token, source));
   // The solutions of an earlier visit (storage.js): the slider's angle drawn at once, while the
   // workers solve it again; the others kept on the page for moves there.
   storedSolutions(flutter.storeKey).then((stored) => {
@@ -104,12 +118,13 @@ export function flutterLoad(source, info) {
 }
 
 /** The case as the stored solutions know it: the core's own JSON of `source` (a link's case, read
- * back from its compressed text, and the what-if it came from are then one case). */
+ * back from its compressed text, and the what-if it came from are then one case). @param {string} source */
 function storeKeyOf(source) {
   try { return pf.case_json(source); } catch { return source; }
 }
 
-/** A solution kept from before (storage.js) at the slider's angle `fiber`, shown until the workers' own. */
+/** A solution kept from before (storage.js) at the slider's angle `fiber`, shown until the workers' own.
+ * @param {FlutterSolution} solution @param {number} fiber */
 function showStored(solution, fiber) {
   flutter.storedShown = fiber;
   recordStoredSolution(solution.onset);
@@ -117,7 +132,7 @@ function showStored(solution, fiber) {
   scheduleFlutterDraw(() => { recordStoredShown(fiber); firstResult.resolve(); });
   setSolveNote(storedNote(fiber));
 }
-const storedNote = (fiber) => `kept from before${atFiber(fiber)} (the workers solve it again)`;
+const storedNote = (/** @type {number} */ fiber) => `kept from before${atFiber(fiber)} (the workers solve it again)`;
 
 /** A structural benchmark (the blade starts at the axis, `uniform-beam`): a neutral note, no set-up. */
 function noAerodynamics() {
@@ -135,6 +150,7 @@ function noAerodynamics() {
   scheduleDraw("map", drawMap);
 }
 
+/** @param {PoolMsg} m */
 function onWorkerMessage(m) {
   if (m.token !== flutter.token) return; // an older case
   switch (m.type) {
@@ -161,8 +177,8 @@ function onWorkerMessage(m) {
       break;
     case "curves": {
       // The solve's grid roots: drawn now, the onset and bands follow in its "solution".
-      if (m.seq !== flutter.inFlight?.seq || flutter.inFlight.shown || flutter.storedShown === m.fiber) break; // superseded, or already drawn whole
       const sent = flutter.inFlight;
+      if (!sent || m.seq !== sent.seq || sent.shown || flutter.storedShown === m.fiber) break; // superseded, or already drawn whole
       present(m.solution);
       scheduleFlutterDraw(() => recordCurves(performance.now() - sent.sent, m.ms), { curves: true });
       break;
@@ -189,8 +205,8 @@ function onWorkerMessage(m) {
       break;
     }
     case "solution": {
-      if (m.seq !== flutter.inFlight?.seq) break; // a superseded solve that finished anyway
       const sent = flutter.inFlight;
+      if (!sent || m.seq !== sent.seq) break; // a superseded solve that finished anyway
       flutter.inFlight = null;
       busy("solve", null);
       markSolved(m.fiber, m.solution);
@@ -233,8 +249,9 @@ function onWorkerMessage(m) {
         break;
       }
       if (m.stage === "presolve") { // idle work only: that angle is solved when the slider goes there
-        if (m.seq === flutter.presolveInFlight?.seq) {
-          flutter.presolveFailed.add(flutter.presolveInFlight.fiber);
+        const ahead = flutter.presolveInFlight;
+        if (ahead && m.seq === ahead.seq) {
+          flutter.presolveFailed.add(ahead.fiber);
           flutter.presolveInFlight = null;
           pumpFlutter();
         }
@@ -272,7 +289,7 @@ function onWorkerMessage(m) {
 }
 
 /** Make `solution` (whole, or a solve's curves) the one shown: the mode list and the read-outs
- * (the caller schedules the drawing). */
+ * (the caller schedules the drawing). @param {FlutterSolution} solution */
 function present(solution) {
   flutter.solution = solution;
   flutter.message = null;
@@ -284,7 +301,8 @@ function present(solution) {
 }
 
 /** Show the solution at `fiber` (solved in `ms`; `presolved`: solved ahead) and draw it; the round
- * trip counts from `sent`. */
+ * trip counts from `sent`.
+ * @param {FlutterSolution} solution @param {number} fiber @param {number} ms @param {boolean | undefined} presolved @param {number} sent */
 function showSolution(solution, fiber, ms, presolved, sent) {
   flutter.storedShown = null;
   recordSolution(ms, !!presolved, solution.onset, solution.warnings.length);
@@ -296,20 +314,23 @@ function showSolution(solution, fiber, ms, presolved, sent) {
   setSolveNote(presolved ? `from memory: Λ_F = ${fiber}° (solved ahead or before)` : `solve${atFiber(fiber)}: ${ms.toFixed(0)} ms`);
 }
 
-/** The progress line's set-up text, keeping the note of a stored solution on screen. */
+/** The progress line's set-up text, keeping the note of a stored solution on screen.
+ * @param {string} text */
 function setProgressLine(text) {
   ui.flutterProgressText.textContent = text;
   if (flutter.storedShown != null) setSolveNote(storedNote(flutter.storedShown));
 }
 
-/** The aerodynamics' state (preparing, live), kept on the progress line's second part. */
+/** The aerodynamics' state (preparing, live), kept on the progress line's second part.
+ * @param {string} text */
 function setAeroNote(text) {
   flutter.aeroNote = text;
   ui.flutterAeroState.textContent = text;
   ui.flutterAeroState.dataset.live = flutter.live ? "1" : "0";
 }
 
-/** The progress line's note on the last solve, after the set-up text (it replaces the one before). */
+/** The progress line's note on the last solve, after the set-up text (it replaces the one before).
+ * @param {string} text */
 function setSolveNote(text) {
   ui.flutterProgressText.textContent = ui.flutterProgressText.textContent.replace(/ · (solv|from |kept from).*$/, "") + ` · ${text}`;
 }
@@ -319,7 +340,7 @@ function setSolveNote(text) {
 const PAGE_KEPT = 11;
 
 /** The workers hold the solution at `fiber` now; the page keeps it too while it is among the
- * PAGE_KEPT nearest the slider. */
+ * PAGE_KEPT nearest the slider. @param {number} fiber @param {FlutterSolution | null} solution */
 function markSolved(fiber, solution) {
   flutter.presolved.add(fiber);
   recordPresolved(flutter.presolved);
@@ -352,7 +373,7 @@ function pumpFlutter() {
     flutter.pendingShown = false;
     flutter.presolveInFlight = null; // the workers drop it for this solve
     flutter.requested = fiber;
-    flutter.worker.postMessage(solveMsg(flutter.token, seq, fiber));
+    toWorkers(solveMsg(flutter.token, seq, fiber));
     busy("solve", `flutter solve${atFiber(fiber)}`);
     if (!flutter.inFlight.shown && flutter.storedShown !== fiber) setSolveNote(`solving${atFiber(fiber)}…`); // a shown angle keeps its note
     return;
@@ -373,16 +394,16 @@ function pumpFlutter() {
   } else if (margin != null) {
     const seq = ++flutter.seq;
     flutter.rowInFlight = { kind: "row", seq, fiber: margin, sent: performance.now(), margin: true };
-    flutter.worker.postMessage(rowMsg(flutter.token, seq, margin, true));
+    toWorkers(rowMsg(flutter.token, seq, margin, true));
   } else if (ahead != null) {
     const seq = ++flutter.seq;
     flutter.presolveInFlight = { kind: "presolve", seq, fiber: ahead };
-    flutter.worker.postMessage(presolveMsg(flutter.token, seq, ahead));
+    toWorkers(presolveMsg(flutter.token, seq, ahead));
   } else if (mapLeft) {
     const fiber = MAP_FIBERS[map.next++];
     const seq = ++flutter.seq;
     flutter.rowInFlight = { kind: "row", seq, fiber, sent: performance.now() };
-    flutter.worker.postMessage(rowMsg(flutter.token, seq, fiber));
+    toWorkers(rowMsg(flutter.token, seq, fiber));
   }
 }
 
@@ -402,7 +423,8 @@ const PRESOLVE_BEFORE_MAP = 3;
 
 /** The next fibre angle to solve ahead while the user is idle, within `reach` degrees of the
  * slider's: its positions nearest the current one first, each at most once per case; null when
- * none is left (or the case has no fibre angle). A move to a solved angle is drawn without a solve. */
+ * none is left (or the case has no fibre angle). A move to a solved angle is drawn without a solve.
+ * @param {number} reach @returns {number | null} */
 function nextPresolve(reach) {
   if (!flutter.info.rotating || !state.info?.has_material) return null;
   const lo = Number(ui.fiber.min), hi = Number(ui.fiber.max), step = Number(ui.fiber.step) || 1;
@@ -417,7 +439,7 @@ function nextPresolve(reach) {
 
 /** Ask for the solution at `fiber`: it replaces a solve in flight at another angle. A solution the
  * page keeps is drawn at once (a solve in flight is then replaced by one the workers answer from
- * memory, so that they stop it). */
+ * memory, so that they stop it). @param {number} fiber [deg] @param {boolean} [force] a solve even where one is kept */
 export function requestSolve(fiber, force = false) {
   if (!flutter.ready) return;
   if (flutter.inFlight?.kind === "solve" && flutter.inFlight.fiber === fiber && !force) { flutter.pending = null; return; }

@@ -1,9 +1,10 @@
+// @ts-check
 // Natural frequencies: the fibre sweep and the Campbell diagram (or the modes at rest), computed in
 // the studies worker and drawn by the core.
 import { CAMPBELL_STEPS, FIBER_FROM, FIBER_STEP, FIBER_TO, pf, state, ui } from "./state.js";
 import { recordCampbellDraw, recordCompute, recordFiberDraw, recordFrequencyDraw } from "./probe.js";
 import { busy, panelsWaiting, showError, updateStatus } from "./page.js";
-import { chan } from "./workers.js";
+import { chan, failed } from "./workers.js";
 import { plotted } from "./draw-queue.js";
 import { units } from "./units.js";
 
@@ -14,7 +15,7 @@ export async function computeSweep() {
   const r = await chan.sweep("fiber_sweep", [state.source, FIBER_FROM, FIBER_TO, FIBER_STEP, state.rpm]);
   busy("sweep", null);
   if (!r) return false;
-  if (r.error) { showError(r.error, "Computation failed"); return false; }
+  if (failed(r)) { showError(r.error, "Computation failed"); return false; }
   state.sweep = r.result;
   state.timing.sweep = r.ms;
   recordCompute("sweep", r.ms);
@@ -28,7 +29,7 @@ export async function computeCampbell(steps = CAMPBELL_STEPS) {
     ? await chan.campbell("campbell", [state.source, fiber, state.campbellRpmMax, steps])
     : await chan.campbell("modes_at", [state.source, fiber, 0]);
   if (!r) return false;
-  if (r.error) { showError(r.error, "Computation failed"); return false; }
+  if (failed(r)) { showError(r.error, "Computation failed"); return false; }
   state.campbellSteps = steps;
   if (state.info.rotating) { state.campbell = r.result; state.modes = null; } else { state.modes = r.result; state.campbell = null; }
   state.timing.campbell = r.ms;
@@ -38,6 +39,7 @@ export async function computeCampbell(steps = CAMPBELL_STEPS) {
 
 // ---- drawing (wasm draw calls) ---------------------------------------------------------------
 
+/** @param {() => void} fn */
 function timedDraw(fn) {
   const t0 = performance.now();
   fn();
@@ -51,7 +53,7 @@ export function drawFiber() {
   timedDraw(() => {
     if (state.sweep) {
       pf.draw_fiber_sweep(ui.fiberPlot.id, state.sweep, state.fiber, units);
-      plotted(ui.fiberPlot.id, state.sweep.points.flatMap((p) => [p.fiber_deg, ...p.frequencies_hz]));
+      plotted(ui.fiberPlot.id, state.sweep.points.flatMap((/** @type {{fiber_deg: number, frequencies_hz: number[]}} */ p) => [p.fiber_deg, ...p.frequencies_hz]));
     } else if (state.info?.has_material) {
       pf.draw_message(ui.fiberPlot.id, "Fibre sweep not computed", "The fibre sweep of this case failed: its error is shown at the top of the page.");
     } else if (state.info) {
@@ -74,7 +76,7 @@ export function drawCampbell() {
       plotted(ui.campbellPlot.id, [...state.campbell.rpm, ...state.campbell.frequencies_hz.flat()]);
     } else if (state.modes) {
       pf.draw_modes(ui.campbellPlot.id, state.modes, "Natural frequencies at rest (fixed wing: no Campbell diagram)", units);
-      plotted(ui.campbellPlot.id, state.modes.modes.map((m) => m.frequency_hz));
+      plotted(ui.campbellPlot.id, state.modes.modes.map((/** @type {{frequency_hz: number}} */ m) => m.frequency_hz));
     }
     recordCampbellDraw(state.campbell ? state.campbell.rpm.length : null);
   });

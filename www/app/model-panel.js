@@ -1,14 +1,19 @@
+// @ts-check
 // The Model panel: the aerodynamic pitch, the air, the structural damping and the tip loss
 // (docs/method/strip-theory.md, atmosphere.md, flutter.md §4).
 // The core applies the choices (`apply_model`, Case::with_model). A change reloads the case through
 // the `loadCase` that www/main.js passes to `wireModelPanel` (case.js sits above this module).
-import { numberIn, state, ui } from "./state.js";
+import { $, numberIn, state, ui } from "./state.js";
+
+/** @typedef {import("./url-codec.js").ModelSetting} ModelSetting */
+/** @typedef {import("./url-codec.js").Air} Air */
 
 const MODEL_CONTROLS = () => [ui.mPitch, ui.mAir, ui.mRho, ui.mA, ui.mAltitude, ui.mP0, ui.mT0, ui.mZeta, ui.mTipLoss];
 
-/** The panel's choices as the core's ModelSetting. */
+/** The panel's choices as the core's ModelSetting. @returns {ModelSetting} */
 function panelModel() {
   const kind = ui.mAir.value;
+  /** @type {Air} */
   const air = kind === "altitude" ? { kind, altitude_m: Number(ui.mAltitude.value) }
     : kind === "wind_tunnel" ? { kind, total_pressure_pa: Number(ui.mP0.value), total_temperature_k: Number(ui.mT0.value) }
     : { kind: "fixed", air_density: Number(ui.mRho.value), speed_of_sound: Number(ui.mA.value) };
@@ -26,7 +31,8 @@ function showModelFields() {
   ui.mTunnel.hidden = ui.mAir.value !== "wind_tunnel";
 }
 
-/** Show the loaded case's own choices; choices the user made in the panel stay as they are typed. */
+/** Show the loaded case's own choices; choices the user made in the panel stay as they are typed.
+ * @param {import("./state.js").CaseInfo} info */
 export function setModelPanel(info) {
   // A fixed wing flies in fixed air: only ρ and a apply.
   for (const o of ui.mAir.options) o.disabled = !info.rotating && o.value !== "fixed";
@@ -35,7 +41,7 @@ export function setModelPanel(info) {
   if (!state.model) showModel(info.model);
 }
 
-/** Put a ModelSetting into the panel's controls. */
+/** Put a ModelSetting into the panel's controls. @param {ModelSetting} m */
 export function showModel(m) {
   const a = m.air;
   ui.mPitch.value = m.aero_pitch;
@@ -50,7 +56,8 @@ export function showModel(m) {
   showModelFields();
 }
 
-/** The panel's field of each key the core names (`Case::with_model`, `Case::validate`). */
+/** The panel's field of each key the core names (`Case::with_model`, `Case::validate`).
+ * @type {Record<string, string>} */
 const MODEL_FIELDS = {
   "operating.air_density": "m-rho", "operating.speed_of_sound": "m-a", "operating.altitude_m": "m-altitude",
   "operating.wind_tunnel.total_pressure_pa": "m-p0", "operating.wind_tunnel.total_temperature_k": "m-t0",
@@ -64,7 +71,7 @@ const MODEL_FIELDS = {
  * @param {HTMLElement|null} field  the field, when the page found the fault itself
  */
 export function showModelError(text, field = null) {
-  for (const id of Object.values(MODEL_FIELDS)) document.getElementById(id).removeAttribute("aria-invalid");
+  for (const id of Object.values(MODEL_FIELDS)) $(id).removeAttribute("aria-invalid");
   ui.modelError.hidden = text == null;
   ui.modelError.textContent = text ?? "";
   if (text == null) return;
@@ -72,7 +79,7 @@ export function showModelError(text, field = null) {
   const el = field ?? (m && MODEL_FIELDS[m[1]] && document.getElementById(MODEL_FIELDS[m[1]]));
   if (!el) return;
   el.setAttribute("aria-invalid", "true");
-  const label = el.closest("label").textContent.trim();
+  const label = /** @type {HTMLLabelElement} */ (el.closest("label")).textContent.trim(); // every field of the panel is in its label
   ui.modelError.textContent = m ? `${label} (${m[1]}): ${m[2]}` : `${label}: ${text}`;
 }
 

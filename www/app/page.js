@@ -1,8 +1,10 @@
+// @ts-check
 // Page-wide read-outs: the error box, the status line, the busy indicator in the header line; canvas
 // sizing and the projector mode (the core's `set_presentation`).
 import { CAMPBELL_STEPS, PRESETS, message, pf, state, ui } from "./state.js";
 import { recordError, recordErrorCleared, recordPresentation } from "./probe.js";
 
+/** Show `e` in the error box, after `context` if given. @param {unknown} e @param {string} [context] */
 export function showError(e, context) {
   const text = (context ? context + ": " : "") + message(e);
   ui.error.textContent = text;
@@ -17,7 +19,7 @@ export function clearError() {
   ui.caseError.hidden = true;
 }
 
-/** A round axis limit at or above x (display only). */
+/** A round axis limit at or above x (display only). @param {number} x */
 export function niceCeil(x) {
   if (!(x > 0)) return 1;
   const p = Math.pow(10, Math.floor(Math.log10(x)));
@@ -25,6 +27,7 @@ export function niceCeil(x) {
   return 10 * p;
 }
 
+/** @param {HTMLCanvasElement} c */
 export function sizeCanvas(c) {
   const dpr = Math.min(window.devicePixelRatio || 1, 3);
   const w = Math.max(1, Math.round(c.clientWidth * dpr));
@@ -45,7 +48,8 @@ export function applyPresentation() {
 
 /** The panels below the flutter plots while a case load waits for its first flutter solution
  * (case.js): a note over each (style.css `figure.waiting`, no drawing: the flutter workers have the
- * cores), and their plots not drawn meanwhile (`panelsWaiting`: the last case's data are gone). */
+ * cores), and their plots not drawn meanwhile (`panelsWaiting`: the last case's data are gone).
+ * @param {boolean} on */
 export function setPanelsWaiting(on) {
   state.panelsWaiting = on;
   const text = `Waiting for the flutter solution: the natural frequencies, mode shapes and cascade coefficients of “${state.info?.name ?? "the case"}” ` +
@@ -65,7 +69,7 @@ export function caseLabel() {
 
 export function updateStatus() {
   const t = state.timing, parts = [`Case ${caseLabel()}`];
-  const ms = (x) => (x == null ? "–" : `${x.toFixed(1)} ms`);
+  const ms = (/** @type {number | null} */ x) => (x == null ? "–" : `${x.toFixed(1)} ms`);
   if (state.info?.has_material) parts.push(`fibre sweep (${state.sweep?.points.length ?? 0} points): ${ms(t.sweep)}`);
   if (state.info?.rotating) {
     const preview = state.campbellSteps < CAMPBELL_STEPS ? ", preview" : "";
@@ -77,7 +81,10 @@ export function updateStatus() {
 
 // ---- busy indicator ------------------------------------------------------------------------------
 
+/** @type {Map<string, string>} */
 const busyJobs = new Map();
+/** Show `text` as the busy job `key` in the header line (null: that job has ended).
+ * @param {string} key @param {string | null} text */
 export function busy(key, text) {
   if (text) busyJobs.set(key, text); else busyJobs.delete(key);
   const list = [...busyJobs.values()];

@@ -51,7 +51,7 @@ export const rowMsg = (token, seq, fiber, margin = false) => ({ type: "row", tok
 
 // ---- worker → page ------------------------------------------------------------------------------
 
-/** @typedef {{type: "result", id: number, fn: string, result: any, ms: number}} ResultMsg */
+/** @typedef {{type: "result", id: number, fn: string, result: unknown, ms: number}} ResultMsg */
 /** @typedef {{type: "callError", id: number, fn: string, message: string}} CallErrorMsg */
 /** @typedef {{type: "progress", token: number, progress: number, ms: number}} ProgressMsg */
 /** The session is set up (`reused`: the aerodynamics of the previous case kept).
@@ -60,8 +60,8 @@ export const rowMsg = (token, seq, fiber, margin = false) => ({ type: "row", tok
  * @typedef {{type: "approximants", token: number, packed: Float64Array, built: number, total: number, ms: number}} ApproximantsMsg */
 /** Every approximant slot of the line filled in this worker.
  * @typedef {{type: "aeroReady", token: number, ms: number}} AeroReadyMsg */
-/** The grid roots of a solve (its `onset_pending` set).
- * @typedef {{type: "curves", token: number, seq: number, fiber: number, solution: FlutterSolution, ms: number}} CurvesMsg */
+/** The grid roots of a solve (its `onset_pending` set); `presolved` is set by the pool's join (as a solution's).
+ * @typedef {{type: "curves", token: number, seq: number, fiber: number, solution: FlutterSolution, ms: number, presolved?: boolean}} CurvesMsg */
 /** A solve's solution (`presolved`: solved ahead, answered from memory).
  * @typedef {{type: "solution", token: number, seq: number, fiber: number, solution: FlutterSolution, ms: number, presolved?: boolean}} SolutionMsg */
 /** A presolve's solution (the page keeps it for a later move to its angle).
@@ -79,7 +79,7 @@ export const rowMsg = (token, seq, fiber, margin = false) => ({ type: "row", tok
  * @typedef {{type: "aeroProgress", token: number, built: number, total: number, ms: number}} AeroProgressMsg */
 /** @typedef {Exclude<FlutterReply, ApproximantsMsg> | AeroProgressMsg} PoolMsg */
 
-/** @type {(id: number, fn: string, result: any, ms: number) => ResultMsg} */
+/** @type {(id: number, fn: string, result: unknown, ms: number) => ResultMsg} */
 export const resultMsg = (id, fn, result, ms) => ({ type: "result", id, fn, result, ms });
 /** @type {(id: number, fn: string, message: string) => CallErrorMsg} */
 export const callErrorMsg = (id, fn, message) => ({ type: "callError", id, fn, message });
@@ -149,9 +149,9 @@ export const splitPhases = (b, n) => Array.from({ length: n }, (_, w) => Array.f
  * @param {FlutterMsg} msg @param {number[][] | null} phases @param {number} n
  * @returns {[number, FlutterMsg][]} */
 export function workerMessages(msg, phases, n) {
-  const split = (msg.type === "solve" || msg.type === "presolve" || msg.type === "row") && phases;
+  const split = msg.type === "solve" || msg.type === "presolve" || msg.type === "row" ? phases : null;
   return Array.from({ length: n }, (_, i) => /** @type {[number, FlutterMsg]} */ ([i,
-    split && msg.type !== "load" && msg.type !== "install" ? { ...msg, phases: phases[i] } : msg.type === "load" ? { ...msg, share: i, shares: n } : msg]))
+    split ? { ...msg, phases: split[i] } : msg.type === "load" ? { ...msg, share: i, shares: n } : msg]))
     .filter(([, m]) => !("phases" in m) || !m.phases || m.phases.length > 0);
 }
 

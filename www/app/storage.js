@@ -1,15 +1,18 @@
+// @ts-check
 // Flutter solutions kept across visits (IndexedDB): those the page keeps for the slider's nearest
 // angles (flutter.js, `kept`), per build of the wasm module and per case, so that a reload draws
 // the slider's angle at once while the workers solve it again. Best effort: without IndexedDB or
 // the build's id (www/pkg/build-id.txt, the wasm file's SHA-256, written with it by the build)
 // nothing is kept, and a failure only writes a console warning. A solution of another build is
 // never read: the store drops every entry of other builds when it opens.
+/** @typedef {import("./protocol.js").FlutterSolution} FlutterSolution */
 const DB_NAME = "propflutter", STORE = "solutions";
 /** At most this many solutions in all (the oldest go first): about 0.3 MB each for SR-3. */
 const MAX_KEPT = 60;
 /** The page's use of a solution; raised when that changes, so that older entries are not read. */
 const SCHEMA = 1;
 
+/** @param {string} what @param {unknown} e */
 const warn = (what, e) => console.warn(`stored solutions: ${what}: ${e instanceof Error ? e.message : String(e)}`);
 
 /** The build's id, or null. */
@@ -18,8 +21,10 @@ const buildId = () => fetch(new URL("../pkg/build-id.txt", import.meta.url), { c
   .then((t) => (t && /^[0-9a-f]{16,64}$/.test(t.trim()) ? t.trim() : null))
   .catch(() => null);
 
+/** The result of an IndexedDB request. @template T @param {IDBRequest<T>} r @returns {Promise<T>} */
 const request = (r) => new Promise((ok, fail) => { r.onsuccess = () => ok(r.result); r.onerror = () => fail(r.error); });
 
+/** @type {Promise<{db: IDBDatabase, build: string} | null> | null} */
 let opened = null;
 /** The database, with the other builds' entries dropped; null where there is none. */
 function database() {
@@ -43,7 +48,9 @@ function database() {
 
 /** The key prefix of the case `key` (flutter.js: the core's JSON of the case, model choices applied),
  * hashed once per case (every solution the page keeps is stored under it). */
-let lastPrefix = { key: null, value: null };
+/** @type {{key: string | null, value: string}} */
+let lastPrefix = { key: null, value: "" };
+/** @param {string} build @param {string} key */
 async function prefix(build, key) {
   if (lastPrefix.key !== key) {
     const h = new Uint8Array(await crypto.subtle.digest("SHA-256", new TextEncoder().encode(key)));
@@ -52,7 +59,8 @@ async function prefix(build, key) {
   return lastPrefix.value;
 }
 
-/** The solutions kept for the case `key`: fibre angle [deg] → solution (empty where none). */
+/** The solutions kept for the case `key`: fibre angle [deg] → solution (empty where none).
+ * @param {string} key @returns {Promise<Map<number, FlutterSolution>>} */
 export async function storedSolutions(key) {
   const out = new Map();
   try {
@@ -67,6 +75,7 @@ export async function storedSolutions(key) {
 
 /** Keep `solution` at fibre angle `fiber` of the case `key`, and forget `dropped` angles of it;
  *  true once the entry is written. */
+/** @param {string} key @param {number} fiber @param {FlutterSolution} solution @param {number[]} [dropped] */
 export async function storeSolution(key, fiber, solution, dropped = []) {
   try {
     const s = await database();
@@ -82,7 +91,7 @@ export async function storeSolution(key, fiber, solution, dropped = []) {
     let excess = (await request(store.count())) - MAX_KEPT;
     if (excess > 0) {
       const cursor = store.index("at").openKeyCursor();
-      await new Promise((ok, fail) => {
+      await /** @type {Promise<void>} */ (new Promise((ok, fail) => {
         cursor.onsuccess = () => {
           const c = cursor.result;
           if (!c || excess <= 0) return ok();
@@ -91,7 +100,7 @@ export async function storeSolution(key, fiber, solution, dropped = []) {
           c.continue();
         };
         cursor.onerror = () => fail(cursor.error);
-      });
+      }));
     }
     return await written;
   } catch (e) { warn("writing", e); return false; }

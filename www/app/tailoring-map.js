@@ -1,3 +1,4 @@
+// @ts-check
 // The tailoring map: its data drawn by the core when it changes (a row arrives, a new case, a
 // resize), the cursor (the sliders' cell) on a transparent overlay canvas with the canvas 2D API,
 // so that a fibre or phase slider move never redraws the map (plotters' text layout costs reflows);
@@ -10,7 +11,8 @@ import { units } from "./units.js";
 
 /** The map as last drawn by the core: whether it shows cells, and the canvas size, pixel scale and σ count then. */
 const drawn = { cells: false, width: 0, height: 0, scale: 1, sigmas: 0 };
-/** The transparent canvas stacked over the map, on which the cursor is drawn (`addMapOverlay`). */
+/** The transparent canvas stacked over the map, on which the cursor is drawn (`addMapOverlay`).
+ * @type {HTMLCanvasElement | null} */
 let overlay = null;
 let cursorFrame = 0;
 
@@ -30,7 +32,7 @@ function drawMapData() {
   const css = c.clientWidth;
   Object.assign(drawn, { cells: true, width: c.width, height: c.height, sigmas: sig.length,
     scale: (css > 0 ? Math.min(4, Math.max(0.5, c.width / css)) : 1) * state.presentation });
-  plotted(c.id, flutter.map.rows.flatMap((r) => r.onset_mach.filter((m) => m != null)));
+  plotted(c.id, flutter.map.rows.flatMap((r) => r.onset_mach.filter((/** @type {number | null} */ m) => m != null)));
   recordMapDraw("map");
 }
 
@@ -57,7 +59,7 @@ export function drawRequiredDamping() {
 /** The map with its cursor painted into it (the PNG export: what the user sees). */
 export function drawMapForExport() {
   drawMapData();
-  paintCursor(ui.mapPlot.getContext("2d"));
+  paintCursor(/** @type {CanvasRenderingContext2D} */ (ui.mapPlot.getContext("2d"))); // the core draws the map in 2-d
 }
 
 /** Stack the cursor's transparent canvas over the map (style.css `.map-cursor`; it takes no pointer events). */
@@ -79,7 +81,7 @@ function drawMapCursor() {
   if (!overlay) return;
   const c = ui.mapPlot;
   if (overlay.width !== c.width || overlay.height !== c.height) { overlay.width = c.width; overlay.height = c.height; }
-  const ctx = overlay.getContext("2d");
+  const ctx = /** @type {CanvasRenderingContext2D} */ (overlay.getContext("2d")); // a 2-d canvas: never null
   ctx.clearRect(0, 0, overlay.width, overlay.height);
   paintCursor(ctx);
   recordMapDraw("cursor");
@@ -89,6 +91,7 @@ function drawMapCursor() {
  * Stroke the cursor frame on `ctx` (a canvas of the map's size) where the core drew its marker
  * (src/web/plot.rs `tailoring_map`): the cell nearest the slider's fibre sweep, 3 px wide at the
  * core's pixel scale, placed with the chart's pixel mapping of the last map drawing (`plot_coords`).
+ * @param {CanvasRenderingContext2D} ctx
  */
 function paintCursor(ctx) {
   const c = ui.mapPlot;
@@ -99,8 +102,8 @@ function paintCursor(ctx) {
   if (k.length !== 8) return;
   const [l, r, t, b, x0, x1, y0, y1] = k;
   // plotters' mapping of the chart (the last pixel row and column inclusive, y upwards).
-  const px = (x) => l + Math.floor((r - 1 - l) * (x - x0) / (x1 - x0) + 1e-3);
-  const py = (y) => b - 1 + Math.ceil((t - (b - 1)) * (y - y0) / (y1 - y0) - 1e-3);
+  const px = (/** @type {number} */ x) => l + Math.floor((r - 1 - l) * (x - x0) / (x1 - x0) + 1e-3);
+  const py = (/** @type {number} */ y) => b - 1 + Math.ceil((t - (b - 1)) * (y - y0) / (y1 - y0) - 1e-3);
   let i = 0;
   MAP_FIBERS.forEach((f, n) => { if (Math.abs(f - state.fiber) < Math.abs(MAP_FIBERS[i] - state.fiber)) i = n; });
   const ns = drawn.sigmas, phase = phaseIndex();
@@ -113,7 +116,8 @@ function paintCursor(ctx) {
   ctx.restore();
 }
 
-/** The tailoring-map cell at plot coordinates (x, y): its fibre angle, phase index and row (if computed). */
+/** The tailoring-map cell at plot coordinates (x, y): its fibre angle, phase index and row (if computed).
+ * @param {number} x @param {number} y */
 export function mapCell(x, y) {
   const i = Math.round(x), j = Math.round(y), fib = MAP_FIBERS[i];
   const ns = flutter.sigmas.length || flutter.info?.blades || 0;

@@ -1,9 +1,10 @@
+// @ts-check
 // The teaching panel: the lift-deficiency function C′(k) and one section's cascade coefficients
 // against interblade phase.
 import { $, message, numberIn, pf, state, ui } from "./state.js";
 import { recordTeachingDraw, recordTeachingError, recordTeachingSolve } from "./probe.js";
 import { panelsWaiting } from "./page.js";
-import { chan } from "./workers.js";
+import { chan, failed } from "./workers.js";
 import { plotted, scheduleDraw } from "./draw-queue.js";
 import { updateHash } from "./url-state.js";
 
@@ -11,8 +12,14 @@ const LD_K_MIN = 0.01, LD_K_MAX = 2, LD_POINTS = 60, SECTION_POINTS = 145; // σ
 /** Typing in the section's Mach or k recomputes after this pause [ms]. */
 const SECTION_DEBOUNCE_MS = 300;
 let sectionTyping = 0;
+/** The core's C′(k) curves (`lift_deficiency`) and section coefficients against σ (`section_vs_phase`).
+ * @typedef {{mach: number[], k: number[], c_prime: number[][][]}} LiftDeficiency
+ * @typedef {{radius: number, reduced_frequency: number, sigma_deg: number[], l_h: number[][], l_delta: number[][], m_h: number[][], m_delta: number[][], effective_mach: number, stagger_deg: number, spacing: number}} SectionVsPhase */
+/** The panel's last results and the worker's times [ms].
+ * @type {{lift: LiftDeficiency | null, liftMach: number | null, section: SectionVsPhase | null, liftMs: number | null, sectionMs: number | null}} */
 export const teaching = { lift: null, liftMach: null, section: null, liftMs: null, sectionMs: null };
 
+/** @param {string} text */
 function teachingError(text) {
   ui.teachingError.textContent = text;
   ui.teachingError.hidden = false;
@@ -21,7 +28,7 @@ function teachingError(text) {
 }
 
 function teachingStatus() {
-  const ms = (x) => (x == null ? "–" : `${x.toFixed(0)} ms`);
+  const ms = (/** @type {number | null} */ x) => (x == null ? "–" : `${x.toFixed(0)} ms`);
   ui.teachingStatus.textContent = `C′(k) (${LD_POINTS} k values): ${ms(teaching.liftMs)} · section against σ (${SECTION_POINTS} phases): ${ms(teaching.sectionMs)} (in the worker)`;
 }
 
@@ -29,9 +36,11 @@ function teachingStatus() {
  * New case: the section selector lists the radii of the aerodynamic strips the section plot uses
  * (`section_radii`, so that the selector and the plot title name the same radius; the blade's
  * stations for a case without a cascade); default: the one nearest 0.75 R.
+ * @param {import("./state.js").CaseInfo} info @param {number[] | null | undefined} stripRadii
  */
 export function teachingCase(info, stripRadii) {
   ui.secRadius.replaceChildren();
+  /** @type {number[]} */
   const radii = stripRadii?.length ? stripRadii : info.station_radii_m;
   const tip = info.tip_radius_m;
   let best = 0;
@@ -58,8 +67,8 @@ async function computeLift() {
   const machs = m > 0 ? [0, m] : [0];
   const r = await chan.lift("lift_deficiency", [new Float64Array(machs), LD_K_MIN, LD_K_MAX, LD_POINTS]);
   if (!r) return;
-  if (r.error) { teaching.lift = null; teachingError(`C′(k): ${r.error}`); return; }
-  teaching.lift = r.result;
+  if (failed(r)) { teaching.lift = null; teachingError(`C′(k): ${r.error}`); return; }
+  teaching.lift = /** @type {LiftDeficiency} */ (r.result);
   teaching.liftMach = m;
   teaching.liftMs = r.ms;
   recordTeachingSolve("lift", r.ms);
@@ -76,17 +85,17 @@ async function computeSection() {
   if (!r) return;
   const opt = ui.secRadius.selectedOptions[0];
   const station = `section ${ui.secRadius.selectedIndex + 1} of ${ui.secRadius.options.length}, ${opt?.textContent ?? `r = ${radius} m`}`;
-  if (r.error) {
+  if (failed(r)) {
     teaching.section = null;
     teachingError(`Section coefficients at ${station}, flight Mach ${ui.secMach.value}, k ${ui.secK.value}: ${r.error}`);
     $("section-readout").textContent = "";
   } else {
-    teaching.section = r.result;
+    teaching.section = /** @type {SectionVsPhase} */ (r.result);
     teaching.sectionMs = r.ms;
     recordTeachingSolve("section", r.ms);
     ui.teachingError.hidden = true;
     recordTeachingError(null);
-    const d = r.result;
+    const d = /** @type {SectionVsPhase} */ (r.result);
     $("section-readout").textContent = `At ${station} and flight Mach ${Number(ui.secMach.value).toFixed(2)}: M_eff = ${d.effective_mach.toFixed(3)}, ` +
       `stagger ξ = ${d.stagger_deg.toFixed(1)}°, s/c = ${d.spacing.toFixed(2)}.`;
   }
@@ -97,7 +106,7 @@ async function computeSection() {
 export function drawLift() {
   if (panelsWaiting() || !teaching.lift) return;
   try {
-    pf.draw_lift_deficiency(ui.liftPlot.id, teaching.lift, ui.ldLog.checked, teaching.liftMach);
+    pf.draw_lift_deficiency(ui.liftPlot.id, teaching.lift, ui.ldLog.checked, /** @type {number} */ (teaching.liftMach)); // set with `lift`
     plotted(ui.liftPlot.id, [...teaching.lift.k, ...teaching.lift.c_prime.flat(2)]);
     recordTeachingDraw("lift");
   } catch (e) { teachingError(`Drawing C′(k): ${message(e)}`); }

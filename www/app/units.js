@@ -1,3 +1,4 @@
+// @ts-check
 // Display units (rotor speed, frequency, damping): the core converts and writes the unit texts
 // (`unit_labels`, `rotor_text`, …); the page passes `units` with every drawing call.
 import { $, pf, radio, state, ui } from "./state.js";
@@ -5,7 +6,11 @@ import { recordRpmOffLine } from "./probe.js";
 import { niceCeil, showError } from "./page.js";
 import { offLine, rpmBoxNumber, unitsFrom } from "./display-units.js";
 
-/** Captions that name units: rebuilt from the core's unit texts (`unit_labels`) whenever the units change. */
+/** The core's unit texts (`unit_labels`).
+ * (frequency, rotor, rotor_symbol, frequency_symbol, damping_symbol, engine_order, frequency_of_root, damping_caption, …)
+ * @typedef {Record<string, string>} UnitLabels */
+/** Captions that name units: rebuilt from the core's unit texts (`unit_labels`) whenever the units change.
+ * @type {Record<string, (L: UnitLabels) => string>} */
 const CAPTIONS = {
   "fiber-caption": (L) => `Natural frequencies [${L.frequency}] of the modes against fibre sweep [deg] (paper Fig. 5); the vertical line marks the slider value.`,
   "campbell-caption": (L) => state.info && !state.info.rotating
@@ -23,12 +28,12 @@ export function applyUnits() {
   Object.assign(units, unitsFrom(radio));
   try { unitLabels = pf.unit_labels(units); } catch (e) { showError(e, "Units"); }
   const rl = document.querySelector("input[name=x-axis][value=rpm]")?.parentElement;
-  if (rl) rl.lastChild.textContent = " " + unitLabels.rotor_symbol;
+  if (rl?.lastChild && unitLabels) rl.lastChild.textContent = " " + unitLabels.rotor_symbol;
   updateCaptions();
   showRpmBox();
 }
 /** The core's unit texts of the units in force (`unit_labels`). */
-export let unitLabels = null;
+export let unitLabels = /** @type {UnitLabels | null} */ (null);
 export function updateCaptions() {
   if (!unitLabels) return;
   for (const [id, text] of Object.entries(CAPTIONS)) { const el = $(id); if (el) el.textContent = text(unitLabels); }
@@ -53,5 +58,5 @@ export function showRpmNote() {
   note.textContent = off ? `Off the operating line: ${fmtRotor(state.rpm)} is ${off} its ${fmtRotor(off === "above" ? info.rpm_max : info.rpm_min)} ` +
     `(the line runs ${fmtRotor(info.rpm_min).replace(/ (rpm|rad\/s)$/, "")} … ${fmtRotor(info.rpm_max)}); the fibre plot and the mode shapes are at a speed the propeller does not fly.` : "";
 }
-export const fmtRotor = (rpm) => pf.rotor_text(rpm, units);
-export const fmtFreq = (hz) => pf.frequency_text(hz, units);
+export const fmtRotor = (/** @type {number} */ rpm) => pf.rotor_text(rpm, units);
+export const fmtFreq = (/** @type {number} */ hz) => pf.frequency_text(hz, units);

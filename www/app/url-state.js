@@ -1,3 +1,4 @@
+// @ts-check
 // The view in the URL hash (preset or compressed edited case, sliders, units, teaching panel, …),
 // written at most every 150 ms and read back on load and on `hashchange`; the encoding itself is
 // url-codec.js's (no DOM).
@@ -10,7 +11,8 @@ import { decodeCase, parseHash, viewHash } from "./url-codec.js";
 
 export { encodeCase } from "./url-codec.js";
 
-const setRadio = (name, v) => { const r = document.querySelector(`input[name=${name}][value="${CSS.escape(v)}"]`); if (r && !r.disabled) r.checked = true; };
+/** @param {string} name @param {string} v */
+const setRadio = (name, v) => { const r = /** @type {HTMLInputElement | null} */ (document.querySelector(`input[name=${name}][value="${CSS.escape(v)}"]`)); if (r && !r.disabled) r.checked = true; };
 
 // Written at most every 150 ms (browsers throttle history.replaceState when a slider calls it at 60 Hz).
 let hashTimer = 0;
@@ -44,12 +46,14 @@ function writeHash() {
 /** Links longer than this are flagged (some mail and chat tools cut them). */
 const LINK_WARN = 8000;
 
+/** @param {string | null} text */
 export function showLinkNote(text) {
   ui.linkNote.hidden = !text;
   ui.linkNote.textContent = text || "";
 }
 
-/** The case a link asks for: its edited case (`case=`) if any, else its preset. */
+/** The case a link asks for: its edited case (`case=`) if any, else its preset.
+ * @param {import("./url-codec.js").HashView} h @returns {Promise<string>} */
 export async function sourceOfHash(h) {
   if (!h.caseLink) return h.preset;
   try {
@@ -71,6 +75,7 @@ export function readHash() {
  * Settings of the URL that do not depend on the case (units, abscissa, teaching panel, projector mode).
  * @returns {boolean} whether the projector mode changed: the plots are wider, so the caller sizes the
  *   canvases again and redraws what is shown (controls.js `onResize`)
+ * @param {import("./url-codec.js").HashView} h
  */
 export function applyGlobalRestore(h) {
   if (h.rotor) setRadio("u-rotor", h.rotor);
