@@ -13,6 +13,8 @@
 //                       constructors) and the flutter pool's job keys; www/worker.js imports it too
 //   app/probe.js        the test probe window.__propflutter, written only by its record* functions
 //                       (its functions for the browser test are added below)
+//   app/url-codec.js, app/queues.js, app/display-units.js   pure logic (no DOM; tests/js): the URL
+//                       hash of a view, the coalescing channel and the drawing queue's order, units
 //   app/storage.js      the flutter solutions kept across visits (IndexedDB, per build and case)
 //   app/page.js         error box, status line, busy indicator, canvas sizing, projector mode
 //   app/workers.js      the studies worker and its coalescing channels, the flutter worker pool
