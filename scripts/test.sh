@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # Run every test: the format check (cargo fmt --check, rustfmt.toml), native unit and validation tests (cargo test --release: src/**, tests/*.rs),
-# clippy on both targets (-D warnings), the wasm build, and the browser test (headless Chromium +
-# playwright-core, node --test).
+# clippy on both targets (-D warnings), the wasm build, the JS unit tests (node --test tests/js), the type
+# check of www/ (tsc --noEmit), and the browser test (headless Chromium + playwright-core, node --test).
 # Installs what is missing: rustfmt, clippy, wasm32 target, wasm-bindgen-cli (Cargo.lock version), Debian chromium and
-# chromium-driver (apt), playwright-core (npm ci in tests/browser). Exits non-zero on any failure.
+# chromium-driver (apt), playwright-core and typescript (npm ci in tests/browser). Exits non-zero on any failure.
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 
@@ -59,7 +59,33 @@ else
   record "wasm build" FAILED
 fi
 
-# 4. Browser test (needs the wasm build).
+# 4. JS unit tests: the page's pure logic (URL hash, queues, the worker protocol, display units),
+#    node only, a few seconds; after the wasm build, so that the core's unit conversions are
+#    checked too (units.test.mjs skips them when www/pkg is not built).
+say "JS unit tests: node --test tests/js"
+need node "install node (Debian: apt-get install nodejs npm)"
+if (cd "$ROOT/tests/js" && node --test --test-reporter=spec ./*.test.mjs) 2>&1 | tee "$TMP/js-unit.log"; then
+  record "JS unit tests (node --test tests/js)" ok
+else
+  record "JS unit tests (node --test tests/js)" FAILED
+fi
+
+# 5. Type check of www/ (tsc --noEmit, checkJs; the page and the worker), after the wasm build
+#    (its www/pkg/propflutter.d.ts types the wasm module). typescript is a pinned devDependency of
+#    tests/browser (npm ci).
+if [[ "${RESULT["wasm build"]}" == ok ]]; then
+  say "Type check: tsc -p www, tsc -p www/tsconfig.worker.json"
+  if ensure_browser_test_deps && (cd "$ROOT/tests/browser" && npx --no-install tsc -p ../../www \
+        && npx --no-install tsc -p ../../www/tsconfig.worker.json); then
+    record "type check (tsc --noEmit, www)" ok
+  else
+    record "type check (tsc --noEmit, www)" FAILED
+  fi
+else
+  record "type check (tsc --noEmit, www)" "SKIPPED (wasm build failed)"
+fi
+
+# 6. Browser test (needs the wasm build).
 if [[ "${RESULT["wasm build"]}" == ok ]]; then
   say "Browser test"
   if ! { ensure_chromium && ensure_browser_test_deps; }; then
@@ -89,6 +115,9 @@ fi
 # Summary: the runners' own summary lines, then one line per stage.
 say "Summary"
 grep -E '^test result:' "$TMP/cargo-test.log" || true
+if [[ -f "$TMP/js-unit.log" ]]; then
+  grep -E '^ℹ (tests|pass|fail) ' "$TMP/js-unit.log" | sed 's/^/JS unit: /' || true
+fi
 if [[ -f "$TMP/browser.log" ]]; then
   grep -E '^ℹ (tests|pass|fail|cancelled|skipped|todo|duration_ms) ' "$TMP/browser.log" || true
 fi

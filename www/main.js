@@ -1,3 +1,4 @@
+// @ts-check
 // propflutter page: the entry module. It loads the wasm module, then wires the page's modules in
 // www/app/ (native ES modules, no bundler) to the controls. No physics in JavaScript: every number
 // shown comes from the Rust core. Every computation runs in a module Web Worker (www/worker.js):
@@ -8,7 +9,12 @@
 // case) in the URL, and export what is on screen:
 //
 //   app/state.js        the wasm module (`pf`), constants, the page's elements, what is loaded
-//   app/probe.js        the test probe window.__propflutter (its functions are added below)
+//   app/protocol.js     the worker protocol: every message to and from the workers (types and
+//                       constructors) and the flutter pool's job keys; www/worker.js imports it too
+//   app/probe.js        the test probe window.__propflutter, written only by its record* functions
+//                       (its functions for the browser test are added below)
+//   app/url-codec.js, app/queues.js, app/display-units.js   pure logic (no DOM; tests/js): the URL
+//                       hash of a view, the coalescing channel and the drawing queue's order, units
 //   app/storage.js      the flutter solutions kept across visits (IndexedDB, per build and case)
 //   app/page.js         error box, status line, busy indicator, canvas sizing, projector mode
 //   app/workers.js      the studies worker and its coalescing channels, the flutter worker pool
@@ -35,9 +41,9 @@
 // The wasm module is imported dynamically in main(), so that a missing www/pkg (it is built, not
 // checked in) shows what to do (index.html's `__propflutterLoadFailed`) instead of a page that waits.
 import { ALL_CANVASES, PRESETS, message, pf, setWasm, state, ui } from "./app/state.js";
-import { probe } from "./app/probe.js";
+import { addProbeFunctions, recordCascadeBench, recordLoadError, recordReady } from "./app/probe.js";
 import { showError, sizeCanvas } from "./app/page.js";
-import { call, startStudiesWorker } from "./app/workers.js";
+import { call, failed, startStudiesWorker } from "./app/workers.js";
 import { drawIdle, scheduleDraw } from "./app/draw-queue.js";
 import { loadCase, loadUnnamedCase } from "./app/case.js";
 import { onBigChange, onFiberChange, onFiberInput, onResize, onRpmChange, onUnitsChange, setTitleReserve } from "./app/controls.js";
@@ -58,9 +64,8 @@ async function cascadeBench(n = 200) {
   const args = [0.7, 0.5, 60, 45, 1, 12];
   for (let i = 0; i < 20; i++) await call("cascade_set", args);
   let total = 0;
-  for (let i = 0; i < n; i++) { const r = await call("cascade_set", args); if (r.error) throw new Error(r.error); total += r.ms; }
-  probe.cascadeBench = { n, usPerSet: 1000 * total / n };
-  return probe.cascadeBench;
+  for (let i = 0; i < n; i++) { const r = await call("cascade_set", args); if (failed(r)) throw new Error(r.error); total += r.ms; }
+  return recordCascadeBench(n, 1000 * total / n);
 }
 
 /** Load the case a link asks for (at start and on `hashchange`). */
@@ -83,15 +88,19 @@ async function loadEditedCase() {
   await loadUnnamedCase(ui.caseJson.value);
 }
 
+/** The wasm instance's exports (its memory, for `wasmMemory`). @type {import("./pkg/propflutter.js").InitOutput | null} */
 let wasmExports = null;
+/** index.html's note on a page that could not start (a missing www/pkg, a file: URL).
+ * @type {Window & {__propflutterLoadFailed?: (why: string, detail?: string) => void}} */
+const page = window;
 async function main() {
   try {
     const module = await import("./pkg/propflutter.js");
     wasmExports = await module.default();
     setWasm(module);
   } catch (e) {
-    probe.loadError = message(e);
-    window.__propflutterLoadFailed?.("module", message(e));
+    recordLoadError(message(e));
+    page.__propflutterLoadFailed?.("module", message(e));
     return;
   }
   ui.version.textContent = `propflutter ${pf.version()}`;
@@ -144,21 +153,23 @@ async function main() {
   });
   wireExports();
 
-  probe.cascadeBenchRun = cascadeBench;
-  /** wasm memory [bytes] of the page and of the studies worker (the browser test's memory check). */
-  probe.wasmMemory = async () => ({ page: wasmExports.memory.buffer.byteLength, studies: (await call("memory_bytes", [])).result });
-  probe.csvOf = csvOf;
-  /** The texts (titles, axis titles, notes) of the last drawing on a canvas (`plot_texts`). */
-  probe.plotTexts = (id) => pf.plot_texts(id);
-  /** The plot area of a canvas for hover and clicks (`plot_coords`). */
-  probe.plotCoords = (id) => Array.from(pf.plot_coords(id));
-  /** True when no drawing is queued (the browser test waits for it before screenshots). */
-  probe.idle = drawIdle;
-  probe.bundle = bundle;
+  addProbeFunctions({
+    cascadeBenchRun: cascadeBench,
+    /** wasm memory [bytes] of the page and of the studies worker (the browser test's memory check). */
+    wasmMemory: async () => ({ page: /** @type {import("./pkg/propflutter.js").InitOutput} */ (wasmExports).memory.buffer.byteLength, studies: (await call("memory_bytes", [])).result }),
+    csvOf,
+    /** The texts (titles, axis titles, notes) of the last drawing on a canvas (`plot_texts`). */
+    plotTexts: (/** @type {string} */ id) => pf.plot_texts(id),
+    /** The plot area of a canvas for hover and clicks (`plot_coords`). */
+    plotCoords: (/** @type {string} */ id) => Array.from(pf.plot_coords(id)),
+    /** True when no drawing is queued (the browser test waits for it before screenshots). */
+    idle: drawIdle,
+    bundle,
+  });
 
   await restoreFromHash();
   if (ui.animate.checked) setAnimation(true);
-  probe.ready = true;
+  recordReady();
   document.body.dataset.ready = "true";
 }
 

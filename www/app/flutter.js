@@ -1,8 +1,12 @@
+// @ts-check
 // Flutter along the operating line: the flutter workers compute (set-up, p-k solutions, tailoring
 // map rows), this module schedules their jobs (a waiting solve first, then the next map row), puts
 // each result into flutter-state.js and has the plots and read-outs show it.
 import { FLUTTER_WORKERS, MAP_FIBERS, pf, state, ui } from "./state.js";
-import { probe } from "./probe.js";
+import {
+  recordAeroProgress, recordAeroReady, recordCurves, recordDropped, recordFlutterLoad, recordFlutterNote, recordKept, recordMapDone, recordMapRow,
+  recordMarginRows, recordPresolved, recordSetup, recordSetupProgress, recordSolution, recordSolve, recordStored, recordStoredShown, recordStoredSolution,
+} from "./probe.js";
 import { busy } from "./page.js";
 import { flutterPool } from "./workers.js";
 import { drawIdle, drawsSettled, scheduleDraw } from "./draw-queue.js";
@@ -11,6 +15,15 @@ import { scheduleFlutterDraw, setAllSigmaModes } from "./flutter-plots.js";
 import { showOnset, showValidity, showWarnings } from "./flutter-readout.js";
 import { drawMap } from "./tailoring-map.js";
 import { storeSolution, storedSolutions } from "./storage.js";
+import { loadMsg, presolveMsg, rowMsg, solveMsg } from "./protocol.js";
+
+/** @typedef {import("./protocol.js").FlutterSolution} FlutterSolution */
+/** @typedef {import("./protocol.js").PoolMsg} PoolMsg */
+/** @typedef {import("./protocol.js").FlutterMsg} FlutterMsg */
+/** @typedef {import("./state.js").CaseInfo} CaseInfo */
+
+/** Send `msg` to the flutter workers (the pool is started before the first case loads). @param {FlutterMsg} msg */
+const toWorkers = (msg) => /** @type {import("./flutter-state.js").FlutterPool} */ (flutter.worker).postMessage(msg);
 
 export function startFlutterWorker() {
   flutter.worker = flutterPool(FLUTTER_WORKERS, onWorkerMessage, (text) => { flutterError(text); firstResult.resolve(); });
@@ -25,25 +38,27 @@ export function firstFlutterResult(capMs = 3000) {
   return Promise.race([firstResult.promise, new Promise((r) => setTimeout(r, capMs))]);
 }
 
-/** No solution to show: a note on the three flutter canvases (kept for redraws after a resize). */
+/** No solution to show: a note on the three flutter canvases (kept for redraws after a resize).
+ * @param {string} title @param {string} text */
 function flutterMessage(title, text) {
   flutter.solution = null;
   flutter.message = [title, text];
   scheduleFlutterDraw();
 }
 
-/** The case changed: a new table in the worker; plots wait for it. */
+/** The case changed: a new flutter session in the workers; plots wait for it.
+ * @param {string} source the case (preset name or JSON, the Model panel's choices applied) @param {CaseInfo} info */
 export function flutterLoad(source, info) {
   const token = ++flutter.token;
   firstResult.resolve(); // a load that waits for the older case goes on (and stops, superseded)
-  let resolve;
+  /** @type {() => void} */
+  let resolve = () => {};
   firstResult = { promise: new Promise((r) => { resolve = r; }), resolve: () => resolve() };
   Object.assign(flutter, { info, storeKey: storeKeyOf(source), ready: false, live: false, solution: null, inFlight: null, rowInFlight: null, pending: null, requested: null, sigmas: [],
     presolveInFlight: null, presolved: new Set(), presolveFailed: new Set(), kept: new Map(), pendingShown: false, storedShown: null,
     margin: new Map(), marginFailed: new Set() });
   flutter.map = { rows: [], next: 0, start: 0 };
-  Object.assign(probe.flutter, { ready: false, aeroProgress: 0, aeroReadyAt: null, aeroReadyMs: null, progress: 0, setupMs: null, fiberDeg: null, onset: null, warnings: 0, error: null, presolved: [], kept: [], fromStorage: false, marginRows: [], marginOnset: null });
-  Object.assign(probe.map, { rows: 0, done: false, rowMs: null, totalMs: null });
+  recordFlutterLoad();
   ui.flutterError.hidden = true;
   ui.allSigmaMode.dataset.provisional = "1"; // a new case's all-σ view opens on its onset's mode
   delete ui.allSigmaMode.dataset.chosen;
@@ -66,10 +81,12 @@ export function flutterLoad(source, info) {
   setPhaseLabel();
   setSpeedLabel();
   // A wing does not rotate: the rpm abscissa does not apply.
-  const rpmRadio = document.querySelector("input[name=x-axis][value=rpm]");
+  /** @param {string} v the abscissa radio button of `v` (index.html has the three) */
+  const axisRadio = (v) => /** @type {HTMLInputElement} */ (document.querySelector(`input[name=x-axis][value=${v}]`));
+  const rpmRadio = axisRadio("rpm");
   rpmRadio.disabled = !info.rotating;
-  if (!info.rotating) { document.querySelector("input[name=x-axis][value=speed]").checked = true; flutter.autoAxis = true; }
-  else if (flutter.autoAxis) { document.querySelector("input[name=x-axis][value=mach]").checked = true; flutter.autoAxis = false; }
+  if (!info.rotating) { axisRadio("speed").checked = true; flutter.autoAxis = true; }
+  else if (flutter.autoAxis) { axisRadio("mach").checked = true; flutter.autoAxis = false; }
   ui.flutterProgressBox.hidden = false;
   ui.flutterProgress.value = 0;
   setAeroNote("");
@@ -81,42 +98,41 @@ export function flutterLoad(source, info) {
   ui.mapProgress.value = 0;
   ui.mapProgressText.textContent = info.rotating && info.has_material ? "Waiting for the first flutter solution…" :
     "The tailoring map needs a propeller case with a material (fibre sweep).";
-  probe.flutter.note = null;
+  recordFlutterNote(null);
   busy("solve", null); // an older case's solve
   if (!info.aerodynamics) { noAerodynamics(); return; }
-  flutter.tableStart = performance.now();
-  busy("table", "setting up the flutter workers");
+  busy("setup", "setting up the flutter workers");
   flutterMessage(`Solving${atFiber(state.fiber)}…`,
     "The frequency and damping curves come first, then the flutter onset and the unstable bands. After the first solution the aerodynamics are prepared for every fibre angle, and then every move of the slider is drawn at once.");
   scheduleDraw("map", drawMap);
-  flutter.worker.postMessage({ type: "load", token, source });
+  toWorkers(loadMsg(token, source));
   // The solutions of an earlier visit (storage.js): the slider's angle drawn at once, while the
   // workers solve it again; the others kept on the page for moves there.
   storedSolutions(flutter.storeKey).then((stored) => {
     if (token !== flutter.token || stored.size === 0) return;
     for (const [f, sol] of stored) if (!flutter.kept.has(f)) flutter.kept.set(f, sol);
-    probe.flutter.kept = [...flutter.kept.keys()].sort((a, b) => a - b);
+    recordKept(flutter.kept.keys());
     const sol = flutter.kept.get(state.fiber);
     if (sol && !flutter.solution) showStored(sol, state.fiber);
   });
 }
 
 /** The case as the stored solutions know it: the core's own JSON of `source` (a link's case, read
- * back from its compressed text, and the what-if it came from are then one case). */
+ * back from its compressed text, and the what-if it came from are then one case). @param {string} source */
 function storeKeyOf(source) {
   try { return pf.case_json(source); } catch { return source; }
 }
 
-/** A solution kept from before (storage.js) at the slider's angle `fiber`, shown until the workers' own. */
+/** A solution kept from before (storage.js) at the slider's angle `fiber`, shown until the workers' own.
+ * @param {FlutterSolution} solution @param {number} fiber */
 function showStored(solution, fiber) {
   flutter.storedShown = fiber;
-  probe.flutter.fromStorage = true;
-  probe.flutter.onset = solution.onset;
+  recordStoredSolution(solution.onset);
   present(solution);
-  scheduleFlutterDraw(() => { probe.flutter.fiberDeg = fiber; firstResult.resolve(); });
+  scheduleFlutterDraw(() => { recordStoredShown(fiber); firstResult.resolve(); });
   setSolveNote(storedNote(fiber));
 }
-const storedNote = (fiber) => `kept from before${atFiber(fiber)} (the workers solve it again)`;
+const storedNote = (/** @type {number} */ fiber) => `kept from before${atFiber(fiber)} (the workers solve it again)`;
 
 /** A structural benchmark (the blade starts at the axis, `uniform-beam`): a neutral note, no set-up. */
 function noAerodynamics() {
@@ -128,29 +144,29 @@ function noAerodynamics() {
   ui.speedValue.textContent = "–";
   ui.speed.setAttribute("aria-valuetext", "operating point: does not apply");
   ui.mapProgressText.textContent = "No tailoring map: the case has no aerodynamic model.";
-  probe.flutter.note = text;
+  recordFlutterNote(text);
   flutterMessage("No aerodynamics in this case", text);
   firstResult.resolve();
   scheduleDraw("map", drawMap);
 }
 
+/** @param {PoolMsg} m */
 function onWorkerMessage(m) {
   if (m.token !== flutter.token) return; // an older case
   switch (m.type) {
     case "progress": {
       ui.flutterProgress.value = m.progress;
-      probe.flutter.progress = m.progress;
+      recordSetupProgress(m.progress);
       const n = flutter.info.line.length, done = Math.round(m.progress * n);
       setProgressLine(`Setting up: ${done} of ${n} operating points (${(m.ms / 1000).toFixed(1)} s)…`);
-      busy("table", `flutter set-up ${Math.round(100 * m.progress)} %`);
+      busy("setup", `flutter set-up ${Math.round(100 * m.progress)} %`);
       break;
     }
     case "ready":
-      busy("table", null);
+      busy("setup", null);
       flutter.ready = true;
       flutter.sigmas = m.sigmas;
-      probe.flutter.setupMs = m.setupMs;
-      probe.flutter.ready = true;
+      recordSetup(m.setupMs);
       ui.flutterProgress.value = 1;
       setProgressLine(`${flutter.info.line.length} operating points × ${m.sigmas.length} phase${m.sigmas.length === 1 ? "" : "s"} set up in ${(m.setupMs / 1000).toFixed(2)} s${m.reused ? " (aerodynamics kept from the previous case)" : ""}.`);
       ui.phase.disabled = flutter.info.blades <= 1;
@@ -161,27 +177,21 @@ function onWorkerMessage(m) {
       break;
     case "curves": {
       // The solve's grid roots: drawn now, the onset and bands follow in its "solution".
-      if (m.seq !== flutter.inFlight?.seq || flutter.inFlight.shown || flutter.storedShown === m.fiber) break; // superseded, or already drawn whole
       const sent = flutter.inFlight;
+      if (!sent || m.seq !== sent.seq || sent.shown || flutter.storedShown === m.fiber) break; // superseded, or already drawn whole
       present(m.solution);
-      scheduleFlutterDraw(() => {
-        probe.flutter.curvesCount += 1;
-        probe.flutter.lastCurvesRoundTripMs = performance.now() - sent.sent;
-        probe.flutter.lastCurvesSolveMs = m.ms;
-        probe.flutter.firstCurvesAt ??= performance.now();
-      }, { curves: true });
+      scheduleFlutterDraw(() => recordCurves(performance.now() - sent.sent, m.ms), { curves: true });
       break;
     }
     case "aeroProgress": {
       const pct = Math.round(100 * m.built / Math.max(1, m.total));
-      probe.flutter.aeroProgress = m.built / Math.max(1, m.total);
+      recordAeroProgress(m.built / Math.max(1, m.total));
       if (!flutter.live) busy("aero", `preparing the aerodynamics for every fibre angle ${pct} %`);
       break;
     }
     case "aeroReady": {
       flutter.live = true;
-      probe.flutter.aeroReadyAt = performance.now();
-      probe.flutter.aeroReadyMs = m.ms;
+      recordAeroReady(m.ms);
       busy("aero", null);
       setAeroNote(`live: the aerodynamics of every fibre angle ready (${(m.ms / 1000).toFixed(1)} s)`);
       pumpFlutter();
@@ -195,8 +205,8 @@ function onWorkerMessage(m) {
       break;
     }
     case "solution": {
-      if (m.seq !== flutter.inFlight?.seq) break; // a superseded solve that finished anyway
       const sent = flutter.inFlight;
+      if (!sent || m.seq !== sent.seq) break; // a superseded solve that finished anyway
       flutter.inFlight = null;
       busy("solve", null);
       markSolved(m.fiber, m.solution);
@@ -211,23 +221,22 @@ function onWorkerMessage(m) {
       flutter.rowInFlight = null;
       if (m.margin) { // the onset at the margin damping, for the read-out
         flutter.margin.set(m.fiber, m.row);
-        probe.flutter.marginRows = [...flutter.margin.keys()];
+        recordMarginRows(flutter.margin.keys());
         if (flutter.solution?.fiber_deg === m.fiber) showOnset();
         pumpFlutter();
         break;
       }
       markSolved(m.fiber, null); // the workers keep the row's solution
       flutter.map.rows.push(m.row);
-      probe.map.rows = flutter.map.rows.length;
-      probe.map.rowMs = m.ms;
+      recordMapRow(flutter.map.rows.length, m.ms);
       const n = MAP_FIBERS.length, done = flutter.map.rows.length;
       ui.mapProgress.value = done / n;
       ui.mapProgressText.textContent = `Tailoring map: ${done} of ${n} fibre angles (one p-k solve each, ${m.ms.toFixed(0)} ms)` + (done === n ? "." : "…");
       if (done === n) {
-        probe.map.done = true;
-        probe.map.totalMs = performance.now() - flutter.map.start;
+        const totalMs = performance.now() - flutter.map.start;
+        recordMapDone(totalMs);
         busy("map", null);
-        ui.mapProgressText.textContent += ` Done in ${(probe.map.totalMs / 1000).toFixed(1)} s.`;
+        ui.mapProgressText.textContent += ` Done in ${(totalMs / 1000).toFixed(1)} s.`;
       } else busy("map", `tailoring map ${done}/${n}`);
       scheduleDraw("map", drawMap);
       pumpFlutter();
@@ -240,8 +249,9 @@ function onWorkerMessage(m) {
         break;
       }
       if (m.stage === "presolve") { // idle work only: that angle is solved when the slider goes there
-        if (m.seq === flutter.presolveInFlight?.seq) {
-          flutter.presolveFailed.add(flutter.presolveInFlight.fiber);
+        const ahead = flutter.presolveInFlight;
+        if (ahead && m.seq === ahead.seq) {
+          flutter.presolveFailed.add(ahead.fiber);
           flutter.presolveInFlight = null;
           pumpFlutter();
         }
@@ -266,7 +276,7 @@ function onWorkerMessage(m) {
         flutter.inFlight = null;
         busy("solve", null);
       }
-      busy("table", null);
+      busy("setup", null);
       flutterError(`Flutter ${m.stage === "setup" ? "set-up" : m.stage} failed: ${m.message}`);
       ui.flutterOnset.textContent = "Flutter onset: not available (see the message below).";
       ui.flutterOnset.className = "onset na";
@@ -279,7 +289,7 @@ function onWorkerMessage(m) {
 }
 
 /** Make `solution` (whole, or a solve's curves) the one shown: the mode list and the read-outs
- * (the caller schedules the drawing). */
+ * (the caller schedules the drawing). @param {FlutterSolution} solution */
 function present(solution) {
   flutter.solution = solution;
   flutter.message = null;
@@ -291,39 +301,36 @@ function present(solution) {
 }
 
 /** Show the solution at `fiber` (solved in `ms`; `presolved`: solved ahead) and draw it; the round
- * trip counts from `sent`. */
+ * trip counts from `sent`.
+ * @param {FlutterSolution} solution @param {number} fiber @param {number} ms @param {boolean | undefined} presolved @param {number} sent */
 function showSolution(solution, fiber, ms, presolved, sent) {
   flutter.storedShown = null;
-  probe.flutter.fromStorage = false;
-  probe.flutter.lastSolveMs = ms;
-  probe.flutter.lastFromPresolved = !!presolved;
-  probe.flutter.onset = solution.onset;
-  probe.flutter.warnings = solution.warnings.length;
+  recordSolution(ms, !!presolved, solution.onset, solution.warnings.length);
   present(solution);
   scheduleFlutterDraw(() => {
-    probe.flutter.fiberDeg = fiber;
-    probe.flutter.solveCount += 1;
-    probe.flutter.solveDrawnAt = performance.now();
-    probe.flutter.lastRoundTripMs = performance.now() - sent;
+    recordSolve(fiber, performance.now() - sent);
     firstResult.resolve();
   });
   setSolveNote(presolved ? `from memory: Λ_F = ${fiber}° (solved ahead or before)` : `solve${atFiber(fiber)}: ${ms.toFixed(0)} ms`);
 }
 
-/** The progress line's set-up text, keeping the note of a stored solution on screen. */
+/** The progress line's set-up text, keeping the note of a stored solution on screen.
+ * @param {string} text */
 function setProgressLine(text) {
   ui.flutterProgressText.textContent = text;
   if (flutter.storedShown != null) setSolveNote(storedNote(flutter.storedShown));
 }
 
-/** The aerodynamics' state (preparing, live), kept on the progress line's second part. */
+/** The aerodynamics' state (preparing, live), kept on the progress line's second part.
+ * @param {string} text */
 function setAeroNote(text) {
   flutter.aeroNote = text;
   ui.flutterAeroState.textContent = text;
   ui.flutterAeroState.dataset.live = flutter.live ? "1" : "0";
 }
 
-/** The progress line's note on the last solve, after the set-up text (it replaces the one before). */
+/** The progress line's note on the last solve, after the set-up text (it replaces the one before).
+ * @param {string} text */
 function setSolveNote(text) {
   ui.flutterProgressText.textContent = ui.flutterProgressText.textContent.replace(/ · (solv|from |kept from).*$/, "") + ` · ${text}`;
 }
@@ -333,20 +340,20 @@ function setSolveNote(text) {
 const PAGE_KEPT = 11;
 
 /** The workers hold the solution at `fiber` now; the page keeps it too while it is among the
- * PAGE_KEPT nearest the slider. */
+ * PAGE_KEPT nearest the slider. @param {number} fiber @param {FlutterSolution | null} solution */
 function markSolved(fiber, solution) {
   flutter.presolved.add(fiber);
-  probe.flutter.presolved = [...flutter.presolved].sort((a, b) => a - b);
+  recordPresolved(flutter.presolved);
   if (!solution) return;
   flutter.kept.set(fiber, solution);
   const far = [...flutter.kept.keys()].sort((a, b) => Math.abs(b - state.fiber) - Math.abs(a - state.fiber));
   const dropped = far.slice(0, Math.max(0, flutter.kept.size - PAGE_KEPT));
   for (const f of dropped) flutter.kept.delete(f);
-  probe.flutter.kept = [...flutter.kept.keys()].sort((a, b) => a - b);
+  recordKept(flutter.kept.keys());
   if (!flutter.kept.has(fiber)) return;
   const key = flutter.storeKey;
   storeSolution(key, fiber, solution, dropped).then((written) => { // for a later visit
-    if (written) probe.flutter.stored.push({ key, fiber });
+    if (written) recordStored(key, fiber);
   });
 }
 
@@ -358,7 +365,7 @@ function markSolved(fiber, solution) {
 function pumpFlutter() {
   if (!flutter.ready) return;
   if (flutter.pending != null) {
-    if (flutter.inFlight) probe.flutter.droppedCount += 1;
+    if (flutter.inFlight) recordDropped();
     const fiber = flutter.pending;
     flutter.pending = null;
     const seq = ++flutter.seq;
@@ -366,7 +373,7 @@ function pumpFlutter() {
     flutter.pendingShown = false;
     flutter.presolveInFlight = null; // the workers drop it for this solve
     flutter.requested = fiber;
-    flutter.worker.postMessage({ type: "solve", token: flutter.token, seq, fiber });
+    toWorkers(solveMsg(flutter.token, seq, fiber));
     busy("solve", `flutter solve${atFiber(fiber)}`);
     if (!flutter.inFlight.shown && flutter.storedShown !== fiber) setSolveNote(`solving${atFiber(fiber)}…`); // a shown angle keeps its note
     return;
@@ -387,16 +394,16 @@ function pumpFlutter() {
   } else if (margin != null) {
     const seq = ++flutter.seq;
     flutter.rowInFlight = { kind: "row", seq, fiber: margin, sent: performance.now(), margin: true };
-    flutter.worker.postMessage({ type: "row", token: flutter.token, seq, fiber: margin, margin: true });
+    toWorkers(rowMsg(flutter.token, seq, margin, true));
   } else if (ahead != null) {
     const seq = ++flutter.seq;
     flutter.presolveInFlight = { kind: "presolve", seq, fiber: ahead };
-    flutter.worker.postMessage({ type: "presolve", token: flutter.token, seq, fiber: ahead });
+    toWorkers(presolveMsg(flutter.token, seq, ahead));
   } else if (mapLeft) {
     const fiber = MAP_FIBERS[map.next++];
     const seq = ++flutter.seq;
     flutter.rowInFlight = { kind: "row", seq, fiber, sent: performance.now() };
-    flutter.worker.postMessage({ type: "row", token: flutter.token, seq, fiber });
+    toWorkers(rowMsg(flutter.token, seq, fiber));
   }
 }
 
@@ -416,7 +423,8 @@ const PRESOLVE_BEFORE_MAP = 3;
 
 /** The next fibre angle to solve ahead while the user is idle, within `reach` degrees of the
  * slider's: its positions nearest the current one first, each at most once per case; null when
- * none is left (or the case has no fibre angle). A move to a solved angle is drawn without a solve. */
+ * none is left (or the case has no fibre angle). A move to a solved angle is drawn without a solve.
+ * @param {number} reach @returns {number | null} */
 function nextPresolve(reach) {
   if (!flutter.info.rotating || !state.info?.has_material) return null;
   const lo = Number(ui.fiber.min), hi = Number(ui.fiber.max), step = Number(ui.fiber.step) || 1;
@@ -431,7 +439,7 @@ function nextPresolve(reach) {
 
 /** Ask for the solution at `fiber`: it replaces a solve in flight at another angle. A solution the
  * page keeps is drawn at once (a solve in flight is then replaced by one the workers answer from
- * memory, so that they stop it). */
+ * memory, so that they stop it). @param {number} fiber [deg] @param {boolean} [force] a solve even where one is kept */
 export function requestSolve(fiber, force = false) {
   if (!flutter.ready) return;
   if (flutter.inFlight?.kind === "solve" && flutter.inFlight.fiber === fiber && !force) { flutter.pending = null; return; }

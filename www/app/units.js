@@ -1,10 +1,16 @@
+// @ts-check
 // Display units (rotor speed, frequency, damping): the core converts and writes the unit texts
 // (`unit_labels`, `rotor_text`, …); the page passes `units` with every drawing call.
 import { $, pf, radio, state, ui } from "./state.js";
-import { probe } from "./probe.js";
+import { recordRpmOffLine } from "./probe.js";
 import { niceCeil, showError } from "./page.js";
+import { offLine, rpmBoxNumber, unitsFrom } from "./display-units.js";
 
-/** Captions that name units: rebuilt from the core's unit texts (`unit_labels`) whenever the units change. */
+/** The core's unit texts (`unit_labels`).
+ * (frequency, rotor, rotor_symbol, frequency_symbol, damping_symbol, engine_order, frequency_of_root, damping_caption, …)
+ * @typedef {Record<string, string>} UnitLabels */
+/** Captions that name units: rebuilt from the core's unit texts (`unit_labels`) whenever the units change.
+ * @type {Record<string, (L: UnitLabels) => string>} */
 const CAPTIONS = {
   "fiber-caption": (L) => `Natural frequencies [${L.frequency}] of the modes against fibre sweep [deg] (paper Fig. 5); the vertical line marks the slider value.`,
   "campbell-caption": (L) => state.info && !state.info.rotating
@@ -19,17 +25,15 @@ const CAPTIONS = {
 
 export const units = { rotor: "rpm", freq: "hz", damp: "re_p" };
 export function applyUnits() {
-  units.rotor = radio("u-rotor") || "rpm";
-  units.freq = radio("u-freq") || "hz";
-  units.damp = radio("u-damp") || "re_p";
+  Object.assign(units, unitsFrom(radio));
   try { unitLabels = pf.unit_labels(units); } catch (e) { showError(e, "Units"); }
   const rl = document.querySelector("input[name=x-axis][value=rpm]")?.parentElement;
-  if (rl) rl.lastChild.textContent = " " + unitLabels.rotor_symbol;
+  if (rl?.lastChild && unitLabels) rl.lastChild.textContent = " " + unitLabels.rotor_symbol;
   updateCaptions();
   showRpmBox();
 }
 /** The core's unit texts of the units in force (`unit_labels`). */
-export let unitLabels = null;
+export let unitLabels = /** @type {UnitLabels | null} */ (null);
 export function updateCaptions() {
   if (!unitLabels) return;
   for (const [id, text] of Object.entries(CAPTIONS)) { const el = $(id); if (el) el.textContent = text(unitLabels); }
@@ -38,7 +42,7 @@ export function updateCaptions() {
 export function showRpmBox() {
   if (!unitLabels || !state.info) return;
   const shown = pf.rotor_display(state.rpm, units), top = pf.rotor_display(state.info.rpm_max, units);
-  ui.rpm.value = String(units.rotor === "rpm" ? Math.round(shown) : Number(shown.toFixed(1)));
+  ui.rpm.value = String(rpmBoxNumber(shown, units));
   ui.rpm.step = String(niceCeil(top / 50) || 1);
   ui.rpm.setAttribute("aria-valuetext", fmtRotor(state.rpm));
   showRpmNote();
@@ -47,13 +51,12 @@ export function showRpmBox() {
 /** Warn when the rotor speed of the fibre plot lies off the case's operating line (rpm_min … rpm_max). */
 export function showRpmNote() {
   const note = $("rpm-note"), info = state.info;
-  const off = info && info.rotating && info.has_material && info.aerodynamics !== false
-    ? (state.rpm > info.rpm_max + 0.5 ? "above" : state.rpm < info.rpm_min - 0.5 ? "below" : null) : null;
-  probe.rpmOffLine = off;
+  const off = offLine(info, state.rpm);
+  recordRpmOffLine(off);
   note.hidden = !off;
   note.className = off ? "note rpm-note out" : "note rpm-note";
   note.textContent = off ? `Off the operating line: ${fmtRotor(state.rpm)} is ${off} its ${fmtRotor(off === "above" ? info.rpm_max : info.rpm_min)} ` +
     `(the line runs ${fmtRotor(info.rpm_min).replace(/ (rpm|rad\/s)$/, "")} … ${fmtRotor(info.rpm_max)}); the fibre plot and the mode shapes are at a speed the propeller does not fly.` : "";
 }
-export const fmtRotor = (rpm) => pf.rotor_text(rpm, units);
-export const fmtFreq = (hz) => pf.frequency_text(hz, units);
+export const fmtRotor = (/** @type {number} */ rpm) => pf.rotor_text(rpm, units);
+export const fmtFreq = (/** @type {number} */ hz) => pf.frequency_text(hz, units);
