@@ -1651,7 +1651,10 @@ test("design what-if form: units and ranges, the core applies the edit, the JSON
   await page.waitForFunction(() => document.getElementById("preset").value === "" && window.__propflutter.preset === "sr3", null, { timeout: 10_000 });
   await settled("custom");
   assert.match(await page.locator("#description").textContent(), /stand-in.* What-if on this case: material E-glass\/epoxy\.$/i);
-  await page.waitForFunction(([n, d]) => window.__propflutter.flutter.solveCount > n && window.__propflutter.flutter.drawCount > d, [m0.solveCount, m0.drawCount], { timeout: 120_000 });
+  await page.waitForFunction(([n, d]) => window.__propflutter.flutter.solveCount > n && window.__propflutter.flutter.drawCount > d, [m0.solveCount, m0.drawCount], { timeout: SETTLE });
+  // The counts can rise with the previous case's last drawing, before the edited case's workers
+  // report ready: wait for that report (it says whether they kept the aerodynamics), not a count.
+  await page.waitForFunction(() => !/Setting up/.test(document.getElementById("flutter-progress-text")?.textContent ?? "Setting up"), null, { timeout: SETTLE });
   const keptText = await page.locator("#flutter-progress-text").textContent();
   assert.match(keptText, /aerodynamics kept from the previous case/);
   console.log(`flutter timing: material-only edit (glass/epoxy) → first flutter plot ${((await probe()).flutter.solveDrawnAt - material0).toFixed(0)} ms; ${keptText}`);
