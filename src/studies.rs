@@ -3,6 +3,7 @@
 //! `input` converts the case file into it); plain serialisable results.
 
 pub mod reproduction;
+pub mod tailoring_search;
 
 use crate::error::{Error, Result};
 use crate::problem::Problem;

@@ -15,6 +15,7 @@ use propflutter::prelude::Error;
 use propflutter::prelude::PRESET_NAMES;
 use propflutter::prelude::{AeroEvaluation, FlutterSession, TailoringRow};
 use propflutter::studies;
+use propflutter::studies::tailoring_search::{tailoring_search, SearchSettings};
 use propflutter::units::rad_s_to_rpm;
 use serde_json::Value;
 
@@ -269,6 +270,79 @@ pub fn run(args: &[String]) -> Result<String, Error> {
                 Ok(csv_text(&mode_shapes_table(&r), "mode shapes", &case.name, &meta))
             } else if o.flag("--svg") {
                 svg(&Figure::ModeShapes { data: r, scale: 1.0, units: UNITS })
+            } else {
+                Ok(json(&r))
+            }
+        }
+        "optimise" => {
+            let case = o.case()?;
+            let problem = case.to_problem()?;
+            let top = operating_line(&problem).last().map_or(0.0, |p| p.rpm);
+            let orders: Vec<u32> = match o.values.get("orders") {
+                None => vec![1, 2, 3, 4],
+                Some(list) => list
+                    .split(',')
+                    .map(|n| match n.trim().parse::<u32>() {
+                        Ok(v) if v > 0 => Ok(v),
+                        _ => Err(Error::input("--orders", format!("`{n}` is not an engine order (a whole number ≥ 1)"))),
+                    })
+                    .collect::<Result<_, _>>()?,
+            };
+            let settings = SearchSettings {
+                from_deg: o.number("from")?.unwrap_or(-90.0),
+                to_deg: o.number("to")?.unwrap_or(90.0),
+                step_deg: o.number("step")?.unwrap_or(10.0),
+                resolution_deg: o.number("resolution")?.unwrap_or(1.25),
+                frequency_margin: o.number("margin")?.unwrap_or(0.1),
+                orders,
+                rpm: o.number("rpm")?.unwrap_or(top),
+                min_flap_hz: o.number("min-flap-hz")?,
+            };
+            let r = tailoring_search(&problem, &settings)?;
+            if csv {
+                let rows = r
+                    .candidates
+                    .iter()
+                    .map(|c| {
+                        let closest = c.placement.closest.as_ref();
+                        vec![
+                            n(c.fiber_deg),
+                            c.feasible.into(),
+                            c.onset_mach.map_or(Value::Null, n),
+                            c.onset_mode.into(),
+                            serde_json::to_value(c.verdict).unwrap_or(Value::Null),
+                            c.required_damping_estimate.map_or(Value::Null, n),
+                            closest.map(|x| x.0.clone()).into(),
+                            closest.map(|x| x.1).into(),
+                            closest.map_or(Value::Null, |x| n(x.2)),
+                            c.placement.violations.join("; ").into(),
+                        ]
+                    })
+                    .collect();
+                let columns = [
+                    "fiber_deg",
+                    "feasible",
+                    "onset_mach_at_margin_damping",
+                    "onset_mode",
+                    "verdict",
+                    "required_damping_estimate",
+                    "closest_mode",
+                    "closest_order",
+                    "closest_distance",
+                    "violations",
+                ];
+                let best = |c: &Option<propflutter::studies::tailoring_search::Candidate>| {
+                    c.as_ref().map_or("none".to_string(), |c| format!("{} deg", c.fiber_deg))
+                };
+                let meta = [
+                    format!(
+                        "rotor speed {} rpm, frequency margin {} from engine orders {:?}, margin damping ζ_m {}",
+                        settings.rpm, settings.frequency_margin, settings.orders, problem.settings.margin_damping
+                    ),
+                    format!("optimum {}, unconstrained optimum {}", best(&r.optimum), best(&r.unconstrained)),
+                    "units: fibre sweep deg, onset flight Mach –, damping ratio –, distance relative to the order's frequency".to_string(),
+                ];
+                Ok(csv_text(&table(columns, rows), "tailoring search with frequency placement", &case.name, &meta))
             } else {
                 Ok(json(&r))
             }

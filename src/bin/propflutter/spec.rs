@@ -82,6 +82,21 @@ pub const COMMANDS: &[Command] = &[
         about: "flutter-onset Mach over fibre sweep and σ (the map), and the structural damping each angle needs (estimated; verified)",
     },
     Command {
+        name: "optimise",
+        options: &[
+            opt("from", "A"),
+            opt("to", "B"),
+            opt("step", "S"),
+            opt("resolution", "R"),
+            opt("margin", "F"),
+            opt("orders", "1,2,3,4"),
+            opt("rpm", "N"),
+            opt("min-flap-hz", "F1"),
+        ],
+        flags: &["--csv"],
+        about: "the fibre sweep with the latest onset at the margin damping whose frequencies at N rpm (default the line's top) clear the engine orders by F (0.1)",
+    },
+    Command {
         name: "paper",
         options: &[],
         flags: &["--markdown", "--csv"],
