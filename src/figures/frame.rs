@@ -108,7 +108,9 @@ impl<'t> Frame<'t> {
             .y_label_area_size(px(self.y_area, s))
             .build_cartesian_2d(x, y)
             .map_err(de)?;
-        let (fx, fy) = (|v: &f64| tick_text(fx(v)), |v: &f64| tick_text(fy(v)));
+        let spec = chart.as_coord_spec();
+        let (xs, ys) = (spec.x_spec().key_points(self.x_labels), spec.y_spec().key_points(self.y_labels));
+        let (fx, fy) = (distinct_ticks(&xs, fx), distinct_ticks(&ys, fy));
         let mut mesh = chart.configure_mesh();
         mesh.x_desc(self.x_desc)
             .y_desc(self.y_desc)
@@ -128,6 +130,30 @@ impl<'t> Frame<'t> {
             sheet.remember(&chart);
         }
         Ok(chart)
+    }
+}
+
+/// The tick formatter of an axis whose ticks are `keys`: the figure's own (`f`, through
+/// [`tick_text`]) when it writes every tick differently, else one with as many decimals as the
+/// tick step needs (scientific below 1e-6), so that no two ticks read alike (the damping axis of a
+/// nearly neutral line read "0.0000" five times).
+pub fn distinct_ticks<'f>(keys: &[f64], f: Ticks<'f>) -> Box<dyn Fn(&f64) -> String + 'f> {
+    let own: Vec<String> = keys.iter().map(|v| tick_text(f(v))).collect();
+    let mut sorted = own.clone();
+    sorted.sort();
+    sorted.dedup();
+    if sorted.len() == own.len() {
+        return Box::new(move |v| tick_text(f(v)));
+    }
+    let step = keys.windows(2).map(|w| (w[1] - w[0]).abs()).filter(|d| *d > 0.0).fold(f64::INFINITY, f64::min);
+    if !step.is_finite() {
+        return Box::new(move |v| tick_text(f(v)));
+    }
+    let d = (-step.log10()).ceil().max(0.0) as usize;
+    if d <= 6 {
+        Box::new(move |v| tick_text(format!("{v:.d$}")))
+    } else {
+        Box::new(move |v| if *v == 0.0 { "0".to_string() } else { format!("{v:.1e}") })
     }
 }
 

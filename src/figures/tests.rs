@@ -326,3 +326,45 @@ fn the_required_damping_figure_draws_estimates_verified_values_and_the_margin_le
     let svg = Figure::RequiredDamping { data, units: g }.svg(640, 300, 1.0).unwrap();
     assert!(svg.contains("g needed [%]") && svg.contains("margin level g 3.0 %"), "g = 2ζ not shown");
 }
+
+/// The numbers written as tick labels in an SVG document (every `<text>` that parses as one).
+fn numeric_texts(svg: &str) -> Vec<String> {
+    svg.split("<text")
+        .skip(1)
+        .filter_map(|t| t.split_once('>').map(|(_, rest)| rest.split("</text>").next().unwrap_or("").trim().to_string()))
+        .filter(|t| t.parse::<f64>().is_ok())
+        .collect()
+}
+
+/// Tick labels are distinct at any data range: a nearly neutral line (damping ratios of order
+/// 1e-7, 1e-5 and 1e-3) and a damping axis in g, Re p or ζ never write two ticks alike.
+#[test]
+fn tick_labels_are_distinct_at_any_data_range() {
+    for scale in [1e-7, 1e-5, 1e-3, 1.0, 1e3] {
+        let mut sol = solution();
+        for ph in &mut sol.phases {
+            for (i, sp) in ph.speeds.iter_mut().enumerate() {
+                for r in &mut sp.roots {
+                    r.p[0] = -scale * (1.0 + i as f64 + r.mode as f64) * r.p[1];
+                }
+            }
+        }
+        for damping in [super::Damping::ReP, super::Damping::Ratio, super::Damping::G] {
+            let units = Units { damping, ..Units::default() };
+            let fig = Figure::FlutterVsSpeed {
+                solution: std::rc::Rc::new(sol.clone()),
+                choice: None,
+                x: XAxis::Mach,
+                speed_index: -1,
+                quantity: Quantity::Damping,
+                units,
+            };
+            let texts = numeric_texts(&fig.svg(600, 400, 1.0).unwrap());
+            let mut seen = std::collections::HashSet::new();
+            for t in &texts {
+                assert!(seen.insert(t.clone()), "scale {scale}, {damping:?}: tick `{t}` twice in {texts:?}");
+            }
+            assert!(texts.len() >= 6, "scale {scale}: only {texts:?}");
+        }
+    }
+}
