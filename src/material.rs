@@ -104,9 +104,12 @@ impl Orthotropic {
     /// its p-k roots do not converge). Field names as in the case file.
     pub fn validate(&self, prefix: &str) -> Result<()> {
         require_positive(&format!("{prefix}.density"), self.density)?;
-        require_positive(&format!("{prefix}.e_l"), self.e_l)?;
-        require_positive(&format!("{prefix}.e_t"), self.e_t)?;
-        require_positive(&format!("{prefix}.g_lt"), self.g_lt)?;
+        // The moduli in the unit the design form takes them in (GPa) as well as the file's (Pa).
+        for (name, e) in [("e_l", self.e_l), ("e_t", self.e_t), ("g_lt", self.g_lt)] {
+            if !(e.is_finite() && e > 0.0) {
+                return Err(Error::input(format!("{prefix}.{name}"), format!("must be a positive modulus, got {e} Pa = {} GPa", e / 1e9)));
+            }
+        }
         let (lo, hi) = DENSITY_RANGE;
         if !(lo..=hi).contains(&self.density) {
             return Err(Error::input(

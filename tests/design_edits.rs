@@ -93,6 +93,10 @@ fn the_description_names_the_what_if() {
         "{}",
         c.description
     );
+    // A refused modulus is said in the form's unit too: E_L = −10 GPa, not only "-10000000000".
+    let negative = propflutter::material::Orthotropic { e_l: -10e9, ..glass.constants };
+    let e = base.with_design(&DesignEdit { material: Some(negative), ..Default::default() }).unwrap_err().to_string();
+    assert!(e.contains("blade.material.e_l") && e.contains("= -10 GPa"), "{e}");
     let same = DesignEdit { chord_scale: Some(1.0), blades: Some(8), material: base.blade.material, ..Default::default() };
     assert_eq!(base.with_design(&same).unwrap().description, base.description);
 }
