@@ -1695,8 +1695,18 @@ test("design what-if form: units and ranges, the core applies the edit, the JSON
   await page.locator("#d-apply").click();
   await page.waitForFunction(() => /blade\.material\.nu_tt/.test(document.getElementById("design-error").textContent), null, { timeout: 30_000 });
   assert.equal(await page.locator("#d-nutt").getAttribute("aria-invalid"), "true");
-  // A lamina of 1 kg/m³ is no structural material (its p-k roots would not converge): refused, named.
+  // Corrected, the field's error goes (the form is checked again as it is edited), without an Apply.
   await page.locator("#d-nutt").fill("0.3");
+  await page.waitForFunction(() => document.getElementById("design-error").hidden, null, { timeout: SETTLE });
+  assert.equal(await page.locator("#d-nutt").getAttribute("aria-invalid"), null);
+  // A modulus refused in the form's unit: E_L = −10 GPa is said as −10 GPa.
+  await page.locator("#d-el").fill("-10");
+  await page.locator("#d-apply").click();
+  await page.waitForFunction(() => /blade\.material\.e_l/.test(document.getElementById("design-error").textContent), null, { timeout: SETTLE });
+  assert.match(await page.locator("#design-error").textContent(), /-10 GPa/);
+  await page.locator("#d-el").fill("140");
+  await page.waitForFunction(() => document.getElementById("design-error").hidden, null, { timeout: SETTLE });
+  // A lamina of 1 kg/m³ is no structural material (its p-k roots would not converge): refused, named.
   await page.locator("#d-rho").fill("1");
   await page.locator("#d-apply").click();
   await page.waitForFunction(() => /blade\.material\.density/.test(document.getElementById("design-error").textContent), null, { timeout: 30_000 });

@@ -156,6 +156,24 @@ async function onDesignApply(e) {
   if (await loadUnnamedCase(edited)) recordDesignApplied();
 }
 
+/** While an error is shown, an edit of the field at fault checks the form again (its own checks,
+ *  then the core's, which edit no case): the error goes once the form is valid, and follows the
+ *  field that is now at fault otherwise.
+ * @param {Event} e */
+async function onDesignInput(e) {
+  const target = /** @type {HTMLElement | null} */ (e.target);
+  if (ui.designError.hidden || !target?.id || target.id !== ui.designError.dataset.input) return;
+  const { edit, error } = designEdit();
+  if (error) { if (error.id !== target.id) designError(error.id, error.text); return; }
+  const r = await callHere("apply_design", [state.designBase ?? state.base, edit]);
+  if (!failed(r)) {
+    ui.designError.hidden = true;
+    target.removeAttribute("aria-invalid");
+    delete ui.designError.dataset.input;
+    recordDesignError(null);
+  }
+}
+
 /** Back to the case the factors apply to. */
 async function onDesignReset() {
   const base = state.designBase;
@@ -174,6 +192,7 @@ export function wireDesignForm(load, loadUnnamed) {
   loadCase = load;
   loadUnnamedCase = loadUnnamed;
   ui.designForm.addEventListener("submit", onDesignApply);
+  ui.designForm.addEventListener("input", onDesignInput);
   ui.dMaterial.addEventListener("change", () => {
     const m = materials.find((x) => x.key === ui.dMaterial.value);
     if (m) setCustomConstants(m.constants); // custom starts from the last choice
