@@ -115,24 +115,26 @@ pub fn paper_study(problem: &Problem) -> Result<Vec<ReproductionRow>> {
     let with_tip_loss = pitches.iter().flat_map(|&p| AirChoice::ALL.map(|a| (p, a, problem.settings.tip_loss)));
     let without = pitches.iter().map(|&p| (p, AirChoice::SeaLevel, false));
     for (pitch, air, tip_loss) in with_tip_loss.chain(without) {
-        let mut c = variant(problem, pitch, air)?;
-        c.settings.tip_loss = tip_loss;
-        let session = FlutterSession::new(&c)?;
-        let mut cells = Vec::with_capacity(FIBER_DEG.len());
-        for &fiber_deg in &FIBER_DEG {
-            let sol = session.solve(fiber_deg)?;
-            let onset = sol.onset.map(|o| CellOnset {
-                mode: o.mode,
-                label: sol.label_near_mach(o.mode, o.mach),
-                mach: o.mach,
-                sigma_deg: o.sigma_deg,
-            });
-            cells.push(ReproductionCell { fiber_deg, onset });
-        }
-        let matches = cells.iter().zip(PAPER_MODES).filter(|(c, p)| agrees(c, *p)).count();
-        rows.push(ReproductionRow { aero_pitch: pitch, air, tip_loss, cells, matches });
+        rows.push(paper_row(problem, pitch, air, tip_loss)?);
     }
     Ok(rows)
+}
+
+/// One row of the study: the pitch model, the air and the tip-loss choice at every fibre angle
+/// of [`FIBER_DEG`], against the paper's critical modes.
+pub fn paper_row(problem: &Problem, pitch: PitchModel, air: AirChoice, tip_loss: bool) -> Result<ReproductionRow> {
+    let mut c = variant(problem, pitch, air)?;
+    c.settings.tip_loss = tip_loss;
+    let session = FlutterSession::new(&c)?;
+    let mut cells = Vec::with_capacity(FIBER_DEG.len());
+    for &fiber_deg in &FIBER_DEG {
+        let sol = session.solve(fiber_deg)?;
+        let onset =
+            sol.onset.map(|o| CellOnset { mode: o.mode, label: sol.label_near_mach(o.mode, o.mach), mach: o.mach, sigma_deg: o.sigma_deg });
+        cells.push(ReproductionCell { fiber_deg, onset });
+    }
+    let matches = cells.iter().zip(PAPER_MODES).filter(|(c, p)| agrees(c, *p)).count();
+    Ok(ReproductionRow { aero_pitch: pitch, air, tip_loss, cells, matches })
 }
 
 /// The study as the Markdown table of the README section.
