@@ -488,6 +488,19 @@ test("reading the plots: hover names the nearest curve, a click sets the operati
   const tip = await page.locator("#tooltip").textContent();
   assert.ok(tip.startsWith(`mode ${top.mode} (${top.label}) · σ ${String(top.sigma)}°`), tip);
   assert.match(tip, /· M \d\.\d{3} · Re p \[1\/s\] -?[\d.]+/);
+  // The read-out stays inside the plot's canvas, also at its right and bottom edges.
+  const canvasBox = await page.locator("#" + id).boundingBox();
+  const [, , , , x0, x1, y0, y1] = await page.evaluate((id) => window.__propflutter.plotCoords(id), id);
+  for (const [fx, fy] of [[0.99, 0.5], [0.5, 0.01], [0.99, 0.01]]) {
+    const [px, py] = await clientOf(id, x0 + fx * (x1 - x0), y0 + fy * (y1 - y0)); // near the plot area's right and bottom edges
+    await page.mouse.move(px, py);
+    await page.waitForFunction(() => !document.getElementById("tooltip").hidden, null, { timeout: SETTLE });
+    const t = await page.locator("#tooltip").boundingBox();
+    assert.ok(t.x >= canvasBox.x - 1 && t.x + t.width <= canvasBox.x + canvasBox.width + 1 && t.y + t.height <= canvasBox.y + canvasBox.height + 1,
+      `the read-out at (${fx}, ${fy}) leaves the canvas: ${JSON.stringify(t)} in ${JSON.stringify(canvasBox)}`);
+  }
+  await page.mouse.move(cx - 3, cy + 3);
+  await page.waitForFunction((t) => document.getElementById("tooltip").textContent === t, tip, { timeout: SETTLE });
   // Under a still pointer the read-out follows a new solution (here a fibre move, and back).
   const fiber0 = Number(await page.locator("#fiber").inputValue());
   for (const v of [fiber0 + 10, fiber0]) {

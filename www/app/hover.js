@@ -136,8 +136,13 @@ export function hover(c, e) {
   if (!text) { ui.tooltip.hidden = true; return; }
   ui.tooltip.textContent = text;
   ui.tooltip.hidden = false;
-  ui.tooltip.style.left = `${e.pageX + 12}px`;
-  ui.tooltip.style.top = `${e.pageY + 12}px`;
+  // Below right of the pointer, flipped to its left (above) where it would leave the plot's canvas.
+  const box = c.getBoundingClientRect(), w = ui.tooltip.offsetWidth, h = ui.tooltip.offsetHeight;
+  const right = box.right + window.scrollX, bottom = box.bottom + window.scrollY;
+  const left = e.pageX + 12 + w <= right ? e.pageX + 12 : Math.max(box.left + window.scrollX, e.pageX - 12 - w);
+  const top = e.pageY + 12 + h <= bottom ? e.pageY + 12 : Math.max(box.top + window.scrollY, e.pageY - 12 - h);
+  ui.tooltip.style.left = `${left}px`;
+  ui.tooltip.style.top = `${top}px`;
   recordHover(text);
 }
 
