@@ -5,7 +5,7 @@
 
 use propflutter::input::DesignEdit;
 use propflutter::material::{material_library, Orthotropic};
-use propflutter::prelude::{preset, Error, FlutterSession};
+use propflutter::prelude::{preset, Case, Error, FlutterSession};
 use propflutter::section::naca16_integrals;
 
 #[test]
@@ -205,4 +205,42 @@ fn presets_keep_their_references_and_stand_in_flag_in_fields() {
         let again = propflutter::prelude::Case::from_json(&case.to_json()).unwrap();
         assert_eq!(again, case, "{name}: the JSON round trip");
     }
+}
+
+/// The layup editor's edit: a laminate put on the SR-3 stand-in is the case file's `blade.laminate`
+/// (the same blade as writing the plies into the file), named in the description in the usual
+/// notation; "one fibre angle" takes a laminate off again; a bad layup is refused by its key.
+#[test]
+fn a_layup_edit_is_the_case_file_s_laminate() {
+    use propflutter::input::{LaminateSpec, Layup};
+    let base = preset("sr3").unwrap();
+    let spec: LaminateSpec =
+        serde_json::from_str(r#"{"plies": [{"angle_deg": 30}, {"angle_deg": -30}, {"angle_deg": 0}], "symmetry": "symmetric"}"#).unwrap();
+    let edit = DesignEdit { layup: Some(Layup::Laminate(spec.clone())), ..Default::default() };
+    let c = base.with_design(&edit).unwrap();
+    assert!(c.description.ends_with("What-if on this case: layup [30/-30/0]s."), "{}", c.description);
+    let mut by_hand: serde_json::Value = serde_json::from_str(&base.to_json()).unwrap();
+    by_hand["blade"]["laminate"] = serde_json::to_value(&spec).unwrap();
+    let by_hand = Case::from_json(&by_hand.to_string()).unwrap();
+    assert_eq!(c.blade, by_hand.blade);
+    let (a, b) = (
+        propflutter::studies::modes_at(&c.to_problem().unwrap(), 20.0, 0.0).unwrap(),
+        propflutter::studies::modes_at(&by_hand.to_problem().unwrap(), 20.0, 0.0).unwrap(),
+    );
+    assert_eq!(a, b);
+    // Back to one fibre angle, and the laminate preset to one fibre angle.
+    let back = c.with_design(&DesignEdit { layup: Some(Layup::Unidirectional), ..Default::default() }).unwrap();
+    assert_eq!(back.blade.laminate, None);
+    assert!(back.description.ends_with("What-if on this case: one fibre angle (no laminate)."), "{}", back.description);
+    // A ply fraction that does not add up is refused with its key.
+    let bad: LaminateSpec =
+        serde_json::from_str(r#"{"plies": [{"angle_deg": 30, "fraction": 0.3}, {"angle_deg": 0, "fraction": 0.3}]}"#).unwrap();
+    let e = base.with_design(&DesignEdit { layup: Some(Layup::Laminate(bad)), ..Default::default() }).unwrap_err().to_string();
+    assert!(e.contains("blade.laminate"), "{e}");
+    // The notation of repeats, antisymmetry and a turned group.
+    let group: LaminateSpec = serde_json::from_str(
+        r#"{"plies": [{"angle_deg": 45}, {"angle_deg": 0}], "repeat": 3, "symmetry": "antisymmetric", "rotate": [0]}"#,
+    )
+    .unwrap();
+    assert_eq!(propflutter::input::layup_notation(&group), "[45/0]3as (Λ_F turns plies 1)");
 }

@@ -2,7 +2,7 @@
 //! (`DesignEdit`), the modelling choices (`ModelSetting`) and another fibre sweep. Each returns a
 //! validated copy.
 
-use super::schema::{AirSetting, Case, DesignEdit, ModelSetting, Operating, WindTunnel};
+use super::schema::{AirSetting, Case, DesignEdit, LaminateSpec, Layup, ModelSetting, Operating, PlyRotation, Symmetry, WindTunnel};
 use crate::error::{require_finite, Error, Result};
 
 /// The design form's chord factor: 0.2 … 5 (beyond, the strips leave the gap-to-chord range the
@@ -58,6 +58,11 @@ impl Case {
         if let Some(m) = d.material {
             c.blade.material = Some(m);
         }
+        match &d.layup {
+            Some(Layup::Unidirectional) => c.blade.laminate = None,
+            Some(Layup::Laminate(spec)) => c.blade.laminate = Some(spec.clone()),
+            None => {}
+        }
         if let Operating::Propeller { advance_ratio, pitch_075_deg, mach_min, mach_max, .. } = &mut c.operating {
             let set = |target: &mut f64, v: Option<f64>| {
                 if let Some(v) = v {
@@ -108,6 +113,13 @@ impl Case {
                     out.push(format!("{name} {v} (not {old})"));
                 }
             }
+        }
+        match &d.layup {
+            Some(Layup::Unidirectional) if self.blade.laminate.is_some() => out.push("one fibre angle (no laminate)".to_string()),
+            Some(Layup::Laminate(spec)) if self.blade.laminate.as_ref() != Some(spec) => {
+                out.push(format!("layup {}", layup_notation(spec)))
+            }
+            _ => {}
         }
         if let Some(m) = d.material.filter(|m| Some(*m) != self.blade.material) {
             out.push(match crate::material::material_library().iter().find(|n| n.constants == m) {
@@ -190,4 +202,25 @@ impl Case {
         c.blade.fiber_deg = fiber_deg;
         Ok(c)
     }
+}
+
+/// A laminate in the usual notation: the listed angles from the outer face, the repeat as a
+/// subscript number and `s` (symmetric) or `as` (antisymmetric), and which plies Λ_F turns when
+/// not all: `[45/-45/0/0]s`, `[30/0]2s (Λ_F turns plies 1)`.
+pub fn layup_notation(spec: &LaminateSpec) -> String {
+    let angles: Vec<String> = spec.plies.iter().map(|p| format!("{}", p.angle_deg)).collect();
+    let repeat = if spec.repeat > 1 { spec.repeat.to_string() } else { String::new() };
+    let sym = match spec.symmetry {
+        Symmetry::None => "",
+        Symmetry::Symmetric => "s",
+        Symmetry::Antisymmetric => "as",
+    };
+    let turned = match &spec.rotate {
+        PlyRotation::Plies(list) => {
+            format!(" (Λ_F turns plies {})", list.iter().map(|i| (i + 1).to_string()).collect::<Vec<_>>().join(", "))
+        }
+        PlyRotation::Word(w) if w == "none" => " (Λ_F turns no ply)".to_string(),
+        PlyRotation::Word(_) => String::new(),
+    };
+    format!("[{}]{repeat}{sym}{turned}", angles.join("/"))
 }

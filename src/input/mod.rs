@@ -14,8 +14,9 @@ mod schema;
 mod validate;
 
 pub use convert::{momentum_input, strip_layout};
+pub use edits::layup_notation;
 pub use presets::{preset, PRESET_NAMES};
 pub use schema::{
-    AirSetting, Analysis, Blade, Case, DesignEdit, LaminateSpec, ModelSetting, Operating, PlyMaterial, PlyRotation, PlySpec, Station,
-    Symmetry, WindTunnel,
+    AirSetting, Analysis, Blade, Case, DesignEdit, LaminateSpec, Layup, ModelSetting, Operating, PlyMaterial, PlyRotation, PlySpec,
+    Station, Symmetry, WindTunnel,
 };

@@ -269,7 +269,7 @@ pub struct ModelSetting {
 
 /// The design what-ifs of the page's form (README "Case files"): factors on the geometry of
 /// every station and new operating values; `None` leaves a value as it is.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct DesignEdit {
     /// Factor on every station's chord (t/c kept, so the thickness scales with it).
@@ -285,6 +285,18 @@ pub struct DesignEdit {
     pub mach_max: Option<f64>,
     /// New lamina constants (the material list or custom).
     pub material: Option<Orthotropic>,
+    /// A new construction: one fibre angle, or a laminate (`blade.laminate`).
+    pub layup: Option<Layup>,
+}
+
+/// How the blade is built, as the design form's layup editor sets it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum Layup {
+    /// One material with its fibres at the fibre sweep (the paper's blade): no `blade.laminate`.
+    Unidirectional,
+    /// The plies of `blade.laminate`.
+    Laminate(LaminateSpec),
 }
 
 /// Discretisation and solver settings.

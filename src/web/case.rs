@@ -67,6 +67,10 @@ pub struct DesignInfo {
     /// (`Problem::subsonic_mach_limit`), rounded down to 3 decimals: the top of a line solved
     /// whole (above it the line is solved up to its last subsonic point).
     pub mach_max_limit: Option<f64>,
+    /// The case's laminate (`blade.laminate`; None: one fibre angle) and its notation, for the
+    /// layup editor.
+    pub laminate: Option<crate::input::LaminateSpec>,
+    pub layup_notation: Option<String>,
 }
 
 fn design_info(c: &Case) -> DesignInfo {
@@ -95,6 +99,8 @@ fn design_info(c: &Case) -> DesignInfo {
         thickness_scale_max: (tc > 0.0).then(|| 0.5 / tc),
         sweep_scale_max: (tan > 1e-12).then(|| 80f64.to_radians().tan() / tan),
         mach_max_limit,
+        laminate: c.blade.laminate.clone(),
+        layup_notation: c.blade.laminate.as_ref().map(crate::input::layup_notation),
     }
 }
 

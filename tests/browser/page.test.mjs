@@ -1088,9 +1088,10 @@ test("dragging any slider keeps the main thread free of solver work (no flutter 
   }
   // The task lengths are measured (logged below, and in the notes), not asserted: the workers share
   // the cores with the main thread, so a busy machine stretches every task. What must never happen
-  // is solver work on the main thread: its instance of the module has created no flutter session
-  // (the solves run in the workers, each with its own instance).
-  assert.equal(await page.evaluate(async () => (await import("./pkg/propflutter.js")).sessions_created()), 0, "the main thread created a flutter session");
+  // is solver work on the main thread: its instance of the module (www/main.js imports it, so this
+  // import gets the same instance) has created no flutter session (the solves run in the workers,
+  // each with its own instance).
+  assert.equal(await page.evaluate(async () => (await import(new URL("www/pkg/propflutter.js", document.baseURI).href)).sessions_created()), 0, "the main thread created a flutter session");
   const p = await probe();
   console.log(`main thread while dragging: ${report.join("; ")}; longest drawing task ${p.longestDrawMs.toFixed(0)} ms (${Object.entries(p.drawTimes).map(([k, v]) => `${k} ${v.toFixed(0)}`).join(", ")})`);
   console.log(`longest main-thread task while dragging: ${worst.toFixed(0)} ms`);
@@ -1732,9 +1733,28 @@ test("design what-if form: units and ranges, the core applies the edit, the JSON
   assert.match(await page.locator("#design-error").textContent(), /0\.2 … 5/);
   assert.equal(await page.locator("#d-chord").getAttribute("aria-invalid"), "true");
   await page.locator("#d-chord").fill("1");
+  // The layup editor: the form's [±θ/0]s template at θ = 30° on the stand-in goes into the case file
+  // (blade.laminate), its description and a solve; the editor then shows the case's layup.
+  assert.equal(await page.locator("#d-laminate").isVisible(), false, "the ply table shows for a blade of one fibre angle");
+  await page.selectOption("#d-construction", "laminate");
+  await page.locator("#d-layup-theta").fill("30");
+  await page.selectOption("#d-layup-template", "pm0s");
+  await page.locator("#d-layup-fill").click();
+  assert.equal(await page.locator("#d-plies tbody tr").count(), 3);
+  const layupSolves = (await probe()).flutter.solveCount;
+  await page.locator("#d-apply").click();
+  await settled("custom");
+  await page.waitForFunction(() => / layup \[30\/-30\/0\]s\.$/.test(document.getElementById("description").textContent ?? ""), null, { timeout: SETTLE });
+  const lc = JSON.parse(await page.locator("#case-json").inputValue());
+  assert.deepEqual(lc.blade.laminate.plies.map((/** @type {{angle_deg: number}} */ p) => p.angle_deg), [30, -30, 0]);
+  assert.equal(lc.blade.laminate.symmetry, "symmetric");
+  await page.waitForFunction((n) => window.__propflutter.flutter.solveCount > n, layupSolves, { timeout: SETTLE });
+  assert.match(await page.locator("#d-layup-notation").textContent(), /^This case: \[30\/-30\/0\]s\.$/);
+  assert.equal(await page.locator("#d-plies tbody tr").count(), 3);
   // Back to the case before the what-if.
   await page.locator("#d-reset").click();
   await settled("sr3");
+  assert.equal(await page.locator("#d-construction").inputValue(), "unidirectional");
   assert.equal(await page.locator("#preset").inputValue(), "sr3");
   assert.equal(await page.locator("#d-chord").inputValue(), "1");
   assert.equal(JSON.parse(await page.locator("#case-json").inputValue()).blade.stations[0].chord, orig.blade.stations[0].chord);

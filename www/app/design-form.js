@@ -6,6 +6,9 @@ import { $, PRESETS, numberIn, pf, state, ui } from "./state.js";
 import { recordDesignApplied, recordDesignError } from "./probe.js";
 import { callHere, failed } from "./workers.js";
 
+/** @param {string} id */ const $input = (id) => /** @type {HTMLInputElement} */ ($(id));
+/** @param {string} id */ const $select = (id) => /** @type {HTMLSelectElement} */ ($(id));
+
 /** The form's number inputs: id → [key of the core's DesignEdit, what the field is called].
  * @type {Record<string, [string, string]>} */
 const DESIGN_FIELDS = {
@@ -42,6 +45,115 @@ function setCustomConstants(c) {
   for (const el of ui.dCustom.querySelectorAll("input")) el.value = shortNum(c[String(el.dataset.key)] / Number(el.dataset.scale || 1));
 }
 
+// ---- the layup editor: one fibre angle, or the plies of `blade.laminate` ----
+
+/** A laminate as the case file gives it (docs/method/laminates.md §1), equal plies.
+ * @typedef {{angle_deg: number, material?: string | Record<string, number>, fraction?: number}} PlySpec
+ * @typedef {{plies: PlySpec[], repeat?: number, symmetry?: string, rotate?: string | number[]}} LaminateSpec */
+
+/** The material choice of a ply that keeps its own constants from the case file. */
+const OWN = "own";
+/** The templates of the layup editor at angle θ [deg]: the listed plies and the stack. */
+/** @type {Record<string, (t: number) => {angles: number[], symmetry: string, repeat: number}>} */
+const TEMPLATES = {
+  theta: (t) => ({ angles: [t], symmetry: "none", repeat: 4 }),
+  theta0s: (t) => ({ angles: [t, 0], symmetry: "symmetric", repeat: 1 }),
+  pm0s: (t) => ({ angles: [t, -t, 0], symmetry: "symmetric", repeat: 1 }),
+  pms: (t) => ({ angles: [t, -t], symmetry: "symmetric", repeat: 1 }),
+  quasi: (t) => ({ angles: [0, t, -t, 90], symmetry: "symmetric", repeat: 1 }),
+};
+
+/** One row of the ply table; a ply's own constants and thickness share from the case file are kept.
+ * @param {number} angle @param {PlySpec["material"]} material a key of the list, the ply's constants, or none for the blade's
+ * @param {boolean} turned @param {number} [fraction] */
+function plyRow(angle, material, turned, fraction) {
+  const tr = document.createElement("tr");
+  if (fraction !== undefined) tr.dataset.fraction = String(fraction);
+  const cell = (/** @type {Node} */ n) => { const td = document.createElement("td"); td.append(n); tr.append(td); return td; };
+  cell(document.createTextNode(""));
+  const a = document.createElement("input");
+  Object.assign(a, { type: "number", min: "-90", max: "90", step: "5", value: String(angle), className: "ply-angle" });
+  a.setAttribute("aria-label", "ply angle θ [deg]");
+  cell(a);
+  const m = document.createElement("select");
+  m.className = "ply-material";
+  m.setAttribute("aria-label", "ply material");
+  m.append(new Option("the blade's material", ""), ...materials.map((x) => new Option(x.name, x.key)));
+  if (material !== undefined && typeof material !== "string") {
+    tr.dataset.constants = JSON.stringify(material);
+    m.append(new Option("its own constants (case file)", OWN));
+  }
+  m.value = material === undefined ? "" : typeof material === "string" ? material : OWN;
+  cell(m);
+  const t = document.createElement("input");
+  Object.assign(t, { type: "checkbox", checked: turned, className: "ply-turned" });
+  t.setAttribute("aria-label", "turned by the fibre sweep");
+  cell(t);
+  const x = document.createElement("button");
+  Object.assign(x, { type: "button", textContent: "Remove" });
+  x.addEventListener("click", () => { tr.remove(); numberPlies(); });
+  cell(x);
+  return tr;
+}
+
+function numberPlies() {
+  const rows = /** @type {HTMLTableElement} */ ($("d-plies")).tBodies[0].rows;
+  for (let i = 0; i < rows.length; i++) rows[i].cells[0].textContent = String(i + 1);
+}
+
+/** Fill the layup editor from a laminate (null: one fibre angle). @param {LaminateSpec | null | undefined} lam */
+function setLayup(lam) {
+  $select("d-construction").value = lam ? "laminate" : "unidirectional";
+  const body = /** @type {HTMLTableElement} */ ($("d-plies")).tBodies[0];
+  body.replaceChildren();
+  if (lam) {
+    const all = lam.rotate === undefined || lam.rotate === "all";
+    lam.plies.forEach((p, i) => body.append(plyRow(p.angle_deg, p.material, all || (Array.isArray(lam.rotate) && lam.rotate.includes(i)), p.fraction)));
+    $select("d-symmetry").value = lam.symmetry ?? "none";
+    $input("d-repeat").value = String(lam.repeat ?? 1);
+  }
+  numberPlies();
+  showLayup();
+}
+
+function showLayup() {
+  $("d-laminate").hidden = $select("d-construction").value !== "laminate" || $select("d-construction").disabled;
+}
+
+/** The template chosen at θ, into the ply table. */
+function fillTemplate() {
+  const t = numberIn($input("d-layup-theta"));
+  const { angles, symmetry, repeat } = TEMPLATES[$select("d-layup-template").value](Number.isFinite(t) ? t : 45);
+  setLayup({ plies: angles.map((a) => ({ angle_deg: a })), symmetry, repeat, rotate: "all" });
+}
+
+/** The layup as the core's edit, or an error naming the field.
+ * @returns {{layup: unknown} | {error: {id: string, text: string}}} */
+function layupEdit() {
+  if ($select("d-construction").value !== "laminate") return { layup: state.info?.design?.laminate ? "unidirectional" : undefined };
+  const rows = [.../** @type {HTMLTableElement} */ ($("d-plies")).tBodies[0].rows];
+  if (!rows.length) return { error: { id: "d-ply-add", text: "Layup: add at least one ply (or choose one fibre angle)" } };
+  /** @type {PlySpec[]} */
+  const plies = [];
+  /** @type {number[]} */
+  const turned = [];
+  for (const [i, r] of rows.entries()) {
+    const a = /** @type {HTMLInputElement} */ (r.querySelector(".ply-angle")), v = numberIn(a);
+    if (!Number.isFinite(v)) { a.id ||= `d-ply-angle-${i + 1}`; return { error: { id: a.id, text: `Layup: ply ${i + 1}'s angle: enter a number (got “${a.value}”)` } }; }
+    const m = /** @type {HTMLSelectElement} */ (r.querySelector(".ply-material")).value;
+    /** @type {PlySpec} */
+    const ply = { angle_deg: v };
+    if (r.dataset.fraction !== undefined) ply.fraction = Number(r.dataset.fraction);
+    if (m === OWN) ply.material = JSON.parse(r.dataset.constants ?? "{}");
+    else if (m) ply.material = m;
+    plies.push(ply);
+    if (/** @type {HTMLInputElement} */ (r.querySelector(".ply-turned")).checked) turned.push(i);
+  }
+  const repeat = numberIn($input("d-repeat"));
+  const rotate = turned.length === rows.length ? "all" : turned.length === 0 ? "none" : turned;
+  return { layup: { laminate: { plies, repeat, symmetry: $select("d-symmetry").value, rotate } } };
+}
+
 /** Show the loaded case's values and the ranges the core accepts (CaseInfo.design).
  * @param {import("./state.js").CaseInfo} info */
 export function setDesignForm(info) {
@@ -72,6 +184,9 @@ export function setDesignForm(info) {
     setCustomConstants(d.material);
   }
   showMaterial();
+  $select("d-construction").disabled = !d.material && !d.laminate; // section properties given directly
+  setLayup(d.laminate);
+  $("d-layup-notation").textContent = d.laminate ? `This case: ${d.layup_notation}.` : d.material || d.laminate ? "This case: one fibre angle." : "";
 }
 
 /** The form as the core's DesignEdit, or an error naming the field.
@@ -101,6 +216,11 @@ function designEdit() {
       edit.material = c;
     }
   }
+  if (!$select("d-construction").disabled) {
+    const l = layupEdit();
+    if ("error" in l) return { error: l.error };
+    if (l.layup !== undefined) edit.layup = l.layup;
+  }
   return { edit };
 }
 
@@ -110,6 +230,7 @@ function designFieldOf(field) {
   const m = field.match(/^blade\.material\.(\w+)$/);
   if (m) return ui.dCustom.querySelector(`input[data-key="${m[1]}"]`)?.id ?? "d-material";
   if (/^blade\.material/.test(field)) return "d-material";
+  if (/^blade\.laminate/.test(field)) return "d-construction";
   if (/thickness_(scale|ratio)$/.test(field)) return "d-thick";
   if (/sweep_(scale|deg)$/.test(field)) return "d-sweep";
   for (const [id, [key]] of Object.entries(DESIGN_FIELDS)) if (field === key || field.endsWith("." + key)) return id;
@@ -199,4 +320,13 @@ export function wireDesignForm(load, loadUnnamed) {
     showMaterial();
   });
   ui.dReset.addEventListener("click", onDesignReset);
+  $select("d-construction").addEventListener("change", () => {
+    if ($select("d-construction").value === "laminate" && !/** @type {HTMLTableElement} */ ($("d-plies")).tBodies[0].rows.length) fillTemplate();
+    showLayup();
+  });
+  $("d-layup-fill").addEventListener("click", fillTemplate);
+  $("d-ply-add").addEventListener("click", () => {
+    /** @type {HTMLTableElement} */ ($("d-plies")).tBodies[0].append(plyRow(0, "", true));
+    numberPlies();
+  });
 }

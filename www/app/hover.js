@@ -137,7 +137,9 @@ export function hover(c, e) {
   ui.tooltip.textContent = text;
   ui.tooltip.hidden = false;
   // Below right of the pointer, flipped to its left (above) where it would leave the plot's canvas.
-  const box = c.getBoundingClientRect(), w = ui.tooltip.offsetWidth, h = ui.tooltip.offsetHeight;
+  const box = c.getBoundingClientRect();
+  ui.tooltip.style.maxWidth = `${Math.floor(box.width)}px`; // a long read-out wraps rather than leave the plot
+  const w = ui.tooltip.offsetWidth, h = ui.tooltip.offsetHeight;
   const right = box.right + window.scrollX, bottom = box.bottom + window.scrollY;
   const left = e.pageX + 12 + w <= right ? e.pageX + 12 : Math.max(box.left + window.scrollX, e.pageX - 12 - w);
   const top = e.pageY + 12 + h <= bottom ? e.pageY + 12 : Math.max(box.top + window.scrollY, e.pageY - 12 - h);
