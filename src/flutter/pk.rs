@@ -91,8 +91,12 @@ pub fn state_matrix(k: &DMatrix<f64>, d: &DMatrix<f64>, a: &DMatrix<Complex64>, 
 /// followed between two p-k iterations moves little, so 1–3 complex 2m×2m solves replace a
 /// full Schur decomposition.
 pub fn refine_eigenpair(st: &DMatrix<f64>, p0: Complex64, x0: &DVector<Complex64>) -> Option<(Complex64, DVector<Complex64>)> {
-    let n = st.nrows();
-    let a = st.map(|v| Complex64::new(v, 0.0));
+    refine_complex(&st.map(|v| Complex64::new(v, 0.0)), p0, x0)
+}
+
+/// As [`refine_eigenpair`] on a complex state matrix (the mistuned coupled system's).
+pub fn refine_complex(a: &DMatrix<Complex64>, p0: Complex64, x0: &DVector<Complex64>) -> Option<(Complex64, DVector<Complex64>)> {
+    let n = a.nrows();
     let mut p = p0;
     let mut x = x0.clone();
     for _ in 0..6 {
@@ -107,7 +111,7 @@ pub fn refine_eigenpair(st: &DMatrix<f64>, p0: Complex64, x0: &DVector<Complex64
             return None;
         }
         x = z / Complex64::new(norm, 0.0);
-        let ax = &a * &x;
+        let ax = a * &x;
         let p_new = x.dotc(&ax);
         let done = (p_new - p).norm() <= 1e-12 * p_new.norm().max(1.0);
         p = p_new;
@@ -115,7 +119,7 @@ pub fn refine_eigenpair(st: &DMatrix<f64>, p0: Complex64, x0: &DVector<Complex64
             break;
         }
     }
-    let residual = (&a * &x - &x * p).norm();
+    let residual = (a * &x - &x * p).norm();
     (residual <= 1e-8 * (a.norm() + p.norm())).then_some((p, x))
 }
 
@@ -124,7 +128,7 @@ pub fn refine_eigenpair(st: &DMatrix<f64>, p0: Complex64, x0: &DVector<Complex64
 /// dIm p/dω is large and the plain update ω ← Im p converges slowly or not at all), bounded by
 /// a few plain steps and by 10 % of ω; the plain update otherwise.
 #[derive(Debug, Default)]
-struct FrequencyUpdate {
+pub(crate) struct FrequencyUpdate {
     previous: Option<(f64, f64)>,
     /// df/dω from the last two iterates (or handed in from the neighbouring speed).
     slope: Option<f64>,
@@ -156,7 +160,7 @@ impl FrequencyUpdate {
 }
 
 /// |⟨a, b⟩| / (|a||b|) on the displacement part.
-fn correlation(a: &DVector<Complex64>, b: &DVector<Complex64>) -> f64 {
+pub(crate) fn correlation(a: &DVector<Complex64>, b: &DVector<Complex64>) -> f64 {
     let m = a.len().min(b.len());
     let mut dot = Complex64::new(0.0, 0.0);
     let (mut na, mut nb) = (0.0, 0.0);
@@ -169,6 +173,47 @@ fn correlation(a: &DVector<Complex64>, b: &DVector<Complex64>) -> f64 {
         return 0.0;
     }
     dot.norm() / (na * nb).sqrt()
+}
+
+/// One p-k system: what the iteration ([`pk_iterate`]) needs at a trial frequency ω. The tuned
+/// blade of one interblade phase is [`TunedSystem`]; the mistuned rotor's coupled travelling
+/// waves are `flutter::mistuning::CoupledSystem` (docs/method/mistuning.md §3).
+pub(crate) trait PkSystem {
+    /// The matrices at trial frequency ω.
+    type At;
+    fn at(&self, omega: f64) -> Self::At;
+    /// Rayleigh-quotient refinement of the eigenpair (p0, x0) (state-space vector) at `at`.
+    fn refine(&self, at: &Self::At, p0: Complex64, x0: &DVector<Complex64>) -> Option<(Complex64, DVector<Complex64>)>;
+    /// The root continuing `reference` (displacement eigenvector) at `at`.
+    fn follow(&self, at: &Self::At, omega: f64, reference: &DVector<Complex64>) -> Option<(Complex64, DVector<Complex64>)>;
+    /// Displacement unknowns.
+    fn size(&self) -> usize;
+}
+
+/// The tuned system of Eq. (25) for one interblade phase: modal stiffness, damping and the modal
+/// aerodynamic matrix at each trial frequency.
+pub(crate) struct TunedSystem<'a> {
+    pub k: &'a DMatrix<f64>,
+    pub d: &'a DMatrix<f64>,
+    pub aero: &'a dyn Fn(f64) -> DMatrix<Complex64>,
+}
+
+impl PkSystem for TunedSystem<'_> {
+    type At = (DMatrix<Complex64>, DMatrix<f64>);
+    fn at(&self, omega: f64) -> Self::At {
+        let a = (self.aero)(omega);
+        let st = state_matrix(self.k, self.d, &a, omega);
+        (a, st)
+    }
+    fn refine(&self, at: &Self::At, p0: Complex64, x0: &DVector<Complex64>) -> Option<(Complex64, DVector<Complex64>)> {
+        refine_eigenpair(&at.1, p0, x0)
+    }
+    fn follow(&self, at: &Self::At, omega: f64, reference: &DVector<Complex64>) -> Option<(Complex64, DVector<Complex64>)> {
+        followed_root(self.k, self.d, &at.0, &at.1, omega, reference)
+    }
+    fn size(&self) -> usize {
+        self.k.nrows()
+    }
 }
 
 /// p-k iteration for one mode: start at `omega0`, follow the root whose eigenvector correlates
@@ -184,17 +229,27 @@ pub fn pk_root_seeded(
     reference: &DVector<Complex64>,
     s: &PkSettings,
 ) -> Option<PkRoot> {
-    let m = k.nrows();
+    pk_iterate(&TunedSystem { k, d, aero }, omega0, slope0, reference, s)
+}
+
+/// The p-k iteration of [`pk_root_seeded`] on any [`PkSystem`].
+pub(crate) fn pk_iterate<S: PkSystem>(
+    sys: &S,
+    omega0: f64,
+    slope0: Option<f64>,
+    reference: &DVector<Complex64>,
+    s: &PkSettings,
+) -> Option<PkRoot> {
+    let m = sys.size();
     let mut omega = omega0.abs().max(1e-6);
     let mut last: Option<PkRoot> = None;
     // State-space eigenvector of the root followed, for the refinement between iterations.
     let mut state: Option<(Complex64, DVector<Complex64>)> = None;
     let mut update = FrequencyUpdate { previous: None, slope: slope0 };
     for it in 1..=s.max_iterations {
-        let a = aero(omega);
-        let st = state_matrix(k, d, &a, omega);
+        let at = sys.at(omega);
         if let Some((p0, x0)) = state.take() {
-            if let Some((p, x)) = refine_eigenpair(&st, p0, &x0).filter(|(p, _)| p.im > 0.0) {
+            if let Some((p, x)) = sys.refine(&at, p0, &x0).filter(|(p, _)| p.im > 0.0) {
                 let disp = DVector::from_fn(m, |i, _| x[i]);
                 let norm = disp.norm().max(1e-300);
                 let v = disp / Complex64::new(norm, 0.0);
@@ -209,7 +264,7 @@ pub fn pk_root_seeded(
                 continue;
             }
         }
-        let (p, v) = followed_root(k, d, &a, &st, omega, reference)?;
+        let (p, v) = sys.follow(&at, omega, reference)?;
         state = Some((p, DVector::from_fn(2 * m, |i, _| if i < m { v[i] } else { v[i - m] * p })));
         let new = p.im;
         let done = (new - omega).abs() <= s.tolerance * omega.max(1e-6);
@@ -220,7 +275,7 @@ pub fn pk_root_seeded(
         }
     }
     match last {
-        Some(root) if !root.converged => Some(bracketed_root(k, d, aero, &root, reference, s).unwrap_or(root)),
+        Some(root) if !root.converged => Some(bracketed_root(sys, &root, reference, s).unwrap_or(root)),
         other => other,
     }
 }
@@ -255,19 +310,11 @@ fn followed_root(
 /// stepping out from the last iterate (±0.2 % … ±10 %), then located by Illinois regula falsi to
 /// the same tolerance; each evaluation follows the root best correlated with `reference`. None
 /// when no sign change is found or f jumps across it (a root switch, not a fixed point).
-fn bracketed_root(
-    k: &DMatrix<f64>,
-    d: &DMatrix<f64>,
-    aero: &dyn Fn(f64) -> DMatrix<Complex64>,
-    failed: &PkRoot,
-    reference: &DVector<Complex64>,
-    s: &PkSettings,
-) -> Option<PkRoot> {
+fn bracketed_root<S: PkSystem>(sys: &S, failed: &PkRoot, reference: &DVector<Complex64>, s: &PkSettings) -> Option<PkRoot> {
     let mut evaluations = 0;
     let mut eval = |omega: f64| -> Option<(f64, Complex64, DVector<Complex64>)> {
         evaluations += 1;
-        let a = aero(omega);
-        let (p, v) = followed_root(k, d, &a, &state_matrix(k, d, &a, omega), omega, reference)?;
+        let (p, v) = sys.follow(&sys.at(omega), omega, reference)?;
         Some((p.im - omega, p, v))
     };
     let centre = failed.p.im.abs().max(1e-6);
