@@ -87,8 +87,8 @@ pub use coupling::strip::{aero_matrix, heave_pitch_rows, propeller_strips, wing_
 
 // The case file, and the domain problem it converts into.
 pub use input::{
-    momentum_input, preset, strip_layout, AirSetting, Analysis, Blade, Case, DesignEdit, LaminateSpec, ModelSetting, Operating,
-    PlyMaterial, PlyRotation, PlySpec, Station, Symmetry, WindTunnel, PRESET_NAMES,
+    momentum_input, preset, strip_layout, AirSetting, Analysis, Blade, Case, DesignEdit, LaminateSpec, MistuningSpec, ModelSetting,
+    Operating, PlyMaterial, PlyRotation, PlySpec, RandomMistuning, Station, Symmetry, WindTunnel, PRESET_NAMES,
 };
 pub use problem::{AnalysisSettings, OperatingLine, Problem};
 
@@ -98,8 +98,12 @@ pub use flutter::aero_line::{
     APPROXIMANT_TOLERANCE,
 };
 pub use flutter::approximant::StripApproximant;
+pub use flutter::mistuning::{coupled_eigenvalues, mistuned_pk_root, wave_content, CoupledSystem, WaveBlock};
 pub use flutter::operating::{operating_line, point_at_mach, OperatingPoint};
+pub use flutter::pk::{pk_root_seeded, PkRoot, PkSettings};
 pub use flutter::{
-    modal_line, pk_line, pk_line_with, AeroEvaluation, Band, BandEdge, FlutterSession, FlutterSolution, LeastStable, Margins, ModalLine,
-    ModalPoint, Onset, PhaseSolution, RequiredDamping, Root, SolveStats, SpeedRoots, StagedSolve, TailoringRow, Validity, Verdict,
+    modal_line, pk_line, pk_line_with, AeroEvaluation, Band, BandEdge, FlutterSession, FlutterSolution, LeastStable, Margins, MistunedBand,
+    MistunedCrossing, MistunedMode, MistunedOnset, MistunedRoot, MistunedSolution, MistunedSpeed, Mistuning, MistuningCost,
+    MistuningMethod, ModalLine, ModalPoint, Onset, PhaseSolution, RequiredDamping, Root, SolveStats, SpeedRoots, StagedSolve, TailoringRow,
+    Validity, Verdict,
 };

@@ -34,6 +34,8 @@ pub struct Problem {
     pub line: OperatingLine,
     /// How the air follows the flight Mach along the line.
     pub air: AirModel,
+    /// Blade-to-blade frequency mistuning (`blade.mistuning`, docs/method/mistuning.md); None: tuned.
+    pub mistuning: Option<crate::flutter::mistuning::Mistuning>,
 }
 
 /// What the structural and flutter analyses keep and include.

@@ -6,12 +6,14 @@
 //!
 //! By stage: `operating` (the line), `aero_line` (strips and coefficient approximants), `modal` (the
 //! structure along the line), `pk` (one root), `line` (every root along the line, per phase),
-//! `onset` (crossings and bands), `solution` (the result types and the validity check),
+//! `onset` (crossings and bands), `mistuning` (blade mistuning on the tuned aerodynamics,
+//! docs/method/mistuning.md), `solution` (the result types and the validity check),
 //! `session` (set up once, solved per fibre angle).
 
 pub mod aero_line;
 pub(crate) mod approximant;
 pub(crate) mod line;
+pub mod mistuning;
 pub(crate) mod modal;
 pub(crate) mod onset;
 pub mod operating;
@@ -22,6 +24,10 @@ pub(crate) mod solution;
 
 pub use aero_line::AeroEvaluation;
 pub use line::{pk_line, pk_line_with};
+pub use mistuning::{
+    MistunedBand, MistunedCrossing, MistunedMode, MistunedOnset, MistunedRoot, MistunedSolution, MistunedSpeed, Mistuning, MistuningCost,
+    MistuningMethod,
+};
 pub use modal::{modal_line, ModalLine, ModalPoint};
 pub use session::{FlutterSession, StagedSolve};
 pub use solution::{

@@ -2,6 +2,7 @@
 
 use super::aero_line::{self, aero_database, default_settings, interblade_phases, AeroDatabase, AeroEvaluation, FrequencyRange, SlotKey};
 use super::line::{grid_solution, locate_next_mode, phase_grid, pk_line_with, solution_of, PhaseGrid, PhaseOutput};
+use super::mistuning::{mistuned_line, MistunedSolution, Mistuning, MistuningMethod};
 use super::modal::{self, ModalLine};
 use super::operating::OperatingPoint;
 use super::parallel::parallel_map;
@@ -231,6 +232,40 @@ impl FlutterSession {
         problem.settings.structural_damping = zeta;
         let shifted = line.with_structural_damping(self.problem.settings.structural_damping, zeta);
         pk_line_with(&problem, &shifted, &self.db, phases, fiber_deg, evaluation)
+    }
+
+    /// The mistuned solve of the line at `fiber_deg` with the pattern `mistuning`
+    /// (docs/method/mistuning.md): pairs (σ_r, σ_r + π) for a pattern of period two unless
+    /// `method` is [`MistuningMethod::Full`], the full B·m problem otherwise. Needs every
+    /// interblade phase in the session.
+    pub fn solve_mistuned(
+        &self,
+        fiber_deg: f64,
+        mistuning: &Mistuning,
+        method: MistuningMethod,
+        evaluation: AeroEvaluation,
+    ) -> Result<MistunedSolution> {
+        if mistuning.blades() != self.problem.blades {
+            return Err(Error::input(
+                "blade.mistuning",
+                format!("the pattern has {} blades, the rotor {}", mistuning.blades(), self.problem.blades),
+            ));
+        }
+        if evaluation == AeroEvaluation::Build {
+            self.frequency_range()?;
+        }
+        let line = self.modal_line_at(fiber_deg)?;
+        mistuned_line(&line, &self.db, mistuning, method, evaluation, fiber_deg)
+    }
+
+    /// As [`FlutterSession::solve_with_margins`] (or `solve_with` without margins), with the
+    /// mistuned solve of the case's `blade.mistuning` in [`FlutterSolution::mistuning`].
+    pub fn solve_case(&self, fiber_deg: f64, evaluation: AeroEvaluation, margins: bool) -> Result<FlutterSolution> {
+        let mut sol = if margins { self.solve_with_margins(fiber_deg, evaluation)? } else { self.solve_with(fiber_deg, evaluation)? };
+        if let Some(m) = &self.problem.mistuning {
+            sol.mistuning = Some(self.solve_mistuned(fiber_deg, m, MistuningMethod::Auto, evaluation)?);
+        }
+        Ok(sol)
     }
 
     /// A solve of `fiber_deg` in stages ([`StagedSolve`]), its structure built now.

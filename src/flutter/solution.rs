@@ -239,6 +239,10 @@ pub struct FlutterSolution {
     /// The margins against the usual requirements, when solved ([`crate::FlutterSession::solve_with_margins`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub margins: Option<Margins>,
+    /// The mistuned solve of the same line when the case has `blade.mistuning` (the fields above
+    /// are then the tuned rotor's, for comparison; docs/method/mistuning.md).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mistuning: Option<super::mistuning::MistunedSolution>,
 }
 
 /// A solution's margins against the usual requirements (MIL-A-8870C: structural damping g = 0.03
@@ -378,6 +382,7 @@ impl FlutterSolution {
             verdict: Verdict::Pending,
             least_damping: None,
             margins: None,
+            mistuning: None,
         };
         sol.verdict = sol.judge();
         sol

@@ -3,10 +3,11 @@
 //! strips' layout, the finite-element model (`structure`) and the momentum-theory input (`aero`).
 //! Nothing below this layer reads the case file.
 
-use super::schema::{Case, LaminateSpec, Operating, PlyMaterial, PlyRotation, Symmetry};
+use super::schema::{Case, LaminateSpec, MistuningSpec, Operating, PlyMaterial, PlyRotation, Symmetry};
 use crate::aero::momentum::MomentumInput;
 use crate::blade::{BladeGeometry, BladeStation, Construction, Laminate, Ply, StripLayout};
 use crate::error::{Error, Result};
+use crate::flutter::mistuning::Mistuning;
 use crate::material::{material_library, Orthotropic};
 use crate::problem::{AnalysisSettings, OperatingLine, Problem};
 use crate::section::Airfoil;
@@ -121,7 +122,21 @@ impl Case {
             },
             line,
             air: self.air_model(),
+            mistuning: self.mistuning().ok().flatten(),
         }
+    }
+
+    /// The mistuning pattern of `blade.mistuning` (a random one drawn from its seed), checked;
+    /// errors name the key.
+    pub fn mistuning(&self) -> Result<Option<Mistuning>> {
+        let b = &self.blade;
+        let key = "blade.mistuning";
+        Ok(Some(match &b.mistuning {
+            None => return Ok(None),
+            Some(MistuningSpec::Alternate(e)) => Mistuning::alternate(b.blades, *e, &format!("{key}.alternate"))?,
+            Some(MistuningSpec::Pattern(d)) => Mistuning::pattern(b.blades, d.clone(), &format!("{key}.pattern"))?,
+            Some(MistuningSpec::Random(r)) => Mistuning::random(b.blades, r.std, r.seed, &format!("{key}.random"))?,
+        }))
     }
 }
 

@@ -16,6 +16,6 @@ mod validate;
 pub use convert::{momentum_input, strip_layout};
 pub use presets::{preset, PRESET_NAMES};
 pub use schema::{
-    AirSetting, Analysis, Blade, Case, DesignEdit, LaminateSpec, ModelSetting, Operating, PlyMaterial, PlyRotation, PlySpec, Station,
-    Symmetry, WindTunnel,
+    AirSetting, Analysis, Blade, Case, DesignEdit, LaminateSpec, MistuningSpec, ModelSetting, Operating, PlyMaterial, PlyRotation, PlySpec,
+    RandomMistuning, Station, Symmetry, WindTunnel,
 };

@@ -56,6 +56,31 @@ pub struct Blade {
     /// Out-of-plane fibre angle [deg] (rotation about the chord), positive tip-fibre towards +ζ.
     #[serde(default)]
     pub fiber_out_of_plane_deg: f64,
+    /// Blade-to-blade frequency mistuning (docs/method/mistuning.md); absent: a tuned rotor.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mistuning: Option<MistuningSpec>,
+}
+
+/// A mistuning pattern as the case file gives it: fractional frequency deviations δ_j of the
+/// blades j = 0 … B−1 (blade j's modal stiffness (1 + δ_j)² times the tuned one, every mode),
+/// blade j + 1 the one following blade j (docs/method/mistuning.md §1).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum MistuningSpec {
+    /// δ_j = ε(−1)^j (even blades stiffer for ε > 0); needs an even blade count.
+    Alternate(f64),
+    /// δ_0 … δ_{B−1}, one per blade.
+    Pattern(Vec<f64>),
+    /// δ_j drawn from a normal distribution of standard deviation `std`, seeded.
+    Random(RandomMistuning),
+}
+
+/// A seeded random mistuning pattern.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RandomMistuning {
+    pub std: f64,
+    pub seed: u64,
 }
 
 /// A laminate as the case file gives it (docs/method/laminates.md §1): the listed plies, from the

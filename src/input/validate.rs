@@ -119,6 +119,7 @@ impl Case {
                 ));
             }
         }
+        self.mistuning()?;
         match &self.operating {
             Operating::Propeller { advance_ratio, pitch_075_deg, mach_min, mach_max, speeds, .. } => {
                 require_positive("operating.advance_ratio", *advance_ratio)?;
