@@ -98,12 +98,15 @@ pub use flutter::aero_line::{
     APPROXIMANT_TOLERANCE,
 };
 pub use flutter::approximant::StripApproximant;
-pub use flutter::mistuning::{coupled_eigenvalues, mistuned_pk_root, wave_content, CoupledSystem, WaveBlock};
+pub use flutter::mistuning::{
+    coupled_eigenvalues, mistuned_pk_root, normal_draws, wave_content, CoupledSystem, WaveBlock, MAX_DEVIATION,
+    ONSET_METHOD as MISTUNED_ONSET_METHOD,
+};
 pub use flutter::operating::{operating_line, point_at_mach, OperatingPoint};
 pub use flutter::pk::{pk_root_seeded, PkRoot, PkSettings};
 pub use flutter::{
     modal_line, pk_line, pk_line_with, AeroEvaluation, Band, BandEdge, FlutterSession, FlutterSolution, LeastStable, Margins, MistunedBand,
     MistunedCrossing, MistunedMode, MistunedOnset, MistunedRoot, MistunedSolution, MistunedSpeed, Mistuning, MistuningCost,
-    MistuningMethod, ModalLine, ModalPoint, Onset, PhaseSolution, RequiredDamping, Root, SolveStats, SpeedRoots, StagedSolve, TailoringRow,
-    Validity, Verdict,
+    MistuningMethod, MistuningSweepRow, ModalLine, ModalPoint, Onset, PhaseSolution, RequiredDamping, Root, SolveStats, SpeedRoots,
+    StagedSolve, TailoringRow, Validity, Verdict,
 };

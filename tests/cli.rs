@@ -61,6 +61,7 @@ fn a_flag_or_option_of_another_command_is_refused_by_name() {
         (&["presets", "--csv"][..], "--csv"),
         (&["case", "--verify-damping"][..], "--verify-damping"),
         (&["momentum", "--mach", "0.5", "--fiber-deg", "3"][..], "--fiber-deg"),
+        (&["mistuning-sweep", "--alternate-max", "0.01", "--steps", "2", "--all-phases"][..], "--all-phases"),
     ] {
         let (status, stderr) = finish(spawn(args));
         assert_eq!(status.code(), Some(1), "{args:?}: {stderr}");
@@ -70,4 +71,70 @@ fn a_flag_or_option_of_another_command_is_refused_by_name() {
     // Flags a command does take still pass.
     let (status, stderr) = finish(spawn(&["modes", "--csv"]));
     assert!(status.success(), "{stderr}");
+}
+
+/// `mistuning-sweep` is in the usage text, and its values are checked by name before any work.
+#[test]
+fn mistuning_sweep_is_listed_and_checks_its_values() {
+    let child = spawn(&["--help"]);
+    let mut out = String::new();
+    let mut c = child;
+    c.stdout.take().unwrap().read_to_string(&mut out).unwrap();
+    let (status, _) = finish(c);
+    assert!(status.success() && out.contains("mistuning-sweep --alternate-max E --steps N"), "{out}");
+    for (args, named) in [
+        (&["mistuning-sweep", "--alternate-max", "0.7", "--steps", "2"][..], "--alternate-max"),
+        (&["mistuning-sweep", "--alternate-max", "NaN", "--steps", "2"][..], "--alternate-max"),
+        (&["mistuning-sweep", "--alternate-max", "0.01", "--steps", "0"][..], "--steps"),
+        (&["mistuning-sweep", "--steps", "3"][..], "--alternate-max"),
+        (&["mistuning-sweep", "--alternate-max", "0.01"][..], "--steps"),
+    ] {
+        let (status, stderr) = finish(spawn(args));
+        assert_eq!(status.code(), Some(1), "{args:?}: {stderr}");
+        assert!(stderr.contains(named), "{args:?}: {stderr}");
+    }
+}
+
+/// A case with `blade.mistuning` gives `flutter` a `"mistuning"` block (the mistuned solve of the
+/// same line); without the key there is none. A short SR-3 line (5 points, 2 modes) keeps it quick.
+#[test]
+fn flutter_of_a_mistuned_case_reports_the_mistuned_solve() {
+    let run = |case: &serde_json::Value, name: &str, extra: &[&str]| {
+        let path = std::env::temp_dir().join(format!("propflutter-cli-{}-{name}.json", std::process::id()));
+        std::fs::write(&path, case.to_string()).unwrap();
+        let mut args = vec!["flutter", "--no-margins", "--case", path.to_str().unwrap()];
+        args.extend_from_slice(extra);
+        let mut child = spawn(&args);
+        let mut out = String::new();
+        child.stdout.take().unwrap().read_to_string(&mut out).unwrap();
+        let (status, stderr) = finish(child);
+        let _ = std::fs::remove_file(&path);
+        (status, out, stderr)
+    };
+    let mut child = spawn(&["case"]);
+    let mut text = String::new();
+    child.stdout.take().unwrap().read_to_string(&mut text).unwrap();
+    finish(child);
+    let mut case: serde_json::Value = serde_json::from_str(&text).unwrap();
+    case["operating"]["speeds"] = 5.into();
+    case["analysis"]["modes"] = 2.into();
+    let (status, out, stderr) = run(&case, "tuned", &[]);
+    assert!(status.success(), "{stderr}");
+    assert!(!out.contains("\"mistuning\""), "a tuned case has no mistuning block");
+    case["blade"]["mistuning"] = serde_json::json!({"alternate": 0.01});
+    let (status, out, stderr) = run(&case, "mistuned", &[]);
+    assert!(status.success(), "{stderr}");
+    let sol: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let m = &sol["mistuning"];
+    assert_eq!(m["method"], "pairs");
+    assert_eq!(m["groups"].as_array().unwrap().len(), 4);
+    let root = &m["speeds"][0]["roots"][0];
+    let content: f64 = root["wave_content"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).sum();
+    assert!((content - 1.0).abs() < 1e-12, "{root}");
+    assert!(root["localisation"].as_f64().unwrap() >= 1.0 - 1e-12);
+    assert!(m["onset_method"].as_str().unwrap().starts_with("estimate"));
+    // One σ alone cannot carry a mistuned mode: the error names the key.
+    let (status, _, stderr) = run(&case, "one-sigma", &["--sigma-deg", "90"]);
+    assert_eq!(status.code(), Some(1));
+    assert!(stderr.contains("blade.mistuning"), "{stderr}");
 }

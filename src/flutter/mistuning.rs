@@ -462,7 +462,7 @@ pub struct MistunedSolution {
     /// How the onset is located.
     pub onset_method: String,
     pub verdict: Verdict,
-    /// Least damping ratio over every converged grid root: (ζ, flight Mach, id).
+    /// Least damping ratio over every converged grid root, and the flight Mach where it is.
     pub least_damping_ratio: Option<f64>,
     pub least_damping_mach: Option<f64>,
     /// The lowest flight Mach where some root did not converge.
@@ -776,4 +776,49 @@ fn first_onset(tracks: &[ModeTrack], modes: &[MistunedMode], speeds: &[MistunedS
         unstable_mach: b.from.unstable_mach,
         at_range_start: b.from.at_line_end,
     })
+}
+
+/// One row of onset against the alternate pattern's ε (`propflutter mistuning-sweep`, the page's
+/// plot of onset against ε).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct MistuningSweepRow {
+    /// ε of δ_j = ε(−1)^j.
+    pub epsilon: f64,
+    pub verdict: Verdict,
+    /// The onset estimate ([`ONSET_METHOD`]) and the grid points it lies between.
+    pub onset_mach: Option<f64>,
+    pub onset_speed_m_s: Option<f64>,
+    pub stable_mach: Option<f64>,
+    pub unstable_mach: Option<f64>,
+    pub onset_frequency_hz: Option<f64>,
+    /// The tuned mode and σ the fluttering mistuned mode continues, and its dominant σ at onset.
+    pub onset_mode: Option<usize>,
+    pub seed_sigma_deg: Option<f64>,
+    pub sigma_deg: Option<f64>,
+    pub least_damping_ratio: Option<f64>,
+    pub first_unknown_mach: Option<f64>,
+    pub unconverged_roots: usize,
+    pub cost: MistuningCost,
+}
+
+impl MistuningSweepRow {
+    pub fn of(epsilon: f64, s: &MistunedSolution) -> MistuningSweepRow {
+        let o = s.onset;
+        MistuningSweepRow {
+            epsilon,
+            verdict: s.verdict,
+            onset_mach: o.map(|o| o.mach),
+            onset_speed_m_s: o.map(|o| o.speed_m_s),
+            stable_mach: o.map(|o| o.stable_mach),
+            unstable_mach: o.map(|o| o.unstable_mach),
+            onset_frequency_hz: o.map(|o| o.frequency_hz),
+            onset_mode: o.map(|o| o.mode),
+            seed_sigma_deg: o.map(|o| o.seed_sigma_deg),
+            sigma_deg: o.map(|o| o.sigma_deg),
+            least_damping_ratio: s.least_damping_ratio,
+            first_unknown_mach: s.first_unknown_mach,
+            unconverged_roots: s.unconverged_roots,
+            cost: s.cost,
+        }
+    }
 }

@@ -26,7 +26,7 @@ pub use aero_line::AeroEvaluation;
 pub use line::{pk_line, pk_line_with};
 pub use mistuning::{
     MistunedBand, MistunedCrossing, MistunedMode, MistunedOnset, MistunedRoot, MistunedSolution, MistunedSpeed, Mistuning, MistuningCost,
-    MistuningMethod,
+    MistuningMethod, MistuningSweepRow,
 };
 pub use modal::{modal_line, ModalLine, ModalPoint};
 pub use session::{FlutterSession, StagedSolve};

@@ -20,6 +20,9 @@ COMMANDS
                                                         C′(k) of the isolated airfoil (Fig. 2)
   flutter      [--fiber-deg X] [--sigma-deg S | --all-phases] [--isolated] [--no-tip-loss] [--exact-aero] [--no-margins]
                                                         p-k flutter along the operating line
+  mistuning-sweep --alternate-max E --steps N [--fiber-deg X]
+                                                        mistuned onset against the alternate pattern's ε
+                                                        (δ_j = ±ε, ε = 0, E/N, …, E; docs/method/mistuning.md)
   bench        [--repeat N] [--fiber-deg X]             time the set-up, the approximants, solves, the map, the CLI
   mode-shapes  [--fiber-deg X] [--rpm R] [--count N]    lead, flap, torsion, elongation along the span (Fig. 14)
   tailoring    --from A --to B --step S [--verify-damping]
@@ -195,7 +198,24 @@ pub fn run(args: &[String]) -> Result<String, Error> {
             };
             let session = propflutter::FlutterSession::with_phases(&problem, settings, &sigmas)?;
             let evaluation = if o.flag("--exact-aero") { propflutter::AeroEvaluation::Exact } else { propflutter::AeroEvaluation::Approximant };
-            let sol = if o.flag("--no-margins") { session.solve_with(fiber, evaluation)? } else { session.solve_with_margins(fiber, evaluation)? };
+            let sol = session.solve_case(fiber, evaluation, !o.flag("--no-margins"))?;
+            if let (true, Some(m)) = (csv, &sol.mistuning) {
+                // A mistuned case's table is its mistuned roots (σ the dominant travelling wave).
+                let mut t = Table::new([
+                    "id", "mode", "seed_sigma_deg", "sigma_deg", "speed_m_s", "mach", "rpm", "re_p", "im_p", "frequency_hz", "damping_ratio",
+                    "localisation", "converged",
+                ]);
+                for sp in &m.speeds {
+                    for r in &sp.roots {
+                        let head = [r.id.to_string(), r.mode.to_string()];
+                        let numbers =
+                            [r.seed_sigma_deg, r.sigma_deg, sp.speed_m_s, sp.mach, sp.rpm, r.p[0], r.p[1], r.frequency_hz, r.damping_ratio, r.localisation]
+                                .map(|x| x.to_string());
+                        t.row(head.into_iter().chain(numbers).chain([r.converged.to_string()]));
+                    }
+                }
+                return Ok(t.to_string());
+            }
             if csv {
                 let mut t = Table::new(["sigma_deg", "speed_m_s", "mach", "rpm", "mode", "label", "re_p", "im_p", "frequency_hz", "damping_ratio", "converged"]);
                 for ph in &sol.phases {
@@ -301,6 +321,63 @@ pub fn run(args: &[String]) -> Result<String, Error> {
                 Ok(t.to_string())
             } else {
                 Ok(json(&rows))
+            }
+        }
+        "mistuning-sweep" => {
+            o.check_known(&["alternate-max", "steps", "fiber-deg", "--csv"])?;
+            let problem = o.problem()?;
+            let fiber = o.number("fiber-deg")?.unwrap_or(problem.construction.fiber_deg);
+            propflutter::require_finite("--fiber-deg", fiber)?;
+            let top = o.required("alternate-max")?;
+            // Written so that a NaN fails the comparison and is rejected.
+            if !(0.0..propflutter::MAX_DEVIATION).contains(&top) {
+                return Err(Error::input("--alternate-max", format!("must lie in [0, {}), got {top}", propflutter::MAX_DEVIATION)));
+            }
+            let steps = o.count("steps")?.ok_or_else(|| Error::input("--steps", "is required"))?;
+            if !(1..=50).contains(&steps) {
+                return Err(Error::input("--steps", format!("must lie in 1 … 50, got {steps}")));
+            }
+            let patterns = (0..=steps)
+                .map(|i| {
+                    let eps = top * i as f64 / steps as f64;
+                    propflutter::Mistuning::alternate(problem.blades, eps, "--alternate-max").map(|m| (eps, m))
+                })
+                .collect::<Result<Vec<_>, _>>()?;
+            let session = propflutter::FlutterSession::new(&problem)?;
+            // Over more than two solves the approximants (built once) pay for themselves.
+            if patterns.len() > 2 {
+                session.build_all_approximants()?;
+            }
+            let mut rows = Vec::with_capacity(patterns.len());
+            for (eps, m) in &patterns {
+                let sol = session.solve_mistuned(fiber, m, propflutter::MistuningMethod::Auto, propflutter::AeroEvaluation::Approximant)?;
+                rows.push(propflutter::MistuningSweepRow::of(*eps, &sol));
+            }
+            if csv {
+                let mut t = Table::new([
+                    "epsilon", "verdict", "onset_mach", "stable_mach", "unstable_mach", "onset_speed_m_s", "onset_frequency_hz", "onset_mode",
+                    "seed_sigma_deg", "sigma_deg", "least_damping_ratio", "first_unknown_mach", "unconverged_roots",
+                ]);
+                let opt = |x: Option<f64>| x.map(|v| v.to_string()).unwrap_or_default();
+                for r in &rows {
+                    let verdict = serde_json::to_value(r.verdict).ok().and_then(|v| v.as_str().map(String::from)).unwrap_or_default();
+                    t.row(
+                        [r.epsilon.to_string(), verdict]
+                            .into_iter()
+                            .chain([r.onset_mach, r.stable_mach, r.unstable_mach, r.onset_speed_m_s, r.onset_frequency_hz].map(opt))
+                            .chain([r.onset_mode.map(|m| m.to_string()).unwrap_or_default()])
+                            .chain([r.seed_sigma_deg, r.sigma_deg, r.least_damping_ratio, r.first_unknown_mach].map(opt))
+                            .chain([r.unconverged_roots.to_string()]),
+                    );
+                }
+                Ok(t.to_string())
+            } else {
+                Ok(json(&serde_json::json!({
+                    "fiber_deg": fiber,
+                    "structural_damping": problem.settings.structural_damping,
+                    "onset_method": propflutter::MISTUNED_ONSET_METHOD,
+                    "rows": rows,
+                })))
             }
         }
         "bench" => {
