@@ -358,21 +358,22 @@ fn sr3_pairs_at_zero_give_the_tuned_roots_and_alternate_mistuning_delays_the_ons
     let tuned = session.solve_with(fiber, AeroEvaluation::Approximant).unwrap();
     let tuned_s = t.elapsed().as_secs_f64();
     let zero = Mistuning::pattern(8, vec![0.0; 8], "test").unwrap();
+    let t = std::time::Instant::now();
     let pairs0 = session.solve_mistuned(fiber, &zero, MistuningMethod::Auto, AeroEvaluation::Approximant).unwrap();
+    let pairs0_s = t.elapsed().as_secs_f64();
     assert_eq!(pairs0.method, MistuningMethod::Pairs);
     let worst = against_tuned(&tuned, &pairs0);
     let alt = Mistuning::alternate(8, 0.01, "test").unwrap();
+    let t = std::time::Instant::now();
     let pairs = session.solve_mistuned(fiber, &alt, MistuningMethod::Auto, AeroEvaluation::Approximant).unwrap();
+    let pairs_s = t.elapsed().as_secs_f64();
     eprintln!(
         "SR-3 (9 points): pairs at ε = 0 against the tuned roots {worst:.2e} (tolerance {SAME_PK_ROOT:e}); onsets tuned {:?}, pairs ε = 0 {:?}, ε = 0.01 {:?}",
         tuned.onset.map(|o| o.mach),
         pairs0.onset.map(|o| o.mach),
         pairs.onset.map(|o| o.mach)
     );
-    eprintln!(
-        "timings [s]: tuned {tuned_s:.1}, pairs ε = 0 {:.1} ({:?}), ε = 0.01 {:.1}",
-        pairs0.cost.seconds, pairs0.cost, pairs.cost.seconds
-    );
+    eprintln!("timings [s]: tuned {tuned_s:.1}, pairs ε = 0 {pairs0_s:.1} ({:?}), ε = 0.01 {pairs_s:.1}", pairs0.cost);
     assert!(worst <= SAME_PK_ROOT, "{worst}");
     let (o0, o1) = (pairs0.onset.expect("tuned SR-3 flutters at 30°"), pairs.onset);
     // The tuned onset (located on the continuous line) is no later than the grid's first unstable point.
@@ -383,7 +384,7 @@ fn sr3_pairs_at_zero_give_the_tuned_roots_and_alternate_mistuning_delays_the_ons
 /// The whole SR-3 line (25 points) at Λ_F = 30°: the full 48-unknown problem at ε = 0 against the
 /// tuned roots and at ε = 0.01 against the pairs (tolerance [`SAME_PK_ROOT`]).
 #[test]
-#[ignore = "about 5 minutes in release on two shared cores: the full problem evaluates all 8 σ at every trial frequency (≈ 23 aerodynamic sets per root, 4× the pairs)"]
+#[ignore = "about 3 minutes in release on two shared cores: the full problem evaluates all 8 σ at every trial frequency (≈ 23 aerodynamic sets per root, 4× the pairs)"]
 fn sr3_full_problem_equals_the_pairs_and_the_tuned_solve() {
     let problem = preset("sr3").unwrap().to_problem().unwrap();
     let session = FlutterSession::new(&problem).unwrap();
@@ -393,11 +394,15 @@ fn sr3_full_problem_equals_the_pairs_and_the_tuned_solve() {
     let full0 = session.solve_mistuned(fiber, &zero, MistuningMethod::Full, AeroEvaluation::Approximant).unwrap();
     let w0 = against_tuned(&tuned, &full0);
     let alt = Mistuning::alternate(8, 0.01, "test").unwrap();
+    let t = std::time::Instant::now();
     let pairs = session.solve_mistuned(fiber, &alt, MistuningMethod::Auto, AeroEvaluation::Approximant).unwrap();
+    let pairs_s = t.elapsed().as_secs_f64();
+    let t = std::time::Instant::now();
     let full = session.solve_mistuned(fiber, &alt, MistuningMethod::Full, AeroEvaluation::Approximant).unwrap();
+    let full_s = t.elapsed().as_secs_f64();
     let w1 = between(&pairs, &full);
     eprintln!("SR-3 full at ε = 0 against tuned {w0:.2e}, full against pairs at ε = 0.01 {w1:.2e} (tolerance {SAME_PK_ROOT:e})");
-    eprintln!("costs: pairs {:?}, full {:?}", pairs.cost, full.cost);
+    eprintln!("costs: pairs {:?} in {pairs_s:.1} s, full {:?} in {full_s:.1} s", pairs.cost, full.cost);
     assert!(w0 <= SAME_PK_ROOT && w1 <= SAME_PK_ROOT);
     let (op, of) = (pairs.onset.expect("an onset"), full.onset.expect("an onset"));
     assert_eq!((op.mode, op.seed_sigma_deg), (of.mode, of.seed_sigma_deg));

@@ -444,7 +444,6 @@ pub struct MistuningCost {
     /// Size of the coupled problems (unknowns), and how many.
     pub unknowns: usize,
     pub problems: usize,
-    pub seconds: f64,
 }
 
 /// A mistuned solve along the operating line (docs/method/mistuning.md §4).
@@ -496,7 +495,6 @@ pub fn mistuned_line(
     evaluation: AeroEvaluation,
     fiber_deg: f64,
 ) -> Result<MistunedSolution> {
-    let started = std::time::Instant::now();
     let blades = mistuning.blades();
     if db.sigmas.len() != blades {
         return Err(Error::input(
@@ -587,7 +585,6 @@ pub fn mistuned_line(
             aero_sets_per_root: aero_sets as f64 / roots.max(1) as f64,
             unknowns: size,
             problems: groups.len(),
-            seconds: started.elapsed().as_secs_f64(),
         },
     })
 }
