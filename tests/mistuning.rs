@@ -6,8 +6,8 @@
 use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
 use propflutter::{
-    mistuned_pk_root, pk_root_seeded, preset, AeroEvaluation, Case, CoupledSystem, FlutterSession, Mistuning, MistuningMethod, PkRoot,
-    PkSettings, WaveBlock,
+    coupled_eigenvalues, mistuned_pk_root, pk_root_seeded, preset, AeroEvaluation, Case, CoupledSystem, FlutterSession, Mistuning,
+    MistuningMethod, PkRoot, PkSettings, WaveBlock,
 };
 use std::f64::consts::PI;
 
@@ -407,4 +407,107 @@ fn sr3_full_problem_equals_the_pairs_and_the_tuned_solve() {
     let (op, of) = (pairs.onset.expect("an onset"), full.onset.expect("an onset"));
     assert_eq!((op.mode, op.seed_sigma_deg), (of.mode, of.seed_sigma_deg));
     assert!((op.mach - of.mach).abs() <= 1e-6, "{op:?} {of:?}");
+}
+
+/// The one-DOF rotor in blade coordinates: (1 + c_j) q_j = W Σ_l (δ_jl + A_{j−l}) q_l (W = ω²/ω₀²),
+/// the aerodynamic influence built so that a wave q_l = e^{ilσ_s} (Smith's σ: blade l is blade 0
+/// times e^{ilσ}) meets the load a_s e^{ijσ_s}: A_{j−l} = (1/B) Σ_r a_r e^{i(j−l)σ_r}. An
+/// independent path: no travelling-wave transform. (Mass, stiffness.)
+fn blade_matrices(mistuning: &Mistuning) -> (DMatrix<Complex64>, DMatrix<Complex64>) {
+    let c = mistuning.stiffness_deviations();
+    let mass = DMatrix::from_fn(B, B, |j, l| {
+        let a: Complex64 =
+            (0..B).map(|r| oracle_a(r) * Complex64::from_polar(1.0, (j as f64 - l as f64) * 2.0 * PI * r as f64 / B as f64)).sum();
+        a / B as f64 + if j == l { 1.0 } else { 0.0 }
+    });
+    let k = DMatrix::from_fn(B, B, |j, l| Complex64::new(if j == l { 1.0 + c[j] } else { 0.0 }, 0.0));
+    (mass, k)
+}
+
+/// The roots ω/ω₀ of the blade-coordinate system.
+fn blade_coordinate_roots(mistuning: &Mistuning) -> Vec<Complex64> {
+    let (mass, k) = blade_matrices(mistuning);
+    let t = nalgebra::Schur::new(mass.lu().solve(&k).unwrap()).unpack().1;
+    t.diagonal().iter().map(|w| w.sqrt()).map(|s| if s.re < 0.0 { -s } else { s }).collect()
+}
+
+/// The blade-coordinate eigenvector of root ω/ω₀ = `w` (inverse iteration on K − W M), and its
+/// travelling-wave content |Q_r|² with Q_r = Σ_j q_j e^{−ij·sign·σ_r} (sign +1: the transform of
+/// docs/method/mistuning.md Eq. 1).
+fn blade_wave_content(mistuning: &Mistuning, w: Complex64, sign: f64) -> Vec<f64> {
+    let (mass, k) = blade_matrices(mistuning);
+    let shift = w * w * (1.0 + 1e-11);
+    let lu = (&k - &mass * shift).lu();
+    let mut q = DVector::from_fn(B, |i, _| Complex64::new(1.0 + 0.1 * i as f64, 0.3));
+    for _ in 0..4 {
+        q = lu.solve(&q).unwrap();
+        q /= Complex64::new(q.norm(), 0.0);
+    }
+    let content: Vec<f64> = (0..B)
+        .map(|r| {
+            let z: Complex64 = (0..B).map(|j| q[j] * Complex64::from_polar(1.0, -sign * (j * r) as f64 * 2.0 * PI / B as f64)).sum();
+            z.norm_sqr()
+        })
+        .collect();
+    let total: f64 = content.iter().sum();
+    content.iter().map(|c| c / total).collect()
+}
+
+#[test]
+fn the_travelling_waves_follow_smiths_sigma_for_any_pattern() {
+    // docs/method/mistuning.md §2: q_j = Σ_r Q_r e^{+ijσ_r} couples wave r with s through ĉ_{r−s}.
+    // Patterns without symmetry (one blade off, an irregular one), one DOF per blade at fixed k:
+    // (a) every root of the coupled travelling-wave system (its eigenvalues) against the
+    // blade-coordinate solve, and each p-k root followed from a wave among them: 1e-12;
+    // (b) each followed root's wave content |Q_r|² against the blade-coordinate eigenvector's
+    // transformed with e^{−ijσ_r}: 1e-8 (inverse iteration); with the opposite sign the content
+    // is mirrored (r ↔ B − r) and differs by more than 1e-3 for some root. (One DOF per blade
+    // cannot tell the sign by eigenvalues: the mirrored pattern is the transposed problem.)
+    let patterns = [vec![0.02, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0], vec![0.01, 0.02, -0.01, 0.0, 0.005, -0.015, 0.0, 0.012]];
+    let all: Vec<usize> = (0..B).collect();
+    let (mut worst, mut worst_content, mut wrong_sign) = (0.0f64, 0.0f64, 0.0f64);
+    for d in patterns {
+        let m = Mistuning::pattern(B, d.clone(), "test").unwrap();
+        assert_eq!(m.groups(MistuningMethod::Auto).1, MistuningMethod::Full);
+        let blocks = |_w: f64| -> Vec<WaveBlock> {
+            all.iter()
+                .map(|&r| WaveBlock {
+                    mass: one(1.0 + oracle_a(r)),
+                    damping: one(Complex64::new(0.0, 0.0)),
+                    stiffness: one(Complex64::new(1.0, 0.0)),
+                })
+                .collect()
+        };
+        let coupling = m.coupling(&all);
+        let kbar = one(Complex64::new(1.0, 0.0));
+        let sys = CoupledSystem { blocks: &blocks, coupling: &coupling, kbar: &kbar };
+        let tw: Vec<Complex64> = coupled_eigenvalues(&sys, 1.0).unwrap().iter().map(|p| omega_of(*p)).collect();
+        assert_eq!(tw.len(), B);
+        let followed = oracle_roots(&m, &all);
+        let blade = blade_coordinate_roots(&m);
+        let distance = |a: &[Complex64], b: &[Complex64]| {
+            a.iter().map(|x| b.iter().map(|y| (x - y).norm()).fold(f64::INFINITY, f64::min)).fold(0.0, f64::max)
+        };
+        let followed_w: Vec<Complex64> = followed.iter().map(|r| omega_of(r.p)).collect();
+        let e = distance(&tw, &blade).max(distance(&blade, &tw)).max(distance(&followed_w, &blade));
+        worst = worst.max(e);
+        assert!(e <= 1e-12, "{d:?}: travelling waves {tw:?} blades {blade:?}");
+        for (root, w) in followed.iter().zip(&followed_w) {
+            // Only roots apart from the others (a degenerate root's eigenvector is not unique).
+            if blade.iter().filter(|b| (*b - w).norm() < 1e-7).count() != 1 {
+                continue;
+            }
+            let (content, _, _) = propflutter::wave_content(&root.vector, &all, B, 1);
+            let right = blade_wave_content(&m, *w, 1.0);
+            let mirrored = blade_wave_content(&m, *w, -1.0);
+            let diff = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
+            worst_content = worst_content.max(diff(&content, &right));
+            assert!(diff(&content, &right) <= 1e-8, "{d:?} root {w}: {content:?} against {right:?}");
+            wrong_sign = wrong_sign.max(diff(&content, &mirrored));
+        }
+    }
+    eprintln!(
+        "travelling waves against blade coordinates: roots {worst:.2e} (1e-12), wave content {worst_content:.2e} (1e-8), opposite sign off by {wrong_sign:.2e} (> 1e-3)"
+    );
+    assert!(wrong_sign > 1e-3, "{wrong_sign}");
 }

@@ -467,9 +467,16 @@ pub struct MistunedSolution {
     /// The lowest flight Mach where some root did not converge.
     pub first_unknown_mach: Option<f64>,
     pub unconverged_roots: usize,
+    /// Roots reached from two starts (the same p and eigenvector): where the pattern mixes the
+    /// waves strongly the iteration of one start can follow another's root, and a mode is missed.
+    pub repeated_roots: usize,
     pub warnings: Vec<String>,
     pub cost: MistuningCost,
 }
+
+/// Two roots of one group closer than this, relative, with parallel eigenvectors, are one root
+/// reached twice ([`MistunedSolution::repeated_roots`]).
+pub const SAME_ROOT: f64 = 1e-5;
 
 /// How [`MistunedSolution::onset`] is located.
 pub const ONSET_METHOD: &str =
@@ -553,10 +560,37 @@ pub fn mistuned_line(
         speeds.push(MistunedSpeed { speed_m_s: pa.point.speed_m_s, mach: pa.point.mach, rpm: pa.point.rpm, roots });
     }
     unconverged += tracks.iter().flat_map(|t| &t.roots).filter(|r| r.is_none()).count();
+    // Where the pattern mixes the waves strongly, two starts can follow one root (the same p and
+    // eigenvector): a mistuned mode is then missing at that point, and the solution says so.
+    let mut repeated = 0;
+    let mut first_repeat: Option<f64> = None;
+    for (i, pa) in db.points.iter().enumerate() {
+        for (a, ta) in tracks.iter().enumerate() {
+            let Some(ra) = ta.roots[i].as_ref().filter(|r| r.converged) else { continue };
+            let twice = tracks[a + 1..].iter().any(|tb| {
+                tb.group == ta.group
+                    && tb.roots[i].as_ref().is_some_and(|rb| {
+                        rb.converged && (ra.p - rb.p).norm() <= SAME_ROOT * ra.p.norm() && correlation(&ra.vector, &rb.vector) >= 0.999
+                    })
+            });
+            if twice {
+                repeated += 1;
+                first_repeat.get_or_insert(pa.point.mach);
+            }
+        }
+    }
+    if let Some(mach) = first_repeat {
+        warnings.push(format!(
+            "{repeated} mistuned roots were reached from two starts (the same p and eigenvector), first at flight Mach {mach:.3}: \
+             some mistuned modes are missing there"
+        ));
+    }
     let modes: Vec<MistunedMode> = tracks.iter().map(|t| mode_bands(t, db, &line.labels, sigma_deg(t.seed))).collect();
     let onset = first_onset(&tracks, &modes, &speeds);
     let first_unknown = modes.iter().filter_map(|md| md.first_unknown_mach).reduce(f64::min);
-    let verdict = match (onset, first_unknown) {
+    // A root missing (repeated) is as unknown as one unconverged.
+    let unknown = [first_unknown, first_repeat].into_iter().flatten().reduce(f64::min);
+    let verdict = match (onset, unknown) {
         (Some(o), Some(u)) if u <= o.unstable_mach => Verdict::FlutterPossiblyEarlier,
         (Some(_), _) => Verdict::Flutter,
         (None, None) => Verdict::NoFlutter,
@@ -578,6 +612,7 @@ pub fn mistuned_line(
         least_damping_mach: least.map(|l| l.1),
         first_unknown_mach: first_unknown,
         unconverged_roots: unconverged,
+        repeated_roots: repeated,
         warnings,
         cost: MistuningCost {
             roots,
