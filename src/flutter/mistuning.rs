@@ -647,6 +647,9 @@ fn group_grid(
         (0..size).map(|c| DVector::from_fn(size, |i, _| Complex64::new(if i == c { 1.0 } else { 0.0 }, 0.0))).collect();
     let mut prev_omega: Vec<Option<[f64; 2]>> = vec![None; size];
     let mut prev_slope: Vec<Option<f64>> = vec![None; size];
+    // Waves the pattern couples: their modes' references are matched to the coupled roots first.
+    let zero = Complex64::new(0.0, 0.0);
+    let mixed = (0..n).any(|x| (0..n).any(|y| x != y && coupling[(x, y)] != zero));
     for (i, (mp, pa)) in line.points.iter().zip(&db.points).enumerate() {
         let recorded = RecordedAero::default();
         let blocks = |w: f64| -> Vec<WaveBlock> {
@@ -661,18 +664,38 @@ fn group_grid(
         };
         let kbar = mp.stiffness.map(|v| Complex64::new(v, 0.0));
         let sys = CoupledSystem { blocks: &blocks, coupling: &coupling, kbar: &kbar };
+        // The start of the tuned solve (`line::phase_grid`): the ratio of aeroelastic to
+        // structural frequency extrapolated along the line.
+        let starts: Vec<f64> = tracks
+            .iter()
+            .enumerate()
+            .map(|(c, track)| {
+                let r = track.mode;
+                match prev_omega[c] {
+                    Some([w1, w2]) if i >= 2 && w2.is_finite() => {
+                        let (a, b) = (w1 / line.points[i - 1].omega[r], w2 / line.points[i - 2].omega[r]);
+                        (2.0 * a - b) * mp.omega[r]
+                    }
+                    Some([w1, _]) if i >= 1 => w1 / line.points[i - 1].omega[r] * mp.omega[r],
+                    _ => mp.omega[r],
+                }
+            })
+            .collect();
+        if mixed {
+            for r in 0..m {
+                let members: Vec<usize> = (0..tracks.len()).filter(|&c| tracks[c].mode == r).collect();
+                let w = members.iter().map(|&c| starts[c]).sum::<f64>() / members.len() as f64;
+                let references: Vec<&DVector<Complex64>> = members.iter().map(|&c| &refs[c]).collect();
+                if let Some(assigned) = assign_references(&sys, w, &references) {
+                    for (&c, v) in members.iter().zip(assigned) {
+                        refs[c] = v;
+                    }
+                }
+            }
+        }
         for (c, track) in tracks.iter_mut().enumerate() {
             let r = track.mode;
-            // The start of the tuned solve (`line::phase_grid`): the ratio of aeroelastic to
-            // structural frequency extrapolated along the line.
-            let start = match prev_omega[c] {
-                Some([w1, w2]) if i >= 2 && w2.is_finite() => {
-                    let (a, b) = (w1 / line.points[i - 1].omega[r], w2 / line.points[i - 2].omega[r]);
-                    (2.0 * a - b) * mp.omega[r]
-                }
-                Some([w1, _]) if i >= 1 => w1 / line.points[i - 1].omega[r] * mp.omega[r],
-                _ => mp.omega[r],
-            };
+            let start = starts[c];
             let sigma = db.sigmas[track.seed].to_degrees();
             let mut root = mistuned_pk_root(&sys, start, prev_slope[c], &refs[c], &settings);
             if root.is_none() {
@@ -714,6 +737,31 @@ fn group_grid(
         }
     }
     (tracks, warnings, sets.get())
+}
+
+/// The eigenvectors of the coupled system at trial frequency ω matched one to one to
+/// `references` (the references of the n starts of one tuned mode): of the 2n roots nearest ω,
+/// greedily by correlation, best first. Each start's iteration then follows its own root: where
+/// the pattern mixes the waves strongly, a start following its previous vector alone can reach
+/// another start's root (docs/method/mistuning.md §3). None when fewer roots are found.
+fn assign_references(sys: &CoupledSystem, omega: f64, references: &[&DVector<Complex64>]) -> Option<Vec<DVector<Complex64>>> {
+    let at = sys.assemble(omega);
+    let mut candidates = eigenvalues_positive(at.state.as_ref()?)?;
+    candidates.sort_by(|a, b| (a.im - omega).abs().total_cmp(&(b.im - omega).abs()));
+    candidates.truncate(2 * references.len());
+    let vectors: Vec<DVector<Complex64>> = candidates.iter().filter_map(|p| pencil_eigenvector(&at, *p)).collect();
+    let mut pairs: Vec<(f64, usize, usize)> =
+        references.iter().enumerate().flat_map(|(i, r)| vectors.iter().enumerate().map(move |(j, v)| (correlation(r, v), i, j))).collect();
+    pairs.sort_by(|a, b| b.0.total_cmp(&a.0));
+    let mut assigned: Vec<Option<usize>> = vec![None; references.len()];
+    let mut taken = vec![false; vectors.len()];
+    for (_, i, j) in pairs {
+        if assigned[i].is_none() && !taken[j] {
+            assigned[i] = Some(j);
+            taken[j] = true;
+        }
+    }
+    assigned.into_iter().map(|j| j.map(|j| vectors[j].clone())).collect()
 }
 
 /// The unstable bands of one mistuned mode on the grid, crossings by linear interpolation of Re p.
@@ -830,6 +878,7 @@ pub struct MistuningSweepRow {
     pub least_damping_ratio: Option<f64>,
     pub first_unknown_mach: Option<f64>,
     pub unconverged_roots: usize,
+    pub repeated_roots: usize,
     pub cost: MistuningCost,
 }
 
@@ -850,6 +899,7 @@ impl MistuningSweepRow {
             least_damping_ratio: s.least_damping_ratio,
             first_unknown_mach: s.first_unknown_mach,
             unconverged_roots: s.unconverged_roots,
+            repeated_roots: s.repeated_roots,
             cost: s.cost,
         }
     }

@@ -357,6 +357,7 @@ pub fn run(args: &[String]) -> Result<String, Error> {
                 let mut t = Table::new([
                     "epsilon", "verdict", "onset_mach", "stable_mach", "unstable_mach", "onset_speed_m_s", "onset_frequency_hz", "onset_mode",
                     "seed_sigma_deg", "sigma_deg", "least_damping_ratio", "first_unknown_mach", "unconverged_roots",
+                    "repeated_roots",
                 ]);
                 let opt = |x: Option<f64>| x.map(|v| v.to_string()).unwrap_or_default();
                 for r in &rows {
@@ -367,7 +368,7 @@ pub fn run(args: &[String]) -> Result<String, Error> {
                             .chain([r.onset_mach, r.stable_mach, r.unstable_mach, r.onset_speed_m_s, r.onset_frequency_hz].map(opt))
                             .chain([r.onset_mode.map(|m| m.to_string()).unwrap_or_default()])
                             .chain([r.seed_sigma_deg, r.sigma_deg, r.least_damping_ratio, r.first_unknown_mach].map(opt))
-                            .chain([r.unconverged_roots.to_string()]),
+                            .chain([r.unconverged_roots.to_string(), r.repeated_roots.to_string()]),
                     );
                 }
                 Ok(t.to_string())
