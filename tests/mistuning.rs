@@ -324,15 +324,22 @@ fn against_tuned(tuned: &propflutter::FlutterSolution, m: &propflutter::Mistuned
     worst
 }
 
-/// The largest relative |Δp| between the roots of two mistuned solves of the same line.
+/// The largest relative |Δp| between the roots of two mistuned solves of the same line, as sets:
+/// at each point, each root of one against the nearest root of the same tuned mode in the other
+/// (both ways). Which start names a root may differ: where a pair's two mistuned modes exchange
+/// dominance along the line, the two solves can follow them under swapped seeds.
 fn between(a: &propflutter::MistunedSolution, b: &propflutter::MistunedSolution) -> f64 {
     let mut worst = 0.0f64;
     for (sa, sb) in a.speeds.iter().zip(&b.speeds) {
-        for ra in &sa.roots {
-            let rb = sb.roots.iter().find(|r| r.mode == ra.mode && r.seed_sigma_deg == ra.seed_sigma_deg).expect("the same mode");
-            assert_eq!(ra.converged, rb.converged, "{ra:?} {rb:?}");
-            if ra.converged {
-                worst = worst.max(Complex64::new(ra.p[0] - rb.p[0], ra.p[1] - rb.p[1]).norm() / ra.p[1].abs());
+        for (x, y) in [(sa, sb), (sb, sa)] {
+            for ra in x.roots.iter().filter(|r| r.converged) {
+                let d = y
+                    .roots
+                    .iter()
+                    .filter(|r| r.converged && r.mode == ra.mode)
+                    .map(|rb| Complex64::new(ra.p[0] - rb.p[0], ra.p[1] - rb.p[1]).norm() / ra.p[1].abs())
+                    .fold(f64::INFINITY, f64::min);
+                worst = worst.max(d);
             }
         }
     }
@@ -382,7 +389,9 @@ fn sr3_pairs_at_zero_give_the_tuned_roots_and_alternate_mistuning_delays_the_ons
 }
 
 /// The whole SR-3 line (25 points) at Λ_F = 30°: the full 48-unknown problem at ε = 0 against the
-/// tuned roots and at ε = 0.01 against the pairs (tolerance [`SAME_PK_ROOT`]).
+/// tuned roots and at ε = 0.01 against the pairs, as sets of roots per point and tuned mode
+/// (tolerance [`SAME_PK_ROOT`]); no root repeated, as many unconverged; the same onset mode, dominant σ
+/// and grid points around it.
 #[test]
 #[ignore = "about 3 minutes in release on two shared cores: the full problem evaluates all 8 σ at every trial frequency (≈ 23 aerodynamic sets per root, 4× the pairs)"]
 fn sr3_full_problem_equals_the_pairs_and_the_tuned_solve() {
@@ -404,9 +413,17 @@ fn sr3_full_problem_equals_the_pairs_and_the_tuned_solve() {
     eprintln!("SR-3 full at ε = 0 against tuned {w0:.2e}, full against pairs at ε = 0.01 {w1:.2e} (tolerance {SAME_PK_ROOT:e})");
     eprintln!("costs: pairs {:?} in {pairs_s:.1} s, full {:?} in {full_s:.1} s", pairs.cost, full.cost);
     assert!(w0 <= SAME_PK_ROOT && w1 <= SAME_PK_ROOT);
+    assert_eq!((pairs.repeated_roots, full.repeated_roots), (0, 0));
+    assert_eq!(pairs.unconverged_roots, full.unconverged_roots);
     let (op, of) = (pairs.onset.expect("an onset"), full.onset.expect("an onset"));
-    assert_eq!((op.mode, op.seed_sigma_deg), (of.mode, of.seed_sigma_deg));
-    assert!((op.mach - of.mach).abs() <= 1e-6, "{op:?} {of:?}");
+    // The same crossing between the same grid points; the interpolated Mach within them (it
+    // joins a mode's roots at the two points, and which start follows which of a pair's modes
+    // there may differ).
+    assert_eq!((op.mode, op.sigma_deg, op.stable_mach, op.unstable_mach), (of.mode, of.sigma_deg, of.stable_mach, of.unstable_mach));
+    for o in [op, of] {
+        assert!(o.stable_mach <= o.mach && o.mach <= o.unstable_mach, "{o:?}");
+    }
+    eprintln!("onset estimates: pairs {} full {} (Δ {:.1e})", op.mach, of.mach, (op.mach - of.mach).abs());
 }
 
 /// The one-DOF rotor in blade coordinates: (1 + c_j) q_j = W Σ_l (δ_jl + A_{j−l}) q_l (W = ω²/ω₀²),

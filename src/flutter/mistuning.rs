@@ -289,17 +289,99 @@ impl PkSystem for CoupledSystem<'_> {
     /// Of the 3n roots nearest ω in frequency (n waves in the group; 3 for one wave, as the tuned
     /// `pk::followed_root`), the one whose eigenvector correlates best with `reference`.
     fn follow(&self, at: &CoupledAt, omega: f64, reference: &DVector<Complex64>) -> Option<(Complex64, DVector<Complex64>)> {
+        self.follow_excluding(at, omega, reference, &[])
+    }
+    fn size(&self) -> usize {
+        self.kbar.nrows() * self.coupling.nrows()
+    }
+}
+
+impl CoupledSystem<'_> {
+    /// As `follow`, among the roots that are not one of `claimed` ([`is_claimed`]).
+    fn follow_excluding(
+        &self,
+        at: &CoupledAt,
+        omega: f64,
+        reference: &DVector<Complex64>,
+        claimed: &[(Complex64, DVector<Complex64>)],
+    ) -> Option<(Complex64, DVector<Complex64>)> {
         let mut candidates = eigenvalues_positive(at.state.as_ref()?)?;
         candidates.sort_by(|a, b| (a.im - omega).abs().total_cmp(&(b.im - omega).abs()));
         candidates.truncate(3 * self.coupling.nrows().max(1));
         let (_, p, v) = candidates
             .into_iter()
             .filter_map(|p| pencil_eigenvector(at, p).map(|v| (correlation(reference, &v), p, v)))
+            .filter(|(_, p, v)| !is_claimed(*p, v, claimed))
             .max_by(|x, y| x.0.total_cmp(&y.0))?;
         Some((p, v))
     }
+}
+
+/// Whether the root (p, displacement or state vector) is one of `claimed`: p within
+/// [`SAME_ROOT`] and the eigenvectors parallel (correlation ≥ 0.999; a degenerate root of
+/// another vector is not claimed).
+fn is_claimed(p: Complex64, vector: &DVector<Complex64>, claimed: &[(Complex64, DVector<Complex64>)]) -> bool {
+    claimed.iter().any(|(c, v)| (p - c).norm() <= SAME_ROOT * c.norm() && correlation(v, vector) >= 0.999)
+}
+
+/// The coupled system with some roots claimed by other starts: the iteration avoids them.
+struct Excluding<'a, 'b> {
+    sys: &'a CoupledSystem<'b>,
+    claimed: &'a [(Complex64, DVector<Complex64>)],
+}
+
+impl PkSystem for Excluding<'_, '_> {
+    type At = CoupledAt;
+    fn at(&self, omega: f64) -> CoupledAt {
+        self.sys.assemble(omega)
+    }
+    fn refine(&self, at: &CoupledAt, p0: Complex64, x0: &DVector<Complex64>) -> Option<(Complex64, DVector<Complex64>)> {
+        self.sys.refine(at, p0, x0).filter(|(p, x)| !is_claimed(*p, x, self.claimed))
+    }
+    fn follow(&self, at: &CoupledAt, omega: f64, reference: &DVector<Complex64>) -> Option<(Complex64, DVector<Complex64>)> {
+        self.sys.follow_excluding(at, omega, reference, self.claimed)
+    }
     fn size(&self) -> usize {
-        self.kbar.nrows() * self.coupling.nrows()
+        self.sys.size()
+    }
+}
+
+/// Roots of one group at one point that two starts reached (the same p, parallel eigenvectors):
+/// the start whose reference correlates best keeps it, the others are solved again with every
+/// kept root excluded, up to three passes (docs/method/mistuning.md §3).
+fn resolve_repeats(
+    sys: &CoupledSystem,
+    roots: &mut [Option<PkRoot>],
+    starts: &[(f64, Option<f64>, DVector<Complex64>)],
+    settings: &PkSettings,
+) {
+    for _ in 0..3 {
+        let mut again = vec![false; roots.len()];
+        for a in 0..roots.len() {
+            for b in a + 1..roots.len() {
+                if let (Some(ra), Some(rb)) = (&roots[a], &roots[b]) {
+                    if ra.converged && rb.converged && is_claimed(ra.p, &ra.vector, &[(rb.p, rb.vector.clone())]) {
+                        let keep_a = correlation(&starts[a].2, &ra.vector) >= correlation(&starts[b].2, &rb.vector);
+                        again[if keep_a { b } else { a }] = true;
+                    }
+                }
+            }
+        }
+        if !again.contains(&true) {
+            return;
+        }
+        let claimed: Vec<(Complex64, DVector<Complex64>)> = roots
+            .iter()
+            .zip(&again)
+            .filter(|(_, a)| !**a)
+            .filter_map(|(r, _)| r.as_ref().filter(|r| r.converged).map(|r| (r.p, r.vector.clone())))
+            .collect();
+        let excluding = Excluding { sys, claimed: &claimed };
+        for (c, (w, slope, reference)) in starts.iter().enumerate().filter(|(c, _)| again[*c]) {
+            if let Some(root) = pk_iterate(&excluding, *w, *slope, reference, settings) {
+                roots[c] = Some(root);
+            }
+        }
     }
 }
 
@@ -693,11 +775,16 @@ fn group_grid(
                 }
             }
         }
-        for (c, track) in tracks.iter_mut().enumerate() {
+        let mut roots: Vec<Option<PkRoot>> =
+            (0..tracks.len()).map(|c| mistuned_pk_root(&sys, starts[c], prev_slope[c], &refs[c], &settings)).collect();
+        if mixed {
+            let seeds: Vec<_> = (0..tracks.len()).map(|c| (starts[c], prev_slope[c], refs[c].clone())).collect();
+            resolve_repeats(&sys, &mut roots, &seeds, &settings);
+        }
+        let failure = recorded.failure.take();
+        for (c, (track, mut root)) in tracks.iter_mut().zip(roots).enumerate() {
             let r = track.mode;
-            let start = starts[c];
             let sigma = db.sigmas[track.seed].to_degrees();
-            let mut root = mistuned_pk_root(&sys, start, prev_slope[c], &refs[c], &settings);
             if root.is_none() {
                 warnings.push(format!(
                     "mistuned p-k eigen-solution failed for mode {} from σ = {sigma:.1}° at {:.1} m/s",
@@ -705,7 +792,7 @@ fn group_grid(
                     pa.point.speed_m_s
                 ));
             }
-            if let Some(e) = recorded.failure.take() {
+            if let Some(e) = &failure {
                 warnings.push(format!(
                     "mistuned mode {} from σ = {sigma:.1}° at {:.1} m/s: aerodynamics failed: {e}",
                     r + 1,
