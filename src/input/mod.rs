@@ -17,6 +17,6 @@ pub use convert::{momentum_input, strip_layout};
 pub use edits::layup_notation;
 pub use presets::{preset, PRESET_NAMES};
 pub use schema::{
-    AirSetting, Analysis, Blade, Case, DesignEdit, LaminateSpec, Layup, ModelSetting, Operating, PlyMaterial, PlyRotation, PlySpec,
-    Station, Symmetry, WindTunnel,
+    AirSetting, Analysis, Blade, Case, DesignEdit, LaminateSpec, Layup, MistuningSpec, ModelSetting, Operating, PlyMaterial, PlyRotation,
+    PlySpec, RandomMistuning, Station, Symmetry, WindTunnel,
 };

@@ -10,6 +10,9 @@ use propflutter::figures::tables::{
 };
 use propflutter::figures::{Damping, Figure, Units};
 use propflutter::flutter::aero_line::{default_settings, interblade_phases};
+use propflutter::flutter::mistuning::{
+    Mistuning, MistuningMethod, MistuningSweepRow, MAX_DEVIATION, ONSET_METHOD as MISTUNED_ONSET_METHOD,
+};
 use propflutter::flutter::operating::operating_line;
 use propflutter::prelude::Error;
 use propflutter::prelude::PRESET_NAMES;
@@ -225,11 +228,54 @@ pub fn run(args: &[String]) -> Result<String, Error> {
             };
             let session = FlutterSession::with_phases(&problem, settings, &sigmas)?;
             let evaluation = if o.flag("--exact-aero") { AeroEvaluation::Exact } else { AeroEvaluation::Approximant };
-            let sol = if o.flag("--no-margins") {
-                session.solve_with(fiber, evaluation)?
-            } else {
-                session.solve_with_margins(fiber, evaluation)?
-            };
+            let sol = session.solve_case(fiber, evaluation, !o.flag("--no-margins"))?;
+            if let (true, Some(m)) = (csv, &sol.mistuning) {
+                // A mistuned case's table is its mistuned roots (σ the dominant travelling wave).
+                let columns = [
+                    "id",
+                    "mode",
+                    "seed_sigma_deg",
+                    "sigma_deg",
+                    "speed_m_s",
+                    "mach",
+                    "rpm",
+                    "re_p",
+                    "im_p",
+                    "frequency_hz",
+                    "damping_ratio",
+                    "localisation",
+                    "converged",
+                ];
+                let mut rows = Vec::new();
+                for sp in &m.speeds {
+                    for r in &sp.roots {
+                        let numbers = [
+                            r.seed_sigma_deg,
+                            r.sigma_deg,
+                            sp.speed_m_s,
+                            sp.mach,
+                            sp.rpm,
+                            r.p[0],
+                            r.p[1],
+                            r.frequency_hz,
+                            r.damping_ratio,
+                            r.localisation,
+                        ];
+                        rows.push(
+                            [Value::from(r.id), Value::from(r.mode)]
+                                .into_iter()
+                                .chain(numbers.map(n))
+                                .chain([Value::from(r.converged)])
+                                .collect(),
+                        );
+                    }
+                }
+                let meta = [
+                    format!("fibre sweep Λ_F: {fiber} deg"),
+                    "units: σ deg (the dominant travelling wave), flight speed m/s, Mach –, rotor speed rpm, p [1/s], frequency Hz, damping ratio –, localisation (inverse participation ratio over the blades) –".to_string(),
+                ];
+                return Ok(csv_text(&table(columns, rows), "mistuned p-k roots along the operating line", &case.name, &meta));
+            }
             if csv {
                 let meta = [
                     format!("fibre sweep Λ_F: {fiber} deg"),
@@ -425,6 +471,86 @@ pub fn run(args: &[String]) -> Result<String, Error> {
                 svg(&Figure::TailoringMap(map))
             } else {
                 Ok(json(&rows))
+            }
+        }
+        "mistuning-sweep" => {
+            let case = o.case()?;
+            let problem = case.to_problem()?;
+            let fiber = o.number("fiber-deg")?.unwrap_or(problem.construction.fiber_deg);
+            propflutter::error::require_finite("--fiber-deg", fiber)?;
+            let top = o.required("alternate-max")?;
+            // Written so that a NaN fails the comparison and is rejected.
+            if !(0.0..MAX_DEVIATION).contains(&top) {
+                return Err(Error::input("--alternate-max", format!("must lie in [0, {MAX_DEVIATION}), got {top}")));
+            }
+            let steps = o.count("steps")?.ok_or_else(|| Error::input("--steps", "is required"))?;
+            if !(1..=50).contains(&steps) {
+                return Err(Error::input("--steps", format!("must lie in 1 … 50, got {steps}")));
+            }
+            let patterns = (0..=steps)
+                .map(|i| {
+                    let eps = top * i as f64 / steps as f64;
+                    Mistuning::alternate(problem.blades, eps, "--alternate-max").map(|m| (eps, m))
+                })
+                .collect::<Result<Vec<_>, _>>()?;
+            let session = FlutterSession::new(&problem)?;
+            // Over more than two solves the approximants (built once) pay for themselves.
+            if patterns.len() > 2 {
+                session.build_all_approximants()?;
+            }
+            let mut rows = Vec::with_capacity(patterns.len());
+            for (eps, m) in &patterns {
+                let sol = session.solve_mistuned(fiber, m, MistuningMethod::Auto, AeroEvaluation::Approximant)?;
+                rows.push(MistuningSweepRow::of(*eps, &sol));
+            }
+            if csv {
+                let columns = [
+                    "epsilon",
+                    "verdict",
+                    "onset_mach",
+                    "estimate_mach",
+                    "stable_mach",
+                    "unstable_mach",
+                    "onset_speed_m_s",
+                    "onset_frequency_hz",
+                    "onset_mode",
+                    "seed_sigma_deg",
+                    "sigma_deg",
+                    "least_damping_ratio",
+                    "first_unknown_mach",
+                    "unconverged_roots",
+                    "repeated_roots",
+                ];
+                let opt = |x: Option<f64>| x.map_or(Value::Null, n);
+                let table_rows = rows
+                    .iter()
+                    .map(|r| {
+                        let verdict = serde_json::to_value(r.verdict).unwrap_or(Value::Null);
+                        [n(r.epsilon), verdict]
+                            .into_iter()
+                            .chain(
+                                [r.onset_mach, r.estimate_mach, r.stable_mach, r.unstable_mach, r.onset_speed_m_s, r.onset_frequency_hz]
+                                    .map(opt),
+                            )
+                            .chain([Value::from(r.onset_mode)])
+                            .chain([r.seed_sigma_deg, r.sigma_deg, r.least_damping_ratio, r.first_unknown_mach].map(opt))
+                            .chain([Value::from(r.unconverged_roots), Value::from(r.repeated_roots)])
+                            .collect()
+                    })
+                    .collect();
+                let meta = [
+                    format!("fibre sweep Λ_F: {fiber} deg, structural damping ζ_s {}", problem.settings.structural_damping),
+                    format!("alternate mistuning δ_j = ±ε (fractional frequency deviations), ε = 0 … {top} in {steps} steps; onset: {MISTUNED_ONSET_METHOD}"),
+                    "units: ε –, flight Mach –, speed m/s, frequency Hz, σ deg, damping ratio –".to_string(),
+                ];
+                Ok(csv_text(&table(columns, table_rows), "mistuned onset against the alternate pattern's ε", &case.name, &meta))
+            } else {
+                Ok(json(&serde_json::json!({
+                    "fiber_deg": fiber,
+                    "structural_damping": problem.settings.structural_damping,
+                    "onset_method": MISTUNED_ONSET_METHOD,
+                    "rows": rows,
+                })))
             }
         }
         "bench" => {

@@ -70,6 +70,12 @@ pub const COMMANDS: &[Command] = &[
         about: "p-k flutter along the operating line (--sigma-deg S or --all-phases, the default)",
     },
     Command {
+        name: "mistuning-sweep",
+        options: &[req("alternate-max", "E"), req("steps", "N"), opt("fiber-deg", "X")],
+        flags: &["--csv"],
+        about: "mistuned onset against the alternate pattern's ε (δ_j = ±ε, ε = 0, E/N, …, E; docs/method/mistuning.md)",
+    },
+    Command {
         name: "mode-shapes",
         options: &[opt("fiber-deg", "X"), opt("rpm", "R"), opt("count", "N")],
         flags: &["--csv", "--svg"],
