@@ -263,19 +263,9 @@ pub fn coupled_eigenvalues(sys: &CoupledSystem, omega: f64) -> Option<Vec<Comple
 /// Displacement eigenvector of (p²M + pD + K) y = 0 for an eigenvalue p, by inverse iteration.
 fn pencil_eigenvector(at: &CoupledAt, p: Complex64) -> Option<DVector<Complex64>> {
     let n = at.stiffness.nrows();
-    let shift = p + Complex64::new(1e-10, 1e-10) * p.norm().max(1e-6);
+    let shift = super::pk::eigenvector_shift(p);
     let q = DMatrix::from_fn(n, n, |i, j| shift * shift * at.mass[(i, j)] + shift * at.damping[(i, j)] + at.stiffness[(i, j)]);
-    let lu = q.lu();
-    let mut v = DVector::from_fn(n, |i, _| Complex64::new(1.0 + 0.1 * i as f64, 0.3));
-    for _ in 0..3 {
-        v = lu.solve(&v)?;
-        let norm = v.norm();
-        if !norm.is_finite() || norm == 0.0 {
-            return None;
-        }
-        v /= Complex64::new(norm, 0.0);
-    }
-    Some(v)
+    super::pk::pencil_null_vector(q)
 }
 
 impl PkSystem for CoupledSystem<'_> {

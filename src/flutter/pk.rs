@@ -51,15 +51,26 @@ pub fn eigenvalues_upper(a: &DMatrix<f64>) -> Option<Vec<Complex64>> {
 /// iteration on the m×m quadratic pencil (cheaper than on the 2m×2m state matrix).
 pub fn quadratic_eigenvector(k: &DMatrix<f64>, d: &DMatrix<Complex64>, p: Complex64) -> Option<DVector<Complex64>> {
     let m = k.nrows();
-    let scale = (k.norm() + p.norm_sqr()).max(1e-300);
-    let shift = p + Complex64::new(1e-10, 1e-10) * p.norm().max(1e-6);
+    let shift = eigenvector_shift(p);
     let q = DMatrix::from_fn(m, m, |i, j| {
         let diag = if i == j { shift * shift } else { Complex64::new(0.0, 0.0) };
         diag + shift * d[(i, j)] + Complex64::new(k[(i, j)], 0.0)
     });
-    let _ = scale;
+    pencil_null_vector(q)
+}
+
+/// The shift near eigenvalue `p` at which a pencil is factorised for its eigenvector (just off
+/// `p`, so that the factorisation is not exactly singular).
+pub(crate) fn eigenvector_shift(p: Complex64) -> Complex64 {
+    p + Complex64::new(1e-10, 1e-10) * p.norm().max(1e-6)
+}
+
+/// The null vector of the nearly singular matrix `q` (a quadratic pencil at a shift next to its
+/// eigenvalue), by three steps of inverse iteration from a fixed start, unit norm.
+pub(crate) fn pencil_null_vector(q: DMatrix<Complex64>) -> Option<DVector<Complex64>> {
+    let n = q.nrows();
     let lu = q.lu();
-    let mut v = DVector::from_fn(m, |i, _| Complex64::new(1.0 + 0.1 * i as f64, 0.3));
+    let mut v = DVector::from_fn(n, |i, _| Complex64::new(1.0 + 0.1 * i as f64, 0.3));
     for _ in 0..3 {
         v = lu.solve(&v)?;
         let norm = v.norm();
